@@ -1,0 +1,118 @@
+cmake_minimum_required(VERSION 3.20)
+project(isosweep VERSION 0.1.0 LANGUAGES C)
+
+option(ISW_WITH_MPI "MPI master-worker scheduler" ON)
+option(ISW_WERROR "Warnings are errors (CI)" OFF)
+set(ISW_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+set(ISW_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "The team's shared/ folder (FEMA records for slow tests); absent is fine")
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Flags travel with targets; CMAKE_C_FLAGS is never edited.
+add_library(isw_flags INTERFACE)
+target_compile_options(isw_flags INTERFACE -Wall -Wextra -Wshadow -Wconversion
+  -Wstrict-prototypes -Wmissing-prototypes $<$<BOOL:${ISW_WERROR}>:-Werror>)
+target_compile_definitions(isw_flags INTERFACE _POSIX_C_SOURCE=200809L)
+if(ISW_SANITIZE)
+  target_compile_options(isw_flags INTERFACE -fsanitize=${ISW_SANITIZE}
+    -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(isw_flags INTERFACE -fsanitize=${ISW_SANITIZE})
+endif()
+
+find_package(OpenMP REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HWLOC REQUIRED IMPORTED_TARGET hwloc)
+pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+if(ISW_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+endif()
+
+# The git revision goes into every output file.
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE ISW_GIT_REV
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ISW_GIT_REV)
+  set(ISW_GIT_REV "unknown")
+endif()
+configure_file(src/version.h.in ${PROJECT_BINARY_DIR}/generated/isosweep_version.h @ONLY)
+
+# Libraries, one per layer; dependencies point one way: cli -> par -> io -> core.
+file(GLOB ISW_CORE_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.c)
+file(GLOB ISW_IO_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/*.c)
+file(GLOB ISW_PAR_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/par/*.c)
+file(GLOB ISW_CLI_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)
+
+add_library(isw_core STATIC ${ISW_CORE_SRC})
+add_library(isw::core ALIAS isw_core)
+target_include_directories(isw_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${PROJECT_BINARY_DIR}/generated ${PROJECT_SOURCE_DIR}/src/core)
+target_link_libraries(isw_core PUBLIC m PkgConfig::FFTW PkgConfig::GSL PkgConfig::XXHASH
+  PRIVATE isw_flags)
+# The kernel: SIMD pragmas without the OpenMP runtime, and no FMA contraction so that GCC,
+# Clang and -march builds agree to the last bit.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/kernel.c PROPERTIES
+  COMPILE_OPTIONS "-fopenmp-simd;-ffp-contract=off")
+
+# A layer may still be empty while the project grows: an empty layer is an interface library.
+function(isw_layer name)
+  if(ARGN)
+    add_library(${name} STATIC ${ARGN})
+  else()
+    add_library(${name} INTERFACE)
+  endif()
+endfunction()
+macro(isw_link name)
+  get_target_property(t ${name} TYPE)
+  if(t STREQUAL "INTERFACE_LIBRARY")
+    target_link_libraries(${name} INTERFACE ${ARGN})
+  else()
+    target_link_libraries(${name} PUBLIC ${ARGN})
+  endif()
+endmacro()
+macro(isw_private name)
+  get_target_property(t ${name} TYPE)
+  if(NOT t STREQUAL "INTERFACE_LIBRARY")
+    target_link_libraries(${name} PRIVATE isw_flags)
+    target_include_directories(${name} PRIVATE ${PROJECT_BINARY_DIR}/generated
+      ${PROJECT_SOURCE_DIR}/src/${ARGN})
+  endif()
+endmacro()
+
+isw_layer(isw_io ${ISW_IO_SRC})
+add_library(isw::io ALIAS isw_io)
+isw_link(isw_io isw_core HDF5::HDF5 PkgConfig::INIH)
+isw_private(isw_io io)
+
+isw_layer(isw_par ${ISW_PAR_SRC})
+add_library(isw::par ALIAS isw_par)
+isw_link(isw_par isw_io OpenMP::OpenMP_C PkgConfig::HWLOC)
+isw_private(isw_par par)
+if(ISW_WITH_MPI)
+  isw_link(isw_par MPI::MPI_C)
+endif()
+
+add_executable(isosweep ${ISW_CLI_SRC})
+target_include_directories(isosweep PRIVATE ${PROJECT_BINARY_DIR}/generated
+  ${PROJECT_SOURCE_DIR}/src/cli)
+target_link_libraries(isosweep PRIVATE isw_par isw_flags)
+
+install(TARGETS isosweep RUNTIME DESTINATION bin)
+install(DIRECTORY include/isosweep DESTINATION include)
+
+# Tests: every tests/test_<name>.c is a unit test executable (label unit); tests/*.cmake
+# register anything else (script tests, MPI tests, slow tests) with the helpers below.
+include(CTest)
+if(BUILD_TESTING)
+  include(${PROJECT_SOURCE_DIR}/tests/isw_testing.cmake)
+endif()

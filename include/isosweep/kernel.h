@@ -1,0 +1,94 @@
+/* kernel.h - the stick-slip time-history integrator (MODEL.md "Equations of motion",
+ * paper Section 4), batched: many analyses that share one record advance over the same
+ * samples. The kernel sees doubles, sizes and the model only: no I/O, no MPI, no OpenMP
+ * runtime, no allocation. All functions are thread-safe (they touch no global state).
+ *
+ * Units: t, kN, m, s. The record is given as raw samples acc[0..npts) at step dt_s; analysis i
+ * multiplies them by scale_mps2[i] to get the ground acceleration a_g in m/s^2, so the intensity
+ * levels of one record share one sample array. */
+#ifndef ISOSWEEP_KERNEL_H
+#define ISOSWEEP_KERNEL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "isosweep/model.h"
+#include "isosweep/status.h"
+
+/* Analyses advanced together inside the kernel (the SIMD width it is written for). Callers may
+ * pass any batch size; this only says how the kernel groups them. */
+#define ISW_LANES 8
+
+typedef enum isw_method {
+    /* Converged (default): RK4 on the smooth slip equation between events, slip-to-stick
+     * (v = 0) located inside the step on the cubic Hermite of v and the step redone to that
+     * instant, breakaway located exactly (a_g is linear inside a step), peaks of a_s taken at
+     * the interior extrema of its cubic Hermite. */
+    ISW_METHOD_EVENT = 0,
+    /* The paper's explicit one-step-per-sample scheme with its stick test at step ends: kept
+     * as a baseline to show its error, not for results. */
+    ISW_METHOD_PAPER = 1
+} isw_method;
+
+typedef struct isw_kopts {
+    isw_method method;
+    int substeps;   /* integration steps per record interval, >= 1 (refinement studies) */
+    double tail_s;  /* longest free-vibration tail after the record, s (MODEL.md: 60) */
+} isw_kopts;
+
+/* Defaults: ISW_METHOD_EVENT, 1 substep, 60 s tail. */
+isw_kopts isw_kopts_default(void);
+
+/* Method names for the command line: "event" and "paper". Returns -1 when unknown. */
+int isw_method_parse(const char *name);
+const char *isw_method_name(isw_method m);
+
+/* Per-analysis status flags (bit set). */
+enum {
+    ISW_FLAG_UNSETTLED = 1u << 0, /* still moving at the end of the tail: residual is the
+                                     Aitken limit of the last three turning points */
+    ISW_FLAG_UPLIFT = 1u << 1,    /* N(x) <= 0 reached: outside the model, analysis failed */
+    ISW_FLAG_CLAMPED = 1u << 2,   /* the variable friction law was clamped at mu = 0 */
+    ISW_FLAG_NONFINITE = 1u << 3, /* a non-finite sample or response: analysis failed */
+    ISW_FLAG_EVENTCAP = 1u << 4   /* more stick/slip events in one step than the kernel
+                                     resolves (chattering); the step was finished in slip */
+};
+#define ISW_FLAG_FAILED (ISW_FLAG_UPLIFT | ISW_FLAG_NONFINITE)
+
+typedef struct isw_result {
+    double peak_acc_mps2; /* max |a_s| over time, sticking phases and tail included */
+    double peak_disp_m;   /* max |x| over time */
+    double residual_m;    /* signed x where the structure comes permanently to rest */
+    double t_end_s;       /* time it came to rest for good (or the end of the tail) */
+    uint32_t flags;       /* ISW_FLAG_* */
+    uint32_t events;      /* stick<->slip transitions located */
+    uint32_t clamped;     /* evaluations where the variable law was clamped at mu = 0 */
+    uint32_t steps;       /* integration steps taken, tail included */
+} isw_result;
+
+/* Run n analyses on one record: analysis i uses sets[i] and a_g = scale_mps2[i] * acc[k].
+ * sets, scale_mps2 and out have n elements. Fails only on bad arguments (ISW_ERR_RANGE:
+ * npts < 1, dt_s <= 0, substeps < 1, tail_s < 0); per-analysis failures are flags. */
+isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double *scale_mps2,
+                          size_t n, const double *acc, size_t npts, double dt_s, isw_result *out,
+                          isw_err *err);
+
+/* One point of a time history: the end of every integration step and both sides of every
+ * stick/slip event. */
+typedef struct isw_hist_point {
+    double t_s, ag_mps2, x_m, v_mps, as_mps2;
+    double fsh_kn; /* horizontal spring force, eq. 2 */
+    double ff_kn;  /* friction capacity, eq. 7 */
+    int stuck;     /* 1 while the structure moves with the ground */
+} isw_hist_point;
+
+/* Returns 0 to continue, non-zero to stop the history (the analysis still completes). */
+typedef int (*isw_hist_fn)(const isw_hist_point *pt, void *user);
+
+/* One analysis with its time history reported through fn (may be NULL). Same result as the
+ * batched run for the same inputs. */
+isw_status isw_kernel_simulate(const isw_kopts *o, const isw_iso *p, double scale_mps2,
+                               const double *acc, size_t npts, double dt_s, isw_hist_fn fn,
+                               void *user, isw_result *out, isw_err *err);
+
+#endif

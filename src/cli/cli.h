@@ -1,0 +1,36 @@
+/* cli.h - the subcommands of the isosweep executable and their shared helpers. Each command
+ * is int isw_cmd_NAME(int argc, char **argv) with argv[0] the command name; it returns the
+ * process exit code (ISW_EXIT_*). Only rank 0 prints. */
+#ifndef ISOSWEEP_CLI_H
+#define ISOSWEEP_CLI_H
+
+#include <stdio.h>
+
+#include "isosweep/status.h"
+
+enum {
+    ISW_EXIT_OK = 0,
+    ISW_EXIT_FAIL = 1,        /* runtime failure: bad input data, I/O, numerics */
+    ISW_EXIT_USAGE = 2,       /* bad command line */
+    ISW_EXIT_RESUMABLE = 75   /* stopped early by a signal; rerun the same command to resume */
+};
+
+int isw_cmd_simulate(int argc, char **argv);
+int isw_cmd_forces(int argc, char **argv);
+int isw_cmd_bench(int argc, char **argv);
+
+/* "isosweep: CMD: message" on stderr. */
+void isw_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Strict number parsing of an option value: the whole string must be a finite number.
+ * On failure prints "isosweep: CMD: --OPT: 'TEXT' is not a number" and returns -1. */
+int isw_cli_double(const char *cmd, const char *opt, const char *text, double *out);
+int isw_cli_long(const char *cmd, const char *opt, const char *text, long *out);
+
+/* Map a library status to an exit code (usage errors -> 2, others -> 1). */
+int isw_cli_exit_for(isw_status st);
+
+/* Print a JSON string literal (quoted, escaped) to fp. */
+void isw_cli_json_string(FILE *fp, const char *s);
+
+#endif

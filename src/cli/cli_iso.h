@@ -1,0 +1,26 @@
+/* cli_iso.h - isolator parameters from command-line options. */
+#ifndef ISOSWEEP_CLI_ISO_H
+#define ISOSWEEP_CLI_ISO_H
+
+#include "cli.h"
+#include "isosweep/model.h"
+
+/* Long options for the isolator; append to a command's option table (values are 1000+i). */
+#define ISW_CLI_ISO_LONGOPTS                                                                       \
+    {"mass", required_argument, NULL, 1000}, {"K", required_argument, NULL, 1001},                 \
+        {"C", required_argument, NULL, 1002}, {"h1", required_argument, NULL, 1003},               \
+        {"h0", required_argument, NULL, 1004}, {"mu0", required_argument, NULL, 1005},             \
+        {"r", required_argument, NULL, 1006}, {"vd", required_argument, NULL, 1007},               \
+    {                                                                                              \
+        "g", required_argument, NULL, 1008                                                         \
+    }
+
+/* If name is an isolator option, parse value into p and return 1; return 0 when it is not
+ * one; -1 after printing an error. law_seen tracks --r/--vd exclusivity (start at 0). */
+int isw_cli_iso_opt(const char *cmd, const char *name, const char *value, isw_iso *p,
+                    int *law_seen);
+
+/* The help paragraph for these options. */
+const char *isw_cli_iso_help(void);
+
+#endif
