@@ -13,6 +13,7 @@ typedef struct command {
 } command;
 
 static const command commands[] = {
+    {"records", isw_cmd_records, "ground motions: info, spectra, scaling, synthetic suite"},
     {"forces", isw_cmd_forces, "spring and friction force versus displacement (Figure 13)"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
