@@ -26,7 +26,7 @@ if(ISW_SANITIZE)
 endif()
 
 find_package(OpenMP REQUIRED COMPONENTS C)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C HL)  # HL: dimension scales (H5DS) for the cube
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HWLOC REQUIRED IMPORTED_TARGET hwloc)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
@@ -91,7 +91,7 @@ endmacro()
 
 isw_layer(isw_io ${ISW_IO_SRC})
 add_library(isw::io ALIAS isw_io)
-isw_link(isw_io isw_core HDF5::HDF5 PkgConfig::INIH)
+isw_link(isw_io isw_core HDF5::HDF5 hdf5::hdf5_hl PkgConfig::INIH)
 isw_private(isw_io io)
 
 isw_layer(isw_par ${ISW_PAR_SRC})

@@ -8,3 +8,11 @@ if(NOT EXISTS ${PROJECT_SOURCE_DIR}/src/core/kernel.c)
 endif()
 
 isw_add_test(sched LABELS mpi NPROCS 2)
+
+# A whole engine run on a built-in tiny sweep, for the script tests below.
+add_executable(isw_engine_drv ${PROJECT_SOURCE_DIR}/tests/engine_drv.c)
+target_link_libraries(isw_engine_drv PRIVATE isw_par isw_flags)
+set(ISW_ENGINE_ENV "ISW_ENGINE_DRV=$<TARGET_FILE:isw_engine_drv>" "ISW_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+isw_add_script_test(determinism engine_determinism.sh LABELS mpi)
+set_tests_properties(determinism PROPERTIES ENVIRONMENT "${ISW_TEST_ENV};${ISW_ENGINE_ENV}"
+  PROCESSORS 2)

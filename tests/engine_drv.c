@@ -1,0 +1,144 @@
+/* engine_drv.c - a whole engine run (isw_engine_run) on a tiny built-in sweep, without a job
+ * file: the determinism and cube tests run it under mpiexec with different ranks, threads and
+ * chunkings and compare the files.
+ *   engine_drv OUT.h5 [--threads N] [--cpi CASES_PER_ITEM] [--chunk MAX_ITEMS] [--force]
+ *              [--big]   (a larger sweep, for timing) */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "isosweep/engine.h"
+#include "isosweep/units.h"
+
+#define NREC 3
+#define NPTS 600
+#define PI 3.14159265358979323846
+
+static void progress(void *user, const isw_progress *p)
+{
+    (void)user;
+    fprintf(stderr, "engine_drv: %zu/%zu analyses, %.0f/s%s\n", p->done, p->total, p->rate_aps,
+            p->final ? " (final)" : "");
+}
+
+int main(int argc, char **argv)
+{
+    isw_err err;
+    if (isw_par_init(&argc, &argv, &err) != ISW_OK) {
+        fprintf(stderr, "engine_drv: %s\n", err.msg);
+        return 1;
+    }
+    const char *out = NULL;
+    int threads = 0, force = 0, big = 0;
+    size_t cpi = 0, chunk = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--threads") && i + 1 < argc)
+            threads = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--cpi") && i + 1 < argc)
+            cpi = (size_t)atol(argv[++i]);
+        else if (!strcmp(argv[i], "--chunk") && i + 1 < argc)
+            chunk = (size_t)atol(argv[++i]);
+        else if (!strcmp(argv[i], "--force"))
+            force = 1;
+        else if (!strcmp(argv[i], "--big"))
+            big = 1;
+        else
+            out = argv[i];
+    }
+    if (!out) {
+        fprintf(stderr, "usage: engine_drv OUT.h5 [--threads N] [--cpi N] [--chunk N]\n");
+        isw_par_finalize();
+        return 2;
+    }
+    /* Cases: a small grid around the paper's reference case, both laws. */
+    size_t ncases = big ? 96 : 14;
+    isw_iso *cases = calloc(ncases, sizeof *cases);
+    const char **grid = calloc(ncases, sizeof *grid);
+    for (size_t c = 0; c < ncases; c++) {
+        cases[c] = isw_iso_default();
+        cases[c].k_kn_m = 100.0 + 100.0 * (double)(c % 6);
+        cases[c].c_kns_m = 50.0 * (double)(c % 3);
+        cases[c].mu0 = c % 4 == 0 ? 0.005 : 0.02;
+        cases[c].r_per_m = 0.01 * (double)(c % 5);
+        cases[c].h0_m = c % 2 ? 0.8 : 0.2;
+        if (c % 7 == 6) {
+            cases[c].law = ISW_LAW_VAR;
+            cases[c].vd_per_m = 0.001 * (double)(1 + c % 3);
+        }
+        grid[c] = c % 7 == 6 ? "variable" : "table3";
+    }
+    size_t nlev = big ? 20 : 6;
+    double *levels = calloc(nlev, sizeof *levels);
+    for (size_t l = 0; l < nlev; l++)
+        levels[l] = 0.2 * (double)(l + 1) * (big ? 0.25 : 1.0);
+    /* Records: decaying sums of sines, deterministic. */
+    static double acc[NREC][NPTS];
+    const double *accp[NREC];
+    size_t npts[NREC];
+    double dt[NREC], scale[NREC] = {1.3, 0.9, 1.1};
+    const char *names[NREC] = {"sine-a", "sine-b", "sine-c"};
+    const char *src[NREC] = {"engine_drv:0", "engine_drv:1", "engine_drv:2"};
+    for (int r = 0; r < NREC; r++) {
+        npts[r] = NPTS - 100 * (size_t)r;
+        dt[r] = 0.01;
+        for (size_t k = 0; k < npts[r]; k++) {
+            double t = (double)k * dt[r];
+            acc[r][k] = 0.4 * exp(-0.4 * t) * sin(2.0 * PI * (0.7 + 0.3 * r) * t) +
+                        0.2 * sin(2.0 * PI * 2.3 * t + r);
+        }
+        accp[r] = acc[r];
+    }
+    isw_sweep_def d;
+    memset(&d, 0, sizeof d);
+    d.cases = cases;
+    d.ncases = ncases;
+    d.levels_g = levels;
+    d.nlevels = nlev;
+    d.acc_g = accp;
+    d.npts = npts;
+    d.dt_s = dt;
+    d.record_scale = scale;
+    d.nrecords = NREC;
+    d.g_mps2 = ISW_G_MPS2;
+    isw_sweep_default_ds(d.ds);
+    d.kopts = isw_kopts_default();
+    d.cases_per_item = cpi;
+    d.keep_peaks = 1;
+    isw_sweep sw;
+    isw_status st = isw_sweep_init(&sw, &d, &err);
+    if (st == ISW_OK) {
+        isw_engine_opts o = isw_engine_opts_default();
+        o.out_path = out;
+        o.force = force;
+        o.threads = threads;
+        o.progress = progress;
+        o.progress_interval_s = 1.0;
+        o.sched.max_chunk = chunk;
+        isw_cube_meta m;
+        memset(&m, 0, sizeof m);
+        m.job_text = "# engine_drv built-in sweep\n";
+        m.job_path = "(built-in)";
+        m.job_hash = "0";
+        m.case_grid = grid;
+        m.record_name = names;
+        m.record_source = src;
+        isw_engine_result res;
+        st = isw_engine_run(&sw, &o, &m, &res, &err);
+        if (isw_par_rank() == 0 && st == ISW_OK)
+            fprintf(stderr,
+                    "engine_drv: %d ranks x %d threads, %zu analyses in %.3f s (%.0f/s); "
+                    "%zu tasks, %zu items on rank 0, %zu on workers\n",
+                    res.ranks, res.binding.threads, res.analyses_done, res.wall_s,
+                    (double)res.analyses_done / res.wall_s, res.sched.tasks,
+                    res.sched.items_master, res.sched.items_workers);
+        fprintf(stderr, "engine_drv: rank %d binding: %s\n", isw_par_rank(), res.binding.binding);
+    }
+    if (st != ISW_OK && isw_par_rank() == 0)
+        fprintf(stderr, "engine_drv: %s\n", err.msg);
+    free(cases);
+    free(grid);
+    free(levels);
+    isw_par_finalize();
+    return st == ISW_OK ? 0 : (st == ISW_ERR_EXISTS ? 3 : 1);
+}
