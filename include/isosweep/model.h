@@ -87,4 +87,18 @@ static inline double isw_friction_ffh_kn(const isw_iso *p, double x)
     return isw_friction_mu(p, x, NULL) * isw_normal_kn(p, x);
 }
 
+/* d F_sh / dx: the horizontal tangent stiffness of the spring (derivative of eq. 2). kN/m. */
+static inline double isw_spring_dfsh_dx(double k, double h1, double h0, double x)
+{
+    double l = sqrt(h1 * h1 + x * x);
+    return k * (1.0 - h0 * h1 * h1 / (l * l * l));
+}
+
+/* d N / dx = d F_sv / dx (derivative of eq. 3). kN/m. */
+static inline double isw_normal_dn_dx(double k, double h1, double h0, double x)
+{
+    double l = sqrt(h1 * h1 + x * x);
+    return k * h0 * h1 * x / (l * l * l);
+}
+
 #endif

@@ -1,0 +1,660 @@
+/* kernel.c - the stick-slip integrator (MODEL.md "Equations of motion" and "Numerical
+ * integration"; paper Section 4 with one sign convention).
+ *
+ * Why this method. Between stick/slip events the slip equation
+ *     x'' = -a_g(t) - (F_sh(x) + C v + s F_f(x)) / m,   s = sign(v) fixed,
+ * is smooth (a_g is linear inside a record interval), so classical RK4 at the record step is
+ * accurate to O(h^4) on it; all the difficulty is at the events, and there the method is exact
+ * or locally high order instead of rounding to the next sample:
+ *   - breakaway: while stuck x is fixed and m a_g(t) + F_sh(x) is linear in t, so the instant
+ *     it leaves [-F_f, F_f] is solved for exactly;
+ *   - slip-to-stick: v(t) over a step is the cubic Hermite of (v, x'') at the step ends; its
+ *     Bernstein control points prove "no zero" cheaply, otherwise the first zero is bracketed
+ *     on monotone pieces (this catches a v that dips through zero and back inside one step),
+ *     and the step is redone by RK4 to that instant, with a secant correction on the RK4
+ *     solution itself. A slip that starts at v = 0 has its root at the start divided out, so
+ *     it is never taken for a new crossing.
+ *   - peaks: |x| peaks only at v = 0, i.e. at located events; |a_s| is also checked at the
+ *     interior extrema of its cubic Hermite (values and jerks at the step ends), and both
+ *     one-sided values at every stick/slip jump of a_s are included.
+ * An exact piecewise solution is not available (F_sh and F_f are nonlinear in x), and
+ * uniform sub-stepping would pay everywhere for accuracy needed only at events.
+ *
+ * The paper's explicit scheme (ISW_METHOD_PAPER) is kept beside it to show its error.
+ * Nothing here allocates, prints or touches global state. */
+#include "isosweep/kernel.h"
+
+#include <math.h>
+#include <string.h>
+
+#define MAX_EVENTS_PER_STEP 16
+
+isw_kopts isw_kopts_default(void)
+{
+    isw_kopts o = {.method = ISW_METHOD_EVENT, .substeps = 1, .tail_s = 60.0};
+    return o;
+}
+
+int isw_method_parse(const char *name)
+{
+    if (strcmp(name, "event") == 0)
+        return ISW_METHOD_EVENT;
+    if (strcmp(name, "paper") == 0)
+        return ISW_METHOD_PAPER;
+    return -1;
+}
+
+const char *isw_method_name(isw_method m)
+{
+    return m == ISW_METHOD_PAPER ? "paper" : "event";
+}
+
+/* Per-analysis constants and state. */
+typedef struct lane {
+    /* constants */
+    double inv_m, m, k, c, h1, h0, mg, mu0, r, vd, scale;
+    int law;
+    /* state */
+    double t, x, v, acc; /* acc: x'' in the current slip, at t */
+    double s;            /* slip direction while slipping (+1/-1) */
+    int stuck;
+    int in_tail;
+    /* measures */
+    double pa, pd;
+    double tp[3]; /* last turning points in the tail (v = 0 events) */
+    int ntp;
+    uint32_t flags, events, clamped, steps;
+    /* history */
+    isw_hist_fn fn;
+    void *user;
+} lane;
+
+/* Forces at x: F_sh (eq. 2), F_f (eq. 7 with eq. 6 or the closed form of eqs. 8-9), N. */
+static inline void forces(lane *L, double x, double *fsh, double *ff)
+{
+    double l = sqrt(L->h1 * L->h1 + x * x);
+    double fs = L->k * (l - L->h0); /* eq. 1 */
+    double n = L->mg + fs * L->h1 / l;
+    double ax = fabs(x);
+    *fsh = fs * x / l;
+    if (L->law == ISW_LAW_CONST) {
+        *ff = (L->mu0 + L->r * ax) * n;
+    } else {
+        /* mu N = F_sh(|x|) - Vd |x| N, clamped at mu >= 0 (MODEL.md). */
+        double f = fs * ax / l - L->vd * ax * n;
+        if (f < 0.0) {
+            f = 0.0;
+            L->clamped++;
+            L->flags |= ISW_FLAG_CLAMPED;
+        }
+        *ff = f;
+    }
+}
+
+/* d F_sh/dx and d F_f/dx at x, for the jerk of a_s. */
+static inline void dforces(const lane *L, double x, double *dfsh, double *dff)
+{
+    double l = sqrt(L->h1 * L->h1 + x * x);
+    double l3 = l * l * l;
+    double fs = L->k * (l - L->h0);
+    double n = L->mg + fs * L->h1 / l;
+    double dn = L->k * L->h0 * L->h1 * x / l3;
+    double sx = x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
+    double ax = fabs(x);
+    *dfsh = L->k * (1.0 - L->h0 * L->h1 * L->h1 / l3);
+    if (L->law == ISW_LAW_CONST) {
+        *dff = L->r * sx * n + (L->mu0 + L->r * ax) * dn;
+    } else {
+        double f = fs * ax / l - L->vd * ax * n;
+        *dff = f <= 0.0 ? 0.0 : sx * (*dfsh) - L->vd * sx * n - L->vd * ax * dn;
+    }
+}
+
+/* Relative acceleration x'' while slipping in direction s. */
+static inline double slip_acc(lane *L, double ag, double x, double v, double s)
+{
+    double fsh, ff;
+    forces(L, x, &fsh, &ff);
+    return -ag - (fsh + L->c * v + s * ff) * L->inv_m;
+}
+
+/* Jerk of the absolute acceleration a_s while slipping: d a_s/dt; a_g' cancels out. */
+static inline double slip_jerk(const lane *L, double x, double v, double acc, double s)
+{
+    double dfsh, dff;
+    dforces(L, x, &dfsh, &dff);
+    return -((dfsh + s * dff) * v + L->c * acc) * L->inv_m;
+}
+
+/* One classical RK4 step of the slip equation over h; a_g linear from ag0 to ag1. k1 is the
+ * known acceleration at the start. */
+static inline void rk4(lane *L, double x0, double v0, double a0, double ag0, double ag1, double h,
+                       double s, double *x1, double *v1)
+{
+    double agm = 0.5 * (ag0 + ag1);
+    double hh = 0.5 * h;
+    double kx1 = v0, kv1 = a0;
+    double kx2 = v0 + hh * kv1, kv2 = slip_acc(L, agm, x0 + hh * kx1, v0 + hh * kv1, s);
+    double kx3 = v0 + hh * kv2, kv3 = slip_acc(L, agm, x0 + hh * kx2, v0 + hh * kv2, s);
+    double kx4 = v0 + h * kv3, kv4 = slip_acc(L, ag1, x0 + h * kx3, v0 + h * kv3, s);
+    *x1 = x0 + h / 6.0 * (kx1 + 2.0 * kx2 + 2.0 * kx3 + kx4);
+    *v1 = v0 + h / 6.0 * (kv1 + 2.0 * kv2 + 2.0 * kv3 + kv4);
+}
+
+/* Cubic p(u) = c0 + c1 u + c2 u^2 + c3 u^3 on u in [0, 1]. */
+static inline double cubic(const double c[4], double u)
+{
+    return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
+}
+
+/* Hermite cubic coefficients from values and derivatives (per unit u: h * d/dt). */
+static inline void hermite(double p0, double d0, double p1, double d1, double c[4])
+{
+    c[0] = p0;
+    c[1] = d0;
+    c[2] = 3.0 * (p1 - p0) - 2.0 * d0 - d1;
+    c[3] = 2.0 * (p0 - p1) + d0 + d1;
+}
+
+/* Sorted roots of c1 + 2 c2 u + 3 c3 u^2 inside (0, 1); returns how many (0..2). */
+static int crit_points(const double c[4], double u[2])
+{
+    double a = 3.0 * c[3], b = 2.0 * c[2], cc = c[1];
+    int n = 0;
+    if (fabs(a) < 1e-300) {
+        if (fabs(b) > 1e-300) {
+            double r = -cc / b;
+            if (r > 0.0 && r < 1.0)
+                u[n++] = r;
+        }
+        return n;
+    }
+    double disc = b * b - 4.0 * a * cc;
+    if (disc < 0.0)
+        return 0;
+    double sq = sqrt(disc);
+    /* numerically stable pair */
+    double q = -0.5 * (b + (b >= 0.0 ? sq : -sq));
+    double r1 = q / a, r2 = fabs(q) > 1e-300 ? cc / q : r1;
+    if (r1 > r2) {
+        double t = r1;
+        r1 = r2;
+        r2 = t;
+    }
+    if (r1 > 0.0 && r1 < 1.0)
+        u[n++] = r1;
+    if (r2 > 0.0 && r2 < 1.0 && (n == 0 || r2 > u[0]))
+        u[n++] = r2;
+    return n;
+}
+
+/* First u in (0, 1] where s * q(u) <= 0, for a cubic q with s*q > 0 just after 0; returns -1
+ * when there is none. q's monotone pieces are bracketed, then bisected. */
+static double first_root(const double c[4], double s)
+{
+    double br[4];
+    int nb = 0;
+    br[nb++] = 0.0;
+    double cp[2];
+    int ncp = crit_points(c, cp);
+    for (int i = 0; i < ncp; i++)
+        br[nb++] = cp[i];
+    br[nb++] = 1.0;
+    for (int i = 1; i < nb; i++) {
+        if (s * cubic(c, br[i]) <= 0.0) {
+            double lo = br[i - 1], hi = br[i];
+            for (int it = 0; it < 60 && hi - lo > 1e-15; it++) {
+                double mid = 0.5 * (lo + hi);
+                if (s * cubic(c, mid) <= 0.0)
+                    hi = mid;
+                else
+                    lo = mid;
+            }
+            return hi;
+        }
+    }
+    return -1.0;
+}
+
+/* Largest |p(u)| over the interior extrema of a cubic on (0, 1). */
+static double cubic_interior_absmax(const double c[4])
+{
+    double cp[2], m = 0.0;
+    int n = crit_points(c, cp);
+    for (int i = 0; i < n; i++) {
+        double v = fabs(cubic(c, cp[i]));
+        m = v > m ? v : m;
+    }
+    return m;
+}
+
+static inline void peak_acc(lane *L, double as)
+{
+    double a = fabs(as);
+    L->pa = a > L->pa ? a : L->pa;
+}
+
+static inline void peak_disp(lane *L, double x)
+{
+    double a = fabs(x);
+    L->pd = a > L->pd ? a : L->pd;
+}
+
+static void hist(lane *L, double t, double ag, double as)
+{
+    if (!L->fn)
+        return;
+    double fsh, ff;
+    uint32_t cl = L->clamped, fl = L->flags;
+    forces(L, L->x, &fsh, &ff);
+    L->clamped = cl; /* history evaluations do not count */
+    L->flags = fl;
+    isw_hist_point pt = {.t_s = t, .ag_mps2 = ag, .x_m = L->x, .v_mps = L->v, .as_mps2 = as,
+                         .fsh_kn = fsh, .ff_kn = ff, .stuck = L->stuck};
+    if (L->fn(&pt, L->user) != 0)
+        L->fn = NULL;
+}
+
+/* Interior peak of |a_s| on a slip step from (x0, v0, a0) to (x1, v1, a1) over h. */
+static void slip_step_peak(lane *L, double x0, double v0, double a0, double ag0, double x1,
+                           double v1, double a1, double ag1, double h, double s)
+{
+    double as0 = a0 + ag0, as1 = a1 + ag1;
+    peak_acc(L, as1);
+    double j0 = slip_jerk(L, x0, v0, a0, s) * h, j1 = slip_jerk(L, x1, v1, a1, s) * h;
+    /* Bernstein control points bound the cubic: skip when it cannot beat the peak. */
+    double b1 = fabs(as0 + j0 / 3.0), b2 = fabs(as1 - j1 / 3.0);
+    if (b1 <= L->pa && b2 <= L->pa)
+        return;
+    double c[4];
+    hermite(as0, j0, as1, j1, c);
+    peak_acc(L, cubic_interior_absmax(c));
+}
+
+/* A v = 0 event at the current state (end of a slip): stick or reverse. */
+static void at_rest_event(lane *L, double ag)
+{
+    double fsh, ff;
+    forces(L, L->x, &fsh, &ff);
+    double as_before = -(fsh + L->s * ff) * L->inv_m;
+    peak_acc(L, as_before);
+    peak_disp(L, L->x);
+    L->events++;
+    if (L->in_tail) {
+        L->tp[0] = L->tp[1];
+        L->tp[1] = L->tp[2];
+        L->tp[2] = L->x;
+        L->ntp++;
+    }
+    hist(L, L->t, ag, as_before);
+    double d = -(L->m * ag + fsh); /* net force that would move the mass */
+    if (fabs(d) <= ff) {
+        L->stuck = 1;
+        L->acc = 0.0;
+        peak_acc(L, ag);
+    } else {
+        L->s = d > 0.0 ? 1.0 : -1.0;
+        L->acc = (d - L->s * ff) * L->inv_m;
+        peak_acc(L, L->acc + ag);
+    }
+    hist(L, L->t, ag, L->stuck ? ag : L->acc + ag);
+}
+
+/* Advance one integration interval [t, t1] with a_g linear from ag0 to ag1 (event method). */
+static void step_event(lane *L, double t1, double ag0, double ag1)
+{
+    double t0 = L->t, span = t1 - t0;
+    int nev = 0;
+    L->steps++;
+    while (L->t < t1) {
+        double ta = L->t;
+        double aga = ag0 + (ag1 - ag0) * ((ta - t0) / span);
+        if (L->stuck) {
+            double fsh, ff;
+            forces(L, L->x, &fsh, &ff);
+            double u0 = L->m * aga + fsh, u1 = L->m * ag1 + fsh;
+            if (fabs(u1) <= ff && fabs(u0) <= ff) {
+                L->t = t1;
+                peak_acc(L, ag1);
+                return;
+            }
+            /* The linear u(t) leaves [-F_f, F_f]: exactly when? */
+            double th = 0.0;
+            if (fabs(u0) <= ff) {
+                double lim = u1 > ff ? ff : -ff;
+                th = (lim - u0) / (u1 - u0);
+                th = th < 0.0 ? 0.0 : (th > 1.0 ? 1.0 : th);
+            }
+            double u = fabs(u0) > ff ? u0 : u1;
+            L->t = ta + th * (t1 - ta);
+            double agb = ag0 + (ag1 - ag0) * ((L->t - t0) / span);
+            peak_acc(L, agb);
+            hist(L, L->t, agb, agb);
+            L->stuck = 0;
+            L->v = 0.0;
+            L->s = u > 0.0 ? -1.0 : 1.0;
+            /* At the breakaway instant the net force equals the capacity: x'' = 0 (or, after
+             * a jump of a_g at the record's end, the jump's excess). */
+            L->acc = fabs(u0) > ff ? (-u0 - L->s * ff) * L->inv_m : 0.0;
+            L->events++;
+            if (++nev > MAX_EVENTS_PER_STEP) {
+                L->flags |= ISW_FLAG_EVENTCAP;
+                nev = -1000000; /* finish the step without further events */
+            }
+            continue;
+        }
+        /* Slipping from ta to t1. */
+        double h = t1 - ta;
+        double x0 = L->x, v0 = L->v, a0 = L->acc, s = L->s;
+        double x1, v1;
+        rk4(L, x0, v0, a0, aga, ag1, h, s, &x1, &v1);
+        double a1 = slip_acc(L, ag1, x1, v1, s);
+        /* Does s*v reach 0 inside (ta, t1]? Bernstein control points of the Hermite of v. */
+        double hv0 = h * a0, hv1 = h * a1;
+        int maybe = s * v1 <= 0.0 || s * (v0 + hv0 / 3.0) <= 0.0 || s * (v1 - hv1 / 3.0) <= 0.0;
+        double uc = -1.0;
+        if (maybe && nev >= 0) {
+            double c[4];
+            hermite(v0, hv0, v1, hv1, c);
+            if (v0 == 0.0) {
+                /* Slip starting at rest: divide out the root at u = 0 (v = u q(u)). */
+                double q[4] = {c[1], c[2], c[3], 0.0};
+                if (s * q[0] <= 0.0)
+                    q[0] = 0.0; /* breakaway at the threshold: x'' = 0 there */
+                if (q[0] == 0.0) {
+                    /* double root at 0: v = u^2 (c2 + c3 u) */
+                    double r[4] = {q[1], q[2], 0.0, 0.0};
+                    uc = s * r[0] <= 0.0 ? (s * (r[0] + r[1]) <= 0.0 ? 1e-9 : first_root(r, s))
+                                         : first_root(r, s);
+                } else {
+                    uc = first_root(q, s);
+                }
+            } else {
+                uc = first_root(c, s);
+            }
+        }
+        if (uc < 0.0) {
+            slip_step_peak(L, x0, v0, a0, aga, x1, v1, a1, ag1, h, s);
+            L->x = x1;
+            L->v = v1;
+            L->acc = a1;
+            L->t = t1;
+            peak_disp(L, x1);
+            return;
+        }
+        /* Redo the step to the located zero, then correct the instant on the RK4 solution. */
+        double hc = uc * h, xc = x0, vc = v0, agc = aga;
+        for (int it = 0; it < 3; it++) {
+            agc = aga + (ag1 - aga) * (hc / h);
+            rk4(L, x0, v0, a0, aga, agc, hc, s, &xc, &vc);
+            double ac = slip_acc(L, agc, xc, vc, s);
+            if (vc == 0.0 || ac == 0.0)
+                break;
+            double dh = -vc / ac;
+            if (fabs(dh) < 1e-13 * h)
+                break;
+            double hn = hc + dh;
+            if (!(hn > 0.0 && hn <= h))
+                break;
+            hc = hn;
+        }
+        double ac = slip_acc(L, agc, xc, 0.0, s);
+        slip_step_peak(L, x0, v0, a0, aga, xc, 0.0, ac, agc, hc, s);
+        L->x = xc;
+        L->v = 0.0;
+        L->t = ta + hc;
+        if (L->t >= t1)
+            L->t = t1; /* the event sits on the step end */
+        at_rest_event(L, agc);
+        if (L->in_tail && L->stuck)
+            return; /* at rest for good: the caller stops */
+        if (++nev > MAX_EVENTS_PER_STEP) {
+            L->flags |= ISW_FLAG_EVENTCAP;
+            nev = -1000000;
+        }
+    }
+}
+
+/* The paper's explicit one-step-per-sample scheme (Section 4, cases 1, 2, 3a, 3b), written
+ * with MODEL.md's sign convention: velocities updated with the force at the step start, the
+ * stick test at step ends. */
+static void step_paper(lane *L, double t1, double ag0, double ag1)
+{
+    double h = t1 - L->t, fsh, ff;
+    L->steps++;
+    forces(L, L->x, &fsh, &ff);
+    if (L->stuck) {
+        double u = L->m * ag0 + fsh;
+        if (fabs(u) <= ff) {
+            L->t = t1;
+            peak_acc(L, ag1);
+            return;
+        }
+        L->stuck = 0;
+        L->s = u > 0.0 ? -1.0 : 1.0;
+        L->events++;
+    }
+    double s = L->v != 0.0 ? (L->v > 0.0 ? 1.0 : -1.0) : L->s;
+    double acc = -ag0 - (fsh + L->c * L->v + s * ff) * L->inv_m;
+    double vfree = L->v + (-ag0 - (fsh + L->c * L->v) * L->inv_m) * h;
+    peak_acc(L, acc + ag0);
+    if (fabs(vfree) <= ff * h * L->inv_m && fabs(L->m * ag0 + fsh) <= ff) {
+        L->v = 0.0;
+        L->stuck = 1;
+        L->events++;
+        if (L->in_tail) {
+            L->tp[0] = L->tp[1];
+            L->tp[1] = L->tp[2];
+            L->tp[2] = L->x;
+            L->ntp++;
+        }
+    } else {
+        double vn = L->v + acc * h;
+        if (vn * s < 0.0 && L->in_tail) {
+            L->tp[0] = L->tp[1];
+            L->tp[1] = L->tp[2];
+            L->tp[2] = L->x;
+            L->ntp++;
+        }
+        L->v = vn;
+        L->s = vn > 0.0 ? 1.0 : (vn < 0.0 ? -1.0 : s);
+        L->x += L->v * h;
+    }
+    L->t = t1;
+    peak_disp(L, L->x);
+    peak_acc(L, L->stuck ? ag1 : acc + ag0);
+}
+
+/* Aitken's delta-squared limit of the last three turning points (MODEL.md). */
+static double aitken_limit(const lane *L)
+{
+    if (L->ntp < 2)
+        return L->x;
+    if (L->ntp < 3)
+        return 0.5 * (L->tp[1] + L->tp[2]);
+    double x0 = L->tp[0], x1 = L->tp[1], x2 = L->tp[2];
+    double den = x2 - 2.0 * x1 + x0;
+    if (fabs(den) < 1e-300)
+        return 0.5 * (x1 + x2);
+    double lim = x2 - (x2 - x1) * (x2 - x1) / den;
+    /* The limit lies between the last two turning points of a decaying oscillation. */
+    double lo = x1 < x2 ? x1 : x2, hi = x1 < x2 ? x2 : x1;
+    return lim < lo || lim > hi || !isfinite(lim) ? 0.5 * (x1 + x2) : lim;
+}
+
+static void lane_init(lane *L, const isw_iso *p, double scale)
+{
+    memset(L, 0, sizeof *L);
+    L->m = p->mass_t;
+    L->inv_m = 1.0 / p->mass_t;
+    L->k = p->k_kn_m;
+    L->c = p->c_kns_m;
+    L->h1 = p->h1_m;
+    L->h0 = p->h0_m;
+    L->mg = p->mass_t * p->g_mps2;
+    L->mu0 = p->mu0;
+    L->r = p->r_per_m;
+    L->vd = p->vd_per_m;
+    L->law = (int)p->law;
+    L->scale = scale;
+    L->stuck = 1;
+    L->s = 1.0;
+}
+
+/* Is the lane at rest for good in the tail (a_g = 0)? */
+static int settled(lane *L)
+{
+    if (!L->stuck)
+        return 0;
+    double fsh, ff;
+    forces(L, L->x, &fsh, &ff);
+    return fabs(fsh) <= ff;
+}
+
+static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts, double dt_s,
+                    isw_result *out)
+{
+    int sub = o->substeps;
+    double h = dt_s / sub;
+    int paper = o->method == ISW_METHOD_PAPER;
+    double ag_first = L->scale * acc[0];
+    peak_acc(L, ag_first);
+    hist(L, 0.0, ag_first, ag_first);
+    for (size_t k = 0; k + 1 < npts; k++) {
+        double tk = (double)k * dt_s;
+        double a0 = L->scale * acc[k], a1 = L->scale * acc[k + 1];
+        for (int j = 0; j < sub; j++) {
+            double f0 = (double)j / sub, f1 = (double)(j + 1) / sub;
+            double ag0 = a0 + (a1 - a0) * f0, ag1 = j + 1 == sub ? a1 : a0 + (a1 - a0) * f1;
+            double t1 = j + 1 == sub ? (double)(k + 1) * dt_s : tk + (double)(j + 1) * h;
+            if (paper)
+                step_paper(L, t1, ag0, ag1);
+            else
+                step_event(L, t1, ag0, ag1);
+            hist(L, L->t, ag1, L->stuck ? ag1 : L->acc + ag1);
+        }
+    }
+    /* Free-vibration tail: a_g = 0 until the structure is stuck with |F_sh| <= F_f. */
+    L->in_tail = 1;
+    {
+        double t_end = (double)(npts - 1) * dt_s;
+        size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
+        /* a_g jumps to zero after the last sample: a stuck a_s jumps with it, a slipping one
+         * is continuous (only x'' jumps). */
+        if (!L->stuck)
+            L->acc = slip_acc(L, 0.0, L->x, L->v, L->s);
+        hist(L, t_end, 0.0, L->stuck ? 0.0 : L->acc);
+        for (size_t k = 0; k < ntail && !settled(L); k++) {
+            double t1 = t_end + (double)(k + 1) * h;
+            if (paper)
+                step_paper(L, t1, 0.0, 0.0);
+            else
+                step_event(L, t1, 0.0, 0.0);
+            if (!(L->in_tail && L->stuck))
+                hist(L, L->t, 0.0, L->stuck ? 0.0 : L->acc);
+        }
+        if (!settled(L))
+            L->flags |= ISW_FLAG_UNSETTLED;
+    }
+    out->peak_acc_mps2 = L->pa;
+    out->peak_disp_m = L->pd;
+    out->residual_m = (L->flags & ISW_FLAG_UNSETTLED) ? aitken_limit(L) : L->x;
+    out->t_end_s = L->t;
+    if (!isfinite(out->peak_acc_mps2) || !isfinite(out->peak_disp_m) ||
+        !isfinite(out->residual_m))
+        L->flags |= ISW_FLAG_NONFINITE;
+    out->flags = L->flags;
+    out->events = L->events;
+    out->clamped = L->clamped;
+    out->steps = L->steps;
+}
+
+static isw_status check_args(const isw_kopts *o, size_t npts, double dt_s, isw_err *err)
+{
+    if (npts < 1)
+        return isw_err_set(err, ISW_ERR_RANGE, "kernel: empty record");
+    if (!(dt_s > 0.0) || !isfinite(dt_s))
+        return isw_err_set(err, ISW_ERR_RANGE, "kernel: time step %g must be > 0", dt_s);
+    if (o->substeps < 1)
+        return isw_err_set(err, ISW_ERR_RANGE, "kernel: substeps %d must be >= 1", o->substeps);
+    if (!(o->tail_s >= 0.0) || !isfinite(o->tail_s))
+        return isw_err_set(err, ISW_ERR_RANGE, "kernel: tail %g s must be >= 0", o->tail_s);
+    if (o->method != ISW_METHOD_EVENT && o->method != ISW_METHOD_PAPER)
+        return isw_err_set(err, ISW_ERR_RANGE, "kernel: unknown method %d", (int)o->method);
+    return ISW_OK;
+}
+
+static int record_finite(const double *acc, size_t npts)
+{
+    double sum = 0.0;
+    for (size_t i = 0; i < npts; i++)
+        sum += acc[i] * 0.0; /* NaN or Inf anywhere makes the sum NaN */
+    return sum == 0.0;
+}
+
+static void nonfinite_result(isw_result *out)
+{
+    memset(out, 0, sizeof *out);
+    out->peak_acc_mps2 = NAN;
+    out->peak_disp_m = NAN;
+    out->residual_m = NAN;
+    out->flags = ISW_FLAG_NONFINITE;
+}
+
+/* N(x) = m g + K (L - h0) h1 / L has dN/dx = K h0 h1 x / L^3, of the sign of x for h0 >= 0:
+ * the normal force is smallest at x = 0. So uplift anywhere means uplift at rest, and it is
+ * decided once per analysis instead of in the time loop. */
+static int uplift_result(const isw_iso *p, isw_result *out)
+{
+    if (p->h0_m >= 0.0 && isw_normal_kn(p, 0.0) > 0.0)
+        return 0;
+    memset(out, 0, sizeof *out);
+    out->peak_acc_mps2 = NAN;
+    out->peak_disp_m = NAN;
+    out->residual_m = NAN;
+    out->flags = ISW_FLAG_UPLIFT;
+    return 1;
+}
+
+isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double *scale_mps2,
+                          size_t n, const double *acc, size_t npts, double dt_s, isw_result *out,
+                          isw_err *err)
+{
+    isw_status st = check_args(o, npts, dt_s, err);
+    if (st != ISW_OK)
+        return st;
+    int finite = record_finite(acc, npts);
+    for (size_t i = 0; i < n; i++) {
+        lane L;
+        if (!finite || !isfinite(scale_mps2[i])) {
+            nonfinite_result(&out[i]);
+            continue;
+        }
+        if (uplift_result(&sets[i], &out[i]))
+            continue;
+        lane_init(&L, &sets[i], scale_mps2[i]);
+        run_one(o, &L, acc, npts, dt_s, &out[i]);
+    }
+    return ISW_OK;
+}
+
+isw_status isw_kernel_simulate(const isw_kopts *o, const isw_iso *p, double scale_mps2,
+                               const double *acc, size_t npts, double dt_s, isw_hist_fn fn,
+                               void *user, isw_result *out, isw_err *err)
+{
+    isw_status st = check_args(o, npts, dt_s, err);
+    if (st != ISW_OK)
+        return st;
+    if (!record_finite(acc, npts) || !isfinite(scale_mps2)) {
+        nonfinite_result(out);
+        return ISW_OK;
+    }
+    if (uplift_result(p, out))
+        return ISW_OK;
+    lane L;
+    lane_init(&L, p, scale_mps2);
+    L.fn = fn;
+    L.user = user;
+    run_one(o, &L, acc, npts, dt_s, out);
+    return ISW_OK;
+}
