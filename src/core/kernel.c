@@ -57,8 +57,12 @@ typedef struct lane {
     /* state */
     double t, x, v, acc; /* acc: x'' in the current slip, at t */
     double s;            /* slip direction while slipping (+1/-1) */
+    double fsh_st, ff_st; /* F_sh and F_f at the stuck position (x is fixed while stuck) */
+    double jerk;          /* d a_s/dt at t while slipping, valid when jerk_ok */
+    int jerk_ok;
     int stuck;
     int in_tail;
+    int paper;
     /* measures */
     double pa, pd;
     double tp[3]; /* last turning points in the tail (v = 0 events) */
@@ -73,15 +77,15 @@ typedef struct lane {
 static inline void forces(lane *L, double x, double *fsh, double *ff)
 {
     double l = sqrt(L->h1 * L->h1 + x * x);
-    double fs = L->k * (l - L->h0); /* eq. 1 */
-    double n = L->mg + fs * L->h1 / l;
+    double fsl = L->k * (l - L->h0) / l; /* eq. 1 divided by L */
+    double n = L->mg + fsl * L->h1;
     double ax = fabs(x);
-    *fsh = fs * x / l;
+    *fsh = fsl * x;
     if (L->law == ISW_LAW_CONST) {
         *ff = (L->mu0 + L->r * ax) * n;
     } else {
         /* mu N = F_sh(|x|) - Vd |x| N, clamped at mu >= 0 (MODEL.md). */
-        double f = fs * ax / l - L->vd * ax * n;
+        double f = fsl * ax - L->vd * ax * n;
         if (f < 0.0) {
             f = 0.0;
             L->clamped++;
@@ -201,14 +205,29 @@ static double first_root(const double c[4], double s)
         br[nb++] = cp[i];
     br[nb++] = 1.0;
     for (int i = 1; i < nb; i++) {
-        if (s * cubic(c, br[i]) <= 0.0) {
-            double lo = br[i - 1], hi = br[i];
-            for (int it = 0; it < 60 && hi - lo > 1e-15; it++) {
-                double mid = 0.5 * (lo + hi);
-                if (s * cubic(c, mid) <= 0.0)
-                    hi = mid;
-                else
-                    lo = mid;
+        double fhi = s * cubic(c, br[i]);
+        if (fhi <= 0.0) {
+            /* Illinois false position on the monotone piece: superlinear and bracketed. */
+            double lo = br[i - 1], hi = br[i], flo = s * cubic(c, lo);
+            int side = 0;
+            for (int it = 0; it < 50 && hi - lo > 1e-15 && fhi < 0.0; it++) {
+                double m = flo > 0.0 ? (lo * fhi - hi * flo) / (fhi - flo) : lo;
+                if (!(m > lo && m < hi))
+                    m = 0.5 * (lo + hi);
+                double fm = s * cubic(c, m);
+                if (fm <= 0.0) {
+                    hi = m;
+                    fhi = fm;
+                    if (side == -1)
+                        flo *= 0.5;
+                    side = -1;
+                } else {
+                    lo = m;
+                    flo = fm;
+                    if (side == 1)
+                        fhi *= 0.5;
+                    side = 1;
+                }
             }
             return hi;
         }
@@ -261,7 +280,11 @@ static void slip_step_peak(lane *L, double x0, double v0, double a0, double ag0,
 {
     double as0 = a0 + ag0, as1 = a1 + ag1;
     peak_acc(L, as1);
-    double j0 = slip_jerk(L, x0, v0, a0, s) * h, j1 = slip_jerk(L, x1, v1, a1, s) * h;
+    /* The jerk at the start is the previous step's end jerk when the slip went on unchanged. */
+    double jr1 = slip_jerk(L, x1, v1, a1, s);
+    double j0 = (L->jerk_ok ? L->jerk : slip_jerk(L, x0, v0, a0, s)) * h, j1 = jr1 * h;
+    L->jerk = jr1;
+    L->jerk_ok = 1;
     /* Bernstein control points bound the cubic: skip when it cannot beat the peak. */
     double b1 = fabs(as0 + j0 / 3.0), b2 = fabs(as1 - j1 / 3.0);
     if (b1 <= L->pa && b2 <= L->pa)
@@ -288,8 +311,11 @@ static void at_rest_event(lane *L, double ag)
     }
     hist(L, L->t, ag, as_before);
     double d = -(L->m * ag + fsh); /* net force that would move the mass */
+    L->jerk_ok = 0;
     if (fabs(d) <= ff) {
         L->stuck = 1;
+        L->fsh_st = fsh;
+        L->ff_st = ff;
         L->acc = 0.0;
         peak_acc(L, ag);
     } else {
@@ -310,8 +336,7 @@ static void step_event(lane *L, double t1, double ag0, double ag1)
         double ta = L->t;
         double aga = ag0 + (ag1 - ag0) * ((ta - t0) / span);
         if (L->stuck) {
-            double fsh, ff;
-            forces(L, L->x, &fsh, &ff);
+            double fsh = L->fsh_st, ff = L->ff_st;
             double u0 = L->m * aga + fsh, u1 = L->m * ag1 + fsh;
             if (fabs(u1) <= ff && fabs(u0) <= ff) {
                 L->t = t1;
@@ -331,6 +356,7 @@ static void step_event(lane *L, double t1, double ag0, double ag1)
             peak_acc(L, agb);
             hist(L, L->t, agb, agb);
             L->stuck = 0;
+            L->jerk_ok = 0;
             L->v = 0.0;
             L->s = u > 0.0 ? -1.0 : 1.0;
             /* At the breakaway instant the net force equals the capacity: x'' = 0 (or, after
@@ -499,6 +525,7 @@ static void lane_init(lane *L, const isw_iso *p, double scale)
     L->scale = scale;
     L->stuck = 1;
     L->s = 1.0;
+    forces(L, 0.0, &L->fsh_st, &L->ff_st);
 }
 
 /* Is the lane at rest for good in the tail (a_g = 0)? */
@@ -506,9 +533,12 @@ static int settled(lane *L)
 {
     if (!L->stuck)
         return 0;
-    double fsh, ff;
-    forces(L, L->x, &fsh, &ff);
-    return fabs(fsh) <= ff;
+    if (L->paper) {
+        double fsh, ff;
+        forces(L, L->x, &fsh, &ff);
+        return fabs(fsh) <= ff;
+    }
+    return fabs(L->fsh_st) <= L->ff_st;
 }
 
 static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts, double dt_s,
@@ -517,6 +547,7 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
     int sub = o->substeps;
     double h = dt_s / sub;
     int paper = o->method == ISW_METHOD_PAPER;
+    L->paper = paper;
     double ag_first = L->scale * acc[0];
     peak_acc(L, ag_first);
     hist(L, 0.0, ag_first, ag_first);
@@ -543,6 +574,7 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
          * is continuous (only x'' jumps). */
         if (!L->stuck)
             L->acc = slip_acc(L, 0.0, L->x, L->v, L->s);
+        L->jerk_ok = 0;
         hist(L, t_end, 0.0, L->stuck ? 0.0 : L->acc);
         for (size_t k = 0; k < ntail && !settled(L); k++) {
             double t1 = t_end + (double)(k + 1) * h;
@@ -616,6 +648,34 @@ static int uplift_result(const isw_iso *p, isw_result *out)
     return 1;
 }
 
+/* Skip what cannot move: at x = 0, F_sh = 0, so a mass at rest stays at rest while
+ * m |a_g| <= F_f(0); a_g is piecewise linear, so its largest magnitude is at a sample. When the
+ * whole scaled record stays below that, the answer is a_s = a_g, x = 0 with no integration.
+ * The margin keeps borderline cases (rounding in sub-step interpolation) on the integrated
+ * path, which then gives the same answer. */
+static int rigid_result(const isw_iso *p, double scale, double amax, double t_end,
+                        isw_result *out)
+{
+    double ff0 = isw_friction_ffh_kn(p, 0.0);
+    double pa = fabs(scale * amax);
+    if (!(p->mass_t * pa <= ff0 * (1.0 - 1e-12)))
+        return 0;
+    memset(out, 0, sizeof *out);
+    out->peak_acc_mps2 = pa;
+    out->t_end_s = t_end;
+    return 1;
+}
+
+static double abs_max(const double *acc, size_t npts)
+{
+    double m = 0.0;
+    for (size_t i = 0; i < npts; i++) {
+        double a = fabs(acc[i]);
+        m = a > m ? a : m;
+    }
+    return m;
+}
+
 isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double *scale_mps2,
                           size_t n, const double *acc, size_t npts, double dt_s, isw_result *out,
                           isw_err *err)
@@ -624,6 +684,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     if (st != ISW_OK)
         return st;
     int finite = record_finite(acc, npts);
+    double amax = abs_max(acc, npts), t_end = (double)(npts - 1) * dt_s;
     for (size_t i = 0; i < n; i++) {
         lane L;
         if (!finite || !isfinite(scale_mps2[i])) {
@@ -631,6 +692,9 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
             continue;
         }
         if (uplift_result(&sets[i], &out[i]))
+            continue;
+        if (o->method == ISW_METHOD_EVENT &&
+            rigid_result(&sets[i], scale_mps2[i], amax, t_end, &out[i]))
             continue;
         lane_init(&L, &sets[i], scale_mps2[i]);
         run_one(o, &L, acc, npts, dt_s, &out[i]);
@@ -650,6 +714,9 @@ isw_status isw_kernel_simulate(const isw_kopts *o, const isw_iso *p, double scal
         return ISW_OK;
     }
     if (uplift_result(p, out))
+        return ISW_OK;
+    if (!fn && o->method == ISW_METHOD_EVENT &&
+        rigid_result(p, scale_mps2, abs_max(acc, npts), (double)(npts - 1) * dt_s, out))
         return ISW_OK;
     lane L;
     lane_init(&L, p, scale_mps2);
