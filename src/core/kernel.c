@@ -442,9 +442,9 @@ static void step_event(lane *L, double t1, double ag0, double ag1)
 }
 
 /* The paper's explicit one-step-per-sample scheme (Section 4, cases 1, 2, 3a, 3b), written
- * with MODEL.md's sign convention: velocities updated with the force at the step start, the
- * stick test at step ends. */
-static void step_paper(lane *L, double t1, double ag0, double ag1)
+ * with MODEL.md's sign convention: everything is evaluated at the step start t0 (forces, the
+ * stick tests, a_s), then v and x are advanced explicitly (v first). */
+static void step_paper(lane *L, double t1, double ag0)
 {
     double h = t1 - L->t, fsh, ff;
     L->steps++;
@@ -453,7 +453,7 @@ static void step_paper(lane *L, double t1, double ag0, double ag1)
         double u = L->m * ag0 + fsh;
         if (fabs(u) <= ff) {
             L->t = t1;
-            peak_acc(L, ag1);
+            peak_acc(L, ag0); /* a_s = a_e where the stick test was made */
             return;
         }
         L->stuck = 0;
@@ -488,7 +488,7 @@ static void step_paper(lane *L, double t1, double ag0, double ag1)
     }
     L->t = t1;
     peak_disp(L, L->x);
-    peak_acc(L, L->stuck ? ag1 : acc + ag0);
+    peak_acc(L, L->stuck ? ag0 : acc + ag0);
 }
 
 /* Aitken's delta-squared limit of the last three turning points (MODEL.md). */
@@ -559,7 +559,7 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
             double ag0 = a0 + (a1 - a0) * f0, ag1 = j + 1 == sub ? a1 : a0 + (a1 - a0) * f1;
             double t1 = j + 1 == sub ? (double)(k + 1) * dt_s : tk + (double)(j + 1) * h;
             if (paper)
-                step_paper(L, t1, ag0, ag1);
+                step_paper(L, t1, ag0);
             else
                 step_event(L, t1, ag0, ag1);
             hist(L, L->t, ag1, L->stuck ? ag1 : L->acc + ag1);
@@ -579,7 +579,7 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
         for (size_t k = 0; k < ntail && !settled(L); k++) {
             double t1 = t_end + (double)(k + 1) * h;
             if (paper)
-                step_paper(L, t1, 0.0, 0.0);
+                step_paper(L, t1, 0.0);
             else
                 step_event(L, t1, 0.0, 0.0);
             if (!(L->in_tail && L->stuck))
