@@ -115,22 +115,22 @@ int main(void)
 
     /* Hand-computed cells. Case 0, level 2: acc = 0.1 (0 + r + 2), r = 0..4 -> 0.2..0.6:
      * > 0.25: r >= 1 (0.3, 0.4, 0.5, 0.6) = 4; > 0.5: 0.6 only (0.5 is not > 0.5) = 1. */
-    CHECK(a->counts[isw_counts_index(3, 0, 2, ISW_M_ACC, 0)] == 4);
-    CHECK(a->counts[isw_counts_index(3, 0, 2, ISW_M_ACC, 1)] == 1);
-    CHECK(a->counts[isw_counts_index(3, 0, 2, ISW_M_ACC, 2)] == 0);
+    CHECK(a->counts[isw_counts_index(3, 0, 2, ISW_MEASURE_ACC, 0)] == 4);
+    CHECK(a->counts[isw_counts_index(3, 0, 2, ISW_MEASURE_ACC, 1)] == 1);
+    CHECK(a->counts[isw_counts_index(3, 0, 2, ISW_MEASURE_ACC, 2)] == 0);
     /* Residual |x| = 0.04 (l + 1): level 0 is exactly DS2's 0.04, so DS1 yes, DS2 no;
      * negative residuals (odd r) count the same. */
-    CHECK(a->counts[isw_counts_index(3, 0, 0, ISW_M_RESID, 0)] == 5);
-    CHECK(a->counts[isw_counts_index(3, 0, 0, ISW_M_RESID, 1)] == 0);
-    CHECK(a->counts[isw_counts_index(3, 0, 1, ISW_M_RESID, 2)] == 0);  /* 0.08 not > 0.08 */
-    CHECK(a->counts[isw_counts_index(3, 0, 2, ISW_M_RESID, 2)] == 5);  /* 0.12 > 0.08 */
+    CHECK(a->counts[isw_counts_index(3, 0, 0, ISW_MEASURE_RESID, 0)] == 5);
+    CHECK(a->counts[isw_counts_index(3, 0, 0, ISW_MEASURE_RESID, 1)] == 0);
+    CHECK(a->counts[isw_counts_index(3, 0, 1, ISW_MEASURE_RESID, 2)] == 0);  /* 0.08 not > 0.08 */
+    CHECK(a->counts[isw_counts_index(3, 0, 2, ISW_MEASURE_RESID, 2)] == 5);  /* 0.12 > 0.08 */
     /* Failed analyses (case 3, record 1) are counted apart and exceed nothing. */
     CHECK(a->failed[3 * 3 + 0] == 1 && a->failed[3 * 3 + 2] == 1 && a->failed[2 * 3] == 0);
-    CHECK(a->counts[isw_counts_index(3, 3, 0, ISW_M_RESID, 0)] == 4);
+    CHECK(a->counts[isw_counts_index(3, 3, 0, ISW_MEASURE_RESID, 0)] == 4);
     CHECK(a->unsettled[4 * 3 + 2] == 5 && a->unsettled[4 * 3 + 1] == 0);
     /* Peaks by index, residual signed. */
-    CHECK(a->peaks[isw_peaks_index(5, 3, 7, 3, 1, ISW_M_RESID)] == -0.08);
-    CHECK(a->peaks[isw_peaks_index(5, 3, 7, 3, 1, ISW_M_ACC)] == 0.1 * (7 + 3 + 1));
+    CHECK(a->peaks[isw_peaks_index(5, 3, 7, 3, 1, ISW_MEASURE_RESID)] == -0.08);
+    CHECK(a->peaks[isw_peaks_index(5, 3, 7, 3, 1, ISW_MEASURE_ACC)] == 0.1 * (7 + 3 + 1));
 
     /* The same cube from another chunking (cases per item 3) is identical. */
     isw_sweep_def d3;

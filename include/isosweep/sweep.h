@@ -22,7 +22,7 @@
 #include "isosweep/status.h"
 
 /* Response measures, in the cube's order. */
-enum { ISW_M_ACC = 0, ISW_M_DISP = 1, ISW_M_RESID = 2, ISW_NMEASURES = 3 };
+enum { ISW_MEASURE_ACC = 0, ISW_MEASURE_DISP = 1, ISW_MEASURE_RESID = 2, ISW_NMEASURES = 3 };
 #define ISW_NDS 4 /* damage states DS1..DS4 */
 
 /* Doubles per analysis in an item's result block: the three measures (peak |a_s| m/s^2, peak

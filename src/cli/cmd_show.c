@@ -1,0 +1,287 @@
+/* cmd_show.c - `isosweep show CUBE.h5`: what a fragility cube holds, and the exceedance table
+ * P(DS1..DS4) per response measure for chosen cases at one level (the paper's Figures 4-12). */
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "cli.h"
+#include "isosweep/cube.h"
+
+#define CMD "show"
+
+static void help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: isosweep show CUBE.h5 [--case I | --where 'K=100,C=0,...'] [--pga G]\n"
+            "                     [--max N]\n\n"
+            "Prints what the cube holds (cases, records, levels, run) and, for the chosen\n"
+            "cases, the probability that each response exceeds DS1..DS4 at one level:\n"
+            "records exceeding / records (failed analyses exceed nothing).\n\n"
+            "  --case I      case index (0-based, the cube's case axis)\n"
+            "  --where LIST  cases whose parameters match every KEY=VALUE of the list; keys:\n"
+            "                mass C K h1 h0 mu0 r vd law (const|variable|0|1) grid\n"
+            "  --pga G       level (target PGA, g): the nearest level of the cube (default\n"
+            "                0.8, or the highest level when 0.8 is beyond it)\n"
+            "  --max N       print at most N matching cases (20)\n");
+}
+
+/* The value of a case parameter by its /cases name; NaN for unknown names. */
+static double param(const isw_iso *p, const char *key)
+{
+    if (!strcmp(key, "mass"))
+        return p->mass_t;
+    if (!strcmp(key, "C"))
+        return p->c_kns_m;
+    if (!strcmp(key, "K"))
+        return p->k_kn_m;
+    if (!strcmp(key, "h1"))
+        return p->h1_m;
+    if (!strcmp(key, "h0"))
+        return p->h0_m;
+    if (!strcmp(key, "mu0"))
+        return p->mu0;
+    if (!strcmp(key, "r"))
+        return p->r_per_m;
+    if (!strcmp(key, "vd"))
+        return p->vd_per_m;
+    if (!strcmp(key, "law"))
+        return (double)p->law;
+    return NAN;
+}
+
+typedef struct cond {
+    char key[16];
+    double value;
+    char text[64]; /* for grid */
+} cond;
+
+/* Parse "K=100,C=0,law=const" into conds; prints the problem and returns -1 when bad. */
+static int parse_where(const char *spec, cond *cs, int max, int *n)
+{
+    *n = 0;
+    char buf[512];
+    if (strlen(spec) >= sizeof buf) {
+        isw_cli_error(CMD, "--where: list too long");
+        return -1;
+    }
+    strcpy(buf, spec);
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        while (*tok == ' ')
+            tok++;
+        char *eq = strchr(tok, '=');
+        if (!eq || eq == tok || !eq[1]) {
+            isw_cli_error(CMD, "--where: '%s' is not KEY=VALUE", tok);
+            return -1;
+        }
+        *eq = '\0';
+        if (*n >= max) {
+            isw_cli_error(CMD, "--where: too many conditions");
+            return -1;
+        }
+        cond *c = &cs[(*n)++];
+        snprintf(c->key, sizeof c->key, "%s", tok);
+        snprintf(c->text, sizeof c->text, "%s", eq + 1);
+        if (!strcmp(tok, "grid"))
+            continue;
+        if (!strcmp(tok, "law")) {
+            const char *v = eq + 1;
+            if (!strcasecmp(v, "const") || !strcmp(v, "0"))
+                c->value = 0;
+            else if (!strcasecmp(v, "variable") || !strcasecmp(v, "var") || !strcmp(v, "1"))
+                c->value = 1;
+            else {
+                isw_cli_error(CMD, "--where: law '%s' is not const or variable", v);
+                return -1;
+            }
+            continue;
+        }
+        isw_iso probe = {0};
+        if (isnan(param(&probe, tok))) {
+            isw_cli_error(CMD, "--where: unknown key '%s' (mass C K h1 h0 mu0 r vd law grid)",
+                          tok);
+            return -1;
+        }
+        char *end = NULL;
+        c->value = strtod(eq + 1, &end);
+        if (end == eq + 1 || *end) {
+            isw_cli_error(CMD, "--where: %s='%s' is not a number", tok, eq + 1);
+            return -1;
+        }
+    }
+    if (*n == 0) {
+        isw_cli_error(CMD, "--where: empty list");
+        return -1;
+    }
+    return 0;
+}
+
+static int matches(const isw_cube *cu, size_t c, const cond *cs, int n)
+{
+    for (int i = 0; i < n; i++) {
+        if (!strcmp(cs[i].key, "grid")) {
+            if (!cu->case_grid || strcmp(cu->case_grid[c], cs[i].text) != 0)
+                return 0;
+            continue;
+        }
+        double v = param(&cu->cases[c], cs[i].key);
+        double tol = 1e-9 * fmax(1.0, fabs(cs[i].value));
+        if (!(fabs(v - cs[i].value) <= tol))
+            return 0;
+    }
+    return 1;
+}
+
+static void print_case(const isw_cube *cu, size_t c, size_t l)
+{
+    static const char *const mname[ISW_NMEASURES] = {"acceleration", "displacement",
+                                                     "residual"};
+    static const char *const unit[ISW_NMEASURES] = {"m/s^2", "m", "m"};
+    const isw_iso *p = &cu->cases[c];
+    printf("\ncase %zu%s%s: m %g t, K %g kN/m, C %g kN s/m, h1 %g m, h0 %g m, ", c,
+           cu->case_grid ? " grid " : "", cu->case_grid ? cu->case_grid[c] : "", p->mass_t,
+           p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m);
+    if (p->law == ISW_LAW_CONST)
+        printf("mu0 %g, r %g 1/m (constant increment)\n", p->mu0, p->r_per_m);
+    else
+        printf("Vd %g 1/m (variable increment)\n", p->vd_per_m);
+    size_t nl = cu->nlevels;
+    uint32_t failed = cu->failed[c * nl + l], unsettled = cu->unsettled[c * nl + l];
+    printf("  PGA %.4g g, %zu records (failed %u, unsettled %u)\n", cu->levels_g[l],
+           cu->nrecords, failed, unsettled);
+    printf("  %-22s %8s %8s %8s %8s\n", "P(exceed)", "DS1", "DS2", "DS3", "DS4");
+    for (int m = 0; m < ISW_NMEASURES; m++) {
+        printf("  %-22s", mname[m]);
+        for (int k = 0; k < ISW_NDS; k++) {
+            uint32_t n = cu->counts[isw_counts_index(nl, c, l, m, k)];
+            printf(" %7.1f%%", 100.0 * (double)n / (double)cu->nrecords);
+        }
+        printf("\n");
+    }
+    printf("  thresholds (exceeded when greater):");
+    for (int m = 0; m < ISW_NMEASURES; m++)
+        printf("%s %s %g/%g/%g/%g %s", m ? ";" : "", mname[m], cu->ds[m][0], cu->ds[m][1],
+               cu->ds[m][2], cu->ds[m][3], unit[m]);
+    printf("\n");
+}
+
+int isw_cmd_show(int argc, char **argv)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"case", required_argument, NULL, 'c'},
+                                         {"where", required_argument, NULL, 'w'},
+                                         {"pga", required_argument, NULL, 'p'},
+                                         {"max", required_argument, NULL, 'm'},
+                                         {NULL, 0, NULL, 0}};
+    long case_i = -1, maxn = 20;
+    const char *where = NULL;
+    double pga = NAN;
+    int c;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (c) {
+        case 'h':
+            help(stdout);
+            return ISW_EXIT_OK;
+        case 'c':
+            if (isw_cli_long(CMD, "case", optarg, &case_i) != 0)
+                return ISW_EXIT_USAGE;
+            break;
+        case 'w':
+            where = optarg;
+            break;
+        case 'p':
+            if (isw_cli_double(CMD, "pga", optarg, &pga) != 0)
+                return ISW_EXIT_USAGE;
+            break;
+        case 'm':
+            if (isw_cli_long(CMD, "max", optarg, &maxn) != 0)
+                return ISW_EXIT_USAGE;
+            break;
+        default:
+            help(stderr);
+            return ISW_EXIT_USAGE;
+        }
+    }
+    if (optind + 1 != argc) {
+        isw_cli_error(CMD, optind >= argc ? "missing CUBE.h5 (see --help)"
+                                          : "one cube at a time (see --help)");
+        return ISW_EXIT_USAGE;
+    }
+    if (case_i >= 0 && where) {
+        isw_cli_error(CMD, "--case and --where exclude each other");
+        return ISW_EXIT_USAGE;
+    }
+    cond cs[16];
+    int ncond = 0;
+    if (where && parse_where(where, cs, 16, &ncond) != 0)
+        return ISW_EXIT_USAGE;
+    const char *path = argv[optind];
+    isw_cube *cu = NULL;
+    isw_err err = {0};
+    isw_status st = isw_cube_open(path, &cu, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(CMD, "%s", err.msg);
+        return isw_cli_exit_for(st);
+    }
+    size_t nl = cu->nlevels, nc = cu->ncases;
+    uint64_t failed = 0, unsettled = 0;
+    for (size_t i = 0; i < nc * nl; i++) {
+        failed += cu->failed[i];
+        unsettled += cu->unsettled[i];
+    }
+    printf("%s: %s cube, isosweep %s (%s), job hash %s\n", path,
+           cu->complete ? "complete" : "INCOMPLETE", cu->version, cu->git_rev, cu->job_hash);
+    printf("  %zu cases x %zu records x %zu levels (%.4g .. %.4g g) = %zu analyses; peaks %s\n",
+           nc, cu->nrecords, nl, cu->levels_g[0], cu->levels_g[nl - 1],
+           nc * cu->nrecords * nl, cu->has_peaks ? "kept" : "not kept");
+    printf("  records:");
+    for (size_t r = 0; r < cu->nrecords && r < 8; r++)
+        printf(" %s", cu->record_name[r]);
+    printf("%s\n", cu->nrecords > 8 ? " ..." : "");
+    printf("  run %s .. %s, %ld ranks x %ld threads, %.1f s wall, %s, method %s\n",
+           cu->start_time, cu->end_time, cu->ranks, cu->threads, cu->wall_s, cu->topology,
+           cu->method);
+    printf("  failed analyses %llu, unsettled %llu\n", (unsigned long long)failed,
+           (unsigned long long)unsettled);
+
+    int rc = ISW_EXIT_OK;
+    if (case_i >= 0 || where) {
+        if (isnan(pga))
+            pga = 0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1];
+        size_t l = 0;
+        for (size_t i = 1; i < nl; i++)
+            if (fabs(cu->levels_g[i] - pga) < fabs(cu->levels_g[l] - pga))
+                l = i;
+        if (fabs(cu->levels_g[l] - pga) > 1e-9 * fmax(1.0, pga))
+            fprintf(stderr, "isosweep: %s: no level at %g g: showing the nearest, %g g\n", CMD,
+                    pga, cu->levels_g[l]);
+        if (case_i >= 0) {
+            if ((size_t)case_i >= nc) {
+                isw_cli_error(CMD, "--case %ld: the cube has cases 0..%zu", case_i, nc - 1);
+                rc = ISW_EXIT_USAGE;
+            } else {
+                print_case(cu, (size_t)case_i, l);
+            }
+        } else {
+            long shown = 0, found = 0;
+            for (size_t i = 0; i < nc; i++)
+                if (matches(cu, i, cs, ncond)) {
+                    found++;
+                    if (shown < maxn) {
+                        print_case(cu, i, l);
+                        shown++;
+                    }
+                }
+            if (found == 0) {
+                isw_cli_error(CMD, "no case matches --where '%s'", where);
+                rc = ISW_EXIT_FAIL;
+            } else if (found > shown) {
+                printf("\n(%ld more matching cases not shown; --max N)\n", found - shown);
+            }
+        }
+    }
+    isw_cube_free(cu);
+    return rc;
+}
