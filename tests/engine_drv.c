@@ -2,7 +2,8 @@
  * file: the determinism and cube tests run it under mpiexec with different ranks, threads and
  * chunkings and compare the files.
  *   engine_drv OUT.h5 [--threads N] [--cpi CASES_PER_ITEM] [--chunk MAX_ITEMS] [--force]
- *              [--big]   (a larger sweep, for timing) */
+ *              [--big] [--cases N] [--levels N] [--npts N]   (larger sweeps, for timing)
+ *              [--bench SECONDS]   isw_bench_engine: bare kernel vs engine on this rank */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,9 +11,10 @@
 
 #include "isosweep/engine.h"
 #include "isosweep/units.h"
+#include "isosweep/worker.h"
 
 #define NREC 3
-#define NPTS 600
+#define NPTS_MAX 20000
 #define PI 3.14159265358979323846
 
 static void progress(void *user, const isw_progress *p)
@@ -31,7 +33,8 @@ int main(int argc, char **argv)
     }
     const char *out = NULL;
     int threads = 0, force = 0, big = 0;
-    size_t cpi = 0, chunk = 0;
+    size_t cpi = 0, chunk = 0, ncases = 14, nlev = 6, npts0 = 600;
+    double bench_s = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--threads") && i + 1 < argc)
             threads = atoi(argv[++i]);
@@ -43,16 +46,31 @@ int main(int argc, char **argv)
             force = 1;
         else if (!strcmp(argv[i], "--big"))
             big = 1;
+        else if (!strcmp(argv[i], "--cases") && i + 1 < argc)
+            ncases = (size_t)atol(argv[++i]);
+        else if (!strcmp(argv[i], "--levels") && i + 1 < argc)
+            nlev = (size_t)atol(argv[++i]);
+        else if (!strcmp(argv[i], "--npts") && i + 1 < argc)
+            npts0 = (size_t)atol(argv[++i]);
+        else if (!strcmp(argv[i], "--bench") && i + 1 < argc)
+            bench_s = atof(argv[++i]);
         else
             out = argv[i];
     }
+    if (big) {
+        ncases = 96;
+        nlev = 20;
+    }
+    if (npts0 < 100 || npts0 > NPTS_MAX || ncases < 1 || nlev < 1)
+        out = NULL;
+    if (!out && bench_s > 0)
+        out = "/dev/null";
     if (!out) {
         fprintf(stderr, "usage: engine_drv OUT.h5 [--threads N] [--cpi N] [--chunk N]\n");
         isw_par_finalize();
         return 2;
     }
     /* Cases: a small grid around the paper's reference case, both laws. */
-    size_t ncases = big ? 96 : 14;
     isw_iso *cases = calloc(ncases, sizeof *cases);
     const char **grid = calloc(ncases, sizeof *grid);
     for (size_t c = 0; c < ncases; c++) {
@@ -68,19 +86,18 @@ int main(int argc, char **argv)
         }
         grid[c] = c % 7 == 6 ? "variable" : "table3";
     }
-    size_t nlev = big ? 20 : 6;
     double *levels = calloc(nlev, sizeof *levels);
     for (size_t l = 0; l < nlev; l++)
-        levels[l] = 0.2 * (double)(l + 1) * (big ? 0.25 : 1.0);
+        levels[l] = 1.2 * (double)(l + 1) / (double)nlev;
     /* Records: decaying sums of sines, deterministic. */
-    static double acc[NREC][NPTS];
+    static double acc[NREC][NPTS_MAX];
     const double *accp[NREC];
     size_t npts[NREC];
     double dt[NREC], scale[NREC] = {1.3, 0.9, 1.1};
     const char *names[NREC] = {"sine-a", "sine-b", "sine-c"};
     const char *src[NREC] = {"engine_drv:0", "engine_drv:1", "engine_drv:2"};
     for (int r = 0; r < NREC; r++) {
-        npts[r] = NPTS - 100 * (size_t)r;
+        npts[r] = npts0 - npts0 / 6 * (size_t)r;
         dt[r] = 0.01;
         for (size_t k = 0; k < npts[r]; k++) {
             double t = (double)k * dt[r];
@@ -107,7 +124,20 @@ int main(int argc, char **argv)
     d.keep_peaks = 1;
     isw_sweep sw;
     isw_status st = isw_sweep_init(&sw, &d, &err);
-    if (st == ISW_OK) {
+    if (st == ISW_OK && bench_s > 0) {
+        int nlocal, lrank;
+        isw_binding b;
+        isw_par_local(&nlocal, &lrank);
+        st = isw_bind_setup(threads, nlocal, lrank, 1, &b, &err);
+        isw_bench_engine_result br;
+        if (st == ISW_OK)
+            st = isw_bench_engine(&sw, bench_s, &br, &err);
+        if (st == ISW_OK)
+            printf("{\"threads\": %d, \"analyses\": %zu, \"kernel_aps\": %.1f, "
+                   "\"engine_aps\": %.1f, \"overhead\": %.4f, \"binding\": \"%s\"}\n",
+                   br.threads, br.analyses, br.kernel_aps, br.engine_aps, br.overhead,
+                   b.binding);
+    } else if (st == ISW_OK) {
         isw_engine_opts o = isw_engine_opts_default();
         o.out_path = out;
         o.force = force;

@@ -90,7 +90,7 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
                 isw_iso sets[ISW_WORKER_MAX_BATCH];
                 double scales[ISW_WORKER_MAX_BATCH];
                 isw_result res[ISW_WORKER_MAX_BATCH];
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic)
                 for (long k = 0; k < nbt; k++) {
                     size_t item = (size_t)k / per_item;
                     size_t na = isw_sweep_item_analyses(sw, item);
