@@ -6,6 +6,7 @@
 #define ISOSWEEP_ENGINE_H
 
 #include <signal.h>
+#include <stdint.h>
 
 #include "isosweep/bind.h"
 #include "isosweep/cube.h"
@@ -40,6 +41,8 @@ typedef struct isw_engine_result {
     isw_sched_stats sched;
     isw_binding binding;  /* this rank's */
     size_t analyses_done; /* rank 0 */
+    uint64_t failed;      /* rank 0: analyses with ISW_FLAG_FAILED */
+    uint64_t unsettled;   /* rank 0: analyses with ISW_FLAG_UNSETTLED */
     double wall_s;        /* the sweep, every rank's max */
     int ranks;
     int written;          /* rank 0: the cube was written */

@@ -15,6 +15,7 @@ typedef struct command {
 static const command commands[] = {
     {"records", isw_cmd_records, "ground motions: info, spectra, scaling, synthetic suite"},
     {"forces", isw_cmd_forces, "spring and friction force versus displacement (Figure 13)"},
+    {"run", isw_cmd_run, "run a sweep (alone or under mpiexec) into a fragility cube"},
     {"show", isw_cmd_show, "what a fragility cube holds; exceedance tables per case and level"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])

@@ -125,6 +125,10 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
     r.wall_s = isw_par_max(isw_now_s() - t0);
     if (rank == 0) {
         r.analyses_done = tally->analyses_done;
+        for (size_t i = 0; i < sw->def.ncases * sw->def.nlevels; i++) {
+            r.failed += tally->failed[i];
+            r.unsettled += tally->unsettled[i];
+        }
         report(&rs, 1);
     }
     st = isw_par_agree(st, err);
