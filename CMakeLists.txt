@@ -62,7 +62,7 @@ target_link_libraries(isw_core PUBLIC m PkgConfig::FFTW PkgConfig::GSL PkgConfig
 # The kernel: SIMD pragmas without the OpenMP runtime, and no FMA contraction so that GCC,
 # Clang and -march builds agree to the last bit.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/kernel.c PROPERTIES
-  COMPILE_OPTIONS "-fopenmp-simd;-ffp-contract=off")
+  COMPILE_OPTIONS "-fopenmp-simd;-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
 
 # A layer may still be empty while the project grows: an empty layer is an interface library.
 function(isw_layer name)

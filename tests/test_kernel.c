@@ -345,6 +345,54 @@ static void test_variable_law(void)
     free(a);
 }
 
+/* Every SIMD path gives the scalar reference's bits (no FMA, no reassociation; MODEL.md). */
+static void test_paths_identical(void)
+{
+    size_t n = 3001;
+    double *a = quake(n, 0.01, 21, 1.0);
+    enum { NB = 150 };
+    isw_iso ps[NB];
+    double sc[NB];
+    static const double ks[] = {100, 300, 600}, cs[] = {0, 100, 250}, mus[] = {0.005, 0.02, 0.1};
+    for (int i = 0; i < NB; i++) {
+        int c = i / 10;
+        ps[i] = iso(ks[c % 3], cs[(c / 3) % 3], c % 2 ? 0.5 : 1.0, 0.1 * (c % 5), mus[c % 3],
+                    0.01 * (c % 4));
+        if (c == 14) {
+            ps[i].law = ISW_LAW_VAR;
+            ps[i].vd_per_m = 0.003;
+            ps[i].h0_m = 0.9;
+        }
+        sc[i] = 9.81 * 0.1 * (double)(1 + i % 10);
+    }
+    static isw_result ref[NB], got[NB];
+    isw_kopts o = isw_kopts_default();
+    o.path = ISW_KPATH_SCALAR;
+    CHECK(isw_kernel_run(&o, ps, sc, NB, a, n, 0.01, ref, NULL) == ISW_OK);
+    long moved = 0;
+    for (int i = 0; i < NB; i++)
+        moved += ref[i].events > 0;
+    CHECK(moved > NB / 2);
+    for (int path = ISW_KPATH_GENERIC; path <= ISW_KPATH_AVX512; path++) {
+        if (!isw_kpath_available((isw_kpath)path)) {
+            fprintf(stderr, "path %s not available on this CPU: not compared\n",
+                    isw_kpath_name((isw_kpath)path));
+            continue;
+        }
+        o.path = (isw_kpath)path;
+        CHECK(isw_kernel_run(&o, ps, sc, NB, a, n, 0.01, got, NULL) == ISW_OK);
+        int same = 1;
+        for (int i = 0; i < NB; i++)
+            same &= memcmp(&ref[i], &got[i], sizeof ref[i]) == 0;
+        CHECK(same);
+        fprintf(stderr, "path %s: %s\n", isw_kpath_name((isw_kpath)path),
+                same ? "bit-identical to scalar" : "DIFFERS");
+    }
+    CHECK(isw_kpath_parse("avx512") == ISW_KPATH_AVX512);
+    CHECK(isw_kpath_parse("sse9") == -1);
+    free(a);
+}
+
 static void test_errors(void)
 {
     double a[3] = {0, 1, 0};
@@ -384,6 +432,7 @@ int main(void)
     test_energy();
     test_refinement();
     test_variable_law();
+    test_paths_identical();
     test_errors();
     return check_report("kernel");
 }

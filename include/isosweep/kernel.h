@@ -15,9 +15,10 @@
 #include "isosweep/model.h"
 #include "isosweep/status.h"
 
-/* Analyses advanced together inside the kernel (the SIMD width it is written for). Callers may
- * pass any batch size; this only says how the kernel groups them. */
-#define ISW_LANES 8
+/* Analyses advanced together inside the kernel: SIMD lanes times the independent vectors
+ * interleaved per pass (16 = two AVX-512 or four AVX2 vectors of doubles). Callers may pass any
+ * batch size; this only says how the kernel groups them. */
+#define ISW_LANES 16
 
 typedef enum isw_method {
     /* Converged (default): RK4 on the smooth slip equation between events, slip-to-stick
@@ -30,13 +31,33 @@ typedef enum isw_method {
     ISW_METHOD_PAPER = 1
 } isw_method;
 
+/* Code paths of ISW_METHOD_EVENT. Every path computes the same IEEE operations in the same
+ * order (no FMA contraction, no reassociation), so all give bit-identical results (tested);
+ * the scalar path is the reference, the others run ISW_LANES analyses in SIMD lanes and fall
+ * back to the scalar step for a lane at its stick/slip events. */
+typedef enum isw_kpath {
+    ISW_KPATH_AUTO = 0, /* the fastest this CPU supports */
+    ISW_KPATH_SCALAR,   /* one analysis at a time */
+    ISW_KPATH_GENERIC,  /* lanes, compiled for the baseline ISA (SSE2 on x86-64) */
+    ISW_KPATH_AVX2,
+    ISW_KPATH_AVX512
+} isw_kpath;
+
+/* "auto", "scalar", "generic", "avx2", "avx512"; -1 when unknown. */
+int isw_kpath_parse(const char *name);
+const char *isw_kpath_name(isw_kpath p);
+/* 1 when this CPU (and build) can run path p; AUTO resolves to the best such path. */
+int isw_kpath_available(isw_kpath p);
+isw_kpath isw_kpath_resolve(isw_kpath p);
+
 typedef struct isw_kopts {
     isw_method method;
+    isw_kpath path; /* ISW_KPATH_AUTO */
     int substeps;   /* integration steps per record interval, >= 1 (refinement studies) */
     double tail_s;  /* longest free-vibration tail after the record, s (MODEL.md: 60) */
 } isw_kopts;
 
-/* Defaults: ISW_METHOD_EVENT, 1 substep, 60 s tail. */
+/* Defaults: ISW_METHOD_EVENT, ISW_KPATH_AUTO, 1 substep, 60 s tail. */
 isw_kopts isw_kopts_default(void);
 
 /* Method names for the command line: "event" and "paper". Returns -1 when unknown. */

@@ -29,10 +29,58 @@
 
 #define MAX_EVENTS_PER_STEP 16
 
+/* The pure step functions must inline into the SIMD loops for them to vectorize. */
+#define ISW_PURE_INLINE static inline __attribute__((always_inline))
+
 isw_kopts isw_kopts_default(void)
 {
-    isw_kopts o = {.method = ISW_METHOD_EVENT, .substeps = 1, .tail_s = 60.0};
+    isw_kopts o = {
+        .method = ISW_METHOD_EVENT, .path = ISW_KPATH_AUTO, .substeps = 1, .tail_s = 60.0};
     return o;
+}
+
+static const char *const kpath_names[] = {"auto", "scalar", "generic", "avx2", "avx512"};
+
+int isw_kpath_parse(const char *name)
+{
+    for (int i = 0; i < 5; i++)
+        if (strcmp(name, kpath_names[i]) == 0)
+            return i;
+    return -1;
+}
+
+const char *isw_kpath_name(isw_kpath p)
+{
+    return (unsigned)p < 5 ? kpath_names[p] : "unknown";
+}
+
+int isw_kpath_available(isw_kpath p)
+{
+    switch (p) {
+    case ISW_KPATH_AUTO:
+    case ISW_KPATH_SCALAR:
+    case ISW_KPATH_GENERIC:
+        return 1;
+#if defined(__x86_64__) && defined(__GNUC__)
+    case ISW_KPATH_AVX2:
+        return __builtin_cpu_supports("avx2");
+    case ISW_KPATH_AVX512:
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+#endif
+    default:
+        return 0;
+    }
+}
+
+isw_kpath isw_kpath_resolve(isw_kpath p)
+{
+    if (p != ISW_KPATH_AUTO)
+        return p;
+    if (isw_kpath_available(ISW_KPATH_AVX512))
+        return ISW_KPATH_AVX512;
+    if (isw_kpath_available(ISW_KPATH_AVX2))
+        return ISW_KPATH_AVX2;
+    return ISW_KPATH_GENERIC;
 }
 
 int isw_method_parse(const char *name)
@@ -73,76 +121,122 @@ typedef struct lane {
     void *user;
 } lane;
 
-/* Forces at x: F_sh (eq. 2), F_f (eq. 7 with eq. 6 or the closed form of eqs. 8-9), N. */
+/* Forces at x, pure: returns F_sh (eq. 2) and sets *ff to F_f (eq. 7, with eq. 6 or the closed
+ * form of eqs. 8-9) and *cl to 1 when the variable law was clamped at mu = 0. The scalar and
+ * the SIMD paths both call this one function, so they compute the same bits. */
+ISW_PURE_INLINE double force_eval(double k, double h1, double h0, double mg, double mu0, double r,
+                                double vd, int var, double x, double *ff, int *cl)
+{
+    double l = sqrt(h1 * h1 + x * x);
+    double fsl = k * (l - h0) / l; /* eq. 1 divided by L */
+    double n = mg + fsl * h1;
+    double ax = fabs(x);
+    double fc = (mu0 + r * ax) * n;
+    /* variable law: mu N = F_sh(|x|) - Vd |x| N, clamped at mu >= 0 (MODEL.md) */
+    double fv = fsl * ax - vd * ax * n;
+    int neg = fv < 0.0;
+    double fvc = neg ? 0.0 : fv;
+    *cl = var & neg; /* written as selects and bit operations: the SIMD loops need no branch */
+    *ff = var ? fvc : fc;
+    return fsl * x;
+}
+
+#define LANE_P(L) (L)->k, (L)->h1, (L)->h0, (L)->mg, (L)->mu0, (L)->r, (L)->vd, (L)->law
+
 static inline void forces(lane *L, double x, double *fsh, double *ff)
 {
-    double l = sqrt(L->h1 * L->h1 + x * x);
-    double fsl = L->k * (l - L->h0) / l; /* eq. 1 divided by L */
-    double n = L->mg + fsl * L->h1;
-    double ax = fabs(x);
-    *fsh = fsl * x;
-    if (L->law == ISW_LAW_CONST) {
-        *ff = (L->mu0 + L->r * ax) * n;
-    } else {
-        /* mu N = F_sh(|x|) - Vd |x| N, clamped at mu >= 0 (MODEL.md). */
-        double f = fsl * ax - L->vd * ax * n;
-        if (f < 0.0) {
-            f = 0.0;
-            L->clamped++;
-            L->flags |= ISW_FLAG_CLAMPED;
-        }
-        *ff = f;
+    int cl;
+    *fsh = force_eval(LANE_P(L), x, ff, &cl);
+    if (cl) {
+        L->clamped++;
+        L->flags |= ISW_FLAG_CLAMPED;
     }
 }
 
-/* d F_sh/dx and d F_f/dx at x, for the jerk of a_s. */
-static inline void dforces(const lane *L, double x, double *dfsh, double *dff)
+/* Jerk of the absolute acceleration a_s while slipping, pure: d a_s/dt (a_g' cancels out),
+ * from d F_sh/dx and d F_f/dx at x. */
+ISW_PURE_INLINE double jerk_eval(double k, double h1, double h0, double mg, double mu0, double r,
+                               double vd, int var, double c, double inv_m, double x, double v,
+                               double acc, double s)
 {
-    double l = sqrt(L->h1 * L->h1 + x * x);
+    double l = sqrt(h1 * h1 + x * x);
     double l3 = l * l * l;
-    double fs = L->k * (l - L->h0);
-    double n = L->mg + fs * L->h1 / l;
-    double dn = L->k * L->h0 * L->h1 * x / l3;
-    double sx = x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
+    double fs = k * (l - h0);
+    double n = mg + fs * h1 / l;
+    double dn = k * h0 * h1 * x / l3;
+    double sx = (double)((x > 0.0) - (x < 0.0));
     double ax = fabs(x);
-    *dfsh = L->k * (1.0 - L->h0 * L->h1 * L->h1 / l3);
-    if (L->law == ISW_LAW_CONST) {
-        *dff = L->r * sx * n + (L->mu0 + L->r * ax) * dn;
-    } else {
-        double f = fs * ax / l - L->vd * ax * n;
-        *dff = f <= 0.0 ? 0.0 : sx * (*dfsh) - L->vd * sx * n - L->vd * ax * dn;
+    double dfsh = k * (1.0 - h0 * h1 * h1 / l3);
+    double dfc = r * sx * n + (mu0 + r * ax) * dn;
+    double f = fs * ax / l - vd * ax * n;
+    double dfv0 = sx * dfsh - vd * sx * n - vd * ax * dn;
+    double dfv = f <= 0.0 ? 0.0 : dfv0;
+    double dff = var ? dfv : dfc;
+    return -((dfsh + s * dff) * v + c * acc) * inv_m;
+}
+
+/* Relative acceleration x'' while slipping in direction s, pure; *ncl counts clamps. */
+ISW_PURE_INLINE double acc_eval(double k, double h1, double h0, double mg, double mu0, double r,
+                              double vd, int var, double c, double inv_m, double ag, double x,
+                              double v, double s, int *ncl)
+{
+    double ff;
+    int cl;
+    double fsh = force_eval(k, h1, h0, mg, mu0, r, vd, var, x, &ff, &cl);
+    *ncl += cl;
+    return -ag - (fsh + c * v + s * ff) * inv_m;
+}
+
+static inline void count_clamps(lane *L, int n)
+{
+    if (n) {
+        L->clamped += (uint32_t)n;
+        L->flags |= ISW_FLAG_CLAMPED;
     }
 }
 
-/* Relative acceleration x'' while slipping in direction s. */
 static inline double slip_acc(lane *L, double ag, double x, double v, double s)
 {
-    double fsh, ff;
-    forces(L, x, &fsh, &ff);
-    return -ag - (fsh + L->c * v + s * ff) * L->inv_m;
+    int n = 0;
+    double a = acc_eval(LANE_P(L), L->c, L->inv_m, ag, x, v, s, &n);
+    count_clamps(L, n);
+    return a;
 }
 
-/* Jerk of the absolute acceleration a_s while slipping: d a_s/dt; a_g' cancels out. */
 static inline double slip_jerk(const lane *L, double x, double v, double acc, double s)
 {
-    double dfsh, dff;
-    dforces(L, x, &dfsh, &dff);
-    return -((dfsh + s * dff) * v + L->c * acc) * L->inv_m;
+    return jerk_eval(LANE_P(L), L->c, L->inv_m, x, v, acc, s);
 }
 
 /* One classical RK4 step of the slip equation over h; a_g linear from ag0 to ag1. k1 is the
  * known acceleration at the start. */
-static inline void rk4(lane *L, double x0, double v0, double a0, double ag0, double ag1, double h,
-                       double s, double *x1, double *v1)
+ISW_PURE_INLINE void rk4_eval(double k, double h1, double h0, double mg, double mu0, double r,
+                            double vd, int var, double c, double inv_m, double x0, double v0,
+                            double a0, double ag0, double ag1, double h, double s, double *x1,
+                            double *v1, int *ncl)
 {
     double agm = 0.5 * (ag0 + ag1);
     double hh = 0.5 * h;
     double kx1 = v0, kv1 = a0;
-    double kx2 = v0 + hh * kv1, kv2 = slip_acc(L, agm, x0 + hh * kx1, v0 + hh * kv1, s);
-    double kx3 = v0 + hh * kv2, kv3 = slip_acc(L, agm, x0 + hh * kx2, v0 + hh * kv2, s);
-    double kx4 = v0 + h * kv3, kv4 = slip_acc(L, ag1, x0 + h * kx3, v0 + h * kv3, s);
+    double kx2 = v0 + hh * kv1;
+    double kv2 = acc_eval(k, h1, h0, mg, mu0, r, vd, var, c, inv_m, agm, x0 + hh * kx1,
+                          v0 + hh * kv1, s, ncl);
+    double kx3 = v0 + hh * kv2;
+    double kv3 = acc_eval(k, h1, h0, mg, mu0, r, vd, var, c, inv_m, agm, x0 + hh * kx2,
+                          v0 + hh * kv2, s, ncl);
+    double kx4 = v0 + h * kv3;
+    double kv4 = acc_eval(k, h1, h0, mg, mu0, r, vd, var, c, inv_m, ag1, x0 + h * kx3,
+                          v0 + h * kv3, s, ncl);
     *x1 = x0 + h / 6.0 * (kx1 + 2.0 * kx2 + 2.0 * kx3 + kx4);
     *v1 = v0 + h / 6.0 * (kv1 + 2.0 * kv2 + 2.0 * kv3 + kv4);
+}
+
+static inline void rk4(lane *L, double x0, double v0, double a0, double ag0, double ag1, double h,
+                       double s, double *x1, double *v1)
+{
+    int n = 0;
+    rk4_eval(LANE_P(L), L->c, L->inv_m, x0, v0, a0, ag0, ag1, h, s, x1, v1, &n);
+    count_clamps(L, n);
 }
 
 /* Cubic p(u) = c0 + c1 u + c2 u^2 + c3 u^3 on u in [0, 1]. */
@@ -541,6 +635,8 @@ static int settled(lane *L)
     return fabs(L->fsh_st) <= L->ff_st;
 }
 
+static void finish(lane *L, isw_result *out);
+
 static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts, double dt_s,
                     isw_result *out)
 {
@@ -588,6 +684,12 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
         if (!settled(L))
             L->flags |= ISW_FLAG_UNSETTLED;
     }
+    finish(L, out);
+}
+
+/* The measures of a lane whose run is over (UNSETTLED already decided). */
+static void finish(lane *L, isw_result *out)
+{
     out->peak_acc_mps2 = L->pa;
     out->peak_disp_m = L->pd;
     out->residual_m = (L->flags & ISW_FLAG_UNSETTLED) ? aitken_limit(L) : L->x;
@@ -599,6 +701,180 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
     out->events = L->events;
     out->clamped = L->clamped;
     out->steps = L->steps;
+}
+
+/* ---- SIMD lanes (ISW_KPATH_GENERIC, AVX2, AVX512) ---- */
+
+#define VW ISW_LANES
+
+/* A group of VW analyses on one record: parameters and hot state as arrays (lanes), plus the
+ * scalar lane structs used by the per-lane fallback and for the cold state (turning points,
+ * counters, flags). */
+typedef struct vgroup {
+    lane L[VW];
+    double k[VW], c[VW], h1[VW], h0[VW], mg[VW], mu0[VW], r[VW], vd[VW], inv_m[VW], m[VW];
+    double scale[VW];
+    int law[VW];
+    double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
+    int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
+} vgroup;
+
+static void vgroup_to_lane(vgroup *G, int i)
+{
+    lane *L = &G->L[i];
+    L->t = G->t[i];
+    L->x = G->x[i];
+    L->v = G->v[i];
+    L->acc = G->acc[i];
+    L->s = G->s[i];
+    L->fsh_st = G->fsh_st[i];
+    L->ff_st = G->ff_st[i];
+    L->pa = G->pa[i];
+    L->pd = G->pd[i];
+    L->jerk = G->jerk[i];
+    L->jerk_ok = G->jok[i];
+    L->stuck = G->stuck[i];
+}
+
+static void vgroup_from_lane(vgroup *G, int i)
+{
+    const lane *L = &G->L[i];
+    G->t[i] = L->t;
+    G->x[i] = L->x;
+    G->v[i] = L->v;
+    G->acc[i] = L->acc;
+    G->s[i] = L->s;
+    G->fsh_st[i] = L->fsh_st;
+    G->ff_st[i] = L->ff_st;
+    G->pa[i] = L->pa;
+    G->pd[i] = L->pd;
+    G->jerk[i] = L->jerk;
+    G->jok[i] = L->jerk_ok;
+    G->stuck[i] = L->stuck;
+}
+
+/* Put analysis (p, scale) into lane i; live 0 makes a padding lane that is never stepped. */
+static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int live)
+{
+    lane *L = &G->L[i];
+    lane_init(L, p, scale);
+    G->k[i] = L->k;
+    G->c[i] = L->c;
+    G->h1[i] = L->h1;
+    G->h0[i] = L->h0;
+    G->mg[i] = L->mg;
+    G->mu0[i] = L->mu0;
+    G->r[i] = L->r;
+    G->vd[i] = L->vd;
+    G->inv_m[i] = L->inv_m;
+    G->m[i] = L->m;
+    G->scale[i] = scale;
+    G->law[i] = L->law;
+    G->live[i] = live;
+    G->ncl[i] = 0;
+    G->nsteps[i] = 0;
+    G->fb[i] = 0;
+    vgroup_from_lane(G, i);
+}
+
+#define VEC_NAME vstep_generic
+#include "kernel_vec.inc"
+#undef VEC_NAME
+#if defined(__x86_64__) && defined(__GNUC__)
+#define VEC_TARGET_ATTR __attribute__((target("avx2")))
+#define VEC_NAME vstep_avx2
+#include "kernel_vec.inc"
+#undef VEC_NAME
+#undef VEC_TARGET_ATTR
+#define VEC_TARGET_ATTR __attribute__((target("avx512f,avx512dq,prefer-vector-width=512")))
+#define VEC_NAME vstep_avx512
+#include "kernel_vec.inc"
+#undef VEC_NAME
+#undef VEC_TARGET_ATTR
+#endif
+
+typedef void (*vstep_fn)(vgroup *G, double t1, double h, const double *ag0, const double *ag1);
+
+static vstep_fn vstep_for(isw_kpath p)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (p == ISW_KPATH_AVX512)
+        return vstep_avx512;
+    if (p == ISW_KPATH_AVX2)
+        return vstep_avx2;
+#endif
+    (void)p;
+    return vstep_generic;
+}
+
+/* Run the group's record and tail in lock step (the scalar run_one, lane-wise), then write
+ * each real lane's result to out[idx[i]]. */
+static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, const size_t *idx,
+                      const double *acc, size_t npts, double dt_s, isw_result *out)
+{
+    int sub = o->substeps;
+    double h = dt_s / sub, tprev = 0.0;
+    double a0[VW], a1[VW], ag0[VW], ag1[VW];
+    for (int i = 0; i < VW; i++) {
+        double a = fabs(G->scale[i] * acc[0]);
+        G->pa[i] = a > G->pa[i] ? a : G->pa[i];
+    }
+    for (size_t k = 0; k + 1 < npts; k++) {
+        double tk = (double)k * dt_s;
+        for (int i = 0; i < VW; i++) {
+            a0[i] = G->scale[i] * acc[k];
+            a1[i] = G->scale[i] * acc[k + 1];
+        }
+        for (int j = 0; j < sub; j++) {
+            double f0 = (double)j / sub, f1 = (double)(j + 1) / sub;
+            double t1 = j + 1 == sub ? (double)(k + 1) * dt_s : tk + (double)(j + 1) * h;
+            for (int i = 0; i < VW; i++) {
+                ag0[i] = a0[i] + (a1[i] - a0[i]) * f0;
+                ag1[i] = j + 1 == sub ? a1[i] : a0[i] + (a1[i] - a0[i]) * f1;
+            }
+            step(G, t1, t1 - tprev, ag0, ag1);
+            tprev = t1;
+        }
+    }
+    /* The tail (run_one's): a_g = 0; a lane leaves the group once at rest for good, and the
+     * group stops when every lane has. */
+    double t_end = (double)(npts - 1) * dt_s;
+    size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
+    for (int i = 0; i < VW; i++) {
+        G->L[i].in_tail = 1;
+        ag0[i] = 0.0;
+        if (G->live[i] && !G->stuck[i]) {
+            int n = 0;
+            G->acc[i] = acc_eval(G->k[i], G->h1[i], G->h0[i], G->mg[i], G->mu0[i], G->r[i],
+                                 G->vd[i], G->law[i], G->c[i], G->inv_m[i], 0.0, G->x[i], G->v[i],
+                                 G->s[i], &n);
+            G->ncl[i] += n;
+        }
+        G->jok[i] = 0;
+    }
+    tprev = t_end;
+    for (size_t k = 0; k < ntail; k++) {
+        int any = 0;
+        for (int i = 0; i < VW; i++) {
+            if (G->live[i] && G->stuck[i] && fabs(G->fsh_st[i]) <= G->ff_st[i])
+                G->live[i] = 0;
+            any |= G->live[i];
+        }
+        if (!any)
+            break;
+        double t1 = t_end + (double)(k + 1) * h;
+        step(G, t1, t1 - tprev, ag0, ag0);
+        tprev = t1;
+    }
+    for (int i = 0; i < nlive; i++) {
+        lane *L = &G->L[i];
+        vgroup_to_lane(G, i);
+        L->steps += (uint32_t)G->nsteps[i];
+        count_clamps(L, G->ncl[i]);
+        if (!(L->stuck && fabs(L->fsh_st) <= L->ff_st))
+            L->flags |= ISW_FLAG_UNSETTLED;
+        finish(L, &out[idx[i]]);
+    }
 }
 
 static isw_status check_args(const isw_kopts *o, size_t npts, double dt_s, isw_err *err)
@@ -613,6 +889,9 @@ static isw_status check_args(const isw_kopts *o, size_t npts, double dt_s, isw_e
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: tail %g s must be >= 0", o->tail_s);
     if (o->method != ISW_METHOD_EVENT && o->method != ISW_METHOD_PAPER)
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: unknown method %d", (int)o->method);
+    if (!isw_kpath_available(o->path))
+        return isw_err_set(err, ISW_ERR_RANGE, "kernel: code path '%s' is not available here",
+                           isw_kpath_name(o->path));
     return ISW_OK;
 }
 
@@ -685,8 +964,13 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         return st;
     int finite = record_finite(acc, npts);
     double amax = abs_max(acc, npts), t_end = (double)(npts - 1) * dt_s;
+    isw_kpath path = isw_kpath_resolve(o->path);
+    int lanes = o->method == ISW_METHOD_EVENT && path != ISW_KPATH_SCALAR;
+    vstep_fn step = vstep_for(path);
+    vgroup G;
+    size_t idx[VW];
+    int ng = 0;
     for (size_t i = 0; i < n; i++) {
-        lane L;
         if (!finite || !isfinite(scale_mps2[i])) {
             nonfinite_result(&out[i]);
             continue;
@@ -696,8 +980,24 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         if (o->method == ISW_METHOD_EVENT &&
             rigid_result(&sets[i], scale_mps2[i], amax, t_end, &out[i]))
             continue;
-        lane_init(&L, &sets[i], scale_mps2[i]);
-        run_one(o, &L, acc, npts, dt_s, &out[i]);
+        if (!lanes) {
+            lane L;
+            lane_init(&L, &sets[i], scale_mps2[i]);
+            run_one(o, &L, acc, npts, dt_s, &out[i]);
+            continue;
+        }
+        idx[ng] = i;
+        vgroup_set(&G, ng++, &sets[i], scale_mps2[i], 1);
+        if (ng == VW) {
+            run_group(o, step, &G, ng, idx, acc, npts, dt_s, out);
+            ng = 0;
+        }
+    }
+    if (ng > 0) {
+        int nlive = ng;
+        for (; ng < VW; ng++)
+            vgroup_set(&G, ng, &sets[idx[0]], scale_mps2[idx[0]], 0);
+        run_group(o, step, &G, nlive, idx, acc, npts, dt_s, out);
     }
     return ISW_OK;
 }
