@@ -22,11 +22,12 @@
  *   first non-blank character is '#' are skipped. There is no free-text header line: a line of
  *   words is an error (prefix it with '#'). At least 2 samples; time strictly increasing and
  *   uniform: each time must lie within tol of the least-squares line through all times, where
- *   tol = 1e-6 dt + (0.5 + 1/sqrt(n)) q(t), q(t) being the printed resolution of the column
+ *   tol = 1e-6 dt + q(t), q(t) being the printed resolution of the column
  *   (the coarser of 10^-D, D the most decimals seen, and one unit in the P-th significant digit
- *   of t, P the most significant digits seen), capped at dt/4. This accepts times printed with
+ *   of t, P the most significant digits seen), capped at dt/4 (the worst line is reported). This accepts times printed with
  *   %g or %.3f rounding and rejects a missing, doubled or visibly shifted sample. The record's
- *   dt_s is (t_last - t_first) / (n - 1).
+ *   dt_s is (t_last - t_first) / (n - 1), or the least-squares slope when the two differ by
+ *   more than 1e-9 relative (coarsely rounded end times).
  * TXT1: one number per line (same comment rules); dt from opts->dt_s (required).
  * AUTO: the first line that is not blank or a comment decides: all numeric with 2 values ->
  *   TXT2, 1 value -> TXT1; text -> AT2 when line 4 is an AT2 header; anything else is

@@ -565,23 +565,32 @@ static isw_status read_txt(rdctx *c, int ncol, isw_err *err)
     double nn = (double)n;
     double b = sit / (nn * (nn * nn - 1.0) / 12.0);
     double qdec = pow(10.0, -(double)maxdec);
-    double grow = 0.5 + 1.0 / sqrt(nn);
+    size_t worst = 0;
+    double worst_ratio = -1.0, worst_dev = 0.0, worst_tol = 0.0;
     for (size_t i = 0; i < n; i++) {
         double ti = t.v[i];
         double qsig = ti != 0.0 ? pow(10.0, (double)(ipow10_floor(fabs(ti)) - maxsig + 1)) : 0.0;
         double q = qdec > qsig ? qdec : qsig;
-        double tol = 1e-6 * dt + grow * q + 8.0 * DBL_EPSILON * fabs(ti);
+        double tol = 1e-6 * dt + q + 8.0 * DBL_EPSILON * fabs(ti);
         tol = tol < 0.25 * dt ? tol : 0.25 * dt;
         double dev = ti - (tm + b * ((double)i - im));
-        if (fabs(dev) > tol) {
-            st = isw_err_set(err, ISW_ERR_PARSE,
-                             "%s:%ld: non-uniform time step: time %.10g is %.3g s off the "
-                             "uniform grid of step %.10g s (tolerance %.3g s)",
-                             s->name, lines.v[i], ti, dev, dt, tol);
-            goto done;
+        if (fabs(dev) / tol > worst_ratio) {
+            worst_ratio = fabs(dev) / tol;
+            worst = i;
+            worst_dev = dev;
+            worst_tol = tol;
         }
     }
-    c->dt_s = dt;
+    if (worst_ratio > 1.0) { /* report the worst line: that is where the step is wrong */
+        st = isw_err_set(err, ISW_ERR_PARSE,
+                         "%s:%ld: non-uniform time step: time %.10g is %.3g s off the uniform "
+                         "grid of step %.10g s (tolerance %.3g s)",
+                         s->name, lines.v[worst], t.v[worst], worst_dev, dt, worst_tol);
+        goto done;
+    }
+    /* Exactly printed times give dt from the end points (0.005, not 0.005000000000000001);
+     * coarsely rounded ones (%.3f of a 0.0025 s grid) the far better least-squares slope. */
+    c->dt_s = fabs(b - dt) <= 1e-9 * dt ? dt : b;
 done:
     isw_free(t.v);
     isw_free(lines.v);
