@@ -10,6 +10,8 @@ typedef struct subcommand {
 } subcommand;
 
 static const subcommand subs[] = {
+    {"info", isw_cmd_records_info, "npts, dt, PGA, PGV, PGD, Arias intensity, D5-95 of records"},
+    {"export", isw_cmd_records_export, "write a library's records as two-column or .AT2 files"},
     {NULL, NULL, NULL} /* sentinel; entries are added above it */
 };
 

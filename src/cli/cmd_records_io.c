@@ -1,0 +1,272 @@
+/* cmd_records_io.c - `isosweep records info` (npts, dt, duration, PGA, PGV, PGD, Arias
+ * intensity, D5-95 of records, raw: no baseline correction) and `isosweep records export`
+ * (the records of a library, or any record spec, as two-column or .AT2 text files). */
+#include <errno.h>
+#include <getopt.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "isosweep/reclib.h"
+#include "isosweep/units.h"
+
+static void info_help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: isosweep records info [--json] [--format F] [--dt S] [--unit-g X] [--g G]\n"
+            "                             SPEC...\n\n"
+            "Prints per record: npts, dt_s, duration_s, PGA (g), PGV (m/s), PGD (m), Arias\n"
+            "intensity (m/s) = pi/(2g) * integral of a^2 dt, and significant duration D5-95 (s).\n"
+            "Velocity and displacement are raw integrals of the record as given (piecewise\n"
+            "linear, from rest): no baseline correction, no filtering.\n\n"
+            "SPEC is a record file, LIB.h5 (all its records), LIB.h5:NAME, a directory of\n"
+            "*.AT2/*.txt/*.dat records (non-record files such as MetaData.txt are skipped), or\n"
+            "@LIST (a file naming one of these per line).\n\n"
+            "  --json        one JSON object {\"records\": [...]} instead of the table\n"
+            "  --format F    auto|at2|txt2|txt1 for text files (auto)\n"
+            "  --dt S        time step of one-column (txt1) files, s\n"
+            "  --unit-g X    factor turning the file's samples into g (1)\n"
+            "  --g G         standard gravity for PGV, PGD and Arias, m/s^2 (%.2f)\n",
+            ISW_G_MPS2);
+}
+
+/* The record options shared by info and export. Returns 0, or -1 after a message. */
+static int record_opt(const char *cmd, int c, const char *arg, isw_record_opts *o)
+{
+    if (c == 'f') {
+        int f = isw_record_format_parse(arg);
+        if (f < 0) {
+            isw_cli_error(cmd, "--format: '%s' is not auto, at2, txt2 or txt1", arg);
+            return -1;
+        }
+        o->format = (isw_record_format)f;
+        return 0;
+    }
+    if (c == 'd')
+        return isw_cli_double(cmd, "dt", arg, &o->dt_s);
+    return isw_cli_double(cmd, "unit-g", arg, &o->unit_g);
+}
+
+int isw_cmd_records_info(int argc, char **argv)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"json", no_argument, NULL, 'j'},
+                                         {"format", required_argument, NULL, 'f'},
+                                         {"dt", required_argument, NULL, 'd'},
+                                         {"unit-g", required_argument, NULL, 'u'},
+                                         {"g", required_argument, NULL, 'g'},
+                                         {NULL, 0, NULL, 0}};
+    const char *cmd = "records info";
+    isw_record_opts o = isw_record_opts_default();
+    double g = ISW_G_MPS2;
+    int json = 0, c;
+    optind = 0;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (c == 'h') {
+            info_help(stdout);
+            return ISW_EXIT_OK;
+        } else if (c == 'j') {
+            json = 1;
+        } else if (c == 'f' || c == 'd' || c == 'u') {
+            if (record_opt(cmd, c, optarg, &o))
+                return ISW_EXIT_USAGE;
+        } else if (c == 'g') {
+            if (isw_cli_double(cmd, "g", optarg, &g))
+                return ISW_EXIT_USAGE;
+        } else {
+            info_help(stderr);
+            return ISW_EXIT_USAGE;
+        }
+    }
+    if (optind >= argc) {
+        isw_cli_error(cmd, "no record given (SPEC...)");
+        info_help(stderr);
+        return ISW_EXIT_USAGE;
+    }
+    if (!(g > 0)) {
+        isw_cli_error(cmd, "--g must be > 0");
+        return ISW_EXIT_USAGE;
+    }
+    /* Load everything first: a bad record fails the command before any output. */
+    size_t nspec = (size_t)(argc - optind), total = 0;
+    isw_record ***sets = calloc(nspec, sizeof *sets);
+    size_t *counts = calloc(nspec, sizeof *counts);
+    int rc = ISW_EXIT_OK;
+    if (!sets || !counts) {
+        isw_cli_error(cmd, "out of memory");
+        rc = ISW_EXIT_FAIL;
+    }
+    for (size_t k = 0; rc == ISW_EXIT_OK && k < nspec; k++) {
+        isw_err err = {0};
+        isw_status st = isw_records_load(argv[optind + (int)k], &o, &sets[k], &counts[k], &err);
+        if (st != ISW_OK) {
+            isw_cli_error(cmd, "%s", err.msg);
+            rc = isw_cli_exit_for(st);
+        }
+        total += counts[k];
+    }
+    if (rc == ISW_EXIT_OK) {
+        if (json)
+            printf("{\"g_mps2\": %.17g, \"baseline_corrected\": false, \"records\": [", g);
+        else
+            printf("%-32s %8s %9s %10s %8s %9s %9s %10s %8s\n", "name", "npts", "dt_s",
+                   "duration_s", "pga_g", "pgv_mps", "pgd_m", "arias_mps", "d5_95_s");
+        size_t done = 0;
+        for (size_t k = 0; k < nspec; k++)
+            for (size_t i = 0; i < counts[k]; i++) {
+                const isw_record *r = sets[k][i];
+                isw_record_stats s;
+                isw_record_stats_compute(r, g, &s);
+                if (json) {
+                    printf("%s\n  {\"name\": ", done ? "," : "");
+                    isw_cli_json_string(stdout, r->name);
+                    printf(", \"source\": ");
+                    isw_cli_json_string(stdout, r->source);
+                    printf(", \"npts\": %zu, \"dt_s\": %.17g, \"duration_s\": %.17g, "
+                           "\"pga_g\": %.17g, \"pgv_mps\": %.17g, \"pgd_m\": %.17g, "
+                           "\"arias_mps\": %.17g, \"t5_s\": %.17g, \"t95_s\": %.17g, "
+                           "\"d5_95_s\": %.17g, \"hash\": \"%016" PRIx64 "\"}",
+                           s.npts, s.dt_s, s.duration_s, s.pga_g, s.pgv_mps, s.pgd_m,
+                           s.arias_mps, s.t5_s, s.t95_s, s.d5_95_s, isw_record_hash(r));
+                } else {
+                    printf("%-32s %8zu %9.6g %10.4f %8.5f %9.5f %9.5f %10.5f %8.3f\n", r->name,
+                           s.npts, s.dt_s, s.duration_s, s.pga_g, s.pgv_mps, s.pgd_m,
+                           s.arias_mps, s.d5_95_s);
+                }
+                done++;
+            }
+        if (json)
+            printf("\n]}\n");
+        (void)total;
+    }
+    for (size_t k = 0; sets && counts && k < nspec; k++)
+        isw_records_free(sets[k], counts[k]);
+    free(sets);
+    free(counts);
+    return rc;
+}
+
+static void export_help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: isosweep records export SPEC --format txt2|at2 --out-dir DIR [--force]\n\n"
+            "Writes each record of SPEC (usually LIB.h5; any record spec works) as DIR/NAME.txt\n"
+            "(two columns: time s, acc g) or DIR/NAME.AT2 (NGA-West2 header). Values are\n"
+            "printed with enough digits to read back identically. DIR is created if missing.\n"
+            "Existing files are an error (nothing is written) unless --force.\n\n"
+            "  --format F    txt2 or at2 (required)\n"
+            "  --out-dir D   output folder (required)\n"
+            "  --force       overwrite existing files\n"
+            "  --dt S, --unit-g X, --in-format F   how to read text SPECs (see records info)\n");
+}
+
+int isw_cmd_records_export(int argc, char **argv)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"format", required_argument, NULL, 'F'},
+                                         {"out-dir", required_argument, NULL, 'o'},
+                                         {"force", no_argument, NULL, 'x'},
+                                         {"in-format", required_argument, NULL, 'f'},
+                                         {"dt", required_argument, NULL, 'd'},
+                                         {"unit-g", required_argument, NULL, 'u'},
+                                         {NULL, 0, NULL, 0}};
+    const char *cmd = "records export", *outdir = NULL;
+    isw_record_opts o = isw_record_opts_default();
+    isw_record_format fmt = ISW_FMT_AUTO;
+    int force = 0, c;
+    optind = 0;
+    while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
+        if (c == 'h') {
+            export_help(stdout);
+            return ISW_EXIT_OK;
+        } else if (c == 'F') {
+            if (strcmp(optarg, "txt2") == 0)
+                fmt = ISW_FMT_TXT2;
+            else if (strcmp(optarg, "at2") == 0)
+                fmt = ISW_FMT_AT2;
+            else {
+                isw_cli_error(cmd, "--format: '%s' is not txt2 or at2", optarg);
+                return ISW_EXIT_USAGE;
+            }
+        } else if (c == 'o') {
+            outdir = optarg;
+        } else if (c == 'x') {
+            force = 1;
+        } else if (c == 'f' || c == 'd' || c == 'u') {
+            if (record_opt(cmd, c, optarg, &o))
+                return ISW_EXIT_USAGE;
+        } else {
+            export_help(stderr);
+            return ISW_EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1 || !outdir || fmt == ISW_FMT_AUTO) {
+        isw_cli_error(cmd, optind >= argc       ? "no SPEC given"
+                           : optind < argc - 1 ? "give exactly one SPEC"
+                                               : "--format and --out-dir are required");
+        export_help(stderr);
+        return ISW_EXIT_USAGE;
+    }
+    isw_record **recs = NULL;
+    size_t n = 0;
+    isw_err err = {0};
+    isw_status st = isw_records_load(argv[optind], &o, &recs, &n, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(cmd, "%s", err.msg);
+        return isw_cli_exit_for(st);
+    }
+    int rc = ISW_EXIT_OK;
+    struct stat sb;
+    if (stat(outdir, &sb) != 0) {
+        if (mkdir(outdir, 0777) != 0) {
+            isw_cli_error(cmd, "%s: cannot create directory: %s", outdir, strerror(errno));
+            rc = ISW_EXIT_FAIL;
+        }
+    } else if (!S_ISDIR(sb.st_mode)) {
+        isw_cli_error(cmd, "%s: not a directory", outdir);
+        rc = ISW_EXIT_FAIL;
+    }
+    const char *ext = fmt == ISW_FMT_TXT2 ? "txt" : "AT2";
+    size_t plen = strlen(outdir) + 16;
+    for (size_t i = 0; i < n; i++) {
+        size_t l = strlen(recs[i]->name) + strlen(outdir) + 16;
+        plen = l > plen ? l : plen;
+    }
+    char *path = malloc(plen);
+    if (rc == ISW_EXIT_OK && !path) {
+        isw_cli_error(cmd, "out of memory");
+        rc = ISW_EXIT_FAIL;
+    }
+    /* Check every target first, so that a refused export writes nothing. */
+    for (size_t i = 0; rc == ISW_EXIT_OK && i < n; i++) {
+        for (size_t j = 0; j < i; j++)
+            if (strcmp(recs[i]->name, recs[j]->name) == 0) {
+                isw_cli_error(cmd, "two records are named '%s' (%s, %s)", recs[i]->name,
+                              recs[j]->source, recs[i]->source);
+                rc = ISW_EXIT_FAIL;
+                break;
+            }
+        snprintf(path, plen, "%s/%s.%s", outdir, recs[i]->name, ext);
+        if (rc == ISW_EXIT_OK && !force && access(path, F_OK) == 0) {
+            isw_cli_error(cmd, "%s: exists (use --force to overwrite); nothing written", path);
+            rc = ISW_EXIT_FAIL;
+        }
+    }
+    for (size_t i = 0; rc == ISW_EXIT_OK && i < n; i++) {
+        snprintf(path, plen, "%s/%s.%s", outdir, recs[i]->name, ext);
+        st = isw_record_save(path, recs[i], fmt, force, &err);
+        if (st != ISW_OK) {
+            isw_cli_error(cmd, "%s", err.msg);
+            rc = isw_cli_exit_for(st);
+        }
+    }
+    if (rc == ISW_EXIT_OK)
+        fprintf(stderr, "isosweep: %s: wrote %zu %s files to %s\n", cmd, n, ext, outdir);
+    free(path);
+    isw_records_free(recs, n);
+    return rc;
+}
