@@ -371,6 +371,57 @@ static void test_save(void)
     rmdir(dir);
 }
 
+/* Random corruptions of valid records: every parse ends in a status, never a crash (this is
+ * the test to run under ASan/UBSan), and a failure never leaves a record behind. */
+static void test_mutations(void)
+{
+    static const char *seeds[] = {
+        "PEER\nx\ny\nNPTS=  5, DT=   .0050 SEC,\n -.1E-02 .2E-02\n .3E-02-.4E-02  5.0E-3\n",
+        "# t a\n0 0.001\n0.005 -0.002\n0.01 3e-3\n0.015 4\n",
+        "0.5\n-0.25\n1e-3\n"};
+    static const char alphabet[] = "0123456789.-+eEdD, \t\n\r#NPTSDT=:nainf\0x";
+    unsigned long x = 12345;
+    int ok = 0, failed = 0;
+    for (int it = 0; it < 3000; it++) {
+        const char *seed = seeds[it % 3];
+        size_t len = strlen(seed);
+        char buf[256];
+        memcpy(buf, seed, len);
+        int nmut = 1 + it % 4;
+        for (int m = 0; m < nmut; m++) {
+            x = x * 6364136223846793005UL + 1442695040888963407UL;
+            size_t pos = (size_t)(x >> 33) % len;
+            char c = alphabet[(x >> 20) % (sizeof alphabet - 1)];
+            if ((x >> 12) % 5 == 0 && len + 1 < sizeof buf) { /* insert */
+                memmove(buf + pos + 1, buf + pos, len - pos);
+                len++;
+            } else if ((x >> 12) % 5 == 1 && len > 1) { /* delete */
+                memmove(buf + pos, buf + pos + 1, len - pos - 1);
+                len--;
+                continue;
+            }
+            buf[pos] = c;
+        }
+        isw_record_opts o = isw_record_opts_default();
+        o.format = (isw_record_format)(it % 4);
+        o.dt_s = 0.01;
+        isw_record *r = (isw_record *)1;
+        isw_err err = {0};
+        isw_status st = isw_record_parse(buf, len, "mut.rec", &o, &r, &err);
+        if (st == ISW_OK) {
+            ok++;
+            CHECK(r && r->npts >= 1 && r->dt_s > 0 && isfinite(r->acc_g[r->npts - 1]));
+            isw_record_free(r);
+        } else {
+            failed++;
+            CHECK(r == NULL);
+            CHECK(st == ISW_ERR_PARSE || st == ISW_ERR_USAGE);
+            CHECK_STR_CONTAINS(err.msg, "mut.rec");
+        }
+    }
+    CHECK(ok > 100 && failed > 100); /* both outcomes exercised */
+}
+
 int main(void)
 {
     test_at2_files();
@@ -381,5 +432,6 @@ int main(void)
     test_hash();
     test_measures();
     test_save();
+    test_mutations();
     return check_report("record");
 }

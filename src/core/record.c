@@ -192,10 +192,11 @@ static size_t scan_number(const char *p, numinfo *ni)
     return i;
 }
 
-/* Convert the n characters at p (a scanned number) to a double; Fortran D exponents allowed. */
+/* Convert the n characters at p (a scanned number, within one line) to a double; Fortran D
+ * exponents allowed. */
 static double to_double(const char *p, size_t n)
 {
-    char tmp[512];
+    char tmp[ISW_RECORD_MAX_LINE + 1];
     if (n >= sizeof tmp)
         n = sizeof tmp - 1;
     memcpy(tmp, p, n);
