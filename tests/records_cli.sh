@@ -86,5 +86,13 @@ printf 'a\nb\nc\nNPTS=3, DT=0.01\n1 x 3\n' >"$T/bad.AT2"
 "$BIN" records info "$T/bad.AT2" 2>"$T/err"
 [ $? -eq 1 ] && grep -q "bad.AT2:5: non-numeric token 'x'" "$T/err" || {
     echo "FAIL: malformed record message: $(cat "$T/err")"; fail=1; }
+# pack: text records into a library keep their content (same hashes, same order)
+D="$ISW_SOURCE_DIR/tests/data/records"
+check "pack" "$BIN" records pack "$D/dir" "$D/oldstyle.AT2" -o "$T/packed.h5"
+hashes() { "$BIN" records info --json "$@" | $PY -c 'import json,sys; print(" ".join(r["name"]+"="+r["hash"] for r in json.load(sys.stdin)["records"]))'; }
+a=$(hashes "$D/dir" "$D/oldstyle.AT2"); b=$(hashes "$T/packed.h5")
+[ -n "$a" ] && [ "$a" = "$b" ] || { echo "FAIL: pack changed records: '$a' vs '$b'"; fail=1; }
+"$BIN" records pack "$D/dir" -o "$T/packed.h5" 2>/dev/null
+[ $? -eq 1 ] || { echo "FAIL: pack overwrote without --force"; fail=1; }
 [ $fail -eq 0 ] && echo "records_cli: ok"
 exit $fail

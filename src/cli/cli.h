@@ -21,6 +21,7 @@ int isw_cmd_bench(int argc, char **argv);
 int isw_cmd_records(int argc, char **argv);
 int isw_cmd_records_info(int argc, char **argv);   /* cmd_records_io.c */
 int isw_cmd_records_export(int argc, char **argv); /* cmd_records_io.c */
+int isw_cmd_records_pack(int argc, char **argv);   /* cmd_records_io.c */
 
 /* "isosweep: CMD: message" on stderr. */
 void isw_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

@@ -12,6 +12,7 @@ typedef struct subcommand {
 static const subcommand subs[] = {
     {"info", isw_cmd_records_info, "npts, dt, PGA, PGV, PGD, Arias intensity, D5-95 of records"},
     {"export", isw_cmd_records_export, "write a library's records as two-column or .AT2 files"},
+    {"pack", isw_cmd_records_pack, "collect record files into one HDF5 record library"},
     {NULL, NULL, NULL} /* sentinel; entries are added above it */
 };
 

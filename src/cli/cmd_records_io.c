@@ -270,3 +270,94 @@ int isw_cmd_records_export(int argc, char **argv)
     isw_records_free(recs, n);
     return rc;
 }
+
+static void pack_help(FILE *fp)
+{
+    fprintf(fp, "usage: isosweep records pack SPEC... -o LIB.h5 [--force] [--format F] [--dt S]\n"
+                "                             [--unit-g X]\n\n"
+                "Collects the records of the SPECs (files, directories, libraries, @lists; see\n"
+                "records info) into one HDF5 record library, in the order given (a directory in\n"
+                "name order). Record names must be unique. An existing LIB.h5 is an error unless\n"
+                "--force. The library is written to LIB.h5.tmp and renamed when complete.\n");
+}
+
+int isw_cmd_records_pack(int argc, char **argv)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"out", required_argument, NULL, 'o'},
+                                         {"force", no_argument, NULL, 'x'},
+                                         {"format", required_argument, NULL, 'f'},
+                                         {"dt", required_argument, NULL, 'd'},
+                                         {"unit-g", required_argument, NULL, 'u'},
+                                         {NULL, 0, NULL, 0}};
+    const char *cmd = "records pack", *out = NULL;
+    isw_record_opts o = isw_record_opts_default();
+    int force = 0, c;
+    optind = 0;
+    while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
+        if (c == 'h') {
+            pack_help(stdout);
+            return ISW_EXIT_OK;
+        } else if (c == 'o') {
+            out = optarg;
+        } else if (c == 'x') {
+            force = 1;
+        } else if (c == 'f' || c == 'd' || c == 'u') {
+            if (record_opt(cmd, c, optarg, &o))
+                return ISW_EXIT_USAGE;
+        } else {
+            pack_help(stderr);
+            return ISW_EXIT_USAGE;
+        }
+    }
+    if (optind >= argc || !out) {
+        isw_cli_error(cmd, optind >= argc ? "no SPEC given" : "-o LIB.h5 is required");
+        pack_help(stderr);
+        return ISW_EXIT_USAGE;
+    }
+    isw_record **all = NULL;
+    size_t n = 0, cap = 0;
+    int rc = ISW_EXIT_OK;
+    for (int k = optind; rc == ISW_EXIT_OK && k < argc; k++) {
+        isw_record **recs = NULL;
+        size_t m = 0;
+        isw_err err = {0};
+        isw_status st = isw_records_load(argv[k], &o, &recs, &m, &err);
+        if (st != ISW_OK) {
+            isw_cli_error(cmd, "%s", err.msg);
+            rc = isw_cli_exit_for(st);
+            break;
+        }
+        if (n + m > cap) {
+            size_t ncap = (n + m) * 2;
+            isw_record **na = realloc(all, ncap * sizeof *na);
+            if (!na) {
+                isw_cli_error(cmd, "out of memory");
+                isw_records_free(recs, m);
+                rc = ISW_EXIT_FAIL;
+                break;
+            }
+            all = na;
+            cap = ncap;
+        }
+        memcpy(all + n, recs, m * sizeof *recs);
+        n += m;
+        isw_free(recs); /* the records now belong to all */
+    }
+    if (rc == ISW_EXIT_OK) {
+        const isw_reclib_attr attrs[1] = {
+            {.name = "generator", .kind = ISW_RECLIB_ATTR_STRING, .s = "isosweep records pack"}};
+        isw_err err = {0};
+        isw_status st = isw_reclib_write(out, (const isw_record *const *)all, n, attrs, 1,
+                                         force ? ISW_RECLIB_OVERWRITE : 0, &err);
+        if (st != ISW_OK) {
+            isw_cli_error(cmd, "%s", err.msg);
+            rc = isw_cli_exit_for(st) == ISW_EXIT_USAGE ? ISW_EXIT_FAIL : isw_cli_exit_for(st);
+        } else
+            fprintf(stderr, "isosweep: %s: wrote %zu records to %s\n", cmd, n, out);
+    }
+    for (size_t i = 0; i < n; i++)
+        isw_record_free(all[i]);
+    free(all);
+    return rc;
+}
