@@ -21,8 +21,7 @@ static isw_record *make(const char *name, size_t n, double dt, double seed)
     isw_record *r = NULL;
     char src[64];
     snprintf(src, sizeof src, "made:%s", name);
-    if (isw_record_create(name, src, dt, NULL, n, &r, NULL) != ISW_OK)
-        return NULL;
+    if (isw_record_create(name, src, dt, NULL, n, &r, NULL) != ISW_OK) return NULL;
     for (size_t i = 0; i < n; i++)
         r->acc_g[i] = seed * sin(0.37 * (double)i + seed) / 3.0;
     return r;

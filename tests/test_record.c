@@ -28,8 +28,8 @@ static isw_status parse(const char *text, const char *name, isw_record_format fm
 }
 
 /* A malformed text must fail with code and a message holding every needle, and no record. */
-static void expect_fail(const char *text, isw_record_format fmt, isw_status code,
-                        const char *where, const char *what)
+static void expect_fail(const char *text, isw_record_format fmt, isw_status code, const char *where,
+                        const char *what)
 {
     isw_record *r = (isw_record *)1;
     isw_err err;
@@ -38,8 +38,7 @@ static void expect_fail(const char *text, isw_record_format fmt, isw_status code
     CHECK(r == NULL);
     CHECK_STR_CONTAINS(err.msg, where);
     CHECK_STR_CONTAINS(err.msg, what);
-    if (st != code)
-        fprintf(stderr, "  (status %d, message '%s')\n", (int)st, err.msg);
+    if (st != code) fprintf(stderr, "  (status %d, message '%s')\n", (int)st, err.msg);
 }
 
 static void test_at2_files(void)
@@ -173,50 +172,48 @@ static void test_uniform_step(void)
                 ISW_ERR_PARSE, "bad.rec:4:", "non-uniform time step");
     expect_fail("0 1\n0.01 2\n0.02 3\n0.03 4\n0.04 5\n0.05 6\n0.06 7\n0.08 8\n", ISW_FMT_AUTO,
                 ISW_ERR_PARSE, "bad.rec:", "non-uniform");
-    expect_fail("0 1\n0.01 2\n0.01 3\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:3:",
-                "time must increase");
-    expect_fail("0.02 1\n0.01 2\n", ISW_FMT_TXT2, ISW_ERR_PARSE, "bad.rec:2:",
-                "time must increase");
-    expect_fail("# one sample\n0 1\n", ISW_FMT_TXT2, ISW_ERR_PARSE, "bad.rec:2:",
-                "at least 2 samples");
+    expect_fail("0 1\n0.01 2\n0.01 3\n", ISW_FMT_AUTO, ISW_ERR_PARSE,
+                "bad.rec:3:", "time must increase");
+    expect_fail("0.02 1\n0.01 2\n", ISW_FMT_TXT2, ISW_ERR_PARSE,
+                "bad.rec:2:", "time must increase");
+    expect_fail("# one sample\n0 1\n", ISW_FMT_TXT2, ISW_ERR_PARSE,
+                "bad.rec:2:", "at least 2 samples");
 }
 
 static void test_malformed(void)
 {
     /* missing header */
-    expect_fail("line1\nline2\nline3\n0.1 0.2\n", ISW_FMT_AT2, ISW_ERR_PARSE, "bad.rec:4:",
-                "missing AT2 header");
-    expect_fail("line1\nline2\nline3\n0.1 0.2\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:1:",
-                "not a ground-motion record");
+    expect_fail("line1\nline2\nline3\n0.1 0.2\n", ISW_FMT_AT2, ISW_ERR_PARSE,
+                "bad.rec:4:", "missing AT2 header");
+    expect_fail("line1\nline2\nline3\n0.1 0.2\n", ISW_FMT_AUTO, ISW_ERR_PARSE,
+                "bad.rec:1:", "not a ground-motion record");
     expect_fail("PEER\nrecord\n", ISW_FMT_AT2, ISW_ERR_PARSE, "bad.rec:2:", "missing AT2 header");
     /* NPTS mismatch */
-    expect_fail("a\nb\nc\nNPTS=5, DT=0.01\n1 2\n3\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:6:",
-                "only 3 values, NPTS=5");
-    expect_fail("a\nb\nc\nNPTS=2, DT=0.01\n1 2 3\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:5:",
-                "more values than NPTS=2");
-    expect_fail("a\nb\nc\nNPTS=0, DT=0.01\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:4:",
-                "NPTS 0");
+    expect_fail("a\nb\nc\nNPTS=5, DT=0.01\n1 2\n3\n", ISW_FMT_AUTO, ISW_ERR_PARSE,
+                "bad.rec:6:", "only 3 values, NPTS=5");
+    expect_fail("a\nb\nc\nNPTS=2, DT=0.01\n1 2 3\n", ISW_FMT_AUTO, ISW_ERR_PARSE,
+                "bad.rec:5:", "more values than NPTS=2");
+    expect_fail("a\nb\nc\nNPTS=0, DT=0.01\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:4:", "NPTS 0");
     /* non-numeric tokens, NaN, Inf */
     expect_fail("a\nb\nc\nNPTS=3, DT=0.01\n0.1 abc 0.3\n", ISW_FMT_AUTO, ISW_ERR_PARSE,
                 "bad.rec:5:", "non-numeric token 'abc'");
     expect_fail("a\nb\nc\nNPTS=3, DT=0.01\n0.1 0.2\nNaN\n", ISW_FMT_AUTO, ISW_ERR_PARSE,
                 "bad.rec:6:", "non-finite value 'NaN'");
-    expect_fail("0 1\n0.01 -inf\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:2:",
-                "non-finite value '-inf'");
+    expect_fail("0 1\n0.01 -inf\n", ISW_FMT_AUTO, ISW_ERR_PARSE,
+                "bad.rec:2:", "non-finite value '-inf'");
     expect_fail("0 1\n0.01 1e999\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:2:", "Inf");
-    expect_fail("0.5\n0x1p3\n", ISW_FMT_TXT1, ISW_ERR_PARSE, "bad.rec:2:",
-                "non-numeric token '0x1p3'");
-    expect_fail("time acc\n0 1\n0.01 2\n", ISW_FMT_TXT2, ISW_ERR_PARSE, "bad.rec:1:",
-                "non-numeric token 'time'");
-    expect_fail("0 1\n0.01 2 3\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:2:",
-                "expected 2 numbers");
+    expect_fail("0.5\n0x1p3\n", ISW_FMT_TXT1, ISW_ERR_PARSE,
+                "bad.rec:2:", "non-numeric token '0x1p3'");
+    expect_fail("time acc\n0 1\n0.01 2\n", ISW_FMT_TXT2, ISW_ERR_PARSE,
+                "bad.rec:1:", "non-numeric token 'time'");
+    expect_fail("0 1\n0.01 2 3\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:2:", "expected 2 numbers");
     expect_fail("0.1\n0.2 0.3\n", ISW_FMT_TXT1, ISW_ERR_PARSE, "bad.rec:2:", "expected 1 number");
     expect_fail("1 2 3\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:1:", "3 numbers");
     /* zero and negative dt */
     expect_fail("a\nb\nc\nNPTS= 3, DT= 0.0 SEC\n1 2 3\n", ISW_FMT_AUTO, ISW_ERR_PARSE,
                 "bad.rec:4:", "DT 0 must be > 0");
-    expect_fail("a\nb\nc\n3 -0.01\n1 2 3\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:4:",
-                "DT -0.01 must be > 0");
+    expect_fail("a\nb\nc\n3 -0.01\n1 2 3\n", ISW_FMT_AUTO, ISW_ERR_PARSE,
+                "bad.rec:4:", "DT -0.01 must be > 0");
     /* empty files */
     expect_fail("", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:1:", "empty file");
     expect_fail("# only a comment\n\n", ISW_FMT_AUTO, ISW_ERR_PARSE, "bad.rec:2:", "empty file");
@@ -318,8 +315,9 @@ static void test_measures(void)
     CHECK_REL(s.d5_95_s, 0.9 * T, 1e-9);
     CHECK_REL(s.duration_s, T, 1e-12);
     CHECK(s.npts == n);
-    /* (trapezoid error (w dt)^2 / 12 = 3.3e-4 here) a = A sin(w t) over whole periods: v = A g (1 - cos w t) / w peaks at 2 A g / w, and
-     * d = A g (t - sin(w t) / w) / w ends at A g T / w; Arias = pi/2g (A g)^2 T / 2. */
+    /* a = A sin(w t) over whole periods: v = A g (1 - cos w t) / w peaks at 2 A g / w,
+     * d = A g (t - sin(w t) / w) / w ends at A g T / w, Arias = pi/2g (A g)^2 T / 2. The
+     * trapezoid rule's error, (w dt)^2 / 12 = 3.3e-4 here, sets the tolerance. */
     const double A = 0.3, w = 2 * 3.14159265358979323846;
     for (size_t i = 0; i < n; i++)
         r->acc_g[i] = A * sin(w * (double)i * r->dt_s);
@@ -343,8 +341,7 @@ static void test_save(void)
     isw_record *r = NULL, *back = NULL;
     isw_err err = {0};
     CHECK(isw_record_load(fx("oldstyle.AT2"), NULL, &r, &err) == ISW_OK);
-    if (!r)
-        return;
+    if (!r) return;
     r->acc_g[2] = 0.1 + 0.2; /* needs 17 digits */
     char path[2048];
     const isw_record_format fmts[2] = {ISW_FMT_TXT2, ISW_FMT_AT2};
@@ -367,6 +364,19 @@ static void test_save(void)
         unlink(path);
     }
     CHECK(isw_record_save(path, r, ISW_FMT_TXT1, 0, &err) == ISW_ERR_USAGE);
+    /* a file over the byte limit is refused from its size alone (a sparse file: no disk use) */
+    snprintf(path, sizeof path, "%s/huge.txt", dir);
+    FILE *fp = fopen(path, "w");
+    CHECK(fp != NULL);
+    if (fp) {
+        CHECK(ftruncate(fileno(fp), (off_t)ISW_RECORD_MAX_BYTES + 1) == 0);
+        fclose(fp);
+        CHECK(isw_record_load(path, NULL, &back, &err) == ISW_ERR_PARSE);
+        CHECK(back == NULL);
+        CHECK_STR_CONTAINS(err.msg, "huge.txt:1:");
+        CHECK_STR_CONTAINS(err.msg, "larger than");
+        unlink(path);
+    }
     isw_record_free(r);
     rmdir(dir);
 }
@@ -377,8 +387,7 @@ static void test_mutations(void)
 {
     static const char *seeds[] = {
         "PEER\nx\ny\nNPTS=  5, DT=   .0050 SEC,\n -.1E-02 .2E-02\n .3E-02-.4E-02  5.0E-3\n",
-        "# t a\n0 0.001\n0.005 -0.002\n0.01 3e-3\n0.015 4\n",
-        "0.5\n-0.25\n1e-3\n"};
+        "# t a\n0 0.001\n0.005 -0.002\n0.01 3e-3\n0.015 4\n", "0.5\n-0.25\n1e-3\n"};
     static const char alphabet[] = "0123456789.-+eEdD, \t\n\r#NPTSDT=:nainf\0x";
     unsigned long x = 12345;
     int ok = 0, failed = 0;

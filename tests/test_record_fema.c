@@ -21,8 +21,7 @@ int main(void)
     }
     FILE *fp = fopen(meta, "r");
     CHECK(fp != NULL);
-    if (!fp)
-        return check_report("record_fema");
+    if (!fp) return check_report("record_fema");
     int nrec = 0;
     double worst = 0.0;
     /* MetaData.txt: RSN,AccelXfile,AccelYfile,PGAX,PGAY,pSaXfile,pSaYfile (PGA in g, 5 digits) */
@@ -33,8 +32,7 @@ int main(void)
         int nf = 0;
         for (char *tok = strtok(line, ",\r\n"); tok && nf < 7; tok = strtok(NULL, ",\r\n"))
             f[nf++] = tok;
-        if (nf < 5)
-            continue;
+        if (nf < 5) continue;
         for (int c = 0; c < 2; c++) {
             double want = atof(f[3 + c]);
             snprintf(path, sizeof path, "%s/%s", dir, f[1 + c]);
@@ -69,7 +67,7 @@ int main(void)
     } else
         fprintf(stderr, "  directory: %s\n", err.msg);
     isw_records_free(recs, n);
-    printf("record_fema: %d records, worst PGA deviation from MetaData.txt %.2g (relative)\n",
-           nrec, worst);
+    printf("record_fema: %d records, worst PGA deviation from MetaData.txt %.2g (relative)\n", nrec,
+           worst);
     return check_report("record_fema");
 }

@@ -53,8 +53,7 @@ isw_status isw_reclib_write(const char *path, const isw_record *const *recs, siz
 isw_status isw_reclib_read_all(const char *path, isw_record ***out, size_t *n, isw_err *err);
 
 /* One record by name; ISW_ERR_PARSE "PATH: no record 'NAME'" when absent. */
-isw_status isw_reclib_read_one(const char *path, const char *name, isw_record **out,
-                               isw_err *err);
+isw_status isw_reclib_read_one(const char *path, const char *name, isw_record **out, isw_err *err);
 
 /* The names of a library's records in order: *names is a new array of *n new strings, released
  * with isw_reclib_names_free. */
@@ -64,9 +63,8 @@ void isw_reclib_names_free(char **names, size_t n);
 /* Read one root attribute. For strings *s_out receives a new string (isw_free); numeric
  * attributes fill *d_out (as double) and *i_out (as integer when integral); pointers may be
  * NULL. ISW_ERR_PARSE when absent. *kind_out (may be NULL) tells which it was. */
-isw_status isw_reclib_attr_read(const char *path, const char *name,
-                                isw_reclib_attr_kind *kind_out, char **s_out, double *d_out,
-                                long long *i_out, isw_err *err);
+isw_status isw_reclib_attr_read(const char *path, const char *name, isw_reclib_attr_kind *kind_out,
+                                char **s_out, double *d_out, long long *i_out, isw_err *err);
 
 /* Non-zero when path is an HDF5 file (by its signature). */
 int isw_reclib_is_library(const char *path);

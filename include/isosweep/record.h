@@ -22,16 +22,17 @@
  *   first non-blank character is '#' are skipped. There is no free-text header line: a line of
  *   words is an error (prefix it with '#'). At least 2 samples; time strictly increasing and
  *   uniform: each time must lie within tol of the least-squares line through all times, where
- *   tol = 1e-6 dt + q(t), q(t) being the printed resolution of the column
- *   (the coarser of 10^-D, D the most decimals seen, and one unit in the P-th significant digit
- *   of t, P the most significant digits seen), capped at dt/4 (the worst line is reported). This accepts times printed with
- *   %g or %.3f rounding and rejects a missing, doubled or visibly shifted sample. The record's
- *   dt_s is (t_last - t_first) / (n - 1), or the least-squares slope when the two differ by
- *   more than 1e-9 relative (coarsely rounded end times).
+ *   tol = 1e-6 dt + q(t), capped at dt/4; q(t) is the printed resolution of the column, the
+ *   coarser of 10^-D (D the most decimals seen) and one unit in the P-th significant digit of t
+ *   (P the most significant digits seen). The worst line is reported. This accepts times
+ *   printed with %g or %.3f rounding and rejects a missing, doubled or visibly shifted sample.
+ *   The record's dt_s is (t_last - t_first) / (n - 1), or the least-squares slope when the two
+ *   differ by more than 1e-9 relative (coarsely rounded end times).
  * TXT1: one number per line (same comment rules); dt from opts->dt_s (required).
  * AUTO: the first line that is not blank or a comment decides: all numeric with 2 values ->
  *   TXT2, 1 value -> TXT1; text -> AT2 when line 4 is an AT2 header; anything else is
- *   ISW_ERR_PARSE "not a ground-motion record". */
+ *   ISW_ERR_PARSE "not a ground-motion record". AUTO reads the first lines twice, so the file
+ *   must be seekable (a pipe needs an explicit format). */
 #ifndef ISOSWEEP_RECORD_H
 #define ISOSWEEP_RECORD_H
 
@@ -107,8 +108,8 @@ isw_status isw_record_save(const char *path, const isw_record *rec, isw_record_f
 
 /* A new record owning copies of the given name, source and samples (acc_g NULL: zeros).
  * ISW_ERR_RANGE for dt_s not > 0 or npts outside 1..ISW_RECORD_MAX_NPTS; ISW_ERR_NOMEM. */
-isw_status isw_record_create(const char *name, const char *source, double dt_s,
-                             const double *acc_g, size_t npts, isw_record **out, isw_err *err);
+isw_status isw_record_create(const char *name, const char *source, double dt_s, const double *acc_g,
+                             size_t npts, isw_record **out, isw_err *err);
 
 void isw_record_free(isw_record *rec); /* NULL-safe */
 

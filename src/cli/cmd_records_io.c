@@ -46,8 +46,7 @@ static int record_opt(const char *cmd, int c, const char *arg, isw_record_opts *
         o->format = (isw_record_format)f;
         return 0;
     }
-    if (c == 'd')
-        return isw_cli_double(cmd, "dt", arg, &o->dt_s);
+    if (c == 'd') return isw_cli_double(cmd, "dt", arg, &o->dt_s);
     return isw_cli_double(cmd, "unit-g", arg, &o->unit_g);
 }
 
@@ -72,11 +71,9 @@ int isw_cmd_records_info(int argc, char **argv)
         } else if (c == 'j') {
             json = 1;
         } else if (c == 'f' || c == 'd' || c == 'u') {
-            if (record_opt(cmd, c, optarg, &o))
-                return ISW_EXIT_USAGE;
+            if (record_opt(cmd, c, optarg, &o)) return ISW_EXIT_USAGE;
         } else if (c == 'g') {
-            if (isw_cli_double(cmd, "g", optarg, &g))
-                return ISW_EXIT_USAGE;
+            if (isw_cli_double(cmd, "g", optarg, &g)) return ISW_EXIT_USAGE;
         } else {
             info_help(stderr);
             return ISW_EXIT_USAGE;
@@ -130,17 +127,16 @@ int isw_cmd_records_info(int argc, char **argv)
                            "\"pga_g\": %.17g, \"pgv_mps\": %.17g, \"pgd_m\": %.17g, "
                            "\"arias_mps\": %.17g, \"t5_s\": %.17g, \"t95_s\": %.17g, "
                            "\"d5_95_s\": %.17g, \"hash\": \"%016" PRIx64 "\"}",
-                           s.npts, s.dt_s, s.duration_s, s.pga_g, s.pgv_mps, s.pgd_m,
-                           s.arias_mps, s.t5_s, s.t95_s, s.d5_95_s, isw_record_hash(r));
+                           s.npts, s.dt_s, s.duration_s, s.pga_g, s.pgv_mps, s.pgd_m, s.arias_mps,
+                           s.t5_s, s.t95_s, s.d5_95_s, isw_record_hash(r));
                 } else {
                     printf("%-32s %8zu %9.6g %10.4f %8.5f %9.5f %9.5f %10.5f %8.3f\n", r->name,
-                           s.npts, s.dt_s, s.duration_s, s.pga_g, s.pgv_mps, s.pgd_m,
-                           s.arias_mps, s.d5_95_s);
+                           s.npts, s.dt_s, s.duration_s, s.pga_g, s.pgv_mps, s.pgd_m, s.arias_mps,
+                           s.d5_95_s);
                 }
                 done++;
             }
-        if (json)
-            printf("\n]}\n");
+        if (json) printf("\n]}\n");
         (void)total;
     }
     for (size_t k = 0; sets && counts && k < nspec; k++)
@@ -197,15 +193,14 @@ int isw_cmd_records_export(int argc, char **argv)
         } else if (c == 'x') {
             force = 1;
         } else if (c == 'f' || c == 'd' || c == 'u') {
-            if (record_opt(cmd, c, optarg, &o))
-                return ISW_EXIT_USAGE;
+            if (record_opt(cmd, c, optarg, &o)) return ISW_EXIT_USAGE;
         } else {
             export_help(stderr);
             return ISW_EXIT_USAGE;
         }
     }
     if (optind != argc - 1 || !outdir || fmt == ISW_FMT_AUTO) {
-        isw_cli_error(cmd, optind >= argc       ? "no SPEC given"
+        isw_cli_error(cmd, optind >= argc      ? "no SPEC given"
                            : optind < argc - 1 ? "give exactly one SPEC"
                                                : "--format and --out-dir are required");
         export_help(stderr);
@@ -303,8 +298,7 @@ int isw_cmd_records_pack(int argc, char **argv)
         } else if (c == 'x') {
             force = 1;
         } else if (c == 'f' || c == 'd' || c == 'u') {
-            if (record_opt(cmd, c, optarg, &o))
-                return ISW_EXIT_USAGE;
+            if (record_opt(cmd, c, optarg, &o)) return ISW_EXIT_USAGE;
         } else {
             pack_help(stderr);
             return ISW_EXIT_USAGE;

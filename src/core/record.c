@@ -29,8 +29,7 @@ static const char *const format_names[] = {"auto", "at2", "txt2", "txt1"};
 int isw_record_format_parse(const char *name)
 {
     for (int i = 0; i < 4; i++)
-        if (strcmp(name, format_names[i]) == 0)
-            return i;
+        if (strcmp(name, format_names[i]) == 0) return i;
     return -1;
 }
 
@@ -39,7 +38,7 @@ const char *isw_record_format_name(isw_record_format f)
     return (unsigned)f < 4 ? format_names[f] : "unknown";
 }
 
-/* ---- line source: a FILE or a memory buffer, one line at a time -------------------------- */
+/* ---- line source: a FILE or a memory buffer, one line at a time ------------------------------ */
 
 typedef struct lsrc {
     FILE *fp;
@@ -62,15 +61,14 @@ static int lsrc_next(lsrc *s, isw_err *err)
             c = getc(s->fp);
             if (c == EOF) {
                 if (ferror(s->fp)) {
-                    isw_err_set(err, ISW_ERR_IO, "%s:%ld: read error: %s", s->name,
-                                s->lineno + 1, strerror(errno));
+                    isw_err_set(err, ISW_ERR_IO, "%s:%ld: read error: %s", s->name, s->lineno + 1,
+                                strerror(errno));
                     return -1;
                 }
                 break;
             }
         } else {
-            if (s->pos >= s->len)
-                break;
+            if (s->pos >= s->len) break;
             c = (unsigned char)s->mem[s->pos++];
         }
         got = 1;
@@ -79,8 +77,7 @@ static int lsrc_next(lsrc *s, isw_err *err)
                         s->name, s->lineno + 1, (long long)ISW_RECORD_MAX_BYTES);
             return -1;
         }
-        if (c == '\n')
-            break;
+        if (c == '\n') break;
         if (c == '\0') {
             isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: NUL byte: binary data, not a text record",
                         s->name, s->lineno + 1);
@@ -93,13 +90,11 @@ static int lsrc_next(lsrc *s, isw_err *err)
         }
         s->buf[n++] = (char)c;
     }
-    if (!got)
-        return 0;
-    if (n > 0 && s->buf[n - 1] == '\r')
-        n--;
+    if (!got) return 0;
+    if (n > 0 && s->buf[n - 1] == '\r') n--;
     if (n > ISW_RECORD_MAX_LINE) {
-        isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: line longer than %d bytes", s->name,
-                    s->lineno + 1, ISW_RECORD_MAX_LINE);
+        isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: line longer than %d bytes", s->name, s->lineno + 1,
+                    ISW_RECORD_MAX_LINE);
         return -1;
     }
     s->buf[n] = '\0';
@@ -119,7 +114,7 @@ static int lsrc_rewind(lsrc *s, isw_err *err)
     return 0;
 }
 
-/* ---- tokens and numbers ------------------------------------------------------------------ */
+/* ---- tokens and numbers ---------------------------------------------------------------------- */
 
 static int is_blank(char c)
 {
@@ -145,8 +140,7 @@ static size_t scan_number(const char *p, numinfo *ni)
     size_t i = 0;
     int ndig = 0, frac = 0, sig = 0, lead = 1;
     long ex = 0;
-    if (p[i] == '+' || p[i] == '-')
-        i++;
+    if (p[i] == '+' || p[i] == '-') i++;
     while (p[i] >= '0' && p[i] <= '9') {
         if (p[i] != '0' || !lead) {
             lead = 0;
@@ -167,18 +161,15 @@ static size_t scan_number(const char *p, numinfo *ni)
             frac++;
         }
     }
-    if (ndig == 0)
-        return 0;
+    if (ndig == 0) return 0;
     ni->has_exp = 0;
     if (p[i] == 'e' || p[i] == 'E' || p[i] == 'd' || p[i] == 'D') {
         size_t j = i + 1;
         int neg = 0;
-        if (p[j] == '+' || p[j] == '-')
-            neg = p[j++] == '-';
+        if (p[j] == '+' || p[j] == '-') neg = p[j++] == '-';
         if (p[j] >= '0' && p[j] <= '9') {
             while (p[j] >= '0' && p[j] <= '9') {
-                if (ex < 100000)
-                    ex = ex * 10 + (p[j] - '0');
+                if (ex < 100000) ex = ex * 10 + (p[j] - '0');
                 j++;
             }
             ex = neg ? -ex : ex;
@@ -197,20 +188,17 @@ static size_t scan_number(const char *p, numinfo *ni)
 static double to_double(const char *p, size_t n)
 {
     char tmp[ISW_RECORD_MAX_LINE + 1];
-    if (n >= sizeof tmp)
-        n = sizeof tmp - 1;
+    if (n >= sizeof tmp) n = sizeof tmp - 1;
     memcpy(tmp, p, n);
     tmp[n] = '\0';
     for (size_t i = 0; i < n; i++)
-        if (tmp[i] == 'd' || tmp[i] == 'D')
-            tmp[i] = 'e';
+        if (tmp[i] == 'd' || tmp[i] == 'D') tmp[i] = 'e';
     return strtod(tmp, NULL);
 }
 
 static int starts_nonfinite(const char *t)
 {
-    if (*t == '+' || *t == '-')
-        t++;
+    if (*t == '+' || *t == '-') t++;
     return strncasecmp(t, "nan", 3) == 0 || strncasecmp(t, "inf", 3) == 0;
 }
 
@@ -222,8 +210,7 @@ static void token_text(const char *p, char *out, size_t outlen)
         n++;
     memcpy(out, p, n);
     out[n] = '\0';
-    if (p[n] && !is_blank(p[n]) && p[n] != ',')
-        strcat(out, "...");
+    if (p[n] && !is_blank(p[n]) && p[n] != ',') strcat(out, "...");
 }
 
 /* Parse the numbers of a line into vals (at most maxv; the count goes to *nv, which may exceed
@@ -237,8 +224,7 @@ static int parse_numbers(const char *line, const lsrc *s, int commas, int touchi
     for (;;) {
         while (is_blank(*p) || (commas && *p == ','))
             p++;
-        if (*p == '\0')
-            break;
+        if (*p == '\0') break;
         numinfo ni = {0, 0, 0};
         size_t n = scan_number(p, &ni);
         char tok[64];
@@ -252,8 +238,8 @@ static int parse_numbers(const char *line, const lsrc *s, int commas, int touchi
         if (bad) {
             token_text(p, tok, sizeof tok);
             if (starts_nonfinite(p))
-                isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: non-finite value '%s'", s->name,
-                            s->lineno, tok);
+                isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: non-finite value '%s'", s->name, s->lineno,
+                            tok);
             else
                 isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: non-numeric token '%s'", s->name,
                             s->lineno, tok);
@@ -262,14 +248,13 @@ static int parse_numbers(const char *line, const lsrc *s, int commas, int touchi
         double v = to_double(p, n);
         if (!isfinite(v)) {
             token_text(p, tok, sizeof tok);
-            isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: value '%s' overflows a double (Inf)",
-                        s->name, s->lineno, tok);
+            isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: value '%s' overflows a double (Inf)", s->name,
+                        s->lineno, tok);
             return -1;
         }
         if (count < maxv) {
             vals[count] = v;
-            if (infos)
-                infos[count] = ni;
+            if (infos) infos[count] = ni;
         }
         count++;
         p += n;
@@ -278,7 +263,7 @@ static int parse_numbers(const char *line, const lsrc *s, int commas, int touchi
     return 0;
 }
 
-/* ---- growable aligned sample buffers ------------------------------------------------------ */
+/* ---- growable aligned sample buffers --------------------------------------------------------- */
 
 typedef struct dvec {
     double *v;
@@ -290,10 +275,8 @@ static int dvec_push(dvec *d, double x)
     if (d->n == d->cap) {
         size_t cap = d->cap ? d->cap * 2 : 4096;
         double *nv = isw_alloc_aligned(cap * sizeof(double));
-        if (!nv)
-            return -1;
-        if (d->n)
-            memcpy(nv, d->v, d->n * sizeof(double));
+        if (!nv) return -1;
+        if (d->n) memcpy(nv, d->v, d->n * sizeof(double));
         isw_free(d->v);
         d->v = nv;
         d->cap = cap;
@@ -312,8 +295,7 @@ static int lvec_push(lvec *d, long x)
     if (d->n == d->cap) {
         size_t cap = d->cap ? d->cap * 2 : 4096;
         long *nv = isw_realloc(d->v, cap * sizeof(long));
-        if (!nv)
-            return -1;
+        if (!nv) return -1;
         d->v = nv;
         d->cap = cap;
     }
@@ -321,7 +303,7 @@ static int lvec_push(lvec *d, long x)
     return 0;
 }
 
-/* ---- format readers ------------------------------------------------------------------------ */
+/* ---- format readers -------------------------------------------------------------------------- */
 
 typedef struct rdctx {
     lsrc *s;
@@ -348,13 +330,11 @@ static const char *find_key(const char *line, const char *key)
 {
     size_t k = strlen(key);
     for (const char *p = line; *p; p++) {
-        if (strncasecmp(p, key, k) != 0)
-            continue;
+        if (strncasecmp(p, key, k) != 0) continue;
         int before = p > line && ((p[-1] >= 'A' && p[-1] <= 'Z') || (p[-1] >= 'a' && p[-1] <= 'z'));
         char a = p[k];
         int after = (a >= 'A' && a <= 'Z') || (a >= 'a' && a <= 'z');
-        if (!before && !after)
-            return p + k;
+        if (!before && !after) return p + k;
     }
     return NULL;
 }
@@ -363,19 +343,16 @@ static const char *find_key(const char *line, const char *key)
 static int key_value(const char *line, const char *key, double *v, char *tok, size_t toklen)
 {
     const char *p = find_key(line, key);
-    if (!p)
-        return -1;
+    if (!p) return -1;
     while (is_blank(*p))
         p++;
-    if (*p == '=' || *p == ':')
-        p++;
+    if (*p == '=' || *p == ':') p++;
     while (is_blank(*p))
         p++;
     numinfo ni;
     size_t n = scan_number(p, &ni);
     token_text(p, tok, toklen);
-    if (n == 0)
-        return -2;
+    if (n == 0) return -2;
     *v = to_double(p, n);
     return 0;
 }
@@ -402,18 +379,15 @@ static hdr_style at2_header(const char *line, double *npts_d, double *dt)
         p++;
     numinfo ni;
     size_t n = scan_number(p, &ni);
-    if (n == 0 || !(is_blank(p[n]) || p[n] == ','))
-        return HDR_NONE;
+    if (n == 0 || !(is_blank(p[n]) || p[n] == ',')) return HDR_NONE;
     for (size_t i = 0; i < n; i++)
-        if (!(p[i] >= '0' && p[i] <= '9'))
-            return HDR_NONE;
+        if (!(p[i] >= '0' && p[i] <= '9')) return HDR_NONE;
     double a = to_double(p, n);
     p += n;
     while (is_blank(*p) || *p == ',')
         p++;
     size_t m = scan_number(p, &ni);
-    if (m == 0 || !(p[m] == '\0' || is_blank(p[m]) || p[m] == ','))
-        return HDR_NONE;
+    if (m == 0 || !(p[m] == '\0' || is_blank(p[m]) || p[m] == ',')) return HDR_NONE;
     *npts_d = a;
     *dt = to_double(p, m);
     return HDR_OLD;
@@ -425,12 +399,10 @@ static isw_status read_at2(rdctx *c, isw_err *err)
     int r = 0;
     for (int i = 0; i < 4; i++) {
         r = lsrc_next(s, err);
-        if (r < 0)
-            return err ? err->code : ISW_ERR_PARSE;
+        if (r < 0) return err ? err->code : ISW_ERR_PARSE;
         if (r == 0) {
             if (s->lineno == 0)
-                return isw_err_set(err, ISW_ERR_PARSE, "%s:1: empty file: no AT2 header",
-                                   s->name);
+                return isw_err_set(err, ISW_ERR_PARSE, "%s:1: empty file: no AT2 header", s->name);
             return isw_err_set(err, ISW_ERR_PARSE,
                                "%s:%ld: missing AT2 header: the file ends before line 4 "
                                "(NPTS=..., DT=...)",
@@ -444,11 +416,13 @@ static isw_status read_at2(rdctx *c, isw_err *err)
                            "line 4",
                            s->name);
     if (!(npts_d >= 1) || npts_d != floor(npts_d))
-        return isw_err_set(err, ISW_ERR_PARSE, "%s:4: NPTS %g must be a positive integer",
-                           s->name, npts_d);
+        return isw_err_set(err, ISW_ERR_PARSE, "%s:4: NPTS %g must be a positive integer", s->name,
+                           npts_d);
     if (npts_d > (double)c->max_npts)
-        return isw_err_set(err, ISW_ERR_PARSE, "%s:4: NPTS %.0f is more than %zu samples: "
-                           "file too large", s->name, npts_d, c->max_npts);
+        return isw_err_set(err, ISW_ERR_PARSE,
+                           "%s:4: NPTS %.0f is more than %zu samples: "
+                           "file too large",
+                           s->name, npts_d, c->max_npts);
     if (!(dt > 0) || !isfinite(dt))
         return isw_err_set(err, ISW_ERR_PARSE, "%s:4: DT %g must be > 0", s->name, dt);
     size_t npts = (size_t)npts_d;
@@ -460,14 +434,12 @@ static isw_status read_at2(rdctx *c, isw_err *err)
             return err ? err->code : ISW_ERR_PARSE;
         for (size_t i = 0; i < nv; i++) {
             if (c->acc.n == npts)
-                return isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: more values than NPTS=%zu",
-                                   s->name, s->lineno, npts);
-            if (dvec_push(&c->acc, vals[i] * c->unit_g))
-                return nomem(c, err);
+                return isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: more values than NPTS=%zu", s->name,
+                                   s->lineno, npts);
+            if (dvec_push(&c->acc, vals[i] * c->unit_g)) return nomem(c, err);
         }
     }
-    if (r < 0)
-        return err ? err->code : ISW_ERR_PARSE;
+    if (r < 0) return err ? err->code : ISW_ERR_PARSE;
     if (c->acc.n < npts)
         return isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: only %zu values, NPTS=%zu", s->name,
                            s->lineno, c->acc.n, npts);
@@ -487,8 +459,7 @@ static isw_status read_txt(rdctx *c, int ncol, isw_err *err)
     isw_status st = ISW_OK;
     int maxdec = -400, maxsig = 1, r;
     while ((r = lsrc_next(s, err)) == 1) {
-        if (blank_or_comment(s->buf))
-            continue;
+        if (blank_or_comment(s->buf)) continue;
         double v[3];
         numinfo ni[3];
         size_t nv = 0;
@@ -544,8 +515,8 @@ static isw_status read_txt(rdctx *c, int ncol, isw_err *err)
     size_t n = t.n;
     if (n < 2) {
         st = isw_err_set(err, ISW_ERR_PARSE,
-                         "%s:%ld: a two-column record needs at least 2 samples to give dt",
-                         s->name, lines.v[0]);
+                         "%s:%ld: a two-column record needs at least 2 samples to give dt", s->name,
+                         lines.v[0]);
         goto done;
     }
     double dt = (t.v[n - 1] - t.v[0]) / (double)(n - 1);
@@ -605,13 +576,11 @@ static isw_status detect(lsrc *s, isw_record_format *fmt, isw_err *err)
     long first = 0;
     char firstline[96];
     while ((r = lsrc_next(s, err)) == 1) {
-        if (blank_or_comment(s->buf))
-            continue;
+        if (blank_or_comment(s->buf)) continue;
         first = s->lineno;
         break;
     }
-    if (r < 0)
-        return err ? err->code : ISW_ERR_PARSE;
+    if (r < 0) return err ? err->code : ISW_ERR_PARSE;
     if (r == 0)
         return isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: empty file: no samples", s->name,
                            s->lineno > 0 ? s->lineno : 1);
@@ -630,8 +599,7 @@ static isw_status detect(lsrc *s, isw_record_format *fmt, isw_err *err)
     snprintf(firstline, sizeof firstline, "%.60s", s->buf);
     while (s->lineno < 4 && (r = lsrc_next(s, err)) == 1)
         ;
-    if (r < 0)
-        return err ? err->code : ISW_ERR_PARSE;
+    if (r < 0) return err ? err->code : ISW_ERR_PARSE;
     double a, b;
     if (s->lineno == 4 && at2_header(s->buf, &a, &b) != HDR_NONE) {
         *fmt = ISW_FMT_AT2;
@@ -661,8 +629,7 @@ static char *stem_of(const char *path)
 static isw_status read_any(lsrc *s, const isw_record_opts *o, isw_record **out, isw_err *err)
 {
     isw_record_opts def = isw_record_opts_default();
-    if (!o)
-        o = &def;
+    if (!o) o = &def;
     *out = NULL;
     if (!(o->unit_g > 0) || !isfinite(o->unit_g))
         return isw_err_set(err, ISW_ERR_USAGE, "%s: unit factor %g must be > 0", s->name,
@@ -672,10 +639,8 @@ static isw_status read_any(lsrc *s, const isw_record_opts *o, isw_record **out, 
         return isw_err_set(err, ISW_ERR_USAGE, "%s: unknown record format %d", s->name, (int)fmt);
     if (fmt == ISW_FMT_AUTO) {
         isw_status st = detect(s, &fmt, err);
-        if (st != ISW_OK)
-            return st;
-        if (lsrc_rewind(s, err))
-            return ISW_ERR_IO;
+        if (st != ISW_OK) return st;
+        if (lsrc_rewind(s, err)) return ISW_ERR_IO;
     }
     if (fmt == ISW_FMT_TXT1 && (!(o->dt_s > 0) || !isfinite(o->dt_s)))
         return isw_err_set(err, ISW_ERR_USAGE,
@@ -683,12 +648,12 @@ static isw_status read_any(lsrc *s, const isw_record_opts *o, isw_record **out, 
                            s->name);
     rdctx c = {.s = s,
                .max_npts = o->max_npts && o->max_npts < ISW_RECORD_MAX_NPTS ? o->max_npts
-                                                                           : ISW_RECORD_MAX_NPTS,
+                                                                            : ISW_RECORD_MAX_NPTS,
                .unit_g = o->unit_g,
                .dt_opt = o->dt_s};
-    isw_status st = fmt == ISW_FMT_AT2 ? read_at2(&c, err) : read_txt(&c, fmt == ISW_FMT_TXT2 ? 2 : 1, err);
-    if (st == ISW_OK && c.acc.n > c.max_npts)
-        st = too_many(&c, err);
+    isw_status st =
+        fmt == ISW_FMT_AT2 ? read_at2(&c, err) : read_txt(&c, fmt == ISW_FMT_TXT2 ? 2 : 1, err);
+    if (st == ISW_OK && c.acc.n > c.max_npts) st = too_many(&c, err);
     if (st == ISW_OK) {
         isw_record *rec = isw_calloc(1, sizeof *rec);
         char *nm = stem_of(s->name), *src = isw_strdup(s->name);
@@ -716,8 +681,7 @@ static isw_status open_src(const char *path, lsrc *s, isw_err *err)
     memset(s, 0, offsetof(lsrc, buf));
     s->name = path;
     s->fp = fopen(path, "rb");
-    if (!s->fp)
-        return isw_err_set(err, ISW_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    if (!s->fp) return isw_err_set(err, ISW_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     struct stat sb;
     if (fstat(fileno(s->fp), &sb) == 0) {
         if (S_ISDIR(sb.st_mode)) {
@@ -741,8 +705,7 @@ isw_status isw_record_load(const char *path, const isw_record_opts *o, isw_recor
 {
     *out = NULL;
     lsrc *s = isw_alloc(sizeof *s);
-    if (!s)
-        return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
+    if (!s) return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
     isw_status st = open_src(path, s, err);
     if (st == ISW_OK) {
         st = read_any(s, o, out, err);
@@ -757,8 +720,7 @@ isw_status isw_record_parse(const char *text, size_t len, const char *name,
 {
     *out = NULL;
     lsrc *s = isw_alloc(sizeof *s);
-    if (!s)
-        return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", name);
+    if (!s) return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", name);
     memset(s, 0, offsetof(lsrc, buf));
     s->mem = text;
     s->len = len;
@@ -771,8 +733,7 @@ isw_status isw_record_parse(const char *text, size_t len, const char *name,
 isw_status isw_record_detect(const char *path, isw_record_format *fmt, isw_err *err)
 {
     lsrc *s = isw_alloc(sizeof *s);
-    if (!s)
-        return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
+    if (!s) return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
     isw_status st = open_src(path, s, err);
     if (st == ISW_OK) {
         st = detect(s, fmt, err);
@@ -792,8 +753,7 @@ static void fmt_exact(char *buf, size_t len, double v, char conv)
             snprintf(buf, len, "%.*E", p - 1, v);
         else
             snprintf(buf, len, "%.*g", p, v);
-        if (strtod(buf, NULL) == v)
-            return;
+        if (strtod(buf, NULL) == v) return;
     }
 }
 
@@ -806,8 +766,7 @@ isw_status isw_record_save(const char *path, const isw_record *rec, isw_record_f
         return isw_err_set(err, ISW_ERR_EXISTS, "%s: exists (use --force to overwrite)", path);
     size_t plen = strlen(path);
     char *tmp = isw_alloc(plen + 5);
-    if (!tmp)
-        return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
+    if (!tmp) return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
     memcpy(tmp, path, plen);
     memcpy(tmp + plen, ".tmp", 5);
     isw_status st = ISW_OK;
@@ -826,8 +785,9 @@ isw_status isw_record_save(const char *path, const isw_record *rec, isw_record_f
         }
     } else {
         fmt_exact(a, sizeof a, rec->dt_s, 'g');
-        fprintf(fp, "isosweep record %s\nsource: %s\nACCELERATION TIME SERIES IN UNITS OF G\n"
-                    "NPTS= %zu, DT= %s SEC\n",
+        fprintf(fp,
+                "isosweep record %s\nsource: %s\nACCELERATION TIME SERIES IN UNITS OF G\n"
+                "NPTS= %zu, DT= %s SEC\n",
                 rec->name, rec->source, rec->npts, a);
         for (size_t i = 0; i < rec->npts; i++) {
             fmt_exact(b, sizeof b, rec->acc_g[i], 'E');
@@ -847,27 +807,25 @@ isw_status isw_record_save(const char *path, const isw_record *rec, isw_record_f
                  ? isw_err_set(err, ISW_ERR_EXISTS, "%s: exists (use --force to overwrite)", path)
                  : isw_err_set(err, ISW_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
     } else if (overwrite && rename(tmp, path) != 0)
-        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot rename %s: %s", path, tmp,
-                         strerror(errno));
+        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot rename %s: %s", path, tmp, strerror(errno));
     unlink(tmp); /* after link(), or after a failure; a no-op after rename() */
     isw_free(tmp);
     return st;
 }
 
-/* ---- objects ---------------------------------------------------------------------------------- */
+/* ---- objects --------------------------------------------------------------------------------- */
 
 void isw_record_free(isw_record *rec)
 {
-    if (!rec)
-        return;
+    if (!rec) return;
     isw_free(rec->name);
     isw_free(rec->source);
     isw_free(rec->acc_g);
     isw_free(rec);
 }
 
-isw_status isw_record_create(const char *name, const char *source, double dt_s,
-                             const double *acc_g, size_t npts, isw_record **out, isw_err *err)
+isw_status isw_record_create(const char *name, const char *source, double dt_s, const double *acc_g,
+                             size_t npts, isw_record **out, isw_err *err)
 {
     *out = NULL;
     if (!(dt_s > 0.0) || !isfinite(dt_s))
@@ -876,8 +834,7 @@ isw_status isw_record_create(const char *name, const char *source, double dt_s,
         return isw_err_set(err, ISW_ERR_RANGE, "%s: %zu samples (need 1 to %zu)", name, npts,
                            (size_t)ISW_RECORD_MAX_NPTS);
     isw_record *rec = isw_calloc(1, sizeof *rec);
-    if (!rec)
-        return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", name);
+    if (!rec) return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", name);
     rec->name = isw_strdup(name);
     rec->source = isw_strdup(source);
     rec->acc_g = isw_alloc_aligned(npts * sizeof(double));
@@ -905,7 +862,7 @@ double isw_record_pga_g(const isw_record *rec)
     return m;
 }
 
-/* ---- hash ------------------------------------------------------------------------------------- */
+/* ---- hash ------------------------------------------------------------------------------------ */
 
 static void put_le64(unsigned char *p, uint64_t x)
 {
@@ -936,12 +893,11 @@ uint64_t isw_record_hash(const isw_record *rec)
             k = 0;
         }
     }
-    if (k)
-        XXH3_64bits_update(&st, buf, 8 * k);
+    if (k) XXH3_64bits_update(&st, buf, 8 * k);
     return (uint64_t)XXH3_64bits_digest(&st);
 }
 
-/* ---- measures --------------------------------------------------------------------------------- */
+/* ---- measures -------------------------------------------------------------------------------- */
 
 double isw_record_pgv_mps(const isw_record *rec, double g_mps2)
 {
@@ -1006,10 +962,8 @@ double isw_record_d5_95_s(const isw_record *rec, double *t5_s, double *t95_s)
             s = s1;
         }
     }
-    if (t5_s)
-        *t5_s = t5;
-    if (t95_s)
-        *t95_s = t95;
+    if (t5_s) *t5_s = t5;
+    if (t95_s) *t95_s = t95;
     return t95 - t5;
 }
 

@@ -31,30 +31,26 @@ int isw_reclib_is_library(const char *path)
     static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
     unsigned char b[8];
     FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return 0;
+    if (!fp) return 0;
     size_t n = fread(b, 1, 8, fp);
     fclose(fp);
     return n == 8 && memcmp(b, sig, 8) == 0;
 }
 
-/* ---- writing -------------------------------------------------------------------------------- */
+/* ---- writing --------------------------------------------------------------------------------- */
 
 static int name_ok(const char *s)
 {
-    if (!s || !*s || strcmp(s, ".") == 0 || strcmp(s, "..") == 0)
-        return 0;
+    if (!s || !*s || strcmp(s, ".") == 0 || strcmp(s, "..") == 0) return 0;
     for (const unsigned char *p = (const unsigned char *)s; *p; p++)
-        if (*p == '/' || *p == ':' || *p < 0x20 || *p == 0x7f)
-            return 0;
+        if (*p == '/' || *p == ':' || *p < 0x20 || *p == 0x7f) return 0;
     return 1;
 }
 
 static hid_t str_type(size_t len)
 {
     hid_t t = H5Tcopy(H5T_C_S1);
-    if (t < 0)
-        return t;
+    if (t < 0) return t;
     if (H5Tset_size(t, len > 0 ? len : 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0) {
         H5Tclose(t);
         return -1;
@@ -65,12 +61,10 @@ static hid_t str_type(size_t len)
 static int attr_write(hid_t loc, const char *name, hid_t ftype, hid_t mtype, const void *v)
 {
     hid_t sp = H5Screate(H5S_SCALAR);
-    if (sp < 0)
-        return -1;
+    if (sp < 0) return -1;
     hid_t a = H5Acreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
     int rc = a >= 0 && H5Awrite(a, mtype, v) >= 0 ? 0 : -1;
-    if (a >= 0)
-        H5Aclose(a);
+    if (a >= 0) H5Aclose(a);
     H5Sclose(sp);
     return rc;
 }
@@ -78,8 +72,7 @@ static int attr_write(hid_t loc, const char *name, hid_t ftype, hid_t mtype, con
 static int attr_str(hid_t loc, const char *name, const char *s)
 {
     hid_t t = str_type(strlen(s) + 1);
-    if (t < 0)
-        return -1;
+    if (t < 0) return -1;
     int rc = attr_write(loc, name, t, t, s);
     H5Tclose(t);
     return rc;
@@ -103,8 +96,7 @@ static int write_names(hid_t f, const isw_record *const *recs, size_t n)
         w = l > w ? l : w;
     }
     char *buf = isw_calloc(n ? n : 1, w);
-    if (!buf)
-        return -2;
+    if (!buf) return -2;
     for (size_t i = 0; i < n; i++)
         memcpy(buf + i * w, recs[i]->name, strlen(recs[i]->name));
     hsize_t dims[1] = {(hsize_t)n};
@@ -112,15 +104,11 @@ static int write_names(hid_t f, const isw_record *const *recs, size_t n)
     int rc = -1;
     if (t >= 0 && sp >= 0) {
         d = H5Dcreate2(f, "names", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        rc = d >= 0 && (n == 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0) ? 0
-                                                                                         : -1;
+        rc = d >= 0 && (n == 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0) ? 0 : -1;
     }
-    if (d >= 0)
-        H5Dclose(d);
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (t >= 0)
-        H5Tclose(t);
+    if (d >= 0) H5Dclose(d);
+    if (sp >= 0) H5Sclose(sp);
+    if (t >= 0) H5Tclose(t);
     isw_free(buf);
     return rc;
 }
@@ -128,8 +116,7 @@ static int write_names(hid_t f, const isw_record *const *recs, size_t n)
 static int write_record(hid_t grp, const isw_record *r)
 {
     hid_t g = H5Gcreate2(grp, r->name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g < 0)
-        return -1;
+    if (g < 0) return -1;
     int rc = -1;
     hsize_t dims[1] = {(hsize_t)r->npts};
     hsize_t chunk[1] = {(hsize_t)(r->npts < CHUNK_PTS ? r->npts : CHUNK_PTS)};
@@ -137,17 +124,15 @@ static int write_record(hid_t grp, const isw_record *r)
     if (sp >= 0 && dcpl >= 0 && H5Pset_chunk(dcpl, 1, chunk) >= 0 && H5Pset_shuffle(dcpl) >= 0 &&
         H5Pset_deflate(dcpl, 4) >= 0) {
         d = H5Dcreate2(g, "acc_g", H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
-        if (d >= 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r->acc_g) >= 0 &&
+        if (d >= 0 &&
+            H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r->acc_g) >= 0 &&
             attr_dbl(g, "dt_s", r->dt_s) == 0 && attr_i64(g, "npts", (long long)r->npts) == 0 &&
             attr_str(g, "source", r->source ? r->source : "") == 0)
             rc = 0;
     }
-    if (d >= 0)
-        H5Dclose(d);
-    if (dcpl >= 0)
-        H5Pclose(dcpl);
-    if (sp >= 0)
-        H5Sclose(sp);
+    if (d >= 0) H5Dclose(d);
+    if (dcpl >= 0) H5Pclose(dcpl);
+    if (sp >= 0) H5Sclose(sp);
     H5Gclose(g);
     return rc;
 }
@@ -165,11 +150,9 @@ static char *dir_of(const char *path)
 {
     const char *sl = strrchr(path, '/');
     size_t n = sl ? (size_t)(sl - path) : 1;
-    if (sl == path)
-        n = 1;
+    if (sl == path) n = 1;
     char *d = isw_alloc(n + 1);
-    if (!d)
-        return NULL;
+    if (!d) return NULL;
     memcpy(d, sl ? path : ".", n);
     d[n] = '\0';
     return d;
@@ -189,8 +172,8 @@ isw_status isw_reclib_write(const char *path, const isw_record *const *recs, siz
                                path, recs[i]->name ? recs[i]->name : "");
         for (size_t j = 0; j < i; j++)
             if (strcmp(recs[i]->name, recs[j]->name) == 0)
-                return isw_err_set(err, ISW_ERR_USAGE, "%s: record name '%s' appears twice",
-                                   path, recs[i]->name);
+                return isw_err_set(err, ISW_ERR_USAGE, "%s: record name '%s' appears twice", path,
+                                   recs[i]->name);
     }
     for (size_t i = 0; i < nattrs; i++) {
         const char *an = attrs[i].name;
@@ -207,8 +190,7 @@ isw_status isw_reclib_write(const char *path, const isw_record *const *recs, siz
         return isw_err_set(err, ISW_ERR_EXISTS, "%s: exists (use --force to overwrite)", path);
     size_t plen = strlen(path);
     char *tmp = isw_alloc(plen + 5);
-    if (!tmp)
-        return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
+    if (!tmp) return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
     memcpy(tmp, path, plen);
     memcpy(tmp + plen, ".tmp", 5);
 
@@ -246,8 +228,7 @@ isw_status isw_reclib_write(const char *path, const isw_record *const *recs, siz
     }
     for (size_t i = 0; i < n && st == ISW_OK; i++)
         if (write_record(g, recs[i]))
-            st = isw_err_set(err, ISW_ERR_IO, "%s: cannot write record '%s'", tmp,
-                             recs[i]->name);
+            st = isw_err_set(err, ISW_ERR_IO, "%s: cannot write record '%s'", tmp, recs[i]->name);
     H5Gclose(g);
 close:
     if (H5Fclose(f) < 0 && st == ISW_OK)
@@ -258,15 +239,13 @@ close:
             st = errno == EEXIST
                      ? isw_err_set(err, ISW_ERR_EXISTS, "%s: exists (use --force to overwrite)",
                                    path)
-                     : isw_err_set(err, ISW_ERR_IO, "%s: cannot create: %s", path,
-                                   strerror(errno));
+                     : isw_err_set(err, ISW_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
         else if (overwrite && rename(tmp, path) != 0)
             st = isw_err_set(err, ISW_ERR_IO, "%s: cannot rename %s: %s", path, tmp,
                              strerror(errno));
         if (st == ISW_OK) {
             char *d = dir_of(path);
-            if (d)
-                fsync_path(d, 1);
+            if (d) fsync_path(d, 1);
             isw_free(d);
         }
     }
@@ -276,7 +255,7 @@ out:
     return st;
 }
 
-/* ---- reading -------------------------------------------------------------------------------- */
+/* ---- reading --------------------------------------------------------------------------------- */
 
 static isw_status open_lib(const char *path, hid_t *f, isw_err *err)
 {
@@ -287,8 +266,7 @@ static isw_status open_lib(const char *path, hid_t *f, isw_err *err)
     if (!isw_reclib_is_library(path))
         return isw_err_set(err, ISW_ERR_IO, "%s: not an HDF5 file", path);
     hid_t h = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (h < 0)
-        return isw_err_set(err, ISW_ERR_IO, "%s: cannot open HDF5 file", path);
+    if (h < 0) return isw_err_set(err, ISW_ERR_IO, "%s: cannot open HDF5 file", path);
     char fmt[32] = "";
     int ok = 0;
     if (H5Aexists(h, "format") > 0) {
@@ -299,13 +277,10 @@ static isw_status open_lib(const char *path, hid_t *f, isw_err *err)
             if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && !H5Tis_variable_str(ft) &&
                 H5Tget_size(ft) <= sizeof fmt && H5Aread(a, t, fmt) >= 0)
                 ok = strcmp(fmt, RECLIB_FORMAT) == 0;
-            if (ft >= 0)
-                H5Tclose(ft);
+            if (ft >= 0) H5Tclose(ft);
         }
-        if (t >= 0)
-            H5Tclose(t);
-        if (a >= 0)
-            H5Aclose(a);
+        if (t >= 0) H5Tclose(t);
+        if (a >= 0) H5Aclose(a);
     }
     if (!ok) {
         H5Fclose(h);
@@ -325,8 +300,7 @@ static isw_status read_names(hid_t f, const char *path, char ***names, size_t *n
     hid_t d = H5Dopen2(f, "names", H5P_DEFAULT), sp = -1, ft = -1, mt = -1;
     char *buf = NULL;
     char **out = NULL;
-    if (d < 0)
-        return isw_err_set(err, ISW_ERR_PARSE, "%s: library has no /names dataset", path);
+    if (d < 0) return isw_err_set(err, ISW_ERR_PARSE, "%s: library has no /names dataset", path);
     sp = H5Dget_space(d);
     ft = H5Dget_type(d);
     hsize_t dims[1] = {0};
@@ -371,20 +345,16 @@ static isw_status read_names(hid_t f, const char *path, char ***names, size_t *n
 done:
     isw_free(out);
     isw_free(buf);
-    if (mt >= 0)
-        H5Tclose(mt);
-    if (ft >= 0)
-        H5Tclose(ft);
-    if (sp >= 0)
-        H5Sclose(sp);
+    if (mt >= 0) H5Tclose(mt);
+    if (ft >= 0) H5Tclose(ft);
+    if (sp >= 0) H5Sclose(sp);
     H5Dclose(d);
     return st;
 }
 
 void isw_reclib_names_free(char **names, size_t n)
 {
-    if (!names)
-        return;
+    if (!names) return;
     for (size_t i = 0; i < n; i++)
         isw_free(names[i]);
     isw_free(names);
@@ -392,16 +362,12 @@ void isw_reclib_names_free(char **names, size_t n)
 
 static int attr_read_num(hid_t loc, const char *name, hid_t mtype, void *v)
 {
-    if (H5Aexists(loc, name) <= 0)
-        return -1;
+    if (H5Aexists(loc, name) <= 0) return -1;
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-    if (a < 0)
-        return -1;
+    if (a < 0) return -1;
     hid_t sp = H5Aget_space(a);
-    int rc = sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1 && H5Aread(a, mtype, v) >= 0 ? 0
-                                                                                           : -1;
-    if (sp >= 0)
-        H5Sclose(sp);
+    int rc = sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1 && H5Aread(a, mtype, v) >= 0 ? 0 : -1;
+    if (sp >= 0) H5Sclose(sp);
     H5Aclose(a);
     return rc;
 }
@@ -415,8 +381,7 @@ static isw_status read_record(hid_t f, const char *path, const char *name, isw_r
     if (H5Lexists(f, "records", H5P_DEFAULT) <= 0)
         return isw_err_set(err, ISW_ERR_PARSE, "%s: library has no /records group", path);
     hid_t grp = H5Gopen2(f, "records", H5P_DEFAULT);
-    if (grp < 0)
-        return isw_err_set(err, ISW_ERR_IO, "%s: cannot open /records", path);
+    if (grp < 0) return isw_err_set(err, ISW_ERR_IO, "%s: cannot open /records", path);
     isw_status st = ISW_OK;
     hid_t g = -1, d = -1, sp = -1;
     isw_record *rec = NULL;
@@ -456,28 +421,24 @@ static isw_status read_record(hid_t f, const char *path, const char *name, isw_r
     snprintf(src, sl, "%s:%s", path, name);
     st = isw_record_create(name, src, dt, NULL, (size_t)npts, &rec, err);
     isw_free(src);
-    if (st != ISW_OK)
-        goto done;
+    if (st != ISW_OK) goto done;
     if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rec->acc_g) < 0) {
         st = isw_err_set(err, ISW_ERR_IO, "%s: cannot read record '%s'", path, name);
         goto done;
     }
     for (size_t i = 0; i < rec->npts; i++)
         if (!isfinite(rec->acc_g[i])) {
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s: record '%s': sample %zu is not finite",
-                             path, name, i);
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s: record '%s': sample %zu is not finite", path,
+                             name, i);
             goto done;
         }
     *out = rec;
     rec = NULL;
 done:
     isw_record_free(rec);
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (d >= 0)
-        H5Dclose(d);
-    if (g >= 0)
-        H5Gclose(g);
+    if (sp >= 0) H5Sclose(sp);
+    if (d >= 0) H5Dclose(d);
+    if (g >= 0) H5Gclose(g);
     H5Gclose(grp);
     return st;
 }
@@ -488,8 +449,7 @@ isw_status isw_reclib_names(const char *path, char ***names, size_t *n, isw_err 
     *names = NULL;
     *n = 0;
     isw_status st = open_lib(path, &f, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     st = read_names(f, path, names, n, err);
     H5Fclose(f);
     return st;
@@ -497,8 +457,7 @@ isw_status isw_reclib_names(const char *path, char ***names, size_t *n, isw_err 
 
 void isw_records_free(isw_record **recs, size_t n)
 {
-    if (!recs)
-        return;
+    if (!recs) return;
     for (size_t i = 0; i < n; i++)
         isw_record_free(recs[i]);
     isw_free(recs);
@@ -510,16 +469,14 @@ isw_status isw_reclib_read_all(const char *path, isw_record ***out, size_t *n, i
     *n = 0;
     hid_t f;
     isw_status st = open_lib(path, &f, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     char **names = NULL;
     size_t cnt = 0;
     isw_record **recs = NULL;
     st = read_names(f, path, &names, &cnt, err);
     if (st == ISW_OK) {
         recs = isw_calloc(cnt ? cnt : 1, sizeof *recs);
-        if (!recs)
-            st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
+        if (!recs) st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
     }
     for (size_t i = 0; st == ISW_OK && i < cnt; i++)
         st = read_record(f, path, names[i], &recs[i], err);
@@ -534,29 +491,24 @@ isw_status isw_reclib_read_all(const char *path, isw_record ***out, size_t *n, i
     return st;
 }
 
-isw_status isw_reclib_read_one(const char *path, const char *name, isw_record **out,
-                               isw_err *err)
+isw_status isw_reclib_read_one(const char *path, const char *name, isw_record **out, isw_err *err)
 {
     *out = NULL;
     hid_t f;
     isw_status st = open_lib(path, &f, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     st = read_record(f, path, name, out, err);
     H5Fclose(f);
     return st;
 }
 
-isw_status isw_reclib_attr_read(const char *path, const char *name,
-                                isw_reclib_attr_kind *kind_out, char **s_out, double *d_out,
-                                long long *i_out, isw_err *err)
+isw_status isw_reclib_attr_read(const char *path, const char *name, isw_reclib_attr_kind *kind_out,
+                                char **s_out, double *d_out, long long *i_out, isw_err *err)
 {
-    if (s_out)
-        *s_out = NULL;
+    if (s_out) *s_out = NULL;
     hid_t f;
     isw_status st = open_lib(path, &f, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     hid_t a = -1, t = -1, mt = -1;
     if (H5Aexists(f, name) <= 0 || (a = H5Aopen(f, name, H5P_DEFAULT)) < 0) {
         st = isw_err_set(err, ISW_ERR_PARSE, "%s: no root attribute '%s'", path, name);
@@ -579,8 +531,7 @@ isw_status isw_reclib_attr_read(const char *path, const char *name,
             goto done;
         }
         s[w] = '\0';
-        if (kind_out)
-            *kind_out = ISW_RECLIB_ATTR_STRING;
+        if (kind_out) *kind_out = ISW_RECLIB_ATTR_STRING;
         if (s_out)
             *s_out = s;
         else
@@ -593,29 +544,22 @@ isw_status isw_reclib_attr_read(const char *path, const char *name,
             st = isw_err_set(err, ISW_ERR_IO, "%s: cannot read attribute '%s'", path, name);
             goto done;
         }
-        if (cls == H5T_FLOAT)
-            i = d == floor(d) && fabs(d) < 9e18 ? (long long)d : 0;
-        if (kind_out)
-            *kind_out = cls == H5T_INTEGER ? ISW_RECLIB_ATTR_INT : ISW_RECLIB_ATTR_DOUBLE;
-        if (d_out)
-            *d_out = d;
-        if (i_out)
-            *i_out = i;
+        if (cls == H5T_FLOAT) i = d == floor(d) && fabs(d) < 9e18 ? (long long)d : 0;
+        if (kind_out) *kind_out = cls == H5T_INTEGER ? ISW_RECLIB_ATTR_INT : ISW_RECLIB_ATTR_DOUBLE;
+        if (d_out) *d_out = d;
+        if (i_out) *i_out = i;
     } else
-        st = isw_err_set(err, ISW_ERR_PARSE, "%s: attribute '%s' is not a string or a number",
-                         path, name);
+        st = isw_err_set(err, ISW_ERR_PARSE, "%s: attribute '%s' is not a string or a number", path,
+                         name);
 done:
-    if (mt >= 0)
-        H5Tclose(mt);
-    if (t >= 0)
-        H5Tclose(t);
-    if (a >= 0)
-        H5Aclose(a);
+    if (mt >= 0) H5Tclose(mt);
+    if (t >= 0) H5Tclose(t);
+    if (a >= 0) H5Aclose(a);
     H5Fclose(f);
     return st;
 }
 
-/* ---- the general loader ----------------------------------------------------------------------- */
+/* ---- the general loader ---------------------------------------------------------------------- */
 
 typedef struct recvec {
     isw_record **v;
@@ -627,8 +571,7 @@ static int recvec_push(recvec *rv, isw_record *r)
     if (rv->n == rv->cap) {
         size_t cap = rv->cap ? rv->cap * 2 : 16;
         isw_record **nv = isw_realloc(rv->v, cap * sizeof *nv);
-        if (!nv)
-            return -1;
+        if (!nv) return -1;
         rv->v = nv;
         rv->cap = cap;
     }
@@ -682,8 +625,7 @@ static char *join_path(const char *dir, const char *name)
 {
     size_t n = strlen(dir) + strlen(name) + 2;
     char *p = isw_alloc(n);
-    if (p)
-        snprintf(p, n, "%s%s%s", dir, dir[0] && dir[strlen(dir) - 1] == '/' ? "" : "/", name);
+    if (p) snprintf(p, n, "%s%s%s", dir, dir[0] && dir[strlen(dir) - 1] == '/' ? "" : "/", name);
     return p;
 }
 
@@ -717,8 +659,7 @@ static isw_status add_dir(recvec *rv, const char *dir, const isw_record_opts *o,
         n++;
     }
     closedir(d);
-    if (st == ISW_OK && n)
-        qsort(names, n, sizeof *names, cmp_str);
+    if (st == ISW_OK && n) qsort(names, n, sizeof *names, cmp_str);
     for (size_t i = 0; st == ISW_OK && i < n; i++) {
         char *p = join_path(dir, names[i]);
         struct stat sb;
@@ -752,8 +693,8 @@ static isw_status add_dir(recvec *rv, const char *dir, const isw_record_opts *o,
         isw_free(names[i]);
     isw_free(names);
     if (st == ISW_OK && rv->n == before)
-        st = isw_err_set(err, ISW_ERR_PARSE,
-                         "%s: no records in directory (*.AT2, *.txt, *.dat)", dir);
+        st = isw_err_set(err, ISW_ERR_PARSE, "%s: no records in directory (*.AT2, *.txt, *.dat)",
+                         dir);
     return st;
 }
 
@@ -763,8 +704,7 @@ static isw_status add_spec(recvec *rv, const char *spec, const isw_record_opts *
 static isw_status add_list(recvec *rv, const char *list, const isw_record_opts *o, isw_err *err)
 {
     FILE *fp = fopen(list, "r");
-    if (!fp)
-        return isw_err_set(err, ISW_ERR_IO, "%s: cannot open: %s", list, strerror(errno));
+    if (!fp) return isw_err_set(err, ISW_ERR_IO, "%s: cannot open: %s", list, strerror(errno));
     char *dir = dir_of(list);
     if (!dir) {
         fclose(fp);
@@ -787,8 +727,7 @@ static isw_status add_list(recvec *rv, const char *list, const isw_record_opts *
         char *s = line;
         while (*s == ' ' || *s == '\t')
             s++;
-        if (!*s || *s == '#')
-            continue;
+        if (!*s || *s == '#') continue;
         if (*s == '@') {
             st = isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: a list cannot name another list '%s'",
                              list, lineno, s);
@@ -801,12 +740,10 @@ static isw_status add_list(recvec *rv, const char *list, const isw_record_opts *
         }
         isw_err sub = {0};
         st = add_spec(rv, p, o, 0, &sub);
-        if (st != ISW_OK)
-            isw_err_set(err, st, "%s:%ld: %s", list, lineno, sub.msg);
+        if (st != ISW_OK) isw_err_set(err, st, "%s:%ld: %s", list, lineno, sub.msg);
         isw_free(p);
     }
-    if (st == ISW_OK && ferror(fp))
-        st = isw_err_set(err, ISW_ERR_IO, "%s: read error", list);
+    if (st == ISW_OK && ferror(fp)) st = isw_err_set(err, ISW_ERR_IO, "%s: read error", list);
     if (st == ISW_OK && rv->n == before)
         st = isw_err_set(err, ISW_ERR_PARSE, "%s: the list names no records", list);
     fclose(fp);
@@ -817,30 +754,25 @@ static isw_status add_list(recvec *rv, const char *list, const isw_record_opts *
 static isw_status add_spec(recvec *rv, const char *spec, const isw_record_opts *o, int allow_list,
                            isw_err *err)
 {
-    if (spec[0] == '@' && allow_list)
-        return add_list(rv, spec + 1, o, err);
+    if (spec[0] == '@' && allow_list) return add_list(rv, spec + 1, o, err);
     struct stat sb;
     if (stat(spec, &sb) == 0) {
-        if (S_ISDIR(sb.st_mode))
-            return add_dir(rv, spec, o, err);
-        if (isw_reclib_is_library(spec))
-            return add_lib_all(rv, spec, err);
+        if (S_ISDIR(sb.st_mode)) return add_dir(rv, spec, o, err);
+        if (isw_reclib_is_library(spec)) return add_lib_all(rv, spec, err);
         return add_file(rv, spec, o, err);
     }
     const char *colon = strrchr(spec, ':');
     if (colon && colon != spec && colon[1]) {
         size_t n = (size_t)(colon - spec);
         char *lib = isw_alloc(n + 1);
-        if (!lib)
-            return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", spec);
+        if (!lib) return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", spec);
         memcpy(lib, spec, n);
         lib[n] = '\0';
         isw_status st;
         if (stat(lib, &sb) == 0 && S_ISREG(sb.st_mode) && isw_reclib_is_library(lib)) {
             isw_record *r = NULL;
             st = isw_reclib_read_one(lib, colon + 1, &r, err);
-            if (st == ISW_OK)
-                st = push_or_free(rv, r, spec, err);
+            if (st == ISW_OK) st = push_or_free(rv, r, spec, err);
         } else
             st = isw_err_set(err, ISW_ERR_IO, "%s: cannot open: %s", spec, strerror(ENOENT));
         isw_free(lib);
@@ -856,8 +788,7 @@ isw_status isw_records_load(const char *spec, const isw_record_opts *o, isw_reco
     *n = 0;
     recvec rv = {0};
     isw_status st = add_spec(&rv, spec, o, 1, err);
-    if (st == ISW_OK && rv.n == 0)
-        st = isw_err_set(err, ISW_ERR_PARSE, "%s: no records", spec);
+    if (st == ISW_OK && rv.n == 0) st = isw_err_set(err, ISW_ERR_PARSE, "%s: no records", spec);
     if (st != ISW_OK) {
         isw_records_free(rv.v, rv.n);
         return st;
@@ -874,8 +805,7 @@ isw_status isw_record_open(const char *spec, const isw_record_opts *o, isw_recor
     isw_record **recs = NULL;
     size_t n = 0;
     isw_status st = isw_records_load(spec, o, &recs, &n, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     if (n != 1) {
         isw_records_free(recs, n);
         return isw_err_set(err, ISW_ERR_USAGE,
