@@ -607,7 +607,8 @@ static isw_status detect(lsrc *s, isw_record_format *fmt, isw_err *err)
     }
     return isw_err_set(err, ISW_ERR_PARSE,
                        "%s:%ld: not a ground-motion record: text line '%.40s' and no AT2 header "
-                       "(NPTS=..., DT=...) on line 4",
+                       "(NPTS=..., DT=...) on line 4 (a text header of a two-column file must "
+                       "start with '#')",
                        s->name, first, firstline);
 }
 
