@@ -1,0 +1,170 @@
+/* job.h - sweep definitions: the job file (docs/job-format.md), an INI text read with inih and
+ * validated in full before any work starts, expanded into an owning isw_job: the case list
+ * (MODEL.md "The paper's parameter space"), the record suite, the target spectrum and scaling
+ * rule, the intensity levels, the damage states (paper Table 2), integration and output options,
+ * and a hash of the job's effective content for resume checks (issue 5).
+ *
+ * Case order (the cube's case axis): grids in file order; inside a grid the Cartesian product
+ * with mu0 outermost, then C, then K, then the (h1, h0) pairs in the order written (or h1 outer,
+ * h0 inner for h1 = LIST / h0 = LIST), and r (law = const) or vd (law = variable) innermost.
+ * A case equal in every parameter to an earlier one (from another grid) is dropped: the list is
+ * the union, each case keeping its first position. Neighbouring cases therefore differ first in
+ * the friction increment, which changes the cost of an analysis least.
+ *
+ * Thread-safety: a parsed job is immutable; all functions may run concurrently on distinct jobs
+ * and the accessors on one job. inih is used only through its reentrant stream interface. */
+#ifndef ISOSWEEP_JOB_H
+#define ISOSWEEP_JOB_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "isosweep/kernel.h"
+#include "isosweep/model.h"
+#include "isosweep/record.h"
+#include "isosweep/status.h"
+
+#define ISW_JOB_MAX_LIST ((size_t)100000)    /* values in one list after ranges expand */
+#define ISW_JOB_MAX_CASES ((size_t)10000000) /* cases of one job, all grids */
+
+typedef enum isw_recsrc {
+    ISW_RECSRC_SYNTH = 0,  /* the built-in synthetic suite (count, seed) */
+    ISW_RECSRC_FILES = 1,  /* a directory, one file, or @LIST (a file naming one record a line) */
+    ISW_RECSRC_LIBRARY = 2 /* an HDF5 record library LIB.h5 */
+} isw_recsrc;
+
+typedef struct isw_job_records {
+    isw_recsrc source;
+    size_t count;     /* synth: records generated (>= 1); 0 for files/library (known on load) */
+    uint64_t seed;    /* synth */
+    char *path;       /* files/library: as written, without a leading '@'; NULL for synth */
+    char *path_abs;   /* path resolved against the job file's folder; NULL for synth */
+    int is_list;      /* files: path is a list file (written path = @LIST) */
+    char **include;   /* glob patterns of file names (directory) or record names (library) */
+    size_t ninclude;  /* 0: everything */
+    char **exclude;   /* glob patterns skipped after include */
+    size_t nexclude;
+    isw_record_opts opts; /* files: format, dt_s (txt1/auto), unit_g (factor to g) */
+} isw_job_records;
+
+typedef enum isw_target_kind { ISW_TARGET_GB50011 = 0, ISW_TARGET_FILE = 1 } isw_target_kind;
+typedef enum isw_site_class {
+    ISW_SITE_I0 = 0,
+    ISW_SITE_I1 = 1,
+    ISW_SITE_II = 2,
+    ISW_SITE_III = 3,
+    ISW_SITE_IV = 4
+} isw_site_class;
+typedef enum isw_beyond6 {
+    ISW_BEYOND6_EXTEND = 0, /* continue the last linear branch to 10 s (MODEL.md default) */
+    ISW_BEYOND6_CLAMP = 1,  /* hold the 6 s value */
+    ISW_BEYOND6_NONE = 2    /* no target beyond 6 s */
+} isw_beyond6;
+
+typedef struct isw_job_target {
+    isw_target_kind kind;
+    isw_site_class site_class; /* gb50011 */
+    int design_group;          /* gb50011: 1..3 */
+    double damping;            /* ratio of critical, 0 < damping < 1 (default 0.05) */
+    isw_beyond6 beyond_6s;     /* gb50011 */
+    char *file;                /* file: as written; NULL for gb50011 */
+    char *file_abs;            /* file resolved against the job file's folder */
+} isw_job_target;
+
+typedef enum isw_scale_method {
+    ISW_SCALE_LOGLS = 0, /* least squares of the log spectral ratio over a period band */
+    ISW_SCALE_PGA = 1,   /* PGA matched */
+    ISW_SCALE_SAT1 = 2   /* Sa(T1) matched */
+} isw_scale_method;
+typedef enum isw_period_grid { ISW_PGRID_LOG = 0, ISW_PGRID_UNIFORM = 1 } isw_period_grid;
+
+typedef struct isw_job_scaling {
+    isw_scale_method method;
+    double band_lo_s, band_hi_s; /* logls: period band (default 0.1-6 s) */
+    size_t periods;              /* logls: periods in the band (default 100) */
+    isw_period_grid grid;        /* logls: spacing (default log) */
+    double t1_s;                 /* sat1: the matching period; 0 otherwise */
+} isw_job_scaling;
+
+/* Damage-state measures, in the order of ds[][] and of the cube's measure axis. */
+enum { ISW_MEASURE_ACC = 0, ISW_MEASURE_DISP = 1, ISW_MEASURE_RESID = 2, ISW_NMEASURES = 3 };
+#define ISW_NDS 4
+
+typedef struct isw_job {
+    char *text;    /* the job file verbatim (NUL-terminated copy of what was parsed) */
+    size_t text_len;
+    char *path;    /* as given to parse/load ("<string>" when none) */
+    char *dir;     /* folder of path, against which relative paths were resolved ("." if none) */
+    char *name;    /* [job] name, default the file name without ".job" */
+    double mass_t; /* [job] mass, also in every case */
+    double g_mps2; /* [job] g, also in every case */
+
+    isw_iso *cases;    /* ncases expanded cases, in case order (see top of this file) */
+    size_t *case_grid; /* per case: index into grids[] of the grid that produced it */
+    size_t ncases;
+    char **grids;      /* grid names in file order */
+    size_t ngrids;
+    size_t nduplicates; /* cases dropped because an earlier grid already had them */
+
+    isw_job_records records;
+    isw_job_target target;
+    isw_job_scaling scaling;
+
+    double *levels_g; /* target PGA levels (g), strictly increasing, > 0 */
+    size_t nlevels;
+
+    double ds[ISW_NMEASURES][ISW_NDS]; /* thresholds: m/s^2, m, m; strictly increasing */
+
+    isw_kopts kopts;              /* integration: method, substeps, tail_s */
+    int keep_peaks;               /* 1: per-analysis peaks are written */
+    double checkpoint_interval_s; /* the most finished work a kill -9 may lose (issue 5) */
+    size_t cases_per_item;        /* cases in one work item */
+
+    uint64_t hash; /* XXH3-64 of the effective content (isw_job_hash) */
+} isw_job;
+
+/* Parse and validate a job from memory. path names the text in messages ("path:line: ...") and
+ * its folder anchors relative paths (NULL: "<string>", relative to the working directory). The
+ * text is copied. Errors: ISW_ERR_PARSE (syntax, unknown or duplicate section/key, malformed or
+ * missing value), ISW_ERR_RANGE (a value that is well formed but impossible), ISW_ERR_NOMEM.
+ * Messages read "path:line: [section] key 'k': problem". Does not touch the file system.
+ * *out is NULL on failure; free with isw_job_free. */
+isw_status isw_job_parse(const char *text, size_t len, const char *path, isw_job **out,
+                         isw_err *err);
+
+/* Read the file at path and parse it. Adds ISW_ERR_IO (cannot read). */
+isw_status isw_job_load(const char *path, isw_job **out, isw_err *err);
+
+void isw_job_free(isw_job *job); /* NULL-safe */
+
+/* XXH3-64 of the job's effective content: the expanded cases (every parameter, in order), the
+ * levels, the damage states, the record spec (source, count, seed, path as written, filters,
+ * format, dt, unit), target, scaling, integration, keep_peaks and cases_per_item (work items
+ * are the journal's unit). Not included: comments, layout, the order keys were written in,
+ * values spelled differently ("0.10" vs "0.1", a range vs its list), the job and grid names,
+ * and checkpoint_interval (none of them changes a result). Record contents are not in it:
+ * the engine hashes every record it loads. */
+uint64_t isw_job_hash(const isw_job *job);
+
+/* The canonical text the hash is taken over (exact values in C99 hex floats), for diagnostics
+ * and tests. *out is owned by the caller (isw_free). */
+isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_err *err);
+
+/* Number of analyses: ncases x nrecords x nlevels (nrecords from the caller: the synth count,
+ * or what was loaded). Saturates at SIZE_MAX. */
+size_t isw_job_analyses(const isw_job *job, size_t nrecords);
+
+/* For source = files: the record files, in the order they are used (a directory's regular,
+ * non-hidden files matching include/exclude, sorted by byte value of the name; a list file's
+ * lines, '#' comments and blank lines skipped, relative to the list's folder; or the one file).
+ * Does not read the records. *paths (each string and the array) is owned by the caller: free
+ * with isw_job_paths_free. Errors: ISW_ERR_IO (missing directory/list/listed file),
+ * ISW_ERR_PARSE (empty suite), ISW_ERR_USAGE (source is not files), ISW_ERR_NOMEM. */
+isw_status isw_job_record_files(const isw_job *job, char ***paths, size_t *n, isw_err *err);
+void isw_job_paths_free(char **paths, size_t n);
+
+/* Names used in job files and messages. */
+const char *isw_job_site_name(isw_site_class s);
+const char *isw_job_recsrc_name(isw_recsrc s);
+
+#endif
