@@ -669,7 +669,7 @@ static int parse_list(parser *p, const section *s, const kv *k, dlist *out)
             double dupv = c[i];
             isw_free(c);
             isw_free(v);
-            return fail_kv(p, ISW_ERR_PARSE, s, k, "value %.17g appears twice", dupv);
+            return fail_kv(p, ISW_ERR_PARSE, s, k, "value %.15g appears twice", dupv);
         }
     isw_free(c);
     out->v = v;
@@ -683,7 +683,7 @@ static int list_min(parser *p, const section *s, const kv *k, const dlist *l, in
 {
     for (size_t i = 0; i < l->n; i++)
         if (strict ? !(l->v[i] > 0) : !(l->v[i] >= 0))
-            return fail_kv(p, ISW_ERR_RANGE, s, k, "%s = %.17g must be %s 0", what, l->v[i],
+            return fail_kv(p, ISW_ERR_RANGE, s, k, "%s = %.15g must be %s 0", what, l->v[i],
                            strict ? ">" : ">=");
     return 1;
 }
@@ -942,6 +942,10 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
             len = trim(&b, len);
             const char *sl = len ? memchr(b, '/', len) : NULL;
             decimal d1, d0;
+            if (len == 0) {
+                fail_kv(p, ISW_ERR_PARSE, s, kh, "empty item in the list '%s'", kh->val);
+                goto out;
+            }
             if (!sl) {
                 fail_kv(p, ISW_ERR_PARSE, s, kh, "'%.*s' is not a pair H1/H0", (int)len, b);
                 goto out;
@@ -1386,7 +1390,7 @@ static int do_levels(parser *p, isw_job *job)
     for (size_t i = 1; i < l.n; i++)
         if (!(l.v[i] > l.v[i - 1]))
             return fail_kv(p, ISW_ERR_RANGE, s, k,
-                           "levels must increase (%.17g follows %.17g)", l.v[i], l.v[i - 1]);
+                           "levels must increase (%.15g follows %.15g)", l.v[i], l.v[i - 1]);
     return 1;
 }
 
