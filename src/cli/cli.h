@@ -19,6 +19,7 @@ int isw_cmd_simulate(int argc, char **argv);
 int isw_cmd_forces(int argc, char **argv);
 int isw_cmd_bench(int argc, char **argv);
 int isw_cmd_records(int argc, char **argv);
+int isw_cmd_check(int argc, char **argv);
 
 /* "isosweep: CMD: message" on stderr. */
 void isw_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

@@ -15,6 +15,7 @@ typedef struct command {
 static const command commands[] = {
     {"records", isw_cmd_records, "ground motions: info, spectra, scaling, synthetic suite"},
     {"forces", isw_cmd_forces, "spring and friction force versus displacement (Figure 13)"},
+    {"check", isw_cmd_check, "validate a job file and print its cases, records, analyses"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
