@@ -178,6 +178,10 @@ static const bad_job bad_jobs[] = {
      "t.job:10:", "key 'unit'"},
     {M6 "[records]\nsource = files\npath = d\nexclude = a,,b\n[levels]\npga = 0.1\n",
      ISW_ERR_PARSE, "t.job:10:", "key 'exclude'"},
+    {M6 "[records]\nsource = files\npath = @l.txt\nexclude = a\n[levels]\npga = 0.1\n",
+     ISW_ERR_PARSE, "t.job:10:", "key 'exclude'"},
+    {GB("C = -9000000000000000000:9000000000000000000:1\n") M, ISW_ERR_RANGE, "t.job:2:",
+     "more than"},
     {M6 "[records]\nsource = library\npath = l.h5\nunit = g\n[levels]\npga = 0.1\n",
      ISW_ERR_PARSE, "t.job:10:", "key 'unit'"},
     /* target */
@@ -242,6 +246,20 @@ static void test_syntax_odds(void)
     CHECK(isw_job_parse(big, strlen(big), "t.job", &job, &err) == ISW_ERR_PARSE);
     CHECK_STR_CONTAINS(err.msg, "t.job:12:");
     CHECK_STR_CONTAINS(err.msg, "longer than");
+    /* The longest accepted line is 198 characters. */
+    char edge[600];
+    snprintf(edge, sizeof edge, M "[job]\nname = %0191d\n", 7);
+    CHECK(isw_job_parse(edge, strlen(edge), "t.job", &job, &err) == ISW_OK);
+    CHECK(job && strlen(job->name) == 191);
+    isw_job_free(job);
+    snprintf(edge, sizeof edge, M "[job]\nname = %0192d\n", 7);
+    CHECK(isw_job_parse(edge, strlen(edge), "t.job", &job, &err) == ISW_ERR_PARSE);
+    CHECK_STR_CONTAINS(err.msg, "longer than 198");
+    /* A job at the file system root resolves paths without '//'. */
+    job = parse_ok(M6 "[records]\nsource = files\npath = d\n[levels]\npga = 0.1\n", "/x.job");
+    if (job)
+        CHECK(strcmp(job->records.path_abs, "/d") == 0);
+    isw_job_free(job);
     /* A NUL byte inside the given length. */
     char nul[] = M "[job]\nname = a\0b\n";
     CHECK(isw_job_parse(nul, sizeof nul - 1, "t.job", &job, &err) == ISW_ERR_PARSE);

@@ -285,9 +285,9 @@ static char *read_line(char *str, int num, void *stream)
     while (start < end && is_blank((unsigned char)p->text[start]))
         start++;
     size_t n = end - start;
-    if (num < 3 || n + 2 > (size_t)num) {
+    if (num < 3 || n + 2 > (size_t)num) { /* room for '\n' and NUL */
         fail_at(p, ISW_ERR_PARSE, p->line, "line longer than %d characters (split long lists)",
-                num - 3);
+                num - 2);
         return NULL;
     }
     memcpy(str, p->text + start, n);
@@ -482,11 +482,14 @@ static int range_exact(const decimal *a, const decimal *b, const decimal *st, do
         *why = "stop is below start";
         return 0;
     }
-    if ((iv[1] - iv[0]) % iv[2] != 0) {
+    int64_t span;
+    if (__builtin_sub_overflow(iv[1], iv[0], &span))
+        return -1;
+    if (span % iv[2] != 0) {
         *why = "stop - start is not a whole number of steps";
         return 0;
     }
-    int64_t cnt = (iv[1] - iv[0]) / iv[2] + 1;
+    int64_t cnt = span / iv[2] + 1;
     if ((uint64_t)cnt > cap) {
         *why = "too many values";
         return 0;
@@ -800,10 +803,10 @@ static char *path_join(const char *dir, const char *rel)
 {
     if (rel[0] == '/' || strcmp(dir, ".") == 0)
         return isw_strdup(rel);
-    size_t n = strlen(dir) + strlen(rel) + 2;
+    size_t nd = strlen(dir), n = nd + strlen(rel) + 2;
     char *s = isw_alloc(n);
     if (s)
-        snprintf(s, n, "%s/%s", dir, rel);
+        snprintf(s, n, "%s%s%s", dir, nd && dir[nd - 1] == '/' ? "" : "/", rel);
     return s;
 }
 
@@ -1216,6 +1219,9 @@ static int do_records(parser *p, isw_job *job)
     r->path_abs = r->path ? path_join(job->dir, pth) : NULL;
     if (!r->path_abs)
         return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
+    if (r->is_list && (!forbid(p, s, "include", "with a folder or a library (not @LIST)") ||
+                       !forbid(p, s, "exclude", "with a folder or a library (not @LIST)")))
+        return 0;
     if ((k = get(s, "include")) && !get_globs(p, s, k, &r->include, &r->ninclude))
         return 0;
     if ((k = get(s, "exclude")) && !get_globs(p, s, k, &r->exclude, &r->nexclude))
