@@ -728,6 +728,66 @@ static void test_nomem(void)
     CHECK(n > 10);
 }
 
+/* Deterministic mutations of a valid job (byte flips, deletions, insertions of syntax
+ * characters): each must parse or fail with "t.job:LINE: ...", never crash (ASan run). */
+static void test_mutations(void)
+{
+    const char *base = "[job]\nname = m\nmass = 300\n"
+                       "[grid a]\nC = 0:100:50\nK = 100, 200\nh1h0 = 1.0/0.8, 0.5/0.4\n"
+                       "mu0 = 0.005\nr = 0, 0.01 ; c\n"
+                       "[grid b]\nlaw = variable\nC = 0\nK = 100\nh1 = 1\nh0 = 0.8\nvd = 1e-3\n"
+                       "[records]\nsource = files\npath = @l.txt\nformat = txt1\ndt = 0.01\n"
+                       "[target]\nsite_class = II\n[scaling]\nband = 0.1:6\n"
+                       "[levels]\npga = 0.01:1.00:0.01\n[damage_states]\nacc = 1,2,3,4\n"
+                       "[integration]\nsubsteps = 2\n[output]\npeaks = yes\n";
+    const char alphabet[] = "[]=:;#,/ \n\t.-e0123456789\"@x";
+    size_t n = strlen(base);
+    char buf[1024];
+    uint64_t x = 88172645463325252u; /* xorshift64: the same mutations on every run */
+    int ok = 0, bad_msg = 0;
+    for (int it = 0; it < 4000; it++) {
+        memcpy(buf, base, n);
+        size_t len = n;
+        for (int m = 0; m < 1 + it % 4; m++) {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            size_t pos = (size_t)(x % len);
+            char ch = alphabet[(x >> 32) % (sizeof alphabet - 1)];
+            int op = (int)((x >> 40) % 3);
+            if (op == 0) {
+                buf[pos] = ch;
+            } else if (op == 1 && len > 1) {
+                memmove(buf + pos, buf + pos + 1, len - pos - 1);
+                len--;
+            } else if (len + 1 < sizeof buf) {
+                memmove(buf + pos + 1, buf + pos, len - pos);
+                buf[pos] = ch;
+                len++;
+            }
+        }
+        isw_job *job = NULL;
+        isw_err err;
+        isw_status st = isw_job_parse(buf, len, "t.job", &job, &err);
+        if (st == ISW_OK) {
+            ok++;
+            CHECK(job != NULL && job->ncases > 0 && job->nlevels > 0);
+            isw_job_free(job);
+            continue;
+        }
+        int line = 0;
+        char c = 0;
+        if (job != NULL || (st != ISW_ERR_PARSE && st != ISW_ERR_RANGE) ||
+            sscanf(err.msg, "t.job:%d%c", &line, &c) != 2 || c != ':' || line < 1) {
+            if (bad_msg++ < 5)
+                fprintf(stderr, "mutation %d: status %d, message '%s'\n", it, (int)st, err.msg);
+        }
+    }
+    fprintf(stderr, "mutations: %d of 4000 still valid\n", ok);
+    CHECK(bad_msg == 0);
+    CHECK(ok > 0); /* some mutations are harmless (a digit in a comment, say) */
+}
+
 int main(void)
 {
     test_bad_table();
@@ -740,5 +800,6 @@ int main(void)
     test_record_files();
     test_load_errors();
     test_nomem();
+    test_mutations();
     return check_report("job");
 }
