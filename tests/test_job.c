@@ -271,6 +271,11 @@ static void test_syntax_odds(void)
     /* No path: messages name "<string>". */
     CHECK(isw_job_parse("[x]\n", 4, NULL, &job, &err) == ISW_ERR_PARSE);
     CHECK_STR_CONTAINS(err.msg, "<string>:1:");
+    job = parse_ok(M, NULL);
+    if (job)
+        CHECK(strcmp(job->name, "job") == 0 && strcmp(job->path, "<string>") == 0 &&
+              strcmp(job->dir, ".") == 0);
+    isw_job_free(job);
     /* err may be NULL. */
     CHECK(isw_job_parse("[x]\n", 4, NULL, &job, NULL) == ISW_ERR_PARSE);
     CHECK(job == NULL);

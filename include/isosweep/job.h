@@ -95,7 +95,7 @@ typedef struct isw_job {
     size_t text_len;
     char *path;    /* as given to parse/load ("<string>" when none) */
     char *dir;     /* folder of path, against which relative paths were resolved ("." if none) */
-    char *name;    /* [job] name, default the file name without ".job" */
+    char *name;    /* [job] name, default the file name without ".job" ("job" without a path) */
     double mass_t; /* [job] mass, also in every case */
     double g_mps2; /* [job] g, also in every case */
 

@@ -81,6 +81,7 @@ typedef struct section {
 
 typedef struct parser {
     const char *path; /* for messages */
+    int has_path;     /* a path was given (else "<string>") */
     const char *text;
     size_t len, pos;
     int line;        /* current line (1-based) */
@@ -886,7 +887,7 @@ static int do_job(parser *p, isw_job *job)
                 return fail_kv(p, ISW_ERR_PARSE, s, k, "control character in the name");
         job->name = isw_strdup(k->val);
     } else {
-        job->name = stem_of(job->path);
+        job->name = p->has_path ? stem_of(job->path) : isw_strdup("job");
     }
     if (!job->name)
         return fail_at(p, ISW_ERR_NOMEM, s ? s->line : 1, "out of memory");
@@ -1627,8 +1628,12 @@ isw_status isw_job_parse(const char *text, size_t len, const char *path, isw_job
     isw_job *job = NULL;
     cases_buf cb = {0};
     *out = NULL;
+    ISW_ASSERT(text != NULL || len == 0);
+    if (!text)
+        text = "";
     memset(&p, 0, sizeof p);
     p.path = path ? path : "<string>";
+    p.has_path = path != NULL;
     p.text = text;
     p.len = len;
     isw_err_clear(&p.err);
@@ -1880,9 +1885,10 @@ static isw_status list_file(const isw_job_records *r, strv *out, isw_err *err)
             break;
         }
         struct stat sb;
-        if (stat(full, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        int rc = stat(full, &sb);
+        if (rc != 0 || !S_ISREG(sb.st_mode)) {
             st = isw_err_set(err, ISW_ERR_IO, "%s:%d: %s: %s", r->path_abs, lineno, full,
-                             errno && stat(full, &sb) != 0 ? strerror(errno) : "not a file");
+                             rc != 0 ? strerror(errno) : "not a regular file");
             isw_free(full);
             break;
         }
