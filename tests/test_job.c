@@ -92,11 +92,10 @@ static const bad_job bad_jobs[] = {
     {GB("C = 0\nK = 1\nh1 = 1\nh0 = -1\n") M, ISW_ERR_RANGE, "t.job:5:", "key 'h0'"},
     {GB("C = 0\nK = 1\nh1h0 = 1/1\nmu0 = -0.1\n") M, ISW_ERR_RANGE, "t.job:5:", "key 'mu0'"},
     {GB("C = 0\nK = 1\nh1h0 = 1/1\nmu0 = 0\nr = -1\n") M, ISW_ERR_RANGE, "t.job:6:", "key 'r'"},
-    {GB("law = variable\nC = 0\nK = 1\nh1h0 = 1/1\nvd = -1\n") M, ISW_ERR_RANGE, "t.job:6:",
-     "key 'vd'"},
+    {GB("law = variable\nC = 0\nK = 1\nh1h0 = 1/1\nvd = -1\n") M, ISW_ERR_RANGE,
+     "t.job:6:", "key 'vd'"},
     /* N = m g + K (h1 - h0) = 2943 - 600 * 19.9 < 0: uplift at rest */
-    {GB("C = 0\nK = 600\nh1h0 = 0.1/20\nmu0 = 0\nr = 0\n") M, ISW_ERR_RANGE, "t.job:4:",
-     "uplift"},
+    {GB("C = 0\nK = 600\nh1h0 = 0.1/20\nmu0 = 0\nr = 0\n") M, ISW_ERR_RANGE, "t.job:4:", "uplift"},
     {"[job]\nmass = 0\n" M, ISW_ERR_RANGE, "t.job:2:", "key 'mass'"},
     {"[job]\nmass = -300\n" M, ISW_ERR_RANGE, "t.job:2:", "key 'mass'"},
     {"[job]\ng = 0\n" M, ISW_ERR_RANGE, "t.job:2:", "key 'g'"},
@@ -109,16 +108,16 @@ static const bad_job bad_jobs[] = {
     {GB("C = 0\nK = 1\nh1 = 1\n") M, ISW_ERR_PARSE, "t.job:1:", "missing key 'h0'"},
     {GB("C = 0\nK = 1\nh1h0 = 1/1\nr = 0\n") M, ISW_ERR_PARSE, "t.job:1:", "missing key 'mu0'"},
     {GB("C = 0\nK = 1\nh1h0 = 1/1\nmu0 = 0\n") M, ISW_ERR_PARSE, "t.job:1:", "missing key 'r'"},
-    {GB("law = variable\nC = 0\nK = 1\nh1h0 = 1/1\n") M, ISW_ERR_PARSE, "t.job:1:",
-     "missing key 'vd'"},
+    {GB("law = variable\nC = 0\nK = 1\nh1h0 = 1/1\n") M, ISW_ERR_PARSE,
+     "t.job:1:", "missing key 'vd'"},
     {GB("C = 0\nK = 1\nh1h0 = 1.0-0.8\n") M, ISW_ERR_PARSE, "t.job:4:", "key 'h1h0'"},
     {GB("C = 0\nK = 1\nh1h0 = 1.0/x\n") M, ISW_ERR_PARSE, "t.job:4:", "key 'h1h0'"},
     {GB("C = 0\nK = 1\nh1h0 = 1.0/0.8,\n") M, ISW_ERR_PARSE, "t.job:4:", "key 'h1h0'"},
     {GB("C = 0\nK = 1\nh1h0 =\n") M, ISW_ERR_PARSE, "t.job:4:", "key 'h1h0'"},
     {GB("C = 0\nK = 1\nh1h0 = 1/0.5, 1/0.5\n") M, ISW_ERR_PARSE, "t.job:4:", "appears twice"},
     {GB("C = 0\nK = 1\nh1h0 = 1/1\nh1 = 1\n") M, ISW_ERR_PARSE, "t.job:5:", "key 'h1'"},
-    {GB("C = 0\nK = 1\nh1h0 = 1/1\nmu0 = 0\nr = 0\nvd = 0.1\n") M, ISW_ERR_PARSE, "t.job:7:",
-     "key 'vd'"},
+    {GB("C = 0\nK = 1\nh1h0 = 1/1\nmu0 = 0\nr = 0\nvd = 0.1\n") M, ISW_ERR_PARSE,
+     "t.job:7:", "key 'vd'"},
     {GB("law = variable\nC = 0\nK = 1\nh1h0 = 1/1\nr = 0\nvd = 0.1\n") M, ISW_ERR_PARSE,
      "t.job:6:", "key 'r'"},
     /* levels */
@@ -130,10 +129,10 @@ static const bad_job bad_jobs[] = {
     {M8 "[levels]\n", ISW_ERR_PARSE, "t.job:9:", "missing key 'pga'"},
     /* damage states */
     {M "[damage_states]\nacc = 0.25, 0.5, 0.75\n", ISW_ERR_RANGE, "t.job:12:", "key 'acc'"},
-    {M "[damage_states]\ndisp = 0.2, 0.4, 0.8, 1.6, 3.2\n", ISW_ERR_RANGE, "t.job:12:",
-     "key 'disp'"},
-    {M "[damage_states]\nresid = 0.04, 0.02, 0.08, 0.16\n", ISW_ERR_RANGE, "t.job:12:",
-     "key 'resid'"},
+    {M "[damage_states]\ndisp = 0.2, 0.4, 0.8, 1.6, 3.2\n", ISW_ERR_RANGE,
+     "t.job:12:", "key 'disp'"},
+    {M "[damage_states]\nresid = 0.04, 0.02, 0.08, 0.16\n", ISW_ERR_RANGE,
+     "t.job:12:", "key 'resid'"},
     {M "[damage_states]\nacc = 0, 0.5, 0.75, 1\n", ISW_ERR_RANGE, "t.job:12:", "key 'acc'"},
     {M "[damage_states]\nvel = 1, 2, 3, 4\n", ISW_ERR_PARSE, "t.job:12:", "key 'vel'"},
     /* integration */
@@ -144,46 +143,46 @@ static const bad_job bad_jobs[] = {
     {M "[integration]\ntail = -1\n", ISW_ERR_RANGE, "t.job:12:", "key 'tail'"},
     /* output */
     {M "[output]\npeaks = maybe\n", ISW_ERR_PARSE, "t.job:12:", "key 'peaks'"},
-    {M "[output]\ncheckpoint_interval = 0\n", ISW_ERR_RANGE, "t.job:12:",
-     "key 'checkpoint_interval'"},
+    {M "[output]\ncheckpoint_interval = 0\n", ISW_ERR_RANGE,
+     "t.job:12:", "key 'checkpoint_interval'"},
     {M "[output]\ncases_per_item = 0\n", ISW_ERR_RANGE, "t.job:12:", "key 'cases_per_item'"},
-    {M "[output]\ncases_per_item = 99999999999999999999999\n", ISW_ERR_RANGE, "t.job:12:",
-     "key 'cases_per_item'"},
+    {M "[output]\ncases_per_item = 99999999999999999999999\n", ISW_ERR_RANGE,
+     "t.job:12:", "key 'cases_per_item'"},
     /* records */
-    {M6 "[records]\nsource = web\n[levels]\npga = 0.1\n", ISW_ERR_PARSE, "t.job:8:",
-     "key 'source'"},
-    {M6 "[records]\ncount = 3\n[levels]\npga = 0.1\n", ISW_ERR_PARSE, "t.job:7:",
-     "missing key 'source'"},
-    {M6 "[records]\nsource = synth\ncount = 0\n[levels]\npga = 0.1\n", ISW_ERR_RANGE, "t.job:9:",
-     "key 'count'"},
-    {M6 "[records]\nsource = synth\nseed = x\n[levels]\npga = 0.1\n", ISW_ERR_PARSE, "t.job:9:",
-     "key 'seed'"},
-    {M6 "[records]\nsource = synth\npath = x\n[levels]\npga = 0.1\n", ISW_ERR_PARSE, "t.job:9:",
-     "key 'path'"},
-    {M6 "[records]\nsource = files\n[levels]\npga = 0.1\n", ISW_ERR_PARSE, "t.job:7:",
-     "missing key 'path'"},
-    {M6 "[records]\nsource = files\npath = @\n[levels]\npga = 0.1\n", ISW_ERR_PARSE, "t.job:9:",
-     "key 'path'"},
+    {M6 "[records]\nsource = web\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:8:", "key 'source'"},
+    {M6 "[records]\ncount = 3\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:7:", "missing key 'source'"},
+    {M6 "[records]\nsource = synth\ncount = 0\n[levels]\npga = 0.1\n", ISW_ERR_RANGE,
+     "t.job:9:", "key 'count'"},
+    {M6 "[records]\nsource = synth\nseed = x\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:9:", "key 'seed'"},
+    {M6 "[records]\nsource = synth\npath = x\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:9:", "key 'path'"},
+    {M6 "[records]\nsource = files\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:7:", "missing key 'path'"},
+    {M6 "[records]\nsource = files\npath = @\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:9:", "key 'path'"},
     {M6 "[records]\nsource = files\npath = d\ncount = 2\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
      "t.job:10:", "key 'count'"},
     {M6 "[records]\nsource = files\npath = d\nformat = csv\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
      "t.job:10:", "key 'format'"},
-    {M6 "[records]\nsource = files\npath = d\nformat = txt1\n[levels]\npga = 0.1\n",
-     ISW_ERR_PARSE, "t.job:7:", "missing key 'dt'"},
+    {M6 "[records]\nsource = files\npath = d\nformat = txt1\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:7:", "missing key 'dt'"},
     {M6 "[records]\nsource = files\npath = d\nformat = txt1\ndt = 0\n[levels]\npga = 0.1\n",
      ISW_ERR_RANGE, "t.job:11:", "key 'dt'"},
     {M6 "[records]\nsource = files\npath = d\nformat = at2\ndt = 0.01\n[levels]\npga = 0.1\n",
      ISW_ERR_PARSE, "t.job:11:", "key 'dt'"},
     {M6 "[records]\nsource = files\npath = d\nunit = ft/s2\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
      "t.job:10:", "key 'unit'"},
-    {M6 "[records]\nsource = files\npath = d\nexclude = a,,b\n[levels]\npga = 0.1\n",
-     ISW_ERR_PARSE, "t.job:10:", "key 'exclude'"},
+    {M6 "[records]\nsource = files\npath = d\nexclude = a,,b\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:10:", "key 'exclude'"},
     {M6 "[records]\nsource = files\npath = @l.txt\nexclude = a\n[levels]\npga = 0.1\n",
      ISW_ERR_PARSE, "t.job:10:", "key 'exclude'"},
-    {GB("C = -9000000000000000000:9000000000000000000:1\n") M, ISW_ERR_RANGE, "t.job:2:",
-     "more than"},
-    {M6 "[records]\nsource = library\npath = l.h5\nunit = g\n[levels]\npga = 0.1\n",
-     ISW_ERR_PARSE, "t.job:10:", "key 'unit'"},
+    {GB("C = -9000000000000000000:9000000000000000000:1\n") M, ISW_ERR_RANGE,
+     "t.job:2:", "more than"},
+    {M6 "[records]\nsource = library\npath = l.h5\nunit = g\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:10:", "key 'unit'"},
     /* target */
     {M "[target]\nspectrum = asce7\n", ISW_ERR_PARSE, "t.job:12:", "key 'spectrum'"},
     {M "[target]\nsite_class = V\n", ISW_ERR_PARSE, "t.job:12:", "key 'site_class'"},
@@ -193,8 +192,8 @@ static const bad_job bad_jobs[] = {
     {M "[target]\nbeyond_6s = maybe\n", ISW_ERR_PARSE, "t.job:12:", "key 'beyond_6s'"},
     {M "[target]\nspectrum = file\n", ISW_ERR_PARSE, "t.job:11:", "missing key 'file'"},
     {M "[target]\nfile = t.txt\n", ISW_ERR_PARSE, "t.job:12:", "key 'file'"},
-    {M "[target]\nspectrum = file\nfile = t.txt\nsite_class = II\n", ISW_ERR_PARSE, "t.job:14:",
-     "key 'site_class'"},
+    {M "[target]\nspectrum = file\nfile = t.txt\nsite_class = II\n", ISW_ERR_PARSE,
+     "t.job:14:", "key 'site_class'"},
     /* scaling */
     {M "[scaling]\nmethod = best\n", ISW_ERR_PARSE, "t.job:12:", "key 'method'"},
     {M "[scaling]\nband = 6:0.1\n", ISW_ERR_RANGE, "t.job:12:", "key 'band'"},
@@ -212,7 +211,8 @@ static void test_bad_table(void)
     for (size_t i = 0; i < sizeof bad_jobs / sizeof bad_jobs[0]; i++) {
         isw_job *job = (isw_job *)1;
         isw_err err;
-        isw_status st = isw_job_parse(bad_jobs[i].text, strlen(bad_jobs[i].text), "t.job", &job, &err);
+        isw_status st =
+            isw_job_parse(bad_jobs[i].text, strlen(bad_jobs[i].text), "t.job", &job, &err);
         if (st != bad_jobs[i].code || !strstr(err.msg, bad_jobs[i].where) ||
             !strstr(err.msg, bad_jobs[i].what))
             fprintf(stderr, "bad[%zu]: status %d (want %d): %s\n", i, (int)st,
@@ -230,8 +230,7 @@ static isw_job *parse_ok(const char *text, const char *path)
     isw_job *job = NULL;
     isw_err err;
     isw_status st = isw_job_parse(text, strlen(text), path, &job, &err);
-    if (st != ISW_OK)
-        fprintf(stderr, "unexpected error: %s\n", err.msg);
+    if (st != ISW_OK) fprintf(stderr, "unexpected error: %s\n", err.msg);
     CHECK(st == ISW_OK);
     return job;
 }
@@ -257,8 +256,7 @@ static void test_syntax_odds(void)
     CHECK_STR_CONTAINS(err.msg, "longer than 198");
     /* A job at the file system root resolves paths without '//'. */
     job = parse_ok(M6 "[records]\nsource = files\npath = d\n[levels]\npga = 0.1\n", "/x.job");
-    if (job)
-        CHECK(strcmp(job->records.path_abs, "/d") == 0);
+    if (job) CHECK(strcmp(job->records.path_abs, "/d") == 0);
     isw_job_free(job);
     /* A NUL byte inside the given length. */
     char nul[] = M "[job]\nname = a\0b\n";
@@ -297,8 +295,7 @@ static void test_defaults_and_layout(void)
                     "[levels]\r\n"
                     "pga = 0.1\r\n";
     isw_job *job = parse_ok(t, "dir/x.job");
-    if (!job)
-        return;
+    if (!job) return;
     CHECK(job->ncases == 4);
     CHECK(strcmp(job->name, "x") == 0);
     CHECK(strcmp(job->dir, "dir") == 0);
@@ -314,8 +311,7 @@ static void test_defaults_and_layout(void)
     CHECK(job->ds[0][0] == 0.25 && job->ds[1][3] == 1.6 && job->ds[2][1] == 0.04);
     CHECK(job->kopts.method == ISW_METHOD_EVENT && job->kopts.substeps == 1 &&
           job->kopts.tail_s == 60.0);
-    CHECK(job->keep_peaks == 0 && job->checkpoint_interval_s == 30.0 &&
-          job->cases_per_item == 8);
+    CHECK(job->keep_peaks == 0 && job->checkpoint_interval_s == 30.0 && job->cases_per_item == 8);
     CHECK(job->text_len == strlen(t) && memcmp(job->text, t, job->text_len) == 0);
     /* Order: mu0, C, K, (h1, h0), r; pairs in the order written. */
     CHECK(job->cases[0].c_kns_m == 0 && job->cases[0].h1_m == 1.0 && job->cases[0].h0_m == 0.8);
@@ -336,8 +332,7 @@ static void test_defaults_and_layout(void)
                     "[integration]\nmethod = paper\nsubsteps = 16\ntail = 0\n"
                     "[output]\npeaks = yes\ncheckpoint_interval = 5\ncases_per_item = 3\n";
     job = parse_ok(u, "jobs/u.job");
-    if (!job)
-        return;
+    if (!job) return;
     CHECK(strcmp(job->name, "my job") == 0);
     CHECK(job->ncases == 2 && job->cases[0].law == ISW_LAW_VAR && job->cases[0].mu0 == 0 &&
           job->cases[1].h0_m == 0.8 && job->cases[0].vd_per_m == 0.001 &&
@@ -363,23 +358,20 @@ static void test_defaults_and_layout(void)
 static void test_ranges(void)
 {
     isw_job *job = parse_ok(M8 "[levels]\npga = 0.01:1.00:0.01\n", "t.job");
-    if (!job)
-        return;
+    if (!job) return;
     CHECK(job->nlevels == 100);
     int exact = 1;
     for (size_t k = 1; k <= job->nlevels; k++) {
         char buf[48];
         snprintf(buf, sizeof buf, "%zu.%02zu", k / 100, k % 100);
         double want = strtod(buf, NULL);
-        if (job->levels_g[k - 1] != want || job->levels_g[k - 1] != (double)k / 100.0)
-            exact = 0;
+        if (job->levels_g[k - 1] != want || job->levels_g[k - 1] != (double)k / 100.0) exact = 0;
     }
     CHECK(exact);
     isw_job_free(job);
     /* The naive start + i*step is off in the last bit here (0.1 + 2 * 0.1 != 0.3). */
     job = parse_ok(M8 "[levels]\npga = 0.1:0.7:0.1, 1e0, 12.5e-1:1.5:.25\n", "t.job");
-    if (!job)
-        return;
+    if (!job) return;
     const double want[] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 1.0, 1.25, 1.5};
     CHECK(job->nlevels == 10);
     for (size_t i = 0; i < 10 && i < job->nlevels; i++)
@@ -388,8 +380,7 @@ static void test_ranges(void)
     job = parse_ok(GB("C = 0:250:50\nK = 100:600:100\nh1 = 0.5, 1\nh0 = 0.1:0.5:0.1\n"
                       "mu0 = 0.005\nr = 0:0.04:0.01\n") M,
                    "t.job");
-    if (!job)
-        return;
+    if (!job) return;
     CHECK(job->ncases == 6 * 6 * 2 * 5 * 5 + 1);
     CHECK(job->cases[4].r_per_m == 0.04 && job->cases[3].r_per_m == 0.03);
     CHECK(job->cases[5].h0_m == 0.2 && job->cases[5].h1_m == 0.5);
@@ -404,8 +395,7 @@ static void test_union(void)
                     "[grid b]\nC = 0, 50\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0.01, 0\n"
                     "[records]\nsource = synth\n[levels]\npga = 0.1\n";
     isw_job *job = parse_ok(t, "t.job");
-    if (!job)
-        return;
+    if (!job) return;
     CHECK(job->ncases == 4 && job->nduplicates == 2 && job->ngrids == 2);
     CHECK(strcmp(job->grids[1], "b") == 0);
     CHECK(job->case_grid[0] == 0 && job->case_grid[1] == 0 && job->case_grid[2] == 1 &&
@@ -448,8 +438,7 @@ static void test_hash(void)
     };
     for (size_t i = 0; i < sizeof same / sizeof same[0]; i++) {
         uint64_t h = hash_of(same[i]);
-        if (h != h0)
-            fprintf(stderr, "hash changed by same[%zu]\n", i);
+        if (h != h0) fprintf(stderr, "hash changed by same[%zu]\n", i);
         CHECK(h == h0);
     }
     /* Any change of meaning changes it. */
@@ -492,7 +481,7 @@ static void test_hash(void)
         "[records]\nsource = synth\n[levels]\npga = 0.1, 0.2\n",
         /* the same cases in another order: a different case axis */
         M6 "[grid b]\nC = 5\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0.01\n"
-        "[records]\nsource = synth\n[levels]\npga = 0.1, 0.2\n",
+           "[records]\nsource = synth\n[levels]\npga = 0.1, 0.2\n",
         GB("C = 5\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0.01\n") M,
     };
     uint64_t seen[64];
@@ -503,8 +492,7 @@ static void test_hash(void)
         int fresh = 1;
         for (size_t j = 0; j < nseen; j++)
             fresh &= h != seen[j];
-        if (!fresh)
-            fprintf(stderr, "hash not changed (or collides) for diff[%zu]\n", i);
+        if (!fresh) fprintf(stderr, "hash not changed (or collides) for diff[%zu]\n", i);
         CHECK(fresh);
         seen[nseen++] = h;
     }
@@ -530,8 +518,7 @@ static isw_job *load_shipped(const char *name)
     isw_job *job = NULL;
     isw_err err;
     isw_status st = isw_job_load(path, &job, &err);
-    if (st != ISW_OK)
-        fprintf(stderr, "%s: %s\n", name, err.msg);
+    if (st != ISW_OK) fprintf(stderr, "%s: %s\n", name, err.msg);
     CHECK(st == ISW_OK);
     return job;
 }
@@ -575,8 +562,7 @@ static void test_shipped(void)
     }
     isw_job_free(j);
     j = load_shipped("demo.job");
-    if (j)
-        CHECK(j->ncases == 48 && j->nlevels == 20 && j->records.count == 20 && j->keep_peaks);
+    if (j) CHECK(j->ncases == 48 && j->nlevels == 20 && j->records.count == 20 && j->keep_peaks);
     isw_job_free(j);
     j = load_shipped("fema-p695.job");
     if (j) {
@@ -645,15 +631,12 @@ static void test_record_files(void)
         char **paths = NULL;
         size_t n = 0;
         isw_err err;
-        if (!j)
-            continue;
+        if (!j) continue;
         isw_status st = isw_job_record_files(j, &paths, &n, &err);
-        if (st != ISW_OK)
-            fprintf(stderr, "record_files[%d]: %s\n", i, err.msg);
+        if (st != ISW_OK) fprintf(stderr, "record_files[%d]: %s\n", i, err.msg);
         CHECK(st == ISW_OK);
         CHECK(n == want_n[i]);
-        if (n > 0)
-            CHECK_STR_CONTAINS(paths[0], want_first[i]);
+        if (n > 0) CHECK_STR_CONTAINS(paths[0], want_first[i]);
         isw_job_paths_free(paths, n);
         isw_job_free(j);
     }
@@ -676,8 +659,7 @@ static void test_record_files(void)
         char **paths = (char **)1;
         size_t n = 1;
         isw_err err;
-        if (!j)
-            continue;
+        if (!j) continue;
         CHECK(isw_job_record_files(j, &paths, &n, &err) == bad_st[i]);
         CHECK_STR_CONTAINS(err.msg, bad_msg[i]);
         CHECK(paths == NULL && n == 0);

@@ -35,14 +35,14 @@ typedef enum isw_recsrc {
 
 typedef struct isw_job_records {
     isw_recsrc source;
-    size_t count;     /* synth: records generated (>= 1); 0 for files/library (known on load) */
-    uint64_t seed;    /* synth */
-    char *path;       /* files/library: as written, without a leading '@'; NULL for synth */
-    char *path_abs;   /* path resolved against the job file's folder; NULL for synth */
-    int is_list;      /* files: path is a list file (written path = @LIST) */
-    char **include;   /* glob patterns of file names (directory) or record names (library) */
-    size_t ninclude;  /* 0: everything */
-    char **exclude;   /* glob patterns skipped after include */
+    size_t count;    /* synth: records generated (>= 1); 0 for files/library (known on load) */
+    uint64_t seed;   /* synth */
+    char *path;      /* files/library: as written, without a leading '@'; NULL for synth */
+    char *path_abs;  /* path resolved against the job file's folder; NULL for synth */
+    int is_list;     /* files: path is a list file (written path = @LIST) */
+    char **include;  /* glob patterns of file names (directory) or record names (library) */
+    size_t ninclude; /* 0: everything */
+    char **exclude;  /* glob patterns skipped after include */
     size_t nexclude;
     isw_record_opts opts; /* files: format, dt_s (txt1/auto), unit_g (factor to g) */
 } isw_job_records;
@@ -91,7 +91,7 @@ enum { ISW_MEASURE_ACC = 0, ISW_MEASURE_DISP = 1, ISW_MEASURE_RESID = 2, ISW_NME
 #define ISW_NDS 4
 
 typedef struct isw_job {
-    char *text;    /* the job file verbatim (NUL-terminated copy of what was parsed) */
+    char *text; /* the job file verbatim (NUL-terminated copy of what was parsed) */
     size_t text_len;
     char *path;    /* as given to parse/load ("<string>" when none) */
     char *dir;     /* folder of path, against which relative paths were resolved ("." if none) */
@@ -102,7 +102,7 @@ typedef struct isw_job {
     isw_iso *cases;    /* ncases expanded cases, in case order (see top of this file) */
     size_t *case_grid; /* per case: index into grids[] of the grid that produced it */
     size_t ncases;
-    char **grids;      /* grid names in file order */
+    char **grids; /* grid names in file order */
     size_t ngrids;
     size_t nduplicates; /* cases dropped because an earlier grid already had them */
 

@@ -95,8 +95,8 @@ int isw_cmd_check(int argc, char **argv)
             isw_cli_json_string(stdout, job->grids[g]);
             printf(", \"cases\": %zu}", n);
         }
-        printf("], \"cases\": %zu, \"duplicates\": %zu, \"records_source\": \"%s\", ",
-               job->ncases, job->nduplicates, isw_job_recsrc_name(job->records.source));
+        printf("], \"cases\": %zu, \"duplicates\": %zu, \"records_source\": \"%s\", ", job->ncases,
+               job->nduplicates, isw_job_recsrc_name(job->records.source));
         if (rec_known)
             printf("\"records\": %zu, \"levels\": %zu, \"analyses\": %zu, ", nrec, job->nlevels,
                    analyses);
@@ -110,8 +110,7 @@ int isw_cmd_check(int argc, char **argv)
         printf("job       %s (%s)\n", job->name, job->path);
         printf("hash      %016" PRIx64 "\n", isw_job_hash(job));
         printf("cases     %zu", job->ncases);
-        if (job->nduplicates)
-            printf(" (%zu repeated in later grids, run once)", job->nduplicates);
+        if (job->nduplicates) printf(" (%zu repeated in later grids, run once)", job->nduplicates);
         printf("\n");
         for (size_t g = 0; g < job->ngrids; g++) {
             size_t n = 0;

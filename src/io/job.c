@@ -45,9 +45,9 @@ typedef enum sec_kind {
     SEC_NKINDS
 } sec_kind;
 
-static const char *const sec_names[SEC_NKINDS] = {
-    "job",    "grid",          "records",     "target", "scaling",
-    "levels", "damage_states", "integration", "output"};
+static const char *const sec_names[SEC_NKINDS] = {"job",           "grid",        "records",
+                                                  "target",        "scaling",     "levels",
+                                                  "damage_states", "integration", "output"};
 
 /* The keys each section accepts; anything else is an error. NULL-terminated. */
 static const char *const sec_keys[SEC_NKINDS][10] = {
@@ -55,8 +55,7 @@ static const char *const sec_keys[SEC_NKINDS][10] = {
     [SEC_GRID] = {"law", "C", "K", "h1h0", "h1", "h0", "mu0", "r", "vd", NULL},
     [SEC_RECORDS] = {"source", "count", "seed", "path", "include", "exclude", "format", "dt",
                      "unit", NULL},
-    [SEC_TARGET] = {"spectrum", "site_class", "design_group", "damping", "beyond_6s", "file",
-                    NULL},
+    [SEC_TARGET] = {"spectrum", "site_class", "design_group", "damping", "beyond_6s", "file", NULL},
     [SEC_SCALING] = {"method", "band", "periods", "grid", "t1", NULL},
     [SEC_LEVELS] = {"pga", NULL},
     [SEC_DS] = {"acc", "disp", "resid", NULL},
@@ -72,7 +71,7 @@ typedef struct kv {
 
 typedef struct section {
     sec_kind kind;
-    char *name; /* grid name (owned); NULL for the other kinds */
+    char *name;  /* grid name (owned); NULL for the other kinds */
     char *label; /* "grid NAME" or the kind, for messages (owned) */
     int line;
     kv *kvs;
@@ -84,13 +83,13 @@ typedef struct parser {
     int has_path;     /* a path was given (else "<string>") */
     const char *text;
     size_t len, pos;
-    int line;        /* current line (1-based) */
+    int line; /* current line (1-based) */
     section *secs;
     size_t nsecs, cap;
-    section *cur;    /* section of the lines being read, NULL before the first header */
+    section *cur; /* section of the lines being read, NULL before the first header */
     int failed;
-    int fail_line;   /* line of the first error */
-    isw_err err;     /* first error (the caller's err may be NULL) */
+    int fail_line; /* line of the first error */
+    isw_err err;   /* first error (the caller's err may be NULL) */
 } parser;
 
 static int fail_at(parser *p, isw_status st, int line, const char *fmt, ...)
@@ -98,8 +97,7 @@ static int fail_at(parser *p, isw_status st, int line, const char *fmt, ...)
 
 static int fail_at(parser *p, isw_status st, int line, const char *fmt, ...)
 {
-    if (p->failed)
-        return 0;
+    if (p->failed) return 0;
     char what[400];
     va_list ap;
     va_start(ap, fmt);
@@ -165,12 +163,10 @@ static size_t trim(const char **b, size_t n)
 
 static int name_ok(const char *s, size_t n)
 {
-    if (n == 0)
-        return 0;
+    if (n == 0) return 0;
     for (size_t i = 0; i < n; i++) {
         unsigned char c = (unsigned char)s[i];
-        if (!(isalnum(c) || c == '_' || c == '-' || c == '.'))
-            return 0;
+        if (!(isalnum(c) || c == '_' || c == '-' || c == '.')) return 0;
     }
     return 1;
 }
@@ -179,8 +175,7 @@ static int name_ok(const char *s, size_t n)
 static void on_header(parser *p, const char *line)
 {
     const char *close = strchr(line, ']');
-    if (!close)
-        return; /* inih reports the missing ']' as a syntax error */
+    if (!close) return; /* inih reports the missing ']' as a syntax error */
     const char *rest = close + 1;
     size_t nrest = trim(&rest, strlen(rest));
     if (nrest > 0 && rest[0] != ';' && rest[0] != '#') {
@@ -197,8 +192,7 @@ static void on_header(parser *p, const char *line)
     size_t nn = trim(&nm, n - nk);
     int kind = -1;
     for (int k = 0; k < SEC_NKINDS; k++)
-        if (strlen(sec_names[k]) == nk && strncasecmp(sec_names[k], b, nk) == 0)
-            kind = k;
+        if (strlen(sec_names[k]) == nk && strncasecmp(sec_names[k], b, nk) == 0) kind = k;
     if (kind < 0) {
         fail_at(p, ISW_ERR_PARSE, p->line,
                 "unknown section [%.*s] (known: job, grid NAME, records, target, scaling, "
@@ -223,8 +217,7 @@ static void on_header(parser *p, const char *line)
     }
     for (size_t i = 0; i < p->nsecs; i++) {
         section *o = &p->secs[i];
-        if ((int)o->kind != kind)
-            continue;
+        if ((int)o->kind != kind) continue;
         if (kind != SEC_GRID) {
             fail_at(p, ISW_ERR_PARSE, p->line, "duplicate section [%s] (first at line %d)",
                     sec_names[kind], o->line);
@@ -253,8 +246,7 @@ static void on_header(parser *p, const char *line)
     if (kind == SEC_GRID) {
         s->name = dup_range(nm, nn);
         s->label = isw_alloc(nn + 6);
-        if (s->label)
-            snprintf(s->label, nn + 6, "grid %s", s->name ? s->name : "");
+        if (s->label) snprintf(s->label, nn + 6, "grid %s", s->name ? s->name : "");
     } else {
         s->label = isw_strdup(sec_names[kind]);
     }
@@ -270,8 +262,7 @@ static void on_header(parser *p, const char *line)
 static char *read_line(char *str, int num, void *stream)
 {
     parser *p = stream;
-    if (p->failed || p->pos >= p->len)
-        return NULL;
+    if (p->failed || p->pos >= p->len) return NULL;
     size_t start = p->pos, end = start;
     while (end < p->len && p->text[end] != '\n')
         end++;
@@ -296,8 +287,7 @@ static char *read_line(char *str, int num, void *stream)
     str[n + 1] = '\0';
     if (str[0] == '[') {
         on_header(p, str);
-        if (p->failed)
-            return NULL;
+        if (p->failed) return NULL;
     }
     return str;
 }
@@ -307,18 +297,15 @@ static int on_key(void *user, const char *section_name, const char *name, const 
 {
     parser *p = user;
     (void)section_name; /* the reader tracks sections itself, with their lines */
-    if (p->failed)
-        return 0;
+    if (p->failed) return 0;
     if (!p->cur)
-        return fail_at(p, ISW_ERR_PARSE, p->line,
-                       "key '%s' before any section header (e.g. [job])", name);
+        return fail_at(p, ISW_ERR_PARSE, p->line, "key '%s' before any section header (e.g. [job])",
+                       name);
     section *s = p->cur;
-    if (!*name)
-        return fail_at(p, ISW_ERR_PARSE, p->line, "[%s]: empty key before '='", s->label);
+    if (!*name) return fail_at(p, ISW_ERR_PARSE, p->line, "[%s]: empty key before '='", s->label);
     const char *key = NULL;
     for (const char *const *k = sec_keys[s->kind]; *k; k++)
-        if (strcasecmp(*k, name) == 0)
-            key = *k;
+        if (strcasecmp(*k, name) == 0) key = *k;
     if (!key)
         return fail_at(p, ISW_ERR_PARSE, p->line, "[%s] key '%s': unknown key", s->label, name);
     for (size_t i = 0; i < s->nkv; i++)
@@ -343,8 +330,7 @@ static int on_key(void *user, const char *section_name, const char *name, const 
     if (s->nkv == s->cap) {
         size_t cap = s->cap ? 2 * s->cap : 8;
         kv *k = isw_realloc(s->kvs, cap * sizeof *k);
-        if (!k)
-            return fail_at(p, ISW_ERR_NOMEM, p->line, "out of memory");
+        if (!k) return fail_at(p, ISW_ERR_NOMEM, p->line, "out of memory");
         s->kvs = k;
         s->cap = cap;
     }
@@ -352,19 +338,16 @@ static int on_key(void *user, const char *section_name, const char *name, const 
     k->key = key;
     k->line = p->line;
     k->val = dup_range(v, n);
-    if (!k->val)
-        return fail_at(p, ISW_ERR_NOMEM, p->line, "out of memory");
+    if (!k->val) return fail_at(p, ISW_ERR_NOMEM, p->line, "out of memory");
     s->nkv++;
     return 1;
 }
 
 static const kv *get(const section *s, const char *key)
 {
-    if (!s)
-        return NULL;
+    if (!s) return NULL;
     for (size_t i = 0; i < s->nkv; i++)
-        if (strcmp(s->kvs[i].key, key) == 0)
-            return &s->kvs[i];
+        if (strcmp(s->kvs[i].key, key) == 0) return &s->kvs[i];
     return NULL;
 }
 
@@ -373,8 +356,7 @@ static void line_text(const char *text, size_t len, int line, const char **b, si
 {
     size_t i = 0;
     for (int l = 1; l < line && i < len; i++)
-        if (text[i] == '\n')
-            l++;
+        if (text[i] == '\n') l++;
     size_t e = i;
     while (e < len && text[e] != '\n')
         e++;
@@ -403,51 +385,39 @@ static int parse_decimal(const char *s, size_t n, decimal *d)
     int ndig = 0, frac = 0, exp = 0;
     uint64_t m = 0;
     int exact = 1;
-    if (n == 0 || n >= sizeof buf)
-        return 0;
+    if (n == 0 || n >= sizeof buf) return 0;
     memset(d, 0, sizeof *d);
-    if (s[i] == '+' || s[i] == '-')
-        d->neg = s[i++] == '-';
+    if (s[i] == '+' || s[i] == '-') d->neg = s[i++] == '-';
     for (int dot = 0; i < n; i++) {
         if (s[i] == '.' && !dot) {
             dot = 1;
             continue;
         }
-        if (!isdigit((unsigned char)s[i]))
-            break;
+        if (!isdigit((unsigned char)s[i])) break;
         ndig++;
         if (m > (UINT64_C(1) << 62) / 10)
             exact = 0;
         else
             m = m * 10 + (uint64_t)(s[i] - '0');
-        if (dot)
-            frac++;
-        if (!exact && !dot)
-            frac--; /* digits dropped before the point still scale the value */
+        if (dot) frac++;
+        if (!exact && !dot) frac--; /* digits dropped before the point still scale the value */
     }
-    if (ndig == 0)
-        return 0;
+    if (ndig == 0) return 0;
     if (i < n && (s[i] == 'e' || s[i] == 'E')) {
         i++;
         int eneg = 0, edig = 0;
-        if (i < n && (s[i] == '+' || s[i] == '-'))
-            eneg = s[i++] == '-';
+        if (i < n && (s[i] == '+' || s[i] == '-')) eneg = s[i++] == '-';
         for (; i < n && isdigit((unsigned char)s[i]); i++, edig++)
-            if (exp < 100000)
-                exp = exp * 10 + (s[i] - '0');
-        if (edig == 0)
-            return 0;
-        if (eneg)
-            exp = -exp;
+            if (exp < 100000) exp = exp * 10 + (s[i] - '0');
+        if (edig == 0) return 0;
+        if (eneg) exp = -exp;
     }
-    if (i != n)
-        return 0;
+    if (i != n) return 0;
     memcpy(buf, s, n);
     buf[n] = '\0';
     errno = 0;
     d->v = strtod(buf, NULL);
-    if (!isfinite(d->v) || errno == ERANGE)
-        return 0;
+    if (!isfinite(d->v) || errno == ERANGE) return 0;
     d->exact = exact && exp > -10000 && exp < 10000;
     d->mant = (int64_t)m;
     d->exp10 = exp - frac;
@@ -459,20 +429,16 @@ static int parse_decimal(const char *s, size_t n, decimal *d)
 static int range_exact(const decimal *a, const decimal *b, const decimal *st, double *vals,
                        size_t cap, size_t *n, const char **why)
 {
-    if (!a->exact || !b->exact || !st->exact)
-        return -1;
+    if (!a->exact || !b->exact || !st->exact) return -1;
     int e = a->exp10;
-    if (b->exp10 < e)
-        e = b->exp10;
-    if (st->exp10 < e)
-        e = st->exp10;
+    if (b->exp10 < e) e = b->exp10;
+    if (st->exp10 < e) e = st->exp10;
     int64_t iv[3];
     const decimal *src[3] = {a, b, st};
     for (int k = 0; k < 3; k++) {
         int64_t v = src[k]->mant;
         for (int z = src[k]->exp10; z > e; z--)
-            if (__builtin_mul_overflow(v, 10, &v))
-                return -1;
+            if (__builtin_mul_overflow(v, 10, &v)) return -1;
         iv[k] = src[k]->neg ? -v : v;
     }
     if (iv[2] <= 0) {
@@ -484,8 +450,7 @@ static int range_exact(const decimal *a, const decimal *b, const decimal *st, do
         return 0;
     }
     int64_t span;
-    if (__builtin_sub_overflow(iv[1], iv[0], &span))
-        return -1;
+    if (__builtin_sub_overflow(iv[1], iv[0], &span)) return -1;
     if (span % iv[2] != 0) {
         *why = "stop - start is not a whole number of steps";
         return 0;
@@ -548,11 +513,9 @@ static int parse_list(parser *p, const section *s, const kv *k, dlist *out)
     double *v = NULL;
     out->v = NULL;
     out->n = 0;
-    if (!*t)
-        return fail_kv(p, ISW_ERR_PARSE, s, k, "empty list");
+    if (!*t) return fail_kv(p, ISW_ERR_PARSE, s, k, "empty list");
     v = isw_alloc(cap * sizeof *v);
-    if (!v)
-        return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
+    if (!v) return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
     for (;;) {
         const char *comma = strchr(t, ',');
         size_t len = comma ? (size_t)(comma - t) : strlen(t);
@@ -567,8 +530,7 @@ static int parse_list(parser *p, const section *s, const kv *k, dlist *out)
             decimal d;
             if (!parse_decimal(item, len, &d)) {
                 isw_free(v);
-                return fail_kv(p, ISW_ERR_PARSE, s, k, "'%.*s' is not a number", (int)len,
-                               item);
+                return fail_kv(p, ISW_ERR_PARSE, s, k, "'%.*s' is not a number", (int)len, item);
             }
             if (n == cap) {
                 cap *= 2;
@@ -587,8 +549,8 @@ static int parse_list(parser *p, const section *s, const kv *k, dlist *out)
             size_t pn[3];
             if (!c2 || memchr(c2 + 1, ':', (size_t)(item + len - c2 - 1))) {
                 isw_free(v);
-                return fail_kv(p, ISW_ERR_PARSE, s, k,
-                               "range '%.*s' must be start:stop:step", (int)len, item);
+                return fail_kv(p, ISW_ERR_PARSE, s, k, "range '%.*s' must be start:stop:step",
+                               (int)len, item);
             }
             pb[0] = item;
             pn[0] = (size_t)(c1 - item);
@@ -609,24 +571,21 @@ static int parse_list(parser *p, const section *s, const kv *k, dlist *out)
             /* Room for the range's values (+1 against rounding), at most what the list may
              * still hold; the exact count is checked by the range functions. */
             double q = (d[1].v - d[0].v) / d[2].v;
-            if (d[2].v > 0 && q >= 0 && q + 2 < (double)room)
-                want = (size_t)q + 2;
+            if (d[2].v > 0 && q >= 0 && q + 2 < (double)room) want = (size_t)q + 2;
             double *tmp = isw_alloc(want * sizeof *tmp);
             if (!tmp) {
                 isw_free(v);
                 return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
             }
             int r = range_exact(&d[0], &d[1], &d[2], tmp, want, &got, &why);
-            if (r < 0)
-                r = range_float(d[0].v, d[1].v, d[2].v, tmp, want, &got, &why);
+            if (r < 0) r = range_float(d[0].v, d[1].v, d[2].v, tmp, want, &got, &why);
             if (!r) {
                 isw_free(tmp);
                 isw_free(v);
                 if (strcmp(why, "too many values") == 0)
                     return fail_kv(p, ISW_ERR_RANGE, s, k, "range '%.*s': more than %zu values",
                                    (int)len, item, ISW_JOB_MAX_LIST);
-                return fail_kv(p, ISW_ERR_PARSE, s, k, "range '%.*s': %s", (int)len, item,
-                               why);
+                return fail_kv(p, ISW_ERR_PARSE, s, k, "range '%.*s': %s", (int)len, item, why);
             }
             if (n + got > cap) {
                 while (n + got > cap)
@@ -647,8 +606,7 @@ static int parse_list(parser *p, const section *s, const kv *k, dlist *out)
             isw_free(v);
             return fail_kv(p, ISW_ERR_RANGE, s, k, "more than %zu values", ISW_JOB_MAX_LIST);
         }
-        if (!comma)
-            break;
+        if (!comma) break;
         t = comma + 1;
     }
     /* Distinct values: a quadratic check is fine for lists of parameters, but levels and long
@@ -705,8 +663,7 @@ static int get_number(parser *p, const section *s, const kv *k, double *out)
 static int get_number_in(parser *p, const section *s, const kv *k, double lo, int lo_open,
                          double hi, double *out)
 {
-    if (!get_number(p, s, k, out))
-        return 0;
+    if (!get_number(p, s, k, out)) return 0;
     if ((lo_open ? !(*out > lo) : !(*out >= lo)) || !(*out <= hi))
         return fail_kv(p, ISW_ERR_RANGE, s, k, "%s is outside %s%g, %g]", k->val,
                        lo_open ? "(" : "[", lo, hi);
@@ -718,8 +675,7 @@ static int get_uint(parser *p, const section *s, const kv *k, uint64_t lo, uint6
 {
     const char *t = k->val;
     uint64_t v = 0;
-    if (!*t)
-        return fail_kv(p, ISW_ERR_PARSE, s, k, "empty value (expected a whole number)");
+    if (!*t) return fail_kv(p, ISW_ERR_PARSE, s, k, "empty value (expected a whole number)");
     for (; *t; t++) {
         if (!isdigit((unsigned char)*t))
             return fail_kv(p, ISW_ERR_PARSE, s, k, "'%s' is not a whole number", k->val);
@@ -728,8 +684,8 @@ static int get_uint(parser *p, const section *s, const kv *k, uint64_t lo, uint6
         v = v * 10 + (uint64_t)(*t - '0');
     }
     if (v < lo || v > hi)
-        return fail_kv(p, ISW_ERR_RANGE, s, k, "%s is outside [%" PRIu64 ", %" PRIu64 "]",
-                       k->val, lo, hi);
+        return fail_kv(p, ISW_ERR_RANGE, s, k, "%s is outside [%" PRIu64 ", %" PRIu64 "]", k->val,
+                       lo, hi);
     *out = v;
     return 1;
 }
@@ -738,12 +694,10 @@ static int get_uint(parser *p, const section *s, const kv *k, uint64_t lo, uint6
 static int get_word(parser *p, const section *s, const kv *k, const char *const *names)
 {
     for (int i = 0; names[i]; i++)
-        if (strcasecmp(names[i], k->val) == 0)
-            return i;
+        if (strcasecmp(names[i], k->val) == 0) return i;
     char opts[160] = "";
     for (int i = 0; names[i]; i++) {
-        if (i)
-            strncat(opts, "|", sizeof opts - strlen(opts) - 1);
+        if (i) strncat(opts, "|", sizeof opts - strlen(opts) - 1);
         strncat(opts, names[i], sizeof opts - strlen(opts) - 1);
     }
     fail_kv(p, ISW_ERR_PARSE, s, k, "'%s' is not one of %s", k->val, opts);
@@ -754,13 +708,11 @@ static int get_word(parser *p, const section *s, const kv *k, const char *const 
 static int forbid(parser *p, const section *s, const char *key, const char *why)
 {
     const kv *k = get(s, key);
-    if (k)
-        return fail_kv(p, ISW_ERR_PARSE, s, k, "only valid %s", why);
+    if (k) return fail_kv(p, ISW_ERR_PARSE, s, k, "only valid %s", why);
     return 1;
 }
 
-static int require(parser *p, const section *s, const char *key, const kv **out,
-                   const char *why)
+static int require(parser *p, const section *s, const char *key, const kv **out, const char *why)
 {
     *out = get(s, key);
     if (!*out)
@@ -776,8 +728,7 @@ static int get_globs(parser *p, const section *s, const kv *k, char ***out, size
     for (const char *t = k->val; *t; t++)
         cnt += *t == ',';
     char **g = isw_calloc(cnt, sizeof *g);
-    if (!g)
-        return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
+    if (!g) return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
     *out = g;
     *n = 0;
     const char *t = k->val;
@@ -786,11 +737,9 @@ static int get_globs(parser *p, const section *s, const kv *k, char ***out, size
         size_t len = c ? (size_t)(c - t) : strlen(t);
         const char *b = t;
         len = trim(&b, len);
-        if (len == 0)
-            return fail_kv(p, ISW_ERR_PARSE, s, k, "empty pattern in '%s'", k->val);
+        if (len == 0) return fail_kv(p, ISW_ERR_PARSE, s, k, "empty pattern in '%s'", k->val);
         g[i] = dup_range(b, len);
-        if (!g[i])
-            return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
+        if (!g[i]) return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
         *n = i + 1;
         t = c ? c + 1 : t + len;
     }
@@ -802,22 +751,18 @@ static int get_globs(parser *p, const section *s, const kv *k, char ***out, size
 
 static char *path_join(const char *dir, const char *rel)
 {
-    if (rel[0] == '/' || strcmp(dir, ".") == 0)
-        return isw_strdup(rel);
+    if (rel[0] == '/' || strcmp(dir, ".") == 0) return isw_strdup(rel);
     size_t nd = strlen(dir), n = nd + strlen(rel) + 2;
     char *s = isw_alloc(n);
-    if (s)
-        snprintf(s, n, "%s%s%s", dir, nd && dir[nd - 1] == '/' ? "" : "/", rel);
+    if (s) snprintf(s, n, "%s%s%s", dir, nd && dir[nd - 1] == '/' ? "" : "/", rel);
     return s;
 }
 
 static char *dir_of(const char *path)
 {
     const char *slash = strrchr(path, '/');
-    if (!slash)
-        return isw_strdup(".");
-    if (slash == path)
-        return isw_strdup("/");
+    if (!slash) return isw_strdup(".");
+    if (slash == path) return isw_strdup("/");
     return dup_range(path, (size_t)(slash - path));
 }
 
@@ -826,15 +771,13 @@ static char *stem_of(const char *path)
     const char *b = strrchr(path, '/');
     b = b ? b + 1 : path;
     size_t n = strlen(b);
-    if (n > 4 && strcmp(b + n - 4, ".job") == 0)
-        n -= 4;
+    if (n > 4 && strcmp(b + n - 4, ".job") == 0) n -= 4;
     return dup_range(b, n ? n : 0);
 }
 
 static void free_strv(char **v, size_t n)
 {
-    if (!v)
-        return;
+    if (!v) return;
     for (size_t i = 0; i < n; i++)
         isw_free(v[i]);
     isw_free(v);
@@ -842,8 +785,7 @@ static void free_strv(char **v, size_t n)
 
 void isw_job_free(isw_job *job)
 {
-    if (!job)
-        return;
+    if (!job) return;
     isw_free(job->text);
     isw_free(job->path);
     isw_free(job->dir);
@@ -864,8 +806,7 @@ void isw_job_free(isw_job *job)
 static section *find_sec(parser *p, sec_kind kind)
 {
     for (size_t i = 0; i < p->nsecs; i++)
-        if (p->secs[i].kind == kind)
-            return &p->secs[i];
+        if (p->secs[i].kind == kind) return &p->secs[i];
     return NULL;
 }
 
@@ -875,13 +816,10 @@ static int do_job(parser *p, isw_job *job)
     const kv *k;
     job->mass_t = 300.0;
     job->g_mps2 = ISW_G_MPS2;
-    if ((k = get(s, "mass")) && !get_number_in(p, s, k, 0, 1, 1e9, &job->mass_t))
-        return 0;
-    if ((k = get(s, "g")) && !get_number_in(p, s, k, 0, 1, 1e3, &job->g_mps2))
-        return 0;
+    if ((k = get(s, "mass")) && !get_number_in(p, s, k, 0, 1, 1e9, &job->mass_t)) return 0;
+    if ((k = get(s, "g")) && !get_number_in(p, s, k, 0, 1, 1e3, &job->g_mps2)) return 0;
     if ((k = get(s, "name"))) {
-        if (!*k->val)
-            return fail_kv(p, ISW_ERR_PARSE, s, k, "empty name");
+        if (!*k->val) return fail_kv(p, ISW_ERR_PARSE, s, k, "empty name");
         for (const char *t = k->val; *t; t++)
             if ((unsigned char)*t < 0x20)
                 return fail_kv(p, ISW_ERR_PARSE, s, k, "control character in the name");
@@ -889,8 +827,7 @@ static int do_job(parser *p, isw_job *job)
     } else {
         job->name = p->has_path ? stem_of(job->path) : isw_strdup("job");
     }
-    if (!job->name)
-        return fail_at(p, ISW_ERR_NOMEM, s ? s->line : 1, "out of memory");
+    if (!job->name) return fail_at(p, ISW_ERR_NOMEM, s ? s->line : 1, "out of memory");
     return 1;
 }
 
@@ -910,10 +847,8 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
     size_t npair = 0;
     int ok = 0;
     int law = ISW_LAW_CONST;
-    if ((k = get(s, "law")) && (law = get_word(p, s, k, laws)) < 0)
-        goto out;
-    if (!require(p, s, "C", &k, NULL) || !parse_list(p, s, k, &c) ||
-        !list_min(p, s, k, &c, 0, "C"))
+    if ((k = get(s, "law")) && (law = get_word(p, s, k, laws)) < 0) goto out;
+    if (!require(p, s, "C", &k, NULL) || !parse_list(p, s, k, &c) || !list_min(p, s, k, &c, 0, "C"))
         goto out;
     if (!require(p, s, "K", &k, NULL) || !parse_list(p, s, k, &kk) ||
         !list_min(p, s, k, &kk, 0, "K"))
@@ -957,8 +892,8 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
             const char *b1 = b, *b0 = sl + 1;
             size_t n1 = trim(&b1, (size_t)(sl - b)), n0 = trim(&b0, (size_t)(b + len - sl - 1));
             if (!parse_decimal(b1, n1, &d1) || !parse_decimal(b0, n0, &d0)) {
-                fail_kv(p, ISW_ERR_PARSE, s, kh, "pair '%.*s': H1/H0 must be two numbers",
-                        (int)len, b);
+                fail_kv(p, ISW_ERR_PARSE, s, kh, "pair '%.*s': H1/H0 must be two numbers", (int)len,
+                        b);
                 goto out;
             }
             if (!(d1.v > 0) || !(d0.v >= 0)) {
@@ -1000,8 +935,7 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
     }
     const kv *kmu = NULL, *kfr = NULL;
     if (law == ISW_LAW_CONST) {
-        if (!forbid(p, s, "vd", "with law = variable"))
-            goto out;
+        if (!forbid(p, s, "vd", "with law = variable")) goto out;
         if (!require(p, s, "mu0", &kmu, NULL) || !parse_list(p, s, kmu, &mu) ||
             !list_min(p, s, kmu, &mu, 0, "mu0"))
             goto out;
@@ -1014,8 +948,7 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
         /* mu0 cancels out of the variable law (MODEL.md); it is accepted, and kept in the case
          * table, because the paper quotes it (mu0 = 0.001 in Section 7). */
         if ((kmu = get(s, "mu0"))) {
-            if (!parse_list(p, s, kmu, &mu) || !list_min(p, s, kmu, &mu, 0, "mu0"))
-                goto out;
+            if (!parse_list(p, s, kmu, &mu) || !list_min(p, s, kmu, &mu, 0, "mu0")) goto out;
         } else {
             mu.v = isw_calloc(1, sizeof *mu.v);
             if (!mu.v) {
@@ -1031,8 +964,8 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
     /* Size check before the product: the lists are bounded, their product may not be. */
     double total = (double)mu.n * (double)c.n * (double)kk.n * (double)npair * (double)fr.n;
     if (total + (double)cb->n > (double)ISW_JOB_MAX_CASES) {
-        fail_at(p, ISW_ERR_RANGE, s->line, "[%s]: %.0f cases: more than %zu in the job",
-                s->label, total, ISW_JOB_MAX_CASES);
+        fail_at(p, ISW_ERR_RANGE, s->line, "[%s]: %.0f cases: more than %zu in the job", s->label,
+                total, ISW_JOB_MAX_CASES);
         goto out;
     }
     size_t add = (size_t)total;
@@ -1041,11 +974,9 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
         while (cap < cb->n + add)
             cap *= 2;
         isw_iso *nv = isw_realloc(cb->v, cap * sizeof *nv);
-        if (nv)
-            cb->v = nv;
+        if (nv) cb->v = nv;
         size_t *ng = nv ? isw_realloc(cb->grid, cap * sizeof *ng) : NULL;
-        if (ng)
-            cb->grid = ng;
+        if (ng) cb->grid = ng;
         if (!nv || !ng) {
             fail_at(p, ISW_ERR_NOMEM, s->line, "out of memory");
             goto out;
@@ -1100,15 +1031,13 @@ out:
 /* Exact, total order on cases for duplicate detection. */
 static int case_cmp(const isw_iso *a, const isw_iso *b)
 {
-    const double fa[] = {a->mass_t, a->k_kn_m, a->c_kns_m, a->h1_m, a->h0_m,
+    const double fa[] = {a->mass_t, a->k_kn_m,  a->c_kns_m,  a->h1_m,  a->h0_m,
                          a->mu0,    a->r_per_m, a->vd_per_m, a->g_mps2};
-    const double fb[] = {b->mass_t, b->k_kn_m, b->c_kns_m, b->h1_m, b->h0_m,
+    const double fb[] = {b->mass_t, b->k_kn_m,  b->c_kns_m,  b->h1_m,  b->h0_m,
                          b->mu0,    b->r_per_m, b->vd_per_m, b->g_mps2};
-    if (a->law != b->law)
-        return a->law < b->law ? -1 : 1;
+    if (a->law != b->law) return a->law < b->law ? -1 : 1;
     for (size_t i = 0; i < sizeof fa / sizeof fa[0]; i++)
-        if (fa[i] != fb[i])
-            return fa[i] < fb[i] ? -1 : 1;
+        if (fa[i] != fb[i]) return fa[i] < fb[i] ? -1 : 1;
     return 0;
 }
 
@@ -1116,8 +1045,7 @@ static int case_cmp(const isw_iso *a, const isw_iso *b)
 static isw_status dedupe(cases_buf *cb, size_t *ndup)
 {
     *ndup = 0;
-    if (cb->n < 2)
-        return ISW_OK;
+    if (cb->n < 2) return ISW_OK;
     size_t *idx = isw_alloc(cb->n * sizeof *idx);
     unsigned char *drop = isw_calloc(cb->n, 1);
     if (!idx || !drop) {
@@ -1179,8 +1107,9 @@ static int do_records(parser *p, isw_job *job)
     const kv *k;
     r->opts = isw_record_opts_default();
     if (!s)
-        return fail_at(p, ISW_ERR_PARSE, 1, "missing section [records] (source = synth|files|"
-                                            "library)");
+        return fail_at(p, ISW_ERR_PARSE, 1,
+                       "missing section [records] (source = synth|files|"
+                       "library)");
     int src;
     if (!require(p, s, "source", &k, "(synth|files|library)") ||
         (src = get_word(p, s, k, srcs)) < 0)
@@ -1195,38 +1124,32 @@ static int do_records(parser *p, isw_job *job)
             !forbid(p, s, "dt", "with source = files") ||
             !forbid(p, s, "unit", "with source = files"))
             return 0;
-        if ((k = get(s, "count")) && !get_uint(p, s, k, 1, 100000, &v))
-            return 0;
+        if ((k = get(s, "count")) && !get_uint(p, s, k, 1, 100000, &v)) return 0;
         r->count = (size_t)v;
         r->seed = 1;
-        if ((k = get(s, "seed")) && !get_uint(p, s, k, 0, UINT64_MAX - 10, &r->seed))
-            return 0;
+        if ((k = get(s, "seed")) && !get_uint(p, s, k, 0, UINT64_MAX - 10, &r->seed)) return 0;
         return 1;
     }
     if (!forbid(p, s, "count", "with source = synth") ||
         !forbid(p, s, "seed", "with source = synth"))
         return 0;
-    if (!require(p, s, "path", &k, src == ISW_RECSRC_FILES ? "(a folder, a file or @LIST)"
-                                                           : "(LIB.h5)"))
+    if (!require(p, s, "path", &k,
+                 src == ISW_RECSRC_FILES ? "(a folder, a file or @LIST)" : "(LIB.h5)"))
         return 0;
     const char *pth = k->val;
     if (src == ISW_RECSRC_FILES && pth[0] == '@') {
         r->is_list = 1;
         pth++;
     }
-    if (!*pth)
-        return fail_kv(p, ISW_ERR_PARSE, s, k, "empty path");
+    if (!*pth) return fail_kv(p, ISW_ERR_PARSE, s, k, "empty path");
     r->path = isw_strdup(pth);
     r->path_abs = r->path ? path_join(job->dir, pth) : NULL;
-    if (!r->path_abs)
-        return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
+    if (!r->path_abs) return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
     if (r->is_list && (!forbid(p, s, "include", "with a folder or a library (not @LIST)") ||
                        !forbid(p, s, "exclude", "with a folder or a library (not @LIST)")))
         return 0;
-    if ((k = get(s, "include")) && !get_globs(p, s, k, &r->include, &r->ninclude))
-        return 0;
-    if ((k = get(s, "exclude")) && !get_globs(p, s, k, &r->exclude, &r->nexclude))
-        return 0;
+    if ((k = get(s, "include")) && !get_globs(p, s, k, &r->include, &r->ninclude)) return 0;
+    if ((k = get(s, "exclude")) && !get_globs(p, s, k, &r->exclude, &r->nexclude)) return 0;
     if (src == ISW_RECSRC_LIBRARY) {
         /* A library stores samples in g with their own dt. */
         return forbid(p, s, "format", "with source = files") &&
@@ -1234,22 +1157,19 @@ static int do_records(parser *p, isw_job *job)
                forbid(p, s, "unit", "with source = files");
     }
     int f = ISW_FMT_AUTO;
-    if ((k = get(s, "format")) && (f = get_word(p, s, k, fmts)) < 0)
-        return 0;
+    if ((k = get(s, "format")) && (f = get_word(p, s, k, fmts)) < 0) return 0;
     r->opts.format = (isw_record_format)f;
     if ((k = get(s, "dt"))) {
         if (f != ISW_FMT_TXT1 && f != ISW_FMT_AUTO)
             return fail_kv(p, ISW_ERR_PARSE, s, k,
                            "only valid with format = txt1 or auto (the file has its own step)");
-        if (!get_number_in(p, s, k, 0, 1, 10, &r->opts.dt_s))
-            return 0;
+        if (!get_number_in(p, s, k, 0, 1, 10, &r->opts.dt_s)) return 0;
     } else if (f == ISW_FMT_TXT1) {
         return fail_at(p, ISW_ERR_PARSE, s->line,
                        "[records]: missing key 'dt' (one-column files need the sample step)");
     }
     int u = 0;
-    if ((k = get(s, "unit")) && (u = get_word(p, s, k, units)) < 0)
-        return 0;
+    if ((k = get(s, "unit")) && (u = get_word(p, s, k, units)) < 0) return 0;
     /* The factor that turns the file's samples into g; the job's g is the one the model uses. */
     r->opts.unit_g = u == 0 ? 1.0 : u == 1 ? 1.0 / job->g_mps2 : 0.01 / job->g_mps2;
     return 1;
@@ -1270,43 +1190,34 @@ static int do_target(parser *p, isw_job *job)
     t->design_group = 1;
     t->damping = 0.05;
     t->beyond_6s = ISW_BEYOND6_EXTEND;
-    if (!s)
-        return 1;
+    if (!s) return 1;
     if ((k = get(s, "spectrum")) && (v = get_word(p, s, k, kinds)) >= 0)
         t->kind = (isw_target_kind)v;
-    if (p->failed)
-        return 0;
-    if ((k = get(s, "damping")) && !get_number_in(p, s, k, 0, 1, 0.99, &t->damping))
-        return 0;
+    if (p->failed) return 0;
+    if ((k = get(s, "damping")) && !get_number_in(p, s, k, 0, 1, 0.99, &t->damping)) return 0;
     if (t->kind == ISW_TARGET_FILE) {
         if (!forbid(p, s, "site_class", "with spectrum = gb50011") ||
             !forbid(p, s, "design_group", "with spectrum = gb50011") ||
             !forbid(p, s, "beyond_6s", "with spectrum = gb50011") ||
             !require(p, s, "file", &k, "(spectrum = file needs a two-column period/Sa file)"))
             return 0;
-        if (!*k->val)
-            return fail_kv(p, ISW_ERR_PARSE, s, k, "empty path");
+        if (!*k->val) return fail_kv(p, ISW_ERR_PARSE, s, k, "empty path");
         t->file = isw_strdup(k->val);
         t->file_abs = t->file ? path_join(job->dir, k->val) : NULL;
-        if (!t->file_abs)
-            return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
+        if (!t->file_abs) return fail_kv(p, ISW_ERR_NOMEM, s, k, "out of memory");
         return 1;
     }
-    if (!forbid(p, s, "file", "with spectrum = file"))
-        return 0;
+    if (!forbid(p, s, "file", "with spectrum = file")) return 0;
     if ((k = get(s, "site_class"))) {
-        if ((v = get_word(p, s, k, sites)) < 0)
-            return 0;
+        if ((v = get_word(p, s, k, sites)) < 0) return 0;
         t->site_class = (isw_site_class)v;
     }
     if ((k = get(s, "design_group"))) {
-        if (!get_uint(p, s, k, 1, 3, &u))
-            return 0;
+        if (!get_uint(p, s, k, 1, 3, &u)) return 0;
         t->design_group = (int)u;
     }
     if ((k = get(s, "beyond_6s"))) {
-        if ((v = get_word(p, s, k, beyond)) < 0)
-            return 0;
+        if ((v = get_word(p, s, k, beyond)) < 0) return 0;
         t->beyond_6s = (isw_beyond6)v;
     }
     return 1;
@@ -1326,11 +1237,9 @@ static int do_scaling(parser *p, isw_job *job)
     c->periods = 100;
     c->grid = ISW_PGRID_LOG;
     c->t1_s = 0;
-    if (!s)
-        return 1;
+    if (!s) return 1;
     if ((k = get(s, "method"))) {
-        if ((v = get_word(p, s, k, methods)) < 0)
-            return 0;
+        if ((v = get_word(p, s, k, methods)) < 0) return 0;
         c->method = (isw_scale_method)v;
     }
     if (c->method != ISW_SCALE_LOGLS) {
@@ -1339,8 +1248,7 @@ static int do_scaling(parser *p, isw_job *job)
             !forbid(p, s, "grid", "with method = logls"))
             return 0;
     }
-    if (c->method != ISW_SCALE_SAT1 && !forbid(p, s, "t1", "with method = sat1"))
-        return 0;
+    if (c->method != ISW_SCALE_SAT1 && !forbid(p, s, "t1", "with method = sat1")) return 0;
     if (c->method == ISW_SCALE_SAT1) {
         if (!require(p, s, "t1", &k, "(the period of Sa(T1), s)") ||
             !get_number_in(p, s, k, 0, 1, 100, &c->t1_s))
@@ -1369,13 +1277,11 @@ static int do_scaling(parser *p, isw_job *job)
     }
     if ((k = get(s, "periods"))) {
         uint64_t u;
-        if (!get_uint(p, s, k, 2, 100000, &u))
-            return 0;
+        if (!get_uint(p, s, k, 2, 100000, &u)) return 0;
         c->periods = (size_t)u;
     }
     if ((k = get(s, "grid"))) {
-        if ((v = get_word(p, s, k, grids)) < 0)
-            return 0;
+        if ((v = get_word(p, s, k, grids)) < 0) return 0;
         c->grid = (isw_period_grid)v;
     }
     return 1;
@@ -1386,18 +1292,15 @@ static int do_levels(parser *p, isw_job *job)
     section *s = find_sec(p, SEC_LEVELS);
     const kv *k;
     dlist l;
-    if (!s)
-        return fail_at(p, ISW_ERR_PARSE, 1, "missing section [levels] (pga = 0.01:1.00:0.01)");
-    if (!require(p, s, "pga", &k, "(target PGA levels, g)") || !parse_list(p, s, k, &l))
-        return 0;
+    if (!s) return fail_at(p, ISW_ERR_PARSE, 1, "missing section [levels] (pga = 0.01:1.00:0.01)");
+    if (!require(p, s, "pga", &k, "(target PGA levels, g)") || !parse_list(p, s, k, &l)) return 0;
     job->levels_g = l.v;
     job->nlevels = l.n;
-    if (!list_min(p, s, k, &l, 1, "level"))
-        return 0;
+    if (!list_min(p, s, k, &l, 1, "level")) return 0;
     for (size_t i = 1; i < l.n; i++)
         if (!(l.v[i] > l.v[i - 1]))
-            return fail_kv(p, ISW_ERR_RANGE, s, k,
-                           "levels must increase (%.15g follows %.15g)", l.v[i], l.v[i - 1]);
+            return fail_kv(p, ISW_ERR_RANGE, s, k, "levels must increase (%.15g follows %.15g)",
+                           l.v[i], l.v[i - 1]);
     return 1;
 }
 
@@ -1411,10 +1314,8 @@ static int do_ds(parser *p, isw_job *job)
     for (int m = 0; m < ISW_NMEASURES; m++) {
         const kv *k = get(s, keys[m]);
         dlist l;
-        if (!k)
-            continue;
-        if (!parse_list(p, s, k, &l))
-            return 0;
+        if (!k) continue;
+        if (!parse_list(p, s, k, &l)) return 0;
         if (l.n != ISW_NDS) {
             isw_free(l.v);
             return fail_kv(p, ISW_ERR_RANGE, s, k, "needs exactly 4 thresholds DS1..DS4, got %zu",
@@ -1424,11 +1325,9 @@ static int do_ds(parser *p, isw_job *job)
         for (size_t i = 1; ok && i < l.n; i++)
             if (!(l.v[i] > l.v[i - 1]))
                 ok = fail_kv(p, ISW_ERR_RANGE, s, k, "thresholds must increase DS1 < ... < DS4");
-        if (ok)
-            memcpy(job->ds[m], l.v, sizeof job->ds[m]);
+        if (ok) memcpy(job->ds[m], l.v, sizeof job->ds[m]);
         isw_free(l.v);
-        if (!ok)
-            return 0;
+        if (!ok) return 0;
     }
     return 1;
 }
@@ -1445,24 +1344,20 @@ static int do_integration(parser *p, isw_job *job)
     job->kopts.substeps = 1;
     job->kopts.tail_s = 60.0;
     if ((k = get(s, "method"))) {
-        if ((v = get_word(p, s, k, methods)) < 0)
-            return 0;
+        if ((v = get_word(p, s, k, methods)) < 0) return 0;
         job->kopts.method = v == 0 ? ISW_METHOD_EVENT : ISW_METHOD_PAPER;
     }
     if ((k = get(s, "substeps"))) {
-        if (!get_uint(p, s, k, 1, 4096, &u))
-            return 0;
+        if (!get_uint(p, s, k, 1, 4096, &u)) return 0;
         job->kopts.substeps = (int)u;
     }
-    if ((k = get(s, "tail")) && !get_number_in(p, s, k, 0, 0, 86400, &job->kopts.tail_s))
-        return 0;
+    if ((k = get(s, "tail")) && !get_number_in(p, s, k, 0, 0, 86400, &job->kopts.tail_s)) return 0;
     return 1;
 }
 
 static int do_output(parser *p, isw_job *job)
 {
-    static const char *const bools[] = {"no", "yes", "false", "true", "0", "1", "off", "on",
-                                        NULL};
+    static const char *const bools[] = {"no", "yes", "false", "true", "0", "1", "off", "on", NULL};
     section *s = find_sec(p, SEC_OUTPUT);
     const kv *k;
     int v;
@@ -1471,16 +1366,14 @@ static int do_output(parser *p, isw_job *job)
     job->checkpoint_interval_s = 30.0;
     job->cases_per_item = 8;
     if ((k = get(s, "peaks"))) {
-        if ((v = get_word(p, s, k, bools)) < 0)
-            return 0;
+        if ((v = get_word(p, s, k, bools)) < 0) return 0;
         job->keep_peaks = v & 1;
     }
     if ((k = get(s, "checkpoint_interval")) &&
         !get_number_in(p, s, k, 0, 1, 86400, &job->checkpoint_interval_s))
         return 0;
     if ((k = get(s, "cases_per_item"))) {
-        if (!get_uint(p, s, k, 1, 1000000, &u))
-            return 0;
+        if (!get_uint(p, s, k, 1, 1000000, &u)) return 0;
         job->cases_per_item = (size_t)u;
     }
     return 1;
@@ -1499,8 +1392,7 @@ static void sb_printf(sbuf *b, const char *fmt, ...) __attribute__((format(print
 
 static void sb_printf(sbuf *b, const char *fmt, ...)
 {
-    if (b->nomem)
-        return;
+    if (b->nomem) return;
     for (;;) {
         va_list ap;
         va_start(ap, fmt);
@@ -1545,8 +1437,7 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
 {
     sbuf b = {0};
     *out = NULL;
-    if (len)
-        *len = 0;
+    if (len) *len = 0;
     sb_printf(&b, "isosweep-job 1\nmass"); /* bump the version when the meaning changes */
     sb_num(&b, job->mass_t);
     sb_printf(&b, "\ng");
@@ -1599,8 +1490,7 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
         return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", job->path);
     }
     *out = b.s;
-    if (len)
-        *len = b.n;
+    if (len) *len = b.n;
     return ISW_OK;
 }
 
@@ -1629,8 +1519,7 @@ isw_status isw_job_parse(const char *text, size_t len, const char *path, isw_job
     cases_buf cb = {0};
     *out = NULL;
     ISW_ASSERT(text != NULL || len == 0);
-    if (!text)
-        text = "";
+    if (!text) text = "";
     memset(&p, 0, sizeof p);
     p.path = path ? path : "<string>";
     p.has_path = path != NULL;
@@ -1639,8 +1528,7 @@ isw_status isw_job_parse(const char *text, size_t len, const char *path, isw_job
     isw_err_clear(&p.err);
 
     job = isw_calloc(1, sizeof *job);
-    if (!job)
-        return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", p.path);
+    if (!job) return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", p.path);
     job->text = dup_range(text, len);
     job->text_len = len;
     job->path = isw_strdup(p.path);
@@ -1657,17 +1545,17 @@ isw_status isw_job_parse(const char *text, size_t len, const char *path, isw_job
         size_t n;
         line_text(text, len, rc, &b, &n);
         p.failed = 0;
-        fail_at(&p, ISW_ERR_PARSE, rc, "syntax error: expected '[section]' or 'key = value', "
-                                       "got '%.*s'", (int)(n > 60 ? 60 : n), b);
+        fail_at(&p, ISW_ERR_PARSE, rc,
+                "syntax error: expected '[section]' or 'key = value', "
+                "got '%.*s'",
+                (int)(n > 60 ? 60 : n), b);
     } else if (rc < 0 && !p.failed) {
         fail_at(&p, ISW_ERR_NOMEM, 0, "out of memory (ini parser)");
     }
-    if (p.failed)
-        goto done;
+    if (p.failed) goto done;
 
     /* Interpret: [job] first (mass and g go into every case), then the grids in file order. */
-    if (!do_job(&p, job))
-        goto done;
+    if (!do_job(&p, job)) goto done;
     size_t ngrid = 0;
     for (size_t i = 0; i < p.nsecs; i++)
         ngrid += p.secs[i].kind == SEC_GRID;
@@ -1682,8 +1570,7 @@ isw_status isw_job_parse(const char *text, size_t len, const char *path, isw_job
     }
     for (size_t i = 0; i < p.nsecs; i++) {
         section *s = &p.secs[i];
-        if (s->kind != SEC_GRID)
-            continue;
+        if (s->kind != SEC_GRID) continue;
         job->grids[job->ngrids] = isw_strdup(s->name);
         if (!job->grids[job->ngrids]) {
             fail_at(&p, ISW_ERR_NOMEM, s->line, "out of memory");
@@ -1694,8 +1581,7 @@ isw_status isw_job_parse(const char *text, size_t len, const char *path, isw_job
             fail_at(&p, ISW_ERR_PARSE, s->line, "[%s]: empty grid", s->label);
             goto done;
         }
-        if (!do_grid(&p, s, job->ngrids - 1, job, &cb))
-            goto done;
+        if (!do_grid(&p, s, job->ngrids - 1, job, &cb)) goto done;
     }
     if (dedupe(&cb, &job->nduplicates) != ISW_OK) {
         fail_at(&p, ISW_ERR_NOMEM, 0, "out of memory");
@@ -1707,8 +1593,7 @@ isw_status isw_job_parse(const char *text, size_t len, const char *path, isw_job
     cb.v = NULL;
     cb.grid = NULL;
     if (!do_records(&p, job) || !do_target(&p, job) || !do_scaling(&p, job) ||
-        !do_levels(&p, job) || !do_ds(&p, job) || !do_integration(&p, job) ||
-        !do_output(&p, job))
+        !do_levels(&p, job) || !do_ds(&p, job) || !do_integration(&p, job) || !do_output(&p, job))
         goto done;
 
     char *canon = NULL;
@@ -1728,8 +1613,7 @@ done:
     isw_free(cb.grid);
     if (p.failed) {
         isw_job_free(job);
-        if (err)
-            *err = p.err;
+        if (err) *err = p.err;
         return p.err.code;
     }
     *out = job;
@@ -1743,8 +1627,7 @@ isw_status isw_job_load(const char *path, isw_job **out, isw_err *err)
 {
     *out = NULL;
     FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
+    if (!fp) return isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
     size_t cap = 4096, n = 0;
     char *buf = isw_alloc(cap);
     isw_status st = ISW_OK;
@@ -1770,14 +1653,12 @@ isw_status isw_job_load(const char *path, isw_job **out, isw_err *err)
         size_t got = fread(buf + n, 1, cap - n, fp);
         n += got;
         if (got == 0) {
-            if (ferror(fp))
-                st = isw_err_set(err, ISW_ERR_IO, "%s: read error", path);
+            if (ferror(fp)) st = isw_err_set(err, ISW_ERR_IO, "%s: read error", path);
             break;
         }
     }
     fclose(fp);
-    if (st == ISW_OK)
-        st = isw_job_parse(buf, n, path, out, err);
+    if (st == ISW_OK) st = isw_job_parse(buf, n, path, out, err);
     isw_free(buf);
     return st;
 }
@@ -1802,8 +1683,7 @@ typedef struct strv {
 
 static int strv_push(strv *s, char *str)
 {
-    if (!str)
-        return 0;
+    if (!str) return 0;
     if (s->n == s->cap) {
         size_t cap = s->cap ? 2 * s->cap : 32;
         char **nv = isw_realloc(s->v, cap * sizeof *nv);
@@ -1831,13 +1711,11 @@ static int cmp_str(const void *a, const void *b)
 static isw_status list_dir(const isw_job_records *r, strv *out, isw_err *err)
 {
     DIR *d = opendir(r->path_abs);
-    if (!d)
-        return isw_err_set(err, ISW_ERR_IO, "%s: %s", r->path_abs, strerror(errno));
+    if (!d) return isw_err_set(err, ISW_ERR_IO, "%s: %s", r->path_abs, strerror(errno));
     struct dirent *e;
     isw_status st = ISW_OK;
     while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.' || !name_selected(r, e->d_name))
-            continue;
+        if (e->d_name[0] == '.' || !name_selected(r, e->d_name)) continue;
         char *full = path_join(r->path_abs, e->d_name);
         struct stat sb;
         if (full && (stat(full, &sb) != 0 || !S_ISREG(sb.st_mode))) {
@@ -1850,16 +1728,14 @@ static isw_status list_dir(const isw_job_records *r, strv *out, isw_err *err)
         }
     }
     closedir(d);
-    if (st == ISW_OK && out->n > 1)
-        qsort(out->v, out->n, sizeof *out->v, cmp_str);
+    if (st == ISW_OK && out->n > 1) qsort(out->v, out->n, sizeof *out->v, cmp_str);
     return st;
 }
 
 static isw_status list_file(const isw_job_records *r, strv *out, isw_err *err)
 {
     FILE *fp = fopen(r->path_abs, "r");
-    if (!fp)
-        return isw_err_set(err, ISW_ERR_IO, "%s: %s", r->path_abs, strerror(errno));
+    if (!fp) return isw_err_set(err, ISW_ERR_IO, "%s: %s", r->path_abs, strerror(errno));
     char *dir = dir_of(r->path_abs);
     char line[4096];
     int lineno = 0;
@@ -1875,8 +1751,7 @@ static isw_status list_file(const isw_job_records *r, strv *out, isw_err *err)
         n = trim(&b, n);
         while (n > 0 && b[n - 1] == '\n')
             n = trim(&b, n - 1);
-        if (n == 0 || b[0] == '#')
-            continue;
+        if (n == 0 || b[0] == '#') continue;
         char *rel = dup_range(b, n);
         char *full = rel ? path_join(dir, rel) : NULL;
         isw_free(rel);
@@ -1892,8 +1767,7 @@ static isw_status list_file(const isw_job_records *r, strv *out, isw_err *err)
             isw_free(full);
             break;
         }
-        if (!strv_push(out, full))
-            st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+        if (!strv_push(out, full)) st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
     }
     if (st == ISW_OK && ferror(fp))
         st = isw_err_set(err, ISW_ERR_IO, "%s: read error", r->path_abs);
@@ -1910,8 +1784,8 @@ isw_status isw_job_record_files(const isw_job *job, char ***paths, size_t *n, is
     *paths = NULL;
     *n = 0;
     if (r->source != ISW_RECSRC_FILES)
-        return isw_err_set(err, ISW_ERR_USAGE, "%s: records are not files (source = %s)",
-                           job->path, isw_job_recsrc_name(r->source));
+        return isw_err_set(err, ISW_ERR_USAGE, "%s: records are not files (source = %s)", job->path,
+                           isw_job_recsrc_name(r->source));
     struct stat sb;
     if (r->is_list) {
         st = list_file(r, &v, err);
