@@ -584,6 +584,32 @@ static void test_shipped(void)
     isw_job_free(j);
 }
 
+/* The example in docs/job-format.md is a valid job of the size its comment states. */
+static void test_doc_example(void)
+{
+    const char *src = getenv("ISW_SOURCE_DIR");
+    char path[4096], text[8192];
+    snprintf(path, sizeof path, "%s/docs/job-format.md", src ? src : ".");
+    FILE *fp = fopen(path, "r");
+    CHECK(fp != NULL);
+    if (!fp)
+        return;
+    size_t n = fread(text, 1, sizeof text - 1, fp);
+    fclose(fp);
+    text[n] = '\0';
+    char *b = strstr(text, "```ini\n");
+    char *e = b ? strstr(b + 7, "```") : NULL;
+    CHECK(b && e);
+    if (!b || !e)
+        return;
+    isw_job *job = NULL;
+    isw_err err;
+    CHECK(isw_job_parse(b + 7, (size_t)(e - b - 7), "doc", &job, &err) == ISW_OK);
+    if (job)
+        CHECK(job->ncases == 48 && job->records.count == 20 && job->nlevels == 20);
+    isw_job_free(job);
+}
+
 static void touch(const char *dir, const char *name)
 {
     char p[512];
@@ -784,6 +810,7 @@ int main(void)
     test_union();
     test_hash();
     test_shipped();
+    test_doc_example();
     test_record_files();
     test_load_errors();
     test_nomem();
