@@ -17,6 +17,7 @@ static const command commands[] = {
     {"forces", isw_cmd_forces, "spring and friction force versus displacement (Figure 13)"},
     {"run", isw_cmd_run, "run a sweep (alone or under mpiexec) into a fragility cube"},
     {"show", isw_cmd_show, "what a fragility cube holds; exceedance tables per case and level"},
+    {"check", isw_cmd_check, "validate a job file and print its cases, records, analyses"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

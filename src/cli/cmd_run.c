@@ -1,0 +1,325 @@
+/* cmd_run.c - `isosweep run JOB -o OUT.h5`: a whole sweep, alone or under mpiexec. Every rank
+ * loads the job and the records (the same inputs give the same bits; the engine checks a hash
+ * of them across ranks), rank 0 prints progress and the summary and writes the cube.
+ * SIGTERM, SIGINT, SIGUSR1 and SIGXCPU stop the handing out of work; the run drains and exits
+ * 75 (a second signal exits 75 at once). */
+#include <getopt.h>
+#include <inttypes.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "isosweep/engine.h"
+#include "isosweep/job.h"
+#include "isosweep/reclib.h"
+#include "run_impl.h"
+
+#define CMD "run"
+
+static volatile sig_atomic_t stop_flag;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    if (stop_flag)
+        _exit(ISW_EXIT_RESUMABLE); /* a second signal: at once */
+    stop_flag = 1;
+}
+
+static void install_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    const int sigs[] = {SIGTERM, SIGINT, SIGUSR1, SIGXCPU};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
+        sigaction(sigs[i], &sa, NULL);
+}
+
+static void help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: isosweep run JOB -o OUT.h5 [--threads N] [--force] [--no-pin]\n"
+            "                    [--progress SECONDS] [--quiet]\n"
+            "       mpiexec -n RANKS isosweep run JOB -o OUT.h5 ...\n\n"
+            "Runs every analysis of the job (cases x records x levels) and writes the\n"
+            "fragility cube OUT.h5 (README: layout). Rank 0 hands out work items and computes\n"
+            "too; each rank runs OpenMP threads, by default one per core it may use.\n\n"
+            "  -o, --out OUT.h5    the cube; never overwritten without --force\n"
+            "  --threads N         OpenMP threads per rank (default: OMP_NUM_THREADS, else the\n"
+            "                      rank's cores)\n"
+            "  --force             replace an existing OUT.h5\n"
+            "  --no-pin            do not pin threads to cores\n"
+            "  --progress SECONDS  interval of the progress lines on stderr (5)\n"
+            "  --quiet             no progress lines\n\n"
+            "Exit status: 0 done, 1 failure, 2 usage, 75 stopped by SIGTERM/SIGINT/SIGUSR1/\n"
+            "SIGXCPU before the end (nothing written yet: rerun the command).\n");
+}
+
+static void hms(double s, char *buf, size_t n)
+{
+    long t = (long)(s + 0.5);
+    snprintf(buf, n, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+}
+
+typedef struct prog {
+    int tty;
+} prog;
+
+static void progress(void *user, const isw_progress *p)
+{
+    prog *pg = user;
+    char eta[32], el[32];
+    hms(p->eta_s, eta, sizeof eta);
+    hms(p->elapsed_s, el, sizeof el);
+    double pct = p->total ? 100.0 * (double)p->done / (double)p->total : 100.0;
+    if (pg->tty) {
+        fprintf(stderr, "\risosweep: run: %zu/%zu analyses (%5.1f %%), %.0f/s, %s, ETA %s  %s",
+                p->done, p->total, pct, p->rate_aps, el, eta, p->final ? "\n" : "");
+    } else if (!p->final) {
+        fprintf(stderr, "isosweep: run: %zu/%zu analyses (%.1f %%), %.0f/s, elapsed %s, ETA %s\n",
+                p->done, p->total, pct, p->rate_aps, el, eta);
+    }
+    fflush(stderr);
+}
+
+static const char *recsrc(int s)
+{
+    return s == 0 ? "synthetic suite" : s == 1 ? "files" : "library";
+}
+
+int isw_cmd_run(int argc, char **argv)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"out", required_argument, NULL, 'o'},
+                                         {"threads", required_argument, NULL, 't'},
+                                         {"force", no_argument, NULL, 'f'},
+                                         {"no-pin", no_argument, NULL, 'P'},
+                                         {"progress", required_argument, NULL, 'p'},
+                                         {"quiet", no_argument, NULL, 'q'},
+                                         {NULL, 0, NULL, 0}};
+    const char *out = NULL;
+    long threads = 0;
+    int force = 0, pin = 1, quiet = 0, c;
+    double interval = 5.0;
+    while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
+        switch (c) {
+        case 'h':
+            help(stdout);
+            return ISW_EXIT_OK;
+        case 'o':
+            out = optarg;
+            break;
+        case 't':
+            if (isw_cli_long(CMD, "threads", optarg, &threads) != 0)
+                return ISW_EXIT_USAGE;
+            if (threads < 1 || threads > 4096) {
+                isw_cli_error(CMD, "--threads %ld: need 1..4096", threads);
+                return ISW_EXIT_USAGE;
+            }
+            break;
+        case 'f':
+            force = 1;
+            break;
+        case 'P':
+            pin = 0;
+            break;
+        case 'p':
+            if (isw_cli_double(CMD, "progress", optarg, &interval) != 0)
+                return ISW_EXIT_USAGE;
+            if (!(interval > 0)) {
+                isw_cli_error(CMD, "--progress must be > 0 seconds");
+                return ISW_EXIT_USAGE;
+            }
+            break;
+        case 'q':
+            quiet = 1;
+            break;
+        default:
+            help(stderr);
+            return ISW_EXIT_USAGE;
+        }
+    }
+    if (optind + 1 != argc || !out) {
+        isw_cli_error(CMD, optind >= argc ? "missing JOB (see --help)"
+                           : optind + 1 < argc ? "one JOB at a time (see --help)"
+                                               : "missing -o OUT.h5 (see --help)");
+        return ISW_EXIT_USAGE;
+    }
+    const char *jobpath = argv[optind];
+
+    isw_err err = {ISW_OK, ""};
+    isw_status st = isw_par_init(&argc, &argv, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(CMD, "%s", err.msg);
+        return ISW_EXIT_FAIL;
+    }
+    install_signals();
+    int rank = isw_par_rank();
+    isw_job *job = NULL;
+    isw_record **recs = NULL;
+    size_t nrec = 0;
+    double *factor = NULL, misfit = 0;
+    char **paths = NULL;
+    size_t npaths = 0;
+    const char **grid = NULL, **rname = NULL, **rsrc = NULL;
+
+    st = isw_job_load(jobpath, &job, &err);
+    if (st == ISW_OK && job->records.source == ISW_RECSRC_FILES) {
+        st = isw_job_record_files(job, &paths, &npaths, &err);
+        if (st != ISW_OK) {
+            char m[sizeof err.msg];
+            snprintf(m, sizeof m, "%s", err.msg);
+            isw_err_set(&err, st, "%s: [records]: %s", job->path, m);
+        }
+    }
+    if (st == ISW_OK) {
+        char site[8];
+        snprintf(site, sizeof site, "%s", isw_job_site_name(job->target.site_class));
+        isw_run_inputs in;
+        memset(&in, 0, sizeof in);
+        in.source = (int)job->records.source;
+        in.count = job->records.count;
+        in.seed = job->records.seed;
+        in.paths = paths;
+        in.npaths = npaths;
+        in.library = job->records.path_abs;
+        in.include = job->records.include;
+        in.ninclude = job->records.ninclude;
+        in.exclude = job->records.exclude;
+        in.nexclude = job->records.nexclude;
+        in.ropts = job->records.opts;
+        in.target_file = job->target.kind == ISW_TARGET_FILE ? job->target.file_abs : NULL;
+        in.site = site;
+        in.design_group = job->target.design_group;
+        in.damping = job->target.damping;
+        in.beyond_6s = job->target.beyond_6s == ISW_BEYOND6_CLAMP  ? "clamp"
+                       : job->target.beyond_6s == ISW_BEYOND6_NONE ? "none"
+                                                                   : "linear";
+        in.method = job->scaling.method == ISW_SCALE_PGA    ? "pga"
+                    : job->scaling.method == ISW_SCALE_SAT1 ? "sat1"
+                                                            : "logls";
+        in.band_lo_s = job->scaling.band_lo_s;
+        in.band_hi_s = job->scaling.band_hi_s;
+        in.periods = job->scaling.periods;
+        in.log_grid = job->scaling.grid == ISW_PGRID_LOG;
+        in.t1_s = job->scaling.t1_s;
+        st = isw_run_load_records(&in, &recs, &nrec, &factor, &misfit, &err);
+    }
+    /* Every rank stops here together if any could not load its inputs. */
+    st = isw_par_agree(st, &err);
+    if (st != ISW_OK)
+        goto out;
+
+    /* The sweep over the job's cases, levels and the scaled records. */
+    const double **acc = isw_calloc(nrec, sizeof *acc);
+    size_t *npts = isw_calloc(nrec, sizeof *npts);
+    double *dt = isw_calloc(nrec, sizeof *dt);
+    grid = isw_calloc(job->ncases, sizeof *grid);
+    rname = isw_calloc(nrec, sizeof *rname);
+    rsrc = isw_calloc(nrec, sizeof *rsrc);
+    isw_sweep sw;
+    if (!acc || !npts || !dt || !grid || !rname || !rsrc) {
+        st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
+    } else {
+        for (size_t r = 0; r < nrec; r++) {
+            acc[r] = recs[r]->acc_g;
+            npts[r] = recs[r]->npts;
+            dt[r] = recs[r]->dt_s;
+            rname[r] = recs[r]->name;
+            rsrc[r] = recs[r]->source;
+        }
+        for (size_t i = 0; i < job->ncases; i++)
+            grid[i] = job->grids[job->case_grid[i]];
+        isw_sweep_def d;
+        memset(&d, 0, sizeof d);
+        d.cases = job->cases;
+        d.ncases = job->ncases;
+        d.levels_g = job->levels_g;
+        d.nlevels = job->nlevels;
+        d.acc_g = acc;
+        d.npts = npts;
+        d.dt_s = dt;
+        d.record_scale = factor;
+        d.nrecords = nrec;
+        d.g_mps2 = job->g_mps2;
+        memcpy(d.ds, job->ds, sizeof d.ds);
+        d.kopts = job->kopts;
+        d.cases_per_item = job->cases_per_item;
+        d.keep_peaks = job->keep_peaks;
+        st = isw_sweep_init(&sw, &d, &err);
+    }
+    st = isw_par_agree(st, &err);
+    if (st == ISW_OK) {
+        if (rank == 0 && !quiet)
+            fprintf(stderr,
+                    "isosweep: run: %s: %zu cases x %zu records (%s, scaled to the target "
+                    "within %.1f %%) x %zu levels = %zu analyses, %zu work items, %d rank%s\n",
+                    job->path, job->ncases, nrec, recsrc((int)job->records.source), misfit,
+                    job->nlevels, sw.nanalyses, sw.nitems, isw_par_size(),
+                    isw_par_size() == 1 ? "" : "s");
+        char hash[32];
+        snprintf(hash, sizeof hash, "%016" PRIx64, isw_job_hash(job));
+        isw_cube_meta m;
+        memset(&m, 0, sizeof m);
+        m.job_text = job->text;
+        m.job_path = job->path;
+        m.job_hash = hash;
+        m.case_grid = grid;
+        m.record_name = rname;
+        m.record_source = rsrc;
+        isw_engine_opts o = isw_engine_opts_default();
+        o.out_path = out;
+        o.force = force;
+        o.threads = (int)threads;
+        o.pin = pin;
+        o.stop = &stop_flag;
+        o.progress_interval_s = interval;
+        prog pg = {isatty(2)};
+        o.progress = quiet ? NULL : progress;
+        o.progress_user = &pg;
+        isw_engine_result res;
+        st = isw_engine_run(&sw, &o, &m, &res, &err);
+        if (rank == 0 && st == ISW_OK && res.binding.threads > res.binding.cores)
+            fprintf(stderr, "isosweep: run: note: %d threads per rank on %d core%s (%s)\n",
+                    res.binding.threads, res.binding.cores, res.binding.cores == 1 ? "" : "s",
+                    res.binding.binding);
+        if (rank == 0 && st == ISW_OK && !quiet)
+            fprintf(stderr,
+                    "isosweep: run: %zu analyses in %.1f s (%.0f/s) on %d rank%s x %d "
+                    "thread%s; failed %llu, unsettled %llu; wrote %s\n",
+                    res.analyses_done, res.wall_s,
+                    res.wall_s > 0 ? (double)res.analyses_done / res.wall_s : 0.0, res.ranks,
+                    res.ranks == 1 ? "" : "s", res.binding.threads,
+                    res.binding.threads == 1 ? "" : "s", (unsigned long long)res.failed,
+                    (unsigned long long)res.unsettled, out);
+        if (rank == 0 && st == ISW_ERR_INTERRUPTED)
+            fprintf(stderr,
+                    "isosweep: run: interrupted after %zu of %zu analyses; nothing written "
+                    "(rerun the same command)\n",
+                    res.analyses_done, sw.nanalyses);
+    }
+    isw_free(acc);
+    isw_free(npts);
+    isw_free(dt);
+out:
+    if (rank == 0 && st != ISW_OK && st != ISW_ERR_INTERRUPTED)
+        isw_cli_error(CMD, "%s", err.msg);
+    isw_free(grid);
+    isw_free(rname);
+    isw_free(rsrc);
+    isw_free(factor);
+    isw_records_free(recs, nrec);
+    isw_job_paths_free(paths, npaths);
+    isw_job_free(job);
+    isw_par_finalize();
+    if (st == ISW_ERR_INTERRUPTED)
+        return ISW_EXIT_RESUMABLE;
+    if (st == ISW_ERR_EXISTS)
+        return ISW_EXIT_FAIL;
+    return isw_cli_exit_for(st);
+}
