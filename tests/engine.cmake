@@ -10,3 +10,6 @@ set(ISW_ENGINE_ENV "ISW_ENGINE_DRV=$<TARGET_FILE:isw_engine_drv>" "ISW_MPIEXEC=$
 isw_add_script_test(determinism engine_determinism.sh LABELS mpi)
 set_tests_properties(determinism PROPERTIES ENVIRONMENT "${ISW_TEST_ENV};${ISW_ENGINE_ENV}"
   PROCESSORS 2)
+
+isw_add_script_test(cube_read cube_read.sh LABELS script)
+set_tests_properties(cube_read PROPERTIES ENVIRONMENT "${ISW_TEST_ENV};${ISW_ENGINE_ENV}")
