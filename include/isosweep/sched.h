@@ -6,8 +6,9 @@
  * or in a run of one rank, isw_sched_run is the serial loop.
  *
  * Rank 0 hands out tasks (contiguous item ranges) whose size shrinks toward the end (guided:
- * remaining / (2 x ranks), at least 1), keeps up to two tasks queued at each worker so a worker
- * never waits for the master, and runs one item at a time itself between polls. */
+ * remaining / (2 x ranks), at least 1, at most about task_s seconds of work), keeps up to two
+ * tasks queued at each worker so a worker never waits for the master, and runs one item at a
+ * time itself between polls. */
 #ifndef ISOSWEEP_SCHED_H
 #define ISOSWEEP_SCHED_H
 
@@ -49,6 +50,10 @@ typedef struct isw_sched_opts {
                                           of results per task) */
     int master_computes;               /* rank 0 computes items too (default 1: -1 means no) */
     int queue_depth;                   /* tasks kept queued per worker: 0 means 2 */
+    double task_s;                     /* aim for tasks of about this much work, s (0: 1 s),
+                                          judged from rank 0's own item times, so results and
+                                          progress flow steadily and a killed worker loses
+                                          little; chunks are 1 item until rank 0 has timed one */
 } isw_sched_opts;
 
 /* Defaults: no skip, no stop flag, chunk by memory, master computes, depth 2. */

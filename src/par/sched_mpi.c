@@ -219,6 +219,8 @@ typedef struct master {
     isw_status st;    /* first failure */
     double *rbuf;
     size_t rcap;      /* doubles in rbuf */
+    double item_s;    /* rank 0's time per item (running mean), 0 until measured */
+    size_t timed;     /* items in that mean */
     isw_sched_stats s;
     isw_err *err;
 } master;
@@ -244,7 +246,14 @@ static void send_next(master *m, int w)
     if (m->stopping)
         return;
     isw_task t;
-    if (!isw_cursor_take(&m->cur, isw_sched_chunk(m->cur.remaining, m->nranks, 0), &t))
+    /* Guided, capped at about task_s of work once an item has been timed: a big first chunk
+     * would hold results (progress, journal) back for a quarter of the run. */
+    size_t cap = m->o.master_computes >= 0 ? 1 : 8;
+    if (m->item_s > 0) {
+        double c = (m->o.task_s > 0 ? m->o.task_s : 1.0) / m->item_s;
+        cap = c < 1 ? 1 : c > (double)m->cur.max_chunk ? m->cur.max_chunk : (size_t)c;
+    }
+    if (!isw_cursor_take(&m->cur, isw_sched_chunk(m->cur.remaining, m->nranks, cap), &t))
         return;
     uint64_t msg[2] = {t.item0, t.nitems};
     if (!MPI_OK(MPI_Send(msg, 2, MPI_UINT64_T, w, ISW_TAG_TASK, MPI_COMM_WORLD))) {
@@ -371,7 +380,11 @@ static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user,
             if (isw_cursor_take(&m.cur, 1, &t)) {
                 isw_err e = {ISW_OK, ""};
                 m.s.tasks++;
-                if (fn(&t, own, user, &e) != ISW_OK) {
+                double ts = isw_now_s();
+                isw_status fs = fn(&t, own, user, &e);
+                m.timed++;
+                m.item_s += (isw_now_s() - ts - m.item_s) / (double)(m.timed < 16 ? m.timed : 16);
+                if (fs != ISW_OK) {
                     fail(&m, isw_err_set(err, e.code, "rank 0: %s", e.msg));
                 } else {
                     m.s.items_master += t.nitems;

@@ -8,7 +8,7 @@
 
 isw_sched_opts isw_sched_opts_default(void)
 {
-    isw_sched_opts o = {NULL, NULL, 0, 1, 2};
+    isw_sched_opts o = {NULL, NULL, 0, 1, 2, 1.0};
     return o;
 }
 
