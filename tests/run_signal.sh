@@ -8,12 +8,16 @@ mpiexec=${ISW_MPIEXEC:-mpiexec}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 job=$ISW_SOURCE_DIR/jobs/demo.job
-wait_for_progress() { # the run is past its set-up once it reports progress
-  for _ in $(seq 600); do grep -q "analyses (" "$1" 2>/dev/null && return 0; sleep 0.1; done
+wait_for_progress() { # FILE PID: the run is past its set-up once it reports progress
+  for _ in $(seq 600); do
+    grep -q "analyses (" "$1" 2>/dev/null && return 0
+    kill -0 "$2" 2>/dev/null || return 1
+    sleep 0.1
+  done
   return 1
 }
 "$bin" run "$job" -o "$tmp/a.h5" --progress 0.3 2>"$tmp/err" & pid=$!
-if ! wait_for_progress "$tmp/err"; then
+if ! wait_for_progress "$tmp/err" $pid; then
   wait $pid || true
   grep -q "built without spectrum.h" "$tmp/err" && { echo "skip: no spectrum/synth yet"; exit 77; }
   echo "no progress"; cat "$tmp/err"; exit 1
@@ -27,7 +31,7 @@ grep -q "interrupted after" "$tmp/err" || { echo "no interruption message"; exit
 
 $mpiexec --allow-run-as-root --oversubscribe -n 2 "$bin" run "$job" -o "$tmp/b.h5" \
   --progress 0.3 2>"$tmp/err" & pid=$!
-wait_for_progress "$tmp/err" || { echo "mpi: no progress"; cat "$tmp/err"; exit 1; }
+wait_for_progress "$tmp/err" $pid || { echo "mpi: no progress"; cat "$tmp/err"; exit 1; }
 kill -USR1 $pid
 rc=0; wait $pid || rc=$?
 [ "$rc" = 75 ] || { echo "SIGUSR1 under mpiexec: exit $rc, expected 75"; cat "$tmp/err"; exit 1; }
