@@ -29,7 +29,8 @@ function(isw_add_test name)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${ISW_TEST_ENV}")
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${ISW_TEST_ENV}"
+    SKIP_RETURN_CODE 77)
 endfunction()
 
 function(isw_add_script_test name script)

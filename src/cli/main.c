@@ -13,6 +13,7 @@ typedef struct command {
 } command;
 
 static const command commands[] = {
+    {"simulate", isw_cmd_simulate, "one time-history analysis; JSON measures, CSV history"},
     {"records", isw_cmd_records, "ground motions: info, spectra, scaling, synthetic suite"},
     {"forces", isw_cmd_forces, "spring and friction force versus displacement (Figure 13)"},
     {"check", isw_cmd_check, "validate a job file and print its cases, records, analyses"},
