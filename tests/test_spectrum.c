@@ -160,6 +160,15 @@ static void test_short_periods_and_linearity(void)
         lin_ok &= fabs(a2[k] - 2 * a1[k]) <= 1e-12 * a2[k];
     CHECK(lin_ok);
 
+    /* periods batched together give exactly what each alone gives */
+    int same = 1;
+    for (int k = 0; k < 50; k++) {
+        double one;
+        CHECK(isw_psa_compute(acc, N, 0.02, &grid[k], 1, &o, &one, NULL) == ISW_OK);
+        same &= one == a1[k];
+    }
+    CHECK(same);
+
     isw_err err = {0};
     double bad = -1, out = 0;
     CHECK(isw_psa_compute(acc, N, 0.02, &bad, 1, &o, &out, &err) == ISW_ERR_RANGE);

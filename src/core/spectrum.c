@@ -149,6 +149,50 @@ static double max_abs_u(const double *acc_g, size_t npts, double dt_s, double w,
     return umax;
 }
 
+/* max |u| for up to PSA_LANES periods without sub-division, advanced together: the
+ * recurrence is latency-bound for one oscillator, independent oscillators interleave. */
+#define PSA_LANES 8
+static void max_abs_u_lanes(const double *acc_g, size_t npts, double dt_s, const double *w,
+                            double zeta, int nl, isw_peak_mode mode, double *umax_out)
+{
+    double a11[PSA_LANES], a12[PSA_LANES], a21[PSA_LANES], a22[PSA_LANES];
+    double b11[PSA_LANES], b12[PSA_LANES], b21[PSA_LANES], b22[PSA_LANES];
+    double u[PSA_LANES], v[PSA_LANES], umax[PSA_LANES];
+    for (int l = 0; l < PSA_LANES; l++) {
+        /* unused lanes repeat the first period; their results are ignored */
+        nj_coef k = nj_coefficients(w[l < nl ? l : 0], zeta, dt_s);
+        a11[l] = k.a11, a12[l] = k.a12, a21[l] = k.a21, a22[l] = k.a22;
+        b11[l] = k.b11, b12[l] = k.b12, b21[l] = k.b21, b22[l] = k.b22;
+        u[l] = v[l] = umax[l] = 0.0;
+    }
+    int hermite = mode == ISW_PEAK_HERMITE;
+    for (size_t i = 0; i + 1 < npts; i++) {
+        double a0 = acc_g[i], a1 = acc_g[i + 1];
+        int flip = 0;
+        double un[PSA_LANES], vn[PSA_LANES];
+        for (int l = 0; l < PSA_LANES; l++) {
+            un[l] = a11[l] * u[l] + a12[l] * v[l] + b11[l] * a0 + b12[l] * a1;
+            vn[l] = a21[l] * u[l] + a22[l] * v[l] + b21[l] * a0 + b22[l] * a1;
+            double au = fabs(un[l]);
+            umax[l] = au > umax[l] ? au : umax[l];
+            flip |= v[l] * vn[l] < 0.0;
+        }
+        if (hermite && flip) {
+            for (int l = 0; l < PSA_LANES; l++)
+                if (v[l] * vn[l] < 0.0) {
+                    double p = hermite_peak(u[l], v[l], un[l], vn[l], dt_s);
+                    umax[l] = p > umax[l] ? p : umax[l];
+                }
+        }
+        for (int l = 0; l < PSA_LANES; l++) {
+            u[l] = un[l];
+            v[l] = vn[l];
+        }
+    }
+    for (int l = 0; l < nl; l++)
+        umax_out[l] = umax[l];
+}
+
 isw_status isw_psa_compute(const double *acc_g, size_t npts, double dt_s, const double *periods_s,
                            size_t nper, const isw_psa_opts *opts, double *psa_g, isw_err *err)
 {
@@ -167,6 +211,9 @@ isw_status isw_psa_compute(const double *acc_g, size_t npts, double dt_s, const 
                                "response spectrum: period %g s must be finite and >= 0",
                                periods_s[j]);
     double pga = peak_abs(acc_g, npts);
+    double lane_w[PSA_LANES], lane_u[PSA_LANES];
+    size_t lane_j[PSA_LANES];
+    int nl = 0;
     for (size_t j = 0; j < nper; j++) {
         double t = periods_s[j];
         if (t < 1e-3 * dt_s) {
@@ -175,8 +222,24 @@ isw_status isw_psa_compute(const double *acc_g, size_t npts, double dt_s, const 
         }
         double w = 2.0 * ISW_PI / t;
         double need = o->min_pts_per_period * dt_s / t;
-        unsigned m = need > 1.0 ? (unsigned)ceil(need) : 1u;
-        psa_g[j] = w * w * max_abs_u(acc_g, npts, dt_s, w, o->zeta, m, o->peak);
+        if (need > 1.0) {
+            unsigned m = (unsigned)ceil(need);
+            psa_g[j] = w * w * max_abs_u(acc_g, npts, dt_s, w, o->zeta, m, o->peak);
+            continue;
+        }
+        lane_w[nl] = w;
+        lane_j[nl++] = j;
+        if (nl == PSA_LANES || j + 1 == nper) {
+            max_abs_u_lanes(acc_g, npts, dt_s, lane_w, o->zeta, nl, o->peak, lane_u);
+            for (int l = 0; l < nl; l++)
+                psa_g[lane_j[l]] = lane_w[l] * lane_w[l] * lane_u[l];
+            nl = 0;
+        }
+    }
+    if (nl > 0) {
+        max_abs_u_lanes(acc_g, npts, dt_s, lane_w, o->zeta, nl, o->peak, lane_u);
+        for (int l = 0; l < nl; l++)
+            psa_g[lane_j[l]] = lane_w[l] * lane_w[l] * lane_u[l];
     }
     return ISW_OK;
 }

@@ -1,0 +1,575 @@
+/* synth.c - spectrum-compatible artificial accelerograms (the built-in suite): portable PRNG,
+ * envelope, SIMQKE-style frequency-domain correction with FFTW, exact baseline correction.
+ * See synth.h for the method and the determinism rules. */
+#include "isosweep/synth.h"
+
+#include <fftw3.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "isosweep/units.h"
+
+/* ---- PRNG: splitmix64 seeds xoshiro256** (Blackman & Vigna), integer-only, portable ---- */
+
+static uint64_t splitmix64(uint64_t *x)
+{
+    uint64_t z = (*x += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+}
+
+void isw_rng_seed(isw_rng *r, uint64_t seed)
+{
+    uint64_t x = seed;
+    for (int i = 0; i < 4; i++)
+        r->s[i] = splitmix64(&x);
+}
+
+static uint64_t rotl(uint64_t x, int k)
+{
+    return (x << k) | (x >> (64 - k));
+}
+
+uint64_t isw_rng_next(isw_rng *r)
+{
+    uint64_t *s = r->s;
+    uint64_t result = rotl(s[1] * 5, 7) * 9;
+    uint64_t t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
+    return result;
+}
+
+double isw_rng_uniform(isw_rng *r)
+{
+    return (double)(isw_rng_next(r) >> 11) * 0x1.0p-53;
+}
+
+/* Approximately standard normal without libm: Irwin-Hall sum of 12 uniforms minus 6 (exact
+ * mean 0, variance 1; the tails are bounded at +-6, irrelevant once the spectrum is shaped). */
+static double gauss12(isw_rng *r)
+{
+    double s = 0.0;
+    for (int i = 0; i < 12; i++)
+        s += isw_rng_uniform(r);
+    return s - 6.0;
+}
+
+/* ---- options and report --------------------------------------------------------------- */
+
+isw_synth_opts isw_synth_opts_default(void)
+{
+    isw_synth_opts o = {.count = 20,
+                        .seed = 1,
+                        .dt_s = 0.01,
+                        .npts = 4096,
+                        .zeta = 0.05,
+                        .band_lo_s = 0.1,
+                        .band_hi_s = 6.0,
+                        .nper = 100,
+                        .long_lo_s = 6.0,
+                        .long_hi_s = 10.0,
+                        .tol_record = 0.10,
+                        .tol_mean = 0.05,
+                        .passes = 20};
+    return o;
+}
+
+void isw_synth_report_free(isw_synth_report *r)
+{
+    if (!r)
+        return;
+    isw_free(r->worst_pct);
+    isw_free(r->long_worst_pct);
+    isw_free(r->pga_g);
+    isw_free(r->end_vel_mps);
+    isw_free(r->end_disp_m);
+    isw_free(r->t_rise_s);
+    isw_free(r->t_strong_s);
+    isw_free(r->decay_per_s);
+    isw_free(r);
+}
+
+void isw_synth_free_suite(isw_record **recs, size_t n)
+{
+    if (!recs)
+        return;
+    for (size_t i = 0; i < n; i++)
+        isw_record_free(recs[i]);
+    isw_free(recs);
+}
+
+/* ---- the generator -------------------------------------------------------------------- */
+
+#define CTRL_LO_S 0.05 /* control periods reach down to here (high frequencies follow) */
+#define CTRL_HI_S 15.0 /* and up to here; longer periods are tapered out to 0 at 2 x 15 s */
+#define LONG_N 30      /* periods of the long band check */
+#define MAX_ATTEMPTS 12/* noise streams tried per record before giving up */
+
+typedef struct gen {
+    const isw_synth_opts *o;
+    size_t nfft, nbin, nctrl, kband; /* the band grid is ctrl_p[kband .. kband + nper - 1] */
+    double *s;            /* [nfft] work signal (fftw_malloc) */
+    fftw_complex *spec;   /* [nbin] */
+    fftw_plan fwd, inv;
+    double *x, *best;     /* [npts] the record, the best pass so far */
+    double *env;          /* [npts] initial envelope */
+    double *win;          /* [npts] start and end tapers kept after each correction */
+    double *phi1, *phi2;  /* [npts] baseline correction shapes */
+    double *ctrl_p, *ctrl_t, *ctrl_psa, *ctrl_lr; /* [nctrl] */
+    size_t *bin_lo;       /* [nbin] control index below the bin's period */
+    double *bin_w;        /* [nbin] weight of bin_lo+1 (log-period interpolation) */
+    double *bin_taper;    /* [nbin] 1 inside the control range, tapering to 0 above it */
+    double *long_p, *long_t;     /* long band grid and target */
+    double *band_psa, *long_psa; /* [count * n] final spectra */
+    isw_psa_opts psa;
+} gen;
+
+/* End velocity (trapezoid) and end displacement (exact for piecewise-linear a) from rest. */
+static void end_state(const double *a, size_t n, double dt, double *v_end, double *d_end)
+{
+    double v = 0.0, d = 0.0;
+    for (size_t i = 0; i + 1 < n; i++) {
+        d += dt * v + dt * dt * (a[i] / 3.0 + a[i + 1] / 6.0);
+        v += 0.5 * dt * (a[i] + a[i + 1]);
+    }
+    *v_end = v;
+    *d_end = d;
+}
+
+/* x -= c1 phi1 + c2 phi2 with c chosen so that the end velocity and displacement are zero:
+ * both are linear in x, so two envelope-shaped low-frequency shapes solve it exactly. */
+static void baseline(gen *g)
+{
+    size_t n = g->o->npts;
+    double dt = g->o->dt_s;
+    double v1, d1, v2, d2, vx, dx;
+    end_state(g->phi1, n, dt, &v1, &d1);
+    end_state(g->phi2, n, dt, &v2, &d2);
+    end_state(g->x, n, dt, &vx, &dx);
+    double det = v1 * d2 - v2 * d1;
+    if (det == 0.0)
+        return;
+    double c1 = (vx * d2 - v2 * dx) / det, c2 = (v1 * dx - vx * d1) / det;
+    for (size_t i = 0; i < n; i++)
+        g->x[i] -= c1 * g->phi1[i] + c2 * g->phi2[i];
+}
+
+/* One correction of the record: its Fourier amplitudes (zero-padded to 4x, so the spread of
+ * the correction does not wrap around) times target/PSA at their periods, truncated back to
+ * the record with its start and end tapers, then the baseline correction. */
+static void correct(gen *g)
+{
+    size_t n = g->o->npts;
+    for (size_t j = 0; j < g->nctrl; j++)
+        g->ctrl_lr[j] = g->ctrl_psa[j] > 0.0 ? g->ctrl_t[j] / g->ctrl_psa[j] : 1.0;
+    memcpy(g->s, g->x, n * sizeof(double));
+    memset(g->s + n, 0, (g->nfft - n) * sizeof(double));
+    fftw_execute(g->fwd);
+    double inv_n = 1.0 / (double)g->nfft;
+    g->spec[0][0] = g->spec[0][1] = 0.0; /* no DC */
+    for (size_t k = 1; k < g->nbin; k++) {
+        size_t lo = g->bin_lo[k];
+        double w = g->bin_w[k];
+        double r = lo + 1 < g->nctrl ? (1.0 - w) * g->ctrl_lr[lo] + w * g->ctrl_lr[lo + 1]
+                                     : g->ctrl_lr[g->nctrl - 1];
+        double f = r * g->bin_taper[k] * inv_n;
+        g->spec[k][0] *= f;
+        g->spec[k][1] *= f;
+    }
+    fftw_execute(g->inv);
+    for (size_t i = 0; i < n; i++)
+        g->x[i] = g->s[i] * g->win[i];
+    baseline(g);
+}
+
+static double max_dev_pct(const double *psa, const double *tgt, size_t n)
+{
+    double m = 0.0;
+    for (size_t j = 0; j < n; j++) {
+        double d = 100.0 * fabs(psa[j] / tgt[j] - 1.0);
+        m = d > m ? d : m;
+    }
+    return m;
+}
+
+/* Suite-mean deviations over a grid: max and average, arithmetic mean of the records. */
+static void mean_dev(const double *psa, size_t count, size_t n, const double *tgt, double *mx,
+                     double *avg)
+{
+    *mx = 0.0;
+    *avg = 0.0;
+    for (size_t j = 0; j < n; j++) {
+        double s = 0.0;
+        for (size_t i = 0; i < count; i++)
+            s += psa[i * n + j];
+        double d = 100.0 * fabs(s / (double)count / tgt[j] - 1.0);
+        *mx = d > *mx ? d : *mx;
+        *avg += d / (double)n;
+    }
+}
+
+static void gen_free(gen *g)
+{
+    if (g->fwd)
+        fftw_destroy_plan(g->fwd);
+    if (g->inv)
+        fftw_destroy_plan(g->inv);
+    fftw_free(g->s);
+    fftw_free(g->spec);
+    isw_free(g->x);
+    isw_free(g->best);
+    isw_free(g->env);
+    isw_free(g->win);
+    isw_free(g->phi1);
+    isw_free(g->phi2);
+    isw_free(g->ctrl_p);
+    isw_free(g->ctrl_t);
+    isw_free(g->ctrl_psa);
+    isw_free(g->ctrl_lr);
+    isw_free(g->bin_lo);
+    isw_free(g->bin_w);
+    isw_free(g->bin_taper);
+    isw_free(g->long_p);
+    isw_free(g->long_t);
+    isw_free(g->band_psa);
+    isw_free(g->long_psa);
+}
+
+/* Target values on a grid. Inside the band (and the long band) the target must be defined;
+ * on the control grid outside it (clamp != 0) an undefined value takes the nearest defined
+ * one, so the correction has a ratio everywhere. */
+static isw_status target_on(const isw_target *tgt, const double *p, size_t n, int clamp,
+                            double *out, isw_err *err)
+{
+    for (size_t j = 0; j < n; j++)
+        out[j] = isw_target_sa_g(tgt, p[j]);
+    for (size_t j = 0; j < n; j++) {
+        if (out[j] > 0.0)
+            continue;
+        if (!clamp)
+            return isw_err_set(err, ISW_ERR_RANGE, "synth: target %s is undefined or zero at %g s",
+                               tgt->name, p[j]);
+        size_t best = n;
+        for (size_t k = 0; k < n; k++)
+            if (isw_target_sa_g(tgt, p[k]) > 0.0 &&
+                (best == n || fabs((double)k - (double)j) < fabs((double)best - (double)j)))
+                best = k;
+        if (best == n)
+            return isw_err_set(err, ISW_ERR_RANGE,
+                               "synth: target %s is undefined over %g-%g s", tgt->name, p[0],
+                               p[n - 1]);
+        out[j] = isw_target_sa_g(tgt, p[best]);
+    }
+    return ISW_OK;
+}
+
+static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts *o, isw_err *err)
+{
+    memset(g, 0, sizeof *g);
+    g->o = o;
+    g->psa = isw_psa_opts_default();
+    g->psa.zeta = o->zeta;
+    /* Zero padding to 4x the record (a power of two): the correction's spread does not wrap,
+     * and the frequency resolution 1/(4 duration) gives 6-10 s periods ~10 bins. */
+    size_t nfft = 1;
+    while (nfft < 4 * o->npts)
+        nfft <<= 1;
+    g->nfft = nfft;
+    g->nbin = nfft / 2 + 1;
+    /* The control grid is the band's log grid extended at the same spacing to 0.05-15 s, so
+     * every check period is also a control period. */
+    double lq = log(o->band_hi_s / o->band_lo_s) / (double)(o->nper - 1);
+    size_t klo = o->band_lo_s > CTRL_LO_S ? (size_t)ceil(log(o->band_lo_s / CTRL_LO_S) / lq) : 0;
+    size_t khi = o->band_hi_s < CTRL_HI_S ? (size_t)ceil(log(CTRL_HI_S / o->band_hi_s) / lq) : 0;
+    if (klo + khi > 5000)
+        return isw_err_set(err, ISW_ERR_RANGE, "synth: band grid too coarse or too fine");
+    g->kband = klo;
+    g->nctrl = klo + o->nper + khi;
+    size_t n = o->npts, count = o->count, nc = g->nctrl;
+    size_t nlong = o->long_hi_s > 0.0 ? LONG_N : 0;
+    g->s = fftw_malloc(nfft * sizeof(double));
+    g->spec = fftw_malloc(g->nbin * sizeof(fftw_complex));
+    g->x = isw_alloc(n * sizeof(double));
+    g->best = isw_alloc(n * sizeof(double));
+    g->env = isw_alloc(n * sizeof(double));
+    g->win = isw_alloc(n * sizeof(double));
+    g->phi1 = isw_alloc(n * sizeof(double));
+    g->phi2 = isw_alloc(n * sizeof(double));
+    g->ctrl_p = isw_alloc(nc * sizeof(double));
+    g->ctrl_t = isw_alloc(nc * sizeof(double));
+    g->ctrl_psa = isw_alloc(nc * sizeof(double));
+    g->ctrl_lr = isw_alloc(nc * sizeof(double));
+    g->bin_lo = isw_alloc(g->nbin * sizeof(size_t));
+    g->bin_w = isw_alloc(g->nbin * sizeof(double));
+    g->bin_taper = isw_alloc(g->nbin * sizeof(double));
+    g->long_p = isw_alloc((nlong + 1) * sizeof(double));
+    g->long_t = isw_alloc((nlong + 1) * sizeof(double));
+    g->band_psa = isw_alloc(count * o->nper * sizeof(double));
+    g->long_psa = isw_alloc((count * nlong + 1) * sizeof(double));
+    if (!g->s || !g->spec || !g->x || !g->best || !g->env || !g->win || !g->phi1 || !g->phi2 ||
+        !g->ctrl_p || !g->ctrl_t || !g->ctrl_psa || !g->ctrl_lr || !g->bin_lo || !g->bin_w ||
+        !g->bin_taper || !g->long_p || !g->long_t || !g->band_psa || !g->long_psa)
+        return isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
+    /* FFTW_ESTIMATE: no timing, so the plan (and its rounding) does not depend on the load;
+     * FFTW_NO_SIMD: the same scalar codelets whatever the CPU's vector units. */
+    unsigned flags = FFTW_ESTIMATE | FFTW_NO_SIMD;
+    g->fwd = fftw_plan_dft_r2c_1d((int)nfft, g->s, g->spec, flags);
+    g->inv = fftw_plan_dft_c2r_1d((int)nfft, g->spec, g->s, flags | FFTW_DESTROY_INPUT);
+    if (!g->fwd || !g->inv)
+        return isw_err_set(err, ISW_ERR_NOMEM, "synth: FFTW could not plan size %zu", nfft);
+
+    for (size_t j = 0; j < nc; j++)
+        g->ctrl_p[j] = o->band_lo_s * exp(((double)j - (double)klo) * lq);
+    isw_periods_fill(o->band_lo_s, o->band_hi_s, o->nper, 1, g->ctrl_p + klo); /* exact ends */
+    isw_status st = target_on(tgt, g->ctrl_p, nc, 1, g->ctrl_t, err);
+    if (st == ISW_OK)
+        st = target_on(tgt, g->ctrl_p + klo, o->nper, 0, g->ctrl_psa, err); /* a check only */
+    if (st == ISW_OK && nlong) {
+        isw_periods_fill(o->long_lo_s, o->long_hi_s, nlong, 1, g->long_p);
+        st = target_on(tgt, g->long_p, nlong, 0, g->long_t, err);
+    }
+    if (st != ISW_OK)
+        return st;
+
+    double duration = (double)nfft * o->dt_s;
+    double p0 = g->ctrl_p[0], plast = g->ctrl_p[nc - 1];
+    g->bin_lo[0] = 0;
+    g->bin_w[0] = 0.0;
+    g->bin_taper[0] = 0.0;
+    size_t j = 0;
+    for (size_t k = g->nbin - 1; k >= 1; k--) { /* increasing period */
+        double t = duration / (double)k;
+        if (t <= p0) {
+            g->bin_lo[k] = 0;
+            g->bin_w[k] = 0.0;
+        } else if (t >= plast) {
+            g->bin_lo[k] = nc - 1;
+            g->bin_w[k] = 0.0;
+        } else {
+            while (j + 2 < nc && g->ctrl_p[j + 1] <= t)
+                j++;
+            g->bin_lo[k] = j;
+            g->bin_w[k] = log(t / g->ctrl_p[j]) / log(g->ctrl_p[j + 1] / g->ctrl_p[j]);
+        }
+        double taper = 1.0;
+        if (t >= 2.0 * plast)
+            taper = 0.0;
+        else if (t > plast)
+            taper = 0.5 * (1.0 + cos(3.14159265358979323846 * (t - plast) / plast));
+        g->bin_taper[k] = taper;
+    }
+    return ISW_OK;
+}
+
+/* Envelope of the initial noise: quadratic rise to t1, plateau to t2, exp(-c (t - t2))
+ * decay. The window kept through the corrections: 0.5 s cosine rise, 2 s cosine end taper,
+ * so the record starts and ends at rest. */
+static void make_envelope(gen *g, double t1, double t2, double c)
+{
+    size_t n = g->o->npts;
+    double dt = g->o->dt_s, tend = (double)(n - 1) * dt;
+    const double pi = 3.14159265358979323846;
+    for (size_t i = 0; i < n; i++) {
+        double t = (double)i * dt, e, w = 1.0;
+        if (t < t1)
+            e = (t / t1) * (t / t1);
+        else if (t <= t2)
+            e = 1.0;
+        else
+            e = exp(-c * (t - t2));
+        if (t < 0.5)
+            w = 0.5 * (1.0 - cos(pi * t / 0.5));
+        if (t > tend - 2.0)
+            w *= 0.5 * (1.0 - cos(pi * (tend - t) / 2.0));
+        g->env[i] = e * w;
+        g->win[i] = w;
+        g->phi1[i] = e * w;
+        g->phi2[i] = e * w * t / tend;
+    }
+}
+
+static double quantize(double x)
+{
+    /* multiples of 2^-32 g: exact scaling by powers of two, then round to nearest */
+    return nearbyint(x * 4294967296.0) / 4294967296.0;
+}
+
+/* One record from one noise stream: passes of PSA + correction; the pass with the smallest
+ * worst deviation over the band is kept in g->best. Returns that deviation (%). */
+static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, double *c,
+                             double *best_pct, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
+    double duration = (double)(o->npts - 1) * o->dt_s;
+    /* durations varied a little per record (MODEL.md leaves them open) */
+    *t1 = 1.5 + 1.0 * isw_rng_uniform(rng);
+    *strong = 10.0 + 5.0 * isw_rng_uniform(rng);
+    *c = 0.16 + 0.08 * isw_rng_uniform(rng);
+    if (*t1 + *strong > 0.6 * duration)
+        *strong = 0.6 * duration - *t1;
+    make_envelope(g, *t1, *t1 + *strong, *c);
+    for (size_t k = 0; k < o->npts; k++)
+        g->x[k] = g->env[k] * gauss12(rng);
+    baseline(g);
+    *best_pct = INFINITY;
+    for (unsigned p = 0; p < o->passes; p++) {
+        isw_status st = isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p, g->nctrl, &g->psa,
+                                        g->ctrl_psa, err);
+        if (st != ISW_OK)
+            return st;
+        double dev = max_dev_pct(g->ctrl_psa + g->kband, g->ctrl_t + g->kband, o->nper);
+        if (dev < *best_pct) {
+            *best_pct = dev;
+            memcpy(g->best, g->x, o->npts * sizeof(double));
+        }
+        if (p + 1 < o->passes)
+            correct(g);
+    }
+    return ISW_OK;
+}
+
+isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
+                           isw_record ***recs_out, isw_synth_report **rep_out, isw_err *err)
+{
+    *recs_out = NULL;
+    if (rep_out)
+        *rep_out = NULL;
+    const isw_synth_opts *o = opts;
+    if (o->count < 1 || o->count > 9999)
+        return isw_err_set(err, ISW_ERR_RANGE, "synth: count %zu must be in [1, 9999]",
+                           o->count);
+    if (!(o->dt_s > 0.0 && o->dt_s <= 0.05) || o->npts < 256 || o->npts > ((size_t)1 << 22))
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "synth: need 0 < dt <= 0.05 s (got %g) and 256 to 2^22 samples (got "
+                           "%zu)",
+                           o->dt_s, o->npts);
+    if (!(o->zeta > 0.0 && o->zeta < 1.0) || o->nper < 2 || o->nper > 10000 ||
+        !(o->band_lo_s > 0.0 && o->band_hi_s > o->band_lo_s) ||
+        (o->long_hi_s > 0.0 && !(o->long_lo_s > 0.0 && o->long_hi_s > o->long_lo_s)) ||
+        o->passes < 1 || o->passes > 1000)
+        return isw_err_set(err, ISW_ERR_RANGE, "synth: bad damping, band or pass count");
+    double duration = (double)(o->npts - 1) * o->dt_s;
+    if (duration < 20.0)
+        return isw_err_set(err, ISW_ERR_RANGE, "synth: records of %g s are too short (>= 20 s)",
+                           duration);
+
+    gen g;
+    isw_record **recs = NULL;
+    isw_synth_report *rep = NULL;
+    isw_status st = gen_setup(&g, tgt, o, err);
+    size_t nlong = o->long_hi_s > 0.0 ? LONG_N : 0;
+    if (st != ISW_OK)
+        goto done;
+    recs = isw_calloc(o->count, sizeof *recs);
+    rep = isw_calloc(1, sizeof *rep);
+    if (rep) {
+        rep->count = o->count;
+        rep->worst_pct = isw_alloc(o->count * sizeof(double));
+        rep->long_worst_pct = isw_alloc(o->count * sizeof(double));
+        rep->pga_g = isw_alloc(o->count * sizeof(double));
+        rep->end_vel_mps = isw_alloc(o->count * sizeof(double));
+        rep->end_disp_m = isw_alloc(o->count * sizeof(double));
+        rep->t_rise_s = isw_alloc(o->count * sizeof(double));
+        rep->t_strong_s = isw_alloc(o->count * sizeof(double));
+        rep->decay_per_s = isw_alloc(o->count * sizeof(double));
+    }
+    if (!recs || !rep || !rep->worst_pct || !rep->long_worst_pct || !rep->pga_g ||
+        !rep->end_vel_mps || !rep->end_disp_m || !rep->t_rise_s || !rep->t_strong_s ||
+        !rep->decay_per_s) {
+        st = isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
+        goto done;
+    }
+    int width = o->count >= 1000 ? 4 : o->count >= 100 ? 3 : 2;
+    for (size_t i = 0; i < o->count; i++) {
+        double t1 = 0, strong = 0, c = 0, dev = INFINITY;
+        for (unsigned att = 0; att < MAX_ATTEMPTS && dev > 100.0 * o->tol_record; att++) {
+            /* an independent stream per record and attempt: the seed and both numbers, mixed;
+             * a stream whose record does not converge into the band is replaced by the next */
+            isw_rng rng;
+            isw_rng_seed(&rng, o->seed ^ (0xD1B54A32D192ED03ULL * (uint64_t)(i + 1)) ^
+                                   (0x8CB92BA72F3D8DD7ULL * (uint64_t)att));
+            st = gen_record(&g, &rng, &t1, &strong, &c, &dev, err);
+            if (st != ISW_OK)
+                goto done;
+        }
+        for (size_t k = 0; k < o->npts; k++)
+            g.x[k] = quantize(g.best[k]);
+        char name[32];
+        snprintf(name, sizeof name, "synth-%0*zu", width, i + 1);
+        st = isw_record_create(name, "isosweep records synth", o->dt_s, g.x, o->npts, &recs[i],
+                               err);
+        if (st != ISW_OK)
+            goto done;
+        double *bp = g.band_psa + i * o->nper;
+        st = isw_psa_compute(g.x, o->npts, o->dt_s, g.ctrl_p + g.kband, o->nper, &g.psa, bp,
+                             err);
+        if (st == ISW_OK && nlong)
+            st = isw_psa_compute(g.x, o->npts, o->dt_s, g.long_p, nlong, &g.psa,
+                                 g.long_psa + i * nlong, err);
+        if (st != ISW_OK)
+            goto done;
+        rep->worst_pct[i] = max_dev_pct(bp, g.ctrl_t + g.kband, o->nper);
+        rep->long_worst_pct[i] = nlong ? max_dev_pct(g.long_psa + i * nlong, g.long_t, nlong)
+                                       : NAN;
+        rep->pga_g[i] = isw_record_pga_g(recs[i]);
+        double ve, de;
+        end_state(g.x, o->npts, o->dt_s, &ve, &de);
+        rep->end_vel_mps[i] = ve * ISW_G_MPS2;
+        rep->end_disp_m[i] = de * ISW_G_MPS2;
+        rep->t_rise_s[i] = t1;
+        rep->t_strong_s[i] = strong;
+        rep->decay_per_s[i] = c;
+    }
+    rep->record_worst_pct = 0.0;
+    rep->long_record_worst_pct = nlong ? 0.0 : NAN;
+    for (size_t i = 0; i < o->count; i++) {
+        double w = rep->worst_pct[i];
+        rep->record_worst_pct = w > rep->record_worst_pct ? w : rep->record_worst_pct;
+        if (nlong) {
+            double l = rep->long_worst_pct[i];
+            rep->long_record_worst_pct = l > rep->long_record_worst_pct ? l
+                                                                        : rep->long_record_worst_pct;
+        }
+    }
+    mean_dev(g.band_psa, o->count, o->nper, g.ctrl_t + g.kband, &rep->mean_worst_pct, &rep->mean_avg_pct);
+    if (nlong)
+        mean_dev(g.long_psa, o->count, nlong, g.long_t, &rep->long_mean_worst_pct,
+                 &rep->long_mean_avg_pct);
+    else
+        rep->long_mean_worst_pct = rep->long_mean_avg_pct = NAN;
+    for (size_t i = 0; i < o->count; i++)
+        if (rep->worst_pct[i] > 100.0 * o->tol_record) {
+            st = isw_err_set(err, ISW_ERR_RANGE,
+                             "synth: %s deviates %.1f %% from the target over %g-%g s (tolerance "
+                             "%g %%) after %u passes",
+                             recs[i]->name, rep->worst_pct[i], o->band_lo_s, o->band_hi_s,
+                             100.0 * o->tol_record, o->passes);
+            goto done;
+        }
+    if (rep->mean_worst_pct > 100.0 * o->tol_mean) {
+        st = isw_err_set(err, ISW_ERR_RANGE,
+                         "synth: the suite mean deviates %.1f %% from the target (tolerance %g %%)",
+                         rep->mean_worst_pct, 100.0 * o->tol_mean);
+        goto done;
+    }
+done:
+    gen_free(&g);
+    if (st == ISW_OK) {
+        *recs_out = recs;
+        recs = NULL;
+        if (rep_out) {
+            *rep_out = rep;
+            rep = NULL;
+        }
+    }
+    isw_synth_free_suite(recs, o->count);
+    isw_synth_report_free(rep);
+    return st;
+}
