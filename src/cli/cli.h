@@ -19,6 +19,9 @@ int isw_cmd_simulate(int argc, char **argv);
 int isw_cmd_forces(int argc, char **argv);
 int isw_cmd_bench(int argc, char **argv);
 int isw_cmd_records(int argc, char **argv);
+int isw_cmd_records_spectrum(int argc, char **argv); /* cmd_records_gm.c */
+int isw_cmd_records_scale(int argc, char **argv);
+int isw_cmd_records_synth(int argc, char **argv);
 
 /* "isosweep: CMD: message" on stderr. */
 void isw_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

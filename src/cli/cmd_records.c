@@ -10,6 +10,9 @@ typedef struct subcommand {
 } subcommand;
 
 static const subcommand subs[] = {
+    {"spectrum", isw_cmd_records_spectrum, "pseudo-spectral acceleration of records (CSV/JSON)"},
+    {"scale", isw_cmd_records_scale, "scale factors and suite misfit against a target spectrum"},
+    {"synth", isw_cmd_records_synth, "generate the built-in spectrum-compatible suite (HDF5)"},
     {NULL, NULL, NULL} /* sentinel; entries are added above it */
 };
 

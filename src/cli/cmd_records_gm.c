@@ -1,0 +1,857 @@
+/* cmd_records_gm.c - `isosweep records spectrum | scale | synth`: response spectra of records,
+ * scale factors and suite misfit against a target (GB 50011-2010 or a user table), and the
+ * built-in synthetic suite written as an HDF5 record library. */
+#include <dirent.h>
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "isosweep/record.h"
+#include "isosweep/spectrum.h"
+#include "isosweep/synth.h"
+#include "isosweep/synth_h5.h"
+
+/* ---- record loading ------------------------------------------------------------------- */
+
+/* TODO(h2-spectra): interim two-column "time acc_g" reader; at merge this function becomes a
+ * call of isw_record_load (include/isosweep/record.h) and LIB.h5 reading moves to
+ * isw_reclib_* (#3). Requires a uniform step (to 1e-6 relative). */
+static isw_status load_txt2(const char *path, isw_record **out, isw_err *err)
+{
+    *out = NULL;
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
+    isw_status st = ISW_OK;
+    double *acc = NULL, t0 = 0, t1 = 0, tprev = 0;
+    size_t n = 0, cap = 0, lineno = 0;
+    char line[512];
+    while (fgets(line, sizeof line, fp)) {
+        lineno++;
+        char *p = line;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0')
+            continue;
+        for (char *c = p; *c; c++)
+            if (*c == ',')
+                *c = ' ';
+        char *e1, *e2;
+        double t = strtod(p, &e1);
+        double a = e1 != p ? strtod(e1, &e2) : 0.0;
+        if (e1 == p || e2 == e1) {
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: expected two numbers 'time_s acc_g'",
+                             path, lineno);
+            break;
+        }
+        if (n == 0)
+            t0 = t;
+        else if (n == 1)
+            t1 = t;
+        else if (fabs((t - tprev) - (t1 - t0)) > 1e-6 * fabs(t1 - t0) + 1e-9) {
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: time step %g differs from %g", path,
+                             lineno, t - tprev, t1 - t0);
+            break;
+        }
+        tprev = t;
+        if (n == cap) {
+            size_t nc = cap ? 2 * cap : 4096;
+            double *na = nc > ISW_RECORD_MAX_NPTS ? NULL : isw_realloc(acc, nc * sizeof *na);
+            if (!na) {
+                st = isw_err_set(err, ISW_ERR_NOMEM, "%s:%zu: out of memory", path, lineno);
+                break;
+            }
+            acc = na;
+            cap = nc;
+        }
+        acc[n++] = a;
+    }
+    fclose(fp);
+    if (st == ISW_OK && n < 2)
+        st = isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: need at least two samples", path, lineno);
+    if (st == ISW_OK) {
+        const char *base = strrchr(path, '/');
+        base = base ? base + 1 : path;
+        char stem[256];
+        snprintf(stem, sizeof stem, "%s", base);
+        char *dot = strrchr(stem, '.');
+        if (dot && dot != stem)
+            *dot = '\0';
+        st = isw_record_create(stem, path, t1 - t0, acc, n, out, err);
+    }
+    isw_free(acc);
+    return st;
+}
+
+/* A growing list of loaded records. */
+typedef struct reclist {
+    isw_record **r;
+    size_t n, cap;
+} reclist;
+
+static void reclist_free(reclist *l)
+{
+    isw_synth_free_suite(l->r, l->n);
+    l->r = NULL;
+    l->n = l->cap = 0;
+}
+
+static isw_status reclist_push(reclist *l, isw_record *rec, isw_err *err)
+{
+    if (l->n == l->cap) {
+        size_t nc = l->cap ? 2 * l->cap : 16;
+        isw_record **nr = isw_realloc(l->r, nc * sizeof *nr);
+        if (!nr) {
+            isw_record_free(rec);
+            return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+        }
+        l->r = nr;
+        l->cap = nc;
+    }
+    l->r[l->n++] = rec;
+    return ISW_OK;
+}
+
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+static int has_suffix(const char *s, const char *suf)
+{
+    size_t n = strlen(s), m = strlen(suf);
+    return n > m && strcmp(s + n - m, suf) == 0;
+}
+
+/* Load one record source: FILE, LIB.h5 (all records), LIB.h5:NAME, or a directory (its
+ * .txt/.AT2 files in name order; files that are not records at their first line are skipped
+ * with a note, e.g. a MetaData.txt). */
+static isw_status load_source(const char *cmd, const char *spec, reclist *l, isw_err *err)
+{
+    struct stat sb;
+    const char *colon = strrchr(spec, ':');
+    if (colon && stat(spec, &sb) != 0) {
+        char path[4096];
+        size_t len = (size_t)(colon - spec);
+        if (len < sizeof path) {
+            memcpy(path, spec, len);
+            path[len] = '\0';
+            if (isw_synth_h5_is_hdf5(path)) {
+                isw_record **r = NULL;
+                size_t n = 0;
+                isw_status st = isw_synth_h5_read(path, colon + 1, &r, &n, err);
+                for (size_t i = 0; st == ISW_OK && i < n; i++) {
+                    st = reclist_push(l, r[i], err);
+                    r[i] = NULL;
+                }
+                isw_synth_free_suite(r, n);
+                return st;
+            }
+        }
+    }
+    if (stat(spec, &sb) != 0)
+        return isw_err_set(err, ISW_ERR_IO, "%s: %s", spec, strerror(errno));
+    if (S_ISDIR(sb.st_mode)) {
+        DIR *d = opendir(spec);
+        if (!d)
+            return isw_err_set(err, ISW_ERR_IO, "%s: %s", spec, strerror(errno));
+        char **names = NULL;
+        size_t nn = 0, cap = 0;
+        isw_status st = ISW_OK;
+        struct dirent *de;
+        while ((de = readdir(d))) {
+            if (!has_suffix(de->d_name, ".txt") && !has_suffix(de->d_name, ".AT2") &&
+                !has_suffix(de->d_name, ".at2"))
+                continue;
+            if (nn == cap) {
+                size_t nc = cap ? 2 * cap : 64;
+                char **nw = isw_realloc(names, nc * sizeof *nw);
+                if (!nw) {
+                    st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+                    break;
+                }
+                names = nw;
+                cap = nc;
+            }
+            if (!(names[nn] = isw_strdup(de->d_name))) {
+                st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+                break;
+            }
+            nn++;
+        }
+        closedir(d);
+        if (nn > 1)
+            qsort(names, nn, sizeof *names, cmp_str);
+        for (size_t i = 0; st == ISW_OK && i < nn; i++) {
+            char path[4096];
+            snprintf(path, sizeof path, "%s/%s", spec, names[i]);
+            isw_record *rec = NULL;
+            isw_err e2 = {0};
+            isw_status s2 = load_txt2(path, &rec, &e2);
+            if (s2 == ISW_ERR_PARSE && strstr(e2.msg, ":1: ")) {
+                fprintf(stderr, "isosweep: %s: %s: skipped (not a record: %s)\n", cmd, path,
+                        e2.msg);
+                continue;
+            }
+            if (s2 != ISW_OK) {
+                *err = e2;
+                st = s2;
+                break;
+            }
+            st = reclist_push(l, rec, err);
+        }
+        for (size_t i = 0; i < nn; i++)
+            isw_free(names[i]);
+        isw_free(names);
+        if (st == ISW_OK && nn == 0)
+            st = isw_err_set(err, ISW_ERR_IO, "%s: no .txt or .AT2 records in this folder", spec);
+        return st;
+    }
+    if (isw_synth_h5_is_hdf5(spec)) {
+        isw_record **r = NULL;
+        size_t n = 0;
+        isw_status st = isw_synth_h5_read(spec, NULL, &r, &n, err);
+        for (size_t i = 0; st == ISW_OK && i < n; i++) {
+            st = reclist_push(l, r[i], err);
+            r[i] = NULL;
+        }
+        isw_synth_free_suite(r, n);
+        return st;
+    }
+    isw_record *rec = NULL;
+    isw_status st = load_txt2(spec, &rec, err);
+    return st == ISW_OK ? reclist_push(l, rec, err) : st;
+}
+
+/* Several sources separated by commas (a path with a comma must be given on its own). */
+static isw_status load_sources(const char *cmd, const char *spec, reclist *l, isw_err *err)
+{
+    struct stat sb;
+    if (stat(spec, &sb) == 0 || !strchr(spec, ','))
+        return load_source(cmd, spec, l, err);
+    char *copy = isw_strdup(spec);
+    if (!copy)
+        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    isw_status st = ISW_OK;
+    char *save = NULL;
+    for (char *tok = strtok_r(copy, ",", &save); tok && st == ISW_OK;
+         tok = strtok_r(NULL, ",", &save))
+        st = load_source(cmd, tok, l, err);
+    isw_free(copy);
+    return st;
+}
+
+/* ---- shared target options ------------------------------------------------------------ */
+
+typedef struct target_args {
+    const char *kind; /* "gb50011" */
+    const char *file; /* --target-file */
+    const char *site;
+    long group;
+    double zeta, pga_g;
+    int tail;
+} target_args;
+
+static target_args target_args_default(void)
+{
+    target_args t = {"gb50011", NULL, "III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR};
+    return t;
+}
+
+#define TARGET_LONGOPTS                                                                            \
+    {"target", required_argument, NULL, 1001}, {"target-file", required_argument, NULL, 1002},     \
+        {"site", required_argument, NULL, 1003}, {"group", required_argument, NULL, 1004},         \
+        {"damping", required_argument, NULL, 1005}, {"pga", required_argument, NULL, 1006},        \
+    {                                                                                              \
+        "tail", required_argument, NULL, 1007                                                      \
+    }
+
+static const char *target_help(void)
+{
+    return "target (the spectrum matched to):\n"
+           "  --target gb50011    GB 50011-2010 design spectrum (default)\n"
+           "  --site CLASS        site class I0, I1, II, III, IV (III)\n"
+           "  --group N           design group 1, 2, 3 (1)\n"
+           "  --damping Z         damping ratio of spectra and target (0.05)\n"
+           "  --pga G             target PGA in g; alpha_max = 2.25 PGA (1)\n"
+           "  --tail MODE         beyond 6 s: linear (continue to 10 s), clamp, none (linear)\n"
+           "  --target-file F     a two-column table 'T_s Sa_g' instead (log-log interpolated)\n";
+}
+
+/* 1 if c was a target option (handled), 0 if not, -1 on a bad value. */
+static int target_opt(const char *cmd, int c, const char *arg, target_args *t)
+{
+    switch (c) {
+    case 1001:
+        if (strcmp(arg, "gb50011") != 0) {
+            isw_cli_error(cmd, "--target: unknown target '%s' (gb50011, or use --target-file)",
+                          arg);
+            return -1;
+        }
+        t->kind = arg;
+        return 1;
+    case 1002:
+        t->file = arg;
+        return 1;
+    case 1003:
+        t->site = arg;
+        return 1;
+    case 1004:
+        return isw_cli_long(cmd, "group", arg, &t->group) == 0 ? 1 : -1;
+    case 1005:
+        return isw_cli_double(cmd, "damping", arg, &t->zeta) == 0 ? 1 : -1;
+    case 1006:
+        return isw_cli_double(cmd, "pga", arg, &t->pga_g) == 0 ? 1 : -1;
+    case 1007:
+        t->tail = isw_gb_tail_parse(arg);
+        if (t->tail < 0) {
+            isw_cli_error(cmd, "--tail: '%s' is not linear, clamp or none", arg);
+            return -1;
+        }
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+static isw_status make_target(const target_args *t, isw_target **out, isw_err *err)
+{
+    if (t->file)
+        return isw_target_load(t->file, out, err);
+    if (t->group < 1 || t->group > 3)
+        return isw_err_set(err, ISW_ERR_USAGE, "--group %ld: design group must be 1, 2 or 3",
+                           t->group);
+    isw_status st = isw_target_gb50011(t->site, (int)t->group, t->zeta, t->pga_g,
+                                       (isw_gb_tail)t->tail, out, err);
+    return st == ISW_ERR_RANGE ? ISW_ERR_USAGE : st; /* a bad option, not bad data */
+}
+
+static void json_array(FILE *fp, const double *v, size_t n, size_t stride)
+{
+    fputc('[', fp);
+    for (size_t i = 0; i < n; i++)
+        fprintf(fp, "%s%.9g", i ? ", " : "", v[i * stride]);
+    fputc(']', fp);
+}
+
+/* ---- spectrum ------------------------------------------------------------------------- */
+
+static void spectrum_help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: isosweep records spectrum --record FILE [--record FILE ...] [FILE ...]\n"
+            "           [--periods SPEC] [--damping Z] [--peaks hermite|nodes] [--json]\n\n"
+            "Pseudo-spectral acceleration PSA(T) = omega^2 max|u| in g (Nigam-Jennings, exact for\n"
+            "piecewise-linear records; steps sub-divided when T/dt < 10).\n\n"
+            "  --record FILE   a two-column 'time_s acc_g' file, a folder of them, LIB.h5 (every\n"
+            "                  record) or LIB.h5:NAME; repeatable; comma lists accepted\n"
+            "  --periods SPEC  A:B:Nlog (log-spaced), A:B:N (uniform) or T1,T2,... (0.05:10:120log)\n"
+            "  --damping Z     damping ratio (0.05)\n"
+            "  --peaks MODE    hermite: peaks between samples too (default); nodes: samples only\n"
+            "  --json          {\"periods\": [...], \"psa_g\": [...]} for one record; with several,\n"
+            "                  \"psa_g\" is a list of lists and \"names\" gives the records\n"
+            "Without --json: CSV, a period_s column and one column per record.\n");
+}
+
+static int cmd_spectrum(int argc, char **argv)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"record", required_argument, NULL, 'r'},
+                                         {"periods", required_argument, NULL, 'p'},
+                                         {"damping", required_argument, NULL, 'd'},
+                                         {"peaks", required_argument, NULL, 'k'},
+                                         {"json", no_argument, NULL, 'j'},
+                                         {NULL, 0, NULL, 0}};
+    const char *cmd = "records spectrum";
+    const char *pspec = "0.05:10:120log";
+    isw_psa_opts po = isw_psa_opts_default();
+    int json = 0, c;
+    reclist l = {0};
+    isw_err err = {0};
+    isw_status st = ISW_OK;
+    double *periods = NULL, *psa = NULL;
+    size_t np = 0;
+    int rc = ISW_EXIT_OK;
+    optind = 0;
+    const char **srcs = isw_calloc((size_t)argc + 1, sizeof *srcs);
+    size_t nsrc = 0;
+    if (!srcs) {
+        isw_cli_error(cmd, "out of memory");
+        return ISW_EXIT_FAIL;
+    }
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (c == 'h') {
+            spectrum_help(stdout);
+            goto out;
+        } else if (c == 'r') {
+            srcs[nsrc++] = optarg;
+        } else if (c == 'p') {
+            pspec = optarg;
+        } else if (c == 'd') {
+            if (isw_cli_double(cmd, "damping", optarg, &po.zeta) != 0) {
+                rc = ISW_EXIT_USAGE;
+                goto out;
+            }
+        } else if (c == 'k') {
+            if (strcmp(optarg, "hermite") == 0)
+                po.peak = ISW_PEAK_HERMITE;
+            else if (strcmp(optarg, "nodes") == 0)
+                po.peak = ISW_PEAK_NODES;
+            else {
+                isw_cli_error(cmd, "--peaks: '%s' is not hermite or nodes", optarg);
+                rc = ISW_EXIT_USAGE;
+                goto out;
+            }
+        } else if (c == 'j') {
+            json = 1;
+        } else {
+            spectrum_help(stderr);
+            rc = ISW_EXIT_USAGE;
+            goto out;
+        }
+    }
+    for (int i = optind; i < argc; i++)
+        srcs[nsrc++] = argv[i];
+    if (nsrc == 0) {
+        isw_cli_error(cmd, "no record given (--record FILE)");
+        rc = ISW_EXIT_USAGE;
+        goto out;
+    }
+    if (!(po.zeta >= 0.0 && po.zeta < 1.0)) {
+        isw_cli_error(cmd, "--damping %g: must be in [0, 1)", po.zeta);
+        rc = ISW_EXIT_USAGE;
+        goto out;
+    }
+    if ((st = isw_periods_parse(pspec, &periods, &np, &err)) != ISW_OK) {
+        isw_cli_error(cmd, "--periods: %s", err.msg);
+        rc = ISW_EXIT_USAGE;
+        goto out;
+    }
+    for (size_t i = 0; i < nsrc && st == ISW_OK; i++)
+        st = load_sources(cmd, srcs[i], &l, &err);
+    if (st == ISW_OK && !(psa = isw_alloc(l.n * np * sizeof *psa)))
+        st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
+    for (size_t i = 0; i < l.n && st == ISW_OK; i++)
+        st = isw_psa_record(l.r[i], periods, np, &po, psa + i * np, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(cmd, "%s", err.msg);
+        rc = isw_cli_exit_for(st);
+        goto out;
+    }
+    if (json) {
+        printf("{\"periods\": ");
+        json_array(stdout, periods, np, 1);
+        printf(", \"damping\": %g", po.zeta);
+        if (l.n == 1) {
+            printf(", \"name\": ");
+            isw_cli_json_string(stdout, l.r[0]->name);
+            printf(", \"psa_g\": ");
+            json_array(stdout, psa, np, 1);
+        } else {
+            printf(", \"names\": [");
+            for (size_t i = 0; i < l.n; i++) {
+                printf("%s", i ? ", " : "");
+                isw_cli_json_string(stdout, l.r[i]->name);
+            }
+            printf("], \"psa_g\": [");
+            for (size_t i = 0; i < l.n; i++) {
+                printf("%s", i ? ", " : "");
+                json_array(stdout, psa + i * np, np, 1);
+            }
+            printf("]");
+        }
+        printf("}\n");
+    } else {
+        printf("period_s");
+        for (size_t i = 0; i < l.n; i++)
+            printf(",%s", l.r[i]->name);
+        printf("\n");
+        for (size_t j = 0; j < np; j++) {
+            printf("%.9g", periods[j]);
+            for (size_t i = 0; i < l.n; i++)
+                printf(",%.9g", psa[i * np + j]);
+            printf("\n");
+        }
+    }
+out:
+    isw_free(srcs);
+    isw_free(periods);
+    isw_free(psa);
+    reclist_free(&l);
+    return rc;
+}
+
+/* ---- scale ---------------------------------------------------------------------------- */
+
+static void scale_help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: isosweep records scale --records SPEC [TARGET OPTIONS] [--method M]\n"
+            "           [--band A:B] [--nper N] [--grid log|uniform] [--t1 S] [--json]\n\n"
+            "Scale factors matching each record to the target (at its PGA, 1 g by default), the\n"
+            "scaled PGAs, and the misfit of the suite's mean spectrum (arithmetic mean of the\n"
+            "scaled PSA; max and mean |mean/target - 1| over the band's periods).\n\n"
+            "  --records SPEC  a folder of two-column files, LIB.h5, LIB.h5:NAME, a file, or a\n"
+            "                  comma list of these (repeatable)\n"
+            "  --method M      logls: least squares of ln(target/PSA) over the band (default);\n"
+            "                  pga: target PGA / record PGA; sat1: target Sa(T1) / PSA(T1)\n"
+            "  --band A:B      period band of the fit and the misfit, s (0.1:6)\n"
+            "  --nper N        periods in the band (100)\n"
+            "  --grid G        log (default) or uniform spacing of those periods\n"
+            "  --t1 S          period for --method sat1 (1.0)\n"
+            "  --json          everything as JSON (with the spectra, for tools/plot_spectra.py)\n\n"
+            "%s",
+            target_help());
+}
+
+static int parse_band(const char *cmd, const char *s, double *lo, double *hi)
+{
+    const char *c = strchr(s, ':');
+    char buf[64];
+    if (!c || (size_t)(c - s) >= sizeof buf) {
+        isw_cli_error(cmd, "--band: '%s' is not A:B", s);
+        return -1;
+    }
+    memcpy(buf, s, (size_t)(c - s));
+    buf[c - s] = '\0';
+    if (isw_cli_double(cmd, "band", buf, lo) != 0 || isw_cli_double(cmd, "band", c + 1, hi) != 0)
+        return -1;
+    if (!(*lo > 0.0 && *hi > *lo)) {
+        isw_cli_error(cmd, "--band %s: need 0 < A < B", s);
+        return -1;
+    }
+    return 0;
+}
+
+static int cmd_scale(int argc, char **argv)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"records", required_argument, NULL, 'r'},
+                                         {"method", required_argument, NULL, 'm'},
+                                         {"band", required_argument, NULL, 'b'},
+                                         {"nper", required_argument, NULL, 'n'},
+                                         {"grid", required_argument, NULL, 'g'},
+                                         {"t1", required_argument, NULL, 't'},
+                                         {"json", no_argument, NULL, 'j'},
+                                         TARGET_LONGOPTS,
+                                         {NULL, 0, NULL, 0}};
+    const char *cmd = "records scale";
+    target_args ta = target_args_default();
+    isw_scale_opts so = isw_scale_opts_default();
+    int json = 0, c, rc = ISW_EXIT_OK;
+    long nper = 100;
+    reclist l = {0};
+    isw_err err = {0};
+    isw_target *tgt = NULL;
+    isw_scale_result *res = NULL;
+    optind = 0;
+    const char **srcs = isw_calloc((size_t)argc + 1, sizeof *srcs);
+    size_t nsrc = 0;
+    if (!srcs) {
+        isw_cli_error(cmd, "out of memory");
+        return ISW_EXIT_FAIL;
+    }
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        int t = target_opt(cmd, c, optarg, &ta);
+        if (t < 0) {
+            rc = ISW_EXIT_USAGE;
+            goto out;
+        }
+        if (t > 0)
+            continue;
+        if (c == 'h') {
+            scale_help(stdout);
+            goto out;
+        } else if (c == 'r') {
+            srcs[nsrc++] = optarg;
+        } else if (c == 'm') {
+            int m = isw_scale_method_parse(optarg);
+            if (m < 0) {
+                isw_cli_error(cmd, "--method: '%s' is not logls, pga or sat1", optarg);
+                rc = ISW_EXIT_USAGE;
+                goto out;
+            }
+            so.method = (isw_scale_method)m;
+        } else if (c == 'b') {
+            if (parse_band(cmd, optarg, &so.band_lo_s, &so.band_hi_s) != 0) {
+                rc = ISW_EXIT_USAGE;
+                goto out;
+            }
+        } else if (c == 'n') {
+            if (isw_cli_long(cmd, "nper", optarg, &nper) != 0 || nper < 2 || nper > 100000) {
+                if (nper < 2 || nper > 100000)
+                    isw_cli_error(cmd, "--nper: must be in [2, 100000]");
+                rc = ISW_EXIT_USAGE;
+                goto out;
+            }
+        } else if (c == 'g') {
+            if (strcmp(optarg, "log") == 0)
+                so.log_grid = 1;
+            else if (strcmp(optarg, "uniform") == 0)
+                so.log_grid = 0;
+            else {
+                isw_cli_error(cmd, "--grid: '%s' is not log or uniform", optarg);
+                rc = ISW_EXIT_USAGE;
+                goto out;
+            }
+        } else if (c == 't') {
+            if (isw_cli_double(cmd, "t1", optarg, &so.t1_s) != 0) {
+                rc = ISW_EXIT_USAGE;
+                goto out;
+            }
+        } else if (c == 'j') {
+            json = 1;
+        } else {
+            scale_help(stderr);
+            rc = ISW_EXIT_USAGE;
+            goto out;
+        }
+    }
+    for (int i = optind; i < argc; i++)
+        srcs[nsrc++] = argv[i];
+    if (nsrc == 0) {
+        isw_cli_error(cmd, "no records given (--records SPEC)");
+        rc = ISW_EXIT_USAGE;
+        goto out;
+    }
+    so.nper = (size_t)nper;
+    so.psa.zeta = ta.zeta;
+    so.target_pga_g = ta.pga_g;
+    isw_status st = make_target(&ta, &tgt, &err);
+    for (size_t i = 0; i < nsrc && st == ISW_OK; i++)
+        st = load_sources(cmd, srcs[i], &l, &err);
+    if (st == ISW_OK)
+        st = isw_scale_suite((const isw_record *const *)l.r, l.n, tgt, &so, &res, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(cmd, "%s", err.msg);
+        rc = isw_cli_exit_for(st);
+        goto out;
+    }
+    static const char *methods[] = {"logls", "pga", "sat1"};
+    double fsum = 0, pmin = INFINITY, pmax = 0;
+    for (size_t i = 0; i < res->nrec; i++) {
+        fsum += res->factor[i];
+        pmin = res->scaled_pga_g[i] < pmin ? res->scaled_pga_g[i] : pmin;
+        pmax = res->scaled_pga_g[i] > pmax ? res->scaled_pga_g[i] : pmax;
+    }
+    if (json) {
+        printf("{\"target\": ");
+        isw_cli_json_string(stdout, tgt->name);
+        printf(", \"method\": \"%s\", \"damping\": %g, \"band_s\": [%g, %g], \"grid\": \"%s\"",
+               methods[so.method], so.psa.zeta, so.band_lo_s, so.band_hi_s,
+               so.log_grid ? "log" : "uniform");
+        printf(",\n \"periods\": ");
+        json_array(stdout, res->period_s, res->nper, 1);
+        printf(",\n \"target_g\": ");
+        json_array(stdout, res->target_g, res->nper, 1);
+        printf(",\n \"mean_scaled_g\": ");
+        json_array(stdout, res->mean_scaled_g, res->nper, 1);
+        printf(",\n \"misfit_max_pct\": %.6g, \"misfit_mean_pct\": %.6g, \"worst_period_s\": %.6g",
+               res->misfit_max_pct, res->misfit_mean_pct, res->worst_period_s);
+        printf(",\n \"mean_factor\": %.6g, \"scaled_pga_min_g\": %.6g, \"scaled_pga_max_g\": %.6g",
+               fsum / (double)res->nrec, pmin, pmax);
+        printf(",\n \"records\": [");
+        for (size_t i = 0; i < res->nrec; i++) {
+            printf("%s\n  {\"name\": ", i ? "," : "");
+            isw_cli_json_string(stdout, l.r[i]->name);
+            printf(", \"factor\": %.9g, \"pga_g\": %.9g, \"scaled_pga_g\": %.9g, \"psa_g\": ",
+                   res->factor[i], res->pga_g[i], res->scaled_pga_g[i]);
+            json_array(stdout, res->psa_g + i * res->nper, res->nper, 1);
+            printf("}");
+        }
+        printf("]}\n");
+    } else {
+        printf("# target: %s; method %s; band %g-%g s, %zu %s periods\n", tgt->name,
+               methods[so.method], so.band_lo_s, so.band_hi_s, res->nper,
+               so.log_grid ? "log-spaced" : "uniform");
+        printf("%-28s %10s %10s %12s\n", "record", "factor", "pga_g", "scaled_pga_g");
+        for (size_t i = 0; i < res->nrec; i++)
+            printf("%-28s %10.4f %10.4f %12.4f\n", l.r[i]->name, res->factor[i], res->pga_g[i],
+                   res->scaled_pga_g[i]);
+        printf("# %zu records: mean factor %.4f; scaled PGA %.4f-%.4f g\n", res->nrec,
+               fsum / (double)res->nrec, pmin, pmax);
+        printf("# suite mean spectrum (arithmetic mean of scaled PSA) vs target: max %.2f %% "
+               "(at %.3g s), mean %.2f %%\n",
+               res->misfit_max_pct, res->worst_period_s, res->misfit_mean_pct);
+    }
+out:
+    isw_free(srcs);
+    isw_scale_result_free(res);
+    isw_target_free(tgt);
+    reclist_free(&l);
+    return rc;
+}
+
+/* ---- synth ---------------------------------------------------------------------------- */
+
+static void synth_help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: isosweep records synth -o LIB.h5 [--count N] [--seed S] [TARGET OPTIONS]\n"
+            "           [--dt S] [--npts N] [--passes N] [--force]\n\n"
+            "Generates the built-in suite: N spectrum-compatible artificial accelerograms named\n"
+            "synth-01.. (each within +-10 %% of the target over 0.1-6 s, the suite mean within\n"
+            "+-5 %%, log-spaced periods; end velocity and displacement zero), deterministic for a\n"
+            "seed, written as an HDF5 record library. A summary goes to stderr.\n\n"
+            "  -o, --out FILE  the library to write (refuses to overwrite without --force)\n"
+            "  --count N       records (20)\n"
+            "  --seed S        seed, an unsigned integer (1)\n"
+            "  --dt S          sample step, s (0.01)\n"
+            "  --npts N        samples per record (4096 = 40.96 s)\n"
+            "  --passes N      correction passes per attempt (20)\n"
+            "  --force         overwrite an existing output\n\n"
+            "%s",
+            target_help());
+}
+
+static int cmd_synth(int argc, char **argv)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"out", required_argument, NULL, 'o'},
+                                         {"count", required_argument, NULL, 'c'},
+                                         {"seed", required_argument, NULL, 's'},
+                                         {"dt", required_argument, NULL, 'd'},
+                                         {"npts", required_argument, NULL, 'n'},
+                                         {"passes", required_argument, NULL, 'p'},
+                                         {"force", no_argument, NULL, 'f'},
+                                         TARGET_LONGOPTS,
+                                         {NULL, 0, NULL, 0}};
+    const char *cmd = "records synth";
+    target_args ta = target_args_default();
+    isw_synth_opts so = isw_synth_opts_default();
+    const char *out = NULL;
+    int force = 0, c;
+    long v;
+    optind = 0;
+    while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
+        int t = target_opt(cmd, c, optarg, &ta);
+        if (t < 0)
+            return ISW_EXIT_USAGE;
+        if (t > 0)
+            continue;
+        switch (c) {
+        case 'h':
+            synth_help(stdout);
+            return ISW_EXIT_OK;
+        case 'o':
+            out = optarg;
+            break;
+        case 'c':
+            if (isw_cli_long(cmd, "count", optarg, &v) != 0)
+                return ISW_EXIT_USAGE;
+            if (v < 1 || v > 9999) {
+                isw_cli_error(cmd, "--count %ld: must be in [1, 9999]", v);
+                return ISW_EXIT_USAGE;
+            }
+            so.count = (size_t)v;
+            break;
+        case 's': {
+            char *end = NULL;
+            errno = 0;
+            unsigned long long s = strtoull(optarg, &end, 10);
+            if (end == optarg || *end || errno == ERANGE || optarg[0] == '-') {
+                isw_cli_error(cmd, "--seed: '%s' is not an unsigned integer", optarg);
+                return ISW_EXIT_USAGE;
+            }
+            so.seed = (uint64_t)s;
+            break;
+        }
+        case 'd':
+            if (isw_cli_double(cmd, "dt", optarg, &so.dt_s) != 0)
+                return ISW_EXIT_USAGE;
+            break;
+        case 'n':
+            if (isw_cli_long(cmd, "npts", optarg, &v) != 0)
+                return ISW_EXIT_USAGE;
+            if (v < 1) {
+                isw_cli_error(cmd, "--npts %ld: must be positive", v);
+                return ISW_EXIT_USAGE;
+            }
+            so.npts = (size_t)v;
+            break;
+        case 'p':
+            if (isw_cli_long(cmd, "passes", optarg, &v) != 0)
+                return ISW_EXIT_USAGE;
+            if (v < 1 || v > 1000) {
+                isw_cli_error(cmd, "--passes %ld: must be in [1, 1000]", v);
+                return ISW_EXIT_USAGE;
+            }
+            so.passes = (unsigned)v;
+            break;
+        case 'f':
+            force = 1;
+            break;
+        default:
+            synth_help(stderr);
+            return ISW_EXIT_USAGE;
+        }
+    }
+    if (optind < argc) {
+        isw_cli_error(cmd, "unexpected argument '%s'", argv[optind]);
+        return ISW_EXIT_USAGE;
+    }
+    if (!out) {
+        isw_cli_error(cmd, "no output given (-o LIB.h5)");
+        return ISW_EXIT_USAGE;
+    }
+    if (so.count == 1)
+        so.tol_mean = so.tol_record; /* a one-record suite's mean is the record */
+    so.zeta = ta.zeta;
+    isw_err err = {0};
+    isw_target *tgt = NULL;
+    isw_record **recs = NULL;
+    isw_synth_report *rep = NULL;
+    struct stat sb;
+    isw_status st = ISW_OK;
+    if (!force && stat(out, &sb) == 0)
+        st = isw_err_set(&err, ISW_ERR_EXISTS, "%s: exists (use --force to overwrite)", out);
+    if (st == ISW_OK)
+        st = make_target(&ta, &tgt, &err);
+    if (st == ISW_OK)
+        st = isw_synth_suite(tgt, &so, &recs, &rep, &err);
+    if (st == ISW_OK)
+        st = isw_synth_h5_write(out, recs, so.count, &so, rep, tgt->name, force, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(cmd, "%s", err.msg);
+    } else {
+        double pmin = INFINITY, pmax = 0;
+        for (size_t i = 0; i < so.count; i++) {
+            pmin = rep->pga_g[i] < pmin ? rep->pga_g[i] : pmin;
+            pmax = rep->pga_g[i] > pmax ? rep->pga_g[i] : pmax;
+        }
+        fprintf(stderr,
+                "isosweep: %s: wrote %zu records (seed %llu, %zu x %g s) to %s\n"
+                "isosweep: %s: %g-%g s: worst record %.2f %%, suite mean max %.2f %% (mean "
+                "%.2f %%)\n"
+                "isosweep: %s: %g-%g s: worst record %.2f %%, suite mean max %.2f %% (mean "
+                "%.2f %%); PGA %.3f-%.3f g\n",
+                cmd, so.count, (unsigned long long)so.seed, so.npts, so.dt_s, out, cmd,
+                so.band_lo_s, so.band_hi_s, rep->record_worst_pct, rep->mean_worst_pct,
+                rep->mean_avg_pct, cmd, so.long_lo_s, so.long_hi_s, rep->long_record_worst_pct,
+                rep->long_mean_worst_pct, rep->long_mean_avg_pct, pmin, pmax);
+    }
+    isw_synth_free_suite(recs, so.count);
+    isw_synth_report_free(rep);
+    isw_target_free(tgt);
+    return isw_cli_exit_for(st);
+}
+
+/* The records subcommands this file provides (cmd_records.c's table points here). */
+int isw_cmd_records_spectrum(int argc, char **argv)
+{
+    return cmd_spectrum(argc, argv);
+}
+
+int isw_cmd_records_scale(int argc, char **argv)
+{
+    return cmd_scale(argc, argv);
+}
+
+int isw_cmd_records_synth(int argc, char **argv)
+{
+    return cmd_synth(argc, argv);
+}
