@@ -503,7 +503,9 @@ static void scale_help(FILE *fp)
             "  --nper N        periods in the band (100)\n"
             "  --grid G        log (default) or uniform spacing of those periods\n"
             "  --t1 S          period for --method sat1 (1.0)\n"
-            "  --json          everything as JSON (with the spectra, for tools/plot_spectra.py)\n\n"
+            "  --json          everything as JSON (with the spectra, for tools/plot_spectra.py)\n"
+            "  --plot-periods SPEC  with --json: also a \"plot\" object with the target and the\n"
+            "                  scaled spectra (and their mean) on this grid, e.g. 0.05:10:150log\n\n"
             "%s",
             target_help());
 }
@@ -537,9 +539,13 @@ static int cmd_scale(int argc, char **argv)
                                          {"grid", required_argument, NULL, 'g'},
                                          {"t1", required_argument, NULL, 't'},
                                          {"json", no_argument, NULL, 'j'},
+                                         {"plot-periods", required_argument, NULL, 'P'},
                                          TARGET_LONGOPTS,
                                          {NULL, 0, NULL, 0}};
     const char *cmd = "records scale";
+    const char *plot_spec = NULL;
+    double *pp = NULL, *ppsa = NULL;
+    size_t npp = 0;
     target_args ta = target_args_default();
     isw_scale_opts so = isw_scale_opts_default();
     int json = 0, c, rc = ISW_EXIT_OK;
@@ -605,6 +611,8 @@ static int cmd_scale(int argc, char **argv)
             }
         } else if (c == 'j') {
             json = 1;
+        } else if (c == 'P') {
+            plot_spec = optarg;
         } else {
             scale_help(stderr);
             rc = ISW_EXIT_USAGE;
@@ -626,6 +634,15 @@ static int cmd_scale(int argc, char **argv)
         st = load_sources(cmd, srcs[i], &l, &err);
     if (st == ISW_OK)
         st = isw_scale_suite((const isw_record *const *)l.r, l.n, tgt, &so, &res, &err);
+    if (st == ISW_OK && plot_spec) {
+        st = isw_periods_parse(plot_spec, &pp, &npp, &err);
+        if (st == ISW_ERR_PARSE || st == ISW_ERR_RANGE)
+            st = ISW_ERR_USAGE;
+        if (st == ISW_OK && !(ppsa = isw_alloc(l.n * npp * sizeof *ppsa)))
+            st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
+        for (size_t i = 0; st == ISW_OK && i < l.n; i++)
+            st = isw_psa_record(l.r[i], pp, npp, &so.psa, ppsa + i * npp, &err);
+    }
     if (st != ISW_OK) {
         isw_cli_error(cmd, "%s", err.msg);
         rc = isw_cli_exit_for(st);
@@ -663,7 +680,35 @@ static int cmd_scale(int argc, char **argv)
             json_array(stdout, res->psa_g + i * res->nper, res->nper, 1);
             printf("}");
         }
-        printf("]}\n");
+        printf("]");
+        if (pp) {
+            printf(",\n \"plot\": {\"periods\": ");
+            json_array(stdout, pp, npp, 1);
+            printf(",\n  \"target_g\": [");
+            for (size_t j = 0; j < npp; j++) {
+                double t = isw_target_sa_g(tgt, pp[j]);
+                if (isfinite(t))
+                    printf("%s%.9g", j ? ", " : "", t);
+                else
+                    printf("%snull", j ? ", " : "");
+            }
+            printf("],\n  \"mean_scaled_g\": [");
+            for (size_t j = 0; j < npp; j++) {
+                double m = 0;
+                for (size_t i = 0; i < l.n; i++)
+                    m += res->factor[i] * ppsa[i * npp + j];
+                printf("%s%.9g", j ? ", " : "", m / (double)l.n);
+            }
+            printf("],\n  \"scaled_psa_g\": [");
+            for (size_t i = 0; i < l.n; i++) {
+                printf("%s\n   [", i ? "," : "");
+                for (size_t j = 0; j < npp; j++)
+                    printf("%s%.9g", j ? ", " : "", res->factor[i] * ppsa[i * npp + j]);
+                printf("]");
+            }
+            printf("]}");
+        }
+        printf("}\n");
     } else {
         printf("# target: %s; method %s; band %g-%g s, %zu %s periods\n", tgt->name,
                methods[so.method], so.band_lo_s, so.band_hi_s, res->nper,
@@ -679,6 +724,8 @@ static int cmd_scale(int argc, char **argv)
                res->misfit_max_pct, res->worst_period_s, res->misfit_mean_pct);
     }
 out:
+    isw_free(pp);
+    isw_free(ppsa);
     isw_free(srcs);
     isw_scale_result_free(res);
     isw_target_free(tgt);
