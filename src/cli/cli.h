@@ -23,6 +23,9 @@ int isw_cmd_records_info(int argc, char **argv);   /* cmd_records_io.c */
 int isw_cmd_records_export(int argc, char **argv); /* cmd_records_io.c */
 int isw_cmd_records_pack(int argc, char **argv);   /* cmd_records_io.c */
 int isw_cmd_check(int argc, char **argv);
+int isw_cmd_records_spectrum(int argc, char **argv); /* cmd_records_gm.c */
+int isw_cmd_records_scale(int argc, char **argv);
+int isw_cmd_records_synth(int argc, char **argv);
 
 /* "isosweep: CMD: message" on stderr. */
 void isw_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
