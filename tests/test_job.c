@@ -304,7 +304,7 @@ static void test_defaults_and_layout(void)
           job->records.seed == 1);
     CHECK(job->target.kind == ISW_TARGET_GB50011 && job->target.site_class == ISW_SITE_III &&
           job->target.design_group == 1 && job->target.damping == 0.05 &&
-          job->target.beyond_6s == ISW_BEYOND6_EXTEND);
+          job->target.beyond_6s == ISW_GB_TAIL_LINEAR);
     CHECK(job->scaling.method == ISW_SCALE_LOGLS && job->scaling.band_lo_s == 0.1 &&
           job->scaling.band_hi_s == 6.0 && job->scaling.periods == 100 &&
           job->scaling.grid == ISW_PGRID_LOG);
@@ -343,7 +343,7 @@ static void test_defaults_and_layout(void)
           strcmp(job->records.path_abs, "jobs/lists/suite.txt") == 0 &&
           job->records.opts.format == ISW_FMT_TXT1 && job->records.opts.dt_s == 0.01);
     CHECK_NEAR(job->records.opts.unit_g, 0.01 / 9.80665, 1e-18);
-    CHECK(job->target.kind == ISW_TARGET_FILE && strcmp(job->target.file_abs, "/abs/t.txt") == 0 &&
+    CHECK(job->target.kind == ISW_TARGET_TABLE && strcmp(job->target.file_abs, "/abs/t.txt") == 0 &&
           job->target.damping == 0.02);
     CHECK(job->scaling.method == ISW_SCALE_SAT1 && job->scaling.t1_s == 4.5);
     CHECK(job->nlevels == 4 && job->levels_g[2] == 0.3 && job->levels_g[3] == 0.5);

@@ -22,6 +22,7 @@
 #include "isosweep/kernel.h"
 #include "isosweep/model.h"
 #include "isosweep/record.h"
+#include "isosweep/spectrum.h"
 #include "isosweep/status.h"
 
 #define ISW_JOB_MAX_LIST ((size_t)100000)    /* values in one list after ranges expand */
@@ -47,7 +48,6 @@ typedef struct isw_job_records {
     isw_record_opts opts; /* files: format, dt_s (txt1/auto), unit_g (factor to g) */
 } isw_job_records;
 
-typedef enum isw_target_kind { ISW_TARGET_GB50011 = 0, ISW_TARGET_FILE = 1 } isw_target_kind;
 typedef enum isw_site_class {
     ISW_SITE_I0 = 0,
     ISW_SITE_I1 = 1,
@@ -55,27 +55,17 @@ typedef enum isw_site_class {
     ISW_SITE_III = 3,
     ISW_SITE_IV = 4
 } isw_site_class;
-typedef enum isw_beyond6 {
-    ISW_BEYOND6_EXTEND = 0, /* continue the last linear branch to 10 s (MODEL.md default) */
-    ISW_BEYOND6_CLAMP = 1,  /* hold the 6 s value */
-    ISW_BEYOND6_NONE = 2    /* no target beyond 6 s */
-} isw_beyond6;
 
 typedef struct isw_job_target {
-    isw_target_kind kind;
+    isw_target_kind kind;      /* ISW_TARGET_GB50011, or ISW_TARGET_TABLE (a file) */
     isw_site_class site_class; /* gb50011 */
     int design_group;          /* gb50011: 1..3 */
     double damping;            /* ratio of critical, 0 < damping < 1 (default 0.05) */
-    isw_beyond6 beyond_6s;     /* gb50011 */
+    isw_gb_tail beyond_6s;     /* gb50011 (spectrum.h: extend = ISW_GB_TAIL_LINEAR) */
     char *file;                /* file: as written; NULL for gb50011 */
     char *file_abs;            /* file resolved against the job file's folder */
 } isw_job_target;
 
-typedef enum isw_scale_method {
-    ISW_SCALE_LOGLS = 0, /* least squares of the log spectral ratio over a period band */
-    ISW_SCALE_PGA = 1,   /* PGA matched */
-    ISW_SCALE_SAT1 = 2   /* Sa(T1) matched */
-} isw_scale_method;
 typedef enum isw_period_grid { ISW_PGRID_LOG = 0, ISW_PGRID_UNIFORM = 1 } isw_period_grid;
 
 typedef struct isw_job_scaling {

@@ -15,6 +15,7 @@ typedef struct command {
 static const command commands[] = {
     {"simulate", isw_cmd_simulate, "one time-history analysis; JSON measures, CSV history"},
     {"records", isw_cmd_records, "ground motions: info, spectra, scaling, synthetic suite"},
+    {"bench", isw_cmd_bench, "integration speed per method and path (ns/step, analyses/s)"},
     {"forces", isw_cmd_forces, "spring and friction force versus displacement (Figure 13)"},
     {"check", isw_cmd_check, "validate a job file and print its cases, records, analyses"},
 };

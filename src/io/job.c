@@ -1189,13 +1189,13 @@ static int do_target(parser *p, isw_job *job)
     t->site_class = ISW_SITE_III;
     t->design_group = 1;
     t->damping = 0.05;
-    t->beyond_6s = ISW_BEYOND6_EXTEND;
+    t->beyond_6s = ISW_GB_TAIL_LINEAR;
     if (!s) return 1;
     if ((k = get(s, "spectrum")) && (v = get_word(p, s, k, kinds)) >= 0)
         t->kind = (isw_target_kind)v;
     if (p->failed) return 0;
     if ((k = get(s, "damping")) && !get_number_in(p, s, k, 0, 1, 0.99, &t->damping)) return 0;
-    if (t->kind == ISW_TARGET_FILE) {
+    if (t->kind == ISW_TARGET_TABLE) {
         if (!forbid(p, s, "site_class", "with spectrum = gb50011") ||
             !forbid(p, s, "design_group", "with spectrum = gb50011") ||
             !forbid(p, s, "beyond_6s", "with spectrum = gb50011") ||
@@ -1218,7 +1218,7 @@ static int do_target(parser *p, isw_job *job)
     }
     if ((k = get(s, "beyond_6s"))) {
         if ((v = get_word(p, s, k, beyond)) < 0) return 0;
-        t->beyond_6s = (isw_beyond6)v;
+        t->beyond_6s = (isw_gb_tail)v;
     }
     return 1;
 }
