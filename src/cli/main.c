@@ -13,7 +13,9 @@ typedef struct command {
 } command;
 
 static const command commands[] = {
+    {"simulate", isw_cmd_simulate, "one time-history analysis; JSON measures, CSV history"},
     {"records", isw_cmd_records, "ground motions: info, spectra, scaling, synthetic suite"},
+    {"bench", isw_cmd_bench, "integration speed per method and path (ns/step, analyses/s)"},
     {"forces", isw_cmd_forces, "spring and friction force versus displacement (Figure 13)"},
     {"run", isw_cmd_run, "run a sweep (alone or under mpiexec) into a fragility cube"},
     {"show", isw_cmd_show, "what a fragility cube holds; exceedance tables per case and level"},
