@@ -21,15 +21,9 @@
 #include "isosweep/model.h"
 #include "isosweep/status.h"
 
-/* Response measures in the cube's order (ISW_MEASURE_ACC, _DISP, _RESID, ISW_NMEASURES) and
- * ISW_NDS damage states: job.h defines them, for the job's thresholds ds[measure][DS].
- * TODO(h4-engine): include job.h unconditionally once it is on main (#4). */
-#if defined(__has_include) && __has_include("isosweep/job.h")
+/* job.h defines the measure axis (ISW_MEASURE_ACC, _DISP, _RESID, ISW_NMEASURES) and the
+ * ISW_NDS damage states, for the job's thresholds ds[measure][DS]. */
 #include "isosweep/job.h"
-#else
-enum { ISW_MEASURE_ACC = 0, ISW_MEASURE_DISP = 1, ISW_MEASURE_RESID = 2, ISW_NMEASURES = 3 };
-#define ISW_NDS 4
-#endif
 
 /* Doubles per analysis in an item's result block: the three measures (peak |a_s| m/s^2, peak
  * |x| m, signed residual m) and the kernel's flags (an exact integer in a double). */

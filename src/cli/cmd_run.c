@@ -177,39 +177,8 @@ int isw_cmd_run(int argc, char **argv)
             isw_err_set(&err, st, "%s: [records]: %s", job->path, m);
         }
     }
-    if (st == ISW_OK) {
-        char site[8];
-        snprintf(site, sizeof site, "%s", isw_job_site_name(job->target.site_class));
-        isw_run_inputs in;
-        memset(&in, 0, sizeof in);
-        in.source = (int)job->records.source;
-        in.count = job->records.count;
-        in.seed = job->records.seed;
-        in.paths = paths;
-        in.npaths = npaths;
-        in.library = job->records.path_abs;
-        in.include = job->records.include;
-        in.ninclude = job->records.ninclude;
-        in.exclude = job->records.exclude;
-        in.nexclude = job->records.nexclude;
-        in.ropts = job->records.opts;
-        in.target_file = job->target.kind == ISW_TARGET_FILE ? job->target.file_abs : NULL;
-        in.site = site;
-        in.design_group = job->target.design_group;
-        in.damping = job->target.damping;
-        in.beyond_6s = job->target.beyond_6s == ISW_BEYOND6_CLAMP  ? "clamp"
-                       : job->target.beyond_6s == ISW_BEYOND6_NONE ? "none"
-                                                                   : "linear";
-        in.method = job->scaling.method == ISW_SCALE_PGA    ? "pga"
-                    : job->scaling.method == ISW_SCALE_SAT1 ? "sat1"
-                                                            : "logls";
-        in.band_lo_s = job->scaling.band_lo_s;
-        in.band_hi_s = job->scaling.band_hi_s;
-        in.periods = job->scaling.periods;
-        in.log_grid = job->scaling.grid == ISW_PGRID_LOG;
-        in.t1_s = job->scaling.t1_s;
-        st = isw_run_load_records(&in, &recs, &nrec, &factor, &misfit, &err);
-    }
+    if (st == ISW_OK)
+        st = isw_run_load_records(job, paths, npaths, &recs, &nrec, &factor, &misfit, &err);
     /* Every rank stops here together if any could not load its inputs. */
     st = isw_par_agree(st, &err);
     if (st != ISW_OK)
