@@ -3,7 +3,9 @@
  * chunkings and compare the files.
  *   engine_drv OUT.h5 [--threads N] [--cpi CASES_PER_ITEM] [--chunk MAX_ITEMS] [--force]
  *              [--big] [--cases N] [--levels N] [--npts N]   (larger sweeps, for timing)
- *              [--bench SECONDS]   isw_bench_engine: bare kernel vs engine on this rank */
+ *              [--bench SECONDS]   isw_bench_engine: bare kernel vs engine on this rank
+ *              [--fake]   no kernel: each item's values are made up (the master's capacity:
+ *                         items per second handed out and reduced) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +18,26 @@
 #define NREC 3
 #define NPTS_MAX 20000
 #define PI 3.14159265358979323846
+
+/* A task without the kernel: values depend only on the analysis, as the kernel's would. */
+static isw_status fake_task(const isw_task *t, double *vals, void *user, isw_err *err)
+{
+    (void)err;
+    const isw_sweep *sw = user;
+    for (size_t i = 0; i < t->nitems; i++) {
+        size_t item = t->item0 + i, r, c0, c1;
+        isw_sweep_item_span(sw, item, &r, &c0, &c1);
+        size_t na = isw_sweep_item_analyses(sw, item);
+        for (size_t a = 0; a < na; a++, vals += ISW_SWEEP_NVALS) {
+            size_t c = c0 + a / sw->def.nlevels, l = a % sw->def.nlevels;
+            vals[0] = 0.01 * (double)((c * 7 + r * 3 + l) % 150);
+            vals[1] = 0.02 * (double)((c + r * l) % 100);
+            vals[2] = 0.001 * ((double)((c * r + l) % 200) - 100.0);
+            vals[3] = 0;
+        }
+    }
+    return ISW_OK;
+}
 
 static void progress(void *user, const isw_progress *p)
 {
@@ -32,7 +54,7 @@ int main(int argc, char **argv)
         return 1;
     }
     const char *out = NULL;
-    int threads = 0, force = 0, big = 0;
+    int threads = 0, force = 0, big = 0, fake = 0;
     size_t cpi = 0, chunk = 0, ncases = 14, nlev = 6, npts0 = 600;
     double bench_s = 0;
     for (int i = 1; i < argc; i++) {
@@ -44,6 +66,8 @@ int main(int argc, char **argv)
             chunk = (size_t)atol(argv[++i]);
         else if (!strcmp(argv[i], "--force"))
             force = 1;
+        else if (!strcmp(argv[i], "--fake"))
+            fake = 1;
         else if (!strcmp(argv[i], "--big"))
             big = 1;
         else if (!strcmp(argv[i], "--cases") && i + 1 < argc)
@@ -145,6 +169,10 @@ int main(int argc, char **argv)
         o.progress = progress;
         o.progress_interval_s = 1.0;
         o.sched.max_chunk = chunk;
+        if (fake) {
+            o.task = fake_task;
+            o.task_user = &sw;
+        }
         isw_cube_meta m;
         memset(&m, 0, sizeof m);
         m.job_text = "# engine_drv built-in sweep\n";
@@ -157,10 +185,12 @@ int main(int argc, char **argv)
         st = isw_engine_run(&sw, &o, &m, &res, &err);
         if (isw_par_rank() == 0 && st == ISW_OK)
             fprintf(stderr,
-                    "engine_drv: %d ranks x %d threads, %zu analyses in %.3f s (%.0f/s); "
-                    "%zu tasks, %zu items on rank 0, %zu on workers\n",
+                    "engine_drv: %d ranks x %d threads, %zu analyses in %.3f s (%.0f/s, %.0f "
+                    "items/s); %zu tasks, %zu items on rank 0, %zu on workers\n",
                     res.ranks, res.binding.threads, res.analyses_done, res.wall_s,
-                    (double)res.analyses_done / res.wall_s, res.sched.tasks,
+                    (double)res.analyses_done / res.wall_s,
+                    (double)(res.sched.items_master + res.sched.items_workers) / res.wall_s,
+                    res.sched.tasks,
                     res.sched.items_master, res.sched.items_workers);
         fprintf(stderr, "engine_drv: rank %d binding: %s\n", isw_par_rank(), res.binding.binding);
     }

@@ -32,6 +32,9 @@ typedef struct isw_engine_opts {
     void *progress_user;
     isw_sched_opts sched;         /* skip map, chunk limits (its stop is set from stop) */
     const isw_sink *extra_sink;   /* rank 0: also gets every item (#5's journal); or NULL */
+    isw_task_fn task;             /* NULL: the kernel (isw_worker_task with the sweep); tests
+                                     and the master-capacity benchmark pass a fake */
+    void *task_user;
 } isw_engine_opts;
 
 /* Defaults: pin 1, progress every 5 s, scheduler defaults. out_path must be set. */

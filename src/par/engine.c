@@ -121,7 +121,9 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
     isw_sched_opts so = o->sched;
     so.stop = o->stop;
     double t0 = isw_now_s();
-    st = isw_sched_run(sw, isw_worker_task, (void *)sw, &sink, &so, &r.sched, err);
+    isw_task_fn fn = o->task ? o->task : isw_worker_task;
+    void *fu = o->task ? o->task_user : (void *)sw;
+    st = isw_sched_run(sw, fn, fu, &sink, &so, &r.sched, err);
     r.wall_s = isw_par_max(isw_now_s() - t0);
     if (rank == 0) {
         r.analyses_done = tally->analyses_done;
