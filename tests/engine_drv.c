@@ -4,6 +4,7 @@
  *   engine_drv OUT.h5 [--threads N] [--cpi CASES_PER_ITEM] [--chunk MAX_ITEMS] [--force]
  *              [--big] [--cases N] [--levels N] [--npts N]   (larger sweeps, for timing)
  *              [--bench SECONDS]   isw_bench_engine: bare kernel vs engine on this rank
+ *              [--batch N]   analyses per kernel call
  *              [--fake]   no kernel: each item's values are made up (the master's capacity:
  *                         items per second handed out and reduced) */
 #include <math.h>
@@ -55,7 +56,7 @@ int main(int argc, char **argv)
     }
     const char *out = NULL;
     int threads = 0, force = 0, big = 0, fake = 0;
-    size_t cpi = 0, chunk = 0, ncases = 14, nlev = 6, npts0 = 600;
+    size_t cpi = 0, chunk = 0, batch = 0, ncases = 14, nlev = 6, npts0 = 600;
     double bench_s = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--threads") && i + 1 < argc)
@@ -66,6 +67,8 @@ int main(int argc, char **argv)
             chunk = (size_t)atol(argv[++i]);
         else if (!strcmp(argv[i], "--force"))
             force = 1;
+        else if (!strcmp(argv[i], "--batch") && i + 1 < argc)
+            batch = (size_t)atol(argv[++i]);
         else if (!strcmp(argv[i], "--fake"))
             fake = 1;
         else if (!strcmp(argv[i], "--big"))
@@ -146,6 +149,7 @@ int main(int argc, char **argv)
     d.kopts = isw_kopts_default();
     d.cases_per_item = cpi;
     d.keep_peaks = 1;
+    d.batch = batch;
     isw_sweep sw;
     isw_status st = isw_sweep_init(&sw, &d, &err);
     if (st == ISW_OK && bench_s > 0) {

@@ -180,6 +180,7 @@ int main(int argc, char **argv)
     isw_sink s3 = {on_item, on_flush, &c3};
     isw_sched_opts o3 = isw_sched_opts_default();
     o3.stop = &stop;
+    o3.task_s = 1e-3; /* small tasks, so that a stop leaves work undone */
     st = isw_sched_run(&sw, fake_task, &f, &s3, &o3, NULL, &err);
     if (rank == 0) {
         CHECK(st == ISW_ERR_INTERRUPTED);

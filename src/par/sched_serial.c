@@ -2,9 +2,11 @@
  * tasks small enough that the sink (progress, journal) hears of work every few items. */
 #include "sched_impl.h"
 
-/* A serial task: a few items, so OpenMP threads flow from one item's batches into the next
- * (worker.c uses nowait loops) while the sink still sees work often. */
-#define ISW_SERIAL_CHUNK 8
+/* Serial tasks need no balancing against other ranks, only regular sink calls (progress,
+ * journal): about task_s of work each, timed on the first items; bigger tasks mean fewer
+ * barriers at which OpenMP threads wait for the slowest batch (worker.c's loops are nowait
+ * inside a task). */
+#define ISW_SERIAL_MAX_CHUNK 256
 
 isw_sched_opts isw_sched_opts_default(void)
 {
@@ -36,16 +38,23 @@ isw_status isw_sched_run_serial(const isw_sweep *sw, isw_task_fn fn, void *user,
     double t0 = isw_now_s();
     isw_cursor cur;
     isw_cursor_init(&cur, sw, &o);
-    size_t cap = cur.max_chunk < ISW_SERIAL_CHUNK ? cur.max_chunk : ISW_SERIAL_CHUNK;
+    size_t cap = cur.max_chunk < ISW_SERIAL_MAX_CHUNK ? cur.max_chunk : ISW_SERIAL_MAX_CHUNK;
     double *vals = isw_alloc(cap * isw_sweep_max_item_nvals(sw) * sizeof *vals);
+    double task_s = o.task_s > 0 ? o.task_s : 1.0, item_s = 0;
+    size_t want = 1; /* the first task times one item */
     if (!vals)
         return isw_err_set(err, ISW_ERR_NOMEM, "scheduler: out of memory");
     isw_status st = ISW_OK;
     isw_task t;
-    while (isw_cursor_take(&cur, isw_sched_chunk(cur.remaining, 1, cap), &t)) {
+    while (isw_cursor_take(&cur, want, &t)) {
+        double ts = isw_now_s();
         st = fn(&t, vals, user, err);
         if (st != ISW_OK)
             break;
+        double per = (isw_now_s() - ts) / (double)t.nitems;
+        item_s = item_s > 0 ? 0.5 * (item_s + per) : per;
+        want = item_s > 0 && task_s / item_s < (double)cap ? (size_t)(task_s / item_s) : cap;
+        want = want ? want : 1;
         s.tasks++;
         s.items_master += t.nitems;
         if (isw_sink_task(sink, sw, &t, vals, 0, err) < 0) {

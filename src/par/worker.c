@@ -75,34 +75,43 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
     const size_t b = batch_of(sw);
     out->threads = omp_get_max_threads();
     out->analyses = sw->nanalyses;
-    /* Bare kernel: the same analyses in the same batches, written nowhere. */
+    /* Bare kernel: the same analyses in the same batches, their inputs laid out beforehand,
+     * so that the timed loop is nothing but kernel calls on all threads. */
+    size_t per_item = (isw_sweep_max_item_nvals(sw) / ISW_SWEEP_NVALS + b - 1) / b;
+    long nbt = (long)(sw->nitems * per_item);
+    size_t slot = per_item * b; /* analyses per item, padded */
+    isw_iso *all_sets = isw_alloc(sw->nitems * slot * sizeof *all_sets);
+    double *all_scales = isw_alloc(sw->nitems * slot * sizeof *all_scales);
+    if (!all_sets || !all_scales) {
+        isw_free(all_sets);
+        isw_free(all_scales);
+        return isw_err_set(err, ISW_ERR_NOMEM, "bench: out of memory");
+    }
+    for (size_t it = 0; it < sw->nitems; it++)
+        for (size_t a = 0; a < isw_sweep_item_analyses(sw, it); a++)
+            isw_sweep_analysis(sw, it, a, &all_sets[it * slot + a], &all_scales[it * slot + a]);
     isw_status st = ISW_OK;
     double best_k = 0, best_e = 0;
-    for (int pass = 0; pass < 2; pass++) {
+    for (int pass = 0; pass < 5; pass++) { /* interleaved, best of each: the machine is shared */
         double t0 = now_s(), dt;
         size_t reps = 0;
         do {
-            long nbt = 0;
-            size_t per_item = (isw_sweep_max_item_nvals(sw) / ISW_SWEEP_NVALS + b - 1) / b;
-            nbt = (long)(sw->nitems * per_item);
 #pragma omp parallel
             {
-                isw_iso sets[ISW_WORKER_MAX_BATCH];
-                double scales[ISW_WORKER_MAX_BATCH];
                 isw_result res[ISW_WORKER_MAX_BATCH];
 #pragma omp for schedule(dynamic)
                 for (long k = 0; k < nbt; k++) {
                     size_t item = (size_t)k / per_item;
                     size_t na = isw_sweep_item_analyses(sw, item);
                     size_t a0 = ((size_t)k % per_item) * b;
-                    if (a0 >= na)
-                        continue;
-                    size_t a1 = a0 + b < na ? a0 + b : na, r, c0, c1;
-                    isw_sweep_item_span(sw, item, &r, &c0, &c1);
-                    for (size_t a = a0; a < a1; a++)
-                        isw_sweep_analysis(sw, item, a, &sets[a - a0], &scales[a - a0]);
-                    isw_kernel_run(&sw->def.kopts, sets, scales, a1 - a0, sw->def.acc_g[r],
-                                   sw->def.npts[r], sw->def.dt_s[r], res, NULL);
+                    if (a0 < na) {
+                        size_t a1 = a0 + b < na ? a0 + b : na;
+                        size_t r = item % sw->def.nrecords;
+                        isw_kernel_run(&sw->def.kopts, all_sets + item * slot + a0,
+                                       all_scales + item * slot + a0, a1 - a0,
+                                       sw->def.acc_g[r], sw->def.npts[r], sw->def.dt_s[r], res,
+                                       NULL);
+                    }
                 }
             }
             reps++;
@@ -117,21 +126,25 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
             isw_tally *tl = NULL;
             st = isw_tally_create(sw, &tl, err);
             if (st != ISW_OK)
-                return st;
+                break;
             void *ctx[2] = {tl, (void *)sw};
             isw_sink sink = {on_item, NULL, ctx};
             st = isw_sched_run_serial(sw, isw_worker_task, (void *)sw, &sink, NULL, NULL, err);
             isw_tally_free(tl);
             if (st != ISW_OK)
-                return st;
+                break;
             reps++;
             dt = now_s() - t0;
         } while (dt < min_s);
+        if (st != ISW_OK)
+            break;
         double e_aps = (double)(reps * sw->nanalyses) / dt;
         best_e = e_aps > best_e ? e_aps : best_e;
     }
+    isw_free(all_sets);
+    isw_free(all_scales);
     out->kernel_aps = best_k;
     out->engine_aps = best_e;
-    out->overhead = 1.0 - best_e / best_k;
-    return ISW_OK;
+    out->overhead = best_k > 0 ? 1.0 - best_e / best_k : 0.0;
+    return st;
 }
