@@ -67,14 +67,14 @@ static int attr_double(hid_t obj, const char *name, double v)
 
 /* A dataset of rank n, chunked and compressed (shuffle + deflate) when big enough to pay. */
 static hid_t make_ds(hid_t loc, const char *name, hid_t ftype, int rank, const hsize_t *dims,
-                     const hsize_t *chunk)
+                     const hsize_t *chunk, unsigned level)
 {
     hid_t sp = H5Screate_simple(rank, dims, NULL);
     hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
     if (chunk) {
         H5Pset_chunk(pl, rank, chunk);
         H5Pset_shuffle(pl);
-        H5Pset_deflate(pl, 4);
+        H5Pset_deflate(pl, level);
     }
     hid_t d = H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
     H5Pclose(pl);
@@ -86,7 +86,9 @@ static int write_ds(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int r
                     const hsize_t *dims, const hsize_t *chunk, const void *data,
                     const char *units, const char *desc, hid_t *keep)
 {
-    hid_t d = make_ds(loc, name, ftype, rank, dims, chunk);
+    /* Counts are mostly runs of equal integers (deflate 4 shrinks them ~10x); float64 peaks
+     * shrink only ~13 %, so they get the cheapest level. */
+    hid_t d = make_ds(loc, name, ftype, rank, dims, chunk, ftype == H5T_IEEE_F64LE ? 1 : 4);
     if (d < 0)
         return -1;
     int rc = H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0 ? -1 : 0;
