@@ -80,8 +80,8 @@ static isw_status prepare(const char *spec, size_t count, size_t ncases, bench_s
     } else if (st == ISW_OK) {
         isw_synth_opts so = isw_synth_opts_default();
         so.count = count;
-        if (count == 1)
-            so.tol_mean = so.tol_record;
+        /* a few records cannot hold the suite-mean band; the benchmark only needs their shape */
+        so.tol_mean = so.tol_record = 1.0;
         st = isw_synth_suite(tgt, &so, &b->recs, NULL, err);
         b->nrec = st == ISW_OK ? count : 0;
     }

@@ -304,7 +304,8 @@ static double first_root(const double c[4], double s)
             /* Illinois false position on the monotone piece: superlinear and bracketed. */
             double lo = br[i - 1], hi = br[i], flo = s * cubic(c, lo);
             int side = 0;
-            for (int it = 0; it < 50 && hi - lo > 1e-15 && fhi < 0.0; it++) {
+            /* The instant is refined on the RK4 solution afterwards: 1e-10 of a step is ample. */
+            for (int it = 0; it < 50 && hi - lo > 1e-10 && fhi < 0.0; it++) {
                 double m = flo > 0.0 ? (lo * fhi - hi * flo) / (fhi - flo) : lo;
                 if (!(m > lo && m < hi))
                     m = 0.5 * (lo + hi);
@@ -420,8 +421,16 @@ static void at_rest_event(lane *L, double ag)
     hist(L, L->t, ag, L->stuck ? ag : L->acc + ag);
 }
 
-/* Advance one integration interval [t, t1] with a_g linear from ag0 to ag1 (event method). */
-static void step_event(lane *L, double t1, double ag0, double ag1)
+/* The RK4 step of a slipping lane over the whole interval, already computed by the SIMD path
+ * (same function, same bits), so that its scalar fallback does not compute it again. */
+typedef struct slip_pre {
+    double x1, v1, a1;
+    int ncl; /* clamps counted while computing it */
+} slip_pre;
+
+/* Advance one integration interval [t, t1] with a_g linear from ag0 to ag1 (event method).
+ * pre (may be NULL) is the interval's RK4 step from the lane's state at t. */
+static void step_event(lane *L, double t1, double ag0, double ag1, const slip_pre *pre)
 {
     double t0 = L->t, span = t1 - t0;
     int nev = 0;
@@ -466,9 +475,16 @@ static void step_event(lane *L, double t1, double ag0, double ag1)
         /* Slipping from ta to t1. */
         double h = t1 - ta;
         double x0 = L->x, v0 = L->v, a0 = L->acc, s = L->s;
-        double x1, v1;
-        rk4(L, x0, v0, a0, aga, ag1, h, s, &x1, &v1);
-        double a1 = slip_acc(L, ag1, x1, v1, s);
+        double x1, v1, a1;
+        if (pre && ta == t0) {
+            x1 = pre->x1;
+            v1 = pre->v1;
+            a1 = pre->a1;
+            count_clamps(L, pre->ncl);
+        } else {
+            rk4(L, x0, v0, a0, aga, ag1, h, s, &x1, &v1);
+            a1 = slip_acc(L, ag1, x1, v1, s);
+        }
         /* Does s*v reach 0 inside (ta, t1]? Bernstein control points of the Hermite of v. */
         double hv0 = h * a0, hv1 = h * a1;
         int maybe = s * v1 <= 0.0 || s * (v0 + hv0 / 3.0) <= 0.0 || s * (v1 - hv1 / 3.0) <= 0.0;
@@ -657,7 +673,7 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
             if (paper)
                 step_paper(L, t1, ag0);
             else
-                step_event(L, t1, ag0, ag1);
+                step_event(L, t1, ag0, ag1, NULL);
             hist(L, L->t, ag1, L->stuck ? ag1 : L->acc + ag1);
         }
     }
@@ -677,7 +693,7 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
             if (paper)
                 step_paper(L, t1, 0.0);
             else
-                step_event(L, t1, 0.0, 0.0);
+                step_event(L, t1, 0.0, 0.0, NULL);
             if (!(L->in_tail && L->stuck))
                 hist(L, L->t, 0.0, L->stuck ? 0.0 : L->acc);
         }
@@ -717,6 +733,7 @@ typedef struct vgroup {
     int law[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
     int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
+    slip_pre pre[VW]; /* a slipping lane's RK4 step, for its fallback */
 } vgroup;
 
 static void vgroup_to_lane(vgroup *G, int i)

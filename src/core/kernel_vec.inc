@@ -54,6 +54,10 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
             G->t[i] = ok ? t1 : G->t[i];
             G->ncl[i] += ok ? ncl : 0;
+            G->pre[i].x1 = x1;
+            G->pre[i].v1 = v1;
+            G->pre[i].a1 = a1;
+            G->pre[i].ncl = ncl;
             G->nsteps[i] += ok;
             G->fb[i] = slipping & !ok;
         }
@@ -76,7 +80,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         if (G->fb[i]) {
             lane *L = &G->L[i];
             vgroup_to_lane(G, i);
-            step_event(L, t1, ag0[i], ag1[i]);
+            step_event(L, t1, ag0[i], ag1[i], L->stuck ? NULL : &G->pre[i]);
             vgroup_from_lane(G, i);
         }
     }
