@@ -15,6 +15,7 @@
 #include "isosweep/engine.h"
 #include "isosweep/job.h"
 #include "isosweep/reclib.h"
+#include "isosweep/worker.h"
 #include "run_impl.h"
 
 #define CMD "run"
@@ -55,7 +56,10 @@ static void help(FILE *fp)
             "  --force             replace an existing OUT.h5\n"
             "  --no-pin            do not pin threads to cores\n"
             "  --progress SECONDS  interval of the progress lines on stderr (5)\n"
-            "  --quiet             no progress lines\n\n"
+            "  --quiet             no progress lines\n"
+            "  --bench-engine      benchmark instead of a run (one rank): the job's analyses\n"
+            "                      through the bare kernel and through the engine on the\n"
+            "                      same threads, 5 interleaved passes; JSON on stdout\n\n"
             "Exit status: 0 done, 1 failure, 2 usage, 75 stopped by SIGTERM/SIGINT/SIGUSR1/\n"
             "SIGXCPU before the end (nothing written yet: rerun the command).\n");
 }
@@ -87,6 +91,26 @@ static void progress(void *user, const isw_progress *p)
     fflush(stderr);
 }
 
+/* --bench-engine: the job's own analyses, bare kernel vs engine (isw_bench_engine). */
+static isw_status bench_engine(const isw_sweep *sw, int threads, int pin, isw_err *err)
+{
+    if (isw_par_size() > 1)
+        return isw_err_set(err, ISW_ERR_USAGE, "--bench-engine runs on one rank");
+    isw_binding b;
+    isw_bench_engine_result r;
+    isw_status st = isw_bind_setup(threads, 1, 0, pin, &b, err);
+    if (st == ISW_OK)
+        st = isw_bench_engine(sw, 0.0, &r, err);
+    if (st != ISW_OK)
+        return st;
+    printf("{\"analyses\": %zu, \"threads\": %d, \"kernel_aps\": %.1f, \"engine_aps\": %.1f, "
+           "\"overhead\": %.4f, \"binding\": ",
+           r.analyses, r.threads, r.kernel_aps, r.engine_aps, r.overhead);
+    isw_cli_json_string(stdout, b.binding);
+    printf("}\n");
+    return ISW_OK;
+}
+
 static const char *recsrc(int s)
 {
     return s == 0 ? "synthetic suite" : s == 1 ? "files" : "library";
@@ -101,10 +125,11 @@ int isw_cmd_run(int argc, char **argv)
                                          {"no-pin", no_argument, NULL, 'P'},
                                          {"progress", required_argument, NULL, 'p'},
                                          {"quiet", no_argument, NULL, 'q'},
+                                         {"bench-engine", no_argument, NULL, 'B'},
                                          {NULL, 0, NULL, 0}};
     const char *out = NULL;
     long threads = 0;
-    int force = 0, pin = 1, quiet = 0, c;
+    int force = 0, pin = 1, quiet = 0, bench = 0, c;
     double interval = 5.0;
     while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
         switch (c) {
@@ -139,11 +164,16 @@ int isw_cmd_run(int argc, char **argv)
         case 'q':
             quiet = 1;
             break;
+        case 'B':
+            bench = 1;
+            break;
         default:
             help(stderr);
             return ISW_EXIT_USAGE;
         }
     }
+    if (bench && !out)
+        out = "/dev/null";
     if (optind + 1 != argc || !out) {
         isw_cli_error(CMD, optind >= argc ? "missing JOB (see --help)"
                            : optind + 1 < argc ? "one JOB at a time (see --help)"
@@ -223,7 +253,9 @@ int isw_cmd_run(int argc, char **argv)
         st = isw_sweep_init(&sw, &d, &err);
     }
     st = isw_par_agree(st, &err);
-    if (st == ISW_OK) {
+    if (st == ISW_OK && bench)
+        st = bench_engine(&sw, (int)threads, pin, &err);
+    else if (st == ISW_OK) {
         if (rank == 0 && !quiet)
             fprintf(stderr,
                     "isosweep: run: %s: %zu cases x %zu records (%s, scaled to the target "
