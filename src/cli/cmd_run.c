@@ -17,6 +17,7 @@
 #include "isosweep/reclib.h"
 #include "isosweep/worker.h"
 #include "run_impl.h"
+#include "run_journal.h" /* #5 */
 
 #define CMD "run"
 
@@ -57,11 +58,18 @@ static void help(FILE *fp)
             "  --no-pin            do not pin threads to cores\n"
             "  --progress SECONDS  interval of the progress lines on stderr (5)\n"
             "  --quiet             no progress lines\n"
+            "  --no-journal        no resume journal (benchmarks only: not resumable)\n"
             "  --bench-engine      benchmark instead of a run (one rank): the job's analyses\n"
             "                      through the bare kernel and through the engine on the\n"
             "                      same threads, 5 interleaved passes; JSON on stdout\n\n"
+            "Resume: finished work items go to OUT.h5.journal (fsync'd at least every\n"
+            "checkpoint_interval seconds, [output] in the job, default 30). Rerunning the same\n"
+            "command continues from it; OUT.h5 appears only when the sweep is complete, and\n"
+            "then the journal is removed. A complete OUT.h5 of the same job and records: the\n"
+            "run says so and exits 0. Another job's OUT.h5 or journal, changed records, or a\n"
+            "corrupt journal: refused (exit 1) unless --force, which starts over.\n\n"
             "Exit status: 0 done, 1 failure, 2 usage, 75 stopped by SIGTERM/SIGINT/SIGUSR1/\n"
-            "SIGXCPU before the end (nothing written yet: rerun the command).\n");
+            "SIGXCPU before the end (work so far is in the journal: rerun the command).\n");
 }
 
 static void hms(double s, char *buf, size_t n)
@@ -126,10 +134,11 @@ int isw_cmd_run(int argc, char **argv)
                                          {"progress", required_argument, NULL, 'p'},
                                          {"quiet", no_argument, NULL, 'q'},
                                          {"bench-engine", no_argument, NULL, 'B'},
+                                         {"no-journal", no_argument, NULL, 'J'}, /* #5 */
                                          {NULL, 0, NULL, 0}};
     const char *out = NULL;
     long threads = 0;
-    int force = 0, pin = 1, quiet = 0, bench = 0, c;
+    int force = 0, pin = 1, quiet = 0, bench = 0, nojournal = 0, c;
     double interval = 5.0;
     while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
         switch (c) {
@@ -166,6 +175,9 @@ int isw_cmd_run(int argc, char **argv)
             break;
         case 'B':
             bench = 1;
+            break;
+        case 'J':
+            nojournal = 1;
             break;
         default:
             help(stderr);
@@ -284,12 +296,54 @@ int isw_cmd_run(int argc, char **argv)
         o.progress = quiet ? NULL : progress;
         o.progress_user = &pg;
         isw_engine_result res;
-        st = isw_engine_run(&sw, &o, &m, &res, &err);
-        if (rank == 0 && st == ISW_OK && res.binding.threads > res.binding.cores)
+        memset(&res, 0, sizeof res);
+        /* --- #5: the resume journal (run_journal.h) --- */
+        isw_run_journal rj;
+        isw_sink jsink = {isw_run_journal_on_item, isw_run_journal_flush, &rj};
+        int complete = 0;
+        if (!nojournal) {
+            uint64_t *rh = isw_calloc(nrec ? nrec : 1, sizeof *rh);
+            if (!rh) {
+                st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
+            } else {
+                for (size_t r = 0; r < nrec; r++)
+                    rh[r] = isw_record_hash(recs[r]);
+                isw_journal_id jid = isw_journal_id_make(
+                    &sw, isw_job_hash(job), isw_journal_records_hash(rh, factor, nrec));
+                isw_free(rh);
+                st = isw_run_journal_init(&rj, CMD, out, force, quiet,
+                                          job->checkpoint_interval_s, &jid, &err);
+            }
+            if (rank == 0 && st == ISW_OK)
+                st = isw_run_journal_check(&rj, &sw, &complete, &err);
+            st = isw_par_agree(st, &err);
+            complete = isw_par_max((double)complete) > 0; /* rank 0's verdict for all */
+            o.extra_sink = &jsink;
+            o.resume_prepare = isw_run_journal_prepare;
+            o.resume_done = isw_run_journal_done;
+            o.resume_user = &rj;
+        }
+        if (st == ISW_OK && complete) {
+            if (rank == 0)
+                fprintf(stderr, "isosweep: run: %s is already the complete cube of this job; "
+                                "nothing to do\n", out);
+        } else if (st == ISW_OK) {
+            st = isw_engine_run(&sw, &o, &m, &res, &err);
+            if (rank == 0 && !nojournal) {
+                isw_err cerr = {ISW_OK, ""};
+                isw_status cs = isw_run_journal_close(&rj, &cerr);
+                if (cs != ISW_OK && (st == ISW_OK || st == ISW_ERR_INTERRUPTED)) {
+                    st = cs;
+                    err = cerr;
+                }
+            }
+        }
+        /* --- end #5 --- */
+        if (rank == 0 && st == ISW_OK && !complete && res.binding.threads > res.binding.cores)
             fprintf(stderr, "isosweep: run: note: %d threads per rank on %d core%s (%s)\n",
                     res.binding.threads, res.binding.cores, res.binding.cores == 1 ? "" : "s",
                     res.binding.binding);
-        if (rank == 0 && st == ISW_OK && !quiet)
+        if (rank == 0 && st == ISW_OK && !complete && !quiet)
             fprintf(stderr,
                     "isosweep: run: %zu analyses in %.1f s (%.0f/s) on %d rank%s x %d "
                     "thread%s; failed %llu, unsettled %llu; wrote %s\n",
@@ -300,9 +354,10 @@ int isw_cmd_run(int argc, char **argv)
                     (unsigned long long)res.unsettled, out);
         if (rank == 0 && st == ISW_ERR_INTERRUPTED)
             fprintf(stderr,
-                    "isosweep: run: interrupted after %zu of %zu analyses; nothing written "
-                    "(rerun the same command)\n",
-                    res.analyses_done, sw.nanalyses);
+                    "isosweep: run: interrupted after %zu of %zu analyses; %s "
+                    "(rerun the same command to continue)\n",
+                    res.analyses_done, sw.nanalyses,
+                    nojournal ? "nothing kept" : "progress kept in the journal");
     }
     isw_free(acc);
     isw_free(npts);
