@@ -299,6 +299,7 @@ int isw_cmd_run(int argc, char **argv)
         memset(&res, 0, sizeof res);
         /* --- #5: the resume journal (run_journal.h) --- */
         isw_run_journal rj;
+        memset(&rj, 0, sizeof rj);
         isw_sink jsink = {isw_run_journal_on_item, isw_run_journal_flush, &rj};
         int complete = 0;
         if (!nojournal) {
@@ -348,7 +349,10 @@ int isw_cmd_run(int argc, char **argv)
                     "isosweep: run: %zu analyses in %.1f s (%.0f/s) on %d rank%s x %d "
                     "thread%s; failed %llu, unsettled %llu; wrote %s\n",
                     res.analyses_done, res.wall_s,
-                    res.wall_s > 0 ? (double)res.analyses_done / res.wall_s : 0.0, res.ranks,
+                    res.wall_s > 0 ? (double)(res.analyses_done - (nojournal ? 0 : rj.scan.analyses)) /
+                                         res.wall_s
+                                   : 0.0, /* #5: replayed analyses took no time */
+                    res.ranks,
                     res.ranks == 1 ? "" : "s", res.binding.threads,
                     res.binding.threads == 1 ? "" : "s", (unsigned long long)res.failed,
                     (unsigned long long)res.unsettled, out);
