@@ -16,15 +16,12 @@ static int runtime_binds(void)
     return pb && *pb && strcasecmp(pb, "false") != 0;
 }
 
-static void append(char *buf, size_t cap, const char *fmt, const char *a, int x, int y)
+/* Append text to a bounded buffer, truncating quietly (the text is informative only). */
+static void append(char *buf, size_t cap, const char *text)
 {
     size_t len = strlen(buf);
-    if (len + 1 < cap) {
-        if (a)
-            snprintf(buf + len, cap - len, fmt, a);
-        else
-            snprintf(buf + len, cap - len, fmt, x, y);
-    }
+    if (len + 1 < cap)
+        snprintf(buf + len, cap - len, "%s", text);
 }
 
 isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
@@ -144,12 +141,10 @@ isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
                      where[i], i + 1 < nthr ? "," : "");
         else
             snprintf(one, sizeof one, " t%d ?%s", i, i + 1 < nthr ? "," : "");
-        append(out->binding, sizeof out->binding, "%s", one, 0, 0);
+        append(out->binding, sizeof out->binding, one);
     }
-    append(out->binding, sizeof out->binding, "%s", out->bound == 1 ? " [pinned]"
-                                                    : out->bound == 2 ? " [OMP_PROC_BIND]"
-                                                                      : " [not pinned]",
-           0, 0);
+    append(out->binding, sizeof out->binding,
+           out->bound == 1 ? " [pinned]" : out->bound == 2 ? " [OMP_PROC_BIND]" : " [not pinned]");
 done:
     hwloc_bitmap_free(set);
     hwloc_bitmap_free(mine);
