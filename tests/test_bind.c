@@ -24,6 +24,12 @@ int main(void)
         CHECK(b.threads == all);
         CHECK_STR_CONTAINS(b.binding, "(cpuset)");
     }
+    /* With OMP_PROC_BIND the runtime's places are taken as they are. */
+    const char *pb = getenv("OMP_PROC_BIND");
+    if (pb && *pb && strcmp(pb, "false") != 0) {
+        CHECK_STR_CONTAINS(b.binding, "[OMP_PROC_BIND]");
+        return check_report("bind");
+    }
     /* Two ranks on this node: each gets its half (or a core each when oversubscribed). */
     CHECK(isw_bind_setup(0, 2, 1, 1, &b, &err) == ISW_OK);
     if (all >= 2)

@@ -21,7 +21,9 @@ typedef struct isw_binding {
  * cores this rank may use. nlocal and local_rank (isw_par_local) split an unrestricted node
  * between the ranks on it; a launcher's binding (mpiexec --bind-to core, srun) is respected
  * as it is. pin = 0 records the placement without pinning. With OMP_PROC_BIND set (not
- * "false") the OpenMP runtime pins and this only records. Errors: ISW_ERR_IO when hwloc cannot
+ * "false") the OpenMP runtime pins: the rank's cores are its OpenMP places, taken as they are
+ * (the launcher must give each rank its own, e.g. srun --cpus-per-task), and this only
+ * records. Errors: ISW_ERR_IO when hwloc cannot
  * read the topology, ISW_ERR_RANGE for threads_req < 0. Not thread-safe (call from main). */
 isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
                           isw_binding *out, isw_err *err);

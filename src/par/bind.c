@@ -82,6 +82,25 @@ isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
         if (o)
             hwloc_bitmap_or(mine, mine, o->cpuset);
     }
+    /* With OMP_PROC_BIND the runtime has already pinned this (initial) thread to its first
+     * place, so the process binding looks like one core: its place list is what this rank
+     * may use. */
+    int rt = runtime_binds();
+    int nplaces = omp_get_num_places();
+    if (rt && nplaces > 0) {
+        hwloc_bitmap_zero(mine);
+        for (int p = 0; p < nplaces; p++) {
+            int n = omp_get_place_num_procs(p);
+            int *ids = n > 0 ? isw_alloc((size_t)n * sizeof *ids) : NULL;
+            if (!ids)
+                continue;
+            omp_get_place_proc_ids(p, ids);
+            for (int k = 0; k < n; k++)
+                hwloc_bitmap_set(mine, (unsigned)ids[k]);
+            isw_free(ids);
+        }
+        count = nplaces;
+    }
     out->cores = count;
 
     const char *why;
@@ -105,7 +124,6 @@ isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
              list ? list : "?", threads, threads == 1 ? "" : "s", why);
     free(list);
 
-    int rt = runtime_binds();
     out->bound = rt ? 2 : (pin ? 1 : 0);
     int where[64];
     int nthr = threads < 64 ? threads : 64;
