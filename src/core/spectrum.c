@@ -375,9 +375,10 @@ isw_status isw_periods_parse(const char *spec, double **out_s, size_t *n, isw_er
                                spec, i + 1);
         }
         if (p[i] < 0.0) {
+            double bad = p[i];
             isw_free(p);
             return isw_err_set(err, ISW_ERR_RANGE, "periods '%s': period %g s is negative",
-                               spec, p[i]);
+                               spec, bad);
         }
         s = *e ? e + 1 : e;
     }
