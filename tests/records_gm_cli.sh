@@ -21,9 +21,10 @@ w, mm = float(m.group(1)), float(m.group(2))
 if w > 10 or mm > 5: sys.exit("FAIL: bands not met: %g %% / %g %%" % (w, mm))
 PYEOF
 # same seed: same samples (HDF5 object timestamps differ, so compare the data)
-"$ISW_BIN" records synth --count 3 --seed 1 -o "$T/b.h5" 2>/dev/null || die "synth b"
-for r in synth-01 synth-02 synth-03; do
-  h5diff -d 0 "$T/a.h5" "$T/b.h5" "/records/$r" "/records/$r" >/dev/null || die "$r differs between runs"
+"$ISW_BIN" records synth --count 4 --seed 1 -o "$T/b1.h5" 2>/dev/null || die "synth b1"
+"$ISW_BIN" records synth --count 4 --seed 1 -o "$T/b.h5" 2>/dev/null || die "synth b"
+for r in synth-01 synth-02 synth-03 synth-04; do
+  h5diff -d 0 "$T/b1.h5" "$T/b.h5" "/records/$r" "/records/$r" >/dev/null || die "$r differs between runs"
 done
 "$ISW_BIN" records synth --count 1 --seed 2 -o "$T/c.h5" 2>/dev/null || die "synth c"
 h5diff -q "$T/a.h5" "$T/c.h5" /records/synth-01 /records/synth-01 >/dev/null && die "seed 2 equals seed 1"

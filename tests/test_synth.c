@@ -38,9 +38,9 @@ int main(void)
     if (!tgt)
         return check_report("synth");
     isw_synth_opts o = isw_synth_opts_default();
-    /* The default suite is 20 records (~3-5 s here); the unit test runs the same algorithm on
-     * the first 6 of them (records depend only on the seed and their number), and the CLI
-     * script test checks the full default suite. ISW_SYNTH_TEST_COUNT overrides. */
+    /* The default suite is 20 records (~3-5 s here); the unit test runs the same algorithm
+     * for a 6-record suite, and the CLI script test (records_gm_cli) checks the full default
+     * suite. ISW_SYNTH_TEST_COUNT overrides. */
     o.count = 6;
     const char *env = getenv("ISW_SYNTH_TEST_COUNT");
     if (env && atoi(env) > 0)
@@ -71,6 +71,9 @@ int main(void)
         fprintf(stderr, "synth: PGA %.3f-%.3f g; |end velocity| <= %.2g m/s, |end disp| <= %.2g m\n",
                 pmin, pmax, vmax, dmax);
         CHECK(rep->mean_worst_pct <= 5.0);
+        /* 6-10 s is outside the required band, but the isolated systems live there: the
+         * suite mean must stay close (measured ~4-8 %; without the wavelet stage ~8-14 %) */
+        CHECK(rep->long_mean_worst_pct <= 10.0);
         CHECK(vmax < 1e-4 && dmax < 1e-4);
         CHECK(pmin > 0.5 && pmax < 2.0);
     }
@@ -79,11 +82,8 @@ int main(void)
         CHECK(a[0]->npts == o.npts && a[0]->dt_s == o.dt_s);
         CHECK(a[0]->acc_g[0] == 0.0 && a[0]->acc_g[o.npts - 1] == 0.0);
     }
-    /* same seed, byte-identical (a record depends on the seed and its number only, so a
-     * 2-record suite repeats the first two); another seed, different samples */
+    /* same seed, byte-identical; another seed, different samples */
     isw_synth_opts ob = o;
-    ob.count = 2;
-    ob.tol_mean = 10.0;
     CHECK(isw_synth_suite(tgt, &ob, &b, NULL, NULL) == ISW_OK);
     isw_synth_opts o2 = o;
     o2.seed = 2;

@@ -6,8 +6,13 @@
  * between control periods 0.05-15 s that include every check period of the band; content
  * beyond 15 s tapered out by 30 s), with fixed start/end tapers and an exact baseline
  * correction (end velocity and end displacement zero) after every pass. The pass with the
- * smallest worst deviation over the band is kept; if it is still outside +-tol_record, the
- * record is regenerated from the next noise stream (up to 12 streams).
+ * smallest worst deviation over the band is kept. Then, for 4-10 s, where a 40 s record's
+ * few response cycles leave a +-20 % period-to-period scatter the frequency domain cannot
+ * reach, time-domain wavelet refinement (Al Atik & Abrahamson 2010 tapered cosines, Tikhonov-
+ * regularised) brings the long band to a few %. If the band is still outside +-tol_record,
+ * the record is regenerated from the next noise stream (up to 12 streams). Last, while the
+ * suite mean is outside +-tol_mean, the record pushing hardest in the direction of the mean's
+ * worst deviation is regenerated from its next stream (at most 2 x count times).
  *
  * Determinism: a fixed number of passes (never a data-dependent stop), FFTW_ESTIMATE |
  * FFTW_NO_SIMD plans, no rand(), and samples rounded to multiples of 2^-32 g at the end, so the
@@ -37,6 +42,7 @@ typedef struct isw_synth_opts {
     double tol_record;     /* each record within +-tol_record of the target in the band (0.10) */
     double tol_mean;       /* the suite's arithmetic mean within +-tol_mean (0.05) */
     unsigned passes;       /* correction passes per noise stream, fixed for determinism (20) */
+    unsigned refine;       /* wavelet refinement iterations after them (6; 0: none) */
 } isw_synth_opts;
 
 /* The defaults above. */

@@ -77,7 +77,8 @@ isw_synth_opts isw_synth_opts_default(void)
                         .long_hi_s = 10.0,
                         .tol_record = 0.10,
                         .tol_mean = 0.05,
-                        .passes = 20};
+                        .passes = 20,
+                        .refine = 6};
     return o;
 }
 
@@ -110,7 +111,13 @@ void isw_synth_free_suite(isw_record **recs, size_t n)
 #define CTRL_LO_S 0.05 /* control periods reach down to here (high frequencies follow) */
 #define CTRL_HI_S 15.0 /* and up to here; longer periods are tapered out to 0 at 2 x 15 s */
 #define LONG_N 30      /* periods of the long band check */
-#define MAX_ATTEMPTS 12/* noise streams tried per record before giving up */
+#define MAX_ATTEMPTS 12
+/* Wavelet refinement covers 4 s to the long band's end (10 s): there the frequency-domain
+ * correction leaves a +-20 % period-to-period scatter (few cycles of response in a 40 s
+ * record), which the wavelets bring to a few %. Below 4 s they would fight the
+ * frequency-domain match (neighbouring wavelets nearly collinear), so they stay out. */
+#define WAVELET_MIN_S 4.0
+#define WAVELET_LAMBDA 0.1 /* Tikhonov weight, relative to the mean |C_ii| *//* noise streams tried per record before giving up */
 
 typedef struct gen {
     const isw_synth_opts *o;
@@ -129,6 +136,16 @@ typedef struct gen {
     double *long_p, *long_t;     /* long band grid and target */
     double *band_psa, *long_psa; /* [count * n] final spectra */
     isw_psa_opts psa;
+    /* wavelet refinement over control periods kband .. kband + wm - 1 */
+    size_t wm, ws; /* wavelet periods ctrl_p[ws .. ws + wm - 1] */
+    double *imp;   /* [wm * npts] displacement at node n after a unit hat at node 1 */
+    double *wav;   /* [wm * npts] wavelet shapes of the current iteration */
+    size_t *wlo, *whi; /* [wm] support of each wavelet */
+    size_t *kpk;   /* [wm] node of each oscillator's peak */
+    double *cm;    /* [wm * wm] response of oscillator i at its peak to wavelet j */
+    double *nrm;   /* [wm * wm] the regularised normal equations */
+    double *dlt, *amp; /* [wm] misfits (displacement units) and wavelet amplitudes */
+    double *u;     /* [npts] response history */
 } gen;
 
 /* End velocity (trapezoid) and end displacement (exact for piecewise-linear a) from rest. */
@@ -240,6 +257,16 @@ static void gen_free(gen *g)
     isw_free(g->long_t);
     isw_free(g->band_psa);
     isw_free(g->long_psa);
+    isw_free(g->imp);
+    isw_free(g->wav);
+    isw_free(g->wlo);
+    isw_free(g->whi);
+    isw_free(g->kpk);
+    isw_free(g->cm);
+    isw_free(g->nrm);
+    isw_free(g->dlt);
+    isw_free(g->amp);
+    isw_free(g->u);
 }
 
 /* Target values on a grid. Inside the band (and the long band) the target must be defined;
@@ -365,6 +392,39 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
             taper = 0.5 * (1.0 + cos(3.14159265358979323846 * (t - plast) / plast));
         g->bin_taper[k] = taper;
     }
+    /* wavelet periods: the band and the long band (to 10 s) */
+    double whi_s = o->long_hi_s > o->band_hi_s ? o->long_hi_s : o->band_hi_s;
+    size_t ws = klo;
+    while (ws < nc && g->ctrl_p[ws] < WAVELET_MIN_S)
+        ws++;
+    size_t wm = 0;
+    while (ws + wm < nc && g->ctrl_p[ws + wm] <= whi_s * (1.0 + 1e-12))
+        wm++;
+    g->wm = wm;
+    g->ws = ws;
+    g->imp = isw_alloc(wm * n * sizeof(double));
+    g->wav = isw_alloc(wm * n * sizeof(double));
+    g->wlo = isw_alloc(wm * sizeof(size_t));
+    g->whi = isw_alloc(wm * sizeof(size_t));
+    g->kpk = isw_alloc(wm * sizeof(size_t));
+    g->cm = isw_alloc(wm * wm * sizeof(double));
+    g->nrm = isw_alloc(wm * wm * sizeof(double));
+    g->dlt = isw_alloc(wm * sizeof(double));
+    g->amp = isw_alloc(wm * sizeof(double));
+    g->u = isw_alloc(n * sizeof(double));
+    if (!g->imp || !g->wav || !g->wlo || !g->whi || !g->kpk || !g->cm || !g->nrm || !g->dlt ||
+        !g->amp || !g->u)
+        return isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
+    double *hat = g->u; /* scratch: a unit hat at node 1 (a full hat over [0, 2 dt]) */
+    memset(hat, 0, n * sizeof(double));
+    hat[1] = 1.0;
+    double *vtmp = g->wav; /* scratch for velocities */
+    for (size_t i = 0; i < wm; i++) {
+        st = isw_sdof_response(hat, n, o->dt_s, g->ctrl_p[ws + i], o->zeta, g->imp + i * n,
+                               vtmp, err);
+        if (st != ISW_OK)
+            return st;
+    }
     return ISW_OK;
 }
 
@@ -401,6 +461,140 @@ static double quantize(double x)
     return nearbyint(x * 4294967296.0) / 4294967296.0;
 }
 
+/* Solve the wm x wm system a x = b in place (Gaussian elimination, partial pivoting); b holds x
+ * on return. Returns -1 if singular. */
+static int solve(double *a, double *b, size_t n)
+{
+    for (size_t c = 0; c < n; c++) {
+        size_t piv = c;
+        for (size_t r = c + 1; r < n; r++)
+            if (fabs(a[r * n + c]) > fabs(a[piv * n + c]))
+                piv = r;
+        if (a[piv * n + c] == 0.0)
+            return -1;
+        if (piv != c) {
+            for (size_t k = 0; k < n; k++) {
+                double t = a[c * n + k];
+                a[c * n + k] = a[piv * n + k];
+                a[piv * n + k] = t;
+            }
+            double t = b[c];
+            b[c] = b[piv];
+            b[piv] = t;
+        }
+        for (size_t r = c + 1; r < n; r++) {
+            double f = a[r * n + c] / a[c * n + c];
+            if (f == 0.0)
+                continue;
+            for (size_t k = c; k < n; k++)
+                a[r * n + k] -= f * a[c * n + k];
+            b[r] -= f * b[c];
+        }
+    }
+    for (size_t c = n; c-- > 0;) {
+        double s = b[c];
+        for (size_t k = c + 1; k < n; k++)
+            s -= a[c * n + k] * b[k];
+        b[c] = s / a[c * n + c];
+    }
+    return 0;
+}
+
+/* Time-domain refinement (Al Atik & Abrahamson 2010, improved tapered cosine wavelets): for
+ * each wavelet period, the oscillator's peak time t_i; a wavelet per period placed so that
+ * its own oscillator peaks at t_i; the amplitudes solve C b = target - peak at those times
+ * (C_ij: response of oscillator i at t_i to wavelet j, from its impulse response). Fixes
+ * the period-to-period scatter that a frequency-domain correction cannot reach. */
+static isw_status refine(gen *g, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
+    size_t n = o->npts, wm = g->wm, kb = g->ws;
+    double dt = o->dt_s, zeta = o->zeta;
+    const double pi = 3.14159265358979323846;
+    double *vtmp = g->s; /* scratch: nfft >= npts */
+    for (size_t i = 0; i < wm; i++) {
+        double t = g->ctrl_p[kb + i], w = 2.0 * pi / t;
+        isw_status st = isw_sdof_response(g->x, n, dt, t, zeta, g->u, vtmp, err);
+        if (st != ISW_OK)
+            return st;
+        size_t k = 0;
+        double um = 0.0;
+        for (size_t q = 0; q < n; q++)
+            if (fabs(g->u[q]) > um) {
+                um = fabs(g->u[q]);
+                k = q;
+            }
+        g->kpk[i] = k;
+        /* misfit against the continuous peak (Hermite PSA from the last evaluation) */
+        double psa = g->ctrl_psa[kb + i];
+        double sgn = g->u[k] >= 0.0 ? 1.0 : -1.0;
+        g->dlt[i] = sgn * (g->ctrl_t[kb + i] - psa) / (w * w);
+        /* the wavelet, centred dtj before the peak so that oscillator i itself peaks at t_i */
+        double f = 1.0 / t, sq = sqrt(1.0 - zeta * zeta), wp = w * sq;
+        double gam = 1.178 * pow(f, -0.93);
+        double dtj = atan(sq / zeta) / wp;
+        double tc = (double)k * dt - dtj;
+        double span = 4.0 * gam;
+        double lo = (tc - span) / dt, hi = (tc + span) / dt;
+        size_t ilo = lo <= 0.0 ? 0 : (size_t)lo;
+        size_t ihi = hi >= (double)(n - 1) ? n - 1 : (size_t)hi;
+        if (ihi < ilo)
+            ihi = ilo;
+        g->wlo[i] = ilo;
+        g->whi[i] = ihi;
+        double *wv = g->wav + i * n;
+        for (size_t q = ilo; q <= ihi; q++) {
+            double tt = (double)q * dt - tc;
+            wv[q] = cos(wp * tt) * exp(-(tt / gam) * (tt / gam)) * g->win[q];
+        }
+    }
+    /* C_ij = sum_q imp_i(k_i - q) wav_j(q), q <= k_i (the response is causal) */
+    for (size_t i = 0; i < wm; i++) {
+        const double *h = g->imp + i * n;
+        size_t ki = g->kpk[i];
+        for (size_t j = 0; j < wm; j++) {
+            const double *wv = g->wav + j * n;
+            size_t qhi = g->whi[j] < ki ? g->whi[j] : ki;
+            double sum = 0.0;
+            for (size_t q = g->wlo[j]; q <= qhi; q++)
+                sum += h[ki - q + 1] * wv[q]; /* hat at node q seen at node ki */
+            g->cm[i * wm + j] = sum;
+        }
+    }
+    /* Neighbouring wavelets are nearly collinear: Tikhonov-regularised normal equations
+     * (C'C + lambda^2 I) b = C' d, lambda a fraction of the typical diagonal |C_ii|. */
+    double diag = 0.0;
+    for (size_t i = 0; i < wm; i++)
+        diag += fabs(g->cm[i * wm + i]) / (double)wm;
+    double lam2 = WAVELET_LAMBDA * diag;
+    lam2 *= lam2;
+    double *A = g->nrm;
+    for (size_t i = 0; i < wm; i++) {
+        double r = 0.0;
+        for (size_t k = 0; k < wm; k++)
+            r += g->cm[k * wm + i] * g->dlt[k];
+        g->amp[i] = r;
+        for (size_t j = 0; j < wm; j++) {
+            double sum = 0.0;
+            for (size_t k = 0; k < wm; k++)
+                sum += g->cm[k * wm + i] * g->cm[k * wm + j];
+            A[i * wm + j] = sum + (i == j ? lam2 : 0.0);
+        }
+    }
+    if (solve(A, g->amp, wm) != 0)
+        return ISW_OK; /* degenerate: leave the record as it is */
+    for (size_t j = 0; j < wm; j++) {
+        const double *wv = g->wav + j * n;
+        double a = g->amp[j];
+        if (!isfinite(a))
+            return ISW_OK;
+        for (size_t q = g->wlo[j]; q <= g->whi[j]; q++)
+            g->x[q] += a * wv[q];
+    }
+    baseline(g);
+    return ISW_OK;
+}
+
 /* One record from one noise stream: passes of PSA + correction; the pass with the smallest
  * worst deviation over the band is kept in g->best. Returns that deviation (%). */
 static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, double *c,
@@ -432,6 +626,87 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
         if (p + 1 < o->passes)
             correct(g);
     }
+    /* Then wavelet refinement from the best frequency-domain record. An iterate replaces the
+     * best if it improves the worst deviation over band and long band together without
+     * pushing the band outside its tolerance (or beyond the best band deviation so far). */
+    memcpy(g->x, g->best, o->npts * sizeof(double));
+    size_t l0 = g->kband + o->nper, nl = g->ws + g->wm > l0 ? g->ws + g->wm - l0 : 0;
+    double best_comb = INFINITY;
+    for (unsigned r = 0; r <= o->refine && g->wm > 0; r++) {
+        isw_status st = isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p, g->nctrl, &g->psa,
+                                        g->ctrl_psa, err);
+        if (st != ISW_OK)
+            return st;
+        double dev = max_dev_pct(g->ctrl_psa + g->kband, g->ctrl_t + g->kband, o->nper);
+        double ldev = nl ? max_dev_pct(g->ctrl_psa + l0, g->ctrl_t + l0, nl) : 0.0;
+        double comb = dev > ldev ? dev : ldev;
+        if (r == 0) {
+            best_comb = comb;
+        } else if (comb < best_comb && (dev <= 100.0 * o->tol_record || dev <= *best_pct)) {
+            best_comb = comb;
+            *best_pct = dev;
+            memcpy(g->best, g->x, o->npts * sizeof(double));
+        }
+        if (r < o->refine) {
+            st = refine(g, err);
+            if (st != ISW_OK)
+                return st;
+        }
+    }
+    return ISW_OK;
+}
+
+/* Record i (name synth-NN) from noise streams att0, att0 + 1, ... until one meets the band
+ * tolerance (at most MAX_ATTEMPTS); replaces *slot, fills its row of the final spectra and
+ * its report entries. *att_used is the stream used. */
+static isw_status make_one(gen *g, size_t i, unsigned att0, unsigned *att_used, int width,
+                           isw_record **slot, isw_synth_report *rep, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
+    size_t nlong = o->long_hi_s > 0.0 ? LONG_N : 0;
+    double t1 = 0, strong = 0, c = 0, dev = INFINITY;
+    unsigned att = att0;
+    for (; att < att0 + MAX_ATTEMPTS; att++) {
+        /* an independent stream per record and attempt: the seed and both numbers, mixed;
+         * a stream whose record does not converge into the band is replaced by the next */
+        isw_rng rng;
+        isw_rng_seed(&rng, o->seed ^ (0xD1B54A32D192ED03ULL * (uint64_t)(i + 1)) ^
+                               (0x8CB92BA72F3D8DD7ULL * (uint64_t)att));
+        isw_status st = gen_record(g, &rng, &t1, &strong, &c, &dev, err);
+        if (st != ISW_OK)
+            return st;
+        if (dev <= 100.0 * o->tol_record)
+            break;
+    }
+    *att_used = att < att0 + MAX_ATTEMPTS ? att : att - 1;
+    for (size_t k = 0; k < o->npts; k++)
+        g->x[k] = quantize(g->best[k]);
+    char name[32];
+    snprintf(name, sizeof name, "synth-%0*zu", width, i + 1);
+    isw_record_free(*slot);
+    *slot = NULL;
+    isw_status st = isw_record_create(name, "isosweep records synth", o->dt_s, g->x, o->npts,
+                                      slot, err);
+    if (st != ISW_OK)
+        return st;
+    double *bp = g->band_psa + i * o->nper;
+    st = isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p + g->kband, o->nper, &g->psa, bp,
+                         err);
+    if (st == ISW_OK && nlong)
+        st = isw_psa_compute(g->x, o->npts, o->dt_s, g->long_p, nlong, &g->psa,
+                             g->long_psa + i * nlong, err);
+    if (st != ISW_OK)
+        return st;
+    rep->worst_pct[i] = max_dev_pct(bp, g->ctrl_t + g->kband, o->nper);
+    rep->long_worst_pct[i] = nlong ? max_dev_pct(g->long_psa + i * nlong, g->long_t, nlong) : NAN;
+    rep->pga_g[i] = isw_record_pga_g(*slot);
+    double ve, de;
+    end_state(g->x, o->npts, o->dt_s, &ve, &de);
+    rep->end_vel_mps[i] = ve * ISW_G_MPS2;
+    rep->end_disp_m[i] = de * ISW_G_MPS2;
+    rep->t_rise_s[i] = t1;
+    rep->t_strong_s[i] = strong;
+    rep->decay_per_s[i] = c;
     return ISW_OK;
 }
 
@@ -487,45 +762,46 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         goto done;
     }
     int width = o->count >= 1000 ? 4 : o->count >= 100 ? 3 : 2;
+    unsigned *att = isw_calloc(o->count, sizeof *att);
+    if (!att) {
+        st = isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
+        goto done;
+    }
     for (size_t i = 0; i < o->count; i++) {
-        double t1 = 0, strong = 0, c = 0, dev = INFINITY;
-        for (unsigned att = 0; att < MAX_ATTEMPTS && dev > 100.0 * o->tol_record; att++) {
-            /* an independent stream per record and attempt: the seed and both numbers, mixed;
-             * a stream whose record does not converge into the band is replaced by the next */
-            isw_rng rng;
-            isw_rng_seed(&rng, o->seed ^ (0xD1B54A32D192ED03ULL * (uint64_t)(i + 1)) ^
-                                   (0x8CB92BA72F3D8DD7ULL * (uint64_t)att));
-            st = gen_record(&g, &rng, &t1, &strong, &c, &dev, err);
-            if (st != ISW_OK)
-                goto done;
+        st = make_one(&g, i, 0, &att[i], width, &recs[i], rep, err);
+        if (st != ISW_OK)
+            goto done_att;
+    }
+    /* The suite mean: while it is outside its tolerance, the record that pushes hardest in
+     * the direction of the mean's worst deviation is regenerated from its next stream. */
+    for (size_t k = 0; k < 2 * o->count; k++) {
+        size_t jw = 0;
+        double worst = 0.0, sgn = 1.0;
+        for (size_t j = 0; j < o->nper; j++) {
+            double m = 0.0;
+            for (size_t i = 0; i < o->count; i++)
+                m += g.band_psa[i * o->nper + j];
+            double d = m / (double)o->count / g.ctrl_t[g.kband + j] - 1.0;
+            if (fabs(d) > worst) {
+                worst = fabs(d);
+                jw = j;
+                sgn = d >= 0.0 ? 1.0 : -1.0;
+            }
         }
-        for (size_t k = 0; k < o->npts; k++)
-            g.x[k] = quantize(g.best[k]);
-        char name[32];
-        snprintf(name, sizeof name, "synth-%0*zu", width, i + 1);
-        st = isw_record_create(name, "isosweep records synth", o->dt_s, g.x, o->npts, &recs[i],
-                               err);
+        if (worst <= o->tol_mean || o->count == 1)
+            break;
+        size_t iw = 0;
+        double push = -INFINITY;
+        for (size_t i = 0; i < o->count; i++) {
+            double q = sgn * (g.band_psa[i * o->nper + jw] / g.ctrl_t[g.kband + jw] - 1.0);
+            if (q > push) {
+                push = q;
+                iw = i;
+            }
+        }
+        st = make_one(&g, iw, att[iw] + 1, &att[iw], width, &recs[iw], rep, err);
         if (st != ISW_OK)
-            goto done;
-        double *bp = g.band_psa + i * o->nper;
-        st = isw_psa_compute(g.x, o->npts, o->dt_s, g.ctrl_p + g.kband, o->nper, &g.psa, bp,
-                             err);
-        if (st == ISW_OK && nlong)
-            st = isw_psa_compute(g.x, o->npts, o->dt_s, g.long_p, nlong, &g.psa,
-                                 g.long_psa + i * nlong, err);
-        if (st != ISW_OK)
-            goto done;
-        rep->worst_pct[i] = max_dev_pct(bp, g.ctrl_t + g.kband, o->nper);
-        rep->long_worst_pct[i] = nlong ? max_dev_pct(g.long_psa + i * nlong, g.long_t, nlong)
-                                       : NAN;
-        rep->pga_g[i] = isw_record_pga_g(recs[i]);
-        double ve, de;
-        end_state(g.x, o->npts, o->dt_s, &ve, &de);
-        rep->end_vel_mps[i] = ve * ISW_G_MPS2;
-        rep->end_disp_m[i] = de * ISW_G_MPS2;
-        rep->t_rise_s[i] = t1;
-        rep->t_strong_s[i] = strong;
-        rep->decay_per_s[i] = c;
+            goto done_att;
     }
     rep->record_worst_pct = 0.0;
     rep->long_record_worst_pct = nlong ? 0.0 : NAN;
@@ -551,14 +827,16 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
                              "%g %%) after %u passes",
                              recs[i]->name, rep->worst_pct[i], o->band_lo_s, o->band_hi_s,
                              100.0 * o->tol_record, o->passes);
-            goto done;
+            goto done_att;
         }
     if (rep->mean_worst_pct > 100.0 * o->tol_mean) {
         st = isw_err_set(err, ISW_ERR_RANGE,
                          "synth: the suite mean deviates %.1f %% from the target (tolerance %g %%)",
                          rep->mean_worst_pct, 100.0 * o->tol_mean);
-        goto done;
+        goto done_att;
     }
+done_att:
+    isw_free(att);
 done:
     gen_free(&g);
     if (st == ISW_OK) {
