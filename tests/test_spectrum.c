@@ -237,6 +237,7 @@ static void test_periods(void)
     CHECK(isw_periods_parse("0.1,,2", &p, &n, &err) == ISW_ERR_PARSE);
     CHECK_STR_CONTAINS(err.msg, "value 2");
     CHECK(isw_periods_parse("0.1,-2", &p, &n, &err) == ISW_ERR_RANGE);
+    CHECK_STR_CONTAINS(err.msg, "period -2 s is negative");
     CHECK(isw_periods_parse("1:2:3:4", &p, &n, &err) == ISW_ERR_PARSE);
 }
 
