@@ -556,7 +556,9 @@ static isw_status refine(gen *g, isw_err *err)
             const double *wv = g->wav + j * n;
             size_t qhi = g->whi[j] < ki ? g->whi[j] : ki;
             double sum = 0.0;
-            for (size_t q = g->wlo[j]; q <= qhi; q++)
+            /* node 0 is a half hat, and zero anyway (the start taper): q >= 1 keeps
+             * ki - q + 1 <= npts - 1 */
+            for (size_t q = g->wlo[j] > 0 ? g->wlo[j] : 1; q <= qhi; q++)
                 sum += h[ki - q + 1] * wv[q]; /* hat at node q seen at node ki */
             g->cm[i * wm + j] = sum;
         }
