@@ -19,6 +19,9 @@ add_library(isw_flags INTERFACE)
 target_compile_options(isw_flags INTERFACE -Wall -Wextra -Wshadow -Wconversion
   -Wstrict-prototypes -Wmissing-prototypes $<$<BOOL:${ISW_WERROR}>:-Werror>)
 target_compile_definitions(isw_flags INTERFACE _POSIX_C_SOURCE=200809L)
+# No FMA contraction anywhere (GCC's ISO mode already says so, Clang's default does not): the
+# synthetic suite must be byte-identical on every machine, and the kernel's paths identical.
+target_compile_options(isw_flags INTERFACE -ffp-contract=off)
 if(ISW_SANITIZE)
   target_compile_options(isw_flags INTERFACE -fsanitize=${ISW_SANITIZE}
     -fno-sanitize-recover=all -fno-omit-frame-pointer)
