@@ -389,6 +389,17 @@ static void slip_step_peak(lane *L, double x0, double v0, double a0, double ag0,
     peak_acc(L, cubic_interior_absmax(c));
 }
 
+/* Remember the current x as a turning point of the tail (for the Aitken limit). */
+static void turning_point(lane *L)
+{
+    if (!L->in_tail)
+        return;
+    L->tp[0] = L->tp[1];
+    L->tp[1] = L->tp[2];
+    L->tp[2] = L->x;
+    L->ntp++;
+}
+
 /* A v = 0 event at the current state (end of a slip): stick or reverse. */
 static void at_rest_event(lane *L, double ag)
 {
@@ -398,12 +409,7 @@ static void at_rest_event(lane *L, double ag)
     peak_acc(L, as_before);
     peak_disp(L, L->x);
     L->events++;
-    if (L->in_tail) {
-        L->tp[0] = L->tp[1];
-        L->tp[1] = L->tp[2];
-        L->tp[2] = L->x;
-        L->ntp++;
-    }
+    turning_point(L);
     hist(L, L->t, ag, as_before);
     double d = -(L->m * ag + fsh); /* net force that would move the mass */
     L->jerk_ok = 0;
@@ -578,20 +584,11 @@ static void step_paper(lane *L, double t1, double ag0)
         L->v = 0.0;
         L->stuck = 1;
         L->events++;
-        if (L->in_tail) {
-            L->tp[0] = L->tp[1];
-            L->tp[1] = L->tp[2];
-            L->tp[2] = L->x;
-            L->ntp++;
-        }
+        turning_point(L);
     } else {
         double vn = L->v + acc * h;
-        if (vn * s < 0.0 && L->in_tail) {
-            L->tp[0] = L->tp[1];
-            L->tp[1] = L->tp[2];
-            L->tp[2] = L->x;
-            L->ntp++;
-        }
+        if (vn * s < 0.0)
+            turning_point(L);
         L->v = vn;
         L->s = vn > 0.0 ? 1.0 : (vn < 0.0 ? -1.0 : s);
         L->x += L->v * h;
