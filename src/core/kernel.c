@@ -524,22 +524,13 @@ static void step_event(lane *L, double t1, double ag0, double ag1, const slip_pr
             peak_disp(L, x1);
             return;
         }
-        /* Redo the step to the located zero, then correct the instant on the RK4 solution. */
-        double hc = uc * h, xc = x0, vc = v0, agc = aga;
-        for (int it = 0; it < 3; it++) {
-            agc = aga + (ag1 - aga) * (hc / h);
-            rk4(L, x0, v0, a0, aga, agc, hc, s, &xc, &vc);
-            double ac = slip_acc(L, agc, xc, vc, s);
-            if (vc == 0.0 || ac == 0.0)
-                break;
-            double dh = -vc / ac;
-            if (fabs(dh) < 1e-13 * h)
-                break;
-            double hn = hc + dh;
-            if (!(hn > 0.0 && hn <= h))
-                break;
-            hc = hn;
-        }
+        /* The state at the located zero from the step's cubic Hermite of x (values and
+         * velocities at both ends): its error is O(h^4) of the step, far below MODEL.md's
+         * tolerances (checked against refined runs), and it costs no further RK4 step. */
+        double hc = uc * h, agc = aga + (ag1 - aga) * uc;
+        double cx[4];
+        hermite(x0, h * v0, x1, h * v1, cx);
+        double xc = cubic(cx, uc);
         double ac = slip_acc(L, agc, xc, 0.0, s);
         slip_step_peak(L, x0, v0, a0, aga, xc, 0.0, ac, agc, hc, s);
         L->x = xc;
