@@ -389,6 +389,17 @@ static void slip_step_peak(lane *L, double x0, double v0, double a0, double ag0,
     peak_acc(L, cubic_interior_absmax(c));
 }
 
+/* Remember the current x as a turning point of the tail (for the Aitken limit). */
+static void turning_point(lane *L)
+{
+    if (!L->in_tail)
+        return;
+    L->tp[0] = L->tp[1];
+    L->tp[1] = L->tp[2];
+    L->tp[2] = L->x;
+    L->ntp++;
+}
+
 /* A v = 0 event at the current state (end of a slip): stick or reverse. */
 static void at_rest_event(lane *L, double ag)
 {
@@ -398,12 +409,7 @@ static void at_rest_event(lane *L, double ag)
     peak_acc(L, as_before);
     peak_disp(L, L->x);
     L->events++;
-    if (L->in_tail) {
-        L->tp[0] = L->tp[1];
-        L->tp[1] = L->tp[2];
-        L->tp[2] = L->x;
-        L->ntp++;
-    }
+    turning_point(L);
     hist(L, L->t, ag, as_before);
     double d = -(L->m * ag + fsh); /* net force that would move the mass */
     L->jerk_ok = 0;
@@ -518,22 +524,13 @@ static void step_event(lane *L, double t1, double ag0, double ag1, const slip_pr
             peak_disp(L, x1);
             return;
         }
-        /* Redo the step to the located zero, then correct the instant on the RK4 solution. */
-        double hc = uc * h, xc = x0, vc = v0, agc = aga;
-        for (int it = 0; it < 3; it++) {
-            agc = aga + (ag1 - aga) * (hc / h);
-            rk4(L, x0, v0, a0, aga, agc, hc, s, &xc, &vc);
-            double ac = slip_acc(L, agc, xc, vc, s);
-            if (vc == 0.0 || ac == 0.0)
-                break;
-            double dh = -vc / ac;
-            if (fabs(dh) < 1e-13 * h)
-                break;
-            double hn = hc + dh;
-            if (!(hn > 0.0 && hn <= h))
-                break;
-            hc = hn;
-        }
+        /* The state at the located zero from the step's cubic Hermite of x (values and
+         * velocities at both ends): its error is O(h^4) of the step, far below MODEL.md's
+         * tolerances (checked against refined runs), and it costs no further RK4 step. */
+        double hc = uc * h, agc = aga + (ag1 - aga) * uc;
+        double cx[4];
+        hermite(x0, h * v0, x1, h * v1, cx);
+        double xc = cubic(cx, uc);
         double ac = slip_acc(L, agc, xc, 0.0, s);
         slip_step_peak(L, x0, v0, a0, aga, xc, 0.0, ac, agc, hc, s);
         L->x = xc;
@@ -578,20 +575,11 @@ static void step_paper(lane *L, double t1, double ag0)
         L->v = 0.0;
         L->stuck = 1;
         L->events++;
-        if (L->in_tail) {
-            L->tp[0] = L->tp[1];
-            L->tp[1] = L->tp[2];
-            L->tp[2] = L->x;
-            L->ntp++;
-        }
+        turning_point(L);
     } else {
         double vn = L->v + acc * h;
-        if (vn * s < 0.0 && L->in_tail) {
-            L->tp[0] = L->tp[1];
-            L->tp[1] = L->tp[2];
-            L->tp[2] = L->x;
-            L->ntp++;
-        }
+        if (vn * s < 0.0)
+            turning_point(L);
         L->v = vn;
         L->s = vn > 0.0 ? 1.0 : (vn < 0.0 ? -1.0 : s);
         L->x += L->v * h;
