@@ -190,10 +190,11 @@ int main(int argc, char **argv)
         if (isw_par_rank() == 0 && st == ISW_OK)
             fprintf(stderr,
                     "engine_drv: %d ranks x %d threads, %zu analyses in %.3f s (%.0f/s, %.0f "
-                    "items/s); %zu tasks, %zu items on rank 0, %zu on workers\n",
+                    "items/s, busy %.1f %%); %zu tasks, %zu items on rank 0, %zu on workers\n",
                     res.ranks, res.binding.threads, res.analyses_done, res.wall_s,
                     (double)res.analyses_done / res.wall_s,
                     (double)(res.sched.items_master + res.sched.items_workers) / res.wall_s,
+                    100.0 * res.busy,
                     res.sched.tasks,
                     res.sched.items_master, res.sched.items_workers);
         fprintf(stderr, "engine_drv: rank %d binding: %s\n", isw_par_rank(), res.binding.binding);

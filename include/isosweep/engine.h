@@ -47,6 +47,8 @@ typedef struct isw_engine_result {
     uint64_t failed;      /* rank 0: analyses with ISW_FLAG_FAILED */
     uint64_t unsettled;   /* rank 0: analyses with ISW_FLAG_UNSETTLED */
     double wall_s;        /* the sweep, every rank's max */
+    double busy;          /* fraction of ranks x wall spent computing (1: no rank ever
+                             waited for work); a measure of the scheduler, not the machine */
     int ranks;
     int written;          /* rank 0: the cube was written */
 } isw_engine_result;

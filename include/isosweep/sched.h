@@ -63,7 +63,8 @@ typedef struct isw_sched_stats {
     size_t tasks;          /* tasks handed out (the master's own included) */
     size_t items_master;   /* items rank 0 computed */
     size_t items_workers;  /* items the other ranks computed */
-    double wall_s;         /* time inside the scheduler on rank 0 */
+    double wall_s;         /* time inside the scheduler on this rank */
+    double busy_s;         /* time this rank spent inside the task function */
 } isw_sched_stats;
 
 /* Run every item of sw not in opts->skip. Collective over all ranks when MPI is running: each
@@ -71,7 +72,7 @@ typedef struct isw_sched_stats {
  * and ignored elsewhere. Returns on rank 0: ISW_OK when all items reached the sink,
  * ISW_ERR_INTERRUPTED after a stop (drained, flushed), or the first error (a task's, prefixed
  * "rank N: ", the sink's, or ISW_ERR_MPI). On other ranks: ISW_OK, or their own task's error
- * (already sent to rank 0). stats may be NULL; filled on rank 0. */
+ * (already sent to rank 0). stats may be NULL; filled on every rank (counts on rank 0). */
 isw_status isw_sched_run(const isw_sweep *sw, isw_task_fn fn, void *user, const isw_sink *sink,
                          const isw_sched_opts *opts, isw_sched_stats *stats, isw_err *err);
 
@@ -105,7 +106,8 @@ isw_status isw_par_check_hash(uint64_t h, isw_err *err);
 /* Collective: rank 0 receives every rank's text joined as "rank 0: ...\nrank 1: ...";
  * *all is NULL elsewhere. Free with isw_free. */
 isw_status isw_par_gather_text(const char *mine, char **all, isw_err *err);
-/* Collective max of a double over ranks (for wall times). */
+/* Collective max and sum of a double over ranks (wall and busy times). */
 double isw_par_max(double x);
+double isw_par_sum(double x);
 
 #endif

@@ -292,11 +292,13 @@ int isw_cmd_run(int argc, char **argv)
         if (rank == 0 && st == ISW_OK && !quiet)
             fprintf(stderr,
                     "isosweep: run: %zu analyses in %.1f s (%.0f/s) on %d rank%s x %d "
-                    "thread%s; failed %llu, unsettled %llu; wrote %s\n",
+                    "thread%s, ranks busy %.1f %% of the time; failed %llu, unsettled %llu; "
+                    "wrote %s\n",
                     res.analyses_done, res.wall_s,
                     res.wall_s > 0 ? (double)res.analyses_done / res.wall_s : 0.0, res.ranks,
                     res.ranks == 1 ? "" : "s", res.binding.threads,
-                    res.binding.threads == 1 ? "" : "s", (unsigned long long)res.failed,
+                    res.binding.threads == 1 ? "" : "s", 100.0 * res.busy,
+                    (unsigned long long)res.failed,
                     (unsigned long long)res.unsettled, out);
         if (rank == 0 && st == ISW_ERR_INTERRUPTED)
             fprintf(stderr,

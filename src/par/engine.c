@@ -125,6 +125,8 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
     void *fu = o->task ? o->task_user : (void *)sw;
     st = isw_sched_run(sw, fn, fu, &sink, &so, &r.sched, err);
     r.wall_s = isw_par_max(isw_now_s() - t0);
+    double busy = isw_par_sum(r.sched.busy_s);
+    r.busy = r.wall_s > 0 ? busy / ((double)r.ranks * r.wall_s) : 0.0;
     if (rank == 0) {
         r.analyses_done = tally->analyses_done;
         for (size_t i = 0; i < sw->def.ncases * sw->def.nlevels; i++) {

@@ -203,6 +203,14 @@ double isw_par_max(double x)
     return y;
 }
 
+double isw_par_sum(double x)
+{
+    double y = x;
+    if (isw_par_size() > 1)
+        MPI_Allreduce(&x, &y, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    return y;
+}
+
 #define MPI_OK(call) ((call) == MPI_SUCCESS)
 
 typedef struct master {
@@ -382,8 +390,10 @@ static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user,
                 m.s.tasks++;
                 double ts = isw_now_s();
                 isw_status fs = fn(&t, own, user, &e);
+                double took = isw_now_s() - ts;
+                m.s.busy_s += took;
                 m.timed++;
-                m.item_s += (isw_now_s() - ts - m.item_s) / (double)(m.timed < 16 ? m.timed : 16);
+                m.item_s += (took - m.item_s) / (double)(m.timed < 16 ? m.timed : 16);
                 if (fs != ISW_OK) {
                     fail(&m, isw_err_set(err, e.code, "rank 0: %s", e.msg));
                 } else {
@@ -421,8 +431,9 @@ static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user,
 }
 
 static isw_status run_worker(const isw_sweep *sw, isw_task_fn fn, void *user,
-                             const isw_sched_opts *o, isw_err *err)
+                             const isw_sched_opts *o, isw_sched_stats *stats, isw_err *err)
 {
+    double t0 = isw_now_s(), busy = 0;
     isw_cursor cur; /* only for the chunk cap, computed the same way as on the master */
     isw_cursor_init(&cur, sw, o);
     size_t cap = 2 + cur.max_chunk * isw_sweep_max_item_nvals(sw);
@@ -449,7 +460,9 @@ static isw_status run_worker(const isw_sweep *sw, isw_task_fn fn, void *user,
                                t.nitems);
         else if (mine == ISW_OK) {
             MPI_Wait(&req[k], MPI_STATUS_IGNORE); /* this buffer's previous send is done */
+            double ts = isw_now_s();
             mine = fn(&t, buf[k] + 2, user, err);
+            busy += isw_now_s() - ts;
             if (mine == ISW_OK) {
                 buf[k][0] = (double)t.item0;
                 buf[k][1] = (double)t.nitems;
@@ -472,6 +485,10 @@ static isw_status run_worker(const isw_sweep *sw, isw_task_fn fn, void *user,
     MPI_Waitall(2, req, MPI_STATUSES_IGNORE);
     isw_free(buf[0]);
     isw_free(buf[1]);
+    if (stats) {
+        stats->busy_s = busy;
+        stats->wall_s = isw_now_s() - t0;
+    }
     return mine;
 }
 
@@ -491,7 +508,7 @@ isw_status isw_sched_run_mpi(const isw_sweep *sw, isw_task_fn fn, void *user,
         memset(stats, 0, sizeof *stats);
     if (isw_par_rank() == 0)
         return run_master(sw, fn, user, sink, &o, n, stats, err);
-    return run_worker(sw, fn, user, &o, err);
+    return run_worker(sw, fn, user, &o, stats, err);
 }
 
 #else /* no MPI: one rank */
@@ -538,6 +555,10 @@ isw_status isw_par_gather_text(const char *mine, char **all, isw_err *err)
     return ISW_OK;
 }
 double isw_par_max(double x)
+{
+    return x;
+}
+double isw_par_sum(double x)
 {
     return x;
 }

@@ -34,7 +34,7 @@ isw_status isw_sched_run_serial(const isw_sweep *sw, isw_task_fn fn, void *user,
         err = &local;
     isw_err_clear(err);
     isw_sched_opts o = opts ? *opts : isw_sched_opts_default();
-    isw_sched_stats s = {0, 0, 0, 0.0};
+    isw_sched_stats s = {0, 0, 0, 0.0, 0.0};
     double t0 = isw_now_s();
     isw_cursor cur;
     isw_cursor_init(&cur, sw, &o);
@@ -51,7 +51,9 @@ isw_status isw_sched_run_serial(const isw_sweep *sw, isw_task_fn fn, void *user,
         st = fn(&t, vals, user, err);
         if (st != ISW_OK)
             break;
-        double per = (isw_now_s() - ts) / (double)t.nitems;
+        double took = isw_now_s() - ts;
+        s.busy_s += took;
+        double per = took / (double)t.nitems;
         item_s = item_s > 0 ? 0.5 * (item_s + per) : per;
         want = item_s > 0 && task_s / item_s < (double)cap ? (size_t)(task_s / item_s) : cap;
         want = want ? want : 1;
