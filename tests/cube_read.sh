@@ -70,6 +70,9 @@ PY
 "$ISW_BIN" show "$tmp/cube.h5" --case 1 --pga 0.6 > "$tmp/show"
 grep -q "complete cube" "$tmp/show" || { echo "show: no summary"; cat "$tmp/show"; exit 1; }
 grep -Eq "^  displacement +[0-9.]+%" "$tmp/show" || { echo "show: no table"; cat "$tmp/show"; exit 1; }
+"$ISW_BIN" show "$tmp/cube.h5" --where 'law=variable' --curves --max 1 > "$tmp/curves"
+grep -q "variable increment" "$tmp/curves" || { echo "show --where law=variable"; exit 1; }
+[ "$(grep -cE '^  [0-9.]+ +\|' "$tmp/curves")" = 6 ] || { echo "show --curves: not 6 levels"; cat "$tmp/curves"; exit 1; }
 rc=0; "$ISW_BIN" show "$tmp/cube.h5" --where 'Q=1' 2>/dev/null || rc=$?
 [ "$rc" = 2 ] || { echo "show --where with an unknown key: exit $rc, expected 2"; exit 1; }
 rc=0; "$ISW_BIN" show "$tmp/header" 2>"$tmp/err" || rc=$?

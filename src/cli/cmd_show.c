@@ -24,7 +24,9 @@ static void help(FILE *fp)
             "                mass C K h1 h0 mu0 r vd law (const|variable|0|1) grid\n"
             "  --pga G       level (target PGA, g): the nearest level of the cube (default\n"
             "                0.8, or the highest level when 0.8 is beyond it)\n"
-            "  --max N       print at most N matching cases (20)\n");
+            "  --max N       print at most N matching cases (20)\n"
+            "  --curves      for each chosen case, P(DS1..DS4) at every level instead (the\n"
+            "                fragility points of the paper's Figures 4-12)\n");
 }
 
 /* The value of a case parameter by its /cases name; NaN for unknown names. */
@@ -167,6 +169,29 @@ static void print_case(const isw_cube *cu, size_t c, size_t l)
     printf("\n");
 }
 
+/* P(exceed DS1..DS4) at every level, one block per measure. */
+static void print_curves(const isw_cube *cu, size_t c)
+{
+    static const char *const mname[ISW_NMEASURES] = {"acceleration", "displacement",
+                                                     "residual"};
+    size_t nl = cu->nlevels;
+    printf("  %-10s", "PGA (g)");
+    for (int m = 0; m < ISW_NMEASURES; m++)
+        printf(" | %-12s  DS1  DS2  DS3  DS4", mname[m]);
+    printf(" | failed\n");
+    for (size_t l = 0; l < nl; l++) {
+        printf("  %-10.4g", cu->levels_g[l]);
+        for (int m = 0; m < ISW_NMEASURES; m++) {
+            printf(" | %-12s", "");
+            for (int k = 0; k < ISW_NDS; k++)
+                printf(" %4.0f", 100.0 * (double)cu->counts[isw_counts_index(nl, c, l, m, k)] /
+                                     (double)cu->nrecords);
+        }
+        printf(" | %u\n", cu->failed[c * nl + l]);
+    }
+    printf("  (percent of %zu records)\n", cu->nrecords);
+}
+
 int isw_cmd_show(int argc, char **argv)
 {
     static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
@@ -174,11 +199,12 @@ int isw_cmd_show(int argc, char **argv)
                                          {"where", required_argument, NULL, 'w'},
                                          {"pga", required_argument, NULL, 'p'},
                                          {"max", required_argument, NULL, 'm'},
+                                         {"curves", no_argument, NULL, 'C'},
                                          {NULL, 0, NULL, 0}};
     long case_i = -1, maxn = 20;
     const char *where = NULL;
     double pga = NAN;
-    int c;
+    int c, curves = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
         case 'h':
@@ -198,6 +224,9 @@ int isw_cmd_show(int argc, char **argv)
         case 'm':
             if (isw_cli_long(CMD, "max", optarg, &maxn) != 0)
                 return ISW_EXIT_USAGE;
+            break;
+        case 'C':
+            curves = 1;
             break;
         default:
             help(stderr);
@@ -263,6 +292,8 @@ int isw_cmd_show(int argc, char **argv)
                 rc = ISW_EXIT_USAGE;
             } else {
                 print_case(cu, (size_t)case_i, l);
+                if (curves)
+                    print_curves(cu, (size_t)case_i);
             }
         } else {
             long shown = 0, found = 0;
@@ -271,6 +302,8 @@ int isw_cmd_show(int argc, char **argv)
                     found++;
                     if (shown < maxn) {
                         print_case(cu, i, l);
+                        if (curves)
+                            print_curves(cu, i);
                         shown++;
                     }
                 }
