@@ -347,14 +347,16 @@ int isw_cmd_run(int argc, char **argv)
         if (rank == 0 && st == ISW_OK && !complete && !quiet)
             fprintf(stderr,
                     "isosweep: run: %zu analyses in %.1f s (%.0f/s) on %d rank%s x %d "
-                    "thread%s; failed %llu, unsettled %llu; wrote %s\n",
+                    "thread%s, ranks busy %.1f %% of the time; failed %llu, unsettled %llu; "
+                    "wrote %s\n",
                     res.analyses_done, res.wall_s,
                     res.wall_s > 0 ? (double)(res.analyses_done - (nojournal ? 0 : rj.scan.analyses)) /
                                          res.wall_s
                                    : 0.0, /* #5: replayed analyses took no time */
                     res.ranks,
                     res.ranks == 1 ? "" : "s", res.binding.threads,
-                    res.binding.threads == 1 ? "" : "s", (unsigned long long)res.failed,
+                    res.binding.threads == 1 ? "" : "s", 100.0 * res.busy,
+                    (unsigned long long)res.failed,
                     (unsigned long long)res.unsettled, out);
         if (rank == 0 && st == ISW_ERR_INTERRUPTED)
             fprintf(stderr,
