@@ -118,8 +118,12 @@ chain() { # MODE N
   done
   compare "$out" "$mode chain ($k kills)"
 }
+# (ISW_CRASH_QUICK=1 skips sections 1 and 2 when working on the later ones; never in CI.)
+quick=${ISW_CRASH_QUICK:-}
+if [ -z "$quick" ]; then
 chain serial 10
 chain mpi 6
+fi
 
 # 2. Named points: the process kills itself there; resume must complete it.
 named() { # MODE POINT
@@ -137,19 +141,23 @@ named() { # MODE POINT
     grep -q "already the complete cube" "$tmp/run.err" || fail "cube-renamed: not recognised as complete"
   fi
 }
-for p in journal-created batch-before-write:2 batch-mid-write:1 batch-mid-write:3 \
+[ -z "$quick" ] && for p in journal-created batch-before-write:2 batch-mid-write:1 batch-mid-write:3 \
   batch-before-fsync:2 batch-after-fsync:1 journal-complete cube-create cube-tmp cube-renamed; do
   named serial "$p"
 done
+if [ -z "$quick" ]; then
 named mpi batch-mid-write:3
 named mpi cube-tmp
+fi
 
 # 3. Signals: exit 75 with everything finished in the journal; a second signal exits at once.
 signal_case() { # MODE SIGNAL TWICE
   local mode=$1 sig=$2 twice=$3 out=$tmp/sig.h5
   rm -f "$out" "$out".*
   start "$out" "$mode"
-  for _ in $(seq 300); do grep -q "analyses (" "$tmp/run.err" && break; sleep 0.05; done
+  # Early in the sweep (its tasks are about 1 s of work each): once the journal exists.
+  for _ in $(seq 600); do [ -s "$out.journal" ] && break; sleep 0.05; done
+  sleep 0.3
   kill -"$sig" "$pid"
   [ "$twice" = 1 ] && { sleep 0.05; kill -"$sig" "$pid"; }
   wait "$pid"; local rc=$?
@@ -219,7 +227,7 @@ refused "duplicate item" "appears twice"
 compare "$out" "--force over a corrupt journal"
 
 # 5. A job or record changed between runs is refused; another job's cube is refused.
-sed 's/^pga = .*/pga = 0.05:1.00:0.10/' "$job" >"$tmp/other.job"
+sed 's/^pga = .*/pga = 0.10:1.00:0.10/' "$job" >"$tmp/other.job"
 rm -f "$out"*; cp "$tmp/term.journal" "$out.journal"
 rc=0; "$bin" run "$tmp/other.job" -o "$out" --quiet 2>"$tmp/st.err" || rc=$?
 [ "$rc" = 1 ] && grep -q "journal of another job" "$tmp/st.err" || { cat "$tmp/st.err"; fail "changed job: $rc"; }
@@ -257,7 +265,7 @@ unit = g
 [levels]
 pga = 0.1:1.0:0.1
 [output]
-checkpoint_interval = 0
+checkpoint_interval = 0.1
 EOF
 "$bin" run "$tmp/files.job" -o "$tmp/f.h5" --quiet 2>"$tmp/f.err" || { cat "$tmp/f.err"; fail "files job"; }
 ISW_DEBUG_KILL_AT=journal-complete "$bin" run "$tmp/files.job" -o "$tmp/g.h5" --quiet 2>/dev/null
@@ -299,7 +307,7 @@ else
   compare "$tmp/full.h5" "resume after ulimit -f"
 fi
 
-[ "$kills" -ge 20 ] || fail "only $kills kills landed (need 20)"
+[ -n "$quick" ] || [ "$kills" -ge 20 ] || fail "only $kills kills landed (need 20)"
 echo "kill points ($kills):$points"
 echo "max finished work lost by a kill: $maxlost analyses = $maxlost_s s of work (checkpoint_interval $interval s)"
 echo "disk full simulated with $how"
