@@ -106,6 +106,9 @@ isw_status isw_journal_sync(isw_journal *j, isw_err *err);
 /* Items written and fsync'd so far (this session and replayed), and batches fsync'd. */
 size_t isw_journal_items_synced(const isw_journal *j);
 size_t isw_journal_syncs(const isw_journal *j);
+/* Bytes of records written this session, and the wall time spent in append and sync (the
+ * journal's cost to the run: the sink runs on rank 0's scheduling thread). */
+void isw_journal_stats(const isw_journal *j, uint64_t *bytes, double *busy_s);
 
 /* Sync (unless the journal failed before) and close; NULL-safe. Returns the sync's status. */
 isw_status isw_journal_close(isw_journal *j, isw_err *err);

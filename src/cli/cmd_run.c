@@ -358,6 +358,12 @@ int isw_cmd_run(int argc, char **argv)
                     res.binding.threads == 1 ? "" : "s", 100.0 * res.busy,
                     (unsigned long long)res.failed,
                     (unsigned long long)res.unsettled, out);
+        if (rank == 0 && st == ISW_OK && !complete && !quiet && !nojournal) /* #5 */
+            fprintf(stderr,
+                    "isosweep: run: journal: %.1f MiB in %zu fsync'd batches, %.3f s on rank 0 "
+                    "(%.2f %% of the sweep's wall time)\n",
+                    (double)rj.bytes / 1048576.0, rj.syncs, rj.busy_s,
+                    res.wall_s > 0 ? 100.0 * rj.busy_s / res.wall_s : 0.0);
         if (rank == 0 && st == ISW_ERR_INTERRUPTED)
             fprintf(stderr,
                     "isosweep: run: interrupted after %zu of %zu analyses; %s "

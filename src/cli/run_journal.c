@@ -130,10 +130,19 @@ isw_status isw_run_journal_prepare(void *user, const isw_sweep *sw, isw_tally *t
     return ISW_OK;
 }
 
+static void keep_stats(isw_run_journal *rj)
+{
+    if (!rj->j)
+        return;
+    rj->syncs = isw_journal_syncs(rj->j);
+    isw_journal_stats(rj->j, &rj->bytes, &rj->busy_s);
+}
+
 isw_status isw_run_journal_done(void *user, isw_err *err)
 {
     isw_run_journal *rj = user;
     isw_debug_point("cube-renamed");
+    keep_stats(rj);
     isw_status st = isw_journal_close(rj->j, err);
     rj->j = NULL;
     if (st == ISW_OK)
@@ -159,6 +168,7 @@ isw_status isw_run_journal_close(isw_run_journal *rj, isw_err *err)
 {
     if (!rj)
         return ISW_OK;
+    keep_stats(rj);
     isw_status st = isw_journal_close(rj->j, err);
     rj->j = NULL;
     return st;

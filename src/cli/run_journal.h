@@ -22,6 +22,9 @@ typedef struct isw_run_journal {
     isw_journal *j;      /* open while the run goes */
     isw_journal_scan scan;
     int resumed;         /* the journal was continued (scan is valid) */
+    size_t syncs;        /* this session's: batches fsync'd, bytes, time in the journal */
+    uint64_t bytes;
+    double busy_s;
 } isw_run_journal;
 
 /* Set up rj for out (strings borrowed). ISW_ERR_RANGE when the path is too long. */

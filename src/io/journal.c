@@ -34,6 +34,8 @@ struct isw_journal {
     size_t pending_items;
     double oldest_s;       /* monotonic time of the oldest pending record */
     size_t items_synced, syncs;
+    uint64_t bytes_written;
+    double busy_s;         /* wall time inside append and sync: the journal's cost */
 };
 
 /* ---- debug hooks ---- */
@@ -556,6 +558,7 @@ static isw_status flush_batch(isw_journal *j, isw_err *err)
                                : "");
     }
     isw_debug_point("batch-after-fsync");
+    j->bytes_written += j->len;
     j->items_synced += j->pending_items;
     j->syncs++;
     j->len = 0;
@@ -565,10 +568,20 @@ static isw_status flush_batch(isw_journal *j, isw_err *err)
     return ISW_OK;
 }
 
+static isw_status append(isw_journal *j, size_t item, const double *vals, isw_err *err);
+
 isw_status isw_journal_append(isw_journal *j, size_t item, const double *vals, isw_err *err)
 {
     if (j->broken)
         return isw_err_set(err, ISW_ERR_IO, "%s: the journal failed earlier", j->path);
+    double t0 = mono_s();
+    isw_status st = append(j, item, vals, err);
+    j->busy_s += mono_s() - t0;
+    return st;
+}
+
+static isw_status append(isw_journal *j, size_t item, const double *vals, isw_err *err)
+{
     if (item >= j->sw->nitems)
         return isw_err_set(err, ISW_ERR_RANGE, "journal: item %zu out of range", item);
     size_t nvals = isw_sweep_item_nvals(j->sw, item);
@@ -607,7 +620,16 @@ isw_status isw_journal_append(isw_journal *j, size_t item, const double *vals, i
 
 isw_status isw_journal_sync(isw_journal *j, isw_err *err)
 {
-    return flush_batch(j, err);
+    double t0 = mono_s();
+    isw_status st = flush_batch(j, err);
+    j->busy_s += mono_s() - t0;
+    return st;
+}
+
+void isw_journal_stats(const isw_journal *j, uint64_t *bytes, double *busy_s)
+{
+    *bytes = j->bytes_written;
+    *busy_s = j->busy_s;
 }
 
 size_t isw_journal_items_synced(const isw_journal *j)
