@@ -23,10 +23,15 @@ fail() { echo "FAIL: $*"; exit 1; }
 RANDOM=20261214 # seeded: the same moments every run (on a machine of the same speed)
 interval=1      # checkpoint_interval of the test job, s
 
-# A reduced copy of jobs/demo.job: 48 cases x 12 records x 20 levels, 288 items, a few s.
+# A reduced copy of jobs/demo.job: 48 cases x 12 records x 30 levels, 288 items, a few s. Its
+# records are the synthetic suite made once into a library (generating it takes longer than
+# the sweep).
 job=$tmp/crash.job
-sed -e 's/^count = .*/count = 12/' -e 's/^name = .*/name = crash/' \
+"$bin" records synth -o "$tmp/lib.h5" --count 12 2>"$tmp/lib.err" || { cat "$tmp/lib.err"; fail "records synth"; }
+sed -e 's/^source = .*/source = library/' -e "s|^count = .*|path = $tmp/lib.h5|" -e '/^seed = /d' \
+  -e 's/^name = .*/name = crash/' -e 's/^pga = .*/pga = 0.05:1.50:0.05/' \
   "$ISW_SOURCE_DIR/jobs/demo.job" >"$job"
+grep -q '^source = library' "$job" && grep -q '^pga = 0.05:1.50' "$job" || fail "demo.job changed shape"
 printf 'checkpoint_interval = %s\ncases_per_item = 2\n' "$interval" >>"$job"
 grep -q '^\[output\]' "$job" || fail "demo.job has no [output] section any more"
 
@@ -88,18 +93,19 @@ finish() { # OUT MODE WHAT REP RATE
   compare "$out" "$what"
 }
 
-# 1. Random moments, chained: each resumed run is killed again, up to N times.
+# 1. Random moments, chained: each resumed run is killed again, N kills in all (a run that
+# finishes before its kill is compared and the chain starts afresh).
 chain() { # MODE N
   local mode=$1 n=$2 out=$tmp/chain-$1.h5 k=0 rep=0 rate=0 envs
   rm -f "$out" "$out".*
-  while :; do
+  while [ $k -lt "$n" ]; do
     envs=(ISW_X=1)
     [ $((RANDOM % 2)) = 1 ] && envs=(ISW_DEBUG_SLOW_JOURNAL=40) # kills inside batch writes
     start "$out" "$mode" "${envs[@]}"
     local delay
-    delay=$(awk -v r=$RANDOM 'BEGIN{printf "%.2f", 0.4 + 3.6 * r / 32767}')
+    delay=$(awk -v r=$RANDOM 'BEGIN{printf "%.2f", 0.3 + 2.7 * r / 32767}')
     sleep "$delay"
-    if [ $k -lt "$n" ] && kill -0 "$pid" 2>/dev/null; then
+    if kill -0 "$pid" 2>/dev/null; then
       local rr
       rr=$(reported)
       killall_run
@@ -113,9 +119,15 @@ chain() { # MODE N
       wait "$pid"; local rc=$?
       account_loss "$rep" "$rate"
       [ "$rc" = 0 ] || { cat "$tmp/run.err"; fail "$mode chain: run exited $rc"; }
-      break
+      compare "$out" "$mode chain (after $k kills)"
+      rm -f "$out" "$out".*
+      rep=0 rate=0
     fi
   done
+  start "$out" "$mode"
+  wait "$pid"; local rc=$?
+  account_loss "$rep" "$rate"
+  [ "$rc" = 0 ] || { cat "$tmp/run.err"; fail "$mode chain: the last resume exited $rc"; }
   compare "$out" "$mode chain ($k kills)"
 }
 # (ISW_CRASH_QUICK=1 skips sections 1 and 2 when working on the later ones; never in CI.)
@@ -221,7 +233,7 @@ rm -f "$out"*; cp "$tmp/term.journal" "$out.journal"; flip "$out.journal" 119
 refused "item index damaged" "byte 104 (record 1): item [0-9]* out of range"
 rm -f "$out"*; head -c 50 "$tmp/term.journal" >"$out.journal"
 refused "header cut short" "journal header is cut short"
-rm -f "$out"*; cp "$tmp/term.journal" "$out.journal"; tail -c +105 "$tmp/term.journal" | head -c 1312 >>"$out.journal"
+rm -f "$out"*; cp "$tmp/term.journal" "$out.journal"; tail -c +105 "$tmp/term.journal" | head -c $((32 + 8 * 2 * 30 * 4)) >>"$out.journal"
 refused "duplicate item" "appears twice"
 "$bin" run "$job" -o "$out" --force --quiet 2>"$tmp/dmg.err" || fail "--force did not start over"
 compare "$out" "--force over a corrupt journal"
