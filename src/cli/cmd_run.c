@@ -199,6 +199,10 @@ int isw_cmd_run(int argc, char **argv)
     const char **grid = NULL, **rname = NULL, **rsrc = NULL;
 
     st = isw_job_load(jobpath, &job, &err);
+    /* Refuse an existing output before the records are generated or read (the engine checks
+     * again, and the final link() refuses atomically). */
+    if (st == ISW_OK && rank == 0 && !bench)
+        st = isw_cube_check_output(out, force, &err);
     if (st == ISW_OK && job->records.source == ISW_RECSRC_FILES) {
         st = isw_job_record_files(job, &paths, &npaths, &err);
         if (st != ISW_OK) {
