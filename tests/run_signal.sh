@@ -7,7 +7,11 @@ bin=${ISW_BIN:?}
 mpiexec=${ISW_MPIEXEC:-mpiexec}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-job=$ISW_SOURCE_DIR/jobs/demo.job
+# The demo job with the paper's 100 levels: long enough that the signal lands mid-sweep
+# whatever the machine (a stop drains at most about a second of work per rank).
+job=$tmp/long.job
+sed 's/^pga *=.*/pga = 0.01:1.00:0.01/' "$ISW_SOURCE_DIR/jobs/demo.job" > "$job"
+grep -q '^pga = 0.01:1.00:0.01' "$job" || { echo "demo.job has no pga line to widen"; exit 1; }
 wait_for_progress() { # FILE PID: the run is past its set-up once it reports progress
   for _ in $(seq 600); do
     grep -q "analyses (" "$1" 2>/dev/null && return 0
