@@ -17,7 +17,7 @@ field() { # field JSONFILE KEY -> the number after "KEY":
 }
 
 for j in paper-table3:7920:100:15840000 paper-figures:136:100:272000 \
-         paper-section7:6:100:12000 demo:48:20:19200; do
+         paper-section7:6:100:12000 demo:288:40:230400; do
   IFS=: read -r name cases levels analyses <<<"$j"
   "$bin" check --json "$src/jobs/$name.job" >"$tmp/out.json" 2>"$tmp/err"
   expect "$name exit" 0 $?

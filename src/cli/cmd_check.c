@@ -1,46 +1,144 @@
 /* cmd_check.c - `isosweep check JOB`: validate a job file completely and print its size: cases
- * (per grid, with merged duplicates), records, levels, analyses, and the hash a resumed run must
- * match. Nothing is computed and nothing is written. */
+ * (per grid, with merged duplicates), records, levels, analyses, the hash a resumed run must
+ * match, and a run-time estimate from a short calibration. Nothing is written. */
 #include <getopt.h>
 #include <inttypes.h>
 #include <stdint.h>
 #include <string.h>
 
+#include <time.h>
+#include <unistd.h>
+
 #include "cli.h"
 #include "isosweep/job.h"
+#include "isosweep/reclib.h"
+#include "isosweep/sweep.h"
+#include "run_impl.h"
 
 static void help(FILE *fp)
 {
-    fprintf(fp, "usage: isosweep check [--json] JOB\n\n"
+    fprintf(fp, "usage: isosweep check [--json] [--no-estimate] JOB\n\n"
                 "Validates the job file JOB (docs/job-format.md) and prints the number of\n"
-                "cases, records, levels and analyses, and the job's content hash. Record files\n"
-                "are counted, not read. Exit status 0 when the job is valid, 1 when it is not.\n\n"
-                "  --json        one JSON object on stdout instead of the text summary\n");
+                "cases, records, levels and analyses, the job's content hash, and an estimated\n"
+                "run time: the records are loaded (or generated) and scaled as by run, and a\n"
+                "few work items are timed on one thread. Nothing is written. Exit status 0\n"
+                "when the job and its records are valid, 1 when they are not.\n\n"
+                "  --json         one JSON object on stdout instead of the text summary\n"
+                "  --no-estimate  validate the job file only (records counted, not read)\n");
 }
 
-/* Estimated wall time of the whole job on this machine, from a short kernel calibration.
- * Returns 0 and sets *secs when available, -1 when not.
- * TODO(lead): time a few batches of the job's own cases on one record with isw_kernel_run and
- * scale by the analyses and the cores (#4); until the kernel lands there is no estimate. */
-static int estimate_seconds(const isw_job *job, size_t nrecords, double *secs)
+static double now_s(void)
 {
-    (void)job;
-    (void)nrecords;
-    (void)secs;
-    return -1;
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Estimated wall time of the whole job on this machine, from a short calibration: the job's
+ * records are loaded (or generated) and scaled as `run` does, a few work items spread over the
+ * job are run through the kernel on one thread, and the time per analysis is scaled by the
+ * analyses and this machine's cores. *nrec receives the record count. */
+static isw_status estimate_seconds(const isw_job *job, char **paths, size_t npaths, size_t *nrec,
+                                   double *secs, double *prep_s, isw_err *err)
+{
+    isw_record **recs = NULL;
+    double *factor = NULL, misfit = 0;
+    size_t n = 0;
+    double t0 = now_s();
+    isw_status st = isw_run_load_records(job, paths, npaths, &recs, &n, &factor, &misfit, err);
+    *prep_s = now_s() - t0;
+    const double **acc = NULL;
+    size_t *npts = NULL;
+    double *dt = NULL;
+    if (st == ISW_OK) {
+        acc = isw_calloc(n, sizeof *acc);
+        npts = isw_calloc(n, sizeof *npts);
+        dt = isw_calloc(n, sizeof *dt);
+        if (!acc || !npts || !dt)
+            st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    }
+    isw_sweep sw;
+    if (st == ISW_OK) {
+        for (size_t r = 0; r < n; r++) {
+            acc[r] = recs[r]->acc_g;
+            npts[r] = recs[r]->npts;
+            dt[r] = recs[r]->dt_s;
+        }
+        isw_sweep_def d;
+        memset(&d, 0, sizeof d);
+        d.cases = job->cases;
+        d.ncases = job->ncases;
+        d.levels_g = job->levels_g;
+        d.nlevels = job->nlevels;
+        d.acc_g = acc;
+        d.npts = npts;
+        d.dt_s = dt;
+        d.record_scale = factor;
+        d.nrecords = n;
+        d.g_mps2 = job->g_mps2;
+        memcpy(d.ds, job->ds, sizeof d.ds);
+        d.kopts = job->kopts;
+        d.cases_per_item = job->cases_per_item;
+        st = isw_sweep_init(&sw, &d, err);
+    }
+    /* Up to 8 items spread evenly over the item range (items vary by record and case). */
+    size_t nsample = 0, nan = 0;
+    double tsum = 0;
+    if (st == ISW_OK) {
+        size_t ns = sw.nitems < 8 ? sw.nitems : 8, maxa = 0;
+        for (size_t k = 0; k < ns; k++) {
+            size_t a = isw_sweep_item_analyses(&sw, (2 * k + 1) * sw.nitems / (2 * ns));
+            maxa = a > maxa ? a : maxa;
+        }
+        isw_iso *sets = isw_alloc(maxa * sizeof *sets);
+        double *scales = isw_alloc(maxa * sizeof *scales);
+        isw_result *res = isw_alloc(maxa * sizeof *res);
+        double *vals = isw_alloc(maxa * ISW_SWEEP_NVALS * sizeof *vals);
+        if (!sets || !scales || !res || !vals)
+            st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+        for (size_t k = 0; st == ISW_OK && k < ns; k++) {
+            size_t item = (2 * k + 1) * sw.nitems / (2 * ns);
+            size_t a = isw_sweep_item_analyses(&sw, item);
+            double t1 = now_s();
+            st = isw_sweep_run_analyses(&sw, item, 0, a, sets, scales, res, vals, err);
+            tsum += now_s() - t1;
+            nan += a;
+            nsample++;
+        }
+        isw_free(sets);
+        isw_free(scales);
+        isw_free(res);
+        isw_free(vals);
+    }
+    if (st == ISW_OK) {
+        long cores = sysconf(_SC_NPROCESSORS_ONLN);
+        cores = cores > 0 ? cores : 1;
+        *nrec = n;
+        *secs = *prep_s + tsum / (double)nan * (double)sw.nanalyses / (double)cores;
+    }
+    isw_free(acc);
+    isw_free(npts);
+    isw_free(dt);
+    isw_free(factor);
+    isw_records_free(recs, n);
+    return st;
 }
 
 int isw_cmd_check(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"help", no_argument, NULL, 'h'}, {"json", no_argument, NULL, 'j'}, {NULL, 0, NULL, 0}};
-    int json = 0, c;
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"json", no_argument, NULL, 'j'},
+                                         {"no-estimate", no_argument, NULL, 'n'},
+                                         {NULL, 0, NULL, 0}};
+    int json = 0, estimate = 1, c;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         if (c == 'h') {
             help(stdout);
             return ISW_EXIT_OK;
         } else if (c == 'j') {
             json = 1;
+        } else if (c == 'n') {
+            estimate = 0;
         } else {
             help(stderr);
             return ISW_EXIT_USAGE;
@@ -59,26 +157,38 @@ int isw_cmd_check(int argc, char **argv)
         return ISW_EXIT_FAIL;
     }
 
-    /* Records: the synth count is in the job; files are counted; a library's count needs the
-     * HDF5 reader, which check leaves to run (reported as unknown). */
+    /* Records: the synth count is in the job; files are counted; a library's count is known
+     * once it is read (by the estimate). */
     size_t nrec = 0;
     int rec_known = 1;
+    char **paths = NULL;
+    size_t npaths = 0;
     if (job->records.source == ISW_RECSRC_SYNTH) {
         nrec = job->records.count;
     } else if (job->records.source == ISW_RECSRC_FILES) {
-        char **paths = NULL;
-        st = isw_job_record_files(job, &paths, &nrec, &err);
+        st = isw_job_record_files(job, &paths, &npaths, &err);
         if (st != ISW_OK) {
             isw_cli_error("check", "%s: [records]: %s", job->path, err.msg);
             isw_job_free(job);
             return ISW_EXIT_FAIL;
         }
-        isw_job_paths_free(paths, nrec);
+        nrec = npaths;
     } else {
         rec_known = 0;
     }
-    double est = 0;
-    int est_known = rec_known && estimate_seconds(job, nrec, &est) == 0;
+    double est = 0, prep = 0;
+    int est_known = 0;
+    if (estimate) {
+        st = estimate_seconds(job, paths, npaths, &nrec, &est, &prep, &err);
+        if (st != ISW_OK) {
+            isw_cli_error("check", "%s: [records]: %s", job->path, err.msg);
+            isw_job_paths_free(paths, npaths);
+            isw_job_free(job);
+            return ISW_EXIT_FAIL;
+        }
+        est_known = rec_known = 1;
+    }
+    isw_job_paths_free(paths, npaths);
     size_t analyses = rec_known ? isw_job_analyses(job, nrec) : 0;
 
     if (json) {
@@ -132,9 +242,11 @@ int isw_cmd_check(int argc, char **argv)
         else
             printf("analyses  %zu per record\n", job->ncases * job->nlevels);
         if (est_known)
-            printf("estimate  %.0f s\n", est);
+            printf("estimate  %.0f s on this machine's %ld cores (records prepared in %.1f s; "
+                   "from a one-thread calibration on a sample of the work items)\n",
+                   est, sysconf(_SC_NPROCESSORS_ONLN), prep);
         else
-            printf("estimate  not available yet (needs the kernel calibration)\n");
+            printf("estimate  not computed (--no-estimate)\n");
     }
     isw_job_free(job);
     return ISW_EXIT_OK;
