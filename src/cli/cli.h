@@ -19,6 +19,8 @@ int isw_cmd_simulate(int argc, char **argv);
 int isw_cmd_forces(int argc, char **argv);
 int isw_cmd_bench(int argc, char **argv);
 int isw_cmd_records(int argc, char **argv);
+int isw_cmd_run(int argc, char **argv);
+int isw_cmd_show(int argc, char **argv);
 int isw_cmd_records_info(int argc, char **argv);   /* cmd_records_io.c */
 int isw_cmd_records_export(int argc, char **argv); /* cmd_records_io.c */
 int isw_cmd_records_pack(int argc, char **argv);   /* cmd_records_io.c */
