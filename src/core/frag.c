@@ -1,0 +1,387 @@
+/* frag.c - maximum-likelihood lognormal fragility fits (Baker 2015, eq. 11) with GSL's BFGS
+ * minimiser on the probit coefficients (a, b): P = Phi(a + b ln x), theta = exp(-a/b),
+ * beta = 1/b. In (a, b) the binomial log-likelihood is concave, so BFGS from a weighted
+ * least-squares probit start finds the one optimum in a handful of iterations; the cases
+ * without an optimum (separable data) are detected before and flagged instead (frag.h). */
+#include "isosweep/frag.h"
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_multimin.h>
+#include <gsl/gsl_sf_erf.h>
+#include <gsl/gsl_sf_gamma.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <string.h>
+
+#define LN_SQRT_2PI 0.91893853320467274178
+
+/* GSL's default error handler aborts: library code must never do that, so it is switched off
+ * once (process-wide; GSL then only returns its error codes, which are checked here). */
+static pthread_once_t gsl_once = PTHREAD_ONCE_INIT;
+static void gsl_quiet(void)
+{
+    gsl_set_error_handler_off();
+}
+
+/* ln Phi(z), accurate in both tails: erfc for the lower tail (down to where it underflows),
+ * log1p for the upper tail where Phi rounds to 1. */
+static double ln_phi_cdf(double z)
+{
+    if (z < -30.0)
+        return gsl_sf_log_erfc(-z * M_SQRT1_2) - M_LN2;
+    if (z < 0.0)
+        return log(0.5 * erfc(-z * M_SQRT1_2));
+    return log1p(-0.5 * erfc(z * M_SQRT1_2));
+}
+
+/* phi(z) / Phi(z) (the inverse Mills ratio), without 0/0 in the lower tail. */
+static double mills(double z)
+{
+    return exp(-0.5 * z * z - LN_SQRT_2PI - ln_phi_cdf(z));
+}
+
+typedef struct series {
+    const double *x_g;
+    const double *lx; /* ln x_g, or NULL to compute on the fly (many levels) */
+    const uint32_t *k;
+    size_t stride, n_lev;
+    double n;     /* records */
+    double scale; /* 1 / (n * levels): keeps f and its gradient O(1) for the gradient test */
+} series;
+
+static double kk(const series *s, size_t l)
+{
+    return (double)s->k[l * s->stride];
+}
+
+/* k ln Phi(z) + m ln Phi(-z) and its z-derivative k phi/Phi(z) - m phi/Phi(-z). Away from the
+ * far tails (|z| < 30) one erfc (the smaller tail, accurate; the larger side is 1 minus it)
+ * and one exp do it; the far tails take the log-erfc path. */
+static double term(double z, double k, double m, double *dz)
+{
+    double sum = 0.0, d = 0.0;
+    if (fabs(z) < 30.0) {
+        double ph = exp(-0.5 * z * z - LN_SQRT_2PI);
+        double tail = 0.5 * erfc(fabs(z) * M_SQRT1_2); /* Phi(-|z|) */
+        double pz = z < 0 ? tail : 1.0 - tail, qz = z < 0 ? 1.0 - tail : tail;
+        if (k > 0) {
+            sum += k * (z < 0 ? log(tail) : log1p(-tail));
+            d += k * ph / pz;
+        }
+        if (m > 0) {
+            sum += m * (z > 0 ? log(tail) : log1p(-tail));
+            d -= m * ph / qz;
+        }
+    } else {
+        if (k > 0) {
+            sum += k * ln_phi_cdf(z);
+            d += k * mills(z);
+        }
+        if (m > 0) {
+            sum += m * ln_phi_cdf(-z);
+            d -= m * mills(-z);
+        }
+    }
+    *dz = d;
+    return sum;
+}
+
+/* -LL (without the binomial coefficients) and its gradient in (a, b), scaled. */
+static void negll(const series *s, double a, double b, double *f, double *ga, double *gb)
+{
+    double sum = 0.0, da = 0.0, db = 0.0;
+    for (size_t l = 0; l < s->n_lev; l++) {
+        double lx = s->lx ? s->lx[l] : log(s->x_g[l]), k = kk(s, l), dz;
+        sum += term(a + b * lx, k, s->n - k, &dz);
+        da += dz;
+        db += dz * lx;
+    }
+    if (f)
+        *f = -sum * s->scale;
+    if (ga) {
+        *ga = -da * s->scale;
+        *gb = -db * s->scale;
+    }
+}
+
+static double mm_f(const gsl_vector *v, void *p)
+{
+    double f;
+    negll(p, gsl_vector_get(v, 0), gsl_vector_get(v, 1), &f, NULL, NULL);
+    return isfinite(f) ? f : GSL_POSINF;
+}
+
+static void mm_df(const gsl_vector *v, void *p, gsl_vector *g)
+{
+    double ga, gb;
+    negll(p, gsl_vector_get(v, 0), gsl_vector_get(v, 1), NULL, &ga, &gb);
+    gsl_vector_set(g, 0, ga);
+    gsl_vector_set(g, 1, gb);
+}
+
+static void mm_fdf(const gsl_vector *v, void *p, double *f, gsl_vector *g)
+{
+    double ga, gb;
+    negll(p, gsl_vector_get(v, 0), gsl_vector_get(v, 1), f, &ga, &gb);
+    if (!isfinite(*f))
+        *f = GSL_POSINF;
+    gsl_vector_set(g, 0, ga);
+    gsl_vector_set(g, 1, gb);
+}
+
+/* Start: weighted least squares of probit(p') on ln x, p' = (k + 1/2) / (n + 1), with the
+ * probit IRLS weights phi(y)^2 / (p'(1 - p')), so the saturated 0 and 1 levels count little. */
+static void start(const series *s, double *a, double *b)
+{
+    double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (size_t l = 0; l < s->n_lev; l++) {
+        double p = (kk(s, l) + 0.5) / (s->n + 1.0);
+        double y = gsl_cdf_ugaussian_Pinv(p), lx = log(s->x_g[l]);
+        double w = exp(-y * y - 2 * LN_SQRT_2PI) / (p * (1 - p));
+        sw += w;
+        sx += w * lx;
+        sy += w * y;
+        sxx += w * lx * lx;
+        sxy += w * lx * y;
+    }
+    double den = sw * sxx - sx * sx;
+    double bb = den > 0 ? (sw * sxy - sx * sy) / den : NAN;
+    if (!(bb > 0.05) || !isfinite(bb)) {
+        /* Flat or falling probits: start at beta 0.5 around the middle of the levels. */
+        bb = 2.0;
+        *a = -bb * 0.5 * (log(s->x_g[0]) + log(s->x_g[s->n_lev - 1]));
+        *b = bb;
+        return;
+    }
+    *b = bb;
+    *a = (sy - bb * sx) / sw;
+}
+
+/* sum_l ln C(n, k_l) + k ln(k/n) + (n-k) ln(1-k/n): the saturated log-likelihood, which is the
+ * supremum for separable data (each level's own fraction is reached in the limit). */
+static double saturated(const series *s)
+{
+    double ll = 0;
+    for (size_t l = 0; l < s->n_lev; l++) {
+        double k = kk(s, l), m = s->n - k;
+        ll += gsl_sf_lnchoose((unsigned)s->n, (unsigned)k);
+        if (k > 0)
+            ll += k * log(k / s->n);
+        if (m > 0)
+            ll += m * log(m / s->n);
+    }
+    return ll;
+}
+
+double isw_frag_loglik(const double *x_g, const uint32_t *n_exceed, size_t stride,
+                       size_t nlevels, uint32_t n_records, double theta_g, double beta)
+{
+    double ll = 0;
+    for (size_t l = 0; l < nlevels; l++) {
+        double k = n_exceed[l * stride], n = n_records, z = log(x_g[l] / theta_g) / beta;
+        ll += gsl_sf_lnchoose(n_records, n_exceed[l * stride]);
+        if (k > 0)
+            ll += k * ln_phi_cdf(z);
+        if (n - k > 0)
+            ll += (n - k) * ln_phi_cdf(-z);
+    }
+    return ll;
+}
+
+static void set_nan(isw_frag *out)
+{
+    out->theta_g = NAN;
+    out->beta = NAN;
+    out->loglik = NAN;
+    out->flags = 0;
+    out->iterations = 0;
+}
+
+isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stride,
+                        size_t nlevels, uint32_t n_records, isw_frag *out, isw_err *err)
+{
+    ISW_ASSERT(out && stride >= 1);
+    set_nan(out);
+    pthread_once(&gsl_once, gsl_quiet);
+    if (nlevels == 0 || n_records == 0) {
+        out->flags = ISW_FRAG_NODATA;
+        return ISW_OK;
+    }
+    for (size_t l = 0; l < nlevels; l++) {
+        if (!(x_g[l] > 0) || !isfinite(x_g[l]))
+            return isw_err_set(err, ISW_ERR_RANGE, "fragility: level %zu is %g g (must be > 0)",
+                               l, x_g[l]);
+        if (l > 0 && !(x_g[l] > x_g[l - 1]))
+            return isw_err_set(err, ISW_ERR_RANGE,
+                               "fragility: levels must increase (level %zu: %g after %g g)", l,
+                               x_g[l], x_g[l - 1]);
+        if (n_exceed[l * stride] > n_records)
+            return isw_err_set(err, ISW_ERR_RANGE,
+                               "fragility: level %zu: %u exceedances of %u records", l,
+                               n_exceed[l * stride], n_records);
+    }
+    double lx_buf[256];
+    if (nlevels <= 256)
+        for (size_t l = 0; l < nlevels; l++)
+            lx_buf[l] = log(x_g[l]);
+    series s = {x_g, nlevels <= 256 ? lx_buf : NULL, n_exceed, stride, nlevels,
+                (double)n_records, 1.0 / ((double)n_records * (double)nlevels)};
+
+    /* Separation: xa the highest level with a non-exceedance, xb the lowest with an
+     * exceedance (and the mirror pair for a falling curve). */
+    double xa = -INFINITY, xb = INFINITY, xlo_non = INFINITY, xhi_exc = -INFINITY;
+    unsigned flags = 0;
+    for (size_t l = 0; l < nlevels; l++) {
+        uint32_t k = n_exceed[l * stride];
+        if (k < n_records) {
+            xa = x_g[l] > xa ? x_g[l] : xa;
+            xlo_non = x_g[l] < xlo_non ? x_g[l] : xlo_non;
+        }
+        if (k > 0) {
+            xb = x_g[l] < xb ? x_g[l] : xb;
+            xhi_exc = x_g[l] > xhi_exc ? x_g[l] : xhi_exc;
+        }
+        if (l > 0 && k < n_exceed[(l - 1) * stride])
+            flags |= ISW_FRAG_NONMONO;
+    }
+    if (isinf(xb)) { /* no exceedance anywhere */
+        out->flags = ISW_FRAG_NEVER;
+        out->loglik = 0;
+        return ISW_OK;
+    }
+    if (isinf(xa)) { /* every record at every level */
+        out->flags = ISW_FRAG_ALWAYS;
+        out->loglik = 0;
+        return ISW_OK;
+    }
+    if (xa <= xb) {
+        out->flags = flags | ISW_FRAG_STEP;
+        out->theta_g = xa < xb ? sqrt(xa * xb) : xa;
+        out->loglik = saturated(&s);
+        return ISW_OK;
+    }
+    if (xhi_exc <= xlo_non) {
+        out->flags = flags | ISW_FRAG_DECREASING;
+        out->loglik = saturated(&s);
+        return ISW_OK;
+    }
+
+    double a0, b0;
+    start(&s, &a0, &b0);
+    gsl_multimin_fdfminimizer *mz = gsl_multimin_fdfminimizer_alloc(
+        gsl_multimin_fdfminimizer_vector_bfgs2, 2);
+    gsl_vector *v = gsl_vector_alloc(2);
+    if (!mz || !v) {
+        if (mz)
+            gsl_multimin_fdfminimizer_free(mz);
+        if (v)
+            gsl_vector_free(v);
+        out->flags = flags | ISW_FRAG_NOCONV;
+        return isw_err_set(err, ISW_ERR_NOMEM, "fragility: out of memory (GSL minimiser)");
+    }
+    gsl_vector_set(v, 0, a0);
+    gsl_vector_set(v, 1, b0);
+    gsl_multimin_function_fdf fn = {mm_f, mm_df, mm_fdf, 2, &s};
+    /* Step 0.1 and line tolerance 0.1 are GSL's recommendation for bfgs2. */
+    gsl_multimin_fdfminimizer_set(mz, &fn, v, 0.1, 0.1);
+    int it = 0, conv = 0;
+    const double gtol = 1e-9;
+    while (it < 200) {
+        it++;
+        int rc = gsl_multimin_fdfminimizer_iterate(mz);
+        int g = gsl_multimin_test_gradient(mz->gradient, gtol);
+        if (g == GSL_SUCCESS) {
+            conv = 1;
+            break;
+        }
+        if (rc != GSL_SUCCESS) {
+            /* No progress possible: at the optimum to rounding when the gradient is tiny. */
+            conv = gsl_multimin_test_gradient(mz->gradient, 1e-6) == GSL_SUCCESS;
+            break;
+        }
+    }
+    double a = gsl_vector_get(mz->x, 0), b = gsl_vector_get(mz->x, 1);
+    gsl_multimin_fdfminimizer_free(mz);
+    gsl_vector_free(v);
+    if (!conv)
+        flags |= ISW_FRAG_NOCONV;
+    out->iterations = it;
+    if (!(b > 0) || !isfinite(a) || !isfinite(b)) {
+        out->flags = flags | ISW_FRAG_DECREASING;
+        double f;
+        negll(&s, a, b, &f, NULL, NULL);
+        double lnc = 0;
+        for (size_t l = 0; l < nlevels; l++)
+            lnc += gsl_sf_lnchoose(n_records, n_exceed[l * stride]);
+        out->loglik = lnc - f / s.scale;
+        return ISW_OK;
+    }
+    out->theta_g = exp(-a / b);
+    out->beta = 1.0 / b;
+    if (out->theta_g < x_g[0] || out->theta_g > x_g[nlevels - 1])
+        flags |= ISW_FRAG_EXTRAP;
+    out->flags = flags;
+    out->loglik = isw_frag_loglik(x_g, n_exceed, stride, nlevels, n_records, out->theta_g,
+                                  out->beta);
+    return ISW_OK;
+}
+
+double isw_frag_prob(const isw_frag *f, double x_g)
+{
+    if (isfinite(f->theta_g) && isfinite(f->beta) && f->beta > 0)
+        return 0.5 * erfc(-log(x_g / f->theta_g) / f->beta * M_SQRT1_2);
+    if (f->flags & ISW_FRAG_NEVER)
+        return 0.0;
+    if (f->flags & ISW_FRAG_ALWAYS)
+        return 1.0;
+    if ((f->flags & ISW_FRAG_STEP) && isfinite(f->theta_g))
+        return x_g > f->theta_g ? 1.0 : x_g < f->theta_g ? 0.0 : 0.5;
+    return NAN;
+}
+
+static const struct {
+    unsigned bit;
+    const char *key, *text;
+} flag_table[] = {
+#define ISW_FX_(name, bit, key, text) {bit, key, text},
+    ISW_FRAG_FLAG_LIST(ISW_FX_)
+#undef ISW_FX_
+};
+
+const char *isw_frag_flag_key(unsigned bit)
+{
+    for (size_t i = 0; i < sizeof flag_table / sizeof flag_table[0]; i++)
+        if (flag_table[i].bit == bit)
+            return flag_table[i].key;
+    return NULL;
+}
+
+const char *isw_frag_flag_text(unsigned bit)
+{
+    for (size_t i = 0; i < sizeof flag_table / sizeof flag_table[0]; i++)
+        if (flag_table[i].bit == bit)
+            return flag_table[i].text;
+    return NULL;
+}
+
+void isw_frag_flags_str(unsigned flags, char *buf, size_t len)
+{
+    if (len == 0)
+        return;
+    buf[0] = '\0';
+    if (flags == 0) {
+        snprintf(buf, len, "ok");
+        return;
+    }
+    size_t used = 0;
+    for (size_t i = 0; i < sizeof flag_table / sizeof flag_table[0]; i++) {
+        if (!(flags & flag_table[i].bit))
+            continue;
+        int w = snprintf(buf + used, len - used, "%s%s", used ? "|" : "", flag_table[i].key);
+        if (w < 0 || (size_t)w >= len - used)
+            return;
+        used += (size_t)w;
+    }
+}
