@@ -55,7 +55,8 @@ typedef struct isw_frag {
     double loglik;  /* binomial log-likelihood at the optimum (its supremum for separable
                        data; 0 for never/always), including ln C(n, k) */
     unsigned flags; /* ISW_FRAG_* bits */
-    int iterations; /* optimiser iterations (0 when no optimisation was needed) */
+    int iterations; /* Fisher-scoring steps of the start plus minimiser iterations (0: none
+                       needed, e.g. a flagged degenerate series) */
 } isw_frag;
 
 /* Fit one series: levels x_g[0..nlevels-1] (> 0, any order), counts n_exceed[l * stride]

@@ -25,6 +25,9 @@ int isw_cmd_records_info(int argc, char **argv);   /* cmd_records_io.c */
 int isw_cmd_records_export(int argc, char **argv); /* cmd_records_io.c */
 int isw_cmd_records_pack(int argc, char **argv);   /* cmd_records_io.c */
 int isw_cmd_check(int argc, char **argv);
+int isw_cmd_fragility(int argc, char **argv); /* cmd_fragility.c */
+int isw_cmd_optimize(int argc, char **argv);  /* cmd_optimize.c */
+int isw_cmd_report(int argc, char **argv);    /* cmd_report.c */
 
 /* "isosweep: CMD: message" on stderr. */
 void isw_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

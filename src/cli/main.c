@@ -19,6 +19,9 @@ static const command commands[] = {
     {"run", isw_cmd_run, "run a sweep (alone or under mpiexec) into a fragility cube"},
     {"show", isw_cmd_show, "what a fragility cube holds; exceedance tables per case and level"},
     {"check", isw_cmd_check, "validate a job file and print its cases, records, analyses"},
+    {"fragility", isw_cmd_fragility, "fit lognormal fragility curves to a cube (/fragility)"},
+    {"optimize", isw_cmd_optimize, "rank a cube's cases by an objective; constraints; Pareto set"},
+    {"report", isw_cmd_report, "a folder of plots and an HTML page summarising a cube"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

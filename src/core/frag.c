@@ -49,6 +49,10 @@ typedef struct series {
     size_t stride, n_lev;
     double n;     /* records */
     double scale; /* 1 / (n * levels): keeps f and its gradient O(1) for the gradient test */
+    /* The last evaluation: GSL's line search asks for f and then the gradient at the same
+     * point, and both come from one pass over the levels. */
+    int cached;
+    double ca, cb, cf, cga, cgb;
 } series;
 
 static double kk(const series *s, size_t l)
@@ -106,17 +110,33 @@ static void negll(const series *s, double a, double b, double *f, double *ga, do
     }
 }
 
+static void eval(series *s, const gsl_vector *v, double *f, double *ga, double *gb)
+{
+    double a = gsl_vector_get(v, 0), b = gsl_vector_get(v, 1);
+    if (!s->cached || a != s->ca || b != s->cb) {
+        negll(s, a, b, &s->cf, &s->cga, &s->cgb);
+        s->cached = 1;
+        s->ca = a;
+        s->cb = b;
+        if (!isfinite(s->cf))
+            s->cf = GSL_POSINF;
+    }
+    *f = s->cf;
+    *ga = s->cga;
+    *gb = s->cgb;
+}
+
 static double mm_f(const gsl_vector *v, void *p)
 {
-    double f;
-    negll(p, gsl_vector_get(v, 0), gsl_vector_get(v, 1), &f, NULL, NULL);
-    return isfinite(f) ? f : GSL_POSINF;
+    double f, ga, gb;
+    eval(p, v, &f, &ga, &gb);
+    return f;
 }
 
 static void mm_df(const gsl_vector *v, void *p, gsl_vector *g)
 {
-    double ga, gb;
-    negll(p, gsl_vector_get(v, 0), gsl_vector_get(v, 1), NULL, &ga, &gb);
+    double f, ga, gb;
+    eval(p, v, &f, &ga, &gb);
     gsl_vector_set(g, 0, ga);
     gsl_vector_set(g, 1, gb);
 }
@@ -124,9 +144,7 @@ static void mm_df(const gsl_vector *v, void *p, gsl_vector *g)
 static void mm_fdf(const gsl_vector *v, void *p, double *f, gsl_vector *g)
 {
     double ga, gb;
-    negll(p, gsl_vector_get(v, 0), gsl_vector_get(v, 1), f, &ga, &gb);
-    if (!isfinite(*f))
-        *f = GSL_POSINF;
+    eval(p, v, f, &ga, &gb);
     gsl_vector_set(g, 0, ga);
     gsl_vector_set(g, 1, gb);
 }
@@ -157,6 +175,62 @@ static void start(const series *s, double *a, double *b)
     }
     *b = bb;
     *a = (sy - bb * sx) / sw;
+}
+
+/* One pass at (a, b): LL (without ln C), the score and the Fisher information of the probit
+ * model, w_l = n phi^2 / (Phi (1 - Phi)). */
+static double fisher(const series *s, double a, double b, double g[2], double info[3])
+{
+    double sum = 0.0;
+    g[0] = g[1] = info[0] = info[1] = info[2] = 0.0;
+    for (size_t l = 0; l < s->n_lev; l++) {
+        double lx = s->lx ? s->lx[l] : log(s->x_g[l]), k = kk(s, l), z = a + b * lx, dz;
+        sum += term(z, k, s->n - k, &dz);
+        g[0] += dz;
+        g[1] += dz * lx;
+        if (fabs(z) < 30.0) {
+            double tail = 0.5 * erfc(fabs(z) * M_SQRT1_2);
+            double ph = exp(-0.5 * z * z - LN_SQRT_2PI);
+            double w = s->n * (ph / tail) * (ph / (1.0 - tail));
+            info[0] += w;
+            info[1] += w * lx;
+            info[2] += w * lx * lx;
+        }
+    }
+    return sum;
+}
+
+/* A few Fisher-scoring steps (the classical probit-regression fit) from the least-squares
+ * start, each kept only if it raises the likelihood. They usually land on the optimum to
+ * rounding, so the minimiser's gradient test passes at once; the minimiser is what finishes
+ * the cases where scoring stalls. Returns the steps taken. */
+static int refine(const series *s, double *a, double *b)
+{
+    double g[2], info[3];
+    double ll = fisher(s, *a, *b, g, info);
+    int it = 0;
+    for (; it < 8; it++) {
+        double det = info[0] * info[2] - info[1] * info[1];
+        if (!(det > 0) || !isfinite(ll))
+            return it;
+        double da = (info[2] * g[0] - info[1] * g[1]) / det;
+        double db = (info[0] * g[1] - info[1] * g[0]) / det;
+        double na = *a + da, nb = *b + db, ng[2], ninfo[3];
+        if (!(nb > 0) || !isfinite(na) || !isfinite(nb))
+            return it;
+        double nll = fisher(s, na, nb, ng, ninfo);
+        if (!(nll >= ll))
+            return it;
+        *a = na;
+        *b = nb;
+        int small = fabs(nll - ll) < 1e-10 * (1.0 + fabs(ll));
+        ll = nll;
+        memcpy(g, ng, sizeof g);
+        memcpy(info, ninfo, sizeof info);
+        if (small)
+            return it + 1;
+    }
+    return it;
 }
 
 /* sum_l ln C(n, k_l) + k ln(k/n) + (n-k) ln(1-k/n): the saturated log-likelihood, which is the
@@ -226,8 +300,9 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
     if (nlevels <= 256)
         for (size_t l = 0; l < nlevels; l++)
             lx_buf[l] = log(x_g[l]);
-    series s = {x_g, nlevels <= 256 ? lx_buf : NULL, n_exceed, stride, nlevels,
-                (double)n_records, 1.0 / ((double)n_records * (double)nlevels)};
+    series s = {x_g,  nlevels <= 256 ? lx_buf : NULL, n_exceed, stride, nlevels,
+                (double)n_records, 1.0 / ((double)n_records * (double)nlevels), 0, 0, 0, 0, 0,
+                0};
 
     /* Separation: xa the highest level with a non-exceedance, xb the lowest with an
      * exceedance (and the mirror pair for a falling curve). */
@@ -270,6 +345,7 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
 
     double a0, b0;
     start(&s, &a0, &b0);
+    int scoring = refine(&s, &a0, &b0);
     gsl_multimin_fdfminimizer *mz = gsl_multimin_fdfminimizer_alloc(
         gsl_multimin_fdfminimizer_vector_bfgs2, 2);
     gsl_vector *v = gsl_vector_alloc(2);
@@ -288,7 +364,9 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
     gsl_multimin_fdfminimizer_set(mz, &fn, v, 0.1, 0.1);
     int it = 0, conv = 0;
     const double gtol = 1e-9;
-    while (it < 200) {
+    if (gsl_multimin_test_gradient(gsl_multimin_fdfminimizer_gradient(mz), gtol) == GSL_SUCCESS)
+        conv = 1;
+    while (!conv && it < 200) {
         it++;
         int rc = gsl_multimin_fdfminimizer_iterate(mz);
         int g = gsl_multimin_test_gradient(mz->gradient, gtol);
@@ -307,7 +385,7 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
     gsl_vector_free(v);
     if (!conv)
         flags |= ISW_FRAG_NOCONV;
-    out->iterations = it;
+    out->iterations = scoring + it;
     if (!(b > 0) || !isfinite(a) || !isfinite(b)) {
         out->flags = flags | ISW_FRAG_DECREASING;
         double f;

@@ -1,0 +1,32 @@
+/* cli_select.h - choosing cases of a cube by index or by parameter values (--case, --where)
+ * and naming measures and damage states on the command line; shared by fragility, optimize
+ * and report. The --where syntax is that of `isosweep show`. */
+#ifndef ISOSWEEP_CLI_SELECT_H
+#define ISOSWEEP_CLI_SELECT_H
+
+#include <stddef.h>
+
+#include "isosweep/model.h"
+
+typedef struct isw_where {
+    char key[16];
+    double value;
+    char text[64]; /* the value as written (grid names) */
+} isw_where;
+
+#define ISW_WHERE_MAX 16
+
+/* Parse "K=100,C=0,law=const" (keys mass C K h1 h0 mu0 r vd law grid). On error prints
+ * "isosweep: CMD: --where: ..." and returns -1. */
+int isw_where_parse(const char *cmd, const char *spec, isw_where *w, int *n);
+
+/* 1 when case parameters p (grid name, may be NULL) satisfy every condition. */
+int isw_where_match(const isw_iso *p, const char *grid, const isw_where *w, int n);
+
+/* The value of a case parameter by its /cases name; NaN for unknown names. */
+double isw_case_param(const isw_iso *p, const char *key);
+
+/* "acc"/"acceleration" -> 0, "disp"/"displacement" -> 1, "resid"/"residual" -> 2; -1 else. */
+int isw_measure_parse(const char *s);
+
+#endif

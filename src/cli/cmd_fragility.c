@@ -1,0 +1,315 @@
+/* cmd_fragility.c - `isosweep fragility CUBE.h5`: a lognormal fragility curve fitted by
+ * binomial maximum likelihood (frag.h) to every case x measure x damage state of a complete
+ * cube, written into the cube as /fragility (cube_frag.h) and printed for chosen cases.
+ * The fits are independent: an OpenMP loop over cases. */
+#include <getopt.h>
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli.h"
+#include "cli_select.h"
+#include "isosweep/cube.h"
+#include "isosweep/cube_frag.h"
+#include "isosweep/frag.h"
+
+#define CMD "fragility"
+
+static const char *const mname[3] = {"acceleration", "displacement", "residual"};
+
+static void help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: isosweep fragility CUBE.h5 [--case I | --where 'K=100,C=0,...']\n"
+            "                          [--measure acc|disp|resid] [--table] [--json]\n"
+            "                          [--threads N] [--no-write]\n\n"
+            "Fits P(exceed DS | PGA) = Phi(ln(PGA/theta)/beta) to the exceedance counts of\n"
+            "every case, measure and damage state of a complete cube (binomial maximum\n"
+            "likelihood over all levels, Baker 2015) and writes /fragility/theta (g), beta,\n"
+            "loglik and flag, each [case][measure][DS], into the cube (an existing\n"
+            "/fragility is replaced). Failed analyses count as not exceeding, as in /counts.\n\n"
+            "  --case I      print the fits of case I (0-based)\n"
+            "  --where LIST  print the cases matching every KEY=VALUE (keys: mass C K h1 h0\n"
+            "                mu0 r vd law grid; as in 'isosweep show')\n"
+            "  --measure M   print only measure M (acc, disp, resid); all are fitted\n"
+            "  --table       print the fits as a table (all cases without --case/--where)\n"
+            "  --json        print the fits as JSON (NaN as null) instead\n"
+            "  --threads N   OpenMP threads for the fits (default: OMP_NUM_THREADS or all)\n"
+            "  --no-write    fit and print, but leave the cube unchanged\n\n"
+            "Flags (/fragility/flag bits; 0 = a regular fit):\n");
+    for (unsigned bit = 1; bit <= 128; bit <<= 1)
+        if (isw_frag_flag_key(bit))
+            fprintf(fp, "  %3u %-12s %s\n", bit, isw_frag_flag_key(bit), isw_frag_flag_text(bit));
+    fprintf(fp, "\nWithout --table/--json a summary is printed: fits, time, fits per second and\n"
+                "how many fits carry each flag.\n");
+}
+
+/* Fit every (case, measure, DS) of the cube into fits[case * 12 + m * 4 + k]. Levels <= 0
+ * (a job may include PGA 0) carry no information and are skipped. */
+static isw_status fit_all(const isw_cube *cu, isw_frag *fits, int threads, isw_err *err)
+{
+    size_t nl = cu->nlevels, l0 = 0;
+    while (l0 < nl && !(cu->levels_g[l0] > 0))
+        l0++;
+    const size_t stride = ISW_NMEASURES * ISW_NDS;
+    long nc = (long)cu->ncases, bad = -1;
+    isw_status st = ISW_OK;
+#pragma omp parallel for schedule(dynamic, 16) num_threads(threads) if (threads != 1)
+    for (long c = 0; c < nc; c++) {
+        for (int j = 0; j < (int)stride; j++) {
+            const uint32_t *k = cu->counts + isw_counts_index(nl, (size_t)c, l0, j / ISW_NDS,
+                                                             j % ISW_NDS);
+            isw_err e = {0};
+            isw_status s = isw_frag_fit(cu->levels_g + l0, k, stride, nl - l0,
+                                        (uint32_t)cu->nrecords, &fits[(size_t)c * stride + (size_t)j], &e);
+            if (s != ISW_OK) {
+#pragma omp critical(isw_frag_err)
+                if (bad < 0 || c < bad) {
+                    bad = c;
+                    st = isw_err_set(err, s, "case %ld, %s DS%d: %s", c, mname[j / ISW_NDS],
+                                     j % ISW_NDS + 1, e.msg);
+                }
+            }
+        }
+    }
+    return st;
+}
+
+static void print_num(double v)
+{
+    if (isfinite(v))
+        printf("%.6g", v);
+    else
+        printf("null");
+}
+
+static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, int meas,
+                            int first)
+{
+    const isw_iso *p = &cu->cases[c];
+    printf("%s\n  {\"case\": %zu, \"K\": %g, \"C\": %g, \"h1\": %g, \"h0\": %g, \"mu0\": %g, "
+           "\"r\": %g, \"vd\": %g, \"law\": \"%s\", \"mass\": %g",
+           first ? "" : ",", c, p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m, p->mu0, p->r_per_m,
+           p->vd_per_m, p->law == ISW_LAW_VAR ? "variable" : "const", p->mass_t);
+    for (int m = 0; m < 3; m++) {
+        if (meas >= 0 && m != meas)
+            continue;
+        printf(",\n   \"%s\": [", mname[m]);
+        for (int k = 0; k < 4; k++) {
+            const isw_frag *f = &fits[c * 12 + (size_t)m * 4 + (size_t)k];
+            char fl[128];
+            isw_frag_flags_str(f->flags, fl, sizeof fl);
+            printf("%s{\"ds\": \"DS%d\", \"theta_g\": ", k ? ", " : "", k + 1);
+            print_num(f->theta_g);
+            printf(", \"beta\": ");
+            print_num(f->beta);
+            printf(", \"loglik\": ");
+            print_num(f->loglik);
+            printf(", \"flag\": %u, \"flags\": ", f->flags);
+            isw_cli_json_string(stdout, fl);
+            printf("}");
+        }
+        printf("]");
+    }
+    printf("}");
+}
+
+static void print_table_header(void)
+{
+    printf("%6s %-13s %-3s %10s %8s %11s  %s\n", "case", "measure", "DS", "theta_g", "beta",
+           "loglik", "flags");
+}
+
+int isw_cmd_fragility(int argc, char **argv)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"case", required_argument, NULL, 'c'},
+                                         {"where", required_argument, NULL, 'w'},
+                                         {"measure", required_argument, NULL, 'm'},
+                                         {"table", no_argument, NULL, 't'},
+                                         {"json", no_argument, NULL, 'j'},
+                                         {"threads", required_argument, NULL, 'T'},
+                                         {"no-write", no_argument, NULL, 'n'},
+                                         {NULL, 0, NULL, 0}};
+    long case_i = -1, threads = 0;
+    const char *where = NULL;
+    int meas = -1, table = 0, json = 0, nowrite = 0, c;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (c) {
+        case 'h':
+            help(stdout);
+            return ISW_EXIT_OK;
+        case 'c':
+            if (isw_cli_long(CMD, "case", optarg, &case_i) != 0)
+                return ISW_EXIT_USAGE;
+            if (case_i < 0) {
+                isw_cli_error(CMD, "--case %ld: must be >= 0", case_i);
+                return ISW_EXIT_USAGE;
+            }
+            break;
+        case 'w':
+            where = optarg;
+            break;
+        case 'm':
+            meas = isw_measure_parse(optarg);
+            if (meas < 0) {
+                isw_cli_error(CMD, "--measure '%s': not acc, disp or resid", optarg);
+                return ISW_EXIT_USAGE;
+            }
+            break;
+        case 't':
+            table = 1;
+            break;
+        case 'j':
+            json = 1;
+            break;
+        case 'T':
+            if (isw_cli_long(CMD, "threads", optarg, &threads) != 0)
+                return ISW_EXIT_USAGE;
+            if (threads < 1 || threads > 4096) {
+                isw_cli_error(CMD, "--threads %ld: must be 1..4096", threads);
+                return ISW_EXIT_USAGE;
+            }
+            break;
+        case 'n':
+            nowrite = 1;
+            break;
+        default:
+            help(stderr);
+            return ISW_EXIT_USAGE;
+        }
+    }
+    if (optind + 1 != argc) {
+        isw_cli_error(CMD, optind >= argc ? "missing CUBE.h5 (see --help)"
+                                          : "one cube at a time (see --help)");
+        return ISW_EXIT_USAGE;
+    }
+    if (case_i >= 0 && where) {
+        isw_cli_error(CMD, "--case and --where exclude each other");
+        return ISW_EXIT_USAGE;
+    }
+    if (table && json) {
+        isw_cli_error(CMD, "--table and --json exclude each other");
+        return ISW_EXIT_USAGE;
+    }
+    isw_where wh[ISW_WHERE_MAX];
+    int nwh = 0;
+    if (where && isw_where_parse(CMD, where, wh, &nwh) != 0)
+        return ISW_EXIT_USAGE;
+    if ((case_i >= 0 || where) && !table && !json)
+        table = 1; /* a selection is a request to see those fits */
+    const char *path = argv[optind];
+
+    isw_cube *cu = NULL;
+    isw_frag *fits = NULL;
+    isw_err err = {0};
+    int rc = ISW_EXIT_OK;
+    isw_status st = isw_cube_open(path, &cu, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(CMD, "%s", err.msg);
+        return isw_cli_exit_for(st);
+    }
+    if (!cu->complete) {
+        isw_cli_error(CMD, "%s: the cube is not complete (root attribute complete != 1): "
+                           "finish the run first",
+                      path);
+        rc = ISW_EXIT_FAIL;
+        goto out;
+    }
+    if (case_i >= 0 && (size_t)case_i >= cu->ncases) {
+        isw_cli_error(CMD, "--case %ld: the cube has cases 0..%zu", case_i, cu->ncases - 1);
+        rc = ISW_EXIT_USAGE;
+        goto out;
+    }
+    fits = isw_calloc(cu->ncases * ISW_FRAG_PER_CASE, sizeof *fits);
+    if (!fits) {
+        isw_cli_error(CMD, "out of memory for %zu fits", cu->ncases * ISW_FRAG_PER_CASE);
+        rc = ISW_EXIT_FAIL;
+        goto out;
+    }
+    int nthreads = threads > 0 ? (int)threads : omp_get_max_threads();
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    st = fit_all(cu, fits, nthreads, &err);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    if (st != ISW_OK) {
+        isw_cli_error(CMD, "%s: %s", path, err.msg);
+        rc = isw_cli_exit_for(st);
+        goto out;
+    }
+    double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    size_t nfits = cu->ncases * ISW_FRAG_PER_CASE;
+    if (!nowrite) {
+        st = isw_cube_write_fragility(path, cu->ncases, fits, cu->nrecords, cu->nlevels, &err);
+        if (st != ISW_OK) {
+            isw_cli_error(CMD, "%s", err.msg);
+            rc = isw_cli_exit_for(st);
+            goto out;
+        }
+    }
+
+    /* The summary: stdout when it is what was asked for, stderr beside a table or JSON. */
+    FILE *sfp = table || json ? stderr : stdout;
+    size_t tally[ISW_FRAG_NFLAGS] = {0}, regular = 0, iters = 0, optimised = 0;
+    for (size_t i = 0; i < nfits; i++) {
+        regular += fits[i].flags == 0;
+        iters += (size_t)fits[i].iterations;
+        optimised += fits[i].iterations > 0;
+        for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
+            tally[b] += (fits[i].flags >> b) & 1u;
+    }
+    fprintf(sfp, "%s: %zu fits (%zu cases x 3 measures x 4 DS, %zu levels, %zu records) in "
+                 "%.3f s on %d threads: %.0f fits/s%s\n",
+            path, nfits, cu->ncases, cu->nlevels, cu->nrecords, secs, nthreads,
+            secs > 0 ? (double)nfits / secs : 0.0, nowrite ? " (not written: --no-write)"
+                                                           : "; wrote /fragility");
+    fprintf(sfp, "  %zu optimised (mean %.1f iterations); regular %zu", optimised,
+            optimised ? (double)iters / (double)optimised : 0.0, regular);
+    for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
+        if (tally[b])
+            fprintf(sfp, ", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
+    fprintf(sfp, "\n");
+
+    if (table || json) {
+        size_t shown = 0;
+        if (table)
+            print_table_header();
+        else
+            printf("[");
+        for (size_t i = 0; i < cu->ncases; i++) {
+            if (case_i >= 0 && i != (size_t)case_i)
+                continue;
+            if (where && !isw_where_match(&cu->cases[i], cu->case_grid ? cu->case_grid[i] : NULL,
+                                          wh, nwh))
+                continue;
+            if (json) {
+                print_json_case(cu, fits, i, meas, shown == 0);
+            } else {
+                for (int m = 0; m < 3; m++) {
+                    if (meas >= 0 && m != meas)
+                        continue;
+                    for (int k = 0; k < 4; k++) {
+                        const isw_frag *f = &fits[i * 12 + (size_t)m * 4 + (size_t)k];
+                        char fl[128];
+                        isw_frag_flags_str(f->flags, fl, sizeof fl);
+                        printf("%6zu %-13s DS%d %10.5g %8.4g %11.5g  %s\n", i, mname[m], k + 1,
+                               f->theta_g, f->beta, f->loglik, fl);
+                    }
+                }
+            }
+            shown++;
+        }
+        if (json)
+            printf("%s]\n", shown ? "\n" : "");
+        if (shown == 0 && where) {
+            isw_cli_error(CMD, "no case matches --where '%s'", where);
+            rc = ISW_EXIT_FAIL;
+        }
+    }
+out:
+    isw_free(fits);
+    isw_cube_free(cu);
+    return rc;
+}

@@ -1,0 +1,8 @@
+/* cmd_optimize.c - placeholder while it is written. */
+#include "cli.h"
+int isw_cmd_optimize(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return ISW_EXIT_FAIL;
+}

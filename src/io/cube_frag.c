@@ -1,0 +1,322 @@
+/* cube_frag.c - /fragility in the cube: the lognormal fits of frag.h written into an existing
+ * cube (read-write, the group replaced as a whole) and read back for optimize and report.
+ * HDF5's own error printing is off here; failures come back as isw_status with the path. */
+#include "isosweep/cube_frag.h"
+
+#include <hdf5.h>
+#include <hdf5_hl.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "isosweep_version.h"
+
+#define GROUP "fragility"
+
+typedef struct quiet {
+    H5E_auto2_t fn;
+    void *data;
+} quiet;
+
+static void quiet_on(quiet *q)
+{
+    H5Eget_auto2(H5E_DEFAULT, &q->fn, &q->data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+static void quiet_off(const quiet *q)
+{
+    H5Eset_auto2(H5E_DEFAULT, q->fn, q->data);
+}
+
+static int attr_str(hid_t obj, const char *name, const char *val)
+{
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    H5Tset_cset(t, H5T_CSET_UTF8);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int rc = a < 0 || H5Awrite(a, t, &val) < 0 ? -1 : 0;
+    if (a >= 0)
+        H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(t);
+    return rc;
+}
+
+static int attr_vec(hid_t obj, const char *name, hid_t ftype, hid_t mtype, size_t n,
+                    const void *v)
+{
+    hsize_t d = n;
+    hid_t sp = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &d, NULL);
+    hid_t a = H5Acreate2(obj, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int rc = a < 0 || H5Awrite(a, mtype, v) < 0 ? -1 : 0;
+    if (a >= 0)
+        H5Aclose(a);
+    H5Sclose(sp);
+    return rc;
+}
+
+/* Attach the cube's /measure and /damage_state scales to axes 1 and 2 when it has them (a
+ * cube written by a script may not); labels are set in any case. */
+static int label(hid_t f, hid_t d)
+{
+    static const char *const lab[3] = {"case", "measure", "damage_state"};
+    for (unsigned i = 0; i < 3; i++)
+        if (H5DSset_label(d, i, lab[i]) < 0)
+            return -1;
+    static const char *const sc[2] = {"measure", "damage_state"};
+    for (unsigned i = 0; i < 2; i++) {
+        if (H5Lexists(f, sc[i], H5P_DEFAULT) <= 0)
+            continue;
+        hid_t s = H5Dopen2(f, sc[i], H5P_DEFAULT);
+        if (s < 0)
+            continue;
+        if (H5DSis_scale(s) > 0)
+            H5DSattach_scale(d, s, i + 1);
+        H5Dclose(s);
+    }
+    return 0;
+}
+
+static int write_one(hid_t f, hid_t g, const char *name, hid_t ftype, hid_t mtype, size_t nc,
+                     const void *data, const char *units, const char *desc, hid_t *keep)
+{
+    hsize_t dims[3] = {nc, 3, 4};
+    hsize_t rows = nc < 4096 ? nc : 4096;
+    hsize_t chunk[3] = {rows ? rows : 1, 3, 4};
+    hid_t sp = H5Screate_simple(3, dims, NULL);
+    hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(pl, 3, chunk);
+    H5Pset_shuffle(pl);
+    H5Pset_deflate(pl, 4);
+    hid_t d = H5Dcreate2(g, name, ftype, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+    H5Pclose(pl);
+    H5Sclose(sp);
+    if (d < 0)
+        return -1;
+    int rc = H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0 ? -1 : 0;
+    if (!rc && units)
+        rc = attr_str(d, "units", units);
+    if (!rc)
+        rc = attr_str(d, "long_name", desc);
+    if (!rc)
+        rc = label(f, d);
+    if (keep && !rc)
+        *keep = d;
+    else
+        H5Dclose(d);
+    return rc;
+}
+
+static int flag_attrs(hid_t d)
+{
+    uint32_t masks[ISW_FRAG_NFLAGS];
+    char meanings[256] = "", desc[4096] = "";
+    size_t n = 0, lm = 0, ld = 0;
+    for (unsigned bit = 1; n < ISW_FRAG_NFLAGS; bit <<= 1) {
+        const char *key = isw_frag_flag_key(bit);
+        if (!key)
+            continue;
+        masks[n++] = bit;
+        lm += (size_t)snprintf(meanings + lm, sizeof meanings - lm, "%s%s", lm ? " " : "", key);
+        ld += (size_t)snprintf(desc + ld, sizeof desc - ld, "%u %s: %s\n", bit, key,
+                               isw_frag_flag_text(bit));
+        if (lm >= sizeof meanings || ld >= sizeof desc)
+            return -1;
+    }
+    return attr_vec(d, "flag_masks", H5T_STD_U32LE, H5T_NATIVE_UINT32, n, masks) |
+           attr_str(d, "flag_meanings", meanings) | attr_str(d, "flag_descriptions", desc);
+}
+
+isw_status isw_cube_write_fragility(const char *path, size_t ncases, const isw_frag *fits,
+                                    size_t nrecords, size_t nlevels, isw_err *err)
+{
+    quiet q;
+    quiet_on(&q);
+    isw_status st = ISW_OK;
+    size_t n = ncases * ISW_FRAG_PER_CASE;
+    double *theta = isw_alloc(n * sizeof *theta), *beta = isw_alloc(n * sizeof *beta);
+    double *ll = isw_alloc(n * sizeof *ll);
+    uint32_t *flag = isw_alloc(n * sizeof *flag);
+    hid_t f = -1, g = -1, dflag = -1;
+    if (!theta || !beta || !ll || !flag) {
+        st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
+        goto out;
+    }
+    for (size_t i = 0; i < n; i++) {
+        theta[i] = fits[i].theta_g;
+        beta[i] = fits[i].beta;
+        ll[i] = fits[i].loglik;
+        flag[i] = fits[i].flags;
+    }
+    if (access(path, R_OK | W_OK) != 0 || H5Fis_hdf5(path) <= 0) {
+        st = isw_err_set(err, ISW_ERR_IO, "%s: not a writable HDF5 file", path);
+        goto out;
+    }
+    f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    if (f < 0) {
+        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot open read-write", path);
+        goto out;
+    }
+    long complete = 0;
+    if (H5Aexists(f, "complete") > 0) {
+        hid_t a = H5Aopen(f, "complete", H5P_DEFAULT);
+        if (a < 0 || H5Aread(a, H5T_NATIVE_LONG, &complete) < 0)
+            complete = 0;
+        if (a >= 0)
+            H5Aclose(a);
+    }
+    if (complete != 1) {
+        st = isw_err_set(err, ISW_ERR_RANGE,
+                         "%s: the cube is not complete (root attribute complete != 1): "
+                         "refusing to fit a partial run",
+                         path);
+        goto out;
+    }
+    {
+        hid_t d = H5Lexists(f, "counts", H5P_DEFAULT) > 0 ? H5Dopen2(f, "counts", H5P_DEFAULT)
+                                                          : -1;
+        hsize_t dims[4] = {0, 0, 0, 0};
+        int ok = d >= 0;
+        if (ok) {
+            hid_t sp = H5Dget_space(d);
+            ok = H5Sget_simple_extent_ndims(sp) == 4 &&
+                 H5Sget_simple_extent_dims(sp, dims, NULL) == 4 && dims[0] == ncases;
+            H5Sclose(sp);
+            H5Dclose(d);
+        }
+        if (!ok) {
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s: /counts missing or not [%zu][...]", path,
+                             ncases);
+            goto out;
+        }
+    }
+    if (H5Lexists(f, GROUP, H5P_DEFAULT) > 0 && H5Ldelete(f, GROUP, H5P_DEFAULT) < 0) {
+        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot remove the old /fragility", path);
+        goto out;
+    }
+    g = H5Gcreate2(f, GROUP, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int rc = g < 0 ? -1 : 0;
+    if (!rc) {
+        long nr = (long)nrecords, nl = (long)nlevels;
+        rc |= attr_str(g, "model", "P(exceed DS | PGA) = Phi(ln(PGA / theta) / beta)");
+        rc |= attr_str(g, "method",
+                       "binomial maximum likelihood over all levels (Baker 2015, Earthquake "
+                       "Spectra 31(1)); GSL BFGS on the probit coefficients");
+        rc |= attr_vec(g, "nrecords", H5T_STD_I64LE, H5T_NATIVE_LONG, 1, &nr);
+        rc |= attr_vec(g, "nlevels", H5T_STD_I64LE, H5T_NATIVE_LONG, 1, &nl);
+        rc |= attr_str(g, "isosweep_version", ISW_VERSION " (" ISW_GIT_REV ")");
+        rc |= attr_str(g, "axes", "[case][measure][DS]; measures acceleration, displacement, "
+                                  "residual; DS1..DS4 of /damage_states");
+    }
+    if (!rc)
+        rc |= write_one(f, g, "theta", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, theta, "g",
+                        "median PGA of the fragility (NaN: not identifiable, see flag)", NULL);
+    if (!rc)
+        rc |= write_one(f, g, "beta", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, beta, "1",
+                        "lognormal dispersion (NaN: not identifiable, see flag)", NULL);
+    if (!rc)
+        rc |= write_one(f, g, "loglik", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, ll, "1",
+                        "binomial log-likelihood at the optimum, with ln C(n, k) (supremum "
+                        "for separable data; 0 for never/always exceeded)",
+                        NULL);
+    if (!rc)
+        rc |= write_one(f, g, "flag", H5T_STD_U32LE, H5T_NATIVE_UINT32, ncases, flag, NULL,
+                        "fit flags (0: regular fit); bits in flag_masks/flag_meanings",
+                        &dflag);
+    if (!rc)
+        rc |= flag_attrs(dflag);
+    if (rc)
+        st = isw_err_set(err, ISW_ERR_IO, "%s: writing /fragility failed", path);
+out:
+    if (dflag >= 0)
+        H5Dclose(dflag);
+    if (g >= 0)
+        H5Gclose(g);
+    if (f >= 0 && H5Fclose(f) < 0 && st == ISW_OK)
+        st = isw_err_set(err, ISW_ERR_IO, "%s: closing failed (disk full?)", path);
+    quiet_off(&q);
+    isw_free(theta);
+    isw_free(beta);
+    isw_free(ll);
+    isw_free(flag);
+    return st;
+}
+
+static int read_one(hid_t g, const char *name, hid_t mtype, size_t n, void *out)
+{
+    if (H5Lexists(g, name, H5P_DEFAULT) <= 0)
+        return -1;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    if (d < 0)
+        return -1;
+    hid_t sp = H5Dget_space(d);
+    hssize_t np = H5Sget_simple_extent_npoints(sp);
+    int rc = np < 0 || (size_t)np != n ? -2 : 0;
+    if (!rc && H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
+        rc = -1;
+    H5Sclose(sp);
+    H5Dclose(d);
+    return rc;
+}
+
+isw_status isw_cube_read_fragility(const char *path, size_t ncases, isw_frag *fits,
+                                   int *present, isw_err *err)
+{
+    *present = 0;
+    quiet q;
+    quiet_on(&q);
+    isw_status st = ISW_OK;
+    size_t n = ncases * ISW_FRAG_PER_CASE;
+    double *theta = isw_alloc(n * sizeof *theta), *beta = isw_alloc(n * sizeof *beta);
+    double *ll = isw_alloc(n * sizeof *ll);
+    uint32_t *flag = isw_alloc(n * sizeof *flag);
+    hid_t f = -1, g = -1;
+    if (!theta || !beta || !ll || !flag) {
+        st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
+        goto out;
+    }
+    f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot open", path);
+        goto out;
+    }
+    if (H5Lexists(f, GROUP, H5P_DEFAULT) <= 0)
+        goto out;
+    g = H5Gopen2(f, GROUP, H5P_DEFAULT);
+    static const char *const names[4] = {"theta", "beta", "loglik", "flag"};
+    void *bufs[4] = {theta, beta, ll, flag};
+    for (int i = 0; i < 4 && st == ISW_OK; i++) {
+        int rc = read_one(g, names[i], i == 3 ? H5T_NATIVE_UINT32 : H5T_NATIVE_DOUBLE, n,
+                          bufs[i]);
+        if (rc == -2)
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is not [%zu][3][4]", path,
+                             names[i], ncases);
+        else if (rc)
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is missing or unreadable",
+                             path, names[i]);
+    }
+    if (st == ISW_OK) {
+        for (size_t i = 0; i < n; i++) {
+            fits[i].theta_g = theta[i];
+            fits[i].beta = beta[i];
+            fits[i].loglik = ll[i];
+            fits[i].flags = flag[i];
+            fits[i].iterations = 0;
+        }
+        *present = 1;
+    }
+out:
+    if (g >= 0)
+        H5Gclose(g);
+    if (f >= 0)
+        H5Fclose(f);
+    quiet_off(&q);
+    isw_free(theta);
+    isw_free(beta);
+    isw_free(ll);
+    isw_free(flag);
+    return st;
+}
