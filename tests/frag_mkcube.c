@@ -27,7 +27,7 @@ static void model(const isw_iso *p, int m, double *a, double *b, double *s)
     double mu = p->law == ISW_LAW_VAR ? 0.002 : p->mu0 + 0.5 * p->r_per_m;
     switch (m) {
     case 0: /* acceleration, m/s^2 */
-        *a = 0.55 * pow(kr, 0.35) * (1.0 + p->c_kns_m / 120.0) * (1.6 - 0.6 * rel) *
+        *a = 0.22 * pow(kr, 0.35) * (1.0 + p->c_kns_m / 120.0) * (1.6 - 0.6 * rel) *
              (1.0 + 8.0 * mu);
         *b = 0.8;
         *s = 0.4;
