@@ -54,24 +54,39 @@ static void help(FILE *fp)
             "  --where LIST      only the cases matching every KEY=VALUE (as in show)\n"
             "  --top N           rows of the ranked table (10)\n"
             "  --csv FILE        every selected case: rank (empty: infeasible), parameters,\n"
-            "                    J, feasible, pareto, the 12 probabilities\n"
+            "                    J, feasible, pareto, the 12 probabilities, 3 means\n"
             "  --pareto FILE     the Pareto set, same columns\n");
 }
 
-static void spec_line(const isw_opt_spec *s, FILE *out)
+/* Text into out, HTML-escaped when html. */
+static void put(FILE *out, int html, const char *t)
 {
-    char t[32];
-    fprintf(out, "objective (%s): minimise ", s->name);
-    for (size_t i = 0; i < s->nterms; i++) {
+    for (; *t; t++) {
+        if (html && (*t == '<' || *t == '>' || *t == '&'))
+            fputs(*t == '<' ? "&lt;" : *t == '>' ? "&gt;" : "&amp;", out);
+        else
+            fputc(*t, out);
+    }
+}
+
+static void spec_line(const isw_opt_spec *s, FILE *out, int html)
+{
+    char t[32], line[2048];
+    size_t n = 0;
+    n += (size_t)snprintf(line + n, sizeof line - n, "objective (%s): minimise ", s->name);
+    for (size_t i = 0; i < s->nterms && n < sizeof line; i++) {
         isw_opt_term_str(&s->term[i], t, sizeof t);
-        fprintf(out, "%s%g*%s", i ? " + " : "", s->term[i].weight, t);
+        n += (size_t)snprintf(line + n, sizeof line - n, "%s%g*%s", i ? " + " : "",
+                              s->term[i].weight, t);
     }
-    if (s->ncons) {
-        fprintf(out, "; subject to ");
-        for (size_t i = 0; i < s->ncons; i++)
-            fprintf(out, "%s%s", i ? ", " : "", s->con[i].text);
+    if (s->ncons && n < sizeof line) {
+        n += (size_t)snprintf(line + n, sizeof line - n, "; subject to ");
+        for (size_t i = 0; i < s->ncons && n < sizeof line; i++)
+            n += (size_t)snprintf(line + n, sizeof line - n, "%s%s", i ? ", " : "",
+                                  s->con[i].text);
     }
-    fprintf(out, "\n");
+    put(out, html, line);
+    fputc('\n', out);
 }
 
 static void csv_header(FILE *fp)
@@ -81,6 +96,8 @@ static void csv_header(FILE *fp)
     for (int m = 0; m < 3; m++)
         for (int k = 0; k < 4; k++)
             fprintf(fp, ",P_%s_DS%d", mshort[m], k + 1);
+    for (int m = 0; m < 3; m++)
+        fprintf(fp, ",mean_%s", mshort[m]);
     fprintf(fp, "\n");
 }
 
@@ -96,6 +113,10 @@ static void csv_row(FILE *fp, long rank, const isw_cube *cu, size_t c, double ob
             obj, feas, par);
     for (int j = 0; j < ISW_OPT_NP; j++)
         fprintf(fp, ",%.10g", p12[j]);
+    for (int m = 0; m < 3; m++) {
+        isw_opt_term t = {m, ISW_OPT_MEAN, 1.0};
+        fprintf(fp, ",%.10g", isw_opt_term_value(&t, p12));
+    }
     fprintf(fp, "\n");
 }
 
@@ -124,7 +145,9 @@ static void table_head(FILE *out, const cols *cl, int html, const char *first)
                 first);
         for (size_t i = 0; i < cl->n; i++) {
             isw_opt_term_str(&cl->t[i], t, sizeof t);
-            fprintf(out, "<th>%s</th>", t);
+            fputs("<th>", out);
+            put(out, 1, t);
+            fputs("</th>", out);
         }
         fprintf(out, "</tr>\n");
         return;
@@ -187,8 +210,11 @@ static int write_csv(const char *cmd, const char *path, const isw_cube *cu, cons
     return 0;
 }
 
-int isw_optrun_exec(const char *cmd, const isw_optrun *o, const isw_cube *cu, FILE *out)
+int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *out)
 {
+    o->best_case = -1;
+    o->nfeasible = 0;
+    o->nfront = 0;
     size_t nc = cu->ncases, nl = cu->nlevels;
     int rc = ISW_EXIT_FAIL;
     double *p = isw_alloc(nc * ISW_OPT_NP * sizeof *p);
@@ -300,6 +326,8 @@ int isw_optrun_exec(const char *cmd, const isw_optrun *o, const isw_cube *cu, FI
     }
     for (size_t i = 0; i < nf; i++)
         feas[order[i]] = 1;
+    o->nfeasible = nf;
+    o->best_case = nf ? (long)order[0] : -1;
     isw_opt_term ct[3];
     isw_opt_pareto_criteria(&o->spec, ct);
     for (size_t c = 0; c < nc; c++)
@@ -307,6 +335,7 @@ int isw_optrun_exec(const char *cmd, const isw_optrun *o, const isw_cube *cu, FI
             crit[c * 3 + (size_t)m] = isw_opt_term_value(&ct[m], p + c * ISW_OPT_NP);
     size_t nfront = 0;
     st = isw_opt_pareto(crit, nc, 3, feas, front, &nfront, &err);
+    o->nfront = nfront;
     if (st != ISW_OK) {
         isw_cli_error(cmd, "%s", err.msg);
         goto out;
@@ -321,14 +350,16 @@ int isw_optrun_exec(const char *cmd, const isw_optrun *o, const isw_cube *cu, FI
         add_col(&cl, &ct[m]);
 
     const char *pre = o->html ? "<p>" : "", *post = o->html ? "</p>\n" : "\n";
-    fprintf(out, "%s%s: %zu cases (%zu selected), %zu records; probabilities %s%s", pre,
-            o->cube_path, nc, nsel, cu->nrecords, where_txt, post);
+    fputs(pre, out);
+    put(out, o->html, o->cube_path);
+    fprintf(out, ": %zu cases (%zu selected), %zu records; probabilities %s%s", nc, nsel,
+            cu->nrecords, where_txt, post);
     if (nfallback)
         fprintf(out, "%s%zu of the fitted probabilities are not identifiable (NaN fits): "
                      "empirical values used there%s",
                 pre, nfallback, post);
     fputs(pre, out);
-    spec_line(&o->spec, out);
+    spec_line(&o->spec, out, o->html);
     if (o->html)
         fputs("</p>\n", out);
     fprintf(out, "%s%zu feasible case%s%s%s", pre, nf, nf == 1 ? "" : "s",

@@ -21,12 +21,15 @@ typedef struct isw_optrun {
     isw_where where[ISW_WHERE_MAX];
     int nwhere;               /* 0: every case */
     int html;                 /* text tables as HTML <table>s (report) */
+    /* results */
+    long best_case;           /* the top-ranked case, -1 when none is feasible */
+    size_t nfeasible, nfront;
 } isw_optrun;
 
 void isw_optrun_init(isw_optrun *o);
 
 /* Rank, print the tables to out, write the CSV files. Prints its own diagnostics (prefix
  * "isosweep: CMD:") and returns an exit code. */
-int isw_optrun_exec(const char *cmd, const isw_optrun *o, const isw_cube *cu, FILE *out);
+int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *out);
 
 #endif

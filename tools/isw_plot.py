@@ -1,0 +1,319 @@
+#!/usr/bin/python3
+"""isw_plot.py - offline plots of isosweep results (issue 7), headless (matplotlib Agg).
+
+  isw_plot.py fragility CUBE.h5 --cases 0,5 [--measure acc|disp|resid] --out F.png
+      empirical exceedance fractions (points) of DS1..DS4 per measure for chosen cases, and the
+      fitted lognormal curves when the cube has /fragility (isosweep fragility)
+  isw_plot.py bars CUBE.h5 [--pga 0.8] [--K 100] [--C 0] [--mu0 0.005] [--r 0.01] [--h1 1.0]
+                 --out F.png
+      the paper's Figures 4-12: P(exceed) at one PGA versus h0/h1 for the cases with the given
+      K, C, mu0, r, h1 (constant law): one panel per measure, one bar per damage state
+  isw_plot.py pareto OPT.csv [--x P_acc_DS1] [--y P_disp_DS3] [--c P_resid_DS2] --out F.png
+      scatter of the cases of an `isosweep optimize --csv` file, Pareto set highlighted
+  isw_plot.py forces A.csv[:LABEL] [B.csv[:LABEL] ...] --out F.png
+      Figure 13: spring force F_sh and friction capacity F_f versus x (`isosweep forces`)
+  isw_plot.py hysteresis HIST.csv [--mass 300] --out F.png
+      isolator force -m a_s and spring force F_sh versus x (`isosweep simulate --history`)
+  isw_plot.py batch FILE
+      one of the commands above per line (shell-like quoting), in one process: matplotlib
+      starts once (`isosweep report` uses this); stops at the first failing line
+
+Needs Debian's python3-matplotlib, python3-h5py, python3-numpy. Exit 0 ok, 1 bad data, 2 usage.
+"""
+import argparse
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+MEASURES = ["acceleration", "displacement", "residual"]
+MSHORT = {"acc": 0, "acceleration": 0, "disp": 1, "displacement": 1, "resid": 2, "residual": 2}
+UNITS = ["m/s$^2$", "m", "m"]
+DS_COLORS = ["#4daf4a", "#377eb8", "#ff7f00", "#e41a1c"]
+DPI = 110
+
+
+class DataError(Exception):
+    pass
+
+
+def fail(msg, code=1):
+    print("isw_plot: " + msg, file=sys.stderr)
+    sys.exit(code)
+
+
+def open_cube(path):
+    import h5py
+
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:
+        raise DataError("%s: cannot open as HDF5 (%s)" % (path, e))
+    for name in ("levels", "counts", "damage_states", "cases/K", "records/name"):
+        if name not in f:
+            raise DataError("%s: not an isosweep cube: /%s is missing" % (path, name))
+    return f
+
+
+def phi(z):
+    from math import erfc, sqrt
+
+    return np.array([0.5 * erfc(-v / sqrt(2.0)) for v in np.atleast_1d(z)])
+
+
+def case_label(f, c):
+    g = f["cases"]
+    law = int(g["law"][c]) if "law" in g else 0
+    s = "case %d: K %g, C %g, h1 %g, h0 %g" % (c, g["K"][c], g["C"][c], g["h1"][c], g["h0"][c])
+    if law:
+        s += ", Vd %g (variable)" % g["vd"][c]
+    else:
+        s += ", mu0 %g, r %g" % (g["mu0"][c], g["r"][c])
+    return s
+
+
+def cmd_fragility(a):
+    f = open_cube(a.cube)
+    counts = f["counts"]
+    nc = counts.shape[0]
+    nrec = len(f["records/name"])
+    x = f["levels"][...]
+    ds = f["damage_states"][...]
+    cases = [int(v) for v in a.cases.split(",")] if a.cases else [0]
+    for c in cases:
+        if c < 0 or c >= nc:
+            raise DataError("case %d out of range (0..%d)" % (c, nc - 1))
+    meas = [MSHORT[a.measure]] if a.measure else [0, 1, 2]
+    fitted = "fragility" in f
+    if fitted:
+        theta = f["fragility/theta"][...]
+        beta = f["fragility/beta"][...]
+        flag = f["fragility/flag"][...]
+    xs = np.linspace(max(x[0], 1e-3), x[-1], 200)
+    fig, axes = plt.subplots(len(cases), len(meas), figsize=(4.2 * len(meas), 3.3 * len(cases)),
+                             squeeze=False)
+    for i, c in enumerate(cases):
+        block = counts[c, :, :, :]  # [level][measure][DS]
+        for j, m in enumerate(meas):
+            ax = axes[i][j]
+            for k in range(4):
+                p = block[:, m, k] / float(nrec)
+                lab = "DS%d (> %g %s)" % (k + 1, ds[m, k], UNITS[m])
+                ax.plot(x, p, "o", ms=3, color=DS_COLORS[k], label=lab)
+                if fitted:
+                    t, b, fl = theta[c, m, k], beta[c, m, k], int(flag[c, m, k])
+                    if np.isfinite(t) and np.isfinite(b) and b > 0:
+                        ax.plot(xs, phi(np.log(xs / t) / b), "-", color=DS_COLORS[k], lw=1.2)
+                    elif fl & 4 and np.isfinite(t):  # step: the limit curve
+                        ax.plot(xs, (xs > t).astype(float), "--", color=DS_COLORS[k], lw=1)
+            ax.set_ylim(-0.03, 1.03)
+            ax.set_xlim(0, x[-1] * 1.02)
+            ax.grid(alpha=0.3)
+            ax.set_xlabel("PGA (g)")
+            ax.set_ylabel("P(exceed)")
+            ax.set_title("%s\n%s" % (MEASURES[m], case_label(f, c)), fontsize=7)
+            if i == 0 and j == 0:
+                ax.legend(fontsize=6, loc="lower right")
+    fig.suptitle("Fragility: points = records exceeding / %d records%s" %
+                 (nrec, "; lines = lognormal ML fits" if fitted else ""), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=DPI)
+    return 0
+
+
+def cmd_bars(a):
+    f = open_cube(a.cube)
+    g = f["cases"]
+    x = f["levels"][...]
+    nrec = len(f["records/name"])
+    lv = int(np.argmin(np.abs(x - a.pga)))
+    if abs(x[lv] - a.pga) > 1e-9 * max(1.0, a.pga):
+        print("isw_plot: bars: no level at %g g: using %g g" % (a.pga, x[lv]), file=sys.stderr)
+    K, C, h1, h0, mu0, r = (g[n][...] for n in ("K", "C", "h1", "h0", "mu0", "r"))
+    law = g["law"][...] if "law" in g else np.zeros_like(K)
+
+    def near(v, w):
+        return np.abs(v - w) <= 1e-9 * max(1.0, abs(w))
+
+    sel = near(K, a.K) & near(C, a.C) & near(h1, a.h1) & near(mu0, a.mu0) & near(r, a.r) & (law == 0)
+    idx = np.nonzero(sel)[0]
+    if len(idx) == 0:
+        raise DataError("bars: no constant-law case with K %g, C %g, h1 %g, mu0 %g, r %g" %
+                        (a.K, a.C, a.h1, a.mu0, a.r))
+    idx = idx[np.argsort(h0[idx])]
+    ratios = h0[idx] / h1[idx]
+    counts = f["counts"]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    w = 0.8 / 4
+    pos = np.arange(len(idx))
+    for m in range(3):
+        ax = axes[m]
+        for k in range(4):
+            p = np.array([counts[c, lv, m, k] for c in idx]) / float(nrec)
+            ax.bar(pos + (k - 1.5) * w, 100 * p, w, color=DS_COLORS[k], label="DS%d" % (k + 1))
+        ax.set_xticks(pos)
+        ax.set_xticklabels(["%.2f" % v for v in ratios])
+        ax.set_xlabel("h0 / h1")
+        ax.set_ylabel("P(exceed) (%)")
+        ax.set_ylim(0, 100)
+        ax.set_title(MEASURES[m], fontsize=9)
+        ax.grid(axis="y", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("PGA %g g: K %g kN/m, C %g kN s/m, h1 %g m, mu0 %g, r %g 1/m (%d records)" %
+                 (x[lv], a.K, a.C, a.h1, a.mu0, a.r, nrec), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=DPI)
+    return 0
+
+
+def read_csv(path):
+    try:
+        with open(path, newline="") as fp:
+            rows = list(csv.DictReader(fp))
+    except OSError as e:
+        raise DataError("%s: %s" % (path, e))
+    if not rows:
+        raise DataError("%s: no rows" % path)
+    return rows
+
+
+def col(rows, name, path):
+    if name not in rows[0]:
+        raise DataError("%s: no column '%s' (have: %s)" % (path, name, ", ".join(rows[0].keys())))
+    return np.array([float(r[name]) if r[name] not in ("", "nan") else np.nan for r in rows])
+
+
+def label_of(name):
+    if name.startswith("P_") and "_DS" in name:
+        m, k = name[2:].split("_DS")
+        return "P(%s > DS%s) (%%)" % (m, k)
+    if name.startswith("mean_"):
+        return "mean over DS of P(%s > DS) (%%)" % name[5:]
+    return name
+
+
+def cmd_pareto(a):
+    rows = read_csv(a.csv)
+    px, py, pc = col(rows, a.x, a.csv), col(rows, a.y, a.csv), col(rows, a.c, a.csv)
+    par = col(rows, "pareto", a.csv) > 0
+    feas = col(rows, "feasible", a.csv) > 0
+    fig, ax = plt.subplots(figsize=(6.4, 5))
+    ax.scatter(100 * px[~feas], 100 * py[~feas], s=10, c="#bbbbbb", label="infeasible")
+    sc = ax.scatter(100 * px[feas], 100 * py[feas], s=14, c=100 * pc[feas], cmap="viridis",
+                    vmin=0, vmax=max(1e-9, 100 * np.nanmax(pc)) if len(pc) else 1,
+                    label="feasible")
+    ax.scatter(100 * px[par], 100 * py[par], s=60, facecolors="none", edgecolors="#d62728",
+               linewidths=1.5, label="Pareto set (%d)" % int(par.sum()))
+    cb = fig.colorbar(sc, ax=ax)
+    cb.set_label(label_of(a.c))
+    ax.set_xlabel(label_of(a.x))
+    ax.set_ylabel(label_of(a.y))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title(a.title or os.path.basename(a.csv), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=DPI)
+    return 0
+
+
+def cmd_forces(a):
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for i, spec in enumerate(a.csv):
+        path, _, label = spec.partition(":")
+        rows = read_csv(path)
+        x, fsh, ff = col(rows, "x_m", path), col(rows, "fsh_kn", path), col(rows, "ff_kn", path)
+        lab = label or os.path.basename(path)
+        color = "C%d" % i
+        ax.plot(x, fsh, "-", color=color, label="F_sh " + lab)
+        ax.plot(x, ff, "--", color=color, label="F_f " + lab)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("force (kN)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title("Spring force and friction capacity versus displacement (Figure 13)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=DPI)
+    return 0
+
+
+def cmd_hysteresis(a):
+    rows = read_csv(a.csv)
+    x, acc, fsh = col(rows, "x_m", a.csv), col(rows, "as_mps2", a.csv), col(rows, "fsh_kn", a.csv)
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    ax.plot(x, -a.mass * acc, "-", lw=0.8, label="isolator force -m a_s")
+    ax.plot(x, fsh, "-", lw=1.2, label="spring F_sh")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("force (kN)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title("Hysteresis (%s, m = %g t)" % (os.path.basename(a.csv), a.mass), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=DPI)
+    return 0
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(prog="isw_plot.py", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd")
+    p = sub.add_parser("fragility")
+    p.add_argument("cube")
+    p.add_argument("--cases", default="0")
+    p.add_argument("--measure", choices=sorted(MSHORT))
+    p.add_argument("--out", required=True)
+    p = sub.add_parser("bars")
+    p.add_argument("cube")
+    p.add_argument("--pga", type=float, default=0.8)
+    p.add_argument("--K", type=float, default=100)
+    p.add_argument("--C", type=float, default=0)
+    p.add_argument("--mu0", type=float, default=0.005)
+    p.add_argument("--r", type=float, default=0.01)
+    p.add_argument("--h1", type=float, default=1.0)
+    p.add_argument("--out", required=True)
+    p = sub.add_parser("pareto")
+    p.add_argument("csv")
+    p.add_argument("--x", default="P_acc_DS1")
+    p.add_argument("--y", default="P_disp_DS3")
+    p.add_argument("--c", default="P_resid_DS2")
+    p.add_argument("--title")
+    p.add_argument("--out", required=True)
+    p = sub.add_parser("forces")
+    p.add_argument("csv", nargs="+")
+    p.add_argument("--out", required=True)
+    p = sub.add_parser("hysteresis")
+    p.add_argument("csv")
+    p.add_argument("--mass", type=float, default=300.0)
+    p.add_argument("--out", required=True)
+    p = sub.add_parser("batch")
+    p.add_argument("file")
+    a = ap.parse_args(argv)
+    if not a.cmd:
+        ap.print_usage(sys.stderr)
+        return 2
+    if a.cmd == "batch":
+        import shlex
+
+        try:
+            with open(a.file) as fp:
+                lines = [ln for ln in fp.read().splitlines() if ln.strip() and not ln.startswith("#")]
+        except OSError as e:
+            fail("batch: %s: %s" % (a.file, e))
+        for n, ln in enumerate(lines, 1):
+            rc = main(shlex.split(ln))
+            if rc:
+                fail("batch: %s:%d: '%s' failed" % (a.file, n, ln), rc)
+        return 0
+    try:
+        return {"fragility": cmd_fragility, "bars": cmd_bars, "pareto": cmd_pareto,
+                "forces": cmd_forces, "hysteresis": cmd_hysteresis}[a.cmd](a)
+    except DataError as e:
+        fail("%s: %s" % (a.cmd, e))
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
