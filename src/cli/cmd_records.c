@@ -13,6 +13,9 @@ static const subcommand subs[] = {
     {"info", isw_cmd_records_info, "npts, dt, PGA, PGV, PGD, Arias intensity, D5-95 of records"},
     {"export", isw_cmd_records_export, "write a library's records as two-column or .AT2 files"},
     {"pack", isw_cmd_records_pack, "collect record files into one HDF5 record library"},
+    {"spectrum", isw_cmd_records_spectrum, "pseudo-spectral acceleration of records (CSV/JSON)"},
+    {"scale", isw_cmd_records_scale, "scale factors and suite misfit against a target spectrum"},
+    {"synth", isw_cmd_records_synth, "generate the built-in spectrum-compatible suite (HDF5)"},
     {NULL, NULL, NULL} /* sentinel; entries are added above it */
 };
 
