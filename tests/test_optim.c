@@ -150,6 +150,20 @@ static void test_presets_rank(void)
     isw_opt_pareto_criteria(&s, crit);
     CHECK(crit[0].ds == 2 && crit[1].ds == ISW_OPT_MEAN && crit[2].ds == ISW_OPT_MEAN);
 
+    /* Nobody feasible: ordered by how far they miss, then J. */
+    CHECK(isw_opt_preset("museum", &s, &err) == ISW_OK);
+    set12(p + 24, 0.20, 0.15, 0.10); /* misses by 0.05 */
+    set12(p + 36, 0.20, 0.12, 0.12); /* misses by 0.02 + 0.02 */
+    set12(p + 0, 0.10, 0.20, 0.00);  /* misses by 0.10 */
+    CHECK_NEAR(isw_opt_violation(&s, p + 36), 0.04, 1e-15);
+    CHECK(isw_opt_violation(&s, p + 48) > 0);
+    CHECK(isw_opt_rank(&s, p, 5, obj, order, &nf, &err) == ISW_OK && nf == 0);
+    CHECK(isw_opt_rank_violation(&s, p, 5, order, &nf, &err) == ISW_OK && nf == 5);
+    CHECK(order[0] == 48 / 12 && order[1] == 3 && order[2] == 2 && order[3] == 0 &&
+          order[4] == 1);
+    p[48 + 9] = NAN;
+    CHECK(isinf(isw_opt_violation(&s, p + 48)));
+
     isw_opt_spec e;
     isw_opt_spec_init(&e);
     CHECK(isw_opt_rank(&e, p, 5, obj, order, &nf, &err) == ISW_ERR_USAGE);

@@ -90,6 +90,16 @@ double isw_opt_objective(const isw_opt_spec *spec, const double *p12);
  * index of the first constraint it fails (a NaN value fails). */
 int isw_opt_feasible(const isw_opt_spec *spec, const double *p12, size_t *violated);
 
+/* How far a case is from feasible: the sum over constraints of the amount by which each is
+ * missed (v - bound for <= and <, bound - v for >= and >; 0 when met; strict bounds count as
+ * met at equality here). INFINITY when a value is NaN; 0 for a feasible case. */
+double isw_opt_violation(const isw_opt_spec *spec, const double *p12);
+
+/* When no case is feasible: the cases with a finite J in order of violation, then J, then
+ * index, into order[0..*n-1]. ISW_ERR_NOMEM. */
+isw_status isw_opt_rank_violation(const isw_opt_spec *spec, const double *p, size_t ncases,
+                                  size_t *order, size_t *n, isw_err *err);
+
 /* Rank cases: p is [ncases][12]. obj[ncases] receives J of every case; order[0..*nfeasible-1]
  * the feasible cases with a finite J, by J ascending, ties by case index (deterministic).
  * Errors: ISW_ERR_USAGE (no objective terms), ISW_ERR_NOMEM. */

@@ -213,6 +213,7 @@ static int write_csv(const char *cmd, const char *path, const isw_cube *cu, cons
 int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *out)
 {
     o->best_case = -1;
+    o->closest_case = -1;
     o->nfeasible = 0;
     o->nfront = 0;
     size_t nc = cu->ncases, nl = cu->nlevels;
@@ -328,6 +329,7 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
         feas[order[i]] = 1;
     o->nfeasible = nf;
     o->best_case = nf ? (long)order[0] : -1;
+    o->closest_case = o->best_case;
     isw_opt_term ct[3];
     isw_opt_pareto_criteria(&o->spec, ct);
     for (size_t c = 0; c < nc; c++)
@@ -372,6 +374,27 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
                       p + order[i] * ISW_OPT_NP);
         if (o->html)
             fputs("</table>\n", out);
+    } else if (o->spec.ncons) {
+        /* Still useful: which cases come closest (the constraints may be too strict for this
+         * cube or this PGA). order is free for reuse here: no case is feasible. */
+        size_t nclose = 0;
+        st = isw_opt_rank_violation(&o->spec, p, nc, order, &nclose, &err);
+        if (st != ISW_OK) {
+            isw_cli_error(cmd, "%s", err.msg);
+            goto out;
+        }
+        o->closest_case = nclose ? (long)order[0] : -1;
+        if (nclose) {
+            fprintf(out, "%sclosest to feasible (by the total amount the constraints are "
+                         "missed, then J):%s",
+                    pre, post);
+            table_head(out, &cl, o->html, "#");
+            for (size_t i = 0; i < nclose && (long)i < o->top; i++)
+                table_row(out, &cl, o->html, (long)i + 1, cu, order[i], obj[order[i]],
+                          p + order[i] * ISW_OPT_NP);
+            if (o->html)
+                fputs("</table>\n", out);
+        }
     }
     char t0[32], t1[32], t2[32];
     isw_opt_term_str(&ct[0], t0, sizeof t0);

@@ -311,7 +311,7 @@ int isw_cmd_report(int argc, char **argv)
             rc = r;
             goto out;
         }
-        best[k] = o.best_case;
+        best[k] = o.closest_case; /* the best feasible, else the closest */
     }
     fclose(tf);
     tf = NULL;

@@ -23,6 +23,8 @@ typedef struct isw_optrun {
     int html;                 /* text tables as HTML <table>s (report) */
     /* results */
     long best_case;           /* the top-ranked case, -1 when none is feasible */
+    long closest_case;        /* best_case, or when none is feasible the one that misses the
+                                 constraints least (-1: none) */
     size_t nfeasible, nfront;
 } isw_optrun;
 

@@ -322,6 +322,57 @@ isw_status isw_opt_rank(const isw_opt_spec *spec, const double *p, size_t ncases
     return ISW_OK;
 }
 
+double isw_opt_violation(const isw_opt_spec *spec, const double *p12)
+{
+    double sum = 0.0;
+    for (size_t i = 0; i < spec->ncons; i++) {
+        const isw_opt_constraint *c = &spec->con[i];
+        double v = isw_opt_term_value(&c->term, p12);
+        if (isnan(v))
+            return INFINITY;
+        double miss = c->cmp == ISW_OPT_LE || c->cmp == ISW_OPT_LT ? v - c->bound : c->bound - v;
+        sum += miss > 0 ? miss : 0.0;
+    }
+    return sum;
+}
+
+typedef struct keyed2 {
+    double v, j;
+    size_t c;
+} keyed2;
+
+static int by_violation(const void *a, const void *b)
+{
+    const keyed2 *x = a, *y = b;
+    if (x->v != y->v)
+        return x->v < y->v ? -1 : 1;
+    if (x->j != y->j)
+        return x->j < y->j ? -1 : 1;
+    return x->c < y->c ? -1 : x->c > y->c;
+}
+
+isw_status isw_opt_rank_violation(const isw_opt_spec *spec, const double *p, size_t ncases,
+                                  size_t *order, size_t *n, isw_err *err)
+{
+    *n = 0;
+    keyed2 *k = isw_alloc((ncases ? ncases : 1) * sizeof *k);
+    if (!k)
+        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory ranking %zu cases", ncases);
+    size_t m = 0;
+    for (size_t c = 0; c < ncases; c++) {
+        const double *pc = p + c * ISW_OPT_NP;
+        double j = isw_opt_objective(spec, pc), v = isw_opt_violation(spec, pc);
+        if (isfinite(j) && isfinite(v))
+            k[m++] = (keyed2){v, j, c};
+    }
+    qsort(k, m, sizeof *k, by_violation);
+    for (size_t i = 0; i < m; i++)
+        order[i] = k[i].c;
+    *n = m;
+    isw_free(k);
+    return ISW_OK;
+}
+
 void isw_opt_pareto_criteria(const isw_opt_spec *spec, isw_opt_term crit[3])
 {
     for (int m = 0; m < 3; m++) {
