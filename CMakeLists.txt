@@ -112,6 +112,7 @@ target_link_libraries(isosweep PRIVATE isw_par isw_flags)
 
 install(TARGETS isosweep RUNTIME DESTINATION bin)
 install(DIRECTORY include/isosweep DESTINATION include)
+install(PROGRAMS tools/isw_plot.py DESTINATION share/isosweep) # found by isosweep report
 
 # Tests: every tests/test_<name>.c is a unit test executable (label unit); tests/*.cmake
 # register anything else (script tests, MPI tests, slow tests) with the helpers below.
