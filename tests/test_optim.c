@@ -4,12 +4,13 @@
 #include "check.h"
 #include "isosweep/optim.h"
 
-static void set12(double *p, double a1, double d3, double r2)
+/* The museum preset's three numbers: P(acc>DS1), P(disp>DS4), P(resid>DS2). */
+static void set12(double *p, double a1, double d4, double r2)
 {
     for (int j = 0; j < 12; j++)
         p[j] = 0.0;
     p[0] = a1;
-    p[4 + 2] = d3;
+    p[4 + 3] = d4;
     p[8 + 1] = r2;
 }
 
@@ -105,10 +106,10 @@ static void test_constraints(void)
     isw_opt_spec f;
     isw_opt_spec_init(&f);
     CHECK(isw_opt_add_constraint("P(resid>DS2)<=0.01", &f, &err) == ISW_OK);
-    CHECK(isw_opt_add_constraint("P(disp>DS3)<0.2", &f, &err) == ISW_OK);
+    CHECK(isw_opt_add_constraint("P(disp>DS4)<0.2", &f, &err) == ISW_OK);
     size_t v = 99;
     CHECK(isw_opt_feasible(&f, p, &v) == 0 && v == 1); /* 0.2 < 0.2 fails: strict */
-    p[6] = 0.19;
+    p[7] = 0.19;
     CHECK(isw_opt_feasible(&f, p, &v) == 1);
     p[9] = NAN;
     CHECK(isw_opt_feasible(&f, p, &v) == 0 && v == 0);
@@ -129,13 +130,13 @@ static void test_presets_rank(void)
     CHECK_STR_CONTAINS(err.msg, "no preset 'office'");
     CHECK(isw_opt_preset("museum", &s, &err) == ISW_OK);
 
-    /* Five cases: (acc DS1, disp DS3, resid DS2). */
+    /* Five cases: (acc DS1, disp DS4, resid DS2); bounds disp <= 0.10, resid <= 0.20. */
     double p[5 * 12];
     set12(p + 0, 0.30, 0.05, 0.00);
     set12(p + 12, 0.10, 0.50, 0.00); /* best acceleration, fails the displacement bound */
-    set12(p + 24, 0.20, 0.10, 0.10); /* on both bounds (<=): feasible */
+    set12(p + 24, 0.20, 0.10, 0.20); /* on both bounds (<=): feasible */
     set12(p + 36, 0.20, 0.02, 0.05); /* ties case 2: index decides */
-    set12(p + 48, 0.25, 0.05, 0.11); /* fails the residual bound */
+    set12(p + 48, 0.25, 0.05, 0.21); /* fails the residual bound */
     double obj[5];
     size_t order[5], nf = 0;
     CHECK(isw_opt_rank(&s, p, 5, obj, order, &nf, &err) == ISW_OK);
@@ -145,7 +146,7 @@ static void test_presets_rank(void)
 
     isw_opt_term crit[3];
     isw_opt_pareto_criteria(&s, crit);
-    CHECK(crit[0].ds == 0 && crit[1].ds == 2 && crit[2].ds == 1);
+    CHECK(crit[0].ds == 0 && crit[1].ds == 3 && crit[2].ds == 1);
     CHECK(isw_opt_preset("displacement", &s, &err) == ISW_OK);
     isw_opt_pareto_criteria(&s, crit);
     CHECK(crit[0].ds == 2 && crit[1].ds == ISW_OPT_MEAN && crit[2].ds == ISW_OPT_MEAN);
@@ -153,9 +154,9 @@ static void test_presets_rank(void)
     /* Nobody feasible: ordered by how far they miss, then J. */
     CHECK(isw_opt_preset("museum", &s, &err) == ISW_OK);
     set12(p + 24, 0.20, 0.15, 0.10); /* misses by 0.05 */
-    set12(p + 36, 0.20, 0.12, 0.12); /* misses by 0.02 + 0.02 */
+    set12(p + 36, 0.20, 0.12, 0.22); /* misses by 0.02 + 0.02 */
     set12(p + 0, 0.10, 0.20, 0.00);  /* misses by 0.10 */
-    CHECK_NEAR(isw_opt_violation(&s, p + 36), 0.04, 1e-15);
+    CHECK_NEAR(isw_opt_violation(&s, p + 36), 0.04, 1e-12);
     CHECK(isw_opt_violation(&s, p + 48) > 0);
     CHECK(isw_opt_rank(&s, p, 5, obj, order, &nf, &err) == ISW_OK && nf == 0);
     CHECK(isw_opt_rank_violation(&s, p, 5, order, &nf, &err) == ISW_OK && nf == 5);

@@ -393,7 +393,7 @@ int isw_cmd_report(int argc, char **argv)
         shq(pf, png);
         fprintf(pf, "\n");
     }
-    static const char *const pxyz[2][3] = {{"P_acc_DS1", "P_disp_DS3", "P_resid_DS2"},
+    static const char *const pxyz[2][3] = {{"P_acc_DS1", "P_disp_DS4", "P_resid_DS2"},
                                            {"P_acc_DS3", "mean_disp", "mean_resid"}};
     for (int k = 0; k < 2; k++) {
         fprintf(pf, "pareto ");

@@ -231,9 +231,9 @@ isw_status isw_opt_preset(const char *name, isw_opt_spec *spec, isw_err *err)
     if (!strcasecmp(name, "museum")) {
         st = isw_opt_parse_weights("acc>DS1=1", &s, err);
         if (st == ISW_OK)
-            st = isw_opt_add_constraint("P(disp>DS3)<=0.10", &s, err);
+            st = isw_opt_add_constraint("P(disp>DS4)<=0.10", &s, err);
         if (st == ISW_OK)
-            st = isw_opt_add_constraint("P(resid>DS2)<=0.10", &s, err);
+            st = isw_opt_add_constraint("P(resid>DS2)<=0.20", &s, err);
     } else if (!strcasecmp(name, "displacement")) {
         st = isw_opt_parse_weights("disp=1,resid=1", &s, err);
         if (st == ISW_OK)
