@@ -66,7 +66,7 @@ rc=0; "$bin" fragility "$tmp/c.h5" --measure speed 2> "$tmp/err" || rc=$?
 
 # optimize: ranked table, CSV, Pareto set
 "$bin" optimize "$tmp/c.h5" --top 5 --csv "$tmp/all.csv" --pareto "$tmp/par.csv" > "$tmp/o.txt"
-grep -q "objective (museum): minimise 1\*P(acc>DS1); subject to P(disp>DS4)<=0.1, P(resid>DS2)<=0.2" "$tmp/o.txt" ||
+grep -q "objective (museum): minimise 1\*P(acc>DS1) + 0.1\*mean(acc); subject to P(disp>DS4)<=0.1, P(resid>DS2)<=0.2" "$tmp/o.txt" ||
   { cat "$tmp/o.txt"; fail "museum header"; }
 grep -q "Pareto set of (P(acc>DS1), P(disp>DS4), P(resid>DS2))" "$tmp/o.txt" || fail "pareto header"
 $py - "$tmp/all.csv" "$tmp/par.csv" <<'EOF'
@@ -80,7 +80,7 @@ J = [float(r["objective"]) for r in feas]
 assert J == sorted(J)
 for r in feas:
     assert float(r["P_disp_DS4"]) <= 0.1 + 1e-12 and float(r["P_resid_DS2"]) <= 0.2 + 1e-12
-    assert abs(float(r["objective"]) - float(r["P_acc_DS1"])) < 1e-12
+    assert abs(float(r["objective"]) - float(r["P_acc_DS1"]) - 0.1 * float(r["mean_acc"])) < 1e-9
 for r in rows:
     if r["feasible"] == "0":
         assert float(r["P_disp_DS4"]) > 0.1 or float(r["P_resid_DS2"]) > 0.2

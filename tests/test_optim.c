@@ -124,8 +124,9 @@ static void test_presets_rank(void)
     isw_opt_spec s;
     isw_err err = {0};
     CHECK(isw_opt_preset("museum", &s, &err) == ISW_OK);
-    CHECK(strcmp(s.name, "museum") == 0 && s.nterms == 1 && s.term[0].measure == 0 &&
-          s.term[0].ds == 0 && s.ncons == 2);
+    CHECK(strcmp(s.name, "museum") == 0 && s.nterms == 2 && s.term[0].measure == 0 &&
+          s.term[0].ds == 0 && s.term[1].ds == ISW_OPT_MEAN && s.term[1].weight == 0.1 &&
+          s.ncons == 2);
     CHECK(isw_opt_preset("office", &s, &err) == ISW_ERR_USAGE);
     CHECK_STR_CONTAINS(err.msg, "no preset 'office'");
     CHECK(isw_opt_preset("museum", &s, &err) == ISW_OK);
@@ -142,7 +143,8 @@ static void test_presets_rank(void)
     CHECK(isw_opt_rank(&s, p, 5, obj, order, &nf, &err) == ISW_OK);
     CHECK(nf == 3);
     CHECK(order[0] == 2 && order[1] == 3 && order[2] == 0);
-    CHECK(obj[1] == 0.10 && obj[4] == 0.25);
+    CHECK_NEAR(obj[1], 0.10 + 0.1 * 0.10 / 4, 1e-15);
+    CHECK_NEAR(obj[4], 0.25 + 0.1 * 0.25 / 4, 1e-15);
 
     isw_opt_term crit[3];
     isw_opt_pareto_criteria(&s, crit);

@@ -18,7 +18,8 @@
  *     constraint:  "P(resid>DS1)<=0.05"   "disp>DS3 < 10%"
  *
  * Presets (docs/optimize.md justifies the numbers):
- *     museum        minimise P(acc > DS1) subject to P(disp > DS4) <= 0.10, P(resid > DS2) <= 0.20
+ *     museum        minimise P(acc > DS1) + 0.1 mean(acc)
+ *                   subject to P(disp > DS4) <= 0.10, P(resid > DS2) <= 0.20
  *     displacement  minimise mean_k P(disp > DSk) + mean_k P(resid > DSk)
  *                   subject to P(acc > DS3) <= 0.50
  *

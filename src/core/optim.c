@@ -229,7 +229,7 @@ isw_status isw_opt_preset(const char *name, isw_opt_spec *spec, isw_err *err)
     isw_opt_spec_init(&s);
     isw_status st;
     if (!strcasecmp(name, "museum")) {
-        st = isw_opt_parse_weights("acc>DS1=1", &s, err);
+        st = isw_opt_parse_weights("acc>DS1=1,acc=0.1", &s, err);
         if (st == ISW_OK)
             st = isw_opt_add_constraint("P(disp>DS4)<=0.10", &s, err);
         if (st == ISW_OK)
