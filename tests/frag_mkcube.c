@@ -33,8 +33,8 @@ static void model(const isw_iso *p, int m, double *a, double *b, double *s)
         *s = 0.4;
         break;
     case 1: /* displacement, m */
-        *a = 1.1 / (pow(kr, 0.3) * (1.0 + p->c_kns_m / 90.0) * (1.0 + 6.0 * mu)) *
-             (0.7 + 0.5 * rel);
+        *a =
+            1.1 / (pow(kr, 0.3) * (1.0 + p->c_kns_m / 90.0) * (1.0 + 6.0 * mu)) * (0.7 + 0.5 * rel);
         *b = 1.25;
         *s = 0.5;
         break;
@@ -76,9 +76,9 @@ int main(int argc, char **argv)
     size_t cap = 8000, nc = 0;
     isw_iso *cases = calloc(cap, sizeof *cases);
     const char **grid = calloc(cap, sizeof *grid);
-    static const double hp[][2] = {{0.5, 0.1}, {0.5, 0.2}, {0.5, 0.3}, {0.5, 0.4}, {0.5, 0.5},
-                                   {1.0, 0.1}, {1.0, 0.2}, {1.0, 0.4}, {1.0, 0.6}, {1.0, 0.8},
-                                   {1.0, 1.0}};
+    static const double hp[][2] = {{0.5, 0.1}, {0.5, 0.2}, {0.5, 0.3}, {0.5, 0.4},
+                                   {0.5, 0.5}, {1.0, 0.1}, {1.0, 0.2}, {1.0, 0.4},
+                                   {1.0, 0.6}, {1.0, 0.8}, {1.0, 1.0}};
     if (table3) {
         static const double mu0[] = {0.005, 0.01, 0.02, 0.1}, r[] = {0.01, 0.02, 0.03, 0.04, 0.1};
         for (int a = 0; a < 4; a++)
@@ -193,8 +193,7 @@ int main(int argc, char **argv)
     meta.binding = "";
     meta.complete = complete;
     isw_status st = isw_cube_write(out, &sw, t, &meta, 1, &err);
-    if (st != ISW_OK)
-        fprintf(stderr, "frag_mkcube: %s\n", err.msg);
+    if (st != ISW_OK) fprintf(stderr, "frag_mkcube: %s\n", err.msg);
     for (size_t r = 0; r < nrec; r++) {
         free(names[r]);
         free(src[r]);

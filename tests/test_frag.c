@@ -53,8 +53,7 @@ static void test_loose(gsl_rng *rng)
         uint32_t k[NLEV];
         sample(rng, theta, beta, 20, k);
         isw_frag f;
-        if (isw_frag_fit(levels, k, 1, NLEV, 20, &f, NULL) != ISW_OK || !isfinite(f.beta))
-            continue;
+        if (isw_frag_fit(levels, k, 1, NLEV, 20, &f, NULL) != ISW_OK || !isfinite(f.beta)) continue;
         ok++;
         sum_lt += log(f.theta_g / theta);
         sum_b += f.beta;
@@ -106,8 +105,7 @@ static void test_optimum(gsl_rng *rng)
     int worse = 0, total = 0;
     for (size_t i = 0; i < 7; i++)
         for (size_t j = 0; j < 7; j++) {
-            if (d[i] == 0 && d[j] == 0)
-                continue;
+            if (d[i] == 0 && d[j] == 0) continue;
             double ll = isw_frag_loglik(levels, k, 1, NLEV, 20, f.theta_g * (1 + d[i]),
                                         f.beta * (1 + d[j]));
             total++;
@@ -121,12 +119,12 @@ static void test_optimum(gsl_rng *rng)
     gsl_vector_set(x, 0, log(0.3));
     gsl_vector_set(x, 1, log(0.3));
     gsl_vector_set_all(step, 0.3);
-    gsl_multimin_fminimizer *nm = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 2);
+    gsl_multimin_fminimizer *nm =
+        gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 2);
     gsl_multimin_fminimizer_set(nm, &fn, x, step);
     for (int it = 0; it < 2000; it++) {
         gsl_multimin_fminimizer_iterate(nm);
-        if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(nm), 1e-10) == GSL_SUCCESS)
-            break;
+        if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(nm), 1e-10) == GSL_SUCCESS) break;
     }
     CHECK_REL(exp(gsl_vector_get(nm->x, 0)), f.theta_g, 1e-5);
     CHECK_REL(exp(gsl_vector_get(nm->x, 1)), f.beta, 1e-5);
@@ -258,8 +256,7 @@ static void test_stride(gsl_rng *rng)
     isw_frag a, b;
     CHECK(isw_frag_fit(levels, k, 1, NLEV, 20, &a, NULL) == ISW_OK);
     CHECK(isw_frag_fit(levels, block + 5, 12, NLEV, 20, &b, NULL) == ISW_OK);
-    CHECK(a.theta_g == b.theta_g && a.beta == b.beta && a.loglik == b.loglik &&
-          a.flags == b.flags);
+    CHECK(a.theta_g == b.theta_g && a.beta == b.beta && a.loglik == b.loglik && a.flags == b.flags);
 }
 
 static void test_speed(gsl_rng *rng)

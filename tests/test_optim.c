@@ -162,8 +162,7 @@ static void test_presets_rank(void)
     CHECK(isw_opt_violation(&s, p + 48) > 0);
     CHECK(isw_opt_rank(&s, p, 5, obj, order, &nf, &err) == ISW_OK && nf == 0);
     CHECK(isw_opt_rank_violation(&s, p, 5, order, &nf, &err) == ISW_OK && nf == 5);
-    CHECK(order[0] == 48 / 12 && order[1] == 3 && order[2] == 2 && order[3] == 0 &&
-          order[4] == 1);
+    CHECK(order[0] == 48 / 12 && order[1] == 3 && order[2] == 2 && order[3] == 0 && order[4] == 1);
     p[48 + 9] = NAN;
     CHECK(isinf(isw_opt_violation(&s, p + 48)));
 
@@ -175,15 +174,13 @@ static void test_presets_rank(void)
 static int brute_dominated(const double *pts, size_t n, size_t i)
 {
     for (size_t j = 0; j < n; j++) {
-        if (j == i)
-            continue;
+        if (j == i) continue;
         int le = 1, lt = 0;
         for (size_t d = 0; d < 3; d++) {
             le &= pts[j * 3 + d] <= pts[i * 3 + d];
             lt |= pts[j * 3 + d] < pts[i * 3 + d];
         }
-        if (le && lt)
-            return 1;
+        if (le && lt) return 1;
     }
     return 0;
 }
@@ -191,8 +188,8 @@ static int brute_dominated(const double *pts, size_t n, size_t i)
 static void test_pareto(void)
 {
     /* Hand-made: front = {0, 1, 2, 5 (duplicate of 2)}; 3 dominated by 0; 4 by 1; 6 NaN. */
-    const double pts[] = {0.1, 0.5, 0.3,  0.5, 0.1, 0.3, 0.3, 0.3, 0.1, 0.2, 0.5, 0.3,
-                          0.5, 0.2, 0.4,  0.3, 0.3, 0.1, NAN, 0.0, 0.0};
+    const double pts[] = {0.1, 0.5, 0.3, 0.5, 0.1, 0.3, 0.3, 0.3, 0.1, 0.2, 0.5,
+                          0.3, 0.5, 0.2, 0.4, 0.3, 0.3, 0.1, NAN, 0.0, 0.0};
     unsigned char front[7];
     size_t nf = 0;
     isw_err err = {0};

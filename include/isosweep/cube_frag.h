@@ -30,7 +30,7 @@ isw_status isw_cube_write_fragility(const char *path, size_t ncases, const isw_f
 /* Read /fragility into fits ([ncases][ISW_FRAG_PER_CASE], caller-allocated; iterations 0).
  * *present is 0 (and fits untouched) when the cube has no /fragility group. ISW_ERR_PARSE when
  * a dataset is missing or has the wrong size, ISW_ERR_IO. */
-isw_status isw_cube_read_fragility(const char *path, size_t ncases, isw_frag *fits,
-                                   int *present, isw_err *err);
+isw_status isw_cube_read_fragility(const char *path, size_t ncases, isw_frag *fits, int *present,
+                                   isw_err *err);
 
 #endif

@@ -25,21 +25,27 @@
 
 /* Flag bits of a fit (isw_frag.flags; the cube's /fragility/flag). 0: a regular fit. */
 #define ISW_FRAG_FLAG_LIST(X)                                                                      \
-    X(ISW_FRAG_NEVER, 1u, "never", "never exceeded at any level: theta above the levels, "        \
-                                   "theta and beta NaN, P = 0 over the levels")                  \
-    X(ISW_FRAG_ALWAYS, 2u, "always", "exceeded by every record at every level: theta below "     \
-                                     "the levels, theta and beta NaN, P = 1 over the levels")    \
-    X(ISW_FRAG_STEP, 4u, "step", "separable data (no exceedance below, all records above some "  \
-                                 "level): beta -> 0 is not identifiable, beta NaN, theta the "   \
-                                 "geometric mid-point of the bracketing levels (or the one "     \
-                                 "level with a partial count)")                                  \
-    X(ISW_FRAG_NONMONO, 8u, "nonmonotone", "the exceedance count falls between two "            \
-                                           "consecutive levels somewhere: fitted anyway")        \
-    X(ISW_FRAG_DECREASING, 16u, "decreasing", "the data favour a fragility falling with "       \
-                                              "intensity (fitted b <= 0): theta, beta NaN")     \
-    X(ISW_FRAG_EXTRAP, 32u, "extrapolated", "theta lies outside the range of the levels")       \
-    X(ISW_FRAG_NOCONV, 64u, "noconverge", "the optimiser stopped before its gradient test "     \
-                                          "passed: the values are its last iterate")             \
+    X(ISW_FRAG_NEVER, 1u, "never",                                                                 \
+      "never exceeded at any level: theta above the levels, "                                      \
+      "theta and beta NaN, P = 0 over the levels")                                                 \
+    X(ISW_FRAG_ALWAYS, 2u, "always",                                                               \
+      "exceeded by every record at every level: theta below "                                      \
+      "the levels, theta and beta NaN, P = 1 over the levels")                                     \
+    X(ISW_FRAG_STEP, 4u, "step",                                                                   \
+      "separable data (no exceedance below, all records above some "                               \
+      "level): beta -> 0 is not identifiable, beta NaN, theta the "                                \
+      "geometric mid-point of the bracketing levels (or the one "                                  \
+      "level with a partial count)")                                                               \
+    X(ISW_FRAG_NONMONO, 8u, "nonmonotone",                                                         \
+      "the exceedance count falls between two "                                                    \
+      "consecutive levels somewhere: fitted anyway")                                               \
+    X(ISW_FRAG_DECREASING, 16u, "decreasing",                                                      \
+      "the data favour a fragility falling with "                                                  \
+      "intensity (fitted b <= 0): theta, beta NaN")                                                \
+    X(ISW_FRAG_EXTRAP, 32u, "extrapolated", "theta lies outside the range of the levels")          \
+    X(ISW_FRAG_NOCONV, 64u, "noconverge",                                                          \
+      "the optimiser stopped before its gradient test "                                            \
+      "passed: the values are its last iterate")                                                   \
     X(ISW_FRAG_NODATA, 128u, "nodata", "no records or no levels: nothing to fit, all NaN")
 
 enum {
@@ -64,13 +70,13 @@ typedef struct isw_frag {
  * stride >= 1) out of n_records each. Always fills *out (NaN and ISW_FRAG_NODATA when there is
  * nothing to fit). Errors (out still filled with NaN): ISW_ERR_RANGE (a level <= 0 or not
  * finite, a count above n_records), ISW_ERR_NOMEM (GSL workspace). */
-isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stride,
-                        size_t nlevels, uint32_t n_records, isw_frag *out, isw_err *err);
+isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stride, size_t nlevels,
+                        uint32_t n_records, isw_frag *out, isw_err *err);
 
 /* The binomial log-likelihood above for given theta (g, > 0) and beta (> 0); -inf when a level
  * with a count is given probability 0. Same data conventions as isw_frag_fit. */
-double isw_frag_loglik(const double *x_g, const uint32_t *n_exceed, size_t stride,
-                       size_t nlevels, uint32_t n_records, double theta_g, double beta);
+double isw_frag_loglik(const double *x_g, const uint32_t *n_exceed, size_t stride, size_t nlevels,
+                       uint32_t n_records, double theta_g, double beta);
 
 /* Phi(ln(x / theta) / beta); for a flagged fit (theta or beta NaN) the limit the flag stands
  * for: never -> 0, always -> 1, step -> 0 below theta, 1 above, 0.5 at it; NaN otherwise. */

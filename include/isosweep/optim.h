@@ -33,8 +33,8 @@
 #include "isosweep/frag.h"
 #include "isosweep/status.h"
 
-#define ISW_OPT_NP 12          /* probabilities per case: 3 measures x 4 DS */
-#define ISW_OPT_MEAN (-1)      /* a term's ds: the mean over DS1..DS4 */
+#define ISW_OPT_NP 12     /* probabilities per case: 3 measures x 4 DS */
+#define ISW_OPT_MEAN (-1) /* a term's ds: the mean over DS1..DS4 */
 #define ISW_OPT_MAX_TERMS 12
 #define ISW_OPT_MAX_CONS 16
 
@@ -49,8 +49,8 @@ typedef enum isw_opt_cmp { ISW_OPT_LE = 0, ISW_OPT_LT, ISW_OPT_GE, ISW_OPT_GT } 
 typedef struct isw_opt_constraint {
     isw_opt_term term; /* weight unused */
     isw_opt_cmp cmp;
-    double bound;      /* a probability, 0..1 */
-    char text[96];     /* canonical text, e.g. "P(resid>DS1)<=0.05" */
+    double bound;  /* a probability, 0..1 */
+    char text[96]; /* canonical text, e.g. "P(resid>DS1)<=0.05" */
 } isw_opt_constraint;
 
 typedef struct isw_opt_spec {
@@ -121,8 +121,7 @@ isw_status isw_opt_pareto(const double *pts, size_t n, size_t dim, const unsigne
  * levels x_l with lo <= x_l <= hi (to 1e-9 relative) of count / nrecords, into p[ncases][12].
  * Returns the number of levels averaged (0: none in range, p untouched). */
 size_t isw_opt_probs_counts(const uint32_t *counts, size_t ncases, const double *levels_g,
-                            size_t nlevels, size_t nrecords, double lo_g, double hi_g,
-                            double *p);
+                            size_t nlevels, size_t nrecords, double lo_g, double hi_g, double *p);
 
 /* Fitted probabilities: the mean of isw_frag_prob over x_g[0..nx-1] for fits [ncases][12],
  * into p[ncases][12] (NaN where a fit gives NaN). */

@@ -11,24 +11,15 @@
 
 double isw_case_param(const isw_iso *p, const char *key)
 {
-    if (!strcmp(key, "mass"))
-        return p->mass_t;
-    if (!strcmp(key, "C"))
-        return p->c_kns_m;
-    if (!strcmp(key, "K"))
-        return p->k_kn_m;
-    if (!strcmp(key, "h1"))
-        return p->h1_m;
-    if (!strcmp(key, "h0"))
-        return p->h0_m;
-    if (!strcmp(key, "mu0"))
-        return p->mu0;
-    if (!strcmp(key, "r"))
-        return p->r_per_m;
-    if (!strcmp(key, "vd"))
-        return p->vd_per_m;
-    if (!strcmp(key, "law"))
-        return (double)p->law;
+    if (!strcmp(key, "mass")) return p->mass_t;
+    if (!strcmp(key, "C")) return p->c_kns_m;
+    if (!strcmp(key, "K")) return p->k_kn_m;
+    if (!strcmp(key, "h1")) return p->h1_m;
+    if (!strcmp(key, "h0")) return p->h0_m;
+    if (!strcmp(key, "mu0")) return p->mu0;
+    if (!strcmp(key, "r")) return p->r_per_m;
+    if (!strcmp(key, "vd")) return p->vd_per_m;
+    if (!strcmp(key, "law")) return (double)p->law;
     return NAN;
 }
 
@@ -58,8 +49,7 @@ int isw_where_parse(const char *cmd, const char *spec, isw_where *w, int *n)
         isw_where *c = &w[(*n)++];
         snprintf(c->key, sizeof c->key, "%s", tok);
         snprintf(c->text, sizeof c->text, "%s", eq + 1);
-        if (!strcmp(tok, "grid"))
-            continue;
+        if (!strcmp(tok, "grid")) continue;
         if (!strcmp(tok, "law")) {
             const char *v = eq + 1;
             if (!strcasecmp(v, "const") || !strcmp(v, "0"))
@@ -74,8 +64,7 @@ int isw_where_parse(const char *cmd, const char *spec, isw_where *w, int *n)
         }
         isw_iso probe = {0};
         if (isnan(isw_case_param(&probe, tok))) {
-            isw_cli_error(cmd, "--where: unknown key '%s' (mass C K h1 h0 mu0 r vd law grid)",
-                          tok);
+            isw_cli_error(cmd, "--where: unknown key '%s' (mass C K h1 h0 mu0 r vd law grid)", tok);
             return -1;
         }
         char *end = NULL;
@@ -96,25 +85,20 @@ int isw_where_match(const isw_iso *p, const char *grid, const isw_where *w, int 
 {
     for (int i = 0; i < n; i++) {
         if (!strcmp(w[i].key, "grid")) {
-            if (!grid || strcmp(grid, w[i].text) != 0)
-                return 0;
+            if (!grid || strcmp(grid, w[i].text) != 0) return 0;
             continue;
         }
         double v = isw_case_param(p, w[i].key);
         double tol = 1e-9 * fmax(1.0, fabs(w[i].value));
-        if (!(fabs(v - w[i].value) <= tol))
-            return 0;
+        if (!(fabs(v - w[i].value) <= tol)) return 0;
     }
     return 1;
 }
 
 int isw_measure_parse(const char *s)
 {
-    if (!strcasecmp(s, "acc") || !strcasecmp(s, "acceleration"))
-        return 0;
-    if (!strcasecmp(s, "disp") || !strcasecmp(s, "displacement"))
-        return 1;
-    if (!strcasecmp(s, "resid") || !strcasecmp(s, "residual"))
-        return 2;
+    if (!strcasecmp(s, "acc") || !strcasecmp(s, "acceleration")) return 0;
+    if (!strcasecmp(s, "disp") || !strcasecmp(s, "displacement")) return 1;
+    if (!strcasecmp(s, "resid") || !strcasecmp(s, "residual")) return 2;
     return -1;
 }

@@ -59,11 +59,12 @@ static isw_status fit_all(const isw_cube *cu, isw_frag *fits, int threads, isw_e
 #pragma omp parallel for schedule(dynamic, 16) num_threads(threads) if (threads != 1)
     for (long c = 0; c < nc; c++) {
         for (int j = 0; j < (int)stride; j++) {
-            const uint32_t *k = cu->counts + isw_counts_index(nl, (size_t)c, l0, j / ISW_NDS,
-                                                             j % ISW_NDS);
+            const uint32_t *k =
+                cu->counts + isw_counts_index(nl, (size_t)c, l0, j / ISW_NDS, j % ISW_NDS);
             isw_err e = {0};
-            isw_status s = isw_frag_fit(cu->levels_g + l0, k, stride, nl - l0,
-                                        (uint32_t)cu->nrecords, &fits[(size_t)c * stride + (size_t)j], &e);
+            isw_status s =
+                isw_frag_fit(cu->levels_g + l0, k, stride, nl - l0, (uint32_t)cu->nrecords,
+                             &fits[(size_t)c * stride + (size_t)j], &e);
             if (s != ISW_OK) {
 #pragma omp critical(isw_frag_err)
                 if (bad < 0 || c < bad) {
@@ -85,8 +86,7 @@ static void print_num(double v)
         printf("null");
 }
 
-static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, int meas,
-                            int first)
+static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, int meas, int first)
 {
     const isw_iso *p = &cu->cases[c];
     printf("%s\n  {\"case\": %zu, \"K\": %g, \"C\": %g, \"h1\": %g, \"h0\": %g, \"mu0\": %g, "
@@ -94,8 +94,7 @@ static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, 
            first ? "" : ",", c, p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m, p->mu0, p->r_per_m,
            p->vd_per_m, p->law == ISW_LAW_VAR ? "variable" : "const", p->mass_t);
     for (int m = 0; m < 3; m++) {
-        if (meas >= 0 && m != meas)
-            continue;
+        if (meas >= 0 && m != meas) continue;
         printf(",\n   \"%s\": [", mname[m]);
         for (int k = 0; k < 4; k++) {
             const isw_frag *f = &fits[c * 12 + (size_t)m * 4 + (size_t)k];
@@ -142,8 +141,7 @@ int isw_cmd_fragility(int argc, char **argv)
             help(stdout);
             return ISW_EXIT_OK;
         case 'c':
-            if (isw_cli_long(CMD, "case", optarg, &case_i) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long(CMD, "case", optarg, &case_i) != 0) return ISW_EXIT_USAGE;
             if (case_i < 0) {
                 isw_cli_error(CMD, "--case %ld: must be >= 0", case_i);
                 return ISW_EXIT_USAGE;
@@ -166,8 +164,7 @@ int isw_cmd_fragility(int argc, char **argv)
             json = 1;
             break;
         case 'T':
-            if (isw_cli_long(CMD, "threads", optarg, &threads) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long(CMD, "threads", optarg, &threads) != 0) return ISW_EXIT_USAGE;
             if (threads < 1 || threads > 4096) {
                 isw_cli_error(CMD, "--threads %ld: must be 1..4096", threads);
                 return ISW_EXIT_USAGE;
@@ -196,8 +193,7 @@ int isw_cmd_fragility(int argc, char **argv)
     }
     isw_where wh[ISW_WHERE_MAX];
     int nwh = 0;
-    if (where && isw_where_parse(CMD, where, wh, &nwh) != 0)
-        return ISW_EXIT_USAGE;
+    if (where && isw_where_parse(CMD, where, wh, &nwh) != 0) return ISW_EXIT_USAGE;
     if ((case_i >= 0 || where) && !table && !json)
         table = 1; /* a selection is a request to see those fits */
     const char *path = argv[optind];
@@ -212,8 +208,9 @@ int isw_cmd_fragility(int argc, char **argv)
         return isw_cli_exit_for(st);
     }
     if (!cu->complete) {
-        isw_cli_error(CMD, "%s: the cube is not complete (root attribute complete != 1): "
-                           "finish the run first",
+        isw_cli_error(CMD,
+                      "%s: the cube is not complete (root attribute complete != 1): "
+                      "finish the run first",
                       path);
         rc = ISW_EXIT_FAIL;
         goto out;
@@ -260,16 +257,16 @@ int isw_cmd_fragility(int argc, char **argv)
         for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
             tally[b] += (fits[i].flags >> b) & 1u;
     }
-    fprintf(sfp, "%s: %zu fits (%zu cases x 3 measures x 4 DS, %zu levels, %zu records) in "
-                 "%.3f s on %d threads: %.0f fits/s%s\n",
+    fprintf(sfp,
+            "%s: %zu fits (%zu cases x 3 measures x 4 DS, %zu levels, %zu records) in "
+            "%.3f s on %d threads: %.0f fits/s%s\n",
             path, nfits, cu->ncases, cu->nlevels, cu->nrecords, secs, nthreads,
-            secs > 0 ? (double)nfits / secs : 0.0, nowrite ? " (not written: --no-write)"
-                                                           : "; wrote /fragility");
+            secs > 0 ? (double)nfits / secs : 0.0,
+            nowrite ? " (not written: --no-write)" : "; wrote /fragility");
     fprintf(sfp, "  %zu optimised (mean %.1f iterations); regular %zu", optimised,
             optimised ? (double)iters / (double)optimised : 0.0, regular);
     for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
-        if (tally[b])
-            fprintf(sfp, ", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
+        if (tally[b]) fprintf(sfp, ", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
     fprintf(sfp, "\n");
 
     if (table || json) {
@@ -279,17 +276,15 @@ int isw_cmd_fragility(int argc, char **argv)
         else
             printf("[");
         for (size_t i = 0; i < cu->ncases; i++) {
-            if (case_i >= 0 && i != (size_t)case_i)
-                continue;
-            if (where && !isw_where_match(&cu->cases[i], cu->case_grid ? cu->case_grid[i] : NULL,
-                                          wh, nwh))
+            if (case_i >= 0 && i != (size_t)case_i) continue;
+            if (where &&
+                !isw_where_match(&cu->cases[i], cu->case_grid ? cu->case_grid[i] : NULL, wh, nwh))
                 continue;
             if (json) {
                 print_json_case(cu, fits, i, meas, shown == 0);
             } else {
                 for (int m = 0; m < 3; m++) {
-                    if (meas >= 0 && m != meas)
-                        continue;
+                    if (meas >= 0 && m != meas) continue;
                     for (int k = 0; k < 4; k++) {
                         const isw_frag *f = &fits[i * 12 + (size_t)m * 4 + (size_t)k];
                         char fl[128];
@@ -301,8 +296,7 @@ int isw_cmd_fragility(int argc, char **argv)
             }
             shown++;
         }
-        if (json)
-            printf("%s]\n", shown ? "\n" : "");
+        if (json) printf("%s]\n", shown ? "\n" : "");
         if (shown == 0 && where) {
             isw_cli_error(CMD, "no case matches --where '%s'", where);
             rc = ISW_EXIT_FAIL;

@@ -83,8 +83,7 @@ static void spec_line(const isw_opt_spec *s, FILE *out, int html)
     if (s->ncons && n < sizeof line) {
         n += (size_t)snprintf(line + n, sizeof line - n, "; subject to ");
         for (size_t i = 0; i < s->ncons && n < sizeof line; i++)
-            n += (size_t)snprintf(line + n, sizeof line - n, "%s%s", i ? ", " : "",
-                                  s->con[i].text);
+            n += (size_t)snprintf(line + n, sizeof line - n, "%s%s", i ? ", " : "", s->con[i].text);
     }
     put(out, html, line);
     fputc('\n', out);
@@ -106,8 +105,7 @@ static void csv_row(FILE *fp, long rank, const isw_cube *cu, size_t c, double ob
                     int par, const double *p12)
 {
     const isw_iso *q = &cu->cases[c];
-    if (rank > 0)
-        fprintf(fp, "%ld", rank);
+    if (rank > 0) fprintf(fp, "%ld", rank);
     fprintf(fp, ",%zu,%s,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%d", c,
             cu->case_grid ? cu->case_grid[c] : "", q->law == ISW_LAW_VAR ? "variable" : "const",
             q->mass_t, q->k_kn_m, q->c_kns_m, q->h1_m, q->h0_m, q->mu0, q->r_per_m, q->vd_per_m,
@@ -131,8 +129,7 @@ typedef struct cols {
 static void add_col(cols *c, const isw_opt_term *t)
 {
     for (size_t i = 0; i < c->n; i++)
-        if (c->t[i].measure == t->measure && c->t[i].ds == t->ds)
-            return;
+        if (c->t[i].measure == t->measure && c->t[i].ds == t->ds) return;
     c->t[c->n++] = *t;
 }
 
@@ -140,9 +137,10 @@ static void table_head(FILE *out, const cols *cl, int html, const char *first)
 {
     char t[32];
     if (html) {
-        fprintf(out, "<table>\n<tr><th>%s</th><th>case</th><th>law</th><th>K kN/m</th>"
-                     "<th>C kN s/m</th><th>h1 m</th><th>h0 m</th><th>mu0</th><th>r 1/m</th>"
-                     "<th>Vd 1/m</th><th>J</th>",
+        fprintf(out,
+                "<table>\n<tr><th>%s</th><th>case</th><th>law</th><th>K kN/m</th>"
+                "<th>C kN s/m</th><th>h1 m</th><th>h0 m</th><th>mu0</th><th>r 1/m</th>"
+                "<th>Vd 1/m</th><th>J</th>",
                 first);
         for (size_t i = 0; i < cl->n; i++) {
             isw_opt_term_str(&cl->t[i], t, sizeof t);
@@ -162,14 +160,15 @@ static void table_head(FILE *out, const cols *cl, int html, const char *first)
     fprintf(out, "\n");
 }
 
-static void table_row(FILE *out, const cols *cl, int html, long rank, const isw_cube *cu,
-                      size_t c, double obj, const double *p12)
+static void table_row(FILE *out, const cols *cl, int html, long rank, const isw_cube *cu, size_t c,
+                      double obj, const double *p12)
 {
     const isw_iso *q = &cu->cases[c];
     const char *law = q->law == ISW_LAW_VAR ? "var" : "const";
     if (html) {
-        fprintf(out, "<tr><td>%ld</td><td>%zu</td><td>%s</td><td>%g</td><td>%g</td><td>%g</td>"
-                     "<td>%g</td><td>%g</td><td>%g</td><td>%g</td><td>%.4f</td>",
+        fprintf(out,
+                "<tr><td>%ld</td><td>%zu</td><td>%s</td><td>%g</td><td>%g</td><td>%g</td>"
+                "<td>%g</td><td>%g</td><td>%g</td><td>%g</td><td>%.4f</td>",
                 rank, c, law, q->k_kn_m, q->c_kns_m, q->h1_m, q->h0_m, q->mu0, q->r_per_m,
                 q->vd_per_m, obj);
         for (size_t i = 0; i < cl->n; i++)
@@ -202,8 +201,7 @@ static int write_csv(const char *cmd, const char *path, const isw_cube *cu, cons
     }
     if (!pareto_only)
         for (size_t c = 0; c < cu->ncases; c++)
-            if (sel[c] && !feas[c])
-                csv_row(fp, 0, cu, c, obj[c], 0, 0, p + c * ISW_OPT_NP);
+            if (sel[c] && !feas[c]) csv_row(fp, 0, cu, c, obj[c], 0, 0, p + c * ISW_OPT_NP);
     if (fclose(fp) != 0) {
         isw_cli_error(cmd, "%s: write failed", path);
         return -1;
@@ -239,20 +237,19 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
         lo = elo = o->hazard_lo_g;
         hi = ehi = o->hazard_hi_g;
     } else {
-        double pga = isnan(o->pga_g) ? (0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1])
-                                     : o->pga_g;
+        double pga =
+            isnan(o->pga_g) ? (0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1]) : o->pga_g;
         size_t l = 0;
         for (size_t i = 1; i < nl; i++)
-            if (fabs(cu->levels_g[i] - pga) < fabs(cu->levels_g[l] - pga))
-                l = i;
+            if (fabs(cu->levels_g[i] - pga) < fabs(cu->levels_g[l] - pga)) l = i;
         if (!o->fitted && fabs(cu->levels_g[l] - pga) > 1e-9 * fmax(1.0, pga))
             fprintf(stderr, "isosweep: %s: no level at %g g: using the nearest, %g g\n", cmd, pga,
                     cu->levels_g[l]);
         lo = hi = o->fitted ? pga : cu->levels_g[l];
         elo = ehi = cu->levels_g[l];
     }
-    size_t used = isw_opt_probs_counts(cu->counts, nc, cu->levels_g, nl, cu->nrecords, elo, ehi,
-                                       pe);
+    size_t used =
+        isw_opt_probs_counts(cu->counts, nc, cu->levels_g, nl, cu->nrecords, elo, ehi, pe);
     if (used == 0) {
         isw_cli_error(cmd, "no level of the cube in %g..%g g (levels %g..%g)", lo, hi,
                       cu->levels_g[0], cu->levels_g[nl - 1]);
@@ -307,8 +304,8 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
     size_t nsel = 0;
     for (size_t c = 0; c < nc; c++) {
         sel[c] = o->nwhere == 0 ||
-                 isw_where_match(&cu->cases[c], cu->case_grid ? cu->case_grid[c] : NULL,
-                                 o->where, o->nwhere);
+                 isw_where_match(&cu->cases[c], cu->case_grid ? cu->case_grid[c] : NULL, o->where,
+                                 o->nwhere);
         nsel += sel[c];
         if (!sel[c])
             for (int j = 0; j < ISW_OPT_NP; j++)
@@ -358,13 +355,13 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
     fprintf(out, ": %zu cases (%zu selected), %zu records; probabilities %s%s", nc, nsel,
             cu->nrecords, where_txt, post);
     if (nfallback)
-        fprintf(out, "%s%zu of the fitted probabilities are not identifiable (NaN fits): "
-                     "empirical values used there%s",
+        fprintf(out,
+                "%s%zu of the fitted probabilities are not identifiable (NaN fits): "
+                "empirical values used there%s",
                 pre, nfallback, post);
     fputs(pre, out);
     spec_line(&o->spec, out, o->html);
-    if (o->html)
-        fputs("</p>\n", out);
+    if (o->html) fputs("</p>\n", out);
     fprintf(out, "%s%zu feasible case%s%s%s", pre, nf, nf == 1 ? "" : "s",
             nf ? "; ranked by J (ties by case index):" : ": no case satisfies the constraints",
             post);
@@ -373,8 +370,7 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
         for (size_t i = 0; i < nf && (long)i < o->top; i++)
             table_row(out, &cl, o->html, (long)i + 1, cu, order[i], obj[order[i]],
                       p + order[i] * ISW_OPT_NP);
-        if (o->html)
-            fputs("</table>\n", out);
+        if (o->html) fputs("</table>\n", out);
     } else if (o->spec.ncons) {
         /* Still useful: which cases come closest (the constraints may be too strict for this
          * cube or this PGA). order is free for reuse here: no case is feasible. */
@@ -386,15 +382,15 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
         }
         o->closest_case = nclose ? (long)order[0] : -1;
         if (nclose) {
-            fprintf(out, "%sclosest to feasible (by the total amount the constraints are "
-                         "missed, then J):%s",
+            fprintf(out,
+                    "%sclosest to feasible (by the total amount the constraints are "
+                    "missed, then J):%s",
                     pre, post);
             table_head(out, &cl, o->html, "#");
             for (size_t i = 0; i < nclose && (long)i < o->top; i++)
                 table_row(out, &cl, o->html, (long)i + 1, cu, order[i], obj[order[i]],
                           p + order[i] * ISW_OPT_NP);
-            if (o->html)
-                fputs("</table>\n", out);
+            if (o->html) fputs("</table>\n", out);
         }
     }
     char t0[32], t1[32], t2[32];
@@ -413,11 +409,9 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
                           p + order[i] * ISW_OPT_NP);
                 shown++;
             }
-        if (o->html)
-            fputs("</table>\n", out);
+        if (o->html) fputs("</table>\n", out);
     }
-    if (o->csv_path &&
-        write_csv(cmd, o->csv_path, cu, order, nf, sel, feas, front, obj, p, 0) != 0)
+    if (o->csv_path && write_csv(cmd, o->csv_path, cu, order, nf, sel, feas, front, obj, p, 0) != 0)
         goto out;
     if (o->pareto_path &&
         write_csv(cmd, o->pareto_path, cu, order, nf, sel, feas, front, obj, p, 1) != 0)
@@ -464,8 +458,7 @@ int isw_cmd_optimize(int argc, char **argv)
             help(stdout);
             return ISW_EXIT_OK;
         case 'p':
-            if (isw_cli_double(CMD, "pga", optarg, &o.pga_g) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_double(CMD, "pga", optarg, &o.pga_g) != 0) return ISW_EXIT_USAGE;
             if (!(o.pga_g > 0)) {
                 isw_cli_error(CMD, "--pga %g: must be > 0", o.pga_g);
                 return ISW_EXIT_USAGE;
@@ -508,8 +501,7 @@ int isw_cmd_optimize(int argc, char **argv)
             where = optarg;
             break;
         case 't':
-            if (isw_cli_long(CMD, "top", optarg, &o.top) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long(CMD, "top", optarg, &o.top) != 0) return ISW_EXIT_USAGE;
             if (o.top < 0) {
                 isw_cli_error(CMD, "--top %ld: must be >= 0", o.top);
                 return ISW_EXIT_USAGE;
@@ -539,8 +531,7 @@ int isw_cmd_optimize(int argc, char **argv)
         isw_cli_error(CMD, "--preset: %s", err.msg);
         return ISW_EXIT_USAGE;
     }
-    if (drop_cons)
-        o.spec.ncons = 0;
+    if (drop_cons) o.spec.ncons = 0;
     if (weights) {
         if (isw_opt_parse_weights(weights, &o.spec, &err) != ISW_OK) {
             isw_cli_error(CMD, "%s", err.msg);
@@ -553,10 +544,8 @@ int isw_cmd_optimize(int argc, char **argv)
             isw_cli_error(CMD, "--constraint: %s", err.msg);
             return ISW_EXIT_USAGE;
         }
-    if (ncons && !weights)
-        snprintf(o.spec.name, sizeof o.spec.name, "%.20s+", preset);
-    if (where && isw_where_parse(CMD, where, o.where, &o.nwhere) != 0)
-        return ISW_EXIT_USAGE;
+    if (ncons && !weights) snprintf(o.spec.name, sizeof o.spec.name, "%.20s+", preset);
+    if (where && isw_where_parse(CMD, where, o.where, &o.nwhere) != 0) return ISW_EXIT_USAGE;
     o.cube_path = argv[optind];
     isw_cube *cu = NULL;
     isw_status st = isw_cube_open(o.cube_path, &cu, &err);

@@ -62,24 +62,20 @@ static int run(char *const argv[], const char *out_path, const char *err_path)
     pid_t pid;
     int rc = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);
     posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0)
-        return -1;
+    if (rc != 0) return -1;
     int status = 0;
     while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR)
-            return -1;
+        if (errno != EINTR) return -1;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 static int exe_dir(char *buf, size_t len)
 {
     ssize_t n = readlink("/proc/self/exe", buf, len - 1);
-    if (n <= 0)
-        return -1;
+    if (n <= 0) return -1;
     buf[n] = '\0';
     char *slash = strrchr(buf, '/');
-    if (!slash)
-        return -1;
+    if (!slash) return -1;
     *slash = '\0';
     return 0;
 }
@@ -92,8 +88,7 @@ static int find_tool(char *out, size_t len)
         return access(out, R_OK) == 0 ? 0 : -1;
     }
     char dir[4096];
-    if (exe_dir(dir, sizeof dir) != 0)
-        return -1;
+    if (exe_dir(dir, sizeof dir) != 0) return -1;
     static const char *const rel[2] = {"../tools/isw_plot.py", "../share/isosweep/isw_plot.py"};
     for (int i = 0; i < 2; i++) {
         if ((size_t)snprintf(out, len, "%s/%s", dir, rel[i]) < len && access(out, R_OK) == 0)
@@ -148,8 +143,7 @@ static int write_forces(const char *cmd, const char *dir, const char *name, cons
 {
     char self[4096], path[4096], a[9][32];
     ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (n <= 0)
-        return -1;
+    if (n <= 0) return -1;
     self[n] = '\0';
     snprintf(path, sizeof path, "%s/forces-%s.csv", dir, name);
     const isw_iso *p = &cu->cases[c];
@@ -162,9 +156,9 @@ static int write_forces(const char *cmd, const char *dir, const char *name, cons
     snprintf(a[6], sizeof a[6], "%.17g", p->r_per_m);
     snprintf(a[7], sizeof a[7], "%.17g", p->vd_per_m);
     snprintf(a[8], sizeof a[8], "%.17g", cu->g_mps2);
-    char *argv[24] = {self,    "forces", "--mass", a[0],   "--K",   a[1], "--C",
-                      a[2],    "--h1",   a[3],     "--h0", a[4],    "--mu0", a[5],
-                      "--r",   a[6],     "--g",    a[8],   "--xmax", "1.0",  NULL};
+    char *argv[24] = {self,  "forces", "--mass", a[0],   "--K",    a[1],    "--C",
+                      a[2],  "--h1",   a[3],     "--h0", a[4],     "--mu0", a[5],
+                      "--r", a[6],     "--g",    a[8],   "--xmax", "1.0",   NULL};
     if (p->law == ISW_LAW_VAR) {
         argv[20] = "--vd";
         argv[21] = a[7];
@@ -193,8 +187,7 @@ int isw_cmd_report(int argc, char **argv)
             help(stdout);
             return ISW_EXIT_OK;
         case 'p':
-            if (isw_cli_double(CMD, "pga", optarg, &pga) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_double(CMD, "pga", optarg, &pga) != 0) return ISW_EXIT_USAGE;
             if (!(pga > 0)) {
                 isw_cli_error(CMD, "--pga %g: must be > 0", pga);
                 return ISW_EXIT_USAGE;
@@ -221,8 +214,7 @@ int isw_cmd_report(int argc, char **argv)
         char *save = NULL;
         for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
             long v;
-            if (isw_cli_long(CMD, "cases", t, &v) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long(CMD, "cases", t, &v) != 0) return ISW_EXIT_USAGE;
             if (v < 0 || nchosen >= 4) {
                 isw_cli_error(CMD, "--cases: up to 4 case indices >= 0");
                 return ISW_EXIT_USAGE;
@@ -239,14 +231,14 @@ int isw_cmd_report(int argc, char **argv)
         return ISW_EXIT_FAIL;
     }
     const char *py = getenv("ISW_PYTHON");
-    if (!py || !*py)
-        py = "/usr/bin/python3";
+    if (!py || !*py) py = "/usr/bin/python3";
     {
         char *chk[] = {(char *)py, "-c", "import matplotlib, h5py, numpy", NULL};
         if (access(py, X_OK) != 0 || run(chk, "/dev/null", "/dev/null") != 0) {
-            isw_cli_error(CMD, "%s cannot import matplotlib, h5py and numpy: install Debian's "
-                               "python3-matplotlib python3-h5py python3-numpy, or point "
-                               "ISW_PYTHON to a Python that has them",
+            isw_cli_error(CMD,
+                          "%s cannot import matplotlib, h5py and numpy: install Debian's "
+                          "python3-matplotlib python3-h5py python3-numpy, or point "
+                          "ISW_PYTHON to a Python that has them",
                           py);
             return ISW_EXIT_FAIL;
         }
@@ -281,8 +273,7 @@ int isw_cmd_report(int argc, char **argv)
         goto out;
     }
     size_t nl = cu->nlevels;
-    if (isnan(pga))
-        pga = 0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1];
+    if (isnan(pga)) pga = 0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1];
 
     /* The presets' tables (HTML) and CSV files. */
     tf = open_memstream(&tables, &tables_len);
@@ -336,11 +327,9 @@ int isw_cmd_report(int argc, char **argv)
             int dup = cand[i] < 0;
             for (int j = 0; j < nchosen; j++)
                 dup |= chosen[j] == cand[i];
-            if (!dup)
-                chosen[nchosen++] = cand[i];
+            if (!dup) chosen[nchosen++] = cand[i];
         }
-        if (nchosen == 0)
-            chosen[nchosen++] = 0;
+        if (nchosen == 0) chosen[nchosen++] = 0;
     }
     long barcase = ref >= 0 ? ref : best[0] >= 0 ? best[0] : chosen[0];
     const isw_iso *bp = &cu->cases[barcase];
@@ -358,8 +347,7 @@ int isw_cmd_report(int argc, char **argv)
     int nforces = 0;
     for (int k = 0; k < 2; k++)
         if (best[k] >= 0) {
-            if (write_forces(CMD, dir, presets[k], cu, best[k]) != 0)
-                goto out;
+            if (write_forces(CMD, dir, presets[k], cu, best[k]) != 0) goto out;
             nforces++;
         }
 
@@ -371,8 +359,9 @@ int isw_cmd_report(int argc, char **argv)
         isw_cli_error(CMD, "%s: cannot write", plots);
         goto out;
     }
-    fprintf(pf, "# written by isosweep report; paths are relative to where it ran; redo with:\n"
-                "# %s %s batch %s\n",
+    fprintf(pf,
+            "# written by isosweep report; paths are relative to where it ran; redo with:\n"
+            "# %s %s batch %s\n",
             py, tool, plots);
     fprintf(pf, "fragility ");
     shq(pf, cube_path);
@@ -409,8 +398,8 @@ int isw_cmd_report(int argc, char **argv)
         for (int k = 0; k < 2; k++)
             if (best[k] >= 0) {
                 char spec[4200];
-                snprintf(spec, sizeof spec, "%s/forces-%s.csv:%s best (case %ld)", dir,
-                         presets[k], presets[k], best[k]);
+                snprintf(spec, sizeof spec, "%s/forces-%s.csv:%s best (case %ld)", dir, presets[k],
+                         presets[k], best[k]);
                 fputc(' ', pf);
                 shq(pf, spec);
             }
@@ -460,8 +449,8 @@ int isw_cmd_report(int argc, char **argv)
     static const char *const mn[3] = {"acceleration (m/s<sup>2</sup>)", "displacement (m)",
                                       "residual (m)"};
     for (int m = 0; m < 3; m++)
-        fprintf(html, "%s%s: %g / %g / %g / %g", m ? "<br>" : "", mn[m], cu->ds[m][0],
-                cu->ds[m][1], cu->ds[m][2], cu->ds[m][3]);
+        fprintf(html, "%s%s: %g / %g / %g / %g", m ? "<br>" : "", mn[m], cu->ds[m][0], cu->ds[m][1],
+                cu->ds[m][2], cu->ds[m][3]);
     fprintf(html, "</td></tr>\n<tr><th>isosweep</th><td>");
     html_text(html, cu->version ? cu->version : "");
     fprintf(html, " (");
@@ -470,25 +459,24 @@ int isw_cmd_report(int argc, char **argv)
     html_text(html, cu->start_time ? cu->start_time : "");
     fprintf(html, " .. ");
     html_text(html, cu->end_time ? cu->end_time : "");
-    fprintf(html, ", %ld ranks x %ld threads, %.1f s, method ", cu->ranks, cu->threads,
-            cu->wall_s);
+    fprintf(html, ", %ld ranks x %ld threads, %.1f s, method ", cu->ranks, cu->threads, cu->wall_s);
     html_text(html, cu->method ? cu->method : "");
     fprintf(html, "</td></tr>\n<tr><th>fragility fits</th><td>");
     if (have_frag) {
         fprintf(html, "%zu regular", regular);
         for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
-            if (tally[b])
-                fprintf(html, ", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
+            if (tally[b]) fprintf(html, ", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
     } else {
         fprintf(html, "none (run <code>isosweep fragility</code> for fitted curves)");
     }
     fprintf(html, "</td></tr>\n</table>\n");
-    fprintf(html, "<p>Tables: empirical exceedance probabilities (records exceeding / records) at "
-                  "PGA %g g. The presets are explained in docs/optimize.md. CSV files: "
-                  "<a href=\"museum.csv\">museum.csv</a>, "
-                  "<a href=\"museum-pareto.csv\">museum-pareto.csv</a>, "
-                  "<a href=\"displacement.csv\">displacement.csv</a>, "
-                  "<a href=\"displacement-pareto.csv\">displacement-pareto.csv</a>.</p>\n",
+    fprintf(html,
+            "<p>Tables: empirical exceedance probabilities (records exceeding / records) at "
+            "PGA %g g. The presets are explained in docs/optimize.md. CSV files: "
+            "<a href=\"museum.csv\">museum.csv</a>, "
+            "<a href=\"museum-pareto.csv\">museum-pareto.csv</a>, "
+            "<a href=\"displacement.csv\">displacement.csv</a>, "
+            "<a href=\"displacement-pareto.csv\">displacement-pareto.csv</a>.</p>\n",
             pga);
     fwrite(tables, 1, tables_len, html);
     fprintf(html, "<h2>Plots</h2>\n<h3>Fragility curves (cases");
@@ -496,12 +484,14 @@ int isw_cmd_report(int argc, char **argv)
         fprintf(html, " %ld", chosen[i]);
     fprintf(html, ")</h3>\n<p><img src=\"fragility.png\" alt=\"fragility curves\"></p>\n");
     if (have_bars)
-        fprintf(html, "<h3>Exceedance versus h0/h1 at %g g (K %g, C %g, h1 %g, mu0 %g, r %g)"
-                      "</h3>\n<p><img src=\"bars.png\" alt=\"bar chart\"></p>\n",
+        fprintf(html,
+                "<h3>Exceedance versus h0/h1 at %g g (K %g, C %g, h1 %g, mu0 %g, r %g)"
+                "</h3>\n<p><img src=\"bars.png\" alt=\"bar chart\"></p>\n",
                 pga, bp->k_kn_m, bp->c_kns_m, bp->h1_m, bp->mu0, bp->r_per_m);
     for (int k = 0; k < 2; k++)
-        fprintf(html, "<h3>Pareto scatter, preset %s</h3>\n<p><img src=\"pareto-%s.png\" "
-                      "alt=\"Pareto %s\"></p>\n",
+        fprintf(html,
+                "<h3>Pareto scatter, preset %s</h3>\n<p><img src=\"pareto-%s.png\" "
+                "alt=\"Pareto %s\"></p>\n",
                 presets[k], presets[k], presets[k]);
     if (nforces)
         fprintf(html, "<h3>Forces of the best cases (Figure 13)</h3>\n<p><img "
@@ -516,10 +506,8 @@ int isw_cmd_report(int argc, char **argv)
     printf("%s: report in %s/index.html\n", cube_path, dir);
     rc = ISW_EXIT_OK;
 out:
-    if (tf)
-        fclose(tf);
-    if (html)
-        fclose(html);
+    if (tf) fclose(tf);
+    if (html) fclose(html);
     free(tables);
     isw_free(fits);
     isw_cube_free(cu);

@@ -12,19 +12,19 @@
 typedef struct isw_optrun {
     const char *cube_path;
     isw_opt_spec spec;
-    double pga_g;             /* NaN: default (0.8 g, or the highest level below it) */
+    double pga_g;                    /* NaN: default (0.8 g, or the highest level below it) */
     double hazard_lo_g, hazard_hi_g; /* both NaN: no hazard range */
-    int fitted;               /* use /fragility */
-    long top;                 /* rows of the ranked table */
-    const char *csv_path;     /* every selected case, ranked first (NULL: none) */
-    const char *pareto_path;  /* the Pareto set (NULL: none) */
+    int fitted;                      /* use /fragility */
+    long top;                        /* rows of the ranked table */
+    const char *csv_path;            /* every selected case, ranked first (NULL: none) */
+    const char *pareto_path;         /* the Pareto set (NULL: none) */
     isw_where where[ISW_WHERE_MAX];
-    int nwhere;               /* 0: every case */
-    int html;                 /* text tables as HTML <table>s (report) */
+    int nwhere; /* 0: every case */
+    int html;   /* text tables as HTML <table>s (report) */
     /* results */
-    long best_case;           /* the top-ranked case, -1 when none is feasible */
-    long closest_case;        /* best_case, or when none is feasible the one that misses the
-                                 constraints least (-1: none) */
+    long best_case;    /* the top-ranked case, -1 when none is feasible */
+    long closest_case; /* best_case, or when none is feasible the one that misses the
+                          constraints least (-1: none) */
     size_t nfeasible, nfront;
 } isw_optrun;
 

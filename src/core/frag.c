@@ -29,10 +29,8 @@ static void gsl_quiet(void)
  * log1p for the upper tail where Phi rounds to 1. */
 static double ln_phi_cdf(double z)
 {
-    if (z < -30.0)
-        return gsl_sf_log_erfc(-z * M_SQRT1_2) - M_LN2;
-    if (z < 0.0)
-        return log(0.5 * erfc(-z * M_SQRT1_2));
+    if (z < -30.0) return gsl_sf_log_erfc(-z * M_SQRT1_2) - M_LN2;
+    if (z < 0.0) return log(0.5 * erfc(-z * M_SQRT1_2));
     return log1p(-0.5 * erfc(z * M_SQRT1_2));
 }
 
@@ -102,8 +100,7 @@ static void negll(const series *s, double a, double b, double *f, double *ga, do
         da += dz;
         db += dz * lx;
     }
-    if (f)
-        *f = -sum * s->scale;
+    if (f) *f = -sum * s->scale;
     if (ga) {
         *ga = -da * s->scale;
         *gb = -db * s->scale;
@@ -118,8 +115,7 @@ static void eval(series *s, const gsl_vector *v, double *f, double *ga, double *
         s->cached = 1;
         s->ca = a;
         s->cb = b;
-        if (!isfinite(s->cf))
-            s->cf = GSL_POSINF;
+        if (!isfinite(s->cf)) s->cf = GSL_POSINF;
     }
     *f = s->cf;
     *ga = s->cga;
@@ -211,24 +207,20 @@ static int refine(const series *s, double *a, double *b)
     int it = 0;
     for (; it < 8; it++) {
         double det = info[0] * info[2] - info[1] * info[1];
-        if (!(det > 0) || !isfinite(ll))
-            return it;
+        if (!(det > 0) || !isfinite(ll)) return it;
         double da = (info[2] * g[0] - info[1] * g[1]) / det;
         double db = (info[0] * g[1] - info[1] * g[0]) / det;
         double na = *a + da, nb = *b + db, ng[2], ninfo[3];
-        if (!(nb > 0) || !isfinite(na) || !isfinite(nb))
-            return it;
+        if (!(nb > 0) || !isfinite(na) || !isfinite(nb)) return it;
         double nll = fisher(s, na, nb, ng, ninfo);
-        if (!(nll >= ll))
-            return it;
+        if (!(nll >= ll)) return it;
         *a = na;
         *b = nb;
         int small = fabs(nll - ll) < 1e-10 * (1.0 + fabs(ll));
         ll = nll;
         memcpy(g, ng, sizeof g);
         memcpy(info, ninfo, sizeof info);
-        if (small)
-            return it + 1;
+        if (small) return it + 1;
     }
     return it;
 }
@@ -241,25 +233,21 @@ static double saturated(const series *s)
     for (size_t l = 0; l < s->n_lev; l++) {
         double k = kk(s, l), m = s->n - k;
         ll += gsl_sf_lnchoose((unsigned)s->n, (unsigned)k);
-        if (k > 0)
-            ll += k * log(k / s->n);
-        if (m > 0)
-            ll += m * log(m / s->n);
+        if (k > 0) ll += k * log(k / s->n);
+        if (m > 0) ll += m * log(m / s->n);
     }
     return ll;
 }
 
-double isw_frag_loglik(const double *x_g, const uint32_t *n_exceed, size_t stride,
-                       size_t nlevels, uint32_t n_records, double theta_g, double beta)
+double isw_frag_loglik(const double *x_g, const uint32_t *n_exceed, size_t stride, size_t nlevels,
+                       uint32_t n_records, double theta_g, double beta)
 {
     double ll = 0;
     for (size_t l = 0; l < nlevels; l++) {
         double k = n_exceed[l * stride], n = n_records, z = log(x_g[l] / theta_g) / beta;
         ll += gsl_sf_lnchoose(n_records, n_exceed[l * stride]);
-        if (k > 0)
-            ll += k * ln_phi_cdf(z);
-        if (n - k > 0)
-            ll += (n - k) * ln_phi_cdf(-z);
+        if (k > 0) ll += k * ln_phi_cdf(z);
+        if (n - k > 0) ll += (n - k) * ln_phi_cdf(-z);
     }
     return ll;
 }
@@ -273,8 +261,8 @@ static void set_nan(isw_frag *out)
     out->iterations = 0;
 }
 
-isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stride,
-                        size_t nlevels, uint32_t n_records, isw_frag *out, isw_err *err)
+isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stride, size_t nlevels,
+                        uint32_t n_records, isw_frag *out, isw_err *err)
 {
     ISW_ASSERT(out && stride >= 1);
     set_nan(out);
@@ -285,8 +273,8 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
     }
     for (size_t l = 0; l < nlevels; l++) {
         if (!(x_g[l] > 0) || !isfinite(x_g[l]))
-            return isw_err_set(err, ISW_ERR_RANGE, "fragility: level %zu is %g g (must be > 0)",
-                               l, x_g[l]);
+            return isw_err_set(err, ISW_ERR_RANGE, "fragility: level %zu is %g g (must be > 0)", l,
+                               x_g[l]);
         if (l > 0 && !(x_g[l] > x_g[l - 1]))
             return isw_err_set(err, ISW_ERR_RANGE,
                                "fragility: levels must increase (level %zu: %g after %g g)", l,
@@ -300,8 +288,18 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
     if (nlevels <= 256)
         for (size_t l = 0; l < nlevels; l++)
             lx_buf[l] = log(x_g[l]);
-    series s = {x_g,  nlevels <= 256 ? lx_buf : NULL, n_exceed, stride, nlevels,
-                (double)n_records, 1.0 / ((double)n_records * (double)nlevels), 0, 0, 0, 0, 0,
+    series s = {x_g,
+                nlevels <= 256 ? lx_buf : NULL,
+                n_exceed,
+                stride,
+                nlevels,
+                (double)n_records,
+                1.0 / ((double)n_records * (double)nlevels),
+                0,
+                0,
+                0,
+                0,
+                0,
                 0};
 
     /* Separation: xa the highest level with a non-exceedance, xb the lowest with an
@@ -318,8 +316,7 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
             xb = x_g[l] < xb ? x_g[l] : xb;
             xhi_exc = x_g[l] > xhi_exc ? x_g[l] : xhi_exc;
         }
-        if (l > 0 && k < n_exceed[(l - 1) * stride])
-            flags |= ISW_FRAG_NONMONO;
+        if (l > 0 && k < n_exceed[(l - 1) * stride]) flags |= ISW_FRAG_NONMONO;
     }
     if (isinf(xb)) { /* no exceedance anywhere */
         out->flags = ISW_FRAG_NEVER;
@@ -346,14 +343,12 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
     double a0, b0;
     start(&s, &a0, &b0);
     int scoring = refine(&s, &a0, &b0);
-    gsl_multimin_fdfminimizer *mz = gsl_multimin_fdfminimizer_alloc(
-        gsl_multimin_fdfminimizer_vector_bfgs2, 2);
+    gsl_multimin_fdfminimizer *mz =
+        gsl_multimin_fdfminimizer_alloc(gsl_multimin_fdfminimizer_vector_bfgs2, 2);
     gsl_vector *v = gsl_vector_alloc(2);
     if (!mz || !v) {
-        if (mz)
-            gsl_multimin_fdfminimizer_free(mz);
-        if (v)
-            gsl_vector_free(v);
+        if (mz) gsl_multimin_fdfminimizer_free(mz);
+        if (v) gsl_vector_free(v);
         out->flags = flags | ISW_FRAG_NOCONV;
         return isw_err_set(err, ISW_ERR_NOMEM, "fragility: out of memory (GSL minimiser)");
     }
@@ -383,8 +378,7 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
     double a = gsl_vector_get(mz->x, 0), b = gsl_vector_get(mz->x, 1);
     gsl_multimin_fdfminimizer_free(mz);
     gsl_vector_free(v);
-    if (!conv)
-        flags |= ISW_FRAG_NOCONV;
+    if (!conv) flags |= ISW_FRAG_NOCONV;
     out->iterations = scoring + it;
     if (!(b > 0) || !isfinite(a) || !isfinite(b)) {
         out->flags = flags | ISW_FRAG_DECREASING;
@@ -398,11 +392,10 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
     }
     out->theta_g = exp(-a / b);
     out->beta = 1.0 / b;
-    if (out->theta_g < x_g[0] || out->theta_g > x_g[nlevels - 1])
-        flags |= ISW_FRAG_EXTRAP;
+    if (out->theta_g < x_g[0] || out->theta_g > x_g[nlevels - 1]) flags |= ISW_FRAG_EXTRAP;
     out->flags = flags;
-    out->loglik = isw_frag_loglik(x_g, n_exceed, stride, nlevels, n_records, out->theta_g,
-                                  out->beta);
+    out->loglik =
+        isw_frag_loglik(x_g, n_exceed, stride, nlevels, n_records, out->theta_g, out->beta);
     return ISW_OK;
 }
 
@@ -410,10 +403,8 @@ double isw_frag_prob(const isw_frag *f, double x_g)
 {
     if (isfinite(f->theta_g) && isfinite(f->beta) && f->beta > 0)
         return 0.5 * erfc(-log(x_g / f->theta_g) / f->beta * M_SQRT1_2);
-    if (f->flags & ISW_FRAG_NEVER)
-        return 0.0;
-    if (f->flags & ISW_FRAG_ALWAYS)
-        return 1.0;
+    if (f->flags & ISW_FRAG_NEVER) return 0.0;
+    if (f->flags & ISW_FRAG_ALWAYS) return 1.0;
     if ((f->flags & ISW_FRAG_STEP) && isfinite(f->theta_g))
         return x_g > f->theta_g ? 1.0 : x_g < f->theta_g ? 0.0 : 0.5;
     return NAN;
@@ -431,23 +422,20 @@ static const struct {
 const char *isw_frag_flag_key(unsigned bit)
 {
     for (size_t i = 0; i < sizeof flag_table / sizeof flag_table[0]; i++)
-        if (flag_table[i].bit == bit)
-            return flag_table[i].key;
+        if (flag_table[i].bit == bit) return flag_table[i].key;
     return NULL;
 }
 
 const char *isw_frag_flag_text(unsigned bit)
 {
     for (size_t i = 0; i < sizeof flag_table / sizeof flag_table[0]; i++)
-        if (flag_table[i].bit == bit)
-            return flag_table[i].text;
+        if (flag_table[i].bit == bit) return flag_table[i].text;
     return NULL;
 }
 
 void isw_frag_flags_str(unsigned flags, char *buf, size_t len)
 {
-    if (len == 0)
-        return;
+    if (len == 0) return;
     buf[0] = '\0';
     if (flags == 0) {
         snprintf(buf, len, "ok");
@@ -455,11 +443,9 @@ void isw_frag_flags_str(unsigned flags, char *buf, size_t len)
     }
     size_t used = 0;
     for (size_t i = 0; i < sizeof flag_table / sizeof flag_table[0]; i++) {
-        if (!(flags & flag_table[i].bit))
-            continue;
+        if (!(flags & flag_table[i].bit)) continue;
         int w = snprintf(buf + used, len - used, "%s%s", used ? "|" : "", flag_table[i].key);
-        if (w < 0 || (size_t)w >= len - used)
-            return;
+        if (w < 0 || (size_t)w >= len - used) return;
         used += (size_t)w;
     }
 }

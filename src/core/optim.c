@@ -23,10 +23,8 @@ static int squeeze(const char *text, char *buf, size_t len)
 {
     size_t n = 0;
     for (const char *s = text; *s; s++) {
-        if (isspace((unsigned char)*s))
-            continue;
-        if (n + 1 >= len)
-            return -1;
+        if (isspace((unsigned char)*s)) continue;
+        if (n + 1 >= len) return -1;
         buf[n++] = *s;
     }
     buf[n] = '\0';
@@ -35,11 +33,10 @@ static int squeeze(const char *text, char *buf, size_t len)
 
 static int measure_of(const char *s, size_t n)
 {
-    static const char *const names[6] = {"acc", "acceleration", "disp", "displacement",
-                                         "resid", "residual"};
+    static const char *const names[6] = {"acc",          "acceleration", "disp",
+                                         "displacement", "resid",        "residual"};
     for (int i = 0; i < 6; i++)
-        if (strlen(names[i]) == n && strncasecmp(s, names[i], n) == 0)
-            return i / 2;
+        if (strlen(names[i]) == n && strncasecmp(s, names[i], n) == 0) return i / 2;
     return -1;
 }
 
@@ -48,10 +45,8 @@ static isw_status term_n(const char *s, size_t n, const char *whole, isw_opt_ter
                          isw_err *err)
 {
     char t[64];
-    if (n == 0)
-        return isw_err_set(err, ISW_ERR_PARSE, "'%s': empty term (e.g. P(acc>DS1))", whole);
-    if (n >= sizeof t)
-        return isw_err_set(err, ISW_ERR_PARSE, "'%s': term too long", whole);
+    if (n == 0) return isw_err_set(err, ISW_ERR_PARSE, "'%s': empty term (e.g. P(acc>DS1))", whole);
+    if (n >= sizeof t) return isw_err_set(err, ISW_ERR_PARSE, "'%s': term too long", whole);
     memcpy(t, s, n);
     t[n] = '\0';
     char *p = t;
@@ -79,23 +74,20 @@ static isw_status term_n(const char *s, size_t n, const char *whole, isw_opt_ter
     size_t mlen = gt ? (size_t)(gt - p) : strlen(p);
     int m = measure_of(p, mlen);
     if (m < 0)
-        return isw_err_set(err, ISW_ERR_PARSE,
-                           "'%s': unknown measure '%.*s' (acc, disp, resid)", whole, (int)mlen,
-                           p);
+        return isw_err_set(err, ISW_ERR_PARSE, "'%s': unknown measure '%.*s' (acc, disp, resid)",
+                           whole, (int)mlen, p);
     out->measure = m;
     out->weight = 1.0;
     if (!gt) {
         if (wrapped)
             return isw_err_set(err, ISW_ERR_PARSE,
-                               "'%s': P(...) needs a damage state, e.g. P(%s>DS1)", whole,
-                               mkey[m]);
+                               "'%s': P(...) needs a damage state, e.g. P(%s>DS1)", whole, mkey[m]);
         out->ds = ISW_OPT_MEAN;
         return ISW_OK;
     }
     const char *d = gt + 1;
     if (strncasecmp(d, "DS", 2) != 0 || d[2] < '1' || d[2] > '4' || d[3] != '\0')
-        return isw_err_set(err, ISW_ERR_PARSE, "'%s': no damage state '%s' (DS1..DS4)", whole,
-                           d);
+        return isw_err_set(err, ISW_ERR_PARSE, "'%s': no damage state '%s' (DS1..DS4)", whole, d);
     out->ds = d[2] - '1';
     return ISW_OK;
 }
@@ -121,8 +113,7 @@ static int number(const char *s, double *v)
 {
     char *end = NULL;
     double x = strtod(s, &end);
-    if (end == s || !isfinite(x))
-        return -1;
+    if (end == s || !isfinite(x)) return -1;
     if (*end == '%' && end[1] == '\0')
         x /= 100.0;
     else if (*end != '\0')
@@ -164,8 +155,7 @@ isw_status isw_opt_parse_weights(const char *text, isw_opt_spec *spec, isw_err *
         t.weight = w;
         terms[n++] = t;
     }
-    if (n == 0)
-        return isw_err_set(err, ISW_ERR_PARSE, "--weights: no terms in '%s'", text);
+    if (n == 0) return isw_err_set(err, ISW_ERR_PARSE, "--weights: no terms in '%s'", text);
     memcpy(spec->term, terms, n * sizeof *terms);
     spec->nterms = n;
     return ISW_OK;
@@ -200,14 +190,13 @@ isw_status isw_opt_add_constraint(const char *text, isw_opt_spec *spec, isw_err 
         c.cmp = *num == '=' ? ISW_OPT_LE : ISW_OPT_LT;
     else
         c.cmp = *num == '=' ? ISW_OPT_GE : ISW_OPT_GT;
-    if (*num == '=')
-        num++;
+    if (*num == '=') num++;
     if (*num == '\0')
         return isw_err_set(err, ISW_ERR_PARSE, "constraint '%s': no bound after the comparison",
                            text);
     if (number(num, &c.bound) != 0)
-        return isw_err_set(err, ISW_ERR_PARSE, "constraint '%s': bound '%s' is not a number",
-                           text, num);
+        return isw_err_set(err, ISW_ERR_PARSE, "constraint '%s': bound '%s' is not a number", text,
+                           num);
     if (c.bound < 0 || c.bound > 1)
         return isw_err_set(err, ISW_ERR_RANGE,
                            "constraint '%s': bound %g is not a probability (0..1, or 0%%..100%%)",
@@ -230,19 +219,15 @@ isw_status isw_opt_preset(const char *name, isw_opt_spec *spec, isw_err *err)
     isw_status st;
     if (!strcasecmp(name, "museum")) {
         st = isw_opt_parse_weights("acc>DS1=1,acc=0.1", &s, err);
-        if (st == ISW_OK)
-            st = isw_opt_add_constraint("P(disp>DS4)<=0.10", &s, err);
-        if (st == ISW_OK)
-            st = isw_opt_add_constraint("P(resid>DS2)<=0.20", &s, err);
+        if (st == ISW_OK) st = isw_opt_add_constraint("P(disp>DS4)<=0.10", &s, err);
+        if (st == ISW_OK) st = isw_opt_add_constraint("P(resid>DS2)<=0.20", &s, err);
     } else if (!strcasecmp(name, "displacement")) {
         st = isw_opt_parse_weights("disp=1,resid=1", &s, err);
-        if (st == ISW_OK)
-            st = isw_opt_add_constraint("P(acc>DS3)<=0.50", &s, err);
+        if (st == ISW_OK) st = isw_opt_add_constraint("P(acc>DS3)<=0.50", &s, err);
     } else {
         return isw_err_set(err, ISW_ERR_USAGE, "no preset '%s' (museum, displacement)", name);
     }
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     snprintf(s.name, sizeof s.name, "%s", !strcasecmp(name, "museum") ? "museum" : "displacement");
     *spec = s;
     return ISW_OK;
@@ -251,8 +236,7 @@ isw_status isw_opt_preset(const char *name, isw_opt_spec *spec, isw_err *err)
 double isw_opt_term_value(const isw_opt_term *t, const double *p12)
 {
     const double *p = p12 + t->measure * 4;
-    if (t->ds != ISW_OPT_MEAN)
-        return p[t->ds];
+    if (t->ds != ISW_OPT_MEAN) return p[t->ds];
     return 0.25 * (p[0] + p[1] + p[2] + p[3]);
 }
 
@@ -275,8 +259,7 @@ int isw_opt_feasible(const isw_opt_spec *spec, const double *p12, size_t *violat
                  : c->cmp == ISW_OPT_GE ? v >= c->bound
                                         : v > c->bound; /* NaN compares false: fails */
         if (!ok) {
-            if (violated)
-                *violated = i;
+            if (violated) *violated = i;
             return 0;
         }
     }
@@ -291,10 +274,8 @@ typedef struct keyed {
 static int by_objective(const void *a, const void *b)
 {
     const keyed *x = a, *y = b;
-    if (x->j < y->j)
-        return -1;
-    if (x->j > y->j)
-        return 1;
+    if (x->j < y->j) return -1;
+    if (x->j > y->j) return 1;
     return x->c < y->c ? -1 : x->c > y->c;
 }
 
@@ -305,14 +286,12 @@ isw_status isw_opt_rank(const isw_opt_spec *spec, const double *p, size_t ncases
     if (spec->nterms == 0)
         return isw_err_set(err, ISW_ERR_USAGE, "no objective: give --weights or a --preset");
     keyed *k = isw_alloc((ncases ? ncases : 1) * sizeof *k);
-    if (!k)
-        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory ranking %zu cases", ncases);
+    if (!k) return isw_err_set(err, ISW_ERR_NOMEM, "out of memory ranking %zu cases", ncases);
     size_t n = 0;
     for (size_t c = 0; c < ncases; c++) {
         const double *pc = p + c * ISW_OPT_NP;
         obj[c] = isw_opt_objective(spec, pc);
-        if (isfinite(obj[c]) && isw_opt_feasible(spec, pc, NULL))
-            k[n++] = (keyed){obj[c], c};
+        if (isfinite(obj[c]) && isw_opt_feasible(spec, pc, NULL)) k[n++] = (keyed){obj[c], c};
     }
     qsort(k, n, sizeof *k, by_objective);
     for (size_t i = 0; i < n; i++)
@@ -328,8 +307,7 @@ double isw_opt_violation(const isw_opt_spec *spec, const double *p12)
     for (size_t i = 0; i < spec->ncons; i++) {
         const isw_opt_constraint *c = &spec->con[i];
         double v = isw_opt_term_value(&c->term, p12);
-        if (isnan(v))
-            return INFINITY;
+        if (isnan(v)) return INFINITY;
         double miss = c->cmp == ISW_OPT_LE || c->cmp == ISW_OPT_LT ? v - c->bound : c->bound - v;
         sum += miss > 0 ? miss : 0.0;
     }
@@ -344,10 +322,8 @@ typedef struct keyed2 {
 static int by_violation(const void *a, const void *b)
 {
     const keyed2 *x = a, *y = b;
-    if (x->v != y->v)
-        return x->v < y->v ? -1 : 1;
-    if (x->j != y->j)
-        return x->j < y->j ? -1 : 1;
+    if (x->v != y->v) return x->v < y->v ? -1 : 1;
+    if (x->j != y->j) return x->j < y->j ? -1 : 1;
     return x->c < y->c ? -1 : x->c > y->c;
 }
 
@@ -356,14 +332,12 @@ isw_status isw_opt_rank_violation(const isw_opt_spec *spec, const double *p, siz
 {
     *n = 0;
     keyed2 *k = isw_alloc((ncases ? ncases : 1) * sizeof *k);
-    if (!k)
-        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory ranking %zu cases", ncases);
+    if (!k) return isw_err_set(err, ISW_ERR_NOMEM, "out of memory ranking %zu cases", ncases);
     size_t m = 0;
     for (size_t c = 0; c < ncases; c++) {
         const double *pc = p + c * ISW_OPT_NP;
         double j = isw_opt_objective(spec, pc), v = isw_opt_violation(spec, pc);
-        if (isfinite(j) && isfinite(v))
-            k[m++] = (keyed2){v, j, c};
+        if (isfinite(j) && isfinite(v)) k[m++] = (keyed2){v, j, c};
     }
     qsort(k, m, sizeof *k, by_violation);
     for (size_t i = 0; i < m; i++)
@@ -400,10 +374,8 @@ static int lex(const void *a, const void *b)
 {
     const pt *p = a, *q = b;
     for (size_t d = 0; d < p->dim; d++) {
-        if (p->x[d] < q->x[d])
-            return -1;
-        if (p->x[d] > q->x[d])
-            return 1;
+        if (p->x[d] < q->x[d]) return -1;
+        if (p->x[d] > q->x[d]) return 1;
     }
     return p->i < q->i ? -1 : p->i > q->i;
 }
@@ -413,8 +385,7 @@ static int dominates(const double *a, const double *b, size_t dim)
 {
     int better = 0;
     for (size_t d = 0; d < dim; d++) {
-        if (a[d] > b[d])
-            return 0;
+        if (a[d] > b[d]) return 0;
         better |= a[d] < b[d];
     }
     return better;
@@ -430,18 +401,15 @@ isw_status isw_opt_pareto(const double *pts, size_t n, size_t dim, const unsigne
     if (!v || !members) {
         isw_free(v);
         isw_free(members);
-        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory for the Pareto set of %zu points",
-                           n);
+        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory for the Pareto set of %zu points", n);
     }
     size_t m = 0;
     for (size_t i = 0; i < n; i++) {
-        if (consider && !consider[i])
-            continue;
+        if (consider && !consider[i]) continue;
         int finite = 1;
         for (size_t d = 0; d < dim; d++)
             finite &= isfinite(pts[i * dim + d]) != 0;
-        if (finite)
-            v[m++] = (pt){pts + i * dim, dim, i};
+        if (finite) v[m++] = (pt){pts + i * dim, dim, i};
     }
     /* In lexicographic order a point can only be dominated by one before it, and if any
      * earlier point dominates it, a front member does (dominance is transitive). */
@@ -463,23 +431,20 @@ isw_status isw_opt_pareto(const double *pts, size_t n, size_t dim, const unsigne
 }
 
 size_t isw_opt_probs_counts(const uint32_t *counts, size_t ncases, const double *levels_g,
-                            size_t nlevels, size_t nrecords, double lo_g, double hi_g,
-                            double *p)
+                            size_t nlevels, size_t nrecords, double lo_g, double hi_g, double *p)
 {
     size_t used = 0;
     double tol_lo = 1e-9 * fmax(1.0, fabs(lo_g)), tol_hi = 1e-9 * fmax(1.0, fabs(hi_g));
     for (size_t l = 0; l < nlevels; l++)
         used += levels_g[l] >= lo_g - tol_lo && levels_g[l] <= hi_g + tol_hi;
-    if (used == 0 || nrecords == 0)
-        return 0;
+    if (used == 0 || nrecords == 0) return 0;
     double scale = 1.0 / ((double)used * (double)nrecords);
     for (size_t c = 0; c < ncases; c++) {
         double *pc = p + c * ISW_OPT_NP;
         for (int j = 0; j < ISW_OPT_NP; j++)
             pc[j] = 0.0;
         for (size_t l = 0; l < nlevels; l++) {
-            if (!(levels_g[l] >= lo_g - tol_lo && levels_g[l] <= hi_g + tol_hi))
-                continue;
+            if (!(levels_g[l] >= lo_g - tol_lo && levels_g[l] <= hi_g + tol_hi)) continue;
             const uint32_t *k = counts + (c * nlevels + l) * ISW_OPT_NP;
             for (int j = 0; j < ISW_OPT_NP; j++)
                 pc[j] += (double)k[j];

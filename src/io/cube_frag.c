@@ -38,22 +38,19 @@ static int attr_str(hid_t obj, const char *name, const char *val)
     hid_t sp = H5Screate(H5S_SCALAR);
     hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
     int rc = a < 0 || H5Awrite(a, t, &val) < 0 ? -1 : 0;
-    if (a >= 0)
-        H5Aclose(a);
+    if (a >= 0) H5Aclose(a);
     H5Sclose(sp);
     H5Tclose(t);
     return rc;
 }
 
-static int attr_vec(hid_t obj, const char *name, hid_t ftype, hid_t mtype, size_t n,
-                    const void *v)
+static int attr_vec(hid_t obj, const char *name, hid_t ftype, hid_t mtype, size_t n, const void *v)
 {
     hsize_t d = n;
     hid_t sp = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &d, NULL);
     hid_t a = H5Acreate2(obj, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
     int rc = a < 0 || H5Awrite(a, mtype, v) < 0 ? -1 : 0;
-    if (a >= 0)
-        H5Aclose(a);
+    if (a >= 0) H5Aclose(a);
     H5Sclose(sp);
     return rc;
 }
@@ -64,17 +61,13 @@ static int label(hid_t f, hid_t d)
 {
     static const char *const lab[3] = {"case", "measure", "damage_state"};
     for (unsigned i = 0; i < 3; i++)
-        if (H5DSset_label(d, i, lab[i]) < 0)
-            return -1;
+        if (H5DSset_label(d, i, lab[i]) < 0) return -1;
     static const char *const sc[2] = {"measure", "damage_state"};
     for (unsigned i = 0; i < 2; i++) {
-        if (H5Lexists(f, sc[i], H5P_DEFAULT) <= 0)
-            continue;
+        if (H5Lexists(f, sc[i], H5P_DEFAULT) <= 0) continue;
         hid_t s = H5Dopen2(f, sc[i], H5P_DEFAULT);
-        if (s < 0)
-            continue;
-        if (H5DSis_scale(s) > 0)
-            H5DSattach_scale(d, s, i + 1);
+        if (s < 0) continue;
+        if (H5DSis_scale(s) > 0) H5DSattach_scale(d, s, i + 1);
         H5Dclose(s);
     }
     return 0;
@@ -94,15 +87,11 @@ static int write_one(hid_t f, hid_t g, const char *name, hid_t ftype, hid_t mtyp
     hid_t d = H5Dcreate2(g, name, ftype, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
     H5Pclose(pl);
     H5Sclose(sp);
-    if (d < 0)
-        return -1;
+    if (d < 0) return -1;
     int rc = H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0 ? -1 : 0;
-    if (!rc && units)
-        rc = attr_str(d, "units", units);
-    if (!rc)
-        rc = attr_str(d, "long_name", desc);
-    if (!rc)
-        rc = label(f, d);
+    if (!rc && units) rc = attr_str(d, "units", units);
+    if (!rc) rc = attr_str(d, "long_name", desc);
+    if (!rc) rc = label(f, d);
     if (keep && !rc)
         *keep = d;
     else
@@ -117,14 +106,12 @@ static int flag_attrs(hid_t d)
     size_t n = 0, lm = 0, ld = 0;
     for (unsigned bit = 1; n < ISW_FRAG_NFLAGS; bit <<= 1) {
         const char *key = isw_frag_flag_key(bit);
-        if (!key)
-            continue;
+        if (!key) continue;
         masks[n++] = bit;
         lm += (size_t)snprintf(meanings + lm, sizeof meanings - lm, "%s%s", lm ? " " : "", key);
         ld += (size_t)snprintf(desc + ld, sizeof desc - ld, "%u %s: %s\n", bit, key,
                                isw_frag_flag_text(bit));
-        if (lm >= sizeof meanings || ld >= sizeof desc)
-            return -1;
+        if (lm >= sizeof meanings || ld >= sizeof desc) return -1;
     }
     return attr_vec(d, "flag_masks", H5T_STD_U32LE, H5T_NATIVE_UINT32, n, masks) |
            attr_str(d, "flag_meanings", meanings) | attr_str(d, "flag_descriptions", desc);
@@ -163,10 +150,8 @@ isw_status isw_cube_write_fragility(const char *path, size_t ncases, const isw_f
     long complete = 0;
     if (H5Aexists(f, "complete") > 0) {
         hid_t a = H5Aopen(f, "complete", H5P_DEFAULT);
-        if (a < 0 || H5Aread(a, H5T_NATIVE_LONG, &complete) < 0)
-            complete = 0;
-        if (a >= 0)
-            H5Aclose(a);
+        if (a < 0 || H5Aread(a, H5T_NATIVE_LONG, &complete) < 0) complete = 0;
+        if (a >= 0) H5Aclose(a);
     }
     if (complete != 1) {
         st = isw_err_set(err, ISW_ERR_RANGE,
@@ -176,8 +161,7 @@ isw_status isw_cube_write_fragility(const char *path, size_t ncases, const isw_f
         goto out;
     }
     {
-        hid_t d = H5Lexists(f, "counts", H5P_DEFAULT) > 0 ? H5Dopen2(f, "counts", H5P_DEFAULT)
-                                                          : -1;
+        hid_t d = H5Lexists(f, "counts", H5P_DEFAULT) > 0 ? H5Dopen2(f, "counts", H5P_DEFAULT) : -1;
         hsize_t dims[4] = {0, 0, 0, 0};
         int ok = d >= 0;
         if (ok) {
@@ -208,8 +192,9 @@ isw_status isw_cube_write_fragility(const char *path, size_t ncases, const isw_f
         rc |= attr_vec(g, "nrecords", H5T_STD_I64LE, H5T_NATIVE_LONG, 1, &nr);
         rc |= attr_vec(g, "nlevels", H5T_STD_I64LE, H5T_NATIVE_LONG, 1, &nl);
         rc |= attr_str(g, "isosweep_version", ISW_VERSION " (" ISW_GIT_REV ")");
-        rc |= attr_str(g, "axes", "[case][measure][DS]; measures acceleration, displacement, "
-                                  "residual; DS1..DS4 of /damage_states");
+        rc |= attr_str(g, "axes",
+                       "[case][measure][DS]; measures acceleration, displacement, "
+                       "residual; DS1..DS4 of /damage_states");
     }
     if (!rc)
         rc |= write_one(f, g, "theta", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, theta, "g",
@@ -224,17 +209,12 @@ isw_status isw_cube_write_fragility(const char *path, size_t ncases, const isw_f
                         NULL);
     if (!rc)
         rc |= write_one(f, g, "flag", H5T_STD_U32LE, H5T_NATIVE_UINT32, ncases, flag, NULL,
-                        "fit flags (0: regular fit); bits in flag_masks/flag_meanings",
-                        &dflag);
-    if (!rc)
-        rc |= flag_attrs(dflag);
-    if (rc)
-        st = isw_err_set(err, ISW_ERR_IO, "%s: writing /fragility failed", path);
+                        "fit flags (0: regular fit); bits in flag_masks/flag_meanings", &dflag);
+    if (!rc) rc |= flag_attrs(dflag);
+    if (rc) st = isw_err_set(err, ISW_ERR_IO, "%s: writing /fragility failed", path);
 out:
-    if (dflag >= 0)
-        H5Dclose(dflag);
-    if (g >= 0)
-        H5Gclose(g);
+    if (dflag >= 0) H5Dclose(dflag);
+    if (g >= 0) H5Gclose(g);
     if (f >= 0 && H5Fclose(f) < 0 && st == ISW_OK)
         st = isw_err_set(err, ISW_ERR_IO, "%s: closing failed (disk full?)", path);
     quiet_off(&q);
@@ -247,23 +227,20 @@ out:
 
 static int read_one(hid_t g, const char *name, hid_t mtype, size_t n, void *out)
 {
-    if (H5Lexists(g, name, H5P_DEFAULT) <= 0)
-        return -1;
+    if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return -1;
     hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-    if (d < 0)
-        return -1;
+    if (d < 0) return -1;
     hid_t sp = H5Dget_space(d);
     hssize_t np = H5Sget_simple_extent_npoints(sp);
     int rc = np < 0 || (size_t)np != n ? -2 : 0;
-    if (!rc && H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
-        rc = -1;
+    if (!rc && H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0) rc = -1;
     H5Sclose(sp);
     H5Dclose(d);
     return rc;
 }
 
-isw_status isw_cube_read_fragility(const char *path, size_t ncases, isw_frag *fits,
-                                   int *present, isw_err *err)
+isw_status isw_cube_read_fragility(const char *path, size_t ncases, isw_frag *fits, int *present,
+                                   isw_err *err)
 {
     *present = 0;
     quiet q;
@@ -283,20 +260,18 @@ isw_status isw_cube_read_fragility(const char *path, size_t ncases, isw_frag *fi
         st = isw_err_set(err, ISW_ERR_IO, "%s: cannot open", path);
         goto out;
     }
-    if (H5Lexists(f, GROUP, H5P_DEFAULT) <= 0)
-        goto out;
+    if (H5Lexists(f, GROUP, H5P_DEFAULT) <= 0) goto out;
     g = H5Gopen2(f, GROUP, H5P_DEFAULT);
     static const char *const names[4] = {"theta", "beta", "loglik", "flag"};
     void *bufs[4] = {theta, beta, ll, flag};
     for (int i = 0; i < 4 && st == ISW_OK; i++) {
-        int rc = read_one(g, names[i], i == 3 ? H5T_NATIVE_UINT32 : H5T_NATIVE_DOUBLE, n,
-                          bufs[i]);
+        int rc = read_one(g, names[i], i == 3 ? H5T_NATIVE_UINT32 : H5T_NATIVE_DOUBLE, n, bufs[i]);
         if (rc == -2)
             st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is not [%zu][3][4]", path,
                              names[i], ncases);
         else if (rc)
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is missing or unreadable",
-                             path, names[i]);
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is missing or unreadable", path,
+                             names[i]);
     }
     if (st == ISW_OK) {
         for (size_t i = 0; i < n; i++) {
@@ -309,10 +284,8 @@ isw_status isw_cube_read_fragility(const char *path, size_t ncases, isw_frag *fi
         *present = 1;
     }
 out:
-    if (g >= 0)
-        H5Gclose(g);
-    if (f >= 0)
-        H5Fclose(f);
+    if (g >= 0) H5Gclose(g);
+    if (f >= 0) H5Fclose(f);
     quiet_off(&q);
     isw_free(theta);
     isw_free(beta);
