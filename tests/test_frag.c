@@ -80,6 +80,24 @@ static void test_exact(void)
     CHECK(f.flags == 0);
 }
 
+static void test_many_levels(void)
+{
+    /* More levels than the fit's stack cache of ln x (256): the slow path gives the same fit. */
+    enum { L = 300 };
+    static double x[L];
+    static uint32_t k[L];
+    for (int l = 0; l < L; l++) {
+        x[l] = 0.004 * (l + 1);
+        k[l] = (uint32_t)lround(1000 * phi_cdf(log(x[l] / 0.45) / 0.5));
+    }
+    isw_frag a, b;
+    CHECK(isw_frag_fit(x, k, 1, L, 1000, &a, NULL) == ISW_OK);
+    CHECK(isw_frag_fit(x, k, 1, 256, 1000, &b, NULL) == ISW_OK);
+    CHECK_REL(a.theta_g, 0.45, 2e-3);
+    CHECK_REL(a.beta, 0.5, 5e-3);
+    CHECK_REL(a.theta_g, b.theta_g, 5e-3);
+}
+
 /* The log-likelihood at the optimum is not below any perturbed point, and an independent
  * derivative-free search (GSL Nelder-Mead on ln theta, ln beta) finds the same optimum. */
 typedef struct nmdata {
@@ -293,6 +311,7 @@ int main(void)
     test_tight(rng);
     test_loose(rng);
     test_exact();
+    test_many_levels();
     test_optimum(rng);
     test_degenerate();
     test_errors();
