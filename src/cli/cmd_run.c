@@ -214,7 +214,8 @@ int isw_cmd_run(int argc, char **argv)
     /* Refuse an existing output before the records are generated or read (the engine checks
      * again, and the final link() refuses atomically). */
     if (st == ISW_OK && rank == 0 && !bench)
-        st = isw_cube_check_output(out, force, &err);
+        st = isw_cube_check_output(out, force || !nojournal, &err); /* #5: an existing OUT.h5
+                                      is judged by isw_run_journal_check once records load */
     if (st == ISW_OK && job->records.source == ISW_RECSRC_FILES) {
         st = isw_job_record_files(job, &paths, &npaths, &err);
         if (st != ISW_OK) {
