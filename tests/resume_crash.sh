@@ -23,17 +23,33 @@ fail() { echo "FAIL: $*"; exit 1; }
 RANDOM=20261214 # seeded: the same moments every run (on a machine of the same speed)
 interval=1      # checkpoint_interval of the test job, s
 
-# A reduced copy of jobs/demo.job: 48 cases x 12 records x 30 levels, 288 items, a few s. Its
-# records are the synthetic suite made once into a library (generating it takes longer than
-# the sweep).
+# A small job of its own (demo-like; independent of jobs/demo.job's size): 48 cases x 12
+# records x 30 levels, 288 items, a few seconds. Its records are the synthetic suite made once
+# into a library (generating it takes longer than the sweep).
 job=$tmp/crash.job
 "$bin" records synth -o "$tmp/lib.h5" --count 12 2>"$tmp/lib.err" || { cat "$tmp/lib.err"; fail "records synth"; }
-sed -e 's/^source = .*/source = library/' -e "s|^count = .*|path = $tmp/lib.h5|" -e '/^seed = /d' \
-  -e 's/^name = .*/name = crash/' -e 's/^pga = .*/pga = 0.05:1.50:0.05/' \
-  "$ISW_SOURCE_DIR/jobs/demo.job" >"$job"
-grep -q '^source = library' "$job" && grep -q '^pga = 0.05:1.50' "$job" || fail "demo.job changed shape"
+cat >"$job" <<EOF
+[job]
+name = crash
+
+[grid demo]
+C = 0, 50, 100
+K = 100, 200
+h1h0 = 0.5/0.4, 1.0/0.8
+mu0 = 0.005, 0.02
+r = 0, 0.01
+
+[records]
+source = library
+path = $tmp/lib.h5
+
+[levels]
+pga = 0.05:1.50:0.05
+
+[output]
+peaks = yes
+EOF
 printf 'checkpoint_interval = %s\ncases_per_item = 2\n' "$interval" >>"$job"
-grep -q '^\[output\]' "$job" || fail "demo.job has no [output] section any more"
 
 "$bin" run "$job" -o "$tmp/ref.h5" --quiet 2>"$tmp/ref.err" || { cat "$tmp/ref.err"; fail "reference run"; }
 [ ! -e "$tmp/ref.h5.journal" ] || fail "the journal outlived a finished run"

@@ -16,8 +16,7 @@
 static char *slurp(const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
+    if (!f) return NULL;
     size_t cap = 4096, n = 0, r;
     char *buf = malloc(cap);
     while (buf && (r = fread(buf + n, 1, cap - n, f)) > 0) {
@@ -40,8 +39,7 @@ static int ok_files, err_files;
 
 static void one_record(const char *path, const char *text, size_t len)
 {
-    static const isw_record_format fmts[] = {ISW_FMT_AUTO, ISW_FMT_AT2, ISW_FMT_TXT2,
-                                             ISW_FMT_TXT1};
+    static const isw_record_format fmts[] = {ISW_FMT_AUTO, ISW_FMT_AT2, ISW_FMT_TXT2, ISW_FMT_TXT1};
     for (size_t k = 0; k < sizeof fmts / sizeof fmts[0]; k++) {
         isw_record_opts o = isw_record_opts_default();
         o.format = fmts[k];
@@ -79,27 +77,23 @@ static void one_job(const char *path, const char *text, size_t len)
     isw_job_free(job);
 }
 
-static int replay(const char *root, const char *sub,
-                  void (*fn)(const char *, const char *, size_t))
+static int replay(const char *root, const char *sub, void (*fn)(const char *, const char *, size_t))
 {
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/tests/corpus/%s", root, sub);
     DIR *d = opendir(dir);
     CHECK(d != NULL);
-    if (!d)
-        return 0;
+    if (!d) return 0;
     int n = 0;
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.')
-            continue;
+        if (e->d_name[0] == '.') continue;
         char path[8192];
         snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
         size_t len = 0;
         char *text = slurp(path, &len);
         CHECK(text != NULL);
-        if (text)
-            fn(path, text, len);
+        if (text) fn(path, text, len);
         free(text);
         n++;
     }

@@ -43,8 +43,7 @@ static long file_size(const char *p)
 static void flip_byte(const char *p, long off)
 {
     FILE *f = fopen(p, "r+b");
-    if (!f)
-        return;
+    if (!f) return;
     fseek(f, off, SEEK_SET);
     int c = fgetc(f);
     fseek(f, off, SEEK_SET);
@@ -63,10 +62,8 @@ static void copy_file(const char *from, const char *to, long nbytes)
         fwrite(buf, 1, w, b);
         left -= (long)w;
     }
-    if (a)
-        fclose(a);
-    if (b)
-        fclose(b);
+    if (a) fclose(a);
+    if (b) fclose(b);
 }
 
 static int tallies_equal(const isw_tally *a, const isw_tally *b, const isw_sweep *sw)
@@ -154,8 +151,7 @@ int main(void)
     CHECK(file_size(path) == (long)scan.bytes);
     CHECK(t->items_done == 7);
     for (size_t i = 0; i < sw.nitems && j; i++) {
-        if (t->item_done[i])
-            continue;
+        if (t->item_done[i]) continue;
         fake_vals(&sw, i, v);
         CHECK(isw_tally_apply(t, &sw, i, v, NULL, &err) == ISW_OK);
         CHECK(isw_journal_append(j, i, v, &err) == ISW_OK); /* interval 0: written at once */
@@ -208,10 +204,8 @@ int main(void)
             CHECK(fread(rec, 1, rlen, a) == rlen);
             fwrite(rec, 1, rlen, b);
         }
-        if (a)
-            fclose(a);
-        if (b)
-            fclose(b);
+        if (a) fclose(a);
+        if (b) fclose(b);
     }
     CHECK(isw_journal_verify(path, &id, &sw, &scan, &err) == ISW_ERR_PARSE);
     CHECK_STR_CONTAINS(err.msg, "(record 9): item 5 appears twice");

@@ -53,8 +53,7 @@ typedef struct isw_journal_id {
 } isw_journal_id;
 
 /* The id of sw run from a job with the given hashes. */
-isw_journal_id isw_journal_id_make(const isw_sweep *sw, uint64_t job_hash,
-                                   uint64_t records_hash);
+isw_journal_id isw_journal_id_make(const isw_sweep *sw, uint64_t job_hash, uint64_t records_hash);
 
 /* XXH3-64 over (content hash, scale factor bits) of every record, in order. scale may be NULL
  * (all 1). */

@@ -17,9 +17,9 @@ static int exists(const char *path)
     return lstat(path, &sb) == 0;
 }
 
-isw_status isw_run_journal_init(isw_run_journal *rj, const char *cmd, const char *out,
-                                int force, int quiet, double interval_s,
-                                const isw_journal_id *id, isw_err *err)
+isw_status isw_run_journal_init(isw_run_journal *rj, const char *cmd, const char *out, int force,
+                                int quiet, double interval_s, const isw_journal_id *id,
+                                isw_err *err)
 {
     memset(rj, 0, sizeof *rj);
     if ((size_t)snprintf(rj->path, sizeof rj->path, "%s.journal", out) >= sizeof rj->path - 8)
@@ -53,16 +53,15 @@ static isw_status cube_matches(const isw_run_journal *rj, const isw_sweep *sw, i
                          "%s is the cube of another job (job hash %s, this job %s); use "
                          "--force to replace it",
                          rj->out, c->job_hash ? c->job_hash : "none", want);
-    } else if (c->ncases != d->ncases || c->nlevels != d->nlevels ||
-               c->nrecords != d->nrecords) {
+    } else if (c->ncases != d->ncases || c->nlevels != d->nlevels || c->nrecords != d->nrecords) {
         st = isw_err_set(err, ISW_ERR_STALE,
                          "%s: %zu cases x %zu records x %zu levels, the job now has %zu x %zu x "
                          "%zu; use --force to replace it",
                          rj->out, c->ncases, c->nrecords, c->nlevels, d->ncases, d->nrecords,
                          d->nlevels);
     } else if (!c->complete) {
-        st = isw_err_set(err, ISW_ERR_STALE,
-                         "%s is an incomplete cube; use --force to replace it", rj->out);
+        st = isw_err_set(err, ISW_ERR_STALE, "%s is an incomplete cube; use --force to replace it",
+                         rj->out);
     } else {
         for (size_t r = 0; r < d->nrecords && st == ISW_OK; r++) {
             double sc = d->record_scale ? d->record_scale[r] : 1.0;
@@ -90,37 +89,31 @@ isw_status isw_run_journal_check(isw_run_journal *rj, const isw_sweep *sw, int *
             return isw_err_set(err, ISW_ERR_IO, "%s: %s", rj->out, strerror(errno));
         return isw_journal_remove(rj->path, err);
     }
-    if (!exists(rj->out))
-        return ISW_OK;
+    if (!exists(rj->out)) return ISW_OK;
     isw_status st = cube_matches(rj, sw, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     *complete = 1;
     if (exists(rj->path)) {
         /* A crash after the cube's rename and before the journal's removal. */
         isw_journal_id have;
         isw_err e = {ISW_OK, ""};
-        if (isw_journal_read_id(rj->path, &have, &e) == ISW_OK &&
-            have.job_hash == rj->id.job_hash)
+        if (isw_journal_read_id(rj->path, &have, &e) == ISW_OK && have.job_hash == rj->id.job_hash)
             st = isw_journal_remove(rj->path, err);
     }
     return st;
 }
 
-isw_status isw_run_journal_prepare(void *user, const isw_sweep *sw, isw_tally *t,
-                                   isw_err *err)
+isw_status isw_run_journal_prepare(void *user, const isw_sweep *sw, isw_tally *t, isw_err *err)
 {
     isw_run_journal *rj = user;
     if (!exists(rj->path))
         return isw_journal_create(rj->path, &rj->id, sw, rj->interval_s, &rj->j, err);
     isw_status st =
         isw_journal_resume(rj->path, &rj->id, sw, t, rj->interval_s, &rj->j, &rj->scan, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     rj->resumed = 1;
     if (!rj->quiet) {
-        fprintf(stderr,
-                "isosweep: %s: resuming from %s: %zu of %zu work items (%zu analyses) done",
+        fprintf(stderr, "isosweep: %s: resuming from %s: %zu of %zu work items (%zu analyses) done",
                 rj->cmd, rj->path, rj->scan.records, sw->nitems, rj->scan.analyses);
         if (rj->scan.torn_bytes)
             fprintf(stderr, "; dropped a torn last record (%llu bytes)",
@@ -132,8 +125,7 @@ isw_status isw_run_journal_prepare(void *user, const isw_sweep *sw, isw_tally *t
 
 static void keep_stats(isw_run_journal *rj)
 {
-    if (!rj->j)
-        return;
+    if (!rj->j) return;
     rj->syncs = isw_journal_syncs(rj->j);
     isw_journal_stats(rj->j, &rj->bytes, &rj->busy_s);
 }
@@ -145,13 +137,11 @@ isw_status isw_run_journal_done(void *user, isw_err *err)
     keep_stats(rj);
     isw_status st = isw_journal_close(rj->j, err);
     rj->j = NULL;
-    if (st == ISW_OK)
-        st = isw_journal_remove(rj->path, err);
+    if (st == ISW_OK) st = isw_journal_remove(rj->path, err);
     return st;
 }
 
-int isw_run_journal_on_item(void *user, size_t item, const double *vals, int rank,
-                            isw_err *err)
+int isw_run_journal_on_item(void *user, size_t item, const double *vals, int rank, isw_err *err)
 {
     (void)rank;
     isw_run_journal *rj = user;
@@ -166,8 +156,7 @@ int isw_run_journal_flush(void *user, isw_err *err)
 
 isw_status isw_run_journal_close(isw_run_journal *rj, isw_err *err)
 {
-    if (!rj)
-        return ISW_OK;
+    if (!rj) return ISW_OK;
     keep_stats(rj);
     isw_status st = isw_journal_close(rj->j, err);
     rj->j = NULL;

@@ -13,24 +13,24 @@
 #include "isosweep/sweep.h"
 
 typedef struct isw_run_journal {
-    char path[4096];     /* OUT.h5.journal */
-    const char *out;     /* OUT.h5 */
-    const char *cmd;     /* for messages */
+    char path[4096]; /* OUT.h5.journal */
+    const char *out; /* OUT.h5 */
+    const char *cmd; /* for messages */
     int force, quiet;
-    double interval_s;   /* the job's checkpoint_interval_s */
+    double interval_s; /* the job's checkpoint_interval_s */
     isw_journal_id id;
-    isw_journal *j;      /* open while the run goes */
+    isw_journal *j; /* open while the run goes */
     isw_journal_scan scan;
-    int resumed;         /* the journal was continued (scan is valid) */
-    size_t syncs;        /* this session's: batches fsync'd, bytes, time in the journal */
+    int resumed;  /* the journal was continued (scan is valid) */
+    size_t syncs; /* this session's: batches fsync'd, bytes, time in the journal */
     uint64_t bytes;
     double busy_s;
 } isw_run_journal;
 
 /* Set up rj for out (strings borrowed). ISW_ERR_RANGE when the path is too long. */
-isw_status isw_run_journal_init(isw_run_journal *rj, const char *cmd, const char *out,
-                                int force, int quiet, double interval_s,
-                                const isw_journal_id *id, isw_err *err);
+isw_status isw_run_journal_init(isw_run_journal *rj, const char *cmd, const char *out, int force,
+                                int quiet, double interval_s, const isw_journal_id *id,
+                                isw_err *err);
 
 /* Before the engine: with force, remove OUT.h5 and its journal (the run starts over).
  * Otherwise an existing OUT.h5 must be a complete cube of this job and these records
@@ -41,12 +41,10 @@ isw_status isw_run_journal_check(isw_run_journal *rj, const isw_sweep *sw, int *
 
 /* The engine hooks (user = rj): prepare continues an existing journal (replay into t) or
  * starts a new one; done removes it once the cube is in place. */
-isw_status isw_run_journal_prepare(void *user, const isw_sweep *sw, isw_tally *t,
-                                   isw_err *err);
+isw_status isw_run_journal_prepare(void *user, const isw_sweep *sw, isw_tally *t, isw_err *err);
 isw_status isw_run_journal_done(void *user, isw_err *err);
 /* The extra sink (isw_sink's on_item and flush). */
-int isw_run_journal_on_item(void *user, size_t item, const double *vals, int rank,
-                            isw_err *err);
+int isw_run_journal_on_item(void *user, size_t item, const double *vals, int rank, isw_err *err);
 int isw_run_journal_flush(void *user, isw_err *err);
 
 /* After the engine: sync and close whatever is still open. NULL-safe. */

@@ -20,22 +20,22 @@
 #define JMAGIC "ISWJRNL"
 #define RMAGIC 0x52575349u
 #define ENDIAN 0x01020304u
-#define REC_FIXED 32u                /* magic, zero, item, nvals, checksum */
+#define REC_FIXED 32u                  /* magic, zero, item, nvals, checksum */
 #define MAX_PENDING ((size_t)64 << 20) /* write a batch early beyond this */
 
 struct isw_journal {
     char *path;
     int fd;
-    int broken;            /* a write failed: refuse further appends */
+    int broken; /* a write failed: refuse further appends */
     const isw_sweep *sw;
     double interval_s;
-    unsigned char *buf;    /* pending records */
+    unsigned char *buf; /* pending records */
     size_t len, cap;
     size_t pending_items;
-    double oldest_s;       /* monotonic time of the oldest pending record */
+    double oldest_s; /* monotonic time of the oldest pending record */
     size_t items_synced, syncs;
     uint64_t bytes_written;
-    double busy_s;         /* wall time inside append and sync: the journal's cost */
+    double busy_s; /* wall time inside append and sync: the journal's cost */
 };
 
 /* ---- debug hooks ---- */
@@ -54,13 +54,11 @@ void isw_debug_point(const char *name)
             if (colon) {
                 *colon = '\0';
                 nth = strtol(colon + 1, NULL, 10);
-                if (nth < 1)
-                    nth = 1;
+                if (nth < 1) nth = 1;
             }
         }
     }
-    if (want[0] && strcmp(want, name) == 0 && ++hits == nth)
-        kill(getpid(), SIGKILL);
+    if (want[0] && strcmp(want, name) == 0 && ++hits == nth) kill(getpid(), SIGKILL);
 }
 
 static long slow_ms(void)
@@ -69,8 +67,7 @@ static long slow_ms(void)
     if (ms < 0) {
         const char *e = getenv("ISW_DEBUG_SLOW_JOURNAL");
         ms = e ? strtol(e, NULL, 10) : 0;
-        if (ms < 0)
-            ms = 0;
+        if (ms < 0) ms = 0;
     }
     return ms;
 }
@@ -91,8 +88,7 @@ static double mono_s(void)
 
 /* ---- ids ---- */
 
-isw_journal_id isw_journal_id_make(const isw_sweep *sw, uint64_t job_hash,
-                                   uint64_t records_hash)
+isw_journal_id isw_journal_id_make(const isw_sweep *sw, uint64_t job_hash, uint64_t records_hash)
 {
     isw_journal_id id;
     memset(&id, 0, sizeof id);
@@ -113,8 +109,7 @@ isw_journal_id isw_journal_id_make(const isw_sweep *sw, uint64_t job_hash,
 uint64_t isw_journal_records_hash(const uint64_t *record_hash, const double *scale, size_t n)
 {
     XXH3_state_t *s = XXH3_createState();
-    if (!s)
-        return 0;
+    if (!s) return 0;
     XXH3_64bits_reset(s);
     uint64_t nn = n;
     XXH3_64bits_update(s, &nn, sizeof nn);
@@ -135,8 +130,8 @@ static void header_encode(unsigned char *b, const isw_journal_id *id)
     uint32_t v = ISW_JOURNAL_VERSION, e = ENDIAN;
     memcpy(b + 8, &v, 4);
     memcpy(b + 12, &e, 4);
-    const uint64_t f[] = {id->job_hash, id->records_hash,  id->sweep_hash, id->ncases,
-                          id->nrecords, id->nlevels,       id->nitems,     id->cases_per_item,
+    const uint64_t f[] = {id->job_hash, id->records_hash, id->sweep_hash, id->ncases,
+                          id->nrecords, id->nlevels,      id->nitems,     id->cases_per_item,
                           id->nvals,    id->keep_peaks};
     memcpy(b + 16, f, sizeof f);
     uint64_t h = XXH3_64bits(b, ISW_JOURNAL_HEADER_BYTES - 8);
@@ -148,8 +143,8 @@ static isw_status header_decode(const unsigned char *b, size_t n, const char *pa
 {
     if (n < ISW_JOURNAL_HEADER_BYTES)
         return isw_err_set(err, ISW_ERR_PARSE,
-                           "%s: byte %zu: the journal header is cut short (%zu of %d bytes)",
-                           path, n, n, ISW_JOURNAL_HEADER_BYTES);
+                           "%s: byte %zu: the journal header is cut short (%zu of %d bytes)", path,
+                           n, n, ISW_JOURNAL_HEADER_BYTES);
     if (memcmp(b, JMAGIC, 8) != 0)
         return isw_err_set(err, ISW_ERR_PARSE, "%s: byte 0: not an isosweep journal (bad magic)",
                            path);
@@ -160,8 +155,8 @@ static isw_status header_decode(const unsigned char *b, size_t n, const char *pa
         return isw_err_set(err, ISW_ERR_PARSE,
                            "%s: byte 12: journal written with another byte order", path);
     if (v != ISW_JOURNAL_VERSION)
-        return isw_err_set(err, ISW_ERR_PARSE, "%s: byte 8: journal version %u (this is %d)",
-                           path, v, ISW_JOURNAL_VERSION);
+        return isw_err_set(err, ISW_ERR_PARSE, "%s: byte 8: journal version %u (this is %d)", path,
+                           v, ISW_JOURNAL_VERSION);
     uint64_t h, want = XXH3_64bits(b, ISW_JOURNAL_HEADER_BYTES - 8);
     memcpy(&h, b + ISW_JOURNAL_HEADER_BYTES - 8, 8);
     if (h != want)
@@ -226,8 +221,7 @@ static int write_all(int fd, const unsigned char *p, size_t n)
     while (n > 0) {
         ssize_t w = write(fd, p, n);
         if (w < 0) {
-            if (errno == EINTR)
-                continue;
+            if (errno == EINTR) continue;
             return -1;
         }
         if (w == 0) {
@@ -254,8 +248,7 @@ static void fsync_dir_of(const char *path)
 static isw_journal *journal_new(const char *path, const isw_sweep *sw, double interval_s)
 {
     isw_journal *j = isw_calloc(1, sizeof *j);
-    if (!j)
-        return NULL;
+    if (!j) return NULL;
     j->path = isw_strdup(path);
     if (!j->path) {
         isw_free(j);
@@ -269,10 +262,8 @@ static isw_journal *journal_new(const char *path, const isw_sweep *sw, double in
 
 static void journal_free(isw_journal *j)
 {
-    if (!j)
-        return;
-    if (j->fd >= 0)
-        close(j->fd);
+    if (!j) return;
+    if (j->fd >= 0) close(j->fd);
     isw_free(j->buf);
     isw_free(j->path);
     isw_free(j);
@@ -286,8 +277,7 @@ isw_status isw_journal_create(const char *path, const isw_journal_id *id, const 
     if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp)
         return isw_err_set(err, ISW_ERR_RANGE, "%s: path too long", path);
     isw_journal *j = journal_new(path, sw, interval_s);
-    if (!j)
-        return isw_err_set(err, ISW_ERR_NOMEM, "journal: out of memory");
+    if (!j) return isw_err_set(err, ISW_ERR_NOMEM, "journal: out of memory");
     unsigned char h[ISW_JOURNAL_HEADER_BYTES];
     header_encode(h, id);
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -327,16 +317,13 @@ isw_status isw_journal_create(const char *path, const isw_journal_id *id, const 
 isw_status isw_journal_read_id(const char *path, isw_journal_id *id, isw_err *err)
 {
     int fd = open(path, O_RDONLY | O_CLOEXEC);
-    if (fd < 0)
-        return isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
+    if (fd < 0) return isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
     unsigned char h[ISW_JOURNAL_HEADER_BYTES];
     size_t got = 0;
     while (got < sizeof h) {
         ssize_t r = read(fd, h + got, sizeof h - got);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r <= 0)
-            break;
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) break;
         got += (size_t)r;
     }
     close(fd);
@@ -360,8 +347,7 @@ static isw_status scan_records(FILE *fp, const char *path, uint64_t size, const 
     size_t n = 0;
     for (;;) {
         uint64_t left = size - off;
-        if (left == 0)
-            break;
+        if (left == 0) break;
         if (left < 24) { /* the fixed record header is cut: a torn tail */
             scan->torn_bytes = left;
             break;
@@ -383,9 +369,8 @@ static isw_status scan_records(FILE *fp, const char *path, uint64_t size, const 
         }
         if (item >= sw->nitems) {
             st = isw_err_set(err, ISW_ERR_PARSE,
-                             "%s: byte %llu (record %zu): item %llu out of range (%zu items)",
-                             path, (unsigned long long)off, n + 1, (unsigned long long)item,
-                             sw->nitems);
+                             "%s: byte %llu (record %zu): item %llu out of range (%zu items)", path,
+                             (unsigned long long)off, n + 1, (unsigned long long)item, sw->nitems);
             goto out;
         }
         if (nvals != isw_sweep_item_nvals(sw, (size_t)item)) {
@@ -434,8 +419,7 @@ static isw_status scan_records(FILE *fp, const char *path, uint64_t size, const 
             memcpy(vals, rec + 24, 8 * (size_t)nvals); /* alignment: copy out */
             st = isw_tally_apply(t, sw, (size_t)item, vals, NULL, err);
             isw_free(vals);
-            if (st != ISW_OK)
-                goto out;
+            if (st != ISW_OK) goto out;
         }
         scan->records++;
         scan->analyses += isw_sweep_item_analyses(sw, (size_t)item);
@@ -454,8 +438,7 @@ static isw_status open_scan(const char *path, const isw_journal_id *id, const is
 {
     memset(scan, 0, sizeof *scan);
     FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
+    if (!fp) return isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
     struct stat sb;
     isw_status st = ISW_OK;
     unsigned char h[ISW_JOURNAL_HEADER_BYTES];
@@ -466,10 +449,8 @@ static isw_status open_scan(const char *path, const isw_journal_id *id, const is
     }
     size_t got = fread(h, 1, sizeof h, fp);
     st = header_decode(h, got, path, &have, err);
-    if (st == ISW_OK)
-        st = id_compare(path, &have, id, err);
-    if (st == ISW_OK)
-        st = scan_records(fp, path, (uint64_t)sb.st_size, sw, t, scan, err);
+    if (st == ISW_OK) st = id_compare(path, &have, id, err);
+    if (st == ISW_OK) st = scan_records(fp, path, (uint64_t)sb.st_size, sw, t, scan, err);
 out:
     fclose(fp);
     return st;
@@ -480,8 +461,7 @@ isw_status isw_journal_verify(const char *path, const isw_journal_id *id, const 
 {
     isw_journal_scan s;
     isw_status st = open_scan(path, id, sw, NULL, &s, err);
-    if (scan)
-        *scan = s;
+    if (scan) *scan = s;
     return st;
 }
 
@@ -493,13 +473,10 @@ isw_status isw_journal_resume(const char *path, const isw_journal_id *id, const 
     ISW_ASSERT(t && t->items_done == 0);
     isw_journal_scan s;
     isw_status st = open_scan(path, id, sw, t, &s, err);
-    if (scan)
-        *scan = s;
-    if (st != ISW_OK)
-        return st;
+    if (scan) *scan = s;
+    if (st != ISW_OK) return st;
     isw_journal *j = journal_new(path, sw, interval_s);
-    if (!j)
-        return isw_err_set(err, ISW_ERR_NOMEM, "journal: out of memory");
+    if (!j) return isw_err_set(err, ISW_ERR_NOMEM, "journal: out of memory");
     j->fd = open(path, O_WRONLY | O_APPEND | O_CLOEXEC);
     if (j->fd < 0) {
         st = isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
@@ -508,8 +485,7 @@ isw_status isw_journal_resume(const char *path, const isw_journal_id *id, const 
     }
     /* Cut a torn tail away before appending, so new records follow whole ones. */
     if (s.torn_bytes && (ftruncate(j->fd, (off_t)s.bytes) != 0 || fsync(j->fd) != 0)) {
-        st = isw_err_set(err, ISW_ERR_IO, "%s: dropping the torn tail: %s", path,
-                         strerror(errno));
+        st = isw_err_set(err, ISW_ERR_IO, "%s: dropping the torn tail: %s", path, strerror(errno));
         journal_free(j);
         return st;
     }
@@ -521,10 +497,8 @@ isw_status isw_journal_resume(const char *path, const isw_journal_id *id, const 
 /* Write the pending batch and fsync it. */
 static isw_status flush_batch(isw_journal *j, isw_err *err)
 {
-    if (j->broken)
-        return isw_err_set(err, ISW_ERR_IO, "%s: the journal failed earlier", j->path);
-    if (j->len == 0)
-        return ISW_OK;
+    if (j->broken) return isw_err_set(err, ISW_ERR_IO, "%s: the journal failed earlier", j->path);
+    if (j->len == 0) return ISW_OK;
     isw_debug_point("batch-before-write");
     long ms = slow_ms();
     int rc;
@@ -534,8 +508,7 @@ static isw_status flush_batch(isw_journal *j, isw_err *err)
         rc = write_all(j->fd, j->buf, half);
         if (rc == 0) {
             isw_debug_point("batch-mid-write");
-            if (ms > 0)
-                sleep_ms(ms);
+            if (ms > 0) sleep_ms(ms);
             rc = write_all(j->fd, j->buf + half, j->len - half);
         }
     } else {
@@ -543,15 +516,13 @@ static isw_status flush_batch(isw_journal *j, isw_err *err)
     }
     if (rc == 0) {
         isw_debug_point("batch-before-fsync");
-        if (ms > 0)
-            sleep_ms(ms);
+        if (ms > 0) sleep_ms(ms);
         rc = fdatasync(j->fd);
     }
     if (rc != 0) {
         int e = errno;
         j->broken = 1;
-        return isw_err_set(err, ISW_ERR_IO, "%s: writing the journal: %s%s", j->path,
-                           strerror(e),
+        return isw_err_set(err, ISW_ERR_IO, "%s: writing the journal: %s%s", j->path, strerror(e),
                            e == ENOSPC || e == EFBIG || e == EDQUOT
                                ? " (disk full or file size limit: free space and rerun the "
                                  "same command to continue)"
@@ -563,8 +534,7 @@ static isw_status flush_batch(isw_journal *j, isw_err *err)
     j->syncs++;
     j->len = 0;
     j->pending_items = 0;
-    if (j->items_synced == j->sw->nitems)
-        isw_debug_point("journal-complete");
+    if (j->items_synced == j->sw->nitems) isw_debug_point("journal-complete");
     return ISW_OK;
 }
 
@@ -572,8 +542,7 @@ static isw_status append(isw_journal *j, size_t item, const double *vals, isw_er
 
 isw_status isw_journal_append(isw_journal *j, size_t item, const double *vals, isw_err *err)
 {
-    if (j->broken)
-        return isw_err_set(err, ISW_ERR_IO, "%s: the journal failed earlier", j->path);
+    if (j->broken) return isw_err_set(err, ISW_ERR_IO, "%s: the journal failed earlier", j->path);
     double t0 = mono_s();
     isw_status st = append(j, item, vals, err);
     j->busy_s += mono_s() - t0;
@@ -591,8 +560,7 @@ static isw_status append(isw_journal *j, size_t item, const double *vals, isw_er
         while (cap < j->len + rlen)
             cap *= 2;
         unsigned char *nb = isw_realloc(j->buf, cap);
-        if (!nb)
-            return isw_err_set(err, ISW_ERR_NOMEM, "journal: out of memory");
+        if (!nb) return isw_err_set(err, ISW_ERR_NOMEM, "journal: out of memory");
         j->buf = nb;
         j->cap = cap;
     }
@@ -607,8 +575,7 @@ static isw_status append(isw_journal *j, size_t item, const double *vals, isw_er
     uint64_t h = XXH3_64bits(p, rlen - 8);
     memcpy(p + rlen - 8, &h, 8);
     double now = mono_s();
-    if (j->pending_items == 0)
-        j->oldest_s = now;
+    if (j->pending_items == 0) j->oldest_s = now;
     j->len += rlen;
     j->pending_items++;
     /* Due at half the interval: items arrive at least every task_s (about 1 s), so nothing
@@ -644,8 +611,7 @@ size_t isw_journal_syncs(const isw_journal *j)
 
 isw_status isw_journal_close(isw_journal *j, isw_err *err)
 {
-    if (!j)
-        return ISW_OK;
+    if (!j) return ISW_OK;
     isw_status st = j->broken ? ISW_OK : flush_batch(j, err);
     journal_free(j);
     return st;

@@ -13,8 +13,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     isw_err err;
     isw_status st = isw_job_parse((const char *)data, size, "fuzz.job", &job, &err);
     if (st == ISW_OK) {
-        if (!job || job->ncases == 0 || job->nlevels == 0)
-            __builtin_trap();
+        if (!job || job->ncases == 0 || job->nlevels == 0) __builtin_trap();
         (void)isw_job_hash(job);
     } else if (job || err.msg[0] == '\0') {
         __builtin_trap();

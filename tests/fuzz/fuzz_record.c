@@ -10,8 +10,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    static const isw_record_format fmts[] = {ISW_FMT_AUTO, ISW_FMT_AT2, ISW_FMT_TXT2,
-                                             ISW_FMT_TXT1};
+    static const isw_record_format fmts[] = {ISW_FMT_AUTO, ISW_FMT_AT2, ISW_FMT_TXT2, ISW_FMT_TXT1};
     /* The first byte picks the format, so one corpus reaches every reader. */
     isw_record_opts o = isw_record_opts_default();
     o.format = size ? fmts[data[0] & 3] : ISW_FMT_AUTO;
@@ -19,9 +18,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     o.max_npts = (size_t)1 << 16; /* keep allocations small */
     isw_record *rec = NULL;
     isw_err err;
-    isw_status st =
-        isw_record_parse((const char *)data + (size ? 1 : 0), size ? size - 1 : 0, "fuzz.AT2",
-                         &o, &rec, &err);
+    isw_status st = isw_record_parse((const char *)data + (size ? 1 : 0), size ? size - 1 : 0,
+                                     "fuzz.AT2", &o, &rec, &err);
     if (st == ISW_OK && (!rec || rec->npts == 0 || !(rec->dt_s > 0)))
         __builtin_trap(); /* a success must be a usable record */
     if (st != ISW_OK && (rec || err.msg[0] == '\0'))
