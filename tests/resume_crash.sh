@@ -153,7 +153,8 @@ chain serial 10
 chain mpi 6
 fi
 
-# 2. Named points: the process kills itself there; resume must complete it.
+# 2. Named points: the process kills itself there; resume must complete it. A run has at least
+# two journal batches (its first item waits for the second task's), so batch points use N <= 2.
 named() { # MODE POINT
   local mode=$1 point=$2 out=$tmp/named.h5
   rm -f "$out" "$out".*
@@ -169,12 +170,12 @@ named() { # MODE POINT
     grep -q "already the complete cube" "$tmp/run.err" || fail "cube-renamed: not recognised as complete"
   fi
 }
-[ -z "$quick" ] && for p in journal-created batch-before-write:2 batch-mid-write:1 batch-mid-write:3 \
+[ -z "$quick" ] && for p in journal-created batch-before-write:2 batch-mid-write:1 batch-mid-write:2 \
   batch-before-fsync:2 batch-after-fsync:1 journal-complete cube-create cube-tmp cube-renamed; do
   named serial "$p"
 done
 if [ -z "$quick" ]; then
-named mpi batch-mid-write:3
+named mpi batch-mid-write:2
 named mpi cube-tmp
 fi
 
