@@ -13,7 +13,7 @@ job=$tmp/long.job
 sed 's/^pga *=.*/pga = 0.01:1.00:0.01/' "$ISW_SOURCE_DIR/jobs/demo.job" > "$job"
 grep -q '^pga = 0.01:1.00:0.01' "$job" || { echo "demo.job has no pga line to widen"; exit 1; }
 wait_for_progress() { # FILE PID: the run is past its set-up once it reports progress
-  for _ in $(seq 600); do
+  for _ in $(seq 6000); do   # up to 10 min: sanitizer builds on a busy machine are slow
     grep -q "analyses (" "$1" 2>/dev/null && return 0
     kill -0 "$2" 2>/dev/null || return 1
     sleep 0.1
