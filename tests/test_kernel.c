@@ -335,6 +335,16 @@ static void test_variable_law(void)
         CHECK(fabs(r.residual_m) < 1e-3);
         CHECK(!(r.flags & ISW_FLAG_FAILED));
     }
+    /* Slow oscillations that turn only twice in the tail still extrapolate to ~0: the Aitken
+     * limit uses the record's last turning point too (the mean of two would be biased). */
+    p.vd_per_m = 0.001;
+    for (int k = 1; k <= 6; k++) {
+        isw_kopts o = isw_kopts_default();
+        isw_result r;
+        double sc = 1.5 * k;
+        CHECK(isw_kernel_run(&o, &p, &sc, 1, a, n, 0.01, &r, NULL) == ISW_OK);
+        CHECK(fabs(r.residual_m) < 2e-3);
+    }
     /* A loose spring (h0 = h1) makes the closed form negative near the centre: clamped. */
     p.h0_m = 1.0;
     isw_result r;

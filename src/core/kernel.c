@@ -113,7 +113,7 @@ typedef struct lane {
     int paper;
     /* measures */
     double pa, pd;
-    double tp[3]; /* last turning points in the tail (v = 0 events) */
+    double tp[3]; /* the last three turning points (v = 0 events) */
     int ntp;
     uint32_t flags, events, clamped, steps;
     /* history */
@@ -389,11 +389,12 @@ static void slip_step_peak(lane *L, double x0, double v0, double a0, double ag0,
     peak_acc(L, cubic_interior_absmax(c));
 }
 
-/* Remember the current x as a turning point of the tail (for the Aitken limit). */
+/* Remember the current x as a turning point (for the Aitken limit). The last three are kept
+ * whether they fall in the tail or at the end of the record: a slow oscillation (a soft spring,
+ * the variable law) may turn only twice in the tail, and the mean of two turning points is the
+ * biased estimate MODEL.md warns against. */
 static void turning_point(lane *L)
 {
-    if (!L->in_tail)
-        return;
     L->tp[0] = L->tp[1];
     L->tp[1] = L->tp[2];
     L->tp[2] = L->x;
