@@ -19,8 +19,15 @@ field() { # field JSONFILE KEY -> the number after "KEY":
 for j in paper-table3:7920:100:15840000 paper-figures:136:100:272000 \
          paper-section7:6:100:12000 demo:288:40:230400; do
   IFS=: read -r name cases levels analyses <<<"$j"
-  "$bin" check --json "$src/jobs/$name.job" >"$tmp/out.json" 2>"$tmp/err"
+  opt=--no-estimate
+  [ "$name" = demo ] && opt=  # one job with the calibration (it generates the records)
+  "$bin" check --json $opt "$src/jobs/$name.job" >"$tmp/out.json" 2>"$tmp/err"
   expect "$name exit" 0 $?
+  if [ "$name" = demo ]; then
+    est=$(sed -n 's/.*"estimated_s": \([0-9.]*\).*/\1/p' "$tmp/out.json")
+    awk -v e="$est" 'BEGIN { exit !(e > 0.5 && e < 3600) }' || {
+      echo "FAIL: demo estimate '$est' s is not a plausible run time"; fail=1; }
+  fi
   expect "$name cases" "$cases" "$(field "$tmp/out.json" cases)"
   expect "$name levels" "$levels" "$(field "$tmp/out.json" levels)"
   expect "$name analyses" "$analyses" "$(field "$tmp/out.json" analyses)"
