@@ -7,6 +7,7 @@
 #include <strings.h>
 
 #include "cli.h"
+#include "cli_select.h"
 #include "isosweep/cube.h"
 
 #define CMD "show"
@@ -27,113 +28,6 @@ static void help(FILE *fp)
             "  --max N       print at most N matching cases (20)\n"
             "  --curves      for each chosen case, P(DS1..DS4) at every level instead (the\n"
             "                fragility points of the paper's Figures 4-12)\n");
-}
-
-/* The value of a case parameter by its /cases name; NaN for unknown names. */
-static double param(const isw_iso *p, const char *key)
-{
-    if (!strcmp(key, "mass"))
-        return p->mass_t;
-    if (!strcmp(key, "C"))
-        return p->c_kns_m;
-    if (!strcmp(key, "K"))
-        return p->k_kn_m;
-    if (!strcmp(key, "h1"))
-        return p->h1_m;
-    if (!strcmp(key, "h0"))
-        return p->h0_m;
-    if (!strcmp(key, "mu0"))
-        return p->mu0;
-    if (!strcmp(key, "r"))
-        return p->r_per_m;
-    if (!strcmp(key, "vd"))
-        return p->vd_per_m;
-    if (!strcmp(key, "law"))
-        return (double)p->law;
-    return NAN;
-}
-
-typedef struct cond {
-    char key[16];
-    double value;
-    char text[64]; /* for grid */
-} cond;
-
-/* Parse "K=100,C=0,law=const" into conds; prints the problem and returns -1 when bad. */
-static int parse_where(const char *spec, cond *cs, int max, int *n)
-{
-    *n = 0;
-    char buf[512];
-    if (strlen(spec) >= sizeof buf) {
-        isw_cli_error(CMD, "--where: list too long");
-        return -1;
-    }
-    strcpy(buf, spec);
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        while (*tok == ' ')
-            tok++;
-        char *eq = strchr(tok, '=');
-        if (!eq || eq == tok || !eq[1]) {
-            isw_cli_error(CMD, "--where: '%s' is not KEY=VALUE", tok);
-            return -1;
-        }
-        *eq = '\0';
-        if (*n >= max) {
-            isw_cli_error(CMD, "--where: too many conditions");
-            return -1;
-        }
-        cond *c = &cs[(*n)++];
-        snprintf(c->key, sizeof c->key, "%s", tok);
-        snprintf(c->text, sizeof c->text, "%s", eq + 1);
-        if (!strcmp(tok, "grid"))
-            continue;
-        if (!strcmp(tok, "law")) {
-            const char *v = eq + 1;
-            if (!strcasecmp(v, "const") || !strcmp(v, "0"))
-                c->value = 0;
-            else if (!strcasecmp(v, "variable") || !strcasecmp(v, "var") || !strcmp(v, "1"))
-                c->value = 1;
-            else {
-                isw_cli_error(CMD, "--where: law '%s' is not const or variable", v);
-                return -1;
-            }
-            continue;
-        }
-        isw_iso probe = {0};
-        if (isnan(param(&probe, tok))) {
-            isw_cli_error(CMD, "--where: unknown key '%s' (mass C K h1 h0 mu0 r vd law grid)",
-                          tok);
-            return -1;
-        }
-        char *end = NULL;
-        c->value = strtod(eq + 1, &end);
-        if (end == eq + 1 || *end) {
-            isw_cli_error(CMD, "--where: %s='%s' is not a number", tok, eq + 1);
-            return -1;
-        }
-    }
-    if (*n == 0) {
-        isw_cli_error(CMD, "--where: empty list");
-        return -1;
-    }
-    return 0;
-}
-
-static int matches(const isw_cube *cu, size_t c, const cond *cs, int n)
-{
-    for (int i = 0; i < n; i++) {
-        if (!strcmp(cs[i].key, "grid")) {
-            if (!cu->case_grid || strcmp(cu->case_grid[c], cs[i].text) != 0)
-                return 0;
-            continue;
-        }
-        double v = param(&cu->cases[c], cs[i].key);
-        double tol = 1e-9 * fmax(1.0, fabs(cs[i].value));
-        if (!(fabs(v - cs[i].value) <= tol))
-            return 0;
-    }
-    return 1;
 }
 
 static void print_case(const isw_cube *cu, size_t c, size_t l)
@@ -242,9 +136,9 @@ int isw_cmd_show(int argc, char **argv)
         isw_cli_error(CMD, "--case and --where exclude each other");
         return ISW_EXIT_USAGE;
     }
-    cond cs[16];
+    isw_where cs[ISW_WHERE_MAX];
     int ncond = 0;
-    if (where && parse_where(where, cs, 16, &ncond) != 0)
+    if (where && isw_where_parse(CMD, where, cs, &ncond) != 0)
         return ISW_EXIT_USAGE;
     const char *path = argv[optind];
     isw_cube *cu = NULL;
@@ -298,7 +192,8 @@ int isw_cmd_show(int argc, char **argv)
         } else {
             long shown = 0, found = 0;
             for (size_t i = 0; i < nc; i++)
-                if (matches(cu, i, cs, ncond)) {
+                if (isw_where_match(&cu->cases[i], cu->case_grid ? cu->case_grid[i] : NULL, cs,
+                                    ncond)) {
                     found++;
                     if (shown < maxn) {
                         print_case(cu, i, l);
