@@ -47,40 +47,11 @@ static isw_status estimate_seconds(const isw_job *job, char **paths, size_t npat
     double t0 = now_s();
     isw_status st = isw_run_load_records(job, paths, npaths, &recs, &n, &factor, &misfit, err);
     *prep_s = now_s() - t0;
-    const double **acc = NULL;
-    size_t *npts = NULL;
-    double *dt = NULL;
-    if (st == ISW_OK) {
-        acc = isw_calloc(n, sizeof *acc);
-        npts = isw_calloc(n, sizeof *npts);
-        dt = isw_calloc(n, sizeof *dt);
-        if (!acc || !npts || !dt)
-            st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-    }
-    isw_sweep sw;
-    if (st == ISW_OK) {
-        for (size_t r = 0; r < n; r++) {
-            acc[r] = recs[r]->acc_g;
-            npts[r] = recs[r]->npts;
-            dt[r] = recs[r]->dt_s;
-        }
-        isw_sweep_def d;
-        memset(&d, 0, sizeof d);
-        d.cases = job->cases;
-        d.ncases = job->ncases;
-        d.levels_g = job->levels_g;
-        d.nlevels = job->nlevels;
-        d.acc_g = acc;
-        d.npts = npts;
-        d.dt_s = dt;
-        d.record_scale = factor;
-        d.nrecords = n;
-        d.g_mps2 = job->g_mps2;
-        memcpy(d.ds, job->ds, sizeof d.ds);
-        d.kopts = job->kopts;
-        d.cases_per_item = job->cases_per_item;
-        st = isw_sweep_init(&sw, &d, err);
-    }
+    isw_run_sweep rsw;
+    memset(&rsw, 0, sizeof rsw);
+    if (st == ISW_OK)
+        st = isw_run_make_sweep(job, recs, n, factor, &rsw, err);
+    const isw_sweep sw = rsw.sw;
     /* Up to 8 items spread evenly over the item range (items vary by record and case). */
     size_t nsample = 0, nan = 0;
     double tsum = 0;
@@ -116,9 +87,7 @@ static isw_status estimate_seconds(const isw_job *job, char **paths, size_t npat
         *nrec = n;
         *secs = *prep_s + tsum / (double)nan * (double)sw.nanalyses / (double)cores;
     }
-    isw_free(acc);
-    isw_free(npts);
-    isw_free(dt);
+    isw_run_sweep_free(&rsw);
     isw_free(factor);
     isw_records_free(recs, n);
     return st;

@@ -232,42 +232,21 @@ int isw_cmd_run(int argc, char **argv)
         goto out;
 
     /* The sweep over the job's cases, levels and the scaled records. */
-    const double **acc = isw_calloc(nrec, sizeof *acc);
-    size_t *npts = isw_calloc(nrec, sizeof *npts);
-    double *dt = isw_calloc(nrec, sizeof *dt);
+    isw_run_sweep rsw;
+    st = isw_run_make_sweep(job, recs, nrec, factor, &rsw, &err);
+    const isw_sweep sw = rsw.sw;
     grid = isw_calloc(job->ncases, sizeof *grid);
     rname = isw_calloc(nrec, sizeof *rname);
     rsrc = isw_calloc(nrec, sizeof *rsrc);
-    isw_sweep sw;
-    if (!acc || !npts || !dt || !grid || !rname || !rsrc) {
+    if (st == ISW_OK && (!grid || !rname || !rsrc))
         st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
-    } else {
+    if (st == ISW_OK) {
         for (size_t r = 0; r < nrec; r++) {
-            acc[r] = recs[r]->acc_g;
-            npts[r] = recs[r]->npts;
-            dt[r] = recs[r]->dt_s;
             rname[r] = recs[r]->name;
             rsrc[r] = recs[r]->source;
         }
         for (size_t i = 0; i < job->ncases; i++)
             grid[i] = job->grids[job->case_grid[i]];
-        isw_sweep_def d;
-        memset(&d, 0, sizeof d);
-        d.cases = job->cases;
-        d.ncases = job->ncases;
-        d.levels_g = job->levels_g;
-        d.nlevels = job->nlevels;
-        d.acc_g = acc;
-        d.npts = npts;
-        d.dt_s = dt;
-        d.record_scale = factor;
-        d.nrecords = nrec;
-        d.g_mps2 = job->g_mps2;
-        memcpy(d.ds, job->ds, sizeof d.ds);
-        d.kopts = job->kopts;
-        d.cases_per_item = job->cases_per_item;
-        d.keep_peaks = job->keep_peaks;
-        st = isw_sweep_init(&sw, &d, &err);
     }
     st = isw_par_agree(st, &err);
     if (st == ISW_OK && bench)
@@ -376,9 +355,7 @@ int isw_cmd_run(int argc, char **argv)
                     res.analyses_done, sw.nanalyses,
                     nojournal ? "nothing kept" : "progress kept in the journal");
     }
-    isw_free(acc);
-    isw_free(npts);
-    isw_free(dt);
+    isw_run_sweep_free(&rsw);
 out:
     if (rank == 0 && st != ISW_OK && st != ISW_ERR_INTERRUPTED)
         isw_cli_error(CMD, "%s", err.msg);

@@ -133,3 +133,44 @@ isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
     isw_target_free(tgt);
     return st;
 }
+
+isw_status isw_run_make_sweep(const isw_job *job, isw_record *const *recs, size_t nrec,
+                              const double *factor, isw_run_sweep *rs, isw_err *err)
+{
+    memset(rs, 0, sizeof *rs);
+    rs->acc = isw_calloc(nrec, sizeof *rs->acc);
+    rs->npts = isw_calloc(nrec, sizeof *rs->npts);
+    rs->dt = isw_calloc(nrec, sizeof *rs->dt);
+    if (!rs->acc || !rs->npts || !rs->dt)
+        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    for (size_t r = 0; r < nrec; r++) {
+        rs->acc[r] = recs[r]->acc_g;
+        rs->npts[r] = recs[r]->npts;
+        rs->dt[r] = recs[r]->dt_s;
+    }
+    isw_sweep_def d;
+    memset(&d, 0, sizeof d);
+    d.cases = job->cases;
+    d.ncases = job->ncases;
+    d.levels_g = job->levels_g;
+    d.nlevels = job->nlevels;
+    d.acc_g = rs->acc;
+    d.npts = rs->npts;
+    d.dt_s = rs->dt;
+    d.record_scale = factor;
+    d.nrecords = nrec;
+    d.g_mps2 = job->g_mps2;
+    memcpy(d.ds, job->ds, sizeof d.ds);
+    d.kopts = job->kopts;
+    d.cases_per_item = job->cases_per_item;
+    d.keep_peaks = job->keep_peaks;
+    return isw_sweep_init(&rs->sw, &d, err);
+}
+
+void isw_run_sweep_free(isw_run_sweep *rs)
+{
+    isw_free(rs->acc);
+    isw_free(rs->npts);
+    isw_free(rs->dt);
+    memset(rs, 0, sizeof *rs);
+}

@@ -8,6 +8,7 @@
 #include "isosweep/job.h"
 #include "isosweep/record.h"
 #include "isosweep/status.h"
+#include "isosweep/sweep.h"
 
 /* Load or generate the job's records and compute their scale factors at PGA 1 g. paths are
  * the record files of a files source (isw_job_record_files), NULL otherwise. On success *recs
@@ -17,5 +18,19 @@
 isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
                                 isw_record ***recs, size_t *n, double **factor,
                                 double *misfit_pct, isw_err *err);
+
+/* The sweep over the job's cases and levels and the scaled records, as run executes it. The
+ * sample-pointer arrays it borrows live in rs (isw_run_sweep_free); recs and factor are borrowed
+ * and must outlive it. Errors: ISW_ERR_NOMEM, isw_sweep_init's. */
+typedef struct isw_run_sweep {
+    const double **acc;
+    size_t *npts;
+    double *dt;
+    isw_sweep sw;
+} isw_run_sweep;
+
+isw_status isw_run_make_sweep(const isw_job *job, isw_record *const *recs, size_t nrec,
+                              const double *factor, isw_run_sweep *rs, isw_err *err);
+void isw_run_sweep_free(isw_run_sweep *rs);
 
 #endif
