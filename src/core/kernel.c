@@ -901,12 +901,17 @@ static isw_status check_args(const isw_kopts *o, size_t npts, double dt_s, isw_e
     return ISW_OK;
 }
 
-static int record_finite(const double *acc, size_t npts)
+/* One pass over the record: max |acc|, and whether every sample is finite. */
+static double scan_record(const double *acc, size_t npts, int *finite)
 {
-    double sum = 0.0;
-    for (size_t i = 0; i < npts; i++)
+    double m = 0.0, sum = 0.0;
+    for (size_t i = 0; i < npts; i++) {
+        double a = fabs(acc[i]);
+        m = a > m ? a : m;
         sum += acc[i] * 0.0; /* NaN or Inf anywhere makes the sum NaN */
-    return sum == 0.0;
+    }
+    *finite = sum == 0.0;
+    return m;
 }
 
 static void nonfinite_result(isw_result *out)
@@ -951,16 +956,6 @@ static int rigid_result(const isw_iso *p, double scale, double amax, double t_en
     return 1;
 }
 
-static double abs_max(const double *acc, size_t npts)
-{
-    double m = 0.0;
-    for (size_t i = 0; i < npts; i++) {
-        double a = fabs(acc[i]);
-        m = a > m ? a : m;
-    }
-    return m;
-}
-
 isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double *scale_mps2,
                           size_t n, const double *acc, size_t npts, double dt_s, isw_result *out,
                           isw_err *err)
@@ -968,8 +963,8 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     isw_status st = check_args(o, npts, dt_s, err);
     if (st != ISW_OK)
         return st;
-    int finite = record_finite(acc, npts);
-    double amax = abs_max(acc, npts), t_end = (double)(npts - 1) * dt_s;
+    int finite;
+    double amax = scan_record(acc, npts, &finite), t_end = (double)(npts - 1) * dt_s;
     isw_kpath path = isw_kpath_resolve(o->path);
     int lanes = o->method == ISW_METHOD_EVENT && path != ISW_KPATH_SCALAR;
     vstep_fn step = vstep_for(path);
@@ -1015,14 +1010,16 @@ isw_status isw_kernel_simulate(const isw_kopts *o, const isw_iso *p, double scal
     isw_status st = check_args(o, npts, dt_s, err);
     if (st != ISW_OK)
         return st;
-    if (!record_finite(acc, npts) || !isfinite(scale_mps2)) {
+    int finite;
+    double amax = scan_record(acc, npts, &finite);
+    if (!finite || !isfinite(scale_mps2)) {
         nonfinite_result(out);
         return ISW_OK;
     }
     if (uplift_result(p, out))
         return ISW_OK;
     if (!fn && o->method == ISW_METHOD_EVENT &&
-        rigid_result(p, scale_mps2, abs_max(acc, npts), (double)(npts - 1) * dt_s, out))
+        rigid_result(p, scale_mps2, amax, (double)(npts - 1) * dt_s, out))
         return ISW_OK;
     lane L;
     lane_init(&L, p, scale_mps2);

@@ -105,6 +105,23 @@ static double peak_abs(const double *a, size_t n)
     return m;
 }
 
+/* One exact Nigam-Jennings step from (u, v) under excitation s0 -> s1, raising *umax by |u| at
+ * the step end and, in Hermite mode, by the in-step peak where v changes sign. */
+static inline void nj_step(const nj_coef *k, double h, int hermite, double s0, double s1,
+                           double *u, double *v, double *umax)
+{
+    double un = k->a11 * *u + k->a12 * *v + k->b11 * s0 + k->b12 * s1;
+    double vn = k->a21 * *u + k->a22 * *v + k->b21 * s0 + k->b22 * s1;
+    double au = fabs(un);
+    *umax = au > *umax ? au : *umax;
+    if (hermite && *v * vn < 0.0) {
+        double p = hermite_peak(*u, *v, un, vn, h);
+        *umax = p > *umax ? p : *umax;
+    }
+    *u = un;
+    *v = vn;
+}
+
 /* max |u| over the record for one period; m sub-steps of each sample step. */
 static double max_abs_u(const double *acc_g, size_t npts, double dt_s, double w, double zeta,
                         unsigned m, isw_peak_mode mode)
@@ -113,38 +130,17 @@ static double max_abs_u(const double *acc_g, size_t npts, double dt_s, double w,
     nj_coef k = nj_coefficients(w, zeta, h);
     double u = 0.0, v = 0.0, umax = 0.0;
     int hermite = mode == ISW_PEAK_HERMITE;
-    if (m == 1) {
-        for (size_t i = 0; i + 1 < npts; i++) {
-            double a0 = acc_g[i], a1 = acc_g[i + 1];
-            double un = k.a11 * u + k.a12 * v + k.b11 * a0 + k.b12 * a1;
-            double vn = k.a21 * u + k.a22 * v + k.b21 * a0 + k.b22 * a1;
-            double au = fabs(un);
-            umax = au > umax ? au : umax;
-            if (hermite && v * vn < 0.0) {
-                double p = hermite_peak(u, v, un, vn, h);
-                umax = p > umax ? p : umax;
-            }
-            u = un;
-            v = vn;
-        }
+    if (m == 1) { /* the samples themselves, not a0 + (a1 - a0), which may round */
+        for (size_t i = 0; i + 1 < npts; i++)
+            nj_step(&k, h, hermite, acc_g[i], acc_g[i + 1], &u, &v, &umax);
         return umax;
     }
     double inv_m = 1.0 / (double)m;
     for (size_t i = 0; i + 1 < npts; i++) {
         double a0 = acc_g[i], da = (acc_g[i + 1] - a0) * inv_m;
-        for (unsigned j = 0; j < m; j++) {
-            double s0 = a0 + da * (double)j, s1 = a0 + da * (double)(j + 1);
-            double un = k.a11 * u + k.a12 * v + k.b11 * s0 + k.b12 * s1;
-            double vn = k.a21 * u + k.a22 * v + k.b21 * s0 + k.b22 * s1;
-            double au = fabs(un);
-            umax = au > umax ? au : umax;
-            if (hermite && v * vn < 0.0) {
-                double p = hermite_peak(u, v, un, vn, h);
-                umax = p > umax ? p : umax;
-            }
-            u = un;
-            v = vn;
-        }
+        for (unsigned j = 0; j < m; j++)
+            nj_step(&k, h, hermite, a0 + da * (double)j, a0 + da * (double)(j + 1), &u, &v,
+                    &umax);
     }
     return umax;
 }
