@@ -49,6 +49,9 @@ void isw_assert_fail(const char *expr, const char *file, int line);
 #define ISW_ASSERT(c) ((c) ? (void)0 : isw_assert_fail(#c, __FILE__, __LINE__))
 #endif
 
+/* Seconds on a monotonic clock (CLOCK_MONOTONIC), for durations. Thread-safe. */
+double isw_now_s(void);
+
 /* Allocation goes through these so that failure paths can be tested (see isw_alloc_fail_after).
  * isw_alloc_aligned returns 64-byte aligned memory released with isw_free. */
 void *isw_alloc(size_t nbytes);

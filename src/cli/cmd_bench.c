@@ -44,12 +44,6 @@ static void help(FILE *fp)
             "                  by the cores, for records like these\n");
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct bench_set {
     isw_record **recs;
@@ -131,9 +125,9 @@ static isw_status run_set(const bench_set *b, const isw_kopts *o, bench_fig *f, 
                 sets[c * nl + l] = b->job->cases[b->cases[c]];
                 sc[c * nl + l] = b->factor[r] * b->job->levels_g[l] * b->job->g_mps2;
             }
-        double t0 = now_s();
+        double t0 = isw_now_s();
         st = isw_kernel_run(o, sets, sc, na, rec->acc_g, rec->npts, rec->dt_s, res, err);
-        f->seconds += now_s() - t0;
+        f->seconds += isw_now_s() - t0;
         for (size_t i = 0; i < na; i++)
             f->steps += res[i].steps;
         f->analyses += (double)na;

@@ -27,12 +27,6 @@ static void help(FILE *fp)
                 "  --no-estimate  validate the job file only (records counted, not read)\n");
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* Estimated wall time of the whole job on this machine, from a short calibration: the job's
  * records are loaded (or generated) and scaled as `run` does, a few work items spread over the
@@ -44,9 +38,9 @@ static isw_status estimate_seconds(const isw_job *job, char **paths, size_t npat
     isw_record **recs = NULL;
     double *factor = NULL, misfit = 0;
     size_t n = 0;
-    double t0 = now_s();
+    double t0 = isw_now_s();
     isw_status st = isw_run_load_records(job, paths, npaths, &recs, &n, &factor, &misfit, err);
-    *prep_s = now_s() - t0;
+    *prep_s = isw_now_s() - t0;
     isw_run_sweep rsw;
     memset(&rsw, 0, sizeof rsw);
     if (st == ISW_OK)
@@ -70,9 +64,9 @@ static isw_status estimate_seconds(const isw_job *job, char **paths, size_t npat
         for (size_t k = 0; st == ISW_OK && k < ns; k++) {
             size_t item = (2 * k + 1) * sw.nitems / (2 * ns);
             size_t a = isw_sweep_item_analyses(&sw, item);
-            double t1 = now_s();
+            double t1 = isw_now_s();
             st = isw_sweep_run_analyses(&sw, item, 0, a, sets, scales, res, vals, err);
-            tsum += now_s() - t1;
+            tsum += isw_now_s() - t1;
             nan += a;
             nsample++;
         }

@@ -227,16 +227,14 @@ int isw_cmd_fragility(int argc, char **argv)
         goto out;
     }
     int nthreads = threads > 0 ? (int)threads : omp_get_max_threads();
-    struct timespec t0, t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
+    double t0 = isw_now_s();
     st = fit_all(cu, fits, nthreads, &err);
-    clock_gettime(CLOCK_MONOTONIC, &t1);
+    double secs = isw_now_s() - t0;
     if (st != ISW_OK) {
         isw_cli_error(CMD, "%s: %s", path, err.msg);
         rc = isw_cli_exit_for(st);
         goto out;
     }
-    double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     size_t nfits = cu->ncases * ISW_FRAG_PER_CASE;
     if (!nowrite) {
         st = isw_cube_write_fragility(path, cu->ncases, fits, cu->nrecords, cu->nlevels, &err);

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 const char *isw_strerror(isw_status s)
 {
@@ -99,4 +100,11 @@ char *isw_strdup(const char *s)
     if (d)
         memcpy(d, s, n);
     return d;
+}
+
+double isw_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }

@@ -79,12 +79,6 @@ static void sleep_ms(long ms)
     }
 }
 
-static double mono_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ---- ids ---- */
 
@@ -543,9 +537,9 @@ static isw_status append(isw_journal *j, size_t item, const double *vals, isw_er
 isw_status isw_journal_append(isw_journal *j, size_t item, const double *vals, isw_err *err)
 {
     if (j->broken) return isw_err_set(err, ISW_ERR_IO, "%s: the journal failed earlier", j->path);
-    double t0 = mono_s();
+    double t0 = isw_now_s();
     isw_status st = append(j, item, vals, err);
-    j->busy_s += mono_s() - t0;
+    j->busy_s += isw_now_s() - t0;
     return st;
 }
 
@@ -574,7 +568,7 @@ static isw_status append(isw_journal *j, size_t item, const double *vals, isw_er
     memcpy(p + 24, vals, 8 * nvals);
     uint64_t h = XXH3_64bits(p, rlen - 8);
     memcpy(p + rlen - 8, &h, 8);
-    double now = mono_s();
+    double now = isw_now_s();
     if (j->pending_items == 0) j->oldest_s = now;
     j->len += rlen;
     j->pending_items++;
@@ -587,9 +581,9 @@ static isw_status append(isw_journal *j, size_t item, const double *vals, isw_er
 
 isw_status isw_journal_sync(isw_journal *j, isw_err *err)
 {
-    double t0 = mono_s();
+    double t0 = isw_now_s();
     isw_status st = flush_batch(j, err);
-    j->busy_s += mono_s() - t0;
+    j->busy_s += isw_now_s() - t0;
     return st;
 }
 

@@ -53,12 +53,6 @@ static inline int isw_cursor_take(isw_cursor *c, size_t want, isw_task *t)
     return 1;
 }
 
-static inline double isw_now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* Deliver a finished task's items to the sink, one call per item. Returns 0 or < 0. */
 static inline int isw_sink_task(const isw_sink *sink, const isw_sweep *sw, const isw_task *t,

@@ -54,12 +54,6 @@ isw_status isw_worker_task(const isw_task *t, double *vals, void *user, isw_err 
     return ISW_OK;
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int on_item(void *user, size_t item, const double *vals, int rank, isw_err *err)
 {
@@ -93,7 +87,7 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
     isw_status st = ISW_OK;
     double best_k = 0, best_e = 0;
     for (int pass = 0; pass < 5; pass++) { /* interleaved, best of each: the machine is shared */
-        double t0 = now_s(), dt;
+        double t0 = isw_now_s(), dt;
         size_t reps = 0;
         do {
 #pragma omp parallel
@@ -115,12 +109,12 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
                 }
             }
             reps++;
-            dt = now_s() - t0;
+            dt = isw_now_s() - t0;
         } while (dt < min_s);
         double k_aps = (double)(reps * sw->nanalyses) / dt;
         best_k = k_aps > best_k ? k_aps : best_k;
         /* Engine: scheduler (serial back-end on this rank), worker, reduction into a tally. */
-        t0 = now_s();
+        t0 = isw_now_s();
         reps = 0;
         do {
             isw_tally *tl = NULL;
@@ -134,7 +128,7 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
             if (st != ISW_OK)
                 break;
             reps++;
-            dt = now_s() - t0;
+            dt = isw_now_s() - t0;
         } while (dt < min_s);
         if (st != ISW_OK)
             break;
