@@ -121,14 +121,27 @@ typedef struct lane {
     void *user;
 } lane;
 
+/* Constant factors as products: a division costs the SIMD loops several multiplications'
+ * time (the divider is their bottleneck), and x * (1.0 / 3.0) is one multiply. */
+#define ONE_THIRD (1.0 / 3.0)
+#define ONE_SIXTH (1.0 / 6.0)
+
+/* 1 / L(x) = 1 / sqrt(h1^2 + x^2) (MODEL.md eq. 1): the one square root and the one division of
+ * a force evaluation; F_sh, N, F_f and their derivatives are products of it. force_eval and
+ * jerk_eval at the same x compute it the same way, so the compiler computes it once. */
+ISW_PURE_INLINE double inv_length(double h1, double x)
+{
+    return 1.0 / sqrt(h1 * h1 + x * x);
+}
+
 /* Forces at x, pure: returns F_sh (eq. 2) and sets *ff to F_f (eq. 7, with eq. 6 or the closed
  * form of eqs. 8-9) and *cl to 1 when the variable law was clamped at mu = 0. The scalar and
  * the SIMD paths both call this one function, so they compute the same bits. */
 ISW_PURE_INLINE double force_eval(double k, double h1, double h0, double mg, double mu0, double r,
                                 double vd, int var, double x, double *ff, int *cl)
 {
-    double l = sqrt(h1 * h1 + x * x);
-    double fsl = k * (l - h0) / l; /* eq. 1 divided by L */
+    double il = inv_length(h1, x);
+    double fsl = k * (1.0 - h0 * il); /* eq. 1 divided by L */
     double n = mg + fsl * h1;
     double ax = fabs(x);
     double fc = (mu0 + r * ax) * n;
@@ -159,16 +172,16 @@ ISW_PURE_INLINE double jerk_eval(double k, double h1, double h0, double mg, doub
                                double vd, int var, double c, double inv_m, double x, double v,
                                double acc, double s)
 {
-    double l = sqrt(h1 * h1 + x * x);
-    double l3 = l * l * l;
-    double fs = k * (l - h0);
-    double n = mg + fs * h1 / l;
-    double dn = k * h0 * h1 * x / l3;
+    double il = inv_length(h1, x);
+    double il3 = il * il * il;
+    double fsl = k * (1.0 - h0 * il); /* force_eval's: the same bits */
+    double n = mg + fsl * h1;
+    double dn = k * h0 * h1 * x * il3;
     double sx = (double)((x > 0.0) - (x < 0.0));
     double ax = fabs(x);
-    double dfsh = k * (1.0 - h0 * h1 * h1 / l3);
+    double dfsh = k * (1.0 - h0 * h1 * h1 * il3);
     double dfc = r * sx * n + (mu0 + r * ax) * dn;
-    double f = fs * ax / l - vd * ax * n;
+    double f = fsl * ax - vd * ax * n;
     double dfv0 = sx * dfsh - vd * sx * n - vd * ax * dn;
     double dfv = f <= 0.0 ? 0.0 : dfv0;
     double dff = var ? dfv : dfc;
@@ -205,6 +218,10 @@ static inline double slip_acc(lane *L, double ag, double x, double v, double s)
 
 static inline double slip_jerk(const lane *L, double x, double v, double acc, double s)
 {
+    /* At v = 0 (a stick/slip event) the x-derivatives drop out: the same value as jerk_eval's
+     * for finite forces, without its square root and divisions. */
+    if (v == 0.0)
+        return -(L->c * acc) * L->inv_m;
     return jerk_eval(LANE_P(L), L->c, L->inv_m, x, v, acc, s);
 }
 
@@ -227,8 +244,8 @@ ISW_PURE_INLINE void rk4_eval(double k, double h1, double h0, double mg, double 
     double kx4 = v0 + h * kv3;
     double kv4 = acc_eval(k, h1, h0, mg, mu0, r, vd, var, c, inv_m, ag1, x0 + h * kx3,
                           v0 + h * kv3, s, ncl);
-    *x1 = x0 + h / 6.0 * (kx1 + 2.0 * kx2 + 2.0 * kx3 + kx4);
-    *v1 = v0 + h / 6.0 * (kv1 + 2.0 * kv2 + 2.0 * kv3 + kv4);
+    *x1 = x0 + h * ONE_SIXTH * (kx1 + 2.0 * kx2 + 2.0 * kx3 + kx4);
+    *v1 = v0 + h * ONE_SIXTH * (kv1 + 2.0 * kv2 + 2.0 * kv3 + kv4);
 }
 
 static inline void rk4(lane *L, double x0, double v0, double a0, double ag0, double ag1, double h,
@@ -286,8 +303,17 @@ static int crit_points(const double c[4], double u[2])
     return n;
 }
 
+/* q'(u) of the cubic. */
+static inline double dcubic(const double c[4], double u)
+{
+    return c[1] + u * (2.0 * c[2] + u * (3.0 * c[3]));
+}
+
 /* First u in (0, 1] where s * q(u) <= 0, for a cubic q with s*q > 0 just after 0; returns -1
- * when there is none. q's monotone pieces are bracketed, then bisected. */
+ * when there is none. q's monotone pieces are bracketed; on the first piece with a sign change
+ * safeguarded Newton (quadratic, a few iterations) closes the bracket to 1e-10 of a step, and
+ * the bracket's end where s*q <= 0 is returned. The event's state is insensitive to this
+ * instant to first order (v = 0 there), so 1e-10 is ample. */
 static double first_root(const double c[4], double s)
 {
     double br[4];
@@ -300,32 +326,29 @@ static double first_root(const double c[4], double s)
     br[nb++] = 1.0;
     for (int i = 1; i < nb; i++) {
         double fhi = s * cubic(c, br[i]);
-        if (fhi <= 0.0) {
-            /* Illinois false position on the monotone piece: superlinear and bracketed. */
-            double lo = br[i - 1], hi = br[i], flo = s * cubic(c, lo);
-            int side = 0;
-            /* The instant is refined on the RK4 solution afterwards: 1e-10 of a step is ample. */
-            for (int it = 0; it < 50 && hi - lo > 1e-10 && fhi < 0.0; it++) {
-                double m = flo > 0.0 ? (lo * fhi - hi * flo) / (fhi - flo) : lo;
-                if (!(m > lo && m < hi))
-                    m = 0.5 * (lo + hi);
-                double fm = s * cubic(c, m);
-                if (fm <= 0.0) {
-                    hi = m;
-                    fhi = fm;
-                    if (side == -1)
-                        flo *= 0.5;
-                    side = -1;
-                } else {
-                    lo = m;
-                    flo = fm;
-                    if (side == 1)
-                        fhi *= 0.5;
-                    side = 1;
-                }
-            }
+        if (fhi > 0.0)
+            continue;
+        double lo = br[i - 1], hi = br[i], flo = s * cubic(c, lo);
+        if (fhi == 0.0 || !(flo > 0.0))
             return hi;
+        /* start from the secant's root: Newton needs few steps from there on a monotone piece */
+        double u = (lo * fhi - hi * flo) / (fhi - flo);
+        for (int it = 0; it < 60 && hi - lo > 1e-10; it++) {
+            if (!(u > lo && u < hi))
+                u = 0.5 * (lo + hi);
+            double f = s * cubic(c, u);
+            if (f <= 0.0)
+                hi = u;
+            else
+                lo = u;
+            double d = s * dcubic(c, u), un = d != 0.0 ? u - f / d : 0.5 * (lo + hi);
+            /* Newton converges from one side: once its step is tiny, probe just across the
+             * root so the bracket closes. */
+            if (fabs(un - u) < 3e-11)
+                un = f <= 0.0 ? un - 4e-11 : un + 4e-11;
+            u = un;
         }
+        return hi;
     }
     return -1.0;
 }
@@ -381,7 +404,7 @@ static void slip_step_peak(lane *L, double x0, double v0, double a0, double ag0,
     L->jerk = jr1;
     L->jerk_ok = 1;
     /* Bernstein control points bound the cubic: skip when it cannot beat the peak. */
-    double b1 = fabs(as0 + j0 / 3.0), b2 = fabs(as1 - j1 / 3.0);
+    double b1 = fabs(as0 + j0 * ONE_THIRD), b2 = fabs(as1 - j1 * ONE_THIRD);
     if (b1 <= L->pa && b2 <= L->pa)
         return;
     double c[4];
@@ -401,11 +424,10 @@ static void turning_point(lane *L)
     L->ntp++;
 }
 
-/* A v = 0 event at the current state (end of a slip): stick or reverse. */
-static void at_rest_event(lane *L, double ag)
+/* A v = 0 event at the current state (end of a slip): stick or reverse. fsh and ff are the
+ * forces at L->x. */
+static void at_rest_event(lane *L, double ag, double fsh, double ff)
 {
-    double fsh, ff;
-    forces(L, L->x, &fsh, &ff);
     double as_before = -(fsh + L->s * ff) * L->inv_m;
     peak_acc(L, as_before);
     peak_disp(L, L->x);
@@ -494,7 +516,8 @@ static void step_event(lane *L, double t1, double ag0, double ag1, const slip_pr
         }
         /* Does s*v reach 0 inside (ta, t1]? Bernstein control points of the Hermite of v. */
         double hv0 = h * a0, hv1 = h * a1;
-        int maybe = s * v1 <= 0.0 || s * (v0 + hv0 / 3.0) <= 0.0 || s * (v1 - hv1 / 3.0) <= 0.0;
+        int maybe = s * v1 <= 0.0 || s * (v0 + hv0 * ONE_THIRD) <= 0.0 ||
+                    s * (v1 - hv1 * ONE_THIRD) <= 0.0;
         double uc = -1.0;
         if (maybe && nev >= 0) {
             double c[4];
@@ -531,15 +554,16 @@ static void step_event(lane *L, double t1, double ag0, double ag1, const slip_pr
         double hc = uc * h, agc = aga + (ag1 - aga) * uc;
         double cx[4];
         hermite(x0, h * v0, x1, h * v1, cx);
-        double xc = cubic(cx, uc);
-        double ac = slip_acc(L, agc, xc, 0.0, s);
+        double xc = cubic(cx, uc), fshc, ffc;
+        forces(L, xc, &fshc, &ffc);
+        double ac = -agc - (fshc + L->c * 0.0 + s * ffc) * L->inv_m; /* acc_eval's, at v = 0 */
         slip_step_peak(L, x0, v0, a0, aga, xc, 0.0, ac, agc, hc, s);
         L->x = xc;
         L->v = 0.0;
         L->t = ta + hc;
         if (L->t >= t1)
             L->t = t1; /* the event sits on the step end */
-        at_rest_event(L, agc);
+        at_rest_event(L, agc, fshc, ffc);
         if (L->in_tail && L->stuck)
             return; /* at rest for good: the caller stops */
         if (++nev > MAX_EVENTS_PER_STEP) {

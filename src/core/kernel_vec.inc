@@ -34,15 +34,15 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
                                  G->vd[i], G->law[i], G->c[i], G->inv_m[i], ag1[i], x1, v1, si,
                                  &ncl);
             double hv0 = h * a0, hv1 = h * a1;
-            int maybe = (si * v1 <= 0.0) | (si * (v0 + hv0 / 3.0) <= 0.0) |
-                        (si * (v1 - hv1 / 3.0) <= 0.0);
+            int maybe = (si * v1 <= 0.0) | (si * (v0 + hv0 * ONE_THIRD) <= 0.0) |
+                        (si * (v1 - hv1 * ONE_THIRD) <= 0.0);
             double as0 = a0 + ag0[i], as1 = a1 + ag1[i];
             double aas1 = fabs(as1);
             double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
             double jr1 = jerk_eval(G->k[i], G->h1[i], G->h0[i], G->mg[i], G->mu0[i], G->r[i],
                                    G->vd[i], G->law[i], G->c[i], G->inv_m[i], x1, v1, a1, si);
             double j0 = G->jerk[i] * h, j1 = jr1 * h;
-            double b1 = fabs(as0 + j0 / 3.0), b2 = fabs(as1 - j1 / 3.0);
+            double b1 = fabs(as0 + j0 * ONE_THIRD), b2 = fabs(as1 - j1 * ONE_THIRD);
             int slipping = G->live[i] & !G->stuck[i];
             int ok = slipping & !maybe & G->jok[i] & (b1 <= pa1) & (b2 <= pa1);
             double ax1 = fabs(x1);
