@@ -681,7 +681,9 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
         double a0 = L->scale * acc[k], a1 = L->scale * acc[k + 1];
         for (int j = 0; j < sub; j++) {
             double f0 = (double)j / sub, f1 = (double)(j + 1) / sub;
-            double ag0 = a0 + (a1 - a0) * f0, ag1 = j + 1 == sub ? a1 : a0 + (a1 - a0) * f1;
+            /* the interval's ends are the samples themselves (run_group's too) */
+            double ag0 = j == 0 ? a0 : a0 + (a1 - a0) * f0;
+            double ag1 = j + 1 == sub ? a1 : a0 + (a1 - a0) * f1;
             double t1 = j + 1 == sub ? (double)(k + 1) * dt_s : tk + (double)(j + 1) * h;
             if (paper)
                 step_paper(L, t1, ag0);
@@ -849,7 +851,17 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
         double a = fabs(G->scale[i] * acc[0]);
         G->pa[i] = a > G->pa[i] ? a : G->pa[i];
     }
-    for (size_t k = 0; k + 1 < npts; k++) {
+    for (size_t k = 0; sub == 1 && k + 1 < npts; k++) {
+        /* one step a sample interval (the default): a_g at its ends is the scaled samples */
+        for (int i = 0; i < VW; i++) {
+            ag0[i] = G->scale[i] * acc[k];
+            ag1[i] = G->scale[i] * acc[k + 1];
+        }
+        double t1 = (double)(k + 1) * dt_s;
+        step(G, t1, t1 - tprev, ag0, ag1);
+        tprev = t1;
+    }
+    for (size_t k = 0; sub > 1 && k + 1 < npts; k++) {
         double tk = (double)k * dt_s;
         for (int i = 0; i < VW; i++) {
             a0[i] = G->scale[i] * acc[k];
