@@ -530,8 +530,14 @@ static void step_event(lane *L, double t1, double ag0, double ag1, const slip_pr
                 if (q[0] == 0.0) {
                     /* double root at 0: v = u^2 (c2 + c3 u) */
                     double r[4] = {q[1], q[2], 0.0, 0.0};
-                    uc = s * r[0] <= 0.0 ? (s * (r[0] + r[1]) <= 0.0 ? 1e-9 : first_root(r, s))
-                                         : first_root(r, s);
+                    if (s * r[0] > 0.0 && s * (r[0] + r[1]) > 0.0)
+                        uc = -1.0; /* linear and positive at both ends: no zero */
+                    else
+                        uc = s * r[0] <= 0.0
+                                 ? (s * (r[0] + r[1]) <= 0.0 ? 1e-9 : first_root(r, s))
+                                 : first_root(r, s);
+                } else if (s * (q[0] + 0.5 * q[1]) > 0.0 && s * (q[0] + q[1] + q[2]) > 0.0) {
+                    uc = -1.0; /* the quadratic's Bernstein control points prove no zero */
                 } else {
                     uc = first_root(q, s);
                 }
