@@ -319,8 +319,12 @@ static double first_root(const double c[4], double s)
     double br[4];
     int nb = 0;
     br[nb++] = 0.0;
+    /* The usual case: s*q' < 0 on [0, 1] (its quadratic's Bernstein control points are
+     * negative), so [0, 1] is one monotone piece and the critical points are not needed. */
+    int mono = s * c[1] < 0.0 && s * (c[1] + c[2]) < 0.0 &&
+               s * (c[1] + 2.0 * c[2] + 3.0 * c[3]) < 0.0;
     double cp[2];
-    int ncp = crit_points(c, cp);
+    int ncp = mono ? 0 : crit_points(c, cp);
     for (int i = 0; i < ncp; i++)
         br[nb++] = cp[i];
     br[nb++] = 1.0;
