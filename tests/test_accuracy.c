@@ -1,0 +1,188 @@
+/* test_accuracy.c - the accuracy module on made-up results: damage states at their strict
+ * thresholds, floored relative errors, nearest-rank quantiles, a comparison whose every
+ * statistic is known by construction (including excluded and failed analyses), the pass/fail
+ * against MODEL.md's tolerances, and the stratified design's coverage and determinism. */
+#include "check.h"
+#include "isosweep/accuracy.h"
+
+static isw_result res(double acc, double disp, double resid)
+{
+    isw_result r = {0};
+    r.peak_acc_mps2 = acc;
+    r.peak_disp_m = disp;
+    r.residual_m = resid;
+    return r;
+}
+
+static void test_states(void)
+{
+    const isw_acc_opts o = isw_acc_opts_default();
+    CHECK(isw_acc_damage_state(0.25, o.ds_acc_mps2, ISW_ACC_NDS) == 0); /* strictly greater */
+    CHECK(isw_acc_damage_state(0.2500001, o.ds_acc_mps2, ISW_ACC_NDS) == 1);
+    CHECK(isw_acc_damage_state(0.8, o.ds_acc_mps2, ISW_ACC_NDS) == 3);
+    CHECK(isw_acc_damage_state(5.0, o.ds_acc_mps2, ISW_ACC_NDS) == 4);
+    CHECK(isw_acc_damage_state(0.1, o.ds_resid_m, ISW_ACC_NDS) == 3);
+    CHECK(isw_acc_damage_state(NAN, o.ds_disp_m, ISW_ACC_NDS) == 0);
+    CHECK_NEAR(isw_acc_rel_err(1.01, 1.0, 0.01), 0.01, 1e-12);
+    CHECK_NEAR(isw_acc_rel_err(-0.99, -1.0, 0.01), 0.01, 1e-12);
+    /* below the floor the error is absolute over the floor */
+    CHECK_NEAR(isw_acc_rel_err(2e-5, 1e-5, 1e-3), 1e-2, 1e-12);
+}
+
+static void test_quantile(void)
+{
+    double v[100];
+    for (int i = 0; i < 100; i++)
+        v[i] = (double)((i * 37) % 100 + 1); /* 1..100 shuffled */
+    CHECK(isw_acc_quantile(v, 100, 0.99) == 99);
+    CHECK(isw_acc_quantile(v, 100, 1.0) == 100);
+    CHECK(isw_acc_quantile(v, 100, 0.5) == 50);
+    CHECK(isw_acc_quantile(v, 100, 0.001) == 1);
+    CHECK(isw_acc_quantile(v, 100, 0.0) == 1);
+    double w[3] = {3, NAN, 1};
+    CHECK(isnan(isw_acc_quantile(w, 3, 1.0))); /* NaN sorts last and is never hidden */
+    CHECK(isw_acc_quantile(w, 3, 0.5) == 3);
+    double one = 7;
+    CHECK(isw_acc_quantile(&one, 1, 0.99) == 7);
+}
+
+/* 200 analyses, every error planted: analysis i has relative peak errors i * 1e-5 (acc) and
+ * i * 2e-5 (disp) and a residual error of i * 1e-5 m; then a few special ones. */
+static void test_compare(void)
+{
+    enum { N = 200 };
+    static isw_result ref[N], cand[N];
+    for (int i = 0; i < N; i++) {
+        double a = 0.3 + 0.001 * i, d = 0.05 + 0.001 * i, r = 0.001 * i - 0.1;
+        ref[i] = res(a, d, r);
+        cand[i] = res(a * (1 + 1e-5 * i), d * (1 - 2e-5 * i), r + 1e-5 * i);
+    }
+    isw_acc_opts o = isw_acc_opts_default();
+    isw_acc_summary s;
+    CHECK(isw_acc_compare(&o, ref, cand, N, &s, NULL) == ISW_OK);
+    CHECK(s.n == N && s.compared == N && s.failed_ref == 0 && s.failed_new == 0);
+    CHECK_NEAR(s.acc_rel.max, 199e-5, 1e-12);
+    CHECK(s.acc_rel.worst == 199);
+    CHECK_NEAR(s.acc_rel.q, 197e-5, 1e-12); /* rank ceil(0.99 * 200) = 198 of 0..199 */
+    CHECK_NEAR(s.disp_rel.max, 398e-5, 1e-12);
+    CHECK_NEAR(s.disp_rel.q, 394e-5, 1e-12);
+    CHECK_NEAR(s.resid_abs_m.max, 199e-5, 1e-12);
+    CHECK(s.resid_abs_m.worst == 199);
+    CHECK(!s.meets); /* 0.2 % acc error exceeds 0.1 % */
+    /* count damage-state changes independently of the module */
+    size_t da = 0, dd = 0, dr = 0, any = 0;
+    for (int i = 0; i < N; i++) {
+        int a = isw_acc_damage_state(ref[i].peak_acc_mps2, o.ds_acc_mps2, 4) !=
+                isw_acc_damage_state(cand[i].peak_acc_mps2, o.ds_acc_mps2, 4);
+        int d = isw_acc_damage_state(ref[i].peak_disp_m, o.ds_disp_m, 4) !=
+                isw_acc_damage_state(cand[i].peak_disp_m, o.ds_disp_m, 4);
+        int r = isw_acc_damage_state(fabs(ref[i].residual_m), o.ds_resid_m, 4) !=
+                isw_acc_damage_state(fabs(cand[i].residual_m), o.ds_resid_m, 4);
+        da += (size_t)a, dd += (size_t)d, dr += (size_t)r, any += (size_t)(a | d | r);
+    }
+    CHECK(s.ds_diff_acc == da && s.ds_diff_disp == dd && s.ds_diff_resid == dr);
+    CHECK(s.ds_diff_any == any);
+    CHECK(dr > 0); /* the planted residual errors cross 0.02/0.04/0.08 somewhere */
+
+    /* within tolerance everywhere: meets; no state changes away from thresholds */
+    for (int i = 0; i < N; i++)
+        cand[i] = res(ref[i].peak_acc_mps2 * (1 + 5e-4), ref[i].peak_disp_m * (1 - 5e-4),
+                      ref[i].residual_m + 5e-4);
+    CHECK(isw_acc_compare(&o, ref, cand, N, &s, NULL) == ISW_OK);
+    CHECK(s.meets);
+    CHECK_NEAR(s.resid_abs_m.max, 5e-4, 1e-12);
+    /* one residual 1.5 mm off: fails */
+    cand[42].residual_m = ref[42].residual_m + 1.5e-3;
+    CHECK(isw_acc_compare(&o, ref, cand, N, &s, NULL) == ISW_OK);
+    CHECK(!s.meets && s.resid_abs_m.worst == 42);
+    CHECK_NEAR(s.resid_abs_m.max, 1.5e-3, 1e-12);
+    cand[42].residual_m = ref[42].residual_m;
+
+    /* failed analyses: a reference failure is excluded, a new failure fails the candidate */
+    ref[3].flags = ISW_FLAG_UPLIFT;
+    cand[3].peak_acc_mps2 = 1e9; /* would dominate if it were compared */
+    CHECK(isw_acc_compare(&o, ref, cand, N, &s, NULL) == ISW_OK);
+    CHECK(s.compared == N - 1 && s.failed_ref == 1 && s.meets);
+    CHECK(s.acc_rel.max < 1e-3);
+    cand[5].flags = ISW_FLAG_NONFINITE;
+    cand[6].flags = ISW_FLAG_UNSETTLED;
+    CHECK(isw_acc_compare(&o, ref, cand, N, &s, NULL) == ISW_OK);
+    CHECK(s.compared == N - 2 && s.failed_new == 1 && s.unsettled == 1 && !s.meets);
+
+    /* the floor: a structure that barely moves is judged against 1 mm */
+    isw_result r1 = res(0.02, 2e-6, 0), c1 = res(0.02, 4e-6, 0);
+    CHECK(isw_acc_compare(&o, &r1, &c1, 1, &s, NULL) == ISW_OK);
+    CHECK_NEAR(s.disp_rel.max, 2e-3, 1e-12);
+    CHECK_NEAR(s.disp_rel.q, 2e-3, 1e-12);
+
+    /* NaN in a non-failed result cannot pass */
+    c1.peak_acc_mps2 = NAN;
+    CHECK(isw_acc_compare(&o, &r1, &c1, 1, &s, NULL) == ISW_OK);
+    CHECK(!s.meets && isnan(s.acc_rel.max));
+
+    CHECK(isw_acc_compare(&o, NULL, NULL, 0, &s, NULL) == ISW_OK);
+    CHECK(s.n == 0 && s.compared == 0 && s.meets);
+
+    isw_err err = {0};
+    isw_acc_opts bad = o;
+    bad.quantile = 1.5;
+    CHECK(isw_acc_compare(&bad, ref, cand, N, &s, &err) == ISW_ERR_RANGE);
+    CHECK_STR_CONTAINS(err.msg, "quantile");
+    bad = o;
+    bad.ds_disp_m[2] = 0.1;
+    CHECK(isw_acc_compare(&bad, ref, cand, N, &s, &err) == ISW_ERR_RANGE);
+    CHECK_STR_CONTAINS(err.msg, "ascending");
+    bad = o;
+    bad.disp_floor_m = 0;
+    CHECK(isw_acc_compare(&bad, ref, cand, N, &s, &err) == ISW_ERR_RANGE);
+    isw_alloc_fail_after(1);
+    CHECK(isw_acc_compare(&o, ref, cand, N, &s, &err) == ISW_ERR_NOMEM);
+    isw_alloc_fail_after(0);
+}
+
+static void test_stratified(void)
+{
+    enum { N = 37, D = 5 };
+    static const size_t nv[D] = {6, 6, 11, 4, 5};
+    static size_t a[N * D], b[N * D], c[N * D];
+    CHECK(isw_acc_stratified(N, nv, D, 1, a, NULL) == ISW_OK);
+    CHECK(isw_acc_stratified(N, nv, D, 1, b, NULL) == ISW_OK);
+    CHECK(isw_acc_stratified(N, nv, D, 2, c, NULL) == ISW_OK);
+    CHECK(memcmp(a, b, sizeof a) == 0);
+    CHECK(memcmp(a, c, sizeof a) != 0);
+    for (size_t d = 0; d < D; d++) {
+        for (size_t blk = 0; blk + nv[d] <= N; blk += nv[d]) {
+            int seen[11] = {0};
+            for (size_t k = 0; k < nv[d]; k++) {
+                size_t v = a[(blk + k) * D + d];
+                CHECK(v < nv[d]);
+                if (v < nv[d])
+                    seen[v]++;
+            }
+            for (size_t v = 0; v < nv[d]; v++)
+                CHECK(seen[v] == 1);
+        }
+    }
+    /* the two 6-valued dimensions are shuffled independently */
+    int same = 1;
+    for (size_t j = 0; j < N; j++)
+        same &= a[j * D + 0] == a[j * D + 1];
+    CHECK(!same);
+    isw_err err = {0};
+    static const size_t empty[2] = {3, 0};
+    CHECK(isw_acc_stratified(N, empty, 2, 1, a, &err) == ISW_ERR_RANGE);
+    CHECK_STR_CONTAINS(err.msg, "dimension 1");
+    CHECK(isw_acc_stratified(N, nv, 0, 1, a, &err) == ISW_ERR_RANGE);
+    isw_alloc_fail_after(1);
+    CHECK(isw_acc_stratified(N, nv, D, 1, a, &err) == ISW_ERR_NOMEM);
+    isw_alloc_fail_after(0);
+}
+
+int main(void)
+{
+    test_states();
+    test_quantile();
+    test_compare();
+    test_stratified();
+    return check_report("accuracy");
+}
