@@ -109,6 +109,7 @@ add_executable(isosweep ${ISW_CLI_SRC})
 target_include_directories(isosweep PRIVATE ${PROJECT_BINARY_DIR}/generated
   ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(isosweep PRIVATE isw_par isw_flags)
+target_compile_definitions(isosweep PRIVATE ISW_SHARED_DIR_DEFAULT="${ISW_SHARED_DIR}") # accuracy
 
 install(TARGETS isosweep RUNTIME DESTINATION bin)
 install(DIRECTORY include/isosweep DESTINATION include)

@@ -22,6 +22,7 @@ static const command commands[] = {
     {"check", isw_cmd_check, "validate a job file and print its cases, records, analyses"},
     {"fragility", isw_cmd_fragility, "fit lognormal fragility curves to a cube (/fragility)"},
     {"optimize", isw_cmd_optimize, "rank a cube's cases by an objective; constraints; Pareto set"},
+    {"accuracy", isw_cmd_accuracy, "error and cost of integration methods against a refined run"},
     {"report", isw_cmd_report, "a folder of plots and an HTML page summarising a cube"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])

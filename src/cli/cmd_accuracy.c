@@ -1,0 +1,635 @@
+/* cmd_accuracy.c - `isosweep accuracy`: issue 8's accuracy/cost table. A deterministic,
+ * stratified sample of analyses (the paper's Table 3 cases, intensity levels over 0.05-1.0 g,
+ * records scaled to GB 50011 as in `isosweep bench`) is run once with a reference (the default
+ * event method at 64 sub-steps) and once per candidate method on one thread; each candidate's
+ * row gives its cost (ns per analysis-step of its own steps, s per analysis) and its errors
+ * against the reference (accuracy.h), so the integrator is chosen by measurement. */
+#include <getopt.h>
+#include <math.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "cli.h"
+#include "isosweep/accuracy.h"
+#include "isosweep/kernel.h"
+#include "isosweep/reclib.h"
+#include "isosweep/spectrum.h"
+#include "isosweep/synth.h"
+
+#ifndef ISW_SHARED_DIR_DEFAULT
+#define ISW_SHARED_DIR_DEFAULT "../shared"
+#endif
+#define FEMA_DEFAULT ISW_SHARED_DIR_DEFAULT "/ground-motions/fema-p695-far-field"
+
+/* The candidates of the table, one per line as METHOD:SUBSTEPS[:PATH]: a new method or
+ * precision added to isw_method (and isw_method_parse) becomes a row by adding its line. */
+static const char *const default_candidates[] = {
+    "event:1", "event:2", "event:4", "paper:1", "paper:4", "paper:16", "paper:64",
+};
+#define NDEFAULT (sizeof default_candidates / sizeof default_candidates[0])
+#define MAX_CANDIDATES 32
+
+/* The paper's Table 3 (MODEL.md), the dimensions of the stratified case design. */
+static const double t3_c[] = {0, 50, 100, 150, 200, 250};
+static const double t3_k[] = {100, 200, 300, 400, 500, 600};
+static const double t3_h[][2] = {{0.5, 0.1}, {0.5, 0.2}, {0.5, 0.3}, {0.5, 0.4},
+                                 {0.5, 0.5}, {1.0, 0.1}, {1.0, 0.2}, {1.0, 0.4},
+                                 {1.0, 0.6}, {1.0, 0.8}, {1.0, 1.0}};
+static const double t3_mu[] = {0.005, 0.01, 0.02, 0.1};
+static const double t3_r[] = {0.01, 0.02, 0.03, 0.04, 0.1};
+#define NELEM(a) (sizeof(a) / sizeof(a)[0])
+#define LEVEL_LO_G 0.05
+#define LEVEL_HI_G 1.0
+
+static void help(FILE *fp)
+{
+    fprintf(fp,
+            "usage: isosweep accuracy [--records SPEC | --synthetic] [--records-max N]\n"
+            "                         [--cases N] [--levels N] [--ref-substeps N]\n"
+            "                         [--candidates LIST] [--seed N] [--count N] [--json]\n\n"
+            "Accuracy and cost of integration methods, measured: a deterministic sample of\n"
+            "analyses is run with a reference (the default event method at --ref-substeps\n"
+            "sub-steps per record interval) and with every candidate, on one thread. Per\n"
+            "candidate: ns per analysis-step (its own steps, tail included; this thread's\n"
+            "CPU time, so other load on the machine does not count; one kernel call per\n"
+            "record of cases x levels analyses, best a multiple of the kernel's %d lanes),\n"
+            "ms per analysis; and against the reference the max and the 99th percentile\n"
+            "(nearest rank) of the relative error of peak |a_s| and peak |x| (relative to\n"
+            "max(|reference|, floor), floors 0.01 m/s^2 and 1 mm) and of the absolute\n"
+            "residual error, the share of analyses whose Table 2 damage state differs (per\n"
+            "measure and in any), and whether MODEL.md's accuracy holds (every analysis\n"
+            "within 0.1 %% on both peaks and 1 mm on the residual).\n\n"
+            "The sample: per record, N Table 3 cases from a stratified design over the\n"
+            "records (every C, K, h1/h0, mu0, r value appears once per design block, so all\n"
+            "appear when records x cases >= 11), each at L levels, level l drawn in the l-th\n"
+            "of L equal bands of 0.05-1.0 g and rounded to 0.01 g. Records are scaled to\n"
+            "GB 50011 (site III, group 1) at PGA 1 g, as in 'isosweep bench'.\n\n"
+            "  --records SPEC     records (file, folder, LIB.h5, @LIST); default\n"
+            "                     " FEMA_DEFAULT "\n"
+            "                     when it exists, else the built-in synthetic suite\n"
+            "  --synthetic        use the built-in synthetic suite\n"
+            "  --count N          synthetic records to generate (4)\n"
+            "  --records-max N    use at most N records, spread evenly over the set (all)\n"
+            "  --cases N          Table 3 cases per record (16)\n"
+            "  --levels N         intensity levels per case (4)\n"
+            "  --ref-substeps N   the reference's sub-steps (64)\n"
+            "  --candidates LIST  comma-separated METHOD:SUBSTEPS[:PATH], PATH one of\n"
+            "                     auto scalar generic avx2 avx512 (default:\n"
+            "                     event:1,event:2,event:4,paper:1,paper:4,paper:16,paper:64)\n"
+            "  --seed N           the sample design's seed (1)\n"
+            "  --json             one JSON object on stdout instead of the table\n",
+            ISW_LANES);
+}
+
+typedef struct candidate {
+    char name[48];
+    isw_kopts o;
+    /* filled by the run */
+    double seconds, steps;
+    isw_result *res; /* [analyses] */
+    isw_acc_summary sum;
+} candidate;
+
+/* Parse "METHOD:SUBSTEPS[:PATH]". Returns 0 or -1 with a message. */
+static int parse_candidate(const char *cmd, const char *text, candidate *c)
+{
+    char buf[64], *save = NULL;
+    if (strlen(text) >= sizeof buf || strlen(text) >= sizeof c->name) {
+        isw_cli_error(cmd, "--candidates: '%s' is too long", text);
+        return -1;
+    }
+    strcpy(buf, text);
+    char *m = strtok_r(buf, ":", &save), *s = strtok_r(NULL, ":", &save),
+         *p = strtok_r(NULL, ":", &save), *extra = strtok_r(NULL, ":", &save);
+    memset(c, 0, sizeof *c);
+    c->o = isw_kopts_default();
+    int method = m ? isw_method_parse(m) : -1;
+    if (method < 0 || !s || extra) {
+        isw_cli_error(cmd, "--candidates: '%s' is not METHOD:SUBSTEPS[:PATH] with a known "
+                      "method", text);
+        return -1;
+    }
+    long n;
+    if (isw_cli_long(cmd, "candidates", s, &n) != 0)
+        return -1;
+    if (n < 1 || n > 4096) {
+        isw_cli_error(cmd, "--candidates: '%s': substeps need 1 to 4096", text);
+        return -1;
+    }
+    c->o.method = (isw_method)method;
+    c->o.substeps = (int)n;
+    if (p) {
+        int path = isw_kpath_parse(p);
+        if (path < 0) {
+            isw_cli_error(cmd, "--candidates: '%s': unknown kernel path '%s'", text, p);
+            return -1;
+        }
+        if (!isw_kpath_available((isw_kpath)path)) {
+            isw_cli_error(cmd, "--candidates: '%s': path '%s' is not available on this CPU",
+                          text, p);
+            return -1;
+        }
+        c->o.path = (isw_kpath)path;
+    }
+    strcpy(c->name, text);
+    return 0;
+}
+
+static int parse_candidates(const char *cmd, const char *list, candidate *c, size_t *n)
+{
+    char buf[1024], *save = NULL;
+    if (strlen(list) >= sizeof buf) {
+        isw_cli_error(cmd, "--candidates: list too long");
+        return -1;
+    }
+    strcpy(buf, list);
+    *n = 0;
+    for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        if (*n == MAX_CANDIDATES) {
+            isw_cli_error(cmd, "--candidates: at most %d", MAX_CANDIDATES);
+            return -1;
+        }
+        if (parse_candidate(cmd, t, &c[*n]) != 0)
+            return -1;
+        (*n)++;
+    }
+    if (*n == 0) {
+        isw_cli_error(cmd, "--candidates: empty list");
+        return -1;
+    }
+    return 0;
+}
+
+/* The kernel runs the paper's scheme on its scalar path only (as `isosweep bench` says). */
+static const char *path_name(const isw_kopts *o)
+{
+    if (o->method == ISW_METHOD_PAPER)
+        return "scalar";
+    return isw_kpath_name(isw_kpath_resolve(o->path));
+}
+
+/* One analysis of the sample. */
+typedef struct analysis {
+    size_t rec;  /* index into the used records */
+    isw_iso iso;
+    double level_g;
+    double scale_mps2;
+} analysis;
+
+typedef struct sample {
+    isw_record **recs;
+    size_t nloaded;  /* records loaded (all freed) */
+    size_t *use;     /* [nrec] indices of the used records */
+    size_t nrec;
+    double *factor;  /* [nrec] spectrum-matching factor at PGA 1 g */
+    analysis *an;    /* [nan], grouped by record */
+    size_t nan;
+    int synthetic;
+    const char *spec; /* the records' spec (borrowed), NULL for the synthetic suite */
+} sample;
+
+static void sample_free(sample *s)
+{
+    isw_records_free(s->recs, s->nloaded);
+    isw_free(s->use);
+    isw_free(s->factor);
+    isw_free(s->an);
+}
+
+static isw_status load_records(const char *spec, size_t count, size_t maxrec, sample *s,
+                               isw_err *err)
+{
+    isw_status st = ISW_OK;
+    isw_target *tgt = NULL;
+    st = isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, &tgt, err);
+    if (st == ISW_OK && spec) {
+        isw_record_opts ro = isw_record_opts_default();
+        st = isw_records_load(spec, &ro, &s->recs, &s->nloaded, err);
+    } else if (st == ISW_OK) {
+        isw_synth_opts so = isw_synth_opts_default();
+        so.count = count;
+        /* a few records cannot hold the suite-mean band; only their shape matters here */
+        so.tol_mean = so.tol_record = 1.0;
+        st = isw_synth_suite(tgt, &so, &s->recs, NULL, err);
+        s->nloaded = st == ISW_OK ? count : 0;
+        s->synthetic = 1;
+    }
+    if (st == ISW_OK) {
+        s->nrec = maxrec > 0 && maxrec < s->nloaded ? maxrec : s->nloaded;
+        s->use = isw_alloc(s->nrec * sizeof *s->use);
+        s->factor = isw_alloc(s->nrec * sizeof *s->factor);
+        if (!s->use || !s->factor)
+            st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    }
+    isw_scale_result *sr = NULL;
+    const isw_record **used = NULL;
+    if (st == ISW_OK && !(used = isw_alloc(s->nrec * sizeof *used)))
+        st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    if (st == ISW_OK) {
+        for (size_t k = 0; k < s->nrec; k++) { /* spread evenly over the set */
+            s->use[k] = (2 * k + 1) * s->nloaded / (2 * s->nrec);
+            used[k] = s->recs[s->use[k]];
+        }
+        isw_scale_opts sco = isw_scale_opts_default();
+        st = isw_scale_suite(used, s->nrec, tgt, &sco, &sr, err);
+    }
+    if (st == ISW_OK)
+        memcpy(s->factor, sr->factor, s->nrec * sizeof *s->factor);
+    isw_free(used);
+    isw_scale_result_free(sr);
+    isw_target_free(tgt);
+    return st;
+}
+
+/* The stratified design: dimensions C, K, h1/h0, mu0, r, and one more for the position of
+ * the levels inside their bands. */
+static isw_status make_sample(size_t ncases, size_t nlevels, uint64_t seed, sample *s,
+                              isw_err *err)
+{
+    enum { D = 6 };
+    const size_t nbands = 1000; /* positions inside a level band, stratified too */
+    const size_t nv[D] = {NELEM(t3_c), NELEM(t3_k), NELEM(t3_h), NELEM(t3_mu), NELEM(t3_r),
+                          nbands};
+    size_t ncase_all = s->nrec * ncases;
+    size_t *idx = isw_alloc(ncase_all * D * sizeof *idx);
+    s->nan = ncase_all * nlevels;
+    s->an = isw_alloc(s->nan * sizeof *s->an);
+    if (!idx || !s->an) {
+        isw_free(idx);
+        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    }
+    isw_status st = isw_acc_stratified(ncase_all, nv, D, seed, idx, err);
+    for (size_t j = 0; st == ISW_OK && j < ncase_all; j++) {
+        const size_t *x = &idx[j * D];
+        isw_iso p = isw_iso_default(); /* m = 300 t, g = 9.81, constant-increment law */
+        p.c_kns_m = t3_c[x[0]];
+        p.k_kn_m = t3_k[x[1]];
+        p.h1_m = t3_h[x[2]][0];
+        p.h0_m = t3_h[x[2]][1];
+        p.mu0 = t3_mu[x[3]];
+        p.r_per_m = t3_r[x[4]];
+        size_t r = j / ncases;
+        for (size_t l = 0; l < nlevels; l++) {
+            /* band l of nlevels, at a position that the design varies from case to case;
+             * rotated per level so that the levels of one case are not in lock step */
+            double u = ((double)((x[5] + l * 618) % nbands) + 0.5) / (double)nbands;
+            double lv = LEVEL_LO_G + (LEVEL_HI_G - LEVEL_LO_G) * ((double)l + u) / (double)nlevels;
+            lv = round(lv * 100.0) / 100.0; /* the paper's 0.01 g grid */
+            analysis *a = &s->an[j * nlevels + l];
+            a->rec = r;
+            a->iso = p;
+            a->level_g = lv;
+            a->scale_mps2 = s->factor[r] * lv * p.g_mps2;
+        }
+    }
+    isw_free(idx);
+    return st;
+}
+
+/* CPU seconds of this thread. The machine is shared: wall time (isw_now_s) would charge a
+ * candidate for whatever else ran meanwhile, the thread's CPU time does not. */
+static double thread_cpu_s(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0)
+        return isw_now_s();
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Run the analyses [i, i + n) of the sample, all on one record, with options o on this
+ * thread in one kernel call (as a sweep does); add the time and steps to *c. */
+static isw_status run_record(const sample *s, size_t i, size_t n, isw_iso *sets, double *sc,
+                             candidate *c, isw_err *err)
+{
+    for (size_t k = 0; k < n; k++) {
+        sets[k] = s->an[i + k].iso;
+        sc[k] = s->an[i + k].scale_mps2;
+    }
+    const isw_record *rec = s->recs[s->use[s->an[i].rec]];
+    double t0 = thread_cpu_s();
+    isw_status st = isw_kernel_run(&c->o, sets, sc, n, rec->acc_g, rec->npts, rec->dt_s,
+                                   c->res + i, err);
+    c->seconds += thread_cpu_s() - t0;
+    for (size_t k = 0; st == ISW_OK && k < n; k++)
+        c->steps += c->res[i + k].steps;
+    return st;
+}
+
+/* Reference and candidates record by record, so that a change in the machine's load during
+ * the run shifts every row alike. */
+static isw_status run_all(const sample *s, candidate *ref, candidate *c, size_t nc,
+                          isw_iso *sets, double *sc, isw_err *err)
+{
+    isw_status st = ISW_OK;
+    for (size_t i = 0; st == ISW_OK && i < s->nan;) {
+        size_t n = 0;
+        while (i + n < s->nan && s->an[i + n].rec == s->an[i].rec)
+            n++;
+        st = run_record(s, i, n, sets, sc, ref, err);
+        for (size_t k = 0; st == ISW_OK && k < nc; k++)
+            st = run_record(s, i, n, sets, sc, &c[k], err);
+        i += n;
+    }
+    return st;
+}
+
+static void json_num(double v)
+{
+    if (isfinite(v))
+        printf("%.6g", v);
+    else
+        printf("null");
+}
+
+static void json_where(const sample *s, const char *key, const isw_acc_stat *st, int last)
+{
+    const analysis *a = &s->an[st->worst];
+    printf("\"%s\": {\"err\": ", key);
+    json_num(st->max);
+    printf(", \"record\": ");
+    isw_cli_json_string(stdout, s->recs[s->use[a->rec]]->name);
+    printf(", \"C\": %g, \"K\": %g, \"h1\": %g, \"h0\": %g, \"mu0\": %g, \"r\": %g, "
+           "\"level_g\": %g}%s",
+           a->iso.c_kns_m, a->iso.k_kn_m, a->iso.h1_m, a->iso.h0_m, a->iso.mu0, a->iso.r_per_m,
+           a->level_g, last ? "" : ", ");
+}
+
+static void text_where(const sample *s, const char *what, const isw_acc_stat *st, double mult,
+                       const char *unit)
+{
+    const analysis *a = &s->an[st->worst];
+    printf("  %-10s %10.3g %-3s %s K=%g C=%g h1=%g h0=%g mu0=%g r=%g at %.2f g\n", what,
+           st->max * mult, unit, s->recs[s->use[a->rec]]->name, a->iso.k_kn_m, a->iso.c_kns_m,
+           a->iso.h1_m, a->iso.h0_m, a->iso.mu0, a->iso.r_per_m, a->level_g);
+}
+
+static void print_json(const sample *s, const candidate *ref, const candidate *c, size_t nc,
+                       const isw_acc_opts *ao, double npts, size_t still, size_t ncases,
+                       size_t nlevels)
+{
+    double na = (double)s->nan;
+    printf("{\"records_spec\": ");
+    if (s->spec)
+        isw_cli_json_string(stdout, s->spec);
+    else
+        printf("null");
+    printf(", \"records\": %zu, \"synthetic\": %s, \"mean_npts\": %.1f, \"analyses\": %zu, "
+           "\"cases_per_record\": %zu, \"levels_per_case\": %zu, \"never_slip\": %zu, "
+           "\"floors\": {\"acc_mps2\": %g, \"disp_m\": %g}, "
+           "\"tolerances\": {\"peak_rel\": %g, \"resid_m\": %g}, \"quantile\": %g, ",
+           s->nrec, s->synthetic ? "true" : "false", npts, s->nan, ncases, nlevels, still,
+           ao->acc_floor_mps2, ao->disp_floor_m, ao->tol_peak_rel, ao->tol_resid_m,
+           ao->quantile);
+    printf("\"reference\": {\"name\": ");
+    isw_cli_json_string(stdout, ref->name);
+    printf(", \"method\": \"%s\", \"substeps\": %d, \"path\": \"%s\", \"ns_per_step\": %.4g, "
+           "\"s_per_analysis\": %.4g, \"steps_per_analysis\": %.1f}, \"candidates\": [",
+           isw_method_name(ref->o.method), ref->o.substeps, path_name(&ref->o),
+           1e9 * ref->seconds / ref->steps, ref->seconds / na, ref->steps / na);
+    for (size_t k = 0; k < nc; k++) {
+        const candidate *x = &c[k];
+        const isw_acc_summary *u = &x->sum;
+        double cmp = u->compared > 0 ? (double)u->compared : 1.0;
+        printf("%s{\"name\": ", k ? ", " : "");
+        isw_cli_json_string(stdout, x->name);
+        printf(", \"method\": \"%s\", \"substeps\": %d, \"path\": \"%s\", \"ns_per_step\": "
+               "%.4g, \"s_per_analysis\": %.4g, \"steps_per_analysis\": %.1f, "
+               "\"compared\": %zu, \"failed_ref\": %zu, \"failed_new\": %zu, "
+               "\"unsettled\": %zu, ",
+               isw_method_name(x->o.method), x->o.substeps, path_name(&x->o),
+               x->steps > 0 ? 1e9 * x->seconds / x->steps : 0.0, x->seconds / na,
+               x->steps / na, u->compared, u->failed_ref, u->failed_new, u->unsettled);
+        printf("\"acc_rel_max\": ");
+        json_num(u->acc_rel.max);
+        printf(", \"acc_rel_p99\": ");
+        json_num(u->acc_rel.q);
+        printf(", \"disp_rel_max\": ");
+        json_num(u->disp_rel.max);
+        printf(", \"disp_rel_p99\": ");
+        json_num(u->disp_rel.q);
+        printf(", \"resid_abs_max_m\": ");
+        json_num(u->resid_abs_m.max);
+        printf(", \"resid_abs_p99_m\": ");
+        json_num(u->resid_abs_m.q);
+        printf(", \"ds_diff_frac\": {\"acc\": %.6g, \"disp\": %.6g, \"resid\": %.6g, "
+               "\"any\": %.6g}, \"meets_model\": %s, \"worst\": {",
+               (double)u->ds_diff_acc / cmp, (double)u->ds_diff_disp / cmp,
+               (double)u->ds_diff_resid / cmp, (double)u->ds_diff_any / cmp,
+               u->meets ? "true" : "false");
+        if (u->compared > 0) {
+            json_where(s, "acc", &u->acc_rel, 0);
+            json_where(s, "disp", &u->disp_rel, 0);
+            json_where(s, "resid", &u->resid_abs_m, 1);
+        }
+        printf("}}");
+    }
+    printf("]}\n");
+}
+
+static void print_text(const sample *s, const candidate *ref, const candidate *c, size_t nc,
+                       const isw_acc_opts *ao, double npts, size_t still, size_t ncases,
+                       size_t nlevels)
+{
+    double na = (double)s->nan;
+    if (s->spec)
+        printf("records: %s\n", s->spec);
+    else
+        printf("records: the built-in synthetic suite\n");
+    printf("%zu %srecords (mean %.0f samples) x %zu Table 3 cases x %zu levels (0.05-1.0 g) "
+           "= %zu analyses, %zu never slip\n",
+           s->nrec, s->synthetic ? "synthetic " : "", npts, ncases, nlevels, s->nan, still);
+    printf("reference %s (%s path): %.2f ns/step, %.0f steps/analysis, %.3g ms/analysis\n",
+           ref->name, path_name(&ref->o), 1e9 * ref->seconds / ref->steps, ref->steps / na,
+           1e3 * ref->seconds / na);
+    printf("errors against the reference: peaks relative to max(|ref|, %g m/s^2 | %g m), "
+           "p99 = nearest-rank 99th percentile;\nDS = share of analyses in a different Table 2 "
+           "damage state; MODEL.md = all within %g %% (peaks) and %g mm (residual)\n\n",
+           ao->acc_floor_mps2, ao->disp_floor_m, 100 * ao->tol_peak_rel, 1e3 * ao->tol_resid_m);
+    printf("%-10s %-7s %8s %9s %8s | %9s %9s | %9s %9s | %9s %9s | %6s %6s %6s %6s | %s\n", "",
+           "", "", "steps/", "ms/", "acc %", "acc %", "disp %", "disp %", "resid mm",
+           "resid mm", "DS %", "DS %", "DS %", "DS %", "MODEL");
+    printf("%-10s %-7s %8s %9s %8s | %9s %9s | %9s %9s | %9s %9s | %6s %6s %6s %6s | %s\n",
+           "candidate", "path", "ns/step", "analysis", "analysis", "max", "p99", "max", "p99",
+           "max", "p99", "acc", "disp", "resid", "any", "met");
+    for (size_t k = 0; k < nc; k++) {
+        const candidate *x = &c[k];
+        const isw_acc_summary *u = &x->sum;
+        double cmp = u->compared > 0 ? (double)u->compared : 1.0;
+        printf("%-10s %-7s %8.2f %9.0f %8.3g | %9.3g %9.3g | %9.3g %9.3g | %9.3g %9.3g | "
+               "%6.2f %6.2f %6.2f %6.2f | %s\n",
+               x->name, path_name(&x->o), x->steps > 0 ? 1e9 * x->seconds / x->steps : 0.0,
+               x->steps / na, 1e3 * x->seconds / na, 100 * u->acc_rel.max, 100 * u->acc_rel.q,
+               100 * u->disp_rel.max, 100 * u->disp_rel.q, 1e3 * u->resid_abs_m.max,
+               1e3 * u->resid_abs_m.q, 100.0 * (double)u->ds_diff_acc / cmp,
+               100.0 * (double)u->ds_diff_disp / cmp, 100.0 * (double)u->ds_diff_resid / cmp,
+               100.0 * (double)u->ds_diff_any / cmp, u->meets ? "yes" : "no");
+    }
+    for (size_t k = 0; k < nc; k++) {
+        const isw_acc_summary *u = &c[k].sum;
+        if (u->failed_ref || u->failed_new || u->unsettled)
+            printf("%s: %zu analyses failed in the reference (excluded), %zu failed only in "
+                   "the candidate, %zu unsettled\n",
+                   c[k].name, u->failed_ref, u->failed_new, u->unsettled);
+    }
+    printf("\nworst analyses:\n");
+    for (size_t k = 0; k < nc; k++) {
+        const isw_acc_summary *u = &c[k].sum;
+        if (u->compared == 0)
+            continue;
+        printf("%s\n", c[k].name);
+        text_where(s, "peak acc", &u->acc_rel, 100, "%");
+        text_where(s, "peak disp", &u->disp_rel, 100, "%");
+        text_where(s, "residual", &u->resid_abs_m, 1e3, "mm");
+    }
+}
+
+int isw_cmd_accuracy(int argc, char **argv)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"records", required_argument, NULL, 'r'},
+                                         {"synthetic", no_argument, NULL, 'S'},
+                                         {"count", required_argument, NULL, 'n'},
+                                         {"records-max", required_argument, NULL, 'R'},
+                                         {"cases", required_argument, NULL, 'c'},
+                                         {"levels", required_argument, NULL, 'l'},
+                                         {"ref-substeps", required_argument, NULL, 'f'},
+                                         {"candidates", required_argument, NULL, 'C'},
+                                         {"seed", required_argument, NULL, 's'},
+                                         {"json", no_argument, NULL, 'j'},
+                                         {NULL, 0, NULL, 0}};
+    const char *cmd = "accuracy", *spec = NULL, *list = NULL;
+    long count = 4, maxrec = 0, ncases = 16, nlevels = 4, refsub = 64, seed = 1;
+    int json = 0, synthetic = 0, c;
+    struct {
+        long *v;
+        long lo, hi;
+        const char *name;
+    } lim[] = {{&count, 1, 100, "count"},        {&maxrec, 1, 100000, "records-max"},
+               {&ncases, 1, 7920, "cases"},      {&nlevels, 1, 100, "levels"},
+               {&refsub, 1, 4096, "ref-substeps"}, {&seed, 0, 2147483647L, "seed"}};
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        int which = -1;
+        switch (c) {
+        case 'h':
+            help(stdout);
+            return ISW_EXIT_OK;
+        case 'r':
+            spec = optarg;
+            break;
+        case 'S':
+            synthetic = 1;
+            break;
+        case 'n':
+            which = 0;
+            break;
+        case 'R':
+            which = 1;
+            break;
+        case 'c':
+            which = 2;
+            break;
+        case 'l':
+            which = 3;
+            break;
+        case 'f':
+            which = 4;
+            break;
+        case 's':
+            which = 5;
+            break;
+        case 'C':
+            list = optarg;
+            break;
+        case 'j':
+            json = 1;
+            break;
+        default:
+            help(stderr);
+            return ISW_EXIT_USAGE;
+        }
+        if (which >= 0) {
+            if (isw_cli_long(cmd, lim[which].name, optarg, lim[which].v) != 0)
+                return ISW_EXIT_USAGE;
+            if (*lim[which].v < lim[which].lo || *lim[which].v > lim[which].hi) {
+                isw_cli_error(cmd, "--%s: need %ld to %ld", lim[which].name, lim[which].lo,
+                              lim[which].hi);
+                return ISW_EXIT_USAGE;
+            }
+        }
+    }
+    if (optind < argc) {
+        isw_cli_error(cmd, "unexpected argument '%s'", argv[optind]);
+        return ISW_EXIT_USAGE;
+    }
+    if (spec && synthetic) {
+        isw_cli_error(cmd, "--records and --synthetic exclude each other");
+        return ISW_EXIT_USAGE;
+    }
+    static candidate cands[MAX_CANDIDATES];
+    size_t nc = 0;
+    if (list) {
+        if (parse_candidates(cmd, list, cands, &nc) != 0)
+            return ISW_EXIT_USAGE;
+    } else {
+        for (size_t k = 0; k < NDEFAULT; k++)
+            if (parse_candidate(cmd, default_candidates[k], &cands[nc++]) != 0)
+                return ISW_EXIT_FAIL; /* a bad built-in line: fails in the script test */
+    }
+    candidate ref;
+    memset(&ref, 0, sizeof ref);
+    ref.o = isw_kopts_default();
+    ref.o.substeps = (int)refsub;
+    snprintf(ref.name, sizeof ref.name, "%s:%ld", isw_method_name(ref.o.method), refsub);
+
+    struct stat sb;
+    if (!spec && !synthetic && stat(FEMA_DEFAULT, &sb) == 0)
+        spec = FEMA_DEFAULT;
+    sample s;
+    memset(&s, 0, sizeof s);
+    s.spec = spec;
+    isw_err err = {0};
+    isw_status st = load_records(spec, (size_t)count, (size_t)maxrec, &s, &err);
+    if (st == ISW_OK)
+        st = make_sample((size_t)ncases, (size_t)nlevels, (uint64_t)seed, &s, &err);
+    size_t per_rec = (size_t)ncases * (size_t)nlevels;
+    isw_iso *sets = NULL;
+    double *sc = NULL;
+    if (st == ISW_OK) {
+        sets = isw_alloc(per_rec * sizeof *sets);
+        sc = isw_alloc(per_rec * sizeof *sc);
+        ref.res = isw_alloc(s.nan * sizeof *ref.res);
+        if (!sets || !sc || !ref.res)
+            st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
+    }
+    for (size_t k = 0; st == ISW_OK && k < nc; k++)
+        if (!(cands[k].res = isw_alloc(s.nan * sizeof *cands[k].res)))
+            st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
+    if (st == ISW_OK)
+        st = run_all(&s, &ref, cands, nc, sets, sc, &err);
+    isw_acc_opts ao = isw_acc_opts_default();
+    for (size_t k = 0; st == ISW_OK && k < nc; k++)
+        st = isw_acc_compare(&ao, ref.res, cands[k].res, s.nan, &cands[k].sum, &err);
+    if (st == ISW_OK) {
+        double npts = 0;
+        for (size_t r = 0; r < s.nrec; r++)
+            npts += (double)s.recs[s.use[r]]->npts;
+        npts /= (double)s.nrec;
+        size_t still = 0;
+        for (size_t i = 0; i < s.nan; i++)
+            still += ref.res[i].peak_disp_m == 0.0;
+        if (json)
+            print_json(&s, &ref, cands, nc, &ao, npts, still, (size_t)ncases, (size_t)nlevels);
+        else
+            print_text(&s, &ref, cands, nc, &ao, npts, still, (size_t)ncases, (size_t)nlevels);
+    } else {
+        isw_cli_error(cmd, "%s", err.msg);
+    }
+    for (size_t k = 0; k < nc; k++)
+        isw_free(cands[k].res);
+    isw_free(ref.res);
+    isw_free(sets);
+    isw_free(sc);
+    sample_free(&s);
+    return isw_cli_exit_for(st);
+}
