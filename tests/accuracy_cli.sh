@@ -1,0 +1,85 @@
+#!/bin/bash
+# accuracy_cli.sh - `isosweep accuracy` on a tiny sample of the built-in synthetic suite: the
+# JSON has every key and every default candidate row with finite numbers, the paper's scheme
+# is measurably worse than the event method and takes SUBSTEPS times the steps, the text table
+# has all rows and worst-analysis lines, and usage errors exit 2.
+set -u
+PY=/usr/bin/python3
+BIN=${ISW_BIN:?ISW_BIN not set}
+T=$(mktemp -d /tmp/isw_accuracy_cli.XXXXXX)
+trap 'rm -rf "$T"' EXIT
+fail=0
+TINY=(--synthetic --count 2 --cases 4 --levels 2)
+
+"$BIN" accuracy "${TINY[@]}" --json >"$T/a.json" 2>"$T/err" ||
+    { echo "FAIL: accuracy --json exited $?"; cat "$T/err"; exit 1; }
+$PY - "$T/a.json" <<'PYEOF' || fail=1
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+bad = []
+def need(ok, what):
+    if not ok:
+        bad.append(what)
+for k in ["records_spec", "records", "synthetic", "mean_npts", "analyses", "cases_per_record",
+          "levels_per_case", "never_slip", "floors", "tolerances", "quantile", "reference",
+          "candidates"]:
+    need(k in d, "top-level key " + k)
+need(d.get("synthetic") is True and d.get("records") == 2, "2 synthetic records")
+need(d.get("analyses") == 2 * 4 * 2, "analyses = records x cases x levels")
+need(d["reference"]["method"] == "event" and d["reference"]["substeps"] == 64, "reference event:64")
+names = [c["name"] for c in d["candidates"]]
+need(names == ["event:1", "event:2", "event:4", "paper:1", "paper:4", "paper:16", "paper:64"],
+     "default rows, got %s" % names)
+keys = ["method", "substeps", "path", "ns_per_step", "s_per_analysis", "steps_per_analysis",
+        "compared", "failed_ref", "failed_new", "unsettled", "acc_rel_max", "acc_rel_p99",
+        "disp_rel_max", "disp_rel_p99", "resid_abs_max_m", "resid_abs_p99_m", "ds_diff_frac",
+        "meets_model", "worst"]
+by = {}
+for c in d["candidates"]:
+    by[c["name"]] = c
+    for k in keys:
+        need(k in c, "%s: key %s" % (c["name"], k))
+    for k in ["ns_per_step", "s_per_analysis", "acc_rel_max", "acc_rel_p99", "disp_rel_max",
+              "disp_rel_p99", "resid_abs_max_m", "resid_abs_p99_m"]:
+        v = c.get(k)
+        need(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0, "%s: %s = %r" % (c["name"], k, v))
+    need(c.get("ns_per_step", 0) > 0, c["name"] + ": ns_per_step > 0")
+    need(c["acc_rel_p99"] <= c["acc_rel_max"] and c["resid_abs_p99_m"] <= c["resid_abs_max_m"],
+         c["name"] + ": p99 <= max")
+    need(sorted(c["ds_diff_frac"]) == ["acc", "any", "disp", "resid"], c["name"] + ": ds keys")
+    need(isinstance(c["meets_model"], bool), c["name"] + ": meets_model is a boolean")
+    for w in ["acc", "disp", "resid"]:
+        ww = c["worst"].get(w, {})
+        for k in ["err", "record", "C", "K", "h1", "h0", "mu0", "r", "level_g"]:
+            need(k in ww, "%s: worst %s key %s" % (c["name"], w, k))
+        need(0.05 <= ww.get("level_g", 0) <= 1.0, c["name"] + ": worst level in 0.05-1.0 g")
+e1, p1 = by["event:1"], by["paper:1"]
+need(p1["disp_rel_max"] > 10 * e1["disp_rel_max"], "paper:1 clearly worse than event:1 (disp)")
+need(p1["resid_abs_max_m"] > 10 * e1["resid_abs_max_m"], "paper:1 clearly worse (residual)")
+need(not p1["meets_model"], "paper:1 does not meet MODEL.md")
+r = by["paper:4"]["steps_per_analysis"] / p1["steps_per_analysis"]
+need(3.5 < r < 4.5, "paper:4 takes about 4x paper:1's steps (%.3f)" % r)
+for b in bad:
+    print("FAIL:", b)
+sys.exit(1 if bad else 0)
+PYEOF
+
+out=$("$BIN" accuracy "${TINY[@]}" --candidates event:1,paper:2:scalar) ||
+    { echo "FAIL: --candidates run"; fail=1; }
+for want in "reference event:64" "event:1 " "paper:2:scalar" "worst analyses:" "peak acc" \
+    "peak disp" "residual" "MODEL"; do
+    grep -qF -- "$want" <<<"$out" || { echo "FAIL: text output lacks '$want'"; fail=1; }
+done
+[ "$(grep -c '^paper:2:scalar\|^event:1 ' <<<"$out")" -ge 2 ] ||
+    { echo "FAIL: the table has not both rows"; fail=1; }
+
+"$BIN" accuracy --help | grep -q -- "--ref-substeps" || { echo "FAIL: --help"; fail=1; }
+for args in "--candidates nope:1" "--candidates event:0" "--candidates event:1:avx9" \
+    "--cases 0" "--levels x" "--bogus" "--synthetic --records x" "extra"; do
+    # shellcheck disable=SC2086
+    "$BIN" accuracy $args >/dev/null 2>"$T/err"
+    rc=$?
+    [ $rc -eq 2 ] || { echo "FAIL: 'accuracy $args' exited $rc, want 2"; fail=1; }
+    grep -q "^isosweep: accuracy: \|^usage:" "$T/err" || { echo "FAIL: '$args': no diagnostic"; fail=1; }
+done
+exit $fail
