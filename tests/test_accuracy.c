@@ -156,8 +156,7 @@ static void test_stratified(void)
             for (size_t k = 0; k < nv[d]; k++) {
                 size_t v = a[(blk + k) * D + d];
                 CHECK(v < nv[d]);
-                if (v < nv[d])
-                    seen[v]++;
+                if (v < nv[d]) seen[v]++;
             }
             for (size_t v = 0; v < nv[d]; v++)
                 CHECK(seen[v] == 1);

@@ -22,11 +22,11 @@ typedef struct isw_acc_opts {
     /* Relative errors are |cand - ref| / max(|ref|, floor): without a floor an analysis that
      * barely moves (peak |x| of a few micrometres) would dominate the statistics with
      * differences no damage state can see. */
-    double acc_floor_mps2;  /* 0.01 m/s^2 */
-    double disp_floor_m;    /* 0.001 m */
-    double tol_peak_rel;    /* MODEL.md: 0.001 (0.1 %) for both peaks */
-    double tol_resid_m;     /* MODEL.md: 0.001 m */
-    double quantile;        /* the reported high quantile, 0.99 */
+    double acc_floor_mps2; /* 0.01 m/s^2 */
+    double disp_floor_m;   /* 0.001 m */
+    double tol_peak_rel;   /* MODEL.md: 0.001 (0.1 %) for both peaks */
+    double tol_resid_m;    /* MODEL.md: 0.001 m */
+    double quantile;       /* the reported high quantile, 0.99 */
     /* Table 2 thresholds; a response is in state k when it is strictly above k of them. */
     double ds_acc_mps2[ISW_ACC_NDS]; /* 0.25 0.50 0.75 1.00 */
     double ds_disp_m[ISW_ACC_NDS];   /* 0.20 0.40 0.80 1.60 */
@@ -56,12 +56,12 @@ typedef struct isw_acc_stat {
 } isw_acc_stat;
 
 typedef struct isw_acc_summary {
-    size_t n;          /* analyses given */
-    size_t compared;   /* analyses where neither run failed (ISW_FLAG_FAILED) */
-    size_t failed_ref; /* the reference failed (excluded) */
-    size_t failed_new; /* the candidate failed where the reference did not (counts against it) */
-    size_t unsettled;  /* compared analyses the candidate flagged ISW_FLAG_UNSETTLED */
-    isw_acc_stat acc_rel;     /* relative error of peak |a_s| */
+    size_t n;             /* analyses given */
+    size_t compared;      /* analyses where neither run failed (ISW_FLAG_FAILED) */
+    size_t failed_ref;    /* the reference failed (excluded) */
+    size_t failed_new;    /* the candidate failed where the reference did not (counts against it) */
+    size_t unsettled;     /* compared analyses the candidate flagged ISW_FLAG_UNSETTLED */
+    isw_acc_stat acc_rel; /* relative error of peak |a_s| */
     isw_acc_stat disp_rel;    /* relative error of peak |x| */
     isw_acc_stat resid_abs_m; /* absolute error of the residual, m */
     /* Compared analyses whose damage state differs from the reference's, per measure and in

@@ -106,13 +106,14 @@ static int parse_candidate(const char *cmd, const char *text, candidate *c)
     c->o = isw_kopts_default();
     int method = m ? isw_method_parse(m) : -1;
     if (method < 0 || !s || extra) {
-        isw_cli_error(cmd, "--candidates: '%s' is not METHOD:SUBSTEPS[:PATH] with a known "
-                      "method", text);
+        isw_cli_error(cmd,
+                      "--candidates: '%s' is not METHOD:SUBSTEPS[:PATH] with a known "
+                      "method",
+                      text);
         return -1;
     }
     long n;
-    if (isw_cli_long(cmd, "candidates", s, &n) != 0)
-        return -1;
+    if (isw_cli_long(cmd, "candidates", s, &n) != 0) return -1;
     if (n < 1 || n > 4096) {
         isw_cli_error(cmd, "--candidates: '%s': substeps need 1 to 4096", text);
         return -1;
@@ -126,8 +127,8 @@ static int parse_candidate(const char *cmd, const char *text, candidate *c)
             return -1;
         }
         if (!isw_kpath_available((isw_kpath)path)) {
-            isw_cli_error(cmd, "--candidates: '%s': path '%s' is not available on this CPU",
-                          text, p);
+            isw_cli_error(cmd, "--candidates: '%s': path '%s' is not available on this CPU", text,
+                          p);
             return -1;
         }
         c->o.path = (isw_kpath)path;
@@ -150,8 +151,7 @@ static int parse_candidates(const char *cmd, const char *list, candidate *c, siz
             isw_cli_error(cmd, "--candidates: at most %d", MAX_CANDIDATES);
             return -1;
         }
-        if (parse_candidate(cmd, t, &c[*n]) != 0)
-            return -1;
+        if (parse_candidate(cmd, t, &c[*n]) != 0) return -1;
         (*n)++;
     }
     if (*n == 0) {
@@ -164,14 +164,13 @@ static int parse_candidates(const char *cmd, const char *list, candidate *c, siz
 /* The kernel runs the paper's scheme on its scalar path only (as `isosweep bench` says). */
 static const char *path_name(const isw_kopts *o)
 {
-    if (o->method == ISW_METHOD_PAPER)
-        return "scalar";
+    if (o->method == ISW_METHOD_PAPER) return "scalar";
     return isw_kpath_name(isw_kpath_resolve(o->path));
 }
 
 /* One analysis of the sample. */
 typedef struct analysis {
-    size_t rec;  /* index into the used records */
+    size_t rec; /* index into the used records */
     isw_iso iso;
     double level_g;
     double scale_mps2;
@@ -179,11 +178,11 @@ typedef struct analysis {
 
 typedef struct sample {
     isw_record **recs;
-    size_t nloaded;  /* records loaded (all freed) */
-    size_t *use;     /* [nrec] indices of the used records */
+    size_t nloaded; /* records loaded (all freed) */
+    size_t *use;    /* [nrec] indices of the used records */
     size_t nrec;
-    double *factor;  /* [nrec] spectrum-matching factor at PGA 1 g */
-    analysis *an;    /* [nan], grouped by record */
+    double *factor; /* [nrec] spectrum-matching factor at PGA 1 g */
+    analysis *an;   /* [nan], grouped by record */
     size_t nan;
     int synthetic;
     const char *spec; /* the records' spec (borrowed), NULL for the synthetic suite */
@@ -219,8 +218,7 @@ static isw_status load_records(const char *spec, size_t count, size_t maxrec, sa
         s->nrec = maxrec > 0 && maxrec < s->nloaded ? maxrec : s->nloaded;
         s->use = isw_alloc(s->nrec * sizeof *s->use);
         s->factor = isw_alloc(s->nrec * sizeof *s->factor);
-        if (!s->use || !s->factor)
-            st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+        if (!s->use || !s->factor) st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
     }
     isw_scale_result *sr = NULL;
     const isw_record **used = NULL;
@@ -234,8 +232,7 @@ static isw_status load_records(const char *spec, size_t count, size_t maxrec, sa
         isw_scale_opts sco = isw_scale_opts_default();
         st = isw_scale_suite(used, s->nrec, tgt, &sco, &sr, err);
     }
-    if (st == ISW_OK)
-        memcpy(s->factor, sr->factor, s->nrec * sizeof *s->factor);
+    if (st == ISW_OK) memcpy(s->factor, sr->factor, s->nrec * sizeof *s->factor);
     isw_free(used);
     isw_scale_result_free(sr);
     isw_target_free(tgt);
@@ -244,13 +241,11 @@ static isw_status load_records(const char *spec, size_t count, size_t maxrec, sa
 
 /* The stratified design: dimensions C, K, h1/h0, mu0, r, and one more for the position of
  * the levels inside their bands. */
-static isw_status make_sample(size_t ncases, size_t nlevels, uint64_t seed, sample *s,
-                              isw_err *err)
+static isw_status make_sample(size_t ncases, size_t nlevels, uint64_t seed, sample *s, isw_err *err)
 {
     enum { D = 6 };
     const size_t nbands = 1000; /* positions inside a level band, stratified too */
-    const size_t nv[D] = {NELEM(t3_c), NELEM(t3_k), NELEM(t3_h), NELEM(t3_mu), NELEM(t3_r),
-                          nbands};
+    const size_t nv[D] = {NELEM(t3_c), NELEM(t3_k), NELEM(t3_h), NELEM(t3_mu), NELEM(t3_r), nbands};
     size_t ncase_all = s->nrec * ncases;
     size_t *idx = isw_alloc(ncase_all * D * sizeof *idx);
     s->nan = ncase_all * nlevels;
@@ -292,8 +287,7 @@ static isw_status make_sample(size_t ncases, size_t nlevels, uint64_t seed, samp
 static double thread_cpu_s(void)
 {
     struct timespec ts;
-    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0)
-        return isw_now_s();
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return isw_now_s();
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -308,8 +302,8 @@ static isw_status run_record(const sample *s, size_t i, size_t n, isw_iso *sets,
     }
     const isw_record *rec = s->recs[s->use[s->an[i].rec]];
     double t0 = thread_cpu_s();
-    isw_status st = isw_kernel_run(&c->o, sets, sc, n, rec->acc_g, rec->npts, rec->dt_s,
-                                   c->res + i, err);
+    isw_status st =
+        isw_kernel_run(&c->o, sets, sc, n, rec->acc_g, rec->npts, rec->dt_s, c->res + i, err);
     c->seconds += thread_cpu_s() - t0;
     for (size_t k = 0; st == ISW_OK && k < n; k++)
         c->steps += c->res[i + k].steps;
@@ -318,8 +312,8 @@ static isw_status run_record(const sample *s, size_t i, size_t n, isw_iso *sets,
 
 /* Reference and candidates record by record, so that a change in the machine's load during
  * the run shifts every row alike. */
-static isw_status run_all(const sample *s, candidate *ref, candidate *c, size_t nc,
-                          isw_iso *sets, double *sc, isw_err *err)
+static isw_status run_all(const sample *s, candidate *ref, candidate *c, size_t nc, isw_iso *sets,
+                          double *sc, isw_err *err)
 {
     isw_status st = ISW_OK;
     for (size_t i = 0; st == ISW_OK && i < s->nan;) {
@@ -379,8 +373,7 @@ static void print_json(const sample *s, const candidate *ref, const candidate *c
            "\"floors\": {\"acc_mps2\": %g, \"disp_m\": %g}, "
            "\"tolerances\": {\"peak_rel\": %g, \"resid_m\": %g}, \"quantile\": %g, ",
            s->nrec, s->synthetic ? "true" : "false", npts, s->nan, ncases, nlevels, still,
-           ao->acc_floor_mps2, ao->disp_floor_m, ao->tol_peak_rel, ao->tol_resid_m,
-           ao->quantile);
+           ao->acc_floor_mps2, ao->disp_floor_m, ao->tol_peak_rel, ao->tol_resid_m, ao->quantile);
     printf("\"reference\": {\"name\": ");
     isw_cli_json_string(stdout, ref->name);
     printf(", \"method\": \"%s\", \"substeps\": %d, \"path\": \"%s\", \"ns_per_step\": %.4g, "
@@ -398,8 +391,8 @@ static void print_json(const sample *s, const candidate *ref, const candidate *c
                "\"compared\": %zu, \"failed_ref\": %zu, \"failed_new\": %zu, "
                "\"unsettled\": %zu, ",
                isw_method_name(x->o.method), x->o.substeps, path_name(&x->o),
-               x->steps > 0 ? 1e9 * x->seconds / x->steps : 0.0, x->seconds / na,
-               x->steps / na, u->compared, u->failed_ref, u->failed_new, u->unsettled);
+               x->steps > 0 ? 1e9 * x->seconds / x->steps : 0.0, x->seconds / na, x->steps / na,
+               u->compared, u->failed_ref, u->failed_new, u->unsettled);
         printf("\"acc_rel_max\": ");
         json_num(u->acc_rel.max);
         printf(", \"acc_rel_p99\": ");
@@ -446,9 +439,9 @@ static void print_text(const sample *s, const candidate *ref, const candidate *c
            "p99 = nearest-rank 99th percentile;\nDS = share of analyses in a different Table 2 "
            "damage state; MODEL.md = all within %g %% (peaks) and %g mm (residual)\n\n",
            ao->acc_floor_mps2, ao->disp_floor_m, 100 * ao->tol_peak_rel, 1e3 * ao->tol_resid_m);
-    printf("%-10s %-7s %8s %9s %8s | %9s %9s | %9s %9s | %9s %9s | %6s %6s %6s %6s | %s\n", "",
-           "", "", "steps/", "ms/", "acc %", "acc %", "disp %", "disp %", "resid mm",
-           "resid mm", "DS %", "DS %", "DS %", "DS %", "MODEL");
+    printf("%-10s %-7s %8s %9s %8s | %9s %9s | %9s %9s | %9s %9s | %6s %6s %6s %6s | %s\n", "", "",
+           "", "steps/", "ms/", "acc %", "acc %", "disp %", "disp %", "resid mm", "resid mm",
+           "DS %", "DS %", "DS %", "DS %", "MODEL");
     printf("%-10s %-7s %8s %9s %8s | %9s %9s | %9s %9s | %9s %9s | %6s %6s %6s %6s | %s\n",
            "candidate", "path", "ns/step", "analysis", "analysis", "max", "p99", "max", "p99",
            "max", "p99", "acc", "disp", "resid", "any", "met");
@@ -475,8 +468,7 @@ static void print_text(const sample *s, const candidate *ref, const candidate *c
     printf("\nworst analyses:\n");
     for (size_t k = 0; k < nc; k++) {
         const isw_acc_summary *u = &c[k].sum;
-        if (u->compared == 0)
-            continue;
+        if (u->compared == 0) continue;
         printf("%s\n", c[k].name);
         text_where(s, "peak acc", &u->acc_rel, 100, "%");
         text_where(s, "peak disp", &u->disp_rel, 100, "%");
@@ -505,8 +497,8 @@ int isw_cmd_accuracy(int argc, char **argv)
         long *v;
         long lo, hi;
         const char *name;
-    } lim[] = {{&count, 1, 100, "count"},        {&maxrec, 1, 100000, "records-max"},
-               {&ncases, 1, 7920, "cases"},      {&nlevels, 1, 100, "levels"},
+    } lim[] = {{&count, 1, 100, "count"},          {&maxrec, 1, 100000, "records-max"},
+               {&ncases, 1, 7920, "cases"},        {&nlevels, 1, 100, "levels"},
                {&refsub, 1, 4096, "ref-substeps"}, {&seed, 0, 2147483647L, "seed"}};
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         int which = -1;
@@ -569,8 +561,7 @@ int isw_cmd_accuracy(int argc, char **argv)
     static candidate cands[MAX_CANDIDATES];
     size_t nc = 0;
     if (list) {
-        if (parse_candidates(cmd, list, cands, &nc) != 0)
-            return ISW_EXIT_USAGE;
+        if (parse_candidates(cmd, list, cands, &nc) != 0) return ISW_EXIT_USAGE;
     } else {
         for (size_t k = 0; k < NDEFAULT; k++)
             if (parse_candidate(cmd, default_candidates[k], &cands[nc++]) != 0)
@@ -583,15 +574,13 @@ int isw_cmd_accuracy(int argc, char **argv)
     snprintf(ref.name, sizeof ref.name, "%s:%ld", isw_method_name(ref.o.method), refsub);
 
     struct stat sb;
-    if (!spec && !synthetic && stat(FEMA_DEFAULT, &sb) == 0)
-        spec = FEMA_DEFAULT;
+    if (!spec && !synthetic && stat(FEMA_DEFAULT, &sb) == 0) spec = FEMA_DEFAULT;
     sample s;
     memset(&s, 0, sizeof s);
     s.spec = spec;
     isw_err err = {0};
     isw_status st = load_records(spec, (size_t)count, (size_t)maxrec, &s, &err);
-    if (st == ISW_OK)
-        st = make_sample((size_t)ncases, (size_t)nlevels, (uint64_t)seed, &s, &err);
+    if (st == ISW_OK) st = make_sample((size_t)ncases, (size_t)nlevels, (uint64_t)seed, &s, &err);
     size_t per_rec = (size_t)ncases * (size_t)nlevels;
     isw_iso *sets = NULL;
     double *sc = NULL;
@@ -599,14 +588,12 @@ int isw_cmd_accuracy(int argc, char **argv)
         sets = isw_alloc(per_rec * sizeof *sets);
         sc = isw_alloc(per_rec * sizeof *sc);
         ref.res = isw_alloc(s.nan * sizeof *ref.res);
-        if (!sets || !sc || !ref.res)
-            st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
+        if (!sets || !sc || !ref.res) st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
     }
     for (size_t k = 0; st == ISW_OK && k < nc; k++)
         if (!(cands[k].res = isw_alloc(s.nan * sizeof *cands[k].res)))
             st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
-    if (st == ISW_OK)
-        st = run_all(&s, &ref, cands, nc, sets, sc, &err);
+    if (st == ISW_OK) st = run_all(&s, &ref, cands, nc, sets, sc, &err);
     isw_acc_opts ao = isw_acc_opts_default();
     for (size_t k = 0; st == ISW_OK && k < nc; k++)
         st = isw_acc_compare(&ao, ref.res, cands[k].res, s.nan, &cands[k].sum, &err);

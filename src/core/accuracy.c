@@ -48,18 +48,15 @@ double isw_acc_quantile(double *v, size_t n, double q)
     ISW_ASSERT(v && n >= 1);
     qsort(v, n, sizeof *v, cmp_double);
     double k = ceil(q * (double)n); /* nearest rank, 1-based */
-    if (!(k >= 1))
-        return v[0];
-    if (k >= (double)n)
-        return v[n - 1];
+    if (!(k >= 1)) return v[0];
+    if (k >= (double)n) return v[n - 1];
     return v[(size_t)k - 1];
 }
 
 static int ascending(const double *t, size_t n)
 {
     for (size_t i = 0; i < n; i++)
-        if (!isfinite(t[i]) || (i > 0 && !(t[i] > t[i - 1])))
-            return 0;
+        if (!isfinite(t[i]) || (i > 0 && !(t[i] > t[i - 1]))) return 0;
     return 1;
 }
 
@@ -150,19 +147,16 @@ isw_status isw_acc_compare(const isw_acc_opts *o, const isw_result *ref, const i
 isw_status isw_acc_stratified(size_t n, const size_t *nvalues, size_t ndims, uint64_t seed,
                               size_t *idx, isw_err *err)
 {
-    if (ndims == 0)
-        return isw_err_set(err, ISW_ERR_RANGE, "stratified sample: no dimensions");
+    if (ndims == 0) return isw_err_set(err, ISW_ERR_RANGE, "stratified sample: no dimensions");
     size_t most = 0;
     for (size_t d = 0; d < ndims; d++) {
         if (nvalues[d] == 0)
-            return isw_err_set(err, ISW_ERR_RANGE, "stratified sample: dimension %zu is empty",
-                               d);
+            return isw_err_set(err, ISW_ERR_RANGE, "stratified sample: dimension %zu is empty", d);
         most = nvalues[d] > most ? nvalues[d] : most;
     }
     ISW_ASSERT(n == 0 || idx);
     size_t *perm = isw_alloc(most * sizeof *perm);
-    if (!perm)
-        return isw_err_set(err, ISW_ERR_NOMEM, "stratified sample: out of memory");
+    if (!perm) return isw_err_set(err, ISW_ERR_NOMEM, "stratified sample: out of memory");
     for (size_t d = 0; d < ndims; d++) {
         /* one stream per dimension, so adding a dimension leaves the others' designs alone */
         isw_rng rng;
