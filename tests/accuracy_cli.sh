@@ -2,7 +2,8 @@
 # accuracy_cli.sh - `isosweep accuracy` on a tiny sample of the built-in synthetic suite: the
 # JSON has every key and every default candidate row with finite numbers, the paper's scheme
 # is measurably worse than the event method and takes SUBSTEPS times the steps, the text table
-# has all rows and worst-analysis lines, and usage errors exit 2.
+# has all rows and worst-analysis lines, the errors are the same on a second run, and usage
+# errors exit 2.
 set -u
 PY=/usr/bin/python3
 BIN=${ISW_BIN:?ISW_BIN not set}
@@ -62,6 +63,21 @@ need(3.5 < r < 4.5, "paper:4 takes about 4x paper:1's steps (%.3f)" % r)
 for b in bad:
     print("FAIL:", b)
 sys.exit(1 if bad else 0)
+PYEOF
+
+# the sample and the errors are deterministic (only the cost columns may change); another seed
+# draws another sample
+"$BIN" accuracy "${TINY[@]}" --json >"$T/b.json" 2>/dev/null || { echo "FAIL: second run"; fail=1; }
+"$BIN" accuracy "${TINY[@]}" --seed 2 --json >"$T/c.json" 2>/dev/null || { echo "FAIL: --seed 2"; fail=1; }
+$PY - "$T/a.json" "$T/b.json" "$T/c.json" <<'PYEOF' || { echo "FAIL: determinism"; fail=1; }
+import json, sys
+def errors(path):
+    d = json.load(open(path))
+    cost = {"ns_per_step", "s_per_analysis"}
+    return [{k: v for k, v in c.items() if k not in cost} for c in d["candidates"]]
+a, b, c = (errors(p) for p in sys.argv[1:])
+assert a == b, "two runs of one sample differ in their errors"
+assert a != c, "--seed 2 gave the same sample"
 PYEOF
 
 out=$("$BIN" accuracy "${TINY[@]}" --candidates event:1,paper:2:scalar) ||

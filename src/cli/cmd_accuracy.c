@@ -379,7 +379,8 @@ static void print_json(const sample *s, const candidate *ref, const candidate *c
     printf(", \"method\": \"%s\", \"substeps\": %d, \"path\": \"%s\", \"ns_per_step\": %.4g, "
            "\"s_per_analysis\": %.4g, \"steps_per_analysis\": %.1f}, \"candidates\": [",
            isw_method_name(ref->o.method), ref->o.substeps, path_name(&ref->o),
-           1e9 * ref->seconds / ref->steps, ref->seconds / na, ref->steps / na);
+           ref->steps > 0 ? 1e9 * ref->seconds / ref->steps : 0.0, ref->seconds / na,
+           ref->steps / na);
     for (size_t k = 0; k < nc; k++) {
         const candidate *x = &c[k];
         const isw_acc_summary *u = &x->sum;
@@ -433,8 +434,8 @@ static void print_text(const sample *s, const candidate *ref, const candidate *c
            "= %zu analyses, %zu never slip\n",
            s->nrec, s->synthetic ? "synthetic " : "", npts, ncases, nlevels, s->nan, still);
     printf("reference %s (%s path): %.2f ns/step, %.0f steps/analysis, %.3g ms/analysis\n",
-           ref->name, path_name(&ref->o), 1e9 * ref->seconds / ref->steps, ref->steps / na,
-           1e3 * ref->seconds / na);
+           ref->name, path_name(&ref->o), ref->steps > 0 ? 1e9 * ref->seconds / ref->steps : 0.0,
+           ref->steps / na, 1e3 * ref->seconds / na);
     printf("errors against the reference: peaks relative to max(|ref|, %g m/s^2 | %g m), "
            "p99 = nearest-rank 99th percentile;\nDS = share of analyses in a different Table 2 "
            "damage state; MODEL.md = all within %g %% (peaks) and %g mm (residual)\n\n",
