@@ -575,7 +575,13 @@ int isw_cmd_accuracy(int argc, char **argv)
     snprintf(ref.name, sizeof ref.name, "%s:%ld", isw_method_name(ref.o.method), refsub);
 
     struct stat sb;
-    if (!spec && !synthetic && stat(FEMA_DEFAULT, &sb) == 0) spec = FEMA_DEFAULT;
+    if (!spec && !synthetic) {
+        if (stat(FEMA_DEFAULT, &sb) == 0)
+            spec = FEMA_DEFAULT;
+        else
+            isw_cli_error(cmd, "note: %s is absent; using the built-in synthetic suite",
+                          FEMA_DEFAULT);
+    }
     sample s;
     memset(&s, 0, sizeof s);
     s.spec = spec;
