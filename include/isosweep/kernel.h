@@ -16,9 +16,10 @@
 #include "isosweep/status.h"
 
 /* Analyses advanced together inside the kernel: SIMD lanes times the independent vectors
- * interleaved per pass (16 = two AVX-512 or four AVX2 vectors of doubles). Callers may pass any
- * batch size; this only says how the kernel groups them. */
-#define ISW_LANES 16
+ * interleaved per pass (64 = eight AVX-512 or sixteen AVX2 vectors of doubles, whose
+ * dependency chains the processor overlaps). Callers may pass any batch size; this only says
+ * how the kernel groups them. */
+#define ISW_LANES 64
 
 typedef enum isw_method {
     /* Converged (default): RK4 on the smooth slip equation between events, slip-to-stick

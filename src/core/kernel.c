@@ -747,6 +747,8 @@ static void finish(lane *L, isw_result *out)
 /* ---- SIMD lanes (ISW_KPATH_GENERIC, AVX2, AVX512) ---- */
 
 #define VW ISW_LANES
+#define VCH 16          /* lanes per chunk: two AVX-512 vectors, four AVX2 ones */
+#define VNCH (VW / VCH) /* chunks per group */
 
 /* A group of VW analyses on one record: parameters and hot state as arrays (lanes), plus the
  * scalar lane structs used by the per-lane fallback and for the cold state (turning points,
@@ -758,7 +760,10 @@ typedef struct vgroup {
     int law[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
     int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
-    slip_pre pre[VW]; /* a slipping lane's RK4 step, for its fallback */
+    /* a slipping lane's RK4 step over the interval (x, v, x'' at its end, clamps), for its
+     * fallback; RK4's stage accelerations; fallbacks per chunk */
+    double px1[VW], pv1[VW], pa1[VW], kv2[VW], kv3[VW];
+    int pncl[VW], ncl_s[VW], cfb[VNCH];
 } vgroup;
 
 static void vgroup_to_lane(vgroup *G, int i)
