@@ -204,6 +204,12 @@ static const bad_job bad_jobs[] = {
     {M "[scaling]\nmethod = sat1\n", ISW_ERR_PARSE, "t.job:11:", "missing key 't1'"},
     {M "[scaling]\nmethod = sat1\nt1 = 0\n", ISW_ERR_RANGE, "t.job:13:", "key 't1'"},
     {M "[scaling]\nmethod = pga\nband = 0.1:6\n", ISW_ERR_PARSE, "t.job:13:", "key 'band'"},
+    /* case sampling */
+    {"[job]\ncase_stride = 0\n" M, ISW_ERR_RANGE, "t.job:2:", "key 'case_stride'"},
+    {"[job]\ncase_stride = -2\n" M, ISW_ERR_PARSE, "t.job:2:", "key 'case_stride'"},
+    {"[job]\ncase_offset = 0\n" M, ISW_ERR_PARSE, "t.job:2:", "no effect"},
+    {"[job]\ncase_stride = 4\ncase_offset = 4\n" M, ISW_ERR_RANGE, "t.job:3:", "case_offset"},
+    {"[job]\ncase_stride = 4\ncase_offset = 1\n" M, ISW_ERR_RANGE, "t.job:3:", "only 1 cases"},
 };
 
 static void test_bad_table(void)
@@ -404,6 +410,51 @@ static void test_union(void)
     CHECK(job->cases[2].c_kns_m == 50 && job->cases[2].r_per_m == 0.01);
     CHECK(job->cases[3].c_kns_m == 50 && job->cases[3].r_per_m == 0);
     isw_job_free(job);
+}
+
+/* [job] case_stride/case_offset: every stride-th case of the union (after the merge of
+ * repeated cases), in order; the sample is in the hash, and unsampled hashes do not change. */
+static void test_sample(void)
+{
+#define S7 "[grid a]\nC = 0, 50\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0:0.06:0.01\n" \
+           "[grid b]\nC = 50\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0.07, 0.01\n"    \
+           "[records]\nsource = synth\n[levels]\npga = 0.1\n"
+    isw_job *full = parse_ok(S7, "t.job");
+    isw_job *s3 = parse_ok("[job]\ncase_stride = 3\ncase_offset = 1\n" S7, "t.job");
+    isw_job *s1 = parse_ok("[job]\ncase_stride = 1\n" S7, "t.job");
+    isw_job *s3b = parse_ok("[job]\ncase_stride = 3\ncase_offset = 2\n" S7, "t.job");
+    isw_job *big = parse_ok("[job]\ncase_stride = 1000\n" S7, "t.job");
+    if (full && s3 && s1 && s3b && big) {
+        /* 14 cases in a, 2 in b of which one (C 50, r 0.01) repeats a's: a union of 15. */
+        CHECK(full->ncases == 15 && full->ncases_full == 15 && full->case_stride == 1);
+        CHECK(s3->ncases == 5 && s3->ncases_full == 15);
+        CHECK(s3->case_stride == 3 && s3->case_offset == 1);
+        for (size_t i = 0; i < s3->ncases; i++) {
+            CHECK(memcmp(&s3->cases[i], &full->cases[1 + 3 * i], sizeof s3->cases[i]) == 0);
+            CHECK(s3->case_grid[i] == full->case_grid[1 + 3 * i]);
+        }
+        CHECK(s3->case_grid[4] == 0 && s3->cases[4].r_per_m == 0.06); /* 13: a's last */
+        CHECK(s3b->ncases == 5 && s3b->cases[0].r_per_m == full->cases[2].r_per_m);
+        CHECK(s3b->case_grid[4] == 1 && s3b->cases[4].r_per_m == 0.07); /* 14: grid b */
+        CHECK(big->ncases == 1);
+        CHECK(memcmp(&big->cases[0], &full->cases[0], sizeof big->cases[0]) == 0);
+        CHECK(isw_job_hash(s1) == isw_job_hash(full));
+        CHECK(isw_job_hash(s3) != isw_job_hash(full));
+        CHECK(isw_job_hash(s3) != isw_job_hash(s3b));
+        char *canon = NULL;
+        CHECK(isw_job_canonical(s3, &canon, NULL, NULL) == ISW_OK);
+        CHECK_STR_CONTAINS(canon ? canon : "", "\nsample 3 1 15\n");
+        isw_free(canon);
+        CHECK(isw_job_canonical(full, &canon, NULL, NULL) == ISW_OK);
+        CHECK(canon && !strstr(canon, "sample"));
+        isw_free(canon);
+    }
+    isw_job_free(full);
+    isw_job_free(s3);
+    isw_job_free(s1);
+    isw_job_free(s3b);
+    isw_job_free(big);
+#undef S7
 }
 
 static uint64_t hash_of(const char *text)
@@ -808,6 +859,7 @@ int main(void)
     test_defaults_and_layout();
     test_ranges();
     test_union();
+    test_sample();
     test_hash();
     test_shipped();
     test_doc_example();

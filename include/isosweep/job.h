@@ -95,6 +95,11 @@ typedef struct isw_job {
     char **grids; /* grid names in file order */
     size_t ngrids;
     size_t nduplicates; /* cases dropped because an earlier grid already had them */
+    /* [job] case_stride / case_offset: a sample of the case list (a cheap run that stands in
+     * for the whole job, tools/sample-run): of the union's cases, those at positions
+     * case_offset, case_offset + case_stride, ... are kept, in order. Default 1 and 0 (all). */
+    size_t case_stride, case_offset;
+    size_t ncases_full; /* cases of the union before sampling (ncases when not sampled) */
 
     isw_job_records records;
     isw_job_target target;

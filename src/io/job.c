@@ -51,7 +51,7 @@ static const char *const sec_names[SEC_NKINDS] = {"job",           "grid",      
 
 /* The keys each section accepts; anything else is an error. NULL-terminated. */
 static const char *const sec_keys[SEC_NKINDS][10] = {
-    [SEC_JOB] = {"name", "mass", "g", NULL},
+    [SEC_JOB] = {"name", "mass", "g", "case_stride", "case_offset", NULL},
     [SEC_GRID] = {"law", "C", "K", "h1h0", "h1", "h0", "mu0", "r", "vd", NULL},
     [SEC_RECORDS] = {"source", "count", "seed", "path", "include", "exclude", "format", "dt",
                      "unit", NULL},
@@ -828,6 +828,19 @@ static int do_job(parser *p, isw_job *job)
         job->name = p->has_path ? stem_of(job->path) : isw_strdup("job");
     }
     if (!job->name) return fail_at(p, ISW_ERR_NOMEM, s ? s->line : 1, "out of memory");
+    uint64_t u;
+    job->case_stride = 1;
+    job->case_offset = 0;
+    if ((k = get(s, "case_stride"))) {
+        if (!get_uint(p, s, k, 1, ISW_JOB_MAX_CASES, &u)) return 0;
+        job->case_stride = (size_t)u;
+    }
+    if ((k = get(s, "case_offset"))) {
+        if (job->case_stride == 1)
+            return fail_kv(p, ISW_ERR_PARSE, s, k, "no effect without case_stride > 1");
+        if (!get_uint(p, s, k, 0, job->case_stride - 1, &u)) return 0;
+        job->case_offset = (size_t)u;
+    }
     return 1;
 }
 
@@ -837,6 +850,26 @@ typedef struct cases_buf {
     size_t *grid;
     size_t n, cap;
 } cases_buf;
+
+/* [job] case_stride: keep the cases at case_offset + i * case_stride of the union, in order. */
+static int sample_cases(parser *p, isw_job *job, cases_buf *cb)
+{
+    job->ncases_full = cb->n;
+    if (job->case_stride == 1) return 1;
+    size_t n = 0;
+    for (size_t i = job->case_offset; i < cb->n; i += job->case_stride, n++) {
+        cb->v[n] = cb->v[i];
+        cb->grid[n] = cb->grid[i];
+    }
+    if (n == 0) {
+        section *s = find_sec(p, SEC_JOB);
+        return fail_kv(p, ISW_ERR_RANGE, s, get(s, "case_offset") ? get(s, "case_offset")
+                                                                    : get(s, "case_stride"),
+                       "case_offset %zu: the job has only %zu cases", job->case_offset, cb->n);
+    }
+    cb->n = n;
+    return 1;
+}
 
 static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_buf *cb)
 {
@@ -1485,6 +1518,9 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
     sb_printf(&b, "\nintegration %d %d", (int)job->kopts.method, job->kopts.substeps);
     sb_num(&b, job->kopts.tail_s);
     sb_printf(&b, "\noutput %d %zu\n", job->keep_peaks, job->cases_per_item);
+    if (job->case_stride > 1) /* only then: the hashes of unsampled jobs stay what they were */
+        sb_printf(&b, "sample %zu %zu %zu\n", job->case_stride, job->case_offset,
+                  job->ncases_full);
     if (b.nomem) {
         isw_free(b.s);
         return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", job->path);
@@ -1587,6 +1623,7 @@ isw_status isw_job_parse(const char *text, size_t len, const char *path, isw_job
         fail_at(&p, ISW_ERR_NOMEM, 0, "out of memory");
         goto done;
     }
+    if (!sample_cases(&p, job, &cb)) goto done;
     job->cases = cb.v;
     job->case_grid = cb.grid;
     job->ncases = cb.n;
