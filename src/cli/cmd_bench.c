@@ -1,10 +1,14 @@
 /* cmd_bench.c - `isosweep bench`: how fast the integrator is. A fixed, deterministic set of
  * analyses (a uniform sample of the paper's Table 3 cases at 20 intensity levels on a few
  * records) is run once per method and kernel path on one thread; figures are integration steps
- * per second, ns per analysis-step and analyses per second. Speed targets live here, not in
- * timed tests. */
+ * per second, ns per analysis-step and analyses per second. Then the same set on 1, 2, ... up to
+ * all cores (OpenMP, chunks of analyses of one record handed out dynamically), which gives the
+ * all-cores rate the paper-sweep projection is based on. Speed targets live here, not in timed
+ * tests. The kernel computes in double only: every figure is for double precision. */
 #include <getopt.h>
 #include <math.h>
+#include <omp.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
@@ -15,6 +19,7 @@
 #include "isosweep/reclib.h"
 #include "isosweep/spectrum.h"
 #include "isosweep/synth.h"
+#include "isosweep_version.h"
 
 /* The paper's Table 3 (MODEL.md), parsed by the job reader so the case order is the job's. */
 static const char table3_job[] = "[job]\nname = bench-table3\n"
@@ -25,25 +30,43 @@ static const char table3_job[] = "[job]\nname = bench-table3\n"
                                  "[records]\nsource = synth\n[levels]\npga = 0.05:1.00:0.05\n";
 
 #define PAPER_ANALYSES 15840000.0 /* 7920 cases x 20 records x 100 levels */
+#define SCALING_PASSES 3          /* interleaved passes over the thread counts, best of each */
+#define CHUNK (4 * ISW_LANES)     /* analyses of one record per OpenMP task */
 
 static void help(FILE *fp)
 {
     fprintf(fp,
-            "usage: isosweep bench [--records SPEC] [--count N] [--cases N] [--json]\n\n"
+            "usage: isosweep bench [--records SPEC] [--count N] [--cases N] [--threads N]\n"
+            "                      [--path P] [--method M] [--json] [--history FILE]\n\n"
             "Runs a fixed set of analyses - a uniform sample of the paper's Table 3 cases at\n"
             "20 levels (0.05-1.00 g) on each record, records scaled to GB 50011 (site III,\n"
             "group 1) at PGA 1 g - once per method and kernel path on one thread, and prints\n"
-            "steps/s, ns per analysis-step and analyses/s.\n\n"
+            "steps/s, ns per analysis-step and analyses/s. Then the same analyses split over\n"
+            "1, 2, 4, ... up to --threads OpenMP threads (chunks of %d analyses of one record,\n"
+            "handed out dynamically), on the default method and path, 3 interleaved passes,\n"
+            "best of each: analyses/s and speedup over one thread. The kernel computes in\n"
+            "double precision only, so every figure is for double. The machine may be shared:\n"
+            "compare figures as ratios within one run; the load average is printed.\n\n"
             "  --records SPEC  records to use (file, folder, LIB.h5, @LIST) instead of the\n"
             "                  built-in synthetic suite\n"
             "  --count N       synthetic records to generate (4)\n"
             "  --cases N       Table 3 cases in the sample (48)\n"
-            "  --json          one JSON object on stdout; ns_per_step is the default method on\n"
-            "                  the fastest path, per core; paper_table3_projected_s the paper's\n"
-            "                  15.84 million analyses at the measured one-thread rate divided\n"
-            "                  by the cores, for records like these\n");
+            "  --threads N     most threads in the scaling runs (default: the cores online)\n"
+            "  --path P        only kernel path P (auto, scalar, generic, avx2, avx512); also\n"
+            "                  the scaling runs' path (default: auto, the fastest)\n"
+            "  --method M      only method M (event, paper); also the scaling runs' method\n"
+            "                  (default: event, the converged one)\n"
+            "  --json          one JSON object on stdout: runs[] (method, path, precision,\n"
+            "                  ns_per_step, ...), scaling[] (threads, analyses_per_s,\n"
+            "                  speedup), ns_per_step (the default method on the fastest path,\n"
+            "                  per analysis-step per core), paper_table3_projected_s (the\n"
+            "                  paper's 15.84 million analyses at the measured rate on the most\n"
+            "                  threads, for records like these), paper_table3_projected_1t_s\n"
+            "                  (at the one-thread rate times the cores)\n"
+            "  --history FILE  append that object, with utc, git, host and loadavg, as one\n"
+            "                  line to FILE (the repository keeps bench/history.jsonl)\n",
+            CHUNK);
 }
-
 
 typedef struct bench_set {
     isw_record **recs;
@@ -107,70 +130,208 @@ typedef struct bench_fig {
     double seconds, steps, analyses;
 } bench_fig;
 
-/* Run every sampled (case, level) on every record once with options o on this thread. */
-static isw_status run_set(const bench_set *b, const isw_kopts *o, bench_fig *f, isw_err *err)
+/* All analyses of the set laid out once, record-major: analysis i of record r at r * na + i. */
+typedef struct bench_inputs {
+    size_t na; /* analyses per record */
+    isw_iso *sets;
+    double *sc;
+    isw_result *res;
+} bench_inputs;
+
+static void inputs_free(bench_inputs *in)
 {
-    size_t nl = b->job->nlevels, na = b->ncases * nl;
-    isw_iso *sets = isw_alloc(na * sizeof *sets);
-    double *sc = isw_alloc(na * sizeof *sc);
-    isw_result *res = isw_alloc(na * sizeof *res);
+    isw_free(in->sets);
+    isw_free(in->sc);
+    isw_free(in->res);
+}
+
+static isw_status inputs_make(const bench_set *b, bench_inputs *in, isw_err *err)
+{
+    size_t nl = b->job->nlevels;
+    in->na = b->ncases * nl;
+    size_t n = in->na * b->nrec;
+    in->sets = isw_alloc(n * sizeof *in->sets);
+    in->sc = isw_alloc(n * sizeof *in->sc);
+    in->res = isw_alloc(n * sizeof *in->res);
+    if (!in->sets || !in->sc || !in->res)
+        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    for (size_t r = 0; r < b->nrec; r++)
+        for (size_t c = 0; c < b->ncases; c++)
+            for (size_t l = 0; l < nl; l++) {
+                size_t i = r * in->na + c * nl + l;
+                in->sets[i] = b->job->cases[b->cases[c]];
+                in->sc[i] = b->factor[r] * b->job->levels_g[l] * b->job->g_mps2;
+            }
+    return ISW_OK;
+}
+
+/* Every analysis once with options o on this thread, one kernel call per record. */
+static isw_status run_set(const bench_set *b, const bench_inputs *in, const isw_kopts *o,
+                          bench_fig *f, isw_err *err)
+{
     isw_status st = ISW_OK;
-    if (!sets || !sc || !res)
-        st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
     memset(f, 0, sizeof *f);
     for (size_t r = 0; st == ISW_OK && r < b->nrec; r++) {
         const isw_record *rec = b->recs[r];
-        for (size_t c = 0; c < b->ncases; c++)
-            for (size_t l = 0; l < nl; l++) {
-                sets[c * nl + l] = b->job->cases[b->cases[c]];
-                sc[c * nl + l] = b->factor[r] * b->job->levels_g[l] * b->job->g_mps2;
-            }
+        size_t i0 = r * in->na;
         double t0 = isw_now_s();
-        st = isw_kernel_run(o, sets, sc, na, rec->acc_g, rec->npts, rec->dt_s, res, err);
+        st = isw_kernel_run(o, in->sets + i0, in->sc + i0, in->na, rec->acc_g, rec->npts,
+                            rec->dt_s, in->res + i0, err);
         f->seconds += isw_now_s() - t0;
-        for (size_t i = 0; i < na; i++)
-            f->steps += res[i].steps;
-        f->analyses += (double)na;
+        for (size_t i = 0; i < in->na; i++)
+            f->steps += in->res[i0 + i].steps;
+        f->analyses += (double)in->na;
     }
-    isw_free(sets);
-    isw_free(sc);
-    isw_free(res);
     return st;
 }
 
-int isw_cmd_bench(int argc, char **argv)
+/* The same analyses on `threads` OpenMP threads: chunks of CHUNK analyses of one record,
+ * scheduled dynamically (costs differ a lot between cases and levels). Wall time of the whole
+ * parallel loop. */
+static isw_status run_threads(const bench_set *b, const bench_inputs *in, const isw_kopts *o,
+                              int threads, bench_fig *f, isw_err *err)
+{
+    const long per_rec = (long)((in->na + CHUNK - 1) / CHUNK);
+    const long ntask = per_rec * (long)b->nrec;
+    isw_status st = ISW_OK;
+    isw_err first = {ISW_OK, ""};
+    double t0 = isw_now_s();
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+    for (long k = 0; k < ntask; k++) {
+        size_t r = (size_t)(k / per_rec), a0 = (size_t)(k % per_rec) * CHUNK;
+        size_t a1 = a0 + CHUNK < in->na ? a0 + CHUNK : in->na;
+        const isw_record *rec = b->recs[r];
+        size_t i0 = r * in->na + a0;
+        isw_err e;
+        isw_status s = isw_kernel_run(o, in->sets + i0, in->sc + i0, a1 - a0, rec->acc_g,
+                                      rec->npts, rec->dt_s, in->res + i0, &e);
+        if (s != ISW_OK) {
+#pragma omp critical(isw_bench_err)
+            if (st == ISW_OK) {
+                st = s;
+                first = e;
+            }
+        }
+    }
+    f->seconds = isw_now_s() - t0;
+    if (st != ISW_OK)
+        return isw_err_set(err, st, "%s", first.msg);
+    f->steps = 0;
+    for (size_t i = 0; i < in->na * b->nrec; i++)
+        f->steps += in->res[i].steps;
+    f->analyses = (double)(in->na * b->nrec);
+    return ISW_OK;
+}
+
+/* The 1-, 5- and 15-minute load averages (Linux /proc/loadavg); -1 when unknown. */
+static void loadavg(double la[3])
+{
+    la[0] = la[1] = la[2] = -1;
+    FILE *fp = fopen("/proc/loadavg", "r");
+    if (!fp)
+        return;
+    if (fscanf(fp, "%lf %lf %lf", &la[0], &la[1], &la[2]) != 3)
+        la[0] = la[1] = la[2] = -1;
+    fclose(fp);
+}
+
+/* Append the bench object js (one line, ending in '}') to path with the time, build and host. */
+static isw_status append_history(const char *path, const char *js, const double la[3],
+                                 isw_err *err)
+{
+    char utc[32] = "", host[256] = "";
+    time_t now = time(NULL);
+    struct tm tm;
+    if (gmtime_r(&now, &tm))
+        strftime(utc, sizeof utc, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    if (gethostname(host, sizeof host) != 0)
+        host[0] = '\0';
+    host[sizeof host - 1] = '\0';
+    const char *git = strcmp(ISW_GIT_REV, "unknown") == 0 ? "" : ISW_GIT_REV;
+    FILE *fp = fopen(path, "a");
+    if (!fp)
+        return isw_err_set(err, ISW_ERR_IO, "%s: cannot open for appending", path);
+    size_t n = strlen(js);
+    fwrite(js, 1, n - 1, fp); /* without the closing brace */
+    fprintf(fp, ", \"utc\": \"%s\", \"git\": ", utc);
+    isw_cli_json_string(fp, git);
+    fprintf(fp, ", \"version\": \"%s\", \"host\": ", ISW_VERSION);
+    isw_cli_json_string(fp, host);
+    fprintf(fp, ", \"loadavg\": [%.2f, %.2f, %.2f]}\n", la[0], la[1], la[2]);
+    if (ferror(fp) | (fclose(fp) != 0))
+        return isw_err_set(err, ISW_ERR_IO, "%s: write failed", path);
+    return ISW_OK;
+}
+
+typedef struct bench_args {
+    const char *spec, *history;
+    long count, ncases, threads;
+    int path;   /* -1: every available path */
+    int method; /* -1: every method */
+    int json;
+} bench_args;
+
+static int parse_args(int argc, char **argv, bench_args *a)
 {
     static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
                                          {"records", required_argument, NULL, 'r'},
                                          {"count", required_argument, NULL, 'n'},
                                          {"cases", required_argument, NULL, 'c'},
+                                         {"threads", required_argument, NULL, 't'},
+                                         {"path", required_argument, NULL, 'p'},
+                                         {"method", required_argument, NULL, 'm'},
                                          {"json", no_argument, NULL, 'j'},
+                                         {"history", required_argument, NULL, 'H'},
                                          {NULL, 0, NULL, 0}};
-    const char *cmd = "bench", *spec = NULL;
-    long count = 4, ncases = 48;
-    int json = 0, c;
+    const char *cmd = "bench";
+    int c;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
         case 'h':
             help(stdout);
             return ISW_EXIT_OK;
         case 'r':
-            spec = optarg;
+            a->spec = optarg;
             break;
         case 'n':
-            if (isw_cli_long(cmd, "count", optarg, &count) != 0 || count < 1 || count > 100) {
+            if (isw_cli_long(cmd, "count", optarg, &a->count) != 0 || a->count < 1 ||
+                a->count > 100) {
                 isw_cli_error(cmd, "--count: need 1 to 100");
                 return ISW_EXIT_USAGE;
             }
             break;
         case 'c':
-            if (isw_cli_long(cmd, "cases", optarg, &ncases) != 0 || ncases < 1 || ncases > 7920) {
+            if (isw_cli_long(cmd, "cases", optarg, &a->ncases) != 0 || a->ncases < 1 ||
+                a->ncases > 7920) {
                 isw_cli_error(cmd, "--cases: need 1 to 7920");
                 return ISW_EXIT_USAGE;
             }
             break;
+        case 't':
+            if (isw_cli_long(cmd, "threads", optarg, &a->threads) != 0 || a->threads < 1 ||
+                a->threads > 4096) {
+                isw_cli_error(cmd, "--threads: need 1 to 4096");
+                return ISW_EXIT_USAGE;
+            }
+            break;
+        case 'p':
+            if ((a->path = isw_kpath_parse(optarg)) < 0) {
+                isw_cli_error(cmd, "--path '%s': need auto, scalar, generic, avx2 or avx512",
+                              optarg);
+                return ISW_EXIT_USAGE;
+            }
+            break;
+        case 'm':
+            if ((a->method = isw_method_parse(optarg)) < 0) {
+                isw_cli_error(cmd, "--method '%s': need event or paper", optarg);
+                return ISW_EXIT_USAGE;
+            }
+            break;
         case 'j':
-            json = 1;
+            a->json = 1;
+            break;
+        case 'H':
+            a->history = optarg;
             break;
         default:
             help(stderr);
@@ -181,11 +342,47 @@ int isw_cmd_bench(int argc, char **argv)
         isw_cli_error(cmd, "unexpected argument '%s'", argv[optind]);
         return ISW_EXIT_USAGE;
     }
+    return -1; /* go on */
+}
+
+int isw_cmd_bench(int argc, char **argv)
+{
+    const char *cmd = "bench";
+    bench_args a = {NULL, NULL, 4, 48, 0, -1, -1, 0};
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    cores = cores > 0 ? cores : 1;
+    int maxt = (int)(a.threads ? a.threads : cores);
+    if (a.path > 0 && !isw_kpath_available((isw_kpath)a.path)) {
+        isw_cli_error(cmd, "--path %s: not available on this CPU or build",
+                      isw_kpath_name((isw_kpath)a.path));
+        return ISW_EXIT_USAGE;
+    }
+    if (a.method == ISW_METHOD_PAPER && a.path > ISW_KPATH_SCALAR) {
+        isw_cli_error(cmd, "--method paper runs on the scalar path only");
+        return ISW_EXIT_USAGE;
+    }
+    /* The scaling runs: the chosen (or the default, converged) method on the chosen (or the
+     * fastest) path. */
+    isw_kopts so = isw_kopts_default();
+    so.method = a.method >= 0 ? (isw_method)a.method : ISW_METHOD_EVENT;
+    so.path = isw_kpath_resolve(a.path > 0 ? (isw_kpath)a.path
+                                           : (so.method == ISW_METHOD_PAPER ? ISW_KPATH_SCALAR
+                                                                            : ISW_KPATH_AUTO));
+    double la0[3], la1[3];
+    loadavg(la0);
+
     bench_set b = {0};
+    bench_inputs in = {0};
     isw_err err = {0};
-    isw_status st = prepare(spec, (size_t)count, (size_t)ncases, &b, &err);
+    isw_status st = prepare(a.spec, (size_t)a.count, (size_t)a.ncases, &b, &err);
+    if (st == ISW_OK)
+        st = inputs_make(&b, &in, &err);
     if (st != ISW_OK) {
         isw_cli_error(cmd, "%s", err.msg);
+        inputs_free(&in);
         bench_set_free(&b);
         return isw_cli_exit_for(st);
     }
@@ -193,28 +390,45 @@ int isw_cmd_bench(int argc, char **argv)
     for (size_t r = 0; r < b.nrec; r++)
         npts += (double)b.recs[r]->npts;
     npts /= (double)b.nrec;
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    cores = cores > 0 ? cores : 1;
-    if (!json)
+    size_t total = in.na * b.nrec;
+
+    /* The JSON object is built in memory: printed with --json, appended with --history. */
+    char *js = NULL;
+    size_t jslen = 0;
+    FILE *jf = open_memstream(&js, &jslen);
+    if (!jf) {
+        isw_cli_error(cmd, "out of memory");
+        inputs_free(&in);
+        bench_set_free(&b);
+        return ISW_EXIT_FAIL;
+    }
+    if (!a.json)
         printf("%zu records (mean %.0f samples), %zu Table 3 cases x %zu levels = %zu analyses "
-               "per run, one thread\n\n%-6s %-8s %10s %12s %12s\n",
-               b.nrec, npts, b.ncases, b.job->nlevels, b.ncases * b.job->nlevels * b.nrec,
-               "method", "path", "ns/step", "steps/s", "analyses/s");
-    else
-        printf("{\"records\": %zu, \"mean_npts\": %.1f, \"analyses\": %zu, \"runs\": [", b.nrec,
-               npts, b.ncases * b.job->nlevels * b.nrec);
+               "per run; load average %.2f %.2f %.2f\n\none thread, double precision\n"
+               "%-6s %-8s %-6s %10s %12s %12s\n",
+               b.nrec, npts, b.ncases, b.job->nlevels, total, la0[0], la0[1], la0[2], "method",
+               "path", "prec", "ns/step", "steps/s", "analyses/s");
+    fprintf(jf, "{\"records\": %zu, \"mean_npts\": %.1f, \"analyses\": %zu, \"runs\": [", b.nrec,
+            npts, total);
     double best_ns = 0, best_aps = 0, scalar_ns = 0;
     const char *best_path = "";
     int first = 1;
     for (int m = 0; m < 2 && st == ISW_OK; m++) {
+        if (a.method >= 0 && m != a.method)
+            continue;
         for (int p = ISW_KPATH_SCALAR; p <= ISW_KPATH_AVX512 && st == ISW_OK; p++) {
             if (!isw_kpath_available((isw_kpath)p) || (m == ISW_METHOD_PAPER && p != 1))
                 continue; /* the paper's scheme has only the scalar path */
+            if (a.path > 0 && p != a.path)
+                continue;
+            if (a.path == ISW_KPATH_AUTO && p != (int)isw_kpath_resolve(ISW_KPATH_AUTO) &&
+                m == ISW_METHOD_EVENT)
+                continue;
             isw_kopts o = isw_kopts_default();
             o.method = (isw_method)m;
             o.path = (isw_kpath)p;
             bench_fig f;
-            st = run_set(&b, &o, &f, &err);
+            st = run_set(&b, &in, &o, &f, &err);
             if (st != ISW_OK)
                 break;
             double ns = 1e9 * f.seconds / f.steps, aps = f.analyses / f.seconds;
@@ -225,34 +439,104 @@ int isw_cmd_bench(int argc, char **argv)
             }
             if (m == ISW_METHOD_EVENT && p == ISW_KPATH_SCALAR)
                 scalar_ns = ns;
-            if (json)
-                printf("%s{\"method\": \"%s\", \"path\": \"%s\", \"ns_per_step\": %.3f, "
-                       "\"steps_per_s\": %.4g, \"analyses_per_s\": %.4g, \"seconds\": %.3f}",
-                       first ? "" : ", ", isw_method_name((isw_method)m),
-                       isw_kpath_name((isw_kpath)p), ns, f.steps / f.seconds, aps, f.seconds);
-            else
-                printf("%-6s %-8s %10.2f %12.4g %12.4g\n", isw_method_name((isw_method)m),
-                       isw_kpath_name((isw_kpath)p), ns, f.steps / f.seconds, aps);
+            fprintf(jf,
+                    "%s{\"method\": \"%s\", \"path\": \"%s\", \"precision\": \"double\", "
+                    "\"ns_per_step\": %.3f, \"steps_per_s\": %.4g, \"analyses_per_s\": %.4g, "
+                    "\"seconds\": %.3f}",
+                    first ? "" : ", ", isw_method_name((isw_method)m),
+                    isw_kpath_name((isw_kpath)p), ns, f.steps / f.seconds, aps, f.seconds);
+            if (!a.json)
+                printf("%-6s %-8s %-6s %10.2f %12.4g %12.4g\n", isw_method_name((isw_method)m),
+                       isw_kpath_name((isw_kpath)p), "double", ns, f.steps / f.seconds, aps);
             first = 0;
         }
     }
+    if (st == ISW_OK && first)
+        st = isw_err_set(&err, ISW_ERR_USAGE, "no run matches --path and --method");
+
+    /* Scaling: thread counts 1, 2, 4, ... and maxt, interleaved passes, best time of each. */
+    int tc[32], ntc = 0;
+    for (int t = 1; t < maxt && ntc < 31; t *= 2)
+        tc[ntc++] = t;
+    tc[ntc++] = maxt;
+    bench_fig sf[32];
+    memset(sf, 0, sizeof sf);
+    omp_set_dynamic(0);
+    for (int pass = 0; pass < SCALING_PASSES && st == ISW_OK; pass++)
+        for (int i = 0; i < ntc && st == ISW_OK; i++) {
+            bench_fig f;
+            st = run_threads(&b, &in, &so, tc[i], &f, &err);
+            if (st == ISW_OK && (sf[i].seconds == 0 || f.seconds < sf[i].seconds))
+                sf[i] = f;
+        }
     if (st != ISW_OK) {
-        if (json)
-            printf("]}\n");
+        fclose(jf);
+        free(js);
         isw_cli_error(cmd, "%s", err.msg);
+        inputs_free(&in);
         bench_set_free(&b);
         return isw_cli_exit_for(st);
     }
-    double projected = PAPER_ANALYSES / (best_aps * (double)cores);
-    if (json)
-        printf("], \"ns_per_step\": %.3f, \"path\": \"%s\", \"simd_speedup\": %.3f, "
-               "\"cores\": %ld, \"paper_table3_projected_s\": %.1f}\n",
-               best_ns, best_path, scalar_ns / best_ns, cores, projected);
-    else
-        printf("\ndefault method, %s path: %.2f ns per analysis-step (%.2fx the scalar path)\n"
-               "projected paper Table 3 sweep (15.84e6 analyses on records like these, %ld "
-               "cores at the one-thread rate): %.0f s\n",
-               best_path, best_ns, scalar_ns / best_ns, cores, projected);
+    loadavg(la1);
+    double aps1 = sf[0].analyses / sf[0].seconds;
+    double apsn = sf[ntc - 1].analyses / sf[ntc - 1].seconds;
+    if (best_ns == 0) { /* no event row (--method paper): the scaling runs' one-thread figures */
+        best_ns = 1e9 * sf[0].seconds / sf[0].steps;
+        best_aps = aps1;
+        best_path = isw_kpath_name(so.path);
+    }
+    fprintf(jf, "], \"scaling_method\": \"%s\", \"scaling_path\": \"%s\", \"scaling\": [",
+            isw_method_name(so.method), isw_kpath_name(so.path));
+    if (!a.json)
+        printf("\nscaling: method %s, path %s, double precision, %d passes, best of each\n"
+               "%7s %12s %12s %8s\n",
+               isw_method_name(so.method), isw_kpath_name(so.path), SCALING_PASSES, "threads",
+               "analyses/s", "ns/step/core", "speedup");
+    for (int i = 0; i < ntc; i++) {
+        double aps = sf[i].analyses / sf[i].seconds;
+        double nspc = 1e9 * sf[i].seconds * tc[i] / sf[i].steps;
+        fprintf(jf,
+                "%s{\"threads\": %d, \"analyses_per_s\": %.4g, \"ns_per_step_per_core\": %.3f, "
+                "\"speedup\": %.3f, \"seconds\": %.3f}",
+                i ? ", " : "", tc[i], aps, nspc, aps / aps1, sf[i].seconds);
+        if (!a.json)
+            printf("%7d %12.4g %12.2f %8.2f\n", tc[i], aps, nspc, aps / aps1);
+    }
+    double projected = PAPER_ANALYSES / apsn;
+    double projected_1t = PAPER_ANALYSES / (best_aps * (double)cores);
+    fprintf(jf,
+            "], \"ns_per_step\": %.3f, \"path\": \"%s\", \"precision\": \"double\", "
+            "\"simd_speedup\": %.3f, \"cores\": %ld, \"threads\": %d, "
+            "\"analyses_per_s_all_threads\": %.4g, \"paper_table3_projected_s\": %.1f, "
+            "\"paper_table3_projected_1t_s\": %.1f, \"load_before\": %.2f, \"load_after\": %.2f}",
+            best_ns, best_path, scalar_ns > 0 ? scalar_ns / best_ns : 0.0, cores, maxt, apsn,
+            projected, projected_1t, la0[0], la1[0]);
+    int werr = fclose(jf) != 0;
+    if (werr || !js) {
+        isw_cli_error(cmd, "out of memory");
+        free(js);
+        inputs_free(&in);
+        bench_set_free(&b);
+        return ISW_EXIT_FAIL;
+    }
+    if (a.json) {
+        printf("%s\n", js);
+    } else {
+        if (scalar_ns > 0)
+            printf("\ndefault method, %s path: %.2f ns per analysis-step (%.2fx the scalar path)\n",
+                   best_path, best_ns, scalar_ns / best_ns);
+        else
+            printf("\n%s path: %.2f ns per analysis-step\n", best_path, best_ns);
+        printf("projected paper Table 3 sweep (15.84e6 analyses on records like these):\n"
+               "  %.0f s at the measured %d-thread rate (%.4g analyses/s, %ld cores online)\n"
+               "  %.0f s at the one-thread rate x %ld cores\n"
+               "load average after: %.2f %.2f %.2f\n",
+               projected, maxt, apsn, cores, projected_1t, cores, la1[0], la1[1], la1[2]);
+    }
+    if (a.history && (st = append_history(a.history, js, la1, &err)) != ISW_OK)
+        isw_cli_error(cmd, "%s", err.msg);
+    free(js);
+    inputs_free(&in);
     bench_set_free(&b);
-    return ISW_EXIT_OK;
+    return st == ISW_OK ? ISW_EXIT_OK : isw_cli_exit_for(st);
 }
