@@ -2,7 +2,8 @@
 # bench_smoke.sh - `isosweep bench --count 1 --cases 2 --json` (40 analyses, well under a second):
 # the object parses, has ns_per_step, paper_table3_projected_s, ..._1t_s, runs[] with precision
 # "double" and scaling[] from 1 thread (speedup 1) up to --threads, all finite and > 0. Then the
-# --path/--method filters, --history (two runs: two lines with utc, host, loadavg), usage errors.
+# --path/--method filters and the text output, --history (two runs: two lines with utc, host,
+# loadavg, each the run's object), usage errors.
 set -u
 bin=${ISW_BIN:?}
 py=/usr/bin/python3
@@ -13,14 +14,14 @@ fail=0
 
 "$bin" bench --count 1 --cases 2 --threads 2 --json --history "$tmp/h.jsonl" >"$tmp/all.json" ||
   { echo "FAIL: bench exit $?"; fail=1; }
-"$bin" bench --count 1 --cases 2 --threads 1 --path scalar --method event --json \
-  --history "$tmp/h.jsonl" >"$tmp/one.json" || { echo "FAIL: filtered bench exit $?"; fail=1; }
-"$bin" bench --count 1 --cases 2 --threads 1 --method paper >"$tmp/paper.txt" ||
-  { echo "FAIL: --method paper exit $?"; fail=1; }
+# text output, filtered to one row; its JSON object is the history's second line
+"$bin" bench --count 1 --cases 2 --threads 1 --path scalar --method paper \
+  --history "$tmp/h.jsonl" >"$tmp/paper.txt" || { echo "FAIL: filtered bench exit $?"; fail=1; }
 grep -q "^paper  scalar   double" "$tmp/paper.txt" || { echo "FAIL: no paper row"; fail=1; }
 grep -q "^event" "$tmp/paper.txt" && { echo "FAIL: event row with --method paper"; fail=1; }
 grep -q "at the measured 1-thread rate" "$tmp/paper.txt" ||
   { echo "FAIL: projection basis not stated"; fail=1; }
+sed -n 2p "$tmp/h.jsonl" >"$tmp/one.json"
 
 "$py" - "$tmp" <<'PY' || fail=1
 import json, math, sys
@@ -41,7 +42,7 @@ for name, threads, nruns in (("all", 2, None), ("one", 1, 1)):
     for r in runs:
         if r.get("precision") != "double": bad.append(f"{name}: run {r} not double")
         for k in ("ns_per_step", "steps_per_s", "analyses_per_s"): pos(r, k, f"{name} run")
-    if name == "one" and runs and (runs[0]["path"], runs[0]["method"]) != ("scalar", "event"):
+    if name == "one" and runs and (runs[0]["path"], runs[0]["method"]) != ("scalar", "paper"):
         bad.append(f"one: filtered run is {runs[0]}")
     if [s.get("threads") for s in sc] != list(range(1, threads + 1)):
         bad.append(f"{name}: scaling threads {[s.get('threads') for s in sc]}")
