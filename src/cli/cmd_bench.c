@@ -392,7 +392,8 @@ int isw_cmd_bench(int argc, char **argv)
     npts /= (double)b.nrec;
     size_t total = in.na * b.nrec;
 
-    /* The JSON object is built in memory: printed with --json, appended with --history. */
+    /* The JSON object is built in memory: printed with --json, appended with --history. The
+     * buffer is libc's (open_memstream): released with free(). */
     char *js = NULL;
     size_t jslen = 0;
     FILE *jf = open_memstream(&js, &jslen);
