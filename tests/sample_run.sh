@@ -2,7 +2,7 @@
 # sample_run.sh - tools/sample-run on a tiny job with records on a relative path: the sample job
 # differs only by case_stride/case_offset and absolute paths, the run does the sample's analyses,
 # the JSON figures are consistent (extrapolation = job analyses / sample rate), peak RSS per rank
-# is reported; a job that is already sampled is refused.
+# is reported, also for --memory's whole-structure run; a job that is already sampled is refused.
 set -u
 src=${ISW_SOURCE_DIR:?}
 export ISW_BIN=${ISW_BIN:?}
@@ -36,10 +36,14 @@ pga = 0.2, 0.4
 [integration]
 tail = 1
 JOB
-"$src/tools/sample-run" "$tmp/jobs/t.job" --stride 5 --offset 2 --json --keep "$tmp/k" \
+"$src/tools/sample-run" "$tmp/jobs/t.job" --stride 5 --offset 2 --memory --json --keep "$tmp/k" \
   >"$tmp/out" 2>"$tmp/err" || { echo "FAIL: sample-run exit $?"; cat "$tmp/err"; fail=1; }
 grep -q "^EXTRAPOLATED full job (96 analyses" "$tmp/out" ||
   { echo "FAIL: no extrapolation line"; cat "$tmp/out"; fail=1; }
+grep -q "^MEASURED whole-job structure (96 analyses" "$tmp/out" ||
+  { echo "FAIL: no whole-structure line"; cat "$tmp/out"; fail=1; }
+grep -q "^tail = 0" "$tmp/k/t-memory.job" && ! grep -q "^case_stride" "$tmp/k/t-memory.job" ||
+  { echo "FAIL: memory job"; cat "$tmp/k/t-memory.job"; fail=1; }
 grep -q "^case_stride = 5 " "$tmp/k/t-sample.job" && grep -q "^case_offset = 2" "$tmp/k/t-sample.job" &&
   grep -q "^path = $tmp/recs ; relative" "$tmp/k/t-sample.job" ||
   { echo "FAIL: sample job"; cat "$tmp/k/t-sample.job"; fail=1; }
@@ -54,8 +58,9 @@ for k, v in want.items():
 aps = o["analyses_per_s"]
 if not (aps > 0 and abs(o["extrapolated_sweep_s"] - 96 / aps) <= 0.051 + 1e-3 * 96 / aps):
     bad.append(f"extrapolated_sweep_s {o['"'"'extrapolated_sweep_s'"'"']} vs 96 / {aps}")
-if len(o["peak_rss_mib"]) != 2 or not all(x and x > 1 for x in o["peak_rss_mib"]):
-    bad.append(f"peak_rss_mib {o['"'"'peak_rss_mib'"'"']}")
+for k in ("peak_rss_mib", "full_structure_peak_rss_mib"):
+    if len(o.get(k) or []) != 2 or not all(x and x > 1 for x in o[k]):
+        bad.append(f"{k} {o.get(k)}")
 for b in bad: print("FAIL:", b)
 sys.exit(1 if bad else 0)' || fail=1
 # a sampled job is not sampled again
