@@ -47,6 +47,9 @@ for name, threads, nruns in (("all", 2, None), ("one", 1, 1)):
     if [s.get("threads") for s in sc] != list(range(1, threads + 1)):
         bad.append(f"{name}: scaling threads {[s.get('threads') for s in sc]}")
     for s in sc: pos(s, "analyses_per_s", f"{name} scaling"); pos(s, "speedup", f"{name} scaling")
+    for s in runs + sc:
+        pos(s, "cpu_share", name)
+        if s.get("cpu_share", 0) > 1.05: bad.append(f"{name}: cpu_share {s['cpu_share']} > 1")
     if sc and sc[0]["speedup"] != 1: bad.append(f"{name}: 1-thread speedup {sc[0]['speedup']}")
     # the projection is the paper's 15.84e6 analyses at the most-threads rate (3 digits printed)
     if sc and abs(o["paper_table3_projected_s"] * sc[-1]["analyses_per_s"] / 15.84e6 - 1) > 2e-3:

@@ -46,7 +46,9 @@ static void help(FILE *fp)
             "handed out dynamically), on the default method and path, 3 interleaved passes,\n"
             "best of each: analyses/s and speedup over one thread. The kernel computes in\n"
             "double precision only, so every figure is for double. The machine may be shared:\n"
-            "compare figures as ratios within one run; the load average is printed.\n\n"
+            "compare figures as ratios within one run; the load average is printed, and\n"
+            "'cpu %%' (cpu_share) is the CPU time the threads got over threads x wall time:\n"
+            "well below 100 %%, other processes took the cores and the figure is low.\n\n"
             "  --records SPEC  records to use (file, folder, LIB.h5, @LIST) instead of the\n"
             "                  built-in synthetic suite\n"
             "  --count N       synthetic records to generate (4)\n"
@@ -128,7 +130,18 @@ static isw_status prepare(const char *spec, size_t count, size_t ncases, bench_s
 
 typedef struct bench_fig {
     double seconds, steps, analyses;
+    double cpu_s; /* CPU time the threads got meanwhile: below threads x seconds when the
+                     machine is shared and they were descheduled */
 } bench_fig;
+
+/* CPU time of the calling thread, s. */
+static double thread_cpu_s(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0)
+        return 0;
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 /* All analyses of the set laid out once, record-major: analysis i of record r at r * na + i. */
 typedef struct bench_inputs {
@@ -174,9 +187,10 @@ static isw_status run_set(const bench_set *b, const bench_inputs *in, const isw_
     for (size_t r = 0; st == ISW_OK && r < b->nrec; r++) {
         const isw_record *rec = b->recs[r];
         size_t i0 = r * in->na;
-        double t0 = isw_now_s();
+        double t0 = isw_now_s(), c0 = thread_cpu_s();
         st = isw_kernel_run(o, in->sets + i0, in->sc + i0, in->na, rec->acc_g, rec->npts,
                             rec->dt_s, in->res + i0, err);
+        f->cpu_s += thread_cpu_s() - c0;
         f->seconds += isw_now_s() - t0;
         for (size_t i = 0; i < in->na; i++)
             f->steps += in->res[i0 + i].steps;
@@ -195,25 +209,31 @@ static isw_status run_threads(const bench_set *b, const bench_inputs *in, const 
     const long ntask = per_rec * (long)b->nrec;
     isw_status st = ISW_OK;
     isw_err first = {ISW_OK, ""};
-    double t0 = isw_now_s();
-#pragma omp parallel for schedule(dynamic) num_threads(threads)
-    for (long k = 0; k < ntask; k++) {
-        size_t r = (size_t)(k / per_rec), a0 = (size_t)(k % per_rec) * CHUNK;
-        size_t a1 = a0 + CHUNK < in->na ? a0 + CHUNK : in->na;
-        const isw_record *rec = b->recs[r];
-        size_t i0 = r * in->na + a0;
-        isw_err e;
-        isw_status s = isw_kernel_run(o, in->sets + i0, in->sc + i0, a1 - a0, rec->acc_g,
-                                      rec->npts, rec->dt_s, in->res + i0, &e);
-        if (s != ISW_OK) {
+    double t0 = isw_now_s(), cpu = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : cpu)
+    {
+        double c0 = thread_cpu_s();
+#pragma omp for schedule(dynamic)
+        for (long k = 0; k < ntask; k++) {
+            size_t r = (size_t)(k / per_rec), a0 = (size_t)(k % per_rec) * CHUNK;
+            size_t a1 = a0 + CHUNK < in->na ? a0 + CHUNK : in->na;
+            const isw_record *rec = b->recs[r];
+            size_t i0 = r * in->na + a0;
+            isw_err e;
+            isw_status s = isw_kernel_run(o, in->sets + i0, in->sc + i0, a1 - a0, rec->acc_g,
+                                          rec->npts, rec->dt_s, in->res + i0, &e);
+            if (s != ISW_OK) {
 #pragma omp critical(isw_bench_err)
-            if (st == ISW_OK) {
-                st = s;
-                first = e;
+                if (st == ISW_OK) {
+                    st = s;
+                    first = e;
+                }
             }
         }
+        cpu += thread_cpu_s() - c0; /* the implicit barrier is in: waiting threads spin */
     }
     f->seconds = isw_now_s() - t0;
+    f->cpu_s = cpu;
     if (st != ISW_OK)
         return isw_err_set(err, st, "%s", first.msg);
     f->steps = 0;
@@ -406,9 +426,9 @@ int isw_cmd_bench(int argc, char **argv)
     if (!a.json)
         printf("%zu records (mean %.0f samples), %zu Table 3 cases x %zu levels = %zu analyses "
                "per run; load average %.2f %.2f %.2f\n\none thread, double precision\n"
-               "%-6s %-8s %-6s %10s %12s %12s\n",
+               "%-6s %-8s %-6s %10s %12s %12s %6s\n",
                b.nrec, npts, b.ncases, b.job->nlevels, total, la0[0], la0[1], la0[2], "method",
-               "path", "prec", "ns/step", "steps/s", "analyses/s");
+               "path", "prec", "ns/step", "steps/s", "analyses/s", "cpu %");
     fprintf(jf, "{\"records\": %zu, \"mean_npts\": %.1f, \"analyses\": %zu, \"runs\": [", b.nrec,
             npts, total);
     double best_ns = 0, best_aps = 0, scalar_ns = 0;
@@ -443,12 +463,14 @@ int isw_cmd_bench(int argc, char **argv)
             fprintf(jf,
                     "%s{\"method\": \"%s\", \"path\": \"%s\", \"precision\": \"double\", "
                     "\"ns_per_step\": %.3f, \"steps_per_s\": %.4g, \"analyses_per_s\": %.4g, "
-                    "\"seconds\": %.3f}",
+                    "\"seconds\": %.3f, \"cpu_share\": %.3f}",
                     first ? "" : ", ", isw_method_name((isw_method)m),
-                    isw_kpath_name((isw_kpath)p), ns, f.steps / f.seconds, aps, f.seconds);
+                    isw_kpath_name((isw_kpath)p), ns, f.steps / f.seconds, aps, f.seconds,
+                    f.cpu_s / f.seconds);
             if (!a.json)
-                printf("%-6s %-8s %-6s %10.2f %12.4g %12.4g\n", isw_method_name((isw_method)m),
-                       isw_kpath_name((isw_kpath)p), "double", ns, f.steps / f.seconds, aps);
+                printf("%-6s %-8s %-6s %10.2f %12.4g %12.4g %6.0f\n",
+                       isw_method_name((isw_method)m), isw_kpath_name((isw_kpath)p), "double", ns,
+                       f.steps / f.seconds, aps, 100 * f.cpu_s / f.seconds);
             first = 0;
         }
     }
@@ -490,18 +512,20 @@ int isw_cmd_bench(int argc, char **argv)
             isw_method_name(so.method), isw_kpath_name(so.path));
     if (!a.json)
         printf("\nscaling: method %s, path %s, double precision, %d passes, best of each\n"
-               "%7s %12s %12s %8s\n",
+               "%7s %12s %12s %8s %6s\n",
                isw_method_name(so.method), isw_kpath_name(so.path), SCALING_PASSES, "threads",
-               "analyses/s", "ns/step/core", "speedup");
+               "analyses/s", "ns/step/core", "speedup", "cpu %");
     for (int i = 0; i < ntc; i++) {
         double aps = sf[i].analyses / sf[i].seconds;
         double nspc = 1e9 * sf[i].seconds * tc[i] / sf[i].steps;
         fprintf(jf,
                 "%s{\"threads\": %d, \"analyses_per_s\": %.4g, \"ns_per_step_per_core\": %.3f, "
-                "\"speedup\": %.3f, \"seconds\": %.3f}",
-                i ? ", " : "", tc[i], aps, nspc, aps / aps1, sf[i].seconds);
+                "\"speedup\": %.3f, \"seconds\": %.3f, \"cpu_share\": %.3f}",
+                i ? ", " : "", tc[i], aps, nspc, aps / aps1, sf[i].seconds,
+                sf[i].cpu_s / (sf[i].seconds * tc[i]));
         if (!a.json)
-            printf("%7d %12.4g %12.2f %8.2f\n", tc[i], aps, nspc, aps / aps1);
+            printf("%7d %12.4g %12.2f %8.2f %6.0f\n", tc[i], aps, nspc, aps / aps1,
+                   100 * sf[i].cpu_s / (sf[i].seconds * tc[i]));
     }
     double projected = PAPER_ANALYSES / apsn;
     double projected_1t = PAPER_ANALYSES / (best_aps * (double)cores);
