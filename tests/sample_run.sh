@@ -2,7 +2,7 @@
 # sample_run.sh - tools/sample-run on a tiny job with records on a relative path: the sample job
 # differs only by case_stride/case_offset and absolute paths, the run does the sample's analyses,
 # the JSON figures are consistent (extrapolation = job analyses / sample rate), peak RSS per rank
-# is reported, also for --memory's whole-structure run; a job that is already sampled is refused.
+# and CPU share are reported, also for --memory's whole-structure run; a job that is already sampled is refused.
 set -u
 src=${ISW_SOURCE_DIR:?}
 export ISW_BIN=${ISW_BIN:?}
@@ -58,6 +58,8 @@ for k, v in want.items():
 aps = o["analyses_per_s"]
 if not (aps > 0 and abs(o["extrapolated_sweep_s"] - 96 / aps) <= 0.051 + 1e-3 * 96 / aps):
     bad.append(f"extrapolated_sweep_s {o['"'"'extrapolated_sweep_s'"'"']} vs 96 / {aps}")
+if len(o.get("cpu_share") or []) != 2 or not all(c and 0 < c < 1.5 for c in o["cpu_share"]):
+    bad.append(f"cpu_share {o.get('"'"'cpu_share'"'"')}")
 for k in ("peak_rss_mib", "full_structure_peak_rss_mib"):
     if len(o.get(k) or []) != 2 or not all(x and x > 1 for x in o[k]):
         bad.append(f"{k} {o.get(k)}")
