@@ -58,7 +58,8 @@ for k, v in want.items():
 aps = o["analyses_per_s"]
 if not (aps > 0 and abs(o["extrapolated_sweep_s"] - 96 / aps) <= 0.051 + 1e-3 * 96 / aps):
     bad.append(f"extrapolated_sweep_s {o['"'"'extrapolated_sweep_s'"'"']} vs 96 / {aps}")
-if len(o.get("cpu_share") or []) != 2 or not all(c and 0 < c < 1.5 * o["threads_per_rank"] for c in o["cpu_share"]):
+cpu = o.get("cpu_share") or []
+if len(cpu) != 2 or not all(c and 0 < c < 1.5 * o["threads_per_rank"] for c in cpu):
     bad.append(f"cpu_share {o.get('"'"'cpu_share'"'"')}")
 for k in ("peak_rss_mib", "full_structure_peak_rss_mib"):
     if len(o.get(k) or []) != 2 or not all(x and x > 1 for x in o[k]):
