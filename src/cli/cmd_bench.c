@@ -48,7 +48,8 @@ static void help(FILE *fp)
             "double precision only, so every figure is for double. The machine may be shared:\n"
             "compare figures as ratios within one run; the load average is printed, and\n"
             "'cpu %%' (cpu_share) is the CPU time the threads got over threads x wall time:\n"
-            "well below 100 %%, other processes took the cores and the figure is low.\n\n"
+            "well below 100 %%, other processes took the cores (or, in a tiny run, there were\n"
+            "fewer chunks than threads) and the figure is low.\n\n"
             "  --records SPEC  records to use (file, folder, LIB.h5, @LIST) instead of the\n"
             "                  built-in synthetic suite\n"
             "  --count N       synthetic records to generate (4)\n"
@@ -131,7 +132,8 @@ static isw_status prepare(const char *spec, size_t count, size_t ncases, bench_s
 typedef struct bench_fig {
     double seconds, steps, analyses;
     double cpu_s; /* CPU time the threads got meanwhile: below threads x seconds when the
-                     machine is shared and they were descheduled */
+                     machine is shared and they were descheduled, or when threads ran out of
+                     chunks and slept at the barrier */
 } bench_fig;
 
 /* CPU time of the calling thread, s. */
@@ -230,7 +232,7 @@ static isw_status run_threads(const bench_set *b, const bench_inputs *in, const 
                 }
             }
         }
-        cpu += thread_cpu_s() - c0; /* the implicit barrier is in: waiting threads spin */
+        cpu += thread_cpu_s() - c0; /* after the loop's barrier: idle threads spin, then sleep */
     }
     f->seconds = isw_now_s() - t0;
     f->cpu_s = cpu;
