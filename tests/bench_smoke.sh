@@ -34,14 +34,15 @@ def pos(o, k, where):
 for name, threads, nruns in (("all", 2, None), ("one", 1, 1)):
     o = json.load(open(f"{d}/{name}.json"))
     for k in ("ns_per_step", "paper_table3_projected_s", "paper_table3_projected_1t_s",
-              "analyses_per_s_all_threads", "cores", "mean_npts"):
+              "analyses_per_s_all_threads", "cores", "mean_npts", "cpu_ns_per_step"):
         pos(o, k, name)
     if o.get("analyses") != 40: bad.append(f"{name}: analyses {o.get('analyses')}, want 40")
     runs, sc = o.get("runs", []), o.get("scaling", [])
     if not runs or (nruns and len(runs) != nruns): bad.append(f"{name}: {len(runs)} runs")
     for r in runs:
         if r.get("precision") != "double": bad.append(f"{name}: run {r} not double")
-        for k in ("ns_per_step", "steps_per_s", "analyses_per_s"): pos(r, k, f"{name} run")
+        for k in ("ns_per_step", "steps_per_s", "analyses_per_s", "cpu_ns_per_step"):
+            pos(r, k, f"{name} run")
     if name == "one" and runs and (runs[0]["path"], runs[0]["method"]) != ("scalar", "paper"):
         bad.append(f"one: filtered run is {runs[0]}")
     if [s.get("threads") for s in sc] != list(range(1, threads + 1)):

@@ -49,7 +49,8 @@ static void help(FILE *fp)
             "compare figures as ratios within one run; the load average is printed, and\n"
             "'cpu %%' (cpu_share) is the CPU time the threads got over threads x wall time:\n"
             "well below 100 %%, other processes took the cores (or, in a tiny run, there were\n"
-            "fewer chunks than threads) and the figure is low.\n\n"
+            "fewer chunks than threads) and the figure is low; cpu_ns_per_step, the CPU\n"
+            "time per analysis-step, is then the steadier figure (not a wall time).\n\n"
             "  --records SPEC  records to use (file, folder, LIB.h5, @LIST) instead of the\n"
             "                  built-in synthetic suite\n"
             "  --count N       synthetic records to generate (4)\n"
@@ -433,7 +434,7 @@ int isw_cmd_bench(int argc, char **argv)
                "path", "prec", "ns/step", "steps/s", "analyses/s", "cpu %");
     fprintf(jf, "{\"records\": %zu, \"mean_npts\": %.1f, \"analyses\": %zu, \"runs\": [", b.nrec,
             npts, total);
-    double best_ns = 0, best_aps = 0, scalar_ns = 0;
+    double best_ns = 0, best_aps = 0, scalar_ns = 0, best_cpu_ns = 0;
     const char *best_path = "";
     int first = 1;
     for (int m = 0; m < 2 && st == ISW_OK; m++) {
@@ -457,6 +458,7 @@ int isw_cmd_bench(int argc, char **argv)
             double ns = 1e9 * f.seconds / f.steps, aps = f.analyses / f.seconds;
             if (m == ISW_METHOD_EVENT && (best_ns == 0 || ns < best_ns)) {
                 best_ns = ns;
+                best_cpu_ns = 1e9 * f.cpu_s / f.steps;
                 best_aps = aps;
                 best_path = isw_kpath_name((isw_kpath)p);
             }
@@ -465,10 +467,10 @@ int isw_cmd_bench(int argc, char **argv)
             fprintf(jf,
                     "%s{\"method\": \"%s\", \"path\": \"%s\", \"precision\": \"double\", "
                     "\"ns_per_step\": %.3f, \"steps_per_s\": %.4g, \"analyses_per_s\": %.4g, "
-                    "\"seconds\": %.3f, \"cpu_share\": %.3f}",
+                    "\"seconds\": %.3f, \"cpu_share\": %.3f, \"cpu_ns_per_step\": %.3f}",
                     first ? "" : ", ", isw_method_name((isw_method)m),
                     isw_kpath_name((isw_kpath)p), ns, f.steps / f.seconds, aps, f.seconds,
-                    f.cpu_s / f.seconds);
+                    f.cpu_s / f.seconds, 1e9 * f.cpu_s / f.steps);
             if (!a.json)
                 printf("%-6s %-8s %-6s %10.2f %12.4g %12.4g %6.0f\n",
                        isw_method_name((isw_method)m), isw_kpath_name((isw_kpath)p), "double", ns,
@@ -507,6 +509,7 @@ int isw_cmd_bench(int argc, char **argv)
     double apsn = sf[ntc - 1].analyses / sf[ntc - 1].seconds;
     if (best_ns == 0) { /* no event row (--method paper): the scaling runs' one-thread figures */
         best_ns = 1e9 * sf[0].seconds / sf[0].steps;
+        best_cpu_ns = 1e9 * sf[0].cpu_s / sf[0].steps;
         best_aps = aps1;
         best_path = isw_kpath_name(so.path);
     }
@@ -532,11 +535,12 @@ int isw_cmd_bench(int argc, char **argv)
     double projected = PAPER_ANALYSES / apsn;
     double projected_1t = PAPER_ANALYSES / (best_aps * (double)cores);
     fprintf(jf,
-            "], \"ns_per_step\": %.3f, \"path\": \"%s\", \"precision\": \"double\", "
+            "], \"ns_per_step\": %.3f, \"cpu_ns_per_step\": %.3f, \"path\": \"%s\", "
+            "\"precision\": \"double\", "
             "\"simd_speedup\": %.3f, \"cores\": %ld, \"threads\": %d, "
             "\"analyses_per_s_all_threads\": %.4g, \"paper_table3_projected_s\": %.1f, "
             "\"paper_table3_projected_1t_s\": %.1f, \"load_before\": %.2f, \"load_after\": %.2f}",
-            best_ns, best_path, scalar_ns > 0 ? scalar_ns / best_ns : 0.0, cores, maxt, apsn,
+            best_ns, best_cpu_ns, best_path, scalar_ns > 0 ? scalar_ns / best_ns : 0.0, cores, maxt, apsn,
             projected, projected_1t, la0[0], la1[0]);
     int werr = fclose(jf) != 0;
     if (werr || !js) {
@@ -550,10 +554,12 @@ int isw_cmd_bench(int argc, char **argv)
         printf("%s\n", js);
     } else {
         if (scalar_ns > 0)
-            printf("\ndefault method, %s path: %.2f ns per analysis-step (%.2fx the scalar path)\n",
-                   best_path, best_ns, scalar_ns / best_ns);
+            printf("\ndefault method, %s path: %.2f ns per analysis-step (%.2fx the scalar path); "
+                   "%.2f ns of CPU time\n",
+                   best_path, best_ns, scalar_ns / best_ns, best_cpu_ns);
         else
-            printf("\n%s path: %.2f ns per analysis-step\n", best_path, best_ns);
+            printf("\n%s path: %.2f ns per analysis-step; %.2f ns of CPU time\n", best_path,
+                   best_ns, best_cpu_ns);
         printf("projected paper Table 3 sweep (15.84e6 analyses on records like these):\n"
                "  %.0f s at the measured %d-thread rate (%.4g analyses/s, %ld cores online)\n"
                "  %.0f s at the one-thread rate x %ld cores\n"
