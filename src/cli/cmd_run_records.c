@@ -106,10 +106,14 @@ isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
     if (st == ISW_OK) {
         isw_scale_opts o = isw_scale_opts_default();
         o.method = job->scaling.method;
-        o.band_lo_s = job->scaling.band_lo_s;
-        o.band_hi_s = job->scaling.band_hi_s;
-        o.nper = job->scaling.periods;
-        o.log_grid = job->scaling.grid == ISW_PGRID_LOG;
+        /* pga and sat1 have no band of their own (the job leaves it at 0): the suite's spectra,
+         * reported beside the factors, keep the default band */
+        if (job->scaling.periods > 0) {
+            o.band_lo_s = job->scaling.band_lo_s;
+            o.band_hi_s = job->scaling.band_hi_s;
+            o.nper = job->scaling.periods;
+            o.log_grid = job->scaling.grid == ISW_PGRID_LOG;
+        }
         if (job->scaling.t1_s > 0)
             o.t1_s = job->scaling.t1_s;
         o.psa.zeta = job->target.damping;
