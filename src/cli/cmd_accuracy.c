@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "cli_suite.h"
 #include "isosweep/accuracy.h"
 #include "isosweep/kernel.h"
 #include "isosweep/reclib.h"
@@ -199,43 +200,20 @@ static void sample_free(sample *s)
 static isw_status load_records(const char *spec, size_t count, size_t maxrec, sample *s,
                                isw_err *err)
 {
-    isw_status st = ISW_OK;
-    isw_target *tgt = NULL;
-    st = isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, &tgt, err);
-    if (st == ISW_OK && spec) {
-        isw_record_opts ro = isw_record_opts_default();
-        st = isw_records_load(spec, &ro, &s->recs, &s->nloaded, err);
-    } else if (st == ISW_OK) {
-        isw_synth_opts so = isw_synth_opts_default();
-        so.count = count;
-        /* a few records cannot hold the suite-mean band; only their shape matters here */
-        so.tol_mean = so.tol_record = 1.0;
-        st = isw_synth_suite(tgt, &so, &s->recs, NULL, err);
-        s->nloaded = st == ISW_OK ? count : 0;
-        s->synthetic = 1;
-    }
+    double *factor_all = NULL;
+    isw_status st = isw_cli_suite_load(spec, count, &s->recs, &s->nloaded, &factor_all, err);
+    s->synthetic = spec == NULL;
     if (st == ISW_OK) {
         s->nrec = maxrec > 0 && maxrec < s->nloaded ? maxrec : s->nloaded;
         s->use = isw_alloc(s->nrec * sizeof *s->use);
         s->factor = isw_alloc(s->nrec * sizeof *s->factor);
         if (!s->use || !s->factor) st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
     }
-    isw_scale_result *sr = NULL;
-    const isw_record **used = NULL;
-    if (st == ISW_OK && !(used = isw_alloc(s->nrec * sizeof *used)))
-        st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-    if (st == ISW_OK) {
-        for (size_t k = 0; k < s->nrec; k++) { /* spread evenly over the set */
-            s->use[k] = (2 * k + 1) * s->nloaded / (2 * s->nrec);
-            used[k] = s->recs[s->use[k]];
-        }
-        isw_scale_opts sco = isw_scale_opts_default();
-        st = isw_scale_suite(used, s->nrec, tgt, &sco, &sr, err);
+    for (size_t k = 0; st == ISW_OK && k < s->nrec; k++) { /* spread evenly over the set */
+        s->use[k] = (2 * k + 1) * s->nloaded / (2 * s->nrec);
+        s->factor[k] = factor_all[s->use[k]];
     }
-    if (st == ISW_OK) memcpy(s->factor, sr->factor, s->nrec * sizeof *s->factor);
-    isw_free(used);
-    isw_scale_result_free(sr);
-    isw_target_free(tgt);
+    isw_free(factor_all);
     return st;
 }
 

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_suite.h"
 #include "isosweep/job.h"
 #include "isosweep/kernel.h"
 #include "isosweep/reclib.h"
@@ -92,31 +93,7 @@ static void bench_set_free(bench_set *b)
 static isw_status prepare(const char *spec, size_t count, size_t ncases, bench_set *b,
                           isw_err *err)
 {
-    isw_status st;
-    isw_target *tgt = NULL;
-    st = isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, &tgt, err);
-    if (st == ISW_OK && spec) {
-        isw_record_opts ro = isw_record_opts_default();
-        st = isw_records_load(spec, &ro, &b->recs, &b->nrec, err);
-    } else if (st == ISW_OK) {
-        isw_synth_opts so = isw_synth_opts_default();
-        so.count = count;
-        /* a few records cannot hold the suite-mean band; the benchmark only needs their shape */
-        so.tol_mean = so.tol_record = 1.0;
-        st = isw_synth_suite(tgt, &so, &b->recs, NULL, err);
-        b->nrec = st == ISW_OK ? count : 0;
-    }
-    isw_scale_result *sr = NULL;
-    if (st == ISW_OK) {
-        isw_scale_opts sco = isw_scale_opts_default();
-        st = isw_scale_suite((const isw_record *const *)b->recs, b->nrec, tgt, &sco, &sr, err);
-    }
-    if (st == ISW_OK && !(b->factor = isw_alloc(b->nrec * sizeof *b->factor)))
-        st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-    if (st == ISW_OK)
-        memcpy(b->factor, sr->factor, b->nrec * sizeof *b->factor);
-    isw_scale_result_free(sr);
-    isw_target_free(tgt);
+    isw_status st = isw_cli_suite_load(spec, count, &b->recs, &b->nrec, &b->factor, err);
     if (st == ISW_OK)
         st = isw_job_parse(table3_job, sizeof table3_job - 1, "<bench>", &b->job, err);
     if (st == ISW_OK) {
