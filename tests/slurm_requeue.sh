@@ -1,0 +1,176 @@
+#!/usr/bin/env bash
+# slurm_requeue.sh - isosweep under a real Slurm (issue 6). Installs Slurm when it is missing
+# (root and apt only; else skip, exit 77, with the reason), starts a private single-node
+# cluster (tests/slurm_cluster.sh), and submits through the project's own slurm/submit and
+# slurm/isosweep.sbatch:
+#   1. jobs/demo.job with 2 tasks; `scontrol requeue` once the journal shows progress; the
+#      requeued run (SLURM_RESTART_COUNT 1) resumes the journal and completes;
+#   2. a longer variant of it, 1 task, 1-minute limit: the time limit's --signal=B:USR1 stops
+#      it (exit 75, a journal, no cube); a resubmission of the same command (1 task x 2
+#      threads) resumes and completes it.
+# Both cubes must be bit-identical (/counts, /failed, /unsettled, /peaks) to plain local runs
+# of the same jobs, and their threads placed as the template says. The daemons started here
+# are stopped and their state removed whatever happens (trap). Every wait has a timeout and
+# the whole script a deadline well inside the ctest TIMEOUT. About 3 minutes on 2 cores.
+set -euo pipefail
+bin=${ISW_BIN:?}
+src=${ISW_SOURCE_DIR:?}
+py=/usr/bin/python3
+$py -c 'import h5py, numpy' 2>/dev/null || { echo "skip: no /usr/bin/python3 with h5py and numpy"; exit 77; }
+t_start=$(date +%s)
+deadline=$((t_start + ${ISW_SLURM_TEST_BUDGET:-1200}))
+. "$src/tests/slurm_cluster.sh"
+
+# ---- install, then a private cluster ----
+rc=0; isw_slurm_install || rc=$?
+[ $rc = 0 ] || exit $rc
+echo "slurm: $(slurmctld -V) ($(( $(date +%s) - t_start )) s to here)"
+
+tmp=$(mktemp -d /tmp/isw-slurm.XXXXXX)
+chmod 755 "$tmp" # munged's socket directory must be searchable all the way up
+cleanup() {
+  local rc=$?
+  trap - EXIT INT TERM
+  isw_slurm_stop || true
+  if [ $rc != 0 ] && [ $rc != 77 ] && [ -d "$tmp" ]; then
+    for f in "$tmp"/*.log "$tmp"/slurm/log/slurmctld.log "$tmp"/slurm/log/slurmd.log; do
+      [ -f "$f" ] && { echo "---- $f (last lines)"; tail -n 25 "$f"; }
+    done
+  fi
+  rm -rf "$tmp"
+  exit $rc
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM HUP
+
+# A free pair of ports (another cluster may run on this machine).
+port=6817
+if command -v ss >/dev/null; then
+  while [ -n "$(ss -ltnH "( sport = :$port or sport = :$((port + 1)) )")" ]; do
+    port=$((port + 2))
+    [ $port -lt 6917 ] || { echo "skip: no free port pair in 6817..6916"; exit 77; }
+  done
+fi
+export ISW_SLURM_PORT=$port
+isw_slurm_start "$tmp/slurm" || { echo "FAIL: the private Slurm did not start"; exit 1; }
+echo "slurm: cluster up on ports $port/$((port + 1)) ($(( $(date +%s) - t_start )) s)"
+
+fail() { echo "FAIL: $*"; exit 1; }
+# wait_for SECONDS WHAT CMD...: poll CMD, fail with WHAT after SECONDS or at the deadline.
+wait_for() {
+  local t=$1 what=$2 now
+  shift 2
+  now=$(date +%s)
+  [ $((now + t)) -le $deadline ] || t=$((deadline - now))
+  [ "$t" -gt 0 ] || fail "out of time budget before: $what"
+  isw_slurm_wait "$t" "$@" || fail "timed out after ${t}s: $what"
+}
+field() { # JOBID FIELD: one field of scontrol show job
+  scontrol show job "$1" 2>/dev/null | tr ' ' '\n' | sed -n "s/^$2=//p" | head -n 1
+}
+job_gone() { [ -z "$(squeue -h -j "$1" 2>/dev/null)" ]; }
+running() { [ "$(field "$1" JobState)" = RUNNING ]; }
+journal_has_items() { # FILE N: at least N item records (header 104 bytes)
+  [ "$(stat -c %s "$1" 2>/dev/null || echo 0)" -gt $((104 + $2 * 10272)) ]
+}
+submit() { "$src/slurm/submit" --isosweep "$bin" --progress 1 "$@"; }
+same_cube() { # A B
+  $py "$src/tests/resume_compare.py" "$1" "$2" || fail "$1 differs from the local run $2"
+  $py - "$1" "$2" <<'PY' || fail "job hash differs"
+import sys, h5py
+a, b = (h5py.File(p, "r") for p in sys.argv[1:3])
+assert a.attrs["job_hash"] == b.attrs["job_hash"], (a.attrs["job_hash"], b.attrs["job_hash"])
+PY
+}
+binding() { # CUBE: /run/binding
+  $py -c 'import sys, h5py; b = h5py.File(sys.argv[1], "r")["run/binding"][()]; print(b.decode() if isinstance(b, bytes) else b)' "$1"
+}
+
+# The jobs. checkpoint_interval (not part of the job hash) at 2 s makes the journal show
+# progress early; long.job has 2.5x the levels, so that the run outlasts the signal.
+sed 's/^peaks = yes$/peaks = yes\ncheckpoint_interval = 2/' "$src/jobs/demo.job" > "$tmp/demo.job"
+grep -q '^checkpoint_interval = 2$' "$tmp/demo.job" || fail "demo.job has no 'peaks = yes' line"
+sed 's/^pga *=.*/pga = 0.01:1.00:0.01/' "$tmp/demo.job" > "$tmp/long.job"
+grep -q '^pga = 0.01:1.00:0.01$' "$tmp/long.job" || fail "demo.job has no pga line"
+
+# The reference: a plain local run of the unmodified demo job.
+t0=$(date +%s)
+"$bin" run "$src/jobs/demo.job" -o "$tmp/ref-demo.h5" --quiet || fail "local reference run"
+echo "slurm: local reference run $(( $(date +%s) - t0 )) s"
+
+# ---- case 1: scontrol requeue in the middle ----
+t1=$(date +%s)
+id=$(submit "$tmp/demo.job" -o "$tmp/demo.h5" --tasks 2 --threads 1 --time 10 --name req)
+[[ $id =~ ^[0-9]+$ ]] || fail "submit printed '$id', not a job ID"
+grep -q -- '--signal=B:USR1@120' "$tmp/demo.sbatch" || fail "the written script has no --signal"
+wait_for 60 "job $id starts" running "$id"
+wait_for 120 "job $id's journal shows progress" journal_has_items "$tmp/demo.h5.journal" 3
+[ ! -e "$tmp/demo.h5" ] || fail "the sweep finished before the requeue (too fast?)"
+scontrol requeue "$id" || fail "scontrol requeue $id"
+echo "slurm: requeued job $id at $(stat -c %s "$tmp/demo.h5.journal") journal bytes"
+# While the job waits out cred_expire, the reference for case 2 runs here.
+"$bin" run "$tmp/long.job" -o "$tmp/ref-long.h5" --quiet </dev/null &
+refpid=$!
+restarted_and_gone() { [ "$(field "$1" Restarts)" = 1 ] && job_gone "$1"; }
+wait_for 240 "job $id restarts and ends" restarted_and_gone "$id"
+state=$(field "$id" JobState) ec=$(field "$id" ExitCode)
+log=$tmp/demo.log
+cat "$log"
+[ "$state" = COMPLETED ] && [ "$ec" = 0:0 ] || fail "job $id ended $state, exit $ec"
+grep -q "start: restart count 0," "$log" || fail "no first run in the log"
+grep -q "interrupted by SIGTERM" "$log" || fail "the first run was not stopped by the requeue's SIGTERM"
+grep -q "start: restart count 1," "$log" || fail "no restarted run (SLURM_RESTART_COUNT 1) in the log"
+grep -Eq "resuming from .*: [1-9][0-9]* of 720 work items" "$log" || fail "the restarted run did not resume the journal"
+grep -q "done: .* is complete (restart count 1)" "$log" || fail "no completion in the log"
+[ ! -e "$tmp/demo.h5.journal" ] || fail "the journal is still there"
+same_cube "$tmp/demo.h5" "$tmp/ref-demo.h5"
+b=$(binding "$tmp/demo.h5")
+echo "$b"
+# One rank per core: srun's --cpu-bind=cores and OMP_PLACES agree with isosweep's placement.
+$py - "$b" <<'PY' || fail "the ranks are not on one core each"
+import re, sys
+one = r"rank (\d): cpuset (\d+), 1 thread \(OMP_NUM_THREADS\): t0 core \d+ \(PU \2\) \[OMP_PROC_BIND\]"
+m = [re.fullmatch(one, l.strip()) for l in sys.argv[1].splitlines()]
+assert len(m) == 2 and all(m), m
+assert m[0].group(2) != m[1].group(2)
+PY
+echo "slurm: case 1 (requeue) ok in $(( $(date +%s) - t1 )) s"
+
+# ---- case 2: the time limit's --signal, then a resubmission ----
+wait "$refpid" || fail "local reference run of long.job"
+t2=$(date +%s)
+# --time 1 with --grace 45: SIGUSR1 is due 15 s after the start and comes with one of
+# slurmctld's time-limit checks (every 30 s), so about 15..45 s in (8 s was seen with a grace
+# of 50), while the sweep runs for over a minute on one core.
+sub2=(--tasks 1 --time 1 --grace 45 --name lim)
+id=$(submit "$tmp/long.job" -o "$tmp/long.h5" "${sub2[@]}" --threads 1)
+[[ $id =~ ^[0-9]+$ ]] || fail "submit printed '$id', not a job ID"
+wait_for 150 "job $id ends" job_gone "$id"
+state=$(field "$id" JobState) ec=$(field "$id" ExitCode)
+log=$tmp/long.log
+cat "$log"
+[ -e "$tmp/long.h5" ] && fail "job $id finished the sweep before the time-limit signal (make long.job longer)"
+[ "$state" = FAILED ] && [ "$ec" = 75:0 ] || fail "job $id ended $state, exit $ec (expected FAILED, 75:0)"
+grep -q "interrupted by SIGUSR1" "$log" || fail "the run was not stopped by SIGUSR1"
+grep -q "submit the same command again" "$log" || fail "no resubmission hint in the log"
+journal_has_items "$tmp/long.h5.journal" 1 || fail "no progress in the journal"
+echo "slurm: interrupted at $(stat -c %s "$tmp/long.h5.journal") journal bytes"
+id2=$(submit "$tmp/long.job" -o "$tmp/long.h5" "${sub2[@]}" --threads 2 --time 10)
+[[ $id2 =~ ^[0-9]+$ ]] && [ "$id2" != "$id" ] || fail "resubmission printed '$id2'"
+wait_for 240 "job $id2 ends" job_gone "$id2"
+state=$(field "$id2" JobState) ec=$(field "$id2" ExitCode)
+tail -n 8 "$log"
+[ "$state" = COMPLETED ] && [ "$ec" = 0:0 ] || fail "job $id2 ended $state, exit $ec"
+grep -Eq "resuming from .*: [1-9][0-9]* of 720 work items" "$log" || fail "the resubmission did not resume the journal"
+grep -q "job $id2: done: .* is complete" "$log" || fail "no completion in the log"
+same_cube "$tmp/long.h5" "$tmp/ref-long.h5"
+b=$(binding "$tmp/long.h5")
+echo "$b"
+$py - "$b" <<'PY' || fail "the rank's two threads are not on two cores"
+import re, sys
+m = re.fullmatch(r"rank 0: cpuset (\S+), 2 threads \(OMP_NUM_THREADS\): t0 core \d+ \(PU (\d+)\), "
+                 r"t1 core \d+ \(PU (\d+)\) \[OMP_PROC_BIND\]", sys.argv[1].strip())
+assert m and m.group(2) != m.group(3), m
+PY
+echo "slurm: case 2 (time limit, resubmission) ok in $(( $(date +%s) - t2 )) s"
+echo "slurm_requeue: ok in $(( $(date +%s) - t_start )) s"
