@@ -6,7 +6,9 @@
  *              [--bench SECONDS]   isw_bench_engine: bare kernel vs engine on this rank
  *              [--batch N]   analyses per kernel call
  *              [--fake]   no kernel: each item's values are made up (the master's capacity:
- *                         items per second handed out and reduced) */
+ *                         items per second handed out and reduced)
+ *              [--master-idle]   rank 0 only hands out and reduces (computes no items)
+ *              [--no-peaks]      counts only, as a big job (paper-table3.job) keeps them */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -55,7 +57,7 @@ int main(int argc, char **argv)
         return 1;
     }
     const char *out = NULL;
-    int threads = 0, force = 0, big = 0, fake = 0;
+    int threads = 0, force = 0, big = 0, fake = 0, master_idle = 0, peaks = 1;
     size_t cpi = 0, chunk = 0, batch = 0, ncases = 14, nlev = 6, npts0 = 600;
     double bench_s = 0;
     for (int i = 1; i < argc; i++) {
@@ -71,6 +73,10 @@ int main(int argc, char **argv)
             batch = (size_t)atol(argv[++i]);
         else if (!strcmp(argv[i], "--fake"))
             fake = 1;
+        else if (!strcmp(argv[i], "--master-idle"))
+            master_idle = 1;
+        else if (!strcmp(argv[i], "--no-peaks"))
+            peaks = 0;
         else if (!strcmp(argv[i], "--big"))
             big = 1;
         else if (!strcmp(argv[i], "--cases") && i + 1 < argc)
@@ -148,7 +154,7 @@ int main(int argc, char **argv)
     isw_sweep_default_ds(d.ds);
     d.kopts = isw_kopts_default();
     d.cases_per_item = cpi;
-    d.keep_peaks = 1;
+    d.keep_peaks = peaks;
     d.batch = batch;
     isw_sweep sw;
     isw_status st = isw_sweep_init(&sw, &d, &err);
@@ -173,6 +179,8 @@ int main(int argc, char **argv)
         o.progress = progress;
         o.progress_interval_s = 1.0;
         o.sched.max_chunk = chunk;
+        if (master_idle)
+            o.sched.master_computes = -1;
         if (fake) {
             o.task = fake_task;
             o.task_user = &sw;
@@ -190,13 +198,17 @@ int main(int argc, char **argv)
         if (isw_par_rank() == 0 && st == ISW_OK)
             fprintf(stderr,
                     "engine_drv: %d ranks x %d threads, %zu analyses in %.3f s (%.0f/s, %.0f "
-                    "items/s, busy %.1f %%); %zu tasks, %zu items on rank 0, %zu on workers\n",
+                    "items/s, busy %.1f %%); %zu tasks, %zu items on rank 0, %zu on workers; "
+                    "schedule %.3f s: %.0f items/s, %.0f tasks/s\n",
                     res.ranks, res.binding.threads, res.analyses_done, res.wall_s,
                     (double)res.analyses_done / res.wall_s,
                     (double)(res.sched.items_master + res.sched.items_workers) / res.wall_s,
                     100.0 * res.busy,
                     res.sched.tasks,
-                    res.sched.items_master, res.sched.items_workers);
+                    res.sched.items_master, res.sched.items_workers, res.sched.wall_s,
+                    (double)(res.sched.items_master + res.sched.items_workers) /
+                        res.sched.wall_s,
+                    (double)res.sched.tasks / res.sched.wall_s);
         fprintf(stderr, "engine_drv: rank %d binding: %s\n", isw_par_rank(), res.binding.binding);
     }
     if (st != ISW_OK && isw_par_rank() == 0)
