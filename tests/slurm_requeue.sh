@@ -7,11 +7,13 @@
 #      requeued run (SLURM_RESTART_COUNT 1) resumes the journal and completes;
 #   2. a longer variant of it, 1 task, 1-minute limit: the time limit's --signal=B:USR1 stops
 #      it (exit 75, a journal, no cube); a resubmission of the same command (1 task x 2
-#      threads) resumes and completes it.
+#      threads) resumes and completes it;
+#   3. the same with --self-requeue, alongside case 2: the job requeues itself after the
+#      signal, and its next run (given a longer limit) resumes and completes it.
 # Both cubes must be bit-identical (/counts, /failed, /unsettled, /peaks) to plain local runs
 # of the same jobs, and their threads placed as the template says. The daemons started here
 # are stopped and their state removed whatever happens (trap). Every wait has a timeout and
-# the whole script a deadline well inside the ctest TIMEOUT. About 3 minutes on 2 cores.
+# the whole script a deadline well inside the ctest TIMEOUT. About 4 minutes on 2 cores (227 to 290 s measured).
 set -euo pipefail
 bin=${ISW_BIN:?}
 src=${ISW_SOURCE_DIR:?}
@@ -26,11 +28,16 @@ rc=0; isw_slurm_install || rc=$?
 [ $rc = 0 ] || exit $rc
 echo "slurm: $(slurmctld -V) ($(( $(date +%s) - t_start )) s to here)"
 
+refpid=
 tmp=$(mktemp -d /tmp/isw-slurm.XXXXXX)
 chmod 755 "$tmp" # munged's socket directory must be searchable all the way up
 cleanup() {
   local rc=$?
   trap - EXIT INT TERM
+  if [ -n "${refpid:-}" ] && kill -0 "$refpid" 2>/dev/null; then # a local reference run
+    kill -TERM "$refpid" 2>/dev/null
+    wait "$refpid" 2>/dev/null || true
+  fi
   isw_slurm_stop || true
   if [ $rc != 0 ] && [ $rc != 77 ] && [ -d "$tmp" ]; then
     for f in "$tmp"/*.log "$tmp"/slurm/log/slurmctld.log "$tmp"/slurm/log/slurmd.log; do
@@ -93,10 +100,11 @@ grep -q '^checkpoint_interval = 2$' "$tmp/demo.job" || fail "demo.job has no 'pe
 sed 's/^pga *=.*/pga = 0.01:1.00:0.01/' "$tmp/demo.job" > "$tmp/long.job"
 grep -q '^pga = 0.01:1.00:0.01$' "$tmp/long.job" || fail "demo.job has no pga line"
 
-# The reference: a plain local run of the unmodified demo job.
-t0=$(date +%s)
-"$bin" run "$src/jobs/demo.job" -o "$tmp/ref-demo.h5" --quiet || fail "local reference run"
-echo "slurm: local reference run $(( $(date +%s) - t0 )) s"
+# The references: plain local runs of the unmodified demo job (now, beside case 1's first
+# run) and of long.job (while case 1 waits to restart). The cube does not depend on ranks,
+# threads or timing, so sharing the cores changes nothing but the times.
+"$bin" run "$src/jobs/demo.job" -o "$tmp/ref-demo.h5" --quiet </dev/null &
+refpid=$!
 
 # ---- case 1: scontrol requeue in the middle ----
 t1=$(date +%s)
@@ -108,7 +116,7 @@ wait_for 120 "job $id's journal shows progress" journal_has_items "$tmp/demo.h5.
 [ ! -e "$tmp/demo.h5" ] || fail "the sweep finished before the requeue (too fast?)"
 scontrol requeue "$id" || fail "scontrol requeue $id"
 echo "slurm: requeued job $id at $(stat -c %s "$tmp/demo.h5.journal") journal bytes"
-# While the job waits out cred_expire, the reference for case 2 runs here.
+wait "$refpid" || fail "local reference run of demo.job"
 "$bin" run "$tmp/long.job" -o "$tmp/ref-long.h5" --quiet </dev/null &
 refpid=$!
 restarted_and_gone() { [ "$(field "$1" Restarts)" = 1 ] && job_gone "$1"; }
@@ -145,6 +153,9 @@ t2=$(date +%s)
 sub2=(--tasks 1 --time 1 --grace 45 --name lim)
 id=$(submit "$tmp/long.job" -o "$tmp/long.h5" "${sub2[@]}" --threads 1)
 [[ $id =~ ^[0-9]+$ ]] || fail "submit printed '$id', not a job ID"
+# Case 3 at the same time on the other core: the same, but --self-requeue.
+id3=$(submit "$tmp/long.job" -o "$tmp/self.h5" "${sub2[@]}" --threads 1 --self-requeue --name self)
+[[ $id3 =~ ^[0-9]+$ ]] || fail "submit printed '$id3', not a job ID"
 wait_for 150 "job $id ends" job_gone "$id"
 state=$(field "$id" JobState) ec=$(field "$id" ExitCode)
 log=$tmp/long.log
@@ -155,6 +166,13 @@ grep -q "interrupted by SIGUSR1" "$log" || fail "the run was not stopped by SIGU
 grep -q "submit the same command again" "$log" || fail "no resubmission hint in the log"
 journal_has_items "$tmp/long.h5.journal" 1 || fail "no progress in the journal"
 echo "slurm: interrupted at $(stat -c %s "$tmp/long.h5.journal") journal bytes"
+# Case 3 requeues itself; its next run gets a longer limit (root may change a job's limit).
+log3=$tmp/self.log
+wait_for 120 "job $id3 requeues itself" sh -c "[ \"\$(scontrol show job $id3 | grep -o 'Restarts=[0-9]*')\" = Restarts=1 ]"
+grep -q "interrupted by SIGUSR1" "$log3" && grep -q "requeueing itself" "$log3" ||
+  { cat "$log3"; fail "job $id3 did not requeue itself after SIGUSR1"; }
+[ ! -e "$tmp/self.h5" ] || fail "job $id3 finished before the time-limit signal"
+scontrol update JobId="$id3" TimeLimit=10 || fail "scontrol update JobId=$id3 TimeLimit=10"
 id2=$(submit "$tmp/long.job" -o "$tmp/long.h5" "${sub2[@]}" --threads 2 --time 10)
 [[ $id2 =~ ^[0-9]+$ ]] && [ "$id2" != "$id" ] || fail "resubmission printed '$id2'"
 wait_for 240 "job $id2 ends" job_gone "$id2"
@@ -173,4 +191,15 @@ m = re.fullmatch(r"rank 0: cpuset (\S+), 2 threads \(OMP_NUM_THREADS\): t0 core 
 assert m and m.group(2) != m.group(3), m
 PY
 echo "slurm: case 2 (time limit, resubmission) ok in $(( $(date +%s) - t2 )) s"
+
+# ---- case 3: the time limit's --signal with --self-requeue ----
+wait_for 300 "job $id3 ends" job_gone "$id3"
+state=$(field "$id3" JobState) ec=$(field "$id3" ExitCode)
+cat "$log3"
+[ "$state" = COMPLETED ] && [ "$ec" = 0:0 ] || fail "job $id3 ended $state, exit $ec"
+grep -q "start: restart count 1," "$log3" || fail "no restarted run of job $id3"
+grep -Eq "resuming from .*: [1-9][0-9]* of 720 work items" "$log3" || fail "job $id3 did not resume"
+grep -q "done: .* is complete (restart count 1)" "$log3" || fail "job $id3: no completion"
+same_cube "$tmp/self.h5" "$tmp/ref-long.h5"
+echo "slurm: case 3 (time limit, self-requeue) ok; cases 2 and 3 in $(( $(date +%s) - t2 )) s"
 echo "slurm_requeue: ok in $(( $(date +%s) - t_start )) s"
