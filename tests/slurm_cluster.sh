@@ -4,8 +4,8 @@
 # node is "localhost", clients find the config through SLURM_CONF. Only the daemons started
 # here are stopped, by the PIDs recorded in $ISW_SLURM_DIR/pids.
 #
-#   isw_slurm_install          0 when slurmctld/slurmd/munged are there (installs them with
-#                              tools/deps --with-slurm when root); else prints why, returns 77
+#   isw_slurm_install          0 when root and slurmctld/slurmd/munged are there (installs
+#                              them with tools/deps --with-slurm); else prints why, returns 77
 #   isw_slurm_start DIR        writes the config into DIR (new, empty, absolute) and starts the
 #                              daemons; returns 0 once the node is idle, 1 (logs shown) if not
 #   isw_slurm_stop             stops what isw_slurm_start started (slurmd, slurmctld, munged)
@@ -23,14 +23,15 @@ isw_slurm_wait() {
 
 isw_slurm_install() {
   local need=0 b
+  # slurmd runs jobs as their submitter by switching users: a private cluster needs root.
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "skip: a private Slurm (slurmd) needs root"
+    return 77
+  fi
   for b in slurmctld slurmd munged mungekey sbatch scontrol; do
     command -v "$b" >/dev/null 2>&1 || need=1
   done
   [ $need = 0 ] && return 0
-  if [ "$(id -u)" -ne 0 ]; then
-    echo "skip: Slurm is not installed and this is not root (run tools/deps --with-slurm)"
-    return 77
-  fi
   if ! command -v apt-get >/dev/null 2>&1; then
     echo "skip: Slurm is not installed and there is no apt-get"
     return 77
