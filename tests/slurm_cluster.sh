@@ -47,7 +47,7 @@ isw_slurm_install() {
 }
 
 isw_slurm_start() {
-  R=$1
+  local R=$1
   export ISW_SLURM_DIR=$R
   mkdir -p "$R/munge" "$R/ctld" "$R/spool" "$R/log"
   : > "$R/pids"

@@ -5,12 +5,14 @@
 # slurm/isosweep.sbatch:
 #   1. jobs/demo.job with 2 tasks; `scontrol requeue` once the journal shows progress; the
 #      requeued run (SLURM_RESTART_COUNT 1) resumes the journal and completes;
-#   2. a longer variant of it, 1 task, 1-minute limit: the time limit's --signal=B:USR1 stops
+#   2. a longer variant of it (60 s or more on one core), 1 task, 1-minute limit: the time limit's --signal=B:USR1 stops
 #      it (exit 75, a journal, no cube); a resubmission of the same command (1 task x 2
 #      threads) resumes and completes it;
 #   3. the same with --self-requeue, alongside case 2: the job requeues itself after the
-#      signal, and its next run (given a longer limit) resumes and completes it.
-# Both cubes must be bit-identical (/counts, /failed, /unsettled, /peaks) to plain local runs
+#      signal, and its next run (given a longer limit) resumes and completes it;
+#   4. the demo with --launcher mpirun: SIGUSR1 to the batch shell (scancel -b, as the time
+#      limit sends it) stops it with exit 75; a resubmission (1 rank x 2 threads) completes it.
+# Every cube must be bit-identical (/counts, /failed, /unsettled, /peaks) to plain local runs
 # of the same jobs, and their threads placed as the template says. The daemons started here
 # are stopped and their state removed whatever happens (trap). Every wait has a timeout and
 # the whole script a deadline well inside the ctest TIMEOUT. About 4 minutes on 2 cores (227 to 290 s measured).
@@ -94,11 +96,22 @@ binding() { # CUBE: /run/binding
 }
 
 # The jobs. checkpoint_interval (not part of the job hash) at 2 s makes the journal show
-# progress early; long.job has 2.5x the levels, so that the run outlasts the signal.
+# progress early. long.job has more levels (the paper's 100, or 200, 400, 800 levels: at
+# least 60 s on one core by isosweep check's estimate) so that its run outlasts the
+# time-limit signal however fast the kernel has become.
 sed 's/^peaks = yes$/peaks = yes\ncheckpoint_interval = 2/' "$src/jobs/demo.job" > "$tmp/demo.job"
 grep -q '^checkpoint_interval = 2$' "$tmp/demo.job" || fail "demo.job has no 'peaks = yes' line"
-sed 's/^pga *=.*/pga = 0.01:1.00:0.01/' "$tmp/demo.job" > "$tmp/long.job"
-grep -q '^pga = 0.01:1.00:0.01$' "$tmp/long.job" || fail "demo.job has no pga line"
+step=$("$bin" check --json "$src/jobs/demo.job" | $py -c '
+import json, os, sys
+j = json.load(sys.stdin)
+aps1 = j["analyses"] / (j["estimated_s"] * os.cpu_count())  # analyses/s on one core
+for levels, step in ((100, "0.01"), (200, "0.005"), (400, "0.0025"), (800, "0.00125")):
+    if j["cases"] * j["records"] * levels >= 60 * aps1:
+        break
+print(step)') || fail "isosweep check --json demo.job"
+sed "s/^pga *=.*/pga = $step:1.00:$step/" "$tmp/demo.job" > "$tmp/long.job"
+grep -q "^pga = $step:1.00:$step\$" "$tmp/long.job" || fail "demo.job has no pga line"
+echo "slurm: long.job: $("$bin" check --no-estimate "$tmp/long.job" | grep -E '^(levels|analyses)' | tr -s ' \n' ' ')"
 
 # The references: plain local runs of the unmodified demo job (now, beside case 1's first
 # run) and of long.job (while case 1 waits to restart). The cube does not depend on ranks,
@@ -147,9 +160,10 @@ echo "slurm: case 1 (requeue) ok in $(( $(date +%s) - t1 )) s"
 # ---- case 2: the time limit's --signal, then a resubmission ----
 wait "$refpid" || fail "local reference run of long.job"
 t2=$(date +%s)
-# --time 1 with --grace 45: SIGUSR1 is due 15 s after the start and comes with one of
-# slurmctld's time-limit checks (every 30 s), so about 15..45 s in (8 s was seen with a grace
-# of 50), while the sweep runs for over a minute on one core.
+# --time 1 with --grace 45: SIGUSR1 is due 15 s after the start. slurmctld sends it at one of
+# its time-limit checks (every 30 s), at most about 30 s late and possibly early (sbatch(1):
+# "up to 60 seconds earlier"): 6 to 30 s in was seen, always within 45 s, while the sweep
+# runs for 60 s or more on one core.
 sub2=(--tasks 1 --time 1 --grace 45 --name lim)
 id=$(submit "$tmp/long.job" -o "$tmp/long.h5" "${sub2[@]}" --threads 1)
 [[ $id =~ ^[0-9]+$ ]] || fail "submit printed '$id', not a job ID"
@@ -202,4 +216,38 @@ grep -Eq "resuming from .*: [1-9][0-9]* of 720 work items" "$log3" || fail "job 
 grep -q "done: .* is complete (restart count 1)" "$log3" || fail "job $id3: no completion"
 same_cube "$tmp/self.h5" "$tmp/ref-long.h5"
 echo "slurm: case 3 (time limit, self-requeue) ok; cases 2 and 3 in $(( $(date +%s) - t2 )) s"
+
+# ---- case 4: the mpirun launcher; SIGUSR1 as the time limit sends it (scancel -b) ----
+t4=$(date +%s)
+sub4=(--launcher mpirun --time 10 --name mpirun)
+id=$(submit "$tmp/demo.job" -o "$tmp/mpirun.h5" "${sub4[@]}" --tasks 2 --threads 1)
+[[ $id =~ ^[0-9]+$ ]] || fail "submit printed '$id', not a job ID"
+wait_for 60 "job $id starts" running "$id"
+wait_for 120 "job $id's journal shows progress" journal_has_items "$tmp/mpirun.h5.journal" 3
+scancel -b -s USR1 "$id" || fail "scancel -b -s USR1 $id"
+wait_for 120 "job $id ends" job_gone "$id"
+state=$(field "$id" JobState) ec=$(field "$id" ExitCode)
+log=$tmp/mpirun.log
+cat "$log"
+[ ! -e "$tmp/mpirun.h5" ] || fail "job $id finished before the signal"
+[ "$state" = FAILED ] && [ "$ec" = 75:0 ] || fail "job $id ended $state, exit $ec (expected FAILED, 75:0)"
+grep -q "launcher mpirun" "$log" && grep -q "interrupted by SIGUSR1" "$log" ||
+  fail "job $id: not mpirun, or not stopped by SIGUSR1"
+# The resubmission as 1 rank x 2 threads (mpirun --map-by slot:PE=2).
+id2=$(submit "$tmp/demo.job" -o "$tmp/mpirun.h5" "${sub4[@]}" --tasks 1 --threads 2)
+wait_for 180 "job $id2 ends" job_gone "$id2"
+state=$(field "$id2" JobState) ec=$(field "$id2" ExitCode)
+tail -n 6 "$log"
+[ "$state" = COMPLETED ] && [ "$ec" = 0:0 ] || fail "job $id2 ended $state, exit $ec"
+grep -Eq "resuming from .*: [1-9][0-9]* of 720 work items" "$log" || fail "job $id2 did not resume"
+same_cube "$tmp/mpirun.h5" "$tmp/ref-demo.h5"
+b=$(binding "$tmp/mpirun.h5")
+echo "$b"
+$py - "$b" <<'PY' || fail "mpirun: the rank's two threads are not on two cores"
+import re, sys
+m = re.fullmatch(r"rank 0: cpuset (\S+), 2 threads \(OMP_NUM_THREADS\): t0 core \d+ \(PU (\d+)\), "
+                 r"t1 core \d+ \(PU (\d+)\) \[OMP_PROC_BIND\]", sys.argv[1].strip())
+assert m and m.group(2) != m.group(3), m
+PY
+echo "slurm: case 4 (mpirun, SIGUSR1, resubmission) ok in $(( $(date +%s) - t4 )) s"
 echo "slurm_requeue: ok in $(( $(date +%s) - t_start )) s"
