@@ -5,8 +5,8 @@
 # slurm/isosweep.sbatch:
 #   1. jobs/demo.job with 2 tasks; `scontrol requeue` once the journal shows progress; the
 #      requeued run (SLURM_RESTART_COUNT 1) resumes the journal and completes;
-#   2. a longer variant of it (60 s or more on one core), 1 task, 1-minute limit: the time limit's --signal=B:USR1 stops
-#      it (exit 75, a journal, no cube); a resubmission of the same command (1 task x 2
+#   2. a longer variant of it (60 s or more on one core), 1 task, 1-minute limit: the time
+#      limit's --signal=B:USR1 stops it (exit 75, a journal, no cube); a resubmission of the same command (1 task x 2
 #      threads) resumes and completes it;
 #   3. the same with --self-requeue, alongside case 2: the job requeues itself after the
 #      signal, and its next run (given a longer limit) resumes and completes it;
