@@ -111,6 +111,10 @@ case $rc in
     [ "$why" = TERM ] || say "submit the same command again to continue from $out.journal"
     exit 75 ;;
   *)
+    if [ "$why" = TERM ]; then # mpirun exits 1 after SIGTERM; the journal is what counts
+      say "stopped by SIGTERM (exit status $rc): the journal grew from $before to $after bytes"
+      exit 75
+    fi
     say "isosweep failed with exit status $rc (signal ${why:-none})"
     exit "$rc" ;;
 esac
