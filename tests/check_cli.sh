@@ -53,6 +53,19 @@ grep -q "isosweep: check: $tmp/bad.job:4: \[grid a\] key 'kk': unknown key" "$tm
   { echo "FAIL: bad job message: $(cat "$tmp/err")"; fail=1; }
 [ -s "$tmp/out" ] && { echo "FAIL: output on stdout for a bad job"; fail=1; }
 
+# a sampled job says so (text and JSON)
+{ printf '[job]\nname = sampled\ncase_stride = 7\ncase_offset = 3\n'
+  printf '[grid g]\nC = 0, 50\nK = 100, 200\nh1h0 = 1.0/0.8\nmu0 = 0.02\nr = 0, 0.01, 0.02, 0.04, 0.1\n'
+  printf '[records]\nsource = synth\ncount = 2\n[levels]\npga = 0.5\n'; } >"$tmp/sampled.job"
+"$bin" check --no-estimate "$tmp/sampled.job" >"$tmp/out" 2>"$tmp/err"
+expect "sampled job exit" 0 $?
+grep -q "^cases     3 (a sample: 1 case in 7 of the 20, from position 3)" "$tmp/out" ||
+  { echo "FAIL: sampled job text: $(cat "$tmp/out")"; fail=1; }
+"$bin" check --no-estimate --json "$tmp/sampled.job" >"$tmp/out" 2>"$tmp/err"
+/usr/bin/python3 -c 'import json, sys; d = json.load(open(sys.argv[1]))
+assert (d["cases"], d["case_stride"], d["case_offset"], d["cases_full"]) == (3, 7, 3, 20), d' \
+  "$tmp/out" || { echo "FAIL: sampled job JSON"; fail=1; }
+
 "$bin" check /nonexistent.job >/dev/null 2>&1
 expect "missing job exit" 1 $?
 "$bin" check >/dev/null 2>&1

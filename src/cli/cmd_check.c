@@ -168,8 +168,10 @@ int isw_cmd_check(int argc, char **argv)
             isw_cli_json_string(stdout, job->grids[g]);
             printf(", \"cases\": %zu}", n);
         }
-        printf("], \"cases\": %zu, \"duplicates\": %zu, \"records_source\": \"%s\", ", job->ncases,
-               job->nduplicates, isw_job_recsrc_name(job->records.source));
+        printf("], \"cases\": %zu, \"duplicates\": %zu, \"case_stride\": %zu, "
+               "\"case_offset\": %zu, \"cases_full\": %zu, \"records_source\": \"%s\", ",
+               job->ncases, job->nduplicates, job->case_stride, job->case_offset,
+               job->ncases_full, isw_job_recsrc_name(job->records.source));
         if (rec_known)
             printf("\"records\": %zu, \"levels\": %zu, \"analyses\": %zu, ", nrec, job->nlevels,
                    analyses);
@@ -184,6 +186,9 @@ int isw_cmd_check(int argc, char **argv)
         printf("hash      %016" PRIx64 "\n", isw_job_hash(job));
         printf("cases     %zu", job->ncases);
         if (job->nduplicates) printf(" (%zu repeated in later grids, run once)", job->nduplicates);
+        if (job->case_stride > 1)
+            printf(" (a sample: 1 case in %zu of the %zu, from position %zu)",
+                   job->case_stride, job->ncases_full, job->case_offset);
         printf("\n");
         for (size_t g = 0; g < job->ngrids; g++) {
             size_t n = 0;
