@@ -10,10 +10,10 @@
  *     it leaves [-F_f, F_f] is solved for exactly;
  *   - slip-to-stick: v(t) over a step is the cubic Hermite of (v, x'') at the step ends; its
  *     Bernstein control points prove "no zero" cheaply, otherwise the first zero is bracketed
- *     on monotone pieces (this catches a v that dips through zero and back inside one step),
- *     and the step is redone by RK4 to that instant, with a secant correction on the RK4
- *     solution itself. A slip that starts at v = 0 has its root at the start divided out, so
- *     it is never taken for a new crossing.
+ *     on monotone pieces (this catches a v that dips through zero and back inside one step)
+ *     and found by safeguarded Newton; the state there comes from the step's cubic Hermite of
+ *     x, O(h^4) like the step itself. A slip that starts at v = 0 has its root at the start
+ *     divided out, so it is never taken for a new crossing.
  *   - peaks: |x| peaks only at v = 0, i.e. at located events; |a_s| is also checked at the
  *     interior extrema of its cubic Hermite (values and jerks at the step ends), and both
  *     one-sided values at every stick/slip jump of a_s are included.
@@ -121,8 +121,8 @@ typedef struct lane {
     void *user;
 } lane;
 
-/* Constant factors as products: a division costs the SIMD loops several multiplications'
- * time (the divider is their bottleneck), and x * (1.0 / 3.0) is one multiply. */
+/* Constant factors as products: a division costs several multiplications' time, and
+ * x * (1.0 / 3.0) is one multiply. */
 #define ONE_THIRD (1.0 / 3.0)
 #define ONE_SIXTH (1.0 / 6.0)
 
