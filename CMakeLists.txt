@@ -40,14 +40,16 @@ if(ISW_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
 endif()
 
-# The git revision goes into every output file.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE ISW_GIT_REV
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ISW_GIT_REV)
-  set(ISW_GIT_REV "unknown")
-endif()
-configure_file(src/version.h.in ${PROJECT_BINARY_DIR}/generated/isosweep_version.h @ONLY)
+# The git revision goes into every output file: taken at build time (not only at configure
+# time), so a cube never names an older revision than the code that wrote it.
+set(ISW_VERSION_ARGS -DSRC=${PROJECT_SOURCE_DIR} -DIN=${PROJECT_SOURCE_DIR}/src/version.h.in
+  -DOUT=${PROJECT_BINARY_DIR}/generated/isosweep_version.h -DPROJECT_VERSION=${PROJECT_VERSION})
+execute_process(COMMAND ${CMAKE_COMMAND} ${ISW_VERSION_ARGS}
+  -P ${PROJECT_SOURCE_DIR}/cmake/isw_version.cmake)
+add_custom_target(isw_version
+  COMMAND ${CMAKE_COMMAND} ${ISW_VERSION_ARGS} -P ${PROJECT_SOURCE_DIR}/cmake/isw_version.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/isosweep_version.h
+  COMMENT "git revision" VERBATIM)
 
 # Libraries, one per layer; dependencies point one way: cli -> par -> io -> core.
 file(GLOB ISW_CORE_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.c)
@@ -110,6 +112,9 @@ target_include_directories(isosweep PRIVATE ${PROJECT_BINARY_DIR}/generated
   ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(isosweep PRIVATE isw_par isw_flags)
 target_compile_definitions(isosweep PRIVATE ISW_SHARED_DIR_DEFAULT="${ISW_SHARED_DIR}") # accuracy
+# the users of generated/isosweep_version.h (cube attributes, --version, bench history)
+add_dependencies(isw_io isw_version)
+add_dependencies(isosweep isw_version)
 
 install(TARGETS isosweep RUNTIME DESTINATION bin)
 install(DIRECTORY include/isosweep DESTINATION include)
