@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "cli_cube.h"
 #include "cli_select.h"
 #include "isosweep/cube.h"
 #include "isosweep/cube_frag.h"
@@ -178,11 +179,8 @@ int isw_cmd_fragility(int argc, char **argv)
             return ISW_EXIT_USAGE;
         }
     }
-    if (optind + 1 != argc) {
-        isw_cli_error(CMD, optind >= argc ? "missing CUBE.h5 (see --help)"
-                                          : "one cube at a time (see --help)");
+    if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK)
         return ISW_EXIT_USAGE;
-    }
     if (case_i >= 0 && where) {
         isw_cli_error(CMD, "--case and --where exclude each other");
         return ISW_EXIT_USAGE;
@@ -202,19 +200,9 @@ int isw_cmd_fragility(int argc, char **argv)
     isw_frag *fits = NULL;
     isw_err err = {0};
     int rc = ISW_EXIT_OK;
-    isw_status st = isw_cube_open(path, &cu, &err);
-    if (st != ISW_OK) {
-        isw_cli_error(CMD, "%s", err.msg);
-        return isw_cli_exit_for(st);
-    }
-    if (!cu->complete) {
-        isw_cli_error(CMD,
-                      "%s: the cube is not complete (root attribute complete != 1): "
-                      "finish the run first",
-                      path);
-        rc = ISW_EXIT_FAIL;
-        goto out;
-    }
+    isw_status st;
+    if ((rc = isw_cli_cube_open(CMD, path, 1, &cu)) != ISW_EXIT_OK)
+        return rc;
     if (case_i >= 0 && (size_t)case_i >= cu->ncases) {
         isw_cli_error(CMD, "--case %ld: the cube has cases 0..%zu", case_i, cu->ncases - 1);
         rc = ISW_EXIT_USAGE;

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_cube.h"
 #include "isosweep/cube_frag.h"
 #include "optimize_impl.h"
 
@@ -518,11 +519,8 @@ int isw_cmd_optimize(int argc, char **argv)
             return ISW_EXIT_USAGE;
         }
     }
-    if (optind + 1 != argc) {
-        isw_cli_error(CMD, optind >= argc ? "missing CUBE.h5 (see --help)"
-                                          : "one cube at a time (see --help)");
+    if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK)
         return ISW_EXIT_USAGE;
-    }
     if (!isnan(o.pga_g) && !isnan(o.hazard_lo_g)) {
         isw_cli_error(CMD, "--pga and --hazard exclude each other");
         return ISW_EXIT_USAGE;
@@ -548,19 +546,10 @@ int isw_cmd_optimize(int argc, char **argv)
     if (where && isw_where_parse(CMD, where, o.where, &o.nwhere) != 0) return ISW_EXIT_USAGE;
     o.cube_path = argv[optind];
     isw_cube *cu = NULL;
-    isw_status st = isw_cube_open(o.cube_path, &cu, &err);
-    if (st != ISW_OK) {
-        isw_cli_error(CMD, "%s", err.msg);
-        return isw_cli_exit_for(st);
-    }
-    int rc;
-    if (!cu->complete) {
-        isw_cli_error(CMD, "%s: the cube is not complete (root attribute complete != 1)",
-                      o.cube_path);
-        rc = ISW_EXIT_FAIL;
-    } else {
-        rc = isw_optrun_exec(CMD, &o, cu, stdout);
-    }
+    int rc = isw_cli_cube_open(CMD, o.cube_path, 1, &cu);
+    if (rc != ISW_EXIT_OK)
+        return rc;
+    rc = isw_optrun_exec(CMD, &o, cu, stdout);
     isw_cube_free(cu);
     return rc;
 }

@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_cube.h"
 #include "isosweep/cube_frag.h"
 #include "optimize_impl.h"
 
@@ -246,21 +247,14 @@ int isw_cmd_report(int argc, char **argv)
 
     isw_cube *cu = NULL;
     isw_err err = {0};
-    isw_status st = isw_cube_open(cube_path, &cu, &err);
-    if (st != ISW_OK) {
-        isw_cli_error(CMD, "%s", err.msg);
-        return isw_cli_exit_for(st);
-    }
-    int rc = ISW_EXIT_FAIL;
+    int rc = isw_cli_cube_open(CMD, cube_path, 1, &cu);
+    if (rc != ISW_EXIT_OK)
+        return rc;
+    rc = ISW_EXIT_FAIL;
     char *tables = NULL;
     size_t tables_len = 0;
     FILE *tf = NULL, *html = NULL;
     isw_frag *fits = NULL;
-    if (!cu->complete) {
-        isw_cli_error(CMD, "%s: the cube is not complete (root attribute complete != 1)",
-                      cube_path);
-        goto out;
-    }
     for (int i = 0; i < nchosen; i++)
         if ((size_t)chosen[i] >= cu->ncases) {
             isw_cli_error(CMD, "--cases: case %ld out of range (0..%zu)", chosen[i],

@@ -7,6 +7,7 @@
 #include <strings.h>
 
 #include "cli.h"
+#include "cli_cube.h"
 #include "cli_select.h"
 #include "isosweep/cube.h"
 
@@ -127,11 +128,8 @@ int isw_cmd_show(int argc, char **argv)
             return ISW_EXIT_USAGE;
         }
     }
-    if (optind + 1 != argc) {
-        isw_cli_error(CMD, optind >= argc ? "missing CUBE.h5 (see --help)"
-                                          : "one cube at a time (see --help)");
+    if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK)
         return ISW_EXIT_USAGE;
-    }
     if (case_i >= 0 && where) {
         isw_cli_error(CMD, "--case and --where exclude each other");
         return ISW_EXIT_USAGE;
@@ -142,12 +140,9 @@ int isw_cmd_show(int argc, char **argv)
         return ISW_EXIT_USAGE;
     const char *path = argv[optind];
     isw_cube *cu = NULL;
-    isw_err err = {0};
-    isw_status st = isw_cube_open(path, &cu, &err);
-    if (st != ISW_OK) {
-        isw_cli_error(CMD, "%s", err.msg);
-        return isw_cli_exit_for(st);
-    }
+    int orc = isw_cli_cube_open(CMD, path, 0, &cu);
+    if (orc != ISW_EXIT_OK)
+        return orc;
     size_t nl = cu->nlevels, nc = cu->ncases;
     uint64_t failed = 0, unsettled = 0;
     for (size_t i = 0; i < nc * nl; i++) {
