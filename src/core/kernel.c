@@ -747,6 +747,10 @@ static void finish(lane *L, isw_result *out)
 /* ---- SIMD lanes (ISW_KPATH_GENERIC, AVX2, AVX512) ---- */
 
 #define VW ISW_LANES
+/* Lane i's parameters as the pure functions take them (LANE_P's, then C and 1/m). */
+#define GROUP_P(G, i)                                                                      \
+    (G)->k[i], (G)->h1[i], (G)->h0[i], (G)->mg[i], (G)->mu0[i], (G)->r[i], (G)->vd[i],     \
+        (G)->law[i], (G)->c[i], (G)->inv_m[i]
 #define VCH 16          /* lanes per chunk: two AVX-512 vectors, four AVX2 ones */
 #define VNCH (VW / VCH) /* chunks per group */
 
@@ -902,9 +906,7 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
         ag0[i] = 0.0;
         if (G->live[i] && !G->stuck[i]) {
             int n = 0;
-            G->acc[i] = acc_eval(G->k[i], G->h1[i], G->h0[i], G->mg[i], G->mu0[i], G->r[i],
-                                 G->vd[i], G->law[i], G->c[i], G->inv_m[i], 0.0, G->x[i], G->v[i],
-                                 G->s[i], &n);
+            G->acc[i] = acc_eval(GROUP_P(G, i), 0.0, G->x[i], G->v[i], G->s[i], &n);
             G->ncl[i] += n;
         }
         G->jok[i] = 0;

@@ -55,9 +55,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             int i = i0 + j, ncl = 0;
             double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i];
             double agm = 0.5 * (ag0[i] + ag1[i]);
-            kv2[j] = acc_eval(G->k[i], G->h1[i], G->h0[i], G->mg[i], G->mu0[i], G->r[i],
-                              G->vd[i], G->law[i], G->c[i], G->inv_m[i], agm, x0 + hh * v0,
-                              v0 + hh * a0, G->s[i], &ncl);
+            kv2[j] = acc_eval(GROUP_P(G, i), agm, x0 + hh * v0, v0 + hh * a0, G->s[i], &ncl);
             G->ncl_s[i] = ncl;
         }
     }
@@ -70,9 +68,8 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i];
             double agm = 0.5 * (ag0[i] + ag1[i]);
             double kx2 = v0 + hh * a0;
-            kv3[j] = acc_eval(G->k[i], G->h1[i], G->h0[i], G->mg[i], G->mu0[i], G->r[i],
-                              G->vd[i], G->law[i], G->c[i], G->inv_m[i], agm, x0 + hh * kx2,
-                              v0 + hh * G->kv2[i], G->s[i], &ncl);
+            kv3[j] = acc_eval(GROUP_P(G, i), agm, x0 + hh * kx2, v0 + hh * G->kv2[i], G->s[i],
+                              &ncl);
             G->ncl_s[i] += ncl;
         }
     }
@@ -85,9 +82,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             double kx2 = v0 + hh * a0, kv2 = G->kv2[i], kv3 = G->kv3[i];
             double kx3 = v0 + hh * kv2;
             double kx4 = v0 + h * kv3;
-            double kv4 = acc_eval(G->k[i], G->h1[i], G->h0[i], G->mg[i], G->mu0[i], G->r[i],
-                                  G->vd[i], G->law[i], G->c[i], G->inv_m[i], ag1[i],
-                                  x0 + h * kx3, v0 + h * kv3, G->s[i], &ncl);
+            double kv4 = acc_eval(GROUP_P(G, i), ag1[i], x0 + h * kx3, v0 + h * kv3, G->s[i], &ncl);
             G->px1[i] = x0 + h6 * (v0 + 2.0 * kx2 + 2.0 * kx3 + kx4);
             G->pv1[i] = v0 + h6 * (a0 + 2.0 * kv2 + 2.0 * kv3 + kv4);
             G->ncl_s[i] += ncl;
@@ -102,17 +97,14 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             int i = i0 + j, ncl = G->ncl_s[i];
             double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
             double x1 = G->px1[i], v1 = G->pv1[i];
-            double a1 = acc_eval(G->k[i], G->h1[i], G->h0[i], G->mg[i], G->mu0[i], G->r[i],
-                                 G->vd[i], G->law[i], G->c[i], G->inv_m[i], ag1[i], x1, v1, si,
-                                 &ncl);
+            double a1 = acc_eval(GROUP_P(G, i), ag1[i], x1, v1, si, &ncl);
             double hv0 = h * a0, hv1 = h * a1;
             int maybe = (si * v1 <= 0.0) | (si * (v0 + hv0 * ONE_THIRD) <= 0.0) |
                         (si * (v1 - hv1 * ONE_THIRD) <= 0.0);
             double as0 = a0 + ag0[i], as1 = a1 + ag1[i];
             double aas1 = fabs(as1);
             double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
-            double jr1 = jerk_eval(G->k[i], G->h1[i], G->h0[i], G->mg[i], G->mu0[i], G->r[i],
-                                   G->vd[i], G->law[i], G->c[i], G->inv_m[i], x1, v1, a1, si);
+            double jr1 = jerk_eval(GROUP_P(G, i), x1, v1, a1, si);
             double j0 = G->jerk[i] * h, j1 = jr1 * h;
             double b1 = fabs(as0 + j0 * ONE_THIRD), b2 = fabs(as1 - j1 * ONE_THIRD);
             int slipping = G->live[i] & !G->stuck[i];
