@@ -94,6 +94,17 @@ PY
 binding() { # CUBE: /run/binding
   $py -c 'import sys, h5py; b = h5py.File(sys.argv[1], "r")["run/binding"][()]; print(b.decode() if isinstance(b, bytes) else b)' "$1"
 }
+two_cores() { # CUBE WHO: one rank whose two threads ran on two different cores (PUs)
+  local b
+  b=$(binding "$1")
+  echo "$b"
+  $py - "$b" <<'PY' || fail "$2: the rank's two threads are not on two cores"
+import re, sys
+m = re.fullmatch(r"rank 0: cpuset (\S+), 2 threads \(OMP_NUM_THREADS\): t0 core \d+ \(PU (\d+)\), "
+                 r"t1 core \d+ \(PU (\d+)\) \[OMP_PROC_BIND\]", sys.argv[1].strip())
+assert m and m.group(2) != m.group(3), m
+PY
+}
 
 # The jobs. checkpoint_interval (not part of the job hash) at 2 s makes the journal show
 # progress early. long.job has more levels (the paper's 100, or 200, 400, 800 levels: at
@@ -196,14 +207,7 @@ tail -n 8 "$log"
 grep -Eq "resuming from .*: [1-9][0-9]* of 720 work items" "$log" || fail "the resubmission did not resume the journal"
 grep -q "job $id2: done: .* is complete" "$log" || fail "no completion in the log"
 same_cube "$tmp/long.h5" "$tmp/ref-long.h5"
-b=$(binding "$tmp/long.h5")
-echo "$b"
-$py - "$b" <<'PY' || fail "the rank's two threads are not on two cores"
-import re, sys
-m = re.fullmatch(r"rank 0: cpuset (\S+), 2 threads \(OMP_NUM_THREADS\): t0 core \d+ \(PU (\d+)\), "
-                 r"t1 core \d+ \(PU (\d+)\) \[OMP_PROC_BIND\]", sys.argv[1].strip())
-assert m and m.group(2) != m.group(3), m
-PY
+two_cores "$tmp/long.h5" "srun 1x2"
 echo "slurm: case 2 (time limit, resubmission) ok in $(( $(date +%s) - t2 )) s"
 
 # ---- case 3: the time limit's --signal with --self-requeue ----
@@ -241,13 +245,6 @@ tail -n 6 "$log"
 [ "$state" = COMPLETED ] && [ "$ec" = 0:0 ] || fail "job $id2 ended $state, exit $ec"
 grep -Eq "resuming from .*: [1-9][0-9]* of 720 work items" "$log" || fail "job $id2 did not resume"
 same_cube "$tmp/mpirun.h5" "$tmp/ref-demo.h5"
-b=$(binding "$tmp/mpirun.h5")
-echo "$b"
-$py - "$b" <<'PY' || fail "mpirun: the rank's two threads are not on two cores"
-import re, sys
-m = re.fullmatch(r"rank 0: cpuset (\S+), 2 threads \(OMP_NUM_THREADS\): t0 core \d+ \(PU (\d+)\), "
-                 r"t1 core \d+ \(PU (\d+)\) \[OMP_PROC_BIND\]", sys.argv[1].strip())
-assert m and m.group(2) != m.group(3), m
-PY
+two_cores "$tmp/mpirun.h5" mpirun
 echo "slurm: case 4 (mpirun, SIGUSR1, resubmission) ok in $(( $(date +%s) - t4 )) s"
 echo "slurm_requeue: ok in $(( $(date +%s) - t_start )) s"
