@@ -102,6 +102,8 @@ typedef struct lane {
     /* constants */
     double inv_m, m, k, c, h1, h0, mg, mu0, r, vd, scale;
     int law;
+    /* the force laws' constants as the pure functions take them (lane_force_consts) */
+    double h1sq, kh0, kh0h1, kh0h1sq, f0, f1;
     /* state */
     double t, x, v, acc; /* acc: x'' in the current slip, at t */
     double s;            /* slip direction while slipping (+1/-1) */
@@ -126,40 +128,62 @@ typedef struct lane {
 #define ONE_THIRD (1.0 / 3.0)
 #define ONE_SIXTH (1.0 / 6.0)
 
+/* s * y for s = +1 or -1, bit for bit, as a select: the product would cost a multiplication,
+ * and the step is bound by the multiplier (see kernel_vec.inc). */
+ISW_PURE_INLINE double sflip(double s, double y)
+{
+    return s > 0.0 ? y : -y;
+}
+
+/* s * y <= 0 for s = +1 or -1 (y against the slip direction, or zero), without the
+ * multiplication; as bit operations, because GCC does not if-convert sflip inside a comparison. */
+ISW_PURE_INLINE int against(double s, double y)
+{
+    return ((s > 0.0) & (y <= 0.0)) | ((s < 0.0) & (y >= 0.0));
+}
+
 /* 1 / L(x) = 1 / sqrt(h1^2 + x^2) (MODEL.md eq. 1): the one square root and the one division of
  * a force evaluation; F_sh, N, F_f and their derivatives are products of it. force_eval and
  * jerk_eval at the same x compute it the same way, so the compiler computes it once. */
-ISW_PURE_INLINE double inv_length(double h1, double x)
+ISW_PURE_INLINE double inv_length(double h1sq, double x)
 {
-    return 1.0 / sqrt(h1 * h1 + x * x);
+    return 1.0 / sqrt(h1sq + x * x);
 }
+
+/* The force laws' per-analysis constants, folded so that a force evaluation costs few
+ * multiplications: K h0, K h0 h1 and K h0 h1^2, and the friction law as one expression
+ * (f0 + f1 |x|) N + [var] |x| F_sh / x, which is eq. 6, (mu0 + r |x|) N, with f0 = mu0,
+ * f1 = r, and the closed form of eqs. 8-9, F_sh(|x|) - Vd |x| N, with f0 = 0, f1 = -Vd. */
+#define FORCE_P(L)                                                                         \
+    (L)->k, (L)->h1, (L)->h1sq, (L)->kh0, (L)->kh0h1, (L)->kh0h1sq, (L)->mg, (L)->f0,         \
+        (L)->f1, (L)->law
+#define FORCE_ARGS                                                                         \
+    double k, double h1, double h1sq, double kh0, double kh0h1, double kh0h1sq, double mg,     \
+        double f0, double f1, int var
 
 /* Forces at x, pure: returns F_sh (eq. 2) and sets *ff to F_f (eq. 7, with eq. 6 or the closed
  * form of eqs. 8-9) and *cl to 1 when the variable law was clamped at mu = 0. The scalar and
  * the SIMD paths both call this one function, so they compute the same bits. */
-ISW_PURE_INLINE double force_eval(double k, double h1, double h0, double mg, double mu0, double r,
-                                double vd, int var, double x, double *ff, int *cl)
+ISW_PURE_INLINE double force_eval(FORCE_ARGS, double x, double *ff, int *cl)
 {
-    double il = inv_length(h1, x);
-    double fsl = k * (1.0 - h0 * il); /* eq. 1 divided by L */
+    (void)kh0h1;
+    (void)kh0h1sq;
+    double il = inv_length(h1sq, x);
+    double fsl = k - kh0 * il; /* F_sh / x = K (1 - h0 / L) */
     double n = mg + fsl * h1;
     double ax = fabs(x);
-    double fc = (mu0 + r * ax) * n;
-    /* variable law: mu N = F_sh(|x|) - Vd |x| N, clamped at mu >= 0 (MODEL.md) */
-    double fv = fsl * ax - vd * ax * n;
-    int neg = fv < 0.0;
-    double fvc = neg ? 0.0 : fv;
-    *cl = var & neg; /* written as selects and bit operations: the SIMD loops need no branch */
-    *ff = var ? fvc : fc;
+    /* the variable law is clamped at mu >= 0 (MODEL.md) */
+    double raw = (f0 + f1 * ax) * n + (var ? ax * fsl : 0.0);
+    int neg = var & (raw < 0.0);
+    *cl = neg; /* written as selects and bit operations: the SIMD loops need no branch */
+    *ff = neg ? 0.0 : raw;
     return fsl * x;
 }
-
-#define LANE_P(L) (L)->k, (L)->h1, (L)->h0, (L)->mg, (L)->mu0, (L)->r, (L)->vd, (L)->law
 
 static inline void forces(lane *L, double x, double *fsh, double *ff)
 {
     int cl;
-    *fsh = force_eval(LANE_P(L), x, ff, &cl);
+    *fsh = force_eval(FORCE_P(L), x, ff, &cl);
     if (cl) {
         L->clamped++;
         L->flags |= ISW_FLAG_CLAMPED;
@@ -168,36 +192,35 @@ static inline void forces(lane *L, double x, double *fsh, double *ff)
 
 /* Jerk of the absolute acceleration a_s while slipping, pure: d a_s/dt (a_g' cancels out),
  * from d F_sh/dx and d F_f/dx at x. */
-ISW_PURE_INLINE double jerk_eval(double k, double h1, double h0, double mg, double mu0, double r,
-                               double vd, int var, double c, double inv_m, double x, double v,
+ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, double v,
                                double acc, double s)
 {
-    double il = inv_length(h1, x);
+    double il = inv_length(h1sq, x);
     double il3 = il * il * il;
-    double fsl = k * (1.0 - h0 * il); /* force_eval's: the same bits */
+    double fsl = k - kh0 * il; /* force_eval's: the same bits */
     double n = mg + fsl * h1;
-    double dn = k * h0 * h1 * x * il3;
-    double sx = (double)((x > 0.0) - (x < 0.0));
     double ax = fabs(x);
-    double dfsh = k * (1.0 - h0 * h1 * h1 * il3);
-    double dfc = r * sx * n + (mu0 + r * ax) * dn;
-    double f = fsl * ax - vd * ax * n;
-    double dfv0 = sx * dfsh - vd * sx * n - vd * ax * dn;
-    double dfv = f <= 0.0 ? 0.0 : dfv0;
-    double dff = var ? dfv : dfc;
-    return -((dfsh + s * dff) * v + c * acc) * inv_m;
+    double raw = (f0 + f1 * ax) * n + (var ? ax * fsl : 0.0);
+    double dfsh = k - kh0h1sq * il3; /* K (1 - h0 h1^2 / L^3) */
+    double dn = kh0h1 * x * il3;     /* dN/dx = K h0 h1 x / L^3 */
+    /* d F_f / dx = (f0 + f1 |x|) dN/dx + sgn(x) (f1 N + [var] dF_sh/dx), 0 where clamped */
+    double g = f1 * n + (var ? dfsh : 0.0);
+    double sgx = x > 0.0 ? g : -g;
+    double sg = x == 0.0 ? 0.0 : sgx;
+    double dff0 = (f0 + f1 * ax) * dn + sg;
+    double dff = var & (raw <= 0.0) ? 0.0 : dff0;
+    return -((dfsh + sflip(s, dff)) * v + c * acc) * inv_m;
 }
 
 /* Relative acceleration x'' while slipping in direction s, pure; *ncl counts clamps. */
-ISW_PURE_INLINE double acc_eval(double k, double h1, double h0, double mg, double mu0, double r,
-                              double vd, int var, double c, double inv_m, double ag, double x,
-                              double v, double s, int *ncl)
+ISW_PURE_INLINE double acc_eval(FORCE_ARGS, double c, double inv_m, double ag, double x, double v,
+                              double s, int *ncl)
 {
     double ff;
     int cl;
-    double fsh = force_eval(k, h1, h0, mg, mu0, r, vd, var, x, &ff, &cl);
+    double fsh = force_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, &ff, &cl);
     *ncl += cl;
-    return -ag - (fsh + c * v + s * ff) * inv_m;
+    return -ag - (fsh + c * v + sflip(s, ff)) * inv_m;
 }
 
 static inline void count_clamps(lane *L, int n)
@@ -211,7 +234,7 @@ static inline void count_clamps(lane *L, int n)
 static inline double slip_acc(lane *L, double ag, double x, double v, double s)
 {
     int n = 0;
-    double a = acc_eval(LANE_P(L), L->c, L->inv_m, ag, x, v, s, &n);
+    double a = acc_eval(FORCE_P(L), L->c, L->inv_m, ag, x, v, s, &n);
     count_clamps(L, n);
     return a;
 }
@@ -222,37 +245,35 @@ static inline double slip_jerk(const lane *L, double x, double v, double acc, do
      * for finite forces, without its square root and divisions. */
     if (v == 0.0)
         return -(L->c * acc) * L->inv_m;
-    return jerk_eval(LANE_P(L), L->c, L->inv_m, x, v, acc, s);
+    return jerk_eval(FORCE_P(L), L->c, L->inv_m, x, v, acc, s);
 }
 
 /* One classical RK4 step of the slip equation over h; a_g linear from ag0 to ag1. k1 is the
  * known acceleration at the start. */
-ISW_PURE_INLINE void rk4_eval(double k, double h1, double h0, double mg, double mu0, double r,
-                            double vd, int var, double c, double inv_m, double x0, double v0,
+ISW_PURE_INLINE void rk4_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0,
                             double a0, double ag0, double ag1, double h, double s, double *x1,
                             double *v1, int *ncl)
 {
     double agm = 0.5 * (ag0 + ag1);
-    double hh = 0.5 * h;
-    double kx1 = v0, kv1 = a0;
-    double kx2 = v0 + hh * kv1;
-    double kv2 = acc_eval(k, h1, h0, mg, mu0, r, vd, var, c, inv_m, agm, x0 + hh * kx1,
-                          v0 + hh * kv1, s, ncl);
+    double hh = 0.5 * h, h6 = h * ONE_SIXTH;
+    double kx2 = v0 + hh * a0;
+    double kv2 = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, agm,
+                          x0 + hh * v0, kx2, s, ncl);
     double kx3 = v0 + hh * kv2;
-    double kv3 = acc_eval(k, h1, h0, mg, mu0, r, vd, var, c, inv_m, agm, x0 + hh * kx2,
-                          v0 + hh * kv2, s, ncl);
+    double kv3 = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, agm,
+                          x0 + hh * kx2, kx3, s, ncl);
     double kx4 = v0 + h * kv3;
-    double kv4 = acc_eval(k, h1, h0, mg, mu0, r, vd, var, c, inv_m, ag1, x0 + h * kx3,
-                          v0 + h * kv3, s, ncl);
-    *x1 = x0 + h * ONE_SIXTH * (kx1 + 2.0 * kx2 + 2.0 * kx3 + kx4);
-    *v1 = v0 + h * ONE_SIXTH * (kv1 + 2.0 * kv2 + 2.0 * kv3 + kv4);
+    double kv4 = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1,
+                          x0 + h * kx3, kx4, s, ncl);
+    *x1 = x0 + h6 * ((v0 + kx4) + 2.0 * (kx2 + kx3));
+    *v1 = v0 + h6 * ((a0 + kv4) + 2.0 * (kv2 + kv3));
 }
 
 static inline void rk4(lane *L, double x0, double v0, double a0, double ag0, double ag1, double h,
                        double s, double *x1, double *v1)
 {
     int n = 0;
-    rk4_eval(LANE_P(L), L->c, L->inv_m, x0, v0, a0, ag0, ag1, h, s, x1, v1, &n);
+    rk4_eval(FORCE_P(L), L->c, L->inv_m, x0, v0, a0, ag0, ag1, h, s, x1, v1, &n);
     count_clamps(L, n);
 }
 
@@ -404,15 +425,16 @@ static void slip_step_peak(lane *L, double x0, double v0, double a0, double ag0,
     peak_acc(L, as1);
     /* The jerk at the start is the previous step's end jerk when the slip went on unchanged. */
     double jr1 = slip_jerk(L, x1, v1, a1, s);
-    double j0 = (L->jerk_ok ? L->jerk : slip_jerk(L, x0, v0, a0, s)) * h, j1 = jr1 * h;
+    double jr0 = L->jerk_ok ? L->jerk : slip_jerk(L, x0, v0, a0, s);
+    double h3 = h * ONE_THIRD;
     L->jerk = jr1;
     L->jerk_ok = 1;
     /* Bernstein control points bound the cubic: skip when it cannot beat the peak. */
-    double b1 = fabs(as0 + j0 * ONE_THIRD), b2 = fabs(as1 - j1 * ONE_THIRD);
+    double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
     if (b1 <= L->pa && b2 <= L->pa)
         return;
     double c[4];
-    hermite(as0, j0, as1, j1, c);
+    hermite(as0, jr0 * h, as1, jr1 * h, c);
     peak_acc(L, cubic_interior_absmax(c));
 }
 
@@ -519,9 +541,8 @@ static void step_event(lane *L, double t1, double ag0, double ag1, const slip_pr
             a1 = slip_acc(L, ag1, x1, v1, s);
         }
         /* Does s*v reach 0 inside (ta, t1]? Bernstein control points of the Hermite of v. */
-        double hv0 = h * a0, hv1 = h * a1;
-        int maybe = s * v1 <= 0.0 || s * (v0 + hv0 * ONE_THIRD) <= 0.0 ||
-                    s * (v1 - hv1 * ONE_THIRD) <= 0.0;
+        double hv0 = h * a0, hv1 = h * a1, h3 = h * ONE_THIRD;
+        int maybe = against(s, v1) || against(s, v0 + a0 * h3) || against(s, v1 - a1 * h3);
         double uc = -1.0;
         if (maybe && nev >= 0) {
             double c[4];
@@ -655,6 +676,12 @@ static void lane_init(lane *L, const isw_iso *p, double scale)
     L->r = p->r_per_m;
     L->vd = p->vd_per_m;
     L->law = (int)p->law;
+    L->h1sq = L->h1 * L->h1;
+    L->kh0 = L->k * L->h0;
+    L->kh0h1 = L->kh0 * L->h1;
+    L->kh0h1sq = L->kh0h1 * L->h1;
+    L->f0 = L->law == ISW_LAW_VAR ? 0.0 : L->mu0;
+    L->f1 = L->law == ISW_LAW_VAR ? -L->vd : L->r;
     L->scale = scale;
     L->stuck = 1;
     L->s = 1.0;
@@ -747,10 +774,10 @@ static void finish(lane *L, isw_result *out)
 /* ---- SIMD lanes (ISW_KPATH_GENERIC, AVX2, AVX512) ---- */
 
 #define VW ISW_LANES
-/* Lane i's parameters as the pure functions take them (LANE_P's, then C and 1/m). */
+/* Lane i's parameters as the pure functions take them (FORCE_P's, then C and 1/m). */
 #define GROUP_P(G, i)                                                                      \
-    (G)->k[i], (G)->h1[i], (G)->h0[i], (G)->mg[i], (G)->mu0[i], (G)->r[i], (G)->vd[i],     \
-        (G)->law[i], (G)->c[i], (G)->inv_m[i]
+    (G)->k[i], (G)->h1[i], (G)->h1sq[i], (G)->kh0[i], (G)->kh0h1[i], (G)->kh0h1sq[i],         \
+        (G)->mg[i], (G)->f0[i], (G)->f1[i], (G)->law[i], (G)->c[i], (G)->inv_m[i]
 #define VCH 16          /* lanes per chunk: two AVX-512 vectors, four AVX2 ones */
 #define VNCH (VW / VCH) /* chunks per group */
 
@@ -759,14 +786,15 @@ static void finish(lane *L, isw_result *out)
  * counters, flags). */
 typedef struct vgroup {
     lane L[VW];
-    double k[VW], c[VW], h1[VW], h0[VW], mg[VW], mu0[VW], r[VW], vd[VW], inv_m[VW], m[VW];
+    double k[VW], c[VW], h1[VW], h1sq[VW], kh0[VW], kh0h1[VW], kh0h1sq[VW], mg[VW], f0[VW],
+        f1[VW], inv_m[VW], m[VW];
     double scale[VW];
     int law[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
     int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
     /* a slipping lane's RK4 step over the interval (x, v, x'' at its end, clamps), for its
      * fallback; RK4's stage accelerations; fallbacks per chunk */
-    double px1[VW], pv1[VW], pa1[VW], kv2[VW], kv3[VW];
+    double px1[VW], pv1[VW], pa1[VW], pjr1[VW], kv2[VW], kv3[VW], kx2[VW], agm[VW];
     int pncl[VW], ncl_s[VW], cfb[VNCH];
 } vgroup;
 
@@ -812,11 +840,13 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     G->k[i] = L->k;
     G->c[i] = L->c;
     G->h1[i] = L->h1;
-    G->h0[i] = L->h0;
+    G->h1sq[i] = L->h1sq;
+    G->kh0[i] = L->kh0;
+    G->kh0h1[i] = L->kh0h1;
+    G->kh0h1sq[i] = L->kh0h1sq;
     G->mg[i] = L->mg;
-    G->mu0[i] = L->mu0;
-    G->r[i] = L->r;
-    G->vd[i] = L->vd;
+    G->f0[i] = L->f0;
+    G->f1[i] = L->f1;
     G->inv_m[i] = L->inv_m;
     G->m[i] = L->m;
     G->scale[i] = scale;

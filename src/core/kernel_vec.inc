@@ -45,31 +45,30 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
     }
     for (int i = 0; i < VW; i++)
         G->fb[i] = 0;
-    const double hh = 0.5 * h, h6 = h * ONE_SIXTH;
+    const double hh = 0.5 * h, h6 = h * ONE_SIXTH, h3 = h * ONE_THIRD;
     /* rk4_eval's stages, one loop each (the same expressions in the same order). */
     for (int q = 0; q < nact; q++) {
-        double *restrict kv2 = G->kv2 + act[q] * VCH;
         const int i0 = act[q] * VCH;
 #pragma omp simd
         for (int j = 0; j < VCH; j++) {
             int i = i0 + j, ncl = 0;
             double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i];
-            double agm = 0.5 * (ag0[i] + ag1[i]);
-            kv2[j] = acc_eval(GROUP_P(G, i), agm, x0 + hh * v0, v0 + hh * a0, G->s[i], &ncl);
+            double agm = 0.5 * (ag0[i] + ag1[i]), kx2 = v0 + hh * a0;
+            G->kv2[i] = acc_eval(GROUP_P(G, i), agm, x0 + hh * v0, kx2, G->s[i], &ncl);
+            G->agm[i] = agm;
+            G->kx2[i] = kx2;
             G->ncl_s[i] = ncl;
         }
     }
     for (int q = 0; q < nact; q++) {
-        double *restrict kv3 = G->kv3 + act[q] * VCH;
         const int i0 = act[q] * VCH;
 #pragma omp simd
         for (int j = 0; j < VCH; j++) {
             int i = i0 + j, ncl = 0;
-            double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i];
-            double agm = 0.5 * (ag0[i] + ag1[i]);
-            double kx2 = v0 + hh * a0;
-            kv3[j] = acc_eval(GROUP_P(G, i), agm, x0 + hh * kx2, v0 + hh * G->kv2[i], G->s[i],
-                              &ncl);
+            double x0 = G->x[i], v0 = G->v[i];
+            double kx3 = v0 + hh * G->kv2[i];
+            G->kv3[i] = acc_eval(GROUP_P(G, i), G->agm[i], x0 + hh * G->kx2[i], kx3, G->s[i],
+                                 &ncl);
             G->ncl_s[i] += ncl;
         }
     }
@@ -79,34 +78,42 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         for (int j = 0; j < VCH; j++) {
             int i = i0 + j, ncl = 0;
             double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i];
-            double kx2 = v0 + hh * a0, kv2 = G->kv2[i], kv3 = G->kv3[i];
+            double kx2 = G->kx2[i], kv2 = G->kv2[i], kv3 = G->kv3[i];
             double kx3 = v0 + hh * kv2;
             double kx4 = v0 + h * kv3;
-            double kv4 = acc_eval(GROUP_P(G, i), ag1[i], x0 + h * kx3, v0 + h * kv3, G->s[i], &ncl);
-            G->px1[i] = x0 + h6 * (v0 + 2.0 * kx2 + 2.0 * kx3 + kx4);
-            G->pv1[i] = v0 + h6 * (a0 + 2.0 * kv2 + 2.0 * kv3 + kv4);
+            double kv4 = acc_eval(GROUP_P(G, i), ag1[i], x0 + h * kx3, kx4, G->s[i], &ncl);
+            G->px1[i] = x0 + h6 * ((v0 + kx4) + 2.0 * (kx2 + kx3));
+            G->pv1[i] = v0 + h6 * ((a0 + kv4) + 2.0 * (kv2 + kv3));
             G->ncl_s[i] += ncl;
         }
     }
-    /* The step's end: x'' and the jerk there, the event tests, and the commit. */
+    /* The step's end: x'' and the jerk there... */
+    for (int q = 0; q < nact; q++) {
+        const int i0 = act[q] * VCH;
+#pragma omp simd
+        for (int j = 0; j < VCH; j++) {
+            int i = i0 + j, ncl = G->ncl_s[i];
+            double x1 = G->px1[i], v1 = G->pv1[i], si = G->s[i];
+            double a1 = acc_eval(GROUP_P(G, i), ag1[i], x1, v1, si, &ncl);
+            G->pa1[i] = a1;
+            G->pjr1[i] = jerk_eval(GROUP_P(G, i), x1, v1, a1, si);
+            G->pncl[i] = ncl;
+        }
+    }
+    /* ...the event tests, and the commit (a loop of its own: GCC if-converts it only apart). */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
         int fbc = 0;
 #pragma omp simd reduction(| : fbc)
         for (int j = 0; j < VCH; j++) {
-            int i = i0 + j, ncl = G->ncl_s[i];
+            int i = i0 + j, ncl = G->pncl[i];
             double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
-            double x1 = G->px1[i], v1 = G->pv1[i];
-            double a1 = acc_eval(GROUP_P(G, i), ag1[i], x1, v1, si, &ncl);
-            double hv0 = h * a0, hv1 = h * a1;
-            int maybe = (si * v1 <= 0.0) | (si * (v0 + hv0 * ONE_THIRD) <= 0.0) |
-                        (si * (v1 - hv1 * ONE_THIRD) <= 0.0);
+            double x1 = G->px1[i], v1 = G->pv1[i], a1 = G->pa1[i], jr1 = G->pjr1[i];
+            int maybe = against(si, v1) | against(si, v0 + a0 * h3) | against(si, v1 - a1 * h3);
             double as0 = a0 + ag0[i], as1 = a1 + ag1[i];
             double aas1 = fabs(as1);
             double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
-            double jr1 = jerk_eval(GROUP_P(G, i), x1, v1, a1, si);
-            double j0 = G->jerk[i] * h, j1 = jr1 * h;
-            double b1 = fabs(as0 + j0 * ONE_THIRD), b2 = fabs(as1 - j1 * ONE_THIRD);
+            double b1 = fabs(as0 + G->jerk[i] * h3), b2 = fabs(as1 - jr1 * h3);
             int slipping = G->live[i] & !G->stuck[i];
             int ok = slipping & !maybe & G->jok[i] & (b1 <= pa1) & (b2 <= pa1);
             double ax1 = fabs(x1);
@@ -118,8 +125,6 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
             G->t[i] = ok ? t1 : G->t[i];
             G->ncl[i] += ok ? ncl : 0;
-            G->pa1[i] = a1;
-            G->pncl[i] = ncl;
             G->nsteps[i] += ok;
             G->fb[i] = slipping & !ok;
             fbc |= slipping & !ok;
