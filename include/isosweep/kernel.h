@@ -15,11 +15,12 @@
 #include "isosweep/model.h"
 #include "isosweep/status.h"
 
-/* Analyses advanced together inside the kernel: SIMD lanes times the independent vectors
- * interleaved per pass (64 = eight AVX-512 or sixteen AVX2 vectors of doubles, whose
- * dependency chains the processor overlaps). Callers may pass any batch size; this only says
- * how the kernel groups them. */
-#define ISW_LANES 64
+/* Analyses advanced together inside the kernel (a group): SIMD lanes times the independent
+ * vectors interleaved per pass, whose dependency chains the processor overlaps, and enough
+ * lanes that one step's stick/slip events fill the vectors of the batched fallback (256:
+ * measured against 64, 128 and 512). Callers may pass any batch size; this only says how the
+ * kernel groups them, and a batch of ISW_LANES is one group. */
+#define ISW_LANES 256
 
 typedef enum isw_method {
     /* Converged (default): RK4 on the smooth slip equation between events, slip-to-stick
@@ -89,8 +90,9 @@ typedef struct isw_result {
 } isw_result;
 
 /* Run n analyses on one record: analysis i uses sets[i] and a_g = scale_mps2[i] * acc[k].
- * sets, scale_mps2 and out have n elements. Fails only on bad arguments (ISW_ERR_RANGE:
- * npts < 1, dt_s <= 0, substeps < 1, tail_s < 0); per-analysis failures are flags. */
+ * sets, scale_mps2 and out have n elements. Fails on bad arguments (ISW_ERR_RANGE: npts < 1,
+ * dt_s <= 0, substeps < 1, tail_s < 0) and when the work area of one group of ISW_LANES lanes
+ * cannot be allocated (ISW_ERR_NOMEM; the SIMD paths only); per-analysis failures are flags. */
 isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double *scale_mps2,
                           size_t n, const double *acc, size_t npts, double dt_s, isw_result *out,
                           isw_err *err);

@@ -47,7 +47,7 @@ typedef struct isw_sweep_def {
     double ds[ISW_NMEASURES][ISW_NDS]; /* damage-state thresholds (m/s^2, m, m) */
     isw_kopts kopts;
     size_t cases_per_item;        /* 0: ISW_CASES_PER_ITEM_DEFAULT */
-    size_t batch;                 /* analyses per kernel call; 0: 4 * ISW_LANES */
+    size_t batch;                 /* analyses per kernel call; 0: ISW_LANES */
     int keep_peaks;               /* keep per-analysis measures in the tally */
 } isw_sweep_def;
 

@@ -32,7 +32,7 @@ static const char table3_job[] = "[job]\nname = bench-table3\n"
 
 #define PAPER_ANALYSES 15840000.0 /* 7920 cases x 20 records x 100 levels */
 #define SCALING_PASSES 3          /* interleaved passes over the thread counts, best of each */
-#define CHUNK (4 * ISW_LANES)     /* analyses of one record per OpenMP task */
+#define CHUNK ISW_LANES           /* analyses of one record per OpenMP task: one group */
 
 static void help(FILE *fp)
 {

@@ -21,13 +21,23 @@
  * uniform sub-stepping would pay everywhere for accuracy needed only at events.
  *
  * The paper's explicit scheme (ISW_METHOD_PAPER) is kept beside it to show its error.
- * Nothing here allocates, prints or touches global state. */
+ * Nothing here prints or touches global state; isw_kernel_run allocates one group of lanes
+ * (about 0.6 MB) per call. */
 #include "isosweep/kernel.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define MAX_EVENTS_PER_STEP 16
+/* The batched fallback (kernel_vec.inc): passes of step_event's loop it runs in SIMD before
+ * handing a lane to the scalar code, and the fewest fallback lanes it is used for. */
+#ifndef BATCH_SEGMENTS
+#define BATCH_SEGMENTS 4
+#endif
+#ifndef BATCH_MIN
+#define BATCH_MIN 2
+#endif
 
 /* The pure step functions must inline into the SIMD loops for them to vectorize. */
 #define ISW_PURE_INLINE static inline __attribute__((always_inline))
@@ -283,6 +293,18 @@ static inline double cubic(const double c[4], double u)
     return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
 }
 
+/* cubic's expression on four scalars (for the SIMD loops). */
+ISW_PURE_INLINE double cubic4(double c0, double c1, double c2, double c3, double u)
+{
+    return c0 + u * (c1 + u * (c2 + u * c3));
+}
+
+/* q'(u) of the cubic on four scalars: dcubic's expression. */
+ISW_PURE_INLINE double dcubic4(double c1, double c2, double c3, double u)
+{
+    return c1 + u * (2.0 * c2 + u * (3.0 * c3));
+}
+
 /* Hermite cubic coefficients from values and derivatives (per unit u: h * d/dt). */
 static inline void hermite(double p0, double d0, double p1, double d1, double c[4])
 {
@@ -376,6 +398,44 @@ static double first_root(const double c[4], double s)
         return hi;
     }
     return -1.0;
+}
+
+/* crit_points written as selects, for the batched fallback's SIMD loops (kernel_vec.inc): the
+ * same expressions, so the same roots, bit for bit; u0 and u1 are valid below the count n. */
+typedef struct crit2 {
+    double u0, u1;
+    double n; /* 0, 1 or 2, as a double: GCC does not vectorize the int count's selects */
+} crit2;
+
+ISW_PURE_INLINE crit2 crit_points_sel(double c1, double c2, double c3)
+{
+    double a = 3.0 * c3, b = 2.0 * c2, cc = c1;
+    int lin = fabs(a) < 1e-300;
+    double rl = -cc / b;
+    double nl = (fabs(b) > 1e-300) & (rl > 0.0) & (rl < 1.0) ? 1.0 : 0.0;
+    double disc = b * b - 4.0 * a * cc;
+    double sq = sqrt(disc);
+    double q = -0.5 * (b + (b >= 0.0 ? sq : -sq));
+    double r1 = q / a, r2 = fabs(q) > 1e-300 ? cc / q : r1;
+    int sw = r1 > r2;
+    double lo = sw ? r2 : r1, hi = sw ? r1 : r2;
+    double in1 = (lo > 0.0) & (lo < 1.0) ? 1.0 : 0.0, in2 = (hi > 0.0) & (hi < 1.0) ? 1.0 : 0.0;
+    /* the second root counts when inside and (no first root, or above it) */
+    double gt = hi > lo ? 1.0 : 0.0, ni1 = 1.0 - in1;
+    double t2 = gt > ni1 ? gt : ni1;
+    double nq = disc < 0.0 ? 0.0 : in1 + in2 * t2;
+    double uq = in1 > 0.0 ? lo : hi;
+    crit2 r = {lin ? rl : uq, hi, lin ? nl : nq};
+    return r;
+}
+
+/* cubic_interior_absmax as selects (the same values). */
+ISW_PURE_INLINE double cubic_interior_absmax_sel(double c0, double c1, double c2, double c3)
+{
+    crit2 cp = crit_points_sel(c1, c2, c3);
+    double v0 = fabs(cubic4(c0, c1, c2, c3, cp.u0)), v1 = fabs(cubic4(c0, c1, c2, c3, cp.u1));
+    double m = (cp.n >= 1.0) & (v0 > 0.0) ? v0 : 0.0;
+    return (cp.n >= 2.0) & (v1 > m) ? v1 : m;
 }
 
 /* Largest |p(u)| over the interior extrema of a cubic on (0, 1). */
@@ -485,11 +545,22 @@ typedef struct slip_pre {
 
 /* Advance one integration interval [t, t1] with a_g linear from ag0 to ag1 (event method).
  * pre (may be NULL) is the interval's RK4 step from the lane's state at t. */
+static void step_event_from(lane *L, double t0, double t1, double ag0, double ag1,
+                            const slip_pre *pre, int nev);
+
 static void step_event(lane *L, double t1, double ag0, double ag1, const slip_pre *pre)
 {
-    double t0 = L->t, span = t1 - t0;
-    int nev = 0;
     L->steps++;
+    step_event_from(L, L->t, t1, ag0, ag1, pre, 0);
+}
+
+/* step_event's loop, from the lane's current time inside the interval [t0, t1] (a_g from ag0
+ * to ag1) with nev events so far: the SIMD paths' batched fallback (kernel_vec.inc) hands a
+ * lane over here, bit for bit, when it needs more events in one step than the batch does. */
+static void step_event_from(lane *L, double t0, double t1, double ag0, double ag1,
+                            const slip_pre *pre, int nev)
+{
+    double span = t1 - t0;
     while (L->t < t1) {
         double ta = L->t;
         double aga = ag0 + (ag1 - ag0) * ((ta - t0) / span);
@@ -781,6 +852,29 @@ static void finish(lane *L, isw_result *out)
 #define VCH 16          /* lanes per chunk: two AVX-512 vectors, four AVX2 ones */
 #define VNCH (VW / VCH) /* chunks per group */
 
+/* The batched fallback (kernel_vec.inc): one step's fallback lanes of a group, gathered so that
+ * SIMD loops run step_event's logic for all of them at once, with the same expressions in the
+ * same order per lane (so the same bits as the scalar step_event). Scratch of one segment
+ * (one pass of step_event's loop) follows the lane state. */
+typedef struct vbatch {
+    int gi[VW]; /* the group lane of batch lane j (padding lanes copy gi[0]) */
+    double k[VW], c[VW], h1[VW], h1sq[VW], kh0[VW], kh0h1[VW], kh0h1sq[VW], mg[VW], f0[VW],
+        f1[VW], inv_m[VW], m[VW];
+    int law[VW];
+    double t0[VW], ag0[VW], ag1[VW];
+    double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
+    double tp0[VW], tp1[VW], tp2[VW];
+    int stuck[VW], jok[VW], intail[VW], act[VW], haspre[VW], pncl[VW];
+    int nev[VW], cap[VW], dev[VW], dntp[VW], ncl[VW];
+    double px1[VW], pv1[VW], pa1[VW];
+    /* a slip segment's scratch */
+    double ta[VW], aga[VW], h[VW], x1[VW], v1[VW], a1[VW], uc[VW];
+    double P0[VW], P1[VW], P2[VW], P3[VW], lo[VW], hi[VW], u[VW];
+    double xc[VW], fshc[VW], ffc[VW], agc[VW], hc[VW], ncp[VW];
+    double sx1[VW], sv1[VW], sa1[VW], sg1[VW], sh[VW], as0[VW], as1[VW], jr0[VW], jr1[VW];
+    int seg[VW], mode[VW], nr[VW], ev[VW], pk[VW];
+} vbatch;
+
 /* A group of VW analyses on one record: parameters and hot state as arrays (lanes), plus the
  * scalar lane structs used by the per-lane fallback and for the cold state (turning points,
  * counters, flags). */
@@ -796,6 +890,8 @@ typedef struct vgroup {
      * fallback; RK4's stage accelerations; fallbacks per chunk */
     double px1[VW], pv1[VW], pa1[VW], pjr1[VW], kv2[VW], kv3[VW], kx2[VW], agm[VW];
     int pncl[VW], ncl_s[VW], cfb[VNCH];
+    int nw; /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
+    vbatch B;
 } vgroup;
 
 static void vgroup_to_lane(vgroup *G, int i)
@@ -858,19 +954,25 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     vgroup_from_lane(G, i);
 }
 
+/* (no batched fallback on the baseline ISA: GCC 12 fails on it there, an internal compiler error
+ * in gimple_expand_vec_cond_expr; the per-lane fallback gives the same bits) */
 #define VEC_NAME vstep_generic
 #include "kernel_vec.inc"
 #undef VEC_NAME
 #if defined(__x86_64__) && defined(__GNUC__)
 #define VEC_TARGET_ATTR __attribute__((target("avx2")))
 #define VEC_NAME vstep_avx2
+#define VEC_BATCH vbatch_avx2
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_BATCH
 #undef VEC_TARGET_ATTR
 #define VEC_TARGET_ATTR __attribute__((target("avx512f,avx512dq,prefer-vector-width=512")))
 #define VEC_NAME vstep_avx512
+#define VEC_BATCH vbatch_avx512
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_BATCH
 #undef VEC_TARGET_ATTR
 #endif
 
@@ -896,13 +998,13 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
     int sub = o->substeps;
     double h = dt_s / sub, tprev = 0.0;
     double a0[VW], a1[VW], ag0[VW], ag1[VW];
-    for (int i = 0; i < VW; i++) {
+    for (int i = 0; i < G->nw; i++) {
         double a = fabs(G->scale[i] * acc[0]);
         G->pa[i] = a > G->pa[i] ? a : G->pa[i];
     }
     for (size_t k = 0; sub == 1 && k + 1 < npts; k++) {
         /* one step a sample interval (the default): a_g at its ends is the scaled samples */
-        for (int i = 0; i < VW; i++) {
+        for (int i = 0; i < G->nw; i++) {
             ag0[i] = G->scale[i] * acc[k];
             ag1[i] = G->scale[i] * acc[k + 1];
         }
@@ -912,14 +1014,14 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
     }
     for (size_t k = 0; sub > 1 && k + 1 < npts; k++) {
         double tk = (double)k * dt_s;
-        for (int i = 0; i < VW; i++) {
+        for (int i = 0; i < G->nw; i++) {
             a0[i] = G->scale[i] * acc[k];
             a1[i] = G->scale[i] * acc[k + 1];
         }
         for (int j = 0; j < sub; j++) {
             double f0 = (double)j / sub, f1 = (double)(j + 1) / sub;
             double t1 = j + 1 == sub ? (double)(k + 1) * dt_s : tk + (double)(j + 1) * h;
-            for (int i = 0; i < VW; i++) {
+            for (int i = 0; i < G->nw; i++) {
                 ag0[i] = a0[i] + (a1[i] - a0[i]) * f0;
                 ag1[i] = j + 1 == sub ? a1[i] : a0[i] + (a1[i] - a0[i]) * f1;
             }
@@ -931,7 +1033,7 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
      * group stops when every lane has. */
     double t_end = (double)(npts - 1) * dt_s;
     size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
-    for (int i = 0; i < VW; i++) {
+    for (int i = 0; i < G->nw; i++) {
         G->L[i].in_tail = 1;
         ag0[i] = 0.0;
         if (G->live[i] && !G->stuck[i]) {
@@ -944,7 +1046,7 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
     tprev = t_end;
     for (size_t k = 0; k < ntail; k++) {
         int any = 0;
-        for (int i = 0; i < VW; i++) {
+        for (int i = 0; i < G->nw; i++) {
             if (G->live[i] && G->stuck[i] && fabs(G->fsh_st[i]) <= G->ff_st[i])
                 G->live[i] = 0;
             any |= G->live[i];
@@ -1051,7 +1153,15 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     isw_kpath path = isw_kpath_resolve(o->path);
     int lanes = o->method == ISW_METHOD_EVENT && path != ISW_KPATH_SCALAR;
     vstep_fn step = vstep_for(path);
-    vgroup G;
+    /* The group is large (VW lanes of state and the batch's scratch): on the heap, once per
+     * call, not on an OpenMP thread's stack. */
+    vgroup *G = NULL;
+    if (lanes) {
+        G = aligned_alloc(64, (sizeof *G + 63) / 64 * 64);
+        if (!G)
+            return isw_err_set(err, ISW_ERR_NOMEM, "kernel: out of memory (%zu bytes)",
+                               sizeof *G);
+    }
     size_t idx[VW];
     int ng = 0;
     for (size_t i = 0; i < n; i++) {
@@ -1071,18 +1181,21 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
             continue;
         }
         idx[ng] = i;
-        vgroup_set(&G, ng++, &sets[i], scale_mps2[i], 1);
+        vgroup_set(G, ng++, &sets[i], scale_mps2[i], 1);
         if (ng == VW) {
-            run_group(o, step, &G, ng, idx, acc, npts, dt_s, out);
+            G->nw = VW;
+            run_group(o, step, G, ng, idx, acc, npts, dt_s, out);
             ng = 0;
         }
     }
     if (ng > 0) {
         int nlive = ng;
-        for (; ng < VW; ng++)
-            vgroup_set(&G, ng, &sets[idx[0]], scale_mps2[idx[0]], 0);
-        run_group(o, step, &G, nlive, idx, acc, npts, dt_s, out);
+        G->nw = (ng + VCH - 1) / VCH * VCH;
+        for (; ng < G->nw; ng++)
+            vgroup_set(G, ng, &sets[idx[0]], scale_mps2[idx[0]], 0);
+        run_group(o, step, G, nlive, idx, acc, npts, dt_s, out);
     }
+    free(G);
     return ISW_OK;
 }
 

@@ -1,15 +1,18 @@
 /* kernel_vec.inc - the event method with ISW_LANES analyses in SIMD lanes, included by kernel.c
- * once per instruction set with VEC_NAME (the function's name) and VEC_TARGET_ATTR (a GCC
- * target attribute, or undefined for the baseline ISA).
+ * once per instruction set with VEC_NAME (the function's name), VEC_BATCH (the batched
+ * fallback's, undefined for none) and VEC_TARGET_ATTR (a GCC target attribute, or undefined
+ * for the baseline ISA).
  *
  * Every lane takes the common path in lock step: a stuck lane that stays stuck, or a slipping
  * lane whose RK4 step has no zero of v (Bernstein test), no possible interior peak of |a_s|
  * above its running peak, and a valid jerk from the previous step. Those steps are computed
  * here with the same pure functions (force_eval, acc_eval, jerk_eval) and the same expressions
  * as the scalar rk4_eval and step_event, written as selects, so the bits agree. Any other lane
- * (breakaway, slip-to-stick, reversal, a possible new interior peak) is handed to the scalar
- * step_event for that one step: events are rare per lane, so the lanes stay in SIMD most of the
- * time.
+ * (breakaway, slip-to-stick, reversal, a possible new interior peak) falls back to step_event's
+ * logic for that step: in VEC_BATCH, which gathers the step's fallback lanes of the group and
+ * runs step_event's loop body as SIMD loops over them (again the same expressions, as selects;
+ * a lane needing more passes than the batch makes goes on in the scalar step_event_from), or,
+ * for a single lane, in step_event itself.
  *
  * Why stages. One RK4 step is a chain of four force evaluations, each a square root and a
  * division deep, and a lane's next step needs this one's end: done lane-vector by lane-vector
@@ -17,10 +20,20 @@
  * all the group's active chunks of VCH lanes (16, so that GCC uses full AVX-512 vectors for the
  * int and double arrays alike): the chunks are independent, and the processor overlaps their
  * chains. Chunks where no lane slips are skipped; lanes hold neighbouring intensity levels, so
- * stuck and slipping lanes mostly fall in different chunks. (Measured: 5-8 % faster than one
- * loop over 16 lanes; the step is bounded neither by the divider (fewer divisions, or Newton
- * reciprocal square roots, did not help) nor by instruction count (dropping the variable law's
- * terms for groups of the constant law did not help).) */
+ * stuck and slipping lanes mostly fall in different chunks.
+ *
+ * What bounds the step (measured on AMD Zen 4, a microbenchmark of all-slipping groups, 7.1 ns
+ * per lane-step with AVX-512): the total floating-point work on the four 256-bit pipes, which
+ * the 512-bit operations occupy two at a time. Removing the square root and the division
+ * altogether saves 16 %; cutting the multiplications by 40 % (folded constants) saved about
+ * 1 %, because the selects and compares that replaced them use the same pipes. Per-class
+ * costs (multiplications, additions, compares and selects, the divider) add up to the step's
+ * time: only less work of every kind, or narrower numbers, makes it faster.
+ *
+ * Why a batch. A fallback lane in scalar code costs 300-1000 cycles of latency-bound,
+ * branchy work (root search, an RK4 step after a reversal or a breakaway); in VEC_BATCH the
+ * same work is shared by a vector of lanes. With 256-lane groups a step has about six fallback
+ * lanes, enough to fill the batch's vectors. */
 
 #ifdef VEC_TARGET_ATTR
 #define VEC_FN VEC_TARGET_ATTR static void
@@ -28,10 +41,384 @@
 #define VEC_FN static void
 #endif
 
+#ifdef VEC_BATCH
+/* The batched fallback: step_event for the nf lanes B->gi[0..nf) of the group, as SIMD loops
+ * over the batch. Each loop computes one piece of step_event's loop body for every lane with
+ * the same expressions as the scalar code, written as selects, and a lane's state changes only
+ * where the scalar code would change it; so each lane gets step_event's bits. A lane that still
+ * has time left after BATCH_SEGMENTS passes (several events in one step) is handed to the
+ * scalar step_event_from, which carries on from the same state. */
+/* (noinline: a separate function keeps the step's register allocation apart) */
+__attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const double *ag0,
+                                           const double *ag1)
+{
+    vbatch *B = &G->B;
+    const int nb = (nf + VCH - 1) / VCH * VCH;
+    for (int j = 0; j < nb; j++) {
+        int i = B->gi[j < nf ? j : 0];
+        const lane *L = &G->L[i];
+        B->gi[j] = i;
+        B->k[j] = G->k[i];
+        B->c[j] = G->c[i];
+        B->h1[j] = G->h1[i];
+        B->h1sq[j] = G->h1sq[i];
+        B->kh0[j] = G->kh0[i];
+        B->kh0h1[j] = G->kh0h1[i];
+        B->kh0h1sq[j] = G->kh0h1sq[i];
+        B->mg[j] = G->mg[i];
+        B->f0[j] = G->f0[i];
+        B->f1[j] = G->f1[i];
+        B->inv_m[j] = G->inv_m[i];
+        B->m[j] = G->m[i];
+        B->law[j] = G->law[i];
+        B->t0[j] = G->t[i];
+        B->ag0[j] = ag0[i];
+        B->ag1[j] = ag1[i];
+        B->t[j] = G->t[i];
+        B->x[j] = G->x[i];
+        B->v[j] = G->v[i];
+        B->acc[j] = G->acc[i];
+        B->s[j] = G->s[i];
+        B->fsh_st[j] = G->fsh_st[i];
+        B->ff_st[j] = G->ff_st[i];
+        B->pa[j] = G->pa[i];
+        B->pd[j] = G->pd[i];
+        B->jerk[j] = G->jerk[i];
+        B->tp0[j] = L->tp[0];
+        B->tp1[j] = L->tp[1];
+        B->tp2[j] = L->tp[2];
+        B->stuck[j] = G->stuck[i];
+        B->jok[j] = G->jok[i];
+        B->intail[j] = L->in_tail;
+        B->act[j] = j < nf;
+        B->haspre[j] = !G->stuck[i];
+        B->px1[j] = G->px1[i];
+        B->pv1[j] = G->pv1[i];
+        B->pa1[j] = G->pa1[i];
+        B->pncl[j] = G->pncl[i];
+        B->nev[j] = 0;
+        B->cap[j] = 0;
+        B->dev[j] = 0;
+        B->dntp[j] = 0;
+        B->ncl[j] = 0;
+    }
+    for (int pass = 0; pass < BATCH_SEGMENTS; pass++) {
+        int any = 0, anys = 0;
+        for (int j = 0; j < nb; j++) {
+            any |= B->act[j];
+            anys |= B->act[j] & B->stuck[j];
+        }
+        if (!any)
+            break;
+        /* A stuck lane: stays stuck to t1, or breaks away at the exact instant. */
+#pragma omp simd
+        for (int j = 0; j < (anys ? nb : 0); j++) {
+            int a = B->act[j] & B->stuck[j];
+            double ta = B->t[j], t0 = B->t0[j], g0 = B->ag0[j], g1 = B->ag1[j], span = t1 - t0;
+            double aga = g0 + (g1 - g0) * ((ta - t0) / span);
+            double fsh = B->fsh_st[j], ff = B->ff_st[j];
+            double u0 = B->m[j] * aga + fsh, u1 = B->m[j] * g1 + fsh;
+            int stay = (fabs(u1) <= ff) & (fabs(u0) <= ff);
+            double lim = u1 > ff ? ff : -ff;
+            double th = (lim - u0) / (u1 - u0);
+            double thl = th > 1.0 ? 1.0 : th;
+            double thc = th < 0.0 ? 0.0 : thl;
+            double th1 = fabs(u0) <= ff ? thc : 0.0;
+            double u = fabs(u0) > ff ? u0 : u1;
+            double tb = ta + th1 * (t1 - ta);
+            double agb = g0 + (g1 - g0) * ((tb - t0) / span);
+            double sn = u > 0.0 ? -1.0 : 1.0;
+            double accb = fabs(u0) > ff ? (-u0 - sn * ff) * B->inv_m[j] : 0.0;
+            int st = a & stay, br = a & !stay;
+            int nev1 = B->nev[j] + 1, capd = nev1 > MAX_EVENTS_PER_STEP;
+            double pa = B->pa[j], ag1a = fabs(g1), agba = fabs(agb);
+            double pst = ag1a > pa ? ag1a : pa, pbr = agba > pa ? agba : pa;
+            double tn = st ? t1 : (br ? tb : ta);
+            B->pa[j] = st ? pst : (br ? pbr : pa);
+            B->t[j] = tn;
+            B->act[j] = B->act[j] & !st & (tn < t1);
+            B->stuck[j] = br ? 0 : B->stuck[j];
+            B->jok[j] = br ? 0 : B->jok[j];
+            B->v[j] = br ? 0.0 : B->v[j];
+            B->s[j] = br ? sn : B->s[j];
+            B->acc[j] = br ? accb : B->acc[j];
+            B->dev[j] += br;
+            B->nev[j] = br ? (capd ? -1000000 : nev1) : B->nev[j];
+            B->cap[j] |= br & capd;
+        }
+        /* A slipping lane: the RK4 step to t1 (the SIMD path's when it is the interval's). */
+        int anyslip = 0, anyrk = 0;
+#pragma omp simd reduction(| : anyslip, anyrk)
+        for (int j = 0; j < nb; j++) {
+            int a = B->act[j] & !B->stuck[j];
+            double ta = B->t[j], t0 = B->t0[j], g0 = B->ag0[j], g1 = B->ag1[j], span = t1 - t0;
+            int usepre = B->haspre[j] & (ta == t0);
+            B->seg[j] = a;
+            B->ta[j] = ta;
+            B->aga[j] = g0 + (g1 - g0) * ((ta - t0) / span);
+            B->h[j] = t1 - ta;
+            B->x1[j] = B->px1[j];
+            B->v1[j] = B->pv1[j];
+            B->a1[j] = B->pa1[j];
+            B->ncl[j] += a & usepre ? B->pncl[j] : 0;
+            B->nr[j] = a & !usepre; /* (reused below) needs its own RK4 step */
+            anyslip |= a;
+            anyrk |= a & !usepre;
+        }
+        if (!anyslip)
+            continue;
+        if (anyrk) {
+#pragma omp simd
+            for (int j = 0; j < nb; j++) {
+                int ncl = 0;
+                double x1, v1;
+                rk4_eval(GROUP_P(B, j), B->x[j], B->v[j], B->acc[j], B->aga[j], B->ag1[j], B->h[j],
+                         B->s[j], &x1, &v1, &ncl);
+                double a1 = acc_eval(GROUP_P(B, j), B->ag1[j], x1, v1, B->s[j], &ncl);
+                int rk = B->nr[j];
+                B->x1[j] = rk ? x1 : B->x1[j];
+                B->v1[j] = rk ? v1 : B->v1[j];
+                B->a1[j] = rk ? a1 : B->a1[j];
+                B->ncl[j] += rk ? ncl : 0;
+            }
+        }
+        /* Does s*v reach 0 inside the step? step_event's tests, and the cubic whose first
+         * zero is searched (mode 1), or none (0), or the tiny root at a threshold start (2). */
+        int anyroot = 0;
+#pragma omp simd reduction(| : anyroot)
+        for (int j = 0; j < nb; j++) {
+            double s = B->s[j], h = B->h[j], v0 = B->v[j], a0 = B->acc[j];
+            double v1 = B->v1[j], a1 = B->a1[j];
+            double hv0 = h * a0, hv1 = h * a1, h3 = h * ONE_THIRD;
+            int maybe = against(s, v1) | against(s, v0 + a0 * h3) | against(s, v1 - a1 * h3);
+            int dor = B->seg[j] & maybe & (B->nev[j] >= 0);
+            double c0 = v0, c1 = hv0, c2 = 3.0 * (v1 - v0) - 2.0 * hv0 - hv1,
+                   c3 = 2.0 * (v0 - v1) + hv0 + hv1;
+            double q0 = s * c1 <= 0.0 ? 0.0 : c1, q1 = c2, q2 = c3;
+            int rnone = (s * q1 > 0.0) & (s * (q1 + q2) > 0.0);
+            int rtiny = !rnone & (s * q1 <= 0.0) & (s * (q1 + q2) <= 0.0);
+            int qnone = (s * (q0 + 0.5 * q1) > 0.0) & (s * (q0 + q1 + q2) > 0.0);
+            int z = v0 == 0.0, qz = q0 == 0.0;
+            int mr = rnone ? 0 : (rtiny ? 2 : 1), mq = qnone ? 0 : 1;
+            int mz = qz ? mr : mq;
+            int mode = dor ? (z ? mz : 1) : 0;
+            B->mode[j] = mode;
+            B->nr[j] = 0;
+            B->uc[j] = mode == 2 ? 1e-9 : -1.0;
+            B->P0[j] = z ? (qz ? q1 : q0) : c0;
+            B->P1[j] = z ? (qz ? q2 : q1) : c1;
+            B->P2[j] = z ? (qz ? 0.0 : q2) : c2;
+            B->P3[j] = z ? 0.0 : c3;
+            anyroot |= mode == 1;
+        }
+        /* first_root for mode 1: the ends of its monotone pieces and s*q there... */
+#pragma omp simd
+        for (int j = 0; j < (anyroot ? nb : 0); j++) {
+            double s = B->s[j], P0 = B->P0[j], P1 = B->P1[j], P2 = B->P2[j], P3 = B->P3[j];
+            int mono = (s * P1 < 0.0) & (s * (P1 + P2) < 0.0) & (s * (P1 + 2.0 * P2 + 3.0 * P3) < 0.0);
+            crit2 cp = crit_points_sel(P1, P2, P3);
+            double ncp = mono ? 0.0 : cp.n;
+            double b1 = ncp == 0.0 ? 1.0 : cp.u0, b2 = ncp == 1.0 ? 1.0 : cp.u1;
+            B->lo[j] = b1;
+            B->hi[j] = b2;
+            B->u[j] = s * cubic4(P0, P1, P2, P3, b1);
+            B->xc[j] = s * cubic4(P0, P1, P2, P3, b2);
+            B->hc[j] = s * cubic4(P0, P1, P2, P3, 1.0);
+            B->ncp[j] = ncp;
+        }
+        /* ...the first piece where it changes sign, and the secant's root there... */
+#pragma omp simd
+        for (int j = 0; j < (anyroot ? nb : 0); j++) {
+            double s = B->s[j], P0 = B->P0[j], P1 = B->P1[j], P2 = B->P2[j], P3 = B->P3[j];
+            double b1 = B->lo[j], b2 = B->hi[j], f1 = B->u[j], f2 = B->xc[j], f3 = B->hc[j];
+            double ncp = B->ncp[j];
+            int sel1 = !(f1 > 0.0);
+            int sel2 = !sel1 & (ncp >= 1.0) & !(f2 > 0.0);
+            int sel3 = !sel1 & !sel2 & (ncp == 2.0) & !(f3 > 0.0);
+            double lo = sel1 ? 0.0 : (sel2 ? b1 : b2), hi = sel1 ? b1 : (sel2 ? b2 : 1.0);
+            double fhi = sel1 ? f1 : (sel2 ? f2 : f3);
+            double flo = s * cubic4(P0, P1, P2, P3, lo);
+            int found = sel1 | sel2 | sel3, direct = (fhi == 0.0) | !(flo > 0.0);
+            int mode = B->mode[j];
+            B->lo[j] = lo;
+            B->hi[j] = hi;
+            B->u[j] = (lo * fhi - hi * flo) / (fhi - flo);
+            B->nr[j] = (mode == 1) & found & !direct;
+            B->uc[j] = mode == 1 ? (found ? hi : -1.0) : (mode == 2 ? 1e-9 : -1.0);
+        }
+        /* ...closed by safeguarded Newton, one masked iteration per pass. */
+        for (int it = 0; anyroot && it < 60; it++) {
+            int more = 0;
+#pragma omp simd reduction(| : more)
+            for (int j = 0; j < nb; j++) {
+                double lo = B->lo[j], hi = B->hi[j], u = B->u[j], s = B->s[j];
+                double P0 = B->P0[j], P1 = B->P1[j], P2 = B->P2[j], P3 = B->P3[j];
+                int on = B->nr[j] & (hi - lo > 1e-10);
+                double uu = (u > lo) & (u < hi) ? u : 0.5 * (lo + hi);
+                double f = s * cubic4(P0, P1, P2, P3, uu);
+                int neg = f <= 0.0;
+                double nhi = neg ? uu : hi, nlo = neg ? lo : uu;
+                double d = s * dcubic4(P1, P2, P3, uu);
+                double un = d != 0.0 ? uu - f / d : 0.5 * (nlo + nhi);
+                double up = fabs(un - uu) < 3e-11 ? (neg ? un - 4e-11 : un + 4e-11) : un;
+                B->lo[j] = on ? nlo : lo;
+                B->hi[j] = on ? nhi : hi;
+                B->u[j] = on ? up : u;
+                more |= on;
+            }
+            if (!more)
+                break;
+        }
+        /* The state at the zero (cubic Hermite of x) and the forces there, and the arguments
+         * of slip_step_peak: to the zero, or over the whole step. */
+#pragma omp simd
+        for (int j = 0; j < nb; j++) {
+            int ncl = 0, a = B->seg[j];
+            double uc = B->nr[j] ? B->hi[j] : B->uc[j];
+            double h = B->h[j], x0 = B->x[j], v0 = B->v[j], x1 = B->x1[j], v1 = B->v1[j];
+            double aga = B->aga[j], g1 = B->ag1[j], s = B->s[j];
+            int ev = a & !(uc < 0.0);
+            double hc = uc * h, agc = aga + (g1 - aga) * uc;
+            double d0 = h * v0, d1 = h * v1;
+            double cx2 = 3.0 * (x1 - x0) - 2.0 * d0 - d1, cx3 = 2.0 * (x0 - x1) + d0 + d1;
+            double xc = cubic4(x0, d0, cx2, cx3, uc), ffc;
+            double fshc = force_eval(B->k[j], B->h1[j], B->h1sq[j], B->kh0[j], B->kh0h1[j],
+                                     B->kh0h1sq[j], B->mg[j], B->f0[j], B->f1[j], B->law[j], xc,
+                                     &ffc, &ncl);
+            double ac = -agc - (fshc + B->c[j] * 0.0 + s * ffc) * B->inv_m[j];
+            B->uc[j] = uc;
+            B->ev[j] = ev;
+            B->ncl[j] += ev ? ncl : 0;
+            B->xc[j] = xc;
+            B->fshc[j] = fshc;
+            B->ffc[j] = ffc;
+            B->agc[j] = agc;
+            B->hc[j] = hc;
+            B->sx1[j] = ev ? xc : x1;
+            B->sv1[j] = ev ? 0.0 : v1;
+            B->sa1[j] = ev ? ac : B->a1[j];
+            B->sg1[j] = ev ? agc : g1;
+            B->sh[j] = ev ? hc : h;
+        }
+        /* slip_step_peak: a_s at the end, the jerks, the Bernstein bound... */
+        int anypk = 0;
+#pragma omp simd reduction(| : anypk)
+        for (int j = 0; j < nb; j++) {
+            int a = B->seg[j];
+            double s = B->s[j], x0 = B->x[j], v0 = B->v[j], a0 = B->acc[j];
+            double X1 = B->sx1[j], V1 = B->sv1[j], A1 = B->sa1[j], H = B->sh[j];
+            double as0 = a0 + B->aga[j], as1 = A1 + B->sg1[j];
+            double pa = B->pa[j], aas1 = fabs(as1);
+            double pa1 = aas1 > pa ? aas1 : pa;
+            double j1e = jerk_eval(GROUP_P(B, j), X1, V1, A1, s);
+            double jr1 = V1 == 0.0 ? -(B->c[j] * A1) * B->inv_m[j] : j1e;
+            double j0e = jerk_eval(GROUP_P(B, j), x0, v0, a0, s);
+            double jr0s = v0 == 0.0 ? -(B->c[j] * a0) * B->inv_m[j] : j0e;
+            double jr0 = B->jok[j] ? B->jerk[j] : jr0s;
+            double h3 = H * ONE_THIRD;
+            double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
+            int pk = a & !((b1 <= pa1) & (b2 <= pa1));
+            B->pa[j] = a ? pa1 : pa;
+            B->jerk[j] = a ? jr1 : B->jerk[j];
+            B->jok[j] = a ? 1 : B->jok[j];
+            B->as0[j] = as0;
+            B->as1[j] = as1;
+            B->jr0[j] = jr0;
+            B->jr1[j] = jr1;
+            B->pk[j] = pk;
+            anypk |= pk;
+        }
+        /* ...and the interior extrema of a_s's cubic Hermite where the bound cannot decide. */
+#pragma omp simd
+        for (int j = 0; j < (anypk ? nb : 0); j++) {
+            double H = B->sh[j], as0 = B->as0[j], as1 = B->as1[j];
+            double d0 = B->jr0[j] * H, d1 = B->jr1[j] * H;
+            double c2 = 3.0 * (as1 - as0) - 2.0 * d0 - d1, c3 = 2.0 * (as0 - as1) + d0 + d1;
+            double m = cubic_interior_absmax_sel(as0, d0, c2, c3);
+            double am = fabs(m), pa = B->pa[j];
+            B->pa[j] = B->pk[j] & (am > pa) ? am : pa;
+        }
+        /* The commit: the step's end, or the zero and at_rest_event (stick or reverse). */
+#pragma omp simd
+        for (int j = 0; j < nb; j++) {
+            int a = B->seg[j], ev = B->ev[j], ne = a & !ev;
+            double x1 = B->x1[j], ax1 = fabs(x1), pd = B->pd[j], pa = B->pa[j];
+            double xc = B->xc[j], fsh = B->fshc[j], ff = B->ffc[j], ag = B->agc[j];
+            double s = B->s[j], im = B->inv_m[j];
+            double tc0 = B->ta[j] + B->hc[j], tc = tc0 >= t1 ? t1 : tc0;
+            double asb = -(fsh + s * ff) * im, aasb = fabs(asb), axc = fabs(xc);
+            double pae = aasb > pa ? aasb : pa;
+            double pde = axc > pd ? axc : pd;
+            double d = -(B->m[j] * ag + fsh);
+            int stick = fabs(d) <= ff;
+            double sr = d > 0.0 ? 1.0 : -1.0;
+            double accr = (d - sr * ff) * im;
+            double aag = fabs(ag), aasr = fabs(accr + ag);
+            double pas = aag > pae ? aag : pae, par = aasr > pae ? aasr : pae;
+            int es = ev & stick, er = ev & !stick;
+            int nev1 = B->nev[j] + 1, capd = nev1 > MAX_EVENTS_PER_STEP;
+            int done = ne | (es & B->intail[j]);
+            B->x[j] = ne ? x1 : (ev ? xc : B->x[j]);
+            B->v[j] = ne ? B->v1[j] : (ev ? 0.0 : B->v[j]);
+            B->acc[j] = ne ? B->a1[j] : (es ? 0.0 : (er ? accr : B->acc[j]));
+            B->t[j] = ne ? t1 : (ev ? tc : B->t[j]);
+            B->pd[j] = ne ? (ax1 > pd ? ax1 : pd) : (ev ? pde : pd);
+            B->pa[j] = es ? pas : (er ? par : pa);
+            B->tp0[j] = ev ? B->tp1[j] : B->tp0[j];
+            B->tp1[j] = ev ? B->tp2[j] : B->tp1[j];
+            B->tp2[j] = ev ? xc : B->tp2[j];
+            B->dntp[j] += ev;
+            B->dev[j] += ev;
+            B->jok[j] = ev ? 0 : B->jok[j];
+            B->stuck[j] = es ? 1 : B->stuck[j];
+            B->fsh_st[j] = es ? fsh : B->fsh_st[j];
+            B->ff_st[j] = es ? ff : B->ff_st[j];
+            B->s[j] = er ? sr : s;
+            B->nev[j] = ev & !done ? (capd ? -1000000 : nev1) : B->nev[j];
+            B->cap[j] |= ev & !done & capd;
+            B->act[j] = B->act[j] & !(a & done) & (B->t[j] < t1);
+        }
+    }
+    for (int j = 0; j < nf; j++) {
+        int i = B->gi[j];
+        lane *L = &G->L[i];
+        G->t[i] = B->t[j];
+        G->x[i] = B->x[j];
+        G->v[i] = B->v[j];
+        G->acc[i] = B->acc[j];
+        G->s[i] = B->s[j];
+        G->fsh_st[i] = B->fsh_st[j];
+        G->ff_st[i] = B->ff_st[j];
+        G->pa[i] = B->pa[j];
+        G->pd[i] = B->pd[j];
+        G->jerk[i] = B->jerk[j];
+        G->jok[i] = B->jok[j];
+        G->stuck[i] = B->stuck[j];
+        L->tp[0] = B->tp0[j];
+        L->tp[1] = B->tp1[j];
+        L->tp[2] = B->tp2[j];
+        L->ntp += B->dntp[j];
+        L->events += (uint32_t)B->dev[j];
+        L->steps++;
+        count_clamps(L, B->ncl[j]);
+        if (B->cap[j])
+            L->flags |= ISW_FLAG_EVENTCAP;
+        if (B->act[j]) {
+            slip_pre pre = {B->px1[j], B->pv1[j], B->pa1[j], B->pncl[j]};
+            vgroup_to_lane(G, i);
+            step_event_from(L, B->t0[j], t1, B->ag0[j], B->ag1[j], B->haspre[j] ? &pre : NULL,
+                            B->nev[j]);
+            vgroup_from_lane(G, i);
+        }
+    }
+}
+#endif
+
 VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double *ag1)
 {
     int act[VNCH], nact = 0, held_any = 0;
-    for (int c = 0; c < VNCH; c++) {
+    const int nch = G->nw / VCH;
+    for (int c = 0; c < nch; c++) {
         int slip = 0, held = 0;
         for (int j = 0; j < VCH; j++) {
             int i = c * VCH + j;
@@ -43,7 +430,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         held_any |= held;
         G->cfb[c] = 0;
     }
-    for (int i = 0; i < VW; i++)
+    for (int i = 0; i < G->nw; i++)
         G->fb[i] = 0;
     const double hh = 0.5 * h, h6 = h * ONE_SIXTH, h3 = h * ONE_THIRD;
     /* rk4_eval's stages, one loop each (the same expressions in the same order). */
@@ -132,7 +519,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         G->cfb[c] = fbc;
     }
     if (held_any) {
-        for (int c = 0; c < VNCH; c++) {
+        for (int c = 0; c < nch; c++) {
             const int i0 = c * VCH;
             int fbc = 0;
 #pragma omp simd reduction(| : fbc)
@@ -151,18 +538,27 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             G->cfb[c] |= fbc;
         }
     }
-    for (int c = 0; c < VNCH; c++) {
+    int nf = 0;
+    for (int c = 0; c < nch; c++) {
         if (!G->cfb[c])
             continue;
-        for (int i = c * VCH; i < (c + 1) * VCH; i++) {
-            if (G->fb[i]) {
-                lane *L = &G->L[i];
-                slip_pre pre = {G->px1[i], G->pv1[i], G->pa1[i], G->pncl[i]};
-                vgroup_to_lane(G, i);
-                step_event(L, t1, ag0[i], ag1[i], L->stuck ? NULL : &pre);
-                vgroup_from_lane(G, i);
-            }
-        }
+        for (int i = c * VCH; i < (c + 1) * VCH; i++)
+            if (G->fb[i])
+                G->B.gi[nf++] = i;
+    }
+#ifdef VEC_BATCH
+    if (nf >= BATCH_MIN) {
+        VEC_BATCH(G, nf, t1, ag0, ag1);
+        return;
+    }
+#endif
+    for (int q = 0; q < nf; q++) {
+        int i = G->B.gi[q];
+        lane *L = &G->L[i];
+        slip_pre pre = {G->px1[i], G->pv1[i], G->pa1[i], G->pncl[i]};
+        vgroup_to_lane(G, i);
+        step_event(L, t1, ag0[i], ag1[i], L->stuck ? NULL : &pre);
+        vgroup_from_lane(G, i);
     }
 }
 

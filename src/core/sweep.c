@@ -59,7 +59,7 @@ isw_status isw_sweep_init(isw_sweep *sw, const isw_sweep_def *def, isw_err *err)
     sw->def = *def;
     sw->def.cases_per_item = cpi;
     if (sw->def.batch == 0)
-        sw->def.batch = 4 * ISW_LANES;
+        sw->def.batch = ISW_LANES;
     sw->nblocks = nblocks;
     sw->nitems = nitems;
     sw->nanalyses = nan;
