@@ -1002,15 +1002,20 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
         double a = fabs(G->scale[i] * acc[0]);
         G->pa[i] = a > G->pa[i] ? a : G->pa[i];
     }
+    /* One step a sample interval (the default): a_g at its ends is the scaled samples, and a
+     * step's end is the next one's start (the two buffers swap). */
+    double *e0 = ag0, *e1 = ag1;
+    for (int i = 0; sub == 1 && i < G->nw; i++)
+        e0[i] = G->scale[i] * acc[0];
     for (size_t k = 0; sub == 1 && k + 1 < npts; k++) {
-        /* one step a sample interval (the default): a_g at its ends is the scaled samples */
-        for (int i = 0; i < G->nw; i++) {
-            ag0[i] = G->scale[i] * acc[k];
-            ag1[i] = G->scale[i] * acc[k + 1];
-        }
+        for (int i = 0; i < G->nw; i++)
+            e1[i] = G->scale[i] * acc[k + 1];
         double t1 = (double)(k + 1) * dt_s;
-        step(G, t1, t1 - tprev, ag0, ag1);
+        step(G, t1, t1 - tprev, e0, e1);
         tprev = t1;
+        double *e = e0;
+        e0 = e1;
+        e1 = e;
     }
     for (size_t k = 0; sub > 1 && k + 1 < npts; k++) {
         double tk = (double)k * dt_s;

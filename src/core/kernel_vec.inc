@@ -416,7 +416,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
 
 VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double *ag1)
 {
-    int act[VNCH], nact = 0, held_any = 0;
+    int act[VNCH], hld[VNCH], nact = 0, nhld = 0;
     const int nch = G->nw / VCH;
     for (int c = 0; c < nch; c++) {
         int slip = 0, held = 0;
@@ -427,7 +427,8 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         }
         if (slip)
             act[nact++] = c;
-        held_any |= held;
+        if (held)
+            hld[nhld++] = c;
         G->cfb[c] = 0;
     }
     for (int i = 0; i < G->nw; i++)
@@ -518,25 +519,23 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         }
         G->cfb[c] = fbc;
     }
-    if (held_any) {
-        for (int c = 0; c < nch; c++) {
-            const int i0 = c * VCH;
-            int fbc = 0;
+    for (int q = 0; q < nhld; q++) {
+        const int c = hld[q], i0 = c * VCH;
+        int fbc = 0;
 #pragma omp simd reduction(| : fbc)
-            for (int j = 0; j < VCH; j++) {
-                int i = i0 + j;
-                double u0 = G->m[i] * ag0[i] + G->fsh_st[i], u1 = G->m[i] * ag1[i] + G->fsh_st[i];
-                int held = G->live[i] & G->stuck[i];
-                int stay = held & (fabs(u1) <= G->ff_st[i]) & (fabs(u0) <= G->ff_st[i]);
-                double aag1 = fabs(ag1[i]);
-                G->pa[i] = stay & (aag1 > G->pa[i]) ? aag1 : G->pa[i];
-                G->t[i] = stay ? t1 : G->t[i];
-                G->nsteps[i] += stay;
-                G->fb[i] |= held & !stay;
-                fbc |= held & !stay;
-            }
-            G->cfb[c] |= fbc;
+        for (int j = 0; j < VCH; j++) {
+            int i = i0 + j;
+            double u0 = G->m[i] * ag0[i] + G->fsh_st[i], u1 = G->m[i] * ag1[i] + G->fsh_st[i];
+            int held = G->live[i] & G->stuck[i];
+            int stay = held & (fabs(u1) <= G->ff_st[i]) & (fabs(u0) <= G->ff_st[i]);
+            double aag1 = fabs(ag1[i]);
+            G->pa[i] = stay & (aag1 > G->pa[i]) ? aag1 : G->pa[i];
+            G->t[i] = stay ? t1 : G->t[i];
+            G->nsteps[i] += stay;
+            G->fb[i] |= held & !stay;
+            fbc |= held & !stay;
         }
+        G->cfb[c] |= fbc;
     }
     int nf = 0;
     for (int c = 0; c < nch; c++) {
