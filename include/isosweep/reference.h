@@ -51,7 +51,8 @@ isw_ref_opts isw_ref_opts_default(void);
  *     (re-integrations that locate events and peaks are not counted).
  * Thread-safe (everything is allocated per call; GSL's abort-on-error handler is switched
  * off once, process-wide). Errors: ISW_ERR_RANGE (npts < 1, dt_s <= 0, bad options or
- * parameters, isw_iso_check), ISW_ERR_NOMEM; per-analysis failures are flags, not errors. */
+ * parameters as isw_iso_check has them, except that uplift is a flag), ISW_ERR_NOMEM;
+ * per-analysis failures are flags, not errors. */
 isw_status isw_reference_run(const isw_ref_opts *o, const isw_iso *p, double scale_mps2,
                              const double *acc, size_t npts, double dt_s, isw_result *out,
                              isw_err *err);

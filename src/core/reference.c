@@ -491,6 +491,24 @@ static void failed_result(isw_result *out, uint32_t flags)
     out->flags = flags;
 }
 
+/* isw_iso_check's checks but the uplift one: uplift is a per-analysis failure (a flag, as in
+ * the kernel), found here by the integration itself (N <= 0 at any evaluated state). */
+static isw_status check_iso(const isw_iso *p, isw_err *err)
+{
+    const double v[] = {p->mass_t, p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m,
+                        p->mu0,    p->r_per_m, p->vd_per_m, p->g_mps2};
+    static const char *const name[] = {"mass", "K", "C", "h1", "h0", "mu0", "r", "vd", "g"};
+    static const int strict[] = {1, 0, 0, 1, 0, 0, 0, 0, 1};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+        if (!isfinite(v[i]) || (strict[i] ? !(v[i] > 0.0) : !(v[i] >= 0.0)))
+            return isw_err_set(err, ISW_ERR_RANGE, "reference: %s = %g must be %s 0", name[i],
+                               v[i], strict[i] ? ">" : ">=");
+    if (p->law != ISW_LAW_CONST && p->law != ISW_LAW_VAR)
+        return isw_err_set(err, ISW_ERR_RANGE, "reference: unknown friction law %d",
+                           (int)p->law);
+    return ISW_OK;
+}
+
 static isw_status check_opts(const isw_ref_opts *o, isw_err *err)
 {
     if (!(o->tail_s >= 0.0) || !isfinite(o->tail_s))
@@ -511,7 +529,7 @@ isw_status isw_reference_run(const isw_ref_opts *o, const isw_iso *p, double sca
     if (!(dt_s > 0.0) || !isfinite(dt_s))
         return isw_err_set(err, ISW_ERR_RANGE, "reference: time step %g must be > 0", dt_s);
     isw_status st = check_opts(o, err);
-    if (st == ISW_OK) st = isw_iso_check(p, err);
+    if (st == ISW_OK) st = check_iso(p, err);
     if (st != ISW_OK) return st;
     pthread_once(&gsl_once, gsl_quiet);
 
