@@ -1,9 +1,12 @@
 /* cmd_accuracy.c - `isosweep accuracy`: issue 8's accuracy/cost table. A deterministic,
  * stratified sample of analyses (the paper's Table 3 cases, intensity levels over 0.05-1.0 g,
  * records scaled to GB 50011 as in `isosweep bench`) is run once with a reference (the default
- * event method at 64 sub-steps) and once per candidate method on one thread; each candidate's
- * row gives its cost (ns per analysis-step of its own steps, s per analysis) and its errors
- * against the reference (accuracy.h), so the integrator is chosen by measurement. */
+ * event method at 64 sub-steps, or with --reference independent the GSL integrator of
+ * reference.h, which shares no code with the kernel) and once per candidate method on one
+ * thread; each candidate's row gives its cost (ns per analysis-step of its own steps, s per
+ * analysis) and its errors against the reference (accuracy.h), so the integrator is chosen by
+ * measurement. MODEL.md's tolerances follow the reference: 0.1 % / 1 mm against the 16x finer
+ * run, 0.5 % / 2 mm against the independent one. */
 #include <getopt.h>
 #include <math.h>
 #include <string.h>
@@ -15,6 +18,7 @@
 #include "isosweep/accuracy.h"
 #include "isosweep/kernel.h"
 #include "isosweep/reclib.h"
+#include "isosweep/reference.h"
 #include "isosweep/spectrum.h"
 #include "isosweep/synth.h"
 
@@ -48,6 +52,7 @@ static void help(FILE *fp)
     fprintf(fp,
             "usage: isosweep accuracy [--records SPEC | --synthetic] [--records-max N]\n"
             "                         [--cases N] [--levels N] [--ref-substeps N]\n"
+            "                         [--reference event|independent]\n"
             "                         [--candidates LIST] [--seed N] [--count N] [--json]\n\n"
             "Accuracy and cost of integration methods, measured: a deterministic sample of\n"
             "analyses is run with a reference (the default event method at --ref-substeps\n"
@@ -60,7 +65,8 @@ static void help(FILE *fp)
             "max(|reference|, floor), floors 0.01 m/s^2 and 1 mm) and of the absolute\n"
             "residual error, the share of analyses whose Table 2 damage state differs (per\n"
             "measure and in any), and whether MODEL.md's accuracy holds (every analysis\n"
-            "within 0.1 %% on both peaks and 1 mm on the residual).\n\n"
+            "within 0.1 %% on both peaks and 1 mm on the residual; against --reference\n"
+            "independent within 0.5 %% and 2 mm).\n\n"
             "The sample: per record, N Table 3 cases from a stratified design over the\n"
             "records (every C, K, h1/h0, mu0, r value appears once per design block, so all\n"
             "appear when records x cases >= 11), each at L levels, level l drawn in the l-th\n"
@@ -75,6 +81,11 @@ static void help(FILE *fp)
             "  --cases N          Table 3 cases per record (16)\n"
             "  --levels N         intensity levels per case (4)\n"
             "  --ref-substeps N   the reference's sub-steps (64)\n"
+            "  --reference KIND   event: the event method at --ref-substeps (default; MODEL.md\n"
+            "                     tolerances 0.1 %% and 1 mm); independent: the GSL rk8pd\n"
+            "                     integrator with bisected events that shares no code with\n"
+            "                     the kernel (tolerances 0.5 %% and 2 mm; tens of ms per\n"
+            "                     analysis)\n"
             "  --candidates LIST  comma-separated METHOD:SUBSTEPS[:PATH], PATH one of\n"
             "                     auto scalar generic avx2 avx512 (default:\n"
             "                     event:1,event:2,event:4,paper:1,paper:4,paper:16,paper:64)\n"
@@ -86,6 +97,7 @@ static void help(FILE *fp)
 typedef struct candidate {
     char name[48];
     isw_kopts o;
+    int independent; /* the reference.h integrator instead of the kernel (reference only) */
     /* filled by the run */
     double seconds, steps;
     isw_result *res; /* [analyses] */
@@ -163,8 +175,10 @@ static int parse_candidates(const char *cmd, const char *list, candidate *c, siz
 }
 
 /* The kernel runs the paper's scheme on its scalar path only (as `isosweep bench` says). */
-static const char *path_name(const isw_kopts *o)
+static const char *path_name(const candidate *c)
 {
+    const isw_kopts *o = &c->o;
+    if (c->independent) return "gsl-rk8pd";
     if (o->method == ISW_METHOD_PAPER) return "scalar";
     return isw_kpath_name(isw_kpath_resolve(o->path));
 }
@@ -280,8 +294,17 @@ static isw_status run_record(const sample *s, size_t i, size_t n, isw_iso *sets,
     }
     const isw_record *rec = s->recs[s->use[s->an[i].rec]];
     double t0 = thread_cpu_s();
-    isw_status st =
-        isw_kernel_run(&c->o, sets, sc, n, rec->acc_g, rec->npts, rec->dt_s, c->res + i, err);
+    isw_status st = ISW_OK;
+    if (c->independent) {
+        isw_ref_opts ro = isw_ref_opts_default();
+        ro.tail_s = c->o.tail_s;
+        for (size_t k = 0; st == ISW_OK && k < n; k++)
+            st = isw_reference_run(&ro, &sets[k], sc[k], rec->acc_g, rec->npts, rec->dt_s,
+                                   c->res + i + k, err);
+    } else {
+        st = isw_kernel_run(&c->o, sets, sc, n, rec->acc_g, rec->npts, rec->dt_s, c->res + i,
+                            err);
+    }
     c->seconds += thread_cpu_s() - t0;
     for (size_t k = 0; st == ISW_OK && k < n; k++)
         c->steps += c->res[i + k].steps;
@@ -354,9 +377,11 @@ static void print_json(const sample *s, const candidate *ref, const candidate *c
            ao->acc_floor_mps2, ao->disp_floor_m, ao->tol_peak_rel, ao->tol_resid_m, ao->quantile);
     printf("\"reference\": {\"name\": ");
     isw_cli_json_string(stdout, ref->name);
+    printf(", \"independent\": %s", ref->independent ? "true" : "false");
     printf(", \"method\": \"%s\", \"substeps\": %d, \"path\": \"%s\", \"ns_per_step\": %.4g, "
            "\"s_per_analysis\": %.4g, \"steps_per_analysis\": %.1f}, \"candidates\": [",
-           isw_method_name(ref->o.method), ref->o.substeps, path_name(&ref->o),
+           ref->independent ? "independent" : isw_method_name(ref->o.method),
+           ref->independent ? 0 : ref->o.substeps, path_name(ref),
            ref->steps > 0 ? 1e9 * ref->seconds / ref->steps : 0.0, ref->seconds / na,
            ref->steps / na);
     for (size_t k = 0; k < nc; k++) {
@@ -369,7 +394,7 @@ static void print_json(const sample *s, const candidate *ref, const candidate *c
                "%.4g, \"s_per_analysis\": %.4g, \"steps_per_analysis\": %.1f, "
                "\"compared\": %zu, \"failed_ref\": %zu, \"failed_new\": %zu, "
                "\"unsettled\": %zu, ",
-               isw_method_name(x->o.method), x->o.substeps, path_name(&x->o),
+               isw_method_name(x->o.method), x->o.substeps, path_name(x),
                x->steps > 0 ? 1e9 * x->seconds / x->steps : 0.0, x->seconds / na, x->steps / na,
                u->compared, u->failed_ref, u->failed_new, u->unsettled);
         printf("\"acc_rel_max\": ");
@@ -411,8 +436,9 @@ static void print_text(const sample *s, const candidate *ref, const candidate *c
     printf("%zu %srecords (mean %.0f samples) x %zu Table 3 cases x %zu levels (0.05-1.0 g) "
            "= %zu analyses, %zu never slip\n",
            s->nrec, s->synthetic ? "synthetic " : "", npts, ncases, nlevels, s->nan, still);
-    printf("reference %s (%s path): %.2f ns/step, %.0f steps/analysis, %.3g ms/analysis\n",
-           ref->name, path_name(&ref->o), ref->steps > 0 ? 1e9 * ref->seconds / ref->steps : 0.0,
+    printf("reference %s (%s%s): %.2f ns/step, %.0f steps/analysis, %.3g ms/analysis\n",
+           ref->name, path_name(ref), ref->independent ? ", shares no code with the kernel" : " path",
+           ref->steps > 0 ? 1e9 * ref->seconds / ref->steps : 0.0,
            ref->steps / na, 1e3 * ref->seconds / na);
     printf("errors against the reference: peaks relative to max(|ref|, %g m/s^2 | %g m), "
            "p99 = nearest-rank 99th percentile;\nDS = share of analyses in a different Table 2 "
@@ -430,7 +456,7 @@ static void print_text(const sample *s, const candidate *ref, const candidate *c
         double cmp = u->compared > 0 ? (double)u->compared : 1.0;
         printf("%-10s %-7s %8.2f %9.0f %8.3g | %9.3g %9.3g | %9.3g %9.3g | %9.3g %9.3g | "
                "%6.2f %6.2f %6.2f %6.2f | %s\n",
-               x->name, path_name(&x->o), x->steps > 0 ? 1e9 * x->seconds / x->steps : 0.0,
+               x->name, path_name(x), x->steps > 0 ? 1e9 * x->seconds / x->steps : 0.0,
                x->steps / na, 1e3 * x->seconds / na, 100 * u->acc_rel.max, 100 * u->acc_rel.q,
                100 * u->disp_rel.max, 100 * u->disp_rel.q, 1e3 * u->resid_abs_m.max,
                1e3 * u->resid_abs_m.q, 100.0 * (double)u->ds_diff_acc / cmp,
@@ -465,13 +491,14 @@ int isw_cmd_accuracy(int argc, char **argv)
                                          {"cases", required_argument, NULL, 'c'},
                                          {"levels", required_argument, NULL, 'l'},
                                          {"ref-substeps", required_argument, NULL, 'f'},
+                                         {"reference", required_argument, NULL, 'F'},
                                          {"candidates", required_argument, NULL, 'C'},
                                          {"seed", required_argument, NULL, 's'},
                                          {"json", no_argument, NULL, 'j'},
                                          {NULL, 0, NULL, 0}};
     const char *cmd = "accuracy", *spec = NULL, *list = NULL;
     long count = 4, maxrec = 0, ncases = 16, nlevels = 4, refsub = 64, seed = 1;
-    int json = 0, synthetic = 0, c;
+    int json = 0, synthetic = 0, independent = 0, c;
     struct {
         long *v;
         long lo, hi;
@@ -512,6 +539,16 @@ int isw_cmd_accuracy(int argc, char **argv)
         case 'C':
             list = optarg;
             break;
+        case 'F':
+            if (strcmp(optarg, "independent") == 0) {
+                independent = 1;
+            } else if (strcmp(optarg, "event") == 0) {
+                independent = 0;
+            } else {
+                isw_cli_error(cmd, "--reference: '%s' is not 'event' or 'independent'", optarg);
+                return ISW_EXIT_USAGE;
+            }
+            break;
         case 'j':
             json = 1;
             break;
@@ -550,7 +587,11 @@ int isw_cmd_accuracy(int argc, char **argv)
     memset(&ref, 0, sizeof ref);
     ref.o = isw_kopts_default();
     ref.o.substeps = (int)refsub;
-    snprintf(ref.name, sizeof ref.name, "%s:%ld", isw_method_name(ref.o.method), refsub);
+    ref.independent = independent;
+    if (independent)
+        snprintf(ref.name, sizeof ref.name, "independent");
+    else
+        snprintf(ref.name, sizeof ref.name, "%s:%ld", isw_method_name(ref.o.method), refsub);
 
     struct stat sb;
     if (!spec && !synthetic) {
@@ -580,6 +621,11 @@ int isw_cmd_accuracy(int argc, char **argv)
             st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
     if (st == ISW_OK) st = run_all(&s, &ref, cands, nc, sets, sc, &err);
     isw_acc_opts ao = isw_acc_opts_default();
+    if (independent) { /* MODEL.md: "with an independent high-accuracy reference to within
+                          0.5 % and 2 mm" */
+        ao.tol_peak_rel = 5e-3;
+        ao.tol_resid_m = 2e-3;
+    }
     for (size_t k = 0; st == ISW_OK && k < nc; k++)
         st = isw_acc_compare(&ao, ref.res, cands[k].res, s.nan, &cands[k].sum, &err);
     if (st == ISW_OK) {

@@ -1,0 +1,169 @@
+/* test_reference_fema.c (slow) - MODEL.md's second accuracy criterion on the real FEMA P695
+ * far-field records: the default method (event, 1 sub-step) and the paper's scheme against
+ * the independent reference (reference.h), over a stratified sample of Table 3 cases at two
+ * levels per case plus the variable law of the paper's Section 7 at 0.8 g; and the reference
+ * against itself at ten times tighter settings (is it converged?). Skipped when the records
+ * are absent. Prints the statistics (accuracy.h's). */
+#include <sys/stat.h>
+
+#include "check.h"
+#include "isosweep/accuracy.h"
+#include "isosweep/kernel.h"
+#include "isosweep/reclib.h"
+#include "isosweep/reference.h"
+
+static const double t3_c[] = {0, 50, 100, 150, 200, 250};
+static const double t3_k[] = {100, 200, 300, 400, 500, 600};
+static const double t3_h[][2] = {{0.5, 0.1}, {0.5, 0.2}, {0.5, 0.3}, {0.5, 0.4},
+                                 {0.5, 0.5}, {1.0, 0.1}, {1.0, 0.2}, {1.0, 0.4},
+                                 {1.0, 0.6}, {1.0, 0.8}, {1.0, 1.0}};
+static const double t3_mu[] = {0.005, 0.01, 0.02, 0.1};
+static const double t3_r[] = {0.01, 0.02, 0.03, 0.04, 0.1};
+#define NELEM(a) (sizeof(a) / sizeof(a)[0])
+
+typedef struct an {
+    size_t rec;
+    isw_iso p;
+    double level_g, scale;
+} an;
+
+static void print_sum(const char *what, const isw_acc_summary *s, const an *a,
+                      isw_record **recs)
+{
+    printf("%s: %zu compared (%zu failed in the reference, %zu only in the candidate, %zu "
+           "unsettled)\n",
+           what, s->compared, s->failed_ref, s->failed_new, s->unsettled);
+    printf("  peak acc  max %.3e p99 %.3e | peak disp max %.3e p99 %.3e | residual max %.3e m "
+           "p99 %.3e m\n",
+           s->acc_rel.max, s->acc_rel.q, s->disp_rel.max, s->disp_rel.q, s->resid_abs_m.max,
+           s->resid_abs_m.q);
+    printf("  damage state differs: acc %zu, disp %zu, resid %zu, any %zu; within 0.5 %% / 2 mm: "
+           "%s\n",
+           s->ds_diff_acc, s->ds_diff_disp, s->ds_diff_resid, s->ds_diff_any,
+           s->meets ? "yes" : "no");
+    const isw_acc_stat *st[3] = {&s->acc_rel, &s->disp_rel, &s->resid_abs_m};
+    static const char *const nm[3] = {"acc", "disp", "resid"};
+    for (int i = 0; i < 3 && s->compared; i++) {
+        const an *w = &a[st[i]->worst];
+        printf("  worst %-5s %s K=%g C=%g h1=%g h0=%g mu0=%g r=%g vd=%g law=%d at %.2f g\n", nm[i],
+               recs[w->rec]->name, w->p.k_kn_m, w->p.c_kns_m, w->p.h1_m, w->p.h0_m, w->p.mu0,
+               w->p.r_per_m, w->p.vd_per_m, (int)w->p.law, w->level_g);
+    }
+}
+
+int main(void)
+{
+    const char *shared = getenv("ISW_SHARED_DIR");
+    char dir[1024];
+    snprintf(dir, sizeof dir, "%s/ground-motions/fema-p695-far-field", shared ? shared : "");
+    struct stat sb;
+    if (!shared || stat(dir, &sb) != 0) {
+        printf("skipped: the FEMA records are not here (%s)\n", dir);
+        return CHECK_SKIP;
+    }
+    isw_record **recs = NULL;
+    size_t nrec = 0;
+    isw_record_opts ro = isw_record_opts_default();
+    isw_err err = {0};
+    if (isw_records_load(dir, &ro, &recs, &nrec, &err) != ISW_OK) {
+        fprintf(stderr, "%s\n", err.msg);
+        return 1;
+    }
+    enum { CPR = 4, LPC = 2, D = 6, NVAR = 4 };
+    size_t nc = nrec * CPR, n3 = nc * LPC, nall = n3 + nrec * NVAR;
+    size_t nv[D] = {NELEM(t3_c), NELEM(t3_k), NELEM(t3_h), NELEM(t3_mu), NELEM(t3_r), 100};
+    size_t *idx = malloc(nc * D * sizeof *idx);
+    an *a = malloc(nall * sizeof *a);
+    isw_result *ref = malloc(nall * sizeof *ref), *ev = malloc(nall * sizeof *ev),
+               *pp = malloc(nall * sizeof *pp);
+    CHECK(isw_acc_stratified(nc, nv, D, 7, idx, &err) == ISW_OK);
+    for (size_t j = 0; j < nc; j++) {
+        const size_t *x = &idx[j * D];
+        isw_iso p = isw_iso_default();
+        p.c_kns_m = t3_c[x[0]];
+        p.k_kn_m = t3_k[x[1]];
+        p.h1_m = t3_h[x[2]][0];
+        p.h0_m = t3_h[x[2]][1];
+        p.mu0 = t3_mu[x[3]];
+        p.r_per_m = t3_r[x[4]];
+        for (size_t l = 0; l < LPC; l++) { /* one level in 0.05-0.5 g, one in 0.5-1.0 g */
+            an *q = &a[j * LPC + l];
+            q->rec = j / CPR;
+            q->p = p;
+            q->level_g = round(100 * (0.05 + 0.5 * (double)l + 0.45 * (double)x[5] / 100)) / 100;
+        }
+    }
+    /* the paper's Section 7: variable law, mu0 0.001, K 100, h1 1.0, h0 0.8, 0.8 g */
+    static const double vds[NVAR] = {0.001, 0.002, 0.003, 0.003}, cv[NVAR] = {0, 0, 0, 10};
+    for (size_t r = 0; r < nrec; r++)
+        for (int i = 0; i < NVAR; i++) {
+            an *q = &a[n3 + r * NVAR + (size_t)i];
+            q->rec = r;
+            q->p = isw_iso_default();
+            q->p.law = ISW_LAW_VAR;
+            q->p.mu0 = 0.001;
+            q->p.vd_per_m = vds[i];
+            q->p.c_kns_m = cv[i];
+            q->level_g = 0.8;
+        }
+    isw_ref_opts o = isw_ref_opts_default(), tight = o;
+    tight.abs_tol = 1e-13;
+    tight.rel_tol = 1e-12;
+    tight.hmax_s = 0.001;
+    tight.event_tol_s = 1e-13;
+    tight.peak_tol_s = 1e-11;
+    double worst_self = 0, worst_self_res = 0;
+    size_t nself = 0;
+    for (size_t i = 0; i < nall; i++) {
+        const isw_record *rec = recs[a[i].rec];
+        /* log-grid spectrum matching gives scaled PGAs about 1.2 x the target (MODEL.md) */
+        a[i].scale = a[i].level_g * 1.2 * a[i].p.g_mps2 / isw_record_pga_g(rec);
+        CHECK(isw_reference_run(&o, &a[i].p, a[i].scale, rec->acc_g, rec->npts, rec->dt_s,
+                                &ref[i], &err) == ISW_OK);
+        isw_kopts ko = isw_kopts_default();
+        CHECK(isw_kernel_run(&ko, &a[i].p, &a[i].scale, 1, rec->acc_g, rec->npts, rec->dt_s,
+                             &ev[i], &err) == ISW_OK);
+        ko.method = ISW_METHOD_PAPER;
+        CHECK(isw_kernel_run(&ko, &a[i].p, &a[i].scale, 1, rec->acc_g, rec->npts, rec->dt_s,
+                             &pp[i], &err) == ISW_OK);
+        CHECK(!(ref[i].flags & (ISW_FLAG_FAILED | ISW_FLAG_EVENTCAP)));
+        if (i % 8 == 0) { /* the reference against itself, tighter everywhere */
+            isw_result t;
+            CHECK(isw_reference_run(&tight, &a[i].p, a[i].scale, rec->acc_g, rec->npts,
+                                    rec->dt_s, &t, &err) == ISW_OK);
+            double e1 = isw_acc_rel_err(ref[i].peak_acc_mps2, t.peak_acc_mps2, 0.01);
+            double e2 = isw_acc_rel_err(ref[i].peak_disp_m, t.peak_disp_m, 0.001);
+            double e3 = fabs(ref[i].residual_m - t.residual_m);
+            worst_self = fmax(worst_self, fmax(e1, e2));
+            worst_self_res = fmax(worst_self_res, e3);
+            nself++;
+        }
+    }
+    isw_acc_opts ao = isw_acc_opts_default();
+    ao.tol_peak_rel = 5e-3; /* MODEL.md: an independent reference, 0.5 % and 2 mm */
+    ao.tol_resid_m = 2e-3;
+    isw_acc_summary s3, sv, p3;
+    CHECK(isw_acc_compare(&ao, ref, ev, n3, &s3, &err) == ISW_OK);
+    CHECK(isw_acc_compare(&ao, ref + n3, ev + n3, nall - n3, &sv, &err) == ISW_OK);
+    CHECK(isw_acc_compare(&ao, ref, pp, n3, &p3, &err) == ISW_OK);
+    printf("%zu FEMA records; %zu Table 3 analyses (%d cases per record, %d levels each), %zu "
+           "variable-law analyses (Section 7, 0.8 g)\n",
+           nrec, n3, CPR, LPC, nall - n3);
+    print_sum("event:1 vs reference, Table 3", &s3, a, recs);
+    print_sum("event:1 vs reference, variable law", &sv, a + n3, recs);
+    print_sum("paper:1 vs reference, Table 3", &p3, a, recs);
+    printf("reference vs itself at 10x tighter tolerances (%zu analyses): peaks %.3e, residual "
+           "%.3e m\n",
+           nself, worst_self, worst_self_res);
+    CHECK(s3.compared == n3 && s3.meets);
+    CHECK(sv.compared == nall - n3 && sv.meets);
+    CHECK(!p3.meets); /* the paper's scheme is measurably off (MODEL.md: up to 5 % / 30 %) */
+    CHECK(worst_self < 1e-6 && worst_self_res < 1e-6);
+    free(idx);
+    free(a);
+    free(ref);
+    free(ev);
+    free(pp);
+    isw_records_free(recs, nrec);
+    return check_report("reference_fema");
+}
