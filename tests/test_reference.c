@@ -67,8 +67,8 @@ static isw_result ref_run(const isw_iso *p, double scale, const double *a, size_
     return r;
 }
 
-static isw_result kernel_run(const isw_iso *p, double scale, const double *a, size_t n,
-                             double dt, int substeps)
+static isw_result kernel_run(const isw_iso *p, double scale, const double *a, size_t n, double dt,
+                             int substeps)
 {
     isw_kopts o = isw_kopts_default();
     o.substeps = substeps;
@@ -128,8 +128,8 @@ static void test_rigid(void)
  * |m A + K p| <= F, else it reverses. a_s = -(K x + s F) / m is monotone in x on a slip, so its
  * extremes are at the two ends. Returns the time it sticks (after t0) and updates the
  * measures. */
-static double coulomb_map(double m, double k, double f, double A, double t0, double *x,
-                          double *pa, double *pd, unsigned *events)
+static double coulomb_map(double m, double k, double f, double A, double t0, double *x, double *pa,
+                          double *pd, unsigned *events)
 {
     double u = m * A + k * *x, t = t0, om = sqrt(k / m);
     if (fabs(u) <= f) return t0;
@@ -250,7 +250,7 @@ static void test_dip(void)
     double S = 0.5 * 0.9 * dt * 0.9 / (0.9 + ath) + dt * (0.9 - 1.0) / 2;
     double tz = 0.5 * (dt - sqrt(dt * dt - 4 * S * dt));
     CHECK(S > 0 && tz > 0 && tz < 0.5 * dt); /* the dip is inside the interval's first half */
-    CHECK(S < dt / 4);                        /* ...and deep enough to reach 0 */
+    CHECK(S < dt / 4);                       /* ...and deep enough to reach 0 */
 }
 
 /* Mirror symmetry: -a_g gives -x, the same peaks. */
@@ -278,10 +278,10 @@ static void test_kernel_agreement(void)
     size_t n = 2001;
     double dt = 0.01;
     double *a = quake(n, dt, 1, 3.0), *b = quake(n, 0.005, 2, 4.0);
-    isw_iso ps[8] = {iso(100, 0, 1.0, 0.8, 0.005, 0.01), iso(600, 250, 0.5, 0.1, 0.1, 0.1),
-                     iso(300, 100, 1.0, 1.0, 0.02, 0.03), iso(200, 50, 0.5, 0.5, 0.01, 0.02),
+    isw_iso ps[8] = {iso(100, 0, 1.0, 0.8, 0.005, 0.01),   iso(600, 250, 0.5, 0.1, 0.1, 0.1),
+                     iso(300, 100, 1.0, 1.0, 0.02, 0.03),  iso(200, 50, 0.5, 0.5, 0.01, 0.02),
                      iso(500, 150, 1.0, 0.4, 0.005, 0.04), iso(100, 0, 1.0, 0.8, 0.001, 0),
-                     iso(100, 10, 1.0, 0.8, 0.001, 0), iso(400, 200, 0.5, 0.3, 0.1, 0.01)};
+                     iso(100, 10, 1.0, 0.8, 0.001, 0),     iso(400, 200, 0.5, 0.3, 0.1, 0.01)};
     for (int i = 5; i < 7; i++) { /* the variable law of the paper's Section 7 */
         ps[i].law = ISW_LAW_VAR;
         ps[i].vd_per_m = 0.002 + 0.001 * (i - 5);
@@ -301,8 +301,8 @@ static void test_kernel_agreement(void)
         }
         if (!(fabs(k.peak_disp_m - r.peak_disp_m) <= 1e-6 * r.peak_disp_m))
             fprintf(stderr, "  case %d: reference %.9f %.9f %.9f, kernel %.9f %.9f %.9f\n", i,
-                    r.peak_acc_mps2, r.peak_disp_m, r.residual_m, k.peak_acc_mps2,
-                    k.peak_disp_m, k.residual_m);
+                    r.peak_acc_mps2, r.peak_disp_m, r.residual_m, k.peak_acc_mps2, k.peak_disp_m,
+                    k.residual_m);
     }
     free(a);
     free(b);

@@ -27,8 +27,7 @@ typedef struct an {
     double level_g, scale;
 } an;
 
-static void print_sum(const char *what, const isw_acc_summary *s, const an *a,
-                      isw_record **recs)
+static void print_sum(const char *what, const isw_acc_summary *s, const an *a, isw_record **recs)
 {
     printf("%s: %zu compared (%zu failed in the reference, %zu only in the candidate, %zu "
            "unsettled)\n",
@@ -118,19 +117,19 @@ int main(void)
         const isw_record *rec = recs[a[i].rec];
         /* log-grid spectrum matching gives scaled PGAs about 1.2 x the target (MODEL.md) */
         a[i].scale = a[i].level_g * 1.2 * a[i].p.g_mps2 / isw_record_pga_g(rec);
-        CHECK(isw_reference_run(&o, &a[i].p, a[i].scale, rec->acc_g, rec->npts, rec->dt_s,
-                                &ref[i], &err) == ISW_OK);
+        CHECK(isw_reference_run(&o, &a[i].p, a[i].scale, rec->acc_g, rec->npts, rec->dt_s, &ref[i],
+                                &err) == ISW_OK);
         isw_kopts ko = isw_kopts_default();
-        CHECK(isw_kernel_run(&ko, &a[i].p, &a[i].scale, 1, rec->acc_g, rec->npts, rec->dt_s,
-                             &ev[i], &err) == ISW_OK);
+        CHECK(isw_kernel_run(&ko, &a[i].p, &a[i].scale, 1, rec->acc_g, rec->npts, rec->dt_s, &ev[i],
+                             &err) == ISW_OK);
         ko.method = ISW_METHOD_PAPER;
-        CHECK(isw_kernel_run(&ko, &a[i].p, &a[i].scale, 1, rec->acc_g, rec->npts, rec->dt_s,
-                             &pp[i], &err) == ISW_OK);
+        CHECK(isw_kernel_run(&ko, &a[i].p, &a[i].scale, 1, rec->acc_g, rec->npts, rec->dt_s, &pp[i],
+                             &err) == ISW_OK);
         CHECK(!(ref[i].flags & (ISW_FLAG_FAILED | ISW_FLAG_EVENTCAP)));
         if (i % 8 == 0) { /* the reference against itself, tighter everywhere */
             isw_result t;
-            CHECK(isw_reference_run(&tight, &a[i].p, a[i].scale, rec->acc_g, rec->npts,
-                                    rec->dt_s, &t, &err) == ISW_OK);
+            CHECK(isw_reference_run(&tight, &a[i].p, a[i].scale, rec->acc_g, rec->npts, rec->dt_s,
+                                    &t, &err) == ISW_OK);
             double e1 = isw_acc_rel_err(ref[i].peak_acc_mps2, t.peak_acc_mps2, 0.01);
             double e2 = isw_acc_rel_err(ref[i].peak_disp_m, t.peak_disp_m, 0.001);
             double e3 = fabs(ref[i].residual_m - t.residual_m);

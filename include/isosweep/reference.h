@@ -19,12 +19,12 @@
 #include "isosweep/status.h"
 
 typedef struct isw_ref_opts {
-    double tail_s;     /* longest free-vibration tail after the record, s (MODEL.md: 60) */
-    double abs_tol;    /* GSL error control, absolute, on x (m) and v (m/s): 1e-12 */
-    double rel_tol;    /* GSL error control, relative: 1e-11 */
-    double hmax_s;     /* longest integration step, s (also never longer than dt): 0.005 */
-    double event_tol_s; /* width to which v = 0 instants are bracketed, s: 1e-12 */
-    double peak_tol_s;  /* width to which interior maxima of |a_s| are bracketed, s: 1e-10 */
+    double tail_s;       /* longest free-vibration tail after the record, s (MODEL.md: 60) */
+    double abs_tol;      /* GSL error control, absolute, on x (m) and v (m/s): 1e-12 */
+    double rel_tol;      /* GSL error control, relative: 1e-11 */
+    double hmax_s;       /* longest integration step, s (also never longer than dt): 0.005 */
+    double event_tol_s;  /* width to which v = 0 instants are bracketed, s: 1e-12 */
+    double peak_tol_s;   /* width to which interior maxima of |a_s| are bracketed, s: 1e-10 */
     unsigned max_events; /* stick/slip events per record interval before the analysis is
                             flagged ISW_FLAG_EVENTCAP (chattering): 64 */
 } isw_ref_opts;
@@ -61,7 +61,7 @@ isw_status isw_reference_run(const isw_ref_opts *o, const isw_iso *p, double sca
  * and finite differences: F_sh (eq. 2, returned), F_f (eq. 7 with eq. 6 or eqs. 8-9, *ff_kn),
  * N (*n_kn) and the x-derivatives dF_sh/dx (*dfsh) and dF_f/dx (*dff), kN and kN/m. Any output
  * pointer but ff_kn may be NULL. */
-double isw_reference_forces(const isw_iso *p, double x_m, double *ff_kn, double *n_kn,
-                            double *dfsh, double *dff);
+double isw_reference_forces(const isw_iso *p, double x_m, double *ff_kn, double *n_kn, double *dfsh,
+                            double *dff);
 
 #endif

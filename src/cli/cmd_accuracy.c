@@ -302,8 +302,7 @@ static isw_status run_record(const sample *s, size_t i, size_t n, isw_iso *sets,
             st = isw_reference_run(&ro, &sets[k], sc[k], rec->acc_g, rec->npts, rec->dt_s,
                                    c->res + i + k, err);
     } else {
-        st = isw_kernel_run(&c->o, sets, sc, n, rec->acc_g, rec->npts, rec->dt_s, c->res + i,
-                            err);
+        st = isw_kernel_run(&c->o, sets, sc, n, rec->acc_g, rec->npts, rec->dt_s, c->res + i, err);
     }
     c->seconds += thread_cpu_s() - t0;
     for (size_t k = 0; st == ISW_OK && k < n; k++)
@@ -436,10 +435,10 @@ static void print_text(const sample *s, const candidate *ref, const candidate *c
     printf("%zu %srecords (mean %.0f samples) x %zu Table 3 cases x %zu levels (0.05-1.0 g) "
            "= %zu analyses, %zu never slip\n",
            s->nrec, s->synthetic ? "synthetic " : "", npts, ncases, nlevels, s->nan, still);
-    printf("reference %s (%s%s): %.2f ns/step, %.0f steps/analysis, %.3g ms/analysis\n",
-           ref->name, path_name(ref), ref->independent ? ", shares no code with the kernel" : " path",
-           ref->steps > 0 ? 1e9 * ref->seconds / ref->steps : 0.0,
-           ref->steps / na, 1e3 * ref->seconds / na);
+    printf("reference %s (%s%s): %.2f ns/step, %.0f steps/analysis, %.3g ms/analysis\n", ref->name,
+           path_name(ref), ref->independent ? ", shares no code with the kernel" : " path",
+           ref->steps > 0 ? 1e9 * ref->seconds / ref->steps : 0.0, ref->steps / na,
+           1e3 * ref->seconds / na);
     printf("errors against the reference: peaks relative to max(|ref|, %g m/s^2 | %g m), "
            "p99 = nearest-rank 99th percentile;\nDS = share of analyses in a different Table 2 "
            "damage state; MODEL.md = all within %g %% (peaks) and %g mm (residual)\n\n",

@@ -53,8 +53,8 @@ typedef struct model {
 
 /* F_sh at x (returned), F_f, N and the x-derivatives of F_sh and F_f; *clamped set to 1 when
  * the variable law went below 0 and was clamped (MODEL.md). */
-static double forces(const model *M, double x, double *ff, double *n_kn, double *dfsh,
-                     double *dff, int *clamped)
+static double forces(const model *M, double x, double *ff, double *n_kn, double *dfsh, double *dff,
+                     int *clamped)
 {
     double len = sqrt(M->h1 * M->h1 + x * x); /* L(x) */
     double fs = M->k * (len - M->h0);         /* eq. 1: spring tension */
@@ -89,11 +89,14 @@ static double forces(const model *M, double x, double *ff, double *n_kn, double 
     return fsh;
 }
 
-double isw_reference_forces(const isw_iso *p, double x_m, double *ff_kn, double *n_kn,
-                            double *dfsh, double *dff)
+double isw_reference_forces(const isw_iso *p, double x_m, double *ff_kn, double *n_kn, double *dfsh,
+                            double *dff)
 {
-    model M = {p->mass_t, p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m, p->mass_t * p->g_mps2,
-               p->mu0, p->r_per_m, p->vd_per_m, p->law == ISW_LAW_VAR};
+    model M = {p->mass_t,   p->k_kn_m,
+               p->c_kns_m,  p->h1_m,
+               p->h0_m,     p->mass_t * p->g_mps2,
+               p->mu0,      p->r_per_m,
+               p->vd_per_m, p->law == ISW_LAW_VAR};
     int cl = 0;
     return forces(&M, x_m, ff_kn, n_kn, dfsh, dff, &cl);
 }
@@ -230,8 +233,8 @@ static int probe(run *R, double tau0, const double y0[2], double tau, double y[2
     gsl_odeiv2_evolve_reset(R->probe.ev);
     double t = tau0, h = tau - tau0 < R->hmax ? tau - tau0 : R->hmax;
     for (int it = 0; t < tau; it++) {
-        int st = gsl_odeiv2_evolve_apply(R->probe.ev, R->probe.ct, R->probe.st, &R->sys, &t,
-                                         tau, &h, y);
+        int st =
+            gsl_odeiv2_evolve_apply(R->probe.ev, R->probe.ct, R->probe.st, &R->sys, &t, tau, &h, y);
         if (st != GSL_SUCCESS || it > 100000) {
             R->failed = 1;
             R->flags |= R->P.uplift ? ISW_FLAG_UPLIFT : ISW_FLAG_NONFINITE;
@@ -344,8 +347,8 @@ static int slip_step(run *R, double len, double *tau)
 {
     double ta = *tau, y0[2] = {R->x, R->v}, y[2] = {R->x, R->v};
     if (R->h > R->hmax) R->h = R->hmax;
-    int st = gsl_odeiv2_evolve_apply(R->main.ev, R->main.ct, R->main.st, &R->sys, tau, len,
-                                     &R->h, y);
+    int st =
+        gsl_odeiv2_evolve_apply(R->main.ev, R->main.ct, R->main.st, &R->sys, tau, len, &R->h, y);
     if (st != GSL_SUCCESS || !isfinite(y[0]) || !isfinite(y[1])) {
         R->failed = 1;
         R->flags |= R->P.uplift ? ISW_FLAG_UPLIFT : ISW_FLAG_NONFINITE;
@@ -495,17 +498,16 @@ static void failed_result(isw_result *out, uint32_t flags)
  * the kernel), found here by the integration itself (N <= 0 at any evaluated state). */
 static isw_status check_iso(const isw_iso *p, isw_err *err)
 {
-    const double v[] = {p->mass_t, p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m,
+    const double v[] = {p->mass_t, p->k_kn_m,  p->c_kns_m,  p->h1_m,  p->h0_m,
                         p->mu0,    p->r_per_m, p->vd_per_m, p->g_mps2};
     static const char *const name[] = {"mass", "K", "C", "h1", "h0", "mu0", "r", "vd", "g"};
     static const int strict[] = {1, 0, 0, 1, 0, 0, 0, 0, 1};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
         if (!isfinite(v[i]) || (strict[i] ? !(v[i] > 0.0) : !(v[i] >= 0.0)))
-            return isw_err_set(err, ISW_ERR_RANGE, "reference: %s = %g must be %s 0", name[i],
-                               v[i], strict[i] ? ">" : ">=");
+            return isw_err_set(err, ISW_ERR_RANGE, "reference: %s = %g must be %s 0", name[i], v[i],
+                               strict[i] ? ">" : ">=");
     if (p->law != ISW_LAW_CONST && p->law != ISW_LAW_VAR)
-        return isw_err_set(err, ISW_ERR_RANGE, "reference: unknown friction law %d",
-                           (int)p->law);
+        return isw_err_set(err, ISW_ERR_RANGE, "reference: unknown friction law %d", (int)p->law);
     return ISW_OK;
 }
 
@@ -544,8 +546,11 @@ isw_status isw_reference_run(const isw_ref_opts *o, const isw_iso *p, double sca
     run R;
     memset(&R, 0, sizeof R);
     R.o = o;
-    R.M = (model){p->mass_t, p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m, p->mass_t * p->g_mps2,
-                  p->mu0, p->r_per_m, p->vd_per_m, p->law == ISW_LAW_VAR};
+    R.M = (model){p->mass_t,   p->k_kn_m,
+                  p->c_kns_m,  p->h1_m,
+                  p->h0_m,     p->mass_t * p->g_mps2,
+                  p->mu0,      p->r_per_m,
+                  p->vd_per_m, p->law == ISW_LAW_VAR};
     R.P.M = &R.M;
     R.P.s = 1.0;
     R.sys = (gsl_odeiv2_system){rhs, NULL, 2, &R.P};
