@@ -72,6 +72,7 @@ static isw_result kernel_run(const isw_iso *p, double scale, const double *a, si
 {
     isw_kopts o = isw_kopts_default();
     o.substeps = substeps;
+    o.path = ISW_KPATH_SCALAR; /* one analysis: the SIMD paths would step 63 padding lanes */
     isw_result r;
     memset(&r, 0, sizeof r);
     CHECK(isw_kernel_run(&o, p, &scale, 1, a, n, dt, &r, NULL) == ISW_OK);
