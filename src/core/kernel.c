@@ -1166,6 +1166,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         if (!G)
             return isw_err_set(err, ISW_ERR_NOMEM, "kernel: out of memory (%zu bytes)",
                                sizeof *G);
+        memset(&G->B, 0, sizeof G->B); /* the batch's padding lanes compute on these */
     }
     size_t idx[VW];
     int ng = 0;

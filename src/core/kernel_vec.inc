@@ -54,10 +54,16 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
 {
     vbatch *B = &G->B;
     const int nb = (nf + VCH - 1) / VCH * VCH;
-    for (int j = 0; j < nb; j++) {
-        int i = B->gi[j < nf ? j : 0];
+    /* Padding lanes up to whole chunks are inactive: every state change below is masked by
+     * act (and seg, derived from it), so their values (an earlier step's lanes, or the zeros
+     * the group started with) are only computed on, never used. */
+    for (int j = nf; j < nb; j++) {
+        B->act[j] = 0;
+        B->stuck[j] = 0;
+    }
+    for (int j = 0; j < nf; j++) {
+        int i = B->gi[j];
         const lane *L = &G->L[i];
-        B->gi[j] = i;
         B->k[j] = G->k[i];
         B->c[j] = G->c[i];
         B->h1[j] = G->h1[i];
@@ -90,7 +96,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         B->stuck[j] = G->stuck[i];
         B->jok[j] = G->jok[i];
         B->intail[j] = L->in_tail;
-        B->act[j] = j < nf;
+        B->act[j] = 1;
         B->haspre[j] = !G->stuck[i];
         B->px1[j] = G->px1[i];
         B->pv1[j] = G->pv1[i];
