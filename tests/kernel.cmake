@@ -1,2 +1,8 @@
 # Kernel tests beyond the unit set: accuracy on the real FEMA records (slow).
 isw_add_test(convergence LABELS slow)
+# The batched fallback with test settings: kernel.c is compiled into the test itself, with the
+# kernel's own flags (tests/test_kernel_batch.c says why).
+isw_add_test(kernel_batch)
+target_include_directories(test_kernel_batch PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
+target_compile_options(test_kernel_batch PRIVATE -fopenmp-simd -fno-math-errno
+  -fno-trapping-math)

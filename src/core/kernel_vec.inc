@@ -410,6 +410,9 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         if (B->cap[j])
             L->flags |= ISW_FLAG_EVENTCAP;
         if (B->act[j]) {
+#ifdef BATCH_HANDOVER_HOOK
+            BATCH_HANDOVER_HOOK(); /* tests only */
+#endif
             slip_pre pre = {B->px1[j], B->pv1[j], B->pa1[j], B->pncl[j]};
             vgroup_to_lane(G, i);
             step_event_from(L, B->t0[j], t1, B->ag0[j], B->ag1[j], B->haspre[j] ? &pre : NULL,

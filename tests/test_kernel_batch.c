@@ -1,0 +1,103 @@
+/* test_kernel_batch.c - the batched fallback (kernel_vec.inc) in the corners the library's
+ * settings hardly reach: kernel.c is compiled into this test with batches of a single lane
+ * allowed (BATCH_MIN 1) and one pass of step_event's loop per batch (BATCH_SEGMENTS 1), so that
+ * every lane with a second event in a step is handed over to the scalar step_event_from. Every
+ * SIMD path must still give the scalar reference's bits, and the hand-over must have happened
+ * (a hook counts it). A full group and a partial one, both friction laws. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static long handovers;
+#define BATCH_SEGMENTS 1
+#define BATCH_MIN 1
+#define BATCH_HANDOVER_HOOK() (handovers++)
+#include "kernel.c"
+
+#include "check.h"
+#include "isosweep/synth.h"
+
+/* Band-limited noise (a resonator near 1.5 Hz driven by white noise) under a rise, strong-motion
+ * and decay envelope, scaled to a PGA of 1 m/s^2. */
+static double *noise_record(size_t n, double dt, uint64_t seed)
+{
+    double *a = malloc(n * sizeof *a), y1 = 0, y2 = 0, peak = 0;
+    isw_rng r;
+    isw_rng_seed(&r, seed);
+    double w = 2 * 3.14159265358979 * 1.5 * dt, c1 = 2 * exp(-0.3 * w) * cos(w),
+           c2 = -exp(-0.6 * w);
+    for (size_t i = 0; i < n; i++) {
+        double t = (double)i * dt, env = t < 3 ? t / 3 : exp(-(t - 3) / 8);
+        double y = c1 * y1 + c2 * y2 + (isw_rng_uniform(&r) - 0.5);
+        y2 = y1;
+        y1 = y;
+        a[i] = env * y;
+        peak = fabs(a[i]) > peak ? fabs(a[i]) : peak;
+    }
+    for (size_t i = 0; i < n; i++)
+        a[i] /= peak;
+    return a;
+}
+
+int main(void)
+{
+    enum { NA = 300 };
+    size_t n = 2500;
+    double *acc = noise_record(n, 0.01, 7);
+    static isw_iso ps[NA];
+    static double sc[NA];
+    static const double ks[] = {100, 300, 600}, cs[] = {0, 50, 250}, mus[] = {0.005, 0.02, 0.1};
+    for (int i = 0; i < NA; i++) {
+        int c = i / 10;
+        isw_iso p = isw_iso_default();
+        p.k_kn_m = ks[c % 3];
+        p.c_kns_m = cs[(c / 3) % 3];
+        p.h1_m = c % 2 ? 0.5 : 1.0;
+        p.h0_m = 0.1 * (c % 5) * p.h1_m;
+        p.mu0 = mus[(c / 2) % 3];
+        p.r_per_m = 0.01 * (c % 4);
+        if (c % 7 == 3) {
+            p.law = ISW_LAW_VAR;
+            p.vd_per_m = 0.003;
+            p.h0_m = 0.8 * p.h1_m;
+        }
+        ps[i] = p;
+        sc[i] = 9.81 * 0.1 * (double)(1 + i % 10);
+    }
+    static isw_result ref[NA], got[NA];
+    isw_kopts o = isw_kopts_default();
+    o.path = ISW_KPATH_SCALAR;
+    CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, ref, NULL) == ISW_OK);
+    long events = 0, var = 0;
+    for (int i = 0; i < NA; i++) {
+        events += ref[i].events;
+        var += ps[i].law == ISW_LAW_VAR && ref[i].events > 0;
+    }
+    CHECK(events > 10 * NA);
+    CHECK(var > 0);
+    int compared = 0;
+    for (int path = ISW_KPATH_AVX2; path <= ISW_KPATH_AVX512; path++) {
+        if (!isw_kpath_available((isw_kpath)path)) {
+            fprintf(stderr, "path %s not available on this CPU: not compared\n",
+                    isw_kpath_name((isw_kpath)path));
+            continue;
+        }
+        o.path = (isw_kpath)path;
+        handovers = 0;
+        CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
+        int same = 1;
+        for (int i = 0; i < NA; i++)
+            same &= memcmp(&ref[i], &got[i], sizeof ref[i]) == 0;
+        CHECK(same);
+        CHECK(handovers > 0);
+        fprintf(stderr, "path %s: %s, %ld hand-overs to step_event_from\n",
+                isw_kpath_name((isw_kpath)path), same ? "bit-identical to scalar" : "DIFFERS",
+                handovers);
+        compared++;
+    }
+    if (compared == 0)
+        fprintf(stderr, "no SIMD path with the batched fallback on this CPU: nothing compared\n");
+    free(acc);
+    return check_report("kernel_batch");
+}
