@@ -35,8 +35,9 @@ typedef enum isw_method {
 
 /* Code paths of ISW_METHOD_EVENT. Every path computes the same IEEE operations in the same
  * order (no FMA contraction, no reassociation), so all give bit-identical results (tested);
- * the scalar path is the reference, the others run ISW_LANES analyses in SIMD lanes and fall
- * back to the scalar step for a lane at its stick/slip events. */
+ * the scalar path is the reference, the others run ISW_LANES analyses in SIMD lanes and handle
+ * the lanes at stick/slip events in a step together, in SIMD too (the batched fallback; the
+ * scalar step for a lone lane). The baseline ISA (generic) has no batched fallback. */
 typedef enum isw_kpath {
     ISW_KPATH_AUTO = 0, /* the fastest this CPU supports */
     ISW_KPATH_SCALAR,   /* one analysis at a time */

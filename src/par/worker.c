@@ -32,10 +32,15 @@ isw_status isw_worker_task(const isw_task *t, double *vals, void *user, isw_err 
             size_t off = item <= last_block0 ? i * full
                                              : isw_sweep_range_nvals(sw, t->item0, i);
             size_t na = isw_sweep_item_analyses(sw, item);
+            /* batches of equal size, not b, b, ..., remainder: a small last batch would be a
+             * small kernel group, whose stick/slip events fill the SIMD batch poorly */
             long nb = (long)((na + b - 1) / b);
+            size_t per = nb ? (na + (size_t)nb - 1) / (size_t)nb : 0;
 #pragma omp for schedule(dynamic) nowait
             for (long k = 0; k < nb; k++) {
-                size_t a0 = (size_t)k * b, a1 = a0 + b < na ? a0 + b : na;
+                size_t a0 = (size_t)k * per, a1 = a0 + per < na ? a0 + per : na;
+                if (a0 >= na)
+                    continue;
                 isw_err e;
                 isw_status s = isw_sweep_run_analyses(sw, item, a0, a1, sets, scales, res,
                                                       vals + off + a0 * ISW_SWEEP_NVALS, &e);
