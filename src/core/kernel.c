@@ -22,7 +22,7 @@
  *
  * The paper's explicit scheme (ISW_METHOD_PAPER) is kept beside it to show its error.
  * Nothing here prints or touches global state; isw_kernel_run allocates one group of lanes
- * (about 0.6 MB) per call. */
+ * (about 0.3 MB) per call. */
 #include "isosweep/kernel.h"
 
 #include <math.h>
