@@ -305,45 +305,64 @@ ISW_PURE_INLINE double dcubic4(double c1, double c2, double c3, double u)
     return c1 + u * (2.0 * c2 + u * (3.0 * c3));
 }
 
-/* Hermite cubic coefficients from values and derivatives (per unit u: h * d/dt). */
-static inline void hermite(double p0, double d0, double p1, double d1, double c[4])
+/* Hermite cubic coefficients from values and derivatives (per unit u: h * d/dt), by value so
+ * that the batched fallback's SIMD loops can use it (a local array would stop them). */
+typedef struct cub4 {
+    double c0, c1, c2, c3;
+} cub4;
+
+ISW_PURE_INLINE cub4 hermite4(double p0, double d0, double p1, double d1)
 {
-    c[0] = p0;
-    c[1] = d0;
-    c[2] = 3.0 * (p1 - p0) - 2.0 * d0 - d1;
-    c[3] = 2.0 * (p0 - p1) + d0 + d1;
+    cub4 r = {p0, d0, 3.0 * (p1 - p0) - 2.0 * d0 - d1, 2.0 * (p0 - p1) + d0 + d1};
+    return r;
 }
 
-/* Sorted roots of c1 + 2 c2 u + 3 c3 u^2 inside (0, 1); returns how many (0..2). */
-static int crit_points(const double c[4], double u[2])
+static inline void hermite(double p0, double d0, double p1, double d1, double c[4])
 {
-    double a = 3.0 * c[3], b = 2.0 * c[2], cc = c[1];
-    int n = 0;
-    if (fabs(a) < 1e-300) {
-        if (fabs(b) > 1e-300) {
-            double r = -cc / b;
-            if (r > 0.0 && r < 1.0)
-                u[n++] = r;
-        }
-        return n;
-    }
+    cub4 h = hermite4(p0, d0, p1, d1);
+    c[0] = h.c0;
+    c[1] = h.c1;
+    c[2] = h.c2;
+    c[3] = h.c3;
+}
+
+/* Sorted roots of c1 + 2 c2 u + 3 c3 u^2 inside (0, 1): u0 and u1, valid below the count n.
+ * Written as selects (no early return), so that the batched fallback's SIMD loops
+ * (kernel_vec.inc) and the scalar code use this one function. */
+typedef struct crit2 {
+    double u0, u1;
+    double n; /* 0, 1 or 2, as a double: GCC does not vectorize the int count's selects */
+} crit2;
+
+ISW_PURE_INLINE crit2 crit_points(double c1, double c2, double c3)
+{
+    double a = 3.0 * c3, b = 2.0 * c2, cc = c1;
+    int lin = fabs(a) < 1e-300;
+    double rl = -cc / b;
+    double nl = (fabs(b) > 1e-300) & (rl > 0.0) & (rl < 1.0) ? 1.0 : 0.0;
     double disc = b * b - 4.0 * a * cc;
-    if (disc < 0.0)
-        return 0;
     double sq = sqrt(disc);
-    /* numerically stable pair */
     double q = -0.5 * (b + (b >= 0.0 ? sq : -sq));
     double r1 = q / a, r2 = fabs(q) > 1e-300 ? cc / q : r1;
-    if (r1 > r2) {
-        double t = r1;
-        r1 = r2;
-        r2 = t;
-    }
-    if (r1 > 0.0 && r1 < 1.0)
-        u[n++] = r1;
-    if (r2 > 0.0 && r2 < 1.0 && (n == 0 || r2 > u[0]))
-        u[n++] = r2;
-    return n;
+    int sw = r1 > r2;
+    double lo = sw ? r2 : r1, hi = sw ? r1 : r2;
+    double in1 = (lo > 0.0) & (lo < 1.0) ? 1.0 : 0.0, in2 = (hi > 0.0) & (hi < 1.0) ? 1.0 : 0.0;
+    /* the second root counts when inside and (no first root, or above it) */
+    double gt = hi > lo ? 1.0 : 0.0, ni1 = 1.0 - in1;
+    double t2 = gt > ni1 ? gt : ni1;
+    double nq = disc < 0.0 ? 0.0 : in1 + in2 * t2;
+    double uq = in1 > 0.0 ? lo : hi;
+    crit2 r = {lin ? rl : uq, hi, lin ? nl : nq};
+    return r;
+}
+
+/* Largest |p(u)| over the interior extrema of a cubic on (0, 1) (0 when it has none). */
+ISW_PURE_INLINE double cubic_interior_absmax(double c0, double c1, double c2, double c3)
+{
+    crit2 cp = crit_points(c1, c2, c3);
+    double v0 = fabs(cubic4(c0, c1, c2, c3, cp.u0)), v1 = fabs(cubic4(c0, c1, c2, c3, cp.u1));
+    double m = (cp.n >= 1.0) & (v0 > 0.0) ? v0 : 0.0;
+    return (cp.n >= 2.0) & (v1 > m) ? v1 : m;
 }
 
 /* q'(u) of the cubic. */
@@ -366,10 +385,12 @@ static double first_root(const double c[4], double s)
      * negative), so [0, 1] is one monotone piece and the critical points are not needed. */
     int mono = s * c[1] < 0.0 && s * (c[1] + c[2]) < 0.0 &&
                s * (c[1] + 2.0 * c[2] + 3.0 * c[3]) < 0.0;
-    double cp[2];
-    int ncp = mono ? 0 : crit_points(c, cp);
-    for (int i = 0; i < ncp; i++)
-        br[nb++] = cp[i];
+    crit2 cp = crit_points(c[1], c[2], c[3]);
+    int ncp = mono ? 0 : (int)cp.n;
+    if (ncp >= 1)
+        br[nb++] = cp.u0;
+    if (ncp >= 2)
+        br[nb++] = cp.u1;
     br[nb++] = 1.0;
     for (int i = 1; i < nb; i++) {
         double fhi = s * cubic(c, br[i]);
@@ -398,56 +419,6 @@ static double first_root(const double c[4], double s)
         return hi;
     }
     return -1.0;
-}
-
-/* crit_points written as selects, for the batched fallback's SIMD loops (kernel_vec.inc): the
- * same expressions, so the same roots, bit for bit; u0 and u1 are valid below the count n. */
-typedef struct crit2 {
-    double u0, u1;
-    double n; /* 0, 1 or 2, as a double: GCC does not vectorize the int count's selects */
-} crit2;
-
-ISW_PURE_INLINE crit2 crit_points_sel(double c1, double c2, double c3)
-{
-    double a = 3.0 * c3, b = 2.0 * c2, cc = c1;
-    int lin = fabs(a) < 1e-300;
-    double rl = -cc / b;
-    double nl = (fabs(b) > 1e-300) & (rl > 0.0) & (rl < 1.0) ? 1.0 : 0.0;
-    double disc = b * b - 4.0 * a * cc;
-    double sq = sqrt(disc);
-    double q = -0.5 * (b + (b >= 0.0 ? sq : -sq));
-    double r1 = q / a, r2 = fabs(q) > 1e-300 ? cc / q : r1;
-    int sw = r1 > r2;
-    double lo = sw ? r2 : r1, hi = sw ? r1 : r2;
-    double in1 = (lo > 0.0) & (lo < 1.0) ? 1.0 : 0.0, in2 = (hi > 0.0) & (hi < 1.0) ? 1.0 : 0.0;
-    /* the second root counts when inside and (no first root, or above it) */
-    double gt = hi > lo ? 1.0 : 0.0, ni1 = 1.0 - in1;
-    double t2 = gt > ni1 ? gt : ni1;
-    double nq = disc < 0.0 ? 0.0 : in1 + in2 * t2;
-    double uq = in1 > 0.0 ? lo : hi;
-    crit2 r = {lin ? rl : uq, hi, lin ? nl : nq};
-    return r;
-}
-
-/* cubic_interior_absmax as selects (the same values). */
-ISW_PURE_INLINE double cubic_interior_absmax_sel(double c0, double c1, double c2, double c3)
-{
-    crit2 cp = crit_points_sel(c1, c2, c3);
-    double v0 = fabs(cubic4(c0, c1, c2, c3, cp.u0)), v1 = fabs(cubic4(c0, c1, c2, c3, cp.u1));
-    double m = (cp.n >= 1.0) & (v0 > 0.0) ? v0 : 0.0;
-    return (cp.n >= 2.0) & (v1 > m) ? v1 : m;
-}
-
-/* Largest |p(u)| over the interior extrema of a cubic on (0, 1). */
-static double cubic_interior_absmax(const double c[4])
-{
-    double cp[2], m = 0.0;
-    int n = crit_points(c, cp);
-    for (int i = 0; i < n; i++) {
-        double v = fabs(cubic(c, cp[i]));
-        m = v > m ? v : m;
-    }
-    return m;
 }
 
 static inline void peak_acc(lane *L, double as)
@@ -493,9 +464,8 @@ static void slip_step_peak(lane *L, double x0, double v0, double a0, double ag0,
     double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
     if (b1 <= L->pa && b2 <= L->pa)
         return;
-    double c[4];
-    hermite(as0, jr0 * h, as1, jr1 * h, c);
-    peak_acc(L, cubic_interior_absmax(c));
+    cub4 c = hermite4(as0, jr0 * h, as1, jr1 * h);
+    peak_acc(L, cubic_interior_absmax(c.c0, c.c1, c.c2, c.c3));
 }
 
 /* Remember the current x as a turning point (for the Aitken limit). The last three are kept
@@ -872,7 +842,7 @@ typedef struct vbatch {
     double P0[VW], P1[VW], P2[VW], P3[VW], lo[VW], hi[VW], u[VW];
     double xc[VW], fshc[VW], ffc[VW], agc[VW], hc[VW], ncp[VW];
     double sx1[VW], sv1[VW], sa1[VW], sg1[VW], sh[VW], as0[VW], as1[VW], jr0[VW], jr1[VW];
-    int seg[VW], mode[VW], nr[VW], ev[VW], pk[VW];
+    int seg[VW], rk[VW], mode[VW], nr[VW], ev[VW], pk[VW];
 } vbatch;
 
 /* A group of VW analyses on one record: parameters and hot state as arrays (lanes), plus the

@@ -167,7 +167,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             B->v1[j] = B->pv1[j];
             B->a1[j] = B->pa1[j];
             B->ncl[j] += a & usepre ? B->pncl[j] : 0;
-            B->nr[j] = a & !usepre; /* (reused below) needs its own RK4 step */
+            B->rk[j] = a & !usepre; /* needs its own RK4 step */
             anyslip |= a;
             anyrk |= a & !usepre;
         }
@@ -181,7 +181,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
                 rk4_eval(GROUP_P(B, j), B->x[j], B->v[j], B->acc[j], B->aga[j], B->ag1[j], B->h[j],
                          B->s[j], &x1, &v1, &ncl);
                 double a1 = acc_eval(GROUP_P(B, j), B->ag1[j], x1, v1, B->s[j], &ncl);
-                int rk = B->nr[j];
+                int rk = B->rk[j];
                 B->x1[j] = rk ? x1 : B->x1[j];
                 B->v1[j] = rk ? v1 : B->v1[j];
                 B->a1[j] = rk ? a1 : B->a1[j];
@@ -198,8 +198,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             double hv0 = h * a0, hv1 = h * a1, h3 = h * ONE_THIRD;
             int maybe = against(s, v1) | against(s, v0 + a0 * h3) | against(s, v1 - a1 * h3);
             int dor = B->seg[j] & maybe & (B->nev[j] >= 0);
-            double c0 = v0, c1 = hv0, c2 = 3.0 * (v1 - v0) - 2.0 * hv0 - hv1,
-                   c3 = 2.0 * (v0 - v1) + hv0 + hv1;
+            cub4 hv = hermite4(v0, hv0, v1, hv1);
+            double c0 = hv.c0, c1 = hv.c1, c2 = hv.c2, c3 = hv.c3;
             double q0 = s * c1 <= 0.0 ? 0.0 : c1, q1 = c2, q2 = c3;
             int rnone = (s * q1 > 0.0) & (s * (q1 + q2) > 0.0);
             int rtiny = !rnone & (s * q1 <= 0.0) & (s * (q1 + q2) <= 0.0);
@@ -222,7 +222,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         for (int j = 0; j < (anyroot ? nb : 0); j++) {
             double s = B->s[j], P0 = B->P0[j], P1 = B->P1[j], P2 = B->P2[j], P3 = B->P3[j];
             int mono = (s * P1 < 0.0) & (s * (P1 + P2) < 0.0) & (s * (P1 + 2.0 * P2 + 3.0 * P3) < 0.0);
-            crit2 cp = crit_points_sel(P1, P2, P3);
+            crit2 cp = crit_points(P1, P2, P3);
             double ncp = mono ? 0.0 : cp.n;
             double b1 = ncp == 0.0 ? 1.0 : cp.u0, b2 = ncp == 1.0 ? 1.0 : cp.u1;
             B->lo[j] = b1;
@@ -285,9 +285,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             double aga = B->aga[j], g1 = B->ag1[j], s = B->s[j];
             int ev = a & !(uc < 0.0);
             double hc = uc * h, agc = aga + (g1 - aga) * uc;
-            double d0 = h * v0, d1 = h * v1;
-            double cx2 = 3.0 * (x1 - x0) - 2.0 * d0 - d1, cx3 = 2.0 * (x0 - x1) + d0 + d1;
-            double xc = cubic4(x0, d0, cx2, cx3, uc), ffc;
+            cub4 cx = hermite4(x0, h * v0, x1, h * v1);
+            double xc = cubic4(cx.c0, cx.c1, cx.c2, cx.c3, uc), ffc;
             double fshc = force_eval(B->k[j], B->h1[j], B->h1sq[j], B->kh0[j], B->kh0h1[j],
                                      B->kh0h1sq[j], B->mg[j], B->f0[j], B->f1[j], B->law[j], xc,
                                      &ffc, &ncl);
@@ -338,9 +337,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
 #pragma omp simd
         for (int j = 0; j < (anypk ? nb : 0); j++) {
             double H = B->sh[j], as0 = B->as0[j], as1 = B->as1[j];
-            double d0 = B->jr0[j] * H, d1 = B->jr1[j] * H;
-            double c2 = 3.0 * (as1 - as0) - 2.0 * d0 - d1, c3 = 2.0 * (as0 - as1) + d0 + d1;
-            double m = cubic_interior_absmax_sel(as0, d0, c2, c3);
+            cub4 ca = hermite4(as0, B->jr0[j] * H, as1, B->jr1[j] * H);
+            double m = cubic_interior_absmax(ca.c0, ca.c1, ca.c2, ca.c3);
             double am = fabs(m), pa = B->pa[j];
             B->pa[j] = B->pk[j] & (am > pa) ? am : pa;
         }
