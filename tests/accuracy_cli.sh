@@ -15,16 +15,10 @@ TINY=(--synthetic --count 2 --cases 4 --levels 2)
 "$BIN" accuracy "${TINY[@]}" --json >"$T/a.json" 2>"$T/err" ||
     { echo "FAIL: accuracy --json exited $?"; cat "$T/err"; exit 1; }
 $PY - "$T/a.json" <<'PYEOF' || fail=1
-import json, math, sys
-d = json.load(open(sys.argv[1]))
-bad = []
-def need(ok, what):
-    if not ok:
-        bad.append(what)
-for k in ["records_spec", "records", "synthetic", "mean_npts", "analyses", "cases_per_record",
-          "levels_per_case", "never_slip", "floors", "tolerances", "quantile", "reference",
-          "candidates"]:
-    need(k in d, "top-level key " + k)
+import math, os, sys
+sys.path.insert(0, os.path.join(os.environ["ISW_SOURCE_DIR"], "tests"))
+import accuracy_json
+d, bad, need = accuracy_json.load(sys.argv[1])
 need(d.get("synthetic") is True and d.get("records") == 2, "2 synthetic records")
 need(d.get("analyses") == 2 * 4 * 2, "analyses = records x cases x levels")
 need(d["reference"]["method"] == "event" and d["reference"]["substeps"] == 64, "reference event:64")

@@ -16,16 +16,10 @@ TINY=(--synthetic --count 2 --cases 4 --levels 2 --reference independent)
 "$BIN" accuracy "${TINY[@]}" --candidates event:1,event:64,paper:1 --json >"$T/a.json" 2>"$T/err" ||
     { echo "FAIL: accuracy --reference independent --json exited $?"; cat "$T/err"; exit 1; }
 $PY - "$T/a.json" <<'PYEOF' || fail=1
-import json, math, sys
-d = json.load(open(sys.argv[1]))
-bad = []
-def need(ok, what):
-    if not ok:
-        bad.append(what)
-for k in ["records_spec", "records", "synthetic", "mean_npts", "analyses", "cases_per_record",
-          "levels_per_case", "never_slip", "floors", "tolerances", "quantile", "reference",
-          "candidates"]:
-    need(k in d, "top-level key " + k)
+import math, os, sys
+sys.path.insert(0, os.path.join(os.environ["ISW_SOURCE_DIR"], "tests"))
+import accuracy_json
+d, bad, need = accuracy_json.load(sys.argv[1])
 r = d["reference"]
 for k in ["name", "method", "substeps", "path", "ns_per_step", "s_per_analysis",
           "steps_per_analysis"]:
