@@ -177,8 +177,30 @@ static void test_stratified(void)
     isw_alloc_fail_after(0);
 }
 
+/* Table 3's dimensions: 6 x 6 x 11 x 4 x 5 = 7920 cases (MODEL.md), and its corner values. */
+static void test_table3(void)
+{
+    size_t n = 1;
+    for (int d = 0; d < ISW_ACC_T3_DIMS; d++)
+        n *= isw_acc_t3_nvalues[d];
+    CHECK(n == 7920);
+    isw_iso p = isw_iso_default();
+    double m = p.mass_t;
+    size_t lo[ISW_ACC_T3_DIMS] = {0, 0, 0, 0, 0}, hi[ISW_ACC_T3_DIMS];
+    for (int d = 0; d < ISW_ACC_T3_DIMS; d++)
+        hi[d] = isw_acc_t3_nvalues[d] - 1;
+    isw_acc_t3_case(lo, &p);
+    CHECK(p.c_kns_m == 0 && p.k_kn_m == 100 && p.h1_m == 0.5 && p.h0_m == 0.1 && p.mu0 == 0.005 &&
+          p.r_per_m == 0.01);
+    isw_acc_t3_case(hi, &p);
+    CHECK(p.c_kns_m == 250 && p.k_kn_m == 600 && p.h1_m == 1.0 && p.h0_m == 1.0 && p.mu0 == 0.1 &&
+          p.r_per_m == 0.1);
+    CHECK(p.mass_t == m); /* the rest of p untouched */
+}
+
 int main(void)
 {
+    test_table3();
     test_states();
     test_quantile();
     test_compare();

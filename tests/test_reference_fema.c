@@ -12,14 +12,6 @@
 #include "isosweep/reclib.h"
 #include "isosweep/reference.h"
 
-static const double t3_c[] = {0, 50, 100, 150, 200, 250};
-static const double t3_k[] = {100, 200, 300, 400, 500, 600};
-static const double t3_h[][2] = {{0.5, 0.1}, {0.5, 0.2}, {0.5, 0.3}, {0.5, 0.4},
-                                 {0.5, 0.5}, {1.0, 0.1}, {1.0, 0.2}, {1.0, 0.4},
-                                 {1.0, 0.6}, {1.0, 0.8}, {1.0, 1.0}};
-static const double t3_mu[] = {0.005, 0.01, 0.02, 0.1};
-static const double t3_r[] = {0.01, 0.02, 0.03, 0.04, 0.1};
-#define NELEM(a) (sizeof(a) / sizeof(a)[0])
 
 typedef struct an {
     size_t rec;
@@ -70,7 +62,8 @@ int main(void)
     }
     enum { CPR = 4, LPC = 2, D = 6, NVAR = 4 };
     size_t nc = nrec * CPR, n3 = nc * LPC, nall = n3 + nrec * NVAR;
-    size_t nv[D] = {NELEM(t3_c), NELEM(t3_k), NELEM(t3_h), NELEM(t3_mu), NELEM(t3_r), 100};
+    size_t nv[D] = {isw_acc_t3_nvalues[0], isw_acc_t3_nvalues[1], isw_acc_t3_nvalues[2],
+                    isw_acc_t3_nvalues[3], isw_acc_t3_nvalues[4], 100};
     size_t *idx = malloc(nc * D * sizeof *idx);
     an *a = malloc(nall * sizeof *a);
     isw_result *ref = malloc(nall * sizeof *ref), *ev = malloc(nall * sizeof *ev),
@@ -79,12 +72,7 @@ int main(void)
     for (size_t j = 0; j < nc; j++) {
         const size_t *x = &idx[j * D];
         isw_iso p = isw_iso_default();
-        p.c_kns_m = t3_c[x[0]];
-        p.k_kn_m = t3_k[x[1]];
-        p.h1_m = t3_h[x[2]][0];
-        p.h0_m = t3_h[x[2]][1];
-        p.mu0 = t3_mu[x[3]];
-        p.r_per_m = t3_r[x[4]];
+        isw_acc_t3_case(x, &p);
         for (size_t l = 0; l < LPC; l++) { /* one level in 0.05-0.5 g, one in 0.5-1.0 g */
             an *q = &a[j * LPC + l];
             q->rec = j / CPR;

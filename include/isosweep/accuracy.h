@@ -80,6 +80,15 @@ typedef struct isw_acc_summary {
 isw_status isw_acc_compare(const isw_acc_opts *o, const isw_result *ref, const isw_result *cand,
                            size_t n, isw_acc_summary *out, isw_err *err);
 
+/* The paper's Table 3 (MODEL.md) as five dimensions of a stratified case design: C, K,
+ * (h1, h0), mu0 and r, with isw_acc_t3_nvalues[d] values each. */
+#define ISW_ACC_T3_DIMS 5
+extern const size_t isw_acc_t3_nvalues[ISW_ACC_T3_DIMS];
+
+/* Set p's C, K, h1, h0, mu0 and r to Table 3's values at indices x[0..5) (each below its
+ * dimension's count); the other fields of p are left as they are. */
+void isw_acc_t3_case(const size_t *x, isw_iso *p);
+
 /* A stratified ("Latin") sample over a grid of ndims dimensions, dimension d having
  * nvalues[d] >= 1 values: fills idx[j * ndims + d] for j < n with a value index of dimension d
  * such that every run of nvalues[d] consecutive samples starting at a multiple of nvalues[d]

@@ -35,15 +35,6 @@ static const char *const default_candidates[] = {
 #define NDEFAULT (sizeof default_candidates / sizeof default_candidates[0])
 #define MAX_CANDIDATES 32
 
-/* The paper's Table 3 (MODEL.md), the dimensions of the stratified case design. */
-static const double t3_c[] = {0, 50, 100, 150, 200, 250};
-static const double t3_k[] = {100, 200, 300, 400, 500, 600};
-static const double t3_h[][2] = {{0.5, 0.1}, {0.5, 0.2}, {0.5, 0.3}, {0.5, 0.4},
-                                 {0.5, 0.5}, {1.0, 0.1}, {1.0, 0.2}, {1.0, 0.4},
-                                 {1.0, 0.6}, {1.0, 0.8}, {1.0, 1.0}};
-static const double t3_mu[] = {0.005, 0.01, 0.02, 0.1};
-static const double t3_r[] = {0.01, 0.02, 0.03, 0.04, 0.1};
-#define NELEM(a) (sizeof(a) / sizeof(a)[0])
 #define LEVEL_LO_G 0.05
 #define LEVEL_HI_G 1.0
 
@@ -237,7 +228,8 @@ static isw_status make_sample(size_t ncases, size_t nlevels, uint64_t seed, samp
 {
     enum { D = 6 };
     const size_t nbands = 1000; /* positions inside a level band, stratified too */
-    const size_t nv[D] = {NELEM(t3_c), NELEM(t3_k), NELEM(t3_h), NELEM(t3_mu), NELEM(t3_r), nbands};
+    const size_t nv[D] = {isw_acc_t3_nvalues[0], isw_acc_t3_nvalues[1], isw_acc_t3_nvalues[2],
+                          isw_acc_t3_nvalues[3], isw_acc_t3_nvalues[4], nbands};
     size_t ncase_all = s->nrec * ncases;
     size_t *idx = isw_alloc(ncase_all * D * sizeof *idx);
     s->nan = ncase_all * nlevels;
@@ -250,12 +242,7 @@ static isw_status make_sample(size_t ncases, size_t nlevels, uint64_t seed, samp
     for (size_t j = 0; st == ISW_OK && j < ncase_all; j++) {
         const size_t *x = &idx[j * D];
         isw_iso p = isw_iso_default(); /* m = 300 t, g = 9.81, constant-increment law */
-        p.c_kns_m = t3_c[x[0]];
-        p.k_kn_m = t3_k[x[1]];
-        p.h1_m = t3_h[x[2]][0];
-        p.h0_m = t3_h[x[2]][1];
-        p.mu0 = t3_mu[x[3]];
-        p.r_per_m = t3_r[x[4]];
+        isw_acc_t3_case(x, &p);
         size_t r = j / ncases;
         for (size_t l = 0; l < nlevels; l++) {
             /* band l of nlevels, at a position that the design varies from case to case;

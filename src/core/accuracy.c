@@ -179,3 +179,25 @@ isw_status isw_acc_stratified(size_t n, const size_t *nvalues, size_t ndims, uin
     isw_free(perm);
     return ISW_OK;
 }
+
+static const double t3_c[] = {0, 50, 100, 150, 200, 250};
+static const double t3_k[] = {100, 200, 300, 400, 500, 600};
+static const double t3_h[][2] = {{0.5, 0.1}, {0.5, 0.2}, {0.5, 0.3}, {0.5, 0.4},
+                                 {0.5, 0.5}, {1.0, 0.1}, {1.0, 0.2}, {1.0, 0.4},
+                                 {1.0, 0.6}, {1.0, 0.8}, {1.0, 1.0}};
+static const double t3_mu[] = {0.005, 0.01, 0.02, 0.1};
+static const double t3_r[] = {0.01, 0.02, 0.03, 0.04, 0.1};
+#define T3_N(a) (sizeof(a) / sizeof(a)[0])
+
+const size_t isw_acc_t3_nvalues[ISW_ACC_T3_DIMS] = {T3_N(t3_c), T3_N(t3_k), T3_N(t3_h),
+                                                    T3_N(t3_mu), T3_N(t3_r)};
+
+void isw_acc_t3_case(const size_t *x, isw_iso *p)
+{
+    p->c_kns_m = t3_c[x[0]];
+    p->k_kn_m = t3_k[x[1]];
+    p->h1_m = t3_h[x[2]][0];
+    p->h0_m = t3_h[x[2]][1];
+    p->mu0 = t3_mu[x[3]];
+    p->r_per_m = t3_r[x[4]];
+}
