@@ -1074,13 +1074,14 @@ static double scan_record(const double *acc, size_t npts, int *finite)
     return m;
 }
 
-static void nonfinite_result(isw_result *out)
+/* The result of an analysis that failed before it started: no measures, only the flag. */
+static void failed_result(isw_result *out, uint32_t flag)
 {
     memset(out, 0, sizeof *out);
     out->peak_acc_mps2 = NAN;
     out->peak_disp_m = NAN;
     out->residual_m = NAN;
-    out->flags = ISW_FLAG_NONFINITE;
+    out->flags = flag;
 }
 
 /* N(x) = m g + K (L - h0) h1 / L has dN/dx = K h0 h1 x / L^3, of the sign of x for h0 >= 0:
@@ -1090,11 +1091,7 @@ static int uplift_result(const isw_iso *p, isw_result *out)
 {
     if (p->h0_m >= 0.0 && isw_normal_kn(p, 0.0) > 0.0)
         return 0;
-    memset(out, 0, sizeof *out);
-    out->peak_acc_mps2 = NAN;
-    out->peak_disp_m = NAN;
-    out->residual_m = NAN;
-    out->flags = ISW_FLAG_UPLIFT;
+    failed_result(out, ISW_FLAG_UPLIFT);
     return 1;
 }
 
@@ -1142,7 +1139,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     int ng = 0;
     for (size_t i = 0; i < n; i++) {
         if (!finite || !isfinite(scale_mps2[i])) {
-            nonfinite_result(&out[i]);
+            failed_result(&out[i], ISW_FLAG_NONFINITE);
             continue;
         }
         if (uplift_result(&sets[i], &out[i]))
@@ -1185,7 +1182,7 @@ isw_status isw_kernel_simulate(const isw_kopts *o, const isw_iso *p, double scal
     int finite;
     double amax = scan_record(acc, npts, &finite);
     if (!finite || !isfinite(scale_mps2)) {
-        nonfinite_result(out);
+        failed_result(out, ISW_FLAG_NONFINITE);
         return ISW_OK;
     }
     if (uplift_result(p, out))
