@@ -23,10 +23,11 @@
 #define ISW_LANES 256
 
 typedef enum isw_method {
-    /* Converged (default): RK4 on the smooth slip equation between events, slip-to-stick
-     * (v = 0) located inside the step on the cubic Hermite of v and the step redone to that
-     * instant, breakaway located exactly (a_g is linear inside a step), peaks of a_s taken at
-     * the interior extrema of its cubic Hermite. */
+    /* Converged (default): a fourth-order two-point Hermite step (predictor-corrector from
+     * x'' and the jerk, one evaluation of both per step) on the smooth slip equation between
+     * events; slip-to-stick (v = 0) located inside the step on the cubic Hermite of v, the
+     * state there from the cubic Hermite of x; breakaway located exactly (a_g is linear inside
+     * a step); peaks of a_s taken at the interior extrema of its cubic Hermite. */
     ISW_METHOD_EVENT = 0,
     /* The paper's explicit one-step-per-sample scheme with its stick test at step ends: kept
      * as a baseline to show its error, not for results. */

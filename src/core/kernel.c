@@ -3,9 +3,11 @@
  *
  * Why this method. Between stick/slip events the slip equation
  *     x'' = -a_g(t) - (F_sh(x) + C v + s F_f(x)) / m,   s = sign(v) fixed,
- * is smooth (a_g is linear inside a record interval), so classical RK4 at the record step is
- * accurate to O(h^4) on it; all the difficulty is at the events, and there the method is exact
- * or locally high order instead of rounding to the next sample:
+ * is smooth (a_g is linear inside a record interval), so a fourth-order step at the record
+ * step is accurate to O(h^4) on it: the two-point Hermite scheme (herm_eval), which needs one
+ * evaluation of x'' and the jerk per step where classical RK4 (the method until issue 8's
+ * session 4) needed four of x'' and one of the jerk. All the difficulty is at the events, and
+ * there the method is exact or locally high order instead of rounding to the next sample:
  *   - breakaway: while stuck x is fixed and m a_g(t) + F_sh(x) is linear in t, so the instant
  *     it leaves [-F_f, F_f] is solved for exactly;
  *   - slip-to-stick: v(t) over a step is the cubic Hermite of (v, x'') at the step ends; its
@@ -137,6 +139,7 @@ typedef struct lane {
  * x * (1.0 / 3.0) is one multiply. */
 #define ONE_THIRD (1.0 / 3.0)
 #define ONE_SIXTH (1.0 / 6.0)
+#define ONE_TWELFTH (1.0 / 12.0)
 
 /* s * y for s = +1 or -1, bit for bit, as a select: the product would cost a multiplication,
  * and the step is bound by the multiplier (see kernel_vec.inc). */
@@ -258,32 +261,54 @@ static inline double slip_jerk(const lane *L, double x, double v, double acc, do
     return jerk_eval(FORCE_P(L), L->c, L->inv_m, x, v, acc, s);
 }
 
-/* One classical RK4 step of the slip equation over h; a_g linear from ag0 to ag1. k1 is the
- * known acceleration at the start. */
-ISW_PURE_INLINE void rk4_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0,
-                            double a0, double ag0, double ag1, double h, double s, double *x1,
-                            double *v1, int *ncl)
+/* x'' and the jerk of a_s while slipping, at one state: acc_eval and jerk_eval (which share
+ * their square root and division). */
+ISW_PURE_INLINE double acc_jerk_eval(FORCE_ARGS, double c, double inv_m, double ag, double x,
+                                     double v, double s, double *jerk, int *ncl)
 {
-    double agm = 0.5 * (ag0 + ag1);
-    double hh = 0.5 * h, h6 = h * ONE_SIXTH;
-    double kx2 = v0 + hh * a0;
-    double kv2 = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, agm,
-                          x0 + hh * v0, kx2, s, ncl);
-    double kx3 = v0 + hh * kv2;
-    double kv3 = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, agm,
-                          x0 + hh * kx2, kx3, s, ncl);
-    double kx4 = v0 + h * kv3;
-    double kv4 = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1,
-                          x0 + h * kx3, kx4, s, ncl);
-    *x1 = x0 + h6 * ((v0 + kx4) + 2.0 * (kx2 + kx3));
-    *v1 = v0 + h6 * ((a0 + kv4) + 2.0 * (kv2 + kv3));
+    double a = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag, x, v, s,
+                        ncl);
+    *jerk = jerk_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, x, v, a, s);
+    return a;
 }
 
-static inline void rk4(lane *L, double x0, double v0, double a0, double ag0, double ag1, double h,
-                       double s, double *x1, double *v1)
+/* One step of the slip equation over h, a_g linear from ag0 to ag1, by the two-point Hermite
+ * (Obreschkoff) scheme in predictor-corrector form, as in N-body codes: from x, v, x'' and
+ * the jerk j0 of a_s at the start,
+ *   predict  x and v at the end by Taylor to x''' (= j0 - a_g's slope),
+ *   evaluate x'' and the jerk there (a1, j1),
+ *   correct  v1 = v0 + h/2 (a0 + a1) + h^2/12 (j0 - j1)   (a_g's slope cancels),
+ *            x1 = x0 + h/2 (v0 + v1) + h^2/12 (a0 - a1).
+ * Fourth order, like RK4, with one evaluation of x'' and the jerk per step instead of four of
+ * x'' and one of the jerk; a1 and j1 are the end's x'' and jerk for the next step, the event
+ * tests and the peaks (PEC: not evaluated again at the corrected state; PECE, evaluating
+ * again, was 3x closer to the reference on peak a_s but cost 23 % more per step). Its accuracy
+ * against refined runs and the independent reference is in the README's table. */
+ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0,
+                               double a0, double j0, double ag0, double ag1, double h, double s,
+                               double *x1, double *v1, double *a1, double *j1, int *ncl)
+{
+    double hx3 = h * j0 - (ag1 - ag0); /* h x''' */
+    double xp = x0 + h * (v0 + h * (0.5 * a0 + ONE_SIXTH * hx3));
+    double vp = v0 + h * (a0 + 0.5 * hx3);
+    double jp;
+    double ap = acc_jerk_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1,
+                              xp, vp, s, &jp, ncl);
+    double hh = 0.5 * h, h12 = h * h * ONE_TWELFTH;
+    double vc = v0 + hh * (a0 + ap) + h12 * (j0 - jp);
+    double xc = x0 + hh * (v0 + vc) + h12 * (a0 - ap);
+    *x1 = xc;
+    *v1 = vc;
+    *a1 = ap;
+    *j1 = jp;
+}
+
+static inline void herm(lane *L, double x0, double v0, double a0, double j0, double ag0,
+                        double ag1, double h, double s, double *x1, double *v1, double *a1,
+                        double *j1)
 {
     int n = 0;
-    rk4_eval(FORCE_P(L), L->c, L->inv_m, x0, v0, a0, ag0, ag1, h, s, x1, v1, &n);
+    herm_eval(FORCE_P(L), L->c, L->inv_m, x0, v0, a0, j0, ag0, ag1, h, s, x1, v1, a1, j1, &n);
     count_clamps(L, n);
 }
 
@@ -448,15 +473,13 @@ static void hist(lane *L, double t, double ag, double as)
         L->fn = NULL;
 }
 
-/* Interior peak of |a_s| on a slip step from (x0, v0, a0) to (x1, v1, a1) over h. */
-static void slip_step_peak(lane *L, double x0, double v0, double a0, double ag0, double x1,
-                           double v1, double a1, double ag1, double h, double s)
+/* Interior peak of |a_s| on a slip step over h from x'' = a0 (jerk jr0) to a1 (jerk jr1);
+ * jr1 becomes the lane's jerk. */
+static void slip_step_peak(lane *L, double a0, double jr0, double ag0, double a1, double jr1,
+                           double ag1, double h)
 {
     double as0 = a0 + ag0, as1 = a1 + ag1;
     peak_acc(L, as1);
-    /* The jerk at the start is the previous step's end jerk when the slip went on unchanged. */
-    double jr1 = slip_jerk(L, x1, v1, a1, s);
-    double jr0 = L->jerk_ok ? L->jerk : slip_jerk(L, x0, v0, a0, s);
     double h3 = h * ONE_THIRD;
     L->jerk = jr1;
     L->jerk_ok = 1;
@@ -506,15 +529,17 @@ static void at_rest_event(lane *L, double ag, double fsh, double ff)
     hist(L, L->t, ag, L->stuck ? ag : L->acc + ag);
 }
 
-/* The RK4 step of a slipping lane over the whole interval, already computed by the SIMD path
- * (same function, same bits), so that its scalar fallback does not compute it again. */
+/* The Hermite step of a slipping lane over the whole interval, already computed by the SIMD
+ * path from the lane's jerk (same function, same bits), so that its scalar fallback does not
+ * compute it again. */
 typedef struct slip_pre {
-    double x1, v1, a1;
+    double x1, v1, a1, j1;
     int ncl; /* clamps counted while computing it */
 } slip_pre;
 
 /* Advance one integration interval [t, t1] with a_g linear from ag0 to ag1 (event method).
- * pre (may be NULL) is the interval's RK4 step from the lane's state at t. */
+ * pre (may be NULL) is the interval's Hermite step from the lane's state at t (which has its
+ * jerk: jerk_ok). */
 static void step_event_from(lane *L, double t0, double t1, double ag0, double ag1,
                             const slip_pre *pre, int nev);
 
@@ -571,15 +596,18 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
         /* Slipping from ta to t1. */
         double h = t1 - ta;
         double x0 = L->x, v0 = L->v, a0 = L->acc, s = L->s;
-        double x1, v1, a1;
+        /* The jerk at the start is the previous step's end jerk when the slip went on
+         * unchanged. */
+        double j0 = L->jerk_ok ? L->jerk : slip_jerk(L, x0, v0, a0, s);
+        double x1, v1, a1, j1;
         if (pre && ta == t0) {
             x1 = pre->x1;
             v1 = pre->v1;
             a1 = pre->a1;
+            j1 = pre->j1;
             count_clamps(L, pre->ncl);
         } else {
-            rk4(L, x0, v0, a0, aga, ag1, h, s, &x1, &v1);
-            a1 = slip_acc(L, ag1, x1, v1, s);
+            herm(L, x0, v0, a0, j0, aga, ag1, h, s, &x1, &v1, &a1, &j1);
         }
         /* Does s*v reach 0 inside (ta, t1]? Bernstein control points of the Hermite of v. */
         double hv0 = h * a0, hv1 = h * a1, h3 = h * ONE_THIRD;
@@ -612,7 +640,7 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
             }
         }
         if (uc < 0.0) {
-            slip_step_peak(L, x0, v0, a0, aga, x1, v1, a1, ag1, h, s);
+            slip_step_peak(L, a0, j0, aga, a1, j1, ag1, h);
             L->x = x1;
             L->v = v1;
             L->acc = a1;
@@ -622,14 +650,14 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
         }
         /* The state at the located zero from the step's cubic Hermite of x (values and
          * velocities at both ends): its error is O(h^4) of the step, far below MODEL.md's
-         * tolerances (checked against refined runs), and it costs no further RK4 step. */
+         * tolerances (checked against refined runs), and it costs no further step. */
         double hc = uc * h, agc = aga + (ag1 - aga) * uc;
         double cx[4];
         hermite(x0, h * v0, x1, h * v1, cx);
         double xc = cubic(cx, uc), fshc, ffc;
         forces(L, xc, &fshc, &ffc);
         double ac = -agc - (fshc + L->c * 0.0 + s * ffc) * L->inv_m; /* acc_eval's, at v = 0 */
-        slip_step_peak(L, x0, v0, a0, aga, xc, 0.0, ac, agc, hc, s);
+        slip_step_peak(L, a0, j0, aga, ac, slip_jerk(L, xc, 0.0, ac, s), agc, hc);
         L->x = xc;
         L->v = 0.0;
         L->t = ta + hc;
@@ -836,9 +864,9 @@ typedef struct vbatch {
     double tp0[VW], tp1[VW], tp2[VW];
     int stuck[VW], jok[VW], intail[VW], act[VW], haspre[VW], pncl[VW];
     int nev[VW], cap[VW], dev[VW], dntp[VW], ncl[VW];
-    double px1[VW], pv1[VW], pa1[VW];
+    double px1[VW], pv1[VW], pa1[VW], pj1[VW];
     /* a slip segment's scratch */
-    double ta[VW], aga[VW], h[VW], x1[VW], v1[VW], a1[VW], uc[VW];
+    double ta[VW], aga[VW], h[VW], x1[VW], v1[VW], a1[VW], j1[VW], uc[VW];
     double P0[VW], P1[VW], P2[VW], P3[VW], lo[VW], hi[VW], u[VW];
     double xc[VW], fshc[VW], ffc[VW], agc[VW], hc[VW], ncp[VW];
     double sx1[VW], sv1[VW], sa1[VW], sg1[VW], sh[VW], as0[VW], as1[VW], jr0[VW], jr1[VW];
@@ -856,10 +884,10 @@ typedef struct vgroup {
     int law[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
     int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
-    /* a slipping lane's RK4 step over the interval (x, v, x'' at its end, clamps), for its
-     * fallback; RK4's stage accelerations; fallbacks per chunk */
-    double px1[VW], pv1[VW], pa1[VW], pjr1[VW], kv2[VW], kv3[VW], kx2[VW], agm[VW];
-    int pncl[VW], ncl_s[VW], cfb[VNCH];
+    /* a slipping lane's Hermite step over the interval (x, v, x'' and the jerk at its end,
+     * clamps), for its fallback; fallbacks per chunk */
+    double px1[VW], pv1[VW], pa1[VW], pjr1[VW];
+    int pncl[VW], cfb[VNCH];
     int nw; /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
     vbatch B;
 } vgroup;

@@ -4,34 +4,33 @@
  * for the baseline ISA).
  *
  * Every lane takes the common path in lock step: a stuck lane that stays stuck, or a slipping
- * lane whose RK4 step has no zero of v (Bernstein test), no possible interior peak of |a_s|
- * above its running peak, and a valid jerk from the previous step. Those steps are computed
- * here with the same pure functions (force_eval, acc_eval, jerk_eval) and the same expressions
- * as the scalar rk4_eval and step_event, written as selects, so the bits agree. Any other lane
+ * lane whose Hermite step has no zero of v (Bernstein test), no possible interior peak of
+ * |a_s| above its running peak, and a valid jerk from the previous step. Those steps are
+ * computed here with the same pure functions (herm_eval, force_eval, acc_eval, jerk_eval) and
+ * the same expressions as the scalar step_event, written as selects, so the bits agree. Any other lane
  * (breakaway, slip-to-stick, reversal, a possible new interior peak) falls back to step_event's
  * logic for that step: in VEC_BATCH, which gathers the step's fallback lanes of the group and
  * runs step_event's loop body as SIMD loops over them (again the same expressions, as selects;
  * a lane needing more passes than the batch makes goes on in the scalar step_event_from), or,
  * for a single lane, in step_event itself.
  *
- * Why stages. One RK4 step is a chain of four force evaluations, each a square root and a
+ * Why loops over chunks. One step is a chain of a force evaluation, a square root and a
  * division deep, and a lane's next step needs this one's end: done lane-vector by lane-vector
- * the processor mostly waits on that chain. So the step is split into one loop per stage over
+ * the processor would mostly wait on that chain. So each piece of the step is one loop over
  * all the group's active chunks of VCH lanes (16, so that GCC uses full AVX-512 vectors for the
  * int and double arrays alike): the chunks are independent, and the processor overlaps their
  * chains. Chunks where no lane slips are skipped; lanes hold neighbouring intensity levels, so
  * stuck and slipping lanes mostly fall in different chunks.
  *
- * What bounds the step (measured on AMD Zen 4, a microbenchmark of all-slipping groups, 7.1 ns
- * per lane-step with AVX-512): the total floating-point work on the four 256-bit pipes, which
- * the 512-bit operations occupy two at a time. Removing the square root and the division
- * altogether saves 16 %; cutting the multiplications by 40 % (folded constants) saved about
- * 1 %, because the selects and compares that replaced them use the same pipes. Per-class
- * costs (multiplications, additions, compares and selects, the divider) add up to the step's
- * time: only less work of every kind, or narrower numbers, makes it faster.
+ * What bounds the step. With RK4 (four evaluations of x'' and one of the jerk per step) it was
+ * the total floating-point work on Zen 4's four 256-bit pipes (a microbenchmark of
+ * all-slipping groups: 7.1 ns per lane-step; the square root and the division were only 16 %
+ * of it). The Hermite step evaluates x'' and the jerk once; since then the step's loops are a
+ * third of the kernel's time, the chunk scans, the commit and the batched fallback the rest
+ * (README, performance).
  *
  * Why a batch. A fallback lane in scalar code costs 300-1000 cycles of latency-bound,
- * branchy work (root search, an RK4 step after a reversal or a breakaway); in VEC_BATCH the
+ * branchy work (root search, a step after a reversal or a breakaway); in VEC_BATCH the
  * same work is shared by a vector of lanes. With 256-lane groups a step has about six fallback
  * lanes, enough to fill the batch's vectors. */
 
@@ -97,10 +96,11 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         B->jok[j] = G->jok[i];
         B->intail[j] = L->in_tail;
         B->act[j] = 1;
-        B->haspre[j] = !G->stuck[i];
+        B->haspre[j] = (!G->stuck[i]) & G->jok[i];
         B->px1[j] = G->px1[i];
         B->pv1[j] = G->pv1[i];
         B->pa1[j] = G->pa1[i];
+        B->pj1[j] = G->pjr1[i];
         B->pncl[j] = G->pncl[i];
         B->nev[j] = 0;
         B->cap[j] = 0;
@@ -152,7 +152,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             B->nev[j] = br ? (capd ? -1000000 : nev1) : B->nev[j];
             B->cap[j] |= br & capd;
         }
-        /* A slipping lane: the RK4 step to t1 (the SIMD path's when it is the interval's). */
+        /* A slipping lane: the jerk at its start (step_event's j0), and the Hermite step to t1
+         * (the SIMD path's when it is the interval's). */
         int anyslip = 0, anyrk = 0;
 #pragma omp simd reduction(| : anyslip, anyrk)
         for (int j = 0; j < nb; j++) {
@@ -163,11 +164,16 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             B->ta[j] = ta;
             B->aga[j] = g0 + (g1 - g0) * ((ta - t0) / span);
             B->h[j] = t1 - ta;
+            double x0 = B->x[j], v0 = B->v[j], a0 = B->acc[j], s = B->s[j];
+            double j0e = jerk_eval(GROUP_P(B, j), x0, v0, a0, s);
+            double jr0s = v0 == 0.0 ? -(B->c[j] * a0) * B->inv_m[j] : j0e;
+            B->jr0[j] = B->jok[j] ? B->jerk[j] : jr0s;
             B->x1[j] = B->px1[j];
             B->v1[j] = B->pv1[j];
             B->a1[j] = B->pa1[j];
+            B->j1[j] = B->pj1[j];
             B->ncl[j] += a & usepre ? B->pncl[j] : 0;
-            B->rk[j] = a & !usepre; /* needs its own RK4 step */
+            B->rk[j] = a & !usepre; /* needs its own Hermite step */
             anyslip |= a;
             anyrk |= a & !usepre;
         }
@@ -177,14 +183,14 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
 #pragma omp simd
             for (int j = 0; j < nb; j++) {
                 int ncl = 0;
-                double x1, v1;
-                rk4_eval(GROUP_P(B, j), B->x[j], B->v[j], B->acc[j], B->aga[j], B->ag1[j], B->h[j],
-                         B->s[j], &x1, &v1, &ncl);
-                double a1 = acc_eval(GROUP_P(B, j), B->ag1[j], x1, v1, B->s[j], &ncl);
+                double x1, v1, a1, j1;
+                herm_eval(GROUP_P(B, j), B->x[j], B->v[j], B->acc[j], B->jr0[j], B->aga[j],
+                          B->ag1[j], B->h[j], B->s[j], &x1, &v1, &a1, &j1, &ncl);
                 int rk = B->rk[j];
                 B->x1[j] = rk ? x1 : B->x1[j];
                 B->v1[j] = rk ? v1 : B->v1[j];
                 B->a1[j] = rk ? a1 : B->a1[j];
+                B->j1[j] = rk ? j1 : B->j1[j];
                 B->ncl[j] += rk ? ncl : 0;
             }
         }
@@ -310,16 +316,13 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
 #pragma omp simd reduction(| : anypk)
         for (int j = 0; j < nb; j++) {
             int a = B->seg[j];
-            double s = B->s[j], x0 = B->x[j], v0 = B->v[j], a0 = B->acc[j];
-            double X1 = B->sx1[j], V1 = B->sv1[j], A1 = B->sa1[j], H = B->sh[j];
+            double a0 = B->acc[j], A1 = B->sa1[j], H = B->sh[j];
             double as0 = a0 + B->aga[j], as1 = A1 + B->sg1[j];
             double pa = B->pa[j], aas1 = fabs(as1);
             double pa1 = aas1 > pa ? aas1 : pa;
-            double j1e = jerk_eval(GROUP_P(B, j), X1, V1, A1, s);
-            double jr1 = V1 == 0.0 ? -(B->c[j] * A1) * B->inv_m[j] : j1e;
-            double j0e = jerk_eval(GROUP_P(B, j), x0, v0, a0, s);
-            double jr0s = v0 == 0.0 ? -(B->c[j] * a0) * B->inv_m[j] : j0e;
-            double jr0 = B->jok[j] ? B->jerk[j] : jr0s;
+            /* at a zero of v, slip_jerk's v = 0 form */
+            double jr1 = B->ev[j] ? -(B->c[j] * A1) * B->inv_m[j] : B->j1[j];
+            double jr0 = B->jr0[j];
             double h3 = H * ONE_THIRD;
             double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
             int pk = a & !((b1 <= pa1) & (b2 <= pa1));
@@ -328,7 +331,6 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             B->jok[j] = a ? 1 : B->jok[j];
             B->as0[j] = as0;
             B->as1[j] = as1;
-            B->jr0[j] = jr0;
             B->jr1[j] = jr1;
             B->pk[j] = pk;
             anypk |= pk;
@@ -411,7 +413,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
 #ifdef BATCH_HANDOVER_HOOK
             BATCH_HANDOVER_HOOK(); /* tests only */
 #endif
-            slip_pre pre = {B->px1[j], B->pv1[j], B->pa1[j], B->pncl[j]};
+            slip_pre pre = {B->px1[j], B->pv1[j], B->pa1[j], B->pj1[j], B->pncl[j]};
             vgroup_to_lane(G, i);
             step_event_from(L, B->t0[j], t1, B->ag0[j], B->ag1[j], B->haspre[j] ? &pre : NULL,
                             B->nev[j]);
@@ -440,58 +442,21 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
     }
     for (int i = 0; i < G->nw; i++)
         G->fb[i] = 0;
-    const double hh = 0.5 * h, h6 = h * ONE_SIXTH, h3 = h * ONE_THIRD;
-    /* rk4_eval's stages, one loop each (the same expressions in the same order). */
+    const double h3 = h * ONE_THIRD;
+    /* herm_eval (the same expressions in the same order), from the lane's jerk: a lane
+     * without one (jok 0) falls back, and its result is not used as the fallback's pre. */
     for (int q = 0; q < nact; q++) {
         const int i0 = act[q] * VCH;
 #pragma omp simd
         for (int j = 0; j < VCH; j++) {
             int i = i0 + j, ncl = 0;
-            double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i];
-            double agm = 0.5 * (ag0[i] + ag1[i]), kx2 = v0 + hh * a0;
-            G->kv2[i] = acc_eval(GROUP_P(G, i), agm, x0 + hh * v0, kx2, G->s[i], &ncl);
-            G->agm[i] = agm;
-            G->kx2[i] = kx2;
-            G->ncl_s[i] = ncl;
-        }
-    }
-    for (int q = 0; q < nact; q++) {
-        const int i0 = act[q] * VCH;
-#pragma omp simd
-        for (int j = 0; j < VCH; j++) {
-            int i = i0 + j, ncl = 0;
-            double x0 = G->x[i], v0 = G->v[i];
-            double kx3 = v0 + hh * G->kv2[i];
-            G->kv3[i] = acc_eval(GROUP_P(G, i), G->agm[i], x0 + hh * G->kx2[i], kx3, G->s[i],
-                                 &ncl);
-            G->ncl_s[i] += ncl;
-        }
-    }
-    for (int q = 0; q < nact; q++) {
-        const int i0 = act[q] * VCH;
-#pragma omp simd
-        for (int j = 0; j < VCH; j++) {
-            int i = i0 + j, ncl = 0;
-            double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i];
-            double kx2 = G->kx2[i], kv2 = G->kv2[i], kv3 = G->kv3[i];
-            double kx3 = v0 + hh * kv2;
-            double kx4 = v0 + h * kv3;
-            double kv4 = acc_eval(GROUP_P(G, i), ag1[i], x0 + h * kx3, kx4, G->s[i], &ncl);
-            G->px1[i] = x0 + h6 * ((v0 + kx4) + 2.0 * (kx2 + kx3));
-            G->pv1[i] = v0 + h6 * ((a0 + kv4) + 2.0 * (kv2 + kv3));
-            G->ncl_s[i] += ncl;
-        }
-    }
-    /* The step's end: x'' and the jerk there... */
-    for (int q = 0; q < nact; q++) {
-        const int i0 = act[q] * VCH;
-#pragma omp simd
-        for (int j = 0; j < VCH; j++) {
-            int i = i0 + j, ncl = G->ncl_s[i];
-            double x1 = G->px1[i], v1 = G->pv1[i], si = G->s[i];
-            double a1 = acc_eval(GROUP_P(G, i), ag1[i], x1, v1, si, &ncl);
+            double x1, v1, a1, j1;
+            herm_eval(GROUP_P(G, i), G->x[i], G->v[i], G->acc[i], G->jerk[i], ag0[i], ag1[i], h,
+                      G->s[i], &x1, &v1, &a1, &j1, &ncl);
+            G->px1[i] = x1;
+            G->pv1[i] = v1;
             G->pa1[i] = a1;
-            G->pjr1[i] = jerk_eval(GROUP_P(G, i), x1, v1, a1, si);
+            G->pjr1[i] = j1;
             G->pncl[i] = ncl;
         }
     }
@@ -561,9 +526,9 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
     for (int q = 0; q < nf; q++) {
         int i = G->B.gi[q];
         lane *L = &G->L[i];
-        slip_pre pre = {G->px1[i], G->pv1[i], G->pa1[i], G->pncl[i]};
+        slip_pre pre = {G->px1[i], G->pv1[i], G->pa1[i], G->pjr1[i], G->pncl[i]};
         vgroup_to_lane(G, i);
-        step_event(L, t1, ag0[i], ag1[i], L->stuck ? NULL : &pre);
+        step_event(L, t1, ag0[i], ag1[i], L->stuck || !L->jerk_ok ? NULL : &pre);
         vgroup_from_lane(G, i);
     }
 }
