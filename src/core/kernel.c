@@ -887,7 +887,9 @@ typedef struct vgroup {
     /* a slipping lane's Hermite step over the interval (x, v, x'' and the jerk at its end,
      * clamps), for its fallback; fallbacks per chunk */
     double px1[VW], pv1[VW], pa1[VW], pjr1[VW];
-    int pncl[VW], cfb[VNCH];
+    int pncl[VW];
+    /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
+    int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
     int nw; /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
     vbatch B;
 } vgroup;
@@ -949,6 +951,8 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     G->ncl[i] = 0;
     G->nsteps[i] = 0;
     G->fb[i] = 0;
+    G->cfb[i / VCH] = 0;
+    G->cdirty[i / VCH] = 1;
     vgroup_from_lane(G, i);
 }
 
@@ -1050,8 +1054,10 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
     for (size_t k = 0; k < ntail; k++) {
         int any = 0;
         for (int i = 0; i < G->nw; i++) {
-            if (G->live[i] && G->stuck[i] && fabs(G->fsh_st[i]) <= G->ff_st[i])
+            if (G->live[i] && G->stuck[i] && fabs(G->fsh_st[i]) <= G->ff_st[i]) {
                 G->live[i] = 0;
+                G->cdirty[i / VCH] = 1;
+            }
             any |= G->live[i];
         }
         if (!any)

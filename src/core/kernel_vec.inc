@@ -428,20 +428,24 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
     int act[VNCH], hld[VNCH], nact = 0, nhld = 0;
     const int nch = G->nw / VCH;
     for (int c = 0; c < nch; c++) {
-        int slip = 0, held = 0;
-        for (int j = 0; j < VCH; j++) {
-            int i = c * VCH + j;
-            slip |= G->live[i] & !G->stuck[i];
-            held |= G->live[i] & G->stuck[i];
+        /* A lane changes between stuck and slipping only in a fallback, and leaves only in
+         * run_group's tail: only chunks marked there are scanned again. */
+        if (G->cdirty[c]) {
+            int slip = 0, held = 0;
+            for (int j = 0; j < VCH; j++) {
+                int i = c * VCH + j;
+                slip |= G->live[i] & !G->stuck[i];
+                held |= G->live[i] & G->stuck[i];
+            }
+            G->cslip[c] = slip;
+            G->cheld[c] = held;
+            G->cdirty[c] = 0;
         }
-        if (slip)
+        if (G->cslip[c])
             act[nact++] = c;
-        if (held)
+        if (G->cheld[c])
             hld[nhld++] = c;
-        G->cfb[c] = 0;
     }
-    for (int i = 0; i < G->nw; i++)
-        G->fb[i] = 0;
     const double h3 = h * ONE_THIRD;
     /* herm_eval (the same expressions in the same order), from the lane's jerk: a lane
      * without one (jok 0) falls back, and its result is not used as the fallback's pre. */
@@ -509,13 +513,19 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         }
         G->cfb[c] |= fbc;
     }
+    /* The fallback lanes; their flags are cleared (fb and cfb are 0 at a step's start) and
+     * their chunks marked for a scan. */
     int nf = 0;
     for (int c = 0; c < nch; c++) {
         if (!G->cfb[c])
             continue;
-        for (int i = c * VCH; i < (c + 1) * VCH; i++)
+        for (int i = c * VCH; i < (c + 1) * VCH; i++) {
             if (G->fb[i])
                 G->B.gi[nf++] = i;
+            G->fb[i] = 0;
+        }
+        G->cfb[c] = 0;
+        G->cdirty[c] = 1;
     }
 #ifdef VEC_BATCH
     if (nf >= BATCH_MIN) {
