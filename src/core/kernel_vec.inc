@@ -447,32 +447,24 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             hld[nhld++] = c;
     }
     const double h3 = h * ONE_THIRD;
-    /* herm_eval (the same expressions in the same order), from the lane's jerk: a lane
-     * without one (jok 0) falls back, and its result is not used as the fallback's pre. */
-    for (int q = 0; q < nact; q++) {
-        const int i0 = act[q] * VCH;
-#pragma omp simd
-        for (int j = 0; j < VCH; j++) {
-            int i = i0 + j, ncl = 0;
-            double x1, v1, a1, j1;
-            herm_eval(GROUP_P(G, i), G->x[i], G->v[i], G->acc[i], G->jerk[i], ag0[i], ag1[i], h,
-                      G->s[i], &x1, &v1, &a1, &j1, &ncl);
-            G->px1[i] = x1;
-            G->pv1[i] = v1;
-            G->pa1[i] = a1;
-            G->pjr1[i] = j1;
-            G->pncl[i] = ncl;
-        }
-    }
-    /* ...the event tests, and the commit (a loop of its own: GCC if-converts it only apart). */
+    /* herm_eval (the same expressions in the same order) from the lane's jerk, kept for the
+     * fallback (a lane without a jerk, jok 0, falls back and its result is not used there),
+     * the event tests and the commit. */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
         int fbc = 0;
 #pragma omp simd reduction(| : fbc)
         for (int j = 0; j < VCH; j++) {
-            int i = i0 + j, ncl = G->pncl[i];
+            int i = i0 + j, ncl = 0;
             double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
-            double x1 = G->px1[i], v1 = G->pv1[i], a1 = G->pa1[i], jr1 = G->pjr1[i];
+            double x1, v1, a1, jr1;
+            herm_eval(GROUP_P(G, i), x0, v0, a0, G->jerk[i], ag0[i], ag1[i], h,
+                      si, &x1, &v1, &a1, &jr1, &ncl);
+            G->px1[i] = x1;
+            G->pv1[i] = v1;
+            G->pa1[i] = a1;
+            G->pjr1[i] = jr1;
+            G->pncl[i] = ncl;
             int maybe = against(si, v1) | against(si, v0 + a0 * h3) | against(si, v1 - a1 * h3);
             double as0 = a0 + ag0[i], as1 = a1 + ag1[i];
             double aas1 = fabs(as1);
