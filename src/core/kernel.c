@@ -890,7 +890,8 @@ typedef struct vgroup {
     int pncl[VW];
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
-    int nw; /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
+    int nw;     /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
+    int uconst; /* every live lane has the constant friction law */
     vbatch B;
 } vgroup;
 
@@ -956,6 +957,55 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     vgroup_from_lane(G, i);
 }
 
+/* The SIMD step's work on the chunk of slipping lanes at i0 (kernel_vec.inc): herm_eval
+ * (the same expressions in the same order) from the lane's jerk, kept for the fallback (a
+ * lane without a jerk, jok 0, falls back and its result is not used there), the event tests
+ * and the commit; returns 1 when a lane falls back. Inlined into each instruction set's step
+ * twice: with uconst 1 for groups of the constant friction law only (all of Table 3), whose
+ * law is then a constant and its selects fold away (7 % of the kernel's time), and with 0.
+ * (static inline, always inlined: the caller's target attribute decides its code) */
+static inline __attribute__((always_inline)) int slip_chunk(vgroup *G, int i0, int uconst,
+                                                          double t1, double h, double h3,
+                                                          const double *ag0, const double *ag1)
+{
+    int fbc = 0;
+#pragma omp simd reduction(| : fbc)
+    for (int j = 0; j < VCH; j++) {
+        int i = i0 + j, ncl = 0;
+        double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
+        double x1, v1, a1, jr1;
+        int var = uconst ? ISW_LAW_CONST : G->law[i];
+        herm_eval(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
+                  G->f0[i], G->f1[i], var, G->c[i], G->inv_m[i], x0, v0, a0, G->jerk[i], ag0[i],
+                  ag1[i], h, si, &x1, &v1, &a1, &jr1, &ncl);
+        G->px1[i] = x1;
+        G->pv1[i] = v1;
+        G->pa1[i] = a1;
+        G->pjr1[i] = jr1;
+        G->pncl[i] = ncl;
+        int maybe = against(si, v1) | against(si, v0 + a0 * h3) | against(si, v1 - a1 * h3);
+        double as0 = a0 + ag0[i], as1 = a1 + ag1[i];
+        double aas1 = fabs(as1);
+        double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
+        double b1 = fabs(as0 + G->jerk[i] * h3), b2 = fabs(as1 - jr1 * h3);
+        int slipping = G->live[i] & !G->stuck[i];
+        int ok = slipping & !maybe & G->jok[i] & (b1 <= pa1) & (b2 <= pa1);
+        double ax1 = fabs(x1);
+        G->x[i] = ok ? x1 : x0;
+        G->v[i] = ok ? v1 : v0;
+        G->acc[i] = ok ? a1 : a0;
+        G->pa[i] = ok ? pa1 : G->pa[i];
+        G->jerk[i] = ok ? jr1 : G->jerk[i];
+        G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
+        G->t[i] = ok ? t1 : G->t[i];
+        G->ncl[i] += ok ? ncl : 0;
+        G->nsteps[i] += ok;
+        G->fb[i] = slipping & !ok;
+        fbc |= slipping & !ok;
+    }
+    return fbc;
+}
+
 /* (no batched fallback on the baseline ISA: GCC 12 fails on it there, an internal compiler error
  * in gimple_expand_vec_cond_expr; the per-lane fallback gives the same bits) */
 #define VEC_NAME vstep_generic
@@ -1000,6 +1050,9 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
     int sub = o->substeps;
     double h = dt_s / sub, tprev = 0.0;
     double a0[VW], a1[VW], ag0[VW], ag1[VW];
+    G->uconst = 1;
+    for (int i = 0; i < G->nw; i++)
+        G->uconst &= !G->live[i] | (G->law[i] == ISW_LAW_CONST);
     for (int i = 0; i < G->nw; i++) {
         double a = fabs(G->scale[i] * acc[0]);
         G->pa[i] = a > G->pa[i] ? a : G->pa[i];

@@ -447,45 +447,11 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             hld[nhld++] = c;
     }
     const double h3 = h * ONE_THIRD;
-    /* herm_eval (the same expressions in the same order) from the lane's jerk, kept for the
-     * fallback (a lane without a jerk, jok 0, falls back and its result is not used there),
-     * the event tests and the commit. */
+    /* The Hermite step, the event tests and the commit (slip_chunk, kernel.c). */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
-        int fbc = 0;
-#pragma omp simd reduction(| : fbc)
-        for (int j = 0; j < VCH; j++) {
-            int i = i0 + j, ncl = 0;
-            double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
-            double x1, v1, a1, jr1;
-            herm_eval(GROUP_P(G, i), x0, v0, a0, G->jerk[i], ag0[i], ag1[i], h,
-                      si, &x1, &v1, &a1, &jr1, &ncl);
-            G->px1[i] = x1;
-            G->pv1[i] = v1;
-            G->pa1[i] = a1;
-            G->pjr1[i] = jr1;
-            G->pncl[i] = ncl;
-            int maybe = against(si, v1) | against(si, v0 + a0 * h3) | against(si, v1 - a1 * h3);
-            double as0 = a0 + ag0[i], as1 = a1 + ag1[i];
-            double aas1 = fabs(as1);
-            double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
-            double b1 = fabs(as0 + G->jerk[i] * h3), b2 = fabs(as1 - jr1 * h3);
-            int slipping = G->live[i] & !G->stuck[i];
-            int ok = slipping & !maybe & G->jok[i] & (b1 <= pa1) & (b2 <= pa1);
-            double ax1 = fabs(x1);
-            G->x[i] = ok ? x1 : x0;
-            G->v[i] = ok ? v1 : v0;
-            G->acc[i] = ok ? a1 : a0;
-            G->pa[i] = ok ? pa1 : G->pa[i];
-            G->jerk[i] = ok ? jr1 : G->jerk[i];
-            G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
-            G->t[i] = ok ? t1 : G->t[i];
-            G->ncl[i] += ok ? ncl : 0;
-            G->nsteps[i] += ok;
-            G->fb[i] = slipping & !ok;
-            fbc |= slipping & !ok;
-        }
-        G->cfb[c] = fbc;
+        G->cfb[c] = G->uconst ? slip_chunk(G, i0, 1, t1, h, h3, ag0, ag1)
+                              : slip_chunk(G, i0, 0, t1, h, h3, ag0, ag1);
     }
     for (int q = 0; q < nhld; q++) {
         const int c = hld[q], i0 = c * VCH;
