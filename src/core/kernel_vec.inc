@@ -478,8 +478,8 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         if (!G->cfb[c])
             continue;
         for (int i = c * VCH; i < (c + 1) * VCH; i++) {
-            if (G->fb[i])
-                G->B.gi[nf++] = i;
+            G->B.gi[nf] = i; /* (branch-free: kept when the lane falls back) */
+            nf += G->fb[i];
             G->fb[i] = 0;
         }
         G->cfb[c] = 0;
