@@ -6,3 +6,8 @@ isw_add_test(kernel_batch)
 target_include_directories(test_kernel_batch PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
 target_compile_options(test_kernel_batch PRIVATE -fopenmp-simd -fno-math-errno
   -fno-trapping-math)
+# The Hermite step between events (herm_eval), compiled into the test like kernel_batch: its
+# order under step refinement against closed forms and by Richardson's ratio.
+isw_add_test(herm)
+target_include_directories(test_herm PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
+target_compile_options(test_herm PRIVATE -fopenmp-simd -fno-math-errno -fno-trapping-math)

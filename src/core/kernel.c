@@ -203,10 +203,9 @@ static inline void forces(lane *L, double x, double *fsh, double *ff)
     }
 }
 
-/* Jerk of the absolute acceleration a_s while slipping, pure: d a_s/dt (a_g' cancels out),
- * from d F_sh/dx and d F_f/dx at x. */
-ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, double v,
-                               double acc, double s)
+/* d(F_sh + s F_f)/dx while slipping in direction s, pure: the stiffness that the jerk of a_s
+ * and the Hermite step's corrector need. */
+ISW_PURE_INLINE double stiff_eval(FORCE_ARGS, double x, double s)
 {
     double il = inv_length(h1sq, x);
     double il3 = il * il * il;
@@ -222,7 +221,16 @@ ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, d
     double sg = x == 0.0 ? 0.0 : sgx;
     double dff0 = (f0 + f1 * ax) * dn + sg;
     double dff = var & (raw <= 0.0) ? 0.0 : dff0;
-    return -((dfsh + sflip(s, dff)) * v + c * acc) * inv_m;
+    return dfsh + sflip(s, dff);
+}
+
+/* Jerk of the absolute acceleration a_s while slipping, pure: d a_s/dt (a_g' cancels out),
+ * from d F_sh/dx and d F_f/dx at x. */
+ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, double v,
+                                 double acc, double s)
+{
+    double d = stiff_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, s);
+    return -(d * v + c * acc) * inv_m;
 }
 
 /* Relative acceleration x'' while slipping in direction s, pure; *ncl counts clamps. */
@@ -261,29 +269,19 @@ static inline double slip_jerk(const lane *L, double x, double v, double acc, do
     return jerk_eval(FORCE_P(L), L->c, L->inv_m, x, v, acc, s);
 }
 
-/* x'' and the jerk of a_s while slipping, at one state: acc_eval and jerk_eval (which share
- * their square root and division). */
-ISW_PURE_INLINE double acc_jerk_eval(FORCE_ARGS, double c, double inv_m, double ag, double x,
-                                     double v, double s, double *jerk, int *ncl)
-{
-    double a = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag, x, v, s,
-                        ncl);
-    *jerk = jerk_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, x, v, a, s);
-    return a;
-}
-
 /* One step of the slip equation over h, a_g linear from ag0 to ag1, by the two-point Hermite
  * (Obreschkoff) scheme in predictor-corrector form, as in N-body codes: from x, v, x'' and
  * the jerk j0 of a_s at the start,
- *   predict  x and v at the end by Taylor to x''' (= j0 - a_g's slope),
- *   evaluate x'' and the jerk there (a1, j1),
+ *   predict  x at the end by Taylor to x''' (= j0 - a_g's slope), and v,
+ *   evaluate x'' = -a_g - (F_sh + C v + s F_f)/m there, and the stiffness D = d(F_sh + s F_f)/dx,
  *   correct  v1 = v0 + h/2 (a0 + a1) + h^2/12 (j0 - j1)   (a_g's slope cancels),
- *            x1 = x0 + h/2 (v0 + v1) + h^2/12 (a0 - a1).
- * Fourth order, like RK4, with one evaluation of x'' and the jerk per step instead of four of
- * x'' and one of the jerk; a1 and j1 are the end's x'' and jerk for the next step, the event
- * tests and the peaks (PEC: not evaluated again at the corrected state; PECE, evaluating
- * again, was 3x closer to the reference on peak a_s but cost 23 % more per step). Its accuracy
- * against refined runs and the independent reference is in the README's table. */
+ *            x1 = x0 + h/2 (v0 + v1) + h^2/12 (a0 - a1),
+ * where x'' and the jerk at the end, a1 = a_p - (C/m)(v1 - v_p) and j1 = -(D v1 + C a1)/m, are
+ * taken at the predicted x but at the corrected v: they are linear in v1 (the damper is
+ * linear), so the corrector is solved for v1 exactly. Fourth order, like RK4 (tested: test
+ * herm), with one evaluation of the forces per step instead of four and a jerk; taking a1 and
+ * j1 at the predicted v instead would leave the damping term third order. a1 and j1 are the
+ * end's x'' and jerk for the next step, the event tests and the peaks. */
 ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0,
                                double a0, double j0, double ag0, double ag1, double h, double s,
                                double *x1, double *v1, double *a1, double *j1, int *ncl)
@@ -291,16 +289,20 @@ ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, do
     double hx3 = h * j0 - (ag1 - ag0); /* h x''' */
     double xp = x0 + h * (v0 + h * (0.5 * a0 + ONE_SIXTH * hx3));
     double vp = v0 + h * (a0 + 0.5 * hx3);
-    double jp;
-    double ap = acc_jerk_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1,
-                              xp, vp, s, &jp, ncl);
+    double ap = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp,
+                         vp, s, ncl);
+    double dm = stiff_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, xp, s) * inv_m;
+    double kap = c * inv_m; /* C/m */
     double hh = 0.5 * h, h12 = h * h * ONE_TWELFTH;
-    double vc = v0 + hh * (a0 + ap) + h12 * (j0 - jp);
-    double xc = x0 + hh * (v0 + vc) + h12 * (a0 - ap);
-    *x1 = xc;
+    double aa = ap + kap * vp; /* a1 = aa - kap v1 */
+    double num = v0 + hh * (a0 + aa) + h12 * (j0 + kap * aa);
+    double den = 1.0 + hh * kap - h12 * (dm - kap * kap);
+    double vc = num / den;
+    double ac = aa - kap * vc;
+    *j1 = -(dm * vc) - kap * ac;
+    *x1 = x0 + hh * (v0 + vc) + h12 * (a0 - ac);
     *v1 = vc;
-    *a1 = ap;
-    *j1 = jp;
+    *a1 = ac;
 }
 
 static inline void herm(lane *L, double x0, double v0, double a0, double j0, double ag0,

@@ -7,12 +7,12 @@
  * lane whose Hermite step has no zero of v (Bernstein test), no possible interior peak of
  * |a_s| above its running peak, and a valid jerk from the previous step. Those steps are
  * computed here with the same pure functions (herm_eval, force_eval, acc_eval, jerk_eval) and
- * the same expressions as the scalar step_event, written as selects, so the bits agree. Any other lane
- * (breakaway, slip-to-stick, reversal, a possible new interior peak) falls back to step_event's
- * logic for that step: in VEC_BATCH, which gathers the step's fallback lanes of the group and
- * runs step_event's loop body as SIMD loops over them (again the same expressions, as selects;
- * a lane needing more passes than the batch makes goes on in the scalar step_event_from), or,
- * for a single lane, in step_event itself.
+ * the same expressions as the scalar step_event, written as selects, so the bits agree. Any
+ * other lane (breakaway, slip-to-stick, reversal, a possible new interior peak) falls back to
+ * step_event's logic for that step: in VEC_BATCH, which gathers the step's fallback lanes of
+ * the group and runs step_event's loop body as SIMD loops over them (again the same
+ * expressions, as selects; a lane needing more passes than the batch makes goes on in the
+ * scalar step_event_from), or, for a single lane, in step_event itself.
  *
  * Why loops over chunks. One step is a chain of a force evaluation, a square root and a
  * division deep, and a lane's next step needs this one's end: done lane-vector by lane-vector
@@ -25,9 +25,10 @@
  * What bounds the step. With RK4 (four evaluations of x'' and one of the jerk per step) it was
  * the total floating-point work on Zen 4's four 256-bit pipes (a microbenchmark of
  * all-slipping groups: 7.1 ns per lane-step; the square root and the division were only 16 %
- * of it). The Hermite step evaluates x'' and the jerk once; since then the step's loops are a
- * third of the kernel's time, the chunk scans, the commit and the batched fallback the rest
- * (README, performance).
+ * of it). The Hermite step evaluates x'' and the jerk once. Since then the chunk loop
+ * (slip_chunk: the step, its tests and its commit) is about 40 % of the kernel's time and the
+ * batched fallback about 42 % (README, performance); computing the step in single precision
+ * saved only 3 % (measured), so the kernel stays in double.
  *
  * Why a batch. A fallback lane in scalar code costs 300-1000 cycles of latency-bound,
  * branchy work (root search, a step after a reversal or a breakaway); in VEC_BATCH the
