@@ -4,10 +4,11 @@
  * Why this method. Between stick/slip events the slip equation
  *     x'' = -a_g(t) - (F_sh(x) + C v + s F_f(x)) / m,   s = sign(v) fixed,
  * is smooth (a_g is linear inside a record interval), so a fourth-order step at the record
- * step is accurate to O(h^4) on it: the two-point Hermite scheme (herm_eval), which needs one
- * evaluation of x'' and the jerk per step where classical RK4 (the method until issue 8's
- * session 4) needed four of x'' and one of the jerk. All the difficulty is at the events, and
- * there the method is exact or locally high order instead of rounding to the next sample:
+ * step is accurate to O(h^4) on it: the two-point Hermite scheme (herm_eval), which evaluates
+ * the forces and their x-derivative once per step where classical RK4 (the method until
+ * issue 8's fourth session) evaluated the forces four times and the jerk once. All the
+ * difficulty is at the events, and there the method is exact or locally high order instead of
+ * rounding to the next sample:
  *   - breakaway: while stuck x is fixed and m a_g(t) + F_sh(x) is linear in t, so the instant
  *     it leaves [-F_f, F_f] is solved for exactly;
  *   - slip-to-stick: v(t) over a step is the cubic Hermite of (v, x'') at the step ends; its
