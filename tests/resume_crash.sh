@@ -24,8 +24,12 @@ RANDOM=20261214 # seeded: the same moments every run (on a machine of the same s
 interval=1      # checkpoint_interval of the test job, s
 
 # A small job of its own (demo-like; independent of jobs/demo.job's size): 48 cases x 12
-# records x 30 levels, 288 items, a few seconds. Its records are the synthetic suite made once
-# into a library (generating it takes longer than the sweep).
+# records x 120 levels, 288 items, about 3 s. Its records are the synthetic suite made once
+# into a library (generating it takes longer than the sweep). The run must last several
+# journal batches (one every half checkpoint interval) for the named batch points below, and
+# about as long as the random kill moments (0.3-3 s): when the kernel gets faster, this job
+# grows (at 30 levels it ran 2.3 s in 4 batches before issue 8's fourth session, 0.9 s in 2
+# after it, and batch-before-write:2 was never reached).
 job=$tmp/crash.job
 "$bin" records synth -o "$tmp/lib.h5" --count 12 2>"$tmp/lib.err" || { cat "$tmp/lib.err"; fail "records synth"; }
 cat >"$job" <<EOF
@@ -44,12 +48,13 @@ source = library
 path = $tmp/lib.h5
 
 [levels]
-pga = 0.05:1.50:0.05
+pga = 0.0125:1.50:0.0125
 
 [output]
 peaks = yes
 EOF
 printf 'checkpoint_interval = %s\ncases_per_item = 2\n' "$interval" >>"$job"
+nlevels=120 # the job's levels (a journal record holds 2 cases x nlevels x 4 values)
 
 "$bin" run "$job" -o "$tmp/ref.h5" --quiet 2>"$tmp/ref.err" || { cat "$tmp/ref.err"; fail "reference run"; }
 [ ! -e "$tmp/ref.h5.journal" ] || fail "the journal outlived a finished run"
@@ -250,7 +255,7 @@ rm -f "$out"*; cp "$tmp/term.journal" "$out.journal"; flip "$out.journal" 119
 refused "item index damaged" "byte 104 (record 1): item [0-9]* out of range"
 rm -f "$out"*; head -c 50 "$tmp/term.journal" >"$out.journal"
 refused "header cut short" "journal header is cut short"
-rm -f "$out"*; cp "$tmp/term.journal" "$out.journal"; tail -c +105 "$tmp/term.journal" | head -c $((32 + 8 * 2 * 30 * 4)) >>"$out.journal"
+rm -f "$out"*; cp "$tmp/term.journal" "$out.journal"; tail -c +105 "$tmp/term.journal" | head -c $((32 + 8 * 2 * nlevels * 4)) >>"$out.journal"
 refused "duplicate item" "appears twice"
 "$bin" run "$job" -o "$out" --force --quiet 2>"$tmp/dmg.err" || fail "--force did not start over"
 compare "$out" "--force over a corrupt journal"
