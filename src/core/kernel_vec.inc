@@ -365,12 +365,19 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             int es = ev & stick, er = ev & !stick;
             int nev1 = B->nev[j] + 1, capd = nev1 > MAX_EVENTS_PER_STEP;
             int done = ne | (es & B->intail[j]);
+            /* A lane that sticks before t1 and stays stuck to t1: the next pass's stuck test
+             * (the same expressions), done here, so that it needs no further pass. */
+            double t0 = B->t0[j], g0 = B->ag0[j], g1 = B->ag1[j], span = t1 - t0;
+            double agt = g0 + (g1 - g0) * ((tc - t0) / span);
+            double u0 = B->m[j] * agt + fsh, u1 = B->m[j] * g1 + fsh;
+            int stay = es & !done & (tc < t1) & (fabs(u1) <= ff) & (fabs(u0) <= ff);
+            double ag1a = fabs(g1), pst = ag1a > pas ? ag1a : pas;
             B->x[j] = ne ? x1 : (ev ? xc : B->x[j]);
             B->v[j] = ne ? B->v1[j] : (ev ? 0.0 : B->v[j]);
             B->acc[j] = ne ? B->a1[j] : (es ? 0.0 : (er ? accr : B->acc[j]));
-            B->t[j] = ne ? t1 : (ev ? tc : B->t[j]);
+            B->t[j] = ne | stay ? t1 : (ev ? tc : B->t[j]);
             B->pd[j] = ne ? (ax1 > pd ? ax1 : pd) : (ev ? pde : pd);
-            B->pa[j] = es ? pas : (er ? par : pa);
+            B->pa[j] = stay ? pst : (es ? pas : (er ? par : pa));
             B->tp0[j] = ev ? B->tp1[j] : B->tp0[j];
             B->tp1[j] = ev ? B->tp2[j] : B->tp1[j];
             B->tp2[j] = ev ? xc : B->tp2[j];
