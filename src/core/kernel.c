@@ -3,9 +3,12 @@
  *
  * Why this method. Between stick/slip events the slip equation
  *     x'' = -a_g(t) - (F_sh(x) + C v + s F_f(x)) / m,   s = sign(v) fixed,
- * is smooth (a_g is linear inside a record interval), so classical RK4 at the record step is
- * accurate to O(h^4) on it; all the difficulty is at the events, and there the method is exact
- * or locally high order instead of rounding to the next sample:
+ * is smooth (a_g is linear inside a record interval), so a fourth-order step at the record
+ * step is accurate to O(h^4) on it: the two-point Hermite scheme (herm_eval), which evaluates
+ * the forces and their x-derivative once per step where classical RK4 (the method until
+ * issue 8's fourth session) evaluated the forces four times and the jerk once. All the
+ * difficulty is at the events, and there the method is exact or locally high order instead of
+ * rounding to the next sample:
  *   - breakaway: while stuck x is fixed and m a_g(t) + F_sh(x) is linear in t, so the instant
  *     it leaves [-F_f, F_f] is solved for exactly;
  *   - slip-to-stick: v(t) over a step is the cubic Hermite of (v, x'') at the step ends; its
@@ -137,6 +140,7 @@ typedef struct lane {
  * x * (1.0 / 3.0) is one multiply. */
 #define ONE_THIRD (1.0 / 3.0)
 #define ONE_SIXTH (1.0 / 6.0)
+#define ONE_TWELFTH (1.0 / 12.0)
 
 /* s * y for s = +1 or -1, bit for bit, as a select: the product would cost a multiplication,
  * and the step is bound by the multiplier (see kernel_vec.inc). */
@@ -200,10 +204,9 @@ static inline void forces(lane *L, double x, double *fsh, double *ff)
     }
 }
 
-/* Jerk of the absolute acceleration a_s while slipping, pure: d a_s/dt (a_g' cancels out),
- * from d F_sh/dx and d F_f/dx at x. */
-ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, double v,
-                               double acc, double s)
+/* d(F_sh + s F_f)/dx while slipping in direction s, pure: the stiffness that the jerk of a_s
+ * and the Hermite step's corrector need. */
+ISW_PURE_INLINE double stiff_eval(FORCE_ARGS, double x, double s)
 {
     double il = inv_length(h1sq, x);
     double il3 = il * il * il;
@@ -219,7 +222,16 @@ ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, d
     double sg = x == 0.0 ? 0.0 : sgx;
     double dff0 = (f0 + f1 * ax) * dn + sg;
     double dff = var & (raw <= 0.0) ? 0.0 : dff0;
-    return -((dfsh + sflip(s, dff)) * v + c * acc) * inv_m;
+    return dfsh + sflip(s, dff);
+}
+
+/* Jerk of the absolute acceleration a_s while slipping, pure: d a_s/dt (a_g' cancels out),
+ * from d F_sh/dx and d F_f/dx at x. */
+ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, double v,
+                                 double acc, double s)
+{
+    double d = stiff_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, s);
+    return -(d * v + c * acc) * inv_m;
 }
 
 /* Relative acceleration x'' while slipping in direction s, pure; *ncl counts clamps. */
@@ -258,32 +270,48 @@ static inline double slip_jerk(const lane *L, double x, double v, double acc, do
     return jerk_eval(FORCE_P(L), L->c, L->inv_m, x, v, acc, s);
 }
 
-/* One classical RK4 step of the slip equation over h; a_g linear from ag0 to ag1. k1 is the
- * known acceleration at the start. */
-ISW_PURE_INLINE void rk4_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0,
-                            double a0, double ag0, double ag1, double h, double s, double *x1,
-                            double *v1, int *ncl)
+/* One step of the slip equation over h, a_g linear from ag0 to ag1, by the two-point Hermite
+ * (Obreschkoff) scheme in predictor-corrector form, as in N-body codes: from x, v, x'' and
+ * the jerk j0 of a_s at the start,
+ *   predict  x at the end by Taylor to x''' (= j0 - a_g's slope), and v,
+ *   evaluate x'' = -a_g - (F_sh + C v + s F_f)/m there, and the stiffness D = d(F_sh + s F_f)/dx,
+ *   correct  v1 = v0 + h/2 (a0 + a1) + h^2/12 (j0 - j1)   (a_g's slope cancels),
+ *            x1 = x0 + h/2 (v0 + v1) + h^2/12 (a0 - a1),
+ * where x'' and the jerk at the end, a1 = a_p - (C/m)(v1 - v_p) and j1 = -(D v1 + C a1)/m, are
+ * taken at the predicted x but at the corrected v: they are linear in v1 (the damper is
+ * linear), so the corrector is solved for v1 exactly. Fourth order, like RK4 (tested: test
+ * herm), with one evaluation of the forces per step instead of four and a jerk; taking a1 and
+ * j1 at the predicted v instead would leave the damping term third order. a1 and j1 are the
+ * end's x'' and jerk for the next step, the event tests and the peaks. */
+ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0,
+                               double a0, double j0, double ag0, double ag1, double h, double s,
+                               double *x1, double *v1, double *a1, double *j1, int *ncl)
 {
-    double agm = 0.5 * (ag0 + ag1);
-    double hh = 0.5 * h, h6 = h * ONE_SIXTH;
-    double kx2 = v0 + hh * a0;
-    double kv2 = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, agm,
-                          x0 + hh * v0, kx2, s, ncl);
-    double kx3 = v0 + hh * kv2;
-    double kv3 = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, agm,
-                          x0 + hh * kx2, kx3, s, ncl);
-    double kx4 = v0 + h * kv3;
-    double kv4 = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1,
-                          x0 + h * kx3, kx4, s, ncl);
-    *x1 = x0 + h6 * ((v0 + kx4) + 2.0 * (kx2 + kx3));
-    *v1 = v0 + h6 * ((a0 + kv4) + 2.0 * (kv2 + kv3));
+    double hx3 = h * j0 - (ag1 - ag0); /* h x''' */
+    double xp = x0 + h * (v0 + h * (0.5 * a0 + ONE_SIXTH * hx3));
+    double vp = v0 + h * (a0 + 0.5 * hx3);
+    double ap = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp,
+                         vp, s, ncl);
+    double dm = stiff_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, xp, s) * inv_m;
+    double kap = c * inv_m; /* C/m */
+    double hh = 0.5 * h, h12 = h * h * ONE_TWELFTH;
+    double aa = ap + kap * vp; /* a1 = aa - kap v1 */
+    double num = v0 + hh * (a0 + aa) + h12 * (j0 + kap * aa);
+    double den = 1.0 + hh * kap - h12 * (dm - kap * kap);
+    double vc = num / den;
+    double ac = aa - kap * vc;
+    *j1 = -(dm * vc) - kap * ac;
+    *x1 = x0 + hh * (v0 + vc) + h12 * (a0 - ac);
+    *v1 = vc;
+    *a1 = ac;
 }
 
-static inline void rk4(lane *L, double x0, double v0, double a0, double ag0, double ag1, double h,
-                       double s, double *x1, double *v1)
+static inline void herm(lane *L, double x0, double v0, double a0, double j0, double ag0,
+                        double ag1, double h, double s, double *x1, double *v1, double *a1,
+                        double *j1)
 {
     int n = 0;
-    rk4_eval(FORCE_P(L), L->c, L->inv_m, x0, v0, a0, ag0, ag1, h, s, x1, v1, &n);
+    herm_eval(FORCE_P(L), L->c, L->inv_m, x0, v0, a0, j0, ag0, ag1, h, s, x1, v1, a1, j1, &n);
     count_clamps(L, n);
 }
 
@@ -448,15 +476,13 @@ static void hist(lane *L, double t, double ag, double as)
         L->fn = NULL;
 }
 
-/* Interior peak of |a_s| on a slip step from (x0, v0, a0) to (x1, v1, a1) over h. */
-static void slip_step_peak(lane *L, double x0, double v0, double a0, double ag0, double x1,
-                           double v1, double a1, double ag1, double h, double s)
+/* Interior peak of |a_s| on a slip step over h from x'' = a0 (jerk jr0) to a1 (jerk jr1);
+ * jr1 becomes the lane's jerk. */
+static void slip_step_peak(lane *L, double a0, double jr0, double ag0, double a1, double jr1,
+                           double ag1, double h)
 {
     double as0 = a0 + ag0, as1 = a1 + ag1;
     peak_acc(L, as1);
-    /* The jerk at the start is the previous step's end jerk when the slip went on unchanged. */
-    double jr1 = slip_jerk(L, x1, v1, a1, s);
-    double jr0 = L->jerk_ok ? L->jerk : slip_jerk(L, x0, v0, a0, s);
     double h3 = h * ONE_THIRD;
     L->jerk = jr1;
     L->jerk_ok = 1;
@@ -506,15 +532,17 @@ static void at_rest_event(lane *L, double ag, double fsh, double ff)
     hist(L, L->t, ag, L->stuck ? ag : L->acc + ag);
 }
 
-/* The RK4 step of a slipping lane over the whole interval, already computed by the SIMD path
- * (same function, same bits), so that its scalar fallback does not compute it again. */
+/* The Hermite step of a slipping lane over the whole interval, already computed by the SIMD
+ * path from the lane's jerk (same function, same bits), so that its scalar fallback does not
+ * compute it again. */
 typedef struct slip_pre {
-    double x1, v1, a1;
+    double x1, v1, a1, j1;
     int ncl; /* clamps counted while computing it */
 } slip_pre;
 
 /* Advance one integration interval [t, t1] with a_g linear from ag0 to ag1 (event method).
- * pre (may be NULL) is the interval's RK4 step from the lane's state at t. */
+ * pre (may be NULL) is the interval's Hermite step from the lane's state at t (which has its
+ * jerk: jerk_ok). */
 static void step_event_from(lane *L, double t0, double t1, double ag0, double ag1,
                             const slip_pre *pre, int nev);
 
@@ -571,15 +599,18 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
         /* Slipping from ta to t1. */
         double h = t1 - ta;
         double x0 = L->x, v0 = L->v, a0 = L->acc, s = L->s;
-        double x1, v1, a1;
+        /* The jerk at the start is the previous step's end jerk when the slip went on
+         * unchanged. */
+        double j0 = L->jerk_ok ? L->jerk : slip_jerk(L, x0, v0, a0, s);
+        double x1, v1, a1, j1;
         if (pre && ta == t0) {
             x1 = pre->x1;
             v1 = pre->v1;
             a1 = pre->a1;
+            j1 = pre->j1;
             count_clamps(L, pre->ncl);
         } else {
-            rk4(L, x0, v0, a0, aga, ag1, h, s, &x1, &v1);
-            a1 = slip_acc(L, ag1, x1, v1, s);
+            herm(L, x0, v0, a0, j0, aga, ag1, h, s, &x1, &v1, &a1, &j1);
         }
         /* Does s*v reach 0 inside (ta, t1]? Bernstein control points of the Hermite of v. */
         double hv0 = h * a0, hv1 = h * a1, h3 = h * ONE_THIRD;
@@ -612,7 +643,7 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
             }
         }
         if (uc < 0.0) {
-            slip_step_peak(L, x0, v0, a0, aga, x1, v1, a1, ag1, h, s);
+            slip_step_peak(L, a0, j0, aga, a1, j1, ag1, h);
             L->x = x1;
             L->v = v1;
             L->acc = a1;
@@ -622,14 +653,14 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
         }
         /* The state at the located zero from the step's cubic Hermite of x (values and
          * velocities at both ends): its error is O(h^4) of the step, far below MODEL.md's
-         * tolerances (checked against refined runs), and it costs no further RK4 step. */
+         * tolerances (checked against refined runs), and it costs no further step. */
         double hc = uc * h, agc = aga + (ag1 - aga) * uc;
         double cx[4];
         hermite(x0, h * v0, x1, h * v1, cx);
         double xc = cubic(cx, uc), fshc, ffc;
         forces(L, xc, &fshc, &ffc);
         double ac = -agc - (fshc + L->c * 0.0 + s * ffc) * L->inv_m; /* acc_eval's, at v = 0 */
-        slip_step_peak(L, x0, v0, a0, aga, xc, 0.0, ac, agc, hc, s);
+        slip_step_peak(L, a0, j0, aga, ac, slip_jerk(L, xc, 0.0, ac, s), agc, hc);
         L->x = xc;
         L->v = 0.0;
         L->t = ta + hc;
@@ -836,9 +867,9 @@ typedef struct vbatch {
     double tp0[VW], tp1[VW], tp2[VW];
     int stuck[VW], jok[VW], intail[VW], act[VW], haspre[VW], pncl[VW];
     int nev[VW], cap[VW], dev[VW], dntp[VW], ncl[VW];
-    double px1[VW], pv1[VW], pa1[VW];
+    double px1[VW], pv1[VW], pa1[VW], pj1[VW];
     /* a slip segment's scratch */
-    double ta[VW], aga[VW], h[VW], x1[VW], v1[VW], a1[VW], uc[VW];
+    double ta[VW], aga[VW], h[VW], x1[VW], v1[VW], a1[VW], j1[VW], uc[VW];
     double P0[VW], P1[VW], P2[VW], P3[VW], lo[VW], hi[VW], u[VW];
     double xc[VW], fshc[VW], ffc[VW], agc[VW], hc[VW], ncp[VW];
     double sx1[VW], sv1[VW], sa1[VW], sg1[VW], sh[VW], as0[VW], as1[VW], jr0[VW], jr1[VW];
@@ -856,11 +887,14 @@ typedef struct vgroup {
     int law[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
     int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
-    /* a slipping lane's RK4 step over the interval (x, v, x'' at its end, clamps), for its
-     * fallback; RK4's stage accelerations; fallbacks per chunk */
-    double px1[VW], pv1[VW], pa1[VW], pjr1[VW], kv2[VW], kv3[VW], kx2[VW], agm[VW];
-    int pncl[VW], ncl_s[VW], cfb[VNCH];
-    int nw; /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
+    /* a slipping lane's Hermite step over the interval (x, v, x'' and the jerk at its end,
+     * clamps), for its fallback; fallbacks per chunk */
+    double px1[VW], pv1[VW], pa1[VW], pjr1[VW];
+    int pncl[VW];
+    /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
+    int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
+    int nw;     /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
+    int uconst; /* every live lane has the constant friction law */
     vbatch B;
 } vgroup;
 
@@ -921,7 +955,58 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     G->ncl[i] = 0;
     G->nsteps[i] = 0;
     G->fb[i] = 0;
+    G->cfb[i / VCH] = 0;
+    G->cdirty[i / VCH] = 1;
     vgroup_from_lane(G, i);
+}
+
+/* The SIMD step's work on the chunk of slipping lanes at i0 (kernel_vec.inc): herm_eval
+ * (the same expressions in the same order) from the lane's jerk, kept for the fallback (a
+ * lane without a jerk, jok 0, falls back and its result is not used there), the event tests
+ * and the commit; returns 1 when a lane falls back. Inlined into each instruction set's step
+ * twice: with uconst 1 for groups of the constant friction law only (all of Table 3), whose
+ * law is then a constant and its selects fold away (7 % of the kernel's time), and with 0.
+ * (static inline, always inlined: the caller's target attribute decides its code) */
+static inline __attribute__((always_inline)) int slip_chunk(vgroup *G, int i0, int uconst,
+                                                          double t1, double h, double h3,
+                                                          const double *ag0, const double *ag1)
+{
+    int fbc = 0;
+#pragma omp simd reduction(| : fbc)
+    for (int j = 0; j < VCH; j++) {
+        int i = i0 + j, ncl = 0;
+        double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
+        double x1, v1, a1, jr1;
+        int var = uconst ? ISW_LAW_CONST : G->law[i];
+        herm_eval(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
+                  G->f0[i], G->f1[i], var, G->c[i], G->inv_m[i], x0, v0, a0, G->jerk[i], ag0[i],
+                  ag1[i], h, si, &x1, &v1, &a1, &jr1, &ncl);
+        G->px1[i] = x1;
+        G->pv1[i] = v1;
+        G->pa1[i] = a1;
+        G->pjr1[i] = jr1;
+        G->pncl[i] = ncl;
+        int maybe = against(si, v1) | against(si, v0 + a0 * h3) | against(si, v1 - a1 * h3);
+        double as0 = a0 + ag0[i], as1 = a1 + ag1[i];
+        double aas1 = fabs(as1);
+        double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
+        double b1 = fabs(as0 + G->jerk[i] * h3), b2 = fabs(as1 - jr1 * h3);
+        int slipping = G->live[i] & !G->stuck[i];
+        int ok = slipping & !maybe & G->jok[i] & (b1 <= pa1) & (b2 <= pa1);
+        double ax1 = fabs(x1);
+        G->x[i] = ok ? x1 : x0;
+        G->v[i] = ok ? v1 : v0;
+        G->acc[i] = ok ? a1 : a0;
+        G->pa[i] = ok ? pa1 : G->pa[i];
+        G->jerk[i] = ok ? jr1 : G->jerk[i];
+        G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
+        G->t[i] = ok ? t1 : G->t[i];
+        G->ncl[i] += ok ? ncl : 0;
+        G->nsteps[i] += ok;
+        G->fb[i] = slipping & !ok;
+        fbc |= slipping & !ok;
+    }
+    return fbc;
 }
 
 /* (no batched fallback on the baseline ISA: GCC 12 fails on it there, an internal compiler error
@@ -968,6 +1053,9 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
     int sub = o->substeps;
     double h = dt_s / sub, tprev = 0.0;
     double a0[VW], a1[VW], ag0[VW], ag1[VW];
+    G->uconst = 1;
+    for (int i = 0; i < G->nw; i++)
+        G->uconst &= !G->live[i] | (G->law[i] == ISW_LAW_CONST);
     for (int i = 0; i < G->nw; i++) {
         double a = fabs(G->scale[i] * acc[0]);
         G->pa[i] = a > G->pa[i] ? a : G->pa[i];
@@ -1022,8 +1110,10 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
     for (size_t k = 0; k < ntail; k++) {
         int any = 0;
         for (int i = 0; i < G->nw; i++) {
-            if (G->live[i] && G->stuck[i] && fabs(G->fsh_st[i]) <= G->ff_st[i])
+            if (G->live[i] && G->stuck[i] && fabs(G->fsh_st[i]) <= G->ff_st[i]) {
                 G->live[i] = 0;
+                G->cdirty[i / VCH] = 1;
+            }
             any |= G->live[i];
         }
         if (!any)
