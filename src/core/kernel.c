@@ -156,6 +156,20 @@ ISW_PURE_INLINE int against(double s, double y)
     return ((s > 0.0) & (y <= 0.0)) | ((s < 0.0) & (y >= 0.0));
 }
 
+/* a_g at t inside the interval from t0 (a_g = g0) to t0 + span (g1): linear, pure. */
+ISW_PURE_INLINE double ag_at(double g0, double g1, double t0, double span, double t)
+{
+    return g0 + (g1 - g0) * ((t - t0) / span);
+}
+
+/* Does a lane stuck with forces fsh and ff stay stuck from a_g = ag to ag1 (the end of the
+ * interval)? |m a_g + F_sh| <= F_f at both ends (it is linear in between); pure. */
+ISW_PURE_INLINE int stays_stuck(double m, double fsh, double ff, double ag, double ag1)
+{
+    double u0 = m * ag + fsh, u1 = m * ag1 + fsh;
+    return (fabs(u1) <= ff) & (fabs(u0) <= ff);
+}
+
 /* 1 / L(x) = 1 / sqrt(h1^2 + x^2) (MODEL.md eq. 1): the one square root and the one division of
  * a force evaluation; F_sh, N, F_f and their derivatives are products of it. force_eval and
  * jerk_eval at the same x compute it the same way, so the compiler computes it once. */
@@ -561,11 +575,11 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
     double span = t1 - t0;
     while (L->t < t1) {
         double ta = L->t;
-        double aga = ag0 + (ag1 - ag0) * ((ta - t0) / span);
+        double aga = ag_at(ag0, ag1, t0, span, ta);
         if (L->stuck) {
             double fsh = L->fsh_st, ff = L->ff_st;
             double u0 = L->m * aga + fsh, u1 = L->m * ag1 + fsh;
-            if (fabs(u1) <= ff && fabs(u0) <= ff) {
+            if (stays_stuck(L->m, fsh, ff, aga, ag1)) {
                 L->t = t1;
                 peak_acc(L, ag1);
                 return;
@@ -579,7 +593,7 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
             }
             double u = fabs(u0) > ff ? u0 : u1;
             L->t = ta + th * (t1 - ta);
-            double agb = ag0 + (ag1 - ag0) * ((L->t - t0) / span);
+            double agb = ag_at(ag0, ag1, t0, span, L->t);
             peak_acc(L, agb);
             hist(L, L->t, agb, agb);
             L->stuck = 0;

@@ -122,10 +122,10 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         for (int j = 0; j < (anys ? nb : 0); j++) {
             int a = B->act[j] & B->stuck[j];
             double ta = B->t[j], t0 = B->t0[j], g0 = B->ag0[j], g1 = B->ag1[j], span = t1 - t0;
-            double aga = g0 + (g1 - g0) * ((ta - t0) / span);
+            double aga = ag_at(g0, g1, t0, span, ta);
             double fsh = B->fsh_st[j], ff = B->ff_st[j];
             double u0 = B->m[j] * aga + fsh, u1 = B->m[j] * g1 + fsh;
-            int stay = (fabs(u1) <= ff) & (fabs(u0) <= ff);
+            int stay = stays_stuck(B->m[j], fsh, ff, aga, g1);
             double lim = u1 > ff ? ff : -ff;
             double th = (lim - u0) / (u1 - u0);
             double thl = th > 1.0 ? 1.0 : th;
@@ -133,7 +133,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             double th1 = fabs(u0) <= ff ? thc : 0.0;
             double u = fabs(u0) > ff ? u0 : u1;
             double tb = ta + th1 * (t1 - ta);
-            double agb = g0 + (g1 - g0) * ((tb - t0) / span);
+            double agb = ag_at(g0, g1, t0, span, tb);
             double sn = u > 0.0 ? -1.0 : 1.0;
             double accb = fabs(u0) > ff ? (-u0 - sn * ff) * B->inv_m[j] : 0.0;
             int st = a & stay, br = a & !stay;
@@ -163,7 +163,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             int usepre = B->haspre[j] & (ta == t0);
             B->seg[j] = a;
             B->ta[j] = ta;
-            B->aga[j] = g0 + (g1 - g0) * ((ta - t0) / span);
+            B->aga[j] = ag_at(g0, g1, t0, span, ta);
             B->h[j] = t1 - ta;
             double x0 = B->x[j], v0 = B->v[j], a0 = B->acc[j], s = B->s[j];
             double j0e = jerk_eval(GROUP_P(B, j), x0, v0, a0, s);
@@ -365,12 +365,10 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             int es = ev & stick, er = ev & !stick;
             int nev1 = B->nev[j] + 1, capd = nev1 > MAX_EVENTS_PER_STEP;
             int done = ne | (es & B->intail[j]);
-            /* A lane that sticks before t1 and stays stuck to t1: the next pass's stuck test
-             * (the same expressions), done here, so that it needs no further pass. */
-            double t0 = B->t0[j], g0 = B->ag0[j], g1 = B->ag1[j], span = t1 - t0;
-            double agt = g0 + (g1 - g0) * ((tc - t0) / span);
-            double u0 = B->m[j] * agt + fsh, u1 = B->m[j] * g1 + fsh;
-            int stay = es & !done & (tc < t1) & (fabs(u1) <= ff) & (fabs(u0) <= ff);
+            /* A lane that sticks before t1 and stays stuck to t1: the next pass's stuck test,
+             * done here, so that it needs no further pass. */
+            double g1 = B->ag1[j], agt = ag_at(B->ag0[j], g1, B->t0[j], t1 - B->t0[j], tc);
+            int stay = es & !done & (tc < t1) & stays_stuck(B->m[j], fsh, ff, agt, g1);
             double ag1a = fabs(g1), pst = ag1a > pas ? ag1a : pas;
             B->x[j] = ne ? x1 : (ev ? xc : B->x[j]);
             B->v[j] = ne ? B->v1[j] : (ev ? 0.0 : B->v[j]);
@@ -467,9 +465,8 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
 #pragma omp simd reduction(| : fbc)
         for (int j = 0; j < VCH; j++) {
             int i = i0 + j;
-            double u0 = G->m[i] * ag0[i] + G->fsh_st[i], u1 = G->m[i] * ag1[i] + G->fsh_st[i];
             int held = G->live[i] & G->stuck[i];
-            int stay = held & (fabs(u1) <= G->ff_st[i]) & (fabs(u0) <= G->ff_st[i]);
+            int stay = held & stays_stuck(G->m[i], G->fsh_st[i], G->ff_st[i], ag0[i], ag1[i]);
             double aag1 = fabs(ag1[i]);
             G->pa[i] = stay & (aag1 > G->pa[i]) ? aag1 : G->pa[i];
             G->t[i] = stay ? t1 : G->t[i];
