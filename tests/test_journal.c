@@ -239,6 +239,17 @@ int main(void)
     other.nlevels = 6;
     CHECK(isw_journal_verify(path, &other, &sw, &scan, &err) == ISW_ERR_STALE);
     CHECK_STR_CONTAINS(err.msg, "another shape");
+    /* Other inputs, or a journal of another kernel revision (its results differ): the sweep
+     * hash covers both, and the message says so. */
+    other = id;
+    other.sweep_hash ^= 1;
+    CHECK(isw_journal_verify(path, &other, &sw, &scan, &err) == ISW_ERR_STALE);
+    CHECK_STR_CONTAINS(err.msg, "integrator's revision changed");
+    {
+        char rev[64];
+        snprintf(rev, sizeof rev, "kernel revision is %d", ISW_KERNEL_REVISION);
+        CHECK_STR_CONTAINS(err.msg, rev);
+    }
 
     /* Remove: gone, and removing again is fine. */
     CHECK(isw_journal_remove(path, &err) == ISW_OK && file_size(path) < 0);

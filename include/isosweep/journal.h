@@ -11,7 +11,8 @@
  *     uint32   endian          0x01020304
  *     uint64   job_hash        isw_job_hash (the job's effective content)
  *     uint64   records_hash    isw_journal_records_hash (each record's content hash + scale)
- *     uint64   sweep_hash      isw_sweep_hash (every input of every analysis)
+ *     uint64   sweep_hash      isw_sweep_hash (every input of every analysis, and the
+ *                              kernel's revision, ISW_KERNEL_REVISION)
  *     uint64   ncases, nrecords, nlevels, nitems, cases_per_item, nvals (per analysis),
  *              keep_peaks
  *     uint64   checksum        XXH3-64 of the 96 bytes before it

@@ -125,8 +125,9 @@ static inline size_t isw_peaks_index(size_t nrecords, size_t nlevels, size_t c, 
 void isw_sweep_default_ds(double ds[ISW_NMEASURES][ISW_NDS]);
 
 /* A 64-bit hash of everything that determines the sweep's results except the job text: cases,
- * levels, samples, dt, scales, thresholds, kernel options. Equal on every rank that loaded the
- * same inputs; ranks compare it before working together. */
+ * levels, samples, dt, scales, thresholds, kernel options and the kernel's revision
+ * (ISW_KERNEL_REVISION). Equal on every rank that loaded the same inputs with the same
+ * integrator; ranks compare it before working together, and a journal must match it. */
 uint64_t isw_sweep_hash(const isw_sweep *sw);
 
 #endif

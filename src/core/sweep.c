@@ -266,8 +266,10 @@ static uint64_t hash_doubles(uint64_t h, const double *x, size_t n)
 uint64_t isw_sweep_hash(const isw_sweep *sw)
 {
     const isw_sweep_def *d = &sw->def;
-    uint64_t sizes[6] = {d->ncases, d->nlevels, d->nrecords, d->cases_per_item,
-                         (uint64_t)d->keep_peaks, (uint64_t)d->kopts.method};
+    uint64_t sizes[7] = {d->ncases,        d->nlevels,
+                         d->nrecords,      d->cases_per_item,
+                         (uint64_t)d->keep_peaks, (uint64_t)d->kopts.method,
+                         ISW_KERNEL_REVISION}; /* the integrator's results, too */
     uint64_t h = XXH3_64bits(sizes, sizeof sizes);
     for (size_t c = 0; c < d->ncases; c++) {
         /* Field by field: isw_iso has padding bytes. */

@@ -201,10 +201,11 @@ static isw_status id_compare(const char *path, const isw_journal_id *have,
                            (unsigned long long)want->nitems);
     if (have->sweep_hash != want->sweep_hash)
         return isw_err_set(err, ISW_ERR_STALE,
-                           "%s: the sweep's inputs changed since the journal was started (input "
-                           "hash %016llx, now %016llx); use --force to start over",
+                           "%s: the sweep's inputs or the integrator's revision changed since "
+                           "the journal was started (input hash %016llx, now %016llx; this "
+                           "isosweep's kernel revision is %d); use --force to start over",
                            path, (unsigned long long)have->sweep_hash,
-                           (unsigned long long)want->sweep_hash);
+                           (unsigned long long)want->sweep_hash, ISW_KERNEL_REVISION);
     return ISW_OK;
 }
 
