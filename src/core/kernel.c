@@ -979,7 +979,7 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
  * lane without a jerk, jok 0, falls back and its result is not used there), the event tests
  * and the commit; returns 1 when a lane falls back. Inlined into each instruction set's step
  * twice: with uconst 1 for groups of the constant friction law only (all of Table 3), whose
- * law is then a constant and its selects fold away (7 % of the kernel's time), and with 0.
+ * law is then a constant and its selects fold away (5 % of the kernel's time), and with 0.
  * (static inline, always inlined: the caller's target attribute decides its code) */
 static inline __attribute__((always_inline)) int slip_chunk(vgroup *G, int i0, int uconst,
                                                           double t1, double h, double h3,
