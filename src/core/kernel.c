@@ -275,13 +275,21 @@ static inline double slip_acc(lane *L, double ag, double x, double v, double s)
     return a;
 }
 
+/* The jerk of a slipping state, pure and as a select (the batch's SIMD loops use it): at
+ * v = 0 (a stick/slip event) the x-derivatives drop out, the same value as jerk_eval's for
+ * finite forces, without its square root and divisions. */
+ISW_PURE_INLINE double jerk_at(FORCE_ARGS, double c, double inv_m, double x, double v,
+                               double acc, double s)
+{
+    double j = jerk_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, x, v, acc, s);
+    return v == 0.0 ? -(c * acc) * inv_m : j;
+}
+
 static inline double slip_jerk(const lane *L, double x, double v, double acc, double s)
 {
-    /* At v = 0 (a stick/slip event) the x-derivatives drop out: the same value as jerk_eval's
-     * for finite forces, without its square root and divisions. */
-    if (v == 0.0)
+    if (v == 0.0) /* (jerk_at's value, without evaluating the forces) */
         return -(L->c * acc) * L->inv_m;
-    return jerk_eval(FORCE_P(L), L->c, L->inv_m, x, v, acc, s);
+    return jerk_at(FORCE_P(L), L->c, L->inv_m, x, v, acc, s);
 }
 
 /* One step of the slip equation over h, a_g linear from ag0 to ag1, by the two-point Hermite

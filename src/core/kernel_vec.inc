@@ -26,8 +26,8 @@
  * the total floating-point work on Zen 4's four 256-bit pipes (a microbenchmark of
  * all-slipping groups: 7.1 ns per lane-step; the square root and the division were only 16 %
  * of it). The Hermite step evaluates x'' and the jerk once. Since then the chunk loop
- * (slip_chunk: the step, its tests and its commit) is about 40 % of the kernel's time and the
- * batched fallback about 42 % (README, performance); computing the step in single precision
+ * (slip_chunk: the step, its tests and its commit) is about 43 % of the kernel's time and the
+ * batched fallback about 43 % (README, performance); computing the step in single precision
  * saved only 3 % (measured), so the kernel stays in double.
  *
  * Why a batch. A fallback lane in scalar code costs 300-1000 cycles of latency-bound,
@@ -166,8 +166,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             B->aga[j] = ag_at(g0, g1, t0, span, ta);
             B->h[j] = t1 - ta;
             double x0 = B->x[j], v0 = B->v[j], a0 = B->acc[j], s = B->s[j];
-            double j0e = jerk_eval(GROUP_P(B, j), x0, v0, a0, s);
-            double jr0s = v0 == 0.0 ? -(B->c[j] * a0) * B->inv_m[j] : j0e;
+            double jr0s = jerk_at(GROUP_P(B, j), x0, v0, a0, s);
             B->jr0[j] = B->jok[j] ? B->jerk[j] : jr0s;
             B->x1[j] = B->px1[j];
             B->v1[j] = B->pv1[j];
