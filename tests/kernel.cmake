@@ -11,3 +11,8 @@ target_compile_options(test_kernel_batch PRIVATE -fopenmp-simd -fno-math-errno
 isw_add_test(herm)
 target_include_directories(test_herm PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
 target_compile_options(test_herm PRIVATE -fopenmp-simd -fno-math-errno -fno-trapping-math)
+# Lanes at rest for good leave the SIMD group early (retire_at_rest): exact, and taken.
+isw_add_test(kernel_rest)
+target_include_directories(test_kernel_rest PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
+target_compile_options(test_kernel_rest PRIVATE -fopenmp-simd -fno-math-errno
+  -fno-trapping-math)

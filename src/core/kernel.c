@@ -915,6 +915,7 @@ typedef struct vgroup {
     int pncl[VW];
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
+    double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */
     int nw;     /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
     int uconst; /* every live lane has the constant friction law */
     vbatch B;
@@ -990,7 +991,7 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
  * law is then a constant and its selects fold away (5 % of the kernel's time), and with 0.
  * (static inline, always inlined: the caller's target attribute decides its code) */
 static inline __attribute__((always_inline)) int slip_chunk(vgroup *G, int i0, int uconst,
-                                                          double t1, double h, double h3,
+                                                          double h, double h3,
                                                           const double *ag0, const double *ag1)
 {
     int fbc = 0;
@@ -1022,7 +1023,6 @@ static inline __attribute__((always_inline)) int slip_chunk(vgroup *G, int i0, i
         G->pa[i] = ok ? pa1 : G->pa[i];
         G->jerk[i] = ok ? jr1 : G->jerk[i];
         G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
-        G->t[i] = ok ? t1 : G->t[i];
         G->ncl[i] += ok ? ncl : 0;
         G->nsteps[i] += ok;
         G->fb[i] = slipping & !ok;
@@ -1067,10 +1067,80 @@ static vstep_fn vstep_for(isw_kpath p)
     return vstep_generic;
 }
 
+/* The record's extremes from each sample on: what decides, for a stuck lane, the rest of the
+ * analysis. lo[k] and hi[k] are the least and greatest acc[j], j >= k, and 0 (the tail's a_g);
+ * amax[k] the greatest |acc[j]|, j >= k. */
+typedef struct rest_tab {
+    double *lo, *hi, *amax;
+} rest_tab;
+
+static int rest_tab_init(rest_tab *T, const double *acc, size_t npts)
+{
+    T->lo = malloc(3 * npts * sizeof *T->lo);
+    if (!T->lo)
+        return -1;
+    T->hi = T->lo + npts;
+    T->amax = T->hi + npts;
+    double lo = 0.0, hi = 0.0, am = 0.0;
+    for (size_t k = npts; k-- > 0;) {
+        double a = acc[k], aa = fabs(a);
+        lo = a < lo ? a : lo;
+        hi = a > hi ? a : hi;
+        am = aa > am ? aa : am;
+        T->lo[k] = lo;
+        T->hi[k] = hi;
+        T->amax[k] = am;
+    }
+    return 0;
+}
+
+/* Steps between two searches for lanes at rest for good (a lane found late only takes a few
+ * more of the held loop's cheap steps). */
+#define RETIRE_EVERY 64
+
+/* Retire the group's stuck lanes that stay stuck to the end, before the step from sample k to
+ * k + 1; returns whether a lane is still live. The held loop keeps a lane stuck while
+ * u = m (scale a_g) + F_sh stays within +-F_f at each sample, and in the tail while |F_sh| <=
+ * F_f (a_g = 0). u, rounded as the held loop rounds it, is monotone in the sample (every
+ * rounding is), so its values at lo[k] and hi[k] decide it for every sample to come and for
+ * a_g = 0, with the same bits. Such a lane's result is then final: it is given what the held
+ * loop and the tail would have given it, the steps to the record's end (it leaves at the
+ * tail's first test, without a step), t there, and the peak |a_g| still to come (the largest
+ * |scale a| is |scale| amax, rounded: rounding is monotone). The shortcut is exact: tests
+ * kernel and kernel_batch compare these paths with the scalar one, which steps every sample. */
+static int retire_at_rest(vgroup *G, const rest_tab *T, size_t k, size_t npts, double t_end)
+{
+    int any = 0, nrest = 0;
+    const double lo = T->lo[k], hi = T->hi[k], am = T->amax[k + 1];
+    const int left = (int)(npts - 1 - k);
+#pragma omp simd reduction(| : any) reduction(+ : nrest)
+    for (int i = 0; i < G->nw; i++) {
+        double sc = G->scale[i];
+        int held = G->live[i] & G->stuck[i];
+        int rest = held & stays_stuck(G->m[i], G->fsh_st[i], G->ff_st[i], sc * lo, sc * hi);
+        double pa = fabs(sc * am);
+        G->pa[i] = rest & (pa > G->pa[i]) ? pa : G->pa[i];
+        G->t[i] = rest ? t_end : G->t[i];
+        G->nsteps[i] += rest ? left : 0;
+        G->live[i] = G->live[i] & !rest;
+        any |= G->live[i];
+        nrest += rest;
+    }
+#ifdef RETIRE_HOOK
+    RETIRE_HOOK(nrest, any); /* tests only */
+#else
+    (void)nrest;
+#endif
+    for (int c = 0; c < G->nw / VCH; c++)
+        G->cdirty[c] = 1;
+    return any;
+}
+
 /* Run the group's record and tail in lock step (the scalar run_one, lane-wise), then write
  * each real lane's result to out[idx[i]]. */
 static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, const size_t *idx,
-                      const double *acc, size_t npts, double dt_s, isw_result *out)
+                      const double *acc, const rest_tab *T, size_t npts, double dt_s,
+                      isw_result *out)
 {
     int sub = o->substeps;
     double h = dt_s / sub, tprev = 0.0;
@@ -1085,12 +1155,17 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
     /* One step a sample interval (the default): a_g at its ends is the scaled samples, and a
      * step's end is the next one's start (the two buffers swap). */
     double *e0 = ag0, *e1 = ag1;
+    double t_end = (double)(npts - 1) * dt_s;
     for (int i = 0; sub == 1 && i < G->nw; i++)
         e0[i] = G->scale[i] * acc[0];
     for (size_t k = 0; sub == 1 && k + 1 < npts; k++) {
+        /* (the group is done once every lane is at rest for good) */
+        if (k % RETIRE_EVERY == RETIRE_EVERY - 1 && !retire_at_rest(G, T, k, npts, t_end))
+            break;
         for (int i = 0; i < G->nw; i++)
             e1[i] = G->scale[i] * acc[k + 1];
         double t1 = (double)(k + 1) * dt_s;
+        G->tnow = tprev;
         step(G, t1, t1 - tprev, e0, e1);
         tprev = t1;
         double *e = e0;
@@ -1110,13 +1185,13 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
                 ag0[i] = a0[i] + (a1[i] - a0[i]) * f0;
                 ag1[i] = j + 1 == sub ? a1[i] : a0[i] + (a1[i] - a0[i]) * f1;
             }
+            G->tnow = tprev;
             step(G, t1, t1 - tprev, ag0, ag1);
             tprev = t1;
         }
     }
     /* The tail (run_one's): a_g = 0; a lane leaves the group once at rest for good, and the
      * group stops when every lane has. */
-    double t_end = (double)(npts - 1) * dt_s;
     size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
     for (int i = 0; i < G->nw; i++) {
         G->L[i].in_tail = 1;
@@ -1141,11 +1216,13 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
         if (!any)
             break;
         double t1 = t_end + (double)(k + 1) * h;
+        G->tnow = tprev;
         step(G, t1, t1 - tprev, ag0, ag0);
         tprev = t1;
     }
     for (int i = 0; i < nlive; i++) {
         lane *L = &G->L[i];
+        G->t[i] = G->live[i] ? tprev : G->t[i];
         vgroup_to_lane(G, i);
         L->steps += (uint32_t)G->nsteps[i];
         count_clamps(L, G->ncl[i]);
@@ -1240,12 +1317,18 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     /* The group is large (VW lanes of state and the batch's scratch): on the heap, once per
      * call, not on an OpenMP thread's stack. */
     vgroup *G = NULL;
+    rest_tab T = {NULL, NULL, NULL};
     if (lanes) {
         G = aligned_alloc(64, (sizeof *G + 63) / 64 * 64);
         if (!G)
             return isw_err_set(err, ISW_ERR_NOMEM, "kernel: out of memory (%zu bytes)",
                                sizeof *G);
         memset(&G->B, 0, sizeof G->B); /* the batch's padding lanes compute on these */
+        if (rest_tab_init(&T, acc, npts)) {
+            free(G);
+            return isw_err_set(err, ISW_ERR_NOMEM, "kernel: out of memory (%zu bytes)",
+                               3 * npts * sizeof(double));
+        }
     }
     size_t idx[VW];
     int ng = 0;
@@ -1269,7 +1352,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         vgroup_set(G, ng++, &sets[i], scale_mps2[i], 1);
         if (ng == VW) {
             G->nw = VW;
-            run_group(o, step, G, ng, idx, acc, npts, dt_s, out);
+            run_group(o, step, G, ng, idx, acc, &T, npts, dt_s, out);
             ng = 0;
         }
     }
@@ -1278,8 +1361,9 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         G->nw = (ng + VCH - 1) / VCH * VCH;
         for (; ng < G->nw; ng++)
             vgroup_set(G, ng, &sets[idx[0]], scale_mps2[idx[0]], 0);
-        run_group(o, step, G, nlive, idx, acc, npts, dt_s, out);
+        run_group(o, step, G, nlive, idx, acc, &T, npts, dt_s, out);
     }
+    free(T.lo);
     free(G);
     return ISW_OK;
 }

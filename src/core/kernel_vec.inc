@@ -77,10 +77,10 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         B->inv_m[j] = G->inv_m[i];
         B->m[j] = G->m[i];
         B->law[j] = G->law[i];
-        B->t0[j] = G->t[i];
+        B->t0[j] = G->tnow;
         B->ag0[j] = ag0[i];
         B->ag1[j] = ag1[i];
-        B->t[j] = G->t[i];
+        B->t[j] = G->tnow;
         B->x[j] = G->x[i];
         B->v[j] = G->v[i];
         B->acc[j] = G->acc[i];
@@ -455,8 +455,8 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
     /* The Hermite step, the event tests and the commit (slip_chunk, kernel.c). */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
-        G->cfb[c] = G->uconst ? slip_chunk(G, i0, 1, t1, h, h3, ag0, ag1)
-                              : slip_chunk(G, i0, 0, t1, h, h3, ag0, ag1);
+        G->cfb[c] = G->uconst ? slip_chunk(G, i0, 1, h, h3, ag0, ag1)
+                              : slip_chunk(G, i0, 0, h, h3, ag0, ag1);
     }
     for (int q = 0; q < nhld; q++) {
         const int c = hld[q], i0 = c * VCH;
@@ -499,6 +499,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         int i = G->B.gi[q];
         lane *L = &G->L[i];
         slip_pre pre = {G->px1[i], G->pv1[i], G->pa1[i], G->pjr1[i], G->pncl[i]};
+        G->t[i] = G->tnow;
         vgroup_to_lane(G, i);
         step_event(L, t1, ag0[i], ag1[i], L->stuck || !L->jerk_ok ? NULL : &pre);
         vgroup_from_lane(G, i);
