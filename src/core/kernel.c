@@ -172,7 +172,8 @@ ISW_PURE_INLINE int stays_stuck(double m, double fsh, double ff, double ag, doub
 
 /* 1 / L(x) = 1 / sqrt(h1^2 + x^2) (MODEL.md eq. 1): the one square root and the one division of
  * a force evaluation; F_sh, N, F_f and their derivatives are products of it. force_eval and
- * jerk_eval at the same x compute it the same way, so the compiler computes it once. */
+ * jerk_eval at the same x compute it the same way, so the compiler computes it once; force_at
+ * and stiff_at take it computed (the SIMD step computes it in a loop of its own). */
 ISW_PURE_INLINE double inv_length(double h1sq, double x)
 {
     return 1.0 / sqrt(h1sq + x * x);
@@ -192,11 +193,11 @@ ISW_PURE_INLINE double inv_length(double h1sq, double x)
 /* Forces at x, pure: returns F_sh (eq. 2) and sets *ff to F_f (eq. 7, with eq. 6 or the closed
  * form of eqs. 8-9) and *cl to 1 when the variable law was clamped at mu = 0. The scalar and
  * the SIMD paths both call this one function, so they compute the same bits. */
-ISW_PURE_INLINE double force_eval(FORCE_ARGS, double x, double *ff, int *cl)
+ISW_PURE_INLINE double force_at(FORCE_ARGS, double x, double il, double *ff, int *cl)
 {
+    (void)h1sq;
     (void)kh0h1;
     (void)kh0h1sq;
-    double il = inv_length(h1sq, x);
     double fsl = k - kh0 * il; /* F_sh / x = K (1 - h0 / L) */
     double n = mg + fsl * h1;
     double ax = fabs(x);
@@ -206,6 +207,12 @@ ISW_PURE_INLINE double force_eval(FORCE_ARGS, double x, double *ff, int *cl)
     *cl = neg; /* written as selects and bit operations: the SIMD loops need no branch */
     *ff = neg ? 0.0 : raw;
     return fsl * x;
+}
+
+ISW_PURE_INLINE double force_eval(FORCE_ARGS, double x, double *ff, int *cl)
+{
+    return force_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, inv_length(h1sq, x), ff,
+                    cl);
 }
 
 static inline void forces(lane *L, double x, double *fsh, double *ff)
@@ -220,9 +227,9 @@ static inline void forces(lane *L, double x, double *fsh, double *ff)
 
 /* d(F_sh + s F_f)/dx while slipping in direction s, pure: the stiffness that the jerk of a_s
  * and the Hermite step's corrector need. */
-ISW_PURE_INLINE double stiff_eval(FORCE_ARGS, double x, double s)
+ISW_PURE_INLINE double stiff_at(FORCE_ARGS, double x, double il, double s)
 {
-    double il = inv_length(h1sq, x);
+    (void)h1sq;
     double il3 = il * il * il;
     double fsl = k - kh0 * il; /* force_eval's: the same bits */
     double n = mg + fsl * h1;
@@ -239,6 +246,11 @@ ISW_PURE_INLINE double stiff_eval(FORCE_ARGS, double x, double s)
     return dfsh + sflip(s, dff);
 }
 
+ISW_PURE_INLINE double stiff_eval(FORCE_ARGS, double x, double s)
+{
+    return stiff_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, inv_length(h1sq, x), s);
+}
+
 /* Jerk of the absolute acceleration a_s while slipping, pure: d a_s/dt (a_g' cancels out),
  * from d F_sh/dx and d F_f/dx at x. */
 ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, double v,
@@ -249,14 +261,21 @@ ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, d
 }
 
 /* Relative acceleration x'' while slipping in direction s, pure; *ncl counts clamps. */
-ISW_PURE_INLINE double acc_eval(FORCE_ARGS, double c, double inv_m, double ag, double x, double v,
-                              double s, int *ncl)
+ISW_PURE_INLINE double acc_at(FORCE_ARGS, double c, double inv_m, double ag, double x, double il,
+                              double v, double s, int *ncl)
 {
     double ff;
     int cl;
-    double fsh = force_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, &ff, &cl);
+    double fsh = force_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, il, &ff, &cl);
     *ncl += cl;
     return -ag - (fsh + c * v + sflip(s, ff)) * inv_m;
+}
+
+ISW_PURE_INLINE double acc_eval(FORCE_ARGS, double c, double inv_m, double ag, double x, double v,
+                              double s, int *ncl)
+{
+    return acc_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag, x,
+                  inv_length(h1sq, x), v, s, ncl);
 }
 
 static inline void count_clamps(lane *L, int n)
@@ -304,17 +323,25 @@ static inline double slip_jerk(const lane *L, double x, double v, double acc, do
  * linear), so the corrector is solved for v1 exactly. Fourth order, like RK4 (tested: test
  * herm), with one evaluation of the forces per step instead of four and a jerk; taking a1 and
  * j1 at the predicted v instead would leave the damping term third order. a1 and j1 are the
- * end's x'' and jerk for the next step, the event tests and the peaks. */
-ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0,
-                               double a0, double j0, double ag0, double ag1, double h, double s,
-                               double *x1, double *v1, double *a1, double *j1, int *ncl)
+ * end's x'' and jerk for the next step, the event tests and the peaks.
+ * herm_predict and herm_correct are its two halves (the SIMD step runs the predictor's
+ * square root and division in a loop of its own: herm_correct takes il = 1/L(x_p)). */
+ISW_PURE_INLINE void herm_predict(double x0, double v0, double a0, double j0, double ag0,
+                                  double ag1, double h, double *xp, double *vp)
 {
     double hx3 = h * j0 - (ag1 - ag0); /* h x''' */
-    double xp = x0 + h * (v0 + h * (0.5 * a0 + ONE_SIXTH * hx3));
-    double vp = v0 + h * (a0 + 0.5 * hx3);
-    double ap = acc_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp,
-                         vp, s, ncl);
-    double dm = stiff_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, xp, s) * inv_m;
+    *xp = x0 + h * (v0 + h * (0.5 * a0 + ONE_SIXTH * hx3));
+    *vp = v0 + h * (a0 + 0.5 * hx3);
+}
+
+ISW_PURE_INLINE void herm_correct(FORCE_ARGS, double c, double inv_m, double x0, double v0,
+                                  double a0, double j0, double ag1, double h, double s,
+                                  double xp, double vp, double il, double *x1, double *v1,
+                                  double *a1, double *j1, int *ncl)
+{
+    double ap = acc_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp, il,
+                       vp, s, ncl);
+    double dm = stiff_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, xp, il, s) * inv_m;
     double kap = c * inv_m; /* C/m */
     double hh = 0.5 * h, h12 = h * h * ONE_TWELFTH;
     double aa = ap + kap * vp; /* a1 = aa - kap v1 */
@@ -326,6 +353,16 @@ ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, do
     *x1 = x0 + hh * (v0 + vc) + h12 * (a0 - ac);
     *v1 = vc;
     *a1 = ac;
+}
+
+ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0,
+                               double a0, double j0, double ag0, double ag1, double h, double s,
+                               double *x1, double *v1, double *a1, double *j1, int *ncl)
+{
+    double xp, vp;
+    herm_predict(x0, v0, a0, j0, ag0, ag1, h, &xp, &vp);
+    herm_correct(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, x0, v0, a0, j0, ag1,
+                 h, s, xp, vp, inv_length(h1sq, xp), x1, v1, a1, j1, ncl);
 }
 
 static inline void herm(lane *L, double x0, double v0, double a0, double j0, double ag0,
@@ -913,6 +950,7 @@ typedef struct vgroup {
      * clamps), for its fallback; fallbacks per chunk */
     double px1[VW], pv1[VW], pa1[VW], pjr1[VW];
     int pncl[VW];
+    double il[VW]; /* 1/L at the step's predicted x, for slip_chunk */
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
     double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */
@@ -984,7 +1022,8 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
 }
 
 /* The SIMD step's work on the chunk of slipping lanes at i0 (kernel_vec.inc): herm_eval
- * (the same expressions in the same order) from the lane's jerk, kept for the fallback (a
+ * (the same expressions in the same order; 1/L at the predicted x, G->il, from the loop before)
+ * from the lane's jerk, kept for the fallback (a
  * lane without a jerk, jok 0, falls back and its result is not used there), the event tests
  * and the commit; returns 1 when a lane falls back. Inlined into each instruction set's step
  * twice: with uconst 1 for groups of the constant friction law only (all of Table 3), whose
@@ -1001,9 +1040,11 @@ static inline __attribute__((always_inline)) int slip_chunk(vgroup *G, int i0, i
         double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
         double x1, v1, a1, jr1;
         int var = uconst ? ISW_LAW_CONST : G->law[i];
-        herm_eval(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
-                  G->f0[i], G->f1[i], var, G->c[i], G->inv_m[i], x0, v0, a0, G->jerk[i], ag0[i],
-                  ag1[i], h, si, &x1, &v1, &a1, &jr1, &ncl);
+        double xp, vp; /* (the predictor again: cheaper than a store and a load) */
+        herm_predict(x0, v0, a0, G->jerk[i], ag0[i], ag1[i], h, &xp, &vp);
+        herm_correct(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i],
+                     G->mg[i], G->f0[i], G->f1[i], var, G->c[i], G->inv_m[i], x0, v0, a0,
+                     G->jerk[i], ag1[i], h, si, xp, vp, G->il[i], &x1, &v1, &a1, &jr1, &ncl);
         G->px1[i] = x1;
         G->pv1[i] = v1;
         G->pa1[i] = a1;

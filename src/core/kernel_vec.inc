@@ -452,6 +452,17 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             hld[nhld++] = c;
     }
     const double h3 = h * ONE_THIRD;
+    /* The predictor's square root and division (1/L at the predicted x) in a loop of their own:
+     * off the chain of slip_chunk's loop, where they made it wait (4 % of the kernel's time). */
+    for (int q = 0; q < nact; q++) {
+        const int i0 = act[q] * VCH;
+#pragma omp simd
+        for (int i = i0; i < i0 + VCH; i++) {
+            double xp, vp;
+            herm_predict(G->x[i], G->v[i], G->acc[i], G->jerk[i], ag0[i], ag1[i], h, &xp, &vp);
+            G->il[i] = inv_length(G->h1sq[i], xp);
+        }
+    }
     /* The Hermite step, the event tests and the commit (slip_chunk, kernel.c). */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
