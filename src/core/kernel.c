@@ -1075,37 +1075,47 @@ static inline __attribute__((always_inline)) int slip_chunk(vgroup *G, int i0, i
 /* (no batched fallback on the baseline ISA: GCC 12 fails on it there, an internal compiler error
  * in gimple_expand_vec_cond_expr; the per-lane fallback gives the same bits) */
 #define VEC_NAME vstep_generic
+#define VEC_SCALE vscale_generic
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_SCALE
 #if defined(__x86_64__) && defined(__GNUC__)
 #define VEC_TARGET_ATTR __attribute__((target("avx2")))
 #define VEC_NAME vstep_avx2
 #define VEC_BATCH vbatch_avx2
+#define VEC_SCALE vscale_avx2
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_SCALE
 #undef VEC_BATCH
 #undef VEC_TARGET_ATTR
 #define VEC_TARGET_ATTR __attribute__((target("avx512f,avx512dq,prefer-vector-width=512")))
 #define VEC_NAME vstep_avx512
 #define VEC_BATCH vbatch_avx512
+#define VEC_SCALE vscale_avx512
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_SCALE
 #undef VEC_BATCH
 #undef VEC_TARGET_ATTR
 #endif
 
-typedef void (*vstep_fn)(vgroup *G, double t1, double h, const double *ag0, const double *ag1);
+/* An instruction set's step and a_g scaling (kernel_vec.inc). */
+typedef struct vpath {
+    void (*step)(vgroup *G, double t1, double h, const double *ag0, const double *ag1);
+    void (*scale)(const vgroup *G, double a, double *ag);
+} vpath;
 
-static vstep_fn vstep_for(isw_kpath p)
+static vpath vpath_for(isw_kpath p)
 {
 #if defined(__x86_64__) && defined(__GNUC__)
     if (p == ISW_KPATH_AVX512)
-        return vstep_avx512;
+        return (vpath){vstep_avx512, vscale_avx512};
     if (p == ISW_KPATH_AVX2)
-        return vstep_avx2;
+        return (vpath){vstep_avx2, vscale_avx2};
 #endif
     (void)p;
-    return vstep_generic;
+    return (vpath){vstep_generic, vscale_generic};
 }
 
 /* The record's extremes from each sample on: what decides, for a stuck lane, the rest of the
@@ -1179,7 +1189,7 @@ static int retire_at_rest(vgroup *G, const rest_tab *T, size_t k, size_t npts, d
 
 /* Run the group's record and tail in lock step (the scalar run_one, lane-wise), then write
  * each real lane's result to out[idx[i]]. */
-static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, const size_t *idx,
+static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, const size_t *idx,
                       const double *acc, const rest_tab *T, size_t npts, double dt_s,
                       isw_result *out)
 {
@@ -1197,17 +1207,16 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
      * step's end is the next one's start (the two buffers swap). */
     double *e0 = ag0, *e1 = ag1;
     double t_end = (double)(npts - 1) * dt_s;
-    for (int i = 0; sub == 1 && i < G->nw; i++)
-        e0[i] = G->scale[i] * acc[0];
+    if (sub == 1)
+        P->scale(G, acc[0], e0);
     for (size_t k = 0; sub == 1 && k + 1 < npts; k++) {
         /* (the group is done once every lane is at rest for good) */
         if (k % RETIRE_EVERY == RETIRE_EVERY - 1 && !retire_at_rest(G, T, k, npts, t_end))
             break;
-        for (int i = 0; i < G->nw; i++)
-            e1[i] = G->scale[i] * acc[k + 1];
+        P->scale(G, acc[k + 1], e1);
         double t1 = (double)(k + 1) * dt_s;
         G->tnow = tprev;
-        step(G, t1, t1 - tprev, e0, e1);
+        P->step(G, t1, t1 - tprev, e0, e1);
         tprev = t1;
         double *e = e0;
         e0 = e1;
@@ -1227,7 +1236,7 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
                 ag1[i] = j + 1 == sub ? a1[i] : a0[i] + (a1[i] - a0[i]) * f1;
             }
             G->tnow = tprev;
-            step(G, t1, t1 - tprev, ag0, ag1);
+            P->step(G, t1, t1 - tprev, ag0, ag1);
             tprev = t1;
         }
     }
@@ -1258,7 +1267,7 @@ static void run_group(const isw_kopts *o, vstep_fn step, vgroup *G, int nlive, c
             break;
         double t1 = t_end + (double)(k + 1) * h;
         G->tnow = tprev;
-        step(G, t1, t1 - tprev, ag0, ag0);
+        P->step(G, t1, t1 - tprev, ag0, ag0);
         tprev = t1;
     }
     for (int i = 0; i < nlive; i++) {
@@ -1354,7 +1363,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     double amax = scan_record(acc, npts, &finite), t_end = (double)(npts - 1) * dt_s;
     isw_kpath path = isw_kpath_resolve(o->path);
     int lanes = o->method == ISW_METHOD_EVENT && path != ISW_KPATH_SCALAR;
-    vstep_fn step = vstep_for(path);
+    vpath P = vpath_for(path);
     /* The group is large (VW lanes of state and the batch's scratch): on the heap, once per
      * call, not on an OpenMP thread's stack. */
     vgroup *G = NULL;
@@ -1393,7 +1402,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         vgroup_set(G, ng++, &sets[i], scale_mps2[i], 1);
         if (ng == VW) {
             G->nw = VW;
-            run_group(o, step, G, ng, idx, acc, &T, npts, dt_s, out);
+            run_group(o, &P, G, ng, idx, acc, &T, npts, dt_s, out);
             ng = 0;
         }
     }
@@ -1402,7 +1411,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         G->nw = (ng + VCH - 1) / VCH * VCH;
         for (; ng < G->nw; ng++)
             vgroup_set(G, ng, &sets[idx[0]], scale_mps2[idx[0]], 0);
-        run_group(o, step, G, nlive, idx, acc, &T, npts, dt_s, out);
+        run_group(o, &P, G, nlive, idx, acc, &T, npts, dt_s, out);
     }
     free(T.lo);
     free(G);

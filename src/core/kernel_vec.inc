@@ -1,7 +1,7 @@
 /* kernel_vec.inc - the event method with ISW_LANES analyses in SIMD lanes, included by kernel.c
- * once per instruction set with VEC_NAME (the function's name), VEC_BATCH (the batched
- * fallback's, undefined for none) and VEC_TARGET_ATTR (a GCC target attribute, or undefined
- * for the baseline ISA).
+ * once per instruction set with VEC_NAME (the step's name), VEC_SCALE (a_g's scaling),
+ * VEC_BATCH (the batched fallback's, undefined for none) and VEC_TARGET_ATTR (a GCC target
+ * attribute, or undefined for the baseline ISA).
  *
  * Every lane takes the common path in lock step: a stuck lane that stays stuck, or a slipping
  * lane whose Hermite step has no zero of v (Bernstein test), no possible interior peak of
@@ -427,6 +427,15 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
     }
 }
 #endif
+
+/* a_g at a sample for the group's lanes, scale times the sample: with this instruction set
+ * (in run_group, compiled for the baseline one, it was 3 % of the kernel's time). */
+VEC_FN VEC_SCALE(const vgroup *G, double a, double *ag)
+{
+#pragma omp simd
+    for (int i = 0; i < G->nw; i++)
+        ag[i] = G->scale[i] * a;
+}
 
 VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double *ag1)
 {
