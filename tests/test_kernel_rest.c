@@ -31,10 +31,8 @@ static double *pulse_record(size_t n, double dt, double t0, double t1)
         r ^= r << 17;
         double u = (double)(r >> 11) * 0x1p-53;
         a[i] = 0.004 * (u - 0.3);
-        if (t >= t0 && t < t0 + 1.8)
-            a[i] += sin(2 * 3.14159265358979 * (t - t0) / 0.6);
-        if (t1 > 0 && t >= t1 && t < t1 + 1.8)
-            a[i] += sin(2 * 3.14159265358979 * (t - t1) / 0.6);
+        if (t >= t0 && t < t0 + 1.8) a[i] += sin(2 * 3.14159265358979 * (t - t0) / 0.6);
+        if (t1 > 0 && t >= t1 && t < t1 + 1.8) a[i] += sin(2 * 3.14159265358979 * (t - t1) / 0.6);
     }
     return a;
 }
@@ -82,8 +80,7 @@ static int compare(const isw_kopts *base, const isw_iso *ps, const double *sc, c
     CHECK(events > NA);
     int compared = 0;
     for (int path = ISW_KPATH_GENERIC; path <= ISW_KPATH_AVX512; path++) {
-        if (!isw_kpath_available((isw_kpath)path))
-            continue;
+        if (!isw_kpath_available((isw_kpath)path)) continue;
         o.path = (isw_kpath)path;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
         int same = 1;
@@ -112,8 +109,7 @@ int main(void)
     CHECK(k >= 1);
     CHECK(retired > (long)k * NA / 2);
     CHECK(stopped >= k);
-    fprintf(stderr, "early pulse: %ld lanes retired, %ld groups stopped early\n", retired,
-            stopped);
+    fprintf(stderr, "early pulse: %ld lanes retired, %ld groups stopped early\n", retired, stopped);
 
     /* A second pulse after 20 s of quiet: stuck lanes must wait for it, not leave. */
     double *twice = pulse_record(n, 0.01, 1.0, 22.0);

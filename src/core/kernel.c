@@ -272,7 +272,7 @@ ISW_PURE_INLINE double acc_at(FORCE_ARGS, double c, double inv_m, double ag, dou
 }
 
 ISW_PURE_INLINE double acc_eval(FORCE_ARGS, double c, double inv_m, double ag, double x, double v,
-                              double s, int *ncl)
+                                double s, int *ncl)
 {
     return acc_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag, x,
                   inv_length(h1sq, x), v, s, ncl);
@@ -335,12 +335,12 @@ ISW_PURE_INLINE void herm_predict(double x0, double v0, double a0, double j0, do
 }
 
 ISW_PURE_INLINE void herm_correct(FORCE_ARGS, double c, double inv_m, double x0, double v0,
-                                  double a0, double j0, double ag1, double h, double s,
-                                  double xp, double vp, double il, double *x1, double *v1,
-                                  double *a1, double *j1, int *ncl)
+                                  double a0, double j0, double ag1, double h, double s, double xp,
+                                  double vp, double il, double *x1, double *v1, double *a1,
+                                  double *j1, int *ncl)
 {
-    double ap = acc_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp, il,
-                       vp, s, ncl);
+    double ap = acc_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp, il, vp,
+                       s, ncl);
     double dm = stiff_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, xp, il, s) * inv_m;
     double kap = c * inv_m; /* C/m */
     double hh = 0.5 * h, h12 = h * h * ONE_TWELFTH;
@@ -355,9 +355,9 @@ ISW_PURE_INLINE void herm_correct(FORCE_ARGS, double c, double inv_m, double x0,
     *a1 = ac;
 }
 
-ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0,
-                               double a0, double j0, double ag0, double ag1, double h, double s,
-                               double *x1, double *v1, double *a1, double *j1, int *ncl)
+ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0, double a0,
+                               double j0, double ag0, double ag1, double h, double s, double *x1,
+                               double *v1, double *a1, double *j1, int *ncl)
 {
     double xp, vp;
     herm_predict(x0, v0, a0, j0, ag0, ag1, h, &xp, &vp);
@@ -1029,9 +1029,8 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
  * twice: with uconst 1 for groups of the constant friction law only (all of Table 3), whose
  * law is then a constant and its selects fold away (5 % of the kernel's time), and with 0.
  * (static inline, always inlined: the caller's target attribute decides its code) */
-static inline __attribute__((always_inline)) int slip_chunk(vgroup *G, int i0, int uconst,
-                                                          double h, double h3,
-                                                          const double *ag0, const double *ag1)
+static inline __attribute__((always_inline)) int
+slip_chunk(vgroup *G, int i0, int uconst, double h, double h3, const double *ag0, const double *ag1)
 {
     int fbc = 0;
 #pragma omp simd reduction(| : fbc)
@@ -1042,9 +1041,9 @@ static inline __attribute__((always_inline)) int slip_chunk(vgroup *G, int i0, i
         int var = uconst ? ISW_LAW_CONST : G->law[i];
         double xp, vp; /* (the predictor again: cheaper than a store and a load) */
         herm_predict(x0, v0, a0, G->jerk[i], ag0[i], ag1[i], h, &xp, &vp);
-        herm_correct(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i],
-                     G->mg[i], G->f0[i], G->f1[i], var, G->c[i], G->inv_m[i], x0, v0, a0,
-                     G->jerk[i], ag1[i], h, si, xp, vp, G->il[i], &x1, &v1, &a1, &jr1, &ncl);
+        herm_correct(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
+                     G->f0[i], G->f1[i], var, G->c[i], G->inv_m[i], x0, v0, a0, G->jerk[i], ag1[i],
+                     h, si, xp, vp, G->il[i], &x1, &v1, &a1, &jr1, &ncl);
         G->px1[i] = x1;
         G->pv1[i] = v1;
         G->pa1[i] = a1;
@@ -1109,10 +1108,8 @@ typedef struct vpath {
 static vpath vpath_for(isw_kpath p)
 {
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (p == ISW_KPATH_AVX512)
-        return (vpath){vstep_avx512, vscale_avx512};
-    if (p == ISW_KPATH_AVX2)
-        return (vpath){vstep_avx2, vscale_avx2};
+    if (p == ISW_KPATH_AVX512) return (vpath){vstep_avx512, vscale_avx512};
+    if (p == ISW_KPATH_AVX2) return (vpath){vstep_avx2, vscale_avx2};
 #endif
     (void)p;
     return (vpath){vstep_generic, vscale_generic};
@@ -1128,8 +1125,7 @@ typedef struct rest_tab {
 static int rest_tab_init(rest_tab *T, const double *acc, size_t npts)
 {
     T->lo = malloc(3 * npts * sizeof *T->lo);
-    if (!T->lo)
-        return -1;
+    if (!T->lo) return -1;
     T->hi = T->lo + npts;
     T->amax = T->hi + npts;
     double lo = 0.0, hi = 0.0, am = 0.0;
@@ -1207,12 +1203,10 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
      * step's end is the next one's start (the two buffers swap). */
     double *e0 = ag0, *e1 = ag1;
     double t_end = (double)(npts - 1) * dt_s;
-    if (sub == 1)
-        P->scale(G, acc[0], e0);
+    if (sub == 1) P->scale(G, acc[0], e0);
     for (size_t k = 0; sub == 1 && k + 1 < npts; k++) {
         /* (the group is done once every lane is at rest for good) */
-        if (k % RETIRE_EVERY == RETIRE_EVERY - 1 && !retire_at_rest(G, T, k, npts, t_end))
-            break;
+        if (k % RETIRE_EVERY == RETIRE_EVERY - 1 && !retire_at_rest(G, T, k, npts, t_end)) break;
         P->scale(G, acc[k + 1], e1);
         double t1 = (double)(k + 1) * dt_s;
         G->tnow = tprev;
