@@ -83,9 +83,26 @@ done
 [ "$(grep -c '^paper:2:scalar\|^event:1 ' <<<"$out")" -ge 2 ] ||
     { echo "FAIL: the table has not both rows"; fail=1; }
 
+# --law variable: the cases carry the variable law (eqs. 8-9) with Vd over Section 7's range,
+# and event:1 still meets MODEL.md against event:64 on them
+"$BIN" accuracy "${TINY[@]}" --law variable --candidates event:1,paper:1 --json >"$T/v.json" \
+    2>"$T/err" || { echo "FAIL: --law variable exited $?"; cat "$T/err"; fail=1; }
+$PY - "$T/v.json" "$T/a.json" <<'PYEOF' || { echo "FAIL: --law variable"; fail=1; }
+import json, sys
+v, a = (json.load(open(p)) for p in sys.argv[1:])
+assert v["law"] == "variable" and a["law"] == "const", (v["law"], a["law"])
+e1 = [c for c in v["candidates"] if c["name"] == "event:1"][0]
+assert e1["meets_model"], "event:1 on the variable law"
+for w in ("acc", "disp", "resid"):
+    vd = e1["worst"][w]["vd"]
+    assert 0.001 <= vd <= 0.003, "worst %s: Vd %r outside 0.001-0.003" % (w, vd)
+assert all(c["worst"]["acc"]["vd"] == 0 for c in a["candidates"]), "const law: vd 0"
+PYEOF
+"$BIN" accuracy --help | grep -q -- "--law" || { echo "FAIL: --help lacks --law"; fail=1; }
+
 "$BIN" accuracy --help | grep -q -- "--ref-substeps" || { echo "FAIL: --help"; fail=1; }
 for args in "--candidates nope:1" "--candidates event:0" "--candidates event:1:avx9" \
-    "--cases 0" "--levels x" "--bogus" "--synthetic --records x" "extra"; do
+    "--cases 0" "--levels x" "--bogus" "--synthetic --records x" "extra" "--law x"; do
     # shellcheck disable=SC2086
     "$BIN" accuracy $args >/dev/null 2>"$T/err"
     rc=$?

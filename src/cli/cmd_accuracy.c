@@ -38,12 +38,16 @@ static const char *const default_candidates[] = {
 #define LEVEL_LO_G 0.05
 #define LEVEL_HI_G 1.0
 
+/* --law variable: the design's fifth dimension (r, 5 values in Table 3) becomes Vd of eq. 9,
+ * over Section 7's range (0.001-0.003 1/m). */
+static const double vd_values[] = {0.001, 0.0015, 0.002, 0.0025, 0.003};
+
 static void help(FILE *fp)
 {
     fprintf(fp,
             "usage: isosweep accuracy [--records SPEC | --synthetic] [--records-max N]\n"
             "                         [--cases N] [--levels N] [--ref-substeps N]\n"
-            "                         [--reference event|independent]\n"
+            "                         [--reference event|independent] [--law const|variable]\n"
             "                         [--candidates LIST] [--seed N] [--count N] [--json]\n\n"
             "Accuracy and cost of integration methods, measured: a deterministic sample of\n"
             "analyses is run with a reference (the default event method at --ref-substeps\n"
@@ -62,7 +66,9 @@ static void help(FILE *fp)
             "records (every C, K, h1/h0, mu0, r value appears once per design block, so all\n"
             "appear when records x cases >= 11), each at L levels, level l drawn in the l-th\n"
             "of L equal bands of 0.05-1.0 g and rounded to 0.01 g. Records are scaled to\n"
-            "GB 50011 (site III, group 1) at PGA 1 g, as in 'isosweep bench'.\n\n"
+            "GB 50011 (site III, group 1) at PGA 1 g, as in 'isosweep bench'. With --law\n"
+            "variable the cases use the variable friction law (eqs. 8-9) and the design's r\n"
+            "values become Vd = 0.001, 0.0015, 0.002, 0.0025, 0.003 1/m (Section 7's range).\n\n"
             "  --records SPEC     records (file, folder, LIB.h5, @LIST); default\n"
             "                     " FEMA_DEFAULT "\n"
             "                     when it exists, else the built-in synthetic suite\n"
@@ -77,6 +83,8 @@ static void help(FILE *fp)
             "                     integrator with bisected events that shares no code with\n"
             "                     the kernel (tolerances 0.5 %% and 2 mm; tens of ms per\n"
             "                     analysis)\n"
+            "  --law LAW          the cases' friction law: const (Table 3's, the default) or\n"
+            "                     variable\n"
             "  --candidates LIST  comma-separated METHOD:SUBSTEPS[:PATH], PATH one of\n"
             "                     auto scalar generic avx2 avx512 (default:\n"
             "                     event:1,event:2,event:4,paper:1,paper:4,paper:16,paper:64)\n"
@@ -191,6 +199,7 @@ typedef struct sample {
     analysis *an;   /* [nan], grouped by record */
     size_t nan;
     int synthetic;
+    int law;          /* the cases' friction law (isw_law) */
     const char *spec; /* the records' spec (borrowed), NULL for the synthetic suite */
 } sample;
 
@@ -224,7 +233,8 @@ static isw_status load_records(const char *spec, size_t count, size_t maxrec, sa
 
 /* The stratified design: dimensions C, K, h1/h0, mu0, r, and one more for the position of
  * the levels inside their bands. */
-static isw_status make_sample(size_t ncases, size_t nlevels, uint64_t seed, sample *s, isw_err *err)
+static isw_status make_sample(size_t ncases, size_t nlevels, uint64_t seed, int law, sample *s,
+                              isw_err *err)
 {
     enum { D = 6 };
     const size_t nbands = 1000; /* positions inside a level band, stratified too */
@@ -243,6 +253,12 @@ static isw_status make_sample(size_t ncases, size_t nlevels, uint64_t seed, samp
         const size_t *x = &idx[j * D];
         isw_iso p = isw_iso_default(); /* m = 300 t, g = 9.81, constant-increment law */
         isw_acc_t3_case(x, &p);
+        s->law = law;
+        if (law == ISW_LAW_VAR) {
+            p.law = ISW_LAW_VAR;
+            p.vd_per_m = vd_values[x[4] % (sizeof vd_values / sizeof vd_values[0])];
+            p.r_per_m = 0.0;
+        }
         size_t r = j / ncases;
         for (size_t l = 0; l < nlevels; l++) {
             /* band l of nlevels, at a position that the design varies from case to case;
@@ -331,18 +347,21 @@ static void json_where(const sample *s, const char *key, const isw_acc_stat *st,
     printf(", \"record\": ");
     isw_cli_json_string(stdout, s->recs[s->use[a->rec]]->name);
     printf(", \"C\": %g, \"K\": %g, \"h1\": %g, \"h0\": %g, \"mu0\": %g, \"r\": %g, "
-           "\"level_g\": %g}%s",
+           "\"vd\": %g, \"level_g\": %g}%s",
            a->iso.c_kns_m, a->iso.k_kn_m, a->iso.h1_m, a->iso.h0_m, a->iso.mu0, a->iso.r_per_m,
-           a->level_g, last ? "" : ", ");
+           a->iso.law == ISW_LAW_VAR ? a->iso.vd_per_m : 0.0, a->level_g, last ? "" : ", ");
 }
 
 static void text_where(const sample *s, const char *what, const isw_acc_stat *st, double mult,
                        const char *unit)
 {
     const analysis *a = &s->an[st->worst];
-    printf("  %-10s %10.3g %-3s %s K=%g C=%g h1=%g h0=%g mu0=%g r=%g at %.2f g\n", what,
-           st->max * mult, unit, s->recs[s->use[a->rec]]->name, a->iso.k_kn_m, a->iso.c_kns_m,
-           a->iso.h1_m, a->iso.h0_m, a->iso.mu0, a->iso.r_per_m, a->level_g);
+    printf("  %-10s %10.3g %-3s %s K=%g C=%g h1=%g h0=%g ", what, st->max * mult, unit,
+           s->recs[s->use[a->rec]]->name, a->iso.k_kn_m, a->iso.c_kns_m, a->iso.h1_m, a->iso.h0_m);
+    if (a->iso.law == ISW_LAW_VAR)
+        printf("Vd=%g at %.2f g\n", a->iso.vd_per_m, a->level_g);
+    else
+        printf("mu0=%g r=%g at %.2f g\n", a->iso.mu0, a->iso.r_per_m, a->level_g);
 }
 
 static void print_json(const sample *s, const candidate *ref, const candidate *c, size_t nc,
@@ -356,11 +375,11 @@ static void print_json(const sample *s, const candidate *ref, const candidate *c
     else
         printf("null");
     printf(", \"records\": %zu, \"synthetic\": %s, \"mean_npts\": %.1f, \"analyses\": %zu, "
-           "\"cases_per_record\": %zu, \"levels_per_case\": %zu, \"never_slip\": %zu, "
+           "\"law\": \"%s\", \"cases_per_record\": %zu, \"levels_per_case\": %zu, \"never_slip\": %zu, "
            "\"floors\": {\"acc_mps2\": %g, \"disp_m\": %g}, "
            "\"tolerances\": {\"peak_rel\": %g, \"resid_m\": %g}, \"quantile\": %g, ",
-           s->nrec, s->synthetic ? "true" : "false", npts, s->nan, ncases, nlevels, still,
-           ao->acc_floor_mps2, ao->disp_floor_m, ao->tol_peak_rel, ao->tol_resid_m, ao->quantile);
+           s->nrec, s->synthetic ? "true" : "false", npts, s->nan,
+           s->law == ISW_LAW_VAR ? "variable" : "const", ncases, nlevels, still, ao->acc_floor_mps2, ao->disp_floor_m, ao->tol_peak_rel, ao->tol_resid_m, ao->quantile);
     printf("\"reference\": {\"name\": ");
     isw_cli_json_string(stdout, ref->name);
     printf(", \"independent\": %s", ref->independent ? "true" : "false");
@@ -419,9 +438,10 @@ static void print_text(const sample *s, const candidate *ref, const candidate *c
         printf("records: %s\n", s->spec);
     else
         printf("records: the built-in synthetic suite\n");
-    printf("%zu %srecords (mean %.0f samples) x %zu Table 3 cases x %zu levels (0.05-1.0 g) "
+    printf("%zu %srecords (mean %.0f samples) x %zu Table 3 cases%s x %zu levels (0.05-1.0 g) "
            "= %zu analyses, %zu never slip\n",
-           s->nrec, s->synthetic ? "synthetic " : "", npts, ncases, nlevels, s->nan, still);
+           s->nrec, s->synthetic ? "synthetic " : "", npts, ncases,
+           s->law == ISW_LAW_VAR ? " (variable law, Vd 0.001-0.003)" : "", nlevels, s->nan, still);
     printf("reference %s (%s%s): %.2f ns/step, %.0f steps/analysis, %.3g ms/analysis\n", ref->name,
            path_name(ref), ref->independent ? ", shares no code with the kernel" : " path",
            ref->steps > 0 ? 1e9 * ref->seconds / ref->steps : 0.0, ref->steps / na,
@@ -481,10 +501,11 @@ int isw_cmd_accuracy(int argc, char **argv)
                                          {"candidates", required_argument, NULL, 'C'},
                                          {"seed", required_argument, NULL, 's'},
                                          {"json", no_argument, NULL, 'j'},
+                                         {"law", required_argument, NULL, 'L'},
                                          {NULL, 0, NULL, 0}};
     const char *cmd = "accuracy", *spec = NULL, *list = NULL;
     long count = 4, maxrec = 0, ncases = 16, nlevels = 4, refsub = 64, seed = 1;
-    int json = 0, synthetic = 0, independent = 0, c;
+    int json = 0, synthetic = 0, independent = 0, law = ISW_LAW_CONST, c;
     struct {
         long *v;
         long lo, hi;
@@ -537,6 +558,16 @@ int isw_cmd_accuracy(int argc, char **argv)
             break;
         case 'j':
             json = 1;
+            break;
+        case 'L':
+            if (strcmp(optarg, "const") == 0) {
+                law = ISW_LAW_CONST;
+            } else if (strcmp(optarg, "variable") == 0) {
+                law = ISW_LAW_VAR;
+            } else {
+                isw_cli_error(cmd, "--law: '%s' is not 'const' or 'variable'", optarg);
+                return ISW_EXIT_USAGE;
+            }
             break;
         default:
             help(stderr);
@@ -592,7 +623,7 @@ int isw_cmd_accuracy(int argc, char **argv)
     s.spec = spec;
     isw_err err = {0};
     isw_status st = load_records(spec, (size_t)count, (size_t)maxrec, &s, &err);
-    if (st == ISW_OK) st = make_sample((size_t)ncases, (size_t)nlevels, (uint64_t)seed, &s, &err);
+    if (st == ISW_OK) st = make_sample((size_t)ncases, (size_t)nlevels, (uint64_t)seed, law, &s, &err);
     size_t per_rec = (size_t)ncases * (size_t)nlevels;
     isw_iso *sets = NULL;
     double *sc = NULL;
