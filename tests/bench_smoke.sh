@@ -52,6 +52,7 @@ for name, threads, nruns in (("all", 2, None), ("one", 1, 1)):
         pos(s, "cpu_share", name)
         if s.get("cpu_share", 0) > 1.05: bad.append(f"{name}: cpu_share {s['cpu_share']} > 1")
     if sc and sc[0]["speedup"] != 1: bad.append(f"{name}: 1-thread speedup {sc[0]['speedup']}")
+    if o.get("scaling_passes") != 3: bad.append(f"{name}: scaling_passes {o.get('scaling_passes')}, want 3")
     # the projection is the paper's 15.84e6 analyses at the most-threads rate (3 digits printed)
     if sc and abs(o["paper_table3_projected_s"] * sc[-1]["analyses_per_s"] / 15.84e6 - 1) > 2e-3:
         bad.append(f"{name}: projection {o['paper_table3_projected_s']} vs {sc[-1]}")
@@ -66,7 +67,12 @@ for b in bad: print("FAIL:", b)
 sys.exit(1 if bad else 0)
 PY
 
-for args in "--path nosuch" "--method rk9" "--threads 0" "--cases 0" "extra"; do
+# --passes: that many interleaved scaling passes, recorded in the JSON
+"$bin" bench --count 1 --cases 2 --threads 2 --passes 5 --json >"$tmp/p5.json" ||
+  { echo "FAIL: bench --passes 5 exit $?"; fail=1; }
+"$py" -c 'import json,sys; o=json.load(open(sys.argv[1])); sys.exit(0 if o["scaling_passes"] == 5 and len(o["scaling"]) == 2 else 1)' \
+  "$tmp/p5.json" || { echo "FAIL: --passes 5 not in the JSON"; fail=1; }
+for args in "--path nosuch" "--method rk9" "--threads 0" "--cases 0" "extra" "--passes 0" "--passes x"; do
   "$bin" bench $args >/dev/null 2>"$tmp/err"
   rc=$?
   [ $rc = 2 ] || { echo "FAIL: bench $args: exit $rc, want 2"; fail=1; }

@@ -31,21 +31,22 @@ static const char table3_job[] = "[job]\nname = bench-table3\n"
                                  "[records]\nsource = synth\n[levels]\npga = 0.05:1.00:0.05\n";
 
 #define PAPER_ANALYSES 15840000.0 /* 7920 cases x 20 records x 100 levels */
-#define SCALING_PASSES 3          /* interleaved passes over the thread counts, best of each */
+#define SCALING_PASSES 3          /* interleaved passes over the thread counts (--passes) */
 #define CHUNK ISW_LANES           /* analyses of one record per OpenMP task: one group */
 
 static void help(FILE *fp)
 {
     fprintf(fp,
             "usage: isosweep bench [--records SPEC] [--count N] [--cases N] [--threads N]\n"
-            "                      [--path P] [--method M] [--json] [--history FILE]\n\n"
+            "                      [--path P] [--method M] [--passes N] [--json]\n"
+            "                      [--history FILE]\n\n"
             "Runs a fixed set of analyses - a uniform sample of the paper's Table 3 cases at\n"
             "20 levels (0.05-1.00 g) on each record, records scaled to GB 50011 (site III,\n"
             "group 1) at PGA 1 g - once per method and kernel path on one thread, and prints\n"
             "steps/s, ns per analysis-step and analyses/s. Then the same analyses split over\n"
             "1, 2, 4, ... up to --threads OpenMP threads (chunks of %d analyses of one record,\n"
-            "handed out dynamically), on the default method and path, 3 interleaved passes,\n"
-            "best of each: analyses/s and speedup over one thread. The kernel computes in\n"
+            "handed out dynamically), on the default method and path, --passes interleaved\n"
+            "passes, best of each: analyses/s and speedup over one thread. The kernel computes in\n"
             "double precision only, so every figure is for double. The machine may be shared:\n"
             "compare figures as ratios within one run; the load average is printed, and\n"
             "'cpu %%' (cpu_share) is the CPU time the threads got over threads x wall time:\n"
@@ -61,6 +62,8 @@ static void help(FILE *fp)
             "                  the scaling runs' path (default: auto, the fastest)\n"
             "  --method M      only method M (event, paper); also the scaling runs' method\n"
             "                  (default: event, the converged one)\n"
+            "  --passes N      interleaved scaling passes, best of each (%d): more passes make\n"
+            "                  the speedup steadier on a host whose speed drifts\n"
             "  --json          one JSON object on stdout: runs[] (method, path, precision,\n"
             "                  ns_per_step, ...), scaling[] (threads, analyses_per_s,\n"
             "                  speedup), ns_per_step (the default method on the fastest path,\n"
@@ -70,7 +73,7 @@ static void help(FILE *fp)
             "                  (at the one-thread rate times the cores)\n"
             "  --history FILE  append that object, with utc, git, host and loadavg, as one\n"
             "                  line to FILE (the repository keeps bench/history.jsonl)\n",
-            CHUNK);
+            CHUNK, SCALING_PASSES);
 }
 
 typedef struct bench_set {
@@ -265,7 +268,7 @@ static isw_status append_history(const char *path, const char *js, const double 
 
 typedef struct bench_args {
     const char *spec, *history;
-    long count, ncases, threads;
+    long count, ncases, threads, passes;
     int path;   /* -1: every available path */
     int method; /* -1: every method */
     int json;
@@ -282,6 +285,7 @@ static int parse_args(int argc, char **argv, bench_args *a)
                                          {"method", required_argument, NULL, 'm'},
                                          {"json", no_argument, NULL, 'j'},
                                          {"history", required_argument, NULL, 'H'},
+                                         {"passes", required_argument, NULL, 'P'},
                                          {NULL, 0, NULL, 0}};
     const char *cmd = "bench";
     int c;
@@ -327,6 +331,13 @@ static int parse_args(int argc, char **argv, bench_args *a)
                 return ISW_EXIT_USAGE;
             }
             break;
+        case 'P':
+            if (isw_cli_long(cmd, "passes", optarg, &a->passes) != 0 || a->passes < 1 ||
+                a->passes > 50) {
+                isw_cli_error(cmd, "--passes: need 1 to 50");
+                return ISW_EXIT_USAGE;
+            }
+            break;
         case 'j':
             a->json = 1;
             break;
@@ -348,7 +359,7 @@ static int parse_args(int argc, char **argv, bench_args *a)
 int isw_cmd_bench(int argc, char **argv)
 {
     const char *cmd = "bench";
-    bench_args a = {NULL, NULL, 4, 48, 0, -1, -1, 0};
+    bench_args a = {NULL, NULL, 4, 48, 0, SCALING_PASSES, -1, -1, 0};
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
@@ -466,7 +477,7 @@ int isw_cmd_bench(int argc, char **argv)
     bench_fig sf[32];
     memset(sf, 0, sizeof sf);
     omp_set_dynamic(0);
-    for (int pass = 0; pass < SCALING_PASSES && st == ISW_OK; pass++)
+    for (int pass = 0; pass < (int)a.passes && st == ISW_OK; pass++)
         for (int i = 0; i < ntc && st == ISW_OK; i++) {
             bench_fig f;
             st = run_threads(&b, &in, &so, tc[i], &f, &err);
@@ -490,12 +501,14 @@ int isw_cmd_bench(int argc, char **argv)
         best_aps = aps1;
         best_path = isw_kpath_name(so.path);
     }
-    fprintf(jf, "], \"scaling_method\": \"%s\", \"scaling_path\": \"%s\", \"scaling\": [",
-            isw_method_name(so.method), isw_kpath_name(so.path));
+    fprintf(jf,
+            "], \"scaling_method\": \"%s\", \"scaling_path\": \"%s\", \"scaling_passes\": %ld, "
+            "\"scaling\": [",
+            isw_method_name(so.method), isw_kpath_name(so.path), a.passes);
     if (!a.json)
         printf("\nscaling: method %s, path %s, double precision, %d passes, best of each\n"
                "%7s %12s %12s %8s %6s\n",
-               isw_method_name(so.method), isw_kpath_name(so.path), SCALING_PASSES, "threads",
+               isw_method_name(so.method), isw_kpath_name(so.path), (int)a.passes, "threads",
                "analyses/s", "ns/step/core", "speedup", "cpu %");
     for (int i = 0; i < ntc; i++) {
         double aps = sf[i].analyses / sf[i].seconds;
