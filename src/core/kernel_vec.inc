@@ -23,12 +23,15 @@
  * stuck and slipping lanes mostly fall in different chunks.
  *
  * What bounds the step. With RK4 (four evaluations of x'' and one of the jerk per step) it was
- * the total floating-point work on Zen 4's four 256-bit pipes (a microbenchmark of
- * all-slipping groups: 7.1 ns per lane-step; the square root and the division were only 16 %
- * of it). The Hermite step evaluates x'' and the jerk once. Since then the chunk loop
- * (slip_chunk: the step, its tests and its commit) is about 43 % of the kernel's time and the
- * batched fallback about 43 % (README, performance); computing the step in single precision
- * saved only 3 % (measured), so the kernel stays in double.
+ * the total floating-point work (a microbenchmark of all-slipping groups: 7.1 ns per
+ * lane-step; the square root and the division were only 16 % of it). The Hermite step
+ * evaluates x'' and the jerk once. Since then the chunk loop (slip_chunk: the step, its tests
+ * and its commit) is about 45 % of the kernel's time and the batched fallback about 40 %
+ * (README, performance). The chunk loop is now bound by its chain more than by its operations:
+ * the development machine (AMD EPYC, CPU family 26, Zen 5) has full 512-bit pipes, and
+ * taking the predictor's square root and division into a loop of their own saved 3-4 %, while
+ * letting GCC contract multiply-adds into FMAs made the kernel 25 % slower and computing the
+ * step in single precision saved only 3 %; so the kernel stays in double, uncontracted.
  *
  * Why a batch. A fallback lane in scalar code costs 300-1000 cycles of latency-bound,
  * branchy work (root search, a step after a reversal or a breakaway); in VEC_BATCH the
