@@ -49,4 +49,30 @@ static inline isw_iso iso(double k, double c, double h1, double h0, double mu0, 
     return p;
 }
 
+/* n isolators over the kernel's corners, 10 levels each (case i / 10): K 100-600, C 0-250,
+ * h1 0.5 and 1.0, h0/h1 0-0.4, mu0 0.005-0.1, r 0-0.03, and every seventh case on the variable
+ * law (Vd 0.003, h0/h1 0.8); sc[i] = lvl * (1 + i % 10) m/s^2. The batched-fallback and the
+ * at-rest tests run these through every path. */
+static inline void mixed_cases(isw_iso *ps, double *sc, int n, double lvl)
+{
+    static const double ks[] = {100, 300, 600}, cs[] = {0, 50, 250}, mus[] = {0.005, 0.02, 0.1};
+    for (int i = 0; i < n; i++) {
+        int c = i / 10;
+        isw_iso p = isw_iso_default();
+        p.k_kn_m = ks[c % 3];
+        p.c_kns_m = cs[(c / 3) % 3];
+        p.h1_m = c % 2 ? 0.5 : 1.0;
+        p.h0_m = 0.1 * (c % 5) * p.h1_m;
+        p.mu0 = mus[(c / 2) % 3];
+        p.r_per_m = 0.01 * (c % 4);
+        if (c % 7 == 3) {
+            p.law = ISW_LAW_VAR;
+            p.vd_per_m = 0.003;
+            p.h0_m = 0.8 * p.h1_m;
+        }
+        ps[i] = p;
+        sc[i] = lvl * (double)(1 + i % 10);
+    }
+}
+
 #endif

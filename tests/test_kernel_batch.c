@@ -17,6 +17,7 @@ static long handovers;
 
 #include "check.h"
 #include "isosweep/synth.h"
+#include "kernel_fixtures.h"
 
 /* Band-limited noise (a resonator near 1.5 Hz driven by white noise) under a rise, strong-motion
  * and decay envelope, scaled to a PGA of 1 m/s^2. */
@@ -47,24 +48,7 @@ int main(void)
     double *acc = noise_record(n, 0.01, 7);
     static isw_iso ps[NA];
     static double sc[NA];
-    static const double ks[] = {100, 300, 600}, cs[] = {0, 50, 250}, mus[] = {0.005, 0.02, 0.1};
-    for (int i = 0; i < NA; i++) {
-        int c = i / 10;
-        isw_iso p = isw_iso_default();
-        p.k_kn_m = ks[c % 3];
-        p.c_kns_m = cs[(c / 3) % 3];
-        p.h1_m = c % 2 ? 0.5 : 1.0;
-        p.h0_m = 0.1 * (c % 5) * p.h1_m;
-        p.mu0 = mus[(c / 2) % 3];
-        p.r_per_m = 0.01 * (c % 4);
-        if (c % 7 == 3) {
-            p.law = ISW_LAW_VAR;
-            p.vd_per_m = 0.003;
-            p.h0_m = 0.8 * p.h1_m;
-        }
-        ps[i] = p;
-        sc[i] = 9.81 * 0.1 * (double)(1 + i % 10);
-    }
+    mixed_cases(ps, sc, NA, 9.81 * 0.1);
     static isw_result ref[NA], got[NA];
     isw_kopts o = isw_kopts_default();
     o.path = ISW_KPATH_SCALAR;

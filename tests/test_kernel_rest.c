@@ -17,6 +17,7 @@ static long retired, stopped;
 #include "kernel.c"
 
 #include "check.h"
+#include "kernel_fixtures.h"
 
 /* Sine pulses of 1 m/s^2 (period 0.6 s, three cycles) at t0 and, if t1 > 0, at t1, on
  * low-level noise with a non-zero mean (so a stuck lane's margin differs by sign). */
@@ -39,30 +40,15 @@ static double *pulse_record(size_t n, double dt, double t0, double t1)
 
 enum { NA = 290 }; /* a full group and a partial one (ISW_LANES 256) */
 
+/* The fixture's mixed cases; the partial group (ISW_LANES 256 lanes in the first) damped, of
+ * high friction and the constant law: all of its lanes come to rest early. */
 static void cases(isw_iso *ps, double *sc)
 {
-    static const double ks[] = {100, 300, 600}, cs[] = {0, 50, 250}, mus[] = {0.005, 0.02, 0.1};
-    for (int i = 0; i < NA; i++) {
-        int c = i / 10;
-        isw_iso p = isw_iso_default();
-        p.k_kn_m = ks[c % 3];
-        p.c_kns_m = cs[(c / 3) % 3];
-        p.h1_m = c % 2 ? 0.5 : 1.0;
-        p.h0_m = 0.1 * (c % 5) * p.h1_m;
-        p.mu0 = mus[(c / 2) % 3];
-        p.r_per_m = 0.01 * (c % 4);
-        if (c % 7 == 3) {
-            p.law = ISW_LAW_VAR;
-            p.vd_per_m = 0.003;
-            p.h0_m = 0.8 * p.h1_m;
-        }
-        if (i >= 256) { /* the partial group: damped, high friction, all soon at rest */
-            p.law = ISW_LAW_CONST;
-            p.c_kns_m = 250;
-            p.mu0 = 0.1;
-        }
-        ps[i] = p;
-        sc[i] = 9.81 * 0.15 * (double)(1 + i % 10);
+    mixed_cases(ps, sc, NA, 9.81 * 0.15);
+    for (int i = 256; i < NA; i++) {
+        ps[i].law = ISW_LAW_CONST;
+        ps[i].c_kns_m = 250;
+        ps[i].mu0 = 0.1;
     }
 }
 
