@@ -315,6 +315,38 @@ static void test_variable_law(void)
     free(a);
 }
 
+/* Where F_f's |x| terms bend a_s at x = 0 (the variable law, and the constant law's r), a_s's
+ * jerk jumps where a slip passes 0, and one cubic over such a step missed the peak next to the
+ * crossing: with heavy damping by up to 0.1 % at one step per sample on a FEMA record (K 200,
+ * C 200, h0/h1 0.8, Vd 0.001), and by 1.3e-4 (constant law) and 3.6e-4 (variable) here. Each
+ * side is searched on its own (kink_peak), and the peak is within 1e-4 of 64 sub-steps again
+ * (5e-5 and 3e-5 in a wider scan of K, C, h0, r, Vd and scales). */
+static void test_kink_peak(void)
+{
+    size_t n = 3001;
+    double dt = 0.01, worst = 0;
+    isw_iso ps[3] = {iso(200, 200, 1.0, 0.5, 0.001, 0.0), iso(400, 50, 1.0, 0.5, 0.001, 0.0),
+                     iso(400, 250, 1.0, 0.5, 0.005, 0.05)};
+    ps[0].law = ps[1].law = ISW_LAW_VAR;
+    ps[0].vd_per_m = 0.003;
+    ps[1].vd_per_m = 0.001;
+    double *a = quake(n, dt, 3, 1.0);
+    for (int i = 0; i < 3; i++)
+        for (double sc = 0.3; sc < 5; sc *= 2) {
+            isw_kopts o = isw_kopts_default();
+            isw_result r1, r64;
+            CHECK(isw_kernel_run(&o, &ps[i], &sc, 1, a, n, dt, &r1, NULL) == ISW_OK);
+            o.substeps = 64;
+            CHECK(isw_kernel_run(&o, &ps[i], &sc, 1, a, n, dt, &r64, NULL) == ISW_OK);
+            double e = fabs(r1.peak_acc_mps2 - r64.peak_acc_mps2) / r64.peak_acc_mps2;
+            worst = e > worst ? e : worst;
+        }
+    free(a);
+    fprintf(stderr, "kink: worst peak-acc error at one step per sample %.2e (64 sub-steps)\n",
+            worst);
+    CHECK(worst < 1e-4);
+}
+
 /* Every SIMD path gives the scalar reference's bits (no FMA, no reassociation; MODEL.md). */
 static void test_paths_identical(void)
 {
@@ -402,6 +434,7 @@ int main(void)
     test_energy();
     test_refinement();
     test_variable_law();
+    test_kink_peak();
     test_paths_identical();
     test_errors();
     return check_report("kernel");

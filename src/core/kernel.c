@@ -452,6 +452,73 @@ ISW_PURE_INLINE double cubic_interior_absmax(double c0, double c1, double c2, do
     return (cp.n >= 2.0) & (v1 > m) ? v1 : m;
 }
 
+/* Does a law bend a_s at x = 0? F_f's |x| terms (f1 |x| N, and the variable law's |x| F_sh / x)
+ * have a kink there, so a_s's time derivative jumps where a slip passes x = 0. */
+ISW_PURE_INLINE int kinked_law(double f1, int var)
+{
+    return var | (f1 != 0.0);
+}
+
+/* x0 and x1 on opposite sides of 0 (a slip segment passes x = 0: v keeps its sign on it, so x
+ * is monotone and passes 0 once). */
+ISW_PURE_INLINE int crosses_zero(double x0, double x1)
+{
+    return ((x0 < 0.0) & (x1 > 0.0)) | ((x0 > 0.0) & (x1 < 0.0));
+}
+
+/* The largest |a_s| over a slip segment that passes x = 0, from pa (the peak so far, the
+ * segment's end included): a_s is smooth on each side of the crossing but its jerk jumps there,
+ * so one cubic Hermite over the segment misses the peak next to it (by up to 0.1 % of the peak
+ * on the variable law at one step per sample, measured). The crossing u* is located on the
+ * step's cubic Hermite of x (values x0, x1 and velocities v0, v1 over h) inside (0, ue), from
+ * the chord's zero by four Newton steps (x is monotone there: quadratic convergence from a
+ * close start); there x = 0, v from the cubic Hermite of v, and the one-sided jerks come from the
+ * one-sided stiffnesses. Each side is then a cubic Hermite of its own, bounded and searched as
+ * slip_step_peak searches one. as0, jr0 and ase, jre are a_s and its jerk at the segment's
+ * ends. Pure: the scalar and the batched fallback call it alike. */
+ISW_PURE_INLINE double kink_peak(FORCE_ARGS, double c, double inv_m, double s, double x0, double v0,
+                                 double x1, double v1, double a0, double a1, double h, double ue,
+                                 double aga, double ag1, double as0, double jr0, double ase,
+                                 double jre, double pa)
+{
+    cub4 cx = hermite4(x0, h * v0, x1, h * v1);
+    double fe = cubic4(cx.c0, cx.c1, cx.c2, cx.c3, ue);
+    double us = ue * (x0 / (x0 - fe)); /* the chord's zero, then Newton kept inside (0, ue) */
+    for (int it = 0; it < 4; it++) {
+        double f = cubic4(cx.c0, cx.c1, cx.c2, cx.c3, us);
+        double d = dcubic4(cx.c1, cx.c2, cx.c3, us);
+        double un = d != 0.0 ? us - f / d : us;
+        double ul = un < 0.0 ? 0.0 : un;
+        us = ul > ue ? ue : ul;
+    }
+    cub4 cv = hermite4(v0, h * a0, v1, h * a1);
+    double vs = cubic4(cv.c0, cv.c1, cv.c2, cv.c3, us), ags = aga + (ag1 - aga) * us;
+    /* forces and one-sided stiffnesses at x = 0 (stiff_at's expressions, sgn(x) = -1, +1) */
+    double il = inv_length(h1sq, 0.0), il3 = il * il * il;
+    double fsl = k - kh0 * il, n = mg + fsl * h1;
+    double ff0 = var ? 0.0 : f0 * n; /* force_at's at x = 0 (the variable law is 0 there) */
+    double ass = -(0.0 + c * vs + sflip(s, ff0)) * inv_m;
+    double dfsh = k - kh0h1sq * il3;
+    double g = f1 * n + (var ? dfsh : 0.0);
+    double gc = var & (g <= 0.0) ? 0.0 : g; /* the variable law clamped at mu = 0 next to 0 */
+    double dpos = dfsh + sflip(s, gc), dneg = dfsh + sflip(s, -gc);
+    double xdd = ass - ags;
+    double jpos = -(dpos * vs + c * xdd) * inv_m, jneg = -(dneg * vs + c * xdd) * inv_m;
+    double ja = x0 > 0.0 ? jpos : jneg, jb = x0 > 0.0 ? jneg : jpos; /* before, after u* */
+    double aas = fabs(ass);
+    double p2 = aas > pa ? aas : pa;
+    double H1 = us * h, H2 = (ue - us) * h;
+    double b1 = fabs(as0 + jr0 * (H1 * ONE_THIRD)), b2 = fabs(ass - ja * (H1 * ONE_THIRD));
+    cub4 c1 = hermite4(as0, jr0 * H1, ass, ja * H1);
+    double m1 = (b1 <= p2) & (b2 <= p2) ? 0.0 : cubic_interior_absmax(c1.c0, c1.c1, c1.c2, c1.c3);
+    double p3 = m1 > p2 ? m1 : p2;
+    double b3 = fabs(ass + jb * (H2 * ONE_THIRD)), b4 = fabs(ase - jre * (H2 * ONE_THIRD));
+    cub4 c2 = hermite4(ass, jb * H2, ase, jre * H2);
+    double m2 = (b3 <= p3) & (b4 <= p3) ? 0.0 : cubic_interior_absmax(c2.c0, c2.c1, c2.c2, c2.c3);
+    (void)kh0h1;
+    return m2 > p3 ? m2 : p3;
+}
+
 /* q'(u) of the cubic. */
 static inline double dcubic(const double c[4], double u)
 {
@@ -537,14 +604,25 @@ static void hist(lane *L, double t, double ag, double as)
 
 /* Interior peak of |a_s| on a slip step over h from x'' = a0 (jerk jr0) to a1 (jerk jr1);
  * jr1 becomes the lane's jerk. */
+/* The step's data for kink_peak: its x, v and x'' at both ends over h, a_g over it, and the
+ * segment's end ue (1, or the zero of v) and x there. */
+typedef struct step_cubics {
+    double x0, v0, x1, v1, a0, a1, h, ue, aga, ag1, xe;
+} step_cubics;
+
 static void slip_step_peak(lane *L, double a0, double jr0, double ag0, double a1, double jr1,
-                           double ag1, double h)
+                           double ag1, double h, const step_cubics *k)
 {
     double as0 = a0 + ag0, as1 = a1 + ag1;
     peak_acc(L, as1);
     double h3 = h * ONE_THIRD;
     L->jerk = jr1;
     L->jerk_ok = 1;
+    if (kinked_law(L->f1, L->law) & crosses_zero(k->x0, k->xe)) {
+        L->pa = kink_peak(FORCE_P(L), L->c, L->inv_m, L->s, k->x0, k->v0, k->x1, k->v1, k->a0,
+                          k->a1, k->h, k->ue, k->aga, k->ag1, as0, jr0, as1, jr1, L->pa);
+        return;
+    }
     /* Bernstein control points bound the cubic: skip when it cannot beat the peak. */
     double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
     if (b1 <= L->pa && b2 <= L->pa)
@@ -701,8 +779,9 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
                 uc = first_root(c, s);
             }
         }
+        step_cubics kc = {x0, v0, x1, v1, a0, a1, h, 1.0, aga, ag1, x1};
         if (uc < 0.0) {
-            slip_step_peak(L, a0, j0, aga, a1, j1, ag1, h);
+            slip_step_peak(L, a0, j0, aga, a1, j1, ag1, h, &kc);
             L->x = x1;
             L->v = v1;
             L->acc = a1;
@@ -719,7 +798,9 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
         double xc = cubic(cx, uc), fshc, ffc;
         forces(L, xc, &fshc, &ffc);
         double ac = -agc - (fshc + L->c * 0.0 + s * ffc) * L->inv_m; /* acc_eval's, at v = 0 */
-        slip_step_peak(L, a0, j0, aga, ac, slip_jerk(L, xc, 0.0, ac, s), agc, hc);
+        kc.ue = uc;
+        kc.xe = xc;
+        slip_step_peak(L, a0, j0, aga, ac, slip_jerk(L, xc, 0.0, ac, s), agc, hc, &kc);
         L->x = xc;
         L->v = 0.0;
         L->t = ta + hc;
@@ -932,7 +1013,7 @@ typedef struct vbatch {
     double P0[VW], P1[VW], P2[VW], P3[VW], lo[VW], hi[VW], u[VW];
     double xc[VW], fshc[VW], ffc[VW], agc[VW], hc[VW], ncp[VW];
     double sx1[VW], sv1[VW], sa1[VW], sg1[VW], sh[VW], as0[VW], as1[VW], jr0[VW], jr1[VW];
-    int seg[VW], rk[VW], mode[VW], nr[VW], ev[VW], pk[VW];
+    int seg[VW], rk[VW], mode[VW], nr[VW], ev[VW], pk[VW], kk[VW];
 } vbatch;
 
 /* A group of VW analyses on one record: parameters and hot state as arrays (lanes), plus the
@@ -945,7 +1026,7 @@ typedef struct vgroup {
     double scale[VW];
     int law[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
-    int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
+    int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW], kq[VW];
     /* a slipping lane's Hermite step over the interval (x, v, x'' and the jerk at its end,
      * clamps), for its fallback; fallbacks per chunk */
     double px1[VW], pv1[VW], pa1[VW], pjr1[VW];
@@ -1016,6 +1097,7 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     G->ncl[i] = 0;
     G->nsteps[i] = 0;
     G->fb[i] = 0;
+    G->kq[i] = 0;
     G->cfb[i / VCH] = 0;
     G->cdirty[i / VCH] = 1;
     vgroup_from_lane(G, i);
@@ -1055,7 +1137,11 @@ slip_chunk(vgroup *G, int i0, int uconst, double h, double h3, const double *ag0
         double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
         double b1 = fabs(as0 + G->jerk[i] * h3), b2 = fabs(as1 - jr1 * h3);
         int slipping = G->live[i] & !G->stuck[i];
-        int ok = slipping & !maybe & G->jok[i] & (b1 <= pa1) & (b2 <= pa1);
+        /* a step that passes x = 0 on a law that bends a_s there: its peak is kink_peak's
+         * (kink_commit, after this loop), not the one cubic's bound */
+        int base = slipping & !maybe & G->jok[i];
+        int kink = base & kinked_law(G->f1[i], var) & crosses_zero(x0, x1);
+        int ok = base & !kink & (b1 <= pa1) & (b2 <= pa1);
         double ax1 = fabs(x1);
         G->x[i] = ok ? x1 : x0;
         G->v[i] = ok ? v1 : v0;
@@ -1065,10 +1151,34 @@ slip_chunk(vgroup *G, int i0, int uconst, double h, double h3, const double *ag0
         G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
         G->ncl[i] += ok ? ncl : 0;
         G->nsteps[i] += ok;
-        G->fb[i] = slipping & !ok;
-        fbc |= slipping & !ok;
+        G->fb[i] = slipping & !ok & !kink;
+        G->kq[i] = kink;
+        fbc |= (slipping & !ok & !kink) | (kink << 1);
     }
     return fbc;
+}
+
+/* The lanes of the chunk at i0 that slip_chunk left to kink_peak (kq): their peak, and the
+ * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
+ * passes x = 0 once per half cycle). The same bits as the fallback's slip_step_peak. */
+static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1)
+{
+    for (int i = i0; i < i0 + VCH; i++) {
+        if (!G->kq[i]) continue;
+        double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], x1 = G->px1[i], a1 = G->pa1[i];
+        double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
+        double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
+        G->pa[i] = kink_peak(GROUP_P(G, i), G->s[i], x0, v0, x1, G->pv1[i], a0, a1, h, 1.0, ag0[i],
+                             ag1[i], as0, G->jerk[i], as1, G->pjr1[i], pa1);
+        G->x[i] = x1;
+        G->v[i] = G->pv1[i];
+        G->acc[i] = a1;
+        G->jerk[i] = G->pjr1[i];
+        G->pd[i] = fabs(x1) > G->pd[i] ? fabs(x1) : G->pd[i];
+        G->ncl[i] += G->pncl[i];
+        G->nsteps[i]++;
+        G->kq[i] = 0;
+    }
 }
 
 /* (no batched fallback on the baseline ISA: GCC 12 fails on it there, an internal compiler error

@@ -315,8 +315,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             B->sh[j] = ev ? hc : h;
         }
         /* slip_step_peak: a_s at the end, the jerks, the Bernstein bound... */
-        int anypk = 0;
-#pragma omp simd reduction(| : anypk)
+        int anypk = 0, anykk = 0;
+#pragma omp simd reduction(| : anypk, anykk)
         for (int j = 0; j < nb; j++) {
             int a = B->seg[j];
             double a0 = B->acc[j], A1 = B->sa1[j], H = B->sh[j];
@@ -328,7 +328,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             double jr0 = B->jr0[j];
             double h3 = H * ONE_THIRD;
             double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
-            int pk = a & !((b1 <= pa1) & (b2 <= pa1));
+            int kk = a & kinked_law(B->f1[j], B->law[j]) & crosses_zero(B->x[j], B->sx1[j]);
+            int pk = a & !kk & !((b1 <= pa1) & (b2 <= pa1));
             B->pa[j] = a ? pa1 : pa;
             B->jerk[j] = a ? jr1 : B->jerk[j];
             B->jok[j] = a ? 1 : B->jok[j];
@@ -336,7 +337,9 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             B->as1[j] = as1;
             B->jr1[j] = jr1;
             B->pk[j] = pk;
+            B->kk[j] = kk;
             anypk |= pk;
+            anykk |= kk;
         }
         /* ...and the interior extrema of a_s's cubic Hermite where the bound cannot decide. */
 #pragma omp simd
@@ -346,6 +349,15 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             double m = cubic_interior_absmax(ca.c0, ca.c1, ca.c2, ca.c3);
             double am = fabs(m), pa = B->pa[j];
             B->pa[j] = B->pk[j] & (am > pa) ? am : pa;
+        }
+        /* A segment that passes x = 0 on a law that bends a_s there: kink_peak (kernel.c). */
+#pragma omp simd
+        for (int j = 0; j < (anykk ? nb : 0); j++) {
+            double ue = B->ev[j] ? B->uc[j] : 1.0;
+            double pk = kink_peak(GROUP_P(B, j), B->s[j], B->x[j], B->v[j], B->x1[j], B->v1[j],
+                                  B->acc[j], B->a1[j], B->h[j], ue, B->aga[j], B->ag1[j],
+                                  B->as0[j], B->jr0[j], B->as1[j], B->jr1[j], B->pa[j]);
+            B->pa[j] = B->kk[j] ? pk : B->pa[j];
         }
         /* The commit: the step's end, or the zero and at_rest_event (stick or reverse). */
 #pragma omp simd
@@ -478,8 +490,11 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
     /* The Hermite step, the event tests and the commit (slip_chunk, kernel.c). */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
-        G->cfb[c] = G->uconst ? slip_chunk(G, i0, 1, h, h3, ag0, ag1)
-                              : slip_chunk(G, i0, 0, h, h3, ag0, ag1);
+        int r = G->uconst ? slip_chunk(G, i0, 1, h, h3, ag0, ag1)
+                          : slip_chunk(G, i0, 0, h, h3, ag0, ag1);
+        G->cfb[c] = r & 1;
+        if (r & 2)
+            kink_commit(G, i0, h, ag0, ag1);
     }
     for (int q = 0; q < nhld; q++) {
         const int c = hld[q], i0 = c * VCH;
