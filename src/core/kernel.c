@@ -460,10 +460,11 @@ ISW_PURE_INLINE int kinked_law(double f1, int var)
 }
 
 /* x0 and x1 on opposite sides of 0 (a slip segment passes x = 0: v keeps its sign on it, so x
- * is monotone and passes 0 once). */
+ * is monotone and passes 0 once). As one product: two operations in the SIMD step's loop, where
+ * four comparisons cost 3 % more; it misses only x0 and x1 both within 1e-154 m of 0. */
 ISW_PURE_INLINE int crosses_zero(double x0, double x1)
 {
-    return ((x0 < 0.0) & (x1 > 0.0)) | ((x0 > 0.0) & (x1 < 0.0));
+    return x0 * x1 < 0.0;
 }
 
 /* The largest |a_s| over a slip segment that passes x = 0, from pa (the peak so far, the
@@ -1026,7 +1027,7 @@ typedef struct vgroup {
     double scale[VW];
     int law[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
-    int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW], kq[VW];
+    int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
     /* a slipping lane's Hermite step over the interval (x, v, x'' and the jerk at its end,
      * clamps), for its fallback; fallbacks per chunk */
     double px1[VW], pv1[VW], pa1[VW], pjr1[VW];
@@ -1097,7 +1098,6 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     G->ncl[i] = 0;
     G->nsteps[i] = 0;
     G->fb[i] = 0;
-    G->kq[i] = 0;
     G->cfb[i / VCH] = 0;
     G->cdirty[i / VCH] = 1;
     vgroup_from_lane(G, i);
@@ -1152,19 +1152,23 @@ slip_chunk(vgroup *G, int i0, int uconst, double h, double h3, const double *ag0
         G->ncl[i] += ok ? ncl : 0;
         G->nsteps[i] += ok;
         G->fb[i] = slipping & !ok & !kink;
-        G->kq[i] = kink;
         fbc |= (slipping & !ok & !kink) | (kink << 1);
     }
     return fbc;
 }
 
-/* The lanes of the chunk at i0 that slip_chunk left to kink_peak (kq): their peak, and the
+/* The lanes of the chunk at i0 that slip_chunk left to kink_peak: their peak, and the
  * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
  * passes x = 0 once per half cycle). The same bits as the fallback's slip_step_peak. */
 static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1)
 {
     for (int i = i0; i < i0 + VCH; i++) {
-        if (!G->kq[i]) continue;
+        /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
+         * ok lane's x1 replaced) nor fallen back, across 0 */
+        int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) &
+                 crosses_zero(G->x[i], G->px1[i]);
+        if (!kq)
+            continue;
         double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], x1 = G->px1[i], a1 = G->pa1[i];
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
         double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
@@ -1177,7 +1181,6 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
         G->pd[i] = fabs(x1) > G->pd[i] ? fabs(x1) : G->pd[i];
         G->ncl[i] += G->pncl[i];
         G->nsteps[i]++;
-        G->kq[i] = 0;
     }
 }
 
