@@ -494,11 +494,13 @@ ISW_PURE_INLINE double kink_peak(FORCE_ARGS, double c, double inv_m, double s, d
     }
     cub4 cv = hermite4(v0, h * a0, v1, h * a1);
     double vs = cubic4(cv.c0, cv.c1, cv.c2, cv.c3, us), ags = aga + (ag1 - aga) * us;
-    /* forces and one-sided stiffnesses at x = 0 (stiff_at's expressions, sgn(x) = -1, +1) */
+    /* forces at x = 0, and the one-sided stiffnesses (stiff_at's expressions, sgn(x) = -1, +1) */
     double il = inv_length(h1sq, 0.0), il3 = il * il * il;
     double fsl = k - kh0 * il, n = mg + fsl * h1;
-    double ff0 = var ? 0.0 : f0 * n; /* force_at's at x = 0 (the variable law is 0 there) */
-    double ass = -(0.0 + c * vs + sflip(s, ff0)) * inv_m;
+    double ff0;
+    int cl;
+    double fsh0 = force_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, 0.0, il, &ff0, &cl);
+    double ass = -(fsh0 + c * vs + sflip(s, ff0)) * inv_m;
     double dfsh = k - kh0h1sq * il3;
     double g = f1 * n + (var ? dfsh : 0.0);
     double gc = var & (g <= 0.0) ? 0.0 : g; /* the variable law clamped at mu = 0 next to 0 */
@@ -516,7 +518,6 @@ ISW_PURE_INLINE double kink_peak(FORCE_ARGS, double c, double inv_m, double s, d
     double b3 = fabs(ass + jb * (H2 * ONE_THIRD)), b4 = fabs(ase - jre * (H2 * ONE_THIRD));
     cub4 c2 = hermite4(ass, jb * H2, ase, jre * H2);
     double m2 = (b3 <= p3) & (b4 <= p3) ? 0.0 : cubic_interior_absmax(c2.c0, c2.c1, c2.c2, c2.c3);
-    (void)kh0h1;
     return m2 > p3 ? m2 : p3;
 }
 
