@@ -12,7 +12,9 @@
  * step_event's logic for that step: in VEC_BATCH, which gathers the step's fallback lanes of
  * the group and runs step_event's loop body as SIMD loops over them (again the same
  * expressions, as selects; a lane needing more passes than the batch makes goes on in the
- * scalar step_event_from), or, for a single lane, in step_event itself.
+ * scalar step_event_from), or, for a single lane, in step_event itself. A lane whose otherwise
+ * common step passes x = 0 on a law that bends a_s there is finished per lane by kink_commit
+ * (kernel.c), which searches its peak with kink_peak as step_event does.
  *
  * Why loops over chunks. One step is a chain of a force evaluation, a square root and a
  * division deep, and a lane's next step needs this one's end: done lane-vector by lane-vector
