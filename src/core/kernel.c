@@ -227,18 +227,28 @@ static inline void forces(lane *L, double x, double *fsh, double *ff)
 
 /* d(F_sh + s F_f)/dx while slipping in direction s, pure: the stiffness that the jerk of a_s
  * and the Hermite step's corrector need. */
+/* The stiffness's parts that do not depend on the side of x = 0, from il = 1/L: F_sh / x
+ * (*fsl, force_at's bits), N, dF_sh/dx = K (1 - h0 h1^2 / L^3), and the return value g, the
+ * factor of sgn(x) in dF_f/dx (f1 N + [var] dF_sh/dx); stiff_at's and kink_peak's, pure. */
+ISW_PURE_INLINE double stiff_g(double k, double h1, double kh0, double kh0h1sq, double mg,
+                               double f1, int var, double il, double *fsl, double *n,
+                               double *dfsh)
+{
+    *fsl = k - kh0 * il;
+    *n = mg + *fsl * h1;
+    *dfsh = k - kh0h1sq * (il * il * il);
+    return f1 * *n + (var ? *dfsh : 0.0);
+}
+
 ISW_PURE_INLINE double stiff_at(FORCE_ARGS, double x, double il, double s)
 {
     (void)h1sq;
-    double il3 = il * il * il;
-    double fsl = k - kh0 * il; /* force_eval's: the same bits */
-    double n = mg + fsl * h1;
+    double il3 = il * il * il, fsl, n, dfsh;
+    double g = stiff_g(k, h1, kh0, kh0h1sq, mg, f1, var, il, &fsl, &n, &dfsh);
     double ax = fabs(x);
     double raw = (f0 + f1 * ax) * n + (var ? ax * fsl : 0.0);
-    double dfsh = k - kh0h1sq * il3; /* K (1 - h0 h1^2 / L^3) */
-    double dn = kh0h1 * x * il3;     /* dN/dx = K h0 h1 x / L^3 */
-    /* d F_f / dx = (f0 + f1 |x|) dN/dx + sgn(x) (f1 N + [var] dF_sh/dx), 0 where clamped */
-    double g = f1 * n + (var ? dfsh : 0.0);
+    double dn = kh0h1 * x * il3; /* dN/dx = K h0 h1 x / L^3 */
+    /* d F_f / dx = (f0 + f1 |x|) dN/dx + sgn(x) g, 0 where clamped */
     double sgx = x > 0.0 ? g : -g;
     double sg = x == 0.0 ? 0.0 : sgx;
     double dff0 = (f0 + f1 * ax) * dn + sg;
@@ -495,14 +505,11 @@ ISW_PURE_INLINE double kink_peak(FORCE_ARGS, double c, double inv_m, double s, d
     cub4 cv = hermite4(v0, h * a0, v1, h * a1);
     double vs = cubic4(cv.c0, cv.c1, cv.c2, cv.c3, us), ags = aga + (ag1 - aga) * us;
     /* forces at x = 0, and the one-sided stiffnesses (stiff_at's expressions, sgn(x) = -1, +1) */
-    double il = inv_length(h1sq, 0.0), il3 = il * il * il;
-    double fsl = k - kh0 * il, n = mg + fsl * h1;
-    double ff0;
+    double il = inv_length(h1sq, 0.0), ff0, fsl, n, dfsh;
     int cl;
     double fsh0 = force_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, 0.0, il, &ff0, &cl);
     double ass = -(fsh0 + c * vs + sflip(s, ff0)) * inv_m;
-    double dfsh = k - kh0h1sq * il3;
-    double g = f1 * n + (var ? dfsh : 0.0);
+    double g = stiff_g(k, h1, kh0, kh0h1sq, mg, f1, var, il, &fsl, &n, &dfsh);
     double gc = var & (g <= 0.0) ? 0.0 : g; /* the variable law clamped at mu = 0 next to 0 */
     double dpos = dfsh + sflip(s, gc), dneg = dfsh + sflip(s, -gc);
     double xdd = ass - ags;
@@ -1289,11 +1296,9 @@ static int retire_at_rest(vgroup *G, const rest_tab *T, size_t k, size_t npts, d
     }
 #ifdef RETIRE_HOOK
     RETIRE_HOOK(nrest, any); /* tests only */
-#else
-    (void)nrest;
 #endif
-    for (int c = 0; c < G->nw / VCH; c++)
-        G->cdirty[c] = 1;
+    for (int c = 0; nrest > 0 && c < G->nw / VCH; c++)
+        G->cdirty[c] = 1; /* (lanes left: the chunks' slip and held flags are scanned again) */
     return any;
 }
 
@@ -1482,7 +1487,8 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
             return isw_err_set(err, ISW_ERR_NOMEM, "kernel: out of memory (%zu bytes)",
                                sizeof *G);
         memset(&G->B, 0, sizeof G->B); /* the batch's padding lanes compute on these */
-        if (rest_tab_init(&T, acc, npts)) {
+        /* (only the one-step-per-sample loop retires lanes: see retire_at_rest) */
+        if (o->substeps == 1 && rest_tab_init(&T, acc, npts)) {
             free(G);
             return isw_err_set(err, ISW_ERR_NOMEM, "kernel: out of memory (%zu bytes)",
                                3 * npts * sizeof(double));
