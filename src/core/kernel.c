@@ -170,6 +170,32 @@ ISW_PURE_INLINE int stays_stuck(double m, double fsh, double ff, double ag, doub
     return (fabs(u1) <= ff) & (fabs(u0) <= ff);
 }
 
+/* A stuck lane's breakaway over [ta, t1], the end of the interval from t0 (a_g = g0) to
+ * t0 + span (g1), for a lane that does not stay stuck: m a_g + F_sh is linear in t, so it
+ * leaves +-F_f at tb, where a_g is agb; the slip direction sn opposes it, and x'' is accb
+ * there (0 inside the interval, where the forces balance; nonzero at ta when it is already
+ * out of +-F_f). Pure, by value: the batch's stuck loop and break_chunk (the same bits). */
+typedef struct brk4 {
+    double tb, agb, sn, accb;
+} brk4;
+
+ISW_PURE_INLINE brk4 break_away(double m, double fsh, double ff, double inv_m, double t0,
+                                double span, double g0, double g1, double ta, double t1)
+{
+    double aga = ag_at(g0, g1, t0, span, ta);
+    double u0 = m * aga + fsh, u1 = m * g1 + fsh;
+    double lim = u1 > ff ? ff : -ff;
+    double th = (lim - u0) / (u1 - u0);
+    double thl = th > 1.0 ? 1.0 : th;
+    double thc = th < 0.0 ? 0.0 : thl;
+    double th1 = fabs(u0) <= ff ? thc : 0.0;
+    double u = fabs(u0) > ff ? u0 : u1;
+    double tb = ta + th1 * (t1 - ta);
+    double sn = u > 0.0 ? -1.0 : 1.0;
+    brk4 r = {tb, ag_at(g0, g1, t0, span, tb), sn, fabs(u0) > ff ? (-u0 - sn * ff) * inv_m : 0.0};
+    return r;
+}
+
 /* 1 / L(x) = 1 / sqrt(h1^2 + x^2) (MODEL.md eq. 1): the one square root and the one division of
  * a force evaluation; F_sh, N, F_f and their derivatives are products of it. force_eval and
  * jerk_eval at the same x compute it the same way, so the compiler computes it once; force_at
@@ -1036,6 +1062,7 @@ typedef struct vgroup {
     int law[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
     int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
+    int nev[VW]; /* events counted outside the lane structs (break_chunk's breakaways) */
     /* a slipping lane's Hermite step over the interval (x, v, x'' and the jerk at its end,
      * clamps), for its fallback; fallbacks per chunk */
     double px1[VW], pv1[VW], pa1[VW], pjr1[VW];
@@ -1105,6 +1132,7 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     G->live[i] = live;
     G->ncl[i] = 0;
     G->nsteps[i] = 0;
+    G->nev[i] = 0;
     G->fb[i] = 0;
     G->cfb[i / VCH] = 0;
     G->cdirty[i / VCH] = 1;
@@ -1190,6 +1218,70 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
         G->ncl[i] += G->pncl[i];
         G->nsteps[i]++;
     }
+}
+
+/* The held lanes of the chunk at i0 that break away inside the step (fb set by the held loop):
+ * the batch's breakaway and its slip segment to t1, per lane as selects, committed where that
+ * segment is a common one (no zero of v by the Bernstein test, no possible interior peak of
+ * |a_s|, not across x = 0 on a law that bends a_s there) - 99.9 % of breakaways, which were
+ * 28 % of the batch's lanes. The batch's expressions in its order, so its bits (and
+ * step_event's). The other lanes keep fb for the fallback, which starts them again from the
+ * stuck state. Returns whether a lane of the chunk still falls back. */
+static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, double t1,
+                                                             const double *ag0, const double *ag1)
+{
+    const double t0 = G->tnow, span = t1 - t0;
+    int fbc = 0;
+#pragma omp simd reduction(| : fbc)
+    for (int j = 0; j < VCH; j++) {
+        int i = i0 + j, ncl = 0, var = G->law[i];
+        double g0 = ag0[i], g1 = ag1[i], fsh = G->fsh_st[i], ff = G->ff_st[i], im = G->inv_m[i];
+        int cand = G->fb[i] & G->live[i] & G->stuck[i];
+        int stay = stays_stuck(G->m[i], fsh, ff, ag_at(g0, g1, t0, span, t0), g1);
+        brk4 b = break_away(G->m[i], fsh, ff, im, t0, span, g0, g1, t0, t1);
+        double pa = G->pa[i], agba = fabs(b.agb), pbr = agba > pa ? agba : pa;
+        double x0 = G->x[i], v0 = 0.0, a0 = b.accb, s = b.sn, h = t1 - b.tb;
+        double jr0 = -(G->c[i] * a0) * im; /* jerk_at's v = 0 form */
+        double x1, v1, a1, jr1;
+        herm_eval(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
+                  G->f0[i], G->f1[i], var, G->c[i], im, x0, v0, a0, jr0, b.agb, g1, h, s, &x1, &v1,
+                  &a1, &jr1, &ncl);
+        double h3 = h * ONE_THIRD;
+        /* against(s, y) as s y <= 0 (the same for s = +-1): GCC, which knows that s is +-1
+         * here, turns against's form into a select of two comparisons it cannot vectorize */
+        int maybe = (s * v1 <= 0.0) | (s * (v0 + a0 * h3) <= 0.0) | (s * (v1 - a1 * h3) <= 0.0);
+        /* v starts at 0: the batch's test of s v / u near 0 (q, its cubic over u), whether the
+         * Bernstein test's possible zero is one */
+        cub4 hv = hermite4(v0, h * a0, v1, h * a1);
+        /* (the batch's q0 == 0 is s c1 <= 0; its selects of tests as selects of doubles, which
+         * GCC vectorizes here) */
+        int qz = s * hv.c1 <= 0.0;
+        double q0 = qz ? 0.0 : hv.c1, q1 = hv.c2, q2 = hv.c3;
+        double e1 = qz ? s * q1 : s * (q0 + 0.5 * q1), e2 = qz ? s * (q1 + q2) : s * (q0 + q1 + q2);
+        int noroot = (!maybe) | ((e1 > 0.0) & (e2 > 0.0));
+        double as0 = a0 + b.agb, as1 = a1 + g1, aas1 = fabs(as1);
+        double pa1 = aas1 > pbr ? aas1 : pbr;
+        double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
+        int kk = kinked_law(G->f1[i], var) & crosses_zero(x0, x1);
+        int ok = cand & !stay & (b.tb < t1) & noroot & !kk & (b1 <= pa1) & (b2 <= pa1);
+        double ax1 = fabs(x1);
+        G->x[i] = ok ? x1 : x0;
+        G->v[i] = ok ? v1 : G->v[i];
+        G->acc[i] = ok ? a1 : G->acc[i];
+        G->s[i] = ok ? s : G->s[i];
+        G->t[i] = ok ? t1 : G->t[i];
+        G->pa[i] = ok ? pa1 : pa;
+        G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
+        G->jerk[i] = ok ? jr1 : G->jerk[i];
+        G->jok[i] |= ok;
+        G->stuck[i] &= !ok;
+        G->ncl[i] += ok ? ncl : 0;
+        G->nsteps[i] += ok;
+        G->nev[i] += ok;
+        G->fb[i] = G->fb[i] & !ok;
+        fbc |= G->fb[i];
+    }
+    return fbc;
 }
 
 /* (no batched fallback on the baseline ISA: GCC 12 fails on it there, an internal compiler error
@@ -1388,6 +1480,7 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
         G->t[i] = G->live[i] ? tprev : G->t[i];
         vgroup_to_lane(G, i);
         L->steps += (uint32_t)G->nsteps[i];
+        L->events += (uint32_t)G->nev[i];
         count_clamps(L, G->ncl[i]);
         if (!(L->stuck && fabs(L->fsh_st) <= L->ff_st))
             L->flags |= ISW_FLAG_UNSETTLED;

@@ -127,20 +127,10 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         for (int j = 0; j < (anys ? nb : 0); j++) {
             int a = B->act[j] & B->stuck[j];
             double ta = B->t[j], t0 = B->t0[j], g0 = B->ag0[j], g1 = B->ag1[j], span = t1 - t0;
-            double aga = ag_at(g0, g1, t0, span, ta);
             double fsh = B->fsh_st[j], ff = B->ff_st[j];
-            double u0 = B->m[j] * aga + fsh, u1 = B->m[j] * g1 + fsh;
-            int stay = stays_stuck(B->m[j], fsh, ff, aga, g1);
-            double lim = u1 > ff ? ff : -ff;
-            double th = (lim - u0) / (u1 - u0);
-            double thl = th > 1.0 ? 1.0 : th;
-            double thc = th < 0.0 ? 0.0 : thl;
-            double th1 = fabs(u0) <= ff ? thc : 0.0;
-            double u = fabs(u0) > ff ? u0 : u1;
-            double tb = ta + th1 * (t1 - ta);
-            double agb = ag_at(g0, g1, t0, span, tb);
-            double sn = u > 0.0 ? -1.0 : 1.0;
-            double accb = fabs(u0) > ff ? (-u0 - sn * ff) * B->inv_m[j] : 0.0;
+            int stay = stays_stuck(B->m[j], fsh, ff, ag_at(g0, g1, t0, span, ta), g1);
+            brk4 b = break_away(B->m[j], fsh, ff, B->inv_m[j], t0, span, g0, g1, ta, t1);
+            double tb = b.tb, agb = b.agb, sn = b.sn, accb = b.accb;
             int st = a & stay, br = a & !stay;
             int nev1 = B->nev[j] + 1, capd = nev1 > MAX_EVENTS_PER_STEP;
             double pa = B->pa[j], ag1a = fabs(g1), agba = fabs(agb);
@@ -456,7 +446,7 @@ VEC_FN VEC_SCALE(const vgroup *G, double a, double *ag)
 
 VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double *ag1)
 {
-    int act[VNCH], hld[VNCH], nact = 0, nhld = 0;
+    int act[VNCH], hld[VNCH], brk[VNCH], nact = 0, nhld = 0, nbrk = 0;
     const int nch = G->nw / VCH;
     for (int c = 0; c < nch; c++) {
         /* A lane changes between stuck and slipping only in a fallback, and leaves only in
@@ -514,6 +504,15 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             fbc |= held & !stay;
         }
         G->cfb[c] |= fbc;
+        brk[nbrk] = c;
+        nbrk += fbc;
+    }
+    /* Breakaways: most finish in break_chunk (kernel.c); the chunks' flags change. */
+    for (int q = 0; q < nbrk; q++) {
+        const int c = brk[q], i0 = c * VCH;
+        int r = break_chunk(G, i0, t1, ag0, ag1);
+        G->cfb[c] = r; /* (the chunk's other fallbacks included: r is its lanes' fb) */
+        G->cdirty[c] = 1;
     }
     /* The fallback lanes; their flags are cleared (fb and cfb are 0 at a step's start) and
      * their chunks marked for a scan. */
