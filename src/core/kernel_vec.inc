@@ -5,10 +5,13 @@
  *
  * Every lane takes the common path in lock step: a stuck lane that stays stuck, or a slipping
  * lane whose Hermite step has no zero of v (Bernstein test), no possible interior peak of
- * |a_s| above its running peak, and a valid jerk from the previous step. Those steps are
- * computed here with the same pure functions (herm_eval, force_eval, acc_eval, jerk_eval) and
- * the same expressions as the scalar step_event, written as selects, so the bits agree. Any
- * other lane (breakaway, slip-to-stick, reversal, a possible new interior peak) falls back to
+ * |a_s| above its running peak, and a valid jerk from the previous step; and a stuck lane that
+ * breaks away inside the step and then slips to its end without another event (break_chunk,
+ * kernel.c: the batch's breakaway and slip segment for a chunk of lanes). Those steps are
+ * computed here with the same pure functions (herm_eval, force_eval, acc_eval, jerk_eval,
+ * break_away) and the same expressions as the scalar step_event, written as selects, so the
+ * bits agree. Any other lane (slip-to-stick, reversal, a possible new interior peak, a
+ * breakaway followed by another event) falls back to
  * step_event's logic for that step: in VEC_BATCH, which gathers the step's fallback lanes of
  * the group and runs step_event's loop body as SIMD loops over them (again the same
  * expressions, as selects; a lane needing more passes than the batch makes goes on in the
@@ -28,8 +31,8 @@
  * the total floating-point work (a microbenchmark of all-slipping groups: 7.1 ns per
  * lane-step; the square root and the division were only 16 % of it). The Hermite step
  * evaluates x'' and the jerk once. Since then the chunk loop (slip_chunk: the step, its tests
- * and its commit) is about 45 % of the kernel's time and the batched fallback about 40 %
- * (README, performance). The chunk loop is now bound by its chain more than by its operations:
+ * and its commit) is about 45 % of the kernel's time and the batched fallback about 30 %
+ * (40 % before break_chunk; README, performance). The chunk loop is now bound by its chain more than by its operations:
  * the development machine (AMD EPYC, CPU family 26, Zen 5) has full 512-bit pipes, and
  * taking the predictor's square root and division into a loop of their own saved 3-4 %, while
  * letting GCC contract multiply-adds into FMAs made the kernel 25 % slower and computing the
