@@ -5,10 +5,13 @@
  *
  * Every lane takes the common path in lock step: a stuck lane that stays stuck, or a slipping
  * lane whose Hermite step has no zero of v (Bernstein test), no possible interior peak of
- * |a_s| above its running peak, and a valid jerk from the previous step. Those steps are
- * computed here with the same pure functions (herm_eval, force_eval, acc_eval, jerk_eval) and
- * the same expressions as the scalar step_event, written as selects, so the bits agree. Any
- * other lane (breakaway, slip-to-stick, reversal, a possible new interior peak) falls back to
+ * |a_s| above its running peak, and a valid jerk from the previous step; and a stuck lane that
+ * breaks away inside the step and then slips to its end without another event (break_chunk,
+ * kernel.c: the batch's breakaway and slip segment for a chunk of lanes). Those steps are
+ * computed here with the same pure functions (herm_eval, force_eval, acc_eval, jerk_eval,
+ * break_away) and the same expressions as the scalar step_event, written as selects, so the
+ * bits agree. Any other lane (slip-to-stick, reversal, a possible new interior peak, a
+ * breakaway followed by another event) falls back to
  * step_event's logic for that step: in VEC_BATCH, which gathers the step's fallback lanes of
  * the group and runs step_event's loop body as SIMD loops over them (again the same
  * expressions, as selects; a lane needing more passes than the batch makes goes on in the
@@ -28,8 +31,8 @@
  * the total floating-point work (a microbenchmark of all-slipping groups: 7.1 ns per
  * lane-step; the square root and the division were only 16 % of it). The Hermite step
  * evaluates x'' and the jerk once. Since then the chunk loop (slip_chunk: the step, its tests
- * and its commit) is about 45 % of the kernel's time and the batched fallback about 40 %
- * (README, performance). The chunk loop is now bound by its chain more than by its operations:
+ * and its commit) is about 45 % of the kernel's time and the batched fallback about 30 %
+ * (40 % before break_chunk; README, performance). The chunk loop is now bound by its chain more than by its operations:
  * the development machine (AMD EPYC, CPU family 26, Zen 5) has full 512-bit pipes, and
  * taking the predictor's square root and division into a loop of their own saved 3-4 %, while
  * letting GCC contract multiply-adds into FMAs made the kernel 25 % slower and computing the
@@ -127,20 +130,10 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         for (int j = 0; j < (anys ? nb : 0); j++) {
             int a = B->act[j] & B->stuck[j];
             double ta = B->t[j], t0 = B->t0[j], g0 = B->ag0[j], g1 = B->ag1[j], span = t1 - t0;
-            double aga = ag_at(g0, g1, t0, span, ta);
             double fsh = B->fsh_st[j], ff = B->ff_st[j];
-            double u0 = B->m[j] * aga + fsh, u1 = B->m[j] * g1 + fsh;
-            int stay = stays_stuck(B->m[j], fsh, ff, aga, g1);
-            double lim = u1 > ff ? ff : -ff;
-            double th = (lim - u0) / (u1 - u0);
-            double thl = th > 1.0 ? 1.0 : th;
-            double thc = th < 0.0 ? 0.0 : thl;
-            double th1 = fabs(u0) <= ff ? thc : 0.0;
-            double u = fabs(u0) > ff ? u0 : u1;
-            double tb = ta + th1 * (t1 - ta);
-            double agb = ag_at(g0, g1, t0, span, tb);
-            double sn = u > 0.0 ? -1.0 : 1.0;
-            double accb = fabs(u0) > ff ? (-u0 - sn * ff) * B->inv_m[j] : 0.0;
+            int stay = stays_stuck(B->m[j], fsh, ff, ag_at(g0, g1, t0, span, ta), g1);
+            brk4 b = break_away(B->m[j], fsh, ff, B->inv_m[j], t0, span, g0, g1, ta, t1);
+            double tb = b.tb, agb = b.agb, sn = b.sn, accb = b.accb;
             int st = a & stay, br = a & !stay;
             int nev1 = B->nev[j] + 1, capd = nev1 > MAX_EVENTS_PER_STEP;
             double pa = B->pa[j], ag1a = fabs(g1), agba = fabs(agb);
@@ -456,7 +449,7 @@ VEC_FN VEC_SCALE(const vgroup *G, double a, double *ag)
 
 VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double *ag1)
 {
-    int act[VNCH], hld[VNCH], nact = 0, nhld = 0;
+    int act[VNCH], hld[VNCH], brk[VNCH], nact = 0, nhld = 0, nbrk = 0;
     const int nch = G->nw / VCH;
     for (int c = 0; c < nch; c++) {
         /* A lane changes between stuck and slipping only in a fallback, and leaves only in
@@ -514,6 +507,15 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             fbc |= held & !stay;
         }
         G->cfb[c] |= fbc;
+        brk[nbrk] = c;
+        nbrk += fbc;
+    }
+    /* Breakaways: most finish in break_chunk (kernel.c); the chunks' flags change. */
+    for (int q = 0; q < nbrk; q++) {
+        const int c = brk[q], i0 = c * VCH;
+        int r = break_chunk(G, i0, t1, ag0, ag1);
+        G->cfb[c] = r; /* (the chunk's other fallbacks included: r is its lanes' fb) */
+        G->cdirty[c] = 1;
     }
     /* The fallback lanes; their flags are cleared (fb and cfb are 0 at a step's start) and
      * their chunks marked for a scan. */
