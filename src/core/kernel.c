@@ -1236,8 +1236,9 @@ static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, 
     for (int j = 0; j < VCH; j++) {
         int i = i0 + j, ncl = 0, var = G->law[i];
         double g0 = ag0[i], g1 = ag1[i], fsh = G->fsh_st[i], ff = G->ff_st[i], im = G->inv_m[i];
+        /* (fb: the held loop found that the lane does not stay stuck; the batch's own test,
+         * at ag_at(.., t0) = g0 up to the sign of a zero, which |.| ignores, agrees) */
         int cand = G->fb[i] & G->live[i] & G->stuck[i];
-        int stay = stays_stuck(G->m[i], fsh, ff, ag_at(g0, g1, t0, span, t0), g1);
         brk4 b = break_away(G->m[i], fsh, ff, im, t0, span, g0, g1, t0, t1);
         double pa = G->pa[i], agba = fabs(b.agb), pbr = agba > pa ? agba : pa;
         double x0 = G->x[i], v0 = 0.0, a0 = b.accb, s = b.sn, h = t1 - b.tb;
@@ -1263,7 +1264,7 @@ static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, 
         double pa1 = aas1 > pbr ? aas1 : pbr;
         double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
         int kk = kinked_law(G->f1[i], var) & crosses_zero(x0, x1);
-        int ok = cand & !stay & (b.tb < t1) & noroot & !kk & (b1 <= pa1) & (b2 <= pa1);
+        int ok = cand & (b.tb < t1) & noroot & !kk & (b1 <= pa1) & (b2 <= pa1);
         double ax1 = fabs(x1);
         G->x[i] = ok ? x1 : x0;
         G->v[i] = ok ? v1 : G->v[i];
