@@ -4,6 +4,7 @@ project(isosweep VERSION 0.1.0 LANGUAGES C)
 option(ISW_WITH_MPI "MPI master-worker scheduler" ON)
 option(ISW_WERROR "Warnings are errors (CI)" OFF)
 set(ISW_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+option(ISW_KPROF "Developer's profile of the kernel's SIMD step, printed at exit (kernel.c)" OFF)
 set(ISW_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "The team's shared/ folder (FEMA records for slow tests); absent is fine")
 
@@ -69,6 +70,9 @@ target_link_libraries(isw_core PUBLIC m PkgConfig::FFTW PkgConfig::GSL PkgConfig
 # on the FEMA sample, min of 7; it changes no result: no reassociation is allowed).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/kernel.c PROPERTIES
   COMPILE_OPTIONS "-fopenmp-simd;-ffp-contract=off;-fno-math-errno;-fno-trapping-math;$<$<NOT:$<CONFIG:Debug>>:-O3>")
+if(ISW_KPROF)
+  set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/core/kernel.c APPEND PROPERTY COMPILE_DEFINITIONS ISW_KPROF)
+endif()
 
 # A layer may still be empty while the project grows: an empty layer is an interface library.
 function(isw_layer name)

@@ -42,6 +42,98 @@
 #define BATCH_MIN 2
 #endif
 
+/* A developer's profile of the SIMD step (cmake -DISW_KPROF=ON; never in a release build):
+ * time-stamp counts between marks in vstep, summed per part of the step, with counts of the
+ * work each part did, printed to stderr when the program exits. This is where the time of the
+ * real pipeline goes, per chunk and per fallback lane, without a profiler (this project's
+ * development machine has no hardware counters). The one exception to "nothing here prints
+ * or touches global state": per-thread sums, added into global atomics at the end of each
+ * isw_kernel_run. The marks cost about 1 % of the kernel's time. */
+#ifdef ISW_KPROF
+#include <stdatomic.h>
+#include <stdio.h>
+#include <time.h>
+#if defined(__x86_64__) || defined(__i386__)
+#include <x86intrin.h>
+#define KPROF_NOW() __rdtsc()
+#define KPROF_UNIT "TSC ticks"
+#else
+static inline unsigned long long kprof_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (unsigned long long)ts.tv_sec * 1000000000ull + (unsigned long long)ts.tv_nsec;
+}
+#define KPROF_NOW() kprof_ns()
+#define KPROF_UNIT "ns"
+#endif
+/* the parts of vstep, in its order, and what each counts */
+#define KPROF_PARTS(X)                                                                     \
+    X(SCAN, "chunk scan", "group-steps")                                                   \
+    X(PREDICT, "predictor, 1/L", "slipping chunks")                                        \
+    X(STEP, "forces, corrector", "slipping chunks")                                        \
+    X(SLIP, "tests, commit", "slipping chunks")                                            \
+    X(KINK, "kink_commit", "calls")                                                        \
+    X(HELD, "stuck lanes", "stuck chunks")                                                 \
+    X(BREAK, "break_chunk", "breakaway chunks")                                            \
+    X(FBLIST, "fallback list", "fallback lanes")                                           \
+    X(BATCH, "batch", "lanes in batches")                                                  \
+    X(SCALAR, "scalar fallback", "lanes")
+enum {
+#define X_(id, name, unit) KP_##id,
+    KPROF_PARTS(X_)
+#undef X_
+        KP_N
+};
+static _Thread_local unsigned long long kp_t[KP_N], kp_n[KP_N], kp_last;
+static _Atomic unsigned long long kp_tsum[KP_N], kp_nsum[KP_N];
+#define KPROF_START() (kp_last = KPROF_NOW())
+/* the time since the last mark goes to part id, which did n units of its work */
+#define KPROF_MARK(id, n)                                                                  \
+    do {                                                                                   \
+        unsigned long long now_ = KPROF_NOW();                                             \
+        kp_t[KP_##id] += now_ - kp_last;                                                   \
+        kp_n[KP_##id] += (unsigned long long)(n);                                          \
+        kp_last = now_;                                                                    \
+    } while (0)
+static void kprof_flush(void)
+{
+    for (int k = 0; k < KP_N; k++) {
+        atomic_fetch_add(&kp_tsum[k], kp_t[k]);
+        atomic_fetch_add(&kp_nsum[k], kp_n[k]);
+        kp_t[k] = kp_n[k] = 0;
+    }
+}
+__attribute__((destructor)) static void kprof_report(void)
+{
+    static const char *const name[] = {
+#define X_(id, nm, unit) nm,
+        KPROF_PARTS(X_)
+#undef X_
+    };
+    static const char *const unit[] = {
+#define X_(id, nm, u) u,
+        KPROF_PARTS(X_)
+#undef X_
+    };
+    unsigned long long tot = 0;
+    for (int k = 0; k < KP_N; k++)
+        tot += kp_tsum[k];
+    if (!tot)
+        return;
+    fprintf(stderr, "isosweep kprof: the SIMD step, %llu %s in all\n", tot, KPROF_UNIT);
+    for (int k = 0; k < KP_N; k++) {
+        unsigned long long t = kp_tsum[k], n = kp_nsum[k];
+        fprintf(stderr, "  %-16s %5.1f %%  %12llu %-17s %8.1f per unit\n", name[k],
+                100.0 * (double)t / (double)tot, n, unit[k], n ? (double)t / (double)n : 0.0);
+    }
+}
+#else
+#define KPROF_START() ((void)0)
+#define KPROF_MARK(id, n) ((void)0)
+#define kprof_flush() ((void)0)
+#endif
+
 /* The pure step functions must inline into the SIMD loops for them to vectorize. */
 #define ISW_PURE_INLINE static inline __attribute__((always_inline))
 
@@ -149,11 +241,15 @@ ISW_PURE_INLINE double sflip(double s, double y)
     return s > 0.0 ? y : -y;
 }
 
-/* s * y <= 0 for s = +1 or -1 (y against the slip direction, or zero), without the
- * multiplication; as bit operations, because GCC does not if-convert sflip inside a comparison. */
+/* y against the slip direction s = +1 or -1, or zero: s y <= 0, exact for s = +-1. As the
+ * product, not as bit operations on the signs ((s > 0 & y <= 0) | (s < 0 & y >= 0), the same
+ * decision): in the SIMD loops that form costs four comparisons and three mask operations
+ * where this costs a multiplication and a comparison (slip_chunk's loop 5 % faster, issue 8's
+ * seventh session), and where GCC knows that s is +-1 (break_chunk) it turned the bit form into
+ * selects of comparisons it could not vectorize. */
 ISW_PURE_INLINE int against(double s, double y)
 {
-    return ((s > 0.0) & (y <= 0.0)) | ((s < 0.0) & (y >= 0.0));
+    return s * y <= 0.0;
 }
 
 /* a_g at t inside the interval from t0 (a_g = g0) to t0 + span (g1): linear, pure. */
@@ -370,14 +466,20 @@ ISW_PURE_INLINE void herm_predict(double x0, double v0, double a0, double j0, do
     *vp = v0 + h * (a0 + 0.5 * hx3);
 }
 
-ISW_PURE_INLINE void herm_correct(FORCE_ARGS, double c, double inv_m, double x0, double v0,
-                                  double a0, double j0, double ag1, double h, double s, double xp,
-                                  double vp, double il, double *x1, double *v1, double *a1,
-                                  double *j1, int *ncl)
+/* The corrector's evaluation at the predicted state: x'' (*ap) and the stiffness over m (*dm). */
+ISW_PURE_INLINE void herm_forces(FORCE_ARGS, double c, double inv_m, double ag1, double s, double xp,
+                                 double vp, double il, double *ap, double *dm, int *ncl)
 {
-    double ap = acc_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp, il, vp,
-                       s, ncl);
-    double dm = stiff_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, xp, il, s) * inv_m;
+    *ap = acc_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp, il, vp, s,
+                 ncl);
+    *dm = stiff_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, xp, il, s) * inv_m;
+}
+
+/* The corrector solved for v1, from herm_forces's ap and dm. */
+ISW_PURE_INLINE void herm_solve(double c, double inv_m, double x0, double v0, double a0, double j0,
+                                double h, double vp, double ap, double dm, double *x1, double *v1,
+                                double *a1, double *j1)
+{
     double kap = c * inv_m; /* C/m */
     double hh = 0.5 * h, h12 = h * h * ONE_TWELFTH;
     double aa = ap + kap * vp; /* a1 = aa - kap v1 */
@@ -389,6 +491,17 @@ ISW_PURE_INLINE void herm_correct(FORCE_ARGS, double c, double inv_m, double x0,
     *x1 = x0 + hh * (v0 + vc) + h12 * (a0 - ac);
     *v1 = vc;
     *a1 = ac;
+}
+
+ISW_PURE_INLINE void herm_correct(FORCE_ARGS, double c, double inv_m, double x0, double v0,
+                                  double a0, double j0, double ag1, double h, double s, double xp,
+                                  double vp, double il, double *x1, double *v1, double *a1,
+                                  double *j1, int *ncl)
+{
+    double ap, dm;
+    herm_forces(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, s, xp, vp, il, &ap,
+                &dm, ncl);
+    herm_solve(c, inv_m, x0, v0, a0, j0, h, vp, ap, dm, x1, v1, a1, j1);
 }
 
 ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0, double a0,
@@ -1067,7 +1180,9 @@ typedef struct vgroup {
      * clamps), for its fallback; fallbacks per chunk */
     double px1[VW], pv1[VW], pa1[VW], pjr1[VW];
     int pncl[VW];
-    double il[VW]; /* 1/L at the step's predicted x, for slip_chunk */
+    /* the SIMD step's stages (slip_chunk): the predicted x and v, 1/L at that x, x'' and the
+     * stiffness over m there */
+    double xp[VW], vp[VW], il[VW], ap[VW], dm[VW];
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
     double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */
@@ -1139,34 +1254,69 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     vgroup_from_lane(G, i);
 }
 
-/* The SIMD step's work on the chunk of slipping lanes at i0 (kernel_vec.inc): herm_eval
- * (the same expressions in the same order; 1/L at the predicted x, G->il, from the loop before)
- * from the lane's jerk, kept for the fallback (a
- * lane without a jerk, jok 0, falls back and its result is not used there), the event tests
- * and the commit; returns 1 when a lane falls back. Inlined into each instruction set's step
- * twice: with uconst 1 for groups of the constant friction law only (all of Table 3), whose
- * law is then a constant and its selects fold away (5 % of the kernel's time), and with 0.
+/* The SIMD step on the chunk of slipping lanes at i0 (kernel_vec.inc), in stages: herm_eval's
+ * expressions in its order, cut into loops of their own, each over every slipping chunk
+ * before the next begins, with the values between them in the group's arrays:
+ *   the predictor and 1/L at its x (the loop in kernel_vec.inc: xp, vp, il),
+ *   force_chunk: the forces and the stiffness there (herm_forces: ap, dm, pncl),
+ *   solve_chunk: the corrector (herm_solve: px1, pv1, pa1, pjr1, which the fallback also uses),
+ *   slip_chunk: the event tests and the commit.
+ * Why stages. One step is a chain about 130 cycles deep (a square root and two divisions in
+ * it) of about 200 instructions per 16 lanes, and the processor waits on it: its window of
+ * waiting floating-point operations holds less than one chunk's chain, so chunks in one loop
+ * barely overlap (a microbenchmark: 16 independent chunks per loop ran 1.2x faster than one
+ * chunk whose every step waited on the last; 32-lane chunks, or single precision, no faster).
+ * Loops of short chains overlap more chunks: the step alone ran 1.3-1.7x faster in that
+ * microbenchmark, but only about 6 % faster in the real pipeline, whose run was 2 % faster
+ * (issue 8's seventh session; README, performance). Stored and loaded doubles are the same
+ * bits, so the stages change no result.
+ * A lane without a jerk (jok 0) is computed on too, and falls back; its values are not used.
+ * Inlined into each instruction set's step twice: with uconst 1 for groups of the constant
+ * friction law only (all of Table 3), whose law is then a constant and its selects fold away
+ * (5 % of the kernel's time), and with 0.
  * (static inline, always inlined: the caller's target attribute decides its code) */
-static inline __attribute__((always_inline)) int
-slip_chunk(vgroup *G, int i0, int uconst, double h, double h3, const double *ag0, const double *ag1)
+static inline __attribute__((always_inline)) void force_chunk(vgroup *G, int i0, int uconst,
+                                                              const double *ag1)
 {
-    int fbc = 0;
-#pragma omp simd reduction(| : fbc)
-    for (int j = 0; j < VCH; j++) {
-        int i = i0 + j, ncl = 0;
-        double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
+#pragma omp simd
+    for (int i = i0; i < i0 + VCH; i++) {
+        int ncl = 0, var = uconst ? ISW_LAW_CONST : G->law[i];
+        double ap, dm;
+        herm_forces(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
+                    G->f0[i], G->f1[i], var, G->c[i], G->inv_m[i], ag1[i], G->s[i], G->xp[i],
+                    G->vp[i], G->il[i], &ap, &dm, &ncl);
+        G->ap[i] = ap;
+        G->dm[i] = dm;
+        G->pncl[i] = ncl;
+    }
+}
+
+static inline __attribute__((always_inline)) void solve_chunk(vgroup *G, int i0, double h)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + VCH; i++) {
         double x1, v1, a1, jr1;
-        int var = uconst ? ISW_LAW_CONST : G->law[i];
-        double xp, vp; /* (the predictor again: cheaper than a store and a load) */
-        herm_predict(x0, v0, a0, G->jerk[i], ag0[i], ag1[i], h, &xp, &vp);
-        herm_correct(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
-                     G->f0[i], G->f1[i], var, G->c[i], G->inv_m[i], x0, v0, a0, G->jerk[i], ag1[i],
-                     h, si, xp, vp, G->il[i], &x1, &v1, &a1, &jr1, &ncl);
+        herm_solve(G->c[i], G->inv_m[i], G->x[i], G->v[i], G->acc[i], G->jerk[i], h, G->vp[i],
+                   G->ap[i], G->dm[i], &x1, &v1, &a1, &jr1);
         G->px1[i] = x1;
         G->pv1[i] = v1;
         G->pa1[i] = a1;
         G->pjr1[i] = jr1;
-        G->pncl[i] = ncl;
+    }
+}
+
+/* The event tests and the commit of the chunk at i0, from solve_chunk's step; returns 1 when
+ * a lane falls back, 2 when one passes x = 0 on a kinked law (kink_commit). */
+static inline __attribute__((always_inline)) int
+slip_chunk(vgroup *G, int i0, int uconst, double h3, const double *ag0, const double *ag1)
+{
+    int fbc = 0;
+#pragma omp simd reduction(| : fbc)
+    for (int j = 0; j < VCH; j++) {
+        int i = i0 + j, ncl = G->pncl[i];
+        double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
+        double x1 = G->px1[i], v1 = G->pv1[i], a1 = G->pa1[i], jr1 = G->pjr1[i];
+        int var = uconst ? ISW_LAW_CONST : G->law[i];
         int maybe = against(si, v1) | against(si, v0 + a0 * h3) | against(si, v1 - a1 * h3);
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i];
         double aas1 = fabs(as1);
@@ -1248,9 +1398,7 @@ static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, 
                   G->f0[i], G->f1[i], var, G->c[i], im, x0, v0, a0, jr0, b.agb, g1, h, s, &x1, &v1,
                   &a1, &jr1, &ncl);
         double h3 = h * ONE_THIRD;
-        /* against(s, y) as s y <= 0 (the same for s = +-1): GCC, which knows that s is +-1
-         * here, turns against's form into a select of two comparisons it cannot vectorize */
-        int maybe = (s * v1 <= 0.0) | (s * (v0 + a0 * h3) <= 0.0) | (s * (v1 - a1 * h3) <= 0.0);
+        int maybe = against(s, v1) | against(s, v0 + a0 * h3) | against(s, v1 - a1 * h3);
         /* v starts at 0: the batch's test of s v / u near 0 (q, its cubic over u), whether the
          * Bernstein test's possible zero is one */
         cub4 hv = hermite4(v0, h * a0, v1, h * a1);
@@ -1623,6 +1771,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     }
     free(T.lo);
     free(G);
+    kprof_flush();
     return ISW_OK;
 }
 

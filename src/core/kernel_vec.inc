@@ -30,13 +30,16 @@
  * What bounds the step. With RK4 (four evaluations of x'' and one of the jerk per step) it was
  * the total floating-point work (a microbenchmark of all-slipping groups: 7.1 ns per
  * lane-step; the square root and the division were only 16 % of it). The Hermite step
- * evaluates x'' and the jerk once. Since then the chunk loop (slip_chunk: the step, its tests
- * and its commit) is about 45 % of the kernel's time and the batched fallback about 30 %
- * (40 % before break_chunk; README, performance). The chunk loop is now bound by its chain more than by its operations:
- * the development machine (AMD EPYC, CPU family 26, Zen 5) has full 512-bit pipes, and
- * taking the predictor's square root and division into a loop of their own saved 3-4 %, while
- * letting GCC contract multiply-adds into FMAs made the kernel 25 % slower and computing the
- * step in single precision saved only 3 %; so the kernel stays in double, uncontracted.
+ * evaluates x'' and the jerk once, and since then the step is bound by its chain, not by its
+ * operations (the development machine, AMD EPYC, CPU family 26, Zen 5, has full 512-bit
+ * pipes): a chunk's step is a chain of about 130 cycles, and 16 independent chunks in one
+ * loop ran only 1.2x faster than one chunk whose every step waited on the last; 32-lane
+ * chunks, single precision, and no division at all changed it by 0-5 %, and letting GCC
+ * contract multiply-adds into FMAs made the kernel 25 % slower. So the step runs in stages,
+ * each a loop of short chains over all slipping chunks (kernel.c, before slip_chunk), in
+ * double, uncontracted. With the kernel's profile (cmake -DISW_KPROF=ON), on 24 Table 3
+ * cases x 100 levels x 20 FEMA records: the step's stages about 25 % of the kernel's time,
+ * its tests and commit 20 %, the batched fallback 35 % (README, performance).
  *
  * Why a batch. A fallback lane in scalar code costs 300-1000 cycles of latency-bound,
  * branchy work (root search, a step after a reversal or a breakaway); in VEC_BATCH the
@@ -451,6 +454,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
 {
     int act[VNCH], hld[VNCH], brk[VNCH], nact = 0, nhld = 0, nbrk = 0;
     const int nch = G->nw / VCH;
+    KPROF_START();
     for (int c = 0; c < nch; c++) {
         /* A lane changes between stuck and slipping only in a fallback, and leaves only in
          * run_group's tail: only chunks marked there are scanned again. */
@@ -470,27 +474,44 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         if (G->cheld[c])
             hld[nhld++] = c;
     }
+    KPROF_MARK(SCAN, 1);
     const double h3 = h * ONE_THIRD;
-    /* The predictor's square root and division (1/L at the predicted x) in a loop of their own:
-     * off the chain of slip_chunk's loop, where they made it wait (4 % of the kernel's time). */
+    /* The Hermite step in stages, each a loop over the slipping chunks (kernel.c, before
+     * slip_chunk: why). The predictor and 1/L at its x: */
     for (int q = 0; q < nact; q++) {
         const int i0 = act[q] * VCH;
 #pragma omp simd
         for (int i = i0; i < i0 + VCH; i++) {
             double xp, vp;
             herm_predict(G->x[i], G->v[i], G->acc[i], G->jerk[i], ag0[i], ag1[i], h, &xp, &vp);
+            G->xp[i] = xp;
+            G->vp[i] = vp;
             G->il[i] = inv_length(G->h1sq[i], xp);
         }
     }
-    /* The Hermite step, the event tests and the commit (slip_chunk, kernel.c). */
+    KPROF_MARK(PREDICT, nact);
+    /* the forces there, and the corrector */
+    for (int q = 0; q < nact; q++) {
+        if (G->uconst)
+            force_chunk(G, act[q] * VCH, 1, ag1);
+        else
+            force_chunk(G, act[q] * VCH, 0, ag1);
+    }
+    for (int q = 0; q < nact; q++)
+        solve_chunk(G, act[q] * VCH, h);
+    KPROF_MARK(STEP, nact);
+    /* the event tests and the commit */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
-        int r = G->uconst ? slip_chunk(G, i0, 1, h, h3, ag0, ag1)
-                          : slip_chunk(G, i0, 0, h, h3, ag0, ag1);
+        int r = G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1) : slip_chunk(G, i0, 0, h3, ag0, ag1);
         G->cfb[c] = r & 1;
-        if (r & 2)
+        if (r & 2) {
+            KPROF_MARK(SLIP, 0);
             kink_commit(G, i0, h, ag0, ag1);
+            KPROF_MARK(KINK, 1);
+        }
     }
+    KPROF_MARK(SLIP, nact);
     for (int q = 0; q < nhld; q++) {
         const int c = hld[q], i0 = c * VCH;
         int fbc = 0;
@@ -510,6 +531,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         brk[nbrk] = c;
         nbrk += fbc;
     }
+    KPROF_MARK(HELD, nhld);
     /* Breakaways: most finish in break_chunk (kernel.c); the chunks' flags change. */
     for (int q = 0; q < nbrk; q++) {
         const int c = brk[q], i0 = c * VCH;
@@ -517,6 +539,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         G->cfb[c] = r; /* (the chunk's other fallbacks included: r is its lanes' fb) */
         G->cdirty[c] = 1;
     }
+    KPROF_MARK(BREAK, nbrk);
     /* The fallback lanes; their flags are cleared (fb and cfb are 0 at a step's start) and
      * their chunks marked for a scan. */
     int nf = 0;
@@ -531,9 +554,11 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         G->cfb[c] = 0;
         G->cdirty[c] = 1;
     }
+    KPROF_MARK(FBLIST, nf);
 #ifdef VEC_BATCH
     if (nf >= BATCH_MIN) {
         VEC_BATCH(G, nf, t1, ag0, ag1);
+        KPROF_MARK(BATCH, nf);
         return;
     }
 #endif
@@ -546,6 +571,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
         step_event(L, t1, ag0[i], ag1[i], L->stuck || !L->jerk_ok ? NULL : &pre);
         vgroup_from_lane(G, i);
     }
+    KPROF_MARK(SCALAR, nf);
 }
 
 #undef VEC_FN
