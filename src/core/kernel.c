@@ -48,7 +48,9 @@
  * real pipeline goes, per chunk and per fallback lane, without a profiler (this project's
  * development machine has no hardware counters). The one exception to "nothing here prints
  * or touches global state": per-thread sums, added into global atomics at the end of each
- * isw_kernel_run. The marks cost about 1 % of the kernel's time. */
+ * isw_kernel_run. The marks cost about 2 % of a run (README). The time-stamp counter does not
+ * wait for earlier instructions to finish, so a part's figure is approximate at its edges: the
+ * processor overlaps the end of one part with the start of the next. */
 #ifdef ISW_KPROF
 #include <stdatomic.h>
 #include <stdio.h>
@@ -1313,7 +1315,8 @@ slip_chunk(vgroup *G, int i0, int uconst, double h3, const double *ag0, const do
     int fbc = 0;
 #pragma omp simd reduction(| : fbc)
     for (int j = 0; j < VCH; j++) {
-        int i = i0 + j, ncl = G->pncl[i];
+        /* (the constant law is never clamped: its clamp count is 0) */
+        int i = i0 + j, ncl = uconst ? 0 : G->pncl[i];
         double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
         double x1 = G->px1[i], v1 = G->pv1[i], a1 = G->pa1[i], jr1 = G->pjr1[i];
         int var = uconst ? ISW_LAW_CONST : G->law[i];
