@@ -121,6 +121,15 @@ target_compile_definitions(isosweep PRIVATE ISW_SHARED_DIR_DEFAULT="${ISW_SHARED
 add_dependencies(isw_io isw_version)
 add_dependencies(isosweep isw_version)
 
+# A developer's microbenchmark of the kernel's SIMD step (bench/kstep.c: kernel.c compiled in,
+# with the kernel's flags; not installed).
+add_executable(isw_bench_kstep ${PROJECT_SOURCE_DIR}/bench/kstep.c)
+target_include_directories(isw_bench_kstep PRIVATE ${PROJECT_SOURCE_DIR}/src/core
+  ${PROJECT_BINARY_DIR}/generated)
+target_compile_options(isw_bench_kstep PRIVATE -fopenmp-simd -ffp-contract=off -fno-math-errno
+  -fno-trapping-math $<$<NOT:$<CONFIG:Debug>>:-O3>)
+target_link_libraries(isw_bench_kstep PRIVATE isw_core isw_flags)
+
 install(TARGETS isosweep RUNTIME DESTINATION bin)
 install(DIRECTORY include/isosweep DESTINATION include)
 install(PROGRAMS tools/isw_plot.py DESTINATION share/isosweep) # found by isosweep report

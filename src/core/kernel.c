@@ -1264,14 +1264,13 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
  *   solve_chunk: the corrector (herm_solve: px1, pv1, pa1, pjr1, which the fallback also uses),
  *   slip_chunk: the event tests and the commit.
  * Why stages. One step is a chain about 130 cycles deep (a square root and two divisions in
- * it) of about 200 instructions per 16 lanes, and the processor waits on it: its window of
- * waiting floating-point operations holds less than one chunk's chain, so chunks in one loop
- * barely overlap (a microbenchmark: 16 independent chunks per loop ran 1.2x faster than one
- * chunk whose every step waited on the last; 32-lane chunks, or single precision, no faster).
- * Loops of short chains overlap more chunks: the step alone ran 1.3-1.7x faster in that
- * microbenchmark, but only about 6 % faster in the real pipeline, whose run was 2 % faster
- * (issue 8's seventh session; README, performance). Stored and loaded doubles are the same
- * bits, so the stages change no result.
+ * it), about 500 instructions per 16 lanes with its tests and commit, and in one loop per chunk
+ * the processor overlaps little of one chunk's chain with the next one's. In loops of short
+ * chains more chunks overlap: isw_bench_kstep (bench/kstep.c) measures the staged step
+ * 1.03-1.13x faster than the same parts chunk by chunk, and one chunk whose every step waits
+ * on the last 1.25-1.5x slower than the staged step (so the overlap is still partial); 32-lane
+ * chunks were no faster. The real run was 2 % faster (issue 8's seventh session; README,
+ * performance). Stored and loaded doubles are the same bits, so the stages change no result.
  * A lane without a jerk (jok 0) is computed on too, and falls back; its values are not used.
  * Inlined into each instruction set's step twice: with uconst 1 for groups of the constant
  * friction law only (all of Table 3), whose law is then a constant and its selects fold away
