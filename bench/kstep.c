@@ -1,6 +1,6 @@
 /* kstep.c - isw_bench_kstep: a microbenchmark of the kernel's SIMD step (issue 8), for
  * developers. It compiles kernel.c in, as the kernel's tests do, and runs the step's own
- * functions (the predictor loop of kernel_vec.inc, force_chunk, solve_chunk, slip_chunk) on a
+ * functions (predict_chunk, force_chunk, solve_chunk, slip_chunk) on a
  * group of slipping lanes of Table 3 parameters, with nothing else in the way: no events, no
  * batch, no record (a_g is held at fixed values; every 20 steps the state is set back, so
  * that every lane keeps slipping and every step commits).
@@ -46,28 +46,13 @@ static stamp now(void)
 /* The step's parts on chunks c0..c1 of the group, each part a loop over all of them (staged),
  * or all parts for one chunk before the next (per-chunk). Compiled once per instruction set. */
 #define KS_STEP_FNS(SUFFIX, ATTR)                                                          \
-    ATTR static void predict_##SUFFIX(vgroup *G, int c0, int c1, const double *ag0,        \
-                                      const double *ag1)                                   \
-    {                                                                                      \
-        for (int c = c0; c < c1; c++) {                                                    \
-            const int i0 = c * VCH;                                                        \
-            _Pragma("omp simd") for (int i = i0; i < i0 + VCH; i++)                        \
-            {                                                                              \
-                double xp, vp;                                                             \
-                herm_predict(G->x[i], G->v[i], G->acc[i], G->jerk[i], ag0[i], ag1[i], KS_H, \
-                             &xp, &vp);                                                    \
-                G->xp[i] = xp;                                                             \
-                G->vp[i] = vp;                                                             \
-                G->il[i] = inv_length(G->h1sq[i], xp);                                     \
-            }                                                                              \
-        }                                                                                  \
-    }                                                                                      \
     ATTR __attribute__((noinline)) static int staged_##SUFFIX(vgroup *G, int c0, int c1,   \
                                                               const double *ag0,           \
                                                               const double *ag1)           \
     {                                                                                      \
         int r = 0;                                                                         \
-        predict_##SUFFIX(G, c0, c1, ag0, ag1);                                             \
+        for (int c = c0; c < c1; c++)                                                      \
+            predict_chunk(G, c * VCH, KS_H, ag0, ag1);                                     \
         for (int c = c0; c < c1; c++)                                                      \
             force_chunk(G, c * VCH, 1, ag1);                                               \
         for (int c = c0; c < c1; c++)                                                      \
@@ -82,7 +67,7 @@ static stamp now(void)
     {                                                                                      \
         int r = 0;                                                                         \
         for (int c = c0; c < c1; c++) {                                                    \
-            predict_##SUFFIX(G, c, c + 1, ag0, ag1);                                       \
+            predict_chunk(G, c * VCH, KS_H, ag0, ag1);                                     \
             force_chunk(G, c * VCH, 1, ag1);                                               \
             solve_chunk(G, c * VCH, KS_H);                                                 \
             r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1);                     \

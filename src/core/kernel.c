@@ -1259,7 +1259,7 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
 /* The SIMD step on the chunk of slipping lanes at i0 (kernel_vec.inc), in stages: herm_eval's
  * expressions in its order, cut into loops of their own, each over every slipping chunk
  * before the next begins, with the values between them in the group's arrays:
- *   the predictor and 1/L at its x (the loop in kernel_vec.inc: xp, vp, il),
+ *   predict_chunk: the predictor and 1/L at its x (xp, vp, il),
  *   force_chunk: the forces and the stiffness there (herm_forces: ap, dm, pncl),
  *   solve_chunk: the corrector (herm_solve: px1, pv1, pa1, pjr1, which the fallback also uses),
  *   slip_chunk: the event tests and the commit.
@@ -1276,6 +1276,20 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
  * friction law only (all of Table 3), whose law is then a constant and its selects fold away
  * (5 % of the kernel's time), and with 0.
  * (static inline, always inlined: the caller's target attribute decides its code) */
+static inline __attribute__((always_inline)) void predict_chunk(vgroup *G, int i0, double h,
+                                                                const double *ag0,
+                                                                const double *ag1)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + VCH; i++) {
+        double xp, vp;
+        herm_predict(G->x[i], G->v[i], G->acc[i], G->jerk[i], ag0[i], ag1[i], h, &xp, &vp);
+        G->xp[i] = xp;
+        G->vp[i] = vp;
+        G->il[i] = inv_length(G->h1sq[i], xp);
+    }
+}
+
 static inline __attribute__((always_inline)) void force_chunk(vgroup *G, int i0, int uconst,
                                                               const double *ag1)
 {

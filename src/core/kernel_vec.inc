@@ -478,17 +478,8 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
     const double h3 = h * ONE_THIRD;
     /* The Hermite step in stages, each a loop over the slipping chunks (kernel.c, before
      * slip_chunk: why). The predictor and 1/L at its x: */
-    for (int q = 0; q < nact; q++) {
-        const int i0 = act[q] * VCH;
-#pragma omp simd
-        for (int i = i0; i < i0 + VCH; i++) {
-            double xp, vp;
-            herm_predict(G->x[i], G->v[i], G->acc[i], G->jerk[i], ag0[i], ag1[i], h, &xp, &vp);
-            G->xp[i] = xp;
-            G->vp[i] = vp;
-            G->il[i] = inv_length(G->h1sq[i], xp);
-        }
-    }
+    for (int q = 0; q < nact; q++)
+        predict_chunk(G, act[q] * VCH, h, ag0, ag1);
     KPROF_MARK(PREDICT, nact);
     /* the forces there, and the corrector */
     for (int q = 0; q < nact; q++) {
