@@ -469,10 +469,11 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
             G->cheld[c] = held;
             G->cdirty[c] = 0;
         }
-        if (G->cslip[c])
-            act[nact++] = c;
-        if (G->cheld[c])
-            hld[nhld++] = c;
+        /* (branch-free: which chunks slip changes from step to step) */
+        act[nact] = c;
+        nact += G->cslip[c];
+        hld[nhld] = c;
+        nhld += G->cheld[c];
     }
     KPROF_MARK(SCAN, 1);
     const double h3 = h * ONE_THIRD;
