@@ -68,8 +68,15 @@ target_link_libraries(isw_core PUBLIC m PkgConfig::FFTW PkgConfig::GSL PkgConfig
 # The kernel: SIMD pragmas without the OpenMP runtime, and no FMA contraction so that GCC,
 # Clang and -march builds agree to the last bit; -O3 outside Debug builds (3 % faster than -O2
 # on the FEMA sample, min of 7; it changes no result: no reassociation is allowed).
+set(ISW_KERNEL_COPTS -fopenmp-simd -ffp-contract=off -fno-math-errno -fno-trapping-math
+  $<$<NOT:$<CONFIG:Debug>>:-O3>)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/kernel.c PROPERTIES
-  COMPILE_OPTIONS "-fopenmp-simd;-ffp-contract=off;-fno-math-errno;-fno-trapping-math;$<$<NOT:$<CONFIG:Debug>>:-O3>")
+  COMPILE_OPTIONS "${ISW_KERNEL_COPTS}")
+# A target that compiles kernel.c into itself (its tests, bench/kstep.c) with the kernel's flags.
+function(isw_kernel_inside target)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src/core)
+  target_compile_options(${target} PRIVATE ${ISW_KERNEL_COPTS})
+endfunction()
 if(ISW_KPROF)
   set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/core/kernel.c APPEND PROPERTY COMPILE_DEFINITIONS ISW_KPROF)
 endif()
@@ -124,10 +131,8 @@ add_dependencies(isosweep isw_version)
 # A developer's microbenchmark of the kernel's SIMD step (bench/kstep.c: kernel.c compiled in,
 # with the kernel's flags; not installed).
 add_executable(isw_bench_kstep ${PROJECT_SOURCE_DIR}/bench/kstep.c)
-target_include_directories(isw_bench_kstep PRIVATE ${PROJECT_SOURCE_DIR}/src/core
-  ${PROJECT_BINARY_DIR}/generated)
-target_compile_options(isw_bench_kstep PRIVATE -fopenmp-simd -ffp-contract=off -fno-math-errno
-  -fno-trapping-math $<$<NOT:$<CONFIG:Debug>>:-O3>)
+target_include_directories(isw_bench_kstep PRIVATE ${PROJECT_BINARY_DIR}/generated)
+isw_kernel_inside(isw_bench_kstep)
 target_link_libraries(isw_bench_kstep PRIVATE isw_core isw_flags)
 
 install(TARGETS isosweep RUNTIME DESTINATION bin)

@@ -30,14 +30,11 @@
  * What bounds the step. With RK4 (four evaluations of x'' and one of the jerk per step) it was
  * the total floating-point work (a microbenchmark of all-slipping groups: 7.1 ns per
  * lane-step; the square root and the division were only 16 % of it). The Hermite step
- * evaluates x'' and the jerk once, and since then the step is bound by its chain, not by its
- * operations (the development machine, AMD EPYC, CPU family 26, Zen 5, has full 512-bit
- * pipes): a chunk's step is a chain of about 130 cycles, and 16 independent chunks in one
- * loop ran only 1.2x faster than one chunk whose every step waited on the last; 32-lane
- * chunks, single precision, and no division at all changed it by 0-5 %, and letting GCC
- * contract multiply-adds into FMAs made the kernel 25 % slower. So the step runs in stages,
- * each a loop of short chains over all slipping chunks (kernel.c, before slip_chunk), in
- * double, uncontracted. With the kernel's profile (cmake -DISW_KPROF=ON), on 24 Table 3
+ * evaluates x'' and the jerk once, and since then the step is bound by its chain more than by
+ * its operations (the development machine, AMD EPYC, CPU family 26, Zen 5, has full 512-bit
+ * pipes), so it runs in stages, each a loop of short chains over all slipping chunks (kernel.c,
+ * before predict_chunk: why, and what isw_bench_kstep measures), in double, uncontracted:
+ * letting GCC contract multiply-adds into FMAs made the kernel 25 % slower. With the kernel's profile (cmake -DISW_KPROF=ON), on 24 Table 3
  * cases x 100 levels x 20 FEMA records: the step's stages about 25 % of the kernel's time,
  * its tests and commit 20 %, the batched fallback 35 % (README, performance).
  *
