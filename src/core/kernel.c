@@ -236,23 +236,30 @@ typedef struct lane {
 #define ONE_SIXTH (1.0 / 6.0)
 #define ONE_TWELFTH (1.0 / 12.0)
 
-/* s * y for s = +1 or -1, bit for bit, as a select: the product would cost a multiplication,
- * and the step is bound by the multiplier (see kernel_vec.inc). */
-ISW_PURE_INLINE double sflip(double s, double y)
-{
-    return s > 0.0 ? y : -y;
-}
-
-/* y against the slip direction s = +1 or -1, or zero: s y <= 0, exact for s = +-1. As the
- * product, not as bit operations on the signs ((s > 0 & y <= 0) | (s < 0 & y >= 0), the same
- * decision): in the SIMD loops that form costs four comparisons and three mask operations
- * where this costs a multiplication and a comparison (slip_chunk's loop 5 % faster, issue 8's
- * seventh session), and where GCC knows that s is +-1 (break_chunk) it turned the bit form into
- * selects of comparisons it could not vectorize. */
-ISW_PURE_INLINE int against(double s, double y)
-{
-    return s * y <= 0.0;
-}
+/* The slip step's pure functions (kernel_real.inc): in double for the event method, and in
+ * float, named *_f, for ISW_METHOD_EVENT32's common step. */
+#define R double
+#define RN(name) name
+#define K(c) (c)
+#define RFABS fabs
+#define RSQRT sqrt
+#include "kernel_real.inc"
+#undef R
+#undef RN
+#undef K
+#undef RFABS
+#undef RSQRT
+#define R float
+#define RN(name) name##_f
+#define K(c) ((float)(c))
+#define RFABS fabsf
+#define RSQRT sqrtf
+#include "kernel_real.inc"
+#undef R
+#undef RN
+#undef K
+#undef RFABS
+#undef RSQRT
 
 /* a_g at t inside the interval from t0 (a_g = g0) to t0 + span (g1): linear, pure. */
 ISW_PURE_INLINE double ag_at(double g0, double g1, double t0, double span, double t)
@@ -294,15 +301,6 @@ ISW_PURE_INLINE brk4 break_away(double m, double fsh, double ff, double inv_m, d
     return r;
 }
 
-/* 1 / L(x) = 1 / sqrt(h1^2 + x^2) (MODEL.md eq. 1): the one square root and the one division of
- * a force evaluation; F_sh, N, F_f and their derivatives are products of it. force_eval and
- * jerk_eval at the same x compute it the same way, so the compiler computes it once; force_at
- * and stiff_at take it computed (the SIMD step computes it in a loop of its own). */
-ISW_PURE_INLINE double inv_length(double h1sq, double x)
-{
-    return 1.0 / sqrt(h1sq + x * x);
-}
-
 /* The force laws' per-analysis constants, folded so that a force evaluation costs few
  * multiplications: K h0, K h0 h1 and K h0 h1^2, and the friction law as one expression
  * (f0 + f1 |x|) N + [var] |x| F_sh / x, which is eq. 6, (mu0 + r |x|) N, with f0 = mu0,
@@ -313,25 +311,6 @@ ISW_PURE_INLINE double inv_length(double h1sq, double x)
 #define FORCE_ARGS                                                                         \
     double k, double h1, double h1sq, double kh0, double kh0h1, double kh0h1sq, double mg,     \
         double f0, double f1, int var
-
-/* Forces at x, pure: returns F_sh (eq. 2) and sets *ff to F_f (eq. 7, with eq. 6 or the closed
- * form of eqs. 8-9) and *cl to 1 when the variable law was clamped at mu = 0. The scalar and
- * the SIMD paths both call this one function, so they compute the same bits. */
-ISW_PURE_INLINE double force_at(FORCE_ARGS, double x, double il, double *ff, int *cl)
-{
-    (void)h1sq;
-    (void)kh0h1;
-    (void)kh0h1sq;
-    double fsl = k - kh0 * il; /* F_sh / x = K (1 - h0 / L) */
-    double n = mg + fsl * h1;
-    double ax = fabs(x);
-    /* the variable law is clamped at mu >= 0 (MODEL.md) */
-    double raw = (f0 + f1 * ax) * n + (var ? ax * fsl : 0.0);
-    int neg = var & (raw < 0.0);
-    *cl = neg; /* written as selects and bit operations: the SIMD loops need no branch */
-    *ff = neg ? 0.0 : raw;
-    return fsl * x;
-}
 
 ISW_PURE_INLINE double force_eval(FORCE_ARGS, double x, double *ff, int *cl)
 {
@@ -349,37 +328,6 @@ static inline void forces(lane *L, double x, double *fsh, double *ff)
     }
 }
 
-/* d(F_sh + s F_f)/dx while slipping in direction s, pure: the stiffness that the jerk of a_s
- * and the Hermite step's corrector need. */
-/* The stiffness's parts that do not depend on the side of x = 0, from il = 1/L: F_sh / x
- * (*fsl, force_at's bits), N, dF_sh/dx = K (1 - h0 h1^2 / L^3), and the return value g, the
- * factor of sgn(x) in dF_f/dx (f1 N + [var] dF_sh/dx); stiff_at's and kink_peak's, pure. */
-ISW_PURE_INLINE double stiff_g(double k, double h1, double kh0, double kh0h1sq, double mg,
-                               double f1, int var, double il, double *fsl, double *n,
-                               double *dfsh)
-{
-    *fsl = k - kh0 * il;
-    *n = mg + *fsl * h1;
-    *dfsh = k - kh0h1sq * (il * il * il);
-    return f1 * *n + (var ? *dfsh : 0.0);
-}
-
-ISW_PURE_INLINE double stiff_at(FORCE_ARGS, double x, double il, double s)
-{
-    (void)h1sq;
-    double il3 = il * il * il, fsl, n, dfsh;
-    double g = stiff_g(k, h1, kh0, kh0h1sq, mg, f1, var, il, &fsl, &n, &dfsh);
-    double ax = fabs(x);
-    double raw = (f0 + f1 * ax) * n + (var ? ax * fsl : 0.0);
-    double dn = kh0h1 * x * il3; /* dN/dx = K h0 h1 x / L^3 */
-    /* d F_f / dx = (f0 + f1 |x|) dN/dx + sgn(x) g, 0 where clamped */
-    double sgx = x > 0.0 ? g : -g;
-    double sg = x == 0.0 ? 0.0 : sgx;
-    double dff0 = (f0 + f1 * ax) * dn + sg;
-    double dff = var & (raw <= 0.0) ? 0.0 : dff0;
-    return dfsh + sflip(s, dff);
-}
-
 ISW_PURE_INLINE double stiff_eval(FORCE_ARGS, double x, double s)
 {
     return stiff_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, inv_length(h1sq, x), s);
@@ -392,17 +340,6 @@ ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, d
 {
     double d = stiff_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, s);
     return -(d * v + c * acc) * inv_m;
-}
-
-/* Relative acceleration x'' while slipping in direction s, pure; *ncl counts clamps. */
-ISW_PURE_INLINE double acc_at(FORCE_ARGS, double c, double inv_m, double ag, double x, double il,
-                              double v, double s, int *ncl)
-{
-    double ff;
-    int cl;
-    double fsh = force_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, il, &ff, &cl);
-    *ncl += cl;
-    return -ag - (fsh + c * v + sflip(s, ff)) * inv_m;
 }
 
 ISW_PURE_INLINE double acc_eval(FORCE_ARGS, double c, double inv_m, double ag, double x, double v,
@@ -443,56 +380,6 @@ static inline double slip_jerk(const lane *L, double x, double v, double acc, do
     if (v == 0.0) /* (jerk_at's value, without evaluating the forces) */
         return -(L->c * acc) * L->inv_m;
     return jerk_at(FORCE_P(L), L->c, L->inv_m, x, v, acc, s);
-}
-
-/* One step of the slip equation over h, a_g linear from ag0 to ag1, by the two-point Hermite
- * (Obreschkoff) scheme in predictor-corrector form, as in N-body codes: from x, v, x'' and
- * the jerk j0 of a_s at the start,
- *   predict  x at the end by Taylor to x''' (= j0 - a_g's slope), and v,
- *   evaluate x'' = -a_g - (F_sh + C v + s F_f)/m there, and the stiffness D = d(F_sh + s F_f)/dx,
- *   correct  v1 = v0 + h/2 (a0 + a1) + h^2/12 (j0 - j1)   (a_g's slope cancels),
- *            x1 = x0 + h/2 (v0 + v1) + h^2/12 (a0 - a1),
- * where x'' and the jerk at the end, a1 = a_p - (C/m)(v1 - v_p) and j1 = -(D v1 + C a1)/m, are
- * taken at the predicted x but at the corrected v: they are linear in v1 (the damper is
- * linear), so the corrector is solved for v1 exactly. Fourth order, like RK4 (tested: test
- * herm), with one evaluation of the forces per step instead of four and a jerk; taking a1 and
- * j1 at the predicted v instead would leave the damping term third order. a1 and j1 are the
- * end's x'' and jerk for the next step, the event tests and the peaks.
- * herm_predict and herm_correct are its two halves (the SIMD step runs the predictor's
- * square root and division in a loop of its own: herm_correct takes il = 1/L(x_p)). */
-ISW_PURE_INLINE void herm_predict(double x0, double v0, double a0, double j0, double ag0,
-                                  double ag1, double h, double *xp, double *vp)
-{
-    double hx3 = h * j0 - (ag1 - ag0); /* h x''' */
-    *xp = x0 + h * (v0 + h * (0.5 * a0 + ONE_SIXTH * hx3));
-    *vp = v0 + h * (a0 + 0.5 * hx3);
-}
-
-/* The corrector's evaluation at the predicted state: x'' (*ap) and the stiffness over m (*dm). */
-ISW_PURE_INLINE void herm_forces(FORCE_ARGS, double c, double inv_m, double ag1, double s, double xp,
-                                 double vp, double il, double *ap, double *dm, int *ncl)
-{
-    *ap = acc_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp, il, vp, s,
-                 ncl);
-    *dm = stiff_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, xp, il, s) * inv_m;
-}
-
-/* The corrector solved for v1, from herm_forces's ap and dm. */
-ISW_PURE_INLINE void herm_solve(double c, double inv_m, double x0, double v0, double a0, double j0,
-                                double h, double vp, double ap, double dm, double *x1, double *v1,
-                                double *a1, double *j1)
-{
-    double kap = c * inv_m; /* C/m */
-    double hh = 0.5 * h, h12 = h * h * ONE_TWELFTH;
-    double aa = ap + kap * vp; /* a1 = aa - kap v1 */
-    double num = v0 + hh * (a0 + aa) + h12 * (j0 + kap * aa);
-    double den = 1.0 + hh * kap - h12 * (dm - kap * kap);
-    double vc = num / den;
-    double ac = aa - kap * vc;
-    *j1 = -(dm * vc) - kap * ac;
-    *x1 = x0 + hh * (v0 + vc) + h12 * (a0 - ac);
-    *v1 = vc;
-    *a1 = ac;
 }
 
 ISW_PURE_INLINE void herm_correct(FORCE_ARGS, double c, double inv_m, double x0, double v0,
