@@ -39,7 +39,13 @@ typedef enum isw_method {
     ISW_METHOD_EVENT = 0,
     /* The paper's explicit one-step-per-sample scheme with its stick test at step ends: kept
      * as a baseline to show its error, not for results. */
-    ISW_METHOD_PAPER = 1
+    ISW_METHOD_PAPER = 1,
+    /* The event method with its common slip step - the Hermite step and its event tests, on
+     * lanes that slip through a step without an event - in single precision on the SIMD paths,
+     * for groups of the constant friction law; events, stuck lanes, the variable law and the
+     * scalar path stay in double. Faster; within MODEL.md's accuracy, but not the event
+     * method's bits (README, performance: how far from them). */
+    ISW_METHOD_EVENT32 = 2
 } isw_method;
 
 /* Code paths of ISW_METHOD_EVENT. Every path computes the same IEEE operations in the same
@@ -72,7 +78,7 @@ typedef struct isw_kopts {
 /* Defaults: ISW_METHOD_EVENT, ISW_KPATH_AUTO, 1 substep, 60 s tail. */
 isw_kopts isw_kopts_default(void);
 
-/* Method names for the command line: "event" and "paper". Returns -1 when unknown. */
+/* Method names for the command line: "event", "paper" and "event32". Returns -1 when unknown. */
 int isw_method_parse(const char *name);
 const char *isw_method_name(isw_method m);
 

@@ -196,12 +196,14 @@ int isw_method_parse(const char *name)
         return ISW_METHOD_EVENT;
     if (strcmp(name, "paper") == 0)
         return ISW_METHOD_PAPER;
+    if (strcmp(name, "event32") == 0)
+        return ISW_METHOD_EVENT32;
     return -1;
 }
 
 const char *isw_method_name(isw_method m)
 {
-    return m == ISW_METHOD_PAPER ? "paper" : "event";
+    return m == ISW_METHOD_PAPER ? "paper" : (m == ISW_METHOD_EVENT32 ? "event32" : "event");
 }
 
 /* Per-analysis constants and state. */
@@ -1072,6 +1074,15 @@ typedef struct vgroup {
     /* the SIMD step's stages (slip_chunk): the predicted x and v, 1/L at that x, x'' and the
      * stiffness over m there */
     double xp[VW], vp[VW], il[VW], ap[VW], dm[VW];
+    /* ISW_METHOD_EVENT32 (kernel_vec.inc's VEC_NAME32): the constant law's common step in
+     * float, on float copies of the parameters and of the state. A slipping lane's x, v, x'',
+     * jerk and running peaks are the float ones (xf, vf, af, jf, paf, pdf): its double ones
+     * are a copy made where double code takes the lane over (lanes_to_double) and handed back
+     * after it (lanes_to_float). A stuck lane's state is the double one. */
+    float xf[VW], vf[VW], af[VW], jf[VW], sf[VW], paf[VW], pdf[VW];
+    float kf[VW], cf[VW], h1f[VW], h1sqf[VW], kh0f[VW], kh0h1f[VW], kh0h1sqf[VW], mgf[VW],
+        f0f[VW], f1f[VW], inv_mf[VW];
+    float xpf[VW], vpf[VW], ilf[VW], apf[VW], dmf[VW], px1f[VW], pv1f[VW], pa1f[VW], pj1f[VW];
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
     double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */
@@ -1141,6 +1152,63 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     G->cfb[i / VCH] = 0;
     G->cdirty[i / VCH] = 1;
     vgroup_from_lane(G, i);
+    G->kf[i] = (float)L->k;
+    G->cf[i] = (float)L->c;
+    G->h1f[i] = (float)L->h1;
+    G->h1sqf[i] = (float)L->h1sq;
+    G->kh0f[i] = (float)L->kh0;
+    G->kh0h1f[i] = (float)L->kh0h1;
+    G->kh0h1sqf[i] = (float)L->kh0h1sq;
+    G->mgf[i] = (float)L->mg;
+    G->f0f[i] = (float)L->f0;
+    G->f1f[i] = (float)L->f1;
+    G->inv_mf[i] = (float)L->inv_m;
+    G->xf[i] = G->vf[i] = G->af[i] = G->jf[i] = G->paf[i] = G->pdf[i] = 0.0f;
+    G->sf[i] = (float)L->s;
+    G->px1f[i] = G->pv1f[i] = G->pa1f[i] = G->pj1f[i] = 0.0f;
+}
+
+/* ISW_METHOD_EVENT32's hand-over of the slipping lanes among the n at i0 (the float state
+ * is theirs) to double code: their double state, the running peaks the larger of both, and
+ * the float step's end for the fallback (the constant law has no clamps). A stuck lane's
+ * double state is its own, and is left alone. */
+static inline __attribute__((always_inline)) void lanes_to_double(vgroup *G, int i0, int n)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + n; i++) {
+        int sl = G->live[i] & !G->stuck[i];
+        double paf = G->paf[i], pdf = G->pdf[i];
+        G->x[i] = sl ? (double)G->xf[i] : G->x[i];
+        G->v[i] = sl ? (double)G->vf[i] : G->v[i];
+        G->acc[i] = sl ? (double)G->af[i] : G->acc[i];
+        G->jerk[i] = sl ? (double)G->jf[i] : G->jerk[i];
+        G->pa[i] = sl & (paf > G->pa[i]) ? paf : G->pa[i];
+        G->pd[i] = sl & (pdf > G->pd[i]) ? pdf : G->pd[i];
+        G->px1[i] = sl ? (double)G->px1f[i] : G->px1[i];
+        G->pv1[i] = sl ? (double)G->pv1f[i] : G->pv1[i];
+        G->pa1[i] = sl ? (double)G->pa1f[i] : G->pa1[i];
+        G->pjr1[i] = sl ? (double)G->pj1f[i] : G->pjr1[i];
+        G->pncl[i] = sl ? 0 : G->pncl[i];
+    }
+}
+
+/* ...and back, after double code changed them: every lane slipping now gets its double state
+ * in float (a lane that was already slipping, unchanged, gets its own float values back: the
+ * conversion there and back is exact). The peaks round to nearest: the running peak the
+ * float step compares against may sit up to half a float's step above the true one. */
+static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int i0, int n)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + n; i++) {
+        int sl = G->live[i] & !G->stuck[i];
+        G->xf[i] = sl ? (float)G->x[i] : G->xf[i];
+        G->vf[i] = sl ? (float)G->v[i] : G->vf[i];
+        G->af[i] = sl ? (float)G->acc[i] : G->af[i];
+        G->jf[i] = sl ? (float)G->jerk[i] : G->jf[i];
+        G->sf[i] = sl ? (float)G->s[i] : G->sf[i];
+        G->paf[i] = sl ? (float)G->pa[i] : G->paf[i];
+        G->pdf[i] = sl ? (float)G->pd[i] : G->pdf[i];
+    }
 }
 
 /* The SIMD step on the chunk of slipping lanes at i0 (kernel_vec.inc), in stages: herm_eval's
@@ -1246,18 +1314,100 @@ slip_chunk(vgroup *G, int i0, int uconst, double h3, const double *ag0, const do
     return fbc;
 }
 
+/* ISW_METHOD_EVENT32's stages: predict_chunk's, force_chunk's, solve_chunk's and slip_chunk's
+ * expressions in float (kernel_real.inc's *_f functions), on the float state, for groups of
+ * the constant law only (uconst). */
+static inline __attribute__((always_inline)) void predict_chunk_f(vgroup *G, int i0, float h,
+                                                                  const float *ag0,
+                                                                  const float *ag1)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + VCH; i++) {
+        float xp, vp;
+        herm_predict_f(G->xf[i], G->vf[i], G->af[i], G->jf[i], ag0[i], ag1[i], h, &xp, &vp);
+        G->xpf[i] = xp;
+        G->vpf[i] = vp;
+        G->ilf[i] = inv_length_f(G->h1sqf[i], xp);
+    }
+}
+
+static inline __attribute__((always_inline)) void force_chunk_f(vgroup *G, int i0,
+                                                                const float *ag1)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + VCH; i++) {
+        int ncl = 0;
+        float ap, dm;
+        herm_forces_f(G->kf[i], G->h1f[i], G->h1sqf[i], G->kh0f[i], G->kh0h1f[i], G->kh0h1sqf[i],
+                      G->mgf[i], G->f0f[i], G->f1f[i], ISW_LAW_CONST, G->cf[i], G->inv_mf[i],
+                      ag1[i], G->sf[i], G->xpf[i], G->vpf[i], G->ilf[i], &ap, &dm, &ncl);
+        G->apf[i] = ap;
+        G->dmf[i] = dm;
+    }
+}
+
+static inline __attribute__((always_inline)) void solve_chunk_f(vgroup *G, int i0, float h)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + VCH; i++) {
+        float x1, v1, a1, jr1;
+        herm_solve_f(G->cf[i], G->inv_mf[i], G->xf[i], G->vf[i], G->af[i], G->jf[i], h, G->vpf[i],
+                     G->apf[i], G->dmf[i], &x1, &v1, &a1, &jr1);
+        G->px1f[i] = x1;
+        G->pv1f[i] = v1;
+        G->pa1f[i] = a1;
+        G->pj1f[i] = jr1;
+    }
+}
+
+static inline __attribute__((always_inline)) int slip_chunk_f(vgroup *G, int i0, float h3,
+                                                              const float *ag0, const float *ag1)
+{
+    int fbc = 0;
+#pragma omp simd reduction(| : fbc)
+    for (int j = 0; j < VCH; j++) {
+        int i = i0 + j;
+        float x0 = G->xf[i], v0 = G->vf[i], a0 = G->af[i], si = G->sf[i];
+        float x1 = G->px1f[i], v1 = G->pv1f[i], a1 = G->pa1f[i], jr1 = G->pj1f[i];
+        int maybe = against_f(si, v1) | against_f(si, v0 + a0 * h3) | against_f(si, v1 - a1 * h3);
+        float as0 = a0 + ag0[i], as1 = a1 + ag1[i];
+        float aas1 = fabsf(as1);
+        float pa1 = aas1 > G->paf[i] ? aas1 : G->paf[i];
+        float b1 = fabsf(as0 + G->jf[i] * h3), b2 = fabsf(as1 - jr1 * h3);
+        int slipping = G->live[i] & !G->stuck[i];
+        /* (kinked_law and crosses_zero of the constant law, in float) */
+        int base = slipping & !maybe & G->jok[i];
+        int kink = base & (G->f1f[i] != 0.0f) & (x0 * x1 < 0.0f);
+        int ok = base & !kink & (b1 <= pa1) & (b2 <= pa1);
+        float ax1 = fabsf(x1);
+        G->xf[i] = ok ? x1 : x0;
+        G->vf[i] = ok ? v1 : v0;
+        G->af[i] = ok ? a1 : a0;
+        G->paf[i] = ok ? pa1 : G->paf[i];
+        G->jf[i] = ok ? jr1 : G->jf[i];
+        G->pdf[i] = ok & (ax1 > G->pdf[i]) ? ax1 : G->pdf[i];
+        G->nsteps[i] += ok;
+        G->fb[i] = slipping & !ok & !kink;
+        fbc |= (slipping & !ok & !kink) | (kink << 1);
+    }
+    return fbc;
+}
+
 /* The lanes of the chunk at i0 that slip_chunk left to kink_peak: their peak, and the
  * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
  * passes x = 0 once per half cycle). The same bits as the fallback's slip_step_peak. */
-static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1)
+static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1,
+                        int f32)
 {
     for (int i = i0; i < i0 + VCH; i++) {
         /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
-         * ok lane's x1 replaced) nor fallen back, across 0 */
-        int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) &
-                 crosses_zero(G->x[i], G->px1[i]);
+         * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
+        int kz = f32 ? G->xf[i] * G->px1f[i] < 0.0f : crosses_zero(G->x[i], G->px1[i]);
+        int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
         if (!kq)
             continue;
+        if (f32)
+            lanes_to_double(G, i, 1);
         double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], x1 = G->px1[i], a1 = G->pa1[i];
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
         double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
@@ -1270,6 +1420,8 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
         G->pd[i] = fabs(x1) > G->pd[i] ? fabs(x1) : G->pd[i];
         G->ncl[i] += G->pncl[i];
         G->nsteps[i]++;
+        if (f32)
+            lanes_to_float(G, i, 1);
     }
 }
 
@@ -1281,7 +1433,8 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
  * step_event's). The other lanes keep fb for the fallback, which starts them again from the
  * stuck state. Returns whether a lane of the chunk still falls back. */
 static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, double t1,
-                                                             const double *ag0, const double *ag1)
+                                                             const double *ag0, const double *ag1,
+                                                             const int f32)
 {
     const double t0 = G->tnow, span = t1 - t0;
     int fbc = 0;
@@ -1332,6 +1485,15 @@ static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, 
         G->nev[i] += ok;
         G->fb[i] = G->fb[i] & !ok;
         fbc |= G->fb[i];
+        if (f32) { /* (a lane that slips now has its state in float: lanes_to_float's) */
+            G->xf[i] = ok ? (float)x1 : G->xf[i];
+            G->vf[i] = ok ? (float)v1 : G->vf[i];
+            G->af[i] = ok ? (float)a1 : G->af[i];
+            G->jf[i] = ok ? (float)jr1 : G->jf[i];
+            G->sf[i] = ok ? (float)s : G->sf[i];
+            G->paf[i] = ok ? (float)pa1 : G->paf[i];
+            G->pdf[i] = ok ? (float)G->pd[i] : G->pdf[i];
+        }
     }
     return fbc;
 }
@@ -1339,27 +1501,45 @@ static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, 
 /* (no batched fallback on the baseline ISA: GCC 12 fails on it there, an internal compiler error
  * in gimple_expand_vec_cond_expr; the per-lane fallback gives the same bits) */
 #define VEC_NAME vstep_generic
+#define VEC_NAME32 vstep32_generic
+#define VEC_BODY vstep_body_generic
+#define VEC_SCALE32 vscale32_generic
 #define VEC_SCALE vscale_generic
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_NAME32
+#undef VEC_BODY
 #undef VEC_SCALE
+#undef VEC_SCALE32
 #if defined(__x86_64__) && defined(__GNUC__)
 #define VEC_TARGET_ATTR __attribute__((target("avx2")))
 #define VEC_NAME vstep_avx2
+#define VEC_NAME32 vstep32_avx2
+#define VEC_BODY vstep_body_avx2
+#define VEC_SCALE32 vscale32_avx2
 #define VEC_BATCH vbatch_avx2
 #define VEC_SCALE vscale_avx2
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_NAME32
+#undef VEC_BODY
 #undef VEC_SCALE
+#undef VEC_SCALE32
 #undef VEC_BATCH
 #undef VEC_TARGET_ATTR
 #define VEC_TARGET_ATTR __attribute__((target("avx512f,avx512dq,prefer-vector-width=512")))
 #define VEC_NAME vstep_avx512
+#define VEC_NAME32 vstep32_avx512
+#define VEC_BODY vstep_body_avx512
+#define VEC_SCALE32 vscale32_avx512
 #define VEC_BATCH vbatch_avx512
 #define VEC_SCALE vscale_avx512
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_NAME32
+#undef VEC_BODY
 #undef VEC_SCALE
+#undef VEC_SCALE32
 #undef VEC_BATCH
 #undef VEC_TARGET_ATTR
 #endif
@@ -1368,16 +1548,20 @@ static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, 
 typedef struct vpath {
     void (*step)(vgroup *G, double t1, double h, const double *ag0, const double *ag1);
     void (*scale)(const vgroup *G, double a, double *ag);
+    /* ISW_METHOD_EVENT32's: a_g also in float */
+    void (*step32)(vgroup *G, double t1, double h, const double *ag0, const double *ag1,
+                   const float *agf0, const float *agf1);
+    void (*scale32)(const vgroup *G, double a, double *ag, float *agf);
 } vpath;
 
 static vpath vpath_for(isw_kpath p)
 {
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (p == ISW_KPATH_AVX512) return (vpath){vstep_avx512, vscale_avx512};
-    if (p == ISW_KPATH_AVX2) return (vpath){vstep_avx2, vscale_avx2};
+    if (p == ISW_KPATH_AVX512) return (vpath){vstep_avx512, vscale_avx512, vstep32_avx512, vscale32_avx512};
+    if (p == ISW_KPATH_AVX2) return (vpath){vstep_avx2, vscale_avx2, vstep32_avx2, vscale32_avx2};
 #endif
     (void)p;
-    return (vpath){vstep_generic, vscale_generic};
+    return (vpath){vstep_generic, vscale_generic, vstep32_generic, vscale32_generic};
 }
 
 /* The record's extremes from each sample on: what decides, for a stuck lane, the rest of the
@@ -1455,9 +1639,12 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
     int sub = o->substeps;
     double h = dt_s / sub, tprev = 0.0;
     double a0[VW], a1[VW], ag0[VW], ag1[VW];
+    float agf0[VW], agf1[VW];
     G->uconst = 1;
     for (int i = 0; i < G->nw; i++)
         G->uconst &= !G->live[i] | (G->law[i] == ISW_LAW_CONST);
+    /* ISW_METHOD_EVENT32: the float common step, on groups of the constant law */
+    const int f32 = o->method == ISW_METHOD_EVENT32 && G->uconst;
     for (int i = 0; i < G->nw; i++) {
         double a = fabs(G->scale[i] * acc[0]);
         G->pa[i] = a > G->pa[i] ? a : G->pa[i];
@@ -1465,19 +1652,28 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
     /* One step a sample interval (the default): a_g at its ends is the scaled samples, and a
      * step's end is the next one's start (the two buffers swap). */
     double *e0 = ag0, *e1 = ag1;
+    float *ef0 = agf0, *ef1 = agf1;
     double t_end = (double)(npts - 1) * dt_s;
-    if (sub == 1) P->scale(G, acc[0], e0);
+    if (sub == 1) P->scale32(G, acc[0], e0, ef0);
     for (size_t k = 0; sub == 1 && k + 1 < npts; k++) {
         /* (the group is done once every lane is at rest for good) */
         if (k % RETIRE_EVERY == RETIRE_EVERY - 1 && !retire_at_rest(G, T, k, npts, t_end)) break;
-        P->scale(G, acc[k + 1], e1);
         double t1 = (double)(k + 1) * dt_s;
         G->tnow = tprev;
-        P->step(G, t1, t1 - tprev, e0, e1);
+        if (f32) {
+            P->scale32(G, acc[k + 1], e1, ef1);
+            P->step32(G, t1, t1 - tprev, e0, e1, ef0, ef1);
+        } else {
+            P->scale(G, acc[k + 1], e1);
+            P->step(G, t1, t1 - tprev, e0, e1);
+        }
         tprev = t1;
         double *e = e0;
         e0 = e1;
         e1 = e;
+        float *ef = ef0;
+        ef0 = ef1;
+        ef1 = ef;
     }
     for (size_t k = 0; sub > 1 && k + 1 < npts; k++) {
         double tk = (double)k * dt_s;
@@ -1491,18 +1687,26 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
             for (int i = 0; i < G->nw; i++) {
                 ag0[i] = a0[i] + (a1[i] - a0[i]) * f0;
                 ag1[i] = j + 1 == sub ? a1[i] : a0[i] + (a1[i] - a0[i]) * f1;
+                agf0[i] = (float)ag0[i];
+                agf1[i] = (float)ag1[i];
             }
             G->tnow = tprev;
-            P->step(G, t1, t1 - tprev, ag0, ag1);
+            if (f32)
+                P->step32(G, t1, t1 - tprev, ag0, ag1, agf0, agf1);
+            else
+                P->step(G, t1, t1 - tprev, ag0, ag1);
             tprev = t1;
         }
     }
     /* The tail (run_one's): a_g = 0; a lane leaves the group once at rest for good, and the
      * group stops when every lane has. */
     size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
+    for (int c = 0; f32 && c < G->nw / VCH; c++)
+        lanes_to_double(G, c * VCH, VCH);
     for (int i = 0; i < G->nw; i++) {
         G->L[i].in_tail = 1;
         ag0[i] = 0.0;
+        agf0[i] = 0.0f;
         if (G->live[i] && !G->stuck[i]) {
             int n = 0;
             G->acc[i] = acc_eval(GROUP_P(G, i), 0.0, G->x[i], G->v[i], G->s[i], &n);
@@ -1510,6 +1714,8 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
         }
         G->jok[i] = 0;
     }
+    for (int c = 0; f32 && c < G->nw / VCH; c++)
+        lanes_to_float(G, c * VCH, VCH);
     tprev = t_end;
     for (size_t k = 0; k < ntail; k++) {
         int any = 0;
@@ -1524,9 +1730,14 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
             break;
         double t1 = t_end + (double)(k + 1) * h;
         G->tnow = tprev;
-        P->step(G, t1, t1 - tprev, ag0, ag0);
+        if (f32)
+            P->step32(G, t1, t1 - tprev, ag0, ag0, agf0, agf0);
+        else
+            P->step(G, t1, t1 - tprev, ag0, ag0);
         tprev = t1;
     }
+    for (int c = 0; f32 && c < G->nw / VCH; c++)
+        lanes_to_double(G, c * VCH, VCH);
     for (int i = 0; i < nlive; i++) {
         lane *L = &G->L[i];
         G->t[i] = G->live[i] ? tprev : G->t[i];
@@ -1550,7 +1761,8 @@ static isw_status check_args(const isw_kopts *o, size_t npts, double dt_s, isw_e
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: substeps %d must be >= 1", o->substeps);
     if (!(o->tail_s >= 0.0) || !isfinite(o->tail_s))
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: tail %g s must be >= 0", o->tail_s);
-    if (o->method != ISW_METHOD_EVENT && o->method != ISW_METHOD_PAPER)
+    if (o->method != ISW_METHOD_EVENT && o->method != ISW_METHOD_PAPER &&
+        o->method != ISW_METHOD_EVENT32)
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: unknown method %d", (int)o->method);
     if (!isw_kpath_available(o->path))
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: code path '%s' is not available here",
@@ -1620,7 +1832,8 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     int finite;
     double amax = scan_record(acc, npts, &finite), t_end = (double)(npts - 1) * dt_s;
     isw_kpath path = isw_kpath_resolve(o->path);
-    int lanes = o->method == ISW_METHOD_EVENT && path != ISW_KPATH_SCALAR;
+    int event = o->method == ISW_METHOD_EVENT || o->method == ISW_METHOD_EVENT32;
+    int lanes = event && path != ISW_KPATH_SCALAR;
     vpath P = vpath_for(path);
     /* The group is large (VW lanes of state and the batch's scratch): on the heap, once per
      * call, not on an OpenMP thread's stack. */
@@ -1648,8 +1861,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         }
         if (uplift_result(&sets[i], &out[i]))
             continue;
-        if (o->method == ISW_METHOD_EVENT &&
-            rigid_result(&sets[i], scale_mps2[i], amax, t_end, &out[i]))
+        if (event && rigid_result(&sets[i], scale_mps2[i], amax, t_end, &out[i]))
             continue;
         if (!lanes) {
             lane L;
@@ -1693,7 +1905,7 @@ isw_status isw_kernel_simulate(const isw_kopts *o, const isw_iso *p, double scal
     }
     if (uplift_result(p, out))
         return ISW_OK;
-    if (!fn && o->method == ISW_METHOD_EVENT &&
+    if (!fn && o->method != ISW_METHOD_PAPER &&
         rigid_result(p, scale_mps2, amax, (double)(npts - 1) * dt_s, out))
         return ISW_OK;
     lane L;

@@ -58,7 +58,7 @@
  * scalar step_event_from, which carries on from the same state. */
 /* (noinline: a separate function keeps the step's register allocation apart) */
 __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const double *ag0,
-                                           const double *ag1)
+                                           const double *ag1, int f32)
 {
     vbatch *B = &G->B;
     const int nb = (nf + VCH - 1) / VCH * VCH;
@@ -98,6 +98,15 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         B->pa[j] = G->pa[i];
         B->pd[j] = G->pd[i];
         B->jerk[j] = G->jerk[i];
+        if (f32 && !G->stuck[i]) { /* (its state is the float one: lanes_to_double's) */
+            double paf = G->paf[i], pdf = G->pdf[i];
+            B->x[j] = G->xf[i];
+            B->v[j] = G->vf[i];
+            B->acc[j] = G->af[i];
+            B->jerk[j] = G->jf[i];
+            B->pa[j] = paf > B->pa[j] ? paf : B->pa[j];
+            B->pd[j] = pdf > B->pd[j] ? pdf : B->pd[j];
+        }
         B->tp0[j] = L->tp[0];
         B->tp1[j] = L->tp[1];
         B->tp2[j] = L->tp[2];
@@ -111,6 +120,13 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         B->pa1[j] = G->pa1[i];
         B->pj1[j] = G->pjr1[i];
         B->pncl[j] = G->pncl[i];
+        if (f32) {
+            B->px1[j] = G->px1f[i];
+            B->pv1[j] = G->pv1f[i];
+            B->pa1[j] = G->pa1f[i];
+            B->pj1[j] = G->pj1f[i];
+            B->pncl[j] = 0;
+        }
         B->nev[j] = 0;
         B->cap[j] = 0;
         B->dev[j] = 0;
@@ -424,6 +440,15 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         count_clamps(L, B->ncl[j]);
         if (B->cap[j])
             L->flags |= ISW_FLAG_EVENTCAP;
+        if (f32) { /* (lanes_to_float's, for whichever lane slips now) */
+            G->xf[i] = (float)B->x[j];
+            G->vf[i] = (float)B->v[j];
+            G->af[i] = (float)B->acc[j];
+            G->jf[i] = (float)B->jerk[j];
+            G->sf[i] = (float)B->s[j];
+            G->paf[i] = (float)B->pa[j];
+            G->pdf[i] = (float)B->pd[j];
+        }
         if (B->act[j]) {
 #ifdef BATCH_HANDOVER_HOOK
             BATCH_HANDOVER_HOOK(); /* tests only */
@@ -433,6 +458,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             step_event_from(L, B->t0[j], t1, B->ag0[j], B->ag1[j], B->haspre[j] ? &pre : NULL,
                             B->nev[j]);
             vgroup_from_lane(G, i);
+            if (f32)
+                lanes_to_float(G, i, 1);
         }
     }
 }
@@ -447,7 +474,25 @@ VEC_FN VEC_SCALE(const vgroup *G, double a, double *ag)
         ag[i] = G->scale[i] * a;
 }
 
-VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double *ag1)
+/* ...and in float as well, for ISW_METHOD_EVENT32 (the float values of the same rounded a_g). */
+VEC_FN VEC_SCALE32(const vgroup *G, double a, double *ag, float *agf)
+{
+#pragma omp simd
+    for (int i = 0; i < G->nw; i++) {
+        ag[i] = G->scale[i] * a;
+        agf[i] = (float)ag[i];
+    }
+}
+
+/* The step of the group's lanes from G->tnow to t1 (h), a_g from ag0 to ag1 (agf0, agf1 in
+ * float): VEC_NAME's, and with f32 1 VEC_NAME32's, whose slipping lanes take the common step
+ * in float (ISW_METHOD_EVENT32, constant-law groups: kernel.c, before lanes_to_double). */
+#ifdef VEC_TARGET_ATTR
+VEC_TARGET_ATTR
+#endif
+static inline __attribute__((always_inline)) void
+VEC_BODY(vgroup *G, double t1, double h, const double *ag0, const double *ag1, const float *agf0,
+         const float *agf1, const int f32)
 {
     int act[VNCH], hld[VNCH], brk[VNCH], nact = 0, nhld = 0, nbrk = 0;
     const int nch = G->nw / VCH;
@@ -474,29 +519,42 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
     }
     KPROF_MARK(SCAN, 1);
     const double h3 = h * ONE_THIRD;
+    const float hf = (float)h, h3f = hf * (float)ONE_THIRD;
     /* The Hermite step in stages, each a loop over the slipping chunks (kernel.c, before
      * slip_chunk: why). The predictor and 1/L at its x: */
-    for (int q = 0; q < nact; q++)
-        predict_chunk(G, act[q] * VCH, h, ag0, ag1);
+    for (int q = 0; q < nact; q++) {
+        if (f32)
+            predict_chunk_f(G, act[q] * VCH, hf, agf0, agf1);
+        else
+            predict_chunk(G, act[q] * VCH, h, ag0, ag1);
+    }
     KPROF_MARK(PREDICT, nact);
     /* the forces there, and the corrector */
     for (int q = 0; q < nact; q++) {
-        if (G->uconst)
+        if (f32)
+            force_chunk_f(G, act[q] * VCH, agf1);
+        else if (G->uconst)
             force_chunk(G, act[q] * VCH, 1, ag1);
         else
             force_chunk(G, act[q] * VCH, 0, ag1);
     }
-    for (int q = 0; q < nact; q++)
-        solve_chunk(G, act[q] * VCH, h);
+    for (int q = 0; q < nact; q++) {
+        if (f32)
+            solve_chunk_f(G, act[q] * VCH, hf);
+        else
+            solve_chunk(G, act[q] * VCH, h);
+    }
     KPROF_MARK(STEP, nact);
     /* the event tests and the commit */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
-        int r = G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1) : slip_chunk(G, i0, 0, h3, ag0, ag1);
+        int r = f32 ? slip_chunk_f(G, i0, h3f, agf0, agf1)
+                    : (G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1)
+                                 : slip_chunk(G, i0, 0, h3, ag0, ag1));
         G->cfb[c] = r & 1;
         if (r & 2) {
             KPROF_MARK(SLIP, 0);
-            kink_commit(G, i0, h, ag0, ag1);
+            kink_commit(G, i0, h, ag0, ag1, f32);
             KPROF_MARK(KINK, 1);
         }
     }
@@ -524,7 +582,7 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
     /* Breakaways: most finish in break_chunk (kernel.c); the chunks' flags change. */
     for (int q = 0; q < nbrk; q++) {
         const int c = brk[q], i0 = c * VCH;
-        int r = break_chunk(G, i0, t1, ag0, ag1);
+        int r = break_chunk(G, i0, t1, ag0, ag1, f32);
         G->cfb[c] = r; /* (the chunk's other fallbacks included: r is its lanes' fb) */
         G->cdirty[c] = 1;
     }
@@ -546,21 +604,36 @@ VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double 
     KPROF_MARK(FBLIST, nf);
 #ifdef VEC_BATCH
     if (nf >= BATCH_MIN) {
-        VEC_BATCH(G, nf, t1, ag0, ag1);
+        VEC_BATCH(G, nf, t1, ag0, ag1, f32);
         KPROF_MARK(BATCH, nf);
-        return;
+        nf = 0; /* (done: no lane left for the scalar fallback) */
     }
 #endif
     for (int q = 0; q < nf; q++) {
         int i = G->B.gi[q];
         lane *L = &G->L[i];
+        if (f32)
+            lanes_to_double(G, i, 1);
         slip_pre pre = {G->px1[i], G->pv1[i], G->pa1[i], G->pjr1[i], G->pncl[i]};
         G->t[i] = G->tnow;
         vgroup_to_lane(G, i);
         step_event(L, t1, ag0[i], ag1[i], L->stuck || !L->jerk_ok ? NULL : &pre);
         vgroup_from_lane(G, i);
+        if (f32)
+            lanes_to_float(G, i, 1);
     }
     KPROF_MARK(SCALAR, nf);
+}
+
+VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double *ag1)
+{
+    VEC_BODY(G, t1, h, ag0, ag1, NULL, NULL, 0);
+}
+
+VEC_FN VEC_NAME32(vgroup *G, double t1, double h, const double *ag0, const double *ag1,
+                  const float *agf0, const float *agf1)
+{
+    VEC_BODY(G, t1, h, ag0, ag1, agf0, agf1, 1);
 }
 
 #undef VEC_FN

@@ -1367,7 +1367,8 @@ static int do_ds(parser *p, isw_job *job)
 
 static int do_integration(parser *p, isw_job *job)
 {
-    static const char *const methods[] = {"event", "paper", NULL};
+    /* (in isw_method's order: the word's index is the method) */
+    static const char *const methods[] = {"event", "paper", "event32", NULL};
     section *s = find_sec(p, SEC_INTEGRATION);
     const kv *k;
     int v;
@@ -1378,7 +1379,7 @@ static int do_integration(parser *p, isw_job *job)
     job->kopts.tail_s = 60.0;
     if ((k = get(s, "method"))) {
         if ((v = get_word(p, s, k, methods)) < 0) return 0;
-        job->kopts.method = v == 0 ? ISW_METHOD_EVENT : ISW_METHOD_PAPER;
+        job->kopts.method = (isw_method)v;
     }
     if ((k = get(s, "substeps"))) {
         if (!get_uint(p, s, k, 1, 4096, &u)) return 0;
