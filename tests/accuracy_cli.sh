@@ -23,8 +23,8 @@ need(d.get("synthetic") is True and d.get("records") == 2, "2 synthetic records"
 need(d.get("analyses") == 2 * 4 * 2, "analyses = records x cases x levels")
 need(d["reference"]["method"] == "event" and d["reference"]["substeps"] == 64, "reference event:64")
 names = [c["name"] for c in d["candidates"]]
-need(names == ["event:1", "event:2", "event:4", "paper:1", "paper:4", "paper:16", "paper:64"],
-     "default rows, got %s" % names)
+need(names == ["event:1", "event:2", "event:4", "event32:1", "paper:1", "paper:4", "paper:16",
+              "paper:64"], "default rows, got %s" % names)
 keys = ["method", "substeps", "path", "ns_per_step", "s_per_analysis", "steps_per_analysis",
         "compared", "failed_ref", "failed_new", "unsettled", "acc_rel_max", "acc_rel_p99",
         "disp_rel_max", "disp_rel_p99", "resid_abs_max_m", "resid_abs_p99_m", "ds_diff_frac",
@@ -52,6 +52,9 @@ e1, p1 = by["event:1"], by["paper:1"]
 need(p1["disp_rel_max"] > 10 * e1["disp_rel_max"], "paper:1 clearly worse than event:1 (disp)")
 need(p1["resid_abs_max_m"] > 10 * e1["resid_abs_max_m"], "paper:1 clearly worse (residual)")
 need(not p1["meets_model"], "paper:1 does not meet MODEL.md")
+f1 = by["event32:1"]  # the single-precision common step: event:1's accuracy, its own bits
+need(f1["meets_model"] and f1["steps_per_analysis"] == e1["steps_per_analysis"],
+     "event32:1 meets MODEL.md in event:1's steps")
 r = by["paper:4"]["steps_per_analysis"] / p1["steps_per_analysis"]
 need(3.5 < r < 4.5, "paper:4 takes about 4x paper:1's steps (%.3f)" % r)
 for b in bad:

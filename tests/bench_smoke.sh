@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench_smoke.sh - `isosweep bench --count 1 --cases 2 --json` (40 analyses, well under a second):
 # the object parses, has ns_per_step, paper_table3_projected_s, ..._1t_s, runs[] with precision
-# "double" and scaling[] from 1 thread (speedup 1) up to --threads, all finite and > 0. Then the
+# "double" (event32's "single", on every SIMD path, its best in single_ns_per_step) and scaling[] from 1 thread (speedup 1) up to --threads, all finite and > 0. Then the
 # --path/--method filters and the text output, --history (two runs: two lines with utc, host,
 # loadavg, each the run's object), usage errors.
 set -u
@@ -17,7 +17,7 @@ fail=0
 # text output, filtered to one row; its JSON object is the history's second line
 "$bin" bench --count 1 --cases 2 --threads 1 --path scalar --method paper \
   --history "$tmp/h.jsonl" >"$tmp/paper.txt" || { echo "FAIL: filtered bench exit $?"; fail=1; }
-grep -q "^paper  scalar   double" "$tmp/paper.txt" || { echo "FAIL: no paper row"; fail=1; }
+grep -Eq "^paper +scalar +double" "$tmp/paper.txt" || { echo "FAIL: no paper row"; fail=1; }
 grep -q "^event" "$tmp/paper.txt" && { echo "FAIL: event row with --method paper"; fail=1; }
 grep -q "at the measured 1-thread rate" "$tmp/paper.txt" ||
   { echo "FAIL: projection basis not stated"; fail=1; }
@@ -40,11 +40,19 @@ for name, threads, nruns in (("all", 2, None), ("one", 1, 1)):
     runs, sc = o.get("runs", []), o.get("scaling", [])
     if not runs or (nruns and len(runs) != nruns): bad.append(f"{name}: {len(runs)} runs")
     for r in runs:
-        if r.get("precision") != "double": bad.append(f"{name}: run {r} not double")
+        want = "single" if r.get("method") == "event32" else "double"
+        if r.get("precision") != want: bad.append(f"{name}: run {r} not {want}")
         for k in ("ns_per_step", "steps_per_s", "analyses_per_s", "cpu_ns_per_step"):
             pos(r, k, f"{name} run")
     if name == "one" and runs and (runs[0]["path"], runs[0]["method"]) != ("scalar", "paper"):
         bad.append(f"one: filtered run is {runs[0]}")
+    if name == "all":
+        paths = {r["path"] for r in runs if r["method"] == "event" and r["path"] != "scalar"}
+        paths32 = {r["path"] for r in runs if r["method"] == "event32"}
+        if not paths or paths32 != paths: bad.append(f"all: event32 on {paths32}, event on {paths}")
+        s32 = [r["ns_per_step"] for r in runs if r["method"] == "event32"]
+        if s32 and o.get("single_ns_per_step") != min(s32):
+            bad.append(f"all: single_ns_per_step {o.get('single_ns_per_step')}, runs {s32}")
     if [s.get("threads") for s in sc] != list(range(1, threads + 1)):
         bad.append(f"{name}: scaling threads {[s.get('threads') for s in sc]}")
     for s in sc: pos(s, "analyses_per_s", f"{name} scaling"); pos(s, "speedup", f"{name} scaling")
@@ -72,7 +80,7 @@ PY
   { echo "FAIL: bench --passes 5 exit $?"; fail=1; }
 "$py" -c 'import json,sys; o=json.load(open(sys.argv[1])); sys.exit(0 if o["scaling_passes"] == 5 and len(o["scaling"]) == 2 else 1)' \
   "$tmp/p5.json" || { echo "FAIL: --passes 5 not in the JSON"; fail=1; }
-for args in "--path nosuch" "--method rk9" "--threads 0" "--cases 0" "extra" "--passes 0" "--passes x"; do
+for args in "--path nosuch" "--method rk9" "--method event32 --path scalar" "--threads 0" "--cases 0" "extra" "--passes 0" "--passes x"; do
   "$bin" bench $args >/dev/null 2>"$tmp/err"
   rc=$?
   [ $rc = 2 ] || { echo "FAIL: bench $args: exit $rc, want 2"; fail=1; }

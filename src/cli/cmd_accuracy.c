@@ -30,7 +30,7 @@
 /* The candidates of the table, one per line as METHOD:SUBSTEPS[:PATH]: a new method or
  * precision added to isw_method (and isw_method_parse) becomes a row by adding its line. */
 static const char *const default_candidates[] = {
-    "event:1", "event:2", "event:4", "paper:1", "paper:4", "paper:16", "paper:64",
+    "event:1", "event:2", "event:4", "event32:1", "paper:1", "paper:4", "paper:16", "paper:64",
 };
 #define NDEFAULT (sizeof default_candidates / sizeof default_candidates[0])
 #define MAX_CANDIDATES 32
@@ -87,7 +87,8 @@ static void help(FILE *fp)
             "                     variable\n"
             "  --candidates LIST  comma-separated METHOD:SUBSTEPS[:PATH], PATH one of\n"
             "                     auto scalar generic avx2 avx512 (default:\n"
-            "                     event:1,event:2,event:4,paper:1,paper:4,paper:16,paper:64)\n"
+            "                     event:1,event:2,event:4,event32:1,paper:1,paper:4,paper:16,\n"
+            "                     paper:64)\n"
             "  --seed N           the sample design's seed (1)\n"
             "  --json             one JSON object on stdout instead of the table\n",
             ISW_LANES);

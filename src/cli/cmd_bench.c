@@ -4,7 +4,8 @@
  * per second, ns per analysis-step and analyses per second. Then the same set on 1, 2, ... up to
  * all cores (OpenMP, chunks of analyses of one record handed out dynamically), which gives the
  * all-cores rate the paper-sweep projection is based on. Speed targets live here, not in timed
- * tests. The kernel computes in double only: every figure is for double precision. */
+ * tests. Each row names its precision: double, or for event32 (the common slip step in float,
+ * ISW_METHOD_EVENT32) single. */
 #include <getopt.h>
 #include <math.h>
 #include <omp.h>
@@ -46,8 +47,9 @@ static void help(FILE *fp)
             "steps/s, ns per analysis-step and analyses/s. Then the same analyses split over\n"
             "1, 2, 4, ... up to --threads OpenMP threads (chunks of %d analyses of one record,\n"
             "handed out dynamically), on the default method and path, --passes interleaved\n"
-            "passes, best of each: analyses/s and speedup over one thread. The kernel computes in\n"
-            "double precision only, so every figure is for double. The machine may be shared:\n"
+            "passes, best of each: analyses/s and speedup over one thread. Rows are in double\n"
+            "precision but event32's (its common slip step in single precision; the scalar\n"
+            "path has none, so event32 runs on the SIMD paths only). The machine may be shared:\n"
             "compare figures as ratios within one run; the load average is printed, and\n"
             "'cpu %%' (cpu_share) is the CPU time the threads got over threads x wall time:\n"
             "well below 100 %%, other processes took the cores (or, in a tiny run, there were\n"
@@ -60,7 +62,8 @@ static void help(FILE *fp)
             "  --threads N     most threads in the scaling runs (default: the cores online)\n"
             "  --path P        only kernel path P (auto, scalar, generic, avx2, avx512); also\n"
             "                  the scaling runs' path (default: auto, the fastest)\n"
-            "  --method M      only method M (event, paper); also the scaling runs' method\n"
+            "  --method M      only method M (event, paper, event32); also the scaling runs'\n"
+            "                  method\n"
             "                  (default: event, the converged one)\n"
             "  --passes N      interleaved scaling passes, best of each (%d): more passes make\n"
             "                  the speedup steadier on a host whose speed drifts\n"
@@ -70,7 +73,8 @@ static void help(FILE *fp)
             "                  per analysis-step per core), paper_table3_projected_s (the\n"
             "                  paper's 15.84 million analyses at the measured rate on the most\n"
             "                  threads, for records like these), paper_table3_projected_1t_s\n"
-            "                  (at the one-thread rate times the cores)\n"
+            "                  (at the one-thread rate times the cores), single_ns_per_step\n"
+            "                  (event32's ns_per_step on its fastest path; 0 when not run)\n"
             "  --history FILE  append that object, with utc, git, host and loadavg, as one\n"
             "                  line to FILE (the repository keeps bench/history.jsonl)\n",
             CHUNK, SCALING_PASSES);
@@ -327,7 +331,7 @@ static int parse_args(int argc, char **argv, bench_args *a)
             break;
         case 'm':
             if ((a->method = isw_method_parse(optarg)) < 0) {
-                isw_cli_error(cmd, "--method '%s': need event or paper", optarg);
+                isw_cli_error(cmd, "--method '%s': need event, paper or event32", optarg);
                 return ISW_EXIT_USAGE;
             }
             break;
@@ -375,6 +379,11 @@ int isw_cmd_bench(int argc, char **argv)
         isw_cli_error(cmd, "--method paper runs on the scalar path only");
         return ISW_EXIT_USAGE;
     }
+    if (a.method == ISW_METHOD_EVENT32 && a.path == ISW_KPATH_SCALAR) {
+        isw_cli_error(cmd, "--method event32 runs on the SIMD paths only (on the scalar path "
+                           "it is the event method)");
+        return ISW_EXIT_USAGE;
+    }
     /* The scaling runs: the chosen (or the default, converged) method on the chosen (or the
      * fastest) path. */
     isw_kopts so = isw_kopts_default();
@@ -416,8 +425,8 @@ int isw_cmd_bench(int argc, char **argv)
     }
     if (!a.json)
         printf("%zu records (mean %.0f samples), %zu Table 3 cases x %zu levels = %zu analyses "
-               "per run; load average %.2f %.2f %.2f\n\none thread, double precision\n"
-               "%-6s %-8s %-6s %10s %12s %12s %6s\n",
+               "per run; load average %.2f %.2f %.2f\n\none thread\n"
+               "%-7s %-8s %-6s %10s %12s %12s %6s\n",
                b.nrec, npts, b.ncases, b.job->nlevels, total, la0[0], la0[1], la0[2], "method",
                "path", "prec", "ns/step", "steps/s", "analyses/s", "cpu %");
     fprintf(jf, "{\"records\": %zu, \"mean_npts\": %.1f, \"analyses\": %zu, \"runs\": [", b.nrec,
@@ -425,16 +434,19 @@ int isw_cmd_bench(int argc, char **argv)
     double best_ns = 0, best_aps = 0, scalar_ns = 0, best_cpu_ns = 0;
     const char *best_path = "";
     int first = 1;
-    for (int m = 0; m < 2 && st == ISW_OK; m++) {
+    double single_ns = 0;
+    for (int m = 0; m <= ISW_METHOD_EVENT32 && st == ISW_OK; m++) {
         if (a.method >= 0 && m != a.method)
             continue;
         for (int p = ISW_KPATH_SCALAR; p <= ISW_KPATH_AVX512 && st == ISW_OK; p++) {
             if (!isw_kpath_available((isw_kpath)p) || (m == ISW_METHOD_PAPER && p != 1))
                 continue; /* the paper's scheme has only the scalar path */
+            if (m == ISW_METHOD_EVENT32 && p == ISW_KPATH_SCALAR)
+                continue; /* (event32 there is the event method) */
             if (a.path > 0 && p != a.path)
                 continue;
             if (a.path == ISW_KPATH_AUTO && p != (int)isw_kpath_resolve(ISW_KPATH_AUTO) &&
-                m == ISW_METHOD_EVENT)
+                m != ISW_METHOD_PAPER)
                 continue;
             isw_kopts o = isw_kopts_default();
             o.method = (isw_method)m;
@@ -452,16 +464,19 @@ int isw_cmd_bench(int argc, char **argv)
             }
             if (m == ISW_METHOD_EVENT && p == ISW_KPATH_SCALAR)
                 scalar_ns = ns;
+            const char *prec = m == ISW_METHOD_EVENT32 ? "single" : "double";
+            if (m == ISW_METHOD_EVENT32 && (single_ns == 0 || ns < single_ns))
+                single_ns = ns;
             fprintf(jf,
-                    "%s{\"method\": \"%s\", \"path\": \"%s\", \"precision\": \"double\", "
+                    "%s{\"method\": \"%s\", \"path\": \"%s\", \"precision\": \"%s\", "
                     "\"ns_per_step\": %.3f, \"steps_per_s\": %.4g, \"analyses_per_s\": %.4g, "
                     "\"seconds\": %.3f, \"cpu_share\": %.3f, \"cpu_ns_per_step\": %.3f}",
                     first ? "" : ", ", isw_method_name((isw_method)m),
-                    isw_kpath_name((isw_kpath)p), ns, f.steps / f.seconds, aps, f.seconds,
+                    isw_kpath_name((isw_kpath)p), prec, ns, f.steps / f.seconds, aps, f.seconds,
                     f.cpu_s / f.seconds, 1e9 * f.cpu_s / f.steps);
             if (!a.json)
-                printf("%-6s %-8s %-6s %10.2f %12.4g %12.4g %6.0f\n",
-                       isw_method_name((isw_method)m), isw_kpath_name((isw_kpath)p), "double", ns,
+                printf("%-7s %-8s %-6s %10.2f %12.4g %12.4g %6.0f\n",
+                       isw_method_name((isw_method)m), isw_kpath_name((isw_kpath)p), prec, ns,
                        f.steps / f.seconds, aps, 100 * f.cpu_s / f.seconds);
             first = 0;
         }
@@ -506,7 +521,7 @@ int isw_cmd_bench(int argc, char **argv)
             "\"scaling\": [",
             isw_method_name(so.method), isw_kpath_name(so.path), a.passes);
     if (!a.json)
-        printf("\nscaling: method %s, path %s, double precision, %d passes, best of each\n"
+        printf("\nscaling: method %s, path %s, %d passes, best of each\n"
                "%7s %12s %12s %8s %6s\n",
                isw_method_name(so.method), isw_kpath_name(so.path), (int)a.passes, "threads",
                "analyses/s", "ns/step/core", "speedup", "cpu %");
@@ -526,11 +541,12 @@ int isw_cmd_bench(int argc, char **argv)
     double projected_1t = PAPER_ANALYSES / (best_aps * (double)cores);
     fprintf(jf,
             "], \"ns_per_step\": %.3f, \"cpu_ns_per_step\": %.3f, \"path\": \"%s\", "
-            "\"precision\": \"double\", "
+            "\"precision\": \"double\", \"single_ns_per_step\": %.3f, "
             "\"simd_speedup\": %.3f, \"cores\": %ld, \"threads\": %d, "
             "\"analyses_per_s_all_threads\": %.4g, \"paper_table3_projected_s\": %.1f, "
             "\"paper_table3_projected_1t_s\": %.1f, \"load_before\": %.2f, \"load_after\": %.2f}",
-            best_ns, best_cpu_ns, best_path, scalar_ns > 0 ? scalar_ns / best_ns : 0.0, cores, maxt, apsn,
+            best_ns, best_cpu_ns, best_path, single_ns, scalar_ns > 0 ? scalar_ns / best_ns : 0.0,
+            cores, maxt, apsn,
             projected, projected_1t, la0[0], la1[0]);
     int werr = fclose(jf) != 0;
     if (werr || !js) {
@@ -550,6 +566,10 @@ int isw_cmd_bench(int argc, char **argv)
         else
             printf("\n%s path: %.2f ns per analysis-step; %.2f ns of CPU time\n", best_path,
                    best_ns, best_cpu_ns);
+        if (single_ns > 0 && best_ns > 0 && a.method < 0)
+            printf("event32 (the common slip step in single precision): %.2f ns per "
+                   "analysis-step, %.2fx the default method\n",
+                   single_ns, best_ns / single_ns);
         printf("projected paper Table 3 sweep (15.84e6 analyses on records like these):\n"
                "  %.0f s at the measured %d-thread rate (%.4g analyses/s, %ld cores online)\n"
                "  %.0f s at the one-thread rate x %ld cores\n"

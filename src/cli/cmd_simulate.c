@@ -116,6 +116,12 @@ int isw_cmd_simulate(int argc, char **argv)
                 isw_cli_error(cmd, "--method: unknown method '%s' (event, paper)", optarg);
                 return ISW_EXIT_USAGE;
             }
+            if (m == ISW_METHOD_EVENT32) { /* (one analysis runs on the scalar path) */
+                isw_cli_error(cmd, "--method event32: its single-precision step runs on SIMD "
+                                   "lanes of many analyses (run, bench, accuracy); one "
+                                   "analysis here is the event method's");
+                return ISW_EXIT_USAGE;
+            }
             ko.method = (isw_method)m;
             break;
         }
