@@ -465,15 +465,14 @@ int isw_cmd_bench(int argc, char **argv)
             if (m == ISW_METHOD_EVENT && p == ISW_KPATH_SCALAR)
                 scalar_ns = ns;
             const char *prec = m == ISW_METHOD_EVENT32 ? "single" : "double";
-            if (m == ISW_METHOD_EVENT32 && (single_ns == 0 || ns < single_ns))
-                single_ns = ns;
+            if (m == ISW_METHOD_EVENT32 && (single_ns == 0 || ns < single_ns)) single_ns = ns;
             fprintf(jf,
                     "%s{\"method\": \"%s\", \"path\": \"%s\", \"precision\": \"%s\", "
                     "\"ns_per_step\": %.3f, \"steps_per_s\": %.4g, \"analyses_per_s\": %.4g, "
                     "\"seconds\": %.3f, \"cpu_share\": %.3f, \"cpu_ns_per_step\": %.3f}",
-                    first ? "" : ", ", isw_method_name((isw_method)m),
-                    isw_kpath_name((isw_kpath)p), prec, ns, f.steps / f.seconds, aps, f.seconds,
-                    f.cpu_s / f.seconds, 1e9 * f.cpu_s / f.steps);
+                    first ? "" : ", ", isw_method_name((isw_method)m), isw_kpath_name((isw_kpath)p),
+                    prec, ns, f.steps / f.seconds, aps, f.seconds, f.cpu_s / f.seconds,
+                    1e9 * f.cpu_s / f.steps);
             if (!a.json)
                 printf("%-7s %-8s %-6s %10.2f %12.4g %12.4g %6.0f\n",
                        isw_method_name((isw_method)m), isw_kpath_name((isw_kpath)p), prec, ns,
@@ -546,8 +545,7 @@ int isw_cmd_bench(int argc, char **argv)
             "\"analyses_per_s_all_threads\": %.4g, \"paper_table3_projected_s\": %.1f, "
             "\"paper_table3_projected_1t_s\": %.1f, \"load_before\": %.2f, \"load_after\": %.2f}",
             best_ns, best_cpu_ns, best_path, single_ns, scalar_ns > 0 ? scalar_ns / best_ns : 0.0,
-            cores, maxt, apsn,
-            projected, projected_1t, la0[0], la1[0]);
+            cores, maxt, apsn, projected, projected_1t, la0[0], la1[0]);
     int werr = fclose(jf) != 0;
     if (werr || !js) {
         isw_cli_error(cmd, "out of memory");

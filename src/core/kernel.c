@@ -196,8 +196,7 @@ int isw_method_parse(const char *name)
         return ISW_METHOD_EVENT;
     if (strcmp(name, "paper") == 0)
         return ISW_METHOD_PAPER;
-    if (strcmp(name, "event32") == 0)
-        return ISW_METHOD_EVENT32;
+    if (strcmp(name, "event32") == 0) return ISW_METHOD_EVENT32;
     return -1;
 }
 
@@ -1080,8 +1079,8 @@ typedef struct vgroup {
      * are a copy made where double code takes the lane over (lanes_to_double) and handed back
      * after it (lanes_to_float). A stuck lane's state is the double one. */
     float xf[VW], vf[VW], af[VW], jf[VW], sf[VW], paf[VW], pdf[VW];
-    float kf[VW], cf[VW], h1f[VW], h1sqf[VW], kh0f[VW], kh0h1f[VW], kh0h1sqf[VW], mgf[VW],
-        f0f[VW], f1f[VW], inv_mf[VW];
+    float kf[VW], cf[VW], h1f[VW], h1sqf[VW], kh0f[VW], kh0h1f[VW], kh0h1sqf[VW], mgf[VW], f0f[VW],
+        f1f[VW], inv_mf[VW];
     float xpf[VW], vpf[VW], ilf[VW], apf[VW], dmf[VW], px1f[VW], pv1f[VW], pa1f[VW], pj1f[VW];
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
@@ -1317,9 +1316,8 @@ slip_chunk(vgroup *G, int i0, int uconst, double h3, const double *ag0, const do
 /* ISW_METHOD_EVENT32's stages: predict_chunk's, force_chunk's, solve_chunk's and slip_chunk's
  * expressions in float (kernel_real.inc's *_f functions), on the float state, for groups of
  * the constant law only (uconst). */
-static inline __attribute__((always_inline)) void predict_chunk_f(vgroup *G, int i0, float h,
-                                                                  const float *ag0,
-                                                                  const float *ag1)
+static inline __attribute__((always_inline)) void
+predict_chunk_f(vgroup *G, int i0, float h, const float *ag0, const float *ag1)
 {
 #pragma omp simd
     for (int i = i0; i < i0 + VCH; i++) {
@@ -1331,8 +1329,7 @@ static inline __attribute__((always_inline)) void predict_chunk_f(vgroup *G, int
     }
 }
 
-static inline __attribute__((always_inline)) void force_chunk_f(vgroup *G, int i0,
-                                                                const float *ag1)
+static inline __attribute__((always_inline)) void force_chunk_f(vgroup *G, int i0, const float *ag1)
 {
 #pragma omp simd
     for (int i = i0; i < i0 + VCH; i++) {
@@ -1396,8 +1393,7 @@ static inline __attribute__((always_inline)) int slip_chunk_f(vgroup *G, int i0,
 /* The lanes of the chunk at i0 that slip_chunk left to kink_peak: their peak, and the
  * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
  * passes x = 0 once per half cycle). The same bits as the fallback's slip_step_peak. */
-static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1,
-                        int f32)
+static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, int f32)
 {
     for (int i = i0; i < i0 + VCH; i++) {
         /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
@@ -1406,8 +1402,7 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
         int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
         if (!kq)
             continue;
-        if (f32)
-            lanes_to_double(G, i, 1);
+        if (f32) lanes_to_double(G, i, 1);
         double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], x1 = G->px1[i], a1 = G->pa1[i];
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
         double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
@@ -1420,8 +1415,7 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
         G->pd[i] = fabs(x1) > G->pd[i] ? fabs(x1) : G->pd[i];
         G->ncl[i] += G->pncl[i];
         G->nsteps[i]++;
-        if (f32)
-            lanes_to_float(G, i, 1);
+        if (f32) lanes_to_float(G, i, 1);
     }
 }
 
@@ -1432,9 +1426,8 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
  * 28 % of the batch's lanes. The batch's expressions in its order, so its bits (and
  * step_event's). The other lanes keep fb for the fallback, which starts them again from the
  * stuck state. Returns whether a lane of the chunk still falls back. */
-static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, double t1,
-                                                             const double *ag0, const double *ag1,
-                                                             const int f32)
+static inline __attribute__((always_inline)) int
+break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, const int f32)
 {
     const double t0 = G->tnow, span = t1 - t0;
     int fbc = 0;
@@ -1557,7 +1550,8 @@ typedef struct vpath {
 static vpath vpath_for(isw_kpath p)
 {
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (p == ISW_KPATH_AVX512) return (vpath){vstep_avx512, vscale_avx512, vstep32_avx512, vscale32_avx512};
+    if (p == ISW_KPATH_AVX512)
+        return (vpath){vstep_avx512, vscale_avx512, vstep32_avx512, vscale32_avx512};
     if (p == ISW_KPATH_AVX2) return (vpath){vstep_avx2, vscale_avx2, vstep32_avx2, vscale32_avx2};
 #endif
     (void)p;
@@ -1861,8 +1855,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         }
         if (uplift_result(&sets[i], &out[i]))
             continue;
-        if (event && rigid_result(&sets[i], scale_mps2[i], amax, t_end, &out[i]))
-            continue;
+        if (event && rigid_result(&sets[i], scale_mps2[i], amax, t_end, &out[i])) continue;
         if (!lanes) {
             lane L;
             lane_init(&L, &sets[i], scale_mps2[i]);
