@@ -5,8 +5,7 @@
  * fabs and sqrt of R. In float every constant is a float (K), so that no expression is
  * promoted to double. */
 
-#define RFORCE_ARGS                                                                        \
-    R k, R h1, R h1sq, R kh0, R kh0h1, R kh0h1sq, R mg, R f0, R f1, int var
+#define RFORCE_ARGS R k, R h1, R h1sq, R kh0, R kh0h1, R kh0h1sq, R mg, R f0, R f1, int var
 
 /* s * y for s = +1 or -1, bit for bit, as a select: the product would cost a multiplication,
  * and the step is bound by the multiplier (see kernel_vec.inc). */
@@ -59,9 +58,8 @@ ISW_PURE_INLINE R RN(force_at)(RFORCE_ARGS, R x, R il, R *ff, int *cl)
 /* The stiffness's parts that do not depend on the side of x = 0, from il = 1/L: F_sh / x
  * (*fsl, force_at's bits), N, dF_sh/dx = K (1 - h0 h1^2 / L^3), and the return value g, the
  * factor of sgn(x) in dF_f/dx (f1 N + [var] dF_sh/dx); stiff_at's and kink_peak's, pure. */
-ISW_PURE_INLINE R RN(stiff_g)(R k, R h1, R kh0, R kh0h1sq, R mg,
-                               R f1, int var, R il, R *fsl, R *n,
-                               R *dfsh)
+ISW_PURE_INLINE R RN(stiff_g)(R k, R h1, R kh0, R kh0h1sq, R mg, R f1, int var, R il, R *fsl, R *n,
+                              R *dfsh)
 {
     *fsl = k - kh0 * il;
     *n = mg + *fsl * h1;
@@ -86,8 +84,7 @@ ISW_PURE_INLINE R RN(stiff_at)(RFORCE_ARGS, R x, R il, R s)
 }
 
 /* Relative acceleration x'' while slipping in direction s, pure; *ncl counts clamps. */
-ISW_PURE_INLINE R RN(acc_at)(RFORCE_ARGS, R c, R inv_m, R ag, R x, R il,
-                              R v, R s, int *ncl)
+ISW_PURE_INLINE R RN(acc_at)(RFORCE_ARGS, R c, R inv_m, R ag, R x, R il, R v, R s, int *ncl)
 {
     R ff;
     int cl;
@@ -111,8 +108,7 @@ ISW_PURE_INLINE R RN(acc_at)(RFORCE_ARGS, R c, R inv_m, R ag, R x, R il,
  * end's x'' and jerk for the next step, the event tests and the peaks.
  * herm_predict and herm_correct are its two halves (the SIMD step runs the predictor's
  * square root and division in a loop of its own: herm_correct takes il = 1/L(x_p)). */
-ISW_PURE_INLINE void RN(herm_predict)(R x0, R v0, R a0, R j0, R ag0,
-                                  R ag1, R h, R *xp, R *vp)
+ISW_PURE_INLINE void RN(herm_predict)(R x0, R v0, R a0, R j0, R ag0, R ag1, R h, R *xp, R *vp)
 {
     R hx3 = h * j0 - (ag1 - ag0); /* h x''' */
     *xp = x0 + h * (v0 + h * (K(0.5) * a0 + K(ONE_SIXTH) * hx3));
@@ -120,18 +116,17 @@ ISW_PURE_INLINE void RN(herm_predict)(R x0, R v0, R a0, R j0, R ag0,
 }
 
 /* The corrector's evaluation at the predicted state: x'' (*ap) and the stiffness over m (*dm). */
-ISW_PURE_INLINE void RN(herm_forces)(RFORCE_ARGS, R c, R inv_m, R ag1, R s, R xp,
-                                 R vp, R il, R *ap, R *dm, int *ncl)
+ISW_PURE_INLINE void RN(herm_forces)(RFORCE_ARGS, R c, R inv_m, R ag1, R s, R xp, R vp, R il, R *ap,
+                                     R *dm, int *ncl)
 {
-    *ap = RN(acc_at)(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp, il, vp, s,
-                 ncl);
+    *ap = RN(acc_at)(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp, il, vp,
+                     s, ncl);
     *dm = RN(stiff_at)(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, xp, il, s) * inv_m;
 }
 
 /* The corrector solved for v1, from herm_forces's ap and dm. */
-ISW_PURE_INLINE void RN(herm_solve)(R c, R inv_m, R x0, R v0, R a0, R j0,
-                                R h, R vp, R ap, R dm, R *x1, R *v1,
-                                R *a1, R *j1)
+ISW_PURE_INLINE void RN(herm_solve)(R c, R inv_m, R x0, R v0, R a0, R j0, R h, R vp, R ap, R dm,
+                                    R *x1, R *v1, R *a1, R *j1)
 {
     R kap = c * inv_m; /* C/m */
     R hh = K(0.5) * h, h12 = h * h * K(ONE_TWELFTH);
@@ -145,6 +140,5 @@ ISW_PURE_INLINE void RN(herm_solve)(R c, R inv_m, R x0, R v0, R a0, R j0,
     *v1 = vc;
     *a1 = ac;
 }
-
 
 #undef RFORCE_ARGS
