@@ -52,7 +52,9 @@ typedef enum isw_method {
  * order (no FMA contraction, no reassociation), so all give bit-identical results (tested);
  * the scalar path is the reference, the others run ISW_LANES analyses in SIMD lanes and handle
  * the lanes at stick/slip events in a step together, in SIMD too (the batched fallback; the
- * scalar step for a lone lane). The baseline ISA (generic) has no batched fallback. */
+ * scalar step for a lone lane). The baseline ISA (generic) has no batched fallback.
+ * ISW_METHOD_EVENT32's SIMD paths agree with one another bit for bit (test kernel_f32), not
+ * with its scalar path, which has no float step and is the event method's. */
 typedef enum isw_kpath {
     ISW_KPATH_AUTO = 0, /* the fastest this CPU supports */
     ISW_KPATH_SCALAR,   /* one analysis at a time */
