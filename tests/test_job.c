@@ -358,6 +358,10 @@ static void test_defaults_and_layout(void)
           job->kopts.tail_s == 0);
     CHECK(job->keep_peaks == 1 && job->checkpoint_interval_s == 5 && job->cases_per_item == 3);
     CHECK(isw_job_analyses(job, 7) == 2 * 7 * 4);
+    isw_job_free(job);    /* the single-precision common step is a method of its own */
+    job = parse_ok(M "[integration]\nmethod = event32\n", "t.job");
+    if (!job) return;
+    CHECK(job->kopts.method == ISW_METHOD_EVENT32);
     isw_job_free(job);
 }
 
@@ -515,6 +519,7 @@ static void test_hash(void)
         M "[damage_states]\nacc = 0.25, 0.5, 0.75, 1.01\n",
         M "[damage_states]\nresid = 0.02, 0.04, 0.08, 0.17\n",
         M "[integration]\nmethod = paper\n",
+        M "[integration]\nmethod = event32\n",
         M "[integration]\nsubsteps = 2\n",
         M "[integration]\ntail = 30\n",
         M "[output]\npeaks = yes\n",
