@@ -196,12 +196,13 @@ int isw_method_parse(const char *name)
         return ISW_METHOD_EVENT;
     if (strcmp(name, "paper") == 0)
         return ISW_METHOD_PAPER;
+    if (strcmp(name, "event32") == 0) return ISW_METHOD_EVENT32;
     return -1;
 }
 
 const char *isw_method_name(isw_method m)
 {
-    return m == ISW_METHOD_PAPER ? "paper" : "event";
+    return m == ISW_METHOD_PAPER ? "paper" : (m == ISW_METHOD_EVENT32 ? "event32" : "event");
 }
 
 /* Per-analysis constants and state. */
@@ -236,23 +237,30 @@ typedef struct lane {
 #define ONE_SIXTH (1.0 / 6.0)
 #define ONE_TWELFTH (1.0 / 12.0)
 
-/* s * y for s = +1 or -1, bit for bit, as a select: the product would cost a multiplication,
- * and the step is bound by the multiplier (see kernel_vec.inc). */
-ISW_PURE_INLINE double sflip(double s, double y)
-{
-    return s > 0.0 ? y : -y;
-}
-
-/* y against the slip direction s = +1 or -1, or zero: s y <= 0, exact for s = +-1. As the
- * product, not as bit operations on the signs ((s > 0 & y <= 0) | (s < 0 & y >= 0), the same
- * decision): in the SIMD loops that form costs four comparisons and three mask operations
- * where this costs a multiplication and a comparison (slip_chunk's loop 5 % faster, issue 8's
- * seventh session), and where GCC knows that s is +-1 (break_chunk) it turned the bit form into
- * selects of comparisons it could not vectorize. */
-ISW_PURE_INLINE int against(double s, double y)
-{
-    return s * y <= 0.0;
-}
+/* The slip step's pure functions (kernel_real.inc): in double for the event method, and in
+ * float, named *_f, for ISW_METHOD_EVENT32's common step. */
+#define R double
+#define RN(name) name
+#define K(c) (c)
+#define RFABS fabs
+#define RSQRT sqrt
+#include "kernel_real.inc"
+#undef R
+#undef RN
+#undef K
+#undef RFABS
+#undef RSQRT
+#define R float
+#define RN(name) name##_f
+#define K(c) ((float)(c))
+#define RFABS fabsf
+#define RSQRT sqrtf
+#include "kernel_real.inc"
+#undef R
+#undef RN
+#undef K
+#undef RFABS
+#undef RSQRT
 
 /* a_g at t inside the interval from t0 (a_g = g0) to t0 + span (g1): linear, pure. */
 ISW_PURE_INLINE double ag_at(double g0, double g1, double t0, double span, double t)
@@ -294,15 +302,6 @@ ISW_PURE_INLINE brk4 break_away(double m, double fsh, double ff, double inv_m, d
     return r;
 }
 
-/* 1 / L(x) = 1 / sqrt(h1^2 + x^2) (MODEL.md eq. 1): the one square root and the one division of
- * a force evaluation; F_sh, N, F_f and their derivatives are products of it. force_eval and
- * jerk_eval at the same x compute it the same way, so the compiler computes it once; force_at
- * and stiff_at take it computed (the SIMD step computes it in a loop of its own). */
-ISW_PURE_INLINE double inv_length(double h1sq, double x)
-{
-    return 1.0 / sqrt(h1sq + x * x);
-}
-
 /* The force laws' per-analysis constants, folded so that a force evaluation costs few
  * multiplications: K h0, K h0 h1 and K h0 h1^2, and the friction law as one expression
  * (f0 + f1 |x|) N + [var] |x| F_sh / x, which is eq. 6, (mu0 + r |x|) N, with f0 = mu0,
@@ -313,25 +312,6 @@ ISW_PURE_INLINE double inv_length(double h1sq, double x)
 #define FORCE_ARGS                                                                         \
     double k, double h1, double h1sq, double kh0, double kh0h1, double kh0h1sq, double mg,     \
         double f0, double f1, int var
-
-/* Forces at x, pure: returns F_sh (eq. 2) and sets *ff to F_f (eq. 7, with eq. 6 or the closed
- * form of eqs. 8-9) and *cl to 1 when the variable law was clamped at mu = 0. The scalar and
- * the SIMD paths both call this one function, so they compute the same bits. */
-ISW_PURE_INLINE double force_at(FORCE_ARGS, double x, double il, double *ff, int *cl)
-{
-    (void)h1sq;
-    (void)kh0h1;
-    (void)kh0h1sq;
-    double fsl = k - kh0 * il; /* F_sh / x = K (1 - h0 / L) */
-    double n = mg + fsl * h1;
-    double ax = fabs(x);
-    /* the variable law is clamped at mu >= 0 (MODEL.md) */
-    double raw = (f0 + f1 * ax) * n + (var ? ax * fsl : 0.0);
-    int neg = var & (raw < 0.0);
-    *cl = neg; /* written as selects and bit operations: the SIMD loops need no branch */
-    *ff = neg ? 0.0 : raw;
-    return fsl * x;
-}
 
 ISW_PURE_INLINE double force_eval(FORCE_ARGS, double x, double *ff, int *cl)
 {
@@ -349,37 +329,6 @@ static inline void forces(lane *L, double x, double *fsh, double *ff)
     }
 }
 
-/* d(F_sh + s F_f)/dx while slipping in direction s, pure: the stiffness that the jerk of a_s
- * and the Hermite step's corrector need. */
-/* The stiffness's parts that do not depend on the side of x = 0, from il = 1/L: F_sh / x
- * (*fsl, force_at's bits), N, dF_sh/dx = K (1 - h0 h1^2 / L^3), and the return value g, the
- * factor of sgn(x) in dF_f/dx (f1 N + [var] dF_sh/dx); stiff_at's and kink_peak's, pure. */
-ISW_PURE_INLINE double stiff_g(double k, double h1, double kh0, double kh0h1sq, double mg,
-                               double f1, int var, double il, double *fsl, double *n,
-                               double *dfsh)
-{
-    *fsl = k - kh0 * il;
-    *n = mg + *fsl * h1;
-    *dfsh = k - kh0h1sq * (il * il * il);
-    return f1 * *n + (var ? *dfsh : 0.0);
-}
-
-ISW_PURE_INLINE double stiff_at(FORCE_ARGS, double x, double il, double s)
-{
-    (void)h1sq;
-    double il3 = il * il * il, fsl, n, dfsh;
-    double g = stiff_g(k, h1, kh0, kh0h1sq, mg, f1, var, il, &fsl, &n, &dfsh);
-    double ax = fabs(x);
-    double raw = (f0 + f1 * ax) * n + (var ? ax * fsl : 0.0);
-    double dn = kh0h1 * x * il3; /* dN/dx = K h0 h1 x / L^3 */
-    /* d F_f / dx = (f0 + f1 |x|) dN/dx + sgn(x) g, 0 where clamped */
-    double sgx = x > 0.0 ? g : -g;
-    double sg = x == 0.0 ? 0.0 : sgx;
-    double dff0 = (f0 + f1 * ax) * dn + sg;
-    double dff = var & (raw <= 0.0) ? 0.0 : dff0;
-    return dfsh + sflip(s, dff);
-}
-
 ISW_PURE_INLINE double stiff_eval(FORCE_ARGS, double x, double s)
 {
     return stiff_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, inv_length(h1sq, x), s);
@@ -392,17 +341,6 @@ ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, d
 {
     double d = stiff_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, s);
     return -(d * v + c * acc) * inv_m;
-}
-
-/* Relative acceleration x'' while slipping in direction s, pure; *ncl counts clamps. */
-ISW_PURE_INLINE double acc_at(FORCE_ARGS, double c, double inv_m, double ag, double x, double il,
-                              double v, double s, int *ncl)
-{
-    double ff;
-    int cl;
-    double fsh = force_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, il, &ff, &cl);
-    *ncl += cl;
-    return -ag - (fsh + c * v + sflip(s, ff)) * inv_m;
 }
 
 ISW_PURE_INLINE double acc_eval(FORCE_ARGS, double c, double inv_m, double ag, double x, double v,
@@ -443,56 +381,6 @@ static inline double slip_jerk(const lane *L, double x, double v, double acc, do
     if (v == 0.0) /* (jerk_at's value, without evaluating the forces) */
         return -(L->c * acc) * L->inv_m;
     return jerk_at(FORCE_P(L), L->c, L->inv_m, x, v, acc, s);
-}
-
-/* One step of the slip equation over h, a_g linear from ag0 to ag1, by the two-point Hermite
- * (Obreschkoff) scheme in predictor-corrector form, as in N-body codes: from x, v, x'' and
- * the jerk j0 of a_s at the start,
- *   predict  x at the end by Taylor to x''' (= j0 - a_g's slope), and v,
- *   evaluate x'' = -a_g - (F_sh + C v + s F_f)/m there, and the stiffness D = d(F_sh + s F_f)/dx,
- *   correct  v1 = v0 + h/2 (a0 + a1) + h^2/12 (j0 - j1)   (a_g's slope cancels),
- *            x1 = x0 + h/2 (v0 + v1) + h^2/12 (a0 - a1),
- * where x'' and the jerk at the end, a1 = a_p - (C/m)(v1 - v_p) and j1 = -(D v1 + C a1)/m, are
- * taken at the predicted x but at the corrected v: they are linear in v1 (the damper is
- * linear), so the corrector is solved for v1 exactly. Fourth order, like RK4 (tested: test
- * herm), with one evaluation of the forces per step instead of four and a jerk; taking a1 and
- * j1 at the predicted v instead would leave the damping term third order. a1 and j1 are the
- * end's x'' and jerk for the next step, the event tests and the peaks.
- * herm_predict and herm_correct are its two halves (the SIMD step runs the predictor's
- * square root and division in a loop of its own: herm_correct takes il = 1/L(x_p)). */
-ISW_PURE_INLINE void herm_predict(double x0, double v0, double a0, double j0, double ag0,
-                                  double ag1, double h, double *xp, double *vp)
-{
-    double hx3 = h * j0 - (ag1 - ag0); /* h x''' */
-    *xp = x0 + h * (v0 + h * (0.5 * a0 + ONE_SIXTH * hx3));
-    *vp = v0 + h * (a0 + 0.5 * hx3);
-}
-
-/* The corrector's evaluation at the predicted state: x'' (*ap) and the stiffness over m (*dm). */
-ISW_PURE_INLINE void herm_forces(FORCE_ARGS, double c, double inv_m, double ag1, double s, double xp,
-                                 double vp, double il, double *ap, double *dm, int *ncl)
-{
-    *ap = acc_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, xp, il, vp, s,
-                 ncl);
-    *dm = stiff_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, xp, il, s) * inv_m;
-}
-
-/* The corrector solved for v1, from herm_forces's ap and dm. */
-ISW_PURE_INLINE void herm_solve(double c, double inv_m, double x0, double v0, double a0, double j0,
-                                double h, double vp, double ap, double dm, double *x1, double *v1,
-                                double *a1, double *j1)
-{
-    double kap = c * inv_m; /* C/m */
-    double hh = 0.5 * h, h12 = h * h * ONE_TWELFTH;
-    double aa = ap + kap * vp; /* a1 = aa - kap v1 */
-    double num = v0 + hh * (a0 + aa) + h12 * (j0 + kap * aa);
-    double den = 1.0 + hh * kap - h12 * (dm - kap * kap);
-    double vc = num / den;
-    double ac = aa - kap * vc;
-    *j1 = -(dm * vc) - kap * ac;
-    *x1 = x0 + hh * (v0 + vc) + h12 * (a0 - ac);
-    *v1 = vc;
-    *a1 = ac;
 }
 
 ISW_PURE_INLINE void herm_correct(FORCE_ARGS, double c, double inv_m, double x0, double v0,
@@ -1185,6 +1073,15 @@ typedef struct vgroup {
     /* the SIMD step's stages (slip_chunk): the predicted x and v, 1/L at that x, x'' and the
      * stiffness over m there */
     double xp[VW], vp[VW], il[VW], ap[VW], dm[VW];
+    /* ISW_METHOD_EVENT32 (kernel_vec.inc's VEC_NAME32): the constant law's common step in
+     * float, on float copies of the parameters and of the state. A slipping lane's x, v, x'',
+     * jerk and running peaks are the float ones (xf, vf, af, jf, paf, pdf): its double ones
+     * are a copy made where double code takes the lane over (lanes_to_double) and handed back
+     * after it (lanes_to_float). A stuck lane's state is the double one. */
+    float xf[VW], vf[VW], af[VW], jf[VW], sf[VW], paf[VW], pdf[VW];
+    float kf[VW], cf[VW], h1f[VW], h1sqf[VW], kh0f[VW], kh0h1f[VW], kh0h1sqf[VW], mgf[VW], f0f[VW],
+        f1f[VW], inv_mf[VW];
+    float xpf[VW], vpf[VW], ilf[VW], apf[VW], dmf[VW], px1f[VW], pv1f[VW], pa1f[VW], pj1f[VW];
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
     double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */
@@ -1254,6 +1151,63 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     G->cfb[i / VCH] = 0;
     G->cdirty[i / VCH] = 1;
     vgroup_from_lane(G, i);
+    G->kf[i] = (float)L->k;
+    G->cf[i] = (float)L->c;
+    G->h1f[i] = (float)L->h1;
+    G->h1sqf[i] = (float)L->h1sq;
+    G->kh0f[i] = (float)L->kh0;
+    G->kh0h1f[i] = (float)L->kh0h1;
+    G->kh0h1sqf[i] = (float)L->kh0h1sq;
+    G->mgf[i] = (float)L->mg;
+    G->f0f[i] = (float)L->f0;
+    G->f1f[i] = (float)L->f1;
+    G->inv_mf[i] = (float)L->inv_m;
+    G->xf[i] = G->vf[i] = G->af[i] = G->jf[i] = G->paf[i] = G->pdf[i] = 0.0f;
+    G->sf[i] = (float)L->s;
+    G->px1f[i] = G->pv1f[i] = G->pa1f[i] = G->pj1f[i] = 0.0f;
+}
+
+/* ISW_METHOD_EVENT32's hand-over of the slipping lanes among the n at i0 (the float state
+ * is theirs) to double code: their double state, the running peaks the larger of both, and
+ * the float step's end for the fallback (the constant law has no clamps). A stuck lane's
+ * double state is its own, and is left alone. */
+static inline __attribute__((always_inline)) void lanes_to_double(vgroup *G, int i0, int n)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + n; i++) {
+        int sl = G->live[i] & !G->stuck[i];
+        double paf = G->paf[i], pdf = G->pdf[i];
+        G->x[i] = sl ? (double)G->xf[i] : G->x[i];
+        G->v[i] = sl ? (double)G->vf[i] : G->v[i];
+        G->acc[i] = sl ? (double)G->af[i] : G->acc[i];
+        G->jerk[i] = sl ? (double)G->jf[i] : G->jerk[i];
+        G->pa[i] = sl & (paf > G->pa[i]) ? paf : G->pa[i];
+        G->pd[i] = sl & (pdf > G->pd[i]) ? pdf : G->pd[i];
+        G->px1[i] = sl ? (double)G->px1f[i] : G->px1[i];
+        G->pv1[i] = sl ? (double)G->pv1f[i] : G->pv1[i];
+        G->pa1[i] = sl ? (double)G->pa1f[i] : G->pa1[i];
+        G->pjr1[i] = sl ? (double)G->pj1f[i] : G->pjr1[i];
+        G->pncl[i] = sl ? 0 : G->pncl[i];
+    }
+}
+
+/* ...and back, after double code changed them: every lane slipping now gets its double state
+ * in float (a lane that was already slipping, unchanged, gets its own float values back: the
+ * conversion there and back is exact). The peaks round to nearest: the running peak the
+ * float step compares against may sit up to half a float's step above the true one. */
+static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int i0, int n)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + n; i++) {
+        int sl = G->live[i] & !G->stuck[i];
+        G->xf[i] = sl ? (float)G->x[i] : G->xf[i];
+        G->vf[i] = sl ? (float)G->v[i] : G->vf[i];
+        G->af[i] = sl ? (float)G->acc[i] : G->af[i];
+        G->jf[i] = sl ? (float)G->jerk[i] : G->jf[i];
+        G->sf[i] = sl ? (float)G->s[i] : G->sf[i];
+        G->paf[i] = sl ? (float)G->pa[i] : G->paf[i];
+        G->pdf[i] = sl ? (float)G->pd[i] : G->pdf[i];
+    }
 }
 
 /* The SIMD step on the chunk of slipping lanes at i0 (kernel_vec.inc), in stages: herm_eval's
@@ -1359,18 +1313,96 @@ slip_chunk(vgroup *G, int i0, int uconst, double h3, const double *ag0, const do
     return fbc;
 }
 
+/* ISW_METHOD_EVENT32's stages: predict_chunk's, force_chunk's, solve_chunk's and slip_chunk's
+ * expressions in float (kernel_real.inc's *_f functions), on the float state, for groups of
+ * the constant law only (uconst). */
+static inline __attribute__((always_inline)) void
+predict_chunk_f(vgroup *G, int i0, float h, const float *ag0, const float *ag1)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + VCH; i++) {
+        float xp, vp;
+        herm_predict_f(G->xf[i], G->vf[i], G->af[i], G->jf[i], ag0[i], ag1[i], h, &xp, &vp);
+        G->xpf[i] = xp;
+        G->vpf[i] = vp;
+        G->ilf[i] = inv_length_f(G->h1sqf[i], xp);
+    }
+}
+
+static inline __attribute__((always_inline)) void force_chunk_f(vgroup *G, int i0, const float *ag1)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + VCH; i++) {
+        int ncl = 0;
+        float ap, dm;
+        herm_forces_f(G->kf[i], G->h1f[i], G->h1sqf[i], G->kh0f[i], G->kh0h1f[i], G->kh0h1sqf[i],
+                      G->mgf[i], G->f0f[i], G->f1f[i], ISW_LAW_CONST, G->cf[i], G->inv_mf[i],
+                      ag1[i], G->sf[i], G->xpf[i], G->vpf[i], G->ilf[i], &ap, &dm, &ncl);
+        G->apf[i] = ap;
+        G->dmf[i] = dm;
+    }
+}
+
+static inline __attribute__((always_inline)) void solve_chunk_f(vgroup *G, int i0, float h)
+{
+#pragma omp simd
+    for (int i = i0; i < i0 + VCH; i++) {
+        float x1, v1, a1, jr1;
+        herm_solve_f(G->cf[i], G->inv_mf[i], G->xf[i], G->vf[i], G->af[i], G->jf[i], h, G->vpf[i],
+                     G->apf[i], G->dmf[i], &x1, &v1, &a1, &jr1);
+        G->px1f[i] = x1;
+        G->pv1f[i] = v1;
+        G->pa1f[i] = a1;
+        G->pj1f[i] = jr1;
+    }
+}
+
+static inline __attribute__((always_inline)) int slip_chunk_f(vgroup *G, int i0, float h3,
+                                                              const float *ag0, const float *ag1)
+{
+    int fbc = 0;
+#pragma omp simd reduction(| : fbc)
+    for (int j = 0; j < VCH; j++) {
+        int i = i0 + j;
+        float x0 = G->xf[i], v0 = G->vf[i], a0 = G->af[i], si = G->sf[i];
+        float x1 = G->px1f[i], v1 = G->pv1f[i], a1 = G->pa1f[i], jr1 = G->pj1f[i];
+        int maybe = against_f(si, v1) | against_f(si, v0 + a0 * h3) | against_f(si, v1 - a1 * h3);
+        float as0 = a0 + ag0[i], as1 = a1 + ag1[i];
+        float aas1 = fabsf(as1);
+        float pa1 = aas1 > G->paf[i] ? aas1 : G->paf[i];
+        float b1 = fabsf(as0 + G->jf[i] * h3), b2 = fabsf(as1 - jr1 * h3);
+        int slipping = G->live[i] & !G->stuck[i];
+        /* (kinked_law and crosses_zero of the constant law, in float) */
+        int base = slipping & !maybe & G->jok[i];
+        int kink = base & (G->f1f[i] != 0.0f) & (x0 * x1 < 0.0f);
+        int ok = base & !kink & (b1 <= pa1) & (b2 <= pa1);
+        float ax1 = fabsf(x1);
+        G->xf[i] = ok ? x1 : x0;
+        G->vf[i] = ok ? v1 : v0;
+        G->af[i] = ok ? a1 : a0;
+        G->paf[i] = ok ? pa1 : G->paf[i];
+        G->jf[i] = ok ? jr1 : G->jf[i];
+        G->pdf[i] = ok & (ax1 > G->pdf[i]) ? ax1 : G->pdf[i];
+        G->nsteps[i] += ok;
+        G->fb[i] = slipping & !ok & !kink;
+        fbc |= (slipping & !ok & !kink) | (kink << 1);
+    }
+    return fbc;
+}
+
 /* The lanes of the chunk at i0 that slip_chunk left to kink_peak: their peak, and the
  * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
  * passes x = 0 once per half cycle). The same bits as the fallback's slip_step_peak. */
-static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1)
+static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, int f32)
 {
     for (int i = i0; i < i0 + VCH; i++) {
         /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
-         * ok lane's x1 replaced) nor fallen back, across 0 */
-        int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) &
-                 crosses_zero(G->x[i], G->px1[i]);
+         * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
+        int kz = f32 ? G->xf[i] * G->px1f[i] < 0.0f : crosses_zero(G->x[i], G->px1[i]);
+        int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
         if (!kq)
             continue;
+        if (f32) lanes_to_double(G, i, 1);
         double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], x1 = G->px1[i], a1 = G->pa1[i];
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
         double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
@@ -1383,6 +1415,7 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
         G->pd[i] = fabs(x1) > G->pd[i] ? fabs(x1) : G->pd[i];
         G->ncl[i] += G->pncl[i];
         G->nsteps[i]++;
+        if (f32) lanes_to_float(G, i, 1);
     }
 }
 
@@ -1393,8 +1426,8 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
  * 28 % of the batch's lanes. The batch's expressions in its order, so its bits (and
  * step_event's). The other lanes keep fb for the fallback, which starts them again from the
  * stuck state. Returns whether a lane of the chunk still falls back. */
-static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, double t1,
-                                                             const double *ag0, const double *ag1)
+static inline __attribute__((always_inline)) int
+break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, const int f32)
 {
     const double t0 = G->tnow, span = t1 - t0;
     int fbc = 0;
@@ -1445,6 +1478,15 @@ static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, 
         G->nev[i] += ok;
         G->fb[i] = G->fb[i] & !ok;
         fbc |= G->fb[i];
+        if (f32) { /* (a lane that slips now has its state in float: lanes_to_float's) */
+            G->xf[i] = ok ? (float)x1 : G->xf[i];
+            G->vf[i] = ok ? (float)v1 : G->vf[i];
+            G->af[i] = ok ? (float)a1 : G->af[i];
+            G->jf[i] = ok ? (float)jr1 : G->jf[i];
+            G->sf[i] = ok ? (float)s : G->sf[i];
+            G->paf[i] = ok ? (float)pa1 : G->paf[i];
+            G->pdf[i] = ok ? (float)G->pd[i] : G->pdf[i];
+        }
     }
     return fbc;
 }
@@ -1452,27 +1494,45 @@ static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, 
 /* (no batched fallback on the baseline ISA: GCC 12 fails on it there, an internal compiler error
  * in gimple_expand_vec_cond_expr; the per-lane fallback gives the same bits) */
 #define VEC_NAME vstep_generic
+#define VEC_NAME32 vstep32_generic
+#define VEC_BODY vstep_body_generic
+#define VEC_SCALE32 vscale32_generic
 #define VEC_SCALE vscale_generic
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_NAME32
+#undef VEC_BODY
 #undef VEC_SCALE
+#undef VEC_SCALE32
 #if defined(__x86_64__) && defined(__GNUC__)
 #define VEC_TARGET_ATTR __attribute__((target("avx2")))
 #define VEC_NAME vstep_avx2
+#define VEC_NAME32 vstep32_avx2
+#define VEC_BODY vstep_body_avx2
+#define VEC_SCALE32 vscale32_avx2
 #define VEC_BATCH vbatch_avx2
 #define VEC_SCALE vscale_avx2
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_NAME32
+#undef VEC_BODY
 #undef VEC_SCALE
+#undef VEC_SCALE32
 #undef VEC_BATCH
 #undef VEC_TARGET_ATTR
 #define VEC_TARGET_ATTR __attribute__((target("avx512f,avx512dq,prefer-vector-width=512")))
 #define VEC_NAME vstep_avx512
+#define VEC_NAME32 vstep32_avx512
+#define VEC_BODY vstep_body_avx512
+#define VEC_SCALE32 vscale32_avx512
 #define VEC_BATCH vbatch_avx512
 #define VEC_SCALE vscale_avx512
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_NAME32
+#undef VEC_BODY
 #undef VEC_SCALE
+#undef VEC_SCALE32
 #undef VEC_BATCH
 #undef VEC_TARGET_ATTR
 #endif
@@ -1481,16 +1541,21 @@ static inline __attribute__((always_inline)) int break_chunk(vgroup *G, int i0, 
 typedef struct vpath {
     void (*step)(vgroup *G, double t1, double h, const double *ag0, const double *ag1);
     void (*scale)(const vgroup *G, double a, double *ag);
+    /* ISW_METHOD_EVENT32's: a_g also in float */
+    void (*step32)(vgroup *G, double t1, double h, const double *ag0, const double *ag1,
+                   const float *agf0, const float *agf1);
+    void (*scale32)(const vgroup *G, double a, double *ag, float *agf);
 } vpath;
 
 static vpath vpath_for(isw_kpath p)
 {
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (p == ISW_KPATH_AVX512) return (vpath){vstep_avx512, vscale_avx512};
-    if (p == ISW_KPATH_AVX2) return (vpath){vstep_avx2, vscale_avx2};
+    if (p == ISW_KPATH_AVX512)
+        return (vpath){vstep_avx512, vscale_avx512, vstep32_avx512, vscale32_avx512};
+    if (p == ISW_KPATH_AVX2) return (vpath){vstep_avx2, vscale_avx2, vstep32_avx2, vscale32_avx2};
 #endif
     (void)p;
-    return (vpath){vstep_generic, vscale_generic};
+    return (vpath){vstep_generic, vscale_generic, vstep32_generic, vscale32_generic};
 }
 
 /* The record's extremes from each sample on: what decides, for a stuck lane, the rest of the
@@ -1568,9 +1633,12 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
     int sub = o->substeps;
     double h = dt_s / sub, tprev = 0.0;
     double a0[VW], a1[VW], ag0[VW], ag1[VW];
+    float agf0[VW], agf1[VW];
     G->uconst = 1;
     for (int i = 0; i < G->nw; i++)
         G->uconst &= !G->live[i] | (G->law[i] == ISW_LAW_CONST);
+    /* ISW_METHOD_EVENT32: the float common step, on groups of the constant law */
+    const int f32 = o->method == ISW_METHOD_EVENT32 && G->uconst;
     for (int i = 0; i < G->nw; i++) {
         double a = fabs(G->scale[i] * acc[0]);
         G->pa[i] = a > G->pa[i] ? a : G->pa[i];
@@ -1578,19 +1646,28 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
     /* One step a sample interval (the default): a_g at its ends is the scaled samples, and a
      * step's end is the next one's start (the two buffers swap). */
     double *e0 = ag0, *e1 = ag1;
+    float *ef0 = agf0, *ef1 = agf1;
     double t_end = (double)(npts - 1) * dt_s;
-    if (sub == 1) P->scale(G, acc[0], e0);
+    if (sub == 1) P->scale32(G, acc[0], e0, ef0);
     for (size_t k = 0; sub == 1 && k + 1 < npts; k++) {
         /* (the group is done once every lane is at rest for good) */
         if (k % RETIRE_EVERY == RETIRE_EVERY - 1 && !retire_at_rest(G, T, k, npts, t_end)) break;
-        P->scale(G, acc[k + 1], e1);
         double t1 = (double)(k + 1) * dt_s;
         G->tnow = tprev;
-        P->step(G, t1, t1 - tprev, e0, e1);
+        if (f32) {
+            P->scale32(G, acc[k + 1], e1, ef1);
+            P->step32(G, t1, t1 - tprev, e0, e1, ef0, ef1);
+        } else {
+            P->scale(G, acc[k + 1], e1);
+            P->step(G, t1, t1 - tprev, e0, e1);
+        }
         tprev = t1;
         double *e = e0;
         e0 = e1;
         e1 = e;
+        float *ef = ef0;
+        ef0 = ef1;
+        ef1 = ef;
     }
     for (size_t k = 0; sub > 1 && k + 1 < npts; k++) {
         double tk = (double)k * dt_s;
@@ -1604,18 +1681,26 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
             for (int i = 0; i < G->nw; i++) {
                 ag0[i] = a0[i] + (a1[i] - a0[i]) * f0;
                 ag1[i] = j + 1 == sub ? a1[i] : a0[i] + (a1[i] - a0[i]) * f1;
+                agf0[i] = (float)ag0[i];
+                agf1[i] = (float)ag1[i];
             }
             G->tnow = tprev;
-            P->step(G, t1, t1 - tprev, ag0, ag1);
+            if (f32)
+                P->step32(G, t1, t1 - tprev, ag0, ag1, agf0, agf1);
+            else
+                P->step(G, t1, t1 - tprev, ag0, ag1);
             tprev = t1;
         }
     }
     /* The tail (run_one's): a_g = 0; a lane leaves the group once at rest for good, and the
      * group stops when every lane has. */
     size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
+    for (int c = 0; f32 && c < G->nw / VCH; c++)
+        lanes_to_double(G, c * VCH, VCH);
     for (int i = 0; i < G->nw; i++) {
         G->L[i].in_tail = 1;
         ag0[i] = 0.0;
+        agf0[i] = 0.0f;
         if (G->live[i] && !G->stuck[i]) {
             int n = 0;
             G->acc[i] = acc_eval(GROUP_P(G, i), 0.0, G->x[i], G->v[i], G->s[i], &n);
@@ -1623,6 +1708,8 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
         }
         G->jok[i] = 0;
     }
+    for (int c = 0; f32 && c < G->nw / VCH; c++)
+        lanes_to_float(G, c * VCH, VCH);
     tprev = t_end;
     for (size_t k = 0; k < ntail; k++) {
         int any = 0;
@@ -1637,9 +1724,14 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
             break;
         double t1 = t_end + (double)(k + 1) * h;
         G->tnow = tprev;
-        P->step(G, t1, t1 - tprev, ag0, ag0);
+        if (f32)
+            P->step32(G, t1, t1 - tprev, ag0, ag0, agf0, agf0);
+        else
+            P->step(G, t1, t1 - tprev, ag0, ag0);
         tprev = t1;
     }
+    for (int c = 0; f32 && c < G->nw / VCH; c++)
+        lanes_to_double(G, c * VCH, VCH);
     for (int i = 0; i < nlive; i++) {
         lane *L = &G->L[i];
         G->t[i] = G->live[i] ? tprev : G->t[i];
@@ -1663,7 +1755,8 @@ static isw_status check_args(const isw_kopts *o, size_t npts, double dt_s, isw_e
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: substeps %d must be >= 1", o->substeps);
     if (!(o->tail_s >= 0.0) || !isfinite(o->tail_s))
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: tail %g s must be >= 0", o->tail_s);
-    if (o->method != ISW_METHOD_EVENT && o->method != ISW_METHOD_PAPER)
+    if (o->method != ISW_METHOD_EVENT && o->method != ISW_METHOD_PAPER &&
+        o->method != ISW_METHOD_EVENT32)
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: unknown method %d", (int)o->method);
     if (!isw_kpath_available(o->path))
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: code path '%s' is not available here",
@@ -1733,7 +1826,8 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     int finite;
     double amax = scan_record(acc, npts, &finite), t_end = (double)(npts - 1) * dt_s;
     isw_kpath path = isw_kpath_resolve(o->path);
-    int lanes = o->method == ISW_METHOD_EVENT && path != ISW_KPATH_SCALAR;
+    int event = o->method == ISW_METHOD_EVENT || o->method == ISW_METHOD_EVENT32;
+    int lanes = event && path != ISW_KPATH_SCALAR;
     vpath P = vpath_for(path);
     /* The group is large (VW lanes of state and the batch's scratch): on the heap, once per
      * call, not on an OpenMP thread's stack. */
@@ -1761,9 +1855,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         }
         if (uplift_result(&sets[i], &out[i]))
             continue;
-        if (o->method == ISW_METHOD_EVENT &&
-            rigid_result(&sets[i], scale_mps2[i], amax, t_end, &out[i]))
-            continue;
+        if (event && rigid_result(&sets[i], scale_mps2[i], amax, t_end, &out[i])) continue;
         if (!lanes) {
             lane L;
             lane_init(&L, &sets[i], scale_mps2[i]);
@@ -1806,7 +1898,7 @@ isw_status isw_kernel_simulate(const isw_kopts *o, const isw_iso *p, double scal
     }
     if (uplift_result(p, out))
         return ISW_OK;
-    if (!fn && o->method == ISW_METHOD_EVENT &&
+    if (!fn && o->method != ISW_METHOD_PAPER &&
         rigid_result(p, scale_mps2, amax, (double)(npts - 1) * dt_s, out))
         return ISW_OK;
     lane L;
