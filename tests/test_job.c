@@ -358,7 +358,8 @@ static void test_defaults_and_layout(void)
           job->kopts.tail_s == 0);
     CHECK(job->keep_peaks == 1 && job->checkpoint_interval_s == 5 && job->cases_per_item == 3);
     CHECK(isw_job_analyses(job, 7) == 2 * 7 * 4);
-    isw_job_free(job);    /* the single-precision common step is a method of its own */
+    isw_job_free(job);
+    /* the single-precision common step is a method of its own */
     job = parse_ok(M "[integration]\nmethod = event32\n", "t.job");
     if (!job) return;
     CHECK(job->kopts.method == ISW_METHOD_EVENT32);
