@@ -491,21 +491,6 @@ ISW_PURE_INLINE double cubic_interior_absmax(double c0, double c1, double c2, do
     return (cp.n >= 2.0) & (v1 > m) ? v1 : m;
 }
 
-/* Does a law bend a_s at x = 0? F_f's |x| terms (f1 |x| N, and the variable law's |x| F_sh / x)
- * have a kink there, so a_s's time derivative jumps where a slip passes x = 0. */
-ISW_PURE_INLINE int kinked_law(double f1, int var)
-{
-    return var | (f1 != 0.0);
-}
-
-/* x0 and x1 on opposite sides of 0 (a slip segment passes x = 0: v keeps its sign on it, so x
- * is monotone and passes 0 once). As one product: two operations in the SIMD step's loop, where
- * four comparisons cost 3 % more; it misses only x0 and x1 both within 1e-154 m of 0. */
-ISW_PURE_INLINE int crosses_zero(double x0, double x1)
-{
-    return x0 * x1 < 0.0;
-}
-
 /* The largest |a_s| over a slip segment that passes x = 0, from pa (the peak so far, the
  * segment's end included): a_s is smooth on each side of the crossing but its jerk jumps there,
  * so one cubic Hermite over the segment misses the peak next to it (by up to 0.1 % of the peak
@@ -1075,13 +1060,14 @@ typedef struct vgroup {
     double xp[VW], vp[VW], il[VW], ap[VW], dm[VW];
     /* ISW_METHOD_EVENT32 (kernel_vec.inc's VEC_NAME32): the constant law's common step in
      * float, on float copies of the parameters and of the state. A slipping lane's x, v, x'',
-     * jerk and running peaks are the float ones (xf, vf, af, jf, paf, pdf): its double ones
+     * jerk and running peaks are the float ones (the *_f arrays): its double ones
      * are a copy made where double code takes the lane over (lanes_to_double) and handed back
      * after it (lanes_to_float). A stuck lane's state is the double one. */
-    float xf[VW], vf[VW], af[VW], jf[VW], sf[VW], paf[VW], pdf[VW];
-    float kf[VW], cf[VW], h1f[VW], h1sqf[VW], kh0f[VW], kh0h1f[VW], kh0h1sqf[VW], mgf[VW], f0f[VW],
-        f1f[VW], inv_mf[VW];
-    float xpf[VW], vpf[VW], ilf[VW], apf[VW], dmf[VW], px1f[VW], pv1f[VW], pa1f[VW], pj1f[VW];
+    float x_f[VW], v_f[VW], acc_f[VW], jerk_f[VW], s_f[VW], pa_f[VW], pd_f[VW];
+    float k_f[VW], c_f[VW], h1_f[VW], h1sq_f[VW], kh0_f[VW], kh0h1_f[VW], kh0h1sq_f[VW], mg_f[VW],
+        f0_f[VW], f1_f[VW], inv_m_f[VW];
+    float xp_f[VW], vp_f[VW], il_f[VW], ap_f[VW], dm_f[VW], px1_f[VW], pv1_f[VW], pa1_f[VW],
+        pjr1_f[VW];
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
     double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */
@@ -1151,20 +1137,20 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
     G->cfb[i / VCH] = 0;
     G->cdirty[i / VCH] = 1;
     vgroup_from_lane(G, i);
-    G->kf[i] = (float)L->k;
-    G->cf[i] = (float)L->c;
-    G->h1f[i] = (float)L->h1;
-    G->h1sqf[i] = (float)L->h1sq;
-    G->kh0f[i] = (float)L->kh0;
-    G->kh0h1f[i] = (float)L->kh0h1;
-    G->kh0h1sqf[i] = (float)L->kh0h1sq;
-    G->mgf[i] = (float)L->mg;
-    G->f0f[i] = (float)L->f0;
-    G->f1f[i] = (float)L->f1;
-    G->inv_mf[i] = (float)L->inv_m;
-    G->xf[i] = G->vf[i] = G->af[i] = G->jf[i] = G->paf[i] = G->pdf[i] = 0.0f;
-    G->sf[i] = (float)L->s;
-    G->px1f[i] = G->pv1f[i] = G->pa1f[i] = G->pj1f[i] = 0.0f;
+    G->k_f[i] = (float)L->k;
+    G->c_f[i] = (float)L->c;
+    G->h1_f[i] = (float)L->h1;
+    G->h1sq_f[i] = (float)L->h1sq;
+    G->kh0_f[i] = (float)L->kh0;
+    G->kh0h1_f[i] = (float)L->kh0h1;
+    G->kh0h1sq_f[i] = (float)L->kh0h1sq;
+    G->mg_f[i] = (float)L->mg;
+    G->f0_f[i] = (float)L->f0;
+    G->f1_f[i] = (float)L->f1;
+    G->inv_m_f[i] = (float)L->inv_m;
+    G->x_f[i] = G->v_f[i] = G->acc_f[i] = G->jerk_f[i] = G->pa_f[i] = G->pd_f[i] = 0.0f;
+    G->s_f[i] = (float)L->s;
+    G->px1_f[i] = G->pv1_f[i] = G->pa1_f[i] = G->pjr1_f[i] = 0.0f;
 }
 
 /* ISW_METHOD_EVENT32's hand-over of the slipping lanes among the n at i0 (the float state
@@ -1176,17 +1162,17 @@ static inline __attribute__((always_inline)) void lanes_to_double(vgroup *G, int
 #pragma omp simd
     for (int i = i0; i < i0 + n; i++) {
         int sl = G->live[i] & !G->stuck[i];
-        double paf = G->paf[i], pdf = G->pdf[i];
-        G->x[i] = sl ? (double)G->xf[i] : G->x[i];
-        G->v[i] = sl ? (double)G->vf[i] : G->v[i];
-        G->acc[i] = sl ? (double)G->af[i] : G->acc[i];
-        G->jerk[i] = sl ? (double)G->jf[i] : G->jerk[i];
+        double paf = G->pa_f[i], pdf = G->pd_f[i];
+        G->x[i] = sl ? (double)G->x_f[i] : G->x[i];
+        G->v[i] = sl ? (double)G->v_f[i] : G->v[i];
+        G->acc[i] = sl ? (double)G->acc_f[i] : G->acc[i];
+        G->jerk[i] = sl ? (double)G->jerk_f[i] : G->jerk[i];
         G->pa[i] = sl & (paf > G->pa[i]) ? paf : G->pa[i];
         G->pd[i] = sl & (pdf > G->pd[i]) ? pdf : G->pd[i];
-        G->px1[i] = sl ? (double)G->px1f[i] : G->px1[i];
-        G->pv1[i] = sl ? (double)G->pv1f[i] : G->pv1[i];
-        G->pa1[i] = sl ? (double)G->pa1f[i] : G->pa1[i];
-        G->pjr1[i] = sl ? (double)G->pj1f[i] : G->pjr1[i];
+        G->px1[i] = sl ? (double)G->px1_f[i] : G->px1[i];
+        G->pv1[i] = sl ? (double)G->pv1_f[i] : G->pv1[i];
+        G->pa1[i] = sl ? (double)G->pa1_f[i] : G->pa1[i];
+        G->pjr1[i] = sl ? (double)G->pjr1_f[i] : G->pjr1[i];
         G->pncl[i] = sl ? 0 : G->pncl[i];
     }
 }
@@ -1200,13 +1186,13 @@ static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int 
 #pragma omp simd
     for (int i = i0; i < i0 + n; i++) {
         int sl = G->live[i] & !G->stuck[i];
-        G->xf[i] = sl ? (float)G->x[i] : G->xf[i];
-        G->vf[i] = sl ? (float)G->v[i] : G->vf[i];
-        G->af[i] = sl ? (float)G->acc[i] : G->af[i];
-        G->jf[i] = sl ? (float)G->jerk[i] : G->jf[i];
-        G->sf[i] = sl ? (float)G->s[i] : G->sf[i];
-        G->paf[i] = sl ? (float)G->pa[i] : G->paf[i];
-        G->pdf[i] = sl ? (float)G->pd[i] : G->pdf[i];
+        G->x_f[i] = sl ? (float)G->x[i] : G->x_f[i];
+        G->v_f[i] = sl ? (float)G->v[i] : G->v_f[i];
+        G->acc_f[i] = sl ? (float)G->acc[i] : G->acc_f[i];
+        G->jerk_f[i] = sl ? (float)G->jerk[i] : G->jerk_f[i];
+        G->s_f[i] = sl ? (float)G->s[i] : G->s_f[i];
+        G->pa_f[i] = sl ? (float)G->pa[i] : G->pa_f[i];
+        G->pd_f[i] = sl ? (float)G->pd[i] : G->pd_f[i];
     }
 }
 
@@ -1230,165 +1216,25 @@ static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int 
  * friction law only (all of Table 3), whose law is then a constant and its selects fold away
  * (5 % of the kernel's time), and with 0.
  * (static inline, always inlined: the caller's target attribute decides its code) */
-static inline __attribute__((always_inline)) void predict_chunk(vgroup *G, int i0, double h,
-                                                                const double *ag0,
-                                                                const double *ag1)
-{
-#pragma omp simd
-    for (int i = i0; i < i0 + VCH; i++) {
-        double xp, vp;
-        herm_predict(G->x[i], G->v[i], G->acc[i], G->jerk[i], ag0[i], ag1[i], h, &xp, &vp);
-        G->xp[i] = xp;
-        G->vp[i] = vp;
-        G->il[i] = inv_length(G->h1sq[i], xp);
-    }
-}
-
-static inline __attribute__((always_inline)) void force_chunk(vgroup *G, int i0, int uconst,
-                                                              const double *ag1)
-{
-#pragma omp simd
-    for (int i = i0; i < i0 + VCH; i++) {
-        int ncl = 0, var = uconst ? ISW_LAW_CONST : G->law[i];
-        double ap, dm;
-        herm_forces(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
-                    G->f0[i], G->f1[i], var, G->c[i], G->inv_m[i], ag1[i], G->s[i], G->xp[i],
-                    G->vp[i], G->il[i], &ap, &dm, &ncl);
-        G->ap[i] = ap;
-        G->dm[i] = dm;
-        G->pncl[i] = ncl;
-    }
-}
-
-static inline __attribute__((always_inline)) void solve_chunk(vgroup *G, int i0, double h)
-{
-#pragma omp simd
-    for (int i = i0; i < i0 + VCH; i++) {
-        double x1, v1, a1, jr1;
-        herm_solve(G->c[i], G->inv_m[i], G->x[i], G->v[i], G->acc[i], G->jerk[i], h, G->vp[i],
-                   G->ap[i], G->dm[i], &x1, &v1, &a1, &jr1);
-        G->px1[i] = x1;
-        G->pv1[i] = v1;
-        G->pa1[i] = a1;
-        G->pjr1[i] = jr1;
-    }
-}
-
-/* The event tests and the commit of the chunk at i0, from solve_chunk's step; returns 1 when
- * a lane falls back, 2 when one passes x = 0 on a kinked law (kink_commit). */
-static inline __attribute__((always_inline)) int
-slip_chunk(vgroup *G, int i0, int uconst, double h3, const double *ag0, const double *ag1)
-{
-    int fbc = 0;
-#pragma omp simd reduction(| : fbc)
-    for (int j = 0; j < VCH; j++) {
-        /* (the constant law is never clamped: its clamp count is 0) */
-        int i = i0 + j, ncl = uconst ? 0 : G->pncl[i];
-        double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], si = G->s[i];
-        double x1 = G->px1[i], v1 = G->pv1[i], a1 = G->pa1[i], jr1 = G->pjr1[i];
-        int var = uconst ? ISW_LAW_CONST : G->law[i];
-        int maybe = against(si, v1) | against(si, v0 + a0 * h3) | against(si, v1 - a1 * h3);
-        double as0 = a0 + ag0[i], as1 = a1 + ag1[i];
-        double aas1 = fabs(as1);
-        double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
-        double b1 = fabs(as0 + G->jerk[i] * h3), b2 = fabs(as1 - jr1 * h3);
-        int slipping = G->live[i] & !G->stuck[i];
-        /* a step that passes x = 0 on a law that bends a_s there: its peak is kink_peak's
-         * (kink_commit, after this loop), not the one cubic's bound */
-        int base = slipping & !maybe & G->jok[i];
-        int kink = base & kinked_law(G->f1[i], var) & crosses_zero(x0, x1);
-        int ok = base & !kink & (b1 <= pa1) & (b2 <= pa1);
-        double ax1 = fabs(x1);
-        G->x[i] = ok ? x1 : x0;
-        G->v[i] = ok ? v1 : v0;
-        G->acc[i] = ok ? a1 : a0;
-        G->pa[i] = ok ? pa1 : G->pa[i];
-        G->jerk[i] = ok ? jr1 : G->jerk[i];
-        G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
-        G->ncl[i] += ok ? ncl : 0;
-        G->nsteps[i] += ok;
-        G->fb[i] = slipping & !ok & !kink;
-        fbc |= (slipping & !ok & !kink) | (kink << 1);
-    }
-    return fbc;
-}
-
-/* ISW_METHOD_EVENT32's stages: predict_chunk's, force_chunk's, solve_chunk's and slip_chunk's
- * expressions in float (kernel_real.inc's *_f functions), on the float state, for groups of
- * the constant law only (uconst). */
-static inline __attribute__((always_inline)) void
-predict_chunk_f(vgroup *G, int i0, float h, const float *ag0, const float *ag1)
-{
-#pragma omp simd
-    for (int i = i0; i < i0 + VCH; i++) {
-        float xp, vp;
-        herm_predict_f(G->xf[i], G->vf[i], G->af[i], G->jf[i], ag0[i], ag1[i], h, &xp, &vp);
-        G->xpf[i] = xp;
-        G->vpf[i] = vp;
-        G->ilf[i] = inv_length_f(G->h1sqf[i], xp);
-    }
-}
-
-static inline __attribute__((always_inline)) void force_chunk_f(vgroup *G, int i0, const float *ag1)
-{
-#pragma omp simd
-    for (int i = i0; i < i0 + VCH; i++) {
-        int ncl = 0;
-        float ap, dm;
-        herm_forces_f(G->kf[i], G->h1f[i], G->h1sqf[i], G->kh0f[i], G->kh0h1f[i], G->kh0h1sqf[i],
-                      G->mgf[i], G->f0f[i], G->f1f[i], ISW_LAW_CONST, G->cf[i], G->inv_mf[i],
-                      ag1[i], G->sf[i], G->xpf[i], G->vpf[i], G->ilf[i], &ap, &dm, &ncl);
-        G->apf[i] = ap;
-        G->dmf[i] = dm;
-    }
-}
-
-static inline __attribute__((always_inline)) void solve_chunk_f(vgroup *G, int i0, float h)
-{
-#pragma omp simd
-    for (int i = i0; i < i0 + VCH; i++) {
-        float x1, v1, a1, jr1;
-        herm_solve_f(G->cf[i], G->inv_mf[i], G->xf[i], G->vf[i], G->af[i], G->jf[i], h, G->vpf[i],
-                     G->apf[i], G->dmf[i], &x1, &v1, &a1, &jr1);
-        G->px1f[i] = x1;
-        G->pv1f[i] = v1;
-        G->pa1f[i] = a1;
-        G->pj1f[i] = jr1;
-    }
-}
-
-static inline __attribute__((always_inline)) int slip_chunk_f(vgroup *G, int i0, float h3,
-                                                              const float *ag0, const float *ag1)
-{
-    int fbc = 0;
-#pragma omp simd reduction(| : fbc)
-    for (int j = 0; j < VCH; j++) {
-        int i = i0 + j;
-        float x0 = G->xf[i], v0 = G->vf[i], a0 = G->af[i], si = G->sf[i];
-        float x1 = G->px1f[i], v1 = G->pv1f[i], a1 = G->pa1f[i], jr1 = G->pj1f[i];
-        int maybe = against_f(si, v1) | against_f(si, v0 + a0 * h3) | against_f(si, v1 - a1 * h3);
-        float as0 = a0 + ag0[i], as1 = a1 + ag1[i];
-        float aas1 = fabsf(as1);
-        float pa1 = aas1 > G->paf[i] ? aas1 : G->paf[i];
-        float b1 = fabsf(as0 + G->jf[i] * h3), b2 = fabsf(as1 - jr1 * h3);
-        int slipping = G->live[i] & !G->stuck[i];
-        /* (kinked_law and crosses_zero of the constant law, in float) */
-        int base = slipping & !maybe & G->jok[i];
-        int kink = base & (G->f1f[i] != 0.0f) & (x0 * x1 < 0.0f);
-        int ok = base & !kink & (b1 <= pa1) & (b2 <= pa1);
-        float ax1 = fabsf(x1);
-        G->xf[i] = ok ? x1 : x0;
-        G->vf[i] = ok ? v1 : v0;
-        G->af[i] = ok ? a1 : a0;
-        G->paf[i] = ok ? pa1 : G->paf[i];
-        G->jf[i] = ok ? jr1 : G->jf[i];
-        G->pdf[i] = ok & (ax1 > G->pdf[i]) ? ax1 : G->pdf[i];
-        G->nsteps[i] += ok;
-        G->fb[i] = slipping & !ok & !kink;
-        fbc |= (slipping & !ok & !kink) | (kink << 1);
-    }
-    return fbc;
-}
+#define R double
+#define RN(name) name
+#define RA(field) field
+#define RFABS fabs
+#include "kernel_stages.inc"
+#undef R
+#undef RN
+#undef RA
+#undef RFABS
+/* ISW_METHOD_EVENT32's stages: the same, in float, on the float state (uconst 1). */
+#define R float
+#define RN(name) name##_f
+#define RA(field) field##_f
+#define RFABS fabsf
+#include "kernel_stages.inc"
+#undef R
+#undef RN
+#undef RA
+#undef RFABS
 
 /* The lanes of the chunk at i0 that slip_chunk left to kink_peak: their peak, and the
  * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
@@ -1398,7 +1244,7 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
     for (int i = i0; i < i0 + VCH; i++) {
         /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
          * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
-        int kz = f32 ? G->xf[i] * G->px1f[i] < 0.0f : crosses_zero(G->x[i], G->px1[i]);
+        int kz = f32 ? G->x_f[i] * G->px1_f[i] < 0.0f : crosses_zero(G->x[i], G->px1[i]);
         int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
         if (!kq)
             continue;
@@ -1479,13 +1325,13 @@ break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, 
         G->fb[i] = G->fb[i] & !ok;
         fbc |= G->fb[i];
         if (f32) { /* (a lane that slips now has its state in float: lanes_to_float's) */
-            G->xf[i] = ok ? (float)x1 : G->xf[i];
-            G->vf[i] = ok ? (float)v1 : G->vf[i];
-            G->af[i] = ok ? (float)a1 : G->af[i];
-            G->jf[i] = ok ? (float)jr1 : G->jf[i];
-            G->sf[i] = ok ? (float)s : G->sf[i];
-            G->paf[i] = ok ? (float)pa1 : G->paf[i];
-            G->pdf[i] = ok ? (float)G->pd[i] : G->pdf[i];
+            G->x_f[i] = ok ? (float)x1 : G->x_f[i];
+            G->v_f[i] = ok ? (float)v1 : G->v_f[i];
+            G->acc_f[i] = ok ? (float)a1 : G->acc_f[i];
+            G->jerk_f[i] = ok ? (float)jr1 : G->jerk_f[i];
+            G->s_f[i] = ok ? (float)s : G->s_f[i];
+            G->pa_f[i] = ok ? (float)pa1 : G->pa_f[i];
+            G->pd_f[i] = ok ? (float)G->pd[i] : G->pd_f[i];
         }
     }
     return fbc;

@@ -141,4 +141,20 @@ ISW_PURE_INLINE void RN(herm_solve)(R c, R inv_m, R x0, R v0, R a0, R j0, R h, R
     *a1 = ac;
 }
 
+/* Does a law bend a_s at x = 0? F_f's |x| terms (f1 |x| N, and the variable law's |x| F_sh / x)
+ * have a kink there, so a_s's time derivative jumps where a slip passes x = 0. */
+ISW_PURE_INLINE int RN(kinked_law)(R f1, int var)
+{
+    return var | (f1 != K(0.0));
+}
+
+/* x0 and x1 on opposite sides of 0 (a slip segment passes x = 0: v keeps its sign on it, so x
+ * is monotone and passes 0 once). As one product: two operations in the SIMD step's loop, where
+ * four comparisons cost 3 % more; it misses only x0 and x1 both within 1e-154 m of 0 (in float,
+ * 1e-23 m). */
+ISW_PURE_INLINE int RN(crosses_zero)(R x0, R x1)
+{
+    return x0 * x1 < K(0.0);
+}
+
 #undef RFORCE_ARGS

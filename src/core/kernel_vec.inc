@@ -99,11 +99,11 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         B->pd[j] = G->pd[i];
         B->jerk[j] = G->jerk[i];
         if (f32 && !G->stuck[i]) { /* (its state is the float one: lanes_to_double's) */
-            double paf = G->paf[i], pdf = G->pdf[i];
-            B->x[j] = G->xf[i];
-            B->v[j] = G->vf[i];
-            B->acc[j] = G->af[i];
-            B->jerk[j] = G->jf[i];
+            double paf = G->pa_f[i], pdf = G->pd_f[i];
+            B->x[j] = G->x_f[i];
+            B->v[j] = G->v_f[i];
+            B->acc[j] = G->acc_f[i];
+            B->jerk[j] = G->jerk_f[i];
             B->pa[j] = paf > B->pa[j] ? paf : B->pa[j];
             B->pd[j] = pdf > B->pd[j] ? pdf : B->pd[j];
         }
@@ -121,10 +121,10 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         B->pj1[j] = G->pjr1[i];
         B->pncl[j] = G->pncl[i];
         if (f32) {
-            B->px1[j] = G->px1f[i];
-            B->pv1[j] = G->pv1f[i];
-            B->pa1[j] = G->pa1f[i];
-            B->pj1[j] = G->pj1f[i];
+            B->px1[j] = G->px1_f[i];
+            B->pv1[j] = G->pv1_f[i];
+            B->pa1[j] = G->pa1_f[i];
+            B->pj1[j] = G->pjr1_f[i];
             B->pncl[j] = 0;
         }
         B->nev[j] = 0;
@@ -441,13 +441,13 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         if (B->cap[j])
             L->flags |= ISW_FLAG_EVENTCAP;
         if (f32) { /* (lanes_to_float's, for whichever lane slips now) */
-            G->xf[i] = (float)B->x[j];
-            G->vf[i] = (float)B->v[j];
-            G->af[i] = (float)B->acc[j];
-            G->jf[i] = (float)B->jerk[j];
-            G->sf[i] = (float)B->s[j];
-            G->paf[i] = (float)B->pa[j];
-            G->pdf[i] = (float)B->pd[j];
+            G->x_f[i] = (float)B->x[j];
+            G->v_f[i] = (float)B->v[j];
+            G->acc_f[i] = (float)B->acc[j];
+            G->jerk_f[i] = (float)B->jerk[j];
+            G->s_f[i] = (float)B->s[j];
+            G->pa_f[i] = (float)B->pa[j];
+            G->pd_f[i] = (float)B->pd[j];
         }
         if (B->act[j]) {
 #ifdef BATCH_HANDOVER_HOOK
@@ -532,7 +532,7 @@ VEC_BODY(vgroup *G, double t1, double h, const double *ag0, const double *ag1, c
     /* the forces there, and the corrector */
     for (int q = 0; q < nact; q++) {
         if (f32)
-            force_chunk_f(G, act[q] * VCH, agf1);
+            force_chunk_f(G, act[q] * VCH, 1, agf1);
         else if (G->uconst)
             force_chunk(G, act[q] * VCH, 1, ag1);
         else
@@ -548,7 +548,7 @@ VEC_BODY(vgroup *G, double t1, double h, const double *ag0, const double *ag1, c
     /* the event tests and the commit */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
-        int r = f32 ? slip_chunk_f(G, i0, h3f, agf0, agf1)
+        int r = f32 ? slip_chunk_f(G, i0, 1, h3f, agf0, agf1)
                     : (G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1)
                                  : slip_chunk(G, i0, 0, h3, ag0, ag1));
         G->cfb[c] = r & 1;
