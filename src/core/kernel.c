@@ -1244,7 +1244,7 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
     for (int i = i0; i < i0 + VCH; i++) {
         /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
          * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
-        int kz = f32 ? G->x_f[i] * G->px1_f[i] < 0.0f : crosses_zero(G->x[i], G->px1[i]);
+        int kz = f32 ? crosses_zero_f(G->x_f[i], G->px1_f[i]) : crosses_zero(G->x[i], G->px1[i]);
         int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
         if (!kq)
             continue;

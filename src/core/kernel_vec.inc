@@ -72,6 +72,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
     for (int j = 0; j < nf; j++) {
         int i = B->gi[j];
         const lane *L = &G->L[i];
+        if (f32)
+            lanes_to_double(G, i, 1); /* (a slipping lane's state is the float one) */
         B->k[j] = G->k[i];
         B->c[j] = G->c[i];
         B->h1[j] = G->h1[i];
@@ -98,15 +100,6 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         B->pa[j] = G->pa[i];
         B->pd[j] = G->pd[i];
         B->jerk[j] = G->jerk[i];
-        if (f32 && !G->stuck[i]) { /* (its state is the float one: lanes_to_double's) */
-            double paf = G->pa_f[i], pdf = G->pd_f[i];
-            B->x[j] = G->x_f[i];
-            B->v[j] = G->v_f[i];
-            B->acc[j] = G->acc_f[i];
-            B->jerk[j] = G->jerk_f[i];
-            B->pa[j] = paf > B->pa[j] ? paf : B->pa[j];
-            B->pd[j] = pdf > B->pd[j] ? pdf : B->pd[j];
-        }
         B->tp0[j] = L->tp[0];
         B->tp1[j] = L->tp[1];
         B->tp2[j] = L->tp[2];
@@ -120,13 +113,6 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         B->pa1[j] = G->pa1[i];
         B->pj1[j] = G->pjr1[i];
         B->pncl[j] = G->pncl[i];
-        if (f32) {
-            B->px1[j] = G->px1_f[i];
-            B->pv1[j] = G->pv1_f[i];
-            B->pa1[j] = G->pa1_f[i];
-            B->pj1[j] = G->pjr1_f[i];
-            B->pncl[j] = 0;
-        }
         B->nev[j] = 0;
         B->cap[j] = 0;
         B->dev[j] = 0;
@@ -440,15 +426,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         count_clamps(L, B->ncl[j]);
         if (B->cap[j])
             L->flags |= ISW_FLAG_EVENTCAP;
-        if (f32) { /* (lanes_to_float's, for whichever lane slips now) */
-            G->x_f[i] = (float)B->x[j];
-            G->v_f[i] = (float)B->v[j];
-            G->acc_f[i] = (float)B->acc[j];
-            G->jerk_f[i] = (float)B->jerk[j];
-            G->s_f[i] = (float)B->s[j];
-            G->pa_f[i] = (float)B->pa[j];
-            G->pd_f[i] = (float)B->pd[j];
-        }
+        if (f32)
+            lanes_to_float(G, i, 1);
         if (B->act[j]) {
 #ifdef BATCH_HANDOVER_HOOK
             BATCH_HANDOVER_HOOK(); /* tests only */
