@@ -23,12 +23,10 @@
 #define ISW_LANES 256
 
 /* The revision of the kernel's results: raised by every change that alters a result bit of
- * either method (1: RK4 between events, until issue 8's fourth session; 2: the two-point
- * Hermite step; 3: the peak of |a_s| searched on each side of x = 0 where the friction law
- * bends a_s there, issue 8's fifth session). It is part of a sweep's hash (isw_sweep_hash), so a
- * resume never mixes the journal of one revision with results of another, and the ranks of one run
- * must agree on it. */
-#define ISW_KERNEL_REVISION 3
+ * any method. It is part of a sweep's hash (isw_sweep_hash), so a resume never mixes the
+ * journal of one revision with results of another, and the ranks of one run must agree on it.
+ * What each revision changed is in docs/performance-history.md. */
+#define ISW_KERNEL_REVISION 4
 
 typedef enum isw_method {
     /* Converged (default): a fourth-order two-point Hermite step (predictor-corrector from

@@ -276,6 +276,15 @@ ISW_PURE_INLINE int stays_stuck(double m, double fsh, double ff, double ag, doub
     return (fabs(u1) <= ff) & (fabs(u0) <= ff);
 }
 
+/* Does friction hold the record's first sample ag (the jump of a_g from rest at t = 0) with
+ * the structure at rest at x = 0 (fsh, ff its forces there)? Only then does it move with the
+ * ground at t = 0, so that |a_g(0)| is a peak of |a_s|; otherwise it slips from t = 0 and the
+ * stuck side of the jump was never a response (MODEL.md "Initial state"). */
+ISW_PURE_INLINE int holds_first(double m, double fsh, double ff, double ag)
+{
+    return fabs(m * ag + fsh) <= ff;
+}
+
 /* A stuck lane's breakaway over [ta, t1], the end of the interval from t0 (a_g = g0) to
  * t0 + span (g1), for a lane that does not stay stuck: m a_g + F_sh is linear in t, so it
  * leaves +-F_f at tb, where a_g is agb; the slip direction sn opposes it, and x'' is accb
@@ -740,15 +749,16 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
             double u = fabs(u0) > ff ? u0 : u1;
             L->t = ta + th * (t1 - ta);
             double agb = ag_at(ag0, ag1, t0, span, L->t);
-            peak_acc(L, agb);
-            hist(L, L->t, agb, agb);
             L->stuck = 0;
             L->jerk_ok = 0;
             L->v = 0.0;
             L->s = u > 0.0 ? -1.0 : 1.0;
-            /* At the breakaway instant the net force equals the capacity: x'' = 0 (or, after
-             * a jump of a_g at the record's end, the jump's excess). */
+            /* At the breakaway instant the net force equals the capacity: x'' = 0, and a_s =
+             * a_g is continuous. After a jump of a_g (the record's first sample, or its end)
+             * x'' is the jump's excess, and only the slip side a_g + x'' is a response. */
             L->acc = fabs(u0) > ff ? (-u0 - L->s * ff) * L->inv_m : 0.0;
+            peak_acc(L, agb + L->acc);
+            hist(L, L->t, agb, agb + L->acc);
             L->events++;
             if (++nev > MAX_EVENTS_PER_STEP) {
                 L->flags |= ISW_FLAG_EVENTCAP;
@@ -946,8 +956,10 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
     int paper = o->method == ISW_METHOD_PAPER;
     L->paper = paper;
     double ag_first = L->scale * acc[0];
-    peak_acc(L, ag_first);
-    hist(L, 0.0, ag_first, ag_first);
+    if (holds_first(L->m, L->fsh_st, L->ff_st, ag_first)) {
+        peak_acc(L, ag_first);
+        hist(L, 0.0, ag_first, ag_first);
+    }
     for (size_t k = 0; k + 1 < npts; k++) {
         double tk = (double)k * dt_s;
         double a0 = L->scale * acc[k], a1 = L->scale * acc[k + 1];
@@ -1285,7 +1297,7 @@ break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, 
          * at ag_at(.., t0) = g0 up to the sign of a zero, which |.| ignores, agrees) */
         int cand = G->fb[i] & G->live[i] & G->stuck[i];
         brk4 b = break_away(G->m[i], fsh, ff, im, t0, span, g0, g1, t0, t1);
-        double pa = G->pa[i], agba = fabs(b.agb), pbr = agba > pa ? agba : pa;
+        double pa = G->pa[i], agba = fabs(b.agb + b.accb), pbr = agba > pa ? agba : pa;
         double x0 = G->x[i], v0 = 0.0, a0 = b.accb, s = b.sn, h = t1 - b.tb;
         double jr0 = -(G->c[i] * a0) * im; /* jerk_at's v = 0 form */
         double x1, v1, a1, jr1;
@@ -1486,8 +1498,9 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
     /* ISW_METHOD_EVENT32: the float common step, on groups of the constant law */
     const int f32 = o->method == ISW_METHOD_EVENT32 && G->uconst;
     for (int i = 0; i < G->nw; i++) {
-        double a = fabs(G->scale[i] * acc[0]);
-        G->pa[i] = a > G->pa[i] ? a : G->pa[i];
+        double ag = G->scale[i] * acc[0], a = fabs(ag);
+        int held = holds_first(G->m[i], G->fsh_st[i], G->ff_st[i], ag);
+        G->pa[i] = held & (a > G->pa[i]) ? a : G->pa[i];
     }
     /* One step a sample interval (the default): a_g at its ends is the scaled samples, and a
      * step's end is the next one's start (the two buffers swap). */

@@ -138,7 +138,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             double tb = b.tb, agb = b.agb, sn = b.sn, accb = b.accb;
             int st = a & stay, br = a & !stay;
             int nev1 = B->nev[j] + 1, capd = nev1 > MAX_EVENTS_PER_STEP;
-            double pa = B->pa[j], ag1a = fabs(g1), agba = fabs(agb);
+            double pa = B->pa[j], ag1a = fabs(g1), agba = fabs(agb + accb);
             double pst = ag1a > pa ? ag1a : pa, pbr = agba > pa ? agba : pa;
             double tn = st ? t1 : (br ? tb : ta);
             B->pa[j] = st ? pst : (br ? pbr : pa);

@@ -456,7 +456,9 @@ static void interval(run *R, double len, double ag0, double ag1, int tail, doubl
             R->steps++;
             tau = tb;
             double ag = ag0 + R->P.slope * tau;
-            note_acc(R, ag);
+            /* at a threshold crossing a_s = a_g is continuous; after a jump of a_g (the
+             * record's first sample, its end) the stuck side was never a response */
+            if (!(fabs(ua) > ff)) note_acc(R, ag);
             breakaway(R, -(R->M.m * ag + fsh));
             continue;
         }
@@ -563,11 +565,15 @@ isw_status isw_reference_run(const isw_ref_opts *o, const isw_iso *p, double sca
         return isw_err_set(err, ISW_ERR_NOMEM, "reference: out of memory (GSL integrator)");
     }
 
-    /* initial state: x = 0, v = 0, stuck (the shear key has failed at t = 0) */
+    /* initial state: x = 0, v = 0, stuck (the shear key has failed at t = 0), the ground at
+     * rest before t = 0. a_g jumps to its first sample at t = 0: the structure moves with it,
+     * and a_s = a_g(0) is a response, only if friction holds that jump (F_sh(0) = 0);
+     * otherwise the first interval breaks away at t = 0 and counts only the slip side. */
     R.stuck = 1;
-    note_acc(&R, scale_mps2 * acc[0]);
     double ff0;
     run_forces(&R, 0.0, &ff0, NULL, NULL); /* N(0) > 0, or uplift */
+    double ag_first = scale_mps2 * acc[0];
+    if (fabs(R.M.m * ag_first) <= ff0) note_acc(&R, ag_first);
     for (size_t k = 0; k + 1 < npts && !R.failed; k++)
         interval(&R, dt_s, scale_mps2 * acc[k], scale_mps2 * acc[k + 1], 0, NULL);
 
