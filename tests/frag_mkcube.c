@@ -6,11 +6,19 @@
  * that, as in a real cube, a record that exceeds at one level also exceeds at the higher ones
  * (except the residual, which gets level noise and is non-monotone).
  *
- *   frag_mkcube OUT.h5 [--table3] [--records N] [--seed S] [--incomplete] [--peaks]
+ *   frag_mkcube OUT.h5 [--table3 | --section7 | --crossing] [--records N] [--seed S]
+ *               [--incomplete] [--peaks]
  *
  * Default: 72 cases (C 0/50/100, K 100/300, h1/h0 1.0/0.1,0.4,0.8 and 0.5/0.4, mu0 0.005 and
  * r 0/0.01 constant law; plus 3 variable-law cases), 20 records, levels 0.05:1.00:0.05. With
- * --table3: the paper's 7920 cases x 100 levels (for timing the fits). */
+ * --table3: the paper's 7920 cases x 100 levels (for timing the fits). With --section7: the
+ * paper's Section 7 design, variable law (mu0 0.001, Vd 0.001/0.003, C 0/10, K 100, h1/h0
+ * 1.0/0.8) beside the constant-law reference case, where the presets' best cases are
+ * variable-law ones. With --crossing: the default cases, but case 0's displacement DS4 counts
+ * are replaced by its DS1 counts, so that the fitted DS4 median falls far below DS2's and
+ * DS3's: fitted curves that cross. (Counts of nested thresholds from one set of peaks cannot
+ * do that; real crossings come from the fits, e.g. extrapolated ones. The flag only looks at
+ * the fitted medians, so forged counts test it as well.) */
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
@@ -51,12 +59,16 @@ static void model(const isw_iso *p, int m, double *a, double *b, double *s)
 int main(int argc, char **argv)
 {
     const char *out = NULL;
-    int table3 = 0, complete = 1, peaks = 0;
+    int table3 = 0, section7 = 0, crossing = 0, complete = 1, peaks = 0;
     unsigned long seed = 7;
     size_t nrec = 20;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--table3"))
             table3 = 1;
+        else if (!strcmp(argv[i], "--section7"))
+            section7 = 1;
+        else if (!strcmp(argv[i], "--crossing"))
+            crossing = 1;
         else if (!strcmp(argv[i], "--incomplete"))
             complete = 0;
         else if (!strcmp(argv[i], "--peaks"))
@@ -69,8 +81,8 @@ int main(int argc, char **argv)
             out = argv[i];
     }
     if (!out || nrec < 1) {
-        fprintf(stderr, "usage: frag_mkcube OUT.h5 [--table3] [--records N] [--seed S] "
-                        "[--incomplete] [--peaks]\n");
+        fprintf(stderr, "usage: frag_mkcube OUT.h5 [--table3 | --section7 | --crossing] "
+                        "[--records N] [--seed S] [--incomplete] [--peaks]\n");
         return 2;
     }
     size_t cap = 8000, nc = 0;
@@ -79,7 +91,21 @@ int main(int argc, char **argv)
     static const double hp[][2] = {{0.5, 0.1}, {0.5, 0.2}, {0.5, 0.3}, {0.5, 0.4},
                                    {0.5, 0.5}, {1.0, 0.1}, {1.0, 0.2}, {1.0, 0.4},
                                    {1.0, 0.6}, {1.0, 0.8}, {1.0, 1.0}};
-    if (table3) {
+    if (section7) {
+        grid[nc] = "reference";
+        cases[nc++] = isw_iso_default();
+        for (int cc = 0; cc < 2; cc++)
+            for (int v = 0; v < 2; v++) {
+                isw_iso p = isw_iso_default();
+                p.law = ISW_LAW_VAR;
+                p.mu0 = 0.001;
+                p.r_per_m = 0;
+                p.vd_per_m = v ? 0.003 : 0.001;
+                p.c_kns_m = 10.0 * cc;
+                grid[nc] = "section7";
+                cases[nc++] = p;
+            }
+    } else if (table3) {
         static const double mu0[] = {0.005, 0.01, 0.02, 0.1}, r[] = {0.01, 0.02, 0.03, 0.04, 0.1};
         for (int a = 0; a < 4; a++)
             for (int cc = 0; cc < 6; cc++)
@@ -172,6 +198,10 @@ int main(int argc, char **argv)
             }
         }
     gsl_rng_free(rng);
+    if (crossing)
+        for (size_t l = 0; l < nl; l++)
+            t->counts[isw_counts_index(nl, 0, l, 1, 3)] =
+                t->counts[isw_counts_index(nl, 0, l, 1, 0)];
     char **names = calloc(nrec, sizeof *names), **src = calloc(nrec, sizeof *src);
     for (size_t r = 0; r < nrec; r++) {
         names[r] = malloc(32);
