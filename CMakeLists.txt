@@ -124,6 +124,9 @@ target_include_directories(isosweep PRIVATE ${PROJECT_BINARY_DIR}/generated
   ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(isosweep PRIVATE isw_par isw_flags)
 target_compile_definitions(isosweep PRIVATE ISW_SHARED_DIR_DEFAULT="${ISW_SHARED_DIR}") # accuracy
+# where report looks for tools/isw_plot.py (cmd_report.c)
+target_compile_definitions(isosweep PRIVATE ISW_CONFIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ISW_CONFIG_BINARY_DIR="${PROJECT_BINARY_DIR}" ISW_CONFIG_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}")
 # the users of generated/isosweep_version.h (cube attributes, --version, bench history)
 add_dependencies(isw_io isw_version)
 add_dependencies(isosweep isw_version)

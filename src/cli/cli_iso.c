@@ -47,6 +47,30 @@ int isw_cli_iso_opt(const char *cmd, const char *name, const char *value, isw_is
     return 0;
 }
 
+int isw_cli_iso_argv(const isw_iso *p, char vals[ISW_CLI_ISO_MAXARGV / 2][32], char **argv)
+{
+    const struct {
+        const char *opt;
+        double v;
+    } common[] = {{"--mass", p->mass_t}, {"--K", p->k_kn_m}, {"--C", p->c_kns_m},
+                  {"--h1", p->h1_m},     {"--h0", p->h0_m},  {"--g", p->g_mps2}},
+      cons[] = {{"--mu0", p->mu0}, {"--r", p->r_per_m}}, var[] = {{"--vd", p->vd_per_m}};
+    int n = 0, k = 0;
+    for (size_t i = 0; i < sizeof common / sizeof common[0]; i++, k++) {
+        snprintf(vals[k], sizeof vals[k], "%.17g", common[i].v);
+        argv[n++] = (char *)common[i].opt;
+        argv[n++] = vals[k];
+    }
+    size_t nlaw = p->law == ISW_LAW_VAR ? 1 : 2;
+    for (size_t i = 0; i < nlaw; i++, k++) {
+        double v = p->law == ISW_LAW_VAR ? var[i].v : cons[i].v;
+        snprintf(vals[k], sizeof vals[k], "%.17g", v);
+        argv[n++] = (char *)(p->law == ISW_LAW_VAR ? var[i].opt : cons[i].opt);
+        argv[n++] = vals[k];
+    }
+    return n;
+}
+
 const char *isw_cli_iso_help(void)
 {
     return "isolator (paper Table 1; defaults are the case of Figures 4(d)-6(d)):\n"

@@ -20,6 +20,15 @@
 int isw_cli_iso_opt(const char *cmd, const char *name, const char *value, isw_iso *p,
                     int *law_seen);
 
+/* The options that describe case p to another isosweep command (forces, simulate), the
+ * inverse of isw_cli_iso_opt: --mass --K --C --h1 --h0 --g, then the friction law's own
+ * parameters only (--mu0 --r for the constant law, --vd for the variable law, whose mu(x)
+ * does not depend on mu0). Values are printed with %.17g (exact round trip) into vals; the
+ * option names and vals are appended to argv from argv[0]. Returns the number of entries
+ * written (at most ISW_CLI_ISO_MAXARGV); argv is not NULL-terminated. */
+#define ISW_CLI_ISO_MAXARGV 18
+int isw_cli_iso_argv(const isw_iso *p, char vals[ISW_CLI_ISO_MAXARGV / 2][32], char **argv);
+
 /* The help paragraph for these options. */
 const char *isw_cli_iso_help(void);
 

@@ -2,9 +2,7 @@
  * external resources: viewable offline) that shows them with the key tables: what the cube
  * holds, the top cases of both optimisation presets and their Pareto sets. The tables come
  * from optimize's code in this process; the plots from tools/isw_plot.py, run once in batch
- * mode by /usr/bin/python3 (or $ISW_PYTHON). The tool is found as $ISW_PLOT_TOOL, else
- * EXE_DIR/../tools/isw_plot.py (a build tree inside the source tree, or an install that
- * copies tools/), else EXE_DIR/../share/isosweep/isw_plot.py (cmake --install). */
+ * mode by /usr/bin/python3 (or $ISW_PYTHON); find_tool says where the tool is looked for. */
 #include <errno.h>
 #include <fcntl.h>
 #include <getopt.h>
@@ -19,6 +17,7 @@
 
 #include "cli.h"
 #include "cli_cube.h"
+#include "cli_iso.h"
 #include "isosweep/cube_frag.h"
 #include "optimize_impl.h"
 
@@ -36,7 +35,8 @@ static void help(FILE *fp)
             "  fragility.png           fragility points and fitted curves of chosen cases\n"
             "  bars.png                P(exceed) at the PGA versus h0/h1 (Figures 4-12 style)\n"
             "  pareto-museum.png, pareto-displacement.png   the presets' Pareto scatters\n"
-            "  forces.png              F_sh and F_f versus x of the two presets' best cases\n"
+            "  forces.png              F_sh and F_f versus x of the two presets' best cases (or,\n"
+            "                          with no feasible case, the closest to feasible)\n"
             "  museum.csv, museum-pareto.csv, displacement.csv, displacement-pareto.csv,\n"
             "  forces-*.csv, plots.txt (the plotting commands)\n\n"
             "  --pga G        the PGA of the tables and bars (default 0.8 g or the highest level)\n"
@@ -45,9 +45,11 @@ static void help(FILE *fp)
             "Fitted probabilities are not used for the tables (empirical counts are); the\n"
             "fitted curves are drawn when the cube has /fragility ('isosweep fragility').\n"
             "Plots need /usr/bin/python3 with matplotlib, h5py and numpy (Debian packages\n"
-            "python3-matplotlib python3-h5py python3-numpy), or ISW_PYTHON; the plotting tool\n"
-            "is $ISW_PLOT_TOOL, EXE_DIR/../tools/isw_plot.py or\n"
-            "EXE_DIR/../share/isosweep/isw_plot.py.\n");
+            "python3-matplotlib python3-h5py python3-numpy), or ISW_PYTHON. The plotting tool\n"
+            "isw_plot.py is $ISW_PLOT_TOOL when set, else found in the source tree this\n"
+            "binary was built from (when run from its build directory), EXE_DIR/../share/\n"
+            "isosweep, the configured install prefix's share/isosweep, EXE_DIR/../tools, or\n"
+            "that source tree's tools/ (the error lists where it looked).\n");
 }
 
 /* Run argv (argv[0] a path) with stdout into out_path (NULL: inherited) and stderr into
@@ -81,19 +83,36 @@ static int exe_dir(char *buf, size_t len)
     return 0;
 }
 
-static int find_tool(char *out, size_t len)
+/* The plotting tool, in this order: $ISW_PLOT_TOOL (only that, when set); the configured
+ * source tree when this binary runs from its own build directory; an install next to the
+ * binary (EXE_DIR/../share/isosweep, wherever the prefix was moved); the configured install
+ * prefix; EXE_DIR/../tools; the configured source tree (a binary copied elsewhere, or a build
+ * directory outside the source tree). On failure, tried holds the candidates, '; '-separated. */
+static int find_tool(char *out, size_t len, char *tried, size_t tlen)
 {
+    tried[0] = '\0';
+    size_t tn = 0;
     const char *env = getenv("ISW_PLOT_TOOL");
     if (env && *env) {
         snprintf(out, len, "%s", env);
+        snprintf(tried, tlen, "%s (ISW_PLOT_TOOL)", env);
         return access(out, R_OK) == 0 ? 0 : -1;
     }
-    char dir[4096];
-    if (exe_dir(dir, sizeof dir) != 0) return -1;
-    static const char *const rel[2] = {"../tools/isw_plot.py", "../share/isosweep/isw_plot.py"};
-    for (int i = 0; i < 2; i++) {
-        if ((size_t)snprintf(out, len, "%s/%s", dir, rel[i]) < len && access(out, R_OK) == 0)
-            return 0;
+    char dir[4096] = "";
+    int have_dir = exe_dir(dir, sizeof dir) == 0;
+    int in_build = have_dir && strcmp(dir, ISW_CONFIG_BINARY_DIR) == 0;
+    struct {
+        const char *base, *rel;
+    } cand[] = {{in_build ? ISW_CONFIG_SOURCE_DIR : NULL, "tools/isw_plot.py"},
+                {have_dir ? dir : NULL, "../share/isosweep/isw_plot.py"},
+                {ISW_CONFIG_INSTALL_PREFIX, "share/isosweep/isw_plot.py"},
+                {have_dir ? dir : NULL, "../tools/isw_plot.py"},
+                {ISW_CONFIG_SOURCE_DIR, "tools/isw_plot.py"}};
+    for (size_t i = 0; i < sizeof cand / sizeof cand[0]; i++) {
+        if (!cand[i].base) continue;
+        if ((size_t)snprintf(out, len, "%s/%s", cand[i].base, cand[i].rel) >= len) continue;
+        if (access(out, R_OK) == 0) return 0;
+        if (tn < tlen) tn += (size_t)snprintf(tried + tn, tlen - tn, "%s%s", tn ? "; " : "", out);
     }
     return -1;
 }
@@ -139,32 +158,23 @@ static long find_case(const isw_cube *cu, double K, double C, double h1, double 
     return -1;
 }
 
+/* forces-NAME.csv: `isosweep forces` of case c, its isolator options from isw_cli_iso_argv
+ * (the one translation of a case into options, shared with forces' own parser). */
 static int write_forces(const char *cmd, const char *dir, const char *name, const isw_cube *cu,
                         long c)
 {
-    char self[4096], path[4096], a[9][32];
+    char self[4096], path[4096], vals[ISW_CLI_ISO_MAXARGV / 2][32];
     ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
     if (n <= 0) return -1;
     self[n] = '\0';
     snprintf(path, sizeof path, "%s/forces-%s.csv", dir, name);
-    const isw_iso *p = &cu->cases[c];
-    snprintf(a[0], sizeof a[0], "%.17g", p->mass_t);
-    snprintf(a[1], sizeof a[1], "%.17g", p->k_kn_m);
-    snprintf(a[2], sizeof a[2], "%.17g", p->c_kns_m);
-    snprintf(a[3], sizeof a[3], "%.17g", p->h1_m);
-    snprintf(a[4], sizeof a[4], "%.17g", p->h0_m);
-    snprintf(a[5], sizeof a[5], "%.17g", p->mu0);
-    snprintf(a[6], sizeof a[6], "%.17g", p->r_per_m);
-    snprintf(a[7], sizeof a[7], "%.17g", p->vd_per_m);
-    snprintf(a[8], sizeof a[8], "%.17g", cu->g_mps2);
-    char *argv[24] = {self,  "forces", "--mass", a[0],   "--K",    a[1],    "--C",
-                      a[2],  "--h1",   a[3],     "--h0", a[4],     "--mu0", a[5],
-                      "--r", a[6],     "--g",    a[8],   "--xmax", "1.0",   NULL};
-    if (p->law == ISW_LAW_VAR) {
-        argv[20] = "--vd";
-        argv[21] = a[7];
-        argv[22] = NULL;
-    }
+    isw_iso p = cu->cases[c];
+    p.g_mps2 = cu->g_mps2;
+    char *argv[ISW_CLI_ISO_MAXARGV + 5] = {self, "forces"};
+    int k = 2 + isw_cli_iso_argv(&p, vals, argv + 2);
+    argv[k++] = "--xmax";
+    argv[k++] = "1.0";
+    argv[k] = NULL;
     int rc = run(argv, path, "/dev/null"); /* its stderr note is about the shape only */
     if (rc != 0) {
         isw_cli_error(cmd, "%s: 'isosweep forces' for case %ld failed (%d)", path, c, rc);
@@ -225,10 +235,12 @@ int isw_cmd_report(int argc, char **argv)
     }
 
     /* The plotting tool and an interpreter that can run it, before any work. */
-    char tool[4096];
-    if (find_tool(tool, sizeof tool) != 0) {
-        isw_cli_error(CMD, "cannot find the plotting tool isw_plot.py (set ISW_PLOT_TOOL, or "
-                           "keep it in EXE_DIR/../tools or EXE_DIR/../share/isosweep)");
+    char tool[4096], tried[8192];
+    if (find_tool(tool, sizeof tool, tried, sizeof tried) != 0) {
+        isw_cli_error(CMD,
+                      "cannot find the plotting tool isw_plot.py (looked for %s); set "
+                      "ISW_PLOT_TOOL to its path",
+                      tried);
         return ISW_EXIT_FAIL;
     }
     const char *py = getenv("ISW_PYTHON");
@@ -277,6 +289,7 @@ int isw_cmd_report(int argc, char **argv)
     }
     static const char *const presets[2] = {"museum", "displacement"};
     long best[2] = {-1, -1};
+    size_t nfeas[2] = {0, 0};
     char csv[2][4096], pcsv[2][4096];
     for (int k = 0; k < 2; k++) {
         isw_optrun o;
@@ -297,6 +310,7 @@ int isw_cmd_report(int argc, char **argv)
             goto out;
         }
         best[k] = o.closest_case; /* the best feasible, else the closest */
+        nfeas[k] = o.nfeasible;
     }
     fclose(tf);
     tf = NULL;
@@ -392,8 +406,8 @@ int isw_cmd_report(int argc, char **argv)
         for (int k = 0; k < 2; k++)
             if (best[k] >= 0) {
                 char spec[4200];
-                snprintf(spec, sizeof spec, "%s/forces-%s.csv:%s best (case %ld)", dir, presets[k],
-                         presets[k], best[k]);
+                snprintf(spec, sizeof spec, "%s/forces-%s.csv:%s %s (case %ld)", dir, presets[k],
+                         presets[k], nfeas[k] ? "best" : "closest to feasible", best[k]);
                 fputc(' ', pf);
                 shq(pf, spec);
             }
@@ -487,9 +501,15 @@ int isw_cmd_report(int argc, char **argv)
                 "<h3>Pareto scatter, preset %s</h3>\n<p><img src=\"pareto-%s.png\" "
                 "alt=\"Pareto %s\"></p>\n",
                 presets[k], presets[k], presets[k]);
-    if (nforces)
-        fprintf(html, "<h3>Forces of the best cases (Figure 13)</h3>\n<p><img "
-                      "src=\"forces.png\" alt=\"forces\"></p>\n");
+    if (nforces) {
+        fprintf(html, "<h3>Forces of the presets' cases (Figure 13)</h3>\n<p>");
+        for (int k = 0; k < 2; k++)
+            if (best[k] >= 0)
+                fprintf(html, "%s: case %ld, %s. ", presets[k], best[k],
+                        nfeas[k] ? "the best feasible case"
+                                 : "no feasible case: the case closest to feasible");
+        fprintf(html, "</p>\n<p><img src=\"forces.png\" alt=\"forces\"></p>\n");
+    }
     fprintf(html, "</body></html>\n");
     if (fclose(html) != 0) {
         html = NULL;
