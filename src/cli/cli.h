@@ -10,9 +10,10 @@
 
 enum {
     ISW_EXIT_OK = 0,
-    ISW_EXIT_FAIL = 1,        /* runtime failure: bad input data, I/O, numerics */
-    ISW_EXIT_USAGE = 2,       /* bad command line */
-    ISW_EXIT_RESUMABLE = 75   /* stopped early by a signal; rerun the same command to resume */
+    ISW_EXIT_FAIL = 1,       /* runtime failure: bad input data, I/O, numerics */
+    ISW_EXIT_USAGE = 2,      /* bad command line */
+    ISW_EXIT_INFEASIBLE = 3, /* optimize: ran, but no case satisfies the constraints */
+    ISW_EXIT_RESUMABLE = 75  /* stopped early by a signal; rerun the same command to resume */
 };
 
 int isw_cmd_simulate(int argc, char **argv);

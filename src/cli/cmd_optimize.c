@@ -27,7 +27,7 @@ void isw_optrun_init(isw_optrun *o)
 static void help(FILE *fp)
 {
     fprintf(fp,
-            "usage: isosweep optimize CUBE.h5 [--pga G | --hazard LO:HI] [--fitted]\n"
+            "usage: isosweep optimize CUBE.h5 [--pga G | --hazard LO:HI] [--fitted] [--json]\n"
             "         [--preset museum|displacement] [--weights LIST] [--constraint C ...]\n"
             "         [--where 'K=100,...'] [--top N] [--csv FILE] [--pareto FILE.csv]\n\n"
             "Ranks the cases by J = sum of w * term over the exceedance probabilities of the\n"
@@ -45,19 +45,30 @@ static void help(FILE *fp)
             "                    for --hazard; where a fit is not identifiable (NaN) the\n"
             "                    empirical value is used and counted\n"
             "  --preset P        museum: minimise P(acc>DS1) + 0.1 mean(acc) s.t.\n"
-            "                    P(disp>DS4)<=0.10,\n"
-            "                    P(resid>DS2)<=0.20 (the default);\n"
+            "                    P(disp>DS4)<=0.10, P(resid>DS2)<=0.20;\n"
             "                    displacement: minimise mean(disp)+mean(resid) s.t.\n"
             "                    P(acc>DS3)<=0.50  (docs/optimize.md explains the numbers)\n"
-            "  --weights LIST    the objective, replacing the preset's: 'acc>DS1=1,disp=0.5'\n"
-            "  --constraint C    'P(resid>DS1)<=0.05' (also <, >=, >, and 5%%); repeatable,\n"
-            "                    added to the preset's\n"
+            "  --weights LIST    the objective: 'acc>DS1=1,disp=0.5' (replaces the preset's)\n"
+            "  --constraint C    'P(resid>DS1)<=0.05' (also <, >=, >, and 5%%); repeatable\n"
+            "                    (added to the preset's)\n"
             "  --no-preset-constraints  drop the preset's constraints (keep its objective)\n"
             "  --where LIST      only the cases matching every KEY=VALUE (as in show)\n"
             "  --top N           rows of the ranked table (10)\n"
             "  --csv FILE        every selected case: rank (empty: infeasible), parameters,\n"
             "                    J, feasible, pareto, the 12 probabilities, 3 means\n"
-            "  --pareto FILE     the Pareto set, same columns\n");
+            "  --pareto FILE     the Pareto set, same columns\n"
+            "  --json            print one JSON object instead of the text: the cube, the\n"
+            "                    probabilities' source, the objective and constraints\n"
+            "                    applied, feasible (count), best (case or null), ranked (top\n"
+            "                    N), closest (when none is feasible), the Pareto set\n\n"
+            "What is applied: with none of --preset, --weights and --constraint, the museum\n"
+            "preset; --preset P starts from P. Without --preset, --weights and --constraint\n"
+            "are the whole problem: no preset constraint is added (the objective is museum's\n"
+            "only when --weights is missing). The header line (and --json) states the\n"
+            "objective and every constraint applied.\n\n"
+            "Exit status: 0 with at least one feasible case; 3 when no case satisfies the\n"
+            "constraints (the output then lists the closest to feasible, which are not\n"
+            "solutions); 1 bad data or I/O; 2 usage.\n");
 }
 
 /* Text into out, HTML-escaped when html. */
@@ -85,6 +96,8 @@ static void spec_line(const isw_opt_spec *s, FILE *out, int html)
         n += (size_t)snprintf(line + n, sizeof line - n, "; subject to ");
         for (size_t i = 0; i < s->ncons && n < sizeof line; i++)
             n += (size_t)snprintf(line + n, sizeof line - n, "%s%s", i ? ", " : "", s->con[i].text);
+    } else if (n < sizeof line) {
+        snprintf(line + n, sizeof line - n, "; no constraints");
     }
     put(out, html, line);
     fputc('\n', out);
@@ -208,6 +221,40 @@ static int write_csv(const char *cmd, const char *path, const isw_cube *cu, cons
         return -1;
     }
     return 0;
+}
+
+static void jnum(FILE *out, double v)
+{
+    if (isfinite(v))
+        fprintf(out, "%.10g", v);
+    else
+        fputs("null", out);
+}
+
+/* One case as a JSON object: parameters, J, the values of the columns' terms. */
+static void json_case(FILE *out, const cols *cl, long rank, const isw_cube *cu, size_t c,
+                      double obj, const double *p12, double violation)
+{
+    const isw_iso *q = &cu->cases[c];
+    char t[32];
+    fprintf(out, "{\"rank\": %ld, \"case\": %zu, \"grid\": ", rank, c);
+    isw_cli_json_string(out, cu->case_grid ? cu->case_grid[c] : "");
+    fprintf(out,
+            ", \"law\": \"%s\", \"mass\": %.10g, \"K\": %.10g, \"C\": %.10g, \"h1\": %.10g, "
+            "\"h0\": %.10g, \"mu0\": %.10g, \"r\": %.10g, \"vd\": %.10g, \"objective\": ",
+            q->law == ISW_LAW_VAR ? "variable" : "const", q->mass_t, q->k_kn_m, q->c_kns_m, q->h1_m,
+            q->h0_m, q->mu0, q->r_per_m, q->vd_per_m);
+    jnum(out, obj);
+    if (!isnan(violation)) {
+        fputs(", \"violation\": ", out);
+        jnum(out, violation);
+    }
+    for (size_t i = 0; i < cl->n; i++) {
+        isw_opt_term_str(&cl->t[i], t, sizeof t);
+        fprintf(out, ", \"%s\": ", t);
+        jnum(out, isw_opt_term_value(&cl->t[i], p12));
+    }
+    fputc('}', out);
 }
 
 int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *out)
@@ -350,6 +397,82 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
     for (int m = 0; m < 3; m++)
         add_col(&cl, &ct[m]);
 
+    /* When no case is feasible, the cases closest to feasible (the constraints may be too
+     * strict for this cube or this PGA); order is free for reuse then. */
+    size_t nclose = 0;
+    if (nf == 0 && o->spec.ncons) {
+        st = isw_opt_rank_violation(&o->spec, p, nc, order, &nclose, &err);
+        if (st != ISW_OK) {
+            isw_cli_error(cmd, "%s", err.msg);
+            goto out;
+        }
+        o->closest_case = nclose ? (long)order[0] : -1;
+    }
+    char t0[32], t1[32], t2[32];
+    isw_opt_term_str(&ct[0], t0, sizeof t0);
+    isw_opt_term_str(&ct[1], t1, sizeof t1);
+    isw_opt_term_str(&ct[2], t2, sizeof t2);
+    if (o->json) {
+        char t[32];
+        fputs("{\"cube\": ", out);
+        isw_cli_json_string(out, o->cube_path);
+        fprintf(out, ", \"cases\": %zu, \"selected\": %zu, \"records\": %zu,\n", nc, nsel,
+                cu->nrecords);
+        fprintf(out, " \"probabilities\": {\"source\": \"%s\", \"pga_g\": ",
+                o->fitted ? "fitted" : "empirical");
+        if (lo == hi)
+            fprintf(out, "%.10g, \"hazard_g\": null", lo);
+        else
+            fprintf(out, "null, \"hazard_g\": [%.10g, %.10g]", lo, hi);
+        fprintf(out, ", \"levels\": %zu, \"empirical_fallbacks\": %zu},\n", used, nfallback);
+        fputs(" \"objective\": {\"name\": ", out);
+        isw_cli_json_string(out, o->spec.name);
+        fputs(", \"preset\": ", out);
+        if (o->preset)
+            isw_cli_json_string(out, o->preset);
+        else
+            fputs("null", out);
+        fputs(", \"terms\": [", out);
+        for (size_t i = 0; i < o->spec.nterms; i++) {
+            isw_opt_term_str(&o->spec.term[i], t, sizeof t);
+            fprintf(out, "%s{\"term\": \"%s\", \"weight\": %.10g}", i ? ", " : "", t,
+                    o->spec.term[i].weight);
+        }
+        fputs("]},\n \"constraints\": [", out);
+        static const char *const opname[4] = {"<=", "<", ">=", ">"};
+        for (size_t i = 0; i < o->spec.ncons; i++) {
+            const isw_opt_constraint *k = &o->spec.con[i];
+            isw_opt_term_str(&k->term, t, sizeof t);
+            fprintf(out, "%s{\"text\": ", i ? ", " : "");
+            isw_cli_json_string(out, k->text);
+            fprintf(out, ", \"term\": \"%s\", \"op\": \"%s\", \"bound\": %.10g}", t, opname[k->cmp],
+                    k->bound);
+        }
+        fprintf(out, "],\n \"feasible\": %zu, \"best\": ", nf);
+        if (nf)
+            fprintf(out, "%zu", order[0]);
+        else
+            fputs("null", out);
+        fputs(",\n \"ranked\": [", out);
+        for (size_t i = 0; i < nf && (long)i < o->top; i++) {
+            fputs(i ? ",\n  " : "\n  ", out);
+            json_case(out, &cl, (long)i + 1, cu, order[i], obj[order[i]], p + order[i] * ISW_OPT_NP,
+                      NAN);
+        }
+        fputs("],\n \"closest\": [", out);
+        for (size_t i = 0; i < nclose && (long)i < o->top; i++) {
+            fputs(i ? ",\n  " : "\n  ", out);
+            json_case(out, &cl, (long)i + 1, cu, order[i], obj[order[i]], p + order[i] * ISW_OPT_NP,
+                      isw_opt_violation(&o->spec, p + order[i] * ISW_OPT_NP));
+        }
+        fprintf(out, "],\n \"pareto_criteria\": [\"%s\", \"%s\", \"%s\"], \"pareto\": [", t0, t1,
+                t2);
+        size_t shown = 0;
+        for (size_t i = 0; i < nf; i++)
+            if (front[order[i]]) fprintf(out, "%s%zu", shown++ ? ", " : "", order[i]);
+        fputs("]}\n", out);
+        goto files;
+    }
     const char *pre = o->html ? "<p>" : "", *post = o->html ? "</p>\n" : "\n";
     fputs(pre, out);
     put(out, o->html, o->cube_path);
@@ -363,41 +486,28 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
     fputs(pre, out);
     spec_line(&o->spec, out, o->html);
     if (o->html) fputs("</p>\n", out);
-    fprintf(out, "%s%zu feasible case%s%s%s", pre, nf, nf == 1 ? "" : "s",
-            nf ? "; ranked by J (ties by case index):" : ": no case satisfies the constraints",
-            post);
+    if (nf)
+        fprintf(out, "%s%zu feasible case%s; ranked by J (ties by case index):%s", pre, nf,
+                nf == 1 ? "" : "s", post);
+    else
+        fprintf(out, "%sno feasible case: no case satisfies the constraints%s", pre, post);
     if (nf) {
         table_head(out, &cl, o->html, "rank");
         for (size_t i = 0; i < nf && (long)i < o->top; i++)
             table_row(out, &cl, o->html, (long)i + 1, cu, order[i], obj[order[i]],
                       p + order[i] * ISW_OPT_NP);
         if (o->html) fputs("</table>\n", out);
-    } else if (o->spec.ncons) {
-        /* Still useful: which cases come closest (the constraints may be too strict for this
-         * cube or this PGA). order is free for reuse here: no case is feasible. */
-        size_t nclose = 0;
-        st = isw_opt_rank_violation(&o->spec, p, nc, order, &nclose, &err);
-        if (st != ISW_OK) {
-            isw_cli_error(cmd, "%s", err.msg);
-            goto out;
-        }
-        o->closest_case = nclose ? (long)order[0] : -1;
-        if (nclose) {
-            fprintf(out,
-                    "%sclosest to feasible (by the total amount the constraints are "
-                    "missed, then J):%s",
-                    pre, post);
-            table_head(out, &cl, o->html, "#");
-            for (size_t i = 0; i < nclose && (long)i < o->top; i++)
-                table_row(out, &cl, o->html, (long)i + 1, cu, order[i], obj[order[i]],
-                          p + order[i] * ISW_OPT_NP);
-            if (o->html) fputs("</table>\n", out);
-        }
+    } else if (nclose) {
+        fprintf(out,
+                "%sclosest to feasible (by the total amount the constraints are "
+                "missed, then J; none of these is a solution):%s",
+                pre, post);
+        table_head(out, &cl, o->html, "#");
+        for (size_t i = 0; i < nclose && (long)i < o->top; i++)
+            table_row(out, &cl, o->html, (long)i + 1, cu, order[i], obj[order[i]],
+                      p + order[i] * ISW_OPT_NP);
+        if (o->html) fputs("</table>\n", out);
     }
-    char t0[32], t1[32], t2[32];
-    isw_opt_term_str(&ct[0], t0, sizeof t0);
-    isw_opt_term_str(&ct[1], t1, sizeof t1);
-    isw_opt_term_str(&ct[2], t2, sizeof t2);
     fprintf(out, "%s%sPareto set of (%s, %s, %s) over the feasible cases: %zu case%s%s%s",
             o->html ? "" : "\n", pre, t0, t1, t2, nfront, nfront == 1 ? "" : "s",
             nfront > 50 ? " (the first 50 by rank; all in --pareto)" : "", post);
@@ -412,6 +522,7 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
             }
         if (o->html) fputs("</table>\n", out);
     }
+files:
     if (o->csv_path && write_csv(cmd, o->csv_path, cu, order, nf, sel, feas, front, obj, p, 0) != 0)
         goto out;
     if (o->pareto_path &&
@@ -446,10 +557,11 @@ int isw_cmd_optimize(int argc, char **argv)
                                          {"top", required_argument, NULL, 't'},
                                          {"csv", required_argument, NULL, 'C'},
                                          {"pareto", required_argument, NULL, 'R'},
+                                         {"json", no_argument, NULL, 'J'},
                                          {NULL, 0, NULL, 0}};
     isw_optrun o;
     isw_optrun_init(&o);
-    const char *preset = "museum", *weights = NULL, *where = NULL;
+    const char *preset = NULL, *weights = NULL, *where = NULL;
     const char *cons[ISW_OPT_MAX_CONS];
     int ncons = 0, drop_cons = 0, c;
     isw_err err = {0};
@@ -514,6 +626,9 @@ int isw_cmd_optimize(int argc, char **argv)
         case 'R':
             o.pareto_path = optarg;
             break;
+        case 'J':
+            o.json = 1;
+            break;
         default:
             help(stderr);
             return ISW_EXIT_USAGE;
@@ -525,24 +640,36 @@ int isw_cmd_optimize(int argc, char **argv)
         isw_cli_error(CMD, "--pga and --hazard exclude each other");
         return ISW_EXIT_USAGE;
     }
-    if (isw_opt_preset(preset, &o.spec, &err) != ISW_OK) {
+    /* What is applied: --preset P starts from P (its objective and constraints; --weights
+     * replaces the objective, --constraint adds to the constraints). Without --preset,
+     * --weights and --constraint define the problem alone: no preset constraint is added
+     * (the objective is museum's only when no --weights is given). With none of them, the
+     * museum preset. The header, the JSON and the report print the set applied. */
+    int own = weights || ncons;
+    if (isw_opt_preset(preset ? preset : "museum", &o.spec, &err) != ISW_OK) {
         isw_cli_error(CMD, "--preset: %s", err.msg);
         return ISW_EXIT_USAGE;
     }
-    if (drop_cons) o.spec.ncons = 0;
-    if (weights) {
-        if (isw_opt_parse_weights(weights, &o.spec, &err) != ISW_OK) {
-            isw_cli_error(CMD, "%s", err.msg);
-            return ISW_EXIT_USAGE;
-        }
-        snprintf(o.spec.name, sizeof o.spec.name, "custom");
+    if (drop_cons || (own && !preset)) o.spec.ncons = 0;
+    if (weights && isw_opt_parse_weights(weights, &o.spec, &err) != ISW_OK) {
+        isw_cli_error(CMD, "%s", err.msg);
+        return ISW_EXIT_USAGE;
     }
     for (int i = 0; i < ncons; i++)
         if (isw_opt_add_constraint(cons[i], &o.spec, &err) != ISW_OK) {
             isw_cli_error(CMD, "--constraint: %s", err.msg);
             return ISW_EXIT_USAGE;
         }
-    if (ncons && !weights) snprintf(o.spec.name, sizeof o.spec.name, "%.20s+", preset);
+    if (preset || !own) {
+        o.preset = preset ? preset : "museum";
+        if (weights || drop_cons)
+            snprintf(o.spec.name, sizeof o.spec.name, "custom from %.12s", o.preset);
+        else
+            snprintf(o.spec.name, sizeof o.spec.name, "%.12s%s", o.preset, ncons ? "+" : "");
+    } else {
+        snprintf(o.spec.name, sizeof o.spec.name, "%s",
+                 weights ? "custom" : "custom, museum objective");
+    }
     if (where && isw_where_parse(CMD, where, o.where, &o.nwhere) != 0) return ISW_EXIT_USAGE;
     o.cube_path = argv[optind];
     isw_cube *cu = NULL;
@@ -550,6 +677,7 @@ int isw_cmd_optimize(int argc, char **argv)
     if (rc != ISW_EXIT_OK)
         return rc;
     rc = isw_optrun_exec(CMD, &o, cu, stdout);
+    if (rc == ISW_EXIT_OK && o.nfeasible == 0) rc = ISW_EXIT_INFEASIBLE;
     isw_cube_free(cu);
     return rc;
 }

@@ -438,7 +438,9 @@ size_t isw_opt_probs_counts(const uint32_t *counts, size_t ncases, const double 
     for (size_t l = 0; l < nlevels; l++)
         used += levels_g[l] >= lo_g - tol_lo && levels_g[l] <= hi_g + tol_hi;
     if (used == 0 || nrecords == 0) return 0;
-    double scale = 1.0 / ((double)used * (double)nrecords);
+    /* Divide (not multiply by the reciprocal): k/n is then the double nearest the fraction,
+     * the same as the bound a user writes for it (24/40 == 0.6, not 0.6000000000000001). */
+    double denom = (double)used * (double)nrecords;
     for (size_t c = 0; c < ncases; c++) {
         double *pc = p + c * ISW_OPT_NP;
         for (int j = 0; j < ISW_OPT_NP; j++)
@@ -450,7 +452,7 @@ size_t isw_opt_probs_counts(const uint32_t *counts, size_t ncases, const double 
                 pc[j] += (double)k[j];
         }
         for (int j = 0; j < ISW_OPT_NP; j++)
-            pc[j] *= scale;
+            pc[j] /= denom;
     }
     return used;
 }
