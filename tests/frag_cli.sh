@@ -34,7 +34,7 @@ g = f["fragility"]
 for n in ("theta", "beta", "loglik", "flag"):
     assert g[n].shape == (72, 3, 4), (n, g[n].shape)
 assert g["theta"].attrs["units"] == "g"
-assert list(g["flag"].attrs["flag_masks"]) == [1, 2, 4, 8, 16, 32, 64, 128]
+assert list(g["flag"].attrs["flag_masks"]) == [1, 2, 4, 8, 16, 32, 64, 128, 256]
 assert g["flag"].attrs["flag_meanings"].split()[0] == "never"
 th, be, fl = g["theta"][...], g["beta"][...], g["flag"][...]
 # NaN exactly where the flags say "not identifiable"

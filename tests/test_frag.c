@@ -263,6 +263,30 @@ static void test_errors(void)
     CHECK(strlen(buf) < sizeof buf); /* truncated, terminated */
 }
 
+/* Medians out of DS order get ISW_FRAG_CROSSING, both members of each out-of-order pair;
+ * NaN medians are skipped; equal medians and a stale bit on an ordered set are not flags. */
+static void test_crossing(void)
+{
+    isw_frag f[4] = {{.theta_g = 0.3}, {.theta_g = 0.6}, {.theta_g = 3.29}, {.theta_g = 2.50}};
+    f[0].flags = ISW_FRAG_EXTRAP;
+    isw_frag_flag_crossing(f, 4);
+    CHECK(f[0].flags == ISW_FRAG_EXTRAP && f[1].flags == 0);
+    CHECK(f[2].flags == ISW_FRAG_CROSSING && f[3].flags == ISW_FRAG_CROSSING);
+    f[2].theta_g = NAN; /* DS3 not identifiable: DS4 2.50 is above DS2 0.6, in order */
+    isw_frag_flag_crossing(f, 4);
+    CHECK(f[2].flags == 0 && f[3].flags == 0);
+    f[3].theta_g = 0.2; /* below DS1 and DS2: all three flagged, the NaN one not */
+    isw_frag_flag_crossing(f, 4);
+    CHECK((f[0].flags & ISW_FRAG_CROSSING) && (f[1].flags & ISW_FRAG_CROSSING));
+    CHECK(f[2].flags == 0 && f[3].flags == ISW_FRAG_CROSSING);
+    for (int k = 0; k < 4; k++)
+        f[k].theta_g = 1.0; /* equal medians are in order */
+    isw_frag_flag_crossing(f, 4);
+    for (int k = 0; k < 4; k++)
+        CHECK(!(f[k].flags & ISW_FRAG_CROSSING));
+    CHECK(!strcmp(isw_frag_flag_key(ISW_FRAG_CROSSING), "crossing"));
+}
+
 static void test_stride(gsl_rng *rng)
 {
     /* One (case, measure, DS) column of a [level][measure][DS] block: stride 12. */
@@ -315,6 +339,7 @@ int main(void)
     test_optimum(rng);
     test_degenerate();
     test_errors();
+    test_crossing();
     test_stride(rng);
     test_speed(rng);
     gsl_rng_free(rng);

@@ -46,14 +46,18 @@
     X(ISW_FRAG_NOCONV, 64u, "noconverge",                                                          \
       "the optimiser stopped before its gradient test "                                            \
       "passed: the values are its last iterate")                                                   \
-    X(ISW_FRAG_NODATA, 128u, "nodata", "no records or no levels: nothing to fit, all NaN")
+    X(ISW_FRAG_NODATA, 128u, "nodata", "no records or no levels: nothing to fit, all NaN")         \
+    X(ISW_FRAG_CROSSING, 256u, "crossing",                                                         \
+      "the fitted median is out of damage-state order with another "                               \
+      "state's of the same case and measure (a lower state's larger, "                             \
+      "or a higher state's smaller): the curves cross")
 
 enum {
 #define ISW_FX_(name, bit, key, text) name = bit,
     ISW_FRAG_FLAG_LIST(ISW_FX_)
 #undef ISW_FX_
 };
-#define ISW_FRAG_NFLAGS 8
+#define ISW_FRAG_NFLAGS 9
 
 typedef struct isw_frag {
     double theta_g; /* median capacity, g (NaN where not identifiable) */
@@ -81,6 +85,13 @@ double isw_frag_loglik(const double *x_g, const uint32_t *n_exceed, size_t strid
 /* Phi(ln(x / theta) / beta); for a flagged fit (theta or beta NaN) the limit the flag stands
  * for: never -> 0, always -> 1, step -> 0 below theta, 1 above, 0.5 at it; NaN otherwise. */
 double isw_frag_prob(const isw_frag *f, double x_g);
+
+/* Set ISW_FRAG_CROSSING on the fits f[0..nds-1] of one case and measure, in damage-state
+ * order, whose finite median theta_g is out of order with another finite one: some lower
+ * state's is larger or some higher state's is smaller (the fitted curves cross; the medians of
+ * increasing thresholds should not decrease). Clears the bit on the others; fits with a NaN
+ * theta are neither flagged nor compared. */
+void isw_frag_flag_crossing(isw_frag *f, size_t nds);
 
 /* Short key ("never", ...) and description of one flag bit; NULL for an unknown bit. */
 const char *isw_frag_flag_key(unsigned bit);

@@ -25,12 +25,14 @@ static void help(FILE *fp)
     fprintf(fp,
             "usage: isosweep fragility CUBE.h5 [--case I | --where 'K=100,C=0,...']\n"
             "                          [--measure acc|disp|resid] [--table] [--json]\n"
-            "                          [--threads N] [--no-write]\n\n"
+            "                          [--threads N] [--no-write | --write]\n\n"
             "Fits P(exceed DS | PGA) = Phi(ln(PGA/theta)/beta) to the exceedance counts of\n"
             "every case, measure and damage state of a complete cube (binomial maximum\n"
-            "likelihood over all levels, Baker 2015) and writes /fragility/theta (g), beta,\n"
-            "loglik and flag, each [case][measure][DS], into the cube (an existing\n"
-            "/fragility is replaced). Failed analyses count as not exceeding, as in /counts.\n\n"
+            "likelihood over all levels, Baker 2015). Without --case/--where/--table/--json\n"
+            "it writes /fragility/theta (g), beta, loglik and flag, each [case][measure][DS],\n"
+            "into the cube (an existing /fragility is replaced) and prints a summary; with\n"
+            "any of them it fits and prints only, leaving the cube unchanged (add --write to\n"
+            "store the fits as well). Failed analyses count as not exceeding, as in /counts.\n\n"
             "  --case I      print the fits of case I (0-based)\n"
             "  --where LIST  print the cases matching every KEY=VALUE (keys: mass C K h1 h0\n"
             "                mu0 r vd law grid; as in 'isosweep show')\n"
@@ -38,17 +40,19 @@ static void help(FILE *fp)
             "  --table       print the fits as a table (all cases without --case/--where)\n"
             "  --json        print the fits as JSON (NaN as null) instead\n"
             "  --threads N   OpenMP threads for the fits (default: OMP_NUM_THREADS or all)\n"
-            "  --no-write    fit and print, but leave the cube unchanged\n\n"
+            "  --no-write    fit and print the summary, but leave the cube unchanged\n"
+            "  --write       write /fragility also when printing fits\n\n"
             "Flags (/fragility/flag bits; 0 = a regular fit):\n");
-    for (unsigned bit = 1; bit <= 128; bit <<= 1)
-        if (isw_frag_flag_key(bit))
-            fprintf(fp, "  %3u %-12s %s\n", bit, isw_frag_flag_key(bit), isw_frag_flag_text(bit));
+    for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
+        fprintf(fp, "  %3u %-12s %s\n", 1u << b, isw_frag_flag_key(1u << b),
+                isw_frag_flag_text(1u << b));
     fprintf(fp, "\nWithout --table/--json a summary is printed: fits, time, fits per second and\n"
                 "how many fits carry each flag.\n");
 }
 
-/* Fit every (case, measure, DS) of the cube into fits[case * 12 + m * 4 + k]. Levels <= 0
- * (a job may include PGA 0) carry no information and are skipped. */
+/* Fit every (case, measure, DS) of the cube into fits[case * 12 + m * 4 + k], and flag the
+ * medians out of DS order (isw_frag_flag_crossing). Levels <= 0 (a job may include PGA 0)
+ * carry no information and are skipped. */
 static isw_status fit_all(const isw_cube *cu, isw_frag *fits, int threads, isw_err *err)
 {
     size_t nl = cu->nlevels, l0 = 0;
@@ -66,6 +70,9 @@ static isw_status fit_all(const isw_cube *cu, isw_frag *fits, int threads, isw_e
             isw_status s =
                 isw_frag_fit(cu->levels_g + l0, k, stride, nl - l0, (uint32_t)cu->nrecords,
                              &fits[(size_t)c * stride + (size_t)j], &e);
+            if (j % ISW_NDS == ISW_NDS - 1) /* a measure's four fits are done */
+                isw_frag_flag_crossing(&fits[(size_t)c * stride + (size_t)(j + 1 - ISW_NDS)],
+                                       ISW_NDS);
             if (s != ISW_OK) {
 #pragma omp critical(isw_frag_err)
                 if (bad < 0 || c < bad) {
@@ -132,10 +139,11 @@ int isw_cmd_fragility(int argc, char **argv)
                                          {"json", no_argument, NULL, 'j'},
                                          {"threads", required_argument, NULL, 'T'},
                                          {"no-write", no_argument, NULL, 'n'},
+                                         {"write", no_argument, NULL, 'W'},
                                          {NULL, 0, NULL, 0}};
     long case_i = -1, threads = 0;
     const char *where = NULL;
-    int meas = -1, table = 0, json = 0, nowrite = 0, c;
+    int meas = -1, table = 0, json = 0, nowrite = 0, write = 0, c;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
         case 'h':
@@ -174,6 +182,9 @@ int isw_cmd_fragility(int argc, char **argv)
         case 'n':
             nowrite = 1;
             break;
+        case 'W':
+            write = 1;
+            break;
         default:
             help(stderr);
             return ISW_EXIT_USAGE;
@@ -189,11 +200,17 @@ int isw_cmd_fragility(int argc, char **argv)
         isw_cli_error(CMD, "--table and --json exclude each other");
         return ISW_EXIT_USAGE;
     }
+    if (write && nowrite) {
+        isw_cli_error(CMD, "--write and --no-write exclude each other");
+        return ISW_EXIT_USAGE;
+    }
     isw_where wh[ISW_WHERE_MAX];
     int nwh = 0;
     if (where && isw_where_parse(CMD, where, wh, &nwh) != 0) return ISW_EXIT_USAGE;
     if ((case_i >= 0 || where) && !table && !json)
         table = 1; /* a selection is a request to see those fits */
+    if ((table || json) && !write)
+        nowrite = 1; /* printing is reading: the cube is written only when asked */
     const char *path = argv[optind];
 
     isw_cube *cu = NULL;
@@ -248,7 +265,9 @@ int isw_cmd_fragility(int argc, char **argv)
             "%.3f s on %d threads: %.0f fits/s%s\n",
             path, nfits, cu->ncases, cu->nlevels, cu->nrecords, secs, nthreads,
             secs > 0 ? (double)nfits / secs : 0.0,
-            nowrite ? " (not written: --no-write)" : "; wrote /fragility");
+            !nowrite        ? "; wrote /fragility"
+            : table || json ? " (not written: printing only; --write stores them)"
+                            : " (not written: --no-write)");
     fprintf(sfp, "  %zu optimised (mean %.1f iterations); regular %zu", optimised,
             optimised ? (double)iters / (double)optimised : 0.0, regular);
     for (int b = 0; b < ISW_FRAG_NFLAGS; b++)

@@ -10,25 +10,27 @@
 #include "cli_cube.h"
 #include "cli_select.h"
 #include "isosweep/cube.h"
+#include "isosweep/cube_frag.h"
 
 #define CMD "show"
 
 static void help(FILE *fp)
 {
-    fprintf(fp,
-            "usage: isosweep show CUBE.h5 [--case I | --where 'K=100,C=0,...'] [--pga G]\n"
-            "                     [--max N]\n\n"
-            "Prints what the cube holds (cases, records, levels, run) and, for the chosen\n"
-            "cases, the probability that each response exceeds DS1..DS4 at one level:\n"
-            "records exceeding / records (failed analyses exceed nothing).\n\n"
-            "  --case I      case index (0-based, the cube's case axis)\n"
-            "  --where LIST  cases whose parameters match every KEY=VALUE of the list; keys:\n"
-            "                mass C K h1 h0 mu0 r vd law (const|variable|0|1) grid\n"
-            "  --pga G       level (target PGA, g): the nearest level of the cube (default\n"
-            "                0.8, or the highest level when 0.8 is beyond it)\n"
-            "  --max N       print at most N matching cases (20)\n"
-            "  --curves      for each chosen case, P(DS1..DS4) at every level instead (the\n"
-            "                fragility points of the paper's Figures 4-12)\n");
+    fprintf(fp, "usage: isosweep show CUBE.h5 [--case I | --where 'K=100,C=0,...'] [--pga G]\n"
+                "                     [--max N]\n\n"
+                "Prints what the cube holds (cases, records, levels, run) and, for the chosen\n"
+                "cases, the probability that each response exceeds DS1..DS4 at one level:\n"
+                "records exceeding / records (failed analyses exceed nothing). When the cube has\n"
+                "fitted curves (/fragility, from 'isosweep fragility'), their flags are counted\n"
+                "and a chosen case's fitted medians out of DS order (flag crossing) are named.\n\n"
+                "  --case I      case index (0-based, the cube's case axis)\n"
+                "  --where LIST  cases whose parameters match every KEY=VALUE of the list; keys:\n"
+                "                mass C K h1 h0 mu0 r vd law (const|variable|0|1) grid\n"
+                "  --pga G       level (target PGA, g): the nearest level of the cube (default\n"
+                "                0.8, or the highest level when 0.8 is beyond it)\n"
+                "  --max N       print at most N matching cases (20)\n"
+                "  --curves      for each chosen case, P(DS1..DS4) at every level instead (the\n"
+                "                fragility points of the paper's Figures 4-12)\n");
 }
 
 static void print_case(const isw_cube *cu, size_t c, size_t l)
@@ -62,6 +64,22 @@ static void print_case(const isw_cube *cu, size_t c, size_t l)
         printf("%s %s %g/%g/%g/%g %s", m ? ";" : "", mname[m], cu->ds[m][0], cu->ds[m][1],
                cu->ds[m][2], cu->ds[m][3], unit[m]);
     printf("\n");
+}
+
+/* The fits of case c whose fitted medians are out of damage-state order (flag crossing). */
+static void print_crossing(const isw_frag *fits, size_t c)
+{
+    static const char *const mname[ISW_NMEASURES] = {"acceleration", "displacement", "residual"};
+    for (int m = 0; m < ISW_NMEASURES; m++) {
+        const isw_frag *f = &fits[c * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS];
+        int any = 0;
+        for (int k = 0; k < ISW_NDS; k++)
+            any |= (f[k].flags & ISW_FRAG_CROSSING) != 0;
+        if (!any) continue;
+        printf("  fitted %s medians out of DS order (flag crossing): theta", mname[m]);
+        for (int k = 0; k < ISW_NDS; k++)
+            printf(" DS%d %.4g g%s", k + 1, f[k].theta_g, k < ISW_NDS - 1 ? "," : "\n");
+    }
 }
 
 /* P(exceed DS1..DS4) at every level, one block per measure. */
@@ -163,6 +181,24 @@ int isw_cmd_show(int argc, char **argv)
            cu->method);
     printf("  failed analyses %llu, unsettled %llu\n", (unsigned long long)failed,
            (unsigned long long)unsettled);
+    /* The stored fits (isosweep fragility), when there are any: their flags. */
+    isw_frag *fits = isw_alloc(nc * ISW_FRAG_PER_CASE * sizeof *fits);
+    int have_frag = 0;
+    isw_err ferr = {0};
+    if (fits && isw_cube_read_fragility(path, nc, fits, &have_frag, &ferr) == ISW_OK && have_frag) {
+        size_t tally[ISW_FRAG_NFLAGS] = {0}, regular = 0;
+        for (size_t i = 0; i < nc * ISW_FRAG_PER_CASE; i++) {
+            regular += fits[i].flags == 0;
+            for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
+                tally[b] += (fits[i].flags >> b) & 1u;
+        }
+        printf("  fragility fits: regular %zu", regular);
+        for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
+            if (tally[b]) printf(", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
+        printf("\n");
+    } else {
+        have_frag = 0;
+    }
 
     int rc = ISW_EXIT_OK;
     if (case_i >= 0 || where) {
@@ -181,6 +217,7 @@ int isw_cmd_show(int argc, char **argv)
                 rc = ISW_EXIT_USAGE;
             } else {
                 print_case(cu, (size_t)case_i, l);
+                if (have_frag) print_crossing(fits, (size_t)case_i);
                 if (curves)
                     print_curves(cu, (size_t)case_i);
             }
@@ -192,6 +229,7 @@ int isw_cmd_show(int argc, char **argv)
                     found++;
                     if (shown < maxn) {
                         print_case(cu, i, l);
+                        if (have_frag) print_crossing(fits, i);
                         if (curves)
                             print_curves(cu, i);
                         shown++;
@@ -205,6 +243,7 @@ int isw_cmd_show(int argc, char **argv)
             }
         }
     }
+    isw_free(fits);
     isw_cube_free(cu);
     return rc;
 }

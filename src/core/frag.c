@@ -410,6 +410,19 @@ double isw_frag_prob(const isw_frag *f, double x_g)
     return NAN;
 }
 
+void isw_frag_flag_crossing(isw_frag *f, size_t nds)
+{
+    for (size_t j = 0; j < nds; j++) {
+        int out_of_order = 0;
+        for (size_t i = 0; i < nds && isfinite(f[j].theta_g); i++)
+            if (i != j && isfinite(f[i].theta_g) &&
+                (i < j ? f[i].theta_g > f[j].theta_g : f[i].theta_g < f[j].theta_g))
+                out_of_order = 1;
+        f[j].flags &= ~(unsigned)ISW_FRAG_CROSSING;
+        if (out_of_order) f[j].flags |= (unsigned)ISW_FRAG_CROSSING;
+    }
+}
+
 static const struct {
     unsigned bit;
     const char *key, *text;
