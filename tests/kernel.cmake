@@ -1,5 +1,9 @@
-# Kernel tests beyond the unit set: accuracy on the real FEMA records (slow).
-isw_add_test(convergence LABELS slow)
+# Kernel tests beyond the unit set: accuracy against a 16x finer step (slow) on the built-in
+# synthetic records (everywhere) and on the real FEMA records (skipped when they are absent).
+isw_add_test(convergence LABELS slow ARGS builtin)
+add_test(NAME convergence_fema COMMAND test_convergence fema)
+set_tests_properties(convergence_fema PROPERTIES LABELS slow ENVIRONMENT "${ISW_TEST_ENV}"
+  SKIP_RETURN_CODE 77)
 # The batched fallback with test settings: kernel.c is compiled into the test itself, with the
 # kernel's own flags (tests/test_kernel_batch.c says why).
 isw_add_test(kernel_batch)

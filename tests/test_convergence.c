@@ -1,12 +1,16 @@
-/* test_convergence.c - MODEL.md's accuracy on real records: the default method against a run
- * at a 16x finer step, on the FEMA P695 far-field records (skipped when ../shared is absent),
- * over a spread of the paper's Table 3 cases and intensities; and the paper's explicit scheme
- * on the same runs, which must be clearly worse. Prints the worst cases. */
-#include <sys/stat.h>
-
+/* test_convergence.c - MODEL.md's accuracy on real-like records: the default method against a
+ * run at a 16x finer step, over a spread of the paper's Table 3 cases and intensities, and the
+ * paper's explicit scheme on the same runs, which must be clearly worse. The record set is the
+ * argument (accuracy_sets.h): "builtin", the built-in synthetic suite generated in the test
+ * (runs everywhere), or "fema", the FEMA P695 far-field records (skipped when ../shared is
+ * absent); each with start-large variants (recstart.h) that also run the initial-state cases of
+ * accuracy_sets.h, where friction cannot hold a large first sample and where it can; the stuck-
+ * side |a_g(0)| of an analysis that breaks away at t = 0 must never be its peak (MODEL.md
+ * "Initial state"). Prints the worst cases. */
 #include "check.h"
 #include "isosweep/kernel.h"
-#include "isosweep/reclib.h"
+
+#include "accuracy_sets.h"
 
 typedef struct worst {
     double err;
@@ -15,31 +19,84 @@ typedef struct worst {
 
 static void note(worst *w, double err, const isw_record *rec, const isw_iso *p, double level)
 {
-    if (!(err > w->err) && w->where[0])
-        return;
+    if (!(err > w->err) && w->where[0]) return;
     w->err = err;
-    snprintf(w->where, sizeof w->where, "%s K=%g C=%g h1=%g h0=%g mu0=%g r=%g at %.1f g",
-             rec->name, p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m, p->mu0, p->r_per_m, level);
+    snprintf(w->where, sizeof w->where, "%s K=%g C=%g h1=%g h0=%g mu0=%g r=%g%s at %.2f g",
+             rec->name, p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m, p->mu0,
+             p->law == ISW_LAW_VAR ? p->vd_per_m : p->r_per_m,
+             p->law == ISW_LAW_VAR ? " (Vd, variable law)" : "", level);
 }
 
-int main(void)
+/* The worst errors of a group of analyses: the default method and the paper's scheme against
+ * the 16x refined run. */
+typedef struct acc_run {
+    worst wa, wd, wr, pa, pd, pr;
+    long n, mis;
+} acc_run;
+
+static const double ds_resid[4] = {0.02, 0.04, 0.08, 0.16};
+
+/* One analysis at level_g (log-grid spectrum matching gives scaled PGAs about 1.2 x the
+ * target): its errors into *g and, when given, its initial state into the counts. */
+static void one(acc_run *g, const isw_record *rec, int variant, const isw_iso *p, double pga,
+                double level_g, start_count *c1, start_count *cf, start_count *cp)
 {
-    const char *shared = getenv("ISW_SHARED_DIR");
-    char dir[1024];
-    snprintf(dir, sizeof dir, "%s/ground-motions/fema-p695-far-field", shared ? shared : "");
-    isw_record **recs = NULL;
-    size_t nrec = 0;
-    isw_record_opts ro = isw_record_opts_default();
-    isw_err err = {0};
-    struct stat sb;
-    if (!shared || stat(dir, &sb) != 0) {
-        printf("skipped: the FEMA records are not here (%s)\n", dir);
-        return CHECK_SKIP;
+    double sc = level_g * 1.2 * p->g_mps2 / pga;
+    isw_kopts o = isw_kopts_default();
+    isw_result r1, rf, rp;
+    CHECK(isw_kernel_run(&o, p, &sc, 1, rec->acc_g, rec->npts, rec->dt_s, &r1, NULL) == ISW_OK);
+    o.substeps = 16;
+    CHECK(isw_kernel_run(&o, p, &sc, 1, rec->acc_g, rec->npts, rec->dt_s, &rf, NULL) == ISW_OK);
+    o.substeps = 1;
+    o.method = ISW_METHOD_PAPER;
+    CHECK(isw_kernel_run(&o, p, &sc, 1, rec->acc_g, rec->npts, rec->dt_s, &rp, NULL) == ISW_OK);
+    CHECK(!(r1.flags & ISW_FLAG_FAILED) && !(rf.flags & ISW_FLAG_FAILED));
+    double fa = rf.peak_acc_mps2, fd = rf.peak_disp_m > 1e-6 ? rf.peak_disp_m : 1e-6;
+    note(&g->wa, fabs(r1.peak_acc_mps2 - fa) / fa, rec, p, level_g);
+    note(&g->wd, fabs(r1.peak_disp_m - rf.peak_disp_m) / fd, rec, p, level_g);
+    note(&g->wr, fabs(r1.residual_m - rf.residual_m), rec, p, level_g);
+    note(&g->pa, fabs(rp.peak_acc_mps2 - fa) / fa, rec, p, level_g);
+    note(&g->pd, fabs(rp.peak_disp_m - rf.peak_disp_m) / fd, rec, p, level_g);
+    note(&g->pr, fabs(rp.residual_m - rf.residual_m), rec, p, level_g);
+    int k1 = 0, k2 = 0;
+    for (int q = 0; q < 4; q++) {
+        k1 += fabs(rp.residual_m) > ds_resid[q];
+        k2 += fabs(rf.residual_m) > ds_resid[q];
     }
-    if (isw_records_load(dir, &ro, &recs, &nrec, &err) != ISW_OK) {
-        fprintf(stderr, "%s\n", err.msg);
-        return 1;
+    g->mis += k1 != k2;
+    g->n++;
+    if (c1) {
+        start_note(c1, rec, variant, p, sc, level_g, &r1);
+        start_note(cf, rec, variant, p, sc, level_g, &rf);
+        start_note(cp, rec, variant, p, sc, level_g, &rp);
     }
+}
+
+/* Print a group and check MODEL.md's 0.1 % / 1 mm on it. */
+static void report(const char *what, const acc_run *g)
+{
+    printf("%ld analyses on %s, default method vs 16x refined:\n", g->n, what);
+    printf("  peak acc   worst %.3e  (%s)\n", g->wa.err, g->wa.where);
+    printf("  peak disp  worst %.3e  (%s)\n", g->wd.err, g->wd.where);
+    printf("  residual   worst %.3e m (%s)\n", g->wr.err, g->wr.where);
+    printf("paper's explicit scheme vs the same refined runs:\n");
+    printf("  peak acc   worst %.3e  (%s)\n", g->pa.err, g->pa.where);
+    printf("  peak disp  worst %.3e  (%s)\n", g->pd.err, g->pd.where);
+    printf("  residual   worst %.3e m (%s)\n", g->pr.err, g->pr.where);
+    printf("  residual damage state differs in %ld of %ld analyses (%.2f %%)\n", g->mis, g->n,
+           100.0 * (double)g->mis / (double)(g->n ? g->n : 1));
+    CHECK(g->n > 0);
+    CHECK(g->wa.err <= 1e-3);
+    CHECK(g->wd.err <= 1e-3);
+    CHECK(g->wr.err <= 1e-3);
+    CHECK(g->pa.err > 10 * g->wa.err && g->pd.err > 10 * g->wd.err && g->pr.err > 10 * g->wr.err);
+}
+
+int main(int argc, char **argv)
+{
+    recset set;
+    int rc = recset_load(argc > 1 ? argv[1] : "builtin", &set);
+    if (rc != 0) return rc;
     static const double cs[] = {0, 100, 250}, ks[] = {100, 300, 600}, mus[] = {0.005, 0.1},
                         rs[] = {0.01, 0.1}, levels[] = {0.2, 0.5, 0.8, 1.0};
     static const double hh[][2] = {{0.5, 0.1}, {1.0, 0.8}, {1.0, 1.0}, {0.5, 0.5}};
@@ -59,62 +116,36 @@ int main(void)
                         p.r_per_m = rs[r];
                         cases[nc++] = p;
                     }
-    worst wa = {0}, wd = {0}, wr = {0}, pa = {0}, pd = {0}, pr = {0};
-    long n = 0, mis = 0;
-    static const double ds_resid[4] = {0.02, 0.04, 0.08, 0.16};
-    for (size_t ir = 0; ir < nrec; ir++) {
-        const isw_record *rec = recs[ir];
+    acc_run all, var;
+    memset(&all, 0, sizeof all);
+    memset(&var, 0, sizeof var);
+    start_count s1 = {0}, sf = {0}, sp = {0};
+    for (size_t ir = 0; ir < set.n; ir++) {
+        const isw_record *rec = set.recs[ir];
         double pga = isw_record_pga_g(rec);
-        /* every 8th case, a different offset per record: all cases are used over the suite */
-        for (int ic = (int)(ir % 8); ic < nc; ic += 8) {
-            for (int il = 0; il < 4; il++) {
-                /* log-grid spectrum matching gives scaled PGAs about 1.2 x the target */
-                double sc = levels[il] * 1.2 * cases[ic].g_mps2 / pga;
-                isw_kopts o = isw_kopts_default();
-                isw_result r1, rf, rp;
-                isw_kernel_run(&o, &cases[ic], &sc, 1, rec->acc_g, rec->npts, rec->dt_s, &r1,
-                               NULL);
-                o.substeps = 16;
-                isw_kernel_run(&o, &cases[ic], &sc, 1, rec->acc_g, rec->npts, rec->dt_s, &rf,
-                               NULL);
-                o.substeps = 1;
-                o.method = ISW_METHOD_PAPER;
-                isw_kernel_run(&o, &cases[ic], &sc, 1, rec->acc_g, rec->npts, rec->dt_s, &rp,
-                               NULL);
-                CHECK(!(r1.flags & ISW_FLAG_FAILED) && !(rf.flags & ISW_FLAG_FAILED));
-                double fa = rf.peak_acc_mps2, fd = rf.peak_disp_m > 1e-6 ? rf.peak_disp_m : 1e-6;
-                note(&wa, fabs(r1.peak_acc_mps2 - fa) / fa, rec, &cases[ic], levels[il]);
-                note(&wd, fabs(r1.peak_disp_m - rf.peak_disp_m) / fd, rec, &cases[ic],
-                     levels[il]);
-                note(&wr, fabs(r1.residual_m - rf.residual_m), rec, &cases[ic], levels[il]);
-                note(&pa, fabs(rp.peak_acc_mps2 - fa) / fa, rec, &cases[ic], levels[il]);
-                note(&pd, fabs(rp.peak_disp_m - rf.peak_disp_m) / fd, rec, &cases[ic],
-                     levels[il]);
-                note(&pr, fabs(rp.residual_m - rf.residual_m), rec, &cases[ic], levels[il]);
-                int k1 = 0, k2 = 0;
-                for (int q = 0; q < 4; q++) {
-                    k1 += fabs(rp.residual_m) > ds_resid[q];
-                    k2 += fabs(rf.residual_m) > ds_resid[q];
-                }
-                mis += k1 != k2;
-                n++;
-            }
+        int v = set.variant[ir];
+        acc_run *g = v < 0 ? &all : &var;
+        /* every 8th case (16th on a variant), a different offset per record: all cases are
+         * used over the set */
+        int every = v < 0 ? 8 : 16;
+        for (int ic = (int)(ir % (size_t)every); ic < nc; ic += every)
+            for (int il = 0; il < 4; il++)
+                one(g, rec, v, &cases[ic], pga, levels[il], NULL, NULL, NULL);
+        for (size_t j = 0; j < NSTART; j++) {
+            isw_iso p = start_iso(&start_cases[j]);
+            one(g, rec, v, &p, pga, start_cases[j].level_g, &s1, &sf, &sp);
         }
     }
-    printf("%ld analyses on %zu FEMA records, default method vs 16x refined:\n", n, nrec);
-    printf("  peak acc   worst %.3e  (%s)\n", wa.err, wa.where);
-    printf("  peak disp  worst %.3e  (%s)\n", wd.err, wd.where);
-    printf("  residual   worst %.3e m (%s)\n", wr.err, wr.where);
-    printf("paper's explicit scheme vs the same refined runs:\n");
-    printf("  peak acc   worst %.3e  (%s)\n", pa.err, pa.where);
-    printf("  peak disp  worst %.3e  (%s)\n", pd.err, pd.where);
-    printf("  residual   worst %.3e m (%s)\n", pr.err, pr.where);
-    printf("  residual damage state differs in %ld of %ld analyses (%.2f %%)\n", mis, n,
-           100.0 * (double)mis / (double)n);
-    CHECK(wa.err <= 1e-3);
-    CHECK(wd.err <= 1e-3);
-    CHECK(wr.err <= 1e-3);
-    CHECK(pa.err > 10 * wa.err && pd.err > 10 * wd.err && pr.err > 10 * wr.err);
-    isw_records_free(recs, nrec);
+    printf("%s: %s\n", argc > 1 ? argv[1] : "builtin", set.what);
+    report("the records as loaded", &all);
+    report("the start-large variants", &var);
+    printf("the initial state (Table 3 sample excluded):\n");
+    start_print("event:1", &s1);
+    start_print("event:16", &sf);
+    start_print("paper:1", &sp);
+    CHECK(s1.breaks > 0 && s1.held > 0); /* both sides of the rule are exercised */
+    CHECK(s1.counted == 0);
+    CHECK(sf.counted == 0);
+    recset_free(&set);
     return check_report("convergence");
 }

@@ -1,17 +1,19 @@
-/* test_reference_fema.c (slow) - MODEL.md's second accuracy criterion on the real FEMA P695
- * far-field records: the default method (event, 1 sub-step) and the paper's scheme against
- * the independent reference (reference.h), over a stratified sample of Table 3 cases at two
- * levels per case plus the variable law of the paper's Section 7 at 0.8 g; and the reference
- * against itself at ten times tighter settings (is it converged?). Skipped when the records
- * are absent. Prints the statistics (accuracy.h's). */
-#include <sys/stat.h>
-
+/* test_reference_fema.c (slow) - MODEL.md's second accuracy criterion: the default method
+ * (event, 1 sub-step) and the paper's scheme against the independent reference (reference.h),
+ * over a stratified sample of Table 3 cases at two levels per case plus the initial-state cases
+ * of accuracy_sets.h (the variable law of the paper's Section 7 at 0.8 g, mu0 = 0.005 at high
+ * levels, mu0 = 0.1 at low ones); and the reference against itself at ten times tighter
+ * settings (is it converged?). The record set is the argument (accuracy_sets.h): "builtin",
+ * the built-in synthetic suite generated in the test, or "fema", the real FEMA P695 far-field
+ * records (skipped when they are absent); both with start-large variants (recstart.h). Neither
+ * integrator may count the stuck-side |a_g(0)| of an analysis that breaks away at t = 0 as a
+ * peak (MODEL.md "Initial state"). Prints the statistics (accuracy.h's). */
 #include "check.h"
 #include "isosweep/accuracy.h"
 #include "isosweep/kernel.h"
-#include "isosweep/reclib.h"
 #include "isosweep/reference.h"
 
+#include "accuracy_sets.h"
 
 typedef struct an {
     size_t rec;
@@ -42,26 +44,16 @@ static void print_sum(const char *what, const isw_acc_summary *s, const an *a, i
     }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
-    const char *shared = getenv("ISW_SHARED_DIR");
-    char dir[1024];
-    snprintf(dir, sizeof dir, "%s/ground-motions/fema-p695-far-field", shared ? shared : "");
-    struct stat sb;
-    if (!shared || stat(dir, &sb) != 0) {
-        printf("skipped: the FEMA records are not here (%s)\n", dir);
-        return CHECK_SKIP;
-    }
-    isw_record **recs = NULL;
-    size_t nrec = 0;
-    isw_record_opts ro = isw_record_opts_default();
+    recset set;
+    int rc = recset_load(argc > 1 ? argv[1] : "builtin", &set);
+    if (rc != 0) return rc;
+    isw_record **recs = set.recs;
+    size_t nrec = set.n;
     isw_err err = {0};
-    if (isw_records_load(dir, &ro, &recs, &nrec, &err) != ISW_OK) {
-        fprintf(stderr, "%s\n", err.msg);
-        return 1;
-    }
-    enum { CPR = 4, LPC = 2, D = 6, NVAR = 4 };
-    size_t nc = nrec * CPR, n3 = nc * LPC, nall = n3 + nrec * NVAR;
+    enum { CPR = 4, LPC = 2, D = 6 };
+    size_t nc = nrec * CPR, n3 = nc * LPC, nall = n3 + nrec * NSTART;
     size_t nv[D] = {isw_acc_t3_nvalues[0], isw_acc_t3_nvalues[1], isw_acc_t3_nvalues[2],
                     isw_acc_t3_nvalues[3], isw_acc_t3_nvalues[4], 100};
     size_t *idx = malloc(nc * D * sizeof *idx);
@@ -80,18 +72,14 @@ int main(void)
             q->level_g = round(100 * (0.05 + 0.5 * (double)l + 0.45 * (double)x[5] / 100)) / 100;
         }
     }
-    /* the paper's Section 7: variable law, mu0 0.001, K 100, h1 1.0, h0 0.8, 0.8 g */
-    static const double vds[NVAR] = {0.001, 0.002, 0.003, 0.003}, cv[NVAR] = {0, 0, 0, 10};
+    /* the initial-state cases, among them the paper's Section 7 (variable law, mu0 0.001,
+     * K 100, h1 1.0, h0 0.8, 0.8 g) */
     for (size_t r = 0; r < nrec; r++)
-        for (int i = 0; i < NVAR; i++) {
-            an *q = &a[n3 + r * NVAR + (size_t)i];
+        for (size_t i = 0; i < NSTART; i++) {
+            an *q = &a[n3 + r * NSTART + i];
             q->rec = r;
-            q->p = isw_iso_default();
-            q->p.law = ISW_LAW_VAR;
-            q->p.mu0 = 0.001;
-            q->p.vd_per_m = vds[i];
-            q->p.c_kns_m = cv[i];
-            q->level_g = 0.8;
+            q->p = start_iso(&start_cases[i]);
+            q->level_g = start_cases[i].level_g;
         }
     isw_ref_opts o = isw_ref_opts_default(), tight = o;
     tight.abs_tol = 1e-13;
@@ -133,15 +121,30 @@ int main(void)
     CHECK(isw_acc_compare(&ao, ref, ev, n3, &s3, &err) == ISW_OK);
     CHECK(isw_acc_compare(&ao, ref + n3, ev + n3, nall - n3, &sv, &err) == ISW_OK);
     CHECK(isw_acc_compare(&ao, ref, pp, n3, &p3, &err) == ISW_OK);
-    printf("%zu FEMA records; %zu Table 3 analyses (%d cases per record, %d levels each), %zu "
-           "variable-law analyses (Section 7, 0.8 g)\n",
-           nrec, n3, CPR, LPC, nall - n3);
+    start_count ce = {0}, cr = {0}, cp = {0};
+    for (size_t i = n3; i < nall; i++) {
+        const isw_record *rec = recs[a[i].rec];
+        start_note(&ce, rec, set.variant[a[i].rec], &a[i].p, a[i].scale, a[i].level_g, &ev[i]);
+        start_note(&cr, rec, set.variant[a[i].rec], &a[i].p, a[i].scale, a[i].level_g, &ref[i]);
+        start_note(&cp, rec, set.variant[a[i].rec], &a[i].p, a[i].scale, a[i].level_g, &pp[i]);
+    }
+    printf("%s: %s; %zu Table 3 analyses (%d cases per record, %d levels each), %zu "
+           "initial-state analyses (variable law of Section 7 at 0.8 g, mu0 0.005 at 0.8-1.0 g, "
+           "mu0 0.1 at 0.05-0.2 g)\n",
+           argc > 1 ? argv[1] : "builtin", set.what, n3, CPR, LPC, nall - n3);
     print_sum("event:1 vs reference, Table 3", &s3, a, recs);
-    print_sum("event:1 vs reference, variable law", &sv, a + n3, recs);
+    print_sum("event:1 vs reference, initial-state cases", &sv, a + n3, recs);
     print_sum("paper:1 vs reference, Table 3", &p3, a, recs);
     printf("reference vs itself at 10x tighter tolerances (%zu analyses): peaks %.3e, residual "
            "%.3e m\n",
            nself, worst_self, worst_self_res);
+    printf("the initial state (initial-state cases):\n");
+    start_print("event:1", &ce);
+    start_print("reference", &cr);
+    start_print("paper:1", &cp);
+    CHECK(cr.breaks > 0 && cr.held > 0); /* both sides of the rule are exercised */
+    CHECK(ce.counted == 0);
+    CHECK(cr.counted == 0);
     CHECK(s3.compared == n3 && s3.meets);
     CHECK(sv.compared == nall - n3 && sv.meets);
     CHECK(!p3.meets); /* the paper's scheme is measurably off (MODEL.md: up to 5 % / 30 %) */
@@ -151,6 +154,6 @@ int main(void)
     free(ref);
     free(ev);
     free(pp);
-    isw_records_free(recs, nrec);
+    recset_free(&set);
     return check_report("reference_fema");
 }
