@@ -2,8 +2,8 @@
 # accuracy_cli.sh - `isosweep accuracy` on a tiny sample of the built-in synthetic suite: the
 # JSON has every key and every default candidate row with finite numbers, the paper's scheme
 # is measurably worse than the event method and takes SUBSTEPS times the steps, the text table
-# has all rows and worst-analysis lines, the errors are the same on a second run, and usage
-# errors exit 2.
+# has all rows and worst-analysis lines, the errors are the same on a second run, --law variable
+# and --start-large change the sample as they say, and usage errors exit 2.
 set -u
 PY=/usr/bin/python3
 BIN=${ISW_BIN:?ISW_BIN not set}
@@ -102,6 +102,20 @@ for w in ("acc", "disp", "resid"):
 assert all(c["worst"]["acc"]["vd"] == 0 for c in a["candidates"]), "const law: vd 0"
 PYEOF
 "$BIN" accuracy --help | grep -q -- "--law" || { echo "FAIL: --help lacks --law"; fail=1; }
+
+# --start-large: every record with its @peak, +step and @peak-2s variants (which start large),
+# and event:1 still meets MODEL.md against event:64 on them
+"$BIN" accuracy "${TINY[@]}" --start-large --candidates event:1 --json >"$T/s.json" \
+    2>"$T/err" || { echo "FAIL: --start-large exited $?"; cat "$T/err"; fail=1; }
+$PY - "$T/s.json" "$T/a.json" <<'PYEOF' || { echo "FAIL: --start-large"; fail=1; }
+import json, sys
+s, a = (json.load(open(p)) for p in sys.argv[1:])
+assert s["start_large"] is True and a["start_large"] is False, (s["start_large"], a["start_large"])
+assert s["records"] == 4 * a["records"] and s["analyses"] == 4 * a["analyses"], (s["records"], s["analyses"])
+e1 = s["candidates"][0]
+assert e1["name"] == "event:1" and e1["meets_model"], "event:1 on the start-large records"
+PYEOF
+"$BIN" accuracy --help | grep -q -- "--start-large" || { echo "FAIL: --help lacks --start-large"; fail=1; }
 
 "$BIN" accuracy --help | grep -q -- "--ref-substeps" || { echo "FAIL: --help"; fail=1; }
 for args in "--candidates nope:1" "--candidates event:0" "--candidates event:1:avx9" \

@@ -96,7 +96,7 @@ static int recset_load(const char *which, recset *s)
             bad = isw_recstart_make(base[i], (isw_recstart_kind)k, &s->recs[s->n], &err) != ISW_OK;
             if (!bad) s->variant[s->n++] = k;
         }
-    free(base); /* the records now belong to s */
+    isw_free(base); /* the records now belong to s */
     if (bad) {
         fprintf(stderr, "%s\n", err.msg);
         return 1;

@@ -18,6 +18,7 @@
 #include "isosweep/accuracy.h"
 #include "isosweep/kernel.h"
 #include "isosweep/reclib.h"
+#include "isosweep/recstart.h"
 #include "isosweep/reference.h"
 #include "isosweep/spectrum.h"
 #include "isosweep/synth.h"
@@ -48,7 +49,8 @@ static void help(FILE *fp)
             "usage: isosweep accuracy [--records SPEC | --synthetic] [--records-max N]\n"
             "                         [--cases N] [--levels N] [--ref-substeps N]\n"
             "                         [--reference event|independent] [--law const|variable]\n"
-            "                         [--candidates LIST] [--seed N] [--count N] [--json]\n\n"
+            "                         [--candidates LIST] [--seed N] [--count N] [--start-large]\n"
+            "                         [--json]\n\n"
             "Accuracy and cost of integration methods, measured: a deterministic sample of\n"
             "analyses is run with a reference (the default event method at --ref-substeps\n"
             "sub-steps per record interval) and with every candidate, on one thread. Per\n"
@@ -90,6 +92,12 @@ static void help(FILE *fp)
             "                     event:1,event:2,event:4,event32:1,paper:1,paper:4,paper:16,\n"
             "                     paper:64)\n"
             "  --seed N           the sample design's seed (1)\n"
+            "  --start-large      add three variants of every used record whose first sample\n"
+            "                     is large (NAME@peak: from its largest sample on; NAME+step:\n"
+            "                     plus 0.25 x PGA at t = 0 decaying as exp(-t / 1 s);\n"
+            "                     NAME@peak-2s: the first 2 s of NAME@peak), each scaled by its\n"
+            "                     record's factor: they test the initial state (friction holds\n"
+            "                     the structure at the first sample, or it breaks away there)\n"
             "  --json             one JSON object on stdout instead of the table\n",
             ISW_LANES);
 }
@@ -200,6 +208,7 @@ typedef struct sample {
     analysis *an;   /* [nan], grouped by record */
     size_t nan;
     int synthetic;
+    int start_large;  /* variants of the used records appended (recstart.h) */
     int law;          /* the cases' friction law (isw_law) */
     const char *spec; /* the records' spec (borrowed), NULL for the synthetic suite */
 } sample;
@@ -229,6 +238,43 @@ static isw_status load_records(const char *spec, size_t count, size_t maxrec, sa
         s->factor[k] = factor_all[s->use[k]];
     }
     isw_free(factor_all);
+    return st;
+}
+
+/* --start-large: append the ISW_RECSTART_NKINDS variants of every used record, used too, each
+ * with its record's factor (a variant is that record, changed; its own spectrum match would
+ * scale a 2 s cut by its few cycles). */
+static isw_status add_variants(sample *s, isw_err *err)
+{
+    size_t nadd = s->nrec * ISW_RECSTART_NKINDS, nrec = s->nrec + nadd;
+    isw_record **recs = isw_calloc(s->nloaded + nadd, sizeof *recs);
+    size_t *use = isw_alloc(nrec * sizeof *use);
+    double *factor = isw_alloc(nrec * sizeof *factor);
+    if (!recs || !use || !factor) {
+        isw_free(recs);
+        isw_free(use);
+        isw_free(factor);
+        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    }
+    memcpy(recs, s->recs, s->nloaded * sizeof *recs);
+    memcpy(use, s->use, s->nrec * sizeof *use);
+    memcpy(factor, s->factor, s->nrec * sizeof *factor);
+    isw_free(s->recs);
+    isw_free(s->use);
+    isw_free(s->factor);
+    s->recs = recs;
+    s->use = use;
+    s->factor = factor;
+    isw_status st = ISW_OK;
+    for (size_t r = 0, base = s->nrec; st == ISW_OK && r < base; r++)
+        for (int k = 0; st == ISW_OK && k < ISW_RECSTART_NKINDS; k++) {
+            st = isw_recstart_make(s->recs[s->use[r]], (isw_recstart_kind)k, &s->recs[s->nloaded],
+                                   err);
+            if (st != ISW_OK) break;
+            s->use[s->nrec] = s->nloaded++;
+            s->factor[s->nrec++] = s->factor[r];
+        }
+    s->start_large = 1;
     return st;
 }
 
@@ -375,6 +421,7 @@ static void print_json(const sample *s, const candidate *ref, const candidate *c
         isw_cli_json_string(stdout, s->spec);
     else
         printf("null");
+    printf(", \"start_large\": %s", s->start_large ? "true" : "false");
     printf(", \"records\": %zu, \"synthetic\": %s, \"mean_npts\": %.1f, \"analyses\": %zu, "
            "\"law\": \"%s\", \"cases_per_record\": %zu, \"levels_per_case\": %zu, \"never_slip\": %zu, "
            "\"floors\": {\"acc_mps2\": %g, \"disp_m\": %g}, "
@@ -439,6 +486,9 @@ static void print_text(const sample *s, const candidate *ref, const candidate *c
         printf("records: %s\n", s->spec);
     else
         printf("records: the built-in synthetic suite\n");
+    if (s->start_large)
+        printf("with --start-large: each record and its @peak, +step and @peak-2s variants, "
+               "which start large\n");
     printf("%zu %srecords (mean %.0f samples) x %zu Table 3 cases%s x %zu levels (0.05-1.0 g) "
            "= %zu analyses, %zu never slip\n",
            s->nrec, s->synthetic ? "synthetic " : "", npts, ncases,
@@ -503,10 +553,11 @@ int isw_cmd_accuracy(int argc, char **argv)
                                          {"seed", required_argument, NULL, 's'},
                                          {"json", no_argument, NULL, 'j'},
                                          {"law", required_argument, NULL, 'L'},
+                                         {"start-large", no_argument, NULL, 'P'},
                                          {NULL, 0, NULL, 0}};
     const char *cmd = "accuracy", *spec = NULL, *list = NULL;
     long count = 4, maxrec = 0, ncases = 16, nlevels = 4, refsub = 64, seed = 1;
-    int json = 0, synthetic = 0, independent = 0, law = ISW_LAW_CONST, c;
+    int json = 0, synthetic = 0, independent = 0, law = ISW_LAW_CONST, start_large = 0, c;
     struct {
         long *v;
         long lo, hi;
@@ -559,6 +610,9 @@ int isw_cmd_accuracy(int argc, char **argv)
             break;
         case 'j':
             json = 1;
+            break;
+        case 'P':
+            start_large = 1;
             break;
         case 'L':
             if (strcmp(optarg, "const") == 0) {
@@ -624,6 +678,7 @@ int isw_cmd_accuracy(int argc, char **argv)
     s.spec = spec;
     isw_err err = {0};
     isw_status st = load_records(spec, (size_t)count, (size_t)maxrec, &s, &err);
+    if (st == ISW_OK && start_large) st = add_variants(&s, &err);
     if (st == ISW_OK) st = make_sample((size_t)ncases, (size_t)nlevels, (uint64_t)seed, law, &s, &err);
     size_t per_rec = (size_t)ncases * (size_t)nlevels;
     isw_iso *sets = NULL;
