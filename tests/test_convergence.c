@@ -147,5 +147,5 @@ int main(int argc, char **argv)
     CHECK(s1.counted == 0);
     CHECK(sf.counted == 0);
     recset_free(&set);
-    return check_report("convergence");
+    return check_report(set.fema ? "convergence_fema" : "convergence");
 }

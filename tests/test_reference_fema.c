@@ -155,5 +155,5 @@ int main(int argc, char **argv)
     free(ev);
     free(pp);
     recset_free(&set);
-    return check_report("reference_fema");
+    return check_report(set.fema ? "reference_fema" : "reference_builtin");
 }
