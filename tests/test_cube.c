@@ -72,6 +72,7 @@ int main(void)
     m.case_grid = grid;
     m.record_name = names;
     m.record_source = src;
+    m.spectrum_peak = "sub-steps";
     m.start_time = "2026-01-01T00:00:00Z";
     m.ranks = 2;
     m.threads = 3;
@@ -117,6 +118,7 @@ int main(void)
         CHECK(!strcmp(cu->job_text, m.job_text) && !strcmp(cu->job_hash, m.job_hash));
         CHECK(!strcmp(cu->topology, m.topology) && !strcmp(cu->binding, m.binding));
         CHECK(cu->wall_s == 1.5 && !strcmp(cu->method, "event"));
+        CHECK(cu->spectrum_peak && !strcmp(cu->spectrum_peak, "sub-steps"));
         double pk[2 * 2 * 3];
         CHECK(isw_cube_read_peaks(path, cu, 1, pk, &err) == ISW_OK);
         CHECK(memcmp(pk, t->peaks + isw_peaks_index(2, 2, 1, 0, 0, 0), sizeof pk) == 0);

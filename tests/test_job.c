@@ -200,6 +200,7 @@ static const bad_job bad_jobs[] = {
     {M "[scaling]\nband = 0.1\n", ISW_ERR_PARSE, "t.job:12:", "key 'band'"},
     {M "[scaling]\nperiods = 1\n", ISW_ERR_RANGE, "t.job:12:", "key 'periods'"},
     {M "[scaling]\ngrid = random\n", ISW_ERR_PARSE, "t.job:12:", "key 'grid'"},
+    {M "[scaling]\npeak = hermite\n", ISW_ERR_PARSE, "t.job:12:", "sub-steps|in-step"},
     {M "[scaling]\nt1 = 4\n", ISW_ERR_PARSE, "t.job:12:", "key 't1'"},
     {M "[scaling]\nmethod = sat1\n", ISW_ERR_PARSE, "t.job:11:", "missing key 't1'"},
     {M "[scaling]\nmethod = sat1\nt1 = 0\n", ISW_ERR_RANGE, "t.job:13:", "key 't1'"},
@@ -313,7 +314,7 @@ static void test_defaults_and_layout(void)
           job->target.beyond_6s == ISW_GB_TAIL_LINEAR);
     CHECK(job->scaling.method == ISW_SCALE_LOGLS && job->scaling.band_lo_s == 0.1 &&
           job->scaling.band_hi_s == 6.0 && job->scaling.periods == 100 &&
-          job->scaling.grid == ISW_PGRID_LOG);
+          job->scaling.grid == ISW_PGRID_LOG && job->scaling.peak == ISW_PEAK_SUBSTEPS);
     CHECK(job->ds[0][0] == 0.25 && job->ds[1][3] == 1.6 && job->ds[2][1] == 0.04);
     CHECK(job->kopts.method == ISW_METHOD_EVENT && job->kopts.substeps == 1 &&
           job->kopts.tail_s == 60.0);
@@ -332,7 +333,7 @@ static void test_defaults_and_layout(void)
                     "[records]\nsource = files\npath = @lists/suite.txt\nformat = txt1\n"
                     "dt = 0.01\nunit = cm/s2\n"
                     "[target]\nspectrum = file\nfile = /abs/t.txt\ndamping = 0.02\n"
-                    "[scaling]\nmethod = sat1\nt1 = 4.5\n"
+                    "[scaling]\nmethod = sat1\nt1 = 4.5\npeak = In-Step\n"
                     "[levels]\npga = 0.1:0.3:0.1, 0.5\n"
                     "[damage_states]\nacc = 1, 2, 3, 4\n"
                     "[integration]\nmethod = paper\nsubsteps = 16\ntail = 0\n"
@@ -351,7 +352,8 @@ static void test_defaults_and_layout(void)
     CHECK_NEAR(job->records.opts.unit_g, 0.01 / 9.80665, 1e-18);
     CHECK(job->target.kind == ISW_TARGET_TABLE && strcmp(job->target.file_abs, "/abs/t.txt") == 0 &&
           job->target.damping == 0.02);
-    CHECK(job->scaling.method == ISW_SCALE_SAT1 && job->scaling.t1_s == 4.5);
+    CHECK(job->scaling.method == ISW_SCALE_SAT1 && job->scaling.t1_s == 4.5 &&
+          job->scaling.peak == ISW_PEAK_INSTEP);
     CHECK(job->nlevels == 4 && job->levels_g[2] == 0.3 && job->levels_g[3] == 0.5);
     CHECK(job->ds[0][3] == 4 && job->ds[1][0] == 0.2);
     CHECK(job->kopts.method == ISW_METHOD_PAPER && job->kopts.substeps == 16 &&
@@ -488,6 +490,7 @@ static void test_hash(void)
         M "[output]\npeaks = no\ncheckpoint_interval = 999\ncases_per_item = 8\n",
         M "[target]\nspectrum = gb50011\nsite_class = III\ndesign_group = 1\n",
         M "[scaling]\nmethod = logls\nband = 0.1:6\nperiods = 100\ngrid = log\n",
+        M "[scaling]\npeak = sub-steps\n",
         "[grid a]\nC = 0\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0.01\n"
         "[grid b]\nC = 0\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0.01\n"
         "[records]\nsource = synth\ncount = 20\nseed = 1\n[levels]\npga = 0.1:0.2:0.1\n",
@@ -534,6 +537,7 @@ static void test_hash(void)
         M "[scaling]\nband = 0.2:6\n",
         M "[scaling]\nperiods = 200\n",
         M "[scaling]\ngrid = uniform\n",
+        M "[scaling]\npeak = in-step\n",
         "[grid a]\nlaw = variable\nC = 0\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nvd = 0.01\n"
         "[records]\nsource = synth\n[levels]\npga = 0.1, 0.2\n",
         /* the same cases in another order: a different case axis */

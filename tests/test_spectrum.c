@@ -71,10 +71,11 @@ static void test_step(void)
         /* first peak at t = pi / wd: |u| = A/w^2 (1 + exp(-pi zeta / sqrt(1 - zeta^2))) */
         double exact = a * (1 + exp(-PI * z / sqrt(1 - z * z)));
         isw_psa_opts o = isw_psa_opts_default();
+        o.peak = ISW_PEAK_INSTEP;
         double psa = 0;
         CHECK(isw_psa_compute(acc, n, dt, &periods[p], 1, &o, &psa, NULL) == ISW_OK);
         CHECK_REL(psa, exact, 2e-5);
-        o.peak = ISW_PEAK_NODES;
+        o.peak = ISW_PEAK_SUBSTEPS;
         double psa_nodes = 0;
         CHECK(isw_psa_compute(acc, n, dt, &periods[p], 1, &o, &psa_nodes, NULL) == ISW_OK);
         CHECK(psa_nodes <= psa * (1 + 1e-12));
@@ -102,6 +103,7 @@ static void test_ramp(void)
         double exact = w * w * ramp_max(rr, w, z, (double)(n - 1) * dt);
         isw_psa_opts o = isw_psa_opts_default();
         o.zeta = z;
+        o.peak = ISW_PEAK_INSTEP;
         double psa = 0;
         CHECK(isw_psa_compute(acc, n, dt, &periods[p], 1, &o, &psa, NULL) == ISW_OK);
         CHECK_REL(psa, exact, 1e-5);
@@ -130,7 +132,8 @@ static void test_short_periods_and_linearity(void)
     CHECK_REL(p0[2], pga, 3e-3);
     CHECK_REL(p0[3], pga, 6e-3);
 
-    /* sub-division: T/dt = 2.5 against the same piecewise-linear input resampled 40 times finer */
+    /* sub-division: T/dt = 2.5 against the same piecewise-linear input resampled 40 times finer
+     * (in-step peaks: the true maximum does not depend on where the nodes fall) */
     enum { F = 40 };
     static double fine[(N - 1) * F + 1];
     for (size_t i = 0; i + 1 < N; i++)
@@ -139,11 +142,13 @@ static void test_short_periods_and_linearity(void)
     fine[(N - 1) * F] = acc[N - 1];
     double ts[] = {0.05, 0.1, 0.15};
     double coarse[3], ref[3], raw[3];
-    CHECK(isw_psa_compute(acc, N, 0.02, ts, 3, &o, coarse, NULL) == ISW_OK);
-    CHECK(isw_psa_compute(fine, (N - 1) * F + 1, 0.02 / F, ts, 3, &o, ref, NULL) == ISW_OK);
+    isw_psa_opts instep = o;
+    instep.peak = ISW_PEAK_INSTEP;
+    CHECK(isw_psa_compute(acc, N, 0.02, ts, 3, &instep, coarse, NULL) == ISW_OK);
+    CHECK(isw_psa_compute(fine, (N - 1) * F + 1, 0.02 / F, ts, 3, &instep, ref, NULL) == ISW_OK);
     isw_psa_opts nosub = o;
     nosub.min_pts_per_period = 1.0;
-    nosub.peak = ISW_PEAK_NODES;
+    nosub.peak = ISW_PEAK_SUBSTEPS;
     CHECK(isw_psa_compute(acc, N, 0.02, ts, 3, &nosub, raw, NULL) == ISW_OK);
     for (int k = 0; k < 3; k++) {
         CHECK_REL(coarse[k], ref[k], 5e-4);
@@ -176,6 +181,118 @@ static void test_short_periods_and_linearity(void)
     o.zeta = 1.0;
     CHECK(isw_psa_compute(acc, N, 0.02, grid, 1, &o, &out, &err) == ISW_ERR_RANGE);
     CHECK_STR_CONTAINS(err.msg, "damping");
+}
+
+/* w^2 max |u| over the nodes of the record resampled at dt/k (the same piecewise-linear input),
+ * from the nodal responses of isw_sdof_response: the published-spectrum peak with k sub-steps,
+ * computed without isw_psa_compute. */
+static double node_max_psa(const double *acc, size_t n, double dt, double t, double z, unsigned k)
+{
+    size_t nf = (n - 1) * k + 1;
+    double *fine = malloc(nf * sizeof *fine), *u = malloc(nf * sizeof *u);
+    double *v = malloc(nf * sizeof *v), best = -1;
+    if (!fine || !u || !v)
+        goto out;
+    for (size_t i = 0; i + 1 < n; i++)
+        for (unsigned j = 0; j < k; j++)
+            fine[i * k + j] = acc[i] + (acc[i + 1] - acc[i]) / (double)k * (double)j;
+    fine[nf - 1] = acc[n - 1];
+    if (isw_sdof_response(fine, nf, dt / (double)k, t, z, u, v, NULL) != ISW_OK)
+        goto out;
+    best = 0;
+    for (size_t i = 0; i < nf; i++)
+        best = fabs(u[i]) > best ? fabs(u[i]) : best;
+    best *= (2 * PI / t) * (2 * PI / t);
+out:
+    free(fine);
+    free(u);
+    free(v);
+    return best;
+}
+
+/* The default peak is the largest |u| at the sub-step nodes (published spectra); in-step adds
+ * the peaks between them. A 3 s sine burst at T = 10 dt, phased so that its crests fall between
+ * samples, followed by 2 s of free vibration: the two differ by a few %. */
+static void test_peak_convention(void)
+{
+    enum { N = 251 };
+    const double dt = 0.02, t0 = 0.2, z = 0.05;
+    static double acc[N];
+    for (size_t i = 0; i < N; i++) {
+        double t = (double)i * dt;
+        acc[i] = t < 3.0 ? 0.3 * sin(2 * PI * t / t0 + 0.47) : 0.0;
+    }
+    isw_psa_opts def = isw_psa_opts_default(), in = def;
+    in.peak = ISW_PEAK_INSTEP;
+    CHECK(def.peak == ISW_PEAK_SUBSTEPS);
+    double p_def = 0, p_in = 0;
+    CHECK(isw_psa_compute(acc, N, dt, &t0, 1, &def, &p_def, NULL) == ISW_OK);
+    CHECK(isw_psa_compute(acc, N, dt, &t0, 1, &in, &p_in, NULL) == ISW_OK);
+    double nodes = node_max_psa(acc, N, dt, t0, z, 1);
+    double truth = node_max_psa(acc, N, dt, t0, z, 200); /* nodes 2000 per period */
+    CHECK_REL(p_def, nodes, 1e-12);
+    CHECK_REL(p_in, truth, 5e-4);
+    CHECK(p_in > p_def * 1.01);
+    fprintf(stderr, "spectrum: T = 10 dt sine burst: sub-steps %.6f g, in-step %.6f g (+%.2f %%), "
+                    "dense nodes %.6f g\n",
+            p_def, p_in, 100 * (p_in / p_def - 1), truth);
+
+    /* just below T = 10 dt the step splits in two: the default is the maximum over both
+     * halves' nodes, not over the samples */
+    double t1 = t0 * (1 - 1e-6), p1 = 0;
+    CHECK(isw_psa_compute(acc, N, dt, &t1, 1, &def, &p1, NULL) == ISW_OK);
+    double n1 = node_max_psa(acc, N, dt, t1, z, 1), n2 = node_max_psa(acc, N, dt, t1, z, 2);
+    CHECK_REL(p1, n2, 1e-12);
+    fprintf(stderr, "spectrum: T = 10 dt (1 - 1e-6): nodes k=1 %.6f g, k=2 %.6f g\n", n1, n2);
+    CHECK(fabs(n2 / n1 - 1) > 1e-4); /* 1e8 times the tolerance above: k = 1 would fail it */
+    /* and at k = 3, 4 (T = 0.2/3 s: 0.02 / 3 <= T/10; T = 0.06 s: 0.02 / 4 <= 0.006) */
+    double t3 = 0.2 / 3, t4 = 0.06, p3 = 0, p4 = 0;
+    CHECK(isw_psa_compute(acc, N, dt, &t3, 1, &def, &p3, NULL) == ISW_OK);
+    CHECK(isw_psa_compute(acc, N, dt, &t4, 1, &def, &p4, NULL) == ISW_OK);
+    CHECK_REL(p3, node_max_psa(acc, N, dt, t3, z, 3), 1e-12);
+    CHECK_REL(p4, node_max_psa(acc, N, dt, t4, z, 4), 1e-12);
+
+    CHECK(isw_peak_mode_parse("sub-steps") == ISW_PEAK_SUBSTEPS);
+    CHECK(isw_peak_mode_parse("in-step") == ISW_PEAK_INSTEP);
+    CHECK(isw_peak_mode_parse("hermite") == -1 && isw_peak_mode_parse(NULL) == -1);
+    CHECK(!strcmp(isw_peak_mode_name(ISW_PEAK_SUBSTEPS), "sub-steps"));
+    CHECK(!strcmp(isw_peak_mode_name(ISW_PEAK_INSTEP), "in-step"));
+    isw_err err = {0};
+    isw_psa_opts bad = def;
+    bad.peak = (isw_peak_mode)7;
+    CHECK(isw_psa_compute(acc, N, dt, &t0, 1, &bad, &p1, &err) == ISW_ERR_RANGE);
+    CHECK_STR_CONTAINS(err.msg, "peak mode");
+}
+
+/* k: the smallest whole k with dt / k <= T / 10. */
+static void test_substeps(void)
+{
+    CHECK(isw_psa_substeps(0.02, 0.2, 10) == 1);          /* T = 10 dt */
+    CHECK(isw_psa_substeps(0.02, 0.2 * (1 - 1e-6), 10) == 2);
+    CHECK(isw_psa_substeps(0.02, 0.1, 10) == 2);          /* T = 5 dt */
+    CHECK(isw_psa_substeps(0.02, 0.0999, 10) == 3);
+    CHECK(isw_psa_substeps(0.02, 0.2 / 3, 10) == 3);      /* 0.02 / 3 = T / 10 */
+    CHECK(isw_psa_substeps(0.02, 0.06, 10) == 4);         /* 0.02 / 3 > 0.006 >= 0.02 / 4 */
+    CHECK(isw_psa_substeps(0.02, 0.05, 10) == 4);
+    CHECK(isw_psa_substeps(0.02, 0.02, 10) == 10);
+    CHECK(isw_psa_substeps(0.02, 0.021, 10) == 10);       /* 0.02 / 10 <= 0.0021 */
+    CHECK(isw_psa_substeps(0.02, 0.019, 10) == 11);
+    CHECK(isw_psa_substeps(0.02, 5.0, 10) == 1);
+    CHECK(isw_psa_substeps(0.01, 0.1, 10) == 1);
+    CHECK(isw_psa_substeps(0.005, 0.05, 10) == 1);
+    CHECK(isw_psa_substeps(0.004, 0.04, 10) == 1);
+    CHECK(isw_psa_substeps(0.025, 0.1, 10) == 3);         /* 0.025 / 2 > 0.01 */
+    CHECK(isw_psa_substeps(0.02, 0.2, 20) == 2);          /* another n */
+    int all = 1; /* T = 10 dt / m exactly (in decimal) for m = 1..50 at several steps */
+    const double steps[] = {0.005, 0.01, 0.02, 0.0025, 0.004, 0.025, 0.0078125};
+    for (int i = 0; i < 7; i++)
+        for (unsigned m = 1; m <= 50; m++) {
+            double t = 10 * steps[i] / m;
+            all &= isw_psa_substeps(steps[i], t, 10) == m;
+            all &= isw_psa_substeps(steps[i], t * (1 - 1e-7), 10) == m + 1;
+            all &= isw_psa_substeps(steps[i], t * (1 + 1e-7), 10) == m;
+        }
+    CHECK(all);
 }
 
 static uint64_t lcg(uint64_t *s)
@@ -430,6 +547,8 @@ int main(void)
     test_step();
     test_ramp();
     test_short_periods_and_linearity();
+    test_peak_convention();
+    test_substeps();
     test_speed();
     test_periods();
     test_gb50011();

@@ -3,7 +3,8 @@
  *
  *   /levels                 [level] PGA, g (dimension scale)
  *   /cases/{mass,C,K,h1,h0,mu0,r,vd,law,grid}  [case] one 1-D dataset per parameter
- *   /records/{name,scale,dt,npts,source,hash}  [record] (scale: factor at PGA 1 g)
+ *   /records/{name,scale,dt,npts,source,hash}  [record] (scale: factor at PGA 1 g); attribute
+ *                           spectrum_peak: the records' spectral peak the factors were fitted with
  *   /damage_states          [measure][DS] thresholds (m/s^2, m, m)
  *   /counts                 [case][level][measure][DS] uint32 records exceeding
  *   /failed, /unsettled     [case][level] uint32
@@ -31,6 +32,7 @@ typedef struct isw_cube_meta {
     const char *const *case_grid;     /* [ncases] name of the grid each case came from */
     const char *const *record_name;   /* [nrecords] */
     const char *const *record_source; /* [nrecords] a path, or LIB.h5:NAME, or synth:... */
+    const char *spectrum_peak;        /* "sub-steps" or "in-step" (spectrum.h); NULL: omitted */
     const char *start_time;           /* ISO 8601 UTC */
     const char *end_time;
     int ranks;
@@ -70,6 +72,7 @@ typedef struct isw_cube {
     long ranks, threads;
     char *version, *git_rev, *job_hash, *start_time, *end_time, *topology, *method;
     char *job_text, *binding;
+    char *spectrum_peak;              /* /records attribute; NULL in cubes without it */
 } isw_cube;
 
 /* Open and read a cube. ISW_ERR_IO (not HDF5, cannot open), ISW_ERR_PARSE (a contract name is

@@ -74,6 +74,8 @@ typedef struct isw_job_scaling {
     size_t periods;              /* logls: periods in the band (default 100) */
     isw_period_grid grid;        /* logls: spacing (default log) */
     double t1_s;                 /* sat1: the matching period; 0 otherwise */
+    isw_peak_mode peak;          /* the records' spectral peak (default ISW_PEAK_SUBSTEPS); also
+                                  * the built-in suite's matching */
 } isw_job_scaling;
 
 /* Damage-state measures, in the order of ds[][] and of the cube's measure axis. */

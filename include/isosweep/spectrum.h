@@ -15,31 +15,46 @@
 
 /* ---- Response spectra ------------------------------------------------------------------ */
 
-/* How the peak |u| is taken between the exact nodal values of the recurrence. */
+/* How the peak |u| is taken. Either way the recurrence runs on sub-steps dt/k (below). */
 typedef enum isw_peak_mode {
-    /* Default. Between two nodes where the relative velocity changes sign, the peak of the
-     * cubic Hermite interpolant of (u, v) at both nodes (4th-order accurate: < 0.05 % error
-     * at 10 points per period); otherwise the nodal values. The true continuous maximum. */
-    ISW_PEAK_HERMITE = 0,
-    ISW_PEAK_NODES /* nodal values only (the classic discrete maximum) */
+    /* Default: the largest |u| at the sub-step nodes, the convention of published (PEER)
+     * spectra, which this reproduces. */
+    ISW_PEAK_SUBSTEPS = 0,
+    /* The true in-step maximum: besides the nodes, where the relative velocity changes sign
+     * between two nodes, the peak of the cubic Hermite interpolant of (u, v) at both (4th-order
+     * accurate: < 0.05 % error at 10 points per period). Up to about 3 % above the default at
+     * T near 10 dt, where only one node falls in each tenth of a period. */
+    ISW_PEAK_INSTEP
 } isw_peak_mode;
 
+/* Parse "sub-steps" or "in-step"; -1 when unknown. */
+int isw_peak_mode_parse(const char *name);
+
+/* "sub-steps" or "in-step" (the names isw_peak_mode_parse takes). */
+const char *isw_peak_mode_name(isw_peak_mode mode);
+
 typedef struct isw_psa_opts {
-    double zeta;              /* damping ratio, 0 <= zeta < 1 */
-    double min_pts_per_period; /* sub-divide a step into m pieces when T/dt < this (10) */
+    double zeta;               /* damping ratio, 0 <= zeta < 1 */
+    double min_pts_per_period; /* n: sub-steps dt/k <= T/n (10) */
     isw_peak_mode peak;
 } isw_psa_opts;
 
-/* zeta 0.05, 10 points per period, ISW_PEAK_HERMITE. */
+/* zeta 0.05, 10 points per period, ISW_PEAK_SUBSTEPS. */
 isw_psa_opts isw_psa_opts_default(void);
+
+/* The sub-division of a step dt_s at period period_s > 0: the smallest whole k such that
+ * dt_s / k <= period_s / min_pts (1 when dt_s <= period_s / min_pts). Decimal inputs rarely
+ * divide exactly in binary (10 x 0.02 / 0.2 need not round to 1), so a quotient within 1e-9
+ * (relative) above a whole number counts as that number: T = 10 dt gives k = 1. */
+unsigned isw_psa_substeps(double dt_s, double period_s, double min_pts);
 
 /* Pseudo-spectral acceleration PSA(T) = omega^2 max_t |u(t)| (g) of the linear oscillator
  * u'' + 2 zeta omega u' + omega^2 u = -a(t), at rest at t = 0, over the record's duration,
  * for each period periods_s[j] -> psa_g[j]. a(t) is the piecewise-linear interpolant of
  * acc_g (g) at step dt_s; the Nigam-Jennings recurrence is exact for it, its coefficients are
- * computed once per period. When T/dt < opts->min_pts_per_period each step is split into
- * m = ceil(min_pts * dt / T) sub-steps (the input is still exactly piecewise linear), so that
- * short periods of coarse records are not under-estimated. T = 0, or T < 1e-3 dt (where the
+ * computed once per period. Each step is split into k = isw_psa_substeps(dt, T, min_pts) sub-steps
+ * (the input is still exactly piecewise linear), so that short periods of coarse records are not
+ * under-estimated; opts->peak says how the peak is taken. T = 0, or T < 1e-3 dt (where the
  * oscillator is rigid: PSA - PGA is of order 4 pi zeta T/dt PGA < 1e-3 PGA), gives the
  * peak |a|, i.e. the PGA.
  * No allocation. Errors: ISW_ERR_RANGE (dt <= 0, npts == 0, a period < 0 or not finite,

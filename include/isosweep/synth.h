@@ -34,6 +34,7 @@ typedef struct isw_synth_opts {
     double dt_s;           /* sample step (0.01) */
     size_t npts;           /* samples per record (4096: 40.96 s) */
     double zeta;           /* damping of the matched spectrum (0.05) */
+    isw_peak_mode peak;    /* how the matched spectrum takes its peak (ISW_PEAK_SUBSTEPS) */
     double band_lo_s;      /* matching band (0.1 s) */
     double band_hi_s;      /* (6 s) */
     size_t nper;           /* log-spaced check periods in the band (100) */

@@ -88,20 +88,40 @@ typedef struct target_args {
     long group;
     double zeta, pga_g;
     int tail;
+    isw_peak_mode peak; /* how the records' spectra take their peak */
 } target_args;
 
 static target_args target_args_default(void)
 {
-    target_args t = {"gb50011", NULL, "III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR};
+    target_args t = {"gb50011", NULL, "III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, ISW_PEAK_SUBSTEPS};
     return t;
 }
+
+/* --peak sub-steps|in-step; 0 on success. */
+static int parse_peak(const char *cmd, const char *arg, isw_peak_mode *out)
+{
+    int m = isw_peak_mode_parse(arg);
+    if (m < 0) {
+        isw_cli_error(cmd, "--peak: '%s' is not sub-steps or in-step", arg);
+        return -1;
+    }
+    *out = (isw_peak_mode)m;
+    return 0;
+}
+
+#define PEAK_HELP                                                                                  \
+    "  --peak P            the records' spectral peak: sub-steps, the largest response at the\n"  \
+    "                      sub-steps dt/k <= T/10 as in published (PEER) spectra (default); or\n" \
+    "                      in-step, the true maximum between them (up to ~3 %% higher at T\n"    \
+    "                      near 10 dt)\n"
 
 #define TARGET_LONGOPTS                                                                            \
     {"target", required_argument, NULL, 1001}, {"target-file", required_argument, NULL, 1002},     \
         {"site", required_argument, NULL, 1003}, {"group", required_argument, NULL, 1004},         \
         {"damping", required_argument, NULL, 1005}, {"pga", required_argument, NULL, 1006},        \
+        {"tail", required_argument, NULL, 1007},                                                   \
     {                                                                                              \
-        "tail", required_argument, NULL, 1007                                                      \
+        "peak", required_argument, NULL, 1008                                                      \
     }
 
 static const char *target_help(void)
@@ -113,7 +133,8 @@ static const char *target_help(void)
            "  --damping Z         damping ratio of spectra and target (0.05)\n"
            "  --pga G             target PGA in g; alpha_max = 2.25 PGA (1)\n"
            "  --tail MODE         beyond 6 s: linear (continue to 10 s), clamp, none (linear)\n"
-           "  --target-file F     a two-column table 'T_s Sa_g' instead (log-log interpolated)\n";
+           "  --target-file F     a two-column table 'T_s Sa_g' instead (log-log interpolated)\n"
+           PEAK_HELP;
 }
 
 /* 1 if c was a target option (handled), 0 if not, -1 on a bad value. */
@@ -147,6 +168,8 @@ static int target_opt(const char *cmd, int c, const char *arg, target_args *t)
             return -1;
         }
         return 1;
+    case 1008:
+        return parse_peak(cmd, arg, &t->peak) == 0 ? 1 : -1;
     default:
         return 0;
     }
@@ -178,16 +201,20 @@ static void spectrum_help(FILE *fp)
 {
     fprintf(fp,
             "usage: isosweep records spectrum --record FILE [--record FILE ...] [FILE ...]\n"
-            "           [--periods SPEC] [--damping Z] [--peaks hermite|nodes] [--json]\n\n"
+            "           [--periods SPEC] [--damping Z] [--peak sub-steps|in-step] [--json]\n\n"
             "Pseudo-spectral acceleration PSA(T) = omega^2 max|u| in g (Nigam-Jennings, exact for\n"
-            "piecewise-linear records; steps sub-divided when T/dt < 10).\n\n"
+            "piecewise-linear records; each step dt cut into the fewest k equal sub-steps with\n"
+            "dt/k <= T/10).\n\n"
             "  --record FILE   a two-column 'time_s acc_g' file, a folder of them, LIB.h5 (every\n"
             "                  record) or LIB.h5:NAME; repeatable; comma lists accepted\n"
             "  --periods SPEC  A:B:Nlog (log-spaced), A:B:N (uniform) or T1,T2,... (0.05:10:120log)\n"
             "  --damping Z     damping ratio (0.05)\n"
-            "  --peaks MODE    hermite: peaks between samples too (default); nodes: samples only\n"
+            "  --peak P        sub-steps: the largest |u| at the sub-steps, as in published (PEER)\n"
+            "                  spectra (default); in-step: the true maximum between them too (up\n"
+            "                  to ~3 %% higher at T near 10 dt)\n"
             "  --json          {\"periods\": [...], \"psa_g\": [...]} for one record; with several,\n"
-            "                  \"psa_g\" is a list of lists and \"names\" gives the records\n"
+            "                  \"psa_g\" is a list of lists and \"names\" gives the records; \"peak\"\n"
+            "                  names the convention\n"
             "Without --json: CSV, a period_s column and one column per record.\n");
 }
 
@@ -197,7 +224,7 @@ static int cmd_spectrum(int argc, char **argv)
                                          {"record", required_argument, NULL, 'r'},
                                          {"periods", required_argument, NULL, 'p'},
                                          {"damping", required_argument, NULL, 'd'},
-                                         {"peaks", required_argument, NULL, 'k'},
+                                         {"peak", required_argument, NULL, 'k'},
                                          {"json", no_argument, NULL, 'j'},
                                          {NULL, 0, NULL, 0}};
     const char *cmd = "records spectrum";
@@ -231,12 +258,7 @@ static int cmd_spectrum(int argc, char **argv)
                 goto out;
             }
         } else if (c == 'k') {
-            if (strcmp(optarg, "hermite") == 0)
-                po.peak = ISW_PEAK_HERMITE;
-            else if (strcmp(optarg, "nodes") == 0)
-                po.peak = ISW_PEAK_NODES;
-            else {
-                isw_cli_error(cmd, "--peaks: '%s' is not hermite or nodes", optarg);
+            if (parse_peak(cmd, optarg, &po.peak) != 0) {
                 rc = ISW_EXIT_USAGE;
                 goto out;
             }
@@ -279,7 +301,7 @@ static int cmd_spectrum(int argc, char **argv)
     if (json) {
         printf("{\"periods\": ");
         json_array(stdout, periods, np, 1);
-        printf(", \"damping\": %g", po.zeta);
+        printf(", \"damping\": %g, \"peak\": \"%s\"", po.zeta, isw_peak_mode_name(po.peak));
         if (l.n == 1) {
             printf(", \"name\": ");
             isw_cli_json_string(stdout, l.r[0]->name);
@@ -462,6 +484,7 @@ static int cmd_scale(int argc, char **argv)
     }
     so.nper = (size_t)nper;
     so.psa.zeta = ta.zeta;
+    so.psa.peak = ta.peak;
     so.target_pga_g = ta.pga_g;
     isw_status st = make_target(&ta, &tgt, &err);
     for (size_t i = 0; i < nsrc && st == ISW_OK; i++)
@@ -492,9 +515,10 @@ static int cmd_scale(int argc, char **argv)
     if (json) {
         printf("{\"target\": ");
         isw_cli_json_string(stdout, tgt->name);
-        printf(", \"method\": \"%s\", \"damping\": %g, \"band_s\": [%g, %g], \"grid\": \"%s\"",
-               methods[so.method], so.psa.zeta, so.band_lo_s, so.band_hi_s,
-               so.log_grid ? "log" : "uniform");
+        printf(", \"method\": \"%s\", \"damping\": %g, \"peak\": \"%s\", \"band_s\": [%g, %g], "
+               "\"grid\": \"%s\"",
+               methods[so.method], so.psa.zeta, isw_peak_mode_name(so.psa.peak), so.band_lo_s,
+               so.band_hi_s, so.log_grid ? "log" : "uniform");
         printf(",\n \"periods\": ");
         json_array(stdout, res->period_s, res->nper, 1);
         printf(",\n \"target_g\": ");
@@ -544,9 +568,9 @@ static int cmd_scale(int argc, char **argv)
         }
         printf("}\n");
     } else {
-        printf("# target: %s; method %s; band %g-%g s, %zu %s periods\n", tgt->name,
+        printf("# target: %s; method %s; band %g-%g s, %zu %s periods; %s peaks\n", tgt->name,
                methods[so.method], so.band_lo_s, so.band_hi_s, res->nper,
-               so.log_grid ? "log-spaced" : "uniform");
+               so.log_grid ? "log-spaced" : "uniform", isw_peak_mode_name(so.psa.peak));
         printf("%-28s %10s %10s %12s\n", "record", "factor", "pga_g", "scaled_pga_g");
         for (size_t i = 0; i < res->nrec; i++)
             printf("%-28s %10.4f %10.4f %12.4f\n", l.r[i]->name, res->factor[i], res->pga_g[i],
@@ -599,6 +623,7 @@ static isw_status write_suite(const char *out, isw_record **recs, const isw_synt
         {.name = "dt_s", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = so->dt_s},
         {.name = "npts", .kind = ISW_RECLIB_ATTR_INT, .i = (long long)so->npts},
         {.name = "zeta", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = so->zeta},
+        {.name = "peak", .kind = ISW_RECLIB_ATTR_STRING, .s = isw_peak_mode_name(so->peak)},
         {.name = "passes", .kind = ISW_RECLIB_ATTR_INT, .i = (long long)so->passes},
         {.name = "band_lo_s", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = so->band_lo_s},
         {.name = "band_hi_s", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = so->band_hi_s},
@@ -701,6 +726,7 @@ static int cmd_synth(int argc, char **argv)
     if (so.count == 1)
         so.tol_mean = so.tol_record; /* a one-record suite's mean is the record */
     so.zeta = ta.zeta;
+    so.peak = ta.peak;
     isw_err err = {0};
     isw_target *tgt = NULL;
     isw_record **recs = NULL;

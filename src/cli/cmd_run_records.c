@@ -40,6 +40,7 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
         so.count = jr->count;
         so.seed = jr->seed;
         so.zeta = job->target.damping;
+        so.peak = job->scaling.peak;
         st = isw_synth_suite(tgt, &so, &recs, NULL, err);
         n = st == ISW_OK ? jr->count : 0;
         for (size_t r = 0; r < n && st == ISW_OK; r++) {
@@ -117,6 +118,7 @@ isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
         if (job->scaling.t1_s > 0)
             o.t1_s = job->scaling.t1_s;
         o.psa.zeta = job->target.damping;
+        o.psa.peak = job->scaling.peak;
         st = isw_scale_suite((const isw_record *const *)recs, n, tgt, &o, &sr, err);
     }
     if (st == ISW_OK) {

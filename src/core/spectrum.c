@@ -13,8 +13,35 @@
 
 isw_psa_opts isw_psa_opts_default(void)
 {
-    isw_psa_opts o = {.zeta = 0.05, .min_pts_per_period = 10.0, .peak = ISW_PEAK_HERMITE};
+    isw_psa_opts o = {.zeta = 0.05, .min_pts_per_period = 10.0, .peak = ISW_PEAK_SUBSTEPS};
     return o;
+}
+
+int isw_peak_mode_parse(const char *name)
+{
+    if (!name)
+        return -1;
+    if (strcmp(name, "sub-steps") == 0)
+        return ISW_PEAK_SUBSTEPS;
+    if (strcmp(name, "in-step") == 0)
+        return ISW_PEAK_INSTEP;
+    return -1;
+}
+
+const char *isw_peak_mode_name(isw_peak_mode mode)
+{
+    return mode == ISW_PEAK_INSTEP ? "in-step" : "sub-steps";
+}
+
+unsigned isw_psa_substeps(double dt_s, double period_s, double min_pts)
+{
+    double need = min_pts * dt_s / period_s;
+    if (!(need > 1.0))
+        return 1;
+    double k = ceil(need * (1.0 - 1e-9));
+    if (!(k < 4e9)) /* only for absurd inputs (isw_psa_compute bounds need by 1e6) */
+        return 4000000000u;
+    return k < 1.0 ? 1u : (unsigned)k;
 }
 
 /* One step h of u'' + 2 z w u' + w^2 u = -a(t), a linear over the step:
@@ -106,7 +133,7 @@ static double peak_abs(const double *a, size_t n)
 }
 
 /* One exact Nigam-Jennings step from (u, v) under excitation s0 -> s1, raising *umax by |u| at
- * the step end and, in Hermite mode, by the in-step peak where v changes sign. */
+ * the step end and, in in-step mode, by the Hermite peak where v changes sign. */
 static inline void nj_step(const nj_coef *k, double h, int hermite, double s0, double s1,
                            double *u, double *v, double *umax)
 {
@@ -129,7 +156,7 @@ static double max_abs_u(const double *acc_g, size_t npts, double dt_s, double w,
     double h = dt_s / (double)m;
     nj_coef k = nj_coefficients(w, zeta, h);
     double u = 0.0, v = 0.0, umax = 0.0;
-    int hermite = mode == ISW_PEAK_HERMITE;
+    int hermite = mode == ISW_PEAK_INSTEP;
     if (m == 1) { /* the samples themselves, not a0 + (a1 - a0), which may round */
         for (size_t i = 0; i + 1 < npts; i++)
             nj_step(&k, h, hermite, acc_g[i], acc_g[i + 1], &u, &v, &umax);
@@ -161,7 +188,7 @@ static void max_abs_u_lanes(const double *acc_g, size_t npts, double dt_s, const
         b11[l] = k.b11, b12[l] = k.b12, b21[l] = k.b21, b22[l] = k.b22;
         u[l] = v[l] = umax[l] = 0.0;
     }
-    int hermite = mode == ISW_PEAK_HERMITE;
+    int hermite = mode == ISW_PEAK_INSTEP;
     for (size_t i = 0; i + 1 < npts; i++) {
         double a0 = acc_g[i], a1 = acc_g[i + 1];
         int flip = 0;
@@ -201,6 +228,9 @@ isw_status isw_psa_compute(const double *acc_g, size_t npts, double dt_s, const 
         return isw_err_set(err, ISW_ERR_RANGE,
                            "response spectrum: points per period %g must be in [1, 1000]",
                            o->min_pts_per_period);
+    if (o->peak != ISW_PEAK_SUBSTEPS && o->peak != ISW_PEAK_INSTEP)
+        return isw_err_set(err, ISW_ERR_RANGE, "response spectrum: unknown peak mode %d",
+                           (int)o->peak);
     for (size_t j = 0; j < nper; j++)
         if (!(periods_s[j] >= 0.0) || !isfinite(periods_s[j]))
             return isw_err_set(err, ISW_ERR_RANGE,
@@ -217,9 +247,8 @@ isw_status isw_psa_compute(const double *acc_g, size_t npts, double dt_s, const 
             continue;
         }
         double w = 2.0 * ISW_PI / t;
-        double need = o->min_pts_per_period * dt_s / t;
-        if (need > 1.0) {
-            unsigned m = (unsigned)ceil(need);
+        unsigned m = isw_psa_substeps(dt_s, t, o->min_pts_per_period);
+        if (m > 1) {
             psa_g[j] = w * w * max_abs_u(acc_g, npts, dt_s, w, o->zeta, m, o->peak);
             continue;
         }

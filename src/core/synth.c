@@ -70,6 +70,7 @@ isw_synth_opts isw_synth_opts_default(void)
                         .dt_s = 0.01,
                         .npts = 4096,
                         .zeta = 0.05,
+                        .peak = ISW_PEAK_SUBSTEPS,
                         .band_lo_s = 0.1,
                         .band_hi_s = 6.0,
                         .nper = 100,
@@ -303,6 +304,7 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
     g->o = o;
     g->psa = isw_psa_opts_default();
     g->psa.zeta = o->zeta;
+    g->psa.peak = o->peak;
     /* Zero padding to 4x the record (a power of two): the correction's spread does not wrap,
      * and the frequency resolution 1/(4 duration) gives 6-10 s periods ~10 bins. */
     size_t nfft = 1;

@@ -293,6 +293,8 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
         ubuf[r] = d->acc_g ? XXH3_64bits(d->acc_g[r], d->npts[r] * sizeof(double)) : 0;
     rc |= write_ds(gr, "hash", H5T_STD_U64LE, H5T_NATIVE_UINT64, 1, &dr, NULL, ubuf, NULL,
                    "XXH3-64 of the samples in g as float64 (little-endian)", NULL);
+    if (m->spectrum_peak) /* how the records' spectra behind /records/scale took their peak */
+        rc |= attr_str(gr, "spectrum_peak", m->spectrum_peak);
     if (rc)
         goto out;
 
@@ -682,6 +684,12 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
     read_ds(&r, "records/dt", H5T_NATIVE_DOUBLE, nr, c->record_dt_s);
     read_ds(&r, "records/npts", H5T_NATIVE_UINT64, nr, c->record_npts);
     read_ds(&r, "records/hash", H5T_NATIVE_UINT64, nr, c->record_hash);
+    hid_t grec = H5Gopen2(r.f, "records", H5P_DEFAULT);
+    if (grec >= 0) {
+        if (H5Aexists(grec, "spectrum_peak") > 0)
+            c->spectrum_peak = read_text(&r, grec, "spectrum_peak", 1);
+        H5Gclose(grec);
+    }
     read_ds(&r, "damage_states", H5T_NATIVE_DOUBLE, ISW_NMEASURES * ISW_NDS, &c->ds[0][0]);
     read_ds(&r, "counts", H5T_NATIVE_UINT32, nc * nl * ISW_NMEASURES * ISW_NDS, c->counts);
     read_ds(&r, "failed", H5T_NATIVE_UINT32, nc * nl, c->failed);
@@ -754,6 +762,7 @@ void isw_cube_free(isw_cube *c)
     isw_free(c->method);
     isw_free(c->job_text);
     isw_free(c->binding);
+    isw_free(c->spectrum_peak);
     isw_free(c);
 }
 

@@ -56,7 +56,7 @@ static const char *const sec_keys[SEC_NKINDS][10] = {
     [SEC_RECORDS] = {"source", "count", "seed", "path", "include", "exclude", "format", "dt",
                      "unit", NULL},
     [SEC_TARGET] = {"spectrum", "site_class", "design_group", "damping", "beyond_6s", "file", NULL},
-    [SEC_SCALING] = {"method", "band", "periods", "grid", "t1", NULL},
+    [SEC_SCALING] = {"method", "band", "periods", "grid", "t1", "peak", NULL},
     [SEC_LEVELS] = {"pga", NULL},
     [SEC_DS] = {"acc", "disp", "resid", NULL},
     [SEC_INTEGRATION] = {"method", "substeps", "tail", NULL},
@@ -1260,6 +1260,7 @@ static int do_scaling(parser *p, isw_job *job)
 {
     static const char *const methods[] = {"logls", "pga", "sat1", NULL};
     static const char *const grids[] = {"log", "uniform", NULL};
+    static const char *const peaks[] = {"sub-steps", "in-step", NULL}; /* isw_peak_mode order */
     section *s = find_sec(p, SEC_SCALING);
     isw_job_scaling *c = &job->scaling;
     const kv *k;
@@ -1270,7 +1271,12 @@ static int do_scaling(parser *p, isw_job *job)
     c->periods = 100;
     c->grid = ISW_PGRID_LOG;
     c->t1_s = 0;
+    c->peak = ISW_PEAK_SUBSTEPS;
     if (!s) return 1;
+    if ((k = get(s, "peak"))) {
+        if ((v = get_word(p, s, k, peaks)) < 0) return 0;
+        c->peak = (isw_peak_mode)v;
+    }
     if ((k = get(s, "method"))) {
         if ((v = get_word(p, s, k, methods)) < 0) return 0;
         c->method = (isw_scale_method)v;
@@ -1512,7 +1518,10 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
     sb_num(&b, t->damping);
     sb_printf(&b, " %zu:%s\n", t->file ? strlen(t->file) : 0, t->file ? t->file : "");
     const isw_job_scaling *c = &job->scaling;
-    sb_printf(&b, "scaling %d %d %zu", (int)c->method, (int)c->grid, c->periods);
+    /* the peak convention always: a journal or cube of a job hashed without it was scaled with
+     * in-step peaks, and no job written now matches it (a resume must not mix conventions) */
+    sb_printf(&b, "scaling %d %d %zu peak %d", (int)c->method, (int)c->grid, c->periods,
+              (int)c->peak);
     sb_num(&b, c->band_lo_s);
     sb_num(&b, c->band_hi_s);
     sb_num(&b, c->t1_s);
