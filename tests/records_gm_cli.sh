@@ -52,6 +52,18 @@ printf '0 0\n0.01 0.1\n0.02 0.2\n0.03 0.1\n0.05 0.2\n0.06 0.1\n0.07 0\n' > "$T/b
 grep -Eq "bad.txt:[0-9]+: .*(step|uniform)" "$T/e" || die "uneven step message lacks file:line: $(cat "$T/e")"
 "$ISW_BIN" records spectrum --record "$T/sine.txt" --periods 0.1:6:100log --damping 0.05 --json > "$T/s.json" || die "spectrum json"
 "$ISW_BIN" records spectrum --record "$T/sine.txt" --periods 0,0.5,1,2 > "$T/s.csv" || die "spectrum csv"
+"$ISW_BIN" records spectrum --record "$T/sine.txt" --periods 0.1:6:100log --peak in-step --json > "$T/s2.json" || die "spectrum in-step"
+"$ISW_BIN" records spectrum --record "$T/sine.txt" --peak hermite 2>"$T/e"; [ $? -eq 2 ] || die "bad --peak not 2"
+grep -q "sub-steps or in-step" "$T/e" || die "bad --peak message: $(cat "$T/e")"
+$PY - "$T/s.json" "$T/s2.json" <<'PYEOF' || fail=1
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+if a["peak"] != "sub-steps" or b["peak"] != "in-step": sys.exit("FAIL: peak %r %r" % (a.get("peak"), b.get("peak")))
+# the in-step maximum is never below the sub-step one, and at most a few % above (10+ points
+# per period here)
+r = [y / x - 1 for x, y in zip(a["psa_g"], b["psa_g"])]
+if min(r) < -1e-12 or max(r) > 0.06 or max(r) < 1e-4: sys.exit("FAIL: in-step / sub-steps - 1 in [%g, %g]" % (min(r), max(r)))
+PYEOF
 $PY - "$T/s.json" "$T/s.csv" <<'PYEOF' || fail=1
 import csv, json, sys
 d = json.load(open(sys.argv[1]))
@@ -77,7 +89,9 @@ $PY - "$T/sc.json" <<'PYEOF' || fail=1
 import json, sys
 d = json.load(open(sys.argv[1]))
 f = [r["factor"] for r in d["records"]]
-if abs(f[0] / f[1] - 2) > 1e-9: sys.exit("FAIL: factors %r" % f)
+# 2e-8: the samples are written to 9 decimals and the factors printed to 9 digits
+if abs(f[0] / f[1] - 2) > 2e-8: sys.exit("FAIL: factors %r" % f)
+if d["peak"] != "sub-steps": sys.exit("FAIL: peak %r" % d.get("peak"))
 PYEOF
 "$ISW_BIN" records scale --records "$T/a.h5" --method sat1 --t1 2 --site II --group 2 > /dev/null || die "sat1"
 printf '0.1 1\n10 0.1\n' > "$T/tgt.txt"

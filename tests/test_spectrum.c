@@ -191,14 +191,12 @@ static double node_max_psa(const double *acc, size_t n, double dt, double t, dou
     size_t nf = (n - 1) * k + 1;
     double *fine = malloc(nf * sizeof *fine), *u = malloc(nf * sizeof *u);
     double *v = malloc(nf * sizeof *v), best = -1;
-    if (!fine || !u || !v)
-        goto out;
+    if (!fine || !u || !v) goto out;
     for (size_t i = 0; i + 1 < n; i++)
         for (unsigned j = 0; j < k; j++)
             fine[i * k + j] = acc[i] + (acc[i + 1] - acc[i]) / (double)k * (double)j;
     fine[nf - 1] = acc[n - 1];
-    if (isw_sdof_response(fine, nf, dt / (double)k, t, z, u, v, NULL) != ISW_OK)
-        goto out;
+    if (isw_sdof_response(fine, nf, dt / (double)k, t, z, u, v, NULL) != ISW_OK) goto out;
     best = 0;
     for (size_t i = 0; i < nf; i++)
         best = fabs(u[i]) > best ? fabs(u[i]) : best;
@@ -233,8 +231,9 @@ static void test_peak_convention(void)
     CHECK_REL(p_def, nodes, 1e-12);
     CHECK_REL(p_in, truth, 5e-4);
     CHECK(p_in > p_def * 1.01);
-    fprintf(stderr, "spectrum: T = 10 dt sine burst: sub-steps %.6f g, in-step %.6f g (+%.2f %%), "
-                    "dense nodes %.6f g\n",
+    fprintf(stderr,
+            "spectrum: T = 10 dt sine burst: sub-steps %.6f g, in-step %.6f g (+%.2f %%), "
+            "dense nodes %.6f g\n",
             p_def, p_in, 100 * (p_in / p_def - 1), truth);
 
     /* just below T = 10 dt the step splits in two: the default is the maximum over both
@@ -267,22 +266,22 @@ static void test_peak_convention(void)
 /* k: the smallest whole k with dt / k <= T / 10. */
 static void test_substeps(void)
 {
-    CHECK(isw_psa_substeps(0.02, 0.2, 10) == 1);          /* T = 10 dt */
+    CHECK(isw_psa_substeps(0.02, 0.2, 10) == 1); /* T = 10 dt */
     CHECK(isw_psa_substeps(0.02, 0.2 * (1 - 1e-6), 10) == 2);
-    CHECK(isw_psa_substeps(0.02, 0.1, 10) == 2);          /* T = 5 dt */
+    CHECK(isw_psa_substeps(0.02, 0.1, 10) == 2); /* T = 5 dt */
     CHECK(isw_psa_substeps(0.02, 0.0999, 10) == 3);
-    CHECK(isw_psa_substeps(0.02, 0.2 / 3, 10) == 3);      /* 0.02 / 3 = T / 10 */
-    CHECK(isw_psa_substeps(0.02, 0.06, 10) == 4);         /* 0.02 / 3 > 0.006 >= 0.02 / 4 */
+    CHECK(isw_psa_substeps(0.02, 0.2 / 3, 10) == 3); /* 0.02 / 3 = T / 10 */
+    CHECK(isw_psa_substeps(0.02, 0.06, 10) == 4);    /* 0.02 / 3 > 0.006 >= 0.02 / 4 */
     CHECK(isw_psa_substeps(0.02, 0.05, 10) == 4);
     CHECK(isw_psa_substeps(0.02, 0.02, 10) == 10);
-    CHECK(isw_psa_substeps(0.02, 0.021, 10) == 10);       /* 0.02 / 10 <= 0.0021 */
+    CHECK(isw_psa_substeps(0.02, 0.021, 10) == 10); /* 0.02 / 10 <= 0.0021 */
     CHECK(isw_psa_substeps(0.02, 0.019, 10) == 11);
     CHECK(isw_psa_substeps(0.02, 5.0, 10) == 1);
     CHECK(isw_psa_substeps(0.01, 0.1, 10) == 1);
     CHECK(isw_psa_substeps(0.005, 0.05, 10) == 1);
     CHECK(isw_psa_substeps(0.004, 0.04, 10) == 1);
-    CHECK(isw_psa_substeps(0.025, 0.1, 10) == 3);         /* 0.025 / 2 > 0.01 */
-    CHECK(isw_psa_substeps(0.02, 0.2, 20) == 2);          /* another n */
+    CHECK(isw_psa_substeps(0.025, 0.1, 10) == 3); /* 0.025 / 2 > 0.01 */
+    CHECK(isw_psa_substeps(0.02, 0.2, 20) == 2);  /* another n */
     int all = 1; /* T = 10 dt / m exactly (in decimal) for m = 1..50 at several steps */
     const double steps[] = {0.005, 0.01, 0.02, 0.0025, 0.004, 0.025, 0.0078125};
     for (int i = 0; i < 7; i++)

@@ -72,7 +72,7 @@ typedef struct isw_cube {
     long ranks, threads;
     char *version, *git_rev, *job_hash, *start_time, *end_time, *topology, *method;
     char *job_text, *binding;
-    char *spectrum_peak;              /* /records attribute; NULL in cubes without it */
+    char *spectrum_peak; /* /records attribute; NULL in cubes without it */
 } isw_cube;
 
 /* Open and read a cube. ISW_ERR_IO (not HDF5, cannot open), ISW_ERR_PARSE (a contract name is

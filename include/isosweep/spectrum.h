@@ -22,8 +22,9 @@ typedef enum isw_peak_mode {
     ISW_PEAK_SUBSTEPS = 0,
     /* The true in-step maximum: besides the nodes, where the relative velocity changes sign
      * between two nodes, the peak of the cubic Hermite interpolant of (u, v) at both (4th-order
-     * accurate: < 0.05 % error at 10 points per period). Up to about 3 % above the default at
-     * T near 10 dt, where only one node falls in each tenth of a period. */
+     * accurate: < 0.05 % error at 10 points per period). Never below the default, and up to
+     * 1 - cos(pi/10) = 4.9 % above it at T near 10 dt, where only one node falls in each tenth
+     * of a period. */
     ISW_PEAK_INSTEP
 } isw_peak_mode;
 

@@ -109,12 +109,6 @@ static int parse_peak(const char *cmd, const char *arg, isw_peak_mode *out)
     return 0;
 }
 
-#define PEAK_HELP                                                                                  \
-    "  --peak P            the records' spectral peak: sub-steps, the largest response at the\n"  \
-    "                      sub-steps dt/k <= T/10 as in published (PEER) spectra (default); or\n" \
-    "                      in-step, the true maximum between them (up to ~3 %% higher at T\n"    \
-    "                      near 10 dt)\n"
-
 #define TARGET_LONGOPTS                                                                            \
     {"target", required_argument, NULL, 1001}, {"target-file", required_argument, NULL, 1002},     \
         {"site", required_argument, NULL, 1003}, {"group", required_argument, NULL, 1004},         \
@@ -134,7 +128,10 @@ static const char *target_help(void)
            "  --pga G             target PGA in g; alpha_max = 2.25 PGA (1)\n"
            "  --tail MODE         beyond 6 s: linear (continue to 10 s), clamp, none (linear)\n"
            "  --target-file F     a two-column table 'T_s Sa_g' instead (log-log interpolated)\n"
-           PEAK_HELP;
+           "  --peak P            the records' spectral peak: sub-steps, the largest response at\n"
+           "                      the sub-steps dt/k <= T/10 as in published (PEER) spectra\n"
+           "                      (default); in-step, the true maximum between them (up to 5 %\n"
+           "                      higher near T = 10 dt)\n";
 }
 
 /* 1 if c was a target option (handled), 0 if not, -1 on a bad value. */
@@ -211,7 +208,7 @@ static void spectrum_help(FILE *fp)
             "  --damping Z     damping ratio (0.05)\n"
             "  --peak P        sub-steps: the largest |u| at the sub-steps, as in published (PEER)\n"
             "                  spectra (default); in-step: the true maximum between them too (up\n"
-            "                  to ~3 %% higher at T near 10 dt)\n"
+            "                  to 5 %% higher near T = 10 dt)\n"
             "  --json          {\"periods\": [...], \"psa_g\": [...]} for one record; with several,\n"
             "                  \"psa_g\" is a list of lists and \"names\" gives the records; \"peak\"\n"
             "                  names the convention\n"

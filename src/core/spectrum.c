@@ -19,12 +19,9 @@ isw_psa_opts isw_psa_opts_default(void)
 
 int isw_peak_mode_parse(const char *name)
 {
-    if (!name)
-        return -1;
-    if (strcmp(name, "sub-steps") == 0)
-        return ISW_PEAK_SUBSTEPS;
-    if (strcmp(name, "in-step") == 0)
-        return ISW_PEAK_INSTEP;
+    if (!name) return -1;
+    if (strcmp(name, "sub-steps") == 0) return ISW_PEAK_SUBSTEPS;
+    if (strcmp(name, "in-step") == 0) return ISW_PEAK_INSTEP;
     return -1;
 }
 
@@ -36,8 +33,7 @@ const char *isw_peak_mode_name(isw_peak_mode mode)
 unsigned isw_psa_substeps(double dt_s, double period_s, double min_pts)
 {
     double need = min_pts * dt_s / period_s;
-    if (!(need > 1.0))
-        return 1;
+    if (!(need > 1.0)) return 1;
     double k = ceil(need * (1.0 - 1e-9));
     if (!(k < 4e9)) /* only for absurd inputs (isw_psa_compute bounds need by 1e6) */
         return 4000000000u;
