@@ -565,6 +565,8 @@ static void test_hash(void)
         CHECK(n == strlen(c));
         CHECK_STR_CONTAINS(c, "isosweep-job 1\n");
         CHECK_STR_CONTAINS(c, "levels 2 0x1.999999999999ap-4 0x1.999999999999ap-3\n");
+        /* the spectral peak convention is always there (jobs hashed without it are refused) */
+        CHECK_STR_CONTAINS(c, "\nscaling 0 0 100 peak 0 ");
     }
     CHECK(c != NULL);
     isw_free(c);
