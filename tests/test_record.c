@@ -424,11 +424,50 @@ static void test_mutations(void)
         } else {
             failed++;
             CHECK(r == NULL);
-            CHECK(st == ISW_ERR_PARSE || st == ISW_ERR_USAGE);
+            /* RANGE: a mutated value far above the plausible PGA */
+            CHECK(st == ISW_ERR_PARSE || st == ISW_ERR_USAGE ||
+                  (st == ISW_ERR_RANGE && strstr(err.msg, "implausible")));
             CHECK_STR_CONTAINS(err.msg, "mut.rec");
         }
     }
     CHECK(ok > 100 && failed > 100); /* both outcomes exercised */
+}
+
+/* A PGA as read above the limit is refused, naming the file, the PGA and the unit that would
+ * make it plausible; the unit names and the limit override are honoured. */
+static void test_plausible_pga(void)
+{
+    const char *cms2 = "0 0\n0.01 474\n0.02 -200\n0.03 0\n";
+    isw_record_opts o = isw_record_opts_default();
+    isw_record *r = (isw_record *)1;
+    isw_err err = {0};
+    CHECK(isw_record_parse(cms2, strlen(cms2), "q.txt", &o, &r, &err) == ISW_ERR_RANGE);
+    CHECK(r == NULL);
+    CHECK_STR_CONTAINS(err.msg, "q.txt: PGA 474 g as read in g: implausible (limit 5 g)");
+    CHECK_STR_CONTAINS(err.msg, "cm/s^2? (unit = cm/s2");
+    /* read as m/s^2 it is still 48 g: cm/s^2 is named again */
+    CHECK(isw_record_opts_unit(&o, "m/s2", 9.81, &err) == ISW_OK);
+    CHECK(isw_record_parse(cms2, strlen(cms2), "q.txt", &o, &r, &err) == ISW_ERR_RANGE);
+    CHECK_STR_CONTAINS(err.msg, "PGA 48.3 g as read in m/s^2");
+    CHECK_STR_CONTAINS(err.msg, "unit = cm/s2");
+    static const char *const ok_units[] = {"cm/s2", "gal", "GAL", "mm/s2"};
+    for (int i = 0; i < 4; i++) {
+        CHECK(isw_record_opts_unit(&o, ok_units[i], 9.81, &err) == ISW_OK);
+        CHECK(isw_record_parse(cms2, strlen(cms2), "q.txt", &o, &r, &err) == ISW_OK);
+        if (r) CHECK_NEAR(isw_record_pga_g(r), 474 * (i == 3 ? 0.001 : 0.01) / 9.81, 1e-15);
+        isw_record_free(r);
+    }
+    CHECK(isw_record_opts_unit(&o, "ft/s2", 9.81, &err) == ISW_ERR_USAGE);
+    CHECK_STR_CONTAINS(err.msg, "g|m/s2|cm/s2|gal|mm/s2");
+    o = isw_record_opts_default();
+    o.max_pga_g = 500;
+    CHECK(isw_record_parse(cms2, strlen(cms2), "q.txt", &o, &r, &err) == ISW_OK);
+    isw_record_free(r);
+    /* nothing makes 1e9 plausible */
+    const char *huge = "0 1e9\n0.01 0\n";
+    o = isw_record_opts_default();
+    CHECK(isw_record_parse(huge, strlen(huge), "h.txt", &o, &r, &err) == ISW_ERR_RANGE);
+    CHECK_STR_CONTAINS(err.msg, "no unit makes it plausible");
 }
 
 int main(void)
@@ -437,6 +476,7 @@ int main(void)
     test_text_files();
     test_uniform_step();
     test_malformed();
+    test_plausible_pga();
     test_nomem();
     test_hash();
     test_measures();

@@ -56,12 +56,29 @@ typedef enum isw_record_format {
     ISW_FMT_TXT1
 } isw_record_format;
 
+/* The unit of a text record's samples. ISW_UNIT_FACTOR: a bare factor to g (no name). */
+typedef enum isw_record_unit {
+    ISW_UNIT_G = 0,
+    ISW_UNIT_MPS2,  /* m/s^2 */
+    ISW_UNIT_CMPS2, /* cm/s^2 (gal) */
+    ISW_UNIT_MMPS2, /* mm/s^2 */
+    ISW_UNIT_FACTOR
+} isw_record_unit;
+
 typedef struct isw_record_opts {
     isw_record_format format;
-    double dt_s;     /* sample step for ISW_FMT_TXT1 (required there, ignored elsewhere), s */
-    double unit_g;   /* factor that turns the file's samples into g (1 for files in g); > 0 */
-    size_t max_npts; /* sample limit; 0 means ISW_RECORD_MAX_NPTS (smaller values: tests) */
+    double dt_s;          /* sample step for ISW_FMT_TXT1 (required there, ignored elsewhere), s */
+    double unit_g;        /* factor that turns the file's samples into g (1 for files in g); > 0 */
+    isw_record_unit unit; /* the unit unit_g stands for, named in messages (ISW_UNIT_G) */
+    double max_pga_g;     /* plausibility limit on the PGA as read, g; 0 means
+                           * ISW_RECORD_MAX_PGA_G, INFINITY none */
+    size_t max_npts;      /* sample limit; 0 means ISW_RECORD_MAX_NPTS (smaller values: tests) */
 } isw_record_opts;
+
+/* The default plausibility limit on a record's PGA as read, g. The strongest recorded ground
+ * motions reach about 3-4 g; a PGA above this is a file read in the wrong unit far more often
+ * than a real record, so it is an error unless the caller raises max_pga_g. */
+#define ISW_RECORD_MAX_PGA_G 5.0
 
 /* Largest record accepted, in samples (a guard against huge or runaway files). */
 #define ISW_RECORD_MAX_NPTS ((size_t)1 << 26)
@@ -70,8 +87,20 @@ typedef struct isw_record_opts {
 /* Longest text line accepted, in bytes (without the line end). */
 #define ISW_RECORD_MAX_LINE 4096
 
-/* AUTO, dt 0, unit 1, max_npts 0. */
+/* AUTO, dt 0, unit g (factor 1), max_pga_g 0 (the default limit), max_npts 0. */
 isw_record_opts isw_record_opts_default(void);
+
+/* The unit names every reader accepts: "g", "m/s2", "cm/s2" (also "gal"), "mm/s2"; -1 when
+ * unknown. */
+int isw_record_unit_parse(const char *name);
+/* The canonical name of a unit ("g", "m/s2", "cm/s2", "mm/s2"; "factor" for ISW_UNIT_FACTOR). */
+const char *isw_record_unit_name(isw_record_unit u);
+/* Set o->unit and o->unit_g for a named unit with gravity g_mps2 (the factor turning one
+ * sample into g: 1, 1/g, 0.01/g, 0.001/g). ISW_ERR_USAGE naming the accepted units when
+ * name is unknown. */
+isw_status isw_record_opts_unit(isw_record_opts *o, const char *name, double g_mps2, isw_err *err);
+/* "g|m/s2|cm/s2|gal|mm/s2", for help texts and messages. */
+#define ISW_RECORD_UNITS "g|m/s2|cm/s2|gal|mm/s2"
 
 /* Parse "auto", "at2", "txt2", "txt1"; -1 when unknown. */
 int isw_record_format_parse(const char *name);
@@ -82,8 +111,10 @@ const char *isw_record_format_name(isw_record_format f);
  * o may be NULL (defaults). On success *out is a new record owned by the caller
  * (isw_record_free). Errors: ISW_ERR_IO (cannot open/read: "path: reason"), ISW_ERR_PARSE
  * ("path:line: what": every malformed file, including dt <= 0 in a header, too many samples or
- * bytes), ISW_ERR_USAGE (bad opts: TXT1 without dt_s > 0, unit_g not > 0), ISW_ERR_NOMEM.
- * *out is NULL on failure. */
+ * bytes), ISW_ERR_USAGE (bad opts: TXT1 without dt_s > 0, unit_g not > 0, max_pga_g < 0),
+ * ISW_ERR_RANGE (a PGA as read above the plausibility limit: "path: PGA 474 g as read in g:
+ * implausible (limit 5 g); is the file in cm/s^2? (unit = cm/s2)", naming the coarsest unit
+ * that brings it within the limit), ISW_ERR_NOMEM. *out is NULL on failure. */
 isw_status isw_record_load(const char *path, const isw_record_opts *o, isw_record **out,
                            isw_err *err);
 

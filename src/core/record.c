@@ -4,6 +4,7 @@
  * rules are in record.h. Readers stream line by line so that a huge file is rejected at the
  * limit instead of being read into memory. */
 #include "isosweep/record.h"
+#include "isosweep/units.h"
 
 #include <errno.h>
 #include <float.h>
@@ -20,8 +21,81 @@
 
 isw_record_opts isw_record_opts_default(void)
 {
-    isw_record_opts o = {.format = ISW_FMT_AUTO, .dt_s = 0.0, .unit_g = 1.0, .max_npts = 0};
+    isw_record_opts o = {.format = ISW_FMT_AUTO,
+                         .dt_s = 0.0,
+                         .unit_g = 1.0,
+                         .unit = ISW_UNIT_G,
+                         .max_pga_g = 0.0,
+                         .max_npts = 0};
     return o;
+}
+
+/* Samples per g-sample: the unit's size in m/s^2 over g (g itself: 1). */
+static const char *const unit_names[] = {"g", "m/s2", "cm/s2", "mm/s2", "factor"};
+static const char *const unit_spelled[] = {"g", "m/s^2", "cm/s^2", "mm/s^2", "factor"};
+static const double unit_mps2[] = {0.0, 1.0, 0.01, 0.001};
+
+int isw_record_unit_parse(const char *name)
+{
+    if (strcasecmp(name, "gal") == 0) return ISW_UNIT_CMPS2;
+    for (int i = 0; i < ISW_UNIT_FACTOR; i++)
+        if (strcasecmp(name, unit_names[i]) == 0) return i;
+    return -1;
+}
+
+const char *isw_record_unit_name(isw_record_unit u)
+{
+    return (unsigned)u <= ISW_UNIT_FACTOR ? unit_names[u] : "unknown";
+}
+
+static double unit_factor(isw_record_unit u, double g_mps2)
+{
+    return u == ISW_UNIT_G ? 1.0 : unit_mps2[u] / g_mps2;
+}
+
+isw_status isw_record_opts_unit(isw_record_opts *o, const char *name, double g_mps2, isw_err *err)
+{
+    int u = isw_record_unit_parse(name);
+    if (u < 0)
+        return isw_err_set(err, ISW_ERR_USAGE, "unit '%s' is not one of " ISW_RECORD_UNITS, name);
+    if (!(g_mps2 > 0) || !isfinite(g_mps2))
+        return isw_err_set(err, ISW_ERR_USAGE, "g = %g m/s^2 must be > 0", g_mps2);
+    o->unit = (isw_record_unit)u;
+    o->unit_g = unit_factor(o->unit, g_mps2);
+    return ISW_OK;
+}
+
+/* A PGA as read above the limit is refused with the unit that would have made it plausible:
+ * the coarsest unit finer than the one used that brings the PGA within the limit (g taken as
+ * ISW_G_MPS2 for the suggestion; the ratios between units are what matter). */
+static isw_status check_pga(const char *name, const isw_record *rec, const isw_record_opts *o,
+                            isw_err *err)
+{
+    double lim = o->max_pga_g > 0 ? o->max_pga_g : ISW_RECORD_MAX_PGA_G;
+    double pga = isw_record_pga_g(rec);
+    if (pga <= lim) return ISW_OK;
+    double raw = pga / o->unit_g; /* the file's own numbers */
+    const char *as = o->unit == ISW_UNIT_FACTOR ? "with the given factor" : NULL;
+    char asbuf[48];
+    if (!as) {
+        snprintf(asbuf, sizeof asbuf, "in %s", unit_spelled[o->unit]);
+        as = asbuf;
+    }
+    int hint = -1;
+    for (int u = ISW_UNIT_G; u < ISW_UNIT_FACTOR && hint < 0; u++) {
+        double f = unit_factor((isw_record_unit)u, ISW_G_MPS2);
+        if (f < o->unit_g * (1 - 1e-9) && raw * f <= lim) hint = u;
+    }
+    if (hint < 0)
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "%s: PGA %.3g g as read %s: implausible (limit %g g), and no unit "
+                           "makes it plausible; is it a ground-motion record?",
+                           name, pga, as, lim);
+    return isw_err_set(err, ISW_ERR_RANGE,
+                       "%s: PGA %.3g g as read %s: implausible (limit %g g); is the file in "
+                       "%s? (unit = %s, or --unit %s; PGA %.3g g)",
+                       name, pga, as, lim, unit_spelled[hint], unit_names[hint], unit_names[hint],
+                       raw * unit_factor((isw_record_unit)hint, ISW_G_MPS2));
 }
 
 static const char *const format_names[] = {"auto", "at2", "txt2", "txt1"};
@@ -635,6 +709,11 @@ static isw_status read_any(lsrc *s, const isw_record_opts *o, isw_record **out, 
     if (!(o->unit_g > 0) || !isfinite(o->unit_g))
         return isw_err_set(err, ISW_ERR_USAGE, "%s: unit factor %g must be > 0", s->name,
                            o->unit_g);
+    if (!(o->max_pga_g >= 0))
+        return isw_err_set(err, ISW_ERR_USAGE, "%s: PGA limit %g g must be >= 0", s->name,
+                           o->max_pga_g);
+    if ((unsigned)o->unit > ISW_UNIT_FACTOR)
+        return isw_err_set(err, ISW_ERR_USAGE, "%s: unknown unit %d", s->name, (int)o->unit);
     isw_record_format fmt = o->format;
     if ((unsigned)fmt > ISW_FMT_TXT1)
         return isw_err_set(err, ISW_ERR_USAGE, "%s: unknown record format %d", s->name, (int)fmt);
@@ -670,7 +749,11 @@ static isw_status read_any(lsrc *s, const isw_record_opts *o, isw_record **out, 
             rec->npts = c.acc.n;
             rec->acc_g = c.acc.v; /* ownership moves to the record */
             c.acc.v = NULL;
-            *out = rec;
+            st = check_pga(s->name, rec, o, err);
+            if (st == ISW_OK)
+                *out = rec;
+            else
+                isw_record_free(rec);
         }
     }
     isw_free(c.acc.v);
