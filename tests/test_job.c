@@ -125,6 +125,11 @@ static const bad_job bad_jobs[] = {
     {M8 "[levels]\npga = -0.1\n", ISW_ERR_RANGE, "t.job:10:", "key 'pga'"},
     {M8 "[levels]\npga = 0.2, 0.1\n", ISW_ERR_RANGE, "t.job:10:", "must increase"},
     {M8 "[levels]\npga = 0.1, 0.1\n", ISW_ERR_PARSE, "t.job:10:", "appears twice"},
+    /* levels are in g: percent written for g is refused unless max_level allows it */
+    {M8 "[levels]\npga = 10:100:10\n", ISW_ERR_RANGE, "t.job:10:", "percent"},
+    {M8 "[levels]\npga = 0.5, 3.5\n", ISW_ERR_RANGE, "t.job:10:", "3.5 g exceed 3 g"},
+    {M8 "[levels]\npga = 10:100:10\nmax_level = 50\n", ISW_ERR_RANGE, "t.job:10:", "50 g"},
+    {M8 "[levels]\npga = 0.1\nmax_level = 0\n", ISW_ERR_RANGE, "t.job:11:", "'max_level'"},
     {M8 "[levels]\npga =\n", ISW_ERR_PARSE, "t.job:10:", "key 'pga': empty list"},
     {M8 "[levels]\n", ISW_ERR_PARSE, "t.job:9:", "missing key 'pga'"},
     /* damage states */
@@ -183,6 +188,10 @@ static const bad_job bad_jobs[] = {
      "t.job:2:", "more than"},
     {M6 "[records]\nsource = library\npath = l.h5\nunit = g\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
      "t.job:10:", "key 'unit'"},
+    {M6 "[records]\nsource = synth\nmax_pga = 10\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:9:", "key 'max_pga'"},
+    {M6 "[records]\nsource = files\npath = d\nmax_pga = -1\n[levels]\npga = 0.1\n", ISW_ERR_RANGE,
+     "t.job:10:", "key 'max_pga'"},
     /* target */
     {M "[target]\nspectrum = asce7\n", ISW_ERR_PARSE, "t.job:12:", "key 'spectrum'"},
     {M "[target]\nsite_class = V\n", ISW_ERR_PARSE, "t.job:12:", "key 'site_class'"},
@@ -364,6 +373,30 @@ static void test_defaults_and_layout(void)
     if (!job) return;
     CHECK(job->kopts.method == ISW_METHOD_EVENT32);
     isw_job_free(job);
+}
+
+/* One unit spelling for every reader: the job accepts the names isw_record_unit_parse does,
+ * gal as cm/s2; max_pga and max_level are read. */
+static void test_units_and_limits(void)
+{
+    static const char *const names[] = {"g", "m/s2", "cm/s2", "gal", "mm/s2", "CM/S2"};
+    static const double mps2[] = {0, 1, 0.01, 0.01, 0.001, 0.01};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        char text[512];
+        snprintf(text, sizeof text,
+                 M6 "[records]\nsource = files\npath = d\nunit = %s\n[levels]\npga = 0.1\n",
+                 names[i]);
+        isw_job *j = parse_ok(text, "u.job");
+        if (!j) continue;
+        CHECK(j->records.opts.unit_g == (i == 0 ? 1.0 : mps2[i] / j->g_mps2));
+        CHECK(j->records.opts.max_pga_g == 0); /* the reader's default limit */
+        isw_job_free(j);
+    }
+    isw_job *j = parse_ok(M6 "[records]\nsource = files\npath = d\nmax_pga = 12\n"
+                             "[levels]\npga = 10:100:10\nmax_level = 100\n",
+                          "u.job");
+    if (j) CHECK(j->records.opts.max_pga_g == 12 && j->nlevels == 10);
+    isw_job_free(j);
 }
 
 static void test_ranges(void)
@@ -864,6 +897,7 @@ int main(void)
     test_syntax_odds();
     test_defaults_and_layout();
     test_ranges();
+    test_units_and_limits();
     test_union();
     test_sample();
     test_hash();

@@ -27,6 +27,7 @@
 
 #define ISW_JOB_MAX_LIST ((size_t)100000)    /* values in one list after ranges expand */
 #define ISW_JOB_MAX_CASES ((size_t)10000000) /* cases of one job, all grids */
+#define ISW_JOB_MAX_LEVEL_G 3.0 /* highest level, g, unless [levels] max_level says more */
 
 typedef enum isw_recsrc {
     ISW_RECSRC_SYNTH = 0,  /* the built-in synthetic suite (count, seed) */
@@ -45,7 +46,7 @@ typedef struct isw_job_records {
     size_t ninclude; /* 0: everything */
     char **exclude;  /* glob patterns skipped after include */
     size_t nexclude;
-    isw_record_opts opts; /* files: format, dt_s (txt1/auto), unit_g (factor to g) */
+    isw_record_opts opts; /* files: format, dt_s (txt1/auto), unit and unit_g, max_pga_g */
 } isw_job_records;
 
 typedef enum isw_site_class {
@@ -149,12 +150,12 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
  * or what was loaded). Saturates at SIZE_MAX. */
 size_t isw_job_analyses(const isw_job *job, size_t nrecords);
 
-/* For source = files: the record files, in the order they are used (a directory's regular,
- * non-hidden files matching include/exclude, sorted by byte value of the name; a list file's
- * lines, '#' comments and blank lines skipped, relative to the list's folder; or the one file).
- * Does not read the records. *paths (each string and the array) is owned by the caller: free
- * with isw_job_paths_free. Errors: ISW_ERR_IO (missing directory/list/listed file),
- * ISW_ERR_PARSE (empty suite), ISW_ERR_USAGE (source is not files), ISW_ERR_NOMEM. */
+/* For source = files: the record files, in the order they are used, by the record-source
+ * resolver's rules (recsrc.h: a folder's record files by its folder rule and include/exclude,
+ * a list file's lines, or the one file). Does not read the records. *paths (each string and the
+ * array) is owned by the caller: free with isw_job_paths_free. Errors: ISW_ERR_IO (missing
+ * folder/list/listed file), ISW_ERR_PARSE (empty suite), ISW_ERR_USAGE (source is not files),
+ * ISW_ERR_NOMEM. */
 isw_status isw_job_record_files(const isw_job *job, char ***paths, size_t *n, isw_err *err);
 void isw_job_paths_free(char **paths, size_t n);
 

@@ -1,5 +1,6 @@
 /* reclib.h - HDF5 record libraries (a suite of records in one file) and the general record
- * loader that accepts a record file, a library, one record of a library, a directory or a list.
+ * loader (recsrc.h) that accepts a record file, a library, one of its records, a folder, a list
+ * or a synth: string.
  *
  * Library layout (HDF5, version 1 of "isosweep-reclib"):
  *   /                  attributes: format = "isosweep-reclib" (string), format_version = 1,
@@ -69,26 +70,15 @@ isw_status isw_reclib_attr_read(const char *path, const char *name, isw_reclib_a
 /* Non-zero when path is an HDF5 file (by its signature). */
 int isw_reclib_is_library(const char *path);
 
-/* Load the records a spec names, in a deterministic order:
- *   FILE         one record file (isw_record_load with o);
- *   LIB.h5       all records of a library (any HDF5 file, whatever its extension);
- *   LIB.h5:NAME  one record of a library;
- *   DIR          a directory: its files ending in .AT2 (any case), .txt or .dat, sorted by name
- *                (byte order). An .AT2 file must be a record (errors propagate). A .txt/.dat
- *                file that is clearly not a record by isw_record_detect (its first data line is
- *                text without an AT2 header, e.g. PEER's MetaData.txt) is skipped; one that
- *                looks like a record but is malformed is an error. Subdirectories and hidden
- *                files are ignored. A directory without records is ISW_ERR_PARSE;
- *   @LIST        a text file naming one spec per line (any of the above except another @LIST),
- *                relative to the list's directory; blank lines and '#' comments are skipped.
- * o may be NULL (defaults; it applies to text files only). On success *out is a new array of
+/* Load the records a spec names: isw_recsrc_load (recsrc.h: the source strings and the folder
+ * rule) with text options o (NULL: defaults) and no filters. On success *out is a new array of
  * *n >= 1 new records (isw_records_free); on failure *out is NULL and *n 0. */
 isw_status isw_records_load(const char *spec, const isw_record_opts *o, isw_record ***out,
                             size_t *n, isw_err *err);
 void isw_records_free(isw_record **recs, size_t n); /* NULL-safe */
 
-/* Exactly one record: a record file or LIB.h5:NAME (a library with a single record also
- * serves). ISW_ERR_USAGE when the spec names several records. */
+/* Exactly one record (isw_recsrc_open): a record file, LIB.h5:NAME, synth:...:I (a library
+ * with a single record also serves). ISW_ERR_USAGE when the spec names several records. */
 isw_status isw_record_open(const char *spec, const isw_record_opts *o, isw_record **out,
                            isw_err *err);
 

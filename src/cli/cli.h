@@ -41,6 +41,25 @@ void isw_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(
 int isw_cli_double(const char *cmd, const char *opt, const char *text, double *out);
 int isw_cli_long(const char *cmd, const char *opt, const char *text, long *out);
 
+/* The record-reading options every command that reads records accepts, spelled the same:
+ * --unit UNIT (g|m/s2|cm/s2|gal|mm/s2), --max-pga G (the plausibility limit on a record's PGA
+ * as read, g), and the deprecated --unit-g FACTOR. Call isw_cli_unit_opt for each option as
+ * it is parsed (opt without dashes), then isw_cli_unit_apply once with the gravity that turns
+ * m/s^2 into g. Both return 0, or -1 after a message. ISW_CLI_UNIT_HELP is their help text. */
+typedef struct isw_record_opts isw_record_opts;
+typedef struct isw_cli_unit {
+    const char *unit; /* --unit as given, NULL when absent */
+    int factor_given; /* --unit-g seen */
+} isw_cli_unit;
+int isw_cli_unit_opt(const char *cmd, const char *opt, const char *arg, isw_cli_unit *u,
+                     isw_record_opts *o);
+int isw_cli_unit_apply(const char *cmd, const isw_cli_unit *u, double g_mps2, isw_record_opts *o);
+#define ISW_CLI_UNIT_HELP                                                                          \
+    "  --unit U      unit of a text record's samples: g, m/s2, cm/s2 (or gal), mm/s2 (g)\n"        \
+    "  --max-pga G   refuse a record whose PGA as read exceeds G g (5: above it the file is\n"     \
+    "                almost surely in another unit; the message names the likely one)\n"           \
+    "  --unit-g X    deprecated: a bare factor turning the samples into g (use --unit)\n"
+
 /* Map a library status to an exit code (usage errors -> 2, others -> 1). */
 int isw_cli_exit_for(isw_status st);
 

@@ -3,8 +3,11 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "cli.h"
+
+#include "isosweep/record.h"
 
 void isw_cli_error(const char *cmd, const char *fmt, ...)
 {
@@ -66,4 +69,49 @@ void isw_cli_json_string(FILE *fp, const char *s)
             fputc(c, fp);
     }
     fputc('"', fp);
+}
+
+int isw_cli_unit_opt(const char *cmd, const char *opt, const char *arg, isw_cli_unit *u,
+                     isw_record_opts *o)
+{
+    if (strcmp(opt, "unit") == 0) {
+        if (isw_record_unit_parse(arg) < 0) {
+            isw_cli_error(cmd, "--unit: '%s' is not one of " ISW_RECORD_UNITS, arg);
+            return -1;
+        }
+        u->unit = arg;
+        return 0;
+    }
+    if (strcmp(opt, "max-pga") == 0) {
+        if (isw_cli_double(cmd, "max-pga", arg, &o->max_pga_g)) return -1;
+        if (!(o->max_pga_g > 0)) {
+            isw_cli_error(cmd, "--max-pga: %g must be > 0 (g)", o->max_pga_g);
+            return -1;
+        }
+        return 0;
+    }
+    /* --unit-g */
+    if (isw_cli_double(cmd, "unit-g", arg, &o->unit_g)) return -1;
+    if (!(o->unit_g > 0)) {
+        isw_cli_error(cmd, "--unit-g: %g must be > 0", o->unit_g);
+        return -1;
+    }
+    o->unit = ISW_UNIT_FACTOR;
+    u->factor_given = 1;
+    return 0;
+}
+
+int isw_cli_unit_apply(const char *cmd, const isw_cli_unit *u, double g_mps2, isw_record_opts *o)
+{
+    if (!u->unit) return 0;
+    if (u->factor_given) {
+        isw_cli_error(cmd, "--unit and --unit-g exclude each other (--unit-g is deprecated)");
+        return -1;
+    }
+    isw_err err;
+    if (isw_record_opts_unit(o, u->unit, g_mps2, &err) != ISW_OK) {
+        isw_cli_error(cmd, "--unit: %s", err.msg);
+        return -1;
+    }
+    return 0;
 }

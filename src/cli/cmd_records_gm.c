@@ -1,6 +1,7 @@
 /* cmd_records_gm.c - `isosweep records spectrum | scale | synth`: response spectra of records,
  * scale factors and suite misfit against a target (GB 50011-2010 or a user table), and the
  * built-in synthetic suite written as an HDF5 record library. */
+#include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -61,6 +62,15 @@ static isw_status load_source(const char *cmd, const char *spec, reclist *l, isw
     return st;
 }
 
+/* s starts with KEY=, KEY a word (the next key of a synth: string). */
+static int is_key_value(const char *s)
+{
+    size_t n = 0;
+    while (isalnum((unsigned char)s[n]) || s[n] == '_')
+        n++;
+    return n > 0 && s[n] == '=';
+}
+
 /* Several sources separated by commas (a path with a comma must be given on its own). */
 static isw_status load_sources(const char *cmd, const char *spec, reclist *l, isw_err *err)
 {
@@ -71,10 +81,16 @@ static isw_status load_sources(const char *cmd, const char *spec, reclist *l, is
     if (!copy)
         return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
     isw_status st = ISW_OK;
-    char *save = NULL;
-    for (char *tok = strtok_r(copy, ",", &save); tok && st == ISW_OK;
-         tok = strtok_r(NULL, ",", &save))
+    /* A synth: source string has commas of its own (synth:seed=1,count=20:3): a piece that
+     * continues it (KEY=VALUE...) stays with it. */
+    for (char *tok = copy; tok && st == ISW_OK;) {
+        char *end = strchr(tok, ',');
+        while (end && strncmp(tok, "synth:", 6) == 0 && is_key_value(end + 1))
+            end = strchr(end + 1, ',');
+        if (end) *end++ = '\0';
         st = load_source(cmd, tok, l, err);
+        tok = end;
+    }
     isw_free(copy);
     return st;
 }

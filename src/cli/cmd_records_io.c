@@ -12,30 +12,33 @@
 
 #include "cli.h"
 #include "isosweep/reclib.h"
+#include "isosweep/recsrc.h"
 #include "isosweep/units.h"
 
 static void info_help(FILE *fp)
 {
     fprintf(fp,
-            "usage: isosweep records info [--json] [--format F] [--dt S] [--unit-g X] [--g G]\n"
-            "                             SPEC...\n\n"
+            "usage: isosweep records info [--json] [--verbose] [--format F] [--dt S] [--unit U]\n"
+            "                             [--max-pga G] [--g G] SPEC...\n\n"
             "Prints per record: npts, dt_s, duration_s, PGA (g), PGV (m/s), PGD (m), Arias\n"
             "intensity (m/s) = pi/(2g) * integral of a^2 dt, and significant duration D5-95 (s).\n"
             "Velocity and displacement are raw integrals of the record as given (piecewise\n"
             "linear, from rest): no baseline correction, no filtering.\n\n"
-            "SPEC is a record file, LIB.h5 (all its records), LIB.h5:NAME, a directory of\n"
-            "*.AT2/*.txt/*.dat records (non-record files such as MetaData.txt are skipped), or\n"
-            "@LIST (a file naming one of these per line).\n\n"
+            "SPEC is a record file, LIB.h5 (all its records), LIB.h5:NAME, a folder of\n"
+            "*.AT2/*.txt/*.dat records (other files, and text that is clearly not a record such\n"
+            "as MetaData.txt, are skipped: --verbose lists them), @LIST (a file naming one of\n"
+            "these per line), or synth:seed=S,count=N:I (a cube's source string of a synthetic\n"
+            "record; docs/records.md). A record whose PGA as read is above 5 g is refused.\n\n"
             "  --json        one JSON object {\"records\": [...]} instead of the table\n"
             "  --format F    auto|at2|txt2|txt1 for text files (auto)\n"
-            "  --dt S        time step of one-column (txt1) files, s\n"
-            "  --unit-g X    factor turning the file's samples into g (1)\n"
-            "  --g G         standard gravity for PGV, PGD and Arias, m/s^2 (%.2f)\n",
+            "  --dt S        time step of one-column (txt1) files, s\n" ISW_CLI_UNIT_HELP
+            "  --verbose     list the files of a folder that are skipped, on stderr\n"
+            "  --g G         standard gravity for PGV, PGD and Arias (and --unit), m/s^2 (%.2f)\n",
             ISW_G_MPS2);
 }
 
-/* The record options shared by info and export. Returns 0, or -1 after a message. */
-static int record_opt(const char *cmd, int c, const char *arg, isw_record_opts *o)
+/* The record options shared by info, export and pack. Returns 0, or -1 after a message. */
+static int record_opt(const char *cmd, int c, const char *arg, isw_record_opts *o, isw_cli_unit *u)
 {
     if (c == 'f') {
         int f = isw_record_format_parse(arg);
@@ -47,22 +50,27 @@ static int record_opt(const char *cmd, int c, const char *arg, isw_record_opts *
         return 0;
     }
     if (c == 'd') return isw_cli_double(cmd, "dt", arg, &o->dt_s);
-    return isw_cli_double(cmd, "unit-g", arg, &o->unit_g);
+    return isw_cli_unit_opt(cmd, c == 'U' ? "unit" : c == 'P' ? "max-pga" : "unit-g", arg, u, o);
+}
+
+static void skipped(void *user, const char *path, const char *why)
+{
+    fprintf(stderr, "isosweep: %s: skipped %s: %s\n", (const char *)user, path, why);
 }
 
 int isw_cmd_records_info(int argc, char **argv)
 {
-    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
-                                         {"json", no_argument, NULL, 'j'},
-                                         {"format", required_argument, NULL, 'f'},
-                                         {"dt", required_argument, NULL, 'd'},
-                                         {"unit-g", required_argument, NULL, 'u'},
-                                         {"g", required_argument, NULL, 'g'},
-                                         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {
+        {"help", no_argument, NULL, 'h'},       {"json", no_argument, NULL, 'j'},
+        {"verbose", no_argument, NULL, 'v'},    {"format", required_argument, NULL, 'f'},
+        {"dt", required_argument, NULL, 'd'},   {"unit-g", required_argument, NULL, 'u'},
+        {"unit", required_argument, NULL, 'U'}, {"max-pga", required_argument, NULL, 'P'},
+        {"g", required_argument, NULL, 'g'},    {NULL, 0, NULL, 0}};
     const char *cmd = "records info";
     isw_record_opts o = isw_record_opts_default();
+    isw_cli_unit unit = {0};
     double g = ISW_G_MPS2;
-    int json = 0, c;
+    int json = 0, verbose = 0, c;
     optind = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         if (c == 'h') {
@@ -70,8 +78,10 @@ int isw_cmd_records_info(int argc, char **argv)
             return ISW_EXIT_OK;
         } else if (c == 'j') {
             json = 1;
-        } else if (c == 'f' || c == 'd' || c == 'u') {
-            if (record_opt(cmd, c, optarg, &o)) return ISW_EXIT_USAGE;
+        } else if (c == 'v') {
+            verbose = 1;
+        } else if (c == 'f' || c == 'd' || c == 'u' || c == 'U' || c == 'P') {
+            if (record_opt(cmd, c, optarg, &o, &unit)) return ISW_EXIT_USAGE;
         } else if (c == 'g') {
             if (isw_cli_double(cmd, "g", optarg, &g)) return ISW_EXIT_USAGE;
         } else {
@@ -88,6 +98,7 @@ int isw_cmd_records_info(int argc, char **argv)
         isw_cli_error(cmd, "--g must be > 0");
         return ISW_EXIT_USAGE;
     }
+    if (isw_cli_unit_apply(cmd, &unit, g, &o)) return ISW_EXIT_USAGE;
     /* Load everything first: a bad record fails the command before any output. */
     size_t nspec = (size_t)(argc - optind), total = 0;
     isw_record ***sets = calloc(nspec, sizeof *sets);
@@ -97,9 +108,15 @@ int isw_cmd_records_info(int argc, char **argv)
         isw_cli_error(cmd, "out of memory");
         rc = ISW_EXIT_FAIL;
     }
+    isw_recsrc_opts ro = isw_recsrc_opts_default();
+    ro.rec = o;
+    if (verbose) {
+        ro.skipped = skipped;
+        ro.user = (void *)cmd;
+    }
     for (size_t k = 0; rc == ISW_EXIT_OK && k < nspec; k++) {
         isw_err err = {0};
-        isw_status st = isw_records_load(argv[optind + (int)k], &o, &sets[k], &counts[k], &err);
+        isw_status st = isw_recsrc_load(argv[optind + (int)k], &ro, &sets[k], &counts[k], &err);
         if (st != ISW_OK) {
             isw_cli_error(cmd, "%s", err.msg);
             rc = isw_cli_exit_for(st);
@@ -157,7 +174,8 @@ static void export_help(FILE *fp)
             "  --format F    txt2 or at2 (required)\n"
             "  --out-dir D   output folder (required)\n"
             "  --force       overwrite existing files\n"
-            "  --dt S, --unit-g X, --in-format F   how to read text SPECs (see records info)\n");
+            "  --dt S, --unit U, --max-pga G, --in-format F   how to read text SPECs (see\n"
+            "                records info)\n");
 }
 
 int isw_cmd_records_export(int argc, char **argv)
@@ -169,9 +187,12 @@ int isw_cmd_records_export(int argc, char **argv)
                                          {"in-format", required_argument, NULL, 'f'},
                                          {"dt", required_argument, NULL, 'd'},
                                          {"unit-g", required_argument, NULL, 'u'},
+                                         {"unit", required_argument, NULL, 'U'},
+                                         {"max-pga", required_argument, NULL, 'P'},
                                          {NULL, 0, NULL, 0}};
     const char *cmd = "records export", *outdir = NULL;
     isw_record_opts o = isw_record_opts_default();
+    isw_cli_unit unit = {0};
     isw_record_format fmt = ISW_FMT_AUTO;
     int force = 0, c;
     optind = 0;
@@ -192,8 +213,8 @@ int isw_cmd_records_export(int argc, char **argv)
             outdir = optarg;
         } else if (c == 'x') {
             force = 1;
-        } else if (c == 'f' || c == 'd' || c == 'u') {
-            if (record_opt(cmd, c, optarg, &o)) return ISW_EXIT_USAGE;
+        } else if (c == 'f' || c == 'd' || c == 'u' || c == 'U' || c == 'P') {
+            if (record_opt(cmd, c, optarg, &o, &unit)) return ISW_EXIT_USAGE;
         } else {
             export_help(stderr);
             return ISW_EXIT_USAGE;
@@ -206,6 +227,7 @@ int isw_cmd_records_export(int argc, char **argv)
         export_help(stderr);
         return ISW_EXIT_USAGE;
     }
+    if (isw_cli_unit_apply(cmd, &unit, ISW_G_MPS2, &o)) return ISW_EXIT_USAGE;
     isw_record **recs = NULL;
     size_t n = 0;
     isw_err err = {0};
@@ -269,7 +291,7 @@ int isw_cmd_records_export(int argc, char **argv)
 static void pack_help(FILE *fp)
 {
     fprintf(fp, "usage: isosweep records pack SPEC... -o LIB.h5 [--force] [--format F] [--dt S]\n"
-                "                             [--unit-g X]\n\n"
+                "                             [--unit U] [--max-pga G]\n\n"
                 "Collects the records of the SPECs (files, directories, libraries, @lists; see\n"
                 "records info) into one HDF5 record library, in the order given (a directory in\n"
                 "name order). Record names must be unique. An existing LIB.h5 is an error unless\n"
@@ -284,9 +306,12 @@ int isw_cmd_records_pack(int argc, char **argv)
                                          {"format", required_argument, NULL, 'f'},
                                          {"dt", required_argument, NULL, 'd'},
                                          {"unit-g", required_argument, NULL, 'u'},
+                                         {"unit", required_argument, NULL, 'U'},
+                                         {"max-pga", required_argument, NULL, 'P'},
                                          {NULL, 0, NULL, 0}};
     const char *cmd = "records pack", *out = NULL;
     isw_record_opts o = isw_record_opts_default();
+    isw_cli_unit unit = {0};
     int force = 0, c;
     optind = 0;
     while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
@@ -297,8 +322,8 @@ int isw_cmd_records_pack(int argc, char **argv)
             out = optarg;
         } else if (c == 'x') {
             force = 1;
-        } else if (c == 'f' || c == 'd' || c == 'u') {
-            if (record_opt(cmd, c, optarg, &o)) return ISW_EXIT_USAGE;
+        } else if (c == 'f' || c == 'd' || c == 'u' || c == 'U' || c == 'P') {
+            if (record_opt(cmd, c, optarg, &o, &unit)) return ISW_EXIT_USAGE;
         } else {
             pack_help(stderr);
             return ISW_EXIT_USAGE;
@@ -309,6 +334,7 @@ int isw_cmd_records_pack(int argc, char **argv)
         pack_help(stderr);
         return ISW_EXIT_USAGE;
     }
+    if (isw_cli_unit_apply(cmd, &unit, ISW_G_MPS2, &o)) return ISW_EXIT_USAGE;
     isw_record **all = NULL;
     size_t n = 0, cap = 0;
     int rc = ISW_EXIT_OK;

@@ -1,24 +1,14 @@
 /* cmd_run_records.c - the records of a run: the built-in synthetic suite matched to the
  * target, record files, or an HDF5 library (filtered by name), and their scale factors at
  * PGA 1 g (MODEL.md "Intensity levels and records"). */
-#include <fnmatch.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "isosweep/reclib.h"
+#include "isosweep/recsrc.h"
 #include "isosweep/spectrum.h"
 #include "isosweep/synth.h"
 #include "run_impl.h"
-
-static int wanted(const isw_job_records *jr, const char *name)
-{
-    int inc = jr->ninclude == 0;
-    for (size_t i = 0; i < jr->ninclude && !inc; i++)
-        inc = fnmatch(jr->include[i], name, 0) == 0;
-    for (size_t i = 0; i < jr->nexclude && inc; i++)
-        inc = fnmatch(jr->exclude[i], name, 0) != 0;
-    return inc;
-}
 
 static isw_status make_target(const isw_job_target *t, isw_target **tgt, isw_err *err)
 {
@@ -36,24 +26,19 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
     size_t n = 0;
     isw_status st = ISW_OK;
     if (jr->source == ISW_RECSRC_SYNTH) {
-        isw_synth_opts so = isw_synth_opts_default();
-        so.count = jr->count;
-        so.seed = jr->seed;
-        so.zeta = job->target.damping;
-        st = isw_synth_suite(tgt, &so, &recs, NULL, err);
+        /* Each record's source becomes the synth: string that regenerates it (recsrc.h). */
+        isw_recsrc_synth sy = isw_recsrc_synth_default();
+        sy.seed = jr->seed;
+        sy.count = jr->count;
+        sy.site = job->target.site_class;
+        sy.group = job->target.design_group;
+        sy.damping = job->target.damping;
+        sy.beyond_6s = job->target.beyond_6s;
+        sy.target_file = job->target.kind == ISW_TARGET_TABLE ? job->target.file_abs : NULL;
+        st = isw_recsrc_synth_suite(&sy, tgt, &recs, err);
         n = st == ISW_OK ? jr->count : 0;
-        for (size_t r = 0; r < n && st == ISW_OK; r++) {
-            char src[96];
-            snprintf(src, sizeof src, "synth:seed=%llu:%zu", (unsigned long long)jr->seed, r);
-            char *s = isw_strdup(src);
-            if (!s) {
-                st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-                break;
-            }
-            isw_free(recs[r]->source);
-            recs[r]->source = s;
-        }
     } else if (jr->source == ISW_RECSRC_FILES) {
+        /* paths are the resolver's (isw_job_record_files); each is read by the one reader */
         recs = isw_calloc(npaths, sizeof *recs);
         if (!recs)
             st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
@@ -62,23 +47,11 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
             n += st == ISW_OK;
         }
     } else {
-        isw_record **all = NULL;
-        size_t nall = 0;
-        st = isw_records_load(jr->path_abs, &jr->opts, &all, &nall, err);
-        if (st == ISW_OK) {
-            recs = isw_calloc(nall, sizeof *recs);
-            if (!recs)
-                st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-            for (size_t i = 0; i < nall && recs; i++)
-                if (wanted(jr, all[i]->name)) {
-                    recs[n++] = all[i];
-                    all[i] = NULL;
-                }
-            if (st == ISW_OK && n == 0)
-                st = isw_err_set(err, ISW_ERR_PARSE, "%s: no record matches the job's filters",
-                                 jr->path_abs);
-        }
-        isw_records_free(all, nall);
+        char *spec = isw_job_recsrc_spec(job);
+        isw_recsrc_opts o = isw_job_recsrc_opts(job);
+        st = spec ? isw_recsrc_load(spec, &o, &recs, &n, err)
+                  : isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+        isw_free(spec);
     }
     if (st != ISW_OK) {
         isw_records_free(recs, n);

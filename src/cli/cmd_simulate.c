@@ -13,24 +13,32 @@
 
 static void help(FILE *fp)
 {
-    fprintf(fp,
-            "usage: isosweep simulate --record FILE [--format auto|at2|txt2|txt1] [--dt S]\n"
-            "         --scale S [ISOLATOR OPTIONS] [--tail S] [--method event|paper]\n"
-            "         [--substeps N] [--history FILE.csv] [--json]\n\n"
-            "One stick-slip time-history analysis. The record is read in g and multiplied by\n"
-            "--scale (so --scale is the factor on the record as read, in g).\n\n"
-            "  --record FILE     .AT2, two-column 'time acc', one-column (with --dt), or LIB.h5:NAME\n"
-            "  --format F        record format (auto)\n"
-            "  --dt S            sample step of a one-column file\n"
-            "  --scale S         factor on the record (1)\n"
-            "  --tail S          longest free-vibration tail after the record, s (60)\n"
-            "  --method M        event (converged, default) or paper (the paper's explicit scheme)\n"
-            "  --substeps N      integration steps per record sample (1)\n"
-            "  --history F       write t_s,ag_mps2,x_m,v_mps,as_mps2,fsh_kn,ff_kn,stuck as CSV\n"
-            "  --json            print the result as one JSON object (default: text)\n\n%s\n"
-            "JSON keys: peak_acc (m/s^2), peak_disp (m), residual (m, signed), at_rest (bool),\n"
-            "flags (list of names), t_end (s), events, steps, clamped, method, substeps, record.\n",
-            isw_cli_iso_help());
+    fprintf(
+        fp,
+        "usage: isosweep simulate --record SPEC [--format auto|at2|txt2|txt1] [--dt S]\n"
+        "         [--unit U] [--max-pga G] --scale S [ISOLATOR OPTIONS] [--tail S]\n"
+        "         [--method event|paper] [--substeps N] [--history FILE.csv] [--json]\n\n"
+        "One stick-slip time-history analysis. The record is read (in g unless --unit) and\n"
+        "multiplied by --scale (so --scale is the factor on the record in g).\n\n"
+        "  --record SPEC     one record: .AT2, two-column 'time acc', one-column (with\n"
+        "                    --dt), LIB.h5:NAME, or any string of a cube's /records/source\n"
+        "                    (e.g. synth:seed=1,count=20:12, the suite's record at 0-based\n"
+        "                    position 12); the cube's /records/scale times a level is the\n"
+        "                    --scale of that analysis\n"
+        "  --format F        record format (auto)\n"
+        "  --dt S            sample step of a one-column file\n"
+        "  --unit U          unit of the record's samples: g, m/s2, cm/s2 (or gal), mm/s2\n"
+        "                    (g; m/s^2 turned into g with --g)\n"
+        "  --max-pga G       refuse a record whose PGA as read exceeds G g (5)\n"
+        "  --scale S         factor on the record (1)\n"
+        "  --tail S          longest free-vibration tail after the record, s (60)\n"
+        "  --method M        event (converged, default) or paper (the paper's explicit scheme)\n"
+        "  --substeps N      integration steps per record sample (1)\n"
+        "  --history F       write t_s,ag_mps2,x_m,v_mps,as_mps2,fsh_kn,ff_kn,stuck as CSV\n"
+        "  --json            print the result as one JSON object (default: text)\n\n%s\n"
+        "JSON keys: peak_acc (m/s^2), peak_disp (m), residual (m, signed), at_rest (bool),\n"
+        "flags (list of names), t_end (s), events, steps, clamped, method, substeps, record.\n",
+        isw_cli_iso_help());
 }
 
 static int write_row(const isw_hist_point *p, void *user)
@@ -62,7 +70,19 @@ static void print_flags(FILE *fp, uint32_t f)
 
 int isw_cmd_simulate(int argc, char **argv)
 {
-    enum { O_RECORD = 1, O_FORMAT, O_DT, O_SCALE, O_TAIL, O_METHOD, O_SUB, O_HIST, O_JSON };
+    enum {
+        O_RECORD = 1,
+        O_FORMAT,
+        O_DT,
+        O_SCALE,
+        O_TAIL,
+        O_METHOD,
+        O_SUB,
+        O_HIST,
+        O_JSON,
+        O_UNIT,
+        O_MAXPGA
+    };
     static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
                                          {"record", required_argument, NULL, O_RECORD},
                                          {"format", required_argument, NULL, O_FORMAT},
@@ -73,12 +93,15 @@ int isw_cmd_simulate(int argc, char **argv)
                                          {"substeps", required_argument, NULL, O_SUB},
                                          {"history", required_argument, NULL, O_HIST},
                                          {"json", no_argument, NULL, O_JSON},
+                                         {"unit", required_argument, NULL, O_UNIT},
+                                         {"max-pga", required_argument, NULL, O_MAXPGA},
                                          ISW_CLI_ISO_LONGOPTS,
                                          {NULL, 0, NULL, 0}};
     const char *cmd = "simulate", *path = NULL, *hist_path = NULL;
     isw_iso p = isw_iso_default();
     isw_kopts ko = isw_kopts_default();
     isw_record_opts ro = isw_record_opts_default();
+    isw_cli_unit unit = {0};
     double scale = 1.0;
     long sub = 1;
     int law_seen = 0, json = 0, c, idx = 0;
@@ -103,6 +126,10 @@ int isw_cmd_simulate(int argc, char **argv)
         }
         case O_DT:
             bad = isw_cli_double(cmd, "dt", optarg, &ro.dt_s);
+            break;
+        case O_UNIT:
+        case O_MAXPGA:
+            bad = isw_cli_unit_opt(cmd, c == O_UNIT ? "unit" : "max-pga", optarg, &unit, &ro) < 0;
             break;
         case O_SCALE:
             bad = isw_cli_double(cmd, "scale", optarg, &scale);
@@ -169,6 +196,7 @@ int isw_cmd_simulate(int argc, char **argv)
         isw_cli_error(cmd, "%s", err.msg);
         return ISW_EXIT_USAGE;
     }
+    if (isw_cli_unit_apply(cmd, &unit, p.g_mps2, &ro)) return ISW_EXIT_USAGE;
     isw_record *rec = NULL;
     isw_status st = isw_record_open(path, &ro, &rec, &err);
     if (st != ISW_OK) {

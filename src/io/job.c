@@ -12,9 +12,7 @@
 #include "isosweep/job.h"
 
 #include <ctype.h>
-#include <dirent.h>
 #include <errno.h>
-#include <fnmatch.h>
 #include <ini.h>
 #include <inttypes.h>
 #include <limits.h>
@@ -27,6 +25,7 @@
 #include <sys/stat.h>
 #include <xxhash.h>
 
+#include "isosweep/recsrc.h"
 #include "isosweep/units.h"
 
 /* ---------------------------------------------------------------------------------------------
@@ -50,14 +49,14 @@ static const char *const sec_names[SEC_NKINDS] = {"job",           "grid",      
                                                   "damage_states", "integration", "output"};
 
 /* The keys each section accepts; anything else is an error. NULL-terminated. */
-static const char *const sec_keys[SEC_NKINDS][10] = {
+static const char *const sec_keys[SEC_NKINDS][11] = {
     [SEC_JOB] = {"name", "mass", "g", "case_stride", "case_offset", NULL},
     [SEC_GRID] = {"law", "C", "K", "h1h0", "h1", "h0", "mu0", "r", "vd", NULL},
     [SEC_RECORDS] = {"source", "count", "seed", "path", "include", "exclude", "format", "dt",
-                     "unit", NULL},
+                     "unit", "max_pga", NULL},
     [SEC_TARGET] = {"spectrum", "site_class", "design_group", "damping", "beyond_6s", "file", NULL},
     [SEC_SCALING] = {"method", "band", "periods", "grid", "t1", NULL},
-    [SEC_LEVELS] = {"pga", NULL},
+    [SEC_LEVELS] = {"pga", "max_level", NULL},
     [SEC_DS] = {"acc", "disp", "resid", NULL},
     [SEC_INTEGRATION] = {"method", "substeps", "tail", NULL},
     [SEC_OUTPUT] = {"peaks", "checkpoint_interval", "cases_per_item", NULL},
@@ -1134,7 +1133,6 @@ static int do_records(parser *p, isw_job *job)
 {
     static const char *const srcs[] = {"synth", "files", "library", NULL};
     static const char *const fmts[] = {"auto", "at2", "txt2", "txt1", NULL};
-    static const char *const units[] = {"g", "m/s2", "cm/s2", NULL};
     section *s = find_sec(p, SEC_RECORDS);
     isw_job_records *r = &job->records;
     const kv *k;
@@ -1155,7 +1153,8 @@ static int do_records(parser *p, isw_job *job)
             !forbid(p, s, "exclude", "with source = files or library") ||
             !forbid(p, s, "format", "with source = files") ||
             !forbid(p, s, "dt", "with source = files") ||
-            !forbid(p, s, "unit", "with source = files"))
+            !forbid(p, s, "unit", "with source = files") ||
+            !forbid(p, s, "max_pga", "with source = files"))
             return 0;
         if ((k = get(s, "count")) && !get_uint(p, s, k, 1, 100000, &v)) return 0;
         r->count = (size_t)v;
@@ -1187,7 +1186,8 @@ static int do_records(parser *p, isw_job *job)
         /* A library stores samples in g with their own dt. */
         return forbid(p, s, "format", "with source = files") &&
                forbid(p, s, "dt", "with source = files") &&
-               forbid(p, s, "unit", "with source = files");
+               forbid(p, s, "unit", "with source = files") &&
+               forbid(p, s, "max_pga", "with source = files");
     }
     int f = ISW_FMT_AUTO;
     if ((k = get(s, "format")) && (f = get_word(p, s, k, fmts)) < 0) return 0;
@@ -1201,10 +1201,12 @@ static int do_records(parser *p, isw_job *job)
         return fail_at(p, ISW_ERR_PARSE, s->line,
                        "[records]: missing key 'dt' (one-column files need the sample step)");
     }
-    int u = 0;
-    if ((k = get(s, "unit")) && (u = get_word(p, s, k, units)) < 0) return 0;
-    /* The factor that turns the file's samples into g; the job's g is the one the model uses. */
-    r->opts.unit_g = u == 0 ? 1.0 : u == 1 ? 1.0 / job->g_mps2 : 0.01 / job->g_mps2;
+    /* The factor that turns the file's samples into g; the job's g is the one the model uses.
+     * The record reader refuses a PGA as read above max_pga (its default limit otherwise). */
+    if ((k = get(s, "unit")) && isw_record_opts_unit(&r->opts, k->val, job->g_mps2, NULL) != ISW_OK)
+        return fail_kv(p, ISW_ERR_PARSE, s, k, "'%s' is not one of " ISW_RECORD_UNITS, k->val);
+    if ((k = get(s, "max_pga")) && !get_number_in(p, s, k, 0, 1, 1000, &r->opts.max_pga_g))
+        return 0;
     return 1;
 }
 
@@ -1326,6 +1328,9 @@ static int do_levels(parser *p, isw_job *job)
     const kv *k;
     dlist l;
     if (!s) return fail_at(p, ISW_ERR_PARSE, 1, "missing section [levels] (pga = 0.01:1.00:0.01)");
+    const kv *km = get(s, "max_level");
+    double maxl = ISW_JOB_MAX_LEVEL_G;
+    if (km && !get_number_in(p, s, km, 0, 1, 1000, &maxl)) return 0;
     if (!require(p, s, "pga", &k, "(target PGA levels, g)") || !parse_list(p, s, k, &l)) return 0;
     job->levels_g = l.v;
     job->nlevels = l.n;
@@ -1334,6 +1339,12 @@ static int do_levels(parser *p, isw_job *job)
         if (!(l.v[i] > l.v[i - 1]))
             return fail_kv(p, ISW_ERR_RANGE, s, k, "levels must increase (%.15g follows %.15g)",
                            l.v[i], l.v[i - 1]);
+    /* Levels are in g: a list written in percent of g (10:100:10) would ask for 10-100 g. */
+    if (l.v[l.n - 1] > maxl)
+        return fail_kv(p, ISW_ERR_RANGE, s, k,
+                       "levels up to %.15g g exceed %g g: levels are in g, not percent of g "
+                       "(10 %% of g is 0.1); max_level = G allows more",
+                       l.v[l.n - 1], maxl);
     return 1;
 }
 
@@ -1702,38 +1713,29 @@ isw_status isw_job_load(const char *path, isw_job **out, isw_err *err)
 }
 
 /* ---------------------------------------------------------------------------------------------
- * Record files of a source = files job */
+ * Record files of a source = files job: the resolver's (recsrc.h), so a job reads a folder by
+ * the same rule as every other command. */
 
-static int name_selected(const isw_job_records *r, const char *name)
+isw_recsrc_opts isw_job_recsrc_opts(const isw_job *job)
 {
-    int in = r->ninclude == 0;
-    for (size_t i = 0; !in && i < r->ninclude; i++)
-        in = fnmatch(r->include[i], name, 0) == 0;
-    for (size_t i = 0; in && i < r->nexclude; i++)
-        in = fnmatch(r->exclude[i], name, 0) != 0;
-    return in;
+    const isw_job_records *r = &job->records;
+    isw_recsrc_opts o = isw_recsrc_opts_default();
+    o.rec = r->opts;
+    o.include = r->include;
+    o.ninclude = r->ninclude;
+    o.exclude = r->exclude;
+    o.nexclude = r->nexclude;
+    return o;
 }
 
-typedef struct strv {
-    char **v;
-    size_t n, cap;
-} strv;
-
-static int strv_push(strv *s, char *str)
+char *isw_job_recsrc_spec(const isw_job *job)
 {
-    if (!str) return 0;
-    if (s->n == s->cap) {
-        size_t cap = s->cap ? 2 * s->cap : 32;
-        char **nv = isw_realloc(s->v, cap * sizeof *nv);
-        if (!nv) {
-            isw_free(str);
-            return 0;
-        }
-        s->v = nv;
-        s->cap = cap;
-    }
-    s->v[s->n++] = str;
-    return 1;
+    const isw_job_records *r = &job->records;
+    if (!r->path_abs) return NULL;
+    size_t n = strlen(r->path_abs) + 2;
+    char *s = isw_alloc(n);
+    if (s) snprintf(s, n, "%s%s", r->is_list ? "@" : "", r->path_abs);
+    return s;
 }
 
 void isw_job_paths_free(char **paths, size_t n)
@@ -1741,111 +1743,20 @@ void isw_job_paths_free(char **paths, size_t n)
     free_strv(paths, n);
 }
 
-static int cmp_str(const void *a, const void *b)
-{
-    return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
-static isw_status list_dir(const isw_job_records *r, strv *out, isw_err *err)
-{
-    DIR *d = opendir(r->path_abs);
-    if (!d) return isw_err_set(err, ISW_ERR_IO, "%s: %s", r->path_abs, strerror(errno));
-    struct dirent *e;
-    isw_status st = ISW_OK;
-    while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.' || !name_selected(r, e->d_name)) continue;
-        char *full = path_join(r->path_abs, e->d_name);
-        struct stat sb;
-        if (full && (stat(full, &sb) != 0 || !S_ISREG(sb.st_mode))) {
-            isw_free(full);
-            continue;
-        }
-        if (!strv_push(out, full)) {
-            st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", r->path_abs);
-            break;
-        }
-    }
-    closedir(d);
-    if (st == ISW_OK && out->n > 1) qsort(out->v, out->n, sizeof *out->v, cmp_str);
-    return st;
-}
-
-static isw_status list_file(const isw_job_records *r, strv *out, isw_err *err)
-{
-    FILE *fp = fopen(r->path_abs, "r");
-    if (!fp) return isw_err_set(err, ISW_ERR_IO, "%s: %s", r->path_abs, strerror(errno));
-    char *dir = dir_of(r->path_abs);
-    char line[4096];
-    int lineno = 0;
-    isw_status st = dir ? ISW_OK : isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-    while (st == ISW_OK && fgets(line, sizeof line, fp)) {
-        lineno++;
-        size_t n = strlen(line);
-        if (n == sizeof line - 1 && line[n - 1] != '\n') {
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s:%d: line too long", r->path_abs, lineno);
-            break;
-        }
-        const char *b = line;
-        n = trim(&b, n);
-        while (n > 0 && b[n - 1] == '\n')
-            n = trim(&b, n - 1);
-        if (n == 0 || b[0] == '#') continue;
-        char *rel = dup_range(b, n);
-        char *full = rel ? path_join(dir, rel) : NULL;
-        isw_free(rel);
-        if (!full) {
-            st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-            break;
-        }
-        struct stat sb;
-        int rc = stat(full, &sb);
-        if (rc != 0 || !S_ISREG(sb.st_mode)) {
-            st = isw_err_set(err, ISW_ERR_IO, "%s:%d: %s: %s", r->path_abs, lineno, full,
-                             rc != 0 ? strerror(errno) : "not a regular file");
-            isw_free(full);
-            break;
-        }
-        if (!strv_push(out, full)) st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-    }
-    if (st == ISW_OK && ferror(fp))
-        st = isw_err_set(err, ISW_ERR_IO, "%s: read error", r->path_abs);
-    isw_free(dir);
-    fclose(fp);
-    return st;
-}
-
 isw_status isw_job_record_files(const isw_job *job, char ***paths, size_t *n, isw_err *err)
 {
     const isw_job_records *r = &job->records;
-    strv v = {0};
-    isw_status st;
     *paths = NULL;
     *n = 0;
     if (r->source != ISW_RECSRC_FILES)
         return isw_err_set(err, ISW_ERR_USAGE, "%s: records are not files (source = %s)", job->path,
                            isw_job_recsrc_name(r->source));
-    struct stat sb;
-    if (r->is_list) {
-        st = list_file(r, &v, err);
-    } else if (stat(r->path_abs, &sb) != 0) {
-        st = isw_err_set(err, ISW_ERR_IO, "%s: %s", r->path_abs, strerror(errno));
-    } else if (S_ISDIR(sb.st_mode)) {
-        st = list_dir(r, &v, err);
-    } else {
-        st = strv_push(&v, isw_strdup(r->path_abs))
-                 ? ISW_OK
-                 : isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-    }
-    if (st == ISW_OK && v.n == 0)
-        st = isw_err_set(err, ISW_ERR_PARSE, "%s: no record files%s", r->path_abs,
-                         r->ninclude || r->nexclude ? " match include/exclude" : "");
-    if (st != ISW_OK) {
-        free_strv(v.v, v.n);
-        return st;
-    }
-    *paths = v.v;
-    *n = v.n;
-    return ISW_OK;
+    char *spec = isw_job_recsrc_spec(job);
+    if (!spec) return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    isw_recsrc_opts o = isw_job_recsrc_opts(job);
+    isw_status st = isw_recsrc_files(spec, &o, paths, n, err);
+    isw_free(spec);
+    return st;
 }
 
 const char *isw_job_site_name(isw_site_class s)

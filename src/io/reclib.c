@@ -1,7 +1,9 @@
-/* reclib.c - HDF5 record libraries (layout in reclib.h) and the general record loader
- * (file, library, LIB.h5:NAME, directory, @list). Only this file of the record code touches
- * HDF5; the text formats live in core/record.c. */
+/* reclib.c - HDF5 record libraries (layout in reclib.h); the general record loader is the
+ * resolver's (recsrc.c). Only this file of the record code touches HDF5; the text formats
+ * live in core/record.c. */
 #include "isosweep/reclib.h"
+
+#include "isosweep/recsrc.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -559,259 +561,20 @@ done:
     return st;
 }
 
-/* ---- the general loader ---------------------------------------------------------------------- */
-
-typedef struct recvec {
-    isw_record **v;
-    size_t n, cap;
-} recvec;
-
-static int recvec_push(recvec *rv, isw_record *r)
-{
-    if (rv->n == rv->cap) {
-        size_t cap = rv->cap ? rv->cap * 2 : 16;
-        isw_record **nv = isw_realloc(rv->v, cap * sizeof *nv);
-        if (!nv) return -1;
-        rv->v = nv;
-        rv->cap = cap;
-    }
-    rv->v[rv->n++] = r;
-    return 0;
-}
-
-static isw_status push_or_free(recvec *rv, isw_record *r, const char *spec, isw_err *err)
-{
-    if (recvec_push(rv, r)) {
-        isw_record_free(r);
-        return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", spec);
-    }
-    return ISW_OK;
-}
-
-static isw_status add_lib_all(recvec *rv, const char *path, isw_err *err)
-{
-    isw_record **recs = NULL;
-    size_t n = 0;
-    isw_status st = isw_reclib_read_all(path, &recs, &n, err);
-    for (size_t i = 0; i < n; i++) {
-        if (st == ISW_OK)
-            st = push_or_free(rv, recs[i], path, err);
-        else
-            isw_record_free(recs[i]);
-    }
-    isw_free(recs);
-    return st;
-}
-
-static isw_status add_file(recvec *rv, const char *path, const isw_record_opts *o, isw_err *err)
-{
-    isw_record *r = NULL;
-    isw_status st = isw_record_load(path, o, &r, err);
-    return st == ISW_OK ? push_or_free(rv, r, path, err) : st;
-}
-
-static int ends_with_ci(const char *s, const char *suf)
-{
-    size_t a = strlen(s), b = strlen(suf);
-    return a > b && strcasecmp(s + a - b, suf) == 0;
-}
-
-static int cmp_str(const void *a, const void *b)
-{
-    return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
-static char *join_path(const char *dir, const char *name)
-{
-    size_t n = strlen(dir) + strlen(name) + 2;
-    char *p = isw_alloc(n);
-    if (p) snprintf(p, n, "%s%s%s", dir, dir[0] && dir[strlen(dir) - 1] == '/' ? "" : "/", name);
-    return p;
-}
-
-static isw_status add_dir(recvec *rv, const char *dir, const isw_record_opts *o, isw_err *err)
-{
-    DIR *d = opendir(dir);
-    if (!d)
-        return isw_err_set(err, ISW_ERR_IO, "%s: cannot open directory: %s", dir, strerror(errno));
-    char **names = NULL;
-    size_t n = 0, cap = 0, before = rv->n;
-    isw_status st = ISW_OK;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        const char *nm = e->d_name;
-        if (nm[0] == '.' ||
-            !(ends_with_ci(nm, ".at2") || ends_with_ci(nm, ".txt") || ends_with_ci(nm, ".dat")))
-            continue;
-        if (n == cap) {
-            cap = cap ? cap * 2 : 64;
-            char **nn = isw_realloc(names, cap * sizeof *nn);
-            if (!nn) {
-                st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", dir);
-                break;
-            }
-            names = nn;
-        }
-        if (!(names[n] = isw_strdup(nm))) {
-            st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", dir);
-            break;
-        }
-        n++;
-    }
-    closedir(d);
-    if (st == ISW_OK && n) qsort(names, n, sizeof *names, cmp_str);
-    for (size_t i = 0; st == ISW_OK && i < n; i++) {
-        char *p = join_path(dir, names[i]);
-        struct stat sb;
-        if (!p) {
-            st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", dir);
-            break;
-        }
-        if (stat(p, &sb) != 0 || !S_ISREG(sb.st_mode)) {
-            isw_free(p);
-            continue;
-        }
-        int at2 = ends_with_ci(names[i], ".at2");
-        if (!at2 && (!o || o->format == ISW_FMT_AUTO)) {
-            isw_record_format fmt;
-            isw_err tmp = {0};
-            isw_status ds = isw_record_detect(p, &fmt, &tmp);
-            if (ds == ISW_ERR_PARSE) { /* clearly not a record, e.g. MetaData.txt */
-                isw_free(p);
-                continue;
-            }
-            if (ds != ISW_OK) {
-                st = isw_err_set(err, ds, "%s", tmp.msg);
-                isw_free(p);
-                break;
-            }
-        }
-        st = add_file(rv, p, o, err);
-        isw_free(p);
-    }
-    for (size_t i = 0; i < n; i++)
-        isw_free(names[i]);
-    isw_free(names);
-    if (st == ISW_OK && rv->n == before)
-        st = isw_err_set(err, ISW_ERR_PARSE, "%s: no records in directory (*.AT2, *.txt, *.dat)",
-                         dir);
-    return st;
-}
-
-static isw_status add_spec(recvec *rv, const char *spec, const isw_record_opts *o, int allow_list,
-                           isw_err *err);
-
-static isw_status add_list(recvec *rv, const char *list, const isw_record_opts *o, isw_err *err)
-{
-    FILE *fp = fopen(list, "r");
-    if (!fp) return isw_err_set(err, ISW_ERR_IO, "%s: cannot open: %s", list, strerror(errno));
-    char *dir = dir_of(list);
-    if (!dir) {
-        fclose(fp);
-        return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", list);
-    }
-    char line[PATH_MAX + 2];
-    long lineno = 0;
-    size_t before = rv->n;
-    isw_status st = ISW_OK;
-    while (st == ISW_OK && fgets(line, sizeof line, fp)) {
-        lineno++;
-        size_t len = strlen(line);
-        if (len == sizeof line - 1 && line[len - 1] != '\n') {
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: line too long", list, lineno);
-            break;
-        }
-        while (len && (line[len - 1] == '\n' || line[len - 1] == '\r' || line[len - 1] == ' ' ||
-                       line[len - 1] == '\t'))
-            line[--len] = '\0';
-        char *s = line;
-        while (*s == ' ' || *s == '\t')
-            s++;
-        if (!*s || *s == '#') continue;
-        if (*s == '@') {
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: a list cannot name another list '%s'",
-                             list, lineno, s);
-            break;
-        }
-        char *p = *s == '/' ? isw_strdup(s) : join_path(dir, s);
-        if (!p) {
-            st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", list);
-            break;
-        }
-        isw_err sub = {0};
-        st = add_spec(rv, p, o, 0, &sub);
-        if (st != ISW_OK) isw_err_set(err, st, "%s:%ld: %s", list, lineno, sub.msg);
-        isw_free(p);
-    }
-    if (st == ISW_OK && ferror(fp)) st = isw_err_set(err, ISW_ERR_IO, "%s: read error", list);
-    if (st == ISW_OK && rv->n == before)
-        st = isw_err_set(err, ISW_ERR_PARSE, "%s: the list names no records", list);
-    fclose(fp);
-    isw_free(dir);
-    return st;
-}
-
-static isw_status add_spec(recvec *rv, const char *spec, const isw_record_opts *o, int allow_list,
-                           isw_err *err)
-{
-    if (spec[0] == '@' && allow_list) return add_list(rv, spec + 1, o, err);
-    struct stat sb;
-    if (stat(spec, &sb) == 0) {
-        if (S_ISDIR(sb.st_mode)) return add_dir(rv, spec, o, err);
-        if (isw_reclib_is_library(spec)) return add_lib_all(rv, spec, err);
-        return add_file(rv, spec, o, err);
-    }
-    const char *colon = strrchr(spec, ':');
-    if (colon && colon != spec && colon[1]) {
-        size_t n = (size_t)(colon - spec);
-        char *lib = isw_alloc(n + 1);
-        if (!lib) return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", spec);
-        memcpy(lib, spec, n);
-        lib[n] = '\0';
-        isw_status st;
-        if (stat(lib, &sb) == 0 && S_ISREG(sb.st_mode) && isw_reclib_is_library(lib)) {
-            isw_record *r = NULL;
-            st = isw_reclib_read_one(lib, colon + 1, &r, err);
-            if (st == ISW_OK) st = push_or_free(rv, r, spec, err);
-        } else
-            st = isw_err_set(err, ISW_ERR_IO, "%s: cannot open: %s", spec, strerror(ENOENT));
-        isw_free(lib);
-        return st;
-    }
-    return isw_err_set(err, ISW_ERR_IO, "%s: cannot open: %s", spec, strerror(errno));
-}
+/* ---- the general loader: the resolver's (recsrc.c), with text options only ------------------ */
 
 isw_status isw_records_load(const char *spec, const isw_record_opts *o, isw_record ***out,
                             size_t *n, isw_err *err)
 {
-    *out = NULL;
-    *n = 0;
-    recvec rv = {0};
-    isw_status st = add_spec(&rv, spec, o, 1, err);
-    if (st == ISW_OK && rv.n == 0) st = isw_err_set(err, ISW_ERR_PARSE, "%s: no records", spec);
-    if (st != ISW_OK) {
-        isw_records_free(rv.v, rv.n);
-        return st;
-    }
-    *out = rv.v;
-    *n = rv.n;
-    return ISW_OK;
+    isw_recsrc_opts ro = isw_recsrc_opts_default();
+    if (o) ro.rec = *o;
+    return isw_recsrc_load(spec, &ro, out, n, err);
 }
 
 isw_status isw_record_open(const char *spec, const isw_record_opts *o, isw_record **out,
                            isw_err *err)
 {
-    *out = NULL;
-    isw_record **recs = NULL;
-    size_t n = 0;
-    isw_status st = isw_records_load(spec, o, &recs, &n, err);
-    if (st != ISW_OK) return st;
-    if (n != 1) {
-        isw_records_free(recs, n);
-        return isw_err_set(err, ISW_ERR_USAGE,
-                           "%s: names %zu records where one is needed (use LIB.h5:NAME)", spec, n);
-    }
-    *out = recs[0];
-    isw_free(recs);
-    return ISW_OK;
+    isw_recsrc_opts ro = isw_recsrc_opts_default();
+    if (o) ro.rec = *o;
+    return isw_recsrc_open(spec, &ro, out, err);
 }
