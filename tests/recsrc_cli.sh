@@ -89,13 +89,18 @@ n=$("$BIN" check --json --no-estimate "$T/folder.job" |
     $PY -c 'import json,sys; print(json.load(sys.stdin)["records"])') ||
     bad "check on a folder holding MetaData.txt"
 [ "${n:-}" = 2 ] || bad "check on the folder: ${n:-no} records, want 2"
+job folder2 'source = files\npath = recs\nformat = txt2' 'pga = 0.2'
+n=$("$BIN" check --json --no-estimate "$T/folder2.job" |
+    $PY -c 'import json,sys; print(json.load(sys.stdin)["records"])') ||
+    bad "check on a folder holding MetaData.txt, format = txt2"
+[ "${n:-}" = 2 ] || bad "check on the folder with format = txt2: ${n:-no} records, want 2"
 "$BIN" run "$T/folder.job" -o "$T/folder.h5" --quiet > /dev/null 2>&1 || bad "run on the folder"
 names_run=$($PY -c 'import h5py,sys; print(" ".join(x.decode() for x in h5py.File(sys.argv[1])["records/name"][:]))' \
     "$T/folder.h5" 2>/dev/null)
 [ "$names_run" = "$names_info" ] || bad "the job read '$names_run', records info '$names_info'"
 FEMA=${ISW_SHARED_DIR:-/work/shared}/ground-motions/fema-p695-far-field
 if [ -d "$FEMA" ]; then
-    job fema "source = files\npath = $FEMA" 'pga = 0.2'
+    job fema "source = files\npath = $FEMA\nformat = txt2" 'pga = 0.2'
     n=$("$BIN" check --json --no-estimate "$T/fema.job" |
         $PY -c 'import json,sys; print(json.load(sys.stdin)["records"])') ||
         bad "check on the FEMA folder"

@@ -21,7 +21,8 @@
  * are ignored; include/exclude patterns (when given) select by file name; of the rest, a name
  * ending in .AT2 (any case) must be a record (a malformed one is an error); a name ending in
  * .txt or .dat (any case) is read unless its first data line is text without an AT2 header
- * (isw_record_detect: "clearly not a record", e.g. PEER's MetaData.txt), when it is skipped;
+ * (isw_record_detect: "clearly not a record", e.g. PEER's MetaData.txt), when it is skipped
+ * (whatever the format, except at2: then it must be an AT2 record);
  * any other name (README, .md, .csv, .h5, ...) is skipped. Skipped files are told to the
  * caller's note function (verbose output), never an error. The records are used in byte order
  * of their file names. A folder without records is ISW_ERR_PARSE.

@@ -22,7 +22,9 @@ static void help(FILE *fp)
                 "cases, records, levels and analyses, the job's content hash, and an estimated\n"
                 "run time: the records are loaded (or generated) and scaled as by run, and a\n"
                 "few work items are timed on one thread. Nothing is written. Exit status 0\n"
-                "when the job and its records are valid, 1 when they are not.\n\n"
+                "when the job and its records are valid, 1 when they are not: a record read in\n"
+                "the wrong unit (PGA above [records] max_pga, 5 g) is refused with the likely\n"
+                "unit; a folder is read as by records info (docs/records.md).\n\n"
                 "  --json         one JSON object on stdout instead of the text summary\n"
                 "  --no-estimate  validate the job file only (records counted, not read)\n");
 }

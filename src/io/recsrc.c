@@ -170,7 +170,8 @@ static isw_status add_dir(items *it, const char *dir, const isw_recsrc_opts *o, 
             isw_free(p);
             continue;
         }
-        if (!at2 && o->rec.format == ISW_FMT_AUTO) {
+        /* With format = at2 every .txt/.dat must be an AT2 record: its text lines are expected. */
+        if (!at2 && o->rec.format != ISW_FMT_AT2) {
             isw_record_format fmt;
             isw_err tmp = {0};
             isw_status ds = isw_record_detect(p, &fmt, &tmp);
