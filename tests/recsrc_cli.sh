@@ -89,6 +89,10 @@ n=$("$BIN" check --json --no-estimate "$T/folder.job" |
     $PY -c 'import json,sys; print(json.load(sys.stdin)["records"])') ||
     bad "check on a folder holding MetaData.txt"
 [ "${n:-}" = 2 ] || bad "check on the folder: ${n:-no} records, want 2"
+"$BIN" check --verbose --no-estimate "$T/folder.job" 2>&1 >/dev/null | grep -q "skipped $T/recs/MetaData.txt: not a ground-motion record" ||
+    bad "check --verbose does not tell the skipped MetaData.txt"
+"$BIN" records info --verbose "$T/recs" 2>&1 >/dev/null | grep -q "skipped $T/recs/MetaData.txt" ||
+    bad "records info --verbose does not tell the skipped MetaData.txt"
 job folder2 'source = files\npath = recs\nformat = txt2' 'pga = 0.2'
 n=$("$BIN" check --json --no-estimate "$T/folder2.job" |
     $PY -c 'import json,sys; print(json.load(sys.stdin)["records"])') ||

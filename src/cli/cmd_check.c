@@ -12,12 +12,13 @@
 #include "cli.h"
 #include "isosweep/job.h"
 #include "isosweep/reclib.h"
+#include "isosweep/recsrc.h"
 #include "isosweep/sweep.h"
 #include "run_impl.h"
 
 static void help(FILE *fp)
 {
-    fprintf(fp, "usage: isosweep check [--json] [--no-estimate] JOB\n\n"
+    fprintf(fp, "usage: isosweep check [--json] [--no-estimate] [--verbose] JOB\n\n"
                 "Validates the job file JOB (docs/job-format.md) and prints the number of\n"
                 "cases, records, levels and analyses, the job's content hash, and an estimated\n"
                 "run time: the records are loaded (or generated) and scaled as by run, and a\n"
@@ -26,7 +27,8 @@ static void help(FILE *fp)
                 "the wrong unit (PGA above [records] max_pga, 5 g) is refused with the likely\n"
                 "unit; a folder is read as by records info (docs/records.md).\n\n"
                 "  --json         one JSON object on stdout instead of the text summary\n"
-                "  --no-estimate  validate the job file only (records counted, not read)\n");
+                "  --no-estimate  validate the job file only (records counted, not read)\n"
+                "  --verbose      list the files of a records folder that are skipped, on stderr\n");
 }
 
 
@@ -89,13 +91,20 @@ static isw_status estimate_seconds(const isw_job *job, char **paths, size_t npat
     return st;
 }
 
+static void skipped(void *user, const char *path, const char *why)
+{
+    (void)user;
+    fprintf(stderr, "isosweep: check: skipped %s: %s\n", path, why);
+}
+
 int isw_cmd_check(int argc, char **argv)
 {
     static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
                                          {"json", no_argument, NULL, 'j'},
                                          {"no-estimate", no_argument, NULL, 'n'},
+                                         {"verbose", no_argument, NULL, 'v'},
                                          {NULL, 0, NULL, 0}};
-    int json = 0, estimate = 1, c;
+    int json = 0, estimate = 1, verbose = 0, c;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         if (c == 'h') {
             help(stdout);
@@ -104,6 +113,8 @@ int isw_cmd_check(int argc, char **argv)
             json = 1;
         } else if (c == 'n') {
             estimate = 0;
+        } else if (c == 'v') {
+            verbose = 1;
         } else {
             help(stderr);
             return ISW_EXIT_USAGE;
@@ -138,6 +149,16 @@ int isw_cmd_check(int argc, char **argv)
             return ISW_EXIT_FAIL;
         }
         nrec = npaths;
+        if (verbose) { /* the same scan again, telling what it skips */
+            char *spec = isw_job_recsrc_spec(job);
+            isw_recsrc_opts ro = isw_job_recsrc_opts(job);
+            ro.skipped = skipped;
+            char **again = NULL;
+            size_t nagain = 0;
+            if (spec) isw_recsrc_files(spec, &ro, &again, &nagain, &err);
+            isw_recsrc_paths_free(again, nagain);
+            isw_free(spec);
+        }
     } else {
         rec_known = 0;
     }
