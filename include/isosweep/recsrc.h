@@ -78,12 +78,6 @@ isw_status isw_recsrc_files(const char *spec, const isw_recsrc_opts *o, char ***
                             isw_err *err);
 void isw_recsrc_paths_free(char **paths, size_t n);
 
-/* A job's [records] as the resolver sees them (source = files or library): its SPEC (path_abs,
- * '@' first for a list; a new string, isw_free; NULL when out of memory or synth) and its
- * options (text options and include/exclude, borrowed from the job). */
-char *isw_job_recsrc_spec(const isw_job *job);
-isw_recsrc_opts isw_job_recsrc_opts(const isw_job *job);
-
 /* The synthetic suite a synth: string names. */
 typedef struct isw_recsrc_synth {
     uint64_t seed;
@@ -97,6 +91,14 @@ typedef struct isw_recsrc_synth {
 
 /* The defaults of a synth: string (seed 1, count 20, GB 50011 III group 1, 0.05, extend). */
 isw_recsrc_synth isw_recsrc_synth_default(void);
+
+/* A job's [records] as the resolver sees them. Files or library: the SPEC (path_abs, '@' first
+ * for a list; a new string, isw_free; NULL when out of memory or synth) and the options (text
+ * options and include/exclude, borrowed from the job). Synth: the suite, with the job's target
+ * (target_file borrowed from the job). */
+char *isw_recsrc_job_spec(const isw_job *job);
+isw_recsrc_opts isw_recsrc_job_opts(const isw_job *job);
+isw_recsrc_synth isw_recsrc_job_synth(const isw_job *job);
 
 /* Generate the suite matched to tgt (the target sy describes, built by the caller) and set
  * each record's source to its synth: string. *recs is a new array of sy->count records

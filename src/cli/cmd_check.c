@@ -150,8 +150,8 @@ int isw_cmd_check(int argc, char **argv)
         }
         nrec = npaths;
         if (verbose) { /* the same scan again, telling what it skips */
-            char *spec = isw_job_recsrc_spec(job);
-            isw_recsrc_opts ro = isw_job_recsrc_opts(job);
+            char *spec = isw_recsrc_job_spec(job);
+            isw_recsrc_opts ro = isw_recsrc_job_opts(job);
             ro.skipped = skipped;
             char **again = NULL;
             size_t nagain = 0;

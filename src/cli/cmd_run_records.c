@@ -27,14 +27,7 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
     isw_status st = ISW_OK;
     if (jr->source == ISW_RECSRC_SYNTH) {
         /* Each record's source becomes the synth: string that regenerates it (recsrc.h). */
-        isw_recsrc_synth sy = isw_recsrc_synth_default();
-        sy.seed = jr->seed;
-        sy.count = jr->count;
-        sy.site = job->target.site_class;
-        sy.group = job->target.design_group;
-        sy.damping = job->target.damping;
-        sy.beyond_6s = job->target.beyond_6s;
-        sy.target_file = job->target.kind == ISW_TARGET_TABLE ? job->target.file_abs : NULL;
+        isw_recsrc_synth sy = isw_recsrc_job_synth(job);
         st = isw_recsrc_synth_suite(&sy, tgt, &recs, err);
         n = st == ISW_OK ? jr->count : 0;
     } else if (jr->source == ISW_RECSRC_FILES) {
@@ -47,8 +40,8 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
             n += st == ISW_OK;
         }
     } else {
-        char *spec = isw_job_recsrc_spec(job);
-        isw_recsrc_opts o = isw_job_recsrc_opts(job);
+        char *spec = isw_recsrc_job_spec(job);
+        isw_recsrc_opts o = isw_recsrc_job_opts(job);
         st = spec ? isw_recsrc_load(spec, &o, &recs, &n, err)
                   : isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
         isw_free(spec);

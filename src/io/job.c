@@ -1716,28 +1716,6 @@ isw_status isw_job_load(const char *path, isw_job **out, isw_err *err)
  * Record files of a source = files job: the resolver's (recsrc.h), so a job reads a folder by
  * the same rule as every other command. */
 
-isw_recsrc_opts isw_job_recsrc_opts(const isw_job *job)
-{
-    const isw_job_records *r = &job->records;
-    isw_recsrc_opts o = isw_recsrc_opts_default();
-    o.rec = r->opts;
-    o.include = r->include;
-    o.ninclude = r->ninclude;
-    o.exclude = r->exclude;
-    o.nexclude = r->nexclude;
-    return o;
-}
-
-char *isw_job_recsrc_spec(const isw_job *job)
-{
-    const isw_job_records *r = &job->records;
-    if (!r->path_abs) return NULL;
-    size_t n = strlen(r->path_abs) + 2;
-    char *s = isw_alloc(n);
-    if (s) snprintf(s, n, "%s%s", r->is_list ? "@" : "", r->path_abs);
-    return s;
-}
-
 void isw_job_paths_free(char **paths, size_t n)
 {
     free_strv(paths, n);
@@ -1751,9 +1729,9 @@ isw_status isw_job_record_files(const isw_job *job, char ***paths, size_t *n, is
     if (r->source != ISW_RECSRC_FILES)
         return isw_err_set(err, ISW_ERR_USAGE, "%s: records are not files (source = %s)", job->path,
                            isw_job_recsrc_name(r->source));
-    char *spec = isw_job_recsrc_spec(job);
+    char *spec = isw_recsrc_job_spec(job);
     if (!spec) return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-    isw_recsrc_opts o = isw_job_recsrc_opts(job);
+    isw_recsrc_opts o = isw_recsrc_job_opts(job);
     isw_status st = isw_recsrc_files(spec, &o, paths, n, err);
     isw_free(spec);
     return st;

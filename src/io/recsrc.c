@@ -26,6 +26,43 @@ isw_recsrc_opts isw_recsrc_opts_default(void)
     return o;
 }
 
+/* ---- a job's [records] ---------------------------------------------------------------------- */
+
+isw_recsrc_opts isw_recsrc_job_opts(const isw_job *job)
+{
+    const isw_job_records *r = &job->records;
+    isw_recsrc_opts o = isw_recsrc_opts_default();
+    o.rec = r->opts;
+    o.include = r->include;
+    o.ninclude = r->ninclude;
+    o.exclude = r->exclude;
+    o.nexclude = r->nexclude;
+    return o;
+}
+
+char *isw_recsrc_job_spec(const isw_job *job)
+{
+    const isw_job_records *r = &job->records;
+    if (!r->path_abs) return NULL;
+    size_t n = strlen(r->path_abs) + 2;
+    char *s = isw_alloc(n);
+    if (s) snprintf(s, n, "%s%s", r->is_list ? "@" : "", r->path_abs);
+    return s;
+}
+
+isw_recsrc_synth isw_recsrc_job_synth(const isw_job *job)
+{
+    isw_recsrc_synth sy = isw_recsrc_synth_default();
+    sy.seed = job->records.seed;
+    sy.count = job->records.count;
+    sy.site = job->target.site_class;
+    sy.group = job->target.design_group;
+    sy.damping = job->target.damping;
+    sy.beyond_6s = job->target.beyond_6s;
+    sy.target_file = job->target.kind == ISW_TARGET_TABLE ? job->target.file_abs : NULL;
+    return sy;
+}
+
 /* ---- items ----------------------------------------------------------------------------------- */
 
 typedef enum item_kind { IT_TEXT, IT_LIB, IT_LIBREC, IT_SYNTH } item_kind;
@@ -148,6 +185,8 @@ static isw_status add_dir(items *it, const char *dir, const isw_recsrc_opts *o, 
     closedir(d);
     if (st == ISW_OK && n) qsort(names, n, sizeof *names, cmp_str);
     int filtered = 0;
+    char first_skip[sizeof((isw_err *)0)->msg] =
+        ""; /* why the first .txt/.dat was skipped, for an empty folder */
     for (size_t i = 0; st == ISW_OK && i < n; i++) {
         char *p = join_path(dir, names[i]);
         struct stat sb;
@@ -178,6 +217,7 @@ static isw_status add_dir(items *it, const char *dir, const isw_recsrc_opts *o, 
             if (ds == ISW_ERR_PARSE) { /* clearly not a record, e.g. MetaData.txt */
                 const char *why = strstr(tmp.msg, "not a ground-motion record");
                 note(o, p, why ? why : tmp.msg);
+                if (!first_skip[0]) snprintf(first_skip, sizeof first_skip, "%s", tmp.msg);
                 isw_free(p);
                 continue;
             }
@@ -193,9 +233,10 @@ static isw_status add_dir(items *it, const char *dir, const isw_recsrc_opts *o, 
         isw_free(names[i]);
     isw_free(names);
     if (st == ISW_OK && it->n == before)
-        st =
-            isw_err_set(err, ISW_ERR_PARSE, "%s: no record files in folder (*.AT2, *.txt, *.dat)%s",
-                        dir, filtered ? " match include/exclude" : "");
+        st = isw_err_set(err, ISW_ERR_PARSE,
+                         "%s: no record files in folder (*.AT2, *.txt, *.dat)%s%s%s", dir,
+                         filtered ? " match include/exclude" : "",
+                         first_skip[0] ? "; skipped " : "", first_skip);
     return st;
 }
 
@@ -276,7 +317,7 @@ static isw_status add_spec(items *it, const char *spec, const isw_recsrc_opts *o
             return items_push(it, IT_LIBREC, lib, isw_strdup(colon + 1), err);
         isw_free(lib);
     }
-    return isw_err_set(err, ISW_ERR_IO, "%s: cannot open: %s", spec, strerror(e));
+    return isw_err_set(err, ISW_ERR_IO, "%s: %s", spec, strerror(e));
 }
 
 static isw_status resolve(const char *spec, const isw_recsrc_opts *o, items *it, isw_err *err)
