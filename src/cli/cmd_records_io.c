@@ -11,7 +11,9 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "isosweep/gmstats.h"
 #include "isosweep/reclib.h"
+#include "isosweep/spectrum.h"
 #include "isosweep/units.h"
 
 static void info_help(FILE *fp)
@@ -23,6 +25,13 @@ static void info_help(FILE *fp)
             "intensity (m/s) = pi/(2g) * integral of a^2 dt, and significant duration D5-95 (s).\n"
             "Velocity and displacement are raw integrals of the record as given (piecewise\n"
             "linear, from rest): no baseline correction, no filtering.\n\n"
+            "With two records or more, a suite summary follows: each record scaled by one\n"
+            "factor to the GB 50011 site III group 1 spectrum at PGA 1 g (5 %% damping; log\n"
+            "least squares over 0.1-6 s, as a job's default scaling), then the median and\n"
+            "16-84 %% range over records of the scaled PGA, PGV/PGA, PGD/PGA (PGV and PGD\n"
+            "after the exact baseline correction: a - c0 - c1 t making the end velocity and\n"
+            "displacement zero), D5-95, Sd(T) = PSA/omega^2 at 1, 4, 6, 10, 15 s and\n"
+            "Sd(T)/Sd(1 s), and the suite-mean log misfit to the target over 0.1-6 s.\n\n"
             "SPEC is a record file, LIB.h5 (all its records), LIB.h5:NAME, a directory of\n"
             "*.AT2/*.txt/*.dat records (non-record files such as MetaData.txt are skipped), or\n"
             "@LIST (a file naming one of these per line).\n\n"
@@ -48,6 +57,83 @@ static int record_opt(const char *cmd, int c, const char *arg, isw_record_opts *
     }
     if (c == 'd') return isw_cli_double(cmd, "dt", arg, &o->dt_s);
     return isw_cli_double(cmd, "unit-g", arg, &o->unit_g);
+}
+
+static void print_range(const char *label, const char *key, isw_gm_range r, int json, int *first)
+{
+    if (json) {
+        printf("%s\"%s\": {\"median\": %.17g, \"p16\": %.17g, \"p84\": %.17g}",
+               *first ? "" : ", ", key, r.med, r.p16, r.p84);
+        *first = 0;
+    } else {
+        printf("  %-22s %9.4g  [%.4g - %.4g]\n", label, r.med, r.p16, r.p84);
+    }
+}
+
+/* The suite summary (gmstats.h) of every record given, scaled to the default target. */
+static int print_summary(const char *cmd, isw_record ***sets, const size_t *counts, size_t nspec,
+                         size_t total, double g, int json)
+{
+    const isw_record **all = calloc(total, sizeof *all);
+    if (!all) {
+        isw_cli_error(cmd, "out of memory");
+        return ISW_EXIT_FAIL;
+    }
+    size_t n = 0;
+    for (size_t k = 0; k < nspec; k++)
+        for (size_t i = 0; i < counts[k]; i++)
+            all[n++] = sets[k][i];
+    isw_err err = {0};
+    isw_target *tgt = NULL;
+    isw_gm_summary sm;
+    isw_scale_opts so = isw_scale_opts_default();
+    isw_status st = isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, &tgt, &err);
+    if (st == ISW_OK)
+        st = isw_gm_summarise(all, n, tgt, &so, g, &sm, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(cmd, "suite summary: %s", err.msg);
+        free(all);
+        isw_target_free(tgt);
+        return isw_cli_exit_for(st);
+    }
+    int first = 1;
+    char label[64], key[64];
+    if (json) {
+        printf(", \"suite\": {\"records\": %zu, \"target\": ", n);
+        isw_cli_json_string(stdout, tgt->name);
+        printf(", \"scaling\": \"logls\", \"band_lo_s\": %.17g, \"band_hi_s\": %.17g, "
+               "\"misfit_log\": %.17g",
+               sm.band_lo_s, sm.band_hi_s, sm.misfit_log);
+        first = 0;
+    } else {
+        printf("\nsuite: %zu records, each scaled to %s (log least squares over %g-%g s);\n"
+               "median [16 - 84 %%] over records:\n",
+               n, tgt->name, sm.band_lo_s, sm.band_hi_s);
+    }
+    print_range("PGA (g)", "pga_g", sm.pga_g, json, &first);
+    print_range("PGV/PGA ((m/s)/g)", "pgv_pga_mps_per_g", sm.pgv_pga, json, &first);
+    print_range("PGD/PGA (m/g)", "pgd_pga_m_per_g", sm.pgd_pga, json, &first);
+    print_range("D5-95 (s)", "d5_95_s", sm.d5_95_s, json, &first);
+    for (int k = 0; k < ISW_GM_NSD; k++) {
+        double t = isw_gm_sd_period_s[k];
+        snprintf(label, sizeof label, "Sd(%g s) (m)", t);
+        snprintf(key, sizeof key, "sd_%g_s_m", t);
+        print_range(label, key, sm.sd_m[k], json, &first);
+    }
+    for (int k = 1; k < ISW_GM_NSD; k++) {
+        double t = isw_gm_sd_period_s[k];
+        snprintf(label, sizeof label, "Sd(%g s)/Sd(1 s)", t);
+        snprintf(key, sizeof key, "sd_%g_s_over_sd_1_s", t);
+        print_range(label, key, sm.sd_ratio[k], json, &first);
+    }
+    if (json)
+        printf("}");
+    else
+        printf("  %-22s %9.4g  (suite mean of each record's rms ln(f PSA/target))\n",
+               "log misfit", sm.misfit_log);
+    free(all);
+    isw_target_free(tgt);
+    return ISW_EXIT_OK;
 }
 
 int isw_cmd_records_info(int argc, char **argv)
@@ -136,8 +222,10 @@ int isw_cmd_records_info(int argc, char **argv)
                 }
                 done++;
             }
-        if (json) printf("\n]}\n");
-        (void)total;
+        if (json) printf("\n]");
+        if (total >= 2)
+            rc = print_summary(cmd, sets, counts, nspec, total, g, json);
+        if (json) printf("}\n");
     }
     for (size_t k = 0; sets && counts && k < nspec; k++)
         isw_records_free(sets[k], counts[k]);
