@@ -1,5 +1,6 @@
 #!/bin/bash
-# records spectrum / scale / synth end to end: the default 20-record suite meets its bands,
+# records spectrum / scale / synth end to end: the matched 20-record suite meets its bands, the
+# default (boore03) suite is byte-identical across runs and thread counts and names its model,
 # the same seed gives the same samples, the JSON is what scripts rely on, errors exit right.
 set -u
 : "${ISW_BIN:?}"
@@ -9,8 +10,8 @@ fail=0
 die() { echo "FAIL: $*"; fail=1; }
 PY=/usr/bin/python3
 
-# the default suite (20 records, seed 1) and its summary
-"$ISW_BIN" records synth --count 20 --seed 1 -o "$T/a.h5" 2> "$T/synth.err" || die "synth failed: $(cat "$T/synth.err")"
+# the matched suite (20 records, seed 1) and its summary
+"$ISW_BIN" records synth --model matched --count 20 --seed 1 -o "$T/a.h5" 2> "$T/synth.err" || die "synth failed: $(cat "$T/synth.err")"
 cat "$T/synth.err"
 $PY - "$T/synth.err" <<'PYEOF' || fail=1
 import re, sys
@@ -21,12 +22,35 @@ w, mm = float(m.group(1)), float(m.group(2))
 if w > 10 or mm > 5: sys.exit("FAIL: bands not met: %g %% / %g %%" % (w, mm))
 PYEOF
 # same seed: same samples (HDF5 object timestamps differ, so compare the data)
-"$ISW_BIN" records synth --count 4 --seed 1 -o "$T/b1.h5" 2>/dev/null || die "synth b1"
-"$ISW_BIN" records synth --count 4 --seed 1 -o "$T/b.h5" 2>/dev/null || die "synth b"
+"$ISW_BIN" records synth --model matched --count 4 --seed 1 -o "$T/b1.h5" 2>/dev/null || die "synth b1"
+"$ISW_BIN" records synth --model matched --count 4 --seed 1 -o "$T/b.h5" 2>/dev/null || die "synth b"
 for r in synth-01 synth-02 synth-03 synth-04; do
   h5diff -d 0 "$T/b1.h5" "$T/b.h5" "/records/$r" "/records/$r" >/dev/null || die "$r differs between runs"
 done
-"$ISW_BIN" records synth --count 1 --seed 2 -o "$T/c.h5" 2>/dev/null || die "synth c"
+# the default model (boore03): two runs and one and two threads give the same samples, and the
+# library names the model, its parameters and each record's scenario
+OMP_NUM_THREADS=1 "$ISW_BIN" records synth --count 20 --seed 1 -o "$T/d1.h5" 2>"$T/d.err" || die "boore03 synth: $(cat "$T/d.err")"
+OMP_NUM_THREADS=2 "$ISW_BIN" records synth --count 20 --seed 1 -o "$T/d2.h5" 2>/dev/null || die "boore03 synth 2"
+"$ISW_BIN" records synth --count 20 --seed 1 -o "$T/d3.h5" 2>/dev/null || die "boore03 synth 3"
+grep -q "model boore03, seed 1" "$T/d.err" || die "no model in the summary: $(cat "$T/d.err")"
+for f in d1 d2 d3; do "$ISW_BIN" records info --json "$T/$f.h5" > "$T/$f.json" || die "info $f"; done
+$PY - "$T/d1.json" "$T/d2.json" "$T/d3.json" <<'PYEOF' || fail=1
+import json, sys
+d = [json.load(open(p)) for p in sys.argv[1:]]
+h = [[r["hash"] for r in x["records"]] for x in d]
+if len(h[0]) != 20 or h[0] != h[1] or h[0] != h[2]: sys.exit("FAIL: boore03 suites differ")
+s = d[0]["suite"]
+for k in ("pgv_pga_mps_per_g", "pgd_pga_m_per_g", "d5_95_s", "sd_15_s_over_sd_1_s", "sd_6_s_m"):
+    v = s[k]
+    if not (v["p16"] <= v["median"] <= v["p84"]): sys.exit("FAIL: suite %s %r" % (k, v))
+if not 0 < s["misfit_log"] < 1: sys.exit("FAIL: misfit %r" % s["misfit_log"])
+PYEOF
+h5dump -a /model "$T/d1.h5" | grep -q boore03 || die "no model attribute"
+h5dump -a /records/synth-12/source "$T/d1.h5" | grep -q '"synth:model=boore03:seed=1:11"' || die "record source"
+h5dump -a /model_description "$T/d1.h5" | grep -q "synth-20 M" || die "no scenarios in the library"
+"$ISW_BIN" records synth --model bogus -o "$T/x.h5" 2>/dev/null; [ $? -eq 2 ] || die "--model bogus not a usage error"
+"$ISW_BIN" records synth --npts 8192 -o "$T/x.h5" 2>/dev/null; [ $? -eq 2 ] || die "--npts without matched not a usage error"
+"$ISW_BIN" records synth --model matched --count 1 --seed 2 -o "$T/c.h5" 2>/dev/null || die "synth c"
 h5diff -q "$T/a.h5" "$T/c.h5" /records/synth-01 /records/synth-01 >/dev/null && die "seed 2 equals seed 1"
 # existing output refused (exit 1), --force overwrites
 "$ISW_BIN" records synth --count 1 -o "$T/c.h5" 2>"$T/e" ; [ $? -eq 1 ] || die "overwrite not refused"
@@ -34,7 +58,7 @@ grep -q "exists" "$T/e" || die "no 'exists' message"
 "$ISW_BIN" records synth --count 1 --seed 2 --force -o "$T/c.h5" 2>/dev/null || die "--force"
 # usage errors exit 2
 "$ISW_BIN" records synth --count 0 -o "$T/x.h5" 2>/dev/null; [ $? -eq 2 ] || die "--count 0 not a usage error"
-"$ISW_BIN" records synth --site VI -o "$T/x.h5" 2>/dev/null; [ $? -eq 2 ] || die "--site VI not a usage error"
+"$ISW_BIN" records synth --model matched --site VI -o "$T/x.h5" 2>/dev/null; [ $? -eq 2 ] || die "--site VI not a usage error"
 "$ISW_BIN" records spectrum 2>/dev/null; [ $? -eq 2 ] || die "spectrum without record not 2"
 "$ISW_BIN" records spectrum --record "$T/a.h5:synth-01" --periods 1:2:x 2>/dev/null; [ $? -eq 2 ] || die "bad periods not 2"
 "$ISW_BIN" records spectrum --record "$T/missing.txt" 2>"$T/e"; [ $? -eq 1 ] || die "missing file not 1"

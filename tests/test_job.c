@@ -165,6 +165,10 @@ static const bad_job bad_jobs[] = {
      "t.job:9:", "key 'path'"},
     {M6 "[records]\nsource = files\npath = d\ncount = 2\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
      "t.job:10:", "key 'count'"},
+    {M6 "[records]\nsource = files\npath = d\nmodel = matched\n[levels]\npga = 0.1\n",
+     ISW_ERR_PARSE, "t.job:10:", "key 'model'"},
+    {M6 "[records]\nsource = synth\nmodel = gauss\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:9:", "key 'model'"},
     {M6 "[records]\nsource = files\npath = d\nformat = csv\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
      "t.job:10:", "key 'format'"},
     {M6 "[records]\nsource = files\npath = d\nformat = txt1\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
@@ -364,6 +368,16 @@ static void test_defaults_and_layout(void)
     if (!job) return;
     CHECK(job->kopts.method == ISW_METHOD_EVENT32);
     isw_job_free(job);
+    /* the built-in suite's generator: boore03 unless model = matched */
+    job = parse_ok(M, "t.job");
+    if (!job) return;
+    CHECK(job->records.model == ISW_SYNTH_BOORE03);
+    isw_job_free(job);
+    job = parse_ok(M6 "[records]\nsource = synth\nmodel = matched\n[levels]\npga = 0.1\n", "t.job");
+    if (!job) return;
+    CHECK(job->records.model == ISW_SYNTH_MATCHED);
+    CHECK(strcmp(isw_job_synth_model_name(job->records.model), "matched") == 0);
+    isw_job_free(job);
 }
 
 static void test_ranges(void)
@@ -511,6 +525,7 @@ static void test_hash(void)
         "[job]\ng = 9.80665\n" M,
         M6 "[records]\nsource = synth\ncount = 21\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = synth\nseed = 2\n[levels]\npga = 0.1, 0.2\n",
+        M6 "[records]\nsource = synth\nmodel = matched\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = d\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = e\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = @d\n[levels]\npga = 0.1, 0.2\n",

@@ -31,6 +31,7 @@ typedef struct isw_cube_meta {
     const char *const *case_grid;     /* [ncases] name of the grid each case came from */
     const char *const *record_name;   /* [nrecords] */
     const char *const *record_source; /* [nrecords] a path, or LIB.h5:NAME, or synth:... */
+    const char *records_generator;    /* built-in suites: model, parameters, scenarios; NULL */
     const char *start_time;           /* ISO 8601 UTC */
     const char *end_time;
     int ranks;

@@ -34,8 +34,15 @@ typedef enum isw_recsrc {
     ISW_RECSRC_LIBRARY = 2 /* an HDF5 record library LIB.h5 */
 } isw_recsrc;
 
+/* The built-in suite's generator (source = synth; key model). */
+typedef enum isw_synth_model {
+    ISW_SYNTH_BOORE03 = 0, /* "boore03": the stochastic method (stochastic.h), the default */
+    ISW_SYNTH_MATCHED = 1  /* "matched": spectrum-compatible records (synth.h) */
+} isw_synth_model;
+
 typedef struct isw_job_records {
     isw_recsrc source;
+    isw_synth_model model; /* synth */
     size_t count;    /* synth: records generated (>= 1); 0 for files/library (known on load) */
     uint64_t seed;   /* synth */
     char *path;      /* files/library: as written, without a leading '@'; NULL for synth */
@@ -161,5 +168,7 @@ void isw_job_paths_free(char **paths, size_t n);
 /* Names used in job files and messages. */
 const char *isw_job_site_name(isw_site_class s);
 const char *isw_job_recsrc_name(isw_recsrc s);
+/* "boore03", "matched" ("?" if unknown). */
+const char *isw_job_synth_model_name(isw_synth_model m);
 
 #endif

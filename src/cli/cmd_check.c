@@ -197,8 +197,8 @@ int isw_cmd_check(int argc, char **argv)
             printf("  grid %-20s %zu new cases\n", job->grids[g], n);
         }
         if (job->records.source == ISW_RECSRC_SYNTH)
-            printf("records   %zu (built-in synthetic suite, seed %" PRIu64 ")\n", nrec,
-                   job->records.seed);
+            printf("records   %zu (built-in synthetic suite, model %s, seed %" PRIu64 ")\n",
+                   nrec, isw_job_synth_model_name(job->records.model), job->records.seed);
         else if (rec_known)
             printf("records   %zu (files from %s)\n", nrec, job->records.path_abs);
         else

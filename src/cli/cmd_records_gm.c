@@ -11,6 +11,7 @@
 #include "cli.h"
 #include "isosweep/record.h"
 #include "isosweep/spectrum.h"
+#include "isosweep/stochastic.h"
 #include "isosweep/synth.h"
 #include "isosweep/reclib.h"
 
@@ -572,18 +573,25 @@ out:
 static void synth_help(FILE *fp)
 {
     fprintf(fp,
-            "usage: isosweep records synth -o LIB.h5 [--count N] [--seed S] [TARGET OPTIONS]\n"
-            "           [--dt S] [--npts N] [--passes N] [--force]\n\n"
-            "Generates the built-in suite: N spectrum-compatible artificial accelerograms named\n"
-            "synth-01.. (each within +-10 %% of the target over 0.1-6 s, the suite mean within\n"
-            "+-5 %%, log-spaced periods; end velocity and displacement zero), deterministic for a\n"
+            "usage: isosweep records synth -o LIB.h5 [--model M] [--count N] [--seed S]\n"
+            "           [--dt S] [--force] [matched only: TARGET OPTIONS --npts N --passes N]\n\n"
+            "Generates a built-in suite of N records named synth-01.., deterministic for a\n"
             "seed, written as an HDF5 record library. A summary goes to stderr.\n\n"
+            "Model boore03 (default): far-field records from the stochastic method of Boore\n"
+            "(2003): a Brune point source, M 6.5-7.6 and 10-30 km drawn per record, path\n"
+            "attenuation, kappa and a soft-soil site (docs/records.md), with a zero-phase\n"
+            "0.05 Hz low-cut and a baseline correction. They are not matched to a spectrum: a\n"
+            "run scales each by one factor, like real records.\n"
+            "Model matched: spectrum-compatible artificial accelerograms (each within +-10 %%\n"
+            "of the target over 0.1-6 s, the suite mean within +-5 %%; end velocity and\n"
+            "displacement zero), for sensitivity studies.\n\n"
             "  -o, --out FILE  the library to write (refuses to overwrite without --force)\n"
+            "  --model M       boore03 or matched (boore03)\n"
             "  --count N       records (20)\n"
             "  --seed S        seed, an unsigned integer (1)\n"
             "  --dt S          sample step, s (0.01)\n"
-            "  --npts N        samples per record (4096 = 40.96 s)\n"
-            "  --passes N      correction passes per attempt (20)\n"
+            "  --npts N        matched: samples per record (4096 = 40.96 s)\n"
+            "  --passes N      matched: correction passes per attempt (20)\n"
             "  --force         overwrite an existing output\n\n"
             "%s",
             target_help());
@@ -608,6 +616,76 @@ static isw_status write_suite(const char *out, isw_record **recs, const isw_synt
                             sizeof attrs / sizeof attrs[0], force ? ISW_RECLIB_OVERWRITE : 0u, err);
 }
 
+/* The boore03 suite as a library: the model, its parameters and each record's scenario as
+ * root attributes. */
+static int synth_boore(const char *cmd, const char *out, size_t count, uint64_t seed, double dt,
+                       int force)
+{
+    isw_stoch_opts o = isw_stoch_opts_default();
+    o.count = count;
+    o.seed = seed;
+    o.dt_s = dt;
+    isw_err err = {0};
+    isw_record **recs = NULL;
+    isw_stoch_event *ev = NULL;
+    char *desc = NULL;
+    struct stat sb;
+    isw_status st = ISW_OK;
+    if (!force && stat(out, &sb) == 0)
+        st = isw_err_set(&err, ISW_ERR_EXISTS, "%s: exists (use --force to overwrite)", out);
+    if (st == ISW_OK) st = isw_stoch_suite(&o, &recs, &ev, &err);
+    if (st == ISW_OK) st = isw_stoch_describe(&o, ev, count, &desc, &err);
+    if (st == ISW_OK) {
+        const isw_reclib_attr attrs[] = {
+            {.name = "generator", .kind = ISW_RECLIB_ATTR_STRING, .s = "isosweep records synth"},
+            {.name = "model", .kind = ISW_RECLIB_ATTR_STRING, .s = ISW_STOCH_MODEL},
+            {.name = "model_description", .kind = ISW_RECLIB_ATTR_STRING, .s = desc},
+            {.name = "seed", .kind = ISW_RECLIB_ATTR_INT, .i = (long long)seed},
+            {.name = "dt_s", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = dt},
+            {.name = "m_lo", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = o.m_lo},
+            {.name = "m_hi", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = o.m_hi},
+            {.name = "rjb_lo_km", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = o.r_lo_km},
+            {.name = "rjb_hi_km", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = o.r_hi_km},
+            {.name = "stress_bar", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = o.stress_bar},
+            {.name = "kappa_s", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = o.kappa_s},
+            {.name = "q0", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = o.q0},
+            {.name = "q_eta", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = o.q_eta},
+            {.name = "site_vs30_mps", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = o.vs30_mps},
+            {.name = "lowcut_hz", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = o.lowcut_hz},
+            {.name = "lowcut_order", .kind = ISW_RECLIB_ATTR_INT, .i = o.lowcut_order},
+        };
+        st = isw_reclib_write(out, (const isw_record *const *)recs, count, attrs,
+                              sizeof attrs / sizeof attrs[0], force ? ISW_RECLIB_OVERWRITE : 0u,
+                              &err);
+    }
+    if (st != ISW_OK) {
+        isw_cli_error(cmd, "%s", err.msg);
+    } else {
+        double pmin = INFINITY, pmax = 0, mmin = INFINITY, mmax = 0, rmin = INFINITY, rmax = 0;
+        size_t nmin = (size_t)-1, nmax = 0;
+        for (size_t i = 0; i < count; i++) {
+            pmin = fmin(pmin, ev[i].pga_g);
+            pmax = fmax(pmax, ev[i].pga_g);
+            mmin = fmin(mmin, ev[i].m);
+            mmax = fmax(mmax, ev[i].m);
+            rmin = fmin(rmin, ev[i].rjb_km);
+            rmax = fmax(rmax, ev[i].rjb_km);
+            nmin = recs[i]->npts < nmin ? recs[i]->npts : nmin;
+            nmax = recs[i]->npts > nmax ? recs[i]->npts : nmax;
+        }
+        fprintf(stderr,
+                "isosweep: %s: wrote %zu records (model %s, seed %llu) to %s\n"
+                "isosweep: %s: M %.2f-%.2f, Rjb %.1f-%.1f km, %zu-%zu samples of %g s, "
+                "unscaled PGA %.3f-%.3f g\n",
+                cmd, count, ISW_STOCH_MODEL, (unsigned long long)seed, out, cmd, mmin, mmax, rmin,
+                rmax, nmin, nmax, dt, pmin, pmax);
+    }
+    isw_synth_free_suite(recs, count);
+    isw_free(ev);
+    isw_free(desc);
+    return isw_cli_exit_for(st);
+}
+
 static int cmd_synth(int argc, char **argv)
 {
     static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
@@ -618,22 +696,35 @@ static int cmd_synth(int argc, char **argv)
                                          {"npts", required_argument, NULL, 'n'},
                                          {"passes", required_argument, NULL, 'p'},
                                          {"force", no_argument, NULL, 'f'},
+                                         {"model", required_argument, NULL, 'm'},
                                          TARGET_LONGOPTS,
                                          {NULL, 0, NULL, 0}};
     const char *cmd = "records synth";
     target_args ta = target_args_default();
     isw_synth_opts so = isw_synth_opts_default();
     const char *out = NULL;
-    int force = 0, c;
+    int force = 0, c, matched = 0, matched_only = 0;
     long v;
     optind = 0;
     while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
         int t = target_opt(cmd, c, optarg, &ta);
         if (t < 0)
             return ISW_EXIT_USAGE;
+        if (t > 0 || c == 'n' || c == 'p')
+            matched_only = 1;
         if (t > 0)
             continue;
         switch (c) {
+        case 'm':
+            if (strcmp(optarg, "matched") == 0)
+                matched = 1;
+            else if (strcmp(optarg, ISW_STOCH_MODEL) == 0)
+                matched = 0;
+            else {
+                isw_cli_error(cmd, "--model: '%s' is not %s or matched", optarg, ISW_STOCH_MODEL);
+                return ISW_EXIT_USAGE;
+            }
+            break;
         case 'h':
             synth_help(stdout);
             return ISW_EXIT_OK;
@@ -697,6 +788,21 @@ static int cmd_synth(int argc, char **argv)
     if (!out) {
         isw_cli_error(cmd, "no output given (-o LIB.h5)");
         return ISW_EXIT_USAGE;
+    }
+    if (!matched && matched_only) {
+        isw_cli_error(cmd,
+                      "target options, --npts and --passes apply to --model matched only "
+                      "(%s records are not matched to a spectrum)",
+                      ISW_STOCH_MODEL);
+        return ISW_EXIT_USAGE;
+    }
+    if (!matched) {
+        if (!(so.dt_s >= 0.001 && so.dt_s <= 0.02)) {
+            isw_cli_error(cmd, "--dt %g: must be in [0.001, 0.02] s for %s", so.dt_s,
+                          ISW_STOCH_MODEL);
+            return ISW_EXIT_USAGE;
+        }
+        return synth_boore(cmd, out, so.count, so.seed, so.dt_s, force);
     }
     if (so.count == 1)
         so.tol_mean = so.tol_record; /* a one-record suite's mean is the record */

@@ -62,8 +62,8 @@ static int record_opt(const char *cmd, int c, const char *arg, isw_record_opts *
 static void print_range(const char *label, const char *key, isw_gm_range r, int json, int *first)
 {
     if (json) {
-        printf("%s\"%s\": {\"median\": %.17g, \"p16\": %.17g, \"p84\": %.17g}",
-               *first ? "" : ", ", key, r.med, r.p16, r.p84);
+        printf("%s\"%s\": {\"median\": %.17g, \"p16\": %.17g, \"p84\": %.17g}", *first ? "" : ", ",
+               key, r.med, r.p16, r.p84);
         *first = 0;
     } else {
         printf("  %-22s %9.4g  [%.4g - %.4g]\n", label, r.med, r.p16, r.p84);
@@ -88,8 +88,7 @@ static int print_summary(const char *cmd, isw_record ***sets, const size_t *coun
     isw_gm_summary sm;
     isw_scale_opts so = isw_scale_opts_default();
     isw_status st = isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, &tgt, &err);
-    if (st == ISW_OK)
-        st = isw_gm_summarise(all, n, tgt, &so, g, &sm, &err);
+    if (st == ISW_OK) st = isw_gm_summarise(all, n, tgt, &so, g, &sm, &err);
     if (st != ISW_OK) {
         isw_cli_error(cmd, "suite summary: %s", err.msg);
         free(all);
@@ -129,8 +128,8 @@ static int print_summary(const char *cmd, isw_record ***sets, const size_t *coun
     if (json)
         printf("}");
     else
-        printf("  %-22s %9.4g  (suite mean of each record's rms ln(f PSA/target))\n",
-               "log misfit", sm.misfit_log);
+        printf("  %-22s %9.4g  (suite mean of each record's rms ln(f PSA/target))\n", "log misfit",
+               sm.misfit_log);
     free(all);
     isw_target_free(tgt);
     return ISW_EXIT_OK;
@@ -223,8 +222,7 @@ int isw_cmd_records_info(int argc, char **argv)
                 done++;
             }
         if (json) printf("\n]");
-        if (total >= 2)
-            rc = print_summary(cmd, sets, counts, nspec, total, g, json);
+        if (total >= 2) rc = print_summary(cmd, sets, counts, nspec, total, g, json);
         if (json) printf("}\n");
     }
     for (size_t k = 0; sets && counts && k < nspec; k++)

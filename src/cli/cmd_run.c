@@ -209,6 +209,7 @@ int isw_cmd_run(int argc, char **argv)
     char **paths = NULL;
     size_t npaths = 0;
     const char **grid = NULL, **rname = NULL, **rsrc = NULL;
+    char *rgen = NULL; /* the built-in suite's generator, for the cube */
 
     st = isw_job_load(jobpath, &job, &err);
     /* Refuse an existing output before the records are generated or read (the engine checks
@@ -269,6 +270,8 @@ int isw_cmd_run(int argc, char **argv)
         m.case_grid = grid;
         m.record_name = rname;
         m.record_source = rsrc;
+        if (isw_run_records_generator(job, &rgen, &err) == ISW_OK)
+            m.records_generator = rgen;
         isw_engine_opts o = isw_engine_opts_default();
         o.out_path = out;
         o.force = force;
@@ -362,6 +365,7 @@ out:
     isw_free(grid);
     isw_free(rname);
     isw_free(rsrc);
+    isw_free(rgen);
     isw_free(factor);
     isw_records_free(recs, nrec);
     isw_job_paths_free(paths, npaths);

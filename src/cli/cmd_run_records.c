@@ -7,6 +7,7 @@
 
 #include "isosweep/reclib.h"
 #include "isosweep/spectrum.h"
+#include "isosweep/stochastic.h"
 #include "isosweep/synth.h"
 #include "run_impl.h"
 
@@ -35,7 +36,14 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
     isw_record **recs = NULL;
     size_t n = 0;
     isw_status st = ISW_OK;
-    if (jr->source == ISW_RECSRC_SYNTH) {
+    if (jr->source == ISW_RECSRC_SYNTH && jr->model == ISW_SYNTH_BOORE03) {
+        /* records not matched to the target: the scaling below treats them like real ones */
+        isw_stoch_opts so = isw_stoch_opts_default();
+        so.count = jr->count;
+        so.seed = jr->seed;
+        st = isw_stoch_suite(&so, &recs, NULL, err);
+        n = st == ISW_OK ? jr->count : 0;
+    } else if (jr->source == ISW_RECSRC_SYNTH) {
         isw_synth_opts so = isw_synth_opts_default();
         so.count = jr->count;
         so.seed = jr->seed;
@@ -135,6 +143,34 @@ isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
     isw_scale_result_free(sr);
     isw_records_free(recs, n);
     isw_target_free(tgt);
+    return st;
+}
+
+isw_status isw_run_records_generator(const isw_job *job, char **out, isw_err *err)
+{
+    const isw_job_records *jr = &job->records;
+    *out = NULL;
+    if (jr->source != ISW_RECSRC_SYNTH)
+        return ISW_OK;
+    if (jr->model == ISW_SYNTH_MATCHED) {
+        char buf[256];
+        snprintf(buf, sizeof buf,
+                 "matched: spectrum-compatible artificial accelerograms, seed %llu, "
+                 "matched to the job's target\n",
+                 (unsigned long long)jr->seed);
+        *out = isw_strdup(buf);
+        return *out ? ISW_OK : isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    }
+    isw_stoch_opts so = isw_stoch_opts_default();
+    so.count = jr->count;
+    so.seed = jr->seed;
+    isw_record **recs = NULL;
+    isw_stoch_event *ev = NULL;
+    isw_status st = isw_stoch_suite(&so, &recs, &ev, err);
+    if (st == ISW_OK)
+        st = isw_stoch_describe(&so, ev, so.count, out, err);
+    isw_records_free(recs, recs ? so.count : 0);
+    isw_free(ev);
     return st;
 }
 

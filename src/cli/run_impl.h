@@ -19,6 +19,11 @@ isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
                                 isw_record ***recs, size_t *n, double **factor,
                                 double *misfit_pct, isw_err *err);
 
+/* For a built-in suite (source = synth), a new text (isw_free) naming its generator with its
+ * parameters (and, for boore03, each record's scenario), for the cube's /records; *out NULL for
+ * record files and libraries. Errors: those of the generator, ISW_ERR_NOMEM. */
+isw_status isw_run_records_generator(const isw_job *job, char **out, isw_err *err);
+
 /* The sweep over the job's cases and levels and the scaled records, as run executes it. The
  * sample-pointer arrays it borrows live in rs (isw_run_sweep_free); recs and factor are borrowed
  * and must outlive it. Errors: ISW_ERR_NOMEM, isw_sweep_init's. */

@@ -271,8 +271,10 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
     hsize_t dr = nr;
     rc |= write_strings(gr, "name", nr, m->record_name, "record name", &s_rec);
     rc |= write_strings(gr, "source", nr, m->record_source,
-                        "where the record came from: a path, LIB.h5:NAME, or synth:SEED:I",
+                        "where the record came from: a path, LIB.h5:NAME, or synth:[model=M:]seed=S:I",
                         NULL);
+    if (m->records_generator)
+        rc |= attr_str(gr, "generator", m->records_generator);
     if (rc)
         goto out;
     rc |= H5DSset_scale(s_rec, "record") < 0;

@@ -50,11 +50,11 @@ static const char *const sec_names[SEC_NKINDS] = {"job",           "grid",      
                                                   "damage_states", "integration", "output"};
 
 /* The keys each section accepts; anything else is an error. NULL-terminated. */
-static const char *const sec_keys[SEC_NKINDS][10] = {
+static const char *const sec_keys[SEC_NKINDS][12] = {
     [SEC_JOB] = {"name", "mass", "g", "case_stride", "case_offset", NULL},
     [SEC_GRID] = {"law", "C", "K", "h1h0", "h1", "h0", "mu0", "r", "vd", NULL},
     [SEC_RECORDS] = {"source", "count", "seed", "path", "include", "exclude", "format", "dt",
-                     "unit", NULL},
+                     "unit", "model", NULL},
     [SEC_TARGET] = {"spectrum", "site_class", "design_group", "damping", "beyond_6s", "file", NULL},
     [SEC_SCALING] = {"method", "band", "periods", "grid", "t1", NULL},
     [SEC_LEVELS] = {"pga", NULL},
@@ -1161,10 +1161,15 @@ static int do_records(parser *p, isw_job *job)
         r->count = (size_t)v;
         r->seed = 1;
         if ((k = get(s, "seed")) && !get_uint(p, s, k, 0, UINT64_MAX - 10, &r->seed)) return 0;
+        static const char *const models[] = {"boore03", "matched", NULL};
+        int m = ISW_SYNTH_BOORE03;
+        if ((k = get(s, "model")) && (m = get_word(p, s, k, models)) < 0) return 0;
+        r->model = (isw_synth_model)m;
         return 1;
     }
     if (!forbid(p, s, "count", "with source = synth") ||
-        !forbid(p, s, "seed", "with source = synth"))
+        !forbid(p, s, "seed", "with source = synth") ||
+        !forbid(p, s, "model", "with source = synth"))
         return 0;
     if (!require(p, s, "path", &k,
                  src == ISW_RECSRC_FILES ? "(a folder, a file or @LIST)" : "(LIB.h5)"))
@@ -1501,6 +1506,8 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
     const isw_job_records *r = &job->records;
     sb_printf(&b, "\nrecords %d %zu %" PRIu64 " %d %zu:%s\n", (int)r->source, r->count, r->seed,
               r->is_list, r->path ? strlen(r->path) : 0, r->path ? r->path : "");
+    if (r->source == ISW_RECSRC_SYNTH) /* only then: other jobs' hashes stay what they were */
+        sb_printf(&b, "synth-model %d\n", (int)r->model);
     sb_strs(&b, "include", r->include, r->ninclude);
     sb_strs(&b, "exclude", r->exclude, r->nexclude);
     sb_printf(&b, "format %d", (int)r->opts.format);
@@ -1852,6 +1859,11 @@ const char *isw_job_site_name(isw_site_class s)
 {
     static const char *const names[] = {"I0", "I1", "II", "III", "IV"};
     return (unsigned)s < 5 ? names[s] : "?";
+}
+
+const char *isw_job_synth_model_name(isw_synth_model m)
+{
+    return m == ISW_SYNTH_BOORE03 ? "boore03" : m == ISW_SYNTH_MATCHED ? "matched" : "?";
 }
 
 const char *isw_job_recsrc_name(isw_recsrc s)
