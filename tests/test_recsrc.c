@@ -127,7 +127,7 @@ static void test_synth_strings(void)
     char buf[256];
     isw_recsrc_synth sy = isw_recsrc_synth_default();
     isw_recsrc_synth_source(&sy, 0, buf, sizeof buf);
-    CHECK(!strcmp(buf, "synth:seed=1,count=20:0"));
+    CHECK(!strcmp(buf, "synth:model=matched,seed=1,count=20:0"));
     sy.seed = 3;
     sy.count = 5;
     sy.site = ISW_SITE_II;
@@ -135,10 +135,19 @@ static void test_synth_strings(void)
     sy.damping = 0.07;
     sy.beyond_6s = ISW_GB_TAIL_CLAMP;
     isw_recsrc_synth_source(&sy, 4, buf, sizeof buf);
-    CHECK(!strcmp(buf, "synth:seed=3,count=5,site=II,group=2,beyond_6s=clamp,damping=0.07:4"));
+    CHECK(!strcmp(buf, "synth:model=matched,seed=3,count=5,site=II,group=2,beyond_6s=clamp,"
+                      "damping=0.07:4"));
     sy.target_file = "/t/sa.txt";
     isw_recsrc_synth_source(&sy, 1, buf, sizeof buf);
-    CHECK(!strcmp(buf, "synth:seed=3,count=5,target=/t/sa.txt,damping=0.07:1"));
+    CHECK(!strcmp(buf, "synth:model=matched,seed=3,count=5,target=/t/sa.txt,damping=0.07:1"));
+    /* boore03 records depend on neither the target nor the peak convention */
+    sy.model = ISW_SYNTH_BOORE03;
+    sy.peak = ISW_PEAK_INSTEP;
+    isw_recsrc_synth_source(&sy, 2, buf, sizeof buf);
+    CHECK(!strcmp(buf, "synth:model=boore03,seed=3,count=5:2"));
+    sy.dt_s = 0.005;
+    isw_recsrc_synth_source(&sy, 2, buf, sizeof buf);
+    CHECK(!strcmp(buf, "synth:model=boore03,seed=3,count=5,dt=0.005:2"));
     /* refused before a suite is generated */
     static const struct {
         const char *spec;
@@ -153,6 +162,7 @@ static void test_synth_strings(void)
         {"synth:seed=1,site=V:0", ISW_ERR_PARSE, "bad site"},
         {"synth:damping=1:0", ISW_ERR_PARSE, "bad damping"},
         {"synth:seed:0", ISW_ERR_PARSE, "not KEY=VALUE"},
+        {"synth:model=boore:0", ISW_ERR_PARSE, "bad model"},
         {"synth:seed=1", ISW_ERR_USAGE, "whole suite of 20"},
         {"synth:count=0:0", ISW_ERR_PARSE, "bad count"},
     };

@@ -80,8 +80,10 @@ void isw_recsrc_paths_free(char **paths, size_t n);
 
 /* The synthetic suite a synth: string names. */
 typedef struct isw_recsrc_synth {
+    isw_synth_model model;   /* the generator; a string without model= is the matched suite */
     uint64_t seed;
     size_t count;
+    double dt_s;             /* boore03: the sample step (0.01) */
     isw_site_class site;     /* GB 50011 target (when target_file is NULL) */
     int group;               /* design group 1..3 */
     double damping;          /* of the target and of the matched spectra */
@@ -90,7 +92,8 @@ typedef struct isw_recsrc_synth {
     isw_peak_mode peak;      /* the spectral peak convention the matching uses */
 } isw_recsrc_synth;
 
-/* The defaults of a synth: string (seed 1, count 20, GB 50011 III group 1, 0.05, extend). */
+/* The defaults of a synth: string (model matched, seed 1, count 20, dt 0.01, GB 50011 III group
+ * 1, 0.05, extend, sub-steps). */
 isw_recsrc_synth isw_recsrc_synth_default(void);
 
 /* A job's [records] as the resolver sees them. Files or library: the SPEC (path_abs, '@' first
@@ -107,8 +110,9 @@ isw_recsrc_synth isw_recsrc_job_synth(const isw_job *job);
 isw_status isw_recsrc_synth_suite(const isw_recsrc_synth *sy, const isw_target *tgt,
                                   isw_record ***recs, isw_err *err);
 
-/* The synth: string of record i of the suite (keys at their defaults are left out, except seed
- * and count). Returns the length snprintf would write. */
+/* The synth: string of record i of the suite: model, seed and count always, the other keys
+ * only where they differ from their defaults and matter to the model (a boore03 record does not
+ * depend on the target or the peak convention). Returns the length snprintf would write. */
 int isw_recsrc_synth_source(const isw_recsrc_synth *sy, size_t i, char *buf, size_t len);
 
 #endif

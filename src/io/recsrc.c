@@ -16,6 +16,7 @@
 #include <sys/stat.h>
 
 #include "isosweep/reclib.h"
+#include "isosweep/stochastic.h"
 #include "isosweep/synth.h"
 
 isw_recsrc_opts isw_recsrc_opts_default(void)
@@ -60,6 +61,7 @@ isw_recsrc_synth isw_recsrc_job_synth(const isw_job *job)
     sy.damping = job->target.damping;
     sy.beyond_6s = job->target.beyond_6s;
     sy.peak = job->scaling.peak;
+    sy.model = job->records.model;
     sy.target_file = job->target.kind == ISW_TARGET_TABLE ? job->target.file_abs : NULL;
     return sy;
 }
@@ -336,8 +338,10 @@ static const char *const tail_names[] = {"extend", "clamp", "none", NULL};
 
 isw_recsrc_synth isw_recsrc_synth_default(void)
 {
-    isw_recsrc_synth s = {.seed = 1,
+    isw_recsrc_synth s = {.model = ISW_SYNTH_MATCHED,
+                          .seed = 1,
                           .count = 20,
+                          .dt_s = 0.01,
                           .site = ISW_SITE_III,
                           .group = 1,
                           .damping = 0.05,
@@ -361,25 +365,34 @@ int isw_recsrc_synth_source(const isw_recsrc_synth *sy, size_t i, char *buf, siz
     isw_recsrc_synth d = isw_recsrc_synth_default();
     char extra[PATH_MAX + 128] = "", num[40];
     size_t x = 0;
-    if (sy->target_file) {
-        x += (size_t)snprintf(extra + x, sizeof extra - x, ",target=%s", sy->target_file);
+    if (sy->model == ISW_SYNTH_BOORE03) {
+        if (sy->dt_s != d.dt_s) {
+            exact(num, sizeof num, sy->dt_s);
+            snprintf(extra, sizeof extra, ",dt=%s", num);
+        }
     } else {
-        if (sy->site != d.site && (unsigned)sy->site < 5)
-            x += (size_t)snprintf(extra + x, sizeof extra - x, ",site=%s", site_names[sy->site]);
-        if (sy->group != d.group && x < sizeof extra)
-            x += (size_t)snprintf(extra + x, sizeof extra - x, ",group=%d", sy->group);
-        if (sy->beyond_6s != d.beyond_6s && (unsigned)sy->beyond_6s < 3 && x < sizeof extra)
-            x += (size_t)snprintf(extra + x, sizeof extra - x, ",beyond_6s=%s",
-                                  tail_names[sy->beyond_6s]);
+        if (sy->target_file) {
+            x += (size_t)snprintf(extra + x, sizeof extra - x, ",target=%s", sy->target_file);
+        } else {
+            if (sy->site != d.site && (unsigned)sy->site < 5)
+                x += (size_t)snprintf(extra + x, sizeof extra - x, ",site=%s",
+                                      site_names[sy->site]);
+            if (sy->group != d.group && x < sizeof extra)
+                x += (size_t)snprintf(extra + x, sizeof extra - x, ",group=%d", sy->group);
+            if (sy->beyond_6s != d.beyond_6s && (unsigned)sy->beyond_6s < 3 && x < sizeof extra)
+                x += (size_t)snprintf(extra + x, sizeof extra - x, ",beyond_6s=%s",
+                                      tail_names[sy->beyond_6s]);
+        }
+        if (sy->damping != d.damping && x < sizeof extra) {
+            exact(num, sizeof num, sy->damping);
+            x += (size_t)snprintf(extra + x, sizeof extra - x, ",damping=%s", num);
+        }
+        if (sy->peak != d.peak && x < sizeof extra)
+            snprintf(extra + x, sizeof extra - x, ",peak=%s", isw_peak_mode_name(sy->peak));
     }
-    if (sy->damping != d.damping && x < sizeof extra) {
-        exact(num, sizeof num, sy->damping);
-        x += (size_t)snprintf(extra + x, sizeof extra - x, ",damping=%s", num);
-    }
-    if (sy->peak != d.peak && x < sizeof extra)
-        snprintf(extra + x, sizeof extra - x, ",peak=%s", isw_peak_mode_name(sy->peak));
-    return snprintf(buf, len, "synth:seed=%llu,count=%zu%s:%zu", (unsigned long long)sy->seed,
-                    sy->count, extra, i);
+    return snprintf(buf, len, "synth:model=%s,seed=%llu,count=%zu%s:%zu",
+                    isw_job_synth_model_name(sy->model), (unsigned long long)sy->seed, sy->count,
+                    extra, i);
 }
 
 static int word(const char *v, const char *const *names)
@@ -454,10 +467,17 @@ static isw_status synth_parse(const char *spec, isw_recsrc_synth *sy, size_t *in
         } else if (strcmp(kv, "peak") == 0) {
             ok = (w = isw_peak_mode_parse(v)) >= 0;
             sy->peak = (isw_peak_mode)(ok ? w : 0);
+        } else if (strcmp(kv, "model") == 0) {
+            ok = strcmp(v, "boore03") == 0 || strcmp(v, "matched") == 0;
+            sy->model = v[0] == 'b' ? ISW_SYNTH_BOORE03 : ISW_SYNTH_MATCHED;
+        } else if (strcmp(kv, "dt") == 0) {
+            char *end;
+            sy->dt_s = strtod(v, &end);
+            ok = *v && !*end && sy->dt_s > 0 && sy->dt_s <= 0.05;
         } else {
             return isw_err_set(err, ISW_ERR_PARSE,
-                               "%s: unknown key '%s' (seed, count, site, group, damping, "
-                               "beyond_6s, target, peak)",
+                               "%s: unknown key '%s' (model, seed, count, dt, site, group, "
+                               "damping, beyond_6s, target, peak)",
                                spec, kv);
         }
         if (!ok) return isw_err_set(err, ISW_ERR_PARSE, "%s: bad %s '%s'", spec, kv, v);
@@ -474,13 +494,22 @@ isw_status isw_recsrc_synth_suite(const isw_recsrc_synth *sy, const isw_target *
                                   isw_record ***out, isw_err *err)
 {
     *out = NULL;
-    isw_synth_opts so = isw_synth_opts_default();
-    so.count = sy->count;
-    so.seed = sy->seed;
-    so.zeta = sy->damping;
-    so.peak = sy->peak;
     isw_record **recs = NULL;
-    isw_status st = isw_synth_suite(tgt, &so, &recs, NULL, err);
+    isw_status st;
+    if (sy->model == ISW_SYNTH_BOORE03) {
+        isw_stoch_opts so = isw_stoch_opts_default();
+        so.count = sy->count;
+        so.seed = sy->seed;
+        so.dt_s = sy->dt_s;
+        st = isw_stoch_suite(&so, &recs, NULL, err);
+    } else {
+        isw_synth_opts so = isw_synth_opts_default();
+        so.count = sy->count;
+        so.seed = sy->seed;
+        so.zeta = sy->damping;
+        so.peak = sy->peak;
+        st = isw_synth_suite(tgt, &so, &recs, NULL, err);
+    }
     for (size_t r = 0; st == ISW_OK && r < sy->count; r++) {
         int len = isw_recsrc_synth_source(sy, r, NULL, 0);
         char *s = len > 0 ? isw_alloc((size_t)len + 1) : NULL;
