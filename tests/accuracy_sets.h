@@ -2,8 +2,9 @@
  * analyses and the count that check MODEL.md's initial state on them. Header-only (static
  * functions); include after check.h.
  *
- * A set is "builtin": the built-in synthetic suite generated here (isw_synth_suite, seed 1,
- * SETS_SYNTH_COUNT records; deterministic, so every clone runs the same analyses), each record
+ * A set is "builtin": the default built-in suite generated here (the boore03 stochastic records
+ * of stochastic.h, seed 1, SETS_SYNTH_COUNT records; deterministic, so every clone runs the same
+ * analyses, and physical, as the records users sweep without downloading any), each record
  * with its three start-large variants (recstart.h); or "fema": the FEMA P695 far-field records
  * of ISW_SHARED_DIR (the test skips when they are absent), with the variants of every
  * SETS_FEMA_EVERY-th record. */
@@ -17,7 +18,7 @@
 #include "isosweep/reclib.h"
 #include "isosweep/recstart.h"
 #include "isosweep/spectrum.h"
-#include "isosweep/synth.h"
+#include "isosweep/stochastic.h"
 
 #define SETS_SYNTH_COUNT 6
 #define SETS_FEMA_EVERY 4
@@ -61,18 +62,13 @@ static int recset_load(const char *which, recset *s)
         s->fema = 1;
         every = SETS_FEMA_EVERY;
     } else if (strcmp(which, "builtin") == 0) {
-        isw_target *tgt = NULL;
-        isw_synth_opts so = isw_synth_opts_default();
+        isw_stoch_opts so = isw_stoch_opts_default();
         so.count = SETS_SYNTH_COUNT;
         so.seed = 1;
-        so.tol_mean = so.tol_record = 1.0; /* the accuracy needs the records' shape only */
-        if (isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, &tgt, &err) != ISW_OK ||
-            isw_synth_suite(tgt, &so, &base, NULL, &err) != ISW_OK) {
+        if (isw_stoch_suite(&so, &base, NULL, &err) != ISW_OK) {
             fprintf(stderr, "%s\n", err.msg);
-            isw_target_free(tgt);
             return 1;
         }
-        isw_target_free(tgt);
         nbase = so.count;
     } else {
         fprintf(stderr, "usage: test [builtin|fema]\n");
@@ -102,7 +98,7 @@ static int recset_load(const char *which, recset *s)
         return 1;
     }
     snprintf(s->what, sizeof s->what, "%zu %s records and %zu start-large variants (of every %s)",
-             nbase, s->fema ? "FEMA" : "built-in synthetic (seed 1)", s->n - nbase,
+             nbase, s->fema ? "FEMA" : "built-in (boore03, seed 1)", s->n - nbase,
              every == 1 ? "record" : "4th record");
     return 0;
 }

@@ -1,7 +1,7 @@
 /* test_convergence.c - MODEL.md's accuracy on real-like records: the default method against a
  * run at a 16x finer step, over a spread of the paper's Table 3 cases and intensities, and the
  * paper's explicit scheme on the same runs, which must be clearly worse. The record set is the
- * argument (accuracy_sets.h): "builtin", the built-in synthetic suite generated in the test
+ * argument (accuracy_sets.h): "builtin", the default built-in suite (boore03) generated in the test
  * (runs everywhere), or "fema", the FEMA P695 far-field records (skipped when ../shared is
  * absent); each with start-large variants (recstart.h) that also run the initial-state cases of
  * accuracy_sets.h, where friction cannot hold a large first sample and where it can; the stuck-
