@@ -310,7 +310,7 @@ static void test_defaults_and_layout(void)
           job->records.seed == 1);
     CHECK(job->target.kind == ISW_TARGET_GB50011 && job->target.site_class == ISW_SITE_III &&
           job->target.design_group == 1 && job->target.damping == 0.05 &&
-          job->target.beyond_6s == ISW_GB_TAIL_LINEAR);
+          job->target.beyond_6s == ISW_GB_TAIL_SD);
     CHECK(job->scaling.method == ISW_SCALE_LOGLS && job->scaling.band_lo_s == 0.1 &&
           job->scaling.band_hi_s == 6.0 && job->scaling.periods == 100 &&
           job->scaling.grid == ISW_PGRID_LOG);
@@ -363,6 +363,30 @@ static void test_defaults_and_layout(void)
     job = parse_ok(M "[integration]\nmethod = event32\n", "t.job");
     if (!job) return;
     CHECK(job->kopts.method == ISW_METHOD_EVENT32);
+    isw_job_free(job);
+}
+
+/* The tail of the GB 50011 target beyond 6 s: constant spectral displacement by default, the
+ * former linear extension under either of its names. */
+static void test_tail_words(void)
+{
+    static const struct {
+        const char *word;
+        isw_gb_tail tail;
+    } w[] = {{"constant_sd", ISW_GB_TAIL_SD},
+             {"extend", ISW_GB_TAIL_LINEAR},
+             {"linear", ISW_GB_TAIL_LINEAR},
+             {"clamp", ISW_GB_TAIL_CLAMP},
+             {"none", ISW_GB_TAIL_NONE}};
+    for (size_t i = 0; i < sizeof w / sizeof w[0]; i++) {
+        char text[512];
+        snprintf(text, sizeof text, "%s[target]\nbeyond_6s = %s\n", M, w[i].word);
+        isw_job *job = parse_ok(text, "t.job");
+        CHECK(job && job->target.beyond_6s == w[i].tail);
+        isw_job_free(job);
+    }
+    isw_job *job = parse_ok(M, "t.job");
+    CHECK(job && job->target.beyond_6s == ISW_GB_TAIL_DEFAULT);
     isw_job_free(job);
 }
 
@@ -529,6 +553,7 @@ static void test_hash(void)
         M "[target]\nsite_class = II\n",
         M "[target]\ndamping = 0.02\n",
         M "[target]\nbeyond_6s = clamp\n",
+        M "[target]\nbeyond_6s = extend\n",
         M "[target]\nspectrum = file\nfile = t.txt\n",
         M "[scaling]\nmethod = pga\n",
         M "[scaling]\nband = 0.2:6\n",
@@ -863,6 +888,7 @@ int main(void)
     test_bad_table();
     test_syntax_odds();
     test_defaults_and_layout();
+    test_tail_words();
     test_ranges();
     test_union();
     test_sample();

@@ -1,6 +1,7 @@
 /* test_spectrum.c - response spectra against closed forms, period grids, the GB 50011 curve at
  * its branch points, user target tables (errors with file:line) and scaling exactness. */
 #include <stdint.h>
+#include <string.h>
 #include <time.h>
 
 #include "check.h"
@@ -289,6 +290,43 @@ static void test_gb50011(void)
     CHECK(isw_gb_tail_parse("clamp") == ISW_GB_TAIL_CLAMP && isw_gb_tail_parse("x") == -1);
 }
 
+/* Beyond 6 s the default target has constant spectral displacement, Sa(6 s) (6/T)^2; the
+ * former linear extension stays available under its name with its former values. */
+static void test_gb50011_tail(void)
+{
+    CHECK(ISW_GB_TAIL_DEFAULT == ISW_GB_TAIL_SD);
+    CHECK(isw_gb_tail_parse("constant_sd") == ISW_GB_TAIL_SD);
+    for (int k = 0; k <= 3; k++)
+        CHECK(isw_gb_tail_parse(isw_gb_tail_name((isw_gb_tail)k)) == k);
+    CHECK(strcmp(isw_gb_tail_name((isw_gb_tail)7), "?") == 0);
+    isw_gb50011 gb;
+    CHECK(isw_gb50011_init(&gb, "III", 1, 0.05, 1.0, ISW_GB_TAIL_DEFAULT, NULL) == ISW_OK);
+    double sa6 = isw_gb50011_sa_g(&gb, 6.0);
+    CHECK_NEAR(sa6, 2.25 * (pow(0.2, 0.9) - 0.02 * 3.75), 1e-14); /* the code's curve to 6 s */
+    CHECK(isw_gb50011_sa_g(&gb, 8.0) == sa6 * (6.0 / 8.0) * (6.0 / 8.0));
+    const double pi = 3.14159265358979323846;
+    double sd6 = sa6 * 9.81 * (6.0 / (2 * pi)) * (6.0 / (2 * pi));
+    CHECK_NEAR(sd6, 3.2, 0.05); /* m at PGA 1 g */
+    for (double t = 6.0; t <= 30.0; t += 0.37) {
+        double sd = isw_gb50011_sa_g(&gb, t) * 9.81 * (t / (2 * pi)) * (t / (2 * pi));
+        CHECK_NEAR(sd / sd6, 1.0, 1e-13);
+    }
+    /* continuous at 6 s */
+    CHECK_NEAR(isw_gb50011_sa_g(&gb, 6.0 + 1e-9) / sa6, 1.0, 1e-9);
+    /* the linear tail: its former values (Sd(10 s) = 4.5 m at 1 g) */
+    gb.tail = ISW_GB_TAIL_LINEAR;
+    double sa10 = isw_gb50011_sa_g(&gb, 10.0);
+    CHECK_NEAR(sa10, 2.25 * (pow(0.2, 0.9) - 0.02 * 7.75), 1e-14);
+    CHECK_NEAR(isw_gb50011_sa_g(&gb, 8.0), 2.25 * (pow(0.2, 0.9) - 0.02 * 5.75), 1e-14);
+    CHECK_NEAR(sa10 * 9.81 * (10.0 / (2 * pi)) * (10.0 / (2 * pi)), 4.5, 0.05);
+    /* and the target's name says which tail it has */
+    isw_target *tgt = NULL;
+    CHECK(isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_DEFAULT, &tgt, NULL) == ISW_OK);
+    CHECK_STR_CONTAINS(tgt->name, "tail constant_sd");
+    CHECK(isw_target_sa_g(tgt, 12.0) == sa6 * 0.5 * 0.5);
+    isw_target_free(tgt);
+}
+
 static void test_target_table(void)
 {
     const char *txt = "# T Sa\n0.1 1.0\n\n1.0, 0.1   # comment\n10 0.01\n";
@@ -433,6 +471,7 @@ int main(void)
     test_speed();
     test_periods();
     test_gb50011();
+    test_gb50011_tail();
     test_target_table();
     test_scaling();
     return check_report("spectrum");

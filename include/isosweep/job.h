@@ -61,7 +61,7 @@ typedef struct isw_job_target {
     isw_site_class site_class; /* gb50011 */
     int design_group;          /* gb50011: 1..3 */
     double damping;            /* ratio of critical, 0 < damping < 1 (default 0.05) */
-    isw_gb_tail beyond_6s;     /* gb50011 (spectrum.h: extend = ISW_GB_TAIL_LINEAR) */
+    isw_gb_tail beyond_6s;     /* gb50011 (spectrum.h; default ISW_GB_TAIL_DEFAULT) */
     char *file;                /* file: as written; NULL for gb50011 */
     char *file_abs;            /* file resolved against the job file's folder */
 } isw_job_target;

@@ -74,15 +74,24 @@ void isw_periods_fill(double lo_s, double hi_s, size_t n, int log_spaced, double
 
 /* ---- Target spectra -------------------------------------------------------------------- */
 
-/* What GB 50011's curve does beyond its 6 s end (MODEL.md: a documented extension). */
+/* What GB 50011's curve does beyond its 6 s end (the code defines it to 6 s only). The
+ * default is ISW_GB_TAIL_SD: constant spectral displacement, Sa(T) = Sa(6 s) (6/T)^2, the form
+ * of ASCE 7's T_L and Eurocode 8's T_D branches, started at the code's own end. The values are
+ * fixed (they appear in job hashes); ISW_GB_TAIL_DEFAULT names the default. */
 typedef enum isw_gb_tail {
     ISW_GB_TAIL_LINEAR = 0, /* continue the last linear branch to 10 s, constant after */
-    ISW_GB_TAIL_CLAMP,      /* the 6 s value for every T > 6 s */
-    ISW_GB_TAIL_NONE        /* undefined (NaN) beyond 6 s */
+    ISW_GB_TAIL_CLAMP = 1,  /* the 6 s value for every T > 6 s */
+    ISW_GB_TAIL_NONE = 2,   /* undefined (NaN) beyond 6 s */
+    ISW_GB_TAIL_SD = 3      /* constant spectral displacement: Sa(6 s) (6/T)^2 */
 } isw_gb_tail;
 
-/* Parse "linear", "clamp", "none"; -1 when unknown. */
+#define ISW_GB_TAIL_DEFAULT ISW_GB_TAIL_SD
+
+/* Parse "constant_sd", "linear", "clamp", "none"; -1 when unknown. */
 int isw_gb_tail_parse(const char *name);
+
+/* The name isw_gb_tail_parse accepts for a tail ("?" for a value outside the enum). */
+const char *isw_gb_tail_name(isw_gb_tail tail);
 
 /* The GB 50011-2010 seismic influence coefficient curve (its Figure 5.1.5). */
 typedef struct isw_gb50011 {

@@ -14,7 +14,7 @@ isw_status isw_cli_suite_load(const char *spec, size_t count, isw_record ***recs
     *nrec = 0;
     *factor = NULL;
     isw_target *tgt = NULL;
-    isw_status st = isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, &tgt, err);
+    isw_status st = isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_DEFAULT, &tgt, err);
     if (st == ISW_OK && spec) {
         isw_record_opts ro = isw_record_opts_default();
         st = isw_records_load(spec, &ro, recs, nrec, err);

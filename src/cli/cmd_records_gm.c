@@ -92,7 +92,7 @@ typedef struct target_args {
 
 static target_args target_args_default(void)
 {
-    target_args t = {"gb50011", NULL, "III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR};
+    target_args t = {"gb50011", NULL, "III", 1, 0.05, 1.0, ISW_GB_TAIL_DEFAULT};
     return t;
 }
 
@@ -112,7 +112,9 @@ static const char *target_help(void)
            "  --group N           design group 1, 2, 3 (1)\n"
            "  --damping Z         damping ratio of spectra and target (0.05)\n"
            "  --pga G             target PGA in g; alpha_max = 2.25 PGA (1)\n"
-           "  --tail MODE         beyond 6 s: linear (continue to 10 s), clamp, none (linear)\n"
+           "  --tail MODE         beyond 6 s: constant_sd (Sa(6 s) (6/T)^2, constant spectral\n"
+           "                      displacement), linear (last branch continued to 10 s), clamp,\n"
+           "                      none (constant_sd)\n"
            "  --target-file F     a two-column table 'T_s Sa_g' instead (log-log interpolated)\n";
 }
 
@@ -143,7 +145,7 @@ static int target_opt(const char *cmd, int c, const char *arg, target_args *t)
     case 1007:
         t->tail = isw_gb_tail_parse(arg);
         if (t->tail < 0) {
-            isw_cli_error(cmd, "--tail: '%s' is not linear, clamp or none", arg);
+            isw_cli_error(cmd, "--tail: '%s' is not constant_sd, linear, clamp or none", arg);
             return -1;
         }
         return 1;

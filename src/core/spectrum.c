@@ -387,6 +387,8 @@ isw_status isw_periods_parse(const char *spec, double **out_s, size_t *n, isw_er
 
 int isw_gb_tail_parse(const char *name)
 {
+    if (strcmp(name, "constant_sd") == 0)
+        return ISW_GB_TAIL_SD;
     if (strcmp(name, "linear") == 0)
         return ISW_GB_TAIL_LINEAR;
     if (strcmp(name, "clamp") == 0)
@@ -394,6 +396,12 @@ int isw_gb_tail_parse(const char *name)
     if (strcmp(name, "none") == 0)
         return ISW_GB_TAIL_NONE;
     return -1;
+}
+
+const char *isw_gb_tail_name(isw_gb_tail tail)
+{
+    static const char *names[] = {"linear", "clamp", "none", "constant_sd"};
+    return (unsigned)tail < sizeof names / sizeof names[0] ? names[tail] : "?";
 }
 
 double isw_gb50011_tg_s(const char *site, int group)
@@ -447,6 +455,8 @@ double isw_gb50011_sa_g(const isw_gb50011 *gb, double t)
     if (t > 6.0) {
         if (gb->tail == ISW_GB_TAIL_NONE)
             return NAN;
+        if (gb->tail == ISW_GB_TAIL_SD) /* Sd(T) = Sd(6 s): Sa scales as T^-2 */
+            return isw_gb50011_sa_g(gb, 6.0) * (6.0 / t) * (6.0 / t);
         if (gb->tail == ISW_GB_TAIL_CLAMP)
             t = 6.0;
         else if (t > 10.0)
@@ -486,9 +496,8 @@ isw_status isw_target_gb50011(const char *site, int group, double zeta, double p
         return st;
     isw_target *t = isw_calloc(1, sizeof *t);
     char name[128];
-    static const char *tails[] = {"linear", "clamp", "none"};
     snprintf(name, sizeof name, "GB 50011-2010 site %s group %d zeta %g PGA %g g tail %s", site,
-             group, zeta, pga_g, tails[tail]);
+             group, zeta, pga_g, isw_gb_tail_name(tail));
     if (t)
         t->name = isw_strdup(name);
     if (!t || !t->name) {

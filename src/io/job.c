@@ -1212,7 +1212,8 @@ static int do_target(parser *p, isw_job *job)
 {
     static const char *const kinds[] = {"gb50011", "file", NULL};
     static const char *const sites[] = {"I0", "I1", "II", "III", "IV", NULL};
-    static const char *const beyond[] = {"extend", "clamp", "none", NULL};
+    /* indices 0-3 are the isw_gb_tail values; "linear" is extend's other name */
+    static const char *const beyond[] = {"extend", "clamp", "none", "constant_sd", "linear", NULL};
     section *s = find_sec(p, SEC_TARGET);
     isw_job_target *t = &job->target;
     const kv *k;
@@ -1222,7 +1223,7 @@ static int do_target(parser *p, isw_job *job)
     t->site_class = ISW_SITE_III;
     t->design_group = 1;
     t->damping = 0.05;
-    t->beyond_6s = ISW_GB_TAIL_LINEAR;
+    t->beyond_6s = ISW_GB_TAIL_DEFAULT;
     if (!s) return 1;
     if ((k = get(s, "spectrum")) && (v = get_word(p, s, k, kinds)) >= 0)
         t->kind = (isw_target_kind)v;
@@ -1251,7 +1252,7 @@ static int do_target(parser *p, isw_job *job)
     }
     if ((k = get(s, "beyond_6s"))) {
         if ((v = get_word(p, s, k, beyond)) < 0) return 0;
-        t->beyond_6s = (isw_gb_tail)v;
+        t->beyond_6s = v == 4 ? ISW_GB_TAIL_LINEAR : (isw_gb_tail)v;
     }
     return 1;
 }
