@@ -34,7 +34,7 @@ int main(void)
 {
     test_rng();
     isw_target *tgt = NULL;
-    CHECK(isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, &tgt, NULL) == ISW_OK);
+    CHECK(isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_DEFAULT, &tgt, NULL) == ISW_OK);
     if (!tgt)
         return check_report("synth");
     isw_synth_opts o = isw_synth_opts_default();

@@ -14,6 +14,16 @@
  * suite mean is outside +-tol_mean, the record pushing hardest in the direction of the mean's
  * worst deviation is regenerated from its next stream (at most 2 x count times).
  *
+ * Inside every pass (frequency-domain correction and wavelet iteration alike) the record goes
+ * through a zero-phase low-cut (lowcut_hz, 0.05 Hz: a 4th-order Butterworth high-pass applied
+ * forward and backward, |H(f)|^2 = 1 / (1 + (fc/f)^8), on the zero-padded record, as in PEER's
+ * acausal processing), then the record's start and end tapers, then the exact baseline
+ * correction: the band check always sees the record as it is returned. The band check measures
+ * each record, and the suite mean, on the matching periods and on a denser log grid (check_n
+ * periods over the band), so the deviations it reports, and the tolerances it enforces, hold
+ * between the matching periods too. lowcut_hz = 0 and check_n = 0 give the former generator,
+ * bit for bit (with the target it was given: GB 50011 with the linear tail).
+ *
  * Determinism: a fixed number of passes (never a data-dependent stop), FFTW_ESTIMATE |
  * FFTW_NO_SIMD plans, no rand(), and samples rounded to multiples of 2^-32 g at the end, so the
  * same seed gives byte-identical suites across runs and, as far as libm's exp/sin/cos agree,
@@ -43,12 +53,15 @@ typedef struct isw_synth_opts {
     double tol_mean;       /* the suite's arithmetic mean within +-tol_mean (0.05) */
     unsigned passes;       /* correction passes per noise stream, fixed for determinism (20) */
     unsigned refine;       /* wavelet refinement iterations after them (6; 0: none) */
+    double lowcut_hz;      /* zero-phase low-cut corner inside every pass (0.05; 0: none) */
+    size_t check_n;        /* log-spaced periods over the band also checked (391; 0: none) */
 } isw_synth_opts;
 
 /* The defaults above. */
 isw_synth_opts isw_synth_opts_default(void);
 
-/* How well the suite matched (all deviations are |PSA/target - 1| in %, log-spaced periods). */
+/* How well the suite matched (all deviations are |PSA/target - 1| in %, log-spaced periods:
+ * over the band, the matching periods and the check_n check periods together). */
 typedef struct isw_synth_report {
     size_t count;
     double *worst_pct;      /* [count] max deviation of each record over the band */

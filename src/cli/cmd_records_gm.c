@@ -575,7 +575,8 @@ static void synth_help(FILE *fp)
 {
     fprintf(fp,
             "usage: isosweep records synth -o LIB.h5 [--count N] [--seed S] [TARGET OPTIONS]\n"
-            "           [--dt S] [--npts N] [--passes N] [--force]\n\n"
+            "           [--dt S] [--npts N] [--passes N] [--lowcut HZ] [--check-periods N]\n"
+            "           [--force]\n\n"
             "Generates the built-in suite: N spectrum-compatible artificial accelerograms named\n"
             "synth-01.. (each within +-10 %% of the target over 0.1-6 s, the suite mean within\n"
             "+-5 %%, log-spaced periods; end velocity and displacement zero), deterministic for a\n"
@@ -586,6 +587,10 @@ static void synth_help(FILE *fp)
             "  --dt S          sample step, s (0.01)\n"
             "  --npts N        samples per record (4096 = 40.96 s)\n"
             "  --passes N      correction passes per attempt (20)\n"
+            "  --lowcut HZ     zero-phase low-cut corner applied in every pass (0.05; 0: none)\n"
+            "  --check-periods N  log-spaced periods over 0.1-6 s checked besides the 100\n"
+            "                  matching ones (391; 0: the matching ones only)\n"
+            "  The former suite: --tail linear --lowcut 0 --check-periods 0\n"
             "  --force         overwrite an existing output\n\n"
             "%s",
             target_help());
@@ -593,7 +598,7 @@ static void synth_help(FILE *fp)
 
 /* The suite as an HDF5 record library, with its generation parameters as root attributes. */
 static isw_status write_suite(const char *out, isw_record **recs, const isw_synth_opts *so,
-                              const char *target, int force, isw_err *err)
+                              const char *target, const char *tail, int force, isw_err *err)
 {
     const isw_reclib_attr attrs[] = {
         {.name = "generator", .kind = ISW_RECLIB_ATTR_STRING, .s = "isosweep records synth"},
@@ -605,6 +610,9 @@ static isw_status write_suite(const char *out, isw_record **recs, const isw_synt
         {.name = "band_lo_s", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = so->band_lo_s},
         {.name = "band_hi_s", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = so->band_hi_s},
         {.name = "target", .kind = ISW_RECLIB_ATTR_STRING, .s = target},
+        {.name = "target_tail", .kind = ISW_RECLIB_ATTR_STRING, .s = tail},
+        {.name = "lowcut_hz", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = so->lowcut_hz},
+        {.name = "check_periods", .kind = ISW_RECLIB_ATTR_INT, .i = (long long)so->check_n},
     };
     return isw_reclib_write(out, (const isw_record *const *)recs, so->count, attrs,
                             sizeof attrs / sizeof attrs[0], force ? ISW_RECLIB_OVERWRITE : 0u, err);
@@ -619,6 +627,8 @@ static int cmd_synth(int argc, char **argv)
                                          {"dt", required_argument, NULL, 'd'},
                                          {"npts", required_argument, NULL, 'n'},
                                          {"passes", required_argument, NULL, 'p'},
+                                         {"lowcut", required_argument, NULL, 'L'},
+                                         {"check-periods", required_argument, NULL, 'C'},
                                          {"force", no_argument, NULL, 'f'},
                                          TARGET_LONGOPTS,
                                          {NULL, 0, NULL, 0}};
@@ -684,6 +694,22 @@ static int cmd_synth(int argc, char **argv)
             }
             so.passes = (unsigned)v;
             break;
+        case 'L':
+            if (isw_cli_double(cmd, "lowcut", optarg, &so.lowcut_hz) != 0) return ISW_EXIT_USAGE;
+            if (!(so.lowcut_hz >= 0.0 && so.lowcut_hz <= 1.0 / so.band_hi_s)) {
+                isw_cli_error(cmd, "--lowcut %g: must be in [0, %g] Hz (0: none)", so.lowcut_hz,
+                              1.0 / so.band_hi_s);
+                return ISW_EXIT_USAGE;
+            }
+            break;
+        case 'C':
+            if (isw_cli_long(cmd, "check-periods", optarg, &v) != 0) return ISW_EXIT_USAGE;
+            if (v < 0 || v == 1 || v > 100000) {
+                isw_cli_error(cmd, "--check-periods %ld: give 0 (none) or 2 to 100000", v);
+                return ISW_EXIT_USAGE;
+            }
+            so.check_n = (size_t)v;
+            break;
         case 'f':
             force = 1;
             break;
@@ -716,7 +742,9 @@ static int cmd_synth(int argc, char **argv)
     if (st == ISW_OK)
         st = isw_synth_suite(tgt, &so, &recs, &rep, &err);
     if (st == ISW_OK)
-        st = write_suite(out, recs, &so, tgt->name, force, &err);
+        st = write_suite(out, recs, &so, tgt->name,
+                         tgt->kind == ISW_TARGET_GB50011 ? isw_gb_tail_name(tgt->gb.tail) : "file",
+                         force, &err);
     if (st != ISW_OK) {
         isw_cli_error(cmd, "%s", err.msg);
     } else {

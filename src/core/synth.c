@@ -78,7 +78,9 @@ isw_synth_opts isw_synth_opts_default(void)
                         .tol_record = 0.10,
                         .tol_mean = 0.05,
                         .passes = 20,
-                        .refine = 6};
+                        .refine = 6,
+                        .lowcut_hz = 0.05,
+                        .check_n = 391};
     return o;
 }
 
@@ -133,8 +135,13 @@ typedef struct gen {
     size_t *bin_lo;       /* [nbin] control index below the bin's period */
     double *bin_w;        /* [nbin] weight of bin_lo+1 (log-period interpolation) */
     double *bin_taper;    /* [nbin] 1 inside the control range, tapering to 0 above it */
+    double *bin_lc;       /* [nbin] low-cut gain |H|^2 (NULL: no low-cut) */
+    size_t nchk;          /* check periods beyond the matching ones (o->check_n) */
+    double *chk_psa;      /* [nchk] PSA of the current record there */
+    size_t nb;            /* the band grid as reported: nper matching + nchk check periods */
+    double *band_p, *band_t;     /* [nb] its periods and target */
     double *long_p, *long_t;     /* long band grid and target */
-    double *band_psa, *long_psa; /* [count * n] final spectra */
+    double *band_psa, *long_psa; /* [count * nb], [count * nlong] final spectra */
     isw_psa_opts psa;
     /* wavelet refinement over control periods kband .. kband + wm - 1 */
     size_t wm, ws; /* wavelet periods ctrl_p[ws .. ws + wm - 1] */
@@ -178,9 +185,30 @@ static void baseline(gen *g)
         g->x[i] -= c1 * g->phi1[i] + c2 * g->phi2[i];
 }
 
+/* The zero-phase low-cut alone (when there is one), on the zero-padded record, then the
+ * record's start and end tapers; the caller does the baseline correction. */
+static void lowcut(gen *g)
+{
+    if (!g->bin_lc) return;
+    size_t n = g->o->npts;
+    memcpy(g->s, g->x, n * sizeof(double));
+    memset(g->s + n, 0, (g->nfft - n) * sizeof(double));
+    fftw_execute(g->fwd);
+    double inv_n = 1.0 / (double)g->nfft;
+    for (size_t k = 0; k < g->nbin; k++) {
+        double f = g->bin_lc[k] * inv_n;
+        g->spec[k][0] *= f;
+        g->spec[k][1] *= f;
+    }
+    fftw_execute(g->inv);
+    for (size_t i = 0; i < n; i++)
+        g->x[i] = g->s[i] * g->win[i];
+}
+
 /* One correction of the record: its Fourier amplitudes (zero-padded to 4x, so the spread of
- * the correction does not wrap around) times target/PSA at their periods, truncated back to
- * the record with its start and end tapers, then the baseline correction. */
+ * the correction does not wrap around) times target/PSA at their periods and the low-cut's
+ * gain, truncated back to the record with its start and end tapers, then the baseline
+ * correction. */
 static void correct(gen *g)
 {
     size_t n = g->o->npts;
@@ -197,6 +225,7 @@ static void correct(gen *g)
         double r = lo + 1 < g->nctrl ? (1.0 - w) * g->ctrl_lr[lo] + w * g->ctrl_lr[lo + 1]
                                      : g->ctrl_lr[g->nctrl - 1];
         double f = r * g->bin_taper[k] * inv_n;
+        if (g->bin_lc) f *= g->bin_lc[k];
         g->spec[k][0] *= f;
         g->spec[k][1] *= f;
     }
@@ -253,6 +282,10 @@ static void gen_free(gen *g)
     isw_free(g->bin_lo);
     isw_free(g->bin_w);
     isw_free(g->bin_taper);
+    isw_free(g->bin_lc);
+    isw_free(g->chk_psa);
+    isw_free(g->band_p);
+    isw_free(g->band_t);
     isw_free(g->long_p);
     isw_free(g->long_t);
     isw_free(g->band_psa);
@@ -321,6 +354,8 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
     g->nctrl = klo + o->nper + khi;
     size_t n = o->npts, count = o->count, nc = g->nctrl;
     size_t nlong = o->long_hi_s > 0.0 ? LONG_N : 0;
+    g->nchk = o->check_n;
+    g->nb = o->nper + g->nchk;
     g->s = fftw_malloc(nfft * sizeof(double));
     g->spec = fftw_malloc(g->nbin * sizeof(fftw_complex));
     g->x = isw_alloc(n * sizeof(double));
@@ -338,11 +373,16 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
     g->bin_taper = isw_alloc(g->nbin * sizeof(double));
     g->long_p = isw_alloc((nlong + 1) * sizeof(double));
     g->long_t = isw_alloc((nlong + 1) * sizeof(double));
-    g->band_psa = isw_alloc(count * o->nper * sizeof(double));
+    g->band_psa = isw_alloc(count * g->nb * sizeof(double));
+    g->band_p = isw_alloc(g->nb * sizeof(double));
+    g->band_t = isw_alloc(g->nb * sizeof(double));
+    g->chk_psa = isw_alloc((g->nchk + 1) * sizeof(double));
+    if (o->lowcut_hz > 0.0) g->bin_lc = isw_alloc(g->nbin * sizeof(double));
     g->long_psa = isw_alloc((count * nlong + 1) * sizeof(double));
     if (!g->s || !g->spec || !g->x || !g->best || !g->env || !g->win || !g->phi1 || !g->phi2 ||
         !g->ctrl_p || !g->ctrl_t || !g->ctrl_psa || !g->ctrl_lr || !g->bin_lo || !g->bin_w ||
-        !g->bin_taper || !g->long_p || !g->long_t || !g->band_psa || !g->long_psa)
+        !g->bin_taper || !g->long_p || !g->long_t || !g->band_psa || !g->long_psa || !g->band_p ||
+        !g->band_t || !g->chk_psa || (o->lowcut_hz > 0.0 && !g->bin_lc))
         return isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
     /* FFTW_ESTIMATE: no timing, so the plan (and its rounding) does not depend on the load;
      * FFTW_NO_SIMD: the same scalar codelets whatever the CPU's vector units. */
@@ -358,6 +398,10 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
     isw_status st = target_on(tgt, g->ctrl_p, nc, 1, g->ctrl_t, err);
     if (st == ISW_OK)
         st = target_on(tgt, g->ctrl_p + klo, o->nper, 0, g->ctrl_psa, err); /* a check only */
+    /* the band as checked: the matching periods, then the check periods */
+    memcpy(g->band_p, g->ctrl_p + klo, o->nper * sizeof(double));
+    if (g->nchk) isw_periods_fill(o->band_lo_s, o->band_hi_s, g->nchk, 1, g->band_p + o->nper);
+    if (st == ISW_OK) st = target_on(tgt, g->band_p, g->nb, 0, g->band_t, err);
     if (st == ISW_OK && nlong) {
         isw_periods_fill(o->long_lo_s, o->long_hi_s, nlong, 1, g->long_p);
         st = target_on(tgt, g->long_p, nlong, 0, g->long_t, err);
@@ -391,7 +435,10 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
         else if (t > plast)
             taper = 0.5 * (1.0 + cos(3.14159265358979323846 * (t - plast) / plast));
         g->bin_taper[k] = taper;
+        if (g->bin_lc) /* 4th-order Butterworth high-pass, forward and backward */
+            g->bin_lc[k] = 1.0 / (1.0 + pow(o->lowcut_hz * duration / (double)k, 8.0));
     }
+    if (g->bin_lc) g->bin_lc[0] = 0.0;
     /* wavelet periods: the band and the long band (to 10 s) */
     double whi_s = o->long_hi_s > o->band_hi_s ? o->long_hi_s : o->band_hi_s;
     size_t ws = klo;
@@ -593,7 +640,27 @@ static isw_status refine(gen *g, isw_err *err)
         for (size_t q = g->wlo[j]; q <= g->whi[j]; q++)
             g->x[q] += a * wv[q];
     }
+    lowcut(g);
     baseline(g);
+    return ISW_OK;
+}
+
+/* The worst deviation (%) of the record g->x over the band, from g->ctrl_psa (computed by the
+ * caller for g->x) at the matching periods and, unless that alone already reaches bound (then
+ * the record cannot be chosen, and the value returned is a lower bound), from the check
+ * periods as well. */
+static isw_status band_dev(gen *g, double bound, double *dev, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
+    double d = max_dev_pct(g->ctrl_psa + g->kband, g->ctrl_t + g->kband, o->nper);
+    if (g->nchk && d < bound) {
+        isw_status st = isw_psa_compute(g->x, o->npts, o->dt_s, g->band_p + o->nper, g->nchk,
+                                        &g->psa, g->chk_psa, err);
+        if (st != ISW_OK) return st;
+        double dc = max_dev_pct(g->chk_psa, g->band_t + o->nper, g->nchk);
+        d = dc > d ? dc : d;
+    }
+    *dev = d;
     return ISW_OK;
 }
 
@@ -613,6 +680,7 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
     make_envelope(g, *t1, *t1 + *strong, *c);
     for (size_t k = 0; k < o->npts; k++)
         g->x[k] = g->env[k] * gauss12(rng);
+    lowcut(g);
     baseline(g);
     *best_pct = INFINITY;
     for (unsigned p = 0; p < o->passes; p++) {
@@ -620,7 +688,9 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
                                         g->ctrl_psa, err);
         if (st != ISW_OK)
             return st;
-        double dev = max_dev_pct(g->ctrl_psa + g->kband, g->ctrl_t + g->kband, o->nper);
+        double dev;
+        st = band_dev(g, *best_pct, &dev, err);
+        if (st != ISW_OK) return st;
         if (dev < *best_pct) {
             *best_pct = dev;
             memcpy(g->best, g->x, o->npts * sizeof(double));
@@ -637,10 +707,12 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
     for (unsigned r = 0; r <= o->refine && g->wm > 0; r++) {
         isw_status st = isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p, g->nctrl, &g->psa,
                                         g->ctrl_psa, err);
-        if (st != ISW_OK)
-            return st;
-        double dev = max_dev_pct(g->ctrl_psa + g->kband, g->ctrl_t + g->kband, o->nper);
+        if (st != ISW_OK) return st;
         double ldev = nl ? max_dev_pct(g->ctrl_psa + l0, g->ctrl_t + l0, nl) : 0.0;
+        double dev;
+        /* an iterate whose long band alone is no better cannot be chosen */
+        st = band_dev(g, r == 0 ? INFINITY : ldev < best_comb ? best_comb : 0.0, &dev, err);
+        if (st != ISW_OK) return st;
         double comb = dev > ldev ? dev : ldev;
         if (r == 0) {
             best_comb = comb;
@@ -691,15 +763,14 @@ static isw_status make_one(gen *g, size_t i, unsigned att0, unsigned *att_used, 
                                       slot, err);
     if (st != ISW_OK)
         return st;
-    double *bp = g->band_psa + i * o->nper;
-    st = isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p + g->kband, o->nper, &g->psa, bp,
-                         err);
+    double *bp = g->band_psa + i * g->nb;
+    st = isw_psa_compute(g->x, o->npts, o->dt_s, g->band_p, g->nb, &g->psa, bp, err);
     if (st == ISW_OK && nlong)
         st = isw_psa_compute(g->x, o->npts, o->dt_s, g->long_p, nlong, &g->psa,
                              g->long_psa + i * nlong, err);
     if (st != ISW_OK)
         return st;
-    rep->worst_pct[i] = max_dev_pct(bp, g->ctrl_t + g->kband, o->nper);
+    rep->worst_pct[i] = max_dev_pct(bp, g->band_t, g->nb);
     rep->long_worst_pct[i] = nlong ? max_dev_pct(g->long_psa + i * nlong, g->long_t, nlong) : NAN;
     rep->pga_g[i] = isw_record_pga_g(*slot);
     double ve, de;
@@ -732,6 +803,14 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         (o->long_hi_s > 0.0 && !(o->long_lo_s > 0.0 && o->long_hi_s > o->long_lo_s)) ||
         o->passes < 1 || o->passes > 1000)
         return isw_err_set(err, ISW_ERR_RANGE, "synth: bad damping, band or pass count");
+    if (!(o->lowcut_hz >= 0.0 && o->lowcut_hz <= 1.0 / o->band_hi_s))
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "synth: low-cut %g Hz must be in [0, %g] Hz (0: none; at most the "
+                           "band's longest period's frequency)",
+                           o->lowcut_hz, 1.0 / o->band_hi_s);
+    if (o->check_n == 1 || o->check_n > 100000)
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "synth: %zu check periods: give 0 (none) or 2 to 100000", o->check_n);
     double duration = (double)(o->npts - 1) * o->dt_s;
     if (duration < 20.0)
         return isw_err_set(err, ISW_ERR_RANGE, "synth: records of %g s are too short (>= 20 s)",
@@ -779,11 +858,11 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
     for (size_t k = 0; k < 2 * o->count; k++) {
         size_t jw = 0;
         double worst = 0.0, sgn = 1.0;
-        for (size_t j = 0; j < o->nper; j++) {
+        for (size_t j = 0; j < g.nb; j++) {
             double m = 0.0;
             for (size_t i = 0; i < o->count; i++)
-                m += g.band_psa[i * o->nper + j];
-            double d = m / (double)o->count / g.ctrl_t[g.kband + j] - 1.0;
+                m += g.band_psa[i * g.nb + j];
+            double d = m / (double)o->count / g.band_t[j] - 1.0;
             if (fabs(d) > worst) {
                 worst = fabs(d);
                 jw = j;
@@ -795,7 +874,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         size_t iw = 0;
         double push = -INFINITY;
         for (size_t i = 0; i < o->count; i++) {
-            double q = sgn * (g.band_psa[i * o->nper + jw] / g.ctrl_t[g.kband + jw] - 1.0);
+            double q = sgn * (g.band_psa[i * g.nb + jw] / g.band_t[jw] - 1.0);
             if (q > push) {
                 push = q;
                 iw = i;
@@ -816,7 +895,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
                                                                         : rep->long_record_worst_pct;
         }
     }
-    mean_dev(g.band_psa, o->count, o->nper, g.ctrl_t + g.kband, &rep->mean_worst_pct, &rep->mean_avg_pct);
+    mean_dev(g.band_psa, o->count, g.nb, g.band_t, &rep->mean_worst_pct, &rep->mean_avg_pct);
     if (nlong)
         mean_dev(g.long_psa, o->count, nlong, g.long_t, &rep->long_mean_worst_pct,
                  &rep->long_mean_avg_pct);
