@@ -387,7 +387,30 @@ static void test_tail_words(void)
     }
     isw_job *job = parse_ok(M, "t.job");
     CHECK(job && job->target.beyond_6s == ISW_GB_TAIL_DEFAULT);
+    /* the matched generator's low-cut and check grid: defaults, values, errors */
+    CHECK(job && job->records.lowcut_hz == 0.05 && job->records.check_periods == 391);
     isw_job_free(job);
+    job = parse_ok(M6 "[records]\nsource = synth\nlowcut = 0\ncheck_periods = 0\n"
+                      "[levels]\npga = 0.1\n",
+                   "t.job");
+    CHECK(job && job->records.lowcut_hz == 0.0 && job->records.check_periods == 0);
+    isw_job_free(job);
+    static const struct {
+        const char *text, *msg;
+    } bad[] = {
+        {M6 "[records]\nsource = synth\nlowcut = 0.5\n[levels]\npga = 0.1\n", "key 'lowcut'"},
+        {M6 "[records]\nsource = synth\ncheck_periods = 1\n[levels]\npga = 0.1\n",
+         "key 'check_periods'"},
+        {M6 "[records]\nsource = files\npath = d\nlowcut = 0\n[levels]\npga = 0.1\n",
+         "with source = synth"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        isw_job *j = NULL;
+        isw_err err = {0};
+        CHECK(isw_job_parse(bad[i].text, strlen(bad[i].text), "t.job", &j, &err) != ISW_OK);
+        CHECK_STR_CONTAINS(err.msg, bad[i].msg);
+        isw_job_free(j);
+    }
 }
 
 static void test_ranges(void)
@@ -535,6 +558,8 @@ static void test_hash(void)
         "[job]\ng = 9.80665\n" M,
         M6 "[records]\nsource = synth\ncount = 21\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = synth\nseed = 2\n[levels]\npga = 0.1, 0.2\n",
+        M6 "[records]\nsource = synth\nlowcut = 0\n[levels]\npga = 0.1, 0.2\n",
+        M6 "[records]\nsource = synth\ncheck_periods = 0\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = d\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = e\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = @d\n[levels]\npga = 0.1, 0.2\n",

@@ -38,6 +38,8 @@ typedef struct isw_job_records {
     isw_recsrc source;
     size_t count;    /* synth: records generated (>= 1); 0 for files/library (known on load) */
     uint64_t seed;   /* synth */
+    double lowcut_hz;     /* synth: the matched generator's zero-phase low-cut (0.05; 0 none) */
+    size_t check_periods; /* synth: its check periods over the band (391; 0 none) */
     char *path;      /* files/library: as written, without a leading '@'; NULL for synth */
     char *path_abs;  /* path resolved against the job file's folder; NULL for synth */
     int is_list;     /* files: path is a list file (written path = @LIST) */

@@ -40,11 +40,17 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
         so.count = jr->count;
         so.seed = jr->seed;
         so.zeta = job->target.damping;
+        so.lowcut_hz = jr->lowcut_hz;
+        so.check_n = jr->check_periods;
         st = isw_synth_suite(tgt, &so, &recs, NULL, err);
         n = st == ISW_OK ? jr->count : 0;
         for (size_t r = 0; r < n && st == ISW_OK; r++) {
-            char src[96];
-            snprintf(src, sizeof src, "synth:seed=%llu:%zu", (unsigned long long)jr->seed, r);
+            /* the generator's choices travel with each record into the cube */
+            char src[160];
+            snprintf(src, sizeof src, "synth:seed=%llu:tail=%s:lowcut=%g:check=%zu:%zu",
+                     (unsigned long long)jr->seed,
+                     tgt->kind == ISW_TARGET_GB50011 ? isw_gb_tail_name(tgt->gb.tail) : "file",
+                     jr->lowcut_hz, jr->check_periods, r);
             char *s = isw_strdup(src);
             if (!s) {
                 st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");

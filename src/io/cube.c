@@ -271,7 +271,8 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
     hsize_t dr = nr;
     rc |= write_strings(gr, "name", nr, m->record_name, "record name", &s_rec);
     rc |= write_strings(gr, "source", nr, m->record_source,
-                        "where the record came from: a path, LIB.h5:NAME, or synth:SEED:I",
+                        "where the record came from: a path, LIB.h5:NAME, or "
+                        "synth:seed=S:tail=T:lowcut=HZ:check=N:I",
                         NULL);
     if (rc)
         goto out;

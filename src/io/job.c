@@ -50,11 +50,11 @@ static const char *const sec_names[SEC_NKINDS] = {"job",           "grid",      
                                                   "damage_states", "integration", "output"};
 
 /* The keys each section accepts; anything else is an error. NULL-terminated. */
-static const char *const sec_keys[SEC_NKINDS][10] = {
+static const char *const sec_keys[SEC_NKINDS][14] = {
     [SEC_JOB] = {"name", "mass", "g", "case_stride", "case_offset", NULL},
     [SEC_GRID] = {"law", "C", "K", "h1h0", "h1", "h0", "mu0", "r", "vd", NULL},
     [SEC_RECORDS] = {"source", "count", "seed", "path", "include", "exclude", "format", "dt",
-                     "unit", NULL},
+                     "unit", "lowcut", "check_periods", NULL},
     [SEC_TARGET] = {"spectrum", "site_class", "design_group", "damping", "beyond_6s", "file", NULL},
     [SEC_SCALING] = {"method", "band", "periods", "grid", "t1", NULL},
     [SEC_LEVELS] = {"pga", NULL},
@@ -1161,10 +1161,22 @@ static int do_records(parser *p, isw_job *job)
         r->count = (size_t)v;
         r->seed = 1;
         if ((k = get(s, "seed")) && !get_uint(p, s, k, 0, UINT64_MAX - 10, &r->seed)) return 0;
+        /* the matched generator's low-cut (Hz, at most 1/6 s: the band's end) and check grid */
+        r->lowcut_hz = 0.05;
+        if ((k = get(s, "lowcut")) && !get_number_in(p, s, k, 0, 0, 1.0 / 6.0, &r->lowcut_hz))
+            return 0;
+        r->check_periods = 391;
+        if ((k = get(s, "check_periods"))) {
+            if (!get_uint(p, s, k, 0, 100000, &v)) return 0;
+            if (v == 1) return fail_kv(p, ISW_ERR_RANGE, s, k, "give 0 (none) or 2 to 100000");
+            r->check_periods = (size_t)v;
+        }
         return 1;
     }
     if (!forbid(p, s, "count", "with source = synth") ||
-        !forbid(p, s, "seed", "with source = synth"))
+        !forbid(p, s, "seed", "with source = synth") ||
+        !forbid(p, s, "lowcut", "with source = synth") ||
+        !forbid(p, s, "check_periods", "with source = synth"))
         return 0;
     if (!require(p, s, "path", &k,
                  src == ISW_RECSRC_FILES ? "(a folder, a file or @LIST)" : "(LIB.h5)"))
@@ -1502,6 +1514,11 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
     const isw_job_records *r = &job->records;
     sb_printf(&b, "\nrecords %d %zu %" PRIu64 " %d %zu:%s\n", (int)r->source, r->count, r->seed,
               r->is_list, r->path ? strlen(r->path) : 0, r->path ? r->path : "");
+    if (r->source == ISW_RECSRC_SYNTH) { /* the matched generator's options */
+        sb_printf(&b, "synth_matched %zu", r->check_periods);
+        sb_num(&b, r->lowcut_hz);
+        sb_printf(&b, "\n");
+    }
     sb_strs(&b, "include", r->include, r->ninclude);
     sb_strs(&b, "exclude", r->exclude, r->nexclude);
     sb_printf(&b, "format %d", (int)r->opts.format);
