@@ -134,6 +134,34 @@ static void test_default_suite(void)
     CHECK(worst <= rep->record_worst_pct + eps);
     CHECK(mean <= rep->mean_worst_pct + eps && mean <= 100.0 * o.tol_mean);
 
+    /* Between the check periods the spectrum can dip (V-shaped minima); the report's dip
+     * search must find at least what a fine independent scan (2000 log periods) finds. */
+    {
+        enum { NF = 2000 };
+        static double p[NF], psa[NF];
+        isw_periods_fill(0.1, 6.0, NF, 1, p);
+        isw_psa_opts po = isw_psa_opts_default();
+        po.zeta = o.zeta;
+        double fine = 0.0;
+        for (size_t i = 0; i < o.count; i++) {
+            CHECK(isw_psa_compute(r[i]->acc_g, r[i]->npts, r[i]->dt_s, p, NF, &po, psa, NULL) ==
+                  ISW_OK);
+            double w = 0.0;
+            for (int j = 0; j < NF; j++) {
+                double d = 100.0 * fabs(psa[j] / isw_target_sa_g(tgt, p[j]) - 1.0);
+                w = d > w ? d : w;
+            }
+            if (w > rep->dip_pct[i] + 0.05)
+                fprintf(stderr, "%s: %.3f %% on 2000 periods, dip search %.3f %%, grid %.3f %%\n",
+                        r[i]->name, w, rep->dip_pct[i], rep->worst_pct[i]);
+            CHECK(w <= rep->dip_pct[i] + 0.05);
+            CHECK(rep->dip_pct[i] >= rep->worst_pct[i]);
+            fine = w > fine ? w : fine;
+        }
+        fprintf(stderr, "matched: on 2000 periods %.2f %%; the report's dip search %.2f %%\n", fine,
+                rep->record_dip_pct);
+    }
+
     /* the low-cut: little below 0.03 Hz next to 0.1-1 Hz (each record, and the worst) */
     double rsum, rmax;
     lowfreq_ratio(r, o.count, &rsum, &rmax);

@@ -21,8 +21,11 @@
  * correction: the band check always sees the record as it is returned. The band check measures
  * each record, and the suite mean, on the matching periods and on a denser log grid (check_n
  * periods over the band), so the deviations it reports, and the tolerances it enforces, hold
- * between the matching periods too. lowcut_hz = 0 and check_n = 0 give the former generator,
- * bit for bit (with the target it was given: GB 50011 with the linear tail).
+ * between the matching periods too, to within the spacing of the check grid. Between check
+ * periods a spectrum can still dip sharply where two response peaks trade places (a V-shaped
+ * minimum): the report gives each record's deepest such dip as well (dip_pct, a local search
+ * at the grid's minima), which the tolerance does not cover. lowcut_hz = 0 and check_n = 0 give the
+ * former generator, bit for bit (with the target it was given: GB 50011 with the linear tail).
  *
  * Determinism: a fixed number of passes (never a data-dependent stop), FFTW_ESTIMATE |
  * FFTW_NO_SIMD plans, no rand(), and samples rounded to multiples of 2^-32 g at the end, so the
@@ -66,11 +69,14 @@ typedef struct isw_synth_report {
     size_t count;
     double *worst_pct;      /* [count] max deviation of each record over the band */
     double *long_worst_pct; /* [count] the same over the long band (NaN if not measured) */
+    double *dip_pct;        /* [count] worst_pct, or deeper where the spectrum dips between
+                             * check periods (found by a local search; not enforced) */
     double *pga_g;          /* [count] */
     double *end_vel_mps;    /* [count] velocity at the last sample (m/s) */
     double *end_disp_m;     /* [count] displacement at the last sample (m) */
     double *t_rise_s, *t_strong_s, *decay_per_s; /* [count] envelope parameters */
     double record_worst_pct;    /* max of worst_pct */
+    double record_dip_pct;      /* max of dip_pct */
     double mean_worst_pct;      /* max deviation of the suite mean (arithmetic) over the band */
     double mean_avg_pct;        /* mean deviation of the suite mean over the band */
     double long_record_worst_pct; /* max of long_worst_pct */

@@ -763,6 +763,11 @@ static int cmd_synth(int argc, char **argv)
                 so.band_lo_s, so.band_hi_s, rep->record_worst_pct, rep->mean_worst_pct,
                 rep->mean_avg_pct, cmd, so.long_lo_s, so.long_hi_s, rep->long_record_worst_pct,
                 rep->long_mean_worst_pct, rep->long_mean_avg_pct, pmin, pmax);
+        if (so.check_n)
+            fprintf(stderr,
+                    "isosweep: %s: %zu + %zu periods checked; between them a record's spectrum "
+                    "dips to %.2f %% off at worst (not covered by the tolerance)\n",
+                    cmd, so.nper, so.check_n, rep->record_dip_pct);
     }
     isw_synth_free_suite(recs, so.count);
     isw_synth_report_free(rep);

@@ -90,6 +90,7 @@ void isw_synth_report_free(isw_synth_report *r)
         return;
     isw_free(r->worst_pct);
     isw_free(r->long_worst_pct);
+    isw_free(r->dip_pct);
     isw_free(r->pga_g);
     isw_free(r->end_vel_mps);
     isw_free(r->end_disp_m);
@@ -123,6 +124,7 @@ void isw_synth_free_suite(isw_record **recs, size_t n)
 
 typedef struct gen {
     const isw_synth_opts *o;
+    const isw_target *tgt;           /* borrowed */
     size_t nfft, nbin, nctrl, kband; /* the band grid is ctrl_p[kband .. kband + nper - 1] */
     double *s;            /* [nfft] work signal (fftw_malloc) */
     fftw_complex *spec;   /* [nbin] */
@@ -334,6 +336,7 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
 {
     memset(g, 0, sizeof *g);
     g->o = o;
+    g->tgt = tgt;
     g->psa = isw_psa_opts_default();
     g->psa.zeta = o->zeta;
     /* Zero padding to 4x the record (a power of two): the correction's spread does not wrap,
@@ -645,6 +648,63 @@ static isw_status refine(gen *g, isw_err *err)
     return ISW_OK;
 }
 
+/* The deviation d (%) found on the check grid, raised where the record's spectrum dips
+ * between check periods (reported, not enforced: see synth.h). PSA(T) is a maximum over time of
+ * response peaks that each vary smoothly with T: its local maxima are smooth (a 1 % grid sees them
+ * to a small fraction of a per cent), but where two peaks trade places it has a V-shaped minimum
+ * that can fall several per cent below both neighbouring grid points. So at each local minimum of
+ * PSA/target below 1 that could exceed d (its depth below the grid point is at most the larger rise
+ * to a neighbour), a golden-section search over the two neighbouring intervals (log period, a fixed
+ * DIP_ITERS evaluations) finds the bottom. psa holds the PSA at the check periods. */
+#define DIP_ITERS 12
+static isw_status dip_dev(gen *g, const double *psa, double d, double *out, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
+    const double *p = g->band_p + o->nper, *t = g->band_t + o->nper;
+    const double gr = 0.61803398874989484820;
+    for (size_t k = 1; k + 1 < g->nchk; k++) {
+        double r0 = psa[k - 1] / t[k - 1], r = psa[k] / t[k], r1 = psa[k + 1] / t[k + 1];
+        /* sgn 1: a minimum below the target; -1: a maximum above it (smooth, a small gain) */
+        double sgn = r < 1.0 && r <= r0 && r <= r1   ? 1.0
+                     : r > 1.0 && r >= r0 && r >= r1 ? -1.0
+                                                     : 0.0;
+        if (sgn == 0.0) continue;
+        double rise = fabs(r0 - r) > fabs(r1 - r) ? fabs(r0 - r) : fabs(r1 - r);
+        if (!(100.0 * (fabs(r - 1.0) + rise) > d)) continue;
+        /* golden-section search for the minimum of sgn * PSA/target over [T(k-1), T(k+1)] */
+        double a = log(p[k - 1]), b = log(p[k + 1]), best = sgn * r;
+        double x1 = b - gr * (b - a), x2 = a + gr * (b - a), f1 = NAN, f2 = NAN;
+        for (int it = 0; it < DIP_ITERS; it++) {
+            for (int side = 0; side < 2; side++) { /* the point(s) not yet evaluated */
+                double *f = side ? &f2 : &f1, x = side ? x2 : x1;
+                if (!isnan(*f)) continue;
+                double tt = exp(x), v;
+                isw_status st = isw_psa_compute(g->x, o->npts, o->dt_s, &tt, 1, &g->psa, &v, err);
+                if (st != ISW_OK) return st;
+                *f = sgn * v / isw_target_sa_g(g->tgt, tt);
+                best = *f < best ? *f : best;
+            }
+            if (f1 <= f2) { /* the extreme is in [a, x2] */
+                b = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = b - gr * (b - a);
+                f1 = NAN;
+            } else {
+                a = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = a + gr * (b - a);
+                f2 = NAN;
+            }
+        }
+        double dd = 100.0 * fabs(sgn * best - 1.0);
+        d = dd > d ? dd : d;
+    }
+    *out = d;
+    return ISW_OK;
+}
+
 /* The worst deviation (%) of the record g->x over the band, from g->ctrl_psa (computed by the
  * caller for g->x) at the matching periods and, unless that alone already reaches bound (then
  * the record cannot be chosen, and the value returned is a lower bound), from the check
@@ -771,6 +831,11 @@ static isw_status make_one(gen *g, size_t i, unsigned att0, unsigned *att_used, 
     if (st != ISW_OK)
         return st;
     rep->worst_pct[i] = max_dev_pct(bp, g->band_t, g->nb);
+    rep->dip_pct[i] = rep->worst_pct[i];
+    if (g->nchk) {
+        st = dip_dev(g, bp + o->nper, rep->worst_pct[i], &rep->dip_pct[i], err);
+        if (st != ISW_OK) return st;
+    }
     rep->long_worst_pct[i] = nlong ? max_dev_pct(g->long_psa + i * nlong, g->long_t, nlong) : NAN;
     rep->pga_g[i] = isw_record_pga_g(*slot);
     double ve, de;
@@ -829,6 +894,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         rep->count = o->count;
         rep->worst_pct = isw_alloc(o->count * sizeof(double));
         rep->long_worst_pct = isw_alloc(o->count * sizeof(double));
+        rep->dip_pct = isw_alloc(o->count * sizeof(double));
         rep->pga_g = isw_alloc(o->count * sizeof(double));
         rep->end_vel_mps = isw_alloc(o->count * sizeof(double));
         rep->end_disp_m = isw_alloc(o->count * sizeof(double));
@@ -836,7 +902,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         rep->t_strong_s = isw_alloc(o->count * sizeof(double));
         rep->decay_per_s = isw_alloc(o->count * sizeof(double));
     }
-    if (!recs || !rep || !rep->worst_pct || !rep->long_worst_pct || !rep->pga_g ||
+    if (!recs || !rep || !rep->worst_pct || !rep->long_worst_pct || !rep->dip_pct || !rep->pga_g ||
         !rep->end_vel_mps || !rep->end_disp_m || !rep->t_rise_s || !rep->t_strong_s ||
         !rep->decay_per_s) {
         st = isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
@@ -885,10 +951,12 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
             goto done_att;
     }
     rep->record_worst_pct = 0.0;
+    rep->record_dip_pct = 0.0;
     rep->long_record_worst_pct = nlong ? 0.0 : NAN;
     for (size_t i = 0; i < o->count; i++) {
         double w = rep->worst_pct[i];
         rep->record_worst_pct = w > rep->record_worst_pct ? w : rep->record_worst_pct;
+        if (rep->dip_pct[i] > rep->record_dip_pct) rep->record_dip_pct = rep->dip_pct[i];
         if (nlong) {
             double l = rep->long_worst_pct[i];
             rep->long_record_worst_pct = l > rep->long_record_worst_pct ? l
