@@ -649,13 +649,14 @@ static isw_status refine(gen *g, isw_err *err)
 }
 
 /* The deviation d (%) found on the check grid, raised where the record's spectrum dips
- * between check periods (reported, not enforced: see synth.h). PSA(T) is a maximum over time of
- * response peaks that each vary smoothly with T: its local maxima are smooth (a 1 % grid sees them
- * to a small fraction of a per cent), but where two peaks trade places it has a V-shaped minimum
- * that can fall several per cent below both neighbouring grid points. So at each local minimum of
- * PSA/target below 1 that could exceed d (its depth below the grid point is at most the larger rise
- * to a neighbour), a golden-section search over the two neighbouring intervals (log period, a fixed
- * DIP_ITERS evaluations) finds the bottom. psa holds the PSA at the check periods. */
+ * between check periods (reported, not enforced: see synth.h). PSA(T) is a maximum over time
+ * of response peaks that each vary smoothly with T: its maxima are smooth (a 1 % grid sees
+ * them to about 0.1 %), but where two peaks trade places it has a V-shaped minimum that can
+ * fall several per cent below both neighbouring grid points. So at each local minimum of
+ * PSA/target below 1, and each maximum above 1, that could exceed d (its distance beyond the
+ * grid point is at most the larger step to a neighbour), a golden-section search over the two
+ * neighbouring intervals (log period, DIP_ITERS steps) finds the extreme. psa holds the PSA at
+ * the check periods. */
 #define DIP_ITERS 12
 static isw_status dip_dev(gen *g, const double *psa, double d, double *out, isw_err *err)
 {
