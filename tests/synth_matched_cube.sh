@@ -32,10 +32,10 @@ JOB
   h5dump -d /records/source "$tmp/$1.h5" > "$tmp/$1.src"
 }
 job new "" ""
-grep -q 'synth:seed=2:tail=constant_sd:lowcut=0.05:check=391:0' "$tmp/new.src" ||
+grep -q 'synth:seed=2,beyond_6s=constant_sd,lowcut=0.05,check_periods=391:0' "$tmp/new.src" ||
   { echo "FAIL: default choices not in /records/source:"; cat "$tmp/new.src"; exit 1; }
 job old $'lowcut = 0\ncheck_periods = 0' "beyond_6s = extend"
-grep -q 'synth:seed=2:tail=linear:lowcut=0:check=0:2' "$tmp/old.src" ||
+grep -q 'synth:seed=2,beyond_6s=extend,lowcut=0,check_periods=0:2' "$tmp/old.src" ||
   { echo "FAIL: the former suite's choices not in /records/source:"; cat "$tmp/old.src"; exit 1; }
 
 "$bin" records synth --count 3 --seed 2 -o "$tmp/lib.h5" 2>/dev/null || { echo "FAIL: synth"; exit 1; }

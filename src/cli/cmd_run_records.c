@@ -45,12 +45,16 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
         st = isw_synth_suite(tgt, &so, &recs, NULL, err);
         n = st == ISW_OK ? jr->count : 0;
         for (size_t r = 0; r < n && st == ISW_OK; r++) {
-            /* the generator's choices travel with each record into the cube */
+            /* the generator's choices travel with each record into the cube, as the job's
+             * key=value pairs (beyond_6s in the job's words) */
+            const char *tail = tgt->kind != ISW_TARGET_GB50011 ? "file"
+                               : tgt->gb.tail == ISW_GB_TAIL_LINEAR
+                                   ? "extend"
+                                   : isw_gb_tail_name(tgt->gb.tail);
             char src[160];
-            snprintf(src, sizeof src, "synth:seed=%llu:tail=%s:lowcut=%g:check=%zu:%zu",
-                     (unsigned long long)jr->seed,
-                     tgt->kind == ISW_TARGET_GB50011 ? isw_gb_tail_name(tgt->gb.tail) : "file",
-                     jr->lowcut_hz, jr->check_periods, r);
+            snprintf(src, sizeof src,
+                     "synth:seed=%llu,beyond_6s=%s,lowcut=%g,check_periods=%zu:%zu",
+                     (unsigned long long)jr->seed, tail, jr->lowcut_hz, jr->check_periods, r);
             char *s = isw_strdup(src);
             if (!s) {
                 st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");

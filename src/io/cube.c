@@ -272,7 +272,7 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
     rc |= write_strings(gr, "name", nr, m->record_name, "record name", &s_rec);
     rc |= write_strings(gr, "source", nr, m->record_source,
                         "where the record came from: a path, LIB.h5:NAME, or "
-                        "synth:seed=S:tail=T:lowcut=HZ:check=N:I",
+                        "synth:seed=S,beyond_6s=T,lowcut=HZ,check_periods=N:I",
                         NULL);
     if (rc)
         goto out;
