@@ -590,8 +590,9 @@ static void synth_help(FILE *fp)
             "  --lowcut HZ     zero-phase low-cut corner applied in every pass (0.05; 0: none)\n"
             "  --check-periods N  log-spaced periods over 0.1-6 s checked besides the 100\n"
             "                  matching ones (391; 0: the matching ones only)\n"
-            "  The former suite: --tail linear --lowcut 0 --check-periods 0\n"
             "  --force         overwrite an existing output\n\n"
+            "The former suite (linear tail beyond 6 s, no low-cut, matching periods only):\n"
+            "  --tail linear --lowcut 0 --check-periods 0\n\n"
             "%s",
             target_help());
 }
