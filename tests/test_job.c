@@ -324,7 +324,7 @@ static void test_defaults_and_layout(void)
           job->records.seed == 1);
     CHECK(job->target.kind == ISW_TARGET_GB50011 && job->target.site_class == ISW_SITE_III &&
           job->target.design_group == 1 && job->target.damping == 0.05 &&
-          job->target.beyond_6s == ISW_GB_TAIL_LINEAR);
+          job->target.beyond_6s == ISW_GB_TAIL_SD);
     CHECK(job->scaling.method == ISW_SCALE_LOGLS && job->scaling.band_lo_s == 0.1 &&
           job->scaling.band_hi_s == 6.0 && job->scaling.periods == 100 &&
           job->scaling.grid == ISW_PGRID_LOG && job->scaling.peak == ISW_PEAK_SUBSTEPS);
@@ -413,6 +413,55 @@ static void test_units_and_limits(void)
                           "u.job");
     if (j) CHECK(j->records.opts.max_pga_g == 12 && j->nlevels == 10);
     isw_job_free(j);
+}
+
+/* The tail of the GB 50011 target beyond 6 s: constant spectral displacement by default, the
+ * former linear extension under either of its names. */
+static void test_tail_words(void)
+{
+    static const struct {
+        const char *word;
+        isw_gb_tail tail;
+    } w[] = {{"constant_sd", ISW_GB_TAIL_SD},
+             {"extend", ISW_GB_TAIL_LINEAR},
+             {"linear", ISW_GB_TAIL_LINEAR},
+             {"clamp", ISW_GB_TAIL_CLAMP},
+             {"none", ISW_GB_TAIL_NONE}};
+    for (size_t i = 0; i < sizeof w / sizeof w[0]; i++) {
+        char text[512];
+        snprintf(text, sizeof text, "%s[target]\nbeyond_6s = %s\n", M, w[i].word);
+        isw_job *job = parse_ok(text, "t.job");
+        CHECK(job && job->target.beyond_6s == w[i].tail);
+        isw_job_free(job);
+    }
+    isw_job *job = parse_ok(M, "t.job");
+    CHECK(job && job->target.beyond_6s == ISW_GB_TAIL_DEFAULT);
+    /* the matched generator's low-cut and check grid: defaults, values, errors */
+    CHECK(job && job->records.lowcut_hz == 0.05 && job->records.check_periods == 391);
+    isw_job_free(job);
+    job = parse_ok(M6 "[records]\nsource = synth\nmodel = matched\nlowcut = 0\ncheck_periods = 0\n"
+                      "[levels]\npga = 0.1\n",
+                   "t.job");
+    CHECK(job && job->records.lowcut_hz == 0.0 && job->records.check_periods == 0);
+    isw_job_free(job);
+    static const struct {
+        const char *text, *msg;
+    } bad[] = {
+        {M6 "[records]\nsource = synth\nmodel = matched\nlowcut = 0.5\n[levels]\npga = 0.1\n",
+         "key 'lowcut'"},
+        {M6 "[records]\nsource = synth\nmodel = matched\ncheck_periods = 1\n[levels]\npga = 0.1\n",
+         "key 'check_periods'"},
+        {M6 "[records]\nsource = synth\nlowcut = 0\n[levels]\npga = 0.1\n", "with model = boore03"},
+        {M6 "[records]\nsource = files\npath = d\nlowcut = 0\n[levels]\npga = 0.1\n",
+         "with source = synth"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        isw_job *j = NULL;
+        isw_err err = {0};
+        CHECK(isw_job_parse(bad[i].text, strlen(bad[i].text), "t.job", &j, &err) != ISW_OK);
+        CHECK_STR_CONTAINS(err.msg, bad[i].msg);
+        isw_job_free(j);
+    }
 }
 
 static void test_ranges(void)
@@ -562,6 +611,8 @@ static void test_hash(void)
         M6 "[records]\nsource = synth\ncount = 21\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = synth\nseed = 2\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = synth\nmodel = matched\n[levels]\npga = 0.1, 0.2\n",
+        M6 "[records]\nsource = synth\nmodel = matched\nlowcut = 0\n[levels]\npga = 0.1, 0.2\n",
+        M6 "[records]\nsource = synth\nmodel = matched\ncheck_periods = 0\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = d\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = e\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = @d\n[levels]\npga = 0.1, 0.2\n",
@@ -580,6 +631,7 @@ static void test_hash(void)
         M "[target]\nsite_class = II\n",
         M "[target]\ndamping = 0.02\n",
         M "[target]\nbeyond_6s = clamp\n",
+        M "[target]\nbeyond_6s = extend\n",
         M "[target]\nspectrum = file\nfile = t.txt\n",
         M "[scaling]\nmethod = pga\n",
         M "[scaling]\nband = 0.2:6\n",
@@ -917,6 +969,7 @@ int main(void)
     test_bad_table();
     test_syntax_odds();
     test_defaults_and_layout();
+    test_tail_words();
     test_ranges();
     test_units_and_limits();
     test_union();

@@ -46,6 +46,8 @@ typedef struct isw_job_records {
     isw_synth_model model; /* synth */
     size_t count;    /* synth: records generated (>= 1); 0 for files/library (known on load) */
     uint64_t seed;   /* synth */
+    double lowcut_hz;     /* synth: the matched generator's zero-phase low-cut (0.05; 0 none) */
+    size_t check_periods; /* synth: its check periods over the band (391; 0 none) */
     char *path;      /* files/library: as written, without a leading '@'; NULL for synth */
     char *path_abs;  /* path resolved against the job file's folder; NULL for synth */
     int is_list;     /* files: path is a list file (written path = @LIST) */
@@ -69,7 +71,7 @@ typedef struct isw_job_target {
     isw_site_class site_class; /* gb50011 */
     int design_group;          /* gb50011: 1..3 */
     double damping;            /* ratio of critical, 0 < damping < 1 (default 0.05) */
-    isw_gb_tail beyond_6s;     /* gb50011 (spectrum.h: extend = ISW_GB_TAIL_LINEAR) */
+    isw_gb_tail beyond_6s;     /* gb50011 (spectrum.h; default ISW_GB_TAIL_DEFAULT) */
     char *file;                /* file: as written; NULL for gb50011 */
     char *file_abs;            /* file resolved against the job file's folder */
 } isw_job_target;

@@ -90,10 +90,12 @@ typedef struct isw_recsrc_synth {
     isw_gb_tail beyond_6s;   /* GB 50011 beyond 6 s */
     const char *target_file; /* a period/Sa table instead of GB 50011; borrowed; NULL: none */
     isw_peak_mode peak;      /* the spectral peak convention the matching uses */
+    double lowcut_hz;        /* matched: the low-cut of every pass (0.05; 0: none) */
+    size_t check_periods;    /* matched: the dense band-check grid (391; 0: none) */
 } isw_recsrc_synth;
 
 /* The defaults of a synth: string (model matched, seed 1, count 20, dt 0.01, GB 50011 III group
- * 1, 0.05, extend, sub-steps). */
+ * 1, 0.05, constant_sd, sub-steps, low-cut 0.05 Hz, 391 check periods). */
 isw_recsrc_synth isw_recsrc_synth_default(void);
 
 /* A job's [records] as the resolver sees them. Files or library: the SPEC (path_abs, '@' first

@@ -110,7 +110,7 @@ typedef struct target_args {
 
 static target_args target_args_default(void)
 {
-    target_args t = {"gb50011", NULL, "III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, ISW_PEAK_SUBSTEPS};
+    target_args t = {"gb50011", NULL, "III", 1, 0.05, 1.0, ISW_GB_TAIL_DEFAULT, ISW_PEAK_SUBSTEPS};
     return t;
 }
 
@@ -143,7 +143,9 @@ static const char *target_help(void)
            "  --group N           design group 1, 2, 3 (1)\n"
            "  --damping Z         damping ratio of spectra and target (0.05)\n"
            "  --pga G             target PGA in g; alpha_max = 2.25 PGA (1)\n"
-           "  --tail MODE         beyond 6 s: linear (continue to 10 s), clamp, none (linear)\n"
+           "  --tail MODE         beyond 6 s: constant_sd (Sa(6 s) (6/T)^2, constant spectral\n"
+           "                      displacement), linear (last branch continued to 10 s), clamp,\n"
+           "                      none (constant_sd)\n"
            "  --target-file F     a two-column table 'T_s Sa_g' instead (log-log interpolated)\n"
            "  --peak P            the records' spectral peak: sub-steps, the largest response at\n"
            "                      the sub-steps dt/k <= T/10 as in published (PEER) spectra\n"
@@ -178,7 +180,7 @@ static int target_opt(const char *cmd, int c, const char *arg, target_args *t)
     case 1007:
         t->tail = isw_gb_tail_parse(arg);
         if (t->tail < 0) {
-            isw_cli_error(cmd, "--tail: '%s' is not linear, clamp or none", arg);
+            isw_cli_error(cmd, "--tail: '%s' is not constant_sd, linear, clamp or none", arg);
             return -1;
         }
         return 1;
@@ -611,7 +613,8 @@ static void synth_help(FILE *fp)
 {
     fprintf(fp,
             "usage: isosweep records synth -o LIB.h5 [--model M] [--count N] [--seed S]\n"
-            "           [--dt S] [--force] [matched only: TARGET OPTIONS --npts N --passes N]\n\n"
+            "           [--dt S] [--force] [matched only: TARGET OPTIONS --npts N --passes N\n"
+            "           --lowcut HZ --check-periods N]\n\n"
             "Generates a built-in suite of N records named synth-01.., deterministic for a\n"
             "seed, written as an HDF5 record library. A summary goes to stderr.\n\n"
             "Model boore03 (default): far-field records from the stochastic method of Boore\n"
@@ -629,14 +632,20 @@ static void synth_help(FILE *fp)
             "  --dt S          sample step, s (0.01)\n"
             "  --npts N        matched: samples per record (4096 = 40.96 s)\n"
             "  --passes N      matched: correction passes per attempt (20)\n"
+            "  --lowcut HZ     matched: zero-phase low-cut corner applied in every pass (0.05;\n"
+            "                  0: none)\n"
+            "  --check-periods N  matched: log-spaced periods over 0.1-6 s checked besides the\n"
+            "                  100 matching ones (391; 0: the matching ones only)\n"
             "  --force         overwrite an existing output\n\n"
+            "The former suite (linear tail beyond 6 s, no low-cut, matching periods only):\n"
+            "  --tail linear --lowcut 0 --check-periods 0\n\n"
             "%s",
             target_help());
 }
 
 /* The suite as an HDF5 record library, with its generation parameters as root attributes. */
 static isw_status write_suite(const char *out, isw_record **recs, const isw_synth_opts *so,
-                              const char *target, int force, isw_err *err)
+                              const char *target, const char *tail, int force, isw_err *err)
 {
     const isw_reclib_attr attrs[] = {
         {.name = "generator", .kind = ISW_RECLIB_ATTR_STRING, .s = "isosweep records synth"},
@@ -649,6 +658,9 @@ static isw_status write_suite(const char *out, isw_record **recs, const isw_synt
         {.name = "band_lo_s", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = so->band_lo_s},
         {.name = "band_hi_s", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = so->band_hi_s},
         {.name = "target", .kind = ISW_RECLIB_ATTR_STRING, .s = target},
+        {.name = "target_tail", .kind = ISW_RECLIB_ATTR_STRING, .s = tail},
+        {.name = "lowcut_hz", .kind = ISW_RECLIB_ATTR_DOUBLE, .d = so->lowcut_hz},
+        {.name = "check_periods", .kind = ISW_RECLIB_ATTR_INT, .i = (long long)so->check_n},
     };
     return isw_reclib_write(out, (const isw_record *const *)recs, so->count, attrs,
                             sizeof attrs / sizeof attrs[0], force ? ISW_RECLIB_OVERWRITE : 0u, err);
@@ -733,6 +745,8 @@ static int cmd_synth(int argc, char **argv)
                                          {"dt", required_argument, NULL, 'd'},
                                          {"npts", required_argument, NULL, 'n'},
                                          {"passes", required_argument, NULL, 'p'},
+                                         {"lowcut", required_argument, NULL, 'L'},
+                                         {"check-periods", required_argument, NULL, 'C'},
                                          {"force", no_argument, NULL, 'f'},
                                          {"model", required_argument, NULL, 'm'},
                                          TARGET_LONGOPTS,
@@ -811,6 +825,22 @@ static int cmd_synth(int argc, char **argv)
             }
             so.passes = (unsigned)v;
             break;
+        case 'L':
+            if (isw_cli_double(cmd, "lowcut", optarg, &so.lowcut_hz) != 0) return ISW_EXIT_USAGE;
+            if (!(so.lowcut_hz >= 0.0 && so.lowcut_hz <= 1.0 / so.band_hi_s)) {
+                isw_cli_error(cmd, "--lowcut %g: must be in [0, %g] Hz (0: none)", so.lowcut_hz,
+                              1.0 / so.band_hi_s);
+                return ISW_EXIT_USAGE;
+            }
+            break;
+        case 'C':
+            if (isw_cli_long(cmd, "check-periods", optarg, &v) != 0) return ISW_EXIT_USAGE;
+            if (v < 0 || v == 1 || v > 100000) {
+                isw_cli_error(cmd, "--check-periods %ld: give 0 (none) or 2 to 100000", v);
+                return ISW_EXIT_USAGE;
+            }
+            so.check_n = (size_t)v;
+            break;
         case 'f':
             force = 1;
             break;
@@ -859,7 +889,9 @@ static int cmd_synth(int argc, char **argv)
     if (st == ISW_OK)
         st = isw_synth_suite(tgt, &so, &recs, &rep, &err);
     if (st == ISW_OK)
-        st = write_suite(out, recs, &so, tgt->name, force, &err);
+        st = write_suite(out, recs, &so, tgt->name,
+                         tgt->kind == ISW_TARGET_GB50011 ? isw_gb_tail_name(tgt->gb.tail) : "file",
+                         force, &err);
     if (st != ISW_OK) {
         isw_cli_error(cmd, "%s", err.msg);
     } else {
@@ -878,6 +910,11 @@ static int cmd_synth(int argc, char **argv)
                 so.band_lo_s, so.band_hi_s, rep->record_worst_pct, rep->mean_worst_pct,
                 rep->mean_avg_pct, cmd, so.long_lo_s, so.long_hi_s, rep->long_record_worst_pct,
                 rep->long_mean_worst_pct, rep->long_mean_avg_pct, pmin, pmax);
+        if (so.check_n)
+            fprintf(stderr,
+                    "isosweep: %s: %zu + %zu periods checked; between them a record's spectrum "
+                    "dips to %.2f %% off at worst (not covered by the tolerance)\n",
+                    cmd, so.nper, so.check_n, rep->record_dip_pct);
     }
     isw_synth_free_suite(recs, so.count);
     isw_synth_report_free(rep);

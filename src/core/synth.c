@@ -79,7 +79,9 @@ isw_synth_opts isw_synth_opts_default(void)
                         .tol_record = 0.10,
                         .tol_mean = 0.05,
                         .passes = 20,
-                        .refine = 6};
+                        .refine = 6,
+                        .lowcut_hz = 0.05,
+                        .check_n = 391};
     return o;
 }
 
@@ -89,6 +91,7 @@ void isw_synth_report_free(isw_synth_report *r)
         return;
     isw_free(r->worst_pct);
     isw_free(r->long_worst_pct);
+    isw_free(r->dip_pct);
     isw_free(r->pga_g);
     isw_free(r->end_vel_mps);
     isw_free(r->end_disp_m);
@@ -122,6 +125,7 @@ void isw_synth_free_suite(isw_record **recs, size_t n)
 
 typedef struct gen {
     const isw_synth_opts *o;
+    const isw_target *tgt;           /* borrowed */
     size_t nfft, nbin, nctrl, kband; /* the band grid is ctrl_p[kband .. kband + nper - 1] */
     double *s;            /* [nfft] work signal (fftw_malloc) */
     fftw_complex *spec;   /* [nbin] */
@@ -134,8 +138,13 @@ typedef struct gen {
     size_t *bin_lo;       /* [nbin] control index below the bin's period */
     double *bin_w;        /* [nbin] weight of bin_lo+1 (log-period interpolation) */
     double *bin_taper;    /* [nbin] 1 inside the control range, tapering to 0 above it */
+    double *bin_lc;       /* [nbin] low-cut gain |H|^2 (NULL: no low-cut) */
+    size_t nchk;          /* check periods beyond the matching ones (o->check_n) */
+    double *chk_psa;      /* [nchk] PSA of the current record there */
+    size_t nb;            /* the band grid as reported: nper matching + nchk check periods */
+    double *band_p, *band_t;     /* [nb] its periods and target */
     double *long_p, *long_t;     /* long band grid and target */
-    double *band_psa, *long_psa; /* [count * n] final spectra */
+    double *band_psa, *long_psa; /* [count * nb], [count * nlong] final spectra */
     isw_psa_opts psa;
     /* wavelet refinement over control periods kband .. kband + wm - 1 */
     size_t wm, ws; /* wavelet periods ctrl_p[ws .. ws + wm - 1] */
@@ -179,9 +188,30 @@ static void baseline(gen *g)
         g->x[i] -= c1 * g->phi1[i] + c2 * g->phi2[i];
 }
 
+/* The zero-phase low-cut alone (when there is one), on the zero-padded record, then the
+ * record's start and end tapers; the caller does the baseline correction. */
+static void lowcut(gen *g)
+{
+    if (!g->bin_lc) return;
+    size_t n = g->o->npts;
+    memcpy(g->s, g->x, n * sizeof(double));
+    memset(g->s + n, 0, (g->nfft - n) * sizeof(double));
+    fftw_execute(g->fwd);
+    double inv_n = 1.0 / (double)g->nfft;
+    for (size_t k = 0; k < g->nbin; k++) {
+        double f = g->bin_lc[k] * inv_n;
+        g->spec[k][0] *= f;
+        g->spec[k][1] *= f;
+    }
+    fftw_execute(g->inv);
+    for (size_t i = 0; i < n; i++)
+        g->x[i] = g->s[i] * g->win[i];
+}
+
 /* One correction of the record: its Fourier amplitudes (zero-padded to 4x, so the spread of
- * the correction does not wrap around) times target/PSA at their periods, truncated back to
- * the record with its start and end tapers, then the baseline correction. */
+ * the correction does not wrap around) times target/PSA at their periods and the low-cut's
+ * gain, truncated back to the record with its start and end tapers, then the baseline
+ * correction. */
 static void correct(gen *g)
 {
     size_t n = g->o->npts;
@@ -198,6 +228,7 @@ static void correct(gen *g)
         double r = lo + 1 < g->nctrl ? (1.0 - w) * g->ctrl_lr[lo] + w * g->ctrl_lr[lo + 1]
                                      : g->ctrl_lr[g->nctrl - 1];
         double f = r * g->bin_taper[k] * inv_n;
+        if (g->bin_lc) f *= g->bin_lc[k];
         g->spec[k][0] *= f;
         g->spec[k][1] *= f;
     }
@@ -254,6 +285,10 @@ static void gen_free(gen *g)
     isw_free(g->bin_lo);
     isw_free(g->bin_w);
     isw_free(g->bin_taper);
+    isw_free(g->bin_lc);
+    isw_free(g->chk_psa);
+    isw_free(g->band_p);
+    isw_free(g->band_t);
     isw_free(g->long_p);
     isw_free(g->long_t);
     isw_free(g->band_psa);
@@ -302,6 +337,7 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
 {
     memset(g, 0, sizeof *g);
     g->o = o;
+    g->tgt = tgt;
     g->psa = isw_psa_opts_default();
     g->psa.zeta = o->zeta;
     g->psa.peak = o->peak;
@@ -323,6 +359,8 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
     g->nctrl = klo + o->nper + khi;
     size_t n = o->npts, count = o->count, nc = g->nctrl;
     size_t nlong = o->long_hi_s > 0.0 ? LONG_N : 0;
+    g->nchk = o->check_n;
+    g->nb = o->nper + g->nchk;
     g->s = fftw_malloc(nfft * sizeof(double));
     g->spec = fftw_malloc(g->nbin * sizeof(fftw_complex));
     g->x = isw_alloc(n * sizeof(double));
@@ -340,11 +378,16 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
     g->bin_taper = isw_alloc(g->nbin * sizeof(double));
     g->long_p = isw_alloc((nlong + 1) * sizeof(double));
     g->long_t = isw_alloc((nlong + 1) * sizeof(double));
-    g->band_psa = isw_alloc(count * o->nper * sizeof(double));
+    g->band_psa = isw_alloc(count * g->nb * sizeof(double));
+    g->band_p = isw_alloc(g->nb * sizeof(double));
+    g->band_t = isw_alloc(g->nb * sizeof(double));
+    g->chk_psa = isw_alloc((g->nchk + 1) * sizeof(double));
+    if (o->lowcut_hz > 0.0) g->bin_lc = isw_alloc(g->nbin * sizeof(double));
     g->long_psa = isw_alloc((count * nlong + 1) * sizeof(double));
     if (!g->s || !g->spec || !g->x || !g->best || !g->env || !g->win || !g->phi1 || !g->phi2 ||
         !g->ctrl_p || !g->ctrl_t || !g->ctrl_psa || !g->ctrl_lr || !g->bin_lo || !g->bin_w ||
-        !g->bin_taper || !g->long_p || !g->long_t || !g->band_psa || !g->long_psa)
+        !g->bin_taper || !g->long_p || !g->long_t || !g->band_psa || !g->long_psa || !g->band_p ||
+        !g->band_t || !g->chk_psa || (o->lowcut_hz > 0.0 && !g->bin_lc))
         return isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
     /* FFTW_ESTIMATE: no timing, so the plan (and its rounding) does not depend on the load;
      * FFTW_NO_SIMD: the same scalar codelets whatever the CPU's vector units. */
@@ -360,6 +403,10 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
     isw_status st = target_on(tgt, g->ctrl_p, nc, 1, g->ctrl_t, err);
     if (st == ISW_OK)
         st = target_on(tgt, g->ctrl_p + klo, o->nper, 0, g->ctrl_psa, err); /* a check only */
+    /* the band as checked: the matching periods, then the check periods */
+    memcpy(g->band_p, g->ctrl_p + klo, o->nper * sizeof(double));
+    if (g->nchk) isw_periods_fill(o->band_lo_s, o->band_hi_s, g->nchk, 1, g->band_p + o->nper);
+    if (st == ISW_OK) st = target_on(tgt, g->band_p, g->nb, 0, g->band_t, err);
     if (st == ISW_OK && nlong) {
         isw_periods_fill(o->long_lo_s, o->long_hi_s, nlong, 1, g->long_p);
         st = target_on(tgt, g->long_p, nlong, 0, g->long_t, err);
@@ -393,7 +440,10 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
         else if (t > plast)
             taper = 0.5 * (1.0 + cos(3.14159265358979323846 * (t - plast) / plast));
         g->bin_taper[k] = taper;
+        if (g->bin_lc) /* 4th-order Butterworth high-pass, forward and backward */
+            g->bin_lc[k] = 1.0 / (1.0 + pow(o->lowcut_hz * duration / (double)k, 8.0));
     }
+    if (g->bin_lc) g->bin_lc[0] = 0.0;
     /* wavelet periods: the band and the long band (to 10 s) */
     double whi_s = o->long_hi_s > o->band_hi_s ? o->long_hi_s : o->band_hi_s;
     size_t ws = klo;
@@ -595,7 +645,85 @@ static isw_status refine(gen *g, isw_err *err)
         for (size_t q = g->wlo[j]; q <= g->whi[j]; q++)
             g->x[q] += a * wv[q];
     }
+    lowcut(g);
     baseline(g);
+    return ISW_OK;
+}
+
+/* The deviation d (%) found on the check grid, raised where the record's spectrum dips
+ * between check periods (reported, not enforced: see synth.h). PSA(T) is a maximum over time
+ * of response peaks that each vary smoothly with T: its maxima are smooth (a 1 % grid sees
+ * them to about 0.1 %), but where two peaks trade places it has a V-shaped minimum that can
+ * fall several per cent below both neighbouring grid points. So at each local minimum of
+ * PSA/target below 1, and each maximum above 1, that could exceed d (its distance beyond the
+ * grid point is at most the larger step to a neighbour), a golden-section search over the two
+ * neighbouring intervals (log period, DIP_ITERS steps) finds the extreme. psa holds the PSA at
+ * the check periods. */
+#define DIP_ITERS 12
+static isw_status dip_dev(gen *g, const double *psa, double d, double *out, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
+    const double *p = g->band_p + o->nper, *t = g->band_t + o->nper;
+    const double gr = 0.61803398874989484820;
+    for (size_t k = 1; k + 1 < g->nchk; k++) {
+        double r0 = psa[k - 1] / t[k - 1], r = psa[k] / t[k], r1 = psa[k + 1] / t[k + 1];
+        /* sgn 1: a minimum below the target; -1: a maximum above it (smooth, a small gain) */
+        double sgn = r < 1.0 && r <= r0 && r <= r1   ? 1.0
+                     : r > 1.0 && r >= r0 && r >= r1 ? -1.0
+                                                     : 0.0;
+        if (sgn == 0.0) continue;
+        double rise = fabs(r0 - r) > fabs(r1 - r) ? fabs(r0 - r) : fabs(r1 - r);
+        if (!(100.0 * (fabs(r - 1.0) + rise) > d)) continue;
+        /* golden-section search for the minimum of sgn * PSA/target over [T(k-1), T(k+1)] */
+        double a = log(p[k - 1]), b = log(p[k + 1]), best = sgn * r;
+        double x1 = b - gr * (b - a), x2 = a + gr * (b - a), f1 = NAN, f2 = NAN;
+        for (int it = 0; it < DIP_ITERS; it++) {
+            for (int side = 0; side < 2; side++) { /* the point(s) not yet evaluated */
+                double *f = side ? &f2 : &f1, x = side ? x2 : x1;
+                if (!isnan(*f)) continue;
+                double tt = exp(x), v;
+                isw_status st = isw_psa_compute(g->x, o->npts, o->dt_s, &tt, 1, &g->psa, &v, err);
+                if (st != ISW_OK) return st;
+                *f = sgn * v / isw_target_sa_g(g->tgt, tt);
+                best = *f < best ? *f : best;
+            }
+            if (f1 <= f2) { /* the extreme is in [a, x2] */
+                b = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = b - gr * (b - a);
+                f1 = NAN;
+            } else {
+                a = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = a + gr * (b - a);
+                f2 = NAN;
+            }
+        }
+        double dd = 100.0 * fabs(sgn * best - 1.0);
+        d = dd > d ? dd : d;
+    }
+    *out = d;
+    return ISW_OK;
+}
+
+/* The worst deviation (%) of the record g->x over the band, from g->ctrl_psa (computed by the
+ * caller for g->x) at the matching periods and, unless that alone already reaches bound (then
+ * the record cannot be chosen, and the value returned is a lower bound), from the check
+ * periods as well. */
+static isw_status band_dev(gen *g, double bound, double *dev, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
+    double d = max_dev_pct(g->ctrl_psa + g->kband, g->ctrl_t + g->kband, o->nper);
+    if (g->nchk && d < bound) {
+        isw_status st = isw_psa_compute(g->x, o->npts, o->dt_s, g->band_p + o->nper, g->nchk,
+                                        &g->psa, g->chk_psa, err);
+        if (st != ISW_OK) return st;
+        double dc = max_dev_pct(g->chk_psa, g->band_t + o->nper, g->nchk);
+        d = dc > d ? dc : d;
+    }
+    *dev = d;
     return ISW_OK;
 }
 
@@ -615,6 +743,7 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
     make_envelope(g, *t1, *t1 + *strong, *c);
     for (size_t k = 0; k < o->npts; k++)
         g->x[k] = g->env[k] * gauss12(rng);
+    lowcut(g);
     baseline(g);
     *best_pct = INFINITY;
     for (unsigned p = 0; p < o->passes; p++) {
@@ -622,7 +751,9 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
                                         g->ctrl_psa, err);
         if (st != ISW_OK)
             return st;
-        double dev = max_dev_pct(g->ctrl_psa + g->kband, g->ctrl_t + g->kband, o->nper);
+        double dev;
+        st = band_dev(g, *best_pct, &dev, err);
+        if (st != ISW_OK) return st;
         if (dev < *best_pct) {
             *best_pct = dev;
             memcpy(g->best, g->x, o->npts * sizeof(double));
@@ -639,10 +770,12 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
     for (unsigned r = 0; r <= o->refine && g->wm > 0; r++) {
         isw_status st = isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p, g->nctrl, &g->psa,
                                         g->ctrl_psa, err);
-        if (st != ISW_OK)
-            return st;
-        double dev = max_dev_pct(g->ctrl_psa + g->kband, g->ctrl_t + g->kband, o->nper);
+        if (st != ISW_OK) return st;
         double ldev = nl ? max_dev_pct(g->ctrl_psa + l0, g->ctrl_t + l0, nl) : 0.0;
+        double dev;
+        /* an iterate whose long band alone is no better cannot be chosen */
+        st = band_dev(g, r == 0 ? INFINITY : ldev < best_comb ? best_comb : 0.0, &dev, err);
+        if (st != ISW_OK) return st;
         double comb = dev > ldev ? dev : ldev;
         if (r == 0) {
             best_comb = comb;
@@ -693,15 +826,19 @@ static isw_status make_one(gen *g, size_t i, unsigned att0, unsigned *att_used, 
                                       slot, err);
     if (st != ISW_OK)
         return st;
-    double *bp = g->band_psa + i * o->nper;
-    st = isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p + g->kband, o->nper, &g->psa, bp,
-                         err);
+    double *bp = g->band_psa + i * g->nb;
+    st = isw_psa_compute(g->x, o->npts, o->dt_s, g->band_p, g->nb, &g->psa, bp, err);
     if (st == ISW_OK && nlong)
         st = isw_psa_compute(g->x, o->npts, o->dt_s, g->long_p, nlong, &g->psa,
                              g->long_psa + i * nlong, err);
     if (st != ISW_OK)
         return st;
-    rep->worst_pct[i] = max_dev_pct(bp, g->ctrl_t + g->kband, o->nper);
+    rep->worst_pct[i] = max_dev_pct(bp, g->band_t, g->nb);
+    rep->dip_pct[i] = rep->worst_pct[i];
+    if (g->nchk) {
+        st = dip_dev(g, bp + o->nper, rep->worst_pct[i], &rep->dip_pct[i], err);
+        if (st != ISW_OK) return st;
+    }
     rep->long_worst_pct[i] = nlong ? max_dev_pct(g->long_psa + i * nlong, g->long_t, nlong) : NAN;
     rep->pga_g[i] = isw_record_pga_g(*slot);
     double ve, de;
@@ -734,6 +871,14 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         (o->long_hi_s > 0.0 && !(o->long_lo_s > 0.0 && o->long_hi_s > o->long_lo_s)) ||
         o->passes < 1 || o->passes > 1000)
         return isw_err_set(err, ISW_ERR_RANGE, "synth: bad damping, band or pass count");
+    if (!(o->lowcut_hz >= 0.0 && o->lowcut_hz <= 1.0 / o->band_hi_s))
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "synth: low-cut %g Hz must be in [0, %g] Hz (0: none; at most the "
+                           "band's longest period's frequency)",
+                           o->lowcut_hz, 1.0 / o->band_hi_s);
+    if (o->check_n == 1 || o->check_n > 100000)
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "synth: %zu check periods: give 0 (none) or 2 to 100000", o->check_n);
     double duration = (double)(o->npts - 1) * o->dt_s;
     if (duration < 20.0)
         return isw_err_set(err, ISW_ERR_RANGE, "synth: records of %g s are too short (>= 20 s)",
@@ -752,6 +897,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         rep->count = o->count;
         rep->worst_pct = isw_alloc(o->count * sizeof(double));
         rep->long_worst_pct = isw_alloc(o->count * sizeof(double));
+        rep->dip_pct = isw_alloc(o->count * sizeof(double));
         rep->pga_g = isw_alloc(o->count * sizeof(double));
         rep->end_vel_mps = isw_alloc(o->count * sizeof(double));
         rep->end_disp_m = isw_alloc(o->count * sizeof(double));
@@ -759,7 +905,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         rep->t_strong_s = isw_alloc(o->count * sizeof(double));
         rep->decay_per_s = isw_alloc(o->count * sizeof(double));
     }
-    if (!recs || !rep || !rep->worst_pct || !rep->long_worst_pct || !rep->pga_g ||
+    if (!recs || !rep || !rep->worst_pct || !rep->long_worst_pct || !rep->dip_pct || !rep->pga_g ||
         !rep->end_vel_mps || !rep->end_disp_m || !rep->t_rise_s || !rep->t_strong_s ||
         !rep->decay_per_s) {
         st = isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
@@ -781,11 +927,11 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
     for (size_t k = 0; k < 2 * o->count; k++) {
         size_t jw = 0;
         double worst = 0.0, sgn = 1.0;
-        for (size_t j = 0; j < o->nper; j++) {
+        for (size_t j = 0; j < g.nb; j++) {
             double m = 0.0;
             for (size_t i = 0; i < o->count; i++)
-                m += g.band_psa[i * o->nper + j];
-            double d = m / (double)o->count / g.ctrl_t[g.kband + j] - 1.0;
+                m += g.band_psa[i * g.nb + j];
+            double d = m / (double)o->count / g.band_t[j] - 1.0;
             if (fabs(d) > worst) {
                 worst = fabs(d);
                 jw = j;
@@ -797,7 +943,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         size_t iw = 0;
         double push = -INFINITY;
         for (size_t i = 0; i < o->count; i++) {
-            double q = sgn * (g.band_psa[i * o->nper + jw] / g.ctrl_t[g.kband + jw] - 1.0);
+            double q = sgn * (g.band_psa[i * g.nb + jw] / g.band_t[jw] - 1.0);
             if (q > push) {
                 push = q;
                 iw = i;
@@ -808,17 +954,19 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
             goto done_att;
     }
     rep->record_worst_pct = 0.0;
+    rep->record_dip_pct = 0.0;
     rep->long_record_worst_pct = nlong ? 0.0 : NAN;
     for (size_t i = 0; i < o->count; i++) {
         double w = rep->worst_pct[i];
         rep->record_worst_pct = w > rep->record_worst_pct ? w : rep->record_worst_pct;
+        if (rep->dip_pct[i] > rep->record_dip_pct) rep->record_dip_pct = rep->dip_pct[i];
         if (nlong) {
             double l = rep->long_worst_pct[i];
             rep->long_record_worst_pct = l > rep->long_record_worst_pct ? l
                                                                         : rep->long_record_worst_pct;
         }
     }
-    mean_dev(g.band_psa, o->count, o->nper, g.ctrl_t + g.kband, &rep->mean_worst_pct, &rep->mean_avg_pct);
+    mean_dev(g.band_psa, o->count, g.nb, g.band_t, &rep->mean_worst_pct, &rep->mean_avg_pct);
     if (nlong)
         mean_dev(g.long_psa, o->count, nlong, g.long_t, &rep->long_mean_worst_pct,
                  &rep->long_mean_avg_pct);

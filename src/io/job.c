@@ -49,11 +49,11 @@ static const char *const sec_names[SEC_NKINDS] = {"job",           "grid",      
                                                   "damage_states", "integration", "output"};
 
 /* The keys each section accepts; anything else is an error. NULL-terminated. */
-static const char *const sec_keys[SEC_NKINDS][12] = {
+static const char *const sec_keys[SEC_NKINDS][14] = {
     [SEC_JOB] = {"name", "mass", "g", "case_stride", "case_offset", NULL},
     [SEC_GRID] = {"law", "C", "K", "h1h0", "h1", "h0", "mu0", "r", "vd", NULL},
     [SEC_RECORDS] = {"source", "count", "seed", "path", "include", "exclude", "format", "dt",
-                     "unit", "max_pga", "model", NULL},
+                     "unit", "max_pga", "model", "lowcut", "check_periods", NULL},
     [SEC_TARGET] = {"spectrum", "site_class", "design_group", "damping", "beyond_6s", "file", NULL},
     [SEC_SCALING] = {"method", "band", "periods", "grid", "t1", "peak", NULL},
     [SEC_LEVELS] = {"pga", "max_level", NULL},
@@ -1164,11 +1164,27 @@ static int do_records(parser *p, isw_job *job)
         int m = ISW_SYNTH_BOORE03;
         if ((k = get(s, "model")) && (m = get_word(p, s, k, models)) < 0) return 0;
         r->model = (isw_synth_model)m;
+        if (m != ISW_SYNTH_MATCHED &&
+            (!forbid(p, s, "lowcut", "with model = boore03 (its low-cut is the model's)") ||
+             !forbid(p, s, "check_periods", "with model = boore03 (it is not matched)")))
+            return 0;
+        /* the matched generator's low-cut (Hz, at most 1/6 s: the band's end) and check grid */
+        r->lowcut_hz = 0.05;
+        if ((k = get(s, "lowcut")) && !get_number_in(p, s, k, 0, 0, 1.0 / 6.0, &r->lowcut_hz))
+            return 0;
+        r->check_periods = 391;
+        if ((k = get(s, "check_periods"))) {
+            if (!get_uint(p, s, k, 0, 100000, &v)) return 0;
+            if (v == 1) return fail_kv(p, ISW_ERR_RANGE, s, k, "give 0 (none) or 2 to 100000");
+            r->check_periods = (size_t)v;
+        }
         return 1;
     }
     if (!forbid(p, s, "count", "with source = synth") ||
         !forbid(p, s, "seed", "with source = synth") ||
-        !forbid(p, s, "model", "with source = synth"))
+        !forbid(p, s, "model", "with source = synth") ||
+        !forbid(p, s, "lowcut", "with source = synth") ||
+        !forbid(p, s, "check_periods", "with source = synth"))
         return 0;
     if (!require(p, s, "path", &k,
                  src == ISW_RECSRC_FILES ? "(a folder, a file or @LIST)" : "(LIB.h5)"))
@@ -1219,7 +1235,8 @@ static int do_target(parser *p, isw_job *job)
 {
     static const char *const kinds[] = {"gb50011", "file", NULL};
     static const char *const sites[] = {"I0", "I1", "II", "III", "IV", NULL};
-    static const char *const beyond[] = {"extend", "clamp", "none", NULL};
+    /* indices 0-3 are the isw_gb_tail values; "linear" is extend's other name */
+    static const char *const beyond[] = {"extend", "clamp", "none", "constant_sd", "linear", NULL};
     section *s = find_sec(p, SEC_TARGET);
     isw_job_target *t = &job->target;
     const kv *k;
@@ -1229,7 +1246,7 @@ static int do_target(parser *p, isw_job *job)
     t->site_class = ISW_SITE_III;
     t->design_group = 1;
     t->damping = 0.05;
-    t->beyond_6s = ISW_GB_TAIL_LINEAR;
+    t->beyond_6s = ISW_GB_TAIL_DEFAULT;
     if (!s) return 1;
     if ((k = get(s, "spectrum")) && (v = get_word(p, s, k, kinds)) >= 0)
         t->kind = (isw_target_kind)v;
@@ -1258,7 +1275,7 @@ static int do_target(parser *p, isw_job *job)
     }
     if ((k = get(s, "beyond_6s"))) {
         if ((v = get_word(p, s, k, beyond)) < 0) return 0;
-        t->beyond_6s = (isw_gb_tail)v;
+        t->beyond_6s = v == 4 ? ISW_GB_TAIL_LINEAR : (isw_gb_tail)v;
     }
     return 1;
 }
@@ -1525,6 +1542,11 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
               r->is_list, r->path ? strlen(r->path) : 0, r->path ? r->path : "");
     if (r->source == ISW_RECSRC_SYNTH) /* only then: other jobs' hashes stay what they were */
         sb_printf(&b, "synth-model %d\n", (int)r->model);
+    if (r->source == ISW_RECSRC_SYNTH && r->model == ISW_SYNTH_MATCHED) { /* its options */
+        sb_printf(&b, "synth_matched %zu", r->check_periods);
+        sb_num(&b, r->lowcut_hz);
+        sb_printf(&b, "\n");
+    }
     sb_strs(&b, "include", r->include, r->ninclude);
     sb_strs(&b, "exclude", r->exclude, r->nexclude);
     sb_printf(&b, "format %d", (int)r->opts.format);

@@ -62,6 +62,8 @@ isw_recsrc_synth isw_recsrc_job_synth(const isw_job *job)
     sy.beyond_6s = job->target.beyond_6s;
     sy.peak = job->scaling.peak;
     sy.model = job->records.model;
+    sy.lowcut_hz = job->records.lowcut_hz;
+    sy.check_periods = job->records.check_periods;
     sy.target_file = job->target.kind == ISW_TARGET_TABLE ? job->target.file_abs : NULL;
     return sy;
 }
@@ -334,7 +336,8 @@ static isw_status resolve(const char *spec, const isw_recsrc_opts *o, items *it,
 /* ---- synth: strings -------------------------------------------------------------------------- */
 
 static const char *const site_names[] = {"I0", "I1", "II", "III", "IV", NULL};
-static const char *const tail_names[] = {"extend", "clamp", "none", NULL};
+/* indexed by isw_gb_tail; "extend" is the job files' word for linear */
+static const char *const tail_names[] = {"extend", "clamp", "none", "constant_sd", NULL};
 
 isw_recsrc_synth isw_recsrc_synth_default(void)
 {
@@ -345,9 +348,11 @@ isw_recsrc_synth isw_recsrc_synth_default(void)
                           .site = ISW_SITE_III,
                           .group = 1,
                           .damping = 0.05,
-                          .beyond_6s = ISW_GB_TAIL_LINEAR,
+                          .beyond_6s = ISW_GB_TAIL_DEFAULT,
                           .target_file = NULL,
-                          .peak = ISW_PEAK_SUBSTEPS};
+                          .peak = ISW_PEAK_SUBSTEPS,
+                          .lowcut_hz = 0.05,
+                          .check_periods = 391};
     return s;
 }
 
@@ -379,7 +384,7 @@ int isw_recsrc_synth_source(const isw_recsrc_synth *sy, size_t i, char *buf, siz
                                       site_names[sy->site]);
             if (sy->group != d.group && x < sizeof extra)
                 x += (size_t)snprintf(extra + x, sizeof extra - x, ",group=%d", sy->group);
-            if (sy->beyond_6s != d.beyond_6s && (unsigned)sy->beyond_6s < 3 && x < sizeof extra)
+            if (sy->beyond_6s != d.beyond_6s && (unsigned)sy->beyond_6s < 4 && x < sizeof extra)
                 x += (size_t)snprintf(extra + x, sizeof extra - x, ",beyond_6s=%s",
                                       tail_names[sy->beyond_6s]);
         }
@@ -388,7 +393,14 @@ int isw_recsrc_synth_source(const isw_recsrc_synth *sy, size_t i, char *buf, siz
             x += (size_t)snprintf(extra + x, sizeof extra - x, ",damping=%s", num);
         }
         if (sy->peak != d.peak && x < sizeof extra)
-            snprintf(extra + x, sizeof extra - x, ",peak=%s", isw_peak_mode_name(sy->peak));
+            x += (size_t)snprintf(extra + x, sizeof extra - x, ",peak=%s",
+                                  isw_peak_mode_name(sy->peak));
+        if (sy->lowcut_hz != d.lowcut_hz && x < sizeof extra) {
+            exact(num, sizeof num, sy->lowcut_hz);
+            x += (size_t)snprintf(extra + x, sizeof extra - x, ",lowcut=%s", num);
+        }
+        if (sy->check_periods != d.check_periods && x < sizeof extra)
+            snprintf(extra + x, sizeof extra - x, ",check_periods=%zu", sy->check_periods);
     }
     return snprintf(buf, len, "synth:model=%s,seed=%llu,count=%zu%s:%zu",
                     isw_job_synth_model_name(sy->model), (unsigned long long)sy->seed, sy->count,
@@ -474,10 +486,17 @@ static isw_status synth_parse(const char *spec, isw_recsrc_synth *sy, size_t *in
             char *end;
             sy->dt_s = strtod(v, &end);
             ok = *v && !*end && sy->dt_s > 0 && sy->dt_s <= 0.05;
+        } else if (strcmp(kv, "lowcut") == 0) {
+            char *end;
+            sy->lowcut_hz = strtod(v, &end);
+            ok = *v && !*end && sy->lowcut_hz >= 0 && sy->lowcut_hz <= 1.0 / 6.0;
+        } else if (strcmp(kv, "check_periods") == 0) {
+            ok = whole(v, 0, 100000, &u) && u != 1;
+            sy->check_periods = (size_t)u;
         } else {
             return isw_err_set(err, ISW_ERR_PARSE,
                                "%s: unknown key '%s' (model, seed, count, dt, site, group, "
-                               "damping, beyond_6s, target, peak)",
+                               "damping, beyond_6s, target, peak, lowcut, check_periods)",
                                spec, kv);
         }
         if (!ok) return isw_err_set(err, ISW_ERR_PARSE, "%s: bad %s '%s'", spec, kv, v);
@@ -508,6 +527,8 @@ isw_status isw_recsrc_synth_suite(const isw_recsrc_synth *sy, const isw_target *
         so.seed = sy->seed;
         so.zeta = sy->damping;
         so.peak = sy->peak;
+        so.lowcut_hz = sy->lowcut_hz;
+        so.check_n = sy->check_periods;
         st = isw_synth_suite(tgt, &so, &recs, NULL, err);
     }
     for (size_t r = 0; st == ISW_OK && r < sy->count; r++) {
