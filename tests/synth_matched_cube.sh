@@ -20,6 +20,7 @@ mu0 = 0.1
 r = 0.01
 [records]
 source = synth
+model = matched
 count = 3
 seed = 2
 $2
@@ -32,13 +33,13 @@ JOB
   h5dump -d /records/source "$tmp/$1.h5" > "$tmp/$1.src"
 }
 job new "" ""
-grep -q 'synth:seed=2,beyond_6s=constant_sd,lowcut=0.05,check_periods=391:0' "$tmp/new.src" ||
+grep -q 'synth:model=matched,seed=2,count=3,beyond_6s=constant_sd,peak=sub-steps,lowcut=0.05,check_periods=391:0' "$tmp/new.src" ||
   { echo "FAIL: default choices not in /records/source:"; cat "$tmp/new.src"; exit 1; }
 job old $'lowcut = 0\ncheck_periods = 0' "beyond_6s = extend"
-grep -q 'synth:seed=2,beyond_6s=extend,lowcut=0,check_periods=0:2' "$tmp/old.src" ||
+grep -q 'synth:model=matched,seed=2,count=3,beyond_6s=extend,peak=sub-steps,lowcut=0,check_periods=0:2' "$tmp/old.src" ||
   { echo "FAIL: the former suite's choices not in /records/source:"; cat "$tmp/old.src"; exit 1; }
 
-"$bin" records synth --count 3 --seed 2 -o "$tmp/lib.h5" 2>/dev/null || { echo "FAIL: synth"; exit 1; }
+"$bin" records synth --model matched --count 3 --seed 2 -o "$tmp/lib.h5" 2>/dev/null || { echo "FAIL: synth"; exit 1; }
 for a in target_tail lowcut_hz check_periods; do
   h5dump -a "/$a" "$tmp/lib.h5" > "$tmp/$a.txt" || { echo "FAIL: no attribute $a"; exit 1; }
 done
@@ -46,8 +47,8 @@ grep -q '"constant_sd"' "$tmp/target_tail.txt" || { echo "FAIL: target_tail"; ca
 grep -q '0.05' "$tmp/lowcut_hz.txt" || { echo "FAIL: lowcut_hz"; exit 1; }
 grep -q '391' "$tmp/check_periods.txt" || { echo "FAIL: check_periods"; exit 1; }
 # bad values are refused with the option named
-"$bin" records synth --count 3 --lowcut 0.5 -o "$tmp/x.h5" 2>"$tmp/err" && { echo "FAIL: --lowcut 0.5 accepted"; exit 1; }
+"$bin" records synth --model matched --count 3 --lowcut 0.5 -o "$tmp/x.h5" 2>"$tmp/err" && { echo "FAIL: --lowcut 0.5 accepted"; exit 1; }
 grep -q -- "--lowcut 0.5" "$tmp/err" || { echo "FAIL: message"; cat "$tmp/err"; exit 1; }
-"$bin" records synth --count 3 --check-periods 1 -o "$tmp/x.h5" 2>"$tmp/err" && { echo "FAIL: --check-periods 1 accepted"; exit 1; }
+"$bin" records synth --model matched --count 3 --check-periods 1 -o "$tmp/x.h5" 2>"$tmp/err" && { echo "FAIL: --check-periods 1 accepted"; exit 1; }
 grep -q -- "--check-periods 1" "$tmp/err" || { echo "FAIL: message"; cat "$tmp/err"; exit 1; }
 echo "synth_matched_cube: the tail, low-cut and check grid are recorded in the cube and the library"

@@ -112,9 +112,10 @@ isw_recsrc_synth isw_recsrc_job_synth(const isw_job *job);
 isw_status isw_recsrc_synth_suite(const isw_recsrc_synth *sy, const isw_target *tgt,
                                   isw_record ***recs, isw_err *err);
 
-/* The synth: string of record i of the suite: model, seed and count always, the other keys
- * only where they differ from their defaults and matter to the model (a boore03 record does not
- * depend on the target or the peak convention). Returns the length snprintf would write. */
+/* The synth: string of record i of the suite: model, seed and count always; for boore03 dt when
+ * not 0.01 s (its records depend on nothing else); for the matched suite its generator's choices
+ * always (the target's tail or target=FILE, peak, lowcut, check_periods) and site, group and
+ * damping when not GB 50011 III, 1, 0.05. Returns the length snprintf would write. */
 int isw_recsrc_synth_source(const isw_recsrc_synth *sy, size_t i, char *buf, size_t len);
 
 #endif

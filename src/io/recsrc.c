@@ -375,7 +375,7 @@ int isw_recsrc_synth_source(const isw_recsrc_synth *sy, size_t i, char *buf, siz
             exact(num, sizeof num, sy->dt_s);
             snprintf(extra, sizeof extra, ",dt=%s", num);
         }
-    } else {
+    } else { /* the matched suite: its generator's choices always, so a default may change */
         if (sy->target_file) {
             x += (size_t)snprintf(extra + x, sizeof extra - x, ",target=%s", sy->target_file);
         } else {
@@ -384,7 +384,7 @@ int isw_recsrc_synth_source(const isw_recsrc_synth *sy, size_t i, char *buf, siz
                                       site_names[sy->site]);
             if (sy->group != d.group && x < sizeof extra)
                 x += (size_t)snprintf(extra + x, sizeof extra - x, ",group=%d", sy->group);
-            if (sy->beyond_6s != d.beyond_6s && (unsigned)sy->beyond_6s < 4 && x < sizeof extra)
+            if ((unsigned)sy->beyond_6s < 4 && x < sizeof extra)
                 x += (size_t)snprintf(extra + x, sizeof extra - x, ",beyond_6s=%s",
                                       tail_names[sy->beyond_6s]);
         }
@@ -392,15 +392,10 @@ int isw_recsrc_synth_source(const isw_recsrc_synth *sy, size_t i, char *buf, siz
             exact(num, sizeof num, sy->damping);
             x += (size_t)snprintf(extra + x, sizeof extra - x, ",damping=%s", num);
         }
-        if (sy->peak != d.peak && x < sizeof extra)
-            x += (size_t)snprintf(extra + x, sizeof extra - x, ",peak=%s",
-                                  isw_peak_mode_name(sy->peak));
-        if (sy->lowcut_hz != d.lowcut_hz && x < sizeof extra) {
-            exact(num, sizeof num, sy->lowcut_hz);
-            x += (size_t)snprintf(extra + x, sizeof extra - x, ",lowcut=%s", num);
-        }
-        if (sy->check_periods != d.check_periods && x < sizeof extra)
-            snprintf(extra + x, sizeof extra - x, ",check_periods=%zu", sy->check_periods);
+        exact(num, sizeof num, sy->lowcut_hz);
+        if (x < sizeof extra)
+            snprintf(extra + x, sizeof extra - x, ",peak=%s,lowcut=%s,check_periods=%zu",
+                     isw_peak_mode_name(sy->peak), num, sy->check_periods);
     }
     return snprintf(buf, len, "synth:model=%s,seed=%llu,count=%zu%s:%zu",
                     isw_job_synth_model_name(sy->model), (unsigned long long)sy->seed, sy->count,
