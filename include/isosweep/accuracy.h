@@ -1,5 +1,5 @@
-/* accuracy.h - how far an integrator's answers are from a reference run of the same analyses
- * (issue 8, item 2): relative errors of the peaks with a stated floor, absolute residual
+/* accuracy.h - how far an integrator's answers are from a reference run of the same analyses:
+ * relative errors of the peaks with a stated floor, absolute residual
  * errors, their maximum and a high quantile, damage-state disagreements under the paper's
  * Table 2 thresholds, and whether MODEL.md's accuracy ("Numerical integration": peaks within
  * 0.1 %, residual within 1 mm of a run at a 16x finer step) is met. Also the stratified sample

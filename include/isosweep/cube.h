@@ -1,5 +1,5 @@
 /* cube.h - the fragility cube as an HDF5 file, written once at the end of a run and read back
- * by `isosweep show` and by scripts. The dataset names are a contract (issue 4, README):
+ * by `isosweep show` and by scripts. The dataset names are a contract (docs/cube-format.md):
  *
  *   /levels                 [level] PGA, g (dimension scale)
  *   /cases/{mass,C,K,h1,h0,mu0,r,vd,law,grid}  [case] one 1-D dataset per parameter

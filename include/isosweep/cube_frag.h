@@ -1,4 +1,4 @@
-/* cube_frag.h - the fitted fragility curves stored beside the counts in a cube (issue 7):
+/* cube_frag.h - the fitted fragility curves stored beside the counts in a cube:
  *
  *   /fragility/theta   [case][measure][DS] float64, g    median PGA (NaN: not identifiable)
  *   /fragility/beta    [case][measure][DS] float64, 1    lognormal dispersion (NaN likewise)

@@ -31,17 +31,16 @@ typedef struct isw_engine_opts {
     void (*progress)(void *user, const isw_progress *p); /* rank 0; NULL: silent */
     void *progress_user;
     isw_sched_opts sched;         /* skip map, chunk limits (its stop is set from stop) */
-    const isw_sink *extra_sink;   /* rank 0: also gets every item (#5's journal); or NULL */
+    const isw_sink *extra_sink;   /* rank 0: also gets every item (the resume journal); or NULL */
     isw_task_fn task;             /* NULL: the kernel (isw_worker_task with the sweep); tests
                                      and the master-capacity benchmark pass a fake */
     void *task_user;
-    /* --- #5 resume hooks (rank 0; NULL: none) --- resume_prepare runs after the tally is
+    /* Resume hooks (rank 0; NULL: none). resume_prepare runs after the tally is
      * made and before the schedule: the items it applies to the tally (a journal's replay)
      * are skipped. resume_done runs after the cube is in place (the journal's removal). */
     isw_status (*resume_prepare)(void *user, const isw_sweep *sw, isw_tally *t, isw_err *err);
     isw_status (*resume_done)(void *user, isw_err *err);
     void *resume_user;
-    /* --- end #5 --- */
 } isw_engine_opts;
 
 /* Defaults: pin 1, progress every 5 s, scheduler defaults. out_path must be set. */

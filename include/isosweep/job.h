@@ -2,7 +2,7 @@
  * validated in full before any work starts, expanded into an owning isw_job: the case list
  * (MODEL.md "The paper's parameter space"), the record suite, the target spectrum and scaling
  * rule, the intensity levels, the damage states (paper Table 2), integration and output options,
- * and a hash of the job's effective content for resume checks (issue 5).
+ * and a hash of the job's effective content for resume checks.
  *
  * Case order (the cube's case axis): grids in file order; inside a grid the Cartesian product
  * with mu0 outermost, then C, then K, then the (h1, h0) pairs in the order written (or h1 outer,
@@ -122,7 +122,7 @@ typedef struct isw_job {
 
     isw_kopts kopts;              /* integration: method, substeps, tail_s */
     int keep_peaks;               /* 1: per-analysis peaks are written */
-    double checkpoint_interval_s; /* the most finished work a kill -9 may lose (issue 5) */
+    double checkpoint_interval_s; /* the most finished work a kill -9 may lose */
     size_t cases_per_item;        /* cases in one work item */
 
     uint64_t hash; /* XXH3-64 of the effective content (isw_job_hash) */

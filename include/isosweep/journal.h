@@ -1,4 +1,4 @@
-/* journal.h - the resume journal of a sweep run (issue 5): an append-only file next to the
+/* journal.h - the resume journal of a sweep run: an append-only file next to the
  * cube (OUT.h5.journal) holding every finished work item's result block exactly as the
  * engine's sink received it, so replaying it into a fresh tally gives the same counts and
  * peaks bit for bit.
@@ -103,10 +103,10 @@ isw_status isw_journal_append(isw_journal *j, size_t item, const double *vals, i
 /* Write and fsync everything pending. */
 isw_status isw_journal_sync(isw_journal *j, isw_err *err);
 
-/* Items written and fsync'd so far (this session and replayed), and batches fsync'd. */
+/* Items written and fsync'd so far (by this process and replayed), and batches fsync'd. */
 size_t isw_journal_items_synced(const isw_journal *j);
 size_t isw_journal_syncs(const isw_journal *j);
-/* Bytes of records written this session, and the wall time spent in append and sync (the
+/* Bytes of records written by this process, and the wall time spent in append and sync (the
  * journal's cost to the run: the sink runs on rank 0's scheduling thread). */
 void isw_journal_stats(const isw_journal *j, uint64_t *bytes, double *busy_s);
 

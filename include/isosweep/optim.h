@@ -1,4 +1,4 @@
-/* optim.h - choosing an isolator from a fragility cube (issue 7): an objective over the
+/* optim.h - choosing an isolator from a fragility cube: an objective over the
  * exceedance probabilities of the three measures, constraints, ranking, the Pareto set.
  *
  * Probabilities of one case are 12 numbers p[m * 4 + k] = P(measure m > DS(k+1)) with m in the

@@ -1,7 +1,7 @@
 /* sched.h - who computes which work items: a serial loop, or MPI master-worker dynamic
  * self-scheduling (rank 0 is the master and computes too). Both back-ends call the same task
  * function and deliver every finished item, in completion order, to one sink on rank 0, which
- * is where the cube reduction and the resume journal (#5) hook in. No MPI type appears here:
+ * is where the cube reduction and the resume journal hook in. No MPI type appears here:
  * src/par/sched_mpi.c is the only file that includes <mpi.h>. Without MPI support compiled in,
  * or in a run of one rank, isw_sched_run is the serial loop.
  *

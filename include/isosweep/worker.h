@@ -14,7 +14,7 @@
  * (ISW_ERR_RANGE on a bad record). */
 isw_status isw_worker_task(const isw_task *t, double *vals, void *user, isw_err *err);
 
-/* The engine benchmark (issue 4): analyses/s of the bare kernel (every thread calling
+/* The engine benchmark: analyses/s of the bare kernel (every thread calling
  * isw_kernel_run on fixed batches of one record) versus isw_worker_task over the same
  * analyses, on this rank's threads. min_s is the least time per measurement. */
 typedef struct isw_bench_engine_result {
