@@ -1,4 +1,4 @@
-/* cmd_accuracy.c - `isosweep accuracy`: issue 8's accuracy/cost table. A deterministic,
+/* cmd_accuracy.c - `isosweep accuracy`: the integrators' accuracy/cost table. A deterministic,
  * stratified sample of analyses (the paper's Table 3 cases, intensity levels over 0.05-1.0 g,
  * records scaled to GB 50011 as in `isosweep bench`) is run once with a reference (the default
  * event method at 64 sub-steps, or with --reference independent the GSL integrator of

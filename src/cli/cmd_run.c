@@ -17,7 +17,7 @@
 #include "isosweep/reclib.h"
 #include "isosweep/worker.h"
 #include "run_impl.h"
-#include "run_journal.h" /* #5 */
+#include "run_journal.h"
 
 #define CMD "run"
 
@@ -134,7 +134,7 @@ int isw_cmd_run(int argc, char **argv)
                                          {"progress", required_argument, NULL, 'p'},
                                          {"quiet", no_argument, NULL, 'q'},
                                          {"bench-engine", no_argument, NULL, 'B'},
-                                         {"no-journal", no_argument, NULL, 'J'}, /* #5 */
+                                         {"no-journal", no_argument, NULL, 'J'},
                                          {NULL, 0, NULL, 0}};
     const char *out = NULL;
     long threads = 0;
@@ -215,8 +215,8 @@ int isw_cmd_run(int argc, char **argv)
     /* Refuse an existing output before the records are generated or read (the engine checks
      * again, and the final link() refuses atomically). */
     if (st == ISW_OK && rank == 0 && !bench)
-        st = isw_cube_check_output(out, force || !nojournal, &err); /* #5: an existing OUT.h5
-                                      is judged by isw_run_journal_check once records load */
+        st = isw_cube_check_output(out, force || !nojournal, &err); /* an existing OUT.h5 is
+                                      judged by isw_run_journal_check once records load */
     if (st == ISW_OK && job->records.source == ISW_RECSRC_FILES) {
         st = isw_job_record_files(job, &paths, &npaths, &err);
         if (st != ISW_OK) {
@@ -285,7 +285,7 @@ int isw_cmd_run(int argc, char **argv)
         o.progress_user = &pg;
         isw_engine_result res;
         memset(&res, 0, sizeof res);
-        /* --- #5: the resume journal (run_journal.h) --- */
+        /* The run, with the resume journal (run_journal.h) as a second sink unless --no-journal. */
         isw_run_journal rj;
         memset(&rj, 0, sizeof rj);
         isw_sink jsink = {isw_run_journal_on_item, isw_run_journal_flush, &rj};
@@ -327,7 +327,6 @@ int isw_cmd_run(int argc, char **argv)
                 }
             }
         }
-        /* --- end #5 --- */
         if (rank == 0 && st == ISW_OK && !complete && res.binding.threads > res.binding.cores)
             fprintf(stderr, "isosweep: run: note: %d threads per rank on %d core%s (%s)\n",
                     res.binding.threads, res.binding.cores, res.binding.cores == 1 ? "" : "s",
@@ -340,13 +339,13 @@ int isw_cmd_run(int argc, char **argv)
                     res.analyses_done, res.wall_s,
                     res.wall_s > 0 ? (double)(res.analyses_done - (nojournal ? 0 : rj.scan.analyses)) /
                                          res.wall_s
-                                   : 0.0, /* #5: replayed analyses took no time */
+                                   : 0.0, /* replayed analyses took no time */
                     res.ranks,
                     res.ranks == 1 ? "" : "s", res.binding.threads,
                     res.binding.threads == 1 ? "" : "s", 100.0 * res.busy,
                     (unsigned long long)res.failed,
                     (unsigned long long)res.unsettled, out);
-        if (rank == 0 && st == ISW_OK && !complete && !quiet && !nojournal) /* #5 */
+        if (rank == 0 && st == ISW_OK && !complete && !quiet && !nojournal)
             fprintf(stderr,
                     "isosweep: run: journal: %.1f MiB in %zu fsync'd batches, %.3f s on rank 0 "
                     "(%.2f %% of the sweep's wall time)\n",

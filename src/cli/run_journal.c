@@ -1,4 +1,4 @@
-/* run_journal.c - the resume rules of `isosweep run` (run_journal.h, issue 5). */
+/* run_journal.c - the resume rules of `isosweep run` (run_journal.h). */
 #include "run_journal.h"
 
 #include <errno.h>

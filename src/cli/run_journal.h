@@ -1,4 +1,4 @@
-/* run_journal.h - the resume side of `isosweep run` (issue 5): what an existing OUT.h5 or
+/* run_journal.h - the resume side of `isosweep run`: what an existing OUT.h5 or
  * OUT.h5.journal means, the journal as the engine's extra sink, and the ordering of the end
  * of a run (journal fsync'd, cube renamed into place, then the journal removed), so a crash
  * between any two steps is recoverable by rerunning the same command. Rank 0 only.
@@ -22,7 +22,7 @@ typedef struct isw_run_journal {
     isw_journal *j; /* open while the run goes */
     isw_journal_scan scan;
     int resumed;  /* the journal was continued (scan is valid) */
-    size_t syncs; /* this session's: batches fsync'd, bytes, time in the journal */
+    size_t syncs; /* this process's: batches fsync'd, bytes, time in the journal */
     uint64_t bytes;
     double busy_s;
 } isw_run_journal;

@@ -1,4 +1,4 @@
-/* accuracy.c - error statistics of an integrator against a reference run (issue 8 item 2):
+/* accuracy.c - error statistics of an integrator against a reference run:
  * floored relative peak errors, absolute residual errors, nearest-rank quantiles, Table 2
  * damage-state disagreements and MODEL.md's pass/fail; and the stratified sample design. */
 #include "isosweep/accuracy.h"

@@ -109,7 +109,7 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
         st = isw_cube_check_output(o->out_path, o->force, err);
         if (st == ISW_OK)
             st = isw_tally_create(sw, &tally, err);
-        if (st == ISW_OK && o->resume_prepare) /* #5: replay the journal */
+        if (st == ISW_OK && o->resume_prepare) /* replay the journal */
             st = o->resume_prepare(o->resume_user, sw, tally, err);
     }
     st = isw_par_agree(st, err);
@@ -122,7 +122,7 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
     isw_sink sink = {on_item, on_flush, &rs};
     isw_sched_opts so = o->sched;
     so.stop = o->stop;
-    if (tally && o->resume_prepare) { /* #5: what the journal had is done */
+    if (tally && o->resume_prepare) { /* what the journal had is done */
         rs.done0 = tally->analyses_done;
         if (!so.skip)
             so.skip = tally->item_done;
@@ -160,7 +160,7 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
         m.complete = tally->items_done == sw->nitems;
         st = isw_cube_write(o->out_path, sw, tally, &m, o->force, err);
         r.written = st == ISW_OK;
-        if (st == ISW_OK && o->resume_done) /* #5: the journal is no longer needed */
+        if (st == ISW_OK && o->resume_done) /* the journal is no longer needed */
             st = o->resume_done(o->resume_user, err);
     }
     st = isw_par_agree(st, err);
