@@ -1,3 +1,3 @@
 # accuracy.cmake - `isosweep accuracy` end to end on a tiny sample of the built-in suite
-# (issue 8's accuracy/cost table); the module itself is the unit test test_accuracy.c.
+# (the integrators' accuracy/cost table); the module itself is the unit test test_accuracy.c.
 isw_add_script_test(accuracy_cli accuracy_cli.sh LABELS script)

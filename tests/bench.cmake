@@ -1,4 +1,4 @@
-# bench.cmake - `isosweep bench` (issue 8): a tiny run whose JSON must parse and hold the keys
+# bench.cmake - `isosweep bench`: a tiny run whose JSON must parse and hold the keys
 # scripts rely on, with finite positive figures; --path/--method filters; --history lines.
 isw_add_script_test(bench_smoke bench_smoke.sh LABELS unit bench-smoke)
 # tools/sample-run on a tiny job (mpiexec -n 2).

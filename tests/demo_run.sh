@@ -53,7 +53,7 @@ print("demo cube ok:", f["counts"].shape, "wall", f["run"].attrs["wall_s"], "s")
 PY
 before=$(md5sum < "$tmp/demo.h5")
 rc=0; "$bin" run "$job" -o "$tmp/demo.h5" --quiet 2>"$tmp/err2" || rc=$?
-# #5: the complete cube of the same job is recognised (exit 0, untouched); --no-journal runs
+# The complete cube of the same job is recognised (exit 0, untouched); --no-journal runs
 # keep the plain refusal of an existing output.
 [ "$rc" = 0 ] && grep -q "already the complete cube" "$tmp/err2" || { echo "not recognised: $rc"; cat "$tmp/err2"; exit 1; }
 rc=0; "$bin" run "$job" -o "$tmp/demo.h5" --quiet --no-journal 2>"$tmp/err2" || rc=$?

@@ -1,4 +1,4 @@
-# engine.cmake - tests of the sweep engine (issue 4): scheduler under MPI, determinism across
+# engine.cmake - tests of the sweep engine: scheduler under MPI, determinism across
 # ranks and threads, the cube file read by h5dump and h5py.
 
 isw_add_test(sched LABELS mpi NPROCS 2)

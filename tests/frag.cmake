@@ -1,4 +1,4 @@
-# frag.cmake - fragility fits, optimisation and the report (issue 7): script tests on synthetic
+# frag.cmake - fragility fits, optimisation and the report: script tests on synthetic
 # cubes written by frag_mkcube through the engine's cube writer.
 add_executable(isw_frag_mkcube ${PROJECT_SOURCE_DIR}/tests/frag_mkcube.c)
 target_link_libraries(isw_frag_mkcube PRIVATE isw_par isw_flags)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# resume_badinput.sh - bad input everywhere (issue 5 item 5): a table of malformed job files and
+# resume_badinput.sh - bad input everywhere: a table of malformed job files and
 # records run through `isosweep run`, each asserting the exit code, the message (file:line and
 # what) and that nothing at all appears at the output path (no OUT.h5, journal or .tmp).
 set -uo pipefail

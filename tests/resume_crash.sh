@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# resume_crash.sh - issue 5's crash tests: kill -9 the whole run (alone and under mpiexec -n 2)
+# resume_crash.sh - the resume crash tests: kill -9 the whole run (alone and under mpiexec -n 2)
 # at many moments, seeded random ones (some inside slowed-down journal writes) and named
 # points (ISW_DEBUG_KILL_AT: around the journal's writes and fsyncs, during the final HDF5
 # write, after the rename before the journal's removal), resume each time, and compare the
@@ -28,8 +28,7 @@ interval=1      # checkpoint_interval of the test job, s
 # into a library (generating it takes longer than the sweep). The run must last several
 # journal batches (one every half checkpoint interval) for the named batch points below, and
 # about as long as the random kill moments (0.3-3 s): when the kernel gets faster, this job
-# grows (at 30 levels it ran 2.3 s in 4 batches before issue 8's fourth session, 0.9 s in 2
-# after it, and batch-before-write:2 was never reached).
+# must grow, or the runs end in too few batches and batch-before-write:2 is never reached.
 job=$tmp/crash.job
 "$bin" records synth -o "$tmp/lib.h5" --count 12 2>"$tmp/lib.err" || { cat "$tmp/lib.err"; fail "records synth"; }
 cat >"$job" <<EOF

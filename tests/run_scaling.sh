@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # run_scaling.sh - `isosweep run` with each [scaling] method: logls, pga and sat1 jobs all run
-# (pga and sat1 once failed with "bad band 0-0 s": they have no band of their own) and give
+# (pga and sat1 have no band of their own and must not ask the job for one) and give
 # finite, positive, different record factors.
 set -euo pipefail
 bin=${ISW_BIN:?}

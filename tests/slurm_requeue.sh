@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# slurm_requeue.sh - isosweep under a real Slurm (issue 6). Installs Slurm when it is missing
+# slurm_requeue.sh - isosweep under a real Slurm. Installs Slurm when it is missing
 # (root and apt only; else skip, exit 77, with the reason), starts a private single-node
 # cluster (tests/slurm_cluster.sh), and submits through the project's own slurm/submit and
 # slurm/isosweep.sbatch:

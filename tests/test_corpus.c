@@ -1,4 +1,4 @@
-/* test_corpus.c - corpus replay (issue 5): every file of tests/corpus/at2/ through each record
+/* test_corpus.c - corpus replay: every file of tests/corpus/at2/ through each record
  * reader and every file of tests/corpus/job/ through the job parser must come back cleanly:
  * ISW_OK with a usable result, or an error with a message and nothing handed back. The corpus
  * holds the seeds and any input the libFuzzer targets (tests/fuzz/) ever crashed on, so a
