@@ -66,8 +66,8 @@ target_include_directories(isw_core PUBLIC
 target_link_libraries(isw_core PUBLIC m PkgConfig::FFTW PkgConfig::GSL PkgConfig::XXHASH
   PRIVATE isw_flags)
 # The kernel: SIMD pragmas without the OpenMP runtime, and no FMA contraction so that GCC,
-# Clang and -march builds agree to the last bit; -O3 outside Debug builds (3 % faster than -O2
-# on the FEMA sample, min of 7; it changes no result: no reassociation is allowed).
+# Clang and -march builds agree to the last bit; -O3 outside Debug builds (measured faster than -O2:
+# docs/performance-history.md; it changes no result: no reassociation is allowed).
 set(ISW_KERNEL_COPTS -fopenmp-simd -ffp-contract=off -fno-math-errno -fno-trapping-math
   $<$<NOT:$<CONFIG:Debug>>:-O3>)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/kernel.c PROPERTIES

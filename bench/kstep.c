@@ -1,4 +1,4 @@
-/* kstep.c - isw_bench_kstep: a microbenchmark of the kernel's SIMD step (issue 8), for
+/* kstep.c - isw_bench_kstep: a microbenchmark of the kernel's SIMD step, for
  * developers. It compiles kernel.c in, as the kernel's tests do, and runs the step's own
  * functions (predict_chunk, force_chunk, solve_chunk, slip_chunk) on a
  * group of slipping lanes of Table 3 parameters, with nothing else in the way: no events, no
@@ -7,8 +7,8 @@
  *
  * It prints the time per chunk of 16 lanes for three arrangements of the same work:
  *   staged    each part a loop over all chunks, as vstep runs it;
- *   per-chunk the parts one after the other for each chunk, in one loop over the chunks (as
- *             vstep ran until issue 8's seventh session, but for the predictor done twice);
+ *   per-chunk the parts one after the other for each chunk, in one loop over the chunks (the
+ *             predictor done twice);
  *   chained   one chunk, staged, so that every step waits on the last one's commit.
  * staged against chained says how much the processor overlaps independent chunks (it cannot
  * overlap chained steps at all); staged against per-chunk what the stages buy.

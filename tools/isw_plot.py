@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""isw_plot.py - offline plots of isosweep results (issue 7), headless (matplotlib Agg).
+"""isw_plot.py - offline plots of isosweep results, headless (matplotlib Agg).
 
   isw_plot.py fragility CUBE.h5 --cases 0,5 [--measure acc|disp|resid] --out F.png
       empirical exceedance fractions (points) of DS1..DS4 per measure for chosen cases, and the
