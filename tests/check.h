@@ -1,6 +1,8 @@
 /* check.h - the project's tiny test harness. A test file defines main(), calls CHECK*() and
  * returns check_report(); a failing check prints file:line and the values, never aborts.
- * A test that cannot run (missing optional data) returns CHECK_SKIP (77) with a reason. */
+ * A test that cannot run (missing optional data) returns CHECK_SKIP (77) with a reason; a
+ * sub-case it cannot run here (a CPU path this machine lacks) is reported with
+ * CHECK_SKIP_CASE and counted in check_report's line, never passed silently. */
 #ifndef ISOSWEEP_CHECK_H
 #define ISOSWEEP_CHECK_H
 
@@ -13,6 +15,15 @@
 
 static int check_failures_;
 static int check_count_;
+static int check_skipped_;
+
+/* A sub-case not run on this machine: prints "SKIP: <reason>" (printf-style) and counts it. */
+#define CHECK_SKIP_CASE(...)                                                                       \
+    do {                                                                                           \
+        check_skipped_++;                                                                          \
+        fprintf(stderr, "SKIP: " __VA_ARGS__);                                                     \
+        fputc('\n', stderr);                                                                       \
+    } while (0)
 
 #define CHECK(cond)                                                                                \
     do {                                                                                           \
@@ -62,7 +73,11 @@ static int check_count_;
 
 static inline int check_report(const char *name)
 {
-    fprintf(stderr, "%s: %d checks, %d failed\n", name, check_count_, check_failures_);
+    if (check_skipped_)
+        fprintf(stderr, "%s: %d checks, %d failed, %d sub-cases skipped\n", name, check_count_,
+                check_failures_, check_skipped_);
+    else
+        fprintf(stderr, "%s: %d checks, %d failed\n", name, check_count_, check_failures_);
     return check_failures_ ? 1 : 0;
 }
 

@@ -377,8 +377,8 @@ static void test_paths_identical(void)
     CHECK(moved > NB / 2);
     for (int path = ISW_KPATH_GENERIC; path <= ISW_KPATH_AVX512; path++) {
         if (!isw_kpath_available((isw_kpath)path)) {
-            fprintf(stderr, "path %s not available on this CPU: not compared\n",
-                    isw_kpath_name((isw_kpath)path));
+            CHECK_SKIP_CASE("path %s not available on this CPU: not compared",
+                            isw_kpath_name((isw_kpath)path));
             continue;
         }
         o.path = (isw_kpath)path;

@@ -63,8 +63,8 @@ int main(void)
     int compared = 0;
     for (int path = ISW_KPATH_AVX2; path <= ISW_KPATH_AVX512; path++) {
         if (!isw_kpath_available((isw_kpath)path)) {
-            fprintf(stderr, "path %s not available on this CPU: not compared\n",
-                    isw_kpath_name((isw_kpath)path));
+            CHECK_SKIP_CASE("path %s not available on this CPU: not compared",
+                            isw_kpath_name((isw_kpath)path));
             continue;
         }
         o.path = (isw_kpath)path;
@@ -80,8 +80,13 @@ int main(void)
                 handovers);
         compared++;
     }
-    if (compared == 0)
-        fprintf(stderr, "no SIMD path with the batched fallback on this CPU: nothing compared\n");
     free(acc);
-    return check_report("kernel_batch");
+    int rc = check_report("kernel_batch");
+    if (rc == 0 && compared == 0) {
+        /* The batched fallback exists only on the SIMD paths: without one this test's subject
+         * never ran, so it is skipped, not passed. */
+        fprintf(stderr, "skipped: no SIMD path with the batched fallback on this CPU\n");
+        return CHECK_SKIP;
+    }
+    return rc;
 }

@@ -67,8 +67,8 @@ int main(void)
     CHECK(run(ISW_METHOD_EVENT32, ISW_KPATH_GENERIC, ps, sc, acc, n, f32));
     for (int path = ISW_KPATH_AVX2; path <= ISW_KPATH_AVX512; path++) {
         if (!isw_kpath_available((isw_kpath)path)) {
-            fprintf(stderr, "path %s not available on this CPU: not compared\n",
-                    isw_kpath_name((isw_kpath)path));
+            CHECK_SKIP_CASE("path %s not available on this CPU: not compared",
+                            isw_kpath_name((isw_kpath)path));
             continue;
         }
         CHECK(run(ISW_METHOD_EVENT32, (isw_kpath)path, ps, sc, acc, n, got));

@@ -66,7 +66,11 @@ static int compare(const isw_kopts *base, const isw_iso *ps, const double *sc, c
     CHECK(events > NA);
     int compared = 0;
     for (int path = ISW_KPATH_GENERIC; path <= ISW_KPATH_AVX512; path++) {
-        if (!isw_kpath_available((isw_kpath)path)) continue;
+        if (!isw_kpath_available((isw_kpath)path)) {
+            CHECK_SKIP_CASE("%s, path %s not available on this CPU: not compared", what,
+                            isw_kpath_name((isw_kpath)path));
+            continue;
+        }
         o.path = (isw_kpath)path;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
         int same = 1;
