@@ -39,9 +39,9 @@ static void fake_vals(const isw_sweep *sw, size_t item, double *v)
     for (size_t a = 0; a < na; a++) {
         size_t c = c0 + a / sw->def.nlevels, l = a % sw->def.nlevels;
         double *x = v + a * ISW_SWEEP_NVALS;
-        x[ISW_V_ACC] = 0.1 * (double)(c + r + l);       /* crosses 0.25..1.00 */
-        x[ISW_V_DISP] = 0.2 * (double)l + 0.05 * (double)r;
-        x[ISW_V_RESID] = (r % 2 ? -1.0 : 1.0) * 0.04 * (double)(l + 1); /* 0.04 is DS2 exactly */
+        x[ISW_MEASURE_ACC] = 0.1 * (double)(c + r + l);       /* crosses 0.25..1.00 */
+        x[ISW_MEASURE_DISP] = 0.2 * (double)l + 0.05 * (double)r;
+        x[ISW_MEASURE_RESID] = (r % 2 ? -1.0 : 1.0) * 0.04 * (double)(l + 1); /* 0.04 is DS2 exactly */
         x[ISW_V_FLAGS] = (c == 3 && r == 1) ? (double)ISW_FLAG_UPLIFT
                          : (c == 4 && l == 2) ? (double)ISW_FLAG_UNSETTLED : 0.0;
     }

@@ -14,10 +14,11 @@
 #include <stddef.h>
 
 #include "isosweep/frag.h"
+#include "isosweep/schema.h"
 #include "isosweep/status.h"
 
 /* Measures and damage states per case in the arrays: 3 x 4 = 12, [measure][DS] row-major. */
-#define ISW_FRAG_PER_CASE 12
+#define ISW_FRAG_PER_CASE (ISW_NMEASURES * ISW_NDS)
 
 /* Open the cube read-write, replace any existing /fragility group by the fits
  * ([ncases][ISW_FRAG_PER_CASE], borrowed), and close. Refuses a cube whose root attribute

@@ -86,9 +86,9 @@ typedef struct isw_job_scaling {
                                   * the built-in suite's matching */
 } isw_job_scaling;
 
-/* Damage-state measures, in the order of ds[][] and of the cube's measure axis. */
-enum { ISW_MEASURE_ACC = 0, ISW_MEASURE_DISP = 1, ISW_MEASURE_RESID = 2, ISW_NMEASURES = 3 };
-#define ISW_NDS 4
+/* Damage-state measures (ISW_MEASURE_*, ISW_NMEASURES, ISW_NDS): schema.h's ISW_MEASURE_LIST,
+ * in the order of ds[][] and of the cube's measure axis. */
+#include "isosweep/schema.h"
 
 typedef struct isw_job {
     char *text; /* the job file verbatim (NUL-terminated copy of what was parsed) */

@@ -8,12 +8,11 @@
 
 #include <math.h>
 
+#include "isosweep/schema.h"
 #include "isosweep/status.h"
 
-typedef enum isw_law {
-    ISW_LAW_CONST = 0, /* mu = mu0 + r |x|                     (eq. 6) */
-    ISW_LAW_VAR = 1    /* mu = F_sh(|x|)/N(|x|) - Vd |x|, >= 0  (eqs. 8-9, closed form) */
-} isw_law;
+/* isw_law (ISW_LAW_CONST: mu = mu0 + r |x|, eq. 6; ISW_LAW_VAR: mu = F_sh(|x|)/N(|x|) - Vd |x|,
+ * >= 0, eqs. 8-9, closed form) comes from schema.h's ISW_LAW_LIST. */
 
 /* One parameter case of the isolator. */
 typedef struct isw_iso {

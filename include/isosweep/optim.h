@@ -31,9 +31,10 @@
 #include <stdint.h>
 
 #include "isosweep/frag.h"
+#include "isosweep/schema.h"
 #include "isosweep/status.h"
 
-#define ISW_OPT_NP 12     /* probabilities per case: 3 measures x 4 DS */
+#define ISW_OPT_NP (ISW_NMEASURES * ISW_NDS) /* probabilities per case: measures x DS */
 #define ISW_OPT_MEAN (-1) /* a term's ds: the mean over DS1..DS4 */
 #define ISW_OPT_MAX_TERMS 12
 #define ISW_OPT_MAX_CONS 16
@@ -109,7 +110,7 @@ isw_status isw_opt_rank(const isw_opt_spec *spec, const double *p, size_t ncases
 
 /* The three criteria of the Pareto front for a spec: per measure, the DS of its first
  * objective term, else of its first constraint, else ISW_OPT_MEAN. */
-void isw_opt_pareto_criteria(const isw_opt_spec *spec, isw_opt_term crit[3]);
+void isw_opt_pareto_criteria(const isw_opt_spec *spec, isw_opt_term crit[ISW_NMEASURES]);
 
 /* Non-dominated points among pts[n][dim] (all minimised) restricted to consider[i] != 0
  * (NULL: all). front[i] = 1 for members; a point with a NaN coordinate is neither a member nor

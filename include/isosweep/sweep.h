@@ -25,9 +25,10 @@
  * ISW_NDS damage states, for the job's thresholds ds[measure][DS]. */
 #include "isosweep/job.h"
 
-/* Doubles per analysis in an item's result block: the three measures (peak |a_s| m/s^2, peak
- * |x| m, signed residual m) and the kernel's flags (an exact integer in a double). */
-enum { ISW_V_ACC = 0, ISW_V_DISP = 1, ISW_V_RESID = 2, ISW_V_FLAGS = 3, ISW_SWEEP_NVALS = 4 };
+/* Doubles per analysis in an item's result block: the measures in ISW_MEASURE_LIST's order
+ * (value m is measure m, its isw_result field as the kernel gives it, e.g. the signed residual)
+ * and the kernel's flags (an exact integer in a double). */
+enum { ISW_V_FLAGS = ISW_NMEASURES, ISW_SWEEP_NVALS = ISW_NMEASURES + 1 };
 
 #define ISW_CASES_PER_ITEM_DEFAULT 8
 

@@ -52,10 +52,10 @@ int isw_where_parse(const char *cmd, const char *spec, isw_where *w, int *n)
         if (!strcmp(tok, "grid")) continue;
         if (!strcmp(tok, "law")) {
             const char *v = eq + 1;
-            if (!strcasecmp(v, "const") || !strcmp(v, "0"))
-                c->value = 0;
-            else if (!strcasecmp(v, "variable") || !strcasecmp(v, "var") || !strcmp(v, "1"))
-                c->value = 1;
+            int law = isw_law_parse(v);
+            if (law < 0 && v[0] >= '0' && v[0] < '0' + ISW_NLAWS && !v[1]) law = v[0] - '0';
+            if (law >= 0)
+                c->value = law;
             else {
                 isw_cli_error(cmd, "--where: law '%s' is not const or variable", v);
                 return -1;
@@ -95,10 +95,3 @@ int isw_where_match(const isw_iso *p, const char *grid, const isw_where *w, int 
     return 1;
 }
 
-int isw_measure_parse(const char *s)
-{
-    if (!strcasecmp(s, "acc") || !strcasecmp(s, "acceleration")) return 0;
-    if (!strcasecmp(s, "disp") || !strcasecmp(s, "displacement")) return 1;
-    if (!strcasecmp(s, "resid") || !strcasecmp(s, "residual")) return 2;
-    return -1;
-}

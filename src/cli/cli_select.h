@@ -26,7 +26,6 @@ int isw_where_match(const isw_iso *p, const char *grid, const isw_where *w, int 
 /* The value of a case parameter by its /cases name; NaN for unknown names. */
 double isw_case_param(const isw_iso *p, const char *key);
 
-/* "acc"/"acceleration" -> 0, "disp"/"displacement" -> 1, "resid"/"residual" -> 2; -1 else. */
-int isw_measure_parse(const char *s);
+/* isw_measure_parse (a measure's key or name -> its index) is in schema.h. */
 
 #endif

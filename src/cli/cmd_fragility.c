@@ -18,8 +18,6 @@
 
 #define CMD "fragility"
 
-static const char *const mname[3] = {"acceleration", "displacement", "residual"};
-
 static void help(FILE *fp)
 {
     fprintf(fp,
@@ -50,7 +48,7 @@ static void help(FILE *fp)
                 "how many fits carry each flag.\n");
 }
 
-/* Fit every (case, measure, DS) of the cube into fits[case * 12 + m * 4 + k], and flag the
+/* Fit every (case, measure, DS) of the cube into fits[case * ISW_FRAG_PER_CASE + m * ISW_NDS + k], and flag the
  * medians out of DS order (isw_frag_flag_crossing). Levels <= 0 (a job may include PGA 0)
  * carry no information and are skipped. */
 static isw_status fit_all(const isw_cube *cu, isw_frag *fits, int threads, isw_err *err)
@@ -77,7 +75,7 @@ static isw_status fit_all(const isw_cube *cu, isw_frag *fits, int threads, isw_e
 #pragma omp critical(isw_frag_err)
                 if (bad < 0 || c < bad) {
                     bad = c;
-                    st = isw_err_set(err, s, "case %ld, %s DS%d: %s", c, mname[j / ISW_NDS],
+                    st = isw_err_set(err, s, "case %ld, %s DS%d: %s", c, isw_measure_name(j / ISW_NDS),
                                      j % ISW_NDS + 1, e.msg);
                 }
             }
@@ -100,12 +98,12 @@ static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, 
     printf("%s\n  {\"case\": %zu, \"K\": %g, \"C\": %g, \"h1\": %g, \"h0\": %g, \"mu0\": %g, "
            "\"r\": %g, \"vd\": %g, \"law\": \"%s\", \"mass\": %g",
            first ? "" : ",", c, p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m, p->mu0, p->r_per_m,
-           p->vd_per_m, p->law == ISW_LAW_VAR ? "variable" : "const", p->mass_t);
-    for (int m = 0; m < 3; m++) {
+           p->vd_per_m, isw_law_key(p->law), p->mass_t);
+    for (int m = 0; m < ISW_NMEASURES; m++) {
         if (meas >= 0 && m != meas) continue;
-        printf(",\n   \"%s\": [", mname[m]);
-        for (int k = 0; k < 4; k++) {
-            const isw_frag *f = &fits[c * 12 + (size_t)m * 4 + (size_t)k];
+        printf(",\n   \"%s\": [", isw_measure_name(m));
+        for (int k = 0; k < ISW_NDS; k++) {
+            const isw_frag *f = &fits[c * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k];
             char fl[128];
             isw_frag_flags_str(f->flags, fl, sizeof fl);
             printf("%s{\"ds\": \"DS%d\", \"theta_g\": ", k ? ", " : "", k + 1);
@@ -261,9 +259,9 @@ int isw_cmd_fragility(int argc, char **argv)
             tally[b] += (fits[i].flags >> b) & 1u;
     }
     fprintf(sfp,
-            "%s: %zu fits (%zu cases x 3 measures x 4 DS, %zu levels, %zu records) in "
+            "%s: %zu fits (%zu cases x %d measures x %d DS, %zu levels, %zu records) in "
             "%.3f s on %d threads: %.0f fits/s%s\n",
-            path, nfits, cu->ncases, cu->nlevels, cu->nrecords, secs, nthreads,
+            path, nfits, cu->ncases, ISW_NMEASURES, ISW_NDS, cu->nlevels, cu->nrecords, secs, nthreads,
             secs > 0 ? (double)nfits / secs : 0.0,
             !nowrite        ? "; wrote /fragility"
             : table || json ? " (not written: printing only; --write stores them)"
@@ -288,13 +286,13 @@ int isw_cmd_fragility(int argc, char **argv)
             if (json) {
                 print_json_case(cu, fits, i, meas, shown == 0);
             } else {
-                for (int m = 0; m < 3; m++) {
+                for (int m = 0; m < ISW_NMEASURES; m++) {
                     if (meas >= 0 && m != meas) continue;
-                    for (int k = 0; k < 4; k++) {
-                        const isw_frag *f = &fits[i * 12 + (size_t)m * 4 + (size_t)k];
+                    for (int k = 0; k < ISW_NDS; k++) {
+                        const isw_frag *f = &fits[i * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k];
                         char fl[128];
                         isw_frag_flags_str(f->flags, fl, sizeof fl);
-                        printf("%6zu %-13s DS%d %10.5g %8.4g %11.5g  %s\n", i, mname[m], k + 1,
+                        printf("%6zu %-13s DS%d %10.5g %8.4g %11.5g  %s\n", i, isw_measure_name(m), k + 1,
                                f->theta_g, f->beta, f->loglik, fl);
                     }
                 }

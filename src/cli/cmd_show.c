@@ -35,24 +35,23 @@ static void help(FILE *fp)
 
 static void print_case(const isw_cube *cu, size_t c, size_t l)
 {
-    static const char *const mname[ISW_NMEASURES] = {"acceleration", "displacement",
-                                                     "residual"};
-    static const char *const unit[ISW_NMEASURES] = {"m/s^2", "m", "m"};
     const isw_iso *p = &cu->cases[c];
     printf("\ncase %zu%s%s: m %g t, K %g kN/m, C %g kN s/m, h1 %g m, h0 %g m, ", c,
            cu->case_grid ? " grid " : "", cu->case_grid ? cu->case_grid[c] : "", p->mass_t,
            p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m);
-    if (p->law == ISW_LAW_CONST)
-        printf("mu0 %g, r %g 1/m (constant increment)\n", p->mu0, p->r_per_m);
-    else
-        printf("Vd %g 1/m (variable increment)\n", p->vd_per_m);
+    if (isw_law_uses_mu0(p->law)) printf("mu0 %g, ", p->mu0);
+    printf("%s %g 1/m, law %s (%s)\n", isw_law_param(p->law), isw_law_param_value(p),
+           isw_law_key(p->law), isw_law_name(p->law));
     size_t nl = cu->nlevels;
     uint32_t failed = cu->failed[c * nl + l], unsettled = cu->unsettled[c * nl + l];
     printf("  PGA %.4g g, %zu records (failed %u, unsettled %u)\n", cu->levels_g[l],
            cu->nrecords, failed, unsettled);
-    printf("  %-22s %8s %8s %8s %8s\n", "P(exceed)", "DS1", "DS2", "DS3", "DS4");
+    printf("  %-22s", "P(exceed)");
+    for (int k = 0; k < ISW_NDS; k++)
+        printf(" %8s", isw_ds_name(k));
+    printf("\n");
     for (int m = 0; m < ISW_NMEASURES; m++) {
-        printf("  %-22s", mname[m]);
+        printf("  %-22s", isw_measure_name(m));
         for (int k = 0; k < ISW_NDS; k++) {
             uint32_t n = cu->counts[isw_counts_index(nl, c, l, m, k)];
             printf(" %7.1f%%", 100.0 * (double)n / (double)cu->nrecords);
@@ -60,23 +59,26 @@ static void print_case(const isw_cube *cu, size_t c, size_t l)
         printf("\n");
     }
     printf("  thresholds (exceeded when greater):");
-    for (int m = 0; m < ISW_NMEASURES; m++)
-        printf("%s %s %g/%g/%g/%g %s", m ? ";" : "", mname[m], cu->ds[m][0], cu->ds[m][1],
-               cu->ds[m][2], cu->ds[m][3], unit[m]);
+    for (int m = 0; m < ISW_NMEASURES; m++) {
+        printf("%s %s ", m ? ";" : "", isw_measure_name(m));
+        for (int k = 0; k < ISW_NDS; k++)
+            printf("%s%g", k ? "/" : "", cu->ds[m][k]);
+        printf(" %s", isw_measure_unit(m));
+    }
     printf("\n");
 }
 
 /* The fits of case c whose fitted medians are out of damage-state order (flag crossing). */
 static void print_crossing(const isw_frag *fits, size_t c)
 {
-    static const char *const mname[ISW_NMEASURES] = {"acceleration", "displacement", "residual"};
     for (int m = 0; m < ISW_NMEASURES; m++) {
         const isw_frag *f = &fits[c * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS];
         int any = 0;
         for (int k = 0; k < ISW_NDS; k++)
             any |= (f[k].flags & ISW_FRAG_CROSSING) != 0;
         if (!any) continue;
-        printf("  fitted %s medians out of DS order (flag crossing): theta", mname[m]);
+        printf("  fitted %s medians out of DS order (flag crossing): theta",
+               isw_measure_name(m));
         for (int k = 0; k < ISW_NDS; k++)
             printf(" DS%d %.4g g%s", k + 1, f[k].theta_g, k < ISW_NDS - 1 ? "," : "\n");
     }
@@ -85,12 +87,13 @@ static void print_crossing(const isw_frag *fits, size_t c)
 /* P(exceed DS1..DS4) at every level, one block per measure. */
 static void print_curves(const isw_cube *cu, size_t c)
 {
-    static const char *const mname[ISW_NMEASURES] = {"acceleration", "displacement",
-                                                     "residual"};
     size_t nl = cu->nlevels;
     printf("  %-10s", "PGA (g)");
-    for (int m = 0; m < ISW_NMEASURES; m++)
-        printf(" | %-12s  DS1  DS2  DS3  DS4", mname[m]);
+    for (int m = 0; m < ISW_NMEASURES; m++) {
+        printf(" | %-12s", isw_measure_name(m));
+        for (int k = 0; k < ISW_NDS; k++)
+            printf("  %s", isw_ds_name(k));
+    }
     printf(" | failed\n");
     for (size_t l = 0; l < nl; l++) {
         printf("  %-10.4g", cu->levels_g[l]);

@@ -10,8 +10,6 @@
 #include <string.h>
 #include <strings.h>
 
-static const char *const mkey[3] = {"acc", "disp", "resid"};
-
 void isw_opt_spec_init(isw_opt_spec *spec)
 {
     memset(spec, 0, sizeof *spec);
@@ -29,15 +27,6 @@ static int squeeze(const char *text, char *buf, size_t len)
     }
     buf[n] = '\0';
     return 0;
-}
-
-static int measure_of(const char *s, size_t n)
-{
-    static const char *const names[6] = {"acc",          "acceleration", "disp",
-                                         "displacement", "resid",        "residual"};
-    for (int i = 0; i < 6; i++)
-        if (strlen(names[i]) == n && strncasecmp(s, names[i], n) == 0) return i / 2;
-    return -1;
 }
 
 /* A term in blank-free text s[0..n). */
@@ -72,7 +61,7 @@ static isw_status term_n(const char *s, size_t n, const char *whole, isw_opt_ter
     }
     char *gt = strchr(p, '>');
     size_t mlen = gt ? (size_t)(gt - p) : strlen(p);
-    int m = measure_of(p, mlen);
+    int m = mlen ? isw_measure_parse_n(p, mlen) : -1;
     if (m < 0)
         return isw_err_set(err, ISW_ERR_PARSE, "'%s': unknown measure '%.*s' (acc, disp, resid)",
                            whole, (int)mlen, p);
@@ -81,14 +70,17 @@ static isw_status term_n(const char *s, size_t n, const char *whole, isw_opt_ter
     if (!gt) {
         if (wrapped)
             return isw_err_set(err, ISW_ERR_PARSE,
-                               "'%s': P(...) needs a damage state, e.g. P(%s>DS1)", whole, mkey[m]);
+                               "'%s': P(...) needs a damage state, e.g. P(%s>DS1)", whole, isw_measure_key(m));
         out->ds = ISW_OPT_MEAN;
         return ISW_OK;
     }
     const char *d = gt + 1;
-    if (strncasecmp(d, "DS", 2) != 0 || d[2] < '1' || d[2] > '4' || d[3] != '\0')
-        return isw_err_set(err, ISW_ERR_PARSE, "'%s': no damage state '%s' (DS1..DS4)", whole, d);
-    out->ds = d[2] - '1';
+    out->ds = -1;
+    for (int k = 0; k < ISW_NDS; k++)
+        if (strcasecmp(d, isw_ds_name(k)) == 0) out->ds = k;
+    if (out->ds < 0)
+        return isw_err_set(err, ISW_ERR_PARSE, "'%s': no damage state '%s' (DS1..DS%d)", whole, d,
+                           ISW_NDS);
     return ISW_OK;
 }
 
@@ -103,9 +95,9 @@ isw_status isw_opt_parse_term(const char *text, isw_opt_term *out, isw_err *err)
 void isw_opt_term_str(const isw_opt_term *t, char *buf, size_t len)
 {
     if (t->ds == ISW_OPT_MEAN)
-        snprintf(buf, len, "mean(%s)", mkey[t->measure]);
+        snprintf(buf, len, "mean(%s)", isw_measure_key(t->measure));
     else
-        snprintf(buf, len, "P(%s>DS%d)", mkey[t->measure], t->ds + 1);
+        snprintf(buf, len, "P(%s>DS%d)", isw_measure_key(t->measure), t->ds + 1);
 }
 
 /* A number, or a percentage; -1 when text is not one. */
@@ -235,9 +227,12 @@ isw_status isw_opt_preset(const char *name, isw_opt_spec *spec, isw_err *err)
 
 double isw_opt_term_value(const isw_opt_term *t, const double *p12)
 {
-    const double *p = p12 + t->measure * 4;
+    const double *p = p12 + t->measure * ISW_NDS;
     if (t->ds != ISW_OPT_MEAN) return p[t->ds];
-    return 0.25 * (p[0] + p[1] + p[2] + p[3]);
+    double sum = 0.0;
+    for (int k = 0; k < ISW_NDS; k++)
+        sum += p[k];
+    return sum / ISW_NDS;
 }
 
 double isw_opt_objective(const isw_opt_spec *spec, const double *p12)
@@ -347,9 +342,9 @@ isw_status isw_opt_rank_violation(const isw_opt_spec *spec, const double *p, siz
     return ISW_OK;
 }
 
-void isw_opt_pareto_criteria(const isw_opt_spec *spec, isw_opt_term crit[3])
+void isw_opt_pareto_criteria(const isw_opt_spec *spec, isw_opt_term crit[ISW_NMEASURES])
 {
-    for (int m = 0; m < 3; m++) {
+    for (int m = 0; m < ISW_NMEASURES; m++) {
         crit[m] = (isw_opt_term){m, ISW_OPT_MEAN, 1.0};
         int found = 0;
         for (size_t i = 0; i < spec->nterms && !found; i++)

@@ -145,9 +145,9 @@ isw_status isw_sweep_run_analyses(const isw_sweep *sw, size_t item, size_t a0, s
         return st;
     for (size_t i = 0; i < n; i++) {
         double *v = vals + i * ISW_SWEEP_NVALS;
-        v[ISW_V_ACC] = res[i].peak_acc_mps2;
-        v[ISW_V_DISP] = res[i].peak_disp_m;
-        v[ISW_V_RESID] = res[i].residual_m;
+#define ISW_X_(id, key, name, unit, field, ...) v[ISW_MEASURE_##id] = res[i].field;
+        ISW_MEASURE_LIST(ISW_X_)
+#undef ISW_X_
         v[ISW_V_FLAGS] = (double)res[i].flags;
     }
     return ISW_OK;
@@ -235,10 +235,11 @@ isw_status isw_tally_apply(isw_tally *t, const isw_sweep *sw, size_t item, const
             t->failed[c * nl + l]++;
             continue;
         }
-        double x[ISW_NMEASURES] = {v[ISW_V_ACC], v[ISW_V_DISP], fabs(v[ISW_V_RESID])};
-        for (int m = 0; m < ISW_NMEASURES; m++)
+        for (int m = 0; m < ISW_NMEASURES; m++) {
+            double x = isw_measure_abs(m) ? fabs(v[m]) : v[m];
             for (int k = 0; k < ISW_NDS; k++)
-                t->counts[isw_counts_index(nl, c, l, m, k)] += x[m] > d->ds[m][k];
+                t->counts[isw_counts_index(nl, c, l, m, k)] += x > d->ds[m][k];
+        }
     }
     t->item_done[item] = 1;
     t->items_done++;
@@ -250,12 +251,7 @@ isw_status isw_tally_apply(isw_tally *t, const isw_sweep *sw, size_t item, const
 
 void isw_sweep_default_ds(double ds[ISW_NMEASURES][ISW_NDS])
 {
-    static const double def[ISW_NMEASURES][ISW_NDS] = {
-        {0.25, 0.50, 0.75, 1.00}, /* peak acceleration, m/s^2 (paper Table 2) */
-        {0.20, 0.40, 0.80, 1.60}, /* peak relative displacement, m */
-        {0.02, 0.04, 0.08, 0.16}, /* residual displacement, m */
-    };
-    memcpy(ds, def, sizeof def);
+    isw_measure_default_ds(ds);
 }
 
 static uint64_t hash_doubles(uint64_t h, const double *x, size_t n)

@@ -18,9 +18,12 @@
 
 #include "isosweep_version.h"
 
-static const char *const measure_names[ISW_NMEASURES] = {"acceleration", "displacement",
-                                                         "residual"};
-static const char *const ds_names[ISW_NDS] = {"DS1", "DS2", "DS3", "DS4"};
+/* The label axes, from schema.h's lists. */
+static const char *const measure_names[ISW_NMEASURES] = {
+#define ISW_X_(id, key, name, ...) name,
+    ISW_MEASURE_LIST(ISW_X_)
+#undef ISW_X_
+};
 
 /* ---- small HDF5 helpers: each returns 0 or -1 ---- */
 
@@ -199,6 +202,9 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
                    "g", "intensity level: target PGA", &s_level);
     rc |= write_strings(f, "measure", ISW_NMEASURES, measure_names,
                         "response measure: peak |a_s|, peak |x|, residual x", &s_meas);
+    const char *ds_names[ISW_NDS];
+    for (int k = 0; k < ISW_NDS; k++)
+        ds_names[k] = isw_ds_name(k);
     rc |= write_strings(f, "damage_state", ISW_NDS, ds_names, "damage state", &s_ds);
     if (rc)
         goto out;
@@ -667,8 +673,12 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
             for (size_t i = 0; i < nc; i++)
                 *(double *)((char *)&c->cases[i] + par[p].off) = buf[i];
     if (read_ds(&r, "cases/law", H5T_NATIVE_INT8, nc, law) == 0)
-        for (size_t i = 0; i < nc; i++)
-            c->cases[i].law = law[i] ? ISW_LAW_VAR : ISW_LAW_CONST;
+        for (size_t i = 0; i < nc && r.st == ISW_OK; i++) {
+            if (law[i] >= 0 && law[i] < ISW_NLAWS)
+                c->cases[i].law = (isw_law)law[i];
+            else
+                rfail(&r, ISW_ERR_PARSE, "/cases/law: a value outside the known friction laws");
+        }
     isw_free(buf);
     isw_free(law);
     hid_t gc = H5Gopen2(r.f, "cases", H5P_DEFAULT);

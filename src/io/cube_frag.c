@@ -76,9 +76,9 @@ static int label(hid_t f, hid_t d)
 static int write_one(hid_t f, hid_t g, const char *name, hid_t ftype, hid_t mtype, size_t nc,
                      const void *data, const char *units, const char *desc, hid_t *keep)
 {
-    hsize_t dims[3] = {nc, 3, 4};
+    hsize_t dims[3] = {nc, ISW_NMEASURES, ISW_NDS};
     hsize_t rows = nc < 4096 ? nc : 4096;
-    hsize_t chunk[3] = {rows ? rows : 1, 3, 4};
+    hsize_t chunk[3] = {rows ? rows : 1, ISW_NMEASURES, ISW_NDS};
     hid_t sp = H5Screate_simple(3, dims, NULL);
     hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_chunk(pl, 3, chunk);
@@ -267,8 +267,8 @@ isw_status isw_cube_read_fragility(const char *path, size_t ncases, isw_frag *fi
     for (int i = 0; i < 4 && st == ISW_OK; i++) {
         int rc = read_one(g, names[i], i == 3 ? H5T_NATIVE_UINT32 : H5T_NATIVE_DOUBLE, n, bufs[i]);
         if (rc == -2)
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is not [%zu][3][4]", path,
-                             names[i], ncases);
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is not [%zu][%d][%d]", path,
+                             names[i], ncases, ISW_NMEASURES, ISW_NDS);
         else if (rc)
             st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is missing or unreadable", path,
                              names[i]);

@@ -57,7 +57,9 @@ static const char *const sec_keys[SEC_NKINDS][12] = {
     [SEC_TARGET] = {"spectrum", "site_class", "design_group", "damping", "beyond_6s", "file", NULL},
     [SEC_SCALING] = {"method", "band", "periods", "grid", "t1", "peak", NULL},
     [SEC_LEVELS] = {"pga", "max_level", NULL},
-    [SEC_DS] = {"acc", "disp", "resid", NULL},
+#define ISW_X_(id, key, ...) key,
+    [SEC_DS] = {ISW_MEASURE_LIST(ISW_X_) NULL},
+#undef ISW_X_
     [SEC_INTEGRATION] = {"method", "substeps", "tail", NULL},
     [SEC_OUTPUT] = {"peaks", "checkpoint_interval", "cases_per_item", NULL},
 };
@@ -872,7 +874,9 @@ static int sample_cases(parser *p, isw_job *job, cases_buf *cb)
 
 static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_buf *cb)
 {
-    static const char *const laws[] = {"const", "variable", NULL};
+#define ISW_X_(id, key, ...) key,
+    static const char *const laws[] = {ISW_LAW_LIST(ISW_X_) NULL}; /* the word's index is the law */
+#undef ISW_X_
     const kv *k, *kh = NULL;
     dlist c = {0}, kk = {0}, h1 = {0}, h0 = {0}, mu = {0}, fr = {0};
     double *pair1 = NULL, *pair0 = NULL;
@@ -1031,16 +1035,16 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
                         q.k_kn_m = kk.v[d];
                         q.h1_m = pair1[e];
                         q.h0_m = pair0[e];
-                        if (law == ISW_LAW_CONST)
-                            q.r_per_m = fr.v[f];
-                        else
-                            q.vd_per_m = fr.v[f];
+#define ISW_X_(id, key, alias, name, field, ...) \
+    if (law == ISW_LAW_##id) q.field = fr.v[f];
+                        ISW_LAW_LIST(ISW_X_)
+#undef ISW_X_
                         isw_err ce;
                         if (isw_iso_check(&q, &ce) != ISW_OK) {
                             fail_kv(p, ISW_ERR_RANGE, s, kh,
                                     "case C=%g K=%g h1=%g h0=%g mu0=%g %s=%g: %s", q.c_kns_m,
                                     q.k_kn_m, q.h1_m, q.h0_m, q.mu0,
-                                    law == ISW_LAW_CONST ? "r" : "vd", fr.v[f], ce.msg);
+                                    isw_law_param(law), fr.v[f], ce.msg);
                             goto out;
                         }
                         cb->v[cb->n] = q;
@@ -1361,20 +1365,17 @@ static int do_levels(parser *p, isw_job *job)
 
 static int do_ds(parser *p, isw_job *job)
 {
-    static const char *const keys[ISW_NMEASURES] = {"acc", "disp", "resid"};
-    static const double def[ISW_NMEASURES][ISW_NDS] = {
-        {0.25, 0.50, 0.75, 1.00}, {0.20, 0.40, 0.80, 1.60}, {0.02, 0.04, 0.08, 0.16}};
     section *s = find_sec(p, SEC_DS);
-    memcpy(job->ds, def, sizeof def);
+    isw_measure_default_ds(job->ds);
     for (int m = 0; m < ISW_NMEASURES; m++) {
-        const kv *k = get(s, keys[m]);
+        const kv *k = get(s, isw_measure_key(m));
         dlist l;
         if (!k) continue;
         if (!parse_list(p, s, k, &l)) return 0;
         if (l.n != ISW_NDS) {
             isw_free(l.v);
-            return fail_kv(p, ISW_ERR_RANGE, s, k, "needs exactly 4 thresholds DS1..DS4, got %zu",
-                           l.n);
+            return fail_kv(p, ISW_ERR_RANGE, s, k, "needs exactly %d thresholds DS1..DS%d, got %zu",
+                           ISW_NDS, ISW_NDS, l.n);
         }
         int ok = list_min(p, s, k, &l, 1, "threshold");
         for (size_t i = 1; ok && i < l.n; i++)

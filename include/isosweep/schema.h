@@ -1,0 +1,73 @@
+/* schema.h - the program's vocabulary: every domain list (response measures and damage states,
+ * friction laws) written once, as an X-macro table that everything else iterates over. Adding
+ * a row here adds the entry to the job format, the cube, the tally and the CLI's names; the
+ * kernel still has to compute a new measure or law.
+ *
+ * Each list is a macro taking a macro X, called once per row. The enums, the name tables and
+ * the parsers below are built from the lists, never written out again. */
+#ifndef ISOSWEEP_SCHEMA_H
+#define ISOSWEEP_SCHEMA_H
+
+#include <stddef.h>
+
+/* Response measures, in the order of the cube's measure axis and of ds[measure][DS]:
+ * X(ID, key, name, unit, isw_result field, compared as |x|, Table 2 thresholds DS1..DS4).
+ * key is the word of the job's [damage_states] and of the CLI; name the cube's label; a
+ * response exceeds a damage state when it (or its |x|) is strictly greater. */
+#define ISW_MEASURE_LIST(X)                                                                  \
+    X(ACC, "acc", "acceleration", "m/s^2", peak_acc_mps2, 0, 0.25, 0.50, 0.75, 1.00)         \
+    X(DISP, "disp", "displacement", "m", peak_disp_m, 0, 0.20, 0.40, 0.80, 1.60)             \
+    X(RESID, "resid", "residual", "m", residual_m, 1, 0.02, 0.04, 0.08, 0.16)
+
+enum {
+#define ISW_X_(id, ...) ISW_MEASURE_##id,
+    ISW_MEASURE_LIST(ISW_X_)
+#undef ISW_X_
+    ISW_NMEASURES
+};
+
+/* Damage states per measure (DS1..DS4): the thresholds of ISW_MEASURE_LIST's rows. */
+#define ISW_NDS 4
+
+/* Friction laws: X(ID, key, alias, name, its parameter's isw_iso field, its parameter's job
+ * key, whether mu0 enters the law). The value of ISW_LAW_<ID> is the row's position (the
+ * cube's /cases/law). */
+#define ISW_LAW_LIST(X)                                                                      \
+    X(CONST, "const", "constant", "constant increment, eq. 6", r_per_m, "r", 1)              \
+    X(VAR, "variable", "var", "variable increment, eqs. 8-9", vd_per_m, "vd", 0)
+
+typedef enum isw_law {
+#define ISW_X_(id, ...) ISW_LAW_##id,
+    ISW_LAW_LIST(ISW_X_)
+#undef ISW_X_
+    ISW_NLAWS
+} isw_law;
+
+/* Measure m's key ("acc"), name ("acceleration"), unit ("m/s^2"); NULL outside the axis. */
+const char *isw_measure_key(int m);
+const char *isw_measure_name(int m);
+const char *isw_measure_unit(int m);
+/* 1 when measure m is compared as |x| (the residual is signed). */
+int isw_measure_abs(int m);
+/* Key or name, case-insensitive, of the first n characters of s (n = 0: all of s) -> the
+ * measure; -1 when s names none. */
+int isw_measure_parse_n(const char *s, size_t n);
+int isw_measure_parse(const char *s);
+/* The Table 2 thresholds of every measure: ds[m][k] (units of isw_measure_unit(m)). */
+void isw_measure_default_ds(double ds[ISW_NMEASURES][ISW_NDS]);
+/* "DS1".."DS4"; NULL outside. */
+const char *isw_ds_name(int k);
+
+/* Law l's key ("const"), its description, its parameter's job key ("r"); NULL outside. */
+const char *isw_law_key(int l);
+const char *isw_law_name(int l);
+const char *isw_law_param(int l);
+/* 1 when mu0 enters law l (it cancels out of the variable law). */
+int isw_law_uses_mu0(int l);
+/* The value of case p's law parameter (r or Vd, 1/m); NaN for an unknown law. */
+struct isw_iso;
+double isw_law_param_value(const struct isw_iso *p);
+/* Key or alias, case-insensitive -> the law; -1 when s names none. */
+int isw_law_parse(const char *s);
+
+#endif

@@ -1,0 +1,129 @@
+/* schema.c - the name tables and parsers of schema.h, built from its lists. */
+#include "isosweep/schema.h"
+
+#include <string.h>
+#include <strings.h>
+
+#include <math.h>
+
+#include "isosweep/kernel.h"
+#include "isosweep/model.h"
+
+typedef struct measure_row {
+    const char *key, *name, *unit;
+    int abs;
+    double ds[ISW_NDS];
+} measure_row;
+
+static const measure_row measures[ISW_NMEASURES] = {
+#define ISW_X_(id, key, name, unit, field, abs, ...) {key, name, unit, abs, {__VA_ARGS__}},
+    ISW_MEASURE_LIST(ISW_X_)
+#undef ISW_X_
+};
+
+/* Every row names an existing isw_result field and gives exactly ISW_NDS thresholds. */
+#define ISW_X_(id, key, name, unit, field, abs, ...)                                         \
+    _Static_assert(sizeof(((isw_result *)0)->field) == sizeof(double), key " field");        \
+    _Static_assert(sizeof((double[]){__VA_ARGS__}) == ISW_NDS * sizeof(double),              \
+                   key " needs ISW_NDS thresholds");
+ISW_MEASURE_LIST(ISW_X_)
+#undef ISW_X_
+
+typedef struct law_row {
+    const char *key, *alias, *name, *param;
+    int mu0;
+} law_row;
+
+static const law_row laws[ISW_NLAWS] = {
+#define ISW_X_(id, key, alias, name, field, param, mu0) {key, alias, name, param, mu0},
+    ISW_LAW_LIST(ISW_X_)
+#undef ISW_X_
+};
+
+static const char *const ds_names[ISW_NDS] = {"DS1", "DS2", "DS3", "DS4"};
+
+const char *isw_measure_key(int m)
+{
+    return m >= 0 && m < ISW_NMEASURES ? measures[m].key : NULL;
+}
+
+const char *isw_measure_name(int m)
+{
+    return m >= 0 && m < ISW_NMEASURES ? measures[m].name : NULL;
+}
+
+const char *isw_measure_unit(int m)
+{
+    return m >= 0 && m < ISW_NMEASURES ? measures[m].unit : NULL;
+}
+
+int isw_measure_abs(int m)
+{
+    return m >= 0 && m < ISW_NMEASURES && measures[m].abs;
+}
+
+static int word_is(const char *s, size_t n, const char *w)
+{
+    return w && strlen(w) == n && strncasecmp(s, w, n) == 0;
+}
+
+int isw_measure_parse_n(const char *s, size_t n)
+{
+    size_t len = n ? n : strlen(s);
+    for (int m = 0; m < ISW_NMEASURES; m++)
+        if (word_is(s, len, measures[m].key) || word_is(s, len, measures[m].name)) return m;
+    return -1;
+}
+
+int isw_measure_parse(const char *s)
+{
+    return isw_measure_parse_n(s, 0);
+}
+
+void isw_measure_default_ds(double ds[ISW_NMEASURES][ISW_NDS])
+{
+    for (int m = 0; m < ISW_NMEASURES; m++)
+        memcpy(ds[m], measures[m].ds, sizeof measures[m].ds);
+}
+
+const char *isw_ds_name(int k)
+{
+    return k >= 0 && k < ISW_NDS ? ds_names[k] : NULL;
+}
+
+const char *isw_law_key(int l)
+{
+    return l >= 0 && l < ISW_NLAWS ? laws[l].key : NULL;
+}
+
+const char *isw_law_name(int l)
+{
+    return l >= 0 && l < ISW_NLAWS ? laws[l].name : NULL;
+}
+
+const char *isw_law_param(int l)
+{
+    return l >= 0 && l < ISW_NLAWS ? laws[l].param : NULL;
+}
+
+int isw_law_parse(const char *s)
+{
+    size_t len = strlen(s);
+    for (int l = 0; l < ISW_NLAWS; l++)
+        if (word_is(s, len, laws[l].key) || word_is(s, len, laws[l].alias)) return l;
+    return -1;
+}
+
+int isw_law_uses_mu0(int l)
+{
+    return l >= 0 && l < ISW_NLAWS && laws[l].mu0;
+}
+
+double isw_law_param_value(const isw_iso *p)
+{
+#define ISW_X_(id, key, alias, name, field, ...)                                             \
+    if (p->law == ISW_LAW_##id) return p->field;
+    ISW_LAW_LIST(ISW_X_)
+#undef ISW_X_
+    return NAN;
+}
