@@ -25,22 +25,18 @@ int isw_cli_iso_opt(const char *cmd, const char *name, const char *value, isw_is
         if (isw_cli_double(cmd, name, value, &v) != 0)
             return -1;
         memcpy((char *)p + fields[i].off, &v, sizeof v);
-        if (strcmp(name, "vd") == 0) {
-            if (*law_seen & 1) {
-                isw_cli_error(cmd, "--vd (variable law) and --r (constant increment) exclude "
-                                   "each other");
-                return -1;
-            }
-            p->law = ISW_LAW_VAR;
-            *law_seen |= 2;
-        } else if (strcmp(name, "r") == 0) {
-            if (*law_seen & 2) {
-                isw_cli_error(cmd, "--vd (variable law) and --r (constant increment) exclude "
-                                   "each other");
-                return -1;
-            }
-            p->law = ISW_LAW_CONST;
-            *law_seen |= 1;
+        /* A law's own parameter selects the law; two laws' parameters exclude each other. */
+        for (int l = 0; l < ISW_NLAWS; l++) {
+            if (strcmp(name, isw_law_param(l)) != 0) continue;
+            for (int o = 0; o < ISW_NLAWS; o++)
+                if (o != l && (*law_seen & (1 << o))) {
+                    isw_cli_error(cmd, "--%s (law %s) and --%s (law %s) exclude each other",
+                                  isw_law_param(l), isw_law_key(l), isw_law_param(o),
+                                  isw_law_key(o));
+                    return -1;
+                }
+            p->law = (isw_law)l;
+            *law_seen |= 1 << l;
         }
         return 1;
     }
@@ -49,23 +45,25 @@ int isw_cli_iso_opt(const char *cmd, const char *name, const char *value, isw_is
 
 int isw_cli_iso_argv(const isw_iso *p, char vals[ISW_CLI_ISO_MAXARGV / 2][32], char **argv)
 {
+    /* The law's option names, "--" + its parameter's key (static: argv keeps pointers). */
+    static char law_opt[ISW_NLAWS][16];
+    for (int l = 0; l < ISW_NLAWS; l++)
+        snprintf(law_opt[l], sizeof law_opt[l], "--%s", isw_law_param(l));
     const struct {
         const char *opt;
         double v;
     } common[] = {{"--mass", p->mass_t}, {"--K", p->k_kn_m}, {"--C", p->c_kns_m},
                   {"--h1", p->h1_m},     {"--h0", p->h0_m},  {"--g", p->g_mps2}},
-      cons[] = {{"--mu0", p->mu0}, {"--r", p->r_per_m}}, var[] = {{"--vd", p->vd_per_m}};
+      law[] = {{"--mu0", p->mu0}, {law_opt[p->law], isw_law_param_value(p)}};
     int n = 0, k = 0;
     for (size_t i = 0; i < sizeof common / sizeof common[0]; i++, k++) {
         snprintf(vals[k], sizeof vals[k], "%.17g", common[i].v);
         argv[n++] = (char *)common[i].opt;
         argv[n++] = vals[k];
     }
-    size_t nlaw = p->law == ISW_LAW_VAR ? 1 : 2;
-    for (size_t i = 0; i < nlaw; i++, k++) {
-        double v = p->law == ISW_LAW_VAR ? var[i].v : cons[i].v;
-        snprintf(vals[k], sizeof vals[k], "%.17g", v);
-        argv[n++] = (char *)(p->law == ISW_LAW_VAR ? var[i].opt : cons[i].opt);
+    for (size_t i = isw_law_uses_mu0(p->law) ? 0 : 1; i < 2; i++, k++) {
+        snprintf(vals[k], sizeof vals[k], "%.17g", law[i].v);
+        argv[n++] = (char *)law[i].opt;
         argv[n++] = vals[k];
     }
     return n;

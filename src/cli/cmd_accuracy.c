@@ -427,7 +427,7 @@ static void print_json(const sample *s, const candidate *ref, const candidate *c
            "\"floors\": {\"acc_mps2\": %g, \"disp_m\": %g}, "
            "\"tolerances\": {\"peak_rel\": %g, \"resid_m\": %g}, \"quantile\": %g, ",
            s->nrec, s->synthetic ? "true" : "false", npts, s->nan,
-           s->law == ISW_LAW_VAR ? "variable" : "const", ncases, nlevels, still, ao->acc_floor_mps2, ao->disp_floor_m, ao->tol_peak_rel, ao->tol_resid_m, ao->quantile);
+           isw_law_key(s->law), ncases, nlevels, still, ao->acc_floor_mps2, ao->disp_floor_m, ao->tol_peak_rel, ao->tol_resid_m, ao->quantile);
     printf("\"reference\": {\"name\": ");
     isw_cli_json_string(stdout, ref->name);
     printf(", \"independent\": %s", ref->independent ? "true" : "false");
@@ -468,9 +468,9 @@ static void print_json(const sample *s, const candidate *ref, const candidate *c
                (double)u->ds_diff_resid / cmp, (double)u->ds_diff_any / cmp,
                u->meets ? "true" : "false");
         if (u->compared > 0) {
-            json_where(s, "acc", &u->acc_rel, 0);
-            json_where(s, "disp", &u->disp_rel, 0);
-            json_where(s, "resid", &u->resid_abs_m, 1);
+            json_where(s, isw_measure_key(ISW_MEASURE_ACC), &u->acc_rel, 0);
+            json_where(s, isw_measure_key(ISW_MEASURE_DISP), &u->disp_rel, 0);
+            json_where(s, isw_measure_key(ISW_MEASURE_RESID), &u->resid_abs_m, 1);
         }
         printf("}}");
     }
@@ -506,7 +506,8 @@ static void print_text(const sample *s, const candidate *ref, const candidate *c
            "DS %", "DS %", "DS %", "DS %", "MODEL");
     printf("%-10s %-7s %8s %9s %8s | %9s %9s | %9s %9s | %9s %9s | %6s %6s %6s %6s | %s\n",
            "candidate", "path", "ns/step", "analysis", "analysis", "max", "p99", "max", "p99",
-           "max", "p99", "acc", "disp", "resid", "any", "met");
+           "max", "p99", isw_measure_key(ISW_MEASURE_ACC), isw_measure_key(ISW_MEASURE_DISP),
+           isw_measure_key(ISW_MEASURE_RESID), "any", "met");
     for (size_t k = 0; k < nc; k++) {
         const candidate *x = &c[k];
         const isw_acc_summary *u = &x->sum;
@@ -615,11 +616,7 @@ int isw_cmd_accuracy(int argc, char **argv)
             start_large = 1;
             break;
         case 'L':
-            if (strcmp(optarg, "const") == 0) {
-                law = ISW_LAW_CONST;
-            } else if (strcmp(optarg, "variable") == 0) {
-                law = ISW_LAW_VAR;
-            } else {
+            if ((law = isw_law_parse(optarg)) < 0) {
                 isw_cli_error(cmd, "--law: '%s' is not 'const' or 'variable'", optarg);
                 return ISW_EXIT_USAGE;
             }

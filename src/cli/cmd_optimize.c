@@ -13,7 +13,6 @@
 
 #define CMD "optimize"
 
-static const char *const mshort[3] = {"acc", "disp", "resid"};
 
 void isw_optrun_init(isw_optrun *o)
 {
@@ -107,11 +106,11 @@ static void csv_header(FILE *fp)
 {
     fprintf(fp, "rank,case,grid,law,mass_t,K_kn_m,C_kns_m,h1_m,h0_m,mu0,r_per_m,vd_per_m,"
                 "objective,feasible,pareto");
-    for (int m = 0; m < 3; m++)
-        for (int k = 0; k < 4; k++)
-            fprintf(fp, ",P_%s_DS%d", mshort[m], k + 1);
-    for (int m = 0; m < 3; m++)
-        fprintf(fp, ",mean_%s", mshort[m]);
+    for (int m = 0; m < ISW_NMEASURES; m++)
+        for (int k = 0; k < ISW_NDS; k++)
+            fprintf(fp, ",P_%s_%s", isw_measure_key(m), isw_ds_name(k));
+    for (int m = 0; m < ISW_NMEASURES; m++)
+        fprintf(fp, ",mean_%s", isw_measure_key(m));
     fprintf(fp, "\n");
 }
 
@@ -121,12 +120,12 @@ static void csv_row(FILE *fp, long rank, const isw_cube *cu, size_t c, double ob
     const isw_iso *q = &cu->cases[c];
     if (rank > 0) fprintf(fp, "%ld", rank);
     fprintf(fp, ",%zu,%s,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%d", c,
-            cu->case_grid ? cu->case_grid[c] : "", q->law == ISW_LAW_VAR ? "variable" : "const",
+            cu->case_grid ? cu->case_grid[c] : "", isw_law_key(q->law),
             q->mass_t, q->k_kn_m, q->c_kns_m, q->h1_m, q->h0_m, q->mu0, q->r_per_m, q->vd_per_m,
             obj, feas, par);
     for (int j = 0; j < ISW_OPT_NP; j++)
         fprintf(fp, ",%.10g", p12[j]);
-    for (int m = 0; m < 3; m++) {
+    for (int m = 0; m < ISW_NMEASURES; m++) {
         isw_opt_term t = {m, ISW_OPT_MEAN, 1.0};
         fprintf(fp, ",%.10g", isw_opt_term_value(&t, p12));
     }
@@ -165,7 +164,7 @@ static void table_head(FILE *out, const cols *cl, int html, const char *first)
         fprintf(out, "</tr>\n");
         return;
     }
-    fprintf(out, "%5s %6s %-5s %5s %5s %5s %5s %6s %5s %6s %8s", first, "case", "law", "K", "C",
+    fprintf(out, "%5s %6s %-8s %5s %5s %5s %5s %6s %5s %6s %8s", first, "case", "law", "K", "C",
             "h1", "h0", "mu0", "r", "Vd", "J");
     for (size_t i = 0; i < cl->n; i++) {
         isw_opt_term_str(&cl->t[i], t, sizeof t);
@@ -178,7 +177,7 @@ static void table_row(FILE *out, const cols *cl, int html, long rank, const isw_
                       double obj, const double *p12)
 {
     const isw_iso *q = &cu->cases[c];
-    const char *law = q->law == ISW_LAW_VAR ? "var" : "const";
+    const char *law = isw_law_key(q->law);
     if (html) {
         fprintf(out,
                 "<tr><td>%ld</td><td>%zu</td><td>%s</td><td>%g</td><td>%g</td><td>%g</td>"
@@ -190,7 +189,7 @@ static void table_row(FILE *out, const cols *cl, int html, long rank, const isw_
         fprintf(out, "</tr>\n");
         return;
     }
-    fprintf(out, "%5ld %6zu %-5s %5g %5g %5g %5g %6g %5g %6g %8.4f", rank, c, law, q->k_kn_m,
+    fprintf(out, "%5ld %6zu %-8s %5g %5g %5g %5g %6g %5g %6g %8.4f", rank, c, law, q->k_kn_m,
             q->c_kns_m, q->h1_m, q->h0_m, q->mu0, q->r_per_m, q->vd_per_m, obj);
     for (size_t i = 0; i < cl->n; i++)
         fprintf(out, " %12.1f%%", 100.0 * isw_opt_term_value(&cl->t[i], p12));
@@ -242,7 +241,7 @@ static void json_case(FILE *out, const cols *cl, long rank, const isw_cube *cu, 
     fprintf(out,
             ", \"law\": \"%s\", \"mass\": %.10g, \"K\": %.10g, \"C\": %.10g, \"h1\": %.10g, "
             "\"h0\": %.10g, \"mu0\": %.10g, \"r\": %.10g, \"vd\": %.10g, \"objective\": ",
-            q->law == ISW_LAW_VAR ? "variable" : "const", q->mass_t, q->k_kn_m, q->c_kns_m, q->h1_m,
+            isw_law_key(q->law), q->mass_t, q->k_kn_m, q->c_kns_m, q->h1_m,
             q->h0_m, q->mu0, q->r_per_m, q->vd_per_m);
     jnum(out, obj);
     if (!isnan(violation)) {
@@ -270,7 +269,7 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
     double *obj = isw_alloc(nc * sizeof *obj);
     size_t *order = isw_alloc(nc * sizeof *order);
     unsigned char *sel = isw_calloc(nc, 1), *feas = isw_calloc(nc, 1), *front = isw_calloc(nc, 1);
-    double *crit = isw_alloc(nc * 3 * sizeof *crit);
+    double *crit = isw_alloc(nc * ISW_NMEASURES * sizeof *crit);
     double *xs = isw_alloc(nl * sizeof *xs);
     isw_frag *fits = NULL;
     if (!p || !pe || !obj || !order || !sel || !feas || !front || !crit || !xs) {
@@ -376,13 +375,13 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
     o->nfeasible = nf;
     o->best_case = nf ? (long)order[0] : -1;
     o->closest_case = o->best_case;
-    isw_opt_term ct[3];
+    isw_opt_term ct[ISW_NMEASURES];
     isw_opt_pareto_criteria(&o->spec, ct);
     for (size_t c = 0; c < nc; c++)
-        for (int m = 0; m < 3; m++)
-            crit[c * 3 + (size_t)m] = isw_opt_term_value(&ct[m], p + c * ISW_OPT_NP);
+        for (int m = 0; m < ISW_NMEASURES; m++)
+            crit[c * ISW_NMEASURES + (size_t)m] = isw_opt_term_value(&ct[m], p + c * ISW_OPT_NP);
     size_t nfront = 0;
-    st = isw_opt_pareto(crit, nc, 3, feas, front, &nfront, &err);
+    st = isw_opt_pareto(crit, nc, ISW_NMEASURES, feas, front, &nfront, &err);
     o->nfront = nfront;
     if (st != ISW_OK) {
         isw_cli_error(cmd, "%s", err.msg);
@@ -394,7 +393,7 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
         add_col(&cl, &o->spec.term[i]);
     for (size_t i = 0; i < o->spec.ncons; i++)
         add_col(&cl, &o->spec.con[i].term);
-    for (int m = 0; m < 3; m++)
+    for (int m = 0; m < ISW_NMEASURES; m++)
         add_col(&cl, &ct[m]);
 
     /* When no case is feasible, the cases closest to feasible (the constraints may be too
@@ -408,10 +407,15 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
         }
         o->closest_case = nclose ? (long)order[0] : -1;
     }
-    char t0[32], t1[32], t2[32];
-    isw_opt_term_str(&ct[0], t0, sizeof t0);
-    isw_opt_term_str(&ct[1], t1, sizeof t1);
-    isw_opt_term_str(&ct[2], t2, sizeof t2);
+    /* The Pareto criteria, one per measure: "a, b, c" and "\"a\", \"b\", \"c\"". */
+    char crit_txt[ISW_NMEASURES * 36] = "", crit_json[ISW_NMEASURES * 36] = "";
+    for (int m = 0; m < ISW_NMEASURES; m++) {
+        char t[32];
+        isw_opt_term_str(&ct[m], t, sizeof t);
+        size_t lt = strlen(crit_txt), lj = strlen(crit_json);
+        snprintf(crit_txt + lt, sizeof crit_txt - lt, "%s%s", m ? ", " : "", t);
+        snprintf(crit_json + lj, sizeof crit_json - lj, "%s\"%s\"", m ? ", " : "", t);
+    }
     if (o->json) {
         char t[32];
         fputs("{\"cube\": ", out);
@@ -465,8 +469,7 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
             json_case(out, &cl, (long)i + 1, cu, order[i], obj[order[i]], p + order[i] * ISW_OPT_NP,
                       isw_opt_violation(&o->spec, p + order[i] * ISW_OPT_NP));
         }
-        fprintf(out, "],\n \"pareto_criteria\": [\"%s\", \"%s\", \"%s\"], \"pareto\": [", t0, t1,
-                t2);
+        fprintf(out, "],\n \"pareto_criteria\": [%s], \"pareto\": [", crit_json);
         size_t shown = 0;
         for (size_t i = 0; i < nf; i++)
             if (front[order[i]]) fprintf(out, "%s%zu", shown++ ? ", " : "", order[i]);
@@ -508,8 +511,8 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
                       p + order[i] * ISW_OPT_NP);
         if (o->html) fputs("</table>\n", out);
     }
-    fprintf(out, "%s%sPareto set of (%s, %s, %s) over the feasible cases: %zu case%s%s%s",
-            o->html ? "" : "\n", pre, t0, t1, t2, nfront, nfront == 1 ? "" : "s",
+    fprintf(out, "%s%sPareto set of (%s) over the feasible cases: %zu case%s%s%s",
+            o->html ? "" : "\n", pre, crit_txt, nfront, nfront == 1 ? "" : "s",
             nfront > 50 ? " (the first 50 by rank; all in --pareto)" : "", post);
     if (nfront) {
         table_head(out, &cl, o->html, "rank");

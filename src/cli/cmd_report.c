@@ -454,11 +454,13 @@ int isw_cmd_report(int argc, char **argv)
             cu->levels_g[nl - 1]);
     fprintf(html, "<tr><th>analyses</th><td>%zu</td></tr>\n", cu->ncases * cu->nrecords * nl);
     fprintf(html, "<tr><th>damage states</th><td>");
-    static const char *const mn[3] = {"acceleration (m/s<sup>2</sup>)", "displacement (m)",
-                                      "residual (m)"};
-    for (int m = 0; m < 3; m++)
-        fprintf(html, "%s%s: %g / %g / %g / %g", m ? "<br>" : "", mn[m], cu->ds[m][0], cu->ds[m][1],
-                cu->ds[m][2], cu->ds[m][3]);
+    for (int m = 0; m < ISW_NMEASURES; m++) {
+        fprintf(html, "%s%s (", m ? "<br>" : "", isw_measure_name(m));
+        html_text(html, isw_measure_unit(m));
+        fprintf(html, "):");
+        for (int k = 0; k < ISW_NDS; k++)
+            fprintf(html, "%s %g", k ? " /" : "", cu->ds[m][k]);
+    }
     fprintf(html, "</td></tr>\n<tr><th>isosweep</th><td>");
     html_text(html, cu->version ? cu->version : "");
     fprintf(html, " (");
