@@ -29,6 +29,12 @@ static const measure_row measures[ISW_NMEASURES] = {
 ISW_MEASURE_LIST(ISW_X_)
 #undef ISW_X_
 
+/* The cube stores these values (/cases/law, the measure axis): rows are appended, never
+ * reordered. */
+_Static_assert(ISW_LAW_CONST == 0 && ISW_LAW_VAR == 1, "friction law values changed");
+_Static_assert(ISW_MEASURE_ACC == 0 && ISW_MEASURE_DISP == 1 && ISW_MEASURE_RESID == 2,
+               "measure axis order changed");
+
 typedef struct law_row {
     const char *key, *alias, *name, *param;
     int mu0;
