@@ -535,7 +535,7 @@ static void print_text(const sample *s, const candidate *ref, const candidate *c
         printf("%s\n", c[k].name);
         text_where(s, "peak acc", &u->acc_rel, 100, "%");
         text_where(s, "peak disp", &u->disp_rel, 100, "%");
-        text_where(s, "residual", &u->resid_abs_m, 1e3, "mm");
+        text_where(s, isw_measure_name(ISW_MEASURE_RESID), &u->resid_abs_m, 1e3, "mm");
     }
 }
 

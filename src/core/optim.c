@@ -204,23 +204,29 @@ isw_status isw_opt_add_constraint(const char *text, isw_opt_spec *spec, isw_err 
     return ISW_OK;
 }
 
+/* The presets: a name, the objective's weights and up to two constraints. */
+static const struct {
+    const char *name, *weights, *cons[2];
+} presets[] = {
+    {"museum", "acc>DS1=1,acc=0.1", {"P(disp>DS4)<=0.10", "P(resid>DS2)<=0.20"}},
+    {"displacement", "disp=1,resid=1", {"P(acc>DS3)<=0.50", NULL}},
+};
+
 isw_status isw_opt_preset(const char *name, isw_opt_spec *spec, isw_err *err)
 {
     isw_opt_spec s;
     isw_opt_spec_init(&s);
-    isw_status st;
-    if (!strcasecmp(name, "museum")) {
-        st = isw_opt_parse_weights("acc>DS1=1,acc=0.1", &s, err);
-        if (st == ISW_OK) st = isw_opt_add_constraint("P(disp>DS4)<=0.10", &s, err);
-        if (st == ISW_OK) st = isw_opt_add_constraint("P(resid>DS2)<=0.20", &s, err);
-    } else if (!strcasecmp(name, "displacement")) {
-        st = isw_opt_parse_weights("disp=1,resid=1", &s, err);
-        if (st == ISW_OK) st = isw_opt_add_constraint("P(acc>DS3)<=0.50", &s, err);
-    } else {
-        return isw_err_set(err, ISW_ERR_USAGE, "no preset '%s' (museum, displacement)", name);
-    }
+    size_t i = 0, n = sizeof presets / sizeof presets[0];
+    while (i < n && strcasecmp(name, presets[i].name) != 0)
+        i++;
+    if (i == n)
+        return isw_err_set(err, ISW_ERR_USAGE, "no preset '%s' (%s, %s)", name, presets[0].name,
+                           presets[1].name);
+    isw_status st = isw_opt_parse_weights(presets[i].weights, &s, err);
+    for (int k = 0; k < 2 && st == ISW_OK && presets[i].cons[k]; k++)
+        st = isw_opt_add_constraint(presets[i].cons[k], &s, err);
     if (st != ISW_OK) return st;
-    snprintf(s.name, sizeof s.name, "%s", !strcasecmp(name, "museum") ? "museum" : "displacement");
+    snprintf(s.name, sizeof s.name, "%s", presets[i].name);
     *spec = s;
     return ISW_OK;
 }
