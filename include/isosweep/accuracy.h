@@ -13,10 +13,11 @@
 #include <stdint.h>
 
 #include "isosweep/kernel.h"
+#include "isosweep/schema.h"
 #include "isosweep/status.h"
 
 /* Number of damage states per measure (paper's Table 2). */
-#define ISW_ACC_NDS 4
+#define ISW_ACC_NDS ISW_NDS
 
 typedef struct isw_acc_opts {
     /* Relative errors are |cand - ref| / max(|ref|, floor): without a floor an analysis that

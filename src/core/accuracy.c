@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "isosweep/synth.h"
 
@@ -14,10 +15,12 @@ isw_acc_opts isw_acc_opts_default(void)
                       .disp_floor_m = 0.001,
                       .tol_peak_rel = 1e-3,
                       .tol_resid_m = 1e-3,
-                      .quantile = 0.99,
-                      .ds_acc_mps2 = {0.25, 0.50, 0.75, 1.00},
-                      .ds_disp_m = {0.20, 0.40, 0.80, 1.60},
-                      .ds_resid_m = {0.02, 0.04, 0.08, 0.16}};
+                      .quantile = 0.99};
+    double ds[ISW_NMEASURES][ISW_NDS]; /* Table 2, from schema.h */
+    isw_measure_default_ds(ds);
+    memcpy(o.ds_acc_mps2, ds[ISW_MEASURE_ACC], sizeof o.ds_acc_mps2);
+    memcpy(o.ds_disp_m, ds[ISW_MEASURE_DISP], sizeof o.ds_disp_m);
+    memcpy(o.ds_resid_m, ds[ISW_MEASURE_RESID], sizeof o.ds_resid_m);
     return o;
 }
 
