@@ -29,12 +29,44 @@ enum {
 /* Damage states per measure (DS1..DS4): the thresholds of ISW_MEASURE_LIST's rows. */
 #define ISW_NDS 4
 
-/* Friction laws: X(ID, key, alias, name, its parameter's isw_iso field, its parameter's job
- * key, whether mu0 enters the law). The value of ISW_LAW_<ID> is the row's position (the
+/* Case parameters, in the order of the cube's /cases datasets: X(key, isw_iso field, unit,
+ * description, 1 when it must be > 0 (else >= 0)). key is the job's [grid] key, the /cases
+ * dataset, the CLI option and the --where key. */
+#define ISW_ISO_PARAM_LIST(X)                                                                \
+    X("mass", mass_t, "t", "mass m", 1)                                                       \
+    X("C", c_kns_m, "kN s/m", "viscous damping constant C", 0)                                \
+    X("K", k_kn_m, "kN/m", "spring constant K", 0)                                            \
+    X("h1", h1_m, "m", "initial (vertical) spring length h1", 1)                              \
+    X("h0", h0_m, "m", "unstressed spring length h0", 0)                                      \
+    X("mu0", mu0, "1", "central friction coefficient mu0 (eq. 6)", 0)                         \
+    X("r", r_per_m, "1/m", "friction increment r (eq. 6)", 0)                                 \
+    X("vd", vd_per_m, "1/m", "Vd of the variable law (eq. 9)", 0)
+
+enum {
+#define ISW_X_(key, field, ...) ISW_ISO_##field,
+    ISW_ISO_PARAM_LIST(ISW_X_)
+#undef ISW_X_
+    ISW_NISO_PARAMS
+};
+
+struct isw_iso;
+/* Parameter i's key, unit, description, 1 when it must be > 0; NULL/0 outside the list. */
+const char *isw_iso_param_key(int i);
+const char *isw_iso_param_unit(int i);
+const char *isw_iso_param_desc(int i);
+int isw_iso_param_positive(int i);
+/* The parameter of case p, by index; a pointer into p for writing. */
+double isw_iso_param_get(const struct isw_iso *p, int i);
+double *isw_iso_param_ptr(struct isw_iso *p, int i);
+/* Exact key -> index; -1 when key names no parameter. */
+int isw_iso_param_find(const char *key);
+
+/* Friction laws: X(ID, key, alias, name, its parameter's isw_iso field (a row of
+ * ISW_ISO_PARAM_LIST, whose key is the law's job key), whether mu0 enters the law). The value of ISW_LAW_<ID> is the row's position (the
  * cube's /cases/law). */
 #define ISW_LAW_LIST(X)                                                                      \
-    X(CONST, "const", "constant", "constant increment, eq. 6", r_per_m, "r", 1)              \
-    X(VAR, "variable", "var", "variable increment, eqs. 8-9", vd_per_m, "vd", 0)
+    X(CONST, "const", "constant", "constant increment, eq. 6", r_per_m, 1)                   \
+    X(VAR, "variable", "var", "variable increment, eqs. 8-9", vd_per_m, 0)
 
 typedef enum isw_law {
 #define ISW_X_(id, ...) ISW_LAW_##id,
@@ -65,7 +97,6 @@ const char *isw_law_param(int l);
 /* 1 when mu0 enters law l (it cancels out of the variable law). */
 int isw_law_uses_mu0(int l);
 /* The value of case p's law parameter (r or Vd, 1/m); NaN for an unknown law. */
-struct isw_iso;
 double isw_law_param_value(const struct isw_iso *p);
 /* Key or alias, case-insensitive -> the law; -1 when s names none. */
 int isw_law_parse(const char *s);

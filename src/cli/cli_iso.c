@@ -8,23 +8,13 @@
 int isw_cli_iso_opt(const char *cmd, const char *name, const char *value, isw_iso *p,
                     int *law_seen)
 {
-    static const struct {
-        const char *name;
-        size_t off;
-    } fields[] = {
-        {"mass", offsetof(isw_iso, mass_t)}, {"K", offsetof(isw_iso, k_kn_m)},
-        {"C", offsetof(isw_iso, c_kns_m)},   {"h1", offsetof(isw_iso, h1_m)},
-        {"h0", offsetof(isw_iso, h0_m)},     {"mu0", offsetof(isw_iso, mu0)},
-        {"r", offsetof(isw_iso, r_per_m)},   {"vd", offsetof(isw_iso, vd_per_m)},
-        {"g", offsetof(isw_iso, g_mps2)},
-    };
-    for (size_t i = 0; i < sizeof fields / sizeof fields[0]; i++) {
-        if (strcmp(fields[i].name, name) != 0)
-            continue;
+    /* The case parameters of schema.h's list, and g. */
+    int param = isw_iso_param_find(name);
+    if (param >= 0 || strcmp(name, "g") == 0) {
         double v;
         if (isw_cli_double(cmd, name, value, &v) != 0)
             return -1;
-        memcpy((char *)p + fields[i].off, &v, sizeof v);
+        *(param >= 0 ? isw_iso_param_ptr(p, param) : &p->g_mps2) = v;
         /* A law's own parameter selects the law; two laws' parameters exclude each other. */
         for (int l = 0; l < ISW_NLAWS; l++) {
             if (strcmp(name, isw_law_param(l)) != 0) continue;

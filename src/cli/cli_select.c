@@ -11,14 +11,8 @@
 
 double isw_case_param(const isw_iso *p, const char *key)
 {
-    if (!strcmp(key, "mass")) return p->mass_t;
-    if (!strcmp(key, "C")) return p->c_kns_m;
-    if (!strcmp(key, "K")) return p->k_kn_m;
-    if (!strcmp(key, "h1")) return p->h1_m;
-    if (!strcmp(key, "h0")) return p->h0_m;
-    if (!strcmp(key, "mu0")) return p->mu0;
-    if (!strcmp(key, "r")) return p->r_per_m;
-    if (!strcmp(key, "vd")) return p->vd_per_m;
+    int i = isw_iso_param_find(key);
+    if (i >= 0) return isw_iso_param_get(p, i);
     if (!strcmp(key, "law")) return (double)p->law;
     return NAN;
 }

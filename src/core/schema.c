@@ -5,6 +5,7 @@
 #include <strings.h>
 
 #include <math.h>
+#include <stddef.h>
 
 #include "isosweep/kernel.h"
 #include "isosweep/model.h"
@@ -35,13 +36,31 @@ _Static_assert(ISW_LAW_CONST == 0 && ISW_LAW_VAR == 1, "friction law values chan
 _Static_assert(ISW_MEASURE_ACC == 0 && ISW_MEASURE_DISP == 1 && ISW_MEASURE_RESID == 2,
                "measure axis order changed");
 
+typedef struct iso_row {
+    const char *key, *unit, *desc;
+    size_t off;
+    int positive;
+} iso_row;
+
+static const iso_row iso_params[ISW_NISO_PARAMS] = {
+#define ISW_X_(key, field, unit, desc, pos) {key, unit, desc, offsetof(isw_iso, field), pos},
+    ISW_ISO_PARAM_LIST(ISW_X_)
+#undef ISW_X_
+};
+
+#define ISW_X_(key, field, ...)                                                              \
+    _Static_assert(sizeof(((isw_iso *)0)->field) == sizeof(double), key " is a double");
+ISW_ISO_PARAM_LIST(ISW_X_)
+#undef ISW_X_
+
 typedef struct law_row {
-    const char *key, *alias, *name, *param;
+    const char *key, *alias, *name;
+    int param; /* index into iso_params */
     int mu0;
 } law_row;
 
 static const law_row laws[ISW_NLAWS] = {
-#define ISW_X_(id, key, alias, name, field, param, mu0) {key, alias, name, param, mu0},
+#define ISW_X_(id, key, alias, name, field, mu0) {key, alias, name, ISW_ISO_##field, mu0},
     ISW_LAW_LIST(ISW_X_)
 #undef ISW_X_
 };
@@ -109,7 +128,7 @@ const char *isw_law_name(int l)
 
 const char *isw_law_param(int l)
 {
-    return l >= 0 && l < ISW_NLAWS ? laws[l].param : NULL;
+    return l >= 0 && l < ISW_NLAWS ? iso_params[laws[l].param].key : NULL;
 }
 
 int isw_law_parse(const char *s)
@@ -132,4 +151,41 @@ double isw_law_param_value(const isw_iso *p)
     ISW_LAW_LIST(ISW_X_)
 #undef ISW_X_
     return NAN;
+}
+
+const char *isw_iso_param_key(int i)
+{
+    return i >= 0 && i < ISW_NISO_PARAMS ? iso_params[i].key : NULL;
+}
+
+const char *isw_iso_param_unit(int i)
+{
+    return i >= 0 && i < ISW_NISO_PARAMS ? iso_params[i].unit : NULL;
+}
+
+const char *isw_iso_param_desc(int i)
+{
+    return i >= 0 && i < ISW_NISO_PARAMS ? iso_params[i].desc : NULL;
+}
+
+int isw_iso_param_positive(int i)
+{
+    return i >= 0 && i < ISW_NISO_PARAMS && iso_params[i].positive;
+}
+
+double isw_iso_param_get(const isw_iso *p, int i)
+{
+    return *(const double *)((const char *)p + iso_params[i].off);
+}
+
+double *isw_iso_param_ptr(isw_iso *p, int i)
+{
+    return (double *)((char *)p + iso_params[i].off);
+}
+
+int isw_iso_param_find(const char *key)
+{
+    for (int i = 0; i < ISW_NISO_PARAMS; i++)
+        if (strcmp(key, iso_params[i].key) == 0) return i;
+    return -1;
 }

@@ -218,25 +218,12 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
         goto out;
     }
     hsize_t dc = nc;
-    static const struct {
-        const char *name, *units, *desc;
-        size_t off;
-    } par[] = {
-        {"mass", "t", "mass m", offsetof(isw_iso, mass_t)},
-        {"C", "kN s/m", "viscous damping constant C", offsetof(isw_iso, c_kns_m)},
-        {"K", "kN/m", "spring constant K", offsetof(isw_iso, k_kn_m)},
-        {"h1", "m", "initial (vertical) spring length h1", offsetof(isw_iso, h1_m)},
-        {"h0", "m", "unstressed spring length h0", offsetof(isw_iso, h0_m)},
-        {"mu0", "1", "central friction coefficient mu0 (eq. 6)", offsetof(isw_iso, mu0)},
-        {"r", "1/m", "friction increment r (eq. 6)", offsetof(isw_iso, r_per_m)},
-        {"vd", "1/m", "Vd of the variable law (eq. 9)", offsetof(isw_iso, vd_per_m)},
-    };
-    for (size_t p = 0; p < sizeof par / sizeof par[0] && !rc; p++) {
+    for (int p = 0; p < ISW_NISO_PARAMS && !rc; p++) {
         for (size_t c = 0; c < nc; c++)
-            buf[c] = *(const double *)((const char *)&d->cases[c] + par[p].off);
+            buf[c] = isw_iso_param_get(&d->cases[c], p);
         hid_t ds = -1;
-        rc |= write_ds(gc, par[p].name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dc, NULL, buf,
-                       par[p].units, par[p].desc, &ds);
+        rc |= write_ds(gc, isw_iso_param_key(p), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dc, NULL,
+                       buf, isw_iso_param_unit(p), isw_iso_param_desc(p), &ds);
         if (!rc)
             rc |= H5DSset_label(ds, 0, "case") < 0;
         if (ds >= 0)
@@ -661,17 +648,13 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
         goto out;
     }
     read_ds(&r, "levels", H5T_NATIVE_DOUBLE, nl, c->levels_g);
-    static const struct {
-        const char *name;
-        size_t off;
-    } par[] = {{"cases/mass", offsetof(isw_iso, mass_t)}, {"cases/C", offsetof(isw_iso, c_kns_m)},
-               {"cases/K", offsetof(isw_iso, k_kn_m)},    {"cases/h1", offsetof(isw_iso, h1_m)},
-               {"cases/h0", offsetof(isw_iso, h0_m)},     {"cases/mu0", offsetof(isw_iso, mu0)},
-               {"cases/r", offsetof(isw_iso, r_per_m)},   {"cases/vd", offsetof(isw_iso, vd_per_m)}};
-    for (size_t p = 0; p < sizeof par / sizeof par[0]; p++)
-        if (read_ds(&r, par[p].name, H5T_NATIVE_DOUBLE, nc, buf) == 0)
+    for (int p = 0; p < ISW_NISO_PARAMS; p++) {
+        char name[64];
+        snprintf(name, sizeof name, "cases/%s", isw_iso_param_key(p));
+        if (read_ds(&r, name, H5T_NATIVE_DOUBLE, nc, buf) == 0)
             for (size_t i = 0; i < nc; i++)
-                *(double *)((char *)&c->cases[i] + par[p].off) = buf[i];
+                *isw_iso_param_ptr(&c->cases[i], p) = buf[i];
+    }
     if (read_ds(&r, "cases/law", H5T_NATIVE_INT8, nc, law) == 0)
         for (size_t i = 0; i < nc && r.st == ISW_OK; i++) {
             if (law[i] >= 0 && law[i] < ISW_NLAWS)
