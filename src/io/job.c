@@ -970,18 +970,19 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
             }
     }
     const kv *kmu = NULL, *kfr = NULL;
-    if (law == ISW_LAW_CONST) {
-        if (!forbid(p, s, "vd", "with law = variable")) goto out;
+    /* Each law takes its own parameter (required) and no other law's. */
+    for (int o = 0; o < ISW_NLAWS; o++) {
+        char why[96];
+        snprintf(why, sizeof why, "with law = %s (law %s takes %s)", isw_law_key(o),
+                 isw_law_key(law), isw_law_param(law));
+        if (o != law && !forbid(p, s, isw_law_param(o), why)) goto out;
+    }
+    if (isw_law_uses_mu0(law)) {
         if (!require(p, s, "mu0", &kmu, NULL) || !parse_list(p, s, kmu, &mu) ||
             !list_min(p, s, kmu, &mu, 0, "mu0"))
             goto out;
-        if (!require(p, s, "r", &kfr, NULL) || !parse_list(p, s, kfr, &fr) ||
-            !list_min(p, s, kfr, &fr, 0, "r"))
-            goto out;
     } else {
-        if (!forbid(p, s, "r", "with law = const (the variable law derives r from vd, eq. 9)"))
-            goto out;
-        /* mu0 cancels out of the variable law (MODEL.md); it is accepted, and kept in the case
+        /* mu0 cancels out of this law (MODEL.md); it is accepted, and kept in the case
          * table, because the paper quotes it (mu0 = 0.001 in Section 7). */
         if ((kmu = get(s, "mu0"))) {
             if (!parse_list(p, s, kmu, &mu) || !list_min(p, s, kmu, &mu, 0, "mu0")) goto out;
@@ -993,10 +994,11 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
             }
             mu.n = 1;
         }
-        if (!require(p, s, "vd", &kfr, NULL) || !parse_list(p, s, kfr, &fr) ||
-            !list_min(p, s, kfr, &fr, 0, "vd"))
-            goto out;
     }
+    const char *pk = isw_law_param(law);
+    if (!require(p, s, pk, &kfr, NULL) || !parse_list(p, s, kfr, &fr) ||
+        !list_min(p, s, kfr, &fr, 0, pk))
+        goto out;
     /* Size check before the product: the lists are bounded, their product may not be. */
     double total = (double)mu.n * (double)c.n * (double)kk.n * (double)npair * (double)fr.n;
     if (total + (double)cb->n > (double)ISW_JOB_MAX_CASES) {
