@@ -62,7 +62,7 @@ $py -c "import json,sys; d=json.load(open('$tmp/j.json')); assert len(d)>=2 and 
 rc=0; "$bin" fragility "$tmp/part.h5" 2> "$tmp/err" || rc=$?
 [ "$rc" = 1 ] && grep -q "not complete" "$tmp/err" || { cat "$tmp/err"; fail "incomplete cube accepted ($rc)"; }
 rc=0; "$bin" fragility "$tmp/c.h5" --measure speed 2> "$tmp/err" || rc=$?
-[ "$rc" = 2 ] && grep -q "'speed': not acc, disp or resid" "$tmp/err" || fail "bad --measure"
+[ "$rc" = 2 ] && grep -q "'speed': not one of acc, disp, resid" "$tmp/err" || fail "bad --measure"
 
 # optimize: ranked table, CSV, Pareto set
 "$bin" optimize "$tmp/c.h5" --top 5 --csv "$tmp/all.csv" --pareto "$tmp/par.csv" > "$tmp/o.txt"

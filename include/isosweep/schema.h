@@ -85,6 +85,8 @@ int isw_measure_abs(int m);
  * measure; -1 when s names none. */
 int isw_measure_parse_n(const char *s, size_t n);
 int isw_measure_parse(const char *s);
+/* The measures' keys joined by sep ("acc, disp, resid") into buf[len], for messages; buf. */
+char *isw_measure_keys(const char *sep, char *buf, size_t len);
 /* The Table 2 thresholds of every measure: ds[m][k] (units of isw_measure_unit(m)). */
 void isw_measure_default_ds(double ds[ISW_NMEASURES][ISW_NDS]);
 /* "DS1".."DS4"; NULL outside. */

@@ -160,7 +160,9 @@ int isw_cmd_fragility(int argc, char **argv)
         case 'm':
             meas = isw_measure_parse(optarg);
             if (meas < 0) {
-                isw_cli_error(CMD, "--measure '%s': not acc, disp or resid", optarg);
+                char keys[128];
+                isw_cli_error(CMD, "--measure '%s': not one of %s", optarg,
+                              isw_measure_keys(", ", keys, sizeof keys));
                 return ISW_EXIT_USAGE;
             }
             break;

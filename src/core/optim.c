@@ -62,9 +62,11 @@ static isw_status term_n(const char *s, size_t n, const char *whole, isw_opt_ter
     char *gt = strchr(p, '>');
     size_t mlen = gt ? (size_t)(gt - p) : strlen(p);
     int m = mlen ? isw_measure_parse_n(p, mlen) : -1;
-    if (m < 0)
-        return isw_err_set(err, ISW_ERR_PARSE, "'%s': unknown measure '%.*s' (acc, disp, resid)",
-                           whole, (int)mlen, p);
+    if (m < 0) {
+        char keys[128];
+        return isw_err_set(err, ISW_ERR_PARSE, "'%s': unknown measure '%.*s' (%s)", whole,
+                           (int)mlen, p, isw_measure_keys(", ", keys, sizeof keys));
+    }
     out->measure = m;
     out->weight = 1.0;
     if (!gt) {

@@ -1,6 +1,7 @@
 /* schema.c - the name tables and parsers of schema.h, built from its lists. */
 #include "isosweep/schema.h"
 
+#include <stdio.h>
 #include <string.h>
 #include <strings.h>
 
@@ -103,6 +104,18 @@ int isw_measure_parse_n(const char *s, size_t n)
 int isw_measure_parse(const char *s)
 {
     return isw_measure_parse_n(s, 0);
+}
+
+char *isw_measure_keys(const char *sep, char *buf, size_t len)
+{
+    size_t n = 0;
+    if (len) buf[0] = '\0';
+    for (int m = 0; m < ISW_NMEASURES && n < len; m++) {
+        int w = snprintf(buf + n, len - n, "%s%s", m ? sep : "", measures[m].key);
+        if (w < 0) break;
+        n += (size_t)w;
+    }
+    return buf;
 }
 
 void isw_measure_default_ds(double ds[ISW_NMEASURES][ISW_NDS])
