@@ -14,16 +14,16 @@
  * X(ID, key, name, unit, isw_result field, compared as |x|, Table 2 thresholds DS1..DS4).
  * key is the word of the job's [damage_states] and of the CLI; name the cube's label; a
  * response exceeds a damage state when it (or its |x|) is strictly greater. */
-#define ISW_MEASURE_LIST(X)                                                                  \
-    X(ACC, "acc", "acceleration", "m/s^2", peak_acc_mps2, 0, 0.25, 0.50, 0.75, 1.00)         \
-    X(DISP, "disp", "displacement", "m", peak_disp_m, 0, 0.20, 0.40, 0.80, 1.60)             \
+#define ISW_MEASURE_LIST(X)                                                                        \
+    X(ACC, "acc", "acceleration", "m/s^2", peak_acc_mps2, 0, 0.25, 0.50, 0.75, 1.00)               \
+    X(DISP, "disp", "displacement", "m", peak_disp_m, 0, 0.20, 0.40, 0.80, 1.60)                   \
     X(RESID, "resid", "residual", "m", residual_m, 1, 0.02, 0.04, 0.08, 0.16)
 
 enum {
 #define ISW_X_(id, ...) ISW_MEASURE_##id,
     ISW_MEASURE_LIST(ISW_X_)
 #undef ISW_X_
-    ISW_NMEASURES
+        ISW_NMEASURES
 };
 
 /* Damage states per measure (DS1..DS4): the thresholds of ISW_MEASURE_LIST's rows. */
@@ -32,21 +32,21 @@ enum {
 /* Case parameters, in the order of the cube's /cases datasets: X(key, isw_iso field, unit,
  * description, 1 when it must be > 0 (else >= 0)). key is the job's [grid] key, the /cases
  * dataset, the CLI option and the --where key. */
-#define ISW_ISO_PARAM_LIST(X)                                                                \
-    X("mass", mass_t, "t", "mass m", 1)                                                       \
-    X("C", c_kns_m, "kN s/m", "viscous damping constant C", 0)                                \
-    X("K", k_kn_m, "kN/m", "spring constant K", 0)                                            \
-    X("h1", h1_m, "m", "initial (vertical) spring length h1", 1)                              \
-    X("h0", h0_m, "m", "unstressed spring length h0", 0)                                      \
-    X("mu0", mu0, "1", "central friction coefficient mu0 (eq. 6)", 0)                         \
-    X("r", r_per_m, "1/m", "friction increment r (eq. 6)", 0)                                 \
+#define ISW_ISO_PARAM_LIST(X)                                                                      \
+    X("mass", mass_t, "t", "mass m", 1)                                                            \
+    X("C", c_kns_m, "kN s/m", "viscous damping constant C", 0)                                     \
+    X("K", k_kn_m, "kN/m", "spring constant K", 0)                                                 \
+    X("h1", h1_m, "m", "initial (vertical) spring length h1", 1)                                   \
+    X("h0", h0_m, "m", "unstressed spring length h0", 0)                                           \
+    X("mu0", mu0, "1", "central friction coefficient mu0 (eq. 6)", 0)                              \
+    X("r", r_per_m, "1/m", "friction increment r (eq. 6)", 0)                                      \
     X("vd", vd_per_m, "1/m", "Vd of the variable law (eq. 9)", 0)
 
 enum {
 #define ISW_X_(key, field, ...) ISW_ISO_##field,
     ISW_ISO_PARAM_LIST(ISW_X_)
 #undef ISW_X_
-    ISW_NISO_PARAMS
+        ISW_NISO_PARAMS
 };
 
 struct isw_iso;
@@ -62,17 +62,17 @@ double *isw_iso_param_ptr(struct isw_iso *p, int i);
 int isw_iso_param_find(const char *key);
 
 /* Friction laws: X(ID, key, alias, name, its parameter's isw_iso field (a row of
- * ISW_ISO_PARAM_LIST, whose key is the law's job key), whether mu0 enters the law). The value of ISW_LAW_<ID> is the row's position (the
- * cube's /cases/law). */
-#define ISW_LAW_LIST(X)                                                                      \
-    X(CONST, "const", "constant", "constant increment, eq. 6", r_per_m, 1)                   \
+ * ISW_ISO_PARAM_LIST, whose key is the law's job key), whether mu0 enters the law). The value of
+ * ISW_LAW_<ID> is the row's position (the cube's /cases/law). */
+#define ISW_LAW_LIST(X)                                                                            \
+    X(CONST, "const", "constant", "constant increment, eq. 6", r_per_m, 1)                         \
     X(VAR, "variable", "var", "variable increment, eqs. 8-9", vd_per_m, 0)
 
 typedef enum isw_law {
 #define ISW_X_(id, ...) ISW_LAW_##id,
     ISW_LAW_LIST(ISW_X_)
 #undef ISW_X_
-    ISW_NLAWS
+        ISW_NLAWS
 } isw_law;
 
 /* Measure m's key ("acc"), name ("acceleration"), unit ("m/s^2"); NULL outside the axis. */

@@ -88,4 +88,3 @@ int isw_where_match(const isw_iso *p, const char *grid, const isw_where *w, int 
     }
     return 1;
 }
-

@@ -423,11 +423,13 @@ static void print_json(const sample *s, const candidate *ref, const candidate *c
         printf("null");
     printf(", \"start_large\": %s", s->start_large ? "true" : "false");
     printf(", \"records\": %zu, \"synthetic\": %s, \"mean_npts\": %.1f, \"analyses\": %zu, "
-           "\"law\": \"%s\", \"cases_per_record\": %zu, \"levels_per_case\": %zu, \"never_slip\": %zu, "
+           "\"law\": \"%s\", \"cases_per_record\": %zu, \"levels_per_case\": %zu, \"never_slip\": "
+           "%zu, "
            "\"floors\": {\"acc_mps2\": %g, \"disp_m\": %g}, "
            "\"tolerances\": {\"peak_rel\": %g, \"resid_m\": %g}, \"quantile\": %g, ",
-           s->nrec, s->synthetic ? "true" : "false", npts, s->nan,
-           isw_law_key(s->law), ncases, nlevels, still, ao->acc_floor_mps2, ao->disp_floor_m, ao->tol_peak_rel, ao->tol_resid_m, ao->quantile);
+           s->nrec, s->synthetic ? "true" : "false", npts, s->nan, isw_law_key(s->law), ncases,
+           nlevels, still, ao->acc_floor_mps2, ao->disp_floor_m, ao->tol_peak_rel, ao->tol_resid_m,
+           ao->quantile);
     printf("\"reference\": {\"name\": ");
     isw_cli_json_string(stdout, ref->name);
     printf(", \"independent\": %s", ref->independent ? "true" : "false");

@@ -48,9 +48,9 @@ static void help(FILE *fp)
                 "how many fits carry each flag.\n");
 }
 
-/* Fit every (case, measure, DS) of the cube into fits[case * ISW_FRAG_PER_CASE + m * ISW_NDS + k], and flag the
- * medians out of DS order (isw_frag_flag_crossing). Levels <= 0 (a job may include PGA 0)
- * carry no information and are skipped. */
+/* Fit every (case, measure, DS) of the cube into fits[case * ISW_FRAG_PER_CASE + m * ISW_NDS + k],
+ * and flag the medians out of DS order (isw_frag_flag_crossing). Levels <= 0 (a job may include PGA
+ * 0) carry no information and are skipped. */
 static isw_status fit_all(const isw_cube *cu, isw_frag *fits, int threads, isw_err *err)
 {
     size_t nl = cu->nlevels, l0 = 0;
@@ -75,8 +75,8 @@ static isw_status fit_all(const isw_cube *cu, isw_frag *fits, int threads, isw_e
 #pragma omp critical(isw_frag_err)
                 if (bad < 0 || c < bad) {
                     bad = c;
-                    st = isw_err_set(err, s, "case %ld, %s DS%d: %s", c, isw_measure_name(j / ISW_NDS),
-                                     j % ISW_NDS + 1, e.msg);
+                    st = isw_err_set(err, s, "case %ld, %s DS%d: %s", c,
+                                     isw_measure_name(j / ISW_NDS), j % ISW_NDS + 1, e.msg);
                 }
             }
         }
@@ -263,8 +263,8 @@ int isw_cmd_fragility(int argc, char **argv)
     fprintf(sfp,
             "%s: %zu fits (%zu cases x %d measures x %d DS, %zu levels, %zu records) in "
             "%.3f s on %d threads: %.0f fits/s%s\n",
-            path, nfits, cu->ncases, ISW_NMEASURES, ISW_NDS, cu->nlevels, cu->nrecords, secs, nthreads,
-            secs > 0 ? (double)nfits / secs : 0.0,
+            path, nfits, cu->ncases, ISW_NMEASURES, ISW_NDS, cu->nlevels, cu->nrecords, secs,
+            nthreads, secs > 0 ? (double)nfits / secs : 0.0,
             !nowrite        ? "; wrote /fragility"
             : table || json ? " (not written: printing only; --write stores them)"
                             : " (not written: --no-write)");
@@ -291,11 +291,12 @@ int isw_cmd_fragility(int argc, char **argv)
                 for (int m = 0; m < ISW_NMEASURES; m++) {
                     if (meas >= 0 && m != meas) continue;
                     for (int k = 0; k < ISW_NDS; k++) {
-                        const isw_frag *f = &fits[i * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k];
+                        const isw_frag *f =
+                            &fits[i * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k];
                         char fl[128];
                         isw_frag_flags_str(f->flags, fl, sizeof fl);
-                        printf("%6zu %-13s DS%d %10.5g %8.4g %11.5g  %s\n", i, isw_measure_name(m), k + 1,
-                               f->theta_g, f->beta, f->loglik, fl);
+                        printf("%6zu %-13s DS%d %10.5g %8.4g %11.5g  %s\n", i, isw_measure_name(m),
+                               k + 1, f->theta_g, f->beta, f->loglik, fl);
                     }
                 }
             }

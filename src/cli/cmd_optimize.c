@@ -13,7 +13,6 @@
 
 #define CMD "optimize"
 
-
 void isw_optrun_init(isw_optrun *o)
 {
     memset(o, 0, sizeof *o);
@@ -120,9 +119,8 @@ static void csv_row(FILE *fp, long rank, const isw_cube *cu, size_t c, double ob
     const isw_iso *q = &cu->cases[c];
     if (rank > 0) fprintf(fp, "%ld", rank);
     fprintf(fp, ",%zu,%s,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%d", c,
-            cu->case_grid ? cu->case_grid[c] : "", isw_law_key(q->law),
-            q->mass_t, q->k_kn_m, q->c_kns_m, q->h1_m, q->h0_m, q->mu0, q->r_per_m, q->vd_per_m,
-            obj, feas, par);
+            cu->case_grid ? cu->case_grid[c] : "", isw_law_key(q->law), q->mass_t, q->k_kn_m,
+            q->c_kns_m, q->h1_m, q->h0_m, q->mu0, q->r_per_m, q->vd_per_m, obj, feas, par);
     for (int j = 0; j < ISW_OPT_NP; j++)
         fprintf(fp, ",%.10g", p12[j]);
     for (int m = 0; m < ISW_NMEASURES; m++) {
@@ -241,8 +239,8 @@ static void json_case(FILE *out, const cols *cl, long rank, const isw_cube *cu, 
     fprintf(out,
             ", \"law\": \"%s\", \"mass\": %.10g, \"K\": %.10g, \"C\": %.10g, \"h1\": %.10g, "
             "\"h0\": %.10g, \"mu0\": %.10g, \"r\": %.10g, \"vd\": %.10g, \"objective\": ",
-            isw_law_key(q->law), q->mass_t, q->k_kn_m, q->c_kns_m, q->h1_m,
-            q->h0_m, q->mu0, q->r_per_m, q->vd_per_m);
+            isw_law_key(q->law), q->mass_t, q->k_kn_m, q->c_kns_m, q->h1_m, q->h0_m, q->mu0,
+            q->r_per_m, q->vd_per_m);
     jnum(out, obj);
     if (!isnan(violation)) {
         fputs(", \"violation\": ", out);

@@ -77,8 +77,7 @@ static void print_crossing(const isw_frag *fits, size_t c)
         for (int k = 0; k < ISW_NDS; k++)
             any |= (f[k].flags & ISW_FRAG_CROSSING) != 0;
         if (!any) continue;
-        printf("  fitted %s medians out of DS order (flag crossing): theta",
-               isw_measure_name(m));
+        printf("  fitted %s medians out of DS order (flag crossing): theta", isw_measure_name(m));
         for (int k = 0; k < ISW_NDS; k++)
             printf(" DS%d %.4g g%s", k + 1, f[k].theta_g, k < ISW_NDS - 1 ? "," : "\n");
     }

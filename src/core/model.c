@@ -24,8 +24,7 @@ isw_status isw_iso_check(const isw_iso *p, isw_err *err)
         int last = i == ISW_NISO_PARAMS, strict = last || isw_iso_param_positive(i);
         const char *name = last ? "g" : isw_iso_param_key(i);
         double v = last ? p->g_mps2 : isw_iso_param_get(p, i);
-        if (!isfinite(v))
-            return isw_err_set(err, ISW_ERR_RANGE, "%s is not a finite number", name);
+        if (!isfinite(v)) return isw_err_set(err, ISW_ERR_RANGE, "%s is not a finite number", name);
         if (strict ? !(v > 0.0) : !(v >= 0.0))
             return isw_err_set(err, ISW_ERR_RANGE, "%s = %g must be %s 0", name, v,
                                strict ? ">" : ">=");

@@ -72,7 +72,8 @@ static isw_status term_n(const char *s, size_t n, const char *whole, isw_opt_ter
     if (!gt) {
         if (wrapped)
             return isw_err_set(err, ISW_ERR_PARSE,
-                               "'%s': P(...) needs a damage state, e.g. P(%s>DS1)", whole, isw_measure_key(m));
+                               "'%s': P(...) needs a damage state, e.g. P(%s>DS1)", whole,
+                               isw_measure_key(m));
         out->ds = ISW_OPT_MEAN;
         return ISW_OK;
     }

@@ -24,9 +24,9 @@ static const measure_row measures[ISW_NMEASURES] = {
 };
 
 /* Every row names an existing isw_result field and gives exactly ISW_NDS thresholds. */
-#define ISW_X_(id, key, name, unit, field, abs, ...)                                         \
-    _Static_assert(sizeof(((isw_result *)0)->field) == sizeof(double), key " field");        \
-    _Static_assert(sizeof((double[]){__VA_ARGS__}) == ISW_NDS * sizeof(double),              \
+#define ISW_X_(id, key, name, unit, field, abs, ...)                                               \
+    _Static_assert(sizeof(((isw_result *)0)->field) == sizeof(double), key " field");              \
+    _Static_assert(sizeof((double[]){__VA_ARGS__}) == ISW_NDS * sizeof(double),                    \
                    key " needs ISW_NDS thresholds");
 ISW_MEASURE_LIST(ISW_X_)
 #undef ISW_X_
@@ -49,7 +49,7 @@ static const iso_row iso_params[ISW_NISO_PARAMS] = {
 #undef ISW_X_
 };
 
-#define ISW_X_(key, field, ...)                                                              \
+#define ISW_X_(key, field, ...)                                                                    \
     _Static_assert(sizeof(((isw_iso *)0)->field) == sizeof(double), key " is a double");
 ISW_ISO_PARAM_LIST(ISW_X_)
 #undef ISW_X_
@@ -159,7 +159,7 @@ int isw_law_uses_mu0(int l)
 
 double isw_law_param_value(const isw_iso *p)
 {
-#define ISW_X_(id, key, alias, name, field, ...)                                             \
+#define ISW_X_(id, key, alias, name, field, ...)                                                   \
     if (p->law == ISW_LAW_##id) return p->field;
     ISW_LAW_LIST(ISW_X_)
 #undef ISW_X_

@@ -1037,7 +1037,7 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
                         q.k_kn_m = kk.v[d];
                         q.h1_m = pair1[e];
                         q.h0_m = pair0[e];
-#define ISW_X_(id, key, alias, name, field, ...) \
+#define ISW_X_(id, key, alias, name, field, ...)                                                   \
     if (law == ISW_LAW_##id) q.field = fr.v[f];
                         ISW_LAW_LIST(ISW_X_)
 #undef ISW_X_
@@ -1045,8 +1045,8 @@ static int do_grid(parser *p, const section *s, size_t gi, isw_job *job, cases_b
                         if (isw_iso_check(&q, &ce) != ISW_OK) {
                             fail_kv(p, ISW_ERR_RANGE, s, kh,
                                     "case C=%g K=%g h1=%g h0=%g mu0=%g %s=%g: %s", q.c_kns_m,
-                                    q.k_kn_m, q.h1_m, q.h0_m, q.mu0,
-                                    isw_law_param(law), fr.v[f], ce.msg);
+                                    q.k_kn_m, q.h1_m, q.h0_m, q.mu0, isw_law_param(law), fr.v[f],
+                                    ce.msg);
                             goto out;
                         }
                         cb->v[cb->n] = q;
