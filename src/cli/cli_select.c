@@ -11,14 +11,8 @@
 
 double isw_case_param(const isw_iso *p, const char *key)
 {
-    if (!strcmp(key, "mass")) return p->mass_t;
-    if (!strcmp(key, "C")) return p->c_kns_m;
-    if (!strcmp(key, "K")) return p->k_kn_m;
-    if (!strcmp(key, "h1")) return p->h1_m;
-    if (!strcmp(key, "h0")) return p->h0_m;
-    if (!strcmp(key, "mu0")) return p->mu0;
-    if (!strcmp(key, "r")) return p->r_per_m;
-    if (!strcmp(key, "vd")) return p->vd_per_m;
+    int i = isw_iso_param_find(key);
+    if (i >= 0) return isw_iso_param_get(p, i);
     if (!strcmp(key, "law")) return (double)p->law;
     return NAN;
 }
@@ -52,10 +46,10 @@ int isw_where_parse(const char *cmd, const char *spec, isw_where *w, int *n)
         if (!strcmp(tok, "grid")) continue;
         if (!strcmp(tok, "law")) {
             const char *v = eq + 1;
-            if (!strcasecmp(v, "const") || !strcmp(v, "0"))
-                c->value = 0;
-            else if (!strcasecmp(v, "variable") || !strcasecmp(v, "var") || !strcmp(v, "1"))
-                c->value = 1;
+            int law = isw_law_parse(v);
+            if (law < 0 && v[0] >= '0' && v[0] < '0' + ISW_NLAWS && !v[1]) law = v[0] - '0';
+            if (law >= 0)
+                c->value = law;
             else {
                 isw_cli_error(cmd, "--where: law '%s' is not const or variable", v);
                 return -1;
@@ -93,12 +87,4 @@ int isw_where_match(const isw_iso *p, const char *grid, const isw_where *w, int 
         if (!(fabs(v - w[i].value) <= tol)) return 0;
     }
     return 1;
-}
-
-int isw_measure_parse(const char *s)
-{
-    if (!strcasecmp(s, "acc") || !strcasecmp(s, "acceleration")) return 0;
-    if (!strcasecmp(s, "disp") || !strcasecmp(s, "displacement")) return 1;
-    if (!strcasecmp(s, "resid") || !strcasecmp(s, "residual")) return 2;
-    return -1;
 }
