@@ -45,34 +45,32 @@ static stamp now(void)
 
 /* The step's parts on chunks c0..c1 of the group, each part a loop over all of them (staged),
  * or all parts for one chunk before the next (per-chunk). Compiled once per instruction set. */
-#define KS_STEP_FNS(SUFFIX, ATTR)                                                          \
-    ATTR __attribute__((noinline)) static int staged_##SUFFIX(vgroup *G, int c0, int c1,   \
-                                                              const double *ag0,           \
-                                                              const double *ag1)           \
-    {                                                                                      \
-        int r = 0;                                                                         \
-        for (int c = c0; c < c1; c++)                                                      \
-            predict_chunk(G, c * VCH, KS_H, ag0, ag1);                                     \
-        for (int c = c0; c < c1; c++)                                                      \
-            force_chunk(G, c * VCH, 1, ag1);                                               \
-        for (int c = c0; c < c1; c++)                                                      \
-            solve_chunk(G, c * VCH, KS_H);                                                 \
-        for (int c = c0; c < c1; c++)                                                      \
-            r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1);                     \
-        return r;                                                                          \
-    }                                                                                      \
-    ATTR __attribute__((noinline)) static int perchunk_##SUFFIX(vgroup *G, int c0, int c1, \
-                                                                const double *ag0,         \
-                                                                const double *ag1)         \
-    {                                                                                      \
-        int r = 0;                                                                         \
-        for (int c = c0; c < c1; c++) {                                                    \
-            predict_chunk(G, c * VCH, KS_H, ag0, ag1);                                     \
-            force_chunk(G, c * VCH, 1, ag1);                                               \
-            solve_chunk(G, c * VCH, KS_H);                                                 \
-            r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1);                     \
-        }                                                                                  \
-        return r;                                                                          \
+#define KS_STEP_FNS(SUFFIX, ATTR)                                                                  \
+    ATTR __attribute__((noinline)) static int staged_##SUFFIX(                                     \
+        vgroup *G, int c0, int c1, const double *ag0, const double *ag1)                           \
+    {                                                                                              \
+        int r = 0;                                                                                 \
+        for (int c = c0; c < c1; c++)                                                              \
+            predict_chunk(G, c *VCH, KS_H, ag0, ag1);                                              \
+        for (int c = c0; c < c1; c++)                                                              \
+            force_chunk(G, c *VCH, 1, ag1);                                                        \
+        for (int c = c0; c < c1; c++)                                                              \
+            solve_chunk(G, c *VCH, KS_H);                                                          \
+        for (int c = c0; c < c1; c++)                                                              \
+            r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1);                            \
+        return r;                                                                                  \
+    }                                                                                              \
+    ATTR __attribute__((noinline)) static int perchunk_##SUFFIX(                                   \
+        vgroup *G, int c0, int c1, const double *ag0, const double *ag1)                           \
+    {                                                                                              \
+        int r = 0;                                                                                 \
+        for (int c = c0; c < c1; c++) {                                                            \
+            predict_chunk(G, c *VCH, KS_H, ag0, ag1);                                              \
+            force_chunk(G, c *VCH, 1, ag1);                                                        \
+            solve_chunk(G, c *VCH, KS_H);                                                          \
+            r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1);                            \
+        }                                                                                          \
+        return r;                                                                                  \
     }
 
 KS_STEP_FNS(generic, )
@@ -108,8 +106,7 @@ static stamp run(step_fn fn, vgroup *G, int nch, int steps, int repeats, const d
         stamp t0 = now();
         int r = 0;
         for (int k = 0; k < steps; k++) {
-            if (k % 20 == 0)
-                reset_state(G);
+            if (k % 20 == 0) reset_state(G);
             r |= fn(G, 0, nch, ag0, ag1);
         }
         stamp t1 = now();

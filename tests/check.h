@@ -41,8 +41,8 @@ static int check_skipped_;
         check_count_++;                                                                            \
         if (!(fabs(ca_ - cb_) <= ct_)) {                                                           \
             check_failures_++;                                                                     \
-            fprintf(stderr, "%s:%d: CHECK_NEAR(%s, %s, %s): %.17g vs %.17g (diff %.3g)\n",        \
-                    __FILE__, __LINE__, #a, #b, #tol, ca_, cb_, fabs(ca_ - cb_));                   \
+            fprintf(stderr, "%s:%d: CHECK_NEAR(%s, %s, %s): %.17g vs %.17g (diff %.3g)\n",         \
+                    __FILE__, __LINE__, #a, #b, #tol, ca_, cb_, fabs(ca_ - cb_));                  \
         }                                                                                          \
     } while (0)
 
@@ -54,9 +54,8 @@ static int check_skipped_;
         check_count_++;                                                                            \
         if (!(fabs(ra_ - rb_) <= rr_ * rm_)) {                                                     \
             check_failures_++;                                                                     \
-            fprintf(stderr, "%s:%d: CHECK_REL(%s, %s, %s): %.17g vs %.17g (rel %.3g)\n",          \
-                    __FILE__, __LINE__, #a, #b, #rel, ra_, rb_,                                    \
-                    rm_ > 0 ? fabs(ra_ - rb_) / rm_ : 0.0);                                        \
+            fprintf(stderr, "%s:%d: CHECK_REL(%s, %s, %s): %.17g vs %.17g (rel %.3g)\n", __FILE__, \
+                    __LINE__, #a, #b, #rel, ra_, rb_, rm_ > 0 ? fabs(ra_ - rb_) / rm_ : 0.0);      \
         }                                                                                          \
     } while (0)
 
@@ -66,7 +65,7 @@ static int check_skipped_;
         check_count_++;                                                                            \
         if (!ch_ || !strstr(ch_, cn_)) {                                                           \
             check_failures_++;                                                                     \
-            fprintf(stderr, "%s:%d: '%s' does not contain '%s'\n", __FILE__, __LINE__,            \
+            fprintf(stderr, "%s:%d: '%s' does not contain '%s'\n", __FILE__, __LINE__,             \
                     ch_ ? ch_ : "(null)", cn_);                                                    \
         }                                                                                          \
     } while (0)

@@ -94,10 +94,8 @@ int main(int argc, char **argv)
         ncases = 96;
         nlev = 20;
     }
-    if (npts0 < 100 || npts0 > NPTS_MAX || ncases < 1 || nlev < 1)
-        out = NULL;
-    if (!out && bench_s > 0)
-        out = "/dev/null";
+    if (npts0 < 100 || npts0 > NPTS_MAX || ncases < 1 || nlev < 1) out = NULL;
+    if (!out && bench_s > 0) out = "/dev/null";
     if (!out) {
         fprintf(stderr, "usage: engine_drv OUT.h5 [--threads N] [--cpi N] [--chunk N]\n");
         isw_par_finalize();
@@ -164,13 +162,11 @@ int main(int argc, char **argv)
         isw_par_local(&nlocal, &lrank);
         st = isw_bind_setup(threads, nlocal, lrank, 1, &b, &err);
         isw_bench_engine_result br;
-        if (st == ISW_OK)
-            st = isw_bench_engine(&sw, bench_s, &br, &err);
+        if (st == ISW_OK) st = isw_bench_engine(&sw, bench_s, &br, &err);
         if (st == ISW_OK)
             printf("{\"threads\": %d, \"analyses\": %zu, \"kernel_aps\": %.1f, "
                    "\"engine_aps\": %.1f, \"overhead\": %.4f, \"binding\": \"%s\"}\n",
-                   br.threads, br.analyses, br.kernel_aps, br.engine_aps, br.overhead,
-                   b.binding);
+                   br.threads, br.analyses, br.kernel_aps, br.engine_aps, br.overhead, b.binding);
     } else if (st == ISW_OK) {
         isw_engine_opts o = isw_engine_opts_default();
         o.out_path = out;
@@ -179,8 +175,7 @@ int main(int argc, char **argv)
         o.progress = progress;
         o.progress_interval_s = 1.0;
         o.sched.max_chunk = chunk;
-        if (master_idle)
-            o.sched.master_computes = -1;
+        if (master_idle) o.sched.master_computes = -1;
         if (fake) {
             o.task = fake_task;
             o.task_user = &sw;
@@ -203,16 +198,13 @@ int main(int argc, char **argv)
                     res.ranks, res.binding.threads, res.analyses_done, res.wall_s,
                     (double)res.analyses_done / res.wall_s,
                     (double)(res.sched.items_master + res.sched.items_workers) / res.wall_s,
-                    100.0 * res.busy,
-                    res.sched.tasks,
-                    res.sched.items_master, res.sched.items_workers, res.sched.wall_s,
-                    (double)(res.sched.items_master + res.sched.items_workers) /
-                        res.sched.wall_s,
+                    100.0 * res.busy, res.sched.tasks, res.sched.items_master,
+                    res.sched.items_workers, res.sched.wall_s,
+                    (double)(res.sched.items_master + res.sched.items_workers) / res.sched.wall_s,
                     (double)res.sched.tasks / res.sched.wall_s);
         fprintf(stderr, "engine_drv: rank %d binding: %s\n", isw_par_rank(), res.binding.binding);
     }
-    if (st != ISW_OK && isw_par_rank() == 0)
-        fprintf(stderr, "engine_drv: %s\n", err.msg);
+    if (st != ISW_OK && isw_par_rank() == 0) fprintf(stderr, "engine_drv: %s\n", err.msg);
     free(cases);
     free(grid);
     free(levels);

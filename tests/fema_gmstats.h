@@ -1,8 +1,8 @@
 /* fema_gmstats.h - the suite figures (gmstats.h) of the 44 FEMA P695 far-field records, each
  * scaled by its log least-squares factor over 0.1-6 s to GB 50011 site III group 1 at PGA 1 g
- * (5 %; spectra with the sub-step peak), as `isosweep records info` measures them on the shared folder. They are the reference a
- * built-in suite must fall inside (test_stoch); test_gmstats recomputes them when the records are
- * present. Each row: median, 16 %, 84 %. */
+ * (5 %; spectra with the sub-step peak), as `isosweep records info` measures them on the shared
+ * folder. They are the reference a built-in suite must fall inside (test_stoch); test_gmstats
+ * recomputes them when the records are present. Each row: median, 16 %, 84 %. */
 #ifndef ISW_TEST_FEMA_GMSTATS_H
 #define ISW_TEST_FEMA_GMSTATS_H
 

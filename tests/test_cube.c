@@ -13,8 +13,7 @@
 int main(void)
 {
     char dir[] = "/tmp/isw_cube_XXXXXX";
-    if (!mkdtemp(dir))
-        return 1;
+    if (!mkdtemp(dir)) return 1;
     char path[256], other[256];
     snprintf(path, sizeof path, "%s/c.h5", dir);
     snprintf(other, sizeof other, "%s/nocube.h5", dir);
@@ -147,8 +146,7 @@ int main(void)
         isw_alloc_fail_after(n);
         isw_status s = isw_cube_write(p2, &sw, t, &m, 0, &err);
         isw_alloc_fail_after(0);
-        if (s == ISW_OK)
-            break;
+        if (s == ISW_OK) break;
         wr_ok &= s != ISW_OK && access(p2, F_OK) != 0;
     }
     CHECK(wr_ok && access(p2, F_OK) == 0);

@@ -18,8 +18,8 @@ typedef struct runres {
 } runres;
 
 /* n steps over [0, T] from (x0, v0) slipping in direction s, a_g = g0 + g1 t. */
-static runres run(const isw_iso *p, double s, double x0, double v0, double g0, double g1,
-                  double T, int n)
+static runres run(const isw_iso *p, double s, double x0, double v0, double g0, double g1, double T,
+                  int n)
 {
     lane L;
     lane_init(&L, p, 1.0);
@@ -49,7 +49,7 @@ static void closed_form(const isw_iso *p, double s, double x0, double v0, double
                         double T, double *xT, double *vT)
 {
     double m = p->mass_t, K = p->k_kn_m, C = p->c_kns_m;
-    double ff = p->mu0 * (m * p->g_mps2 + K * p->h1_m); /* mu0 N, N = m g + K h1 */
+    double ff = p->mu0 * (m * p->g_mps2 + K * p->h1_m);         /* mu0 N, N = m g + K h1 */
     double B = -m * g1 / K, A = (-m * g0 - s * ff - C * B) / K; /* x_p = A + B t */
     double w0 = sqrt(K / m), z = C / (2.0 * sqrt(K * m)), wd = w0 * sqrt(1.0 - z * z);
     double sg = z * w0;

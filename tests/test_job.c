@@ -519,9 +519,10 @@ static void test_union(void)
  * repeated cases), in order; the sample is in the hash, and unsampled hashes do not change. */
 static void test_sample(void)
 {
-#define S7 "[grid a]\nC = 0, 50\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0:0.06:0.01\n" \
-           "[grid b]\nC = 50\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0.07, 0.01\n"    \
-           "[records]\nsource = synth\n[levels]\npga = 0.1\n"
+#define S7                                                                                         \
+    "[grid a]\nC = 0, 50\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0:0.06:0.01\n"                 \
+    "[grid b]\nC = 50\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nr = 0.07, 0.01\n"                     \
+    "[records]\nsource = synth\n[levels]\npga = 0.1\n"
     isw_job *full = parse_ok(S7, "t.job");
     isw_job *s3 = parse_ok("[job]\ncase_stride = 3\ncase_offset = 1\n" S7, "t.job");
     isw_job *s1 = parse_ok("[job]\ncase_stride = 1\n" S7, "t.job");
@@ -612,7 +613,8 @@ static void test_hash(void)
         M6 "[records]\nsource = synth\nseed = 2\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = synth\nmodel = matched\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = synth\nmodel = matched\nlowcut = 0\n[levels]\npga = 0.1, 0.2\n",
-        M6 "[records]\nsource = synth\nmodel = matched\ncheck_periods = 0\n[levels]\npga = 0.1, 0.2\n",
+        M6
+        "[records]\nsource = synth\nmodel = matched\ncheck_periods = 0\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = d\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = e\n[levels]\npga = 0.1, 0.2\n",
         M6 "[records]\nsource = files\npath = @d\n[levels]\npga = 0.1, 0.2\n",
@@ -755,21 +757,18 @@ static void test_doc_example(void)
     snprintf(path, sizeof path, "%s/docs/job-format.md", src ? src : ".");
     FILE *fp = fopen(path, "r");
     CHECK(fp != NULL);
-    if (!fp)
-        return;
+    if (!fp) return;
     size_t n = fread(text, 1, sizeof text - 1, fp);
     fclose(fp);
     text[n] = '\0';
     char *b = strstr(text, "```ini\n");
     char *e = b ? strstr(b + 7, "```") : NULL;
     CHECK(b && e);
-    if (!b || !e)
-        return;
+    if (!b || !e) return;
     isw_job *job = NULL;
     isw_err err;
     CHECK(isw_job_parse(b + 7, (size_t)(e - b - 7), "doc", &job, &err) == ISW_OK);
-    if (job)
-        CHECK(job->ncases == 48 && job->records.count == 20 && job->nlevels == 20);
+    if (job) CHECK(job->ncases == 48 && job->records.count == 20 && job->nlevels == 20);
     isw_job_free(job);
 }
 

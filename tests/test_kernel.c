@@ -78,8 +78,7 @@ static void test_coulomb(void)
     double tp[64], tt[64];
     size_t ntp = 0;
     for (size_t i = 0; i < h.n && ntp < 64; i++) {
-        if (h.p[i].t_s > t_end && h.p[i].v_mps == 0.0 &&
-            (ntp == 0 || h.p[i].t_s > tt[ntp - 1])) {
+        if (h.p[i].t_s > t_end && h.p[i].v_mps == 0.0 && (ntp == 0 || h.p[i].t_s > tt[ntp - 1])) {
             tp[ntp] = h.p[i].x_m;
             tt[ntp++] = h.p[i].t_s;
         }
@@ -88,8 +87,7 @@ static void test_coulomb(void)
     /* The start of the tail: the stuck position at t_end. */
     double x0 = 0;
     for (size_t i = 0; i < h.n; i++)
-        if (h.p[i].t_s <= t_end)
-            x0 = h.p[i].x_m;
+        if (h.p[i].t_s <= t_end) x0 = h.p[i].x_m;
     CHECK(fabs(k * x0 + m * A) <= ff * (1 + 1e-12)); /* it had stuck under the step */
     double prev = x0;
     for (size_t j = 0; j < ntp; j++) {
@@ -132,8 +130,7 @@ static void test_linear_harmonic(void)
     double xmax = 0, amax = 0, err = 0;
     for (size_t i = 0; i < h.n; i++) {
         double t = h.p[i].t_s;
-        if (t < 100 || t > (double)(n - 1) * dt)
-            continue;
+        if (t < 100 || t > (double)(n - 1) * dt) continue;
         xmax = fabs(h.p[i].x_m) > xmax ? fabs(h.p[i].x_m) : xmax;
         amax = fabs(h.p[i].as_mps2) > amax ? fabs(h.p[i].as_mps2) : amax;
         double xs = -X * sin(W * t - phi);
@@ -166,8 +163,7 @@ static void test_mirror_and_scale(void)
             double s = 6.5;
             CHECK(isw_kernel_run(&o, &ps[i], &s, 1, a, n, 0.01, &r1, NULL) == ISW_OK);
             CHECK(isw_kernel_run(&o, &ps[i], &s, 1, b, n, 0.01, &r2, NULL) == ISW_OK);
-            CHECK(isw_kernel_run(&o, &ps[i], &(double){1.0}, 1, c2, n, 0.01, &r3, NULL) ==
-                  ISW_OK);
+            CHECK(isw_kernel_run(&o, &ps[i], &(double){1.0}, 1, c2, n, 0.01, &r3, NULL) == ISW_OK);
             CHECK(r1.peak_acc_mps2 == r2.peak_acc_mps2);
             CHECK(r1.peak_disp_m == r2.peak_disp_m);
             CHECK(r1.residual_m == -r2.residual_m);
@@ -199,8 +195,7 @@ static void test_batch_equals_single(void)
     CHECK(isw_kernel_run(&o, ps, sc, NB, a, n, 0.01, rb, NULL) == ISW_OK);
     for (int i = 0; i < NB; i++) {
         isw_result r;
-        CHECK(isw_kernel_simulate(&o, &ps[i], sc[i], a, n, 0.01, NULL, NULL, &r, NULL) ==
-              ISW_OK);
+        CHECK(isw_kernel_simulate(&o, &ps[i], sc[i], a, n, 0.01, NULL, NULL, &r, NULL) == ISW_OK);
         CHECK(memcmp(&r, &rb[i], sizeof r) == 0);
     }
     free(a);
@@ -233,12 +228,13 @@ static void test_energy(void)
         }
         const isw_hist_point *e = &h.p[h.n - 1];
         double l = sqrt(p.h1_m * p.h1_m + e->x_m * e->x_m);
-        double espr = 0.5 * p.k_kn_m * ((l - p.h0_m) * (l - p.h0_m) - (p.h1_m - p.h0_m) *
-                                                                      (p.h1_m - p.h0_m));
+        double espr =
+            0.5 * p.k_kn_m * ((l - p.h0_m) * (l - p.h0_m) - (p.h1_m - p.h0_m) * (p.h1_m - p.h0_m));
         double ekin = 0.5 * m * e->v_mps * e->v_mps;
         double bal = ein - (ekin + espr + evis + efr);
-        fprintf(stderr, "energy case %d: in %.6g kin %.3g spring %.6g visc %.6g fric %.6g "
-                        "imbalance %.3g (%.2e)\n",
+        fprintf(stderr,
+                "energy case %d: in %.6g kin %.3g spring %.6g visc %.6g fric %.6g "
+                "imbalance %.3g (%.2e)\n",
                 ic, ein, ekin, espr, evis, efr, bal, fabs(bal) / ein);
         CHECK(ein > 1.0);
         CHECK(fabs(bal) <= 2e-4 * ein);

@@ -128,7 +128,7 @@ static void test_synth_strings(void)
     isw_recsrc_synth sy = isw_recsrc_synth_default();
     isw_recsrc_synth_source(&sy, 0, buf, sizeof buf);
     CHECK(!strcmp(buf, "synth:model=matched,seed=1,count=20,beyond_6s=constant_sd,peak=sub-steps,"
-                      "lowcut=0.05,check_periods=391:0"));
+                       "lowcut=0.05,check_periods=391:0"));
     sy.seed = 3;
     sy.count = 5;
     sy.site = ISW_SITE_II;
@@ -137,11 +137,11 @@ static void test_synth_strings(void)
     sy.beyond_6s = ISW_GB_TAIL_CLAMP;
     isw_recsrc_synth_source(&sy, 4, buf, sizeof buf);
     CHECK(!strcmp(buf, "synth:model=matched,seed=3,count=5,site=II,group=2,beyond_6s=clamp,"
-                      "damping=0.07,peak=sub-steps,lowcut=0.05,check_periods=391:4"));
+                       "damping=0.07,peak=sub-steps,lowcut=0.05,check_periods=391:4"));
     sy.target_file = "/t/sa.txt";
     isw_recsrc_synth_source(&sy, 1, buf, sizeof buf);
     CHECK(!strcmp(buf, "synth:model=matched,seed=3,count=5,target=/t/sa.txt,damping=0.07,"
-                      "peak=sub-steps,lowcut=0.05,check_periods=391:1"));
+                       "peak=sub-steps,lowcut=0.05,check_periods=391:1"));
     /* boore03 records depend on neither the target nor the peak convention */
     sy.model = ISW_SYNTH_BOORE03;
     sy.peak = ISW_PEAK_INSTEP;

@@ -4,10 +4,10 @@
  * of accuracy_sets.h (the variable law of the paper's Section 7 at 0.8 g, mu0 = 0.005 at high
  * levels, mu0 = 0.1 at low ones); and the reference against itself at ten times tighter
  * settings (is it converged?). The record set is the argument (accuracy_sets.h): "builtin",
- * the default built-in suite (boore03) generated in the test, or "fema", the real FEMA P695 far-field
- * records (skipped when they are absent); both with start-large variants (recstart.h). Neither
- * integrator may count the stuck-side |a_g(0)| of an analysis that breaks away at t = 0 as a
- * peak (MODEL.md "Initial state"). Prints the statistics (accuracy.h's). */
+ * the default built-in suite (boore03) generated in the test, or "fema", the real FEMA P695
+ * far-field records (skipped when they are absent); both with start-large variants (recstart.h).
+ * Neither integrator may count the stuck-side |a_g(0)| of an analysis that breaks away at t = 0 as
+ * a peak (MODEL.md "Initial state"). Prints the statistics (accuracy.h's). */
 #include "check.h"
 #include "isosweep/accuracy.h"
 #include "isosweep/kernel.h"

@@ -71,8 +71,7 @@ static int on_item(void *user, size_t item, const double *vals, int rank, isw_er
     if (isw_tally_apply(c->t, c->sw, item, vals, &applied, err) != ISW_OK || !applied)
         return -1; /* a duplicate delivery is a scheduler bug */
     c->by_rank[rank > 0]++;
-    if (c->stop_after && c->calls == c->stop_after)
-        *c->stop = 1;
+    if (c->stop_after && c->calls == c->stop_after) *c->stop = 1;
     return 0;
 }
 
@@ -139,15 +138,13 @@ int main(int argc, char **argv)
     isw_sched_stats stats;
     isw_status st = isw_sched_run(&sw, fake_task, &f, &s1, NULL, &stats, &err);
     CHECK(st == ISW_OK);
-    if (st != ISW_OK)
-        fprintf(stderr, "rank %d: %s\n", rank, err.msg);
+    if (st != ISW_OK) fprintf(stderr, "rank %d: %s\n", rank, err.msg);
     if (rank == 0) {
         CHECK(c1.t->items_done == sw.nitems && c1.calls == sw.nitems && c1.flushed == 1);
         CHECK(same_cube(c1.t, ref.t));
         CHECK(stats.items_master + stats.items_workers == sw.nitems);
         CHECK(stats.items_master > 0);
-        if (n > 1)
-            CHECK(stats.items_workers > 0 && c1.by_rank[1] == stats.items_workers);
+        if (n > 1) CHECK(stats.items_workers > 0 && c1.by_rank[1] == stats.items_workers);
         fprintf(stderr, "run: %zu tasks, %zu items on rank 0, %zu on workers, %.3f s\n",
                 stats.tasks, stats.items_master, stats.items_workers, stats.wall_s);
     } else {
@@ -165,8 +162,7 @@ int main(int argc, char **argv)
         o.master_computes = -1; /* so that item 60 is certainly computed by rank 1 */
         st = isw_sched_run(&sw, fake_task, &fe, &s2, &o, NULL, &err);
         CHECK(st == ISW_ERR_NUMERIC);
-        if (rank == 0)
-            CHECK_STR_CONTAINS(err.msg, "rank 1: item 60 went non-finite");
+        if (rank == 0) CHECK_STR_CONTAINS(err.msg, "rank 1: item 60 went non-finite");
         isw_tally_free(c2.t);
     }
 
@@ -190,8 +186,7 @@ int main(int argc, char **argv)
     }
     /* Resume: skip what is done (rank 0 knows; tell the others). */
     uint8_t *skip = calloc(sw.nitems, 1);
-    if (rank == 0)
-        memcpy(skip, c3.t->item_done, sw.nitems);
+    if (rank == 0) memcpy(skip, c3.t->item_done, sw.nitems);
     /* Every rank needs the same skip map; the scheduler only reads it on rank 0 but the
      * chunk cap is computed everywhere, so passing rank 0's map suffices. */
     stop = 0;
@@ -221,18 +216,15 @@ int main(int argc, char **argv)
     /* 5. Agreement: rank n-1 fails locally, everyone learns it. */
     isw_err_clear(&err);
     isw_status mine = ISW_OK;
-    if (rank == n - 1)
-        mine = isw_err_set(&err, ISW_ERR_PARSE, "job.job:3: bad key");
+    if (rank == n - 1) mine = isw_err_set(&err, ISW_ERR_PARSE, "job.job:3: bad key");
     st = isw_par_agree(mine, &err);
     CHECK(st == ISW_ERR_PARSE);
-    if (rank == 0 && n > 1)
-        CHECK_STR_CONTAINS(err.msg, "rank 1: job.job:3: bad key");
+    if (rank == 0 && n > 1) CHECK_STR_CONTAINS(err.msg, "rank 1: job.job:3: bad key");
     char *all = NULL;
     CHECK(isw_par_gather_text(rank ? "worker" : "master", &all, &err) == ISW_OK);
     if (rank == 0) {
         CHECK_STR_CONTAINS(all, "rank 0: master");
-        if (n > 1)
-            CHECK_STR_CONTAINS(all, "rank 1: worker");
+        if (n > 1) CHECK_STR_CONTAINS(all, "rank 1: worker");
     }
     isw_free(all);
 

@@ -337,13 +337,11 @@ static void test_periods(void)
     isw_free(p);
     CHECK(isw_periods_parse("0:6:7", &p, &n, &err) == ISW_OK);
     CHECK(n == 7);
-    if (p && n == 7)
-        CHECK(p[0] == 0 && p[1] == 1.0 && p[6] == 6.0);
+    if (p && n == 7) CHECK(p[0] == 0 && p[1] == 1.0 && p[6] == 6.0);
     isw_free(p);
     CHECK(isw_periods_parse("0.1,0.2, 0.5", &p, &n, &err) == ISW_OK);
     CHECK(n == 3);
-    if (p && n == 3)
-        CHECK(p[0] == 0.1 && p[1] == 0.2 && p[2] == 0.5);
+    if (p && n == 3) CHECK(p[0] == 0.1 && p[1] == 0.2 && p[2] == 0.5);
     isw_free(p);
     CHECK(isw_periods_parse("2", &p, &n, &err) == ISW_OK && n == 1 && p[0] == 2);
     isw_free(p);
@@ -482,8 +480,7 @@ static void test_target_table(void)
         CHECK((st == ISW_OK) == (t != NULL));
         isw_target_free(t);
         t = NULL;
-        if (st == ISW_OK)
-            break;
+        if (st == ISW_OK) break;
     }
 }
 
@@ -509,8 +506,7 @@ static void test_scaling(void)
         o.t1_s = 2.0;
         isw_scale_result *res = NULL;
         CHECK(isw_scale_suite(recs, 2, tgt, &o, &res, NULL) == ISW_OK);
-        if (!res)
-            continue;
+        if (!res) continue;
         CHECK_REL(res->factor[1], res->factor[0] / 2, 1e-12);
         CHECK_REL(res->scaled_pga_g[0], res->scaled_pga_g[1], 1e-12);
         if (m == ISW_SCALE_LOGLS) {
@@ -569,8 +565,7 @@ static void test_scaling(void)
         CHECK((st == ISW_OK) == (res != NULL));
         isw_scale_result_free(res);
         res = NULL;
-        if (st == ISW_OK)
-            break;
+        if (st == ISW_OK) break;
     }
     isw_record_free(zero);
     isw_target_free(none);

@@ -39,11 +39,13 @@ static void fake_vals(const isw_sweep *sw, size_t item, double *v)
     for (size_t a = 0; a < na; a++) {
         size_t c = c0 + a / sw->def.nlevels, l = a % sw->def.nlevels;
         double *x = v + a * ISW_SWEEP_NVALS;
-        x[ISW_MEASURE_ACC] = 0.1 * (double)(c + r + l);       /* crosses 0.25..1.00 */
+        x[ISW_MEASURE_ACC] = 0.1 * (double)(c + r + l); /* crosses 0.25..1.00 */
         x[ISW_MEASURE_DISP] = 0.2 * (double)l + 0.05 * (double)r;
-        x[ISW_MEASURE_RESID] = (r % 2 ? -1.0 : 1.0) * 0.04 * (double)(l + 1); /* 0.04 is DS2 exactly */
-        x[ISW_V_FLAGS] = (c == 3 && r == 1) ? (double)ISW_FLAG_UPLIFT
-                         : (c == 4 && l == 2) ? (double)ISW_FLAG_UNSETTLED : 0.0;
+        x[ISW_MEASURE_RESID] =
+            (r % 2 ? -1.0 : 1.0) * 0.04 * (double)(l + 1); /* 0.04 is DS2 exactly */
+        x[ISW_V_FLAGS] = (c == 3 && r == 1)   ? (double)ISW_FLAG_UPLIFT
+                         : (c == 4 && l == 2) ? (double)ISW_FLAG_UNSETTLED
+                                              : 0.0;
     }
 }
 
@@ -122,8 +124,8 @@ int main(void)
      * negative residuals (odd r) count the same. */
     CHECK(a->counts[isw_counts_index(3, 0, 0, ISW_MEASURE_RESID, 0)] == 5);
     CHECK(a->counts[isw_counts_index(3, 0, 0, ISW_MEASURE_RESID, 1)] == 0);
-    CHECK(a->counts[isw_counts_index(3, 0, 1, ISW_MEASURE_RESID, 2)] == 0);  /* 0.08 not > 0.08 */
-    CHECK(a->counts[isw_counts_index(3, 0, 2, ISW_MEASURE_RESID, 2)] == 5);  /* 0.12 > 0.08 */
+    CHECK(a->counts[isw_counts_index(3, 0, 1, ISW_MEASURE_RESID, 2)] == 0); /* 0.08 not > 0.08 */
+    CHECK(a->counts[isw_counts_index(3, 0, 2, ISW_MEASURE_RESID, 2)] == 5); /* 0.12 > 0.08 */
     /* Failed analyses (case 3, record 1) are counted apart and exceed nothing. */
     CHECK(a->failed[3 * 3 + 0] == 1 && a->failed[3 * 3 + 2] == 1 && a->failed[2 * 3] == 0);
     CHECK(a->counts[isw_counts_index(3, 3, 0, ISW_MEASURE_RESID, 0)] == 4);
@@ -184,8 +186,7 @@ int main(void)
         CHECK(s == ISW_OK || s == ISW_ERR_NOMEM);
         CHECK((s == ISW_OK) == (f != NULL));
         isw_tally_free(f);
-        if (s == ISW_OK)
-            break;
+        if (s == ISW_OK) break;
     }
     isw_tally_free(a);
     isw_tally_free(b);

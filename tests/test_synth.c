@@ -1,6 +1,7 @@
 /* test_synth.c - the built-in suite: its records meet the +-10 % (each record) and
- * +-5 % (suite mean) bands over 0.1-6 s (on the first 6 records), end at rest, and the same seed gives byte-identical
- * samples; a different seed gives different ones. Also the PRNG's reference values. */
+ * +-5 % (suite mean) bands over 0.1-6 s (on the first 6 records), end at rest, and the same seed
+ * gives byte-identical samples; a different seed gives different ones. Also the PRNG's reference
+ * values. */
 #include <stdint.h>
 #include <time.h>
 
@@ -35,16 +36,14 @@ int main(void)
     test_rng();
     isw_target *tgt = NULL;
     CHECK(isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_DEFAULT, &tgt, NULL) == ISW_OK);
-    if (!tgt)
-        return check_report("synth");
+    if (!tgt) return check_report("synth");
     isw_synth_opts o = isw_synth_opts_default();
     /* The default suite is 20 records (~3-5 s here); the unit test runs the same algorithm
      * for a 6-record suite, and the CLI script test (records_gm_cli) checks the full default
      * suite. ISW_SYNTH_TEST_COUNT overrides. */
     o.count = 6;
     const char *env = getenv("ISW_SYNTH_TEST_COUNT");
-    if (env && atoi(env) > 0)
-        o.count = (size_t)atoi(env);
+    if (env && atoi(env) > 0) o.count = (size_t)atoi(env);
     isw_record **a = NULL, **b = NULL, **c = NULL;
     isw_synth_report *rep = NULL;
     isw_err err = {0};
@@ -52,8 +51,7 @@ int main(void)
     isw_status st = isw_synth_suite(tgt, &o, &a, &rep, &err);
     double t1 = now_ms();
     CHECK(st == ISW_OK);
-    if (st != ISW_OK)
-        fprintf(stderr, "synth: %s\n", err.msg);
+    if (st != ISW_OK) fprintf(stderr, "synth: %s\n", err.msg);
     if (rep) {
         fprintf(stderr,
                 "synth: %zu records in %.0f ms; 0.1-6 s: worst record %.2f %%, mean worst %.2f %% "
@@ -68,8 +66,9 @@ int main(void)
             pmin = rep->pga_g[i] < pmin ? rep->pga_g[i] : pmin;
             pmax = rep->pga_g[i] > pmax ? rep->pga_g[i] : pmax;
         }
-        fprintf(stderr, "synth: PGA %.3f-%.3f g; |end velocity| <= %.2g m/s, |end disp| <= %.2g m\n",
-                pmin, pmax, vmax, dmax);
+        fprintf(stderr,
+                "synth: PGA %.3f-%.3f g; |end velocity| <= %.2g m/s, |end disp| <= %.2g m\n", pmin,
+                pmax, vmax, dmax);
         CHECK(rep->mean_worst_pct <= 5.0);
         /* 6-10 s is outside the required band, but the isolated systems live there: the
          * suite mean must stay close (measured ~4-8 %; without the wavelet stage ~8-14 %) */
@@ -98,8 +97,7 @@ int main(void)
         CHECK(same);
         CHECK(memcmp(a[0]->acc_g, c[0]->acc_g, o.npts * sizeof(double)) != 0);
         /* records differ from each other */
-        if (o.count > 1)
-            CHECK(memcmp(a[0]->acc_g, a[1]->acc_g, o.npts * sizeof(double)) != 0);
+        if (o.count > 1) CHECK(memcmp(a[0]->acc_g, a[1]->acc_g, o.npts * sizeof(double)) != 0);
     }
     /* a tolerance that cannot be met is an error naming the record */
     isw_synth_opts o3 = o2;
@@ -122,8 +120,7 @@ int main(void)
         CHECK((st == ISW_OK) == (d != NULL));
         isw_synth_free_suite(d, o2.count);
         d = NULL;
-        if (st == ISW_OK)
-            break;
+        if (st == ISW_OK) break;
     }
     isw_synth_free_suite(a, o.count);
     isw_synth_free_suite(b, ob.count);

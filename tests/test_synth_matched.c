@@ -103,8 +103,7 @@ static void test_default_suite(void)
 {
     isw_target *tgt = NULL;
     CHECK(isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_DEFAULT, &tgt, NULL) == ISW_OK);
-    if (!tgt)
-        return;
+    if (!tgt) return;
     CHECK(tgt->gb.tail == ISW_GB_TAIL_SD);
     isw_synth_opts o = isw_synth_opts_default();
     CHECK(o.count == 20 && o.seed == 1 && o.lowcut_hz == 0.05 && o.check_n >= NGRID);
@@ -167,8 +166,8 @@ static void test_default_suite(void)
     double rsum, rmax;
     lowfreq_ratio(r, o.count, &rsum, &rmax);
     fprintf(stderr,
-            "matched: Fourier amplitude 0-0.03 Hz / 0.1-1 Hz: mean %.4f, worst record %.4f\n",
-            rsum, rmax);
+            "matched: Fourier amplitude 0-0.03 Hz / 0.1-1 Hz: mean %.4f, worst record %.4f\n", rsum,
+            rmax);
     CHECK(rsum < 0.05 && rmax < 0.15);
     isw_synth_free_suite(r, o.count);
     isw_synth_report_free(rep);
@@ -179,8 +178,7 @@ static void test_former_suite(void)
 {
     isw_target *tgt = NULL;
     CHECK(isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_LINEAR, &tgt, NULL) == ISW_OK);
-    if (!tgt)
-        return;
+    if (!tgt) return;
     isw_synth_opts o = isw_synth_opts_default();
     o.lowcut_hz = 0.0;
     o.check_n = 0;
@@ -190,8 +188,8 @@ static void test_former_suite(void)
     CHECK(isw_synth_suite(tgt, &o, &r, &rep, NULL) == ISW_OK);
     if (r && rep) {
         uint64_t h = fnv_suite(r, o.count);
-        fprintf(stderr, "former suite: FNV-1a %016llx (expected %016llx)\n",
-                (unsigned long long)h, (unsigned long long)LEGACY_FNV);
+        fprintf(stderr, "former suite: FNV-1a %016llx (expected %016llx)\n", (unsigned long long)h,
+                (unsigned long long)LEGACY_FNV);
         CHECK(h == LEGACY_FNV);
         double per[20], worst, mean;
         grid_dev(r, o.count, tgt, o.zeta, &worst, per, &mean);
@@ -200,8 +198,10 @@ static void test_former_suite(void)
         CHECK(worst > rep->record_worst_pct + 1.0); /* 12.4 % vs 9.9 % */
         double rsum, rmax;
         lowfreq_ratio(r, o.count, &rsum, &rmax);
-        fprintf(stderr, "former suite: Fourier amplitude 0-0.03 Hz / 0.1-1 Hz: mean %.4f, worst "
-                "record %.4f\n", rsum, rmax);
+        fprintf(stderr,
+                "former suite: Fourier amplitude 0-0.03 Hz / 0.1-1 Hz: mean %.4f, worst "
+                "record %.4f\n",
+                rsum, rmax);
     }
     isw_synth_free_suite(r, o.count);
     isw_synth_report_free(rep);

@@ -7,13 +7,13 @@
 #include "isosweep/status.h"
 
 typedef struct isw_binding {
-    int threads;         /* OpenMP threads this rank runs (omp_set_num_threads was called) */
-    int cores;           /* cores this rank may use (its share of the node when ranks share
-                            an unrestricted cpuset) */
-    int bound;           /* 1: threads pinned by us; 2: by the OpenMP runtime (OMP_PROC_BIND);
-                            0: not pinned */
-    char topology[128];  /* the node: "1 package, 2 cores, 2 PUs" */
-    char binding[512];   /* this rank: "cpuset 0-1, 2 threads (cpuset): t0 core 0 (PU 0), ..." */
+    int threads;        /* OpenMP threads this rank runs (omp_set_num_threads was called) */
+    int cores;          /* cores this rank may use (its share of the node when ranks share
+                           an unrestricted cpuset) */
+    int bound;          /* 1: threads pinned by us; 2: by the OpenMP runtime (OMP_PROC_BIND);
+                           0: not pinned */
+    char topology[128]; /* the node: "1 package, 2 cores, 2 PUs" */
+    char binding[512];  /* this rank: "cpuset 0-1, 2 threads (cpuset): t0 core 0 (PU 0), ..." */
 } isw_binding;
 
 /* Choose and apply this rank's threads and placement.
@@ -25,7 +25,7 @@ typedef struct isw_binding {
  * (the launcher must give each rank its own, e.g. srun --cpus-per-task), and this only
  * records. Errors: ISW_ERR_IO when hwloc cannot
  * read the topology, ISW_ERR_RANGE for threads_req < 0. Not thread-safe (call from main). */
-isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
-                          isw_binding *out, isw_err *err);
+isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin, isw_binding *out,
+                          isw_err *err);
 
 #endif

@@ -26,7 +26,7 @@
 
 /* What the cube records besides the sweep and its tally. Strings borrowed; NULL = empty. */
 typedef struct isw_cube_meta {
-    const char *job_text;             /* the job file verbatim */
+    const char *job_text; /* the job file verbatim */
     const char *job_path;
     const char *job_hash;             /* the job's hash as text (job.h's isw_job_hash) */
     const char *const *case_grid;     /* [ncases] name of the grid each case came from */
@@ -37,11 +37,11 @@ typedef struct isw_cube_meta {
     const char *start_time;           /* ISO 8601 UTC */
     const char *end_time;
     int ranks;
-    int threads;                      /* per rank (rank 0's) */
-    const char *topology;             /* "1 package, 2 cores, 2 PUs" */
-    const char *binding;              /* "rank 0: ...\nrank 1: ..." */
+    int threads;          /* per rank (rank 0's) */
+    const char *topology; /* "1 package, 2 cores, 2 PUs" */
+    const char *binding;  /* "rank 0: ...\nrank 1: ..." */
     double wall_s;
-    int complete;                     /* 1: every analysis is in the counts */
+    int complete; /* 1: every analysis is in the counts */
 } isw_cube_meta;
 
 /* Refuse early (before any work) when path exists and force is 0 (ISW_ERR_EXISTS), or when
@@ -58,15 +58,15 @@ isw_status isw_cube_write(const char *path, const isw_sweep *sw, const isw_tally
 /* A cube read back (everything except the peaks). Owned by the caller: isw_cube_free. */
 typedef struct isw_cube {
     size_t ncases, nrecords, nlevels;
-    double *levels_g;                 /* [nlevels] */
-    isw_iso *cases;                   /* [ncases] (g_mps2 from the file) */
-    char **case_grid;                 /* [ncases] */
+    double *levels_g;                    /* [nlevels] */
+    isw_iso *cases;                      /* [ncases] (g_mps2 from the file) */
+    char **case_grid;                    /* [ncases] */
     char **record_name, **record_source; /* [nrecords] */
     double *record_scale, *record_dt_s;  /* [nrecords] */
     uint64_t *record_npts, *record_hash; /* [nrecords] */
     double ds[ISW_NMEASURES][ISW_NDS];
-    uint32_t *counts;                 /* [case][level][measure][DS] */
-    uint32_t *failed, *unsettled;     /* [case][level] */
+    uint32_t *counts;             /* [case][level][measure][DS] */
+    uint32_t *failed, *unsettled; /* [case][level] */
     int has_peaks;
     int complete;
     double g_mps2, wall_s;

@@ -44,16 +44,16 @@ typedef enum isw_synth_model {
 typedef struct isw_job_records {
     isw_recsrc source;
     isw_synth_model model; /* synth */
-    size_t count;    /* synth: records generated (>= 1); 0 for files/library (known on load) */
-    uint64_t seed;   /* synth */
+    size_t count;         /* synth: records generated (>= 1); 0 for files/library (known on load) */
+    uint64_t seed;        /* synth */
     double lowcut_hz;     /* synth: the matched generator's zero-phase low-cut (0.05; 0 none) */
     size_t check_periods; /* synth: its check periods over the band (391; 0 none) */
-    char *path;      /* files/library: as written, without a leading '@'; NULL for synth */
-    char *path_abs;  /* path resolved against the job file's folder; NULL for synth */
-    int is_list;     /* files: path is a list file (written path = @LIST) */
-    char **include;  /* glob patterns of file names (directory) or record names (library) */
-    size_t ninclude; /* 0: everything */
-    char **exclude;  /* glob patterns skipped after include */
+    char *path;           /* files/library: as written, without a leading '@'; NULL for synth */
+    char *path_abs;       /* path resolved against the job file's folder; NULL for synth */
+    int is_list;          /* files: path is a list file (written path = @LIST) */
+    char **include;       /* glob patterns of file names (directory) or record names (library) */
+    size_t ninclude;      /* 0: everything */
+    char **exclude;       /* glob patterns skipped after include */
     size_t nexclude;
     isw_record_opts opts; /* files: format, dt_s (txt1/auto), unit and unit_g, max_pga_g */
 } isw_job_records;

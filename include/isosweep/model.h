@@ -67,14 +67,12 @@ static inline double isw_normal_kn(const isw_iso *p, double x)
 static inline double isw_friction_mu(const isw_iso *p, double x, int *clamped)
 {
     double ax = fabs(x);
-    if (p->law == ISW_LAW_CONST)
-        return p->mu0 + p->r_per_m * ax;
+    if (p->law == ISW_LAW_CONST) return p->mu0 + p->r_per_m * ax;
     /* Eq. 9's r substituted into mu0 + r|x|: mu0 cancels, leaving F_sh/N - Vd|x|. */
     double mu = isw_spring_fsh_kn(p->k_kn_m, p->h1_m, p->h0_m, ax) / isw_normal_kn(p, ax) -
                 p->vd_per_m * ax;
     if (mu < 0.0) {
-        if (clamped)
-            *clamped = 1;
+        if (clamped) *clamped = 1;
         return 0.0;
     }
     return mu;

@@ -35,7 +35,7 @@
 #include "isosweep/status.h"
 
 #define ISW_OPT_NP (ISW_NMEASURES * ISW_NDS) /* probabilities per case: measures x DS */
-#define ISW_OPT_MEAN (-1) /* a term's ds: the mean over DS1..DS4 */
+#define ISW_OPT_MEAN (-1)                    /* a term's ds: the mean over DS1..DS4 */
 #define ISW_OPT_MAX_TERMS 12
 #define ISW_OPT_MAX_CONS 16
 

@@ -80,7 +80,7 @@ void isw_recsrc_paths_free(char **paths, size_t n);
 
 /* The synthetic suite a synth: string names. */
 typedef struct isw_recsrc_synth {
-    isw_synth_model model;   /* the generator; a string without model= is the matched suite */
+    isw_synth_model model; /* the generator; a string without model= is the matched suite */
     uint64_t seed;
     size_t count;
     double dt_s;             /* boore03: the sample step (0.01) */

@@ -42,29 +42,29 @@ typedef struct isw_sink {
 } isw_sink;
 
 typedef struct isw_sched_opts {
-    const uint8_t *skip;               /* [nitems]: items already done (resume), or NULL */
-    volatile sig_atomic_t *stop;       /* set (by a signal handler): rank 0 stops handing out
-                                          work, collects what is in flight, and the run returns
-                                          ISW_ERR_INTERRUPTED; NULL: never */
-    size_t max_chunk;                  /* items per task at most; 0: as memory allows (16 MiB
-                                          of results per task) */
-    int master_computes;               /* rank 0 computes items too (default 1: -1 means no) */
-    int queue_depth;                   /* tasks kept queued per worker: 0 means 2 */
-    double task_s;                     /* aim for tasks of about this much work, s (0: 1 s),
-                                          judged from rank 0's own item times, so results and
-                                          progress flow steadily and a killed worker loses
-                                          little; chunks are 1 item until rank 0 has timed one */
+    const uint8_t *skip;         /* [nitems]: items already done (resume), or NULL */
+    volatile sig_atomic_t *stop; /* set (by a signal handler): rank 0 stops handing out
+                                    work, collects what is in flight, and the run returns
+                                    ISW_ERR_INTERRUPTED; NULL: never */
+    size_t max_chunk;            /* items per task at most; 0: as memory allows (16 MiB
+                                    of results per task) */
+    int master_computes;         /* rank 0 computes items too (default 1: -1 means no) */
+    int queue_depth;             /* tasks kept queued per worker: 0 means 2 */
+    double task_s;               /* aim for tasks of about this much work, s (0: 1 s),
+                                    judged from rank 0's own item times, so results and
+                                    progress flow steadily and a killed worker loses
+                                    little; chunks are 1 item until rank 0 has timed one */
 } isw_sched_opts;
 
 /* Defaults: no skip, no stop flag, chunk by memory, master computes, depth 2. */
 isw_sched_opts isw_sched_opts_default(void);
 
 typedef struct isw_sched_stats {
-    size_t tasks;          /* tasks handed out (the master's own included) */
-    size_t items_master;   /* items rank 0 computed */
-    size_t items_workers;  /* items the other ranks computed */
-    double wall_s;         /* time inside the scheduler on this rank */
-    double busy_s;         /* time this rank spent inside the task function */
+    size_t tasks;         /* tasks handed out (the master's own included) */
+    size_t items_master;  /* items rank 0 computed */
+    size_t items_workers; /* items the other ranks computed */
+    double wall_s;        /* time inside the scheduler on this rank */
+    double busy_s;        /* time this rank spent inside the task function */
 } isw_sched_stats;
 
 /* Run every item of sw not in opts->skip. Collective over all ranks when MPI is running: each
@@ -80,9 +80,8 @@ isw_status isw_sched_run(const isw_sweep *sw, isw_task_fn fn, void *user, const 
 isw_status isw_sched_run_serial(const isw_sweep *sw, isw_task_fn fn, void *user,
                                 const isw_sink *sink, const isw_sched_opts *opts,
                                 isw_sched_stats *stats, isw_err *err);
-isw_status isw_sched_run_mpi(const isw_sweep *sw, isw_task_fn fn, void *user,
-                             const isw_sink *sink, const isw_sched_opts *opts,
-                             isw_sched_stats *stats, isw_err *err);
+isw_status isw_sched_run_mpi(const isw_sweep *sw, isw_task_fn fn, void *user, const isw_sink *sink,
+                             const isw_sched_opts *opts, isw_sched_stats *stats, isw_err *err);
 
 /* The guided chunk size: max(1, remaining / (2 nranks)), at most max_chunk. Pure. */
 size_t isw_sched_chunk(size_t remaining, int nranks, size_t max_chunk);

@@ -126,8 +126,8 @@ double isw_gb50011_tg_s(const char *site, int group);
 
 /* Set up the curve. Errors: ISW_ERR_RANGE (unknown site or group, zeta outside (0, 1),
  * pga_g <= 0) with a message naming the bad value. */
-isw_status isw_gb50011_init(isw_gb50011 *gb, const char *site, int group, double zeta,
-                            double pga_g, isw_gb_tail tail, isw_err *err);
+isw_status isw_gb50011_init(isw_gb50011 *gb, const char *site, int group, double zeta, double pga_g,
+                            isw_gb_tail tail, isw_err *err);
 
 /* Sa(T) in g = alpha(T) (alpha is Sa/g). T < 0 or NaN gives NaN; never negative. */
 double isw_gb50011_sa_g(const isw_gb50011 *gb, double period_s);
@@ -136,11 +136,11 @@ typedef enum isw_target_kind { ISW_TARGET_GB50011 = 0, ISW_TARGET_TABLE } isw_ta
 
 typedef struct isw_target {
     isw_target_kind kind;
-    char *name;        /* e.g. "gb50011 III/1 zeta=0.05 pga=1g" or the file path; owned */
-    isw_gb50011 gb;    /* kind GB50011 */
-    size_t n;          /* kind TABLE: n >= 2 points, periods strictly increasing, > 0 */
-    double *period_s;  /* owned */
-    double *sa_g;      /* owned, > 0 */
+    char *name;       /* e.g. "gb50011 III/1 zeta=0.05 pga=1g" or the file path; owned */
+    isw_gb50011 gb;   /* kind GB50011 */
+    size_t n;         /* kind TABLE: n >= 2 points, periods strictly increasing, > 0 */
+    double *period_s; /* owned */
+    double *sa_g;     /* owned, > 0 */
 } isw_target;
 
 /* A GB 50011 target (see isw_gb50011_init for the errors). *out NULL on error. */

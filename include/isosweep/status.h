@@ -15,7 +15,7 @@
     X(ISW_ERR_RANGE, "value out of range")                                                         \
     X(ISW_ERR_NUMERIC, "non-finite response")                                                      \
     X(ISW_ERR_MPI, "MPI call failed")                                                              \
-    X(ISW_ERR_STALE, "checkpoint does not match the job")                                         \
+    X(ISW_ERR_STALE, "checkpoint does not match the job")                                          \
     X(ISW_ERR_USAGE, "invalid usage")                                                              \
     X(ISW_ERR_EXISTS, "output exists")                                                             \
     X(ISW_ERR_INTERRUPTED, "interrupted")

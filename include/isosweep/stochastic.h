@@ -102,8 +102,9 @@ isw_status isw_stoch_suite(const isw_stoch_opts *o, isw_record ***recs_out,
                            isw_stoch_event **ev_out, isw_err *err);
 
 /* The source string of record i (0-based) of the suite of o (the form recsrc.h reads):
- * "synth:model=boore03,seed=S,count=N:I", with ",dt=X" before ":I" when dt is not 0.01 s (every other option at its default:
- * the string is what reproduces the record). Writes at most n bytes. */
+ * "synth:model=boore03,seed=S,count=N:I", with ",dt=X" before ":I" when dt is not 0.01 s (every
+ * other option at its default: the string is what reproduces the record). Writes at most n bytes.
+ */
 void isw_stoch_source(const isw_stoch_opts *o, size_t i, char *buf, size_t n);
 
 /* A text description of the model and its parameters (one line), then one line per record

@@ -34,22 +34,22 @@ enum { ISW_V_FLAGS = ISW_NMEASURES, ISW_SWEEP_NVALS = ISW_NMEASURES + 1 };
 
 /* What a sweep runs. Every pointer is borrowed and must outlive the isw_sweep made from it. */
 typedef struct isw_sweep_def {
-    const isw_iso *cases;         /* [ncases]; their g_mps2 is ignored: g below is used */
+    const isw_iso *cases; /* [ncases]; their g_mps2 is ignored: g below is used */
     size_t ncases;
-    const double *levels_g;       /* [nlevels] intensity levels, PGA in g */
+    const double *levels_g; /* [nlevels] intensity levels, PGA in g */
     size_t nlevels;
-    const double *const *acc_g;   /* [nrecords] sample arrays in g (NULL allowed when the task
-                                     function is not the kernel, e.g. scheduler tests) */
-    const size_t *npts;           /* [nrecords] (NULL with acc_g NULL) */
-    const double *dt_s;           /* [nrecords] (NULL with acc_g NULL) */
-    const double *record_scale;   /* [nrecords] factor at PGA 1 g (NULL: all 1) */
+    const double *const *acc_g; /* [nrecords] sample arrays in g (NULL allowed when the task
+                                   function is not the kernel, e.g. scheduler tests) */
+    const size_t *npts;         /* [nrecords] (NULL with acc_g NULL) */
+    const double *dt_s;         /* [nrecords] (NULL with acc_g NULL) */
+    const double *record_scale; /* [nrecords] factor at PGA 1 g (NULL: all 1) */
     size_t nrecords;
-    double g_mps2;                /* gravity: turns g into m/s^2 and goes into every case */
+    double g_mps2;                     /* gravity: turns g into m/s^2 and goes into every case */
     double ds[ISW_NMEASURES][ISW_NDS]; /* damage-state thresholds (m/s^2, m, m) */
     isw_kopts kopts;
-    size_t cases_per_item;        /* 0: ISW_CASES_PER_ITEM_DEFAULT */
-    size_t batch;                 /* analyses per kernel call; 0: ISW_LANES */
-    int keep_peaks;               /* keep per-analysis measures in the tally */
+    size_t cases_per_item; /* 0: ISW_CASES_PER_ITEM_DEFAULT */
+    size_t batch;          /* analyses per kernel call; 0: ISW_LANES */
+    int keep_peaks;        /* keep per-analysis measures in the tally */
 } isw_sweep_def;
 
 /* A validated definition plus its derived sizes. Plain value, no allocation: copy freely. */
@@ -67,8 +67,7 @@ isw_status isw_sweep_init(isw_sweep *sw, const isw_sweep_def *def, isw_err *err)
 /* Item numbering: item = block * nrecords + record. */
 size_t isw_sweep_item_index(const isw_sweep *sw, size_t record, size_t block);
 /* The record and case range [*c0, *c1) of an item (item < nitems). */
-void isw_sweep_item_span(const isw_sweep *sw, size_t item, size_t *record, size_t *c0,
-                         size_t *c1);
+void isw_sweep_item_span(const isw_sweep *sw, size_t item, size_t *record, size_t *c0, size_t *c1);
 /* Analyses in an item: (c1 - c0) * nlevels. */
 size_t isw_sweep_item_analyses(const isw_sweep *sw, size_t item);
 /* Doubles in an item's result block, and in the largest one. */
@@ -116,8 +115,8 @@ static inline size_t isw_counts_index(size_t nlevels, size_t c, size_t l, int m,
 {
     return ((c * nlevels + l) * ISW_NMEASURES + (size_t)m) * ISW_NDS + (size_t)ds;
 }
-static inline size_t isw_peaks_index(size_t nrecords, size_t nlevels, size_t c, size_t r,
-                                     size_t l, int m)
+static inline size_t isw_peaks_index(size_t nrecords, size_t nlevels, size_t c, size_t r, size_t l,
+                                     int m)
 {
     return ((c * nrecords + r) * nlevels + l) * ISW_NMEASURES + (size_t)m;
 }

@@ -42,23 +42,23 @@
 #include "isosweep/status.h"
 
 typedef struct isw_synth_opts {
-    size_t count;          /* records (20) */
-    uint64_t seed;         /* (1) */
-    double dt_s;           /* sample step (0.01) */
-    size_t npts;           /* samples per record (4096: 40.96 s) */
-    double zeta;           /* damping of the matched spectrum (0.05) */
-    isw_peak_mode peak;    /* how the matched spectrum takes its peak (ISW_PEAK_SUBSTEPS) */
-    double band_lo_s;      /* matching band (0.1 s) */
-    double band_hi_s;      /* (6 s) */
-    size_t nper;           /* log-spaced check periods in the band (100) */
-    double long_lo_s;      /* long-period band that is also measured (6 s) */
-    double long_hi_s;      /* (10 s; 0 to skip) */
-    double tol_record;     /* each record within +-tol_record of the target in the band (0.10) */
-    double tol_mean;       /* the suite's arithmetic mean within +-tol_mean (0.05) */
-    unsigned passes;       /* correction passes per noise stream, fixed for determinism (20) */
-    unsigned refine;       /* wavelet refinement iterations after them (6; 0: none) */
-    double lowcut_hz;      /* zero-phase low-cut corner inside every pass (0.05; 0: none) */
-    size_t check_n;        /* log-spaced periods over the band also checked (391; 0: none) */
+    size_t count;       /* records (20) */
+    uint64_t seed;      /* (1) */
+    double dt_s;        /* sample step (0.01) */
+    size_t npts;        /* samples per record (4096: 40.96 s) */
+    double zeta;        /* damping of the matched spectrum (0.05) */
+    isw_peak_mode peak; /* how the matched spectrum takes its peak (ISW_PEAK_SUBSTEPS) */
+    double band_lo_s;   /* matching band (0.1 s) */
+    double band_hi_s;   /* (6 s) */
+    size_t nper;        /* log-spaced check periods in the band (100) */
+    double long_lo_s;   /* long-period band that is also measured (6 s) */
+    double long_hi_s;   /* (10 s; 0 to skip) */
+    double tol_record;  /* each record within +-tol_record of the target in the band (0.10) */
+    double tol_mean;    /* the suite's arithmetic mean within +-tol_mean (0.05) */
+    unsigned passes;    /* correction passes per noise stream, fixed for determinism (20) */
+    unsigned refine;    /* wavelet refinement iterations after them (6; 0: none) */
+    double lowcut_hz;   /* zero-phase low-cut corner inside every pass (0.05; 0: none) */
+    size_t check_n;     /* log-spaced periods over the band also checked (391; 0: none) */
 } isw_synth_opts;
 
 /* The defaults above. */
@@ -76,10 +76,10 @@ typedef struct isw_synth_report {
     double *end_vel_mps;    /* [count] velocity at the last sample (m/s) */
     double *end_disp_m;     /* [count] displacement at the last sample (m) */
     double *t_rise_s, *t_strong_s, *decay_per_s; /* [count] envelope parameters */
-    double record_worst_pct;    /* max of worst_pct */
-    double record_dip_pct;      /* max of dip_pct */
-    double mean_worst_pct;      /* max deviation of the suite mean (arithmetic) over the band */
-    double mean_avg_pct;        /* mean deviation of the suite mean over the band */
+    double record_worst_pct;                     /* max of worst_pct */
+    double record_dip_pct;                       /* max of dip_pct */
+    double mean_worst_pct;        /* max deviation of the suite mean (arithmetic) over the band */
+    double mean_avg_pct;          /* mean deviation of the suite mean over the band */
     double long_record_worst_pct; /* max of long_worst_pct */
     double long_mean_worst_pct;   /* the suite mean's max deviation over the long band */
     double long_mean_avg_pct;

@@ -18,10 +18,10 @@ isw_status isw_worker_task(const isw_task *t, double *vals, void *user, isw_err 
  * isw_kernel_run on fixed batches of one record) versus isw_worker_task over the same
  * analyses, on this rank's threads. min_s is the least time per measurement. */
 typedef struct isw_bench_engine_result {
-    double kernel_aps;   /* analyses per second, bare kernel, omp threads */
-    double engine_aps;   /* analyses per second, isw_worker_task + reduction */
-    double overhead;     /* 1 - engine_aps / kernel_aps */
-    size_t analyses;     /* per measurement */
+    double kernel_aps; /* analyses per second, bare kernel, omp threads */
+    double engine_aps; /* analyses per second, isw_worker_task + reduction */
+    double overhead;   /* 1 - engine_aps / kernel_aps */
+    size_t analyses;   /* per measurement */
     int threads;
 } isw_bench_engine_result;
 isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_result *out,

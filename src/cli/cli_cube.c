@@ -5,8 +5,7 @@
 
 int isw_cli_one_cube(const char *cmd, int optind, int argc)
 {
-    if (optind + 1 == argc)
-        return ISW_EXIT_OK;
+    if (optind + 1 == argc) return ISW_EXIT_OK;
     isw_cli_error(cmd, optind >= argc ? "missing CUBE.h5 (see --help)"
                                       : "one cube at a time (see --help)");
     return ISW_EXIT_USAGE;

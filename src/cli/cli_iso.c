@@ -5,15 +5,13 @@
 
 #include "cli_iso.h"
 
-int isw_cli_iso_opt(const char *cmd, const char *name, const char *value, isw_iso *p,
-                    int *law_seen)
+int isw_cli_iso_opt(const char *cmd, const char *name, const char *value, isw_iso *p, int *law_seen)
 {
     /* The case parameters of schema.h's list, and g. */
     int param = isw_iso_param_find(name);
     if (param >= 0 || strcmp(name, "g") == 0) {
         double v;
-        if (isw_cli_double(cmd, name, value, &v) != 0)
-            return -1;
+        if (isw_cli_double(cmd, name, value, &v) != 0) return -1;
         *(param >= 0 ? isw_iso_param_ptr(p, param) : &p->g_mps2) = v;
         /* A law's own parameter selects the law; two laws' parameters exclude each other. */
         for (int l = 0; l < ISW_NLAWS; l++) {

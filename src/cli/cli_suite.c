@@ -36,8 +36,7 @@ isw_status isw_cli_suite_load(const char *spec, size_t count, isw_record ***recs
     }
     if (st == ISW_OK && !(*factor = isw_alloc(*nrec * sizeof **factor)))
         st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-    if (st == ISW_OK)
-        memcpy(*factor, sr->factor, *nrec * sizeof **factor);
+    if (st == ISW_OK) memcpy(*factor, sr->factor, *nrec * sizeof **factor);
     isw_scale_result_free(sr);
     isw_target_free(tgt);
     if (st != ISW_OK) {

@@ -47,12 +47,9 @@ int isw_cli_long(const char *cmd, const char *opt, const char *text, long *out)
 
 int isw_cli_exit_for(isw_status st)
 {
-    if (st == ISW_OK)
-        return ISW_EXIT_OK;
-    if (st == ISW_ERR_USAGE)
-        return ISW_EXIT_USAGE;
-    if (st == ISW_ERR_INTERRUPTED)
-        return ISW_EXIT_RESUMABLE;
+    if (st == ISW_OK) return ISW_EXIT_OK;
+    if (st == ISW_ERR_USAGE) return ISW_EXIT_USAGE;
+    if (st == ISW_ERR_INTERRUPTED) return ISW_EXIT_RESUMABLE;
     return ISW_EXIT_FAIL;
 }
 

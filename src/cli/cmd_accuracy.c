@@ -678,7 +678,8 @@ int isw_cmd_accuracy(int argc, char **argv)
     isw_err err = {0};
     isw_status st = load_records(spec, (size_t)count, (size_t)maxrec, &s, &err);
     if (st == ISW_OK && start_large) st = add_variants(&s, &err);
-    if (st == ISW_OK) st = make_sample((size_t)ncases, (size_t)nlevels, (uint64_t)seed, law, &s, &err);
+    if (st == ISW_OK)
+        st = make_sample((size_t)ncases, (size_t)nlevels, (uint64_t)seed, law, &s, &err);
     size_t per_rec = (size_t)ncases * (size_t)nlevels;
     isw_iso *sets = NULL;
     double *sc = NULL;

@@ -97,8 +97,7 @@ static void bench_set_free(bench_set *b)
     isw_free(b->cases);
 }
 
-static isw_status prepare(const char *spec, size_t count, size_t ncases, bench_set *b,
-                          isw_err *err)
+static isw_status prepare(const char *spec, size_t count, size_t ncases, bench_set *b, isw_err *err)
 {
     isw_status st = isw_cli_suite_load(spec, count, &b->recs, &b->nrec, &b->factor, err);
     if (st == ISW_OK)
@@ -125,8 +124,7 @@ typedef struct bench_fig {
 static double thread_cpu_s(void)
 {
     struct timespec ts;
-    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0)
-        return 0;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0;
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -153,8 +151,7 @@ static isw_status inputs_make(const bench_set *b, bench_inputs *in, isw_err *err
     in->sets = isw_alloc(n * sizeof *in->sets);
     in->sc = isw_alloc(n * sizeof *in->sc);
     in->res = isw_alloc(n * sizeof *in->res);
-    if (!in->sets || !in->sc || !in->res)
-        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    if (!in->sets || !in->sc || !in->res) return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
     for (size_t r = 0; r < b->nrec; r++)
         for (size_t c = 0; c < b->ncases; c++)
             for (size_t l = 0; l < nl; l++) {
@@ -175,8 +172,8 @@ static isw_status run_set(const bench_set *b, const bench_inputs *in, const isw_
         const isw_record *rec = b->recs[r];
         size_t i0 = r * in->na;
         double t0 = isw_now_s(), c0 = thread_cpu_s();
-        st = isw_kernel_run(o, in->sets + i0, in->sc + i0, in->na, rec->acc_g, rec->npts,
-                            rec->dt_s, in->res + i0, err);
+        st = isw_kernel_run(o, in->sets + i0, in->sc + i0, in->na, rec->acc_g, rec->npts, rec->dt_s,
+                            in->res + i0, err);
         f->cpu_s += thread_cpu_s() - c0;
         f->seconds += isw_now_s() - t0;
         for (size_t i = 0; i < in->na; i++)
@@ -221,8 +218,7 @@ static isw_status run_threads(const bench_set *b, const bench_inputs *in, const 
     }
     f->seconds = isw_now_s() - t0;
     f->cpu_s = cpu;
-    if (st != ISW_OK)
-        return isw_err_set(err, st, "%s", first.msg);
+    if (st != ISW_OK) return isw_err_set(err, st, "%s", first.msg);
     f->steps = 0;
     for (size_t i = 0; i < in->na * b->nrec; i++)
         f->steps += in->res[i].steps;
@@ -235,29 +231,23 @@ static void loadavg(double la[3])
 {
     la[0] = la[1] = la[2] = -1;
     FILE *fp = fopen("/proc/loadavg", "r");
-    if (!fp)
-        return;
-    if (fscanf(fp, "%lf %lf %lf", &la[0], &la[1], &la[2]) != 3)
-        la[0] = la[1] = la[2] = -1;
+    if (!fp) return;
+    if (fscanf(fp, "%lf %lf %lf", &la[0], &la[1], &la[2]) != 3) la[0] = la[1] = la[2] = -1;
     fclose(fp);
 }
 
 /* Append the bench object js (one line, ending in '}') to path with the time, build and host. */
-static isw_status append_history(const char *path, const char *js, const double la[3],
-                                 isw_err *err)
+static isw_status append_history(const char *path, const char *js, const double la[3], isw_err *err)
 {
     char utc[32] = "", host[256] = "";
     time_t now = time(NULL);
     struct tm tm;
-    if (gmtime_r(&now, &tm))
-        strftime(utc, sizeof utc, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    if (gethostname(host, sizeof host) != 0)
-        host[0] = '\0';
+    if (gmtime_r(&now, &tm)) strftime(utc, sizeof utc, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    if (gethostname(host, sizeof host) != 0) host[0] = '\0';
     host[sizeof host - 1] = '\0';
     const char *git = strcmp(ISW_GIT_REV, "unknown") == 0 ? "" : ISW_GIT_REV;
     FILE *fp = fopen(path, "a");
-    if (!fp)
-        return isw_err_set(err, ISW_ERR_IO, "%s: cannot open for appending", path);
+    if (!fp) return isw_err_set(err, ISW_ERR_IO, "%s: cannot open for appending", path);
     size_t n = strlen(js);
     fwrite(js, 1, n - 1, fp); /* without the closing brace */
     fprintf(fp, ", \"utc\": \"%s\", \"git\": ", utc);
@@ -365,8 +355,7 @@ int isw_cmd_bench(int argc, char **argv)
     const char *cmd = "bench";
     bench_args a = {NULL, NULL, 4, 48, 0, SCALING_PASSES, -1, -1, 0};
     int rc = parse_args(argc, argv, &a);
-    if (rc >= 0)
-        return rc;
+    if (rc >= 0) return rc;
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
     cores = cores > 0 ? cores : 1;
     int maxt = (int)(a.threads ? a.threads : cores);
@@ -388,9 +377,9 @@ int isw_cmd_bench(int argc, char **argv)
      * fastest) path. */
     isw_kopts so = isw_kopts_default();
     so.method = a.method >= 0 ? (isw_method)a.method : ISW_METHOD_EVENT;
-    so.path = isw_kpath_resolve(a.path > 0 ? (isw_kpath)a.path
-                                           : (so.method == ISW_METHOD_PAPER ? ISW_KPATH_SCALAR
-                                                                            : ISW_KPATH_AUTO));
+    so.path = isw_kpath_resolve(
+        a.path > 0 ? (isw_kpath)a.path
+                   : (so.method == ISW_METHOD_PAPER ? ISW_KPATH_SCALAR : ISW_KPATH_AUTO));
     double la0[3], la1[3];
     loadavg(la0);
 
@@ -398,8 +387,7 @@ int isw_cmd_bench(int argc, char **argv)
     bench_inputs in = {0};
     isw_err err = {0};
     isw_status st = prepare(a.spec, (size_t)a.count, (size_t)a.ncases, &b, &err);
-    if (st == ISW_OK)
-        st = inputs_make(&b, &in, &err);
+    if (st == ISW_OK) st = inputs_make(&b, &in, &err);
     if (st != ISW_OK) {
         isw_cli_error(cmd, "%s", err.msg);
         inputs_free(&in);
@@ -436,15 +424,13 @@ int isw_cmd_bench(int argc, char **argv)
     int first = 1;
     double single_ns = 0;
     for (int m = 0; m <= ISW_METHOD_EVENT32 && st == ISW_OK; m++) {
-        if (a.method >= 0 && m != a.method)
-            continue;
+        if (a.method >= 0 && m != a.method) continue;
         for (int p = ISW_KPATH_SCALAR; p <= ISW_KPATH_AVX512 && st == ISW_OK; p++) {
             if (!isw_kpath_available((isw_kpath)p) || (m == ISW_METHOD_PAPER && p != 1))
                 continue; /* the paper's scheme has only the scalar path */
             if (m == ISW_METHOD_EVENT32 && p == ISW_KPATH_SCALAR)
                 continue; /* (event32 there is the event method) */
-            if (a.path > 0 && p != a.path)
-                continue;
+            if (a.path > 0 && p != a.path) continue;
             if (a.path == ISW_KPATH_AUTO && p != (int)isw_kpath_resolve(ISW_KPATH_AUTO) &&
                 m != ISW_METHOD_PAPER)
                 continue;
@@ -453,8 +439,7 @@ int isw_cmd_bench(int argc, char **argv)
             o.path = (isw_kpath)p;
             bench_fig f;
             st = run_set(&b, &in, &o, &f, &err);
-            if (st != ISW_OK)
-                break;
+            if (st != ISW_OK) break;
             double ns = 1e9 * f.seconds / f.steps, aps = f.analyses / f.seconds;
             if (m == ISW_METHOD_EVENT && (best_ns == 0 || ns < best_ns)) {
                 best_ns = ns;
@@ -462,8 +447,7 @@ int isw_cmd_bench(int argc, char **argv)
                 best_aps = aps;
                 best_path = isw_kpath_name((isw_kpath)p);
             }
-            if (m == ISW_METHOD_EVENT && p == ISW_KPATH_SCALAR)
-                scalar_ns = ns;
+            if (m == ISW_METHOD_EVENT && p == ISW_KPATH_SCALAR) scalar_ns = ns;
             const char *prec = m == ISW_METHOD_EVENT32 ? "single" : "double";
             if (m == ISW_METHOD_EVENT32 && (single_ns == 0 || ns < single_ns)) single_ns = ns;
             fprintf(jf,
@@ -495,8 +479,7 @@ int isw_cmd_bench(int argc, char **argv)
         for (int i = 0; i < ntc && st == ISW_OK; i++) {
             bench_fig f;
             st = run_threads(&b, &in, &so, tc[i], &f, &err);
-            if (st == ISW_OK && (sf[i].seconds == 0 || f.seconds < sf[i].seconds))
-                sf[i] = f;
+            if (st == ISW_OK && (sf[i].seconds == 0 || f.seconds < sf[i].seconds)) sf[i] = f;
         }
     if (st != ISW_OK) {
         fclose(jf);

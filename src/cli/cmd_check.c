@@ -18,19 +18,19 @@
 
 static void help(FILE *fp)
 {
-    fprintf(fp, "usage: isosweep check [--json] [--no-estimate] [--verbose] JOB\n\n"
-                "Validates the job file JOB (docs/job-format.md) and prints the number of\n"
-                "cases, records, levels and analyses, the job's content hash, and an estimated\n"
-                "run time: the records are loaded (or generated) and scaled as by run, and a\n"
-                "few work items are timed on one thread. Nothing is written. Exit status 0\n"
-                "when the job and its records are valid, 1 when they are not: a record read in\n"
-                "the wrong unit (PGA above [records] max_pga, 5 g) is refused with the likely\n"
-                "unit; a folder is read as by records info (docs/records.md).\n\n"
-                "  --json         one JSON object on stdout instead of the text summary\n"
-                "  --no-estimate  validate the job file only (records counted, not read)\n"
-                "  --verbose      list the files of a records folder that are skipped, on stderr\n");
+    fprintf(fp,
+            "usage: isosweep check [--json] [--no-estimate] [--verbose] JOB\n\n"
+            "Validates the job file JOB (docs/job-format.md) and prints the number of\n"
+            "cases, records, levels and analyses, the job's content hash, and an estimated\n"
+            "run time: the records are loaded (or generated) and scaled as by run, and a\n"
+            "few work items are timed on one thread. Nothing is written. Exit status 0\n"
+            "when the job and its records are valid, 1 when they are not: a record read in\n"
+            "the wrong unit (PGA above [records] max_pga, 5 g) is refused with the likely\n"
+            "unit; a folder is read as by records info (docs/records.md).\n\n"
+            "  --json         one JSON object on stdout instead of the text summary\n"
+            "  --no-estimate  validate the job file only (records counted, not read)\n"
+            "  --verbose      list the files of a records folder that are skipped, on stderr\n");
 }
-
 
 /* Estimated wall time of the whole job on this machine, from a short calibration: the job's
  * records are loaded (or generated) and scaled as `run` does, a few work items spread over the
@@ -47,8 +47,7 @@ static isw_status estimate_seconds(const isw_job *job, char **paths, size_t npat
     *prep_s = isw_now_s() - t0;
     isw_run_sweep rsw;
     memset(&rsw, 0, sizeof rsw);
-    if (st == ISW_OK)
-        st = isw_run_make_sweep(job, recs, n, factor, &rsw, err);
+    if (st == ISW_OK) st = isw_run_make_sweep(job, recs, n, factor, &rsw, err);
     const isw_sweep sw = rsw.sw;
     /* Up to 8 items spread evenly over the item range (items vary by record and case). */
     size_t nsample = 0, nan = 0;
@@ -193,8 +192,8 @@ int isw_cmd_check(int argc, char **argv)
         }
         printf("], \"cases\": %zu, \"duplicates\": %zu, \"case_stride\": %zu, "
                "\"case_offset\": %zu, \"cases_full\": %zu, \"records_source\": \"%s\", ",
-               job->ncases, job->nduplicates, job->case_stride, job->case_offset,
-               job->ncases_full, isw_job_recsrc_name(job->records.source));
+               job->ncases, job->nduplicates, job->case_stride, job->case_offset, job->ncases_full,
+               isw_job_recsrc_name(job->records.source));
         if (rec_known)
             printf("\"records\": %zu, \"levels\": %zu, \"analyses\": %zu, ", nrec, job->nlevels,
                    analyses);
@@ -210,8 +209,8 @@ int isw_cmd_check(int argc, char **argv)
         printf("cases     %zu", job->ncases);
         if (job->nduplicates) printf(" (%zu repeated in later grids, run once)", job->nduplicates);
         if (job->case_stride > 1)
-            printf(" (a sample: 1 case in %zu of the %zu, from position %zu)",
-                   job->case_stride, job->ncases_full, job->case_offset);
+            printf(" (a sample: 1 case in %zu of the %zu, from position %zu)", job->case_stride,
+                   job->ncases_full, job->case_offset);
         printf("\n");
         for (size_t g = 0; g < job->ngrids; g++) {
             size_t n = 0;
@@ -220,8 +219,8 @@ int isw_cmd_check(int argc, char **argv)
             printf("  grid %-20s %zu new cases\n", job->grids[g], n);
         }
         if (job->records.source == ISW_RECSRC_SYNTH)
-            printf("records   %zu (built-in synthetic suite, model %s, seed %" PRIu64 ")\n",
-                   nrec, isw_job_synth_model_name(job->records.model), job->records.seed);
+            printf("records   %zu (built-in synthetic suite, model %s, seed %" PRIu64 ")\n", nrec,
+                   isw_job_synth_model_name(job->records.model), job->records.seed);
         else if (rec_known)
             printf("records   %zu (files from %s)\n", nrec, job->records.path_abs);
         else

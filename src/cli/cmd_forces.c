@@ -8,12 +8,13 @@
 
 static void help(FILE *fp)
 {
-    fprintf(fp, "usage: isosweep forces [ISOLATOR OPTIONS] [--xmax M] [--n N]\n\n"
-                "Prints CSV columns x_m, fsh_kn, ff_kn, mu, n_kn for x in [-xmax, xmax]\n"
-                "(Figure 13 of the paper). On stderr, the smallest F_sh - F_f off-centre:\n"
-                "positive for the variable law means the spring always beats friction.\n\n"
-                "  --xmax M      half range of x, m (1.0)\n"
-                "  --n N         number of points, >= 2 (201)\n\n%s",
+    fprintf(fp,
+            "usage: isosweep forces [ISOLATOR OPTIONS] [--xmax M] [--n N]\n\n"
+            "Prints CSV columns x_m, fsh_kn, ff_kn, mu, n_kn for x in [-xmax, xmax]\n"
+            "(Figure 13 of the paper). On stderr, the smallest F_sh - F_f off-centre:\n"
+            "positive for the variable law means the spring always beats friction.\n\n"
+            "  --xmax M      half range of x, m (1.0)\n"
+            "  --n N         number of points, >= 2 (201)\n\n%s",
             isw_cli_iso_help());
 }
 
@@ -33,11 +34,9 @@ int isw_cmd_forces(int argc, char **argv)
             help(stdout);
             return ISW_EXIT_OK;
         } else if (c == 'x') {
-            if (isw_cli_double("forces", "xmax", optarg, &xmax) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_double("forces", "xmax", optarg, &xmax) != 0) return ISW_EXIT_USAGE;
         } else if (c == 'n') {
-            if (isw_cli_long("forces", "n", optarg, &n) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long("forces", "n", optarg, &n) != 0) return ISW_EXIT_USAGE;
         } else if (c >= 1000) {
             if (isw_cli_iso_opt("forces", opts[idx].name, optarg, &p, &law_seen) < 0)
                 return ISW_EXIT_USAGE;
@@ -54,8 +53,7 @@ int isw_cmd_forces(int argc, char **argv)
         isw_cli_error("forces", "need --n >= 2 and --xmax > 0");
         return ISW_EXIT_USAGE;
     }
-    if (p.law == ISW_LAW_VAR && !(law_seen & 1))
-        p.r_per_m = 0.0;
+    if (p.law == ISW_LAW_VAR && !(law_seen & 1)) p.r_per_m = 0.0;
     isw_err err = {0};
     if (isw_iso_check(&p, &err) != ISW_OK) {
         isw_cli_error("forces", "%s", err.msg);
@@ -76,7 +74,8 @@ int isw_cmd_forces(int argc, char **argv)
         }
     }
     fprintf(stderr, "isosweep: forces: min |F_sh| - F_f off-centre = %.6g kN at x = %.4f m (%s)\n",
-            margin, at, margin > 0 ? "spring beats friction everywhere: no residual"
-                                   : "friction can hold the mass off-centre");
+            margin, at,
+            margin > 0 ? "spring beats friction everywhere: no residual"
+                       : "friction can hold the mass off-centre");
     return ISW_EXIT_OK;
 }

@@ -129,16 +129,12 @@ static void print_table_header(void)
 
 int isw_cmd_fragility(int argc, char **argv)
 {
-    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
-                                         {"case", required_argument, NULL, 'c'},
-                                         {"where", required_argument, NULL, 'w'},
-                                         {"measure", required_argument, NULL, 'm'},
-                                         {"table", no_argument, NULL, 't'},
-                                         {"json", no_argument, NULL, 'j'},
-                                         {"threads", required_argument, NULL, 'T'},
-                                         {"no-write", no_argument, NULL, 'n'},
-                                         {"write", no_argument, NULL, 'W'},
-                                         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {
+        {"help", no_argument, NULL, 'h'},          {"case", required_argument, NULL, 'c'},
+        {"where", required_argument, NULL, 'w'},   {"measure", required_argument, NULL, 'm'},
+        {"table", no_argument, NULL, 't'},         {"json", no_argument, NULL, 'j'},
+        {"threads", required_argument, NULL, 'T'}, {"no-write", no_argument, NULL, 'n'},
+        {"write", no_argument, NULL, 'W'},         {NULL, 0, NULL, 0}};
     long case_i = -1, threads = 0;
     const char *where = NULL;
     int meas = -1, table = 0, json = 0, nowrite = 0, write = 0, c;
@@ -190,8 +186,7 @@ int isw_cmd_fragility(int argc, char **argv)
             return ISW_EXIT_USAGE;
         }
     }
-    if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK)
-        return ISW_EXIT_USAGE;
+    if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK) return ISW_EXIT_USAGE;
     if (case_i >= 0 && where) {
         isw_cli_error(CMD, "--case and --where exclude each other");
         return ISW_EXIT_USAGE;
@@ -218,8 +213,7 @@ int isw_cmd_fragility(int argc, char **argv)
     isw_err err = {0};
     int rc = ISW_EXIT_OK;
     isw_status st;
-    if ((rc = isw_cli_cube_open(CMD, path, 1, &cu)) != ISW_EXIT_OK)
-        return rc;
+    if ((rc = isw_cli_cube_open(CMD, path, 1, &cu)) != ISW_EXIT_OK) return rc;
     if (case_i >= 0 && (size_t)case_i >= cu->ncases) {
         isw_cli_error(CMD, "--case %ld: the cube has cases 0..%zu", case_i, cu->ncases - 1);
         rc = ISW_EXIT_USAGE;

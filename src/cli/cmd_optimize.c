@@ -635,8 +635,7 @@ int isw_cmd_optimize(int argc, char **argv)
             return ISW_EXIT_USAGE;
         }
     }
-    if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK)
-        return ISW_EXIT_USAGE;
+    if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK) return ISW_EXIT_USAGE;
     if (!isnan(o.pga_g) && !isnan(o.hazard_lo_g)) {
         isw_cli_error(CMD, "--pga and --hazard exclude each other");
         return ISW_EXIT_USAGE;
@@ -675,8 +674,7 @@ int isw_cmd_optimize(int argc, char **argv)
     o.cube_path = argv[optind];
     isw_cube *cu = NULL;
     int rc = isw_cli_cube_open(CMD, o.cube_path, 1, &cu);
-    if (rc != ISW_EXIT_OK)
-        return rc;
+    if (rc != ISW_EXIT_OK) return rc;
     rc = isw_optrun_exec(CMD, &o, cu, stdout);
     if (rc == ISW_EXIT_OK && o.nfeasible == 0) rc = ISW_EXIT_INFEASIBLE;
     isw_cube_free(cu);

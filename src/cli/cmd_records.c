@@ -35,8 +35,7 @@ int isw_cmd_records(int argc, char **argv)
         return argc < 2 ? ISW_EXIT_USAGE : ISW_EXIT_OK;
     }
     for (const subcommand *s = subs; s->name; s++)
-        if (strcmp(s->name, argv[1]) == 0)
-            return s->fn(argc - 1, argv + 1);
+        if (strcmp(s->name, argv[1]) == 0) return s->fn(argc - 1, argv + 1);
     isw_cli_error("records", "unknown subcommand '%s'", argv[1]);
     usage(stderr);
     return ISW_EXIT_USAGE;

@@ -10,11 +10,11 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "isosweep/reclib.h"
 #include "isosweep/record.h"
 #include "isosweep/spectrum.h"
 #include "isosweep/stochastic.h"
 #include "isosweep/synth.h"
-#include "isosweep/reclib.h"
 
 /* ---- record loading ------------------------------------------------------------------- */
 
@@ -76,11 +76,9 @@ static int is_key_value(const char *s)
 static isw_status load_sources(const char *cmd, const char *spec, reclist *l, isw_err *err)
 {
     struct stat sb;
-    if (stat(spec, &sb) == 0 || !strchr(spec, ','))
-        return load_source(cmd, spec, l, err);
+    if (stat(spec, &sb) == 0 || !strchr(spec, ',')) return load_source(cmd, spec, l, err);
     char *copy = isw_strdup(spec);
-    if (!copy)
-        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    if (!copy) return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
     isw_status st = ISW_OK;
     /* A synth: source string has commas of its own (synth:seed=1,count=20:3): a piece that
      * continues it (KEY=VALUE...) stays with it. */
@@ -193,8 +191,7 @@ static int target_opt(const char *cmd, int c, const char *arg, target_args *t)
 
 static isw_status make_target(const target_args *t, isw_target **out, isw_err *err)
 {
-    if (t->file)
-        return isw_target_load(t->file, out, err);
+    if (t->file) return isw_target_load(t->file, out, err);
     if (t->group < 1 || t->group > 3)
         return isw_err_set(err, ISW_ERR_USAGE, "--group %ld: design group must be 1, 2 or 3",
                            t->group);
@@ -215,23 +212,24 @@ static void json_array(FILE *fp, const double *v, size_t n, size_t stride)
 
 static void spectrum_help(FILE *fp)
 {
-    fprintf(fp,
-            "usage: isosweep records spectrum --record FILE [--record FILE ...] [FILE ...]\n"
-            "           [--periods SPEC] [--damping Z] [--peak sub-steps|in-step] [--json]\n\n"
-            "Pseudo-spectral acceleration PSA(T) = omega^2 max|u| in g (Nigam-Jennings, exact for\n"
-            "piecewise-linear records; each step dt cut into the fewest k equal sub-steps with\n"
-            "dt/k <= T/10).\n\n"
-            "  --record FILE   a two-column 'time_s acc_g' file, a folder of them, LIB.h5 (every\n"
-            "                  record) or LIB.h5:NAME; repeatable; comma lists accepted\n"
-            "  --periods SPEC  A:B:Nlog (log-spaced), A:B:N (uniform) or T1,T2,... (0.05:10:120log)\n"
-            "  --damping Z     damping ratio (0.05)\n"
-            "  --peak P        sub-steps: the largest |u| at the sub-steps, as in published (PEER)\n"
-            "                  spectra (default); in-step: the true maximum between them too (up\n"
-            "                  to 5 %% higher near T = 10 dt)\n"
-            "  --json          {\"periods\": [...], \"psa_g\": [...]} for one record; with several,\n"
-            "                  \"psa_g\" is a list of lists and \"names\" gives the records; \"peak\"\n"
-            "                  names the convention\n"
-            "Without --json: CSV, a period_s column and one column per record.\n");
+    fprintf(
+        fp,
+        "usage: isosweep records spectrum --record FILE [--record FILE ...] [FILE ...]\n"
+        "           [--periods SPEC] [--damping Z] [--peak sub-steps|in-step] [--json]\n\n"
+        "Pseudo-spectral acceleration PSA(T) = omega^2 max|u| in g (Nigam-Jennings, exact for\n"
+        "piecewise-linear records; each step dt cut into the fewest k equal sub-steps with\n"
+        "dt/k <= T/10).\n\n"
+        "  --record FILE   a two-column 'time_s acc_g' file, a folder of them, LIB.h5 (every\n"
+        "                  record) or LIB.h5:NAME; repeatable; comma lists accepted\n"
+        "  --periods SPEC  A:B:Nlog (log-spaced), A:B:N (uniform) or T1,T2,... (0.05:10:120log)\n"
+        "  --damping Z     damping ratio (0.05)\n"
+        "  --peak P        sub-steps: the largest |u| at the sub-steps, as in published (PEER)\n"
+        "                  spectra (default); in-step: the true maximum between them too (up\n"
+        "                  to 5 %% higher near T = 10 dt)\n"
+        "  --json          {\"periods\": [...], \"psa_g\": [...]} for one record; with several,\n"
+        "                  \"psa_g\" is a list of lists and \"names\" gives the records; \"peak\"\n"
+        "                  names the convention\n"
+        "Without --json: CSV, a period_s column and one column per record.\n");
 }
 
 static int cmd_spectrum(int argc, char **argv)
@@ -361,25 +359,26 @@ out:
 
 static void scale_help(FILE *fp)
 {
-    fprintf(fp,
-            "usage: isosweep records scale --records SPEC [TARGET OPTIONS] [--method M]\n"
-            "           [--band A:B] [--nper N] [--grid log|uniform] [--t1 S] [--json]\n\n"
-            "Scale factors matching each record to the target (at its PGA, 1 g by default), the\n"
-            "scaled PGAs, and the misfit of the suite's mean spectrum (arithmetic mean of the\n"
-            "scaled PSA; max and mean |mean/target - 1| over the band's periods).\n\n"
-            "  --records SPEC  a folder of two-column files, LIB.h5, LIB.h5:NAME, a file, or a\n"
-            "                  comma list of these (repeatable)\n"
-            "  --method M      logls: least squares of ln(target/PSA) over the band (default);\n"
-            "                  pga: target PGA / record PGA; sat1: target Sa(T1) / PSA(T1)\n"
-            "  --band A:B      period band of the fit and the misfit, s (0.1:6)\n"
-            "  --nper N        periods in the band (100)\n"
-            "  --grid G        log (default) or uniform spacing of those periods\n"
-            "  --t1 S          period for --method sat1 (1.0)\n"
-            "  --json          everything as JSON (with the spectra, for tools/plot_spectra.py)\n"
-            "  --plot-periods SPEC  with --json: also a \"plot\" object with the target and the\n"
-            "                  scaled spectra (and their mean) on this grid, e.g. 0.05:10:150log\n\n"
-            "%s",
-            target_help());
+    fprintf(
+        fp,
+        "usage: isosweep records scale --records SPEC [TARGET OPTIONS] [--method M]\n"
+        "           [--band A:B] [--nper N] [--grid log|uniform] [--t1 S] [--json]\n\n"
+        "Scale factors matching each record to the target (at its PGA, 1 g by default), the\n"
+        "scaled PGAs, and the misfit of the suite's mean spectrum (arithmetic mean of the\n"
+        "scaled PSA; max and mean |mean/target - 1| over the band's periods).\n\n"
+        "  --records SPEC  a folder of two-column files, LIB.h5, LIB.h5:NAME, a file, or a\n"
+        "                  comma list of these (repeatable)\n"
+        "  --method M      logls: least squares of ln(target/PSA) over the band (default);\n"
+        "                  pga: target PGA / record PGA; sat1: target Sa(T1) / PSA(T1)\n"
+        "  --band A:B      period band of the fit and the misfit, s (0.1:6)\n"
+        "  --nper N        periods in the band (100)\n"
+        "  --grid G        log (default) or uniform spacing of those periods\n"
+        "  --t1 S          period for --method sat1 (1.0)\n"
+        "  --json          everything as JSON (with the spectra, for tools/plot_spectra.py)\n"
+        "  --plot-periods SPEC  with --json: also a \"plot\" object with the target and the\n"
+        "                  scaled spectra (and their mean) on this grid, e.g. 0.05:10:150log\n\n"
+        "%s",
+        target_help());
 }
 
 static int parse_band(const char *cmd, const char *s, double *lo, double *hi)
@@ -439,8 +438,7 @@ static int cmd_scale(int argc, char **argv)
             rc = ISW_EXIT_USAGE;
             goto out;
         }
-        if (t > 0)
-            continue;
+        if (t > 0) continue;
         if (c == 'h') {
             scale_help(stdout);
             goto out;
@@ -461,8 +459,7 @@ static int cmd_scale(int argc, char **argv)
             }
         } else if (c == 'n') {
             if (isw_cli_long(cmd, "nper", optarg, &nper) != 0 || nper < 2 || nper > 100000) {
-                if (nper < 2 || nper > 100000)
-                    isw_cli_error(cmd, "--nper: must be in [2, 100000]");
+                if (nper < 2 || nper > 100000) isw_cli_error(cmd, "--nper: must be in [2, 100000]");
                 rc = ISW_EXIT_USAGE;
                 goto out;
             }
@@ -509,8 +506,7 @@ static int cmd_scale(int argc, char **argv)
         st = isw_scale_suite((const isw_record *const *)l.r, l.n, tgt, &so, &res, &err);
     if (st == ISW_OK && plot_spec) {
         st = isw_periods_parse(plot_spec, &pp, &npp, &err);
-        if (st == ISW_ERR_PARSE || st == ISW_ERR_RANGE)
-            st = ISW_ERR_USAGE;
+        if (st == ISW_ERR_PARSE || st == ISW_ERR_RANGE) st = ISW_ERR_USAGE;
         if (st == ISW_OK && !(ppsa = isw_alloc(l.n * npp * sizeof *ppsa)))
             st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
         for (size_t i = 0; st == ISW_OK && i < l.n; i++)
@@ -760,12 +756,9 @@ static int cmd_synth(int argc, char **argv)
     optind = 0;
     while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
         int t = target_opt(cmd, c, optarg, &ta);
-        if (t < 0)
-            return ISW_EXIT_USAGE;
-        if (t > 0 || c == 'n' || c == 'p')
-            matched_only = 1;
-        if (t > 0)
-            continue;
+        if (t < 0) return ISW_EXIT_USAGE;
+        if (t > 0 || c == 'n' || c == 'p') matched_only = 1;
+        if (t > 0) continue;
         switch (c) {
         case 'm':
             if (strcmp(optarg, "matched") == 0)
@@ -784,8 +777,7 @@ static int cmd_synth(int argc, char **argv)
             out = optarg;
             break;
         case 'c':
-            if (isw_cli_long(cmd, "count", optarg, &v) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long(cmd, "count", optarg, &v) != 0) return ISW_EXIT_USAGE;
             if (v < 1 || v > 9999) {
                 isw_cli_error(cmd, "--count %ld: must be in [1, 9999]", v);
                 return ISW_EXIT_USAGE;
@@ -804,12 +796,10 @@ static int cmd_synth(int argc, char **argv)
             break;
         }
         case 'd':
-            if (isw_cli_double(cmd, "dt", optarg, &so.dt_s) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_double(cmd, "dt", optarg, &so.dt_s) != 0) return ISW_EXIT_USAGE;
             break;
         case 'n':
-            if (isw_cli_long(cmd, "npts", optarg, &v) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long(cmd, "npts", optarg, &v) != 0) return ISW_EXIT_USAGE;
             if (v < 1) {
                 isw_cli_error(cmd, "--npts %ld: must be positive", v);
                 return ISW_EXIT_USAGE;
@@ -817,8 +807,7 @@ static int cmd_synth(int argc, char **argv)
             so.npts = (size_t)v;
             break;
         case 'p':
-            if (isw_cli_long(cmd, "passes", optarg, &v) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long(cmd, "passes", optarg, &v) != 0) return ISW_EXIT_USAGE;
             if (v < 1 || v > 1000) {
                 isw_cli_error(cmd, "--passes %ld: must be in [1, 1000]", v);
                 return ISW_EXIT_USAGE;
@@ -872,8 +861,7 @@ static int cmd_synth(int argc, char **argv)
         }
         return synth_boore(cmd, out, so.count, so.seed, so.dt_s, force);
     }
-    if (so.count == 1)
-        so.tol_mean = so.tol_record; /* a one-record suite's mean is the record */
+    if (so.count == 1) so.tol_mean = so.tol_record; /* a one-record suite's mean is the record */
     so.zeta = ta.zeta;
     so.peak = ta.peak;
     isw_err err = {0};
@@ -884,10 +872,8 @@ static int cmd_synth(int argc, char **argv)
     isw_status st = ISW_OK;
     if (!force && stat(out, &sb) == 0)
         st = isw_err_set(&err, ISW_ERR_EXISTS, "%s: exists (use --force to overwrite)", out);
-    if (st == ISW_OK)
-        st = make_target(&ta, &tgt, &err);
-    if (st == ISW_OK)
-        st = isw_synth_suite(tgt, &so, &recs, &rep, &err);
+    if (st == ISW_OK) st = make_target(&ta, &tgt, &err);
+    if (st == ISW_OK) st = isw_synth_suite(tgt, &so, &recs, &rep, &err);
     if (st == ISW_OK)
         st = write_suite(out, recs, &so, tgt->name,
                          tgt->kind == ISW_TARGET_GB50011 ? isw_gb_tail_name(tgt->gb.tail) : "file",

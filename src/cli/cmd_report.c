@@ -260,8 +260,7 @@ int isw_cmd_report(int argc, char **argv)
     isw_cube *cu = NULL;
     isw_err err = {0};
     int rc = isw_cli_cube_open(CMD, cube_path, 1, &cu);
-    if (rc != ISW_EXIT_OK)
-        return rc;
+    if (rc != ISW_EXIT_OK) return rc;
     rc = ISW_EXIT_FAIL;
     char *tables = NULL;
     size_t tables_len = 0;

@@ -26,8 +26,7 @@ static volatile sig_atomic_t stop_flag;
 static void on_signal(int sig)
 {
     (void)sig;
-    if (stop_flag)
-        _exit(ISW_EXIT_RESUMABLE); /* a second signal: at once */
+    if (stop_flag) _exit(ISW_EXIT_RESUMABLE); /* a second signal: at once */
     stop_flag = 1;
 }
 
@@ -107,10 +106,8 @@ static isw_status bench_engine(const isw_sweep *sw, int threads, int pin, isw_er
     isw_binding b;
     isw_bench_engine_result r;
     isw_status st = isw_bind_setup(threads, 1, 0, pin, &b, err);
-    if (st == ISW_OK)
-        st = isw_bench_engine(sw, 0.0, &r, err);
-    if (st != ISW_OK)
-        return st;
+    if (st == ISW_OK) st = isw_bench_engine(sw, 0.0, &r, err);
+    if (st != ISW_OK) return st;
     printf("{\"analyses\": %zu, \"threads\": %d, \"kernel_aps\": %.1f, \"engine_aps\": %.1f, "
            "\"overhead\": %.4f, \"binding\": ",
            r.analyses, r.threads, r.kernel_aps, r.engine_aps, r.overhead);
@@ -126,16 +123,12 @@ static const char *recsrc(int s)
 
 int isw_cmd_run(int argc, char **argv)
 {
-    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
-                                         {"out", required_argument, NULL, 'o'},
-                                         {"threads", required_argument, NULL, 't'},
-                                         {"force", no_argument, NULL, 'f'},
-                                         {"no-pin", no_argument, NULL, 'P'},
-                                         {"progress", required_argument, NULL, 'p'},
-                                         {"quiet", no_argument, NULL, 'q'},
-                                         {"bench-engine", no_argument, NULL, 'B'},
-                                         {"no-journal", no_argument, NULL, 'J'},
-                                         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {
+        {"help", no_argument, NULL, 'h'},          {"out", required_argument, NULL, 'o'},
+        {"threads", required_argument, NULL, 't'}, {"force", no_argument, NULL, 'f'},
+        {"no-pin", no_argument, NULL, 'P'},        {"progress", required_argument, NULL, 'p'},
+        {"quiet", no_argument, NULL, 'q'},         {"bench-engine", no_argument, NULL, 'B'},
+        {"no-journal", no_argument, NULL, 'J'},    {NULL, 0, NULL, 0}};
     const char *out = NULL;
     long threads = 0;
     int force = 0, pin = 1, quiet = 0, bench = 0, nojournal = 0, c;
@@ -149,8 +142,7 @@ int isw_cmd_run(int argc, char **argv)
             out = optarg;
             break;
         case 't':
-            if (isw_cli_long(CMD, "threads", optarg, &threads) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long(CMD, "threads", optarg, &threads) != 0) return ISW_EXIT_USAGE;
             if (threads < 1 || threads > 4096) {
                 isw_cli_error(CMD, "--threads %ld: need 1..4096", threads);
                 return ISW_EXIT_USAGE;
@@ -163,8 +155,7 @@ int isw_cmd_run(int argc, char **argv)
             pin = 0;
             break;
         case 'p':
-            if (isw_cli_double(CMD, "progress", optarg, &interval) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_double(CMD, "progress", optarg, &interval) != 0) return ISW_EXIT_USAGE;
             if (!(interval > 0)) {
                 isw_cli_error(CMD, "--progress must be > 0 seconds");
                 return ISW_EXIT_USAGE;
@@ -184,10 +175,9 @@ int isw_cmd_run(int argc, char **argv)
             return ISW_EXIT_USAGE;
         }
     }
-    if (bench && !out)
-        out = "/dev/null";
+    if (bench && !out) out = "/dev/null";
     if (optind + 1 != argc || !out) {
-        isw_cli_error(CMD, optind >= argc ? "missing JOB (see --help)"
+        isw_cli_error(CMD, optind >= argc      ? "missing JOB (see --help)"
                            : optind + 1 < argc ? "one JOB at a time (see --help)"
                                                : "missing -o OUT.h5 (see --help)");
         return ISW_EXIT_USAGE;
@@ -229,8 +219,7 @@ int isw_cmd_run(int argc, char **argv)
         st = isw_run_load_records(job, paths, npaths, &recs, &nrec, &factor, &misfit, &err);
     /* Every rank stops here together if any could not load its inputs. */
     st = isw_par_agree(st, &err);
-    if (st != ISW_OK)
-        goto out;
+    if (st != ISW_OK) goto out;
 
     /* The sweep over the job's cases, levels and the scaled records. */
     isw_run_sweep rsw;
@@ -271,8 +260,7 @@ int isw_cmd_run(int argc, char **argv)
         m.record_name = rname;
         m.record_source = rsrc;
         m.spectrum_peak = isw_peak_mode_name(job->scaling.peak);
-        if (isw_run_records_generator(job, &rgen, &err) == ISW_OK)
-            m.records_generator = rgen;
+        if (isw_run_records_generator(job, &rgen, &err) == ISW_OK) m.records_generator = rgen;
         isw_engine_opts o = isw_engine_opts_default();
         o.out_path = out;
         o.force = force;
@@ -300,11 +288,10 @@ int isw_cmd_run(int argc, char **argv)
                 isw_journal_id jid = isw_journal_id_make(
                     &sw, isw_job_hash(job), isw_journal_records_hash(rh, factor, nrec));
                 isw_free(rh);
-                st = isw_run_journal_init(&rj, CMD, out, force, quiet,
-                                          job->checkpoint_interval_s, &jid, &err);
+                st = isw_run_journal_init(&rj, CMD, out, force, quiet, job->checkpoint_interval_s,
+                                          &jid, &err);
             }
-            if (rank == 0 && st == ISW_OK)
-                st = isw_run_journal_check(&rj, &sw, &complete, &err);
+            if (rank == 0 && st == ISW_OK) st = isw_run_journal_check(&rj, &sw, &complete, &err);
             st = isw_par_agree(st, &err);
             complete = isw_par_max((double)complete) > 0; /* rank 0's verdict for all */
             o.extra_sink = &jsink;
@@ -314,8 +301,10 @@ int isw_cmd_run(int argc, char **argv)
         }
         if (st == ISW_OK && complete) {
             if (rank == 0)
-                fprintf(stderr, "isosweep: run: %s is already the complete cube of this job; "
-                                "nothing to do\n", out);
+                fprintf(stderr,
+                        "isosweep: run: %s is already the complete cube of this job; "
+                        "nothing to do\n",
+                        out);
         } else if (st == ISW_OK) {
             st = isw_engine_run(&sw, &o, &m, &res, &err);
             if (rank == 0 && !nojournal) {
@@ -337,14 +326,13 @@ int isw_cmd_run(int argc, char **argv)
                     "thread%s, ranks busy %.1f %% of the time; failed %llu, unsettled %llu; "
                     "wrote %s\n",
                     res.analyses_done, res.wall_s,
-                    res.wall_s > 0 ? (double)(res.analyses_done - (nojournal ? 0 : rj.scan.analyses)) /
-                                         res.wall_s
-                                   : 0.0, /* replayed analyses took no time */
-                    res.ranks,
-                    res.ranks == 1 ? "" : "s", res.binding.threads,
+                    res.wall_s > 0
+                        ? (double)(res.analyses_done - (nojournal ? 0 : rj.scan.analyses)) /
+                              res.wall_s
+                        : 0.0, /* replayed analyses took no time */
+                    res.ranks, res.ranks == 1 ? "" : "s", res.binding.threads,
                     res.binding.threads == 1 ? "" : "s", 100.0 * res.busy,
-                    (unsigned long long)res.failed,
-                    (unsigned long long)res.unsettled, out);
+                    (unsigned long long)res.failed, (unsigned long long)res.unsettled, out);
         if (rank == 0 && st == ISW_OK && !complete && !quiet && !nojournal)
             fprintf(stderr,
                     "isosweep: run: journal: %.1f MiB in %zu fsync'd batches, %.3f s on rank 0 "
@@ -360,8 +348,7 @@ int isw_cmd_run(int argc, char **argv)
     }
     isw_run_sweep_free(&rsw);
 out:
-    if (rank == 0 && st != ISW_OK && st != ISW_ERR_INTERRUPTED)
-        isw_cli_error(CMD, "%s", err.msg);
+    if (rank == 0 && st != ISW_OK && st != ISW_ERR_INTERRUPTED) isw_cli_error(CMD, "%s", err.msg);
     isw_free(grid);
     isw_free(rname);
     isw_free(rsrc);
@@ -371,9 +358,7 @@ out:
     isw_job_paths_free(paths, npaths);
     isw_job_free(job);
     isw_par_finalize();
-    if (st == ISW_ERR_INTERRUPTED)
-        return ISW_EXIT_RESUMABLE;
-    if (st == ISW_ERR_EXISTS)
-        return ISW_EXIT_FAIL;
+    if (st == ISW_ERR_INTERRUPTED) return ISW_EXIT_RESUMABLE;
+    if (st == ISW_ERR_EXISTS) return ISW_EXIT_FAIL;
     return isw_cli_exit_for(st);
 }

@@ -13,10 +13,9 @@
 
 static isw_status make_target(const isw_job_target *t, isw_target **tgt, isw_err *err)
 {
-    if (t->kind == ISW_TARGET_TABLE)
-        return isw_target_load(t->file_abs, tgt, err);
-    return isw_target_gb50011(isw_job_site_name(t->site_class), t->design_group, t->damping,
-                              1.0, t->beyond_6s, tgt, err);
+    if (t->kind == ISW_TARGET_TABLE) return isw_target_load(t->file_abs, tgt, err);
+    return isw_target_gb50011(isw_job_site_name(t->site_class), t->design_group, t->damping, 1.0,
+                              t->beyond_6s, tgt, err);
 }
 
 static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_record ***out,
@@ -34,8 +33,7 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
     } else if (jr->source == ISW_RECSRC_FILES) {
         /* paths are the resolver's (isw_job_record_files); each is read by the one reader */
         recs = isw_calloc(npaths, sizeof *recs);
-        if (!recs)
-            st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+        if (!recs) st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
         for (size_t i = 0; i < npaths && st == ISW_OK; i++) {
             st = isw_record_load(paths[i], &jr->opts, &recs[i], err);
             n += st == ISW_OK;
@@ -68,8 +66,7 @@ isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
     size_t n = 0;
     isw_scale_result *sr = NULL;
     isw_status st = make_target(&job->target, &tgt, err);
-    if (st == ISW_OK)
-        st = load(job, paths, npaths, &recs, &n, tgt, err);
+    if (st == ISW_OK) st = load(job, paths, npaths, &recs, &n, tgt, err);
     if (st == ISW_OK) {
         isw_scale_opts o = isw_scale_opts_default();
         o.method = job->scaling.method;
@@ -81,8 +78,7 @@ isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
             o.nper = job->scaling.periods;
             o.log_grid = job->scaling.grid == ISW_PGRID_LOG;
         }
-        if (job->scaling.t1_s > 0)
-            o.t1_s = job->scaling.t1_s;
+        if (job->scaling.t1_s > 0) o.t1_s = job->scaling.t1_s;
         o.psa.zeta = job->target.damping;
         o.psa.peak = job->scaling.peak;
         st = isw_scale_suite((const isw_record *const *)recs, n, tgt, &o, &sr, err);
@@ -110,8 +106,7 @@ isw_status isw_run_records_generator(const isw_job *job, char **out, isw_err *er
 {
     const isw_job_records *jr = &job->records;
     *out = NULL;
-    if (jr->source != ISW_RECSRC_SYNTH)
-        return ISW_OK;
+    if (jr->source != ISW_RECSRC_SYNTH) return ISW_OK;
     if (jr->model == ISW_SYNTH_MATCHED) {
         char buf[256];
         snprintf(buf, sizeof buf,
@@ -127,8 +122,7 @@ isw_status isw_run_records_generator(const isw_job *job, char **out, isw_err *er
     isw_record **recs = NULL;
     isw_stoch_event *ev = NULL;
     isw_status st = isw_stoch_suite(&so, &recs, &ev, err);
-    if (st == ISW_OK)
-        st = isw_stoch_describe(&so, ev, so.count, out, err);
+    if (st == ISW_OK) st = isw_stoch_describe(&so, ev, so.count, out, err);
     isw_records_free(recs, recs ? so.count : 0);
     isw_free(ev);
     return st;
@@ -141,8 +135,7 @@ isw_status isw_run_make_sweep(const isw_job *job, isw_record *const *recs, size_
     rs->acc = isw_calloc(nrec, sizeof *rs->acc);
     rs->npts = isw_calloc(nrec, sizeof *rs->npts);
     rs->dt = isw_calloc(nrec, sizeof *rs->dt);
-    if (!rs->acc || !rs->npts || !rs->dt)
-        return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
+    if (!rs->acc || !rs->npts || !rs->dt) return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
     for (size_t r = 0; r < nrec; r++) {
         rs->acc[r] = recs[r]->acc_g;
         rs->npts[r] = recs[r]->npts;

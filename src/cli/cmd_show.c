@@ -44,8 +44,8 @@ static void print_case(const isw_cube *cu, size_t c, size_t l)
            isw_law_key(p->law), isw_law_name(p->law));
     size_t nl = cu->nlevels;
     uint32_t failed = cu->failed[c * nl + l], unsettled = cu->unsettled[c * nl + l];
-    printf("  PGA %.4g g, %zu records (failed %u, unsettled %u)\n", cu->levels_g[l],
-           cu->nrecords, failed, unsettled);
+    printf("  PGA %.4g g, %zu records (failed %u, unsettled %u)\n", cu->levels_g[l], cu->nrecords,
+           failed, unsettled);
     printf("  %-22s", "P(exceed)");
     for (int k = 0; k < ISW_NDS; k++)
         printf(" %8s", isw_ds_name(k));
@@ -126,19 +126,16 @@ int isw_cmd_show(int argc, char **argv)
             help(stdout);
             return ISW_EXIT_OK;
         case 'c':
-            if (isw_cli_long(CMD, "case", optarg, &case_i) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long(CMD, "case", optarg, &case_i) != 0) return ISW_EXIT_USAGE;
             break;
         case 'w':
             where = optarg;
             break;
         case 'p':
-            if (isw_cli_double(CMD, "pga", optarg, &pga) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_double(CMD, "pga", optarg, &pga) != 0) return ISW_EXIT_USAGE;
             break;
         case 'm':
-            if (isw_cli_long(CMD, "max", optarg, &maxn) != 0)
-                return ISW_EXIT_USAGE;
+            if (isw_cli_long(CMD, "max", optarg, &maxn) != 0) return ISW_EXIT_USAGE;
             break;
         case 'C':
             curves = 1;
@@ -148,21 +145,18 @@ int isw_cmd_show(int argc, char **argv)
             return ISW_EXIT_USAGE;
         }
     }
-    if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK)
-        return ISW_EXIT_USAGE;
+    if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK) return ISW_EXIT_USAGE;
     if (case_i >= 0 && where) {
         isw_cli_error(CMD, "--case and --where exclude each other");
         return ISW_EXIT_USAGE;
     }
     isw_where cs[ISW_WHERE_MAX];
     int ncond = 0;
-    if (where && isw_where_parse(CMD, where, cs, &ncond) != 0)
-        return ISW_EXIT_USAGE;
+    if (where && isw_where_parse(CMD, where, cs, &ncond) != 0) return ISW_EXIT_USAGE;
     const char *path = argv[optind];
     isw_cube *cu = NULL;
     int orc = isw_cli_cube_open(CMD, path, 0, &cu);
-    if (orc != ISW_EXIT_OK)
-        return orc;
+    if (orc != ISW_EXIT_OK) return orc;
     size_t nl = cu->nlevels, nc = cu->ncases;
     uint64_t failed = 0, unsettled = 0;
     for (size_t i = 0; i < nc * nl; i++) {
@@ -171,16 +165,15 @@ int isw_cmd_show(int argc, char **argv)
     }
     printf("%s: %s cube, isosweep %s (%s), job hash %s\n", path,
            cu->complete ? "complete" : "INCOMPLETE", cu->version, cu->git_rev, cu->job_hash);
-    printf("  %zu cases x %zu records x %zu levels (%.4g .. %.4g g) = %zu analyses; peaks %s\n",
-           nc, cu->nrecords, nl, cu->levels_g[0], cu->levels_g[nl - 1],
-           nc * cu->nrecords * nl, cu->has_peaks ? "kept" : "not kept");
+    printf("  %zu cases x %zu records x %zu levels (%.4g .. %.4g g) = %zu analyses; peaks %s\n", nc,
+           cu->nrecords, nl, cu->levels_g[0], cu->levels_g[nl - 1], nc * cu->nrecords * nl,
+           cu->has_peaks ? "kept" : "not kept");
     printf("  records:");
     for (size_t r = 0; r < cu->nrecords && r < 8; r++)
         printf(" %s", cu->record_name[r]);
     printf("%s\n", cu->nrecords > 8 ? " ..." : "");
-    printf("  run %s .. %s, %ld ranks x %ld threads, %.1f s wall, %s, method %s\n",
-           cu->start_time, cu->end_time, cu->ranks, cu->threads, cu->wall_s, cu->topology,
-           cu->method);
+    printf("  run %s .. %s, %ld ranks x %ld threads, %.1f s wall, %s, method %s\n", cu->start_time,
+           cu->end_time, cu->ranks, cu->threads, cu->wall_s, cu->topology, cu->method);
     printf("  failed analyses %llu, unsettled %llu\n", (unsigned long long)failed,
            (unsigned long long)unsettled);
     /* The stored fits (isosweep fragility), when there are any: their flags. */
@@ -204,15 +197,13 @@ int isw_cmd_show(int argc, char **argv)
 
     int rc = ISW_EXIT_OK;
     if (case_i >= 0 || where) {
-        if (isnan(pga))
-            pga = 0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1];
+        if (isnan(pga)) pga = 0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1];
         size_t l = 0;
         for (size_t i = 1; i < nl; i++)
-            if (fabs(cu->levels_g[i] - pga) < fabs(cu->levels_g[l] - pga))
-                l = i;
+            if (fabs(cu->levels_g[i] - pga) < fabs(cu->levels_g[l] - pga)) l = i;
         if (fabs(cu->levels_g[l] - pga) > 1e-9 * fmax(1.0, pga))
-            fprintf(stderr, "isosweep: %s: no level at %g g: showing the nearest, %g g\n", CMD,
-                    pga, cu->levels_g[l]);
+            fprintf(stderr, "isosweep: %s: no level at %g g: showing the nearest, %g g\n", CMD, pga,
+                    cu->levels_g[l]);
         if (case_i >= 0) {
             if ((size_t)case_i >= nc) {
                 isw_cli_error(CMD, "--case %ld: the cube has cases 0..%zu", case_i, nc - 1);
@@ -220,8 +211,7 @@ int isw_cmd_show(int argc, char **argv)
             } else {
                 print_case(cu, (size_t)case_i, l);
                 if (have_frag) print_crossing(fits, (size_t)case_i);
-                if (curves)
-                    print_curves(cu, (size_t)case_i);
+                if (curves) print_curves(cu, (size_t)case_i);
             }
         } else {
             long shown = 0, found = 0;
@@ -232,8 +222,7 @@ int isw_cmd_show(int argc, char **argv)
                     if (shown < maxn) {
                         print_case(cu, i, l);
                         if (have_frag) print_crossing(fits, i);
-                        if (curves)
-                            print_curves(cu, i);
+                        if (curves) print_curves(cu, i);
                         shown++;
                     }
                 }

@@ -54,8 +54,10 @@ static void print_flags(FILE *fp, uint32_t f)
     static const struct {
         uint32_t bit;
         const char *name;
-    } names[] = {{ISW_FLAG_UNSETTLED, "unsettled"}, {ISW_FLAG_UPLIFT, "uplift"},
-                 {ISW_FLAG_CLAMPED, "clamped"},     {ISW_FLAG_NONFINITE, "nonfinite"},
+    } names[] = {{ISW_FLAG_UNSETTLED, "unsettled"},
+                 {ISW_FLAG_UPLIFT, "uplift"},
+                 {ISW_FLAG_CLAMPED, "clamped"},
+                 {ISW_FLAG_NONFINITE, "nonfinite"},
                  {ISW_FLAG_EVENTCAP, "eventcap"}};
     int first = 1;
     fputc('[', fp);
@@ -117,8 +119,7 @@ int isw_cmd_simulate(int argc, char **argv)
         case O_FORMAT: {
             int f = isw_record_format_parse(optarg);
             if (f < 0) {
-                isw_cli_error(cmd, "--format: unknown format '%s' (auto, at2, txt2, txt1)",
-                              optarg);
+                isw_cli_error(cmd, "--format: unknown format '%s' (auto, at2, txt2, txt1)", optarg);
                 return ISW_EXIT_USAGE;
             }
             ro.format = (isw_record_format)f;
@@ -173,8 +174,7 @@ int isw_cmd_simulate(int argc, char **argv)
             help(stderr);
             return ISW_EXIT_USAGE;
         }
-        if (bad)
-            return ISW_EXIT_USAGE;
+        if (bad) return ISW_EXIT_USAGE;
     }
     if (optind < argc) {
         isw_cli_error(cmd, "unexpected argument '%s'", argv[optind]);
@@ -184,8 +184,7 @@ int isw_cmd_simulate(int argc, char **argv)
         isw_cli_error(cmd, "--record FILE is required (see --help)");
         return ISW_EXIT_USAGE;
     }
-    if (p.law == ISW_LAW_VAR && !(law_seen & 1))
-        p.r_per_m = 0.0;
+    if (p.law == ISW_LAW_VAR && !(law_seen & 1)) p.r_per_m = 0.0;
     if (ko.tail_s < 0.0) {
         isw_cli_error(cmd, "--tail: %g must be >= 0", ko.tail_s);
         return ISW_EXIT_USAGE;
@@ -227,8 +226,8 @@ int isw_cmd_simulate(int argc, char **argv)
         return isw_cli_exit_for(st);
     }
     if (json) {
-        printf("{\"peak_acc\": %.17g, \"peak_disp\": %.17g, \"residual\": %.17g, ",
-               r.peak_acc_mps2, r.peak_disp_m, r.residual_m);
+        printf("{\"peak_acc\": %.17g, \"peak_disp\": %.17g, \"residual\": %.17g, ", r.peak_acc_mps2,
+               r.peak_disp_m, r.residual_m);
         printf("\"at_rest\": %s, \"flags\": ", (r.flags & ISW_FLAG_UNSETTLED) ? "false" : "true");
         print_flags(stdout, r.flags);
         printf(", \"t_end\": %.9g, \"events\": %u, \"steps\": %u, \"clamped\": %u, ", r.t_end_s,
@@ -240,8 +239,8 @@ int isw_cmd_simulate(int argc, char **argv)
     } else {
         printf("record      %s (%zu samples, dt %g s) x %g\n", rec->source, rec->npts, rec->dt_s,
                scale);
-        printf("peak_acc    %.6f m/s^2\npeak_disp   %.6f m\nresidual    %+.6f m\n",
-               r.peak_acc_mps2, r.peak_disp_m, r.residual_m);
+        printf("peak_acc    %.6f m/s^2\npeak_disp   %.6f m\nresidual    %+.6f m\n", r.peak_acc_mps2,
+               r.peak_disp_m, r.residual_m);
         printf("at rest     %s at t = %.3f s\nflags       ",
                (r.flags & ISW_FLAG_UNSETTLED) ? "no (residual extrapolated)" : "yes", r.t_end_s);
         print_flags(stdout, r.flags);

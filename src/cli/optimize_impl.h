@@ -19,9 +19,9 @@ typedef struct isw_optrun {
     const char *csv_path;            /* every selected case, ranked first (NULL: none) */
     const char *pareto_path;         /* the Pareto set (NULL: none) */
     isw_where where[ISW_WHERE_MAX];
-    int nwhere; /* 0: every case */
-    int html;   /* text tables as HTML <table>s (report) */
-    int json;   /* one JSON object to out instead of the text (the CSV files as usual) */
+    int nwhere;         /* 0: every case */
+    int html;           /* text tables as HTML <table>s (report) */
+    int json;           /* one JSON object to out instead of the text (the CSV files as usual) */
     const char *preset; /* the preset spec started from, for the JSON (NULL: none) */
     /* results */
     long best_case;    /* the top-ranked case, -1 when none is feasible */

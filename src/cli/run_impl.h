@@ -15,9 +15,8 @@
  * (isw_records_free), *factor (isw_free) and *misfit_pct (the suite mean's worst misfit over
  * the band, for the summary) are set. Errors: those of the readers, the synthetic suite and
  * the scaling, with the record named. */
-isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
-                                isw_record ***recs, size_t *n, double **factor,
-                                double *misfit_pct, isw_err *err);
+isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths, isw_record ***recs,
+                                size_t *n, double **factor, double *misfit_pct, isw_err *err);
 
 /* For a built-in suite (source = synth), a new text (isw_free) naming its generator with its
  * parameters (and, for boore03, each record's scenario), for the cube's /records; *out NULL for

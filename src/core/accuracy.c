@@ -192,8 +192,8 @@ static const double t3_mu[] = {0.005, 0.01, 0.02, 0.1};
 static const double t3_r[] = {0.01, 0.02, 0.03, 0.04, 0.1};
 #define T3_N(a) (sizeof(a) / sizeof(a)[0])
 
-const size_t isw_acc_t3_nvalues[ISW_ACC_T3_DIMS] = {T3_N(t3_c), T3_N(t3_k), T3_N(t3_h),
-                                                    T3_N(t3_mu), T3_N(t3_r)};
+const size_t isw_acc_t3_nvalues[ISW_ACC_T3_DIMS] = {T3_N(t3_c), T3_N(t3_k), T3_N(t3_h), T3_N(t3_mu),
+                                                    T3_N(t3_r)};
 
 void isw_acc_t3_case(const size_t *x, isw_iso *p)
 {

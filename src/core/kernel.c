@@ -70,16 +70,16 @@ static inline unsigned long long kprof_ns(void)
 #define KPROF_UNIT "ns"
 #endif
 /* the parts of vstep, in its order, and what each counts */
-#define KPROF_PARTS(X)                                                                     \
-    X(SCAN, "chunk scan", "group-steps")                                                   \
-    X(PREDICT, "predictor, 1/L", "slipping chunks")                                        \
-    X(STEP, "forces, corrector", "slipping chunks")                                        \
-    X(SLIP, "tests, commit", "slipping chunks")                                            \
-    X(KINK, "kink_commit", "calls")                                                        \
-    X(HELD, "stuck lanes", "stuck chunks")                                                 \
-    X(BREAK, "break_chunk", "breakaway chunks")                                            \
-    X(FBLIST, "fallback list", "fallback lanes")                                           \
-    X(BATCH, "batch", "lanes in batches")                                                  \
+#define KPROF_PARTS(X)                                                                             \
+    X(SCAN, "chunk scan", "group-steps")                                                           \
+    X(PREDICT, "predictor, 1/L", "slipping chunks")                                                \
+    X(STEP, "forces, corrector", "slipping chunks")                                                \
+    X(SLIP, "tests, commit", "slipping chunks")                                                    \
+    X(KINK, "kink_commit", "calls")                                                                \
+    X(HELD, "stuck lanes", "stuck chunks")                                                         \
+    X(BREAK, "break_chunk", "breakaway chunks")                                                    \
+    X(FBLIST, "fallback list", "fallback lanes")                                                   \
+    X(BATCH, "batch", "lanes in batches")                                                          \
     X(SCALAR, "scalar fallback", "lanes")
 enum {
 #define X_(id, name, unit) KP_##id,
@@ -91,12 +91,12 @@ static _Thread_local unsigned long long kp_t[KP_N], kp_n[KP_N], kp_last;
 static _Atomic unsigned long long kp_tsum[KP_N], kp_nsum[KP_N];
 #define KPROF_START() (kp_last = KPROF_NOW())
 /* the time since the last mark goes to part id, which did n units of its work */
-#define KPROF_MARK(id, n)                                                                  \
-    do {                                                                                   \
-        unsigned long long now_ = KPROF_NOW();                                             \
-        kp_t[KP_##id] += now_ - kp_last;                                                   \
-        kp_n[KP_##id] += (unsigned long long)(n);                                          \
-        kp_last = now_;                                                                    \
+#define KPROF_MARK(id, n)                                                                          \
+    do {                                                                                           \
+        unsigned long long now_ = KPROF_NOW();                                                     \
+        kp_t[KP_##id] += now_ - kp_last;                                                           \
+        kp_n[KP_##id] += (unsigned long long)(n);                                                  \
+        kp_last = now_;                                                                            \
     } while (0)
 static void kprof_flush(void)
 {
@@ -121,8 +121,7 @@ __attribute__((destructor)) static void kprof_report(void)
     unsigned long long tot = 0;
     for (int k = 0; k < KP_N; k++)
         tot += kp_tsum[k];
-    if (!tot)
-        return;
+    if (!tot) return;
     fprintf(stderr, "isosweep kprof: the SIMD step, %llu %s in all\n", tot, KPROF_UNIT);
     for (int k = 0; k < KP_N; k++) {
         unsigned long long t = kp_tsum[k], n = kp_nsum[k];
@@ -151,8 +150,7 @@ static const char *const kpath_names[] = {"auto", "scalar", "generic", "avx2", "
 int isw_kpath_parse(const char *name)
 {
     for (int i = 0; i < 5; i++)
-        if (strcmp(name, kpath_names[i]) == 0)
-            return i;
+        if (strcmp(name, kpath_names[i]) == 0) return i;
     return -1;
 }
 
@@ -181,21 +179,16 @@ int isw_kpath_available(isw_kpath p)
 
 isw_kpath isw_kpath_resolve(isw_kpath p)
 {
-    if (p != ISW_KPATH_AUTO)
-        return p;
-    if (isw_kpath_available(ISW_KPATH_AVX512))
-        return ISW_KPATH_AVX512;
-    if (isw_kpath_available(ISW_KPATH_AVX2))
-        return ISW_KPATH_AVX2;
+    if (p != ISW_KPATH_AUTO) return p;
+    if (isw_kpath_available(ISW_KPATH_AVX512)) return ISW_KPATH_AVX512;
+    if (isw_kpath_available(ISW_KPATH_AVX2)) return ISW_KPATH_AVX2;
     return ISW_KPATH_GENERIC;
 }
 
 int isw_method_parse(const char *name)
 {
-    if (strcmp(name, "event") == 0)
-        return ISW_METHOD_EVENT;
-    if (strcmp(name, "paper") == 0)
-        return ISW_METHOD_PAPER;
+    if (strcmp(name, "event") == 0) return ISW_METHOD_EVENT;
+    if (strcmp(name, "paper") == 0) return ISW_METHOD_PAPER;
     if (strcmp(name, "event32") == 0) return ISW_METHOD_EVENT32;
     return -1;
 }
@@ -213,8 +206,8 @@ typedef struct lane {
     /* the force laws' constants as the pure functions take them (lane_force_consts) */
     double h1sq, kh0, kh0h1, kh0h1sq, f0, f1;
     /* state */
-    double t, x, v, acc; /* acc: x'' in the current slip, at t */
-    double s;            /* slip direction while slipping (+1/-1) */
+    double t, x, v, acc;  /* acc: x'' in the current slip, at t */
+    double s;             /* slip direction while slipping (+1/-1) */
     double fsh_st, ff_st; /* F_sh and F_f at the stuck position (x is fixed while stuck) */
     double jerk;          /* d a_s/dt at t while slipping, valid when jerk_ok */
     int jerk_ok;
@@ -315,11 +308,11 @@ ISW_PURE_INLINE brk4 break_away(double m, double fsh, double ff, double inv_m, d
  * multiplications: K h0, K h0 h1 and K h0 h1^2, and the friction law as one expression
  * (f0 + f1 |x|) N + [var] |x| F_sh / x, which is eq. 6, (mu0 + r |x|) N, with f0 = mu0,
  * f1 = r, and the closed form of eqs. 8-9, F_sh(|x|) - Vd |x| N, with f0 = 0, f1 = -Vd. */
-#define FORCE_P(L)                                                                         \
-    (L)->k, (L)->h1, (L)->h1sq, (L)->kh0, (L)->kh0h1, (L)->kh0h1sq, (L)->mg, (L)->f0,         \
-        (L)->f1, (L)->law
-#define FORCE_ARGS                                                                         \
-    double k, double h1, double h1sq, double kh0, double kh0h1, double kh0h1sq, double mg,     \
+#define FORCE_P(L)                                                                                 \
+    (L)->k, (L)->h1, (L)->h1sq, (L)->kh0, (L)->kh0h1, (L)->kh0h1sq, (L)->mg, (L)->f0, (L)->f1,     \
+        (L)->law
+#define FORCE_ARGS                                                                                 \
+    double k, double h1, double h1sq, double kh0, double kh0h1, double kh0h1sq, double mg,         \
         double f0, double f1, int var
 
 ISW_PURE_INLINE double force_eval(FORCE_ARGS, double x, double *ff, int *cl)
@@ -345,8 +338,8 @@ ISW_PURE_INLINE double stiff_eval(FORCE_ARGS, double x, double s)
 
 /* Jerk of the absolute acceleration a_s while slipping, pure: d a_s/dt (a_g' cancels out),
  * from d F_sh/dx and d F_f/dx at x. */
-ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, double v,
-                                 double acc, double s)
+ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, double v, double acc,
+                                 double s)
 {
     double d = stiff_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, s);
     return -(d * v + c * acc) * inv_m;
@@ -378,8 +371,8 @@ static inline double slip_acc(lane *L, double ag, double x, double v, double s)
 /* The jerk of a slipping state, pure and as a select (the batch's SIMD loops use it): at
  * v = 0 (a stick/slip event) the x-derivatives drop out, the same value as jerk_eval's for
  * finite forces, without its square root and divisions. */
-ISW_PURE_INLINE double jerk_at(FORCE_ARGS, double c, double inv_m, double x, double v,
-                               double acc, double s)
+ISW_PURE_INLINE double jerk_at(FORCE_ARGS, double c, double inv_m, double x, double v, double acc,
+                               double s)
 {
     double j = jerk_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, x, v, acc, s);
     return v == 0.0 ? -(c * acc) * inv_m : j;
@@ -398,8 +391,8 @@ ISW_PURE_INLINE void herm_correct(FORCE_ARGS, double c, double inv_m, double x0,
                                   double *j1, int *ncl)
 {
     double ap, dm;
-    herm_forces(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, s, xp, vp, il, &ap,
-                &dm, ncl);
+    herm_forces(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, s, xp, vp, il,
+                &ap, &dm, ncl);
     herm_solve(c, inv_m, x0, v0, a0, j0, h, vp, ap, dm, x1, v1, a1, j1);
 }
 
@@ -413,9 +406,8 @@ ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, do
                  h, s, xp, vp, inv_length(h1sq, xp), x1, v1, a1, j1, ncl);
 }
 
-static inline void herm(lane *L, double x0, double v0, double a0, double j0, double ag0,
-                        double ag1, double h, double s, double *x1, double *v1, double *a1,
-                        double *j1)
+static inline void herm(lane *L, double x0, double v0, double a0, double j0, double ag0, double ag1,
+                        double h, double s, double *x1, double *v1, double *a1, double *j1)
 {
     int n = 0;
     herm_eval(FORCE_P(L), L->c, L->inv_m, x0, v0, a0, j0, ag0, ag1, h, s, x1, v1, a1, j1, &n);
@@ -569,27 +561,22 @@ static double first_root(const double c[4], double s)
     br[nb++] = 0.0;
     /* The usual case: s*q' < 0 on [0, 1] (its quadratic's Bernstein control points are
      * negative), so [0, 1] is one monotone piece and the critical points are not needed. */
-    int mono = s * c[1] < 0.0 && s * (c[1] + c[2]) < 0.0 &&
-               s * (c[1] + 2.0 * c[2] + 3.0 * c[3]) < 0.0;
+    int mono =
+        s * c[1] < 0.0 && s * (c[1] + c[2]) < 0.0 && s * (c[1] + 2.0 * c[2] + 3.0 * c[3]) < 0.0;
     crit2 cp = crit_points(c[1], c[2], c[3]);
     int ncp = mono ? 0 : (int)cp.n;
-    if (ncp >= 1)
-        br[nb++] = cp.u0;
-    if (ncp >= 2)
-        br[nb++] = cp.u1;
+    if (ncp >= 1) br[nb++] = cp.u0;
+    if (ncp >= 2) br[nb++] = cp.u1;
     br[nb++] = 1.0;
     for (int i = 1; i < nb; i++) {
         double fhi = s * cubic(c, br[i]);
-        if (fhi > 0.0)
-            continue;
+        if (fhi > 0.0) continue;
         double lo = br[i - 1], hi = br[i], flo = s * cubic(c, lo);
-        if (fhi == 0.0 || !(flo > 0.0))
-            return hi;
+        if (fhi == 0.0 || !(flo > 0.0)) return hi;
         /* start from the secant's root: Newton needs few steps from there on a monotone piece */
         double u = (lo * fhi - hi * flo) / (fhi - flo);
         for (int it = 0; it < 60 && hi - lo > 1e-10; it++) {
-            if (!(u > lo && u < hi))
-                u = 0.5 * (lo + hi);
+            if (!(u > lo && u < hi)) u = 0.5 * (lo + hi);
             double f = s * cubic(c, u);
             if (f <= 0.0)
                 hi = u;
@@ -598,8 +585,7 @@ static double first_root(const double c[4], double s)
             double d = s * dcubic(c, u), un = d != 0.0 ? u - f / d : 0.5 * (lo + hi);
             /* Newton converges from one side: once its step is tiny, probe just across the
              * root so the bracket closes. */
-            if (fabs(un - u) < 3e-11)
-                un = f <= 0.0 ? un - 4e-11 : un + 4e-11;
+            if (fabs(un - u) < 3e-11) un = f <= 0.0 ? un - 4e-11 : un + 4e-11;
             u = un;
         }
         return hi;
@@ -621,17 +607,21 @@ static inline void peak_disp(lane *L, double x)
 
 static void hist(lane *L, double t, double ag, double as)
 {
-    if (!L->fn)
-        return;
+    if (!L->fn) return;
     double fsh, ff;
     uint32_t cl = L->clamped, fl = L->flags;
     forces(L, L->x, &fsh, &ff);
     L->clamped = cl; /* history evaluations do not count */
     L->flags = fl;
-    isw_hist_point pt = {.t_s = t, .ag_mps2 = ag, .x_m = L->x, .v_mps = L->v, .as_mps2 = as,
-                         .fsh_kn = fsh, .ff_kn = ff, .stuck = L->stuck};
-    if (L->fn(&pt, L->user) != 0)
-        L->fn = NULL;
+    isw_hist_point pt = {.t_s = t,
+                         .ag_mps2 = ag,
+                         .x_m = L->x,
+                         .v_mps = L->v,
+                         .as_mps2 = as,
+                         .fsh_kn = fsh,
+                         .ff_kn = ff,
+                         .stuck = L->stuck};
+    if (L->fn(&pt, L->user) != 0) L->fn = NULL;
 }
 
 /* Interior peak of |a_s| on a slip step over h from x'' = a0 (jerk jr0) to a1 (jerk jr1);
@@ -657,8 +647,7 @@ static void slip_step_peak(lane *L, double a0, double jr0, double ag0, double a1
     }
     /* Bernstein control points bound the cubic: skip when it cannot beat the peak. */
     double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
-    if (b1 <= L->pa && b2 <= L->pa)
-        return;
+    if (b1 <= L->pa && b2 <= L->pa) return;
     cub4 c = hermite4(as0, jr0 * h, as1, jr1 * h);
     peak_acc(L, cubic_interior_absmax(c.c0, c.c1, c.c2, c.c3));
 }
@@ -792,17 +781,15 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
             if (v0 == 0.0) {
                 /* Slip starting at rest: divide out the root at u = 0 (v = u q(u)). */
                 double q[4] = {c[1], c[2], c[3], 0.0};
-                if (s * q[0] <= 0.0)
-                    q[0] = 0.0; /* breakaway at the threshold: x'' = 0 there */
+                if (s * q[0] <= 0.0) q[0] = 0.0; /* breakaway at the threshold: x'' = 0 there */
                 if (q[0] == 0.0) {
                     /* double root at 0: v = u^2 (c2 + c3 u) */
                     double r[4] = {q[1], q[2], 0.0, 0.0};
                     if (s * r[0] > 0.0 && s * (r[0] + r[1]) > 0.0)
                         uc = -1.0; /* linear and positive at both ends: no zero */
                     else
-                        uc = s * r[0] <= 0.0
-                                 ? (s * (r[0] + r[1]) <= 0.0 ? 1e-9 : first_root(r, s))
-                                 : first_root(r, s);
+                        uc = s * r[0] <= 0.0 ? (s * (r[0] + r[1]) <= 0.0 ? 1e-9 : first_root(r, s))
+                                             : first_root(r, s);
                 } else if (s * (q[0] + 0.5 * q[1]) > 0.0 && s * (q[0] + q[1] + q[2]) > 0.0) {
                     uc = -1.0; /* the quadratic's Bernstein control points prove no zero */
                 } else {
@@ -837,11 +824,9 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
         L->x = xc;
         L->v = 0.0;
         L->t = ta + hc;
-        if (L->t >= t1)
-            L->t = t1; /* the event sits on the step end */
+        if (L->t >= t1) L->t = t1; /* the event sits on the step end */
         at_rest_event(L, agc, fshc, ffc);
-        if (L->in_tail && L->stuck)
-            return; /* at rest for good: the caller stops */
+        if (L->in_tail && L->stuck) return; /* at rest for good: the caller stops */
         if (++nev > MAX_EVENTS_PER_STEP) {
             L->flags |= ISW_FLAG_EVENTCAP;
             nev = -1000000;
@@ -879,8 +864,7 @@ static void step_paper(lane *L, double t1, double ag0)
         turning_point(L);
     } else {
         double vn = L->v + acc * h;
-        if (vn * s < 0.0)
-            turning_point(L);
+        if (vn * s < 0.0) turning_point(L);
         L->v = vn;
         L->s = vn > 0.0 ? 1.0 : (vn < 0.0 ? -1.0 : s);
         L->x += L->v * h;
@@ -893,14 +877,11 @@ static void step_paper(lane *L, double t1, double ag0)
 /* Aitken's delta-squared limit of the last three turning points (MODEL.md). */
 static double aitken_limit(const lane *L)
 {
-    if (L->ntp < 2)
-        return L->x;
-    if (L->ntp < 3)
-        return 0.5 * (L->tp[1] + L->tp[2]);
+    if (L->ntp < 2) return L->x;
+    if (L->ntp < 3) return 0.5 * (L->tp[1] + L->tp[2]);
     double x0 = L->tp[0], x1 = L->tp[1], x2 = L->tp[2];
     double den = x2 - 2.0 * x1 + x0;
-    if (fabs(den) < 1e-300)
-        return 0.5 * (x1 + x2);
+    if (fabs(den) < 1e-300) return 0.5 * (x1 + x2);
     double lim = x2 - (x2 - x1) * (x2 - x1) / den;
     /* The limit lies between the last two turning points of a decaying oscillation. */
     double lo = x1 < x2 ? x1 : x2, hi = x1 < x2 ? x2 : x1;
@@ -936,8 +917,7 @@ static void lane_init(lane *L, const isw_iso *p, double scale)
 /* Is the lane at rest for good in the tail (a_g = 0)? */
 static int settled(lane *L)
 {
-    if (!L->stuck)
-        return 0;
+    if (!L->stuck) return 0;
     if (L->paper) {
         double fsh, ff;
         forces(L, L->x, &fsh, &ff);
@@ -983,8 +963,7 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
         size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
         /* a_g jumps to zero after the last sample: a stuck a_s jumps with it, a slipping one
          * is continuous (only x'' jumps). */
-        if (!L->stuck)
-            L->acc = slip_acc(L, 0.0, L->x, L->v, L->s);
+        if (!L->stuck) L->acc = slip_acc(L, 0.0, L->x, L->v, L->s);
         L->jerk_ok = 0;
         hist(L, t_end, 0.0, L->stuck ? 0.0 : L->acc);
         for (size_t k = 0; k < ntail && !settled(L); k++) {
@@ -993,11 +972,9 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
                 step_paper(L, t1, 0.0);
             else
                 step_event(L, t1, 0.0, 0.0, NULL);
-            if (!(L->in_tail && L->stuck))
-                hist(L, L->t, 0.0, L->stuck ? 0.0 : L->acc);
+            if (!(L->in_tail && L->stuck)) hist(L, L->t, 0.0, L->stuck ? 0.0 : L->acc);
         }
-        if (!settled(L))
-            L->flags |= ISW_FLAG_UNSETTLED;
+        if (!settled(L)) L->flags |= ISW_FLAG_UNSETTLED;
     }
     finish(L, out);
 }
@@ -1009,8 +986,7 @@ static void finish(lane *L, isw_result *out)
     out->peak_disp_m = L->pd;
     out->residual_m = (L->flags & ISW_FLAG_UNSETTLED) ? aitken_limit(L) : L->x;
     out->t_end_s = L->t;
-    if (!isfinite(out->peak_acc_mps2) || !isfinite(out->peak_disp_m) ||
-        !isfinite(out->residual_m))
+    if (!isfinite(out->peak_acc_mps2) || !isfinite(out->peak_disp_m) || !isfinite(out->residual_m))
         L->flags |= ISW_FLAG_NONFINITE;
     out->flags = L->flags;
     out->events = L->events;
@@ -1022,9 +998,9 @@ static void finish(lane *L, isw_result *out)
 
 #define VW ISW_LANES
 /* Lane i's parameters as the pure functions take them (FORCE_P's, then C and 1/m). */
-#define GROUP_P(G, i)                                                                      \
-    (G)->k[i], (G)->h1[i], (G)->h1sq[i], (G)->kh0[i], (G)->kh0h1[i], (G)->kh0h1sq[i],         \
-        (G)->mg[i], (G)->f0[i], (G)->f1[i], (G)->law[i], (G)->c[i], (G)->inv_m[i]
+#define GROUP_P(G, i)                                                                              \
+    (G)->k[i], (G)->h1[i], (G)->h1sq[i], (G)->kh0[i], (G)->kh0h1[i], (G)->kh0h1sq[i], (G)->mg[i],  \
+        (G)->f0[i], (G)->f1[i], (G)->law[i], (G)->c[i], (G)->inv_m[i]
 #define VCH 16          /* lanes per chunk: two AVX-512 vectors, four AVX2 ones */
 #define VNCH (VW / VCH) /* chunks per group */
 
@@ -1034,8 +1010,8 @@ static void finish(lane *L, isw_result *out)
  * (one pass of step_event's loop) follows the lane state. */
 typedef struct vbatch {
     int gi[VW]; /* the group lane of batch lane j (padding lanes copy gi[0]) */
-    double k[VW], c[VW], h1[VW], h1sq[VW], kh0[VW], kh0h1[VW], kh0h1sq[VW], mg[VW], f0[VW],
-        f1[VW], inv_m[VW], m[VW];
+    double k[VW], c[VW], h1[VW], h1sq[VW], kh0[VW], kh0h1[VW], kh0h1sq[VW], mg[VW], f0[VW], f1[VW],
+        inv_m[VW], m[VW];
     int law[VW];
     double t0[VW], ag0[VW], ag1[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
@@ -1056,8 +1032,8 @@ typedef struct vbatch {
  * counters, flags). */
 typedef struct vgroup {
     lane L[VW];
-    double k[VW], c[VW], h1[VW], h1sq[VW], kh0[VW], kh0h1[VW], kh0h1sq[VW], mg[VW], f0[VW],
-        f1[VW], inv_m[VW], m[VW];
+    double k[VW], c[VW], h1[VW], h1sq[VW], kh0[VW], kh0h1[VW], kh0h1sq[VW], mg[VW], f0[VW], f1[VW],
+        inv_m[VW], m[VW];
     double scale[VW];
     int law[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
@@ -1083,8 +1059,8 @@ typedef struct vgroup {
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
     double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */
-    int nw;     /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
-    int uconst; /* every live lane has the constant friction law */
+    int nw;      /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
+    int uconst;  /* every live lane has the constant friction law */
     vbatch B;
 } vgroup;
 
@@ -1258,8 +1234,7 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
          * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
         int kz = f32 ? crosses_zero_f(G->x_f[i], G->px1_f[i]) : crosses_zero(G->x[i], G->px1[i]);
         int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
-        if (!kq)
-            continue;
+        if (!kq) continue;
         if (f32) lanes_to_double(G, i, 1);
         double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], x1 = G->px1[i], a1 = G->pa1[i];
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
@@ -1579,8 +1554,7 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
             }
             any |= G->live[i];
         }
-        if (!any)
-            break;
+        if (!any) break;
         double t1 = t_end + (double)(k + 1) * h;
         G->tnow = tprev;
         if (f32)
@@ -1598,16 +1572,14 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
         L->steps += (uint32_t)G->nsteps[i];
         L->events += (uint32_t)G->nev[i];
         count_clamps(L, G->ncl[i]);
-        if (!(L->stuck && fabs(L->fsh_st) <= L->ff_st))
-            L->flags |= ISW_FLAG_UNSETTLED;
+        if (!(L->stuck && fabs(L->fsh_st) <= L->ff_st)) L->flags |= ISW_FLAG_UNSETTLED;
         finish(L, &out[idx[i]]);
     }
 }
 
 static isw_status check_args(const isw_kopts *o, size_t npts, double dt_s, isw_err *err)
 {
-    if (npts < 1)
-        return isw_err_set(err, ISW_ERR_RANGE, "kernel: empty record");
+    if (npts < 1) return isw_err_set(err, ISW_ERR_RANGE, "kernel: empty record");
     if (!(dt_s > 0.0) || !isfinite(dt_s))
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: time step %g must be > 0", dt_s);
     if (o->substeps < 1)
@@ -1651,8 +1623,7 @@ static void failed_result(isw_result *out, uint32_t flag)
  * decided once per analysis instead of in the time loop. */
 static int uplift_result(const isw_iso *p, isw_result *out)
 {
-    if (p->h0_m >= 0.0 && isw_normal_kn(p, 0.0) > 0.0)
-        return 0;
+    if (p->h0_m >= 0.0 && isw_normal_kn(p, 0.0) > 0.0) return 0;
     failed_result(out, ISW_FLAG_UPLIFT);
     return 1;
 }
@@ -1662,13 +1633,11 @@ static int uplift_result(const isw_iso *p, isw_result *out)
  * whole scaled record stays below that, the answer is a_s = a_g, x = 0 with no integration.
  * The margin keeps borderline cases (rounding in sub-step interpolation) on the integrated
  * path, which then gives the same answer. */
-static int rigid_result(const isw_iso *p, double scale, double amax, double t_end,
-                        isw_result *out)
+static int rigid_result(const isw_iso *p, double scale, double amax, double t_end, isw_result *out)
 {
     double ff0 = isw_friction_ffh_kn(p, 0.0);
     double pa = fabs(scale * amax);
-    if (!(p->mass_t * pa <= ff0 * (1.0 - 1e-12)))
-        return 0;
+    if (!(p->mass_t * pa <= ff0 * (1.0 - 1e-12))) return 0;
     memset(out, 0, sizeof *out);
     out->peak_acc_mps2 = pa;
     out->t_end_s = t_end;
@@ -1680,8 +1649,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
                           isw_err *err)
 {
     isw_status st = check_args(o, npts, dt_s, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     int finite;
     double amax = scan_record(acc, npts, &finite), t_end = (double)(npts - 1) * dt_s;
     isw_kpath path = isw_kpath_resolve(o->path);
@@ -1695,8 +1663,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     if (lanes) {
         G = aligned_alloc(64, (sizeof *G + 63) / 64 * 64);
         if (!G)
-            return isw_err_set(err, ISW_ERR_NOMEM, "kernel: out of memory (%zu bytes)",
-                               sizeof *G);
+            return isw_err_set(err, ISW_ERR_NOMEM, "kernel: out of memory (%zu bytes)", sizeof *G);
         memset(&G->B, 0, sizeof G->B); /* the batch's padding lanes compute on these */
         /* (only the one-step-per-sample loop retires lanes: see retire_at_rest) */
         if (o->substeps == 1 && rest_tab_init(&T, acc, npts)) {
@@ -1712,8 +1679,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
             failed_result(&out[i], ISW_FLAG_NONFINITE);
             continue;
         }
-        if (uplift_result(&sets[i], &out[i]))
-            continue;
+        if (uplift_result(&sets[i], &out[i])) continue;
         if (event && rigid_result(&sets[i], scale_mps2[i], amax, t_end, &out[i])) continue;
         if (!lanes) {
             lane L;
@@ -1747,16 +1713,14 @@ isw_status isw_kernel_simulate(const isw_kopts *o, const isw_iso *p, double scal
                                void *user, isw_result *out, isw_err *err)
 {
     isw_status st = check_args(o, npts, dt_s, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     int finite;
     double amax = scan_record(acc, npts, &finite);
     if (!finite || !isfinite(scale_mps2)) {
         failed_result(out, ISW_FLAG_NONFINITE);
         return ISW_OK;
     }
-    if (uplift_result(p, out))
-        return ISW_OK;
+    if (uplift_result(p, out)) return ISW_OK;
     if (!fn && o->method != ISW_METHOD_PAPER &&
         rigid_result(p, scale_mps2, amax, (double)(npts - 1) * dt_s, out))
         return ISW_OK;

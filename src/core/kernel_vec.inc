@@ -34,9 +34,10 @@
  * its operations (the development machine, AMD EPYC, CPU family 26, Zen 5, has full 512-bit
  * pipes), so it runs in stages, each a loop of short chains over all slipping chunks (kernel.c,
  * before predict_chunk: why, and what isw_bench_kstep measures), in double, uncontracted:
- * letting GCC contract multiply-adds into FMAs made the kernel 25 % slower. With the kernel's profile (cmake -DISW_KPROF=ON), on 24 Table 3
- * cases x 100 levels x 20 FEMA records: the step's stages about 25 % of the kernel's time,
- * its tests and commit 20 %, the batched fallback 35 % (README, performance).
+ * letting GCC contract multiply-adds into FMAs made the kernel 25 % slower. With the kernel's
+ * profile (cmake -DISW_KPROF=ON), on 24 Table 3 cases x 100 levels x 20 FEMA records: the step's
+ * stages about 25 % of the kernel's time, its tests and commit 20 %, the batched fallback 35 %
+ * (README, performance).
  *
  * Why a batch. A fallback lane in scalar code costs 300-1000 cycles of latency-bound,
  * branchy work (root search, a step after a reversal or a breakaway); in VEC_BATCH the
@@ -72,8 +73,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
     for (int j = 0; j < nf; j++) {
         int i = B->gi[j];
         const lane *L = &G->L[i];
-        if (f32)
-            lanes_to_double(G, i, 1); /* (a slipping lane's state is the float one) */
+        if (f32) lanes_to_double(G, i, 1); /* (a slipping lane's state is the float one) */
         B->k[j] = G->k[i];
         B->c[j] = G->c[i];
         B->h1[j] = G->h1[i];
@@ -125,9 +125,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             any |= B->act[j];
             anys |= B->act[j] & B->stuck[j];
         }
-        if (!any)
-            break;
-        /* A stuck lane: stays stuck to t1, or breaks away at the exact instant. */
+        if (!any) break;
+            /* A stuck lane: stays stuck to t1, or breaks away at the exact instant. */
 #pragma omp simd
         for (int j = 0; j < (anys ? nb : 0); j++) {
             int a = B->act[j] & B->stuck[j];
@@ -177,8 +176,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             anyslip |= a;
             anyrk |= a & !usepre;
         }
-        if (!anyslip)
-            continue;
+        if (!anyslip) continue;
         if (anyrk) {
 #pragma omp simd
             for (int j = 0; j < nb; j++) {
@@ -227,7 +225,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
 #pragma omp simd
         for (int j = 0; j < (anyroot ? nb : 0); j++) {
             double s = B->s[j], P0 = B->P0[j], P1 = B->P1[j], P2 = B->P2[j], P3 = B->P3[j];
-            int mono = (s * P1 < 0.0) & (s * (P1 + P2) < 0.0) & (s * (P1 + 2.0 * P2 + 3.0 * P3) < 0.0);
+            int mono =
+                (s * P1 < 0.0) & (s * (P1 + P2) < 0.0) & (s * (P1 + 2.0 * P2 + 3.0 * P3) < 0.0);
             crit2 cp = crit_points(P1, P2, P3);
             double ncp = mono ? 0.0 : cp.n;
             double b1 = ncp == 0.0 ? 1.0 : cp.u0, b2 = ncp == 1.0 ? 1.0 : cp.u1;
@@ -278,8 +277,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
                 B->u[j] = on ? up : u;
                 more |= on;
             }
-            if (!more)
-                break;
+            if (!more) break;
         }
         /* The state at the zero (cubic Hermite of x) and the forces there, and the arguments
          * of slip_step_peak: to the zero, or over the whole step. */
@@ -293,9 +291,9 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             double hc = uc * h, agc = aga + (g1 - aga) * uc;
             cub4 cx = hermite4(x0, h * v0, x1, h * v1);
             double xc = cubic4(cx.c0, cx.c1, cx.c2, cx.c3, uc), ffc;
-            double fshc = force_eval(B->k[j], B->h1[j], B->h1sq[j], B->kh0[j], B->kh0h1[j],
-                                     B->kh0h1sq[j], B->mg[j], B->f0[j], B->f1[j], B->law[j], xc,
-                                     &ffc, &ncl);
+            double fshc =
+                force_eval(B->k[j], B->h1[j], B->h1sq[j], B->kh0[j], B->kh0h1[j], B->kh0h1sq[j],
+                           B->mg[j], B->f0[j], B->f1[j], B->law[j], xc, &ffc, &ncl);
             double ac = -agc - (fshc + B->c[j] * 0.0 + s * ffc) * B->inv_m[j];
             B->uc[j] = uc;
             B->ev[j] = ev;
@@ -352,8 +350,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         for (int j = 0; j < (anykk ? nb : 0); j++) {
             double ue = B->ev[j] ? B->uc[j] : 1.0;
             double pk = kink_peak(GROUP_P(B, j), B->s[j], B->x[j], B->v[j], B->x1[j], B->v1[j],
-                                  B->acc[j], B->a1[j], B->h[j], ue, B->aga[j], B->ag1[j],
-                                  B->as0[j], B->jr0[j], B->as1[j], B->jr1[j], B->pa[j]);
+                                  B->acc[j], B->a1[j], B->h[j], ue, B->aga[j], B->ag1[j], B->as0[j],
+                                  B->jr0[j], B->as1[j], B->jr1[j], B->pa[j]);
             B->pa[j] = B->kk[j] ? pk : B->pa[j];
         }
         /* The commit: the step's end, or the zero and at_rest_event (stick or reverse). */
@@ -424,10 +422,8 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
         L->events += (uint32_t)B->dev[j];
         L->steps++;
         count_clamps(L, B->ncl[j]);
-        if (B->cap[j])
-            L->flags |= ISW_FLAG_EVENTCAP;
-        if (f32)
-            lanes_to_float(G, i, 1);
+        if (B->cap[j]) L->flags |= ISW_FLAG_EVENTCAP;
+        if (f32) lanes_to_float(G, i, 1);
         if (B->act[j]) {
 #ifdef BATCH_HANDOVER_HOOK
             BATCH_HANDOVER_HOOK(); /* tests only */
@@ -437,8 +433,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             step_event_from(L, B->t0[j], t1, B->ag0[j], B->ag1[j], B->haspre[j] ? &pre : NULL,
                             B->nev[j]);
             vgroup_from_lane(G, i);
-            if (f32)
-                lanes_to_float(G, i, 1);
+            if (f32) lanes_to_float(G, i, 1);
         }
     }
 }
@@ -469,9 +464,10 @@ VEC_FN VEC_SCALE32(const vgroup *G, double a, double *ag, float *agf)
 #ifdef VEC_TARGET_ATTR
 VEC_TARGET_ATTR
 #endif
-static inline __attribute__((always_inline)) void
-VEC_BODY(vgroup *G, double t1, double h, const double *ag0, const double *ag1, const float *agf0,
-         const float *agf1, const int f32)
+static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1, double h,
+                                                           const double *ag0, const double *ag1,
+                                                           const float *agf0, const float *agf1,
+                                                           const int f32)
 {
     int act[VNCH], hld[VNCH], brk[VNCH], nact = 0, nhld = 0, nbrk = 0;
     const int nch = G->nw / VCH;
@@ -570,8 +566,7 @@ VEC_BODY(vgroup *G, double t1, double h, const double *ag0, const double *ag1, c
      * their chunks marked for a scan. */
     int nf = 0;
     for (int c = 0; c < nch; c++) {
-        if (!G->cfb[c])
-            continue;
+        if (!G->cfb[c]) continue;
         for (int i = c * VCH; i < (c + 1) * VCH; i++) {
             G->B.gi[nf] = i; /* (branch-free: kept when the lane falls back) */
             nf += G->fb[i];
@@ -591,15 +586,13 @@ VEC_BODY(vgroup *G, double t1, double h, const double *ag0, const double *ag1, c
     for (int q = 0; q < nf; q++) {
         int i = G->B.gi[q];
         lane *L = &G->L[i];
-        if (f32)
-            lanes_to_double(G, i, 1);
+        if (f32) lanes_to_double(G, i, 1);
         slip_pre pre = {G->px1[i], G->pv1[i], G->pa1[i], G->pjr1[i], G->pncl[i]};
         G->t[i] = G->tnow;
         vgroup_to_lane(G, i);
         step_event(L, t1, ag0[i], ag1[i], L->stuck || !L->jerk_ok ? NULL : &pre);
         vgroup_from_lane(G, i);
-        if (f32)
-            lanes_to_float(G, i, 1);
+        if (f32) lanes_to_float(G, i, 1);
     }
     KPROF_MARK(SCALAR, nf);
 }

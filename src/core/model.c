@@ -33,8 +33,9 @@ isw_status isw_iso_check(const isw_iso *p, isw_err *err)
         return isw_err_set(err, ISW_ERR_RANGE, "unknown friction law %d", (int)p->law);
     /* N(x) is smallest at x = 0 when the spring is compressed there (h0 > h1). */
     if (!(isw_normal_kn(p, 0.0) > 0.0))
-        return isw_err_set(err, ISW_ERR_RANGE,
-                           "normal force m g + K (h1 - h0) = %g kN is not positive (uplift at rest)",
-                           isw_normal_kn(p, 0.0));
+        return isw_err_set(
+            err, ISW_ERR_RANGE,
+            "normal force m g + K (h1 - h0) = %g kN is not positive (uplift at rest)",
+            isw_normal_kn(p, 0.0));
     return ISW_OK;
 }

@@ -56,7 +56,7 @@ static nj_coef nj_coefficients(double w, double z, double h)
     double t1 = (2.0 * z * z - 1.0) / (w * w * h);
     double t2 = 2.0 * z / (w * w * w * h);
     double w2 = 1.0 / (w * w);
-    double cr = c - r * s;             /* E*(C - r S) is the velocity's free decay shape */
+    double cr = c - r * s; /* E*(C - r S) is the velocity's free decay shape */
     double ds = wd * s + z * w * c;
     nj_coef k;
     k.a11 = e * (r * s + c);
@@ -83,16 +83,14 @@ static double hermite_peak(double u0, double v0, double u1, double v1, double h)
     double roots[2];
     int nr = 0;
     if (fabs(qa) < 1e-300 || fabs(qa) * 1e12 < fabs(qb)) {
-        if (qb != 0.0)
-            roots[nr++] = -qc / qb;
+        if (qb != 0.0) roots[nr++] = -qc / qb;
     } else {
         double disc = qb * qb - 4.0 * qa * qc;
         if (disc >= 0.0) {
             /* the numerically stable pair of roots */
             double q = -0.5 * (qb + (qb >= 0.0 ? sqrt(disc) : -sqrt(disc)));
             roots[nr++] = q / qa;
-            if (q != 0.0)
-                roots[nr++] = qc / q;
+            if (q != 0.0) roots[nr++] = qc / q;
         }
     }
     for (int i = 0; i < nr; i++) {
@@ -107,11 +105,9 @@ static double hermite_peak(double u0, double v0, double u1, double v1, double h)
 
 static isw_status check_args(size_t npts, double dt_s, double zeta, isw_err *err)
 {
-    if (npts == 0)
-        return isw_err_set(err, ISW_ERR_RANGE, "response spectrum: empty record");
+    if (npts == 0) return isw_err_set(err, ISW_ERR_RANGE, "response spectrum: empty record");
     if (!(dt_s > 0.0) || !isfinite(dt_s))
-        return isw_err_set(err, ISW_ERR_RANGE, "response spectrum: time step %g must be > 0",
-                           dt_s);
+        return isw_err_set(err, ISW_ERR_RANGE, "response spectrum: time step %g must be > 0", dt_s);
     if (!(zeta >= 0.0 && zeta < 1.0))
         return isw_err_set(err, ISW_ERR_RANGE,
                            "response spectrum: damping ratio %g must be in [0, 1)", zeta);
@@ -130,8 +126,8 @@ static double peak_abs(const double *a, size_t n)
 
 /* One exact Nigam-Jennings step from (u, v) under excitation s0 -> s1, raising *umax by |u| at
  * the step end and, in in-step mode, by the Hermite peak where v changes sign. */
-static inline void nj_step(const nj_coef *k, double h, int hermite, double s0, double s1,
-                           double *u, double *v, double *umax)
+static inline void nj_step(const nj_coef *k, double h, int hermite, double s0, double s1, double *u,
+                           double *v, double *umax)
 {
     double un = k->a11 * *u + k->a12 * *v + k->b11 * s0 + k->b12 * s1;
     double vn = k->a21 * *u + k->a22 * *v + k->b21 * s0 + k->b22 * s1;
@@ -162,8 +158,7 @@ static double max_abs_u(const double *acc_g, size_t npts, double dt_s, double w,
     for (size_t i = 0; i + 1 < npts; i++) {
         double a0 = acc_g[i], da = (acc_g[i + 1] - a0) * inv_m;
         for (unsigned j = 0; j < m; j++)
-            nj_step(&k, h, hermite, a0 + da * (double)j, a0 + da * (double)(j + 1), &u, &v,
-                    &umax);
+            nj_step(&k, h, hermite, a0 + da * (double)j, a0 + da * (double)(j + 1), &u, &v, &umax);
     }
     return umax;
 }
@@ -218,8 +213,7 @@ isw_status isw_psa_compute(const double *acc_g, size_t npts, double dt_s, const 
     isw_psa_opts d = isw_psa_opts_default();
     const isw_psa_opts *o = opts ? opts : &d;
     isw_status st = check_args(npts, dt_s, o->zeta, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     if (!(o->min_pts_per_period >= 1.0 && o->min_pts_per_period <= 1000.0))
         return isw_err_set(err, ISW_ERR_RANGE,
                            "response spectrum: points per period %g must be in [1, 1000]",
@@ -269,8 +263,8 @@ isw_status isw_psa_record(const isw_record *rec, const double *periods_s, size_t
                           const isw_psa_opts *opts, double *psa_g, isw_err *err)
 {
     ISW_ASSERT(rec != NULL);
-    isw_status st = isw_psa_compute(rec->acc_g, rec->npts, rec->dt_s, periods_s, nper, opts,
-                                    psa_g, err);
+    isw_status st =
+        isw_psa_compute(rec->acc_g, rec->npts, rec->dt_s, periods_s, nper, opts, psa_g, err);
     if (st != ISW_OK && err) {
         char msg[sizeof err->msg];
         snprintf(msg, sizeof msg, "%s", err->msg);
@@ -283,8 +277,7 @@ isw_status isw_sdof_response(const double *acc_g, size_t npts, double dt_s, doub
                              double zeta, double *u_out, double *v_out, isw_err *err)
 {
     isw_status st = check_args(npts, dt_s, zeta, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     if (!(period_s > 0.0) || !isfinite(period_s))
         return isw_err_set(err, ISW_ERR_RANGE, "oscillator: period %g s must be > 0", period_s);
     nj_coef k = nj_coefficients(2.0 * ISW_PI / period_s, zeta, dt_s);
@@ -306,11 +299,9 @@ isw_status isw_sdof_response(const double *acc_g, size_t npts, double dt_s, doub
 
 void isw_periods_fill(double lo_s, double hi_s, size_t n, int log_spaced, double *out_s)
 {
-    if (n == 0)
-        return;
+    if (n == 0) return;
     out_s[0] = lo_s;
-    if (n == 1)
-        return;
+    if (n == 1) return;
     double llo = log_spaced ? log(lo_s) : lo_s, lhi = log_spaced ? log(hi_s) : hi_s;
     for (size_t i = 1; i + 1 < n; i++) {
         double x = llo + (lhi - llo) * (double)i / (double)(n - 1);
@@ -323,15 +314,13 @@ static int parse_num(const char *s, const char *end, double *out)
 {
     char buf[64];
     size_t len = (size_t)(end - s);
-    if (len == 0 || len >= sizeof buf)
-        return -1;
+    if (len == 0 || len >= sizeof buf) return -1;
     memcpy(buf, s, len);
     buf[len] = '\0';
     char *e = NULL;
     errno = 0;
     double v = strtod(buf, &e);
-    if (e == buf || *e != '\0' || errno == ERANGE || !isfinite(v))
-        return -1;
+    if (e == buf || *e != '\0' || errno == ERANGE || !isfinite(v)) return -1;
     *out = v;
     return 0;
 }
@@ -356,20 +345,18 @@ isw_status isw_periods_parse(const char *spec, double **out_s, size_t *n, isw_er
             nend -= 3;
         }
         double nd;
-        if (parse_num(spec, c1, &lo) || parse_num(c1 + 1, c2, &hi) ||
-            parse_num(ntext, nend, &nd))
+        if (parse_num(spec, c1, &lo) || parse_num(c1 + 1, c2, &hi) || parse_num(ntext, nend, &nd))
             return isw_err_set(err, ISW_ERR_PARSE, "periods '%s': not a number", spec);
         if (nd != floor(nd) || nd < 2 || nd > ISW_MAX_PERIODS)
             return isw_err_set(err, ISW_ERR_RANGE,
                                "periods '%s': count must be an integer in [2, %d]", spec,
                                ISW_MAX_PERIODS);
         if (!(hi > lo) || lo < 0.0 || (log_spaced && !(lo > 0.0)))
-            return isw_err_set(err, ISW_ERR_RANGE,
-                               "periods '%s': need 0 %s A < B", spec, log_spaced ? "<" : "<=");
+            return isw_err_set(err, ISW_ERR_RANGE, "periods '%s': need 0 %s A < B", spec,
+                               log_spaced ? "<" : "<=");
         size_t cnt = (size_t)nd;
         double *p = isw_alloc(cnt * sizeof *p);
-        if (!p)
-            return isw_err_set(err, ISW_ERR_NOMEM, "periods '%s': out of memory", spec);
+        if (!p) return isw_err_set(err, ISW_ERR_NOMEM, "periods '%s': out of memory", spec);
         isw_periods_fill(lo, hi, cnt, log_spaced, p);
         *out_s = p;
         *n = cnt;
@@ -381,25 +368,23 @@ isw_status isw_periods_parse(const char *spec, double **out_s, size_t *n, isw_er
     if (cnt > ISW_MAX_PERIODS)
         return isw_err_set(err, ISW_ERR_RANGE, "periods: more than %d values", ISW_MAX_PERIODS);
     double *p = isw_alloc(cnt * sizeof *p);
-    if (!p)
-        return isw_err_set(err, ISW_ERR_NOMEM, "periods '%s': out of memory", spec);
+    if (!p) return isw_err_set(err, ISW_ERR_NOMEM, "periods '%s': out of memory", spec);
     const char *s = spec;
     for (size_t i = 0; i < cnt; i++) {
         const char *e = strchr(s, ',');
-        if (!e)
-            e = s + strlen(s);
+        if (!e) e = s + strlen(s);
         while (s < e && (*s == ' ' || *s == '\t'))
             s++;
         if (parse_num(s, e, &p[i]) != 0) {
             isw_free(p);
-            return isw_err_set(err, ISW_ERR_PARSE, "periods '%s': value %zu is not a number",
-                               spec, i + 1);
+            return isw_err_set(err, ISW_ERR_PARSE, "periods '%s': value %zu is not a number", spec,
+                               i + 1);
         }
         if (p[i] < 0.0) {
             double bad = p[i];
             isw_free(p);
-            return isw_err_set(err, ISW_ERR_RANGE, "periods '%s': period %g s is negative",
-                               spec, bad);
+            return isw_err_set(err, ISW_ERR_RANGE, "periods '%s': period %g s is negative", spec,
+                               bad);
         }
         s = *e ? e + 1 : e;
     }
@@ -412,14 +397,10 @@ isw_status isw_periods_parse(const char *spec, double **out_s, size_t *n, isw_er
 
 int isw_gb_tail_parse(const char *name)
 {
-    if (strcmp(name, "constant_sd") == 0)
-        return ISW_GB_TAIL_SD;
-    if (strcmp(name, "linear") == 0)
-        return ISW_GB_TAIL_LINEAR;
-    if (strcmp(name, "clamp") == 0)
-        return ISW_GB_TAIL_CLAMP;
-    if (strcmp(name, "none") == 0)
-        return ISW_GB_TAIL_NONE;
+    if (strcmp(name, "constant_sd") == 0) return ISW_GB_TAIL_SD;
+    if (strcmp(name, "linear") == 0) return ISW_GB_TAIL_LINEAR;
+    if (strcmp(name, "clamp") == 0) return ISW_GB_TAIL_CLAMP;
+    if (strcmp(name, "none") == 0) return ISW_GB_TAIL_NONE;
     return -1;
 }
 
@@ -436,16 +417,14 @@ double isw_gb50011_tg_s(const char *site, int group)
     static const double tg[3][5] = {{0.20, 0.25, 0.35, 0.45, 0.65},
                                     {0.25, 0.30, 0.40, 0.55, 0.75},
                                     {0.30, 0.35, 0.45, 0.65, 0.90}};
-    if (group < 1 || group > 3 || !site)
-        return -1.0;
+    if (group < 1 || group > 3 || !site) return -1.0;
     for (int i = 0; i < 5; i++)
-        if (strcmp(site, sites[i]) == 0)
-            return tg[group - 1][i];
+        if (strcmp(site, sites[i]) == 0) return tg[group - 1][i];
     return -1.0;
 }
 
-isw_status isw_gb50011_init(isw_gb50011 *gb, const char *site, int group, double zeta,
-                            double pga_g, isw_gb_tail tail, isw_err *err)
+isw_status isw_gb50011_init(isw_gb50011 *gb, const char *site, int group, double zeta, double pga_g,
+                            isw_gb_tail tail, isw_err *err)
 {
     double tg = isw_gb50011_tg_s(site, group);
     if (tg < 0.0)
@@ -475,11 +454,9 @@ isw_status isw_gb50011_init(isw_gb50011 *gb, const char *site, int group, double
 double isw_gb50011_sa_g(const isw_gb50011 *gb, double t)
 {
     double am = gb->alpha_max, tg = gb->tg_s, e2 = gb->eta2;
-    if (!(t >= 0.0))
-        return NAN;
+    if (!(t >= 0.0)) return NAN;
     if (t > 6.0) {
-        if (gb->tail == ISW_GB_TAIL_NONE)
-            return NAN;
+        if (gb->tail == ISW_GB_TAIL_NONE) return NAN;
         if (gb->tail == ISW_GB_TAIL_SD) /* Sd(T) = Sd(6 s): Sa scales as T^-2 */
             return isw_gb50011_sa_g(gb, 6.0) * (6.0 / t) * (6.0 / t);
         if (gb->tail == ISW_GB_TAIL_CLAMP)
@@ -503,8 +480,7 @@ double isw_gb50011_sa_g(const isw_gb50011 *gb, double t)
 
 void isw_target_free(isw_target *t)
 {
-    if (!t)
-        return;
+    if (!t) return;
     isw_free(t->name);
     isw_free(t->period_s);
     isw_free(t->sa_g);
@@ -517,14 +493,12 @@ isw_status isw_target_gb50011(const char *site, int group, double zeta, double p
     *out = NULL;
     isw_gb50011 gb;
     isw_status st = isw_gb50011_init(&gb, site, group, zeta, pga_g, tail, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     isw_target *t = isw_calloc(1, sizeof *t);
     char name[128];
     snprintf(name, sizeof name, "GB 50011-2010 site %s group %d zeta %g PGA %g g tail %s", site,
              group, zeta, pga_g, isw_gb_tail_name(tail));
-    if (t)
-        t->name = isw_strdup(name);
+    if (t) t->name = isw_strdup(name);
     if (!t || !t->name) {
         isw_target_free(t);
         return isw_err_set(err, ISW_ERR_NOMEM, "target: out of memory");
@@ -538,8 +512,7 @@ isw_status isw_target_gb50011(const char *site, int group, double zeta, double p
 /* Next line of text[pos..len): sets *line and *llen (without the newline); 0 at the end. */
 static int next_line(const char *text, size_t len, size_t *pos, const char **line, size_t *llen)
 {
-    if (*pos >= len)
-        return 0;
+    if (*pos >= len) return 0;
     const char *s = text + *pos;
     const char *nl = memchr(s, '\n', len - *pos);
     size_t n = nl ? (size_t)(nl - s) : len - *pos;
@@ -573,23 +546,20 @@ isw_status isw_target_parse(const char *text, size_t len, const char *name, isw_
         memcpy(buf, line, llen);
         buf[llen] = '\0';
         char *hash = strchr(buf, '#');
-        if (hash)
-            *hash = '\0';
+        if (hash) *hash = '\0';
         for (char *c = buf; *c; c++)
-            if (*c == ',' || *c == '\t' || *c == '\r')
-                *c = ' ';
+            if (*c == ',' || *c == '\t' || *c == '\r') *c = ' ';
         char *p = buf;
         while (*p == ' ')
             p++;
-        if (*p == '\0')
-            continue;
+        if (*p == '\0') continue;
         char *e1 = NULL, *e2 = NULL;
         errno = 0;
         double tp = strtod(p, &e1);
         double sa = e1 != p ? strtod(e1, &e2) : 0.0;
         if (e1 == p || e2 == e1 || errno == ERANGE) {
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: expected two numbers 'T_s Sa_g'",
-                             name, lineno);
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: expected two numbers 'T_s Sa_g'", name,
+                             lineno);
             goto done;
         }
         while (*e2 == ' ')
@@ -615,11 +585,9 @@ isw_status isw_target_parse(const char *text, size_t len, const char *name, isw_
         if (t->n == cap) {
             size_t nc = cap ? 2 * cap : 64;
             double *np = isw_realloc(t->period_s, nc * sizeof *np);
-            if (np)
-                t->period_s = np;
+            if (np) t->period_s = np;
             double *ns = np ? isw_realloc(t->sa_g, nc * sizeof *ns) : NULL;
-            if (ns)
-                t->sa_g = ns;
+            if (ns) t->sa_g = ns;
             if (!np || !ns) {
                 st = isw_err_set(err, ISW_ERR_NOMEM, "%s:%zu: out of memory", name, lineno);
                 goto done;
@@ -648,8 +616,7 @@ isw_status isw_target_load(const char *path, isw_target **out, isw_err *err)
 {
     *out = NULL;
     FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
+    if (!fp) return isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
     char *text = NULL;
     size_t len = 0, cap = 0;
     isw_status st = ISW_OK;
@@ -671,24 +638,20 @@ isw_status isw_target_load(const char *path, isw_target **out, isw_err *err)
         size_t got = fread(text + len, 1, cap - len, fp);
         len += got;
         if (got == 0) {
-            if (ferror(fp))
-                st = isw_err_set(err, ISW_ERR_IO, "%s: read error", path);
+            if (ferror(fp)) st = isw_err_set(err, ISW_ERR_IO, "%s: read error", path);
             break;
         }
     }
     fclose(fp);
-    if (st == ISW_OK)
-        st = isw_target_parse(text, len, path, out, err);
+    if (st == ISW_OK) st = isw_target_parse(text, len, path, out, err);
     isw_free(text);
     return st;
 }
 
 double isw_target_sa_g(const isw_target *t, double period_s)
 {
-    if (t->kind == ISW_TARGET_GB50011)
-        return isw_gb50011_sa_g(&t->gb, period_s);
-    if (!(period_s >= t->period_s[0] && period_s <= t->period_s[t->n - 1]))
-        return NAN;
+    if (t->kind == ISW_TARGET_GB50011) return isw_gb50011_sa_g(&t->gb, period_s);
+    if (!(period_s >= t->period_s[0] && period_s <= t->period_s[t->n - 1])) return NAN;
     size_t lo = 0, hi = t->n - 1;
     while (hi - lo > 1) {
         size_t mid = (lo + hi) / 2;
@@ -697,10 +660,8 @@ double isw_target_sa_g(const isw_target *t, double period_s)
         else
             hi = mid;
     }
-    if (period_s == t->period_s[lo])
-        return t->sa_g[lo];
-    if (period_s == t->period_s[hi])
-        return t->sa_g[hi];
+    if (period_s == t->period_s[lo]) return t->sa_g[lo];
+    if (period_s == t->period_s[hi]) return t->sa_g[hi];
     double x = log(period_s / t->period_s[lo]) / log(t->period_s[hi] / t->period_s[lo]);
     return t->sa_g[lo] * exp(x * log(t->sa_g[hi] / t->sa_g[lo]));
 }
@@ -709,12 +670,9 @@ double isw_target_sa_g(const isw_target *t, double period_s)
 
 int isw_scale_method_parse(const char *name)
 {
-    if (strcmp(name, "logls") == 0)
-        return ISW_SCALE_LOGLS;
-    if (strcmp(name, "pga") == 0)
-        return ISW_SCALE_PGA;
-    if (strcmp(name, "sat1") == 0)
-        return ISW_SCALE_SAT1;
+    if (strcmp(name, "logls") == 0) return ISW_SCALE_LOGLS;
+    if (strcmp(name, "pga") == 0) return ISW_SCALE_PGA;
+    if (strcmp(name, "sat1") == 0) return ISW_SCALE_SAT1;
     return -1;
 }
 
@@ -733,12 +691,10 @@ isw_scale_opts isw_scale_opts_default(void)
 
 double isw_scale_logls(const double *psa_g, const double *target_g, size_t n)
 {
-    if (n == 0)
-        return NAN;
+    if (n == 0) return NAN;
     double s = 0.0;
     for (size_t i = 0; i < n; i++) {
-        if (!(psa_g[i] > 0.0) || !(target_g[i] > 0.0))
-            return NAN;
+        if (!(psa_g[i] > 0.0) || !(target_g[i] > 0.0)) return NAN;
         s += log(target_g[i] / psa_g[i]);
     }
     return exp(s / (double)n);
@@ -746,8 +702,7 @@ double isw_scale_logls(const double *psa_g, const double *target_g, size_t n)
 
 void isw_scale_result_free(isw_scale_result *r)
 {
-    if (!r)
-        return;
+    if (!r) return;
     isw_free(r->period_s);
     isw_free(r->target_g);
     isw_free(r->psa_g);
@@ -762,8 +717,7 @@ isw_status isw_scale_suite(const isw_record *const *recs, size_t nrec, const isw
                            const isw_scale_opts *o, isw_scale_result **out, isw_err *err)
 {
     *out = NULL;
-    if (nrec == 0)
-        return isw_err_set(err, ISW_ERR_RANGE, "scaling: no records");
+    if (nrec == 0) return isw_err_set(err, ISW_ERR_RANGE, "scaling: no records");
     if (o->nper < 1 || o->nper > ISW_MAX_PERIODS || !(o->band_lo_s > 0.0) ||
         !(o->band_hi_s >= o->band_lo_s) || (o->nper > 1 && !(o->band_hi_s > o->band_lo_s)))
         return isw_err_set(err, ISW_ERR_RANGE, "scaling: bad band %g-%g s with %zu periods",
@@ -819,8 +773,7 @@ isw_status isw_scale_suite(const isw_record *const *recs, size_t nrec, const isw
         const isw_record *rec = recs[i];
         double *row = r->psa_g + i * np;
         st = isw_psa_record(rec, r->period_s, np, &o->psa, row, err);
-        if (st != ISW_OK)
-            goto done;
+        if (st != ISW_OK) goto done;
         r->pga_g[i] = isw_record_pga_g(rec);
         double f = NAN;
         if (o->method == ISW_SCALE_LOGLS) {
@@ -830,8 +783,7 @@ isw_status isw_scale_suite(const isw_record *const *recs, size_t nrec, const isw
         } else {
             double p1;
             st = isw_psa_record(rec, &o->t1_s, 1, &o->psa, &p1, err);
-            if (st != ISW_OK)
-                goto done;
+            if (st != ISW_OK) goto done;
             f = p1 > 0.0 ? sa_t1_target / p1 : NAN;
         }
         if (!(f > 0.0) || !isfinite(f)) {

@@ -52,8 +52,7 @@ static long fail_countdown; /* 0: off; k: the k-th next allocation fails */
 
 static int should_fail(void)
 {
-    if (fail_countdown <= 0)
-        return 0;
+    if (fail_countdown <= 0) return 0;
     return --fail_countdown == 0;
 }
 
@@ -80,11 +79,9 @@ void *isw_realloc(void *p, size_t nbytes)
 void *isw_alloc_aligned(size_t nbytes)
 {
     void *p = NULL;
-    if (should_fail())
-        return NULL;
+    if (should_fail()) return NULL;
     nbytes = (nbytes + 63) / 64 * 64;
-    if (posix_memalign(&p, 64, nbytes ? nbytes : 64) != 0)
-        return NULL;
+    if (posix_memalign(&p, 64, nbytes ? nbytes : 64) != 0) return NULL;
     return p;
 }
 
@@ -97,8 +94,7 @@ char *isw_strdup(const char *s)
 {
     size_t n = strlen(s) + 1;
     char *d = isw_alloc(n);
-    if (d)
-        memcpy(d, s, n);
+    if (d) memcpy(d, s, n);
     return d;
 }
 

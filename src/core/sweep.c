@@ -14,8 +14,7 @@ static size_t cases_per_item(const isw_sweep_def *d)
 
 static int mul_overflows(size_t a, size_t b, size_t *out)
 {
-    if (a && b > SIZE_MAX / a)
-        return 1;
+    if (a && b > SIZE_MAX / a) return 1;
     *out = a * b;
     return 0;
 }
@@ -25,9 +24,8 @@ isw_status isw_sweep_init(isw_sweep *sw, const isw_sweep_def *def, isw_err *err)
     ISW_ASSERT(sw && def);
     memset(sw, 0, sizeof *sw);
     if (def->ncases == 0 || def->nlevels == 0 || def->nrecords == 0)
-        return isw_err_set(err, ISW_ERR_RANGE,
-                           "empty sweep: %zu cases, %zu records, %zu levels", def->ncases,
-                           def->nrecords, def->nlevels);
+        return isw_err_set(err, ISW_ERR_RANGE, "empty sweep: %zu cases, %zu records, %zu levels",
+                           def->ncases, def->nrecords, def->nlevels);
     if (!(def->g_mps2 > 0.0) || !isfinite(def->g_mps2))
         return isw_err_set(err, ISW_ERR_RANGE, "g = %g m/s^2 must be > 0", def->g_mps2);
     for (size_t l = 0; l < def->nlevels; l++)
@@ -35,10 +33,9 @@ isw_status isw_sweep_init(isw_sweep *sw, const isw_sweep_def *def, isw_err *err)
             return isw_err_set(err, ISW_ERR_RANGE, "level %zu = %g g must be >= 0", l,
                                def->levels_g[l]);
     for (size_t r = 0; r < def->nrecords; r++) {
-        if (def->record_scale &&
-            (!(def->record_scale[r] > 0.0) || !isfinite(def->record_scale[r])))
-            return isw_err_set(err, ISW_ERR_RANGE, "record %zu: scale factor %g must be > 0",
-                               r, def->record_scale[r]);
+        if (def->record_scale && (!(def->record_scale[r] > 0.0) || !isfinite(def->record_scale[r])))
+            return isw_err_set(err, ISW_ERR_RANGE, "record %zu: scale factor %g must be > 0", r,
+                               def->record_scale[r]);
         if (def->acc_g) {
             if (!def->acc_g[r] || def->npts[r] == 0)
                 return isw_err_set(err, ISW_ERR_RANGE, "record %zu has no samples", r);
@@ -51,15 +48,13 @@ isw_status isw_sweep_init(isw_sweep *sw, const isw_sweep_def *def, isw_err *err)
     size_t nblocks = def->ncases / cpi + (def->ncases % cpi != 0);
     size_t nitems, ncr, nan;
     if (mul_overflows(nblocks, def->nrecords, &nitems) ||
-        mul_overflows(def->ncases, def->nrecords, &ncr) ||
-        mul_overflows(ncr, def->nlevels, &nan) ||
+        mul_overflows(def->ncases, def->nrecords, &ncr) || mul_overflows(ncr, def->nlevels, &nan) ||
         nan > SIZE_MAX / (ISW_SWEEP_NVALS * sizeof(double)))
         return isw_err_set(err, ISW_ERR_RANGE, "sweep too large: %zu x %zu x %zu analyses",
                            def->ncases, def->nrecords, def->nlevels);
     sw->def = *def;
     sw->def.cases_per_item = cpi;
-    if (sw->def.batch == 0)
-        sw->def.batch = ISW_LANES;
+    if (sw->def.batch == 0) sw->def.batch = ISW_LANES;
     sw->nblocks = nblocks;
     sw->nitems = nitems;
     sw->nanalyses = nan;
@@ -72,8 +67,7 @@ size_t isw_sweep_item_index(const isw_sweep *sw, size_t record, size_t block)
     return block * sw->def.nrecords + record;
 }
 
-void isw_sweep_item_span(const isw_sweep *sw, size_t item, size_t *record, size_t *c0,
-                         size_t *c1)
+void isw_sweep_item_span(const isw_sweep *sw, size_t item, size_t *record, size_t *c0, size_t *c1)
 {
     ISW_ASSERT(item < sw->nitems);
     size_t block = item / sw->def.nrecords;
@@ -109,8 +103,7 @@ size_t isw_sweep_range_nvals(const isw_sweep *sw, size_t item0, size_t n)
     size_t full = isw_sweep_max_item_nvals(sw);
     size_t last_block0 = (sw->nblocks - 1) * sw->def.nrecords;
     size_t end = item0 + n;
-    if (end <= last_block0)
-        return n * full;
+    if (end <= last_block0) return n * full;
     size_t nshort = end - (item0 > last_block0 ? item0 : last_block0);
     return (n - nshort) * full + nshort * isw_sweep_item_nvals(sw, last_block0);
 }
@@ -141,8 +134,7 @@ isw_status isw_sweep_run_analyses(const isw_sweep *sw, size_t item, size_t a0, s
         isw_sweep_analysis(sw, item, a0 + i, &sets[i], &scales[i]);
     isw_status st = isw_kernel_run(&sw->def.kopts, sets, scales, n, sw->def.acc_g[r],
                                    sw->def.npts[r], sw->def.dt_s[r], res, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     for (size_t i = 0; i < n; i++) {
         double *v = vals + i * ISW_SWEEP_NVALS;
 #define ISW_X_(id, key, name, unit, field, ...) v[ISW_MEASURE_##id] = res[i].field;
@@ -157,8 +149,7 @@ isw_status isw_tally_create(const isw_sweep *sw, isw_tally **out, isw_err *err)
 {
     *out = NULL;
     isw_tally *t = isw_calloc(1, sizeof *t);
-    if (!t)
-        return isw_err_set(err, ISW_ERR_NOMEM, "tally: out of memory");
+    if (!t) return isw_err_set(err, ISW_ERR_NOMEM, "tally: out of memory");
     const isw_sweep_def *d = &sw->def;
     t->ncases = d->ncases;
     t->nrecords = d->nrecords;
@@ -188,8 +179,7 @@ isw_status isw_tally_create(const isw_sweep *sw, isw_tally **out, isw_err *err)
 
 void isw_tally_free(isw_tally *t)
 {
-    if (!t)
-        return;
+    if (!t) return;
     isw_free(t->counts);
     isw_free(t->failed);
     isw_free(t->unsettled);
@@ -201,13 +191,11 @@ void isw_tally_free(isw_tally *t)
 isw_status isw_tally_apply(isw_tally *t, const isw_sweep *sw, size_t item, const double *vals,
                            int *applied, isw_err *err)
 {
-    if (applied)
-        *applied = 0;
+    if (applied) *applied = 0;
     if (item >= sw->nitems || t->nitems != sw->nitems)
         return isw_err_set(err, ISW_ERR_RANGE, "item %zu outside the sweep's %zu items", item,
                            sw->nitems);
-    if (t->item_done[item])
-        return ISW_OK;
+    if (t->item_done[item]) return ISW_OK;
     size_t r, c0, c1;
     isw_sweep_item_span(sw, item, &r, &c0, &c1);
     const isw_sweep_def *d = &sw->def;
@@ -217,8 +205,8 @@ isw_status isw_tally_apply(isw_tally *t, const isw_sweep *sw, size_t item, const
     for (size_t a = 0; a < na; a++) {
         double f = vals[a * ISW_SWEEP_NVALS + ISW_V_FLAGS];
         if (!(f >= 0.0 && f <= 4294967295.0) || f != floor(f))
-            return isw_err_set(err, ISW_ERR_RANGE, "item %zu analysis %zu: bad flags %g", item,
-                               a, f);
+            return isw_err_set(err, ISW_ERR_RANGE, "item %zu analysis %zu: bad flags %g", item, a,
+                               f);
     }
     for (size_t a = 0; a < na; a++) {
         const double *v = vals + a * ISW_SWEEP_NVALS;
@@ -227,8 +215,7 @@ isw_status isw_tally_apply(isw_tally *t, const isw_sweep *sw, size_t item, const
         if (t->peaks)
             for (int m = 0; m < ISW_NMEASURES; m++)
                 t->peaks[isw_peaks_index(t->nrecords, nl, c, r, l, m)] = v[m];
-        if (flags & ISW_FLAG_UNSETTLED)
-            t->unsettled[c * nl + l]++;
+        if (flags & ISW_FLAG_UNSETTLED) t->unsettled[c * nl + l]++;
         if (flags & ISW_FLAG_FAILED) {
             /* Uplift or non-finite response: outside the model, so it exceeds nothing here;
              * /failed reports it beside the counts. */
@@ -244,8 +231,7 @@ isw_status isw_tally_apply(isw_tally *t, const isw_sweep *sw, size_t item, const
     t->item_done[item] = 1;
     t->items_done++;
     t->analyses_done += na;
-    if (applied)
-        *applied = 1;
+    if (applied) *applied = 1;
     return ISW_OK;
 }
 
@@ -262,15 +248,18 @@ static uint64_t hash_doubles(uint64_t h, const double *x, size_t n)
 uint64_t isw_sweep_hash(const isw_sweep *sw)
 {
     const isw_sweep_def *d = &sw->def;
-    uint64_t sizes[7] = {d->ncases,        d->nlevels,
-                         d->nrecords,      d->cases_per_item,
-                         (uint64_t)d->keep_peaks, (uint64_t)d->kopts.method,
+    uint64_t sizes[7] = {d->ncases,
+                         d->nlevels,
+                         d->nrecords,
+                         d->cases_per_item,
+                         (uint64_t)d->keep_peaks,
+                         (uint64_t)d->kopts.method,
                          ISW_KERNEL_REVISION}; /* the integrator's results, too */
     uint64_t h = XXH3_64bits(sizes, sizeof sizes);
     for (size_t c = 0; c < d->ncases; c++) {
         /* Field by field: isw_iso has padding bytes. */
         const isw_iso *p = &d->cases[c];
-        double v[9] = {p->mass_t, p->k_kn_m, p->c_kns_m, p->h1_m,     p->h0_m,
+        double v[9] = {p->mass_t, p->k_kn_m,  p->c_kns_m,  p->h1_m,       p->h0_m,
                        p->mu0,    p->r_per_m, p->vd_per_m, (double)p->law};
         h = hash_doubles(h, v, 9);
     }

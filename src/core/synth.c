@@ -87,8 +87,7 @@ isw_synth_opts isw_synth_opts_default(void)
 
 void isw_synth_report_free(isw_synth_report *r)
 {
-    if (!r)
-        return;
+    if (!r) return;
     isw_free(r->worst_pct);
     isw_free(r->long_worst_pct);
     isw_free(r->dip_pct);
@@ -103,8 +102,7 @@ void isw_synth_report_free(isw_synth_report *r)
 
 void isw_synth_free_suite(isw_record **recs, size_t n)
 {
-    if (!recs)
-        return;
+    if (!recs) return;
     for (size_t i = 0; i < n; i++)
         isw_record_free(recs[i]);
     isw_free(recs);
@@ -121,41 +119,43 @@ void isw_synth_free_suite(isw_record **recs, size_t n)
  * record), which the wavelets bring to a few %. Below 4 s they would fight the
  * frequency-domain match (neighbouring wavelets nearly collinear), so they stay out. */
 #define WAVELET_MIN_S 4.0
-#define WAVELET_LAMBDA 0.1 /* Tikhonov weight, relative to the mean |C_ii| *//* noise streams tried per record before giving up */
+#define WAVELET_LAMBDA                                                                             \
+    0.1 /* Tikhonov weight, relative to the mean |C_ii| */ /* noise streams tried per record       \
+                                                              before giving up */
 
 typedef struct gen {
     const isw_synth_opts *o;
     const isw_target *tgt;           /* borrowed */
     size_t nfft, nbin, nctrl, kband; /* the band grid is ctrl_p[kband .. kband + nper - 1] */
-    double *s;            /* [nfft] work signal (fftw_malloc) */
-    fftw_complex *spec;   /* [nbin] */
+    double *s;                       /* [nfft] work signal (fftw_malloc) */
+    fftw_complex *spec;              /* [nbin] */
     fftw_plan fwd, inv;
-    double *x, *best;     /* [npts] the record, the best pass so far */
-    double *env;          /* [npts] initial envelope */
-    double *win;          /* [npts] start and end tapers kept after each correction */
-    double *phi1, *phi2;  /* [npts] baseline correction shapes */
+    double *x, *best;    /* [npts] the record, the best pass so far */
+    double *env;         /* [npts] initial envelope */
+    double *win;         /* [npts] start and end tapers kept after each correction */
+    double *phi1, *phi2; /* [npts] baseline correction shapes */
     double *ctrl_p, *ctrl_t, *ctrl_psa, *ctrl_lr; /* [nctrl] */
-    size_t *bin_lo;       /* [nbin] control index below the bin's period */
-    double *bin_w;        /* [nbin] weight of bin_lo+1 (log-period interpolation) */
-    double *bin_taper;    /* [nbin] 1 inside the control range, tapering to 0 above it */
-    double *bin_lc;       /* [nbin] low-cut gain |H|^2 (NULL: no low-cut) */
-    size_t nchk;          /* check periods beyond the matching ones (o->check_n) */
-    double *chk_psa;      /* [nchk] PSA of the current record there */
-    size_t nb;            /* the band grid as reported: nper matching + nchk check periods */
+    size_t *bin_lo;                               /* [nbin] control index below the bin's period */
+    double *bin_w;               /* [nbin] weight of bin_lo+1 (log-period interpolation) */
+    double *bin_taper;           /* [nbin] 1 inside the control range, tapering to 0 above it */
+    double *bin_lc;              /* [nbin] low-cut gain |H|^2 (NULL: no low-cut) */
+    size_t nchk;                 /* check periods beyond the matching ones (o->check_n) */
+    double *chk_psa;             /* [nchk] PSA of the current record there */
+    size_t nb;                   /* the band grid as reported: nper matching + nchk check periods */
     double *band_p, *band_t;     /* [nb] its periods and target */
     double *long_p, *long_t;     /* long band grid and target */
     double *band_psa, *long_psa; /* [count * nb], [count * nlong] final spectra */
     isw_psa_opts psa;
     /* wavelet refinement over control periods kband .. kband + wm - 1 */
-    size_t wm, ws; /* wavelet periods ctrl_p[ws .. ws + wm - 1] */
-    double *imp;   /* [wm * npts] displacement at node n after a unit hat at node 1 */
-    double *wav;   /* [wm * npts] wavelet shapes of the current iteration */
+    size_t wm, ws;     /* wavelet periods ctrl_p[ws .. ws + wm - 1] */
+    double *imp;       /* [wm * npts] displacement at node n after a unit hat at node 1 */
+    double *wav;       /* [wm * npts] wavelet shapes of the current iteration */
     size_t *wlo, *whi; /* [wm] support of each wavelet */
-    size_t *kpk;   /* [wm] node of each oscillator's peak */
-    double *cm;    /* [wm * wm] response of oscillator i at its peak to wavelet j */
-    double *nrm;   /* [wm * wm] the regularised normal equations */
+    size_t *kpk;       /* [wm] node of each oscillator's peak */
+    double *cm;        /* [wm * wm] response of oscillator i at its peak to wavelet j */
+    double *nrm;       /* [wm * wm] the regularised normal equations */
     double *dlt, *amp; /* [wm] misfits (displacement units) and wavelet amplitudes */
-    double *u;     /* [npts] response history */
+    double *u;         /* [npts] response history */
 } gen;
 
 /* End velocity (trapezoid) and end displacement (exact for piecewise-linear a) from rest. */
@@ -181,8 +181,7 @@ static void baseline(gen *g)
     end_state(g->phi2, n, dt, &v2, &d2);
     end_state(g->x, n, dt, &vx, &dx);
     double det = v1 * d2 - v2 * d1;
-    if (det == 0.0)
-        return;
+    if (det == 0.0) return;
     double c1 = (vx * d2 - v2 * dx) / det, c2 = (v1 * dx - vx * d1) / det;
     for (size_t i = 0; i < n; i++)
         g->x[i] -= c1 * g->phi1[i] + c2 * g->phi2[i];
@@ -266,10 +265,8 @@ static void mean_dev(const double *psa, size_t count, size_t n, const double *tg
 
 static void gen_free(gen *g)
 {
-    if (g->fwd)
-        fftw_destroy_plan(g->fwd);
-    if (g->inv)
-        fftw_destroy_plan(g->inv);
+    if (g->fwd) fftw_destroy_plan(g->fwd);
+    if (g->inv) fftw_destroy_plan(g->inv);
     fftw_free(g->s);
     fftw_free(g->spec);
     isw_free(g->x);
@@ -314,8 +311,7 @@ static isw_status target_on(const isw_target *tgt, const double *p, size_t n, in
     for (size_t j = 0; j < n; j++)
         out[j] = isw_target_sa_g(tgt, p[j]);
     for (size_t j = 0; j < n; j++) {
-        if (out[j] > 0.0)
-            continue;
+        if (out[j] > 0.0) continue;
         if (!clamp)
             return isw_err_set(err, ISW_ERR_RANGE, "synth: target %s is undefined or zero at %g s",
                                tgt->name, p[j]);
@@ -325,9 +321,8 @@ static isw_status target_on(const isw_target *tgt, const double *p, size_t n, in
                 (best == n || fabs((double)k - (double)j) < fabs((double)best - (double)j)))
                 best = k;
         if (best == n)
-            return isw_err_set(err, ISW_ERR_RANGE,
-                               "synth: target %s is undefined over %g-%g s", tgt->name, p[0],
-                               p[n - 1]);
+            return isw_err_set(err, ISW_ERR_RANGE, "synth: target %s is undefined over %g-%g s",
+                               tgt->name, p[0], p[n - 1]);
         out[j] = isw_target_sa_g(tgt, p[best]);
     }
     return ISW_OK;
@@ -411,8 +406,7 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
         isw_periods_fill(o->long_lo_s, o->long_hi_s, nlong, 1, g->long_p);
         st = target_on(tgt, g->long_p, nlong, 0, g->long_t, err);
     }
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
 
     double duration = (double)nfft * o->dt_s;
     double p0 = g->ctrl_p[0], plast = g->ctrl_p[nc - 1];
@@ -472,10 +466,9 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
     hat[1] = 1.0;
     double *vtmp = g->wav; /* scratch for velocities */
     for (size_t i = 0; i < wm; i++) {
-        st = isw_sdof_response(hat, n, o->dt_s, g->ctrl_p[ws + i], o->zeta, g->imp + i * n,
-                               vtmp, err);
-        if (st != ISW_OK)
-            return st;
+        st = isw_sdof_response(hat, n, o->dt_s, g->ctrl_p[ws + i], o->zeta, g->imp + i * n, vtmp,
+                               err);
+        if (st != ISW_OK) return st;
     }
     return ISW_OK;
 }
@@ -496,10 +489,8 @@ static void make_envelope(gen *g, double t1, double t2, double c)
             e = 1.0;
         else
             e = exp(-c * (t - t2));
-        if (t < 0.5)
-            w = 0.5 * (1.0 - cos(pi * t / 0.5));
-        if (t > tend - 2.0)
-            w *= 0.5 * (1.0 - cos(pi * (tend - t) / 2.0));
+        if (t < 0.5) w = 0.5 * (1.0 - cos(pi * t / 0.5));
+        if (t > tend - 2.0) w *= 0.5 * (1.0 - cos(pi * (tend - t) / 2.0));
         g->env[i] = e * w;
         g->win[i] = w;
         g->phi1[i] = e * w;
@@ -520,10 +511,8 @@ static int solve(double *a, double *b, size_t n)
     for (size_t c = 0; c < n; c++) {
         size_t piv = c;
         for (size_t r = c + 1; r < n; r++)
-            if (fabs(a[r * n + c]) > fabs(a[piv * n + c]))
-                piv = r;
-        if (a[piv * n + c] == 0.0)
-            return -1;
+            if (fabs(a[r * n + c]) > fabs(a[piv * n + c])) piv = r;
+        if (a[piv * n + c] == 0.0) return -1;
         if (piv != c) {
             for (size_t k = 0; k < n; k++) {
                 double t = a[c * n + k];
@@ -536,8 +525,7 @@ static int solve(double *a, double *b, size_t n)
         }
         for (size_t r = c + 1; r < n; r++) {
             double f = a[r * n + c] / a[c * n + c];
-            if (f == 0.0)
-                continue;
+            if (f == 0.0) continue;
             for (size_t k = c; k < n; k++)
                 a[r * n + k] -= f * a[c * n + k];
             b[r] -= f * b[c];
@@ -567,8 +555,7 @@ static isw_status refine(gen *g, isw_err *err)
     for (size_t i = 0; i < wm; i++) {
         double t = g->ctrl_p[kb + i], w = 2.0 * pi / t;
         isw_status st = isw_sdof_response(g->x, n, dt, t, zeta, g->u, vtmp, err);
-        if (st != ISW_OK)
-            return st;
+        if (st != ISW_OK) return st;
         size_t k = 0;
         double um = 0.0;
         for (size_t q = 0; q < n; q++)
@@ -590,8 +577,7 @@ static isw_status refine(gen *g, isw_err *err)
         double lo = (tc - span) / dt, hi = (tc + span) / dt;
         size_t ilo = lo <= 0.0 ? 0 : (size_t)lo;
         size_t ihi = hi >= (double)(n - 1) ? n - 1 : (size_t)hi;
-        if (ihi < ilo)
-            ihi = ilo;
+        if (ihi < ilo) ihi = ilo;
         g->wlo[i] = ilo;
         g->whi[i] = ihi;
         double *wv = g->wav + i * n;
@@ -635,13 +621,11 @@ static isw_status refine(gen *g, isw_err *err)
             A[i * wm + j] = sum + (i == j ? lam2 : 0.0);
         }
     }
-    if (solve(A, g->amp, wm) != 0)
-        return ISW_OK; /* degenerate: leave the record as it is */
+    if (solve(A, g->amp, wm) != 0) return ISW_OK; /* degenerate: leave the record as it is */
     for (size_t j = 0; j < wm; j++) {
         const double *wv = g->wav + j * n;
         double a = g->amp[j];
-        if (!isfinite(a))
-            return ISW_OK;
+        if (!isfinite(a)) return ISW_OK;
         for (size_t q = g->wlo[j]; q <= g->whi[j]; q++)
             g->x[q] += a * wv[q];
     }
@@ -738,8 +722,7 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
     *t1 = 1.5 + 1.0 * isw_rng_uniform(rng);
     *strong = 10.0 + 5.0 * isw_rng_uniform(rng);
     *c = 0.16 + 0.08 * isw_rng_uniform(rng);
-    if (*t1 + *strong > 0.6 * duration)
-        *strong = 0.6 * duration - *t1;
+    if (*t1 + *strong > 0.6 * duration) *strong = 0.6 * duration - *t1;
     make_envelope(g, *t1, *t1 + *strong, *c);
     for (size_t k = 0; k < o->npts; k++)
         g->x[k] = g->env[k] * gauss12(rng);
@@ -747,10 +730,9 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
     baseline(g);
     *best_pct = INFINITY;
     for (unsigned p = 0; p < o->passes; p++) {
-        isw_status st = isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p, g->nctrl, &g->psa,
-                                        g->ctrl_psa, err);
-        if (st != ISW_OK)
-            return st;
+        isw_status st =
+            isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p, g->nctrl, &g->psa, g->ctrl_psa, err);
+        if (st != ISW_OK) return st;
         double dev;
         st = band_dev(g, *best_pct, &dev, err);
         if (st != ISW_OK) return st;
@@ -758,8 +740,7 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
             *best_pct = dev;
             memcpy(g->best, g->x, o->npts * sizeof(double));
         }
-        if (p + 1 < o->passes)
-            correct(g);
+        if (p + 1 < o->passes) correct(g);
     }
     /* Then wavelet refinement from the best frequency-domain record. An iterate replaces the
      * best if it improves the worst deviation over band and long band together without
@@ -768,8 +749,8 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
     size_t l0 = g->kband + o->nper, nl = g->ws + g->wm > l0 ? g->ws + g->wm - l0 : 0;
     double best_comb = INFINITY;
     for (unsigned r = 0; r <= o->refine && g->wm > 0; r++) {
-        isw_status st = isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p, g->nctrl, &g->psa,
-                                        g->ctrl_psa, err);
+        isw_status st =
+            isw_psa_compute(g->x, o->npts, o->dt_s, g->ctrl_p, g->nctrl, &g->psa, g->ctrl_psa, err);
         if (st != ISW_OK) return st;
         double ldev = nl ? max_dev_pct(g->ctrl_psa + l0, g->ctrl_t + l0, nl) : 0.0;
         double dev;
@@ -786,8 +767,7 @@ static isw_status gen_record(gen *g, isw_rng *rng, double *t1, double *strong, d
         }
         if (r < o->refine) {
             st = refine(g, err);
-            if (st != ISW_OK)
-                return st;
+            if (st != ISW_OK) return st;
         }
     }
     return ISW_OK;
@@ -810,10 +790,8 @@ static isw_status make_one(gen *g, size_t i, unsigned att0, unsigned *att_used, 
         isw_rng_seed(&rng, o->seed ^ (0xD1B54A32D192ED03ULL * (uint64_t)(i + 1)) ^
                                (0x8CB92BA72F3D8DD7ULL * (uint64_t)att));
         isw_status st = gen_record(g, &rng, &t1, &strong, &c, &dev, err);
-        if (st != ISW_OK)
-            return st;
-        if (dev <= 100.0 * o->tol_record)
-            break;
+        if (st != ISW_OK) return st;
+        if (dev <= 100.0 * o->tol_record) break;
     }
     *att_used = att < att0 + MAX_ATTEMPTS ? att : att - 1;
     for (size_t k = 0; k < o->npts; k++)
@@ -822,17 +800,15 @@ static isw_status make_one(gen *g, size_t i, unsigned att0, unsigned *att_used, 
     snprintf(name, sizeof name, "synth-%0*zu", width, i + 1);
     isw_record_free(*slot);
     *slot = NULL;
-    isw_status st = isw_record_create(name, "isosweep records synth", o->dt_s, g->x, o->npts,
-                                      slot, err);
-    if (st != ISW_OK)
-        return st;
+    isw_status st =
+        isw_record_create(name, "isosweep records synth", o->dt_s, g->x, o->npts, slot, err);
+    if (st != ISW_OK) return st;
     double *bp = g->band_psa + i * g->nb;
     st = isw_psa_compute(g->x, o->npts, o->dt_s, g->band_p, g->nb, &g->psa, bp, err);
     if (st == ISW_OK && nlong)
         st = isw_psa_compute(g->x, o->npts, o->dt_s, g->long_p, nlong, &g->psa,
                              g->long_psa + i * nlong, err);
-    if (st != ISW_OK)
-        return st;
+    if (st != ISW_OK) return st;
     rep->worst_pct[i] = max_dev_pct(bp, g->band_t, g->nb);
     rep->dip_pct[i] = rep->worst_pct[i];
     if (g->nchk) {
@@ -855,12 +831,10 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
                            isw_record ***recs_out, isw_synth_report **rep_out, isw_err *err)
 {
     *recs_out = NULL;
-    if (rep_out)
-        *rep_out = NULL;
+    if (rep_out) *rep_out = NULL;
     const isw_synth_opts *o = opts;
     if (o->count < 1 || o->count > 9999)
-        return isw_err_set(err, ISW_ERR_RANGE, "synth: count %zu must be in [1, 9999]",
-                           o->count);
+        return isw_err_set(err, ISW_ERR_RANGE, "synth: count %zu must be in [1, 9999]", o->count);
     if (!(o->dt_s > 0.0 && o->dt_s <= 0.05) || o->npts < 256 || o->npts > ((size_t)1 << 22))
         return isw_err_set(err, ISW_ERR_RANGE,
                            "synth: need 0 < dt <= 0.05 s (got %g) and 256 to 2^22 samples (got "
@@ -889,8 +863,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
     isw_synth_report *rep = NULL;
     isw_status st = gen_setup(&g, tgt, o, err);
     size_t nlong = o->long_hi_s > 0.0 ? LONG_N : 0;
-    if (st != ISW_OK)
-        goto done;
+    if (st != ISW_OK) goto done;
     recs = isw_calloc(o->count, sizeof *recs);
     rep = isw_calloc(1, sizeof *rep);
     if (rep) {
@@ -919,8 +892,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
     }
     for (size_t i = 0; i < o->count; i++) {
         st = make_one(&g, i, 0, &att[i], width, &recs[i], rep, err);
-        if (st != ISW_OK)
-            goto done_att;
+        if (st != ISW_OK) goto done_att;
     }
     /* The suite mean: while it is outside its tolerance, the record that pushes hardest in
      * the direction of the mean's worst deviation is regenerated from its next stream. */
@@ -938,8 +910,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
                 sgn = d >= 0.0 ? 1.0 : -1.0;
             }
         }
-        if (worst <= o->tol_mean || o->count == 1)
-            break;
+        if (worst <= o->tol_mean || o->count == 1) break;
         size_t iw = 0;
         double push = -INFINITY;
         for (size_t i = 0; i < o->count; i++) {
@@ -950,8 +921,7 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
             }
         }
         st = make_one(&g, iw, att[iw] + 1, &att[iw], width, &recs[iw], rep, err);
-        if (st != ISW_OK)
-            goto done_att;
+        if (st != ISW_OK) goto done_att;
     }
     rep->record_worst_pct = 0.0;
     rep->record_dip_pct = 0.0;
@@ -962,8 +932,8 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         if (rep->dip_pct[i] > rep->record_dip_pct) rep->record_dip_pct = rep->dip_pct[i];
         if (nlong) {
             double l = rep->long_worst_pct[i];
-            rep->long_record_worst_pct = l > rep->long_record_worst_pct ? l
-                                                                        : rep->long_record_worst_pct;
+            rep->long_record_worst_pct =
+                l > rep->long_record_worst_pct ? l : rep->long_record_worst_pct;
         }
     }
     mean_dev(g.band_psa, o->count, g.nb, g.band_t, &rep->mean_worst_pct, &rep->mean_avg_pct);

@@ -41,8 +41,7 @@ static int attr_str(hid_t obj, const char *name, const char *val)
     hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
     const char *v = val ? val : "";
     int rc = a < 0 || H5Awrite(a, t, &v) < 0 ? -1 : 0;
-    if (a >= 0)
-        H5Aclose(a);
+    if (a >= 0) H5Aclose(a);
     H5Sclose(sp);
     H5Tclose(t);
     return rc;
@@ -53,8 +52,7 @@ static int attr_num(hid_t obj, const char *name, hid_t type, const void *val)
     hid_t sp = H5Screate(H5S_SCALAR);
     hid_t a = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
     int rc = a < 0 || H5Awrite(a, type, val) < 0 ? -1 : 0;
-    if (a >= 0)
-        H5Aclose(a);
+    if (a >= 0) H5Aclose(a);
     H5Sclose(sp);
     return rc;
 }
@@ -88,19 +86,16 @@ static hid_t make_ds(hid_t loc, const char *name, hid_t ftype, int rank, const h
 }
 
 static int write_ds(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
-                    const hsize_t *dims, const hsize_t *chunk, const void *data,
-                    const char *units, const char *desc, hid_t *keep)
+                    const hsize_t *dims, const hsize_t *chunk, const void *data, const char *units,
+                    const char *desc, hid_t *keep)
 {
     /* Counts are mostly runs of equal integers (deflate 4 shrinks them ~10x); float64 peaks
      * shrink only ~13 %, so they get the cheapest level. */
     hid_t d = make_ds(loc, name, ftype, rank, dims, chunk, ftype == H5T_IEEE_F64LE ? 1 : 4);
-    if (d < 0)
-        return -1;
+    if (d < 0) return -1;
     int rc = H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0 ? -1 : 0;
-    if (rc == 0 && units)
-        rc = attr_str(d, "units", units);
-    if (rc == 0 && desc)
-        rc = attr_str(d, "long_name", desc);
+    if (rc == 0 && units) rc = attr_str(d, "units", units);
+    if (rc == 0 && desc) rc = attr_str(d, "long_name", desc);
     if (keep && rc == 0)
         *keep = d;
     else
@@ -112,8 +107,7 @@ static int write_strings(hid_t loc, const char *name, size_t n, const char *cons
                          const char *desc, hid_t *keep)
 {
     const char **v = isw_calloc(n, sizeof *v);
-    if (!v)
-        return -1;
+    if (!v) return -1;
     for (size_t i = 0; i < n; i++)
         v[i] = s && s[i] ? s[i] : "";
     hid_t t = vlen_str();
@@ -130,8 +124,7 @@ static int write_scalar_text(hid_t loc, const char *name, const char *text)
     hid_t d = H5Dcreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const char *v = text ? text : "";
     int rc = d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0 ? -1 : 0;
-    if (d >= 0)
-        H5Dclose(d);
+    if (d >= 0) H5Dclose(d);
     H5Sclose(sp);
     H5Tclose(t);
     return rc;
@@ -140,10 +133,8 @@ static int write_scalar_text(hid_t loc, const char *name, const char *text)
 static int label(hid_t d, const char *const *labels, int rank, const hid_t *scales)
 {
     for (int i = 0; i < rank; i++) {
-        if (H5DSset_label(d, (unsigned)i, labels[i]) < 0)
-            return -1;
-        if (scales && scales[i] >= 0 && H5DSattach_scale(d, scales[i], (unsigned)i) < 0)
-            return -1;
+        if (H5DSset_label(d, (unsigned)i, labels[i]) < 0) return -1;
+        if (scales && scales[i] >= 0 && H5DSattach_scale(d, scales[i], (unsigned)i) < 0) return -1;
     }
     return 0;
 }
@@ -152,8 +143,7 @@ static hsize_t chunk_rows(size_t bytes_per_row, size_t rows)
 {
     size_t target = (size_t)512 << 10; /* ~512 KiB chunks: big enough to compress well */
     size_t n = bytes_per_row ? target / bytes_per_row : rows;
-    if (n < 1)
-        n = 1;
+    if (n < 1) n = 1;
     return n < rows ? n : rows;
 }
 
@@ -161,8 +151,7 @@ isw_status isw_cube_check_output(const char *path, int force, isw_err *err)
 {
     struct stat sb;
     if (!force && stat(path, &sb) == 0)
-        return isw_err_set(err, ISW_ERR_EXISTS, "%s exists (use --force to overwrite it)",
-                           path);
+        return isw_err_set(err, ISW_ERR_EXISTS, "%s exists (use --force to overwrite it)", path);
     char dir[4096];
     snprintf(dir, sizeof dir, "%s", path);
     const char *d = dirname(dir);
@@ -175,8 +164,7 @@ isw_status isw_cube_check_output(const char *path, int force, isw_err *err)
 static int fsync_path(const char *path, int dir)
 {
     int fd = open(path, dir ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-    if (fd < 0)
-        return -1;
+    if (fd < 0) return -1;
     int rc = fsync(fd);
     close(fd);
     return rc;
@@ -198,16 +186,15 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
 
     /* Labels first: they become the dimension scales of everything else. */
     hsize_t dl = nl;
-    rc |= write_ds(f, "levels", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dl, NULL, d->levels_g,
-                   "g", "intensity level: target PGA", &s_level);
+    rc |= write_ds(f, "levels", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dl, NULL, d->levels_g, "g",
+                   "intensity level: target PGA", &s_level);
     rc |= write_strings(f, "measure", ISW_NMEASURES, measure_names,
                         "response measure: peak |a_s|, peak |x|, residual x", &s_meas);
     const char *ds_names[ISW_NDS];
     for (int k = 0; k < ISW_NDS; k++)
         ds_names[k] = isw_ds_name(k);
     rc |= write_strings(f, "damage_state", ISW_NDS, ds_names, "damage state", &s_ds);
-    if (rc)
-        goto out;
+    if (rc) goto out;
     rc |= H5DSset_scale(s_level, "level") < 0 || H5DSset_scale(s_meas, "measure") < 0 ||
           H5DSset_scale(s_ds, "damage_state") < 0;
 
@@ -224,13 +211,10 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
         hid_t ds = -1;
         rc |= write_ds(gc, isw_iso_param_key(p), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dc, NULL,
                        buf, isw_iso_param_unit(p), isw_iso_param_desc(p), &ds);
-        if (!rc)
-            rc |= H5DSset_label(ds, 0, "case") < 0;
-        if (ds >= 0)
-            H5Dclose(ds);
+        if (!rc) rc |= H5DSset_label(ds, 0, "case") < 0;
+        if (ds >= 0) H5Dclose(ds);
     }
-    if (rc)
-        goto out;
+    if (rc) goto out;
     {
         int8_t *law = isw_alloc(nc);
         if (!law) {
@@ -241,19 +225,14 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
             law[c] = (int8_t)d->cases[c].law;
         hid_t ds = -1;
         rc |= write_ds(gc, "law", H5T_STD_I8LE, H5T_NATIVE_INT8, 1, &dc, NULL, law, "1",
-                       "friction law: 0 constant increment (eq. 6), 1 variable (eqs. 8-9)",
-                       &ds);
+                       "friction law: 0 constant increment (eq. 6), 1 variable (eqs. 8-9)", &ds);
         isw_free(law);
-        if (!rc)
-            rc |= H5DSset_label(ds, 0, "case") < 0;
-        if (ds >= 0)
-            H5Dclose(ds);
-        rc |= write_strings(gc, "grid", nc, m->case_grid, "job grid the case comes from",
-                            NULL);
+        if (!rc) rc |= H5DSset_label(ds, 0, "case") < 0;
+        if (ds >= 0) H5Dclose(ds);
+        rc |= write_strings(gc, "grid", nc, m->case_grid, "job grid the case comes from", NULL);
         rc |= attr_double(gc, "g_mps2", d->g_mps2);
     }
-    if (rc)
-        goto out;
+    if (rc) goto out;
 
     /* /records */
     gr = H5Gcreate2(f, "records", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -267,16 +246,13 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
                         "where the record came from: a path, LIB.h5:NAME, or "
                         "synth:model=M,seed=S,count=N[,...]:I",
                         NULL);
-    if (m->records_generator)
-        rc |= attr_str(gr, "generator", m->records_generator);
-    if (rc)
-        goto out;
+    if (m->records_generator) rc |= attr_str(gr, "generator", m->records_generator);
+    if (rc) goto out;
     rc |= H5DSset_scale(s_rec, "record") < 0;
     for (size_t r = 0; r < nr; r++)
         buf[r] = d->record_scale ? d->record_scale[r] : 1.0;
     rc |= write_ds(gr, "scale", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dr, NULL, buf, "1",
-                   "factor at PGA 1 g: level p multiplies the record (in g) by scale * p",
-                   NULL);
+                   "factor at PGA 1 g: level p multiplies the record (in g) by scale * p", NULL);
     for (size_t r = 0; r < nr; r++)
         buf[r] = d->dt_s ? d->dt_s[r] : 0.0;
     rc |= write_ds(gr, "dt", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dr, NULL, buf, "s",
@@ -291,8 +267,7 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
                    "XXH3-64 of the samples in g as float64 (little-endian)", NULL);
     if (m->spectrum_peak) /* how the records' spectra behind /records/scale took their peak */
         rc |= attr_str(gr, "spectrum_peak", m->spectrum_peak);
-    if (rc)
-        goto out;
+    if (rc) goto out;
 
     /* /damage_states [measure][DS] */
     {
@@ -304,10 +279,8 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
                        &ds);
         static const char *const lab[2] = {"measure", "damage_state"};
         hid_t sc[2] = {s_meas, s_ds};
-        if (!rc)
-            rc |= label(ds, lab, 2, sc);
-        if (ds >= 0)
-            H5Dclose(ds);
+        if (!rc) rc |= label(ds, lab, 2, sc);
+        if (ds >= 0) H5Dclose(ds);
     }
     /* /counts, /failed, /unsettled */
     {
@@ -322,10 +295,8 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
                        &ds);
         static const char *const lab[4] = {"case", "level", "measure", "damage_state"};
         hid_t sc[4] = {-1, s_level, s_meas, s_ds};
-        if (!rc)
-            rc |= label(ds, lab, 4, sc) | attr_long(ds, "nrecords", (long)nr);
-        if (ds >= 0)
-            H5Dclose(ds);
+        if (!rc) rc |= label(ds, lab, 4, sc) | attr_long(ds, "nrecords", (long)nr);
+        if (ds >= 0) H5Dclose(ds);
         hsize_t ch2[2] = {chunk_rows(nl * 4, nc), nl};
         static const char *const lab2[2] = {"case", "level"};
         hid_t sc2[2] = {-1, s_level};
@@ -338,14 +309,11 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
             ds = -1;
             rc |= write_ds(f, nm[k], H5T_STD_U32LE, H5T_NATIVE_UINT32, 2, dims, ch2, arr[k],
                            "records", desc[k], &ds);
-            if (!rc)
-                rc |= label(ds, lab2, 2, sc2);
-            if (ds >= 0)
-                H5Dclose(ds);
+            if (!rc) rc |= label(ds, lab2, 2, sc2);
+            if (ds >= 0) H5Dclose(ds);
         }
     }
-    if (rc)
-        goto out;
+    if (rc) goto out;
     /* /peaks [case][record][level][measure] */
     if (t->peaks) {
         hsize_t dims[4] = {nc, nr, nl, ISW_NMEASURES};
@@ -353,17 +321,13 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
         hid_t ds = -1;
         rc |= write_ds(f, "peaks", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 4, dims, ch, t->peaks,
                        "m/s^2, m, m",
-                       "per analysis: peak |a_s|, peak |x|, signed residual x (NaN: not run)",
-                       &ds);
+                       "per analysis: peak |a_s|, peak |x|, signed residual x (NaN: not run)", &ds);
         static const char *const lab[4] = {"case", "record", "level", "measure"};
         hid_t sc[4] = {-1, s_rec, s_level, s_meas};
-        if (!rc)
-            rc |= label(ds, lab, 4, sc);
-        if (ds >= 0)
-            H5Dclose(ds);
+        if (!rc) rc |= label(ds, lab, 4, sc);
+        if (ds >= 0) H5Dclose(ds);
     }
-    if (rc)
-        goto out;
+    if (rc) goto out;
 
     /* /run: metadata */
     grun = H5Gcreate2(f, "run", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -396,20 +360,13 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
     rc |= attr_str(f, "isosweep_version", ISW_VERSION);
     rc |= attr_str(f, "job_hash", m->job_hash);
 out:
-    if (s_level >= 0)
-        H5Dclose(s_level);
-    if (s_meas >= 0)
-        H5Dclose(s_meas);
-    if (s_ds >= 0)
-        H5Dclose(s_ds);
-    if (s_rec >= 0)
-        H5Dclose(s_rec);
-    if (gc >= 0)
-        H5Gclose(gc);
-    if (gr >= 0)
-        H5Gclose(gr);
-    if (grun >= 0)
-        H5Gclose(grun);
+    if (s_level >= 0) H5Dclose(s_level);
+    if (s_meas >= 0) H5Dclose(s_meas);
+    if (s_ds >= 0) H5Dclose(s_ds);
+    if (s_rec >= 0) H5Dclose(s_rec);
+    if (gc >= 0) H5Gclose(gc);
+    if (gr >= 0) H5Gclose(gr);
+    if (grun >= 0) H5Gclose(grun);
     isw_free(buf);
     isw_free(ubuf);
     return rc ? -1 : 0;
@@ -438,8 +395,7 @@ isw_status isw_cube_write(const char *path, const isw_sweep *sw, const isw_tally
     }
     isw_debug_point("cube-create"); /* crash tests: journal.h */
     int rc = write_file(f, sw, t, meta);
-    if (H5Fclose(f) < 0)
-        rc = -1;
+    if (H5Fclose(f) < 0) rc = -1;
     isw_debug_point("cube-tmp"); /* crash tests: journal.h */
     if (rc) {
         unlink(tmp);
@@ -488,16 +444,14 @@ typedef struct reader {
 
 static int rfail(reader *r, isw_status s, const char *what)
 {
-    if (r->st == ISW_OK)
-        r->st = isw_err_set(r->err, s, "%s: %s", r->path, what);
+    if (r->st == ISW_OK) r->st = isw_err_set(r->err, s, "%s: %s", r->path, what);
     return -1;
 }
 
 /* Read a dataset of n elements in the memory type; checks the element count. */
 static int read_ds(reader *r, const char *name, hid_t mtype, size_t n, void *out)
 {
-    if (r->st != ISW_OK)
-        return -1;
+    if (r->st != ISW_OK) return -1;
     if (H5Lexists(r->f, name, H5P_DEFAULT) <= 0) {
         char m[160];
         snprintf(m, sizeof m, "not an isosweep cube: /%s is missing", name);
@@ -516,10 +470,8 @@ static int read_ds(reader *r, const char *name, hid_t mtype, size_t n, void *out
         snprintf(m, sizeof m, "cannot read /%s", name);
         rc = rfail(r, ISW_ERR_IO, m);
     }
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (d >= 0)
-        H5Dclose(d);
+    if (sp >= 0) H5Sclose(sp);
+    if (d >= 0) H5Dclose(d);
     return rc;
 }
 
@@ -549,8 +501,7 @@ static char **read_strings(reader *r, const char *name, size_t n)
     } else if (read_ds(r, name, t, n, raw) == 0) {
         for (size_t i = 0; i < n; i++) {
             out[i] = isw_strdup(raw[i] ? raw[i] : "");
-            if (!out[i])
-                rfail(r, ISW_ERR_NOMEM, "out of memory");
+            if (!out[i]) rfail(r, ISW_ERR_NOMEM, "out of memory");
         }
         hid_t sp = H5Screate_simple(1, (hsize_t[]){n}, NULL);
         H5Dvlen_reclaim(t, sp, H5P_DEFAULT, raw);
@@ -578,10 +529,8 @@ static char *read_text(reader *r, hid_t loc, const char *name, int attr)
             H5Dclose(o);
     }
     H5Tclose(t);
-    if (!out)
-        out = isw_strdup("");
-    if (!out)
-        rfail(r, ISW_ERR_NOMEM, "out of memory");
+    if (!out) out = isw_strdup("");
+    if (!out) rfail(r, ISW_ERR_NOMEM, "out of memory");
     return out;
 }
 
@@ -590,8 +539,7 @@ static double read_attr_num(hid_t loc, const char *name, double dflt)
     double v = dflt;
     if (H5Aexists(loc, name) > 0) {
         hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-        if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0)
-            v = dflt;
+        if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0) v = dflt;
         H5Aclose(a);
     }
     return v;
@@ -625,8 +573,7 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
         goto out;
     }
     size_t nl = ds_len(&r, "levels"), nc = ds_len(&r, "cases/K"), nr = ds_len(&r, "records/name");
-    if (r.st != ISW_OK)
-        goto out;
+    if (r.st != ISW_OK) goto out;
     c->nlevels = nl;
     c->ncases = nc;
     c->nrecords = nr;
@@ -667,13 +614,11 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
     isw_free(law);
     hid_t gc = H5Gopen2(r.f, "cases", H5P_DEFAULT);
     c->g_mps2 = gc >= 0 ? read_attr_num(gc, "g_mps2", 9.81) : 9.81;
-    if (gc >= 0)
-        H5Gclose(gc);
+    if (gc >= 0) H5Gclose(gc);
     for (size_t i = 0; i < nc; i++)
         c->cases[i].g_mps2 = c->g_mps2;
-    c->case_grid = H5Lexists(r.f, "cases/grid", H5P_DEFAULT) > 0
-                       ? read_strings(&r, "cases/grid", nc)
-                       : NULL;
+    c->case_grid =
+        H5Lexists(r.f, "cases/grid", H5P_DEFAULT) > 0 ? read_strings(&r, "cases/grid", nc) : NULL;
     c->record_name = read_strings(&r, "records/name", nr);
     c->record_source = read_strings(&r, "records/source", nr);
     read_ds(&r, "records/scale", H5T_NATIVE_DOUBLE, nr, c->record_scale);
@@ -690,8 +635,7 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
     read_ds(&r, "counts", H5T_NATIVE_UINT32, nc * nl * ISW_NMEASURES * ISW_NDS, c->counts);
     read_ds(&r, "failed", H5T_NATIVE_UINT32, nc * nl, c->failed);
     read_ds(&r, "unsettled", H5T_NATIVE_UINT32, nc * nl, c->unsettled);
-    if (r.st != ISW_OK)
-        goto out;
+    if (r.st != ISW_OK) goto out;
     c->has_peaks = H5Lexists(r.f, "peaks", H5P_DEFAULT) > 0;
     c->complete = read_attr_num(r.f, "complete", 0) == 1.0;
     hid_t g = H5Gopen2(r.f, "run", H5P_DEFAULT);
@@ -713,8 +657,7 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
         rfail(&r, ISW_ERR_PARSE, "not an isosweep cube: /run is missing");
     }
 out:
-    if (r.f >= 0)
-        H5Fclose(r.f);
+    if (r.f >= 0) H5Fclose(r.f);
     H5Eset_auto2(H5E_DEFAULT, ofn, odata);
     if (r.st == ISW_OK) {
         *out = c;
@@ -726,8 +669,7 @@ out:
 
 static void free_strings(char **s, size_t n)
 {
-    if (!s)
-        return;
+    if (!s) return;
     for (size_t i = 0; i < n; i++)
         isw_free(s[i]);
     isw_free(s);
@@ -735,8 +677,7 @@ static void free_strings(char **s, size_t n)
 
 void isw_cube_free(isw_cube *c)
 {
-    if (!c)
-        return;
+    if (!c) return;
     isw_free(c->levels_g);
     isw_free(c->cases);
     free_strings(c->case_grid, c->ncases);
@@ -768,8 +709,8 @@ isw_status isw_cube_read_peaks(const char *path, const isw_cube *cube, size_t c,
     if (!cube->has_peaks)
         return isw_err_set(err, ISW_ERR_RANGE, "%s keeps no per-analysis peaks", path);
     if (c >= cube->ncases)
-        return isw_err_set(err, ISW_ERR_RANGE, "%s: case %zu out of range (%zu cases)", path,
-                           c, cube->ncases);
+        return isw_err_set(err, ISW_ERR_RANGE, "%s: case %zu out of range (%zu cases)", path, c,
+                           cube->ncases);
     H5E_auto2_t ofn;
     void *odata;
     H5Eget_auto2(H5E_DEFAULT, &ofn, &odata);
@@ -784,12 +725,9 @@ isw_status isw_cube_read_peaks(const char *path, const isw_cube *cube, size_t c,
         H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out) < 0)
         st = isw_err_set(err, ISW_ERR_IO, "%s: cannot read /peaks of case %zu", path, c);
     H5Sclose(ms);
-    if (fs >= 0)
-        H5Sclose(fs);
-    if (d >= 0)
-        H5Dclose(d);
-    if (f >= 0)
-        H5Fclose(f);
+    if (fs >= 0) H5Sclose(fs);
+    if (d >= 0) H5Dclose(d);
+    if (f >= 0) H5Fclose(f);
     H5Eset_auto2(H5E_DEFAULT, ofn, odata);
     return st;
 }

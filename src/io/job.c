@@ -864,8 +864,8 @@ static int sample_cases(parser *p, isw_job *job, cases_buf *cb)
     }
     if (n == 0) {
         section *s = find_sec(p, SEC_JOB);
-        return fail_kv(p, ISW_ERR_RANGE, s, get(s, "case_offset") ? get(s, "case_offset")
-                                                                    : get(s, "case_stride"),
+        return fail_kv(p, ISW_ERR_RANGE, s,
+                       get(s, "case_offset") ? get(s, "case_offset") : get(s, "case_stride"),
                        "case_offset %zu: the job has only %zu cases", job->case_offset, cb->n);
     }
     cb->n = n;
@@ -1572,8 +1572,7 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
     sb_num(&b, job->kopts.tail_s);
     sb_printf(&b, "\noutput %d %zu\n", job->keep_peaks, job->cases_per_item);
     if (job->case_stride > 1) /* only then: the hashes of unsampled jobs stay what they were */
-        sb_printf(&b, "sample %zu %zu %zu\n", job->case_stride, job->case_offset,
-                  job->ncases_full);
+        sb_printf(&b, "sample %zu %zu %zu\n", job->case_stride, job->case_offset, job->ncases_full);
     if (b.nomem) {
         isw_free(b.s);
         return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", job->path);

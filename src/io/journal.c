@@ -79,7 +79,6 @@ static void sleep_ms(long ms)
     }
 }
 
-
 /* ---- ids ---- */
 
 isw_journal_id isw_journal_id_make(const isw_sweep *sw, uint64_t job_hash, uint64_t records_hash)

@@ -380,8 +380,8 @@ int isw_recsrc_synth_source(const isw_recsrc_synth *sy, size_t i, char *buf, siz
             x += (size_t)snprintf(extra + x, sizeof extra - x, ",target=%s", sy->target_file);
         } else {
             if (sy->site != d.site && (unsigned)sy->site < 5)
-                x += (size_t)snprintf(extra + x, sizeof extra - x, ",site=%s",
-                                      site_names[sy->site]);
+                x +=
+                    (size_t)snprintf(extra + x, sizeof extra - x, ",site=%s", site_names[sy->site]);
             if (sy->group != d.group && x < sizeof extra)
                 x += (size_t)snprintf(extra + x, sizeof extra - x, ",group=%d", sy->group);
             if ((unsigned)sy->beyond_6s < 4 && x < sizeof extra)

@@ -20,12 +20,11 @@ static int runtime_binds(void)
 static void append(char *buf, size_t cap, const char *text)
 {
     size_t len = strlen(buf);
-    if (len + 1 < cap)
-        snprintf(buf + len, cap - len, "%s", text);
+    if (len + 1 < cap) snprintf(buf + len, cap - len, "%s", text);
 }
 
-isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
-                          isw_binding *out, isw_err *err)
+isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin, isw_binding *out,
+                          isw_err *err)
 {
     memset(out, 0, sizeof *out);
     if (threads_req < 0)
@@ -61,8 +60,7 @@ isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
         unit = HWLOC_OBJ_PU;
         nin = hwloc_get_nbobjs_inside_cpuset_by_type(topo, set, HWLOC_OBJ_PU);
     }
-    if (nin < 1)
-        nin = 1;
+    if (nin < 1) nin = 1;
     /* Ranks sharing one unrestricted node split its cores; an explicit launcher binding
      * (a cpuset smaller than the node) is already a split and is kept. */
     int first = 0, count = nin;
@@ -79,8 +77,7 @@ isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
     hwloc_bitmap_zero(mine);
     for (int i = 0; i < count; i++) {
         hwloc_obj_t o = hwloc_get_obj_inside_cpuset_by_type(topo, set, unit, (unsigned)(first + i));
-        if (o)
-            hwloc_bitmap_or(mine, mine, o->cpuset);
+        if (o) hwloc_bitmap_or(mine, mine, o->cpuset);
     }
     /* With OMP_PROC_BIND the runtime has already pinned this (initial) thread to its first
      * place, so the process binding looks like one core: its place list is what this rank
@@ -92,8 +89,7 @@ isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
         for (int p = 0; p < nplaces; p++) {
             int n = omp_get_place_num_procs(p);
             int *ids = n > 0 ? isw_alloc((size_t)n * sizeof *ids) : NULL;
-            if (!ids)
-                continue;
+            if (!ids) continue;
             omp_get_place_proc_ids(p, ids);
             for (int k = 0; k < n; k++)
                 hwloc_bitmap_set(mine, (unsigned)ids[k]);
@@ -120,8 +116,8 @@ isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
 
     char *list = NULL;
     hwloc_bitmap_list_asprintf(&list, mine);
-    snprintf(out->binding, sizeof out->binding, "cpuset %s, %d thread%s (%s):",
-             list ? list : "?", threads, threads == 1 ? "" : "s", why);
+    snprintf(out->binding, sizeof out->binding, "cpuset %s, %d thread%s (%s):", list ? list : "?",
+             threads, threads == 1 ? "" : "s", why);
     free(list);
 
     out->bound = rt ? 2 : (pin ? 1 : 0);
@@ -135,34 +131,34 @@ isw_status isw_bind_setup(int threads_req, int nlocal, int local_rank, int pin,
         hwloc_bitmap_t cur = hwloc_bitmap_alloc();
         if (cur) {
             if (!rt && pin) {
-                hwloc_obj_t o = hwloc_get_obj_inside_cpuset_by_type(
-                    topo, mine, unit, (unsigned)(t % count));
-                if (o)
-                    hwloc_set_cpubind(topo, o->cpuset, HWLOC_CPUBIND_THREAD);
+                hwloc_obj_t o =
+                    hwloc_get_obj_inside_cpuset_by_type(topo, mine, unit, (unsigned)(t % count));
+                if (o) hwloc_set_cpubind(topo, o->cpuset, HWLOC_CPUBIND_THREAD);
             }
             if (t < 64 && hwloc_get_last_cpu_location(topo, cur, HWLOC_CPUBIND_THREAD) == 0)
                 where[t] = hwloc_bitmap_first(cur);
-            if (t < 64 && (pin || rt) &&
-                hwloc_get_cpubind(topo, cur, HWLOC_CPUBIND_THREAD) == 0 &&
+            if (t < 64 && (pin || rt) && hwloc_get_cpubind(topo, cur, HWLOC_CPUBIND_THREAD) == 0 &&
                 hwloc_bitmap_weight(cur) == 1)
                 where[t] = hwloc_bitmap_first(cur);
             hwloc_bitmap_free(cur);
         }
     }
     for (int i = 0; i < nthr; i++) {
-        hwloc_obj_t pu = where[i] >= 0 ? hwloc_get_pu_obj_by_os_index(topo, (unsigned)where[i])
-                                       : NULL;
+        hwloc_obj_t pu =
+            where[i] >= 0 ? hwloc_get_pu_obj_by_os_index(topo, (unsigned)where[i]) : NULL;
         hwloc_obj_t core = pu ? hwloc_get_ancestor_obj_by_type(topo, HWLOC_OBJ_CORE, pu) : NULL;
         char one[64];
         if (core)
-            snprintf(one, sizeof one, " t%d core %u (PU %d)%s", i, core->logical_index,
-                     where[i], i + 1 < nthr ? "," : "");
+            snprintf(one, sizeof one, " t%d core %u (PU %d)%s", i, core->logical_index, where[i],
+                     i + 1 < nthr ? "," : "");
         else
             snprintf(one, sizeof one, " t%d ?%s", i, i + 1 < nthr ? "," : "");
         append(out->binding, sizeof out->binding, one);
     }
     append(out->binding, sizeof out->binding,
-           out->bound == 1 ? " [pinned]" : out->bound == 2 ? " [OMP_PROC_BIND]" : " [not pinned]");
+           out->bound == 1   ? " [pinned]"
+           : out->bound == 2 ? " [OMP_PROC_BIND]"
+                             : " [not pinned]");
 done:
     hwloc_bitmap_free(set);
     hwloc_bitmap_free(mine);

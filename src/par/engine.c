@@ -29,8 +29,7 @@ typedef struct run_sink {
 
 static void report(run_sink *s, int final)
 {
-    if (!s->o->progress)
-        return;
+    if (!s->o->progress) return;
     double now = isw_now_s();
     isw_progress p;
     p.done = s->tally->analyses_done;
@@ -47,14 +46,11 @@ static void report(run_sink *s, int final)
 static int on_item(void *user, size_t item, const double *vals, int rank, isw_err *err)
 {
     run_sink *s = user;
-    if (isw_tally_apply(s->tally, s->sw, item, vals, NULL, err) != ISW_OK)
-        return -1;
+    if (isw_tally_apply(s->tally, s->sw, item, vals, NULL, err) != ISW_OK) return -1;
     const isw_sink *x = s->o->extra_sink;
-    if (x && x->on_item && x->on_item(x->user, item, vals, rank, err) < 0)
-        return -1;
+    if (x && x->on_item && x->on_item(x->user, item, vals, rank, err) < 0) return -1;
     double iv = s->o->progress_interval_s > 0 ? s->o->progress_interval_s : 5.0;
-    if (isw_now_s() - s->last >= iv)
-        report(s, 0);
+    if (isw_now_s() - s->last >= iv) report(s, 0);
     return 0;
 }
 
@@ -62,8 +58,7 @@ static int on_flush(void *user, isw_err *err)
 {
     run_sink *s = user;
     const isw_sink *x = s->o->extra_sink;
-    if (x && x->flush && x->flush(x->user, err) < 0)
-        return -1;
+    if (x && x->flush && x->flush(x->user, err) < 0) return -1;
     return 0;
 }
 
@@ -75,12 +70,11 @@ static void utc_now(char *buf, size_t n)
     strftime(buf, n, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }
 
-isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
-                          const isw_cube_meta *meta, isw_engine_result *res, isw_err *err)
+isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o, const isw_cube_meta *meta,
+                          isw_engine_result *res, isw_err *err)
 {
     isw_err local;
-    if (!err)
-        err = &local;
+    if (!err) err = &local;
     isw_err_clear(err);
     isw_engine_result r;
     memset(&r, 0, sizeof r);
@@ -96,25 +90,20 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
     isw_par_local(&nlocal, &lrank);
     isw_status st = isw_bind_setup(o->threads, nlocal, lrank, o->pin, &r.binding, err);
     st = isw_par_agree(st, err);
-    if (st != ISW_OK)
-        goto out;
+    if (st != ISW_OK) goto out;
     st = isw_par_gather_text(r.binding.binding, &bindings, err);
     st = isw_par_agree(st, err);
-    if (st != ISW_OK)
-        goto out;
+    if (st != ISW_OK) goto out;
     st = isw_par_check_hash(isw_sweep_hash(sw), err);
-    if (st != ISW_OK)
-        goto out;
+    if (st != ISW_OK) goto out;
     if (rank == 0) {
         st = isw_cube_check_output(o->out_path, o->force, err);
-        if (st == ISW_OK)
-            st = isw_tally_create(sw, &tally, err);
+        if (st == ISW_OK) st = isw_tally_create(sw, &tally, err);
         if (st == ISW_OK && o->resume_prepare) /* replay the journal */
             st = o->resume_prepare(o->resume_user, sw, tally, err);
     }
     st = isw_par_agree(st, err);
-    if (st != ISW_OK)
-        goto out;
+    if (st != ISW_OK) goto out;
 
     /* 2. The sweep. */
     run_sink rs = {tally, sw, o, isw_now_s(), 0, 0};
@@ -124,8 +113,7 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
     so.stop = o->stop;
     if (tally && o->resume_prepare) { /* what the journal had is done */
         rs.done0 = tally->analyses_done;
-        if (!so.skip)
-            so.skip = tally->item_done;
+        if (!so.skip) so.skip = tally->item_done;
     }
     double t0 = isw_now_s();
     isw_task_fn fn = o->task ? o->task : isw_worker_task;
@@ -143,8 +131,7 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
         report(&rs, 1);
     }
     st = isw_par_agree(st, err);
-    if (st != ISW_OK)
-        goto out;
+    if (st != ISW_OK) goto out;
 
     /* 3. The cube, on rank 0. */
     if (rank == 0) {
@@ -167,7 +154,6 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o,
 out:
     isw_tally_free(tally);
     isw_free(bindings);
-    if (res)
-        *res = r;
+    if (res) *res = r;
     return st;
 }

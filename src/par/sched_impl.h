@@ -39,10 +39,8 @@ static inline int isw_cursor_take(isw_cursor *c, size_t want, isw_task *t)
     const size_t n = c->sw->nitems;
     while (c->next < n && c->skip && c->skip[c->next])
         c->next++;
-    if (c->next >= n || want == 0)
-        return 0;
-    if (want > c->max_chunk)
-        want = c->max_chunk;
+    if (c->next >= n || want == 0) return 0;
+    if (want > c->max_chunk) want = c->max_chunk;
     t->item0 = c->next;
     t->nitems = 0;
     while (c->next < n && t->nitems < want && !(c->skip && c->skip[c->next])) {
@@ -53,17 +51,14 @@ static inline int isw_cursor_take(isw_cursor *c, size_t want, isw_task *t)
     return 1;
 }
 
-
 /* Deliver a finished task's items to the sink, one call per item. Returns 0 or < 0. */
 static inline int isw_sink_task(const isw_sink *sink, const isw_sweep *sw, const isw_task *t,
                                 const double *vals, int rank, isw_err *err)
 {
-    if (!sink || !sink->on_item)
-        return 0;
+    if (!sink || !sink->on_item) return 0;
     for (size_t i = 0; i < t->nitems; i++) {
         size_t item = t->item0 + i;
-        if (sink->on_item(sink->user, item, vals, rank, err) < 0)
-            return -1;
+        if (sink->on_item(sink->user, item, vals, rank, err) < 0) return -1;
         vals += isw_sweep_item_nvals(sw, item);
     }
     return 0;

@@ -21,8 +21,7 @@
 isw_status isw_sched_run(const isw_sweep *sw, isw_task_fn fn, void *user, const isw_sink *sink,
                          const isw_sched_opts *opts, isw_sched_stats *stats, isw_err *err)
 {
-    if (isw_par_size() > 1)
-        return isw_sched_run_mpi(sw, fn, user, sink, opts, stats, err);
+    if (isw_par_size() > 1) return isw_sched_run_mpi(sw, fn, user, sink, opts, stats, err);
     return isw_sched_run_serial(sw, fn, user, sink, opts, stats, err);
 }
 
@@ -54,8 +53,7 @@ static int mpi_running(void)
 
 isw_status isw_par_init(int *argc, char ***argv, isw_err *err)
 {
-    if (mpi_running())
-        return ISW_OK;
+    if (mpi_running()) return ISW_OK;
     int provided = 0;
     if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
         return isw_err_set(err, ISW_ERR_MPI, "MPI_Init_thread failed");
@@ -67,24 +65,21 @@ isw_status isw_par_init(int *argc, char ***argv, isw_err *err)
 
 void isw_par_finalize(void)
 {
-    if (we_initialised && mpi_running())
-        MPI_Finalize();
+    if (we_initialised && mpi_running()) MPI_Finalize();
     we_initialised = 0;
 }
 
 int isw_par_rank(void)
 {
     int r = 0;
-    if (mpi_running())
-        MPI_Comm_rank(MPI_COMM_WORLD, &r);
+    if (mpi_running()) MPI_Comm_rank(MPI_COMM_WORLD, &r);
     return r;
 }
 
 int isw_par_size(void)
 {
     int n = 1;
-    if (mpi_running())
-        MPI_Comm_size(MPI_COMM_WORLD, &n);
+    if (mpi_running()) MPI_Comm_size(MPI_COMM_WORLD, &n);
     return n;
 }
 
@@ -92,8 +87,7 @@ void isw_par_local(int *nlocal, int *local_rank)
 {
     *nlocal = 1;
     *local_rank = 0;
-    if (!mpi_running())
-        return;
+    if (!mpi_running()) return;
     MPI_Comm node;
     if (MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node) !=
         MPI_SUCCESS)
@@ -105,14 +99,12 @@ void isw_par_local(int *nlocal, int *local_rank)
 
 isw_status isw_par_agree(isw_status st, isw_err *err)
 {
-    if (isw_par_size() == 1)
-        return st;
+    if (isw_par_size() == 1) return st;
     int me = isw_par_rank();
     int mine = st != ISW_OK ? me : INT_MAX, first = INT_MAX;
     if (MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD) != MPI_SUCCESS)
         return isw_err_set(err, ISW_ERR_MPI, "MPI_Allreduce failed");
-    if (first == INT_MAX)
-        return ISW_OK;
+    if (first == INT_MAX) return ISW_OK;
     int code = (int)st;
     MPI_Bcast(&code, 1, MPI_INT, first, MPI_COMM_WORLD);
     if (first != 0) {
@@ -127,18 +119,15 @@ isw_status isw_par_agree(isw_status st, isw_err *err)
             isw_err_set(err, (isw_status)code, "rank %d: %s", first, text);
         }
     }
-    if (me != 0 && me != first)
-        isw_err_set(err, (isw_status)code, "rank %d failed", first);
+    if (me != 0 && me != first) isw_err_set(err, (isw_status)code, "rank %d failed", first);
     return (isw_status)code;
 }
 
 isw_status isw_par_check_hash(uint64_t h, isw_err *err)
 {
-    if (isw_par_size() == 1)
-        return ISW_OK;
+    if (isw_par_size() == 1) return ISW_OK;
     unsigned long long v = h, lo = 0, hi = 0;
-    if (MPI_Allreduce(&v, &lo, 1, MPI_UNSIGNED_LONG_LONG, MPI_MIN, MPI_COMM_WORLD) !=
-            MPI_SUCCESS ||
+    if (MPI_Allreduce(&v, &lo, 1, MPI_UNSIGNED_LONG_LONG, MPI_MIN, MPI_COMM_WORLD) != MPI_SUCCESS ||
         MPI_Allreduce(&v, &hi, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, MPI_COMM_WORLD) != MPI_SUCCESS)
         return isw_err_set(err, ISW_ERR_MPI, "MPI_Allreduce failed");
     if (lo != hi)
@@ -175,7 +164,8 @@ isw_status isw_par_gather_text(const char *mine, char **all, isw_err *err)
     }
     char dummy = 0;
     if (MPI_Gatherv(mine, len, MPI_CHAR, buf ? buf : &dummy, lens, offs, MPI_CHAR, 0,
-                    MPI_COMM_WORLD) != MPI_SUCCESS && st == ISW_OK)
+                    MPI_COMM_WORLD) != MPI_SUCCESS &&
+        st == ISW_OK)
         st = isw_err_set(err, ISW_ERR_MPI, "MPI_Gatherv failed");
     if (me == 0 && st == ISW_OK) {
         char *out = buf ? isw_alloc(total + (size_t)n * 16) : NULL;
@@ -184,8 +174,7 @@ isw_status isw_par_gather_text(const char *mine, char **all, isw_err *err)
         } else {
             size_t pos = 0;
             for (int i = 0; i < n; i++)
-                pos += (size_t)sprintf(out + pos, "%srank %d: %s", i ? "\n" : "", i,
-                                       buf + offs[i]);
+                pos += (size_t)sprintf(out + pos, "%srank %d: %s", i ? "\n" : "", i, buf + offs[i]);
             *all = out;
         }
     }
@@ -198,16 +187,14 @@ isw_status isw_par_gather_text(const char *mine, char **all, isw_err *err)
 double isw_par_max(double x)
 {
     double y = x;
-    if (isw_par_size() > 1)
-        MPI_Allreduce(&x, &y, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    if (isw_par_size() > 1) MPI_Allreduce(&x, &y, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
     return y;
 }
 
 double isw_par_sum(double x)
 {
     double y = x;
-    if (isw_par_size() > 1)
-        MPI_Allreduce(&x, &y, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    if (isw_par_size() > 1) MPI_Allreduce(&x, &y, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
     return y;
 }
 
@@ -221,14 +208,14 @@ typedef struct master {
     int nranks;
     int *outstanding; /* tasks queued at each worker */
     int total_out;
-    int stopping;     /* no more dispatch: a signal, an error or the sink's abort */
-    int interrupted;  /* the stop flag caused it */
+    int stopping;    /* no more dispatch: a signal, an error or the sink's abort */
+    int interrupted; /* the stop flag caused it */
     int sink_dead;
-    isw_status st;    /* first failure */
+    isw_status st; /* first failure */
     double *rbuf;
-    size_t rcap;      /* doubles in rbuf */
-    double item_s;    /* rank 0's time per item (running mean), 0 until measured */
-    size_t timed;     /* items in that mean */
+    size_t rcap;   /* doubles in rbuf */
+    double item_s; /* rank 0's time per item (running mean), 0 until measured */
+    size_t timed;  /* items in that mean */
     isw_sched_stats s;
     isw_err *err;
 } master;
@@ -243,16 +230,14 @@ static void check_stop(master *m)
 
 static void fail(master *m, isw_status st)
 {
-    if (m->st == ISW_OK)
-        m->st = st;
+    if (m->st == ISW_OK) m->st = st;
     m->stopping = 1;
 }
 
 static void send_next(master *m, int w)
 {
     check_stop(m);
-    if (m->stopping)
-        return;
+    if (m->stopping) return;
     isw_task t;
     /* Guided, capped at about task_s of work once an item has been timed: a big first chunk
      * would hold results (progress, journal) back for a quarter of the run. */
@@ -261,8 +246,7 @@ static void send_next(master *m, int w)
         double c = (m->o.task_s > 0 ? m->o.task_s : 1.0) / m->item_s;
         cap = c < 1 ? 1 : c > (double)m->cur.max_chunk ? m->cur.max_chunk : (size_t)c;
     }
-    if (!isw_cursor_take(&m->cur, isw_sched_chunk(m->cur.remaining, m->nranks, cap), &t))
-        return;
+    if (!isw_cursor_take(&m->cur, isw_sched_chunk(m->cur.remaining, m->nranks, cap), &t)) return;
     uint64_t msg[2] = {t.item0, t.nitems};
     if (!MPI_OK(MPI_Send(msg, 2, MPI_UINT64_T, w, ISW_TAG_TASK, MPI_COMM_WORLD))) {
         fail(m, isw_err_set(m->err, ISW_ERR_MPI, "sending a task to rank %d failed", w));
@@ -280,8 +264,8 @@ static void handle(master *m, MPI_Status *ps)
         int cnt = 0;
         MPI_Get_count(ps, MPI_DOUBLE, &cnt);
         if (cnt < 2 || (size_t)cnt > m->rcap) {
-            fail(m, isw_err_set(m->err, ISW_ERR_MPI, "rank %d sent a result of %d values", src,
-                                cnt));
+            fail(m,
+                 isw_err_set(m->err, ISW_ERR_MPI, "rank %d sent a result of %d values", src, cnt));
             /* Still take it off the wire, into a scratch buffer, or the worker blocks. */
             double *tmp = isw_alloc((size_t)(cnt > 0 ? cnt : 1) * sizeof *tmp);
             MPI_Recv(tmp ? tmp : m->rbuf, tmp ? cnt : 0, MPI_DOUBLE, src, ISW_TAG_RESULT,
@@ -331,13 +315,13 @@ static void handle(master *m, MPI_Status *ps)
     /* A tag nobody sends here: take it off the wire and fail loudly. */
     char junk[64];
     MPI_Recv(junk, 0, MPI_BYTE, src, ps->MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    fail(m, isw_err_set(m->err, ISW_ERR_MPI, "unexpected message tag %d from rank %d",
-                        ps->MPI_TAG, src));
+    fail(m, isw_err_set(m->err, ISW_ERR_MPI, "unexpected message tag %d from rank %d", ps->MPI_TAG,
+                        src));
 }
 
-static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user,
-                             const isw_sink *sink, const isw_sched_opts *o, int nranks,
-                             isw_sched_stats *stats, isw_err *err)
+static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user, const isw_sink *sink,
+                             const isw_sched_opts *o, int nranks, isw_sched_stats *stats,
+                             isw_err *err)
 {
     master m;
     memset(&m, 0, sizeof m);
@@ -367,22 +351,20 @@ static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user,
             int can_compute = computes && !m.stopping && m.cur.remaining > 0;
             MPI_Status ps;
             int flag = 1;
-            int rc = can_compute ? MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag,
-                                              &ps)
-                                 : MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &ps);
+            int rc = can_compute
+                         ? MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &ps)
+                         : MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &ps);
             if (!MPI_OK(rc)) {
                 fail(&m, isw_err_set(err, ISW_ERR_MPI, "MPI_Probe failed"));
                 m.total_out = 0; /* cannot talk to the workers any more */
                 break;
             }
-            if (!flag)
-                break;
+            if (!flag) break;
             handle(&m, &ps);
         }
         check_stop(&m);
         int can_compute = computes && !m.stopping && m.cur.remaining > 0;
-        if (!can_compute && m.total_out == 0)
-            break;
+        if (!can_compute && m.total_out == 0) break;
         if (can_compute) {
             isw_task t;
             if (isw_cursor_take(&m.cur, 1, &t)) {
@@ -400,9 +382,8 @@ static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user,
                     m.s.items_master += t.nitems;
                     if (!m.sink_dead && isw_sink_task(sink, sw, &t, own, 0, err) < 0) {
                         m.sink_dead = 1;
-                        fail(&m, err->code != ISW_OK
-                                     ? err->code
-                                     : isw_err_set(err, ISW_ERR_IO, "sink failed"));
+                        fail(&m, err->code != ISW_OK ? err->code
+                                                     : isw_err_set(err, ISW_ERR_IO, "sink failed"));
                     }
                 }
             }
@@ -415,8 +396,8 @@ static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user,
     if (sink && sink->flush) {
         isw_err ferr = {ISW_OK, ""};
         if (sink->flush(sink->user, &ferr) < 0 && m.st == ISW_OK)
-            fail(&m, isw_err_set(err, ferr.code != ISW_OK ? ferr.code : ISW_ERR_IO, "%s",
-                                 ferr.msg));
+            fail(&m,
+                 isw_err_set(err, ferr.code != ISW_OK ? ferr.code : ISW_ERR_IO, "%s", ferr.msg));
     }
     if (m.st == ISW_OK && m.interrupted && m.cur.remaining > 0)
         m.st = isw_err_set(err, ISW_ERR_INTERRUPTED, "stopped by a signal with %zu items left",
@@ -425,8 +406,7 @@ static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user,
     isw_free(own);
     isw_free(m.outstanding);
     m.s.wall_s = isw_now_s() - t0;
-    if (stats)
-        *stats = m.s;
+    if (stats) *stats = m.s;
     return m.st;
 }
 
@@ -440,8 +420,7 @@ static isw_status run_worker(const isw_sweep *sw, isw_task_fn fn, void *user,
     double *buf[2] = {isw_alloc(cap * sizeof(double)), isw_alloc(cap * sizeof(double))};
     MPI_Request req[2] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL};
     isw_status mine = ISW_OK;
-    if (!buf[0] || !buf[1])
-        mine = isw_err_set(err, ISW_ERR_NOMEM, "scheduler: out of memory");
+    if (!buf[0] || !buf[1]) mine = isw_err_set(err, ISW_ERR_NOMEM, "scheduler: out of memory");
     int k = 0;
     for (;;) {
         uint64_t msg[2];
@@ -450,14 +429,12 @@ static isw_status run_worker(const isw_sweep *sw, isw_task_fn fn, void *user,
             mine = isw_err_set(err, ISW_ERR_MPI, "receiving a task failed");
             break;
         }
-        if (msg[1] == 0)
-            break;
+        if (msg[1] == 0) break;
         isw_task t = {(size_t)msg[0], (size_t)msg[1]};
         errmsg e;
         memset(&e, 0, sizeof e);
         if (mine == ISW_OK && (t.item0 + t.nitems > sw->nitems || t.nitems > cur.max_chunk))
-            mine = isw_err_set(err, ISW_ERR_MPI, "malformed task [%zu, +%zu)", t.item0,
-                               t.nitems);
+            mine = isw_err_set(err, ISW_ERR_MPI, "malformed task [%zu, +%zu)", t.item0, t.nitems);
         else if (mine == ISW_OK) {
             MPI_Wait(&req[k], MPI_STATUS_IGNORE); /* this buffer's previous send is done */
             double ts = isw_now_s();
@@ -476,8 +453,8 @@ static isw_status run_worker(const isw_sweep *sw, isw_task_fn fn, void *user,
                 }
             }
             e.code = (int32_t)mine;
-            snprintf(e.text, sizeof e.text, "%s", err && err->msg[0] ? err->msg
-                                                                     : isw_strerror(mine));
+            snprintf(e.text, sizeof e.text, "%s",
+                     err && err->msg[0] ? err->msg : isw_strerror(mine));
         }
         /* After a failure every further task is answered as skipped (empty text). */
         MPI_Send(&e, (int)sizeof e, MPI_BYTE, 0, ISW_TAG_ERROR, MPI_COMM_WORLD);
@@ -492,22 +469,17 @@ static isw_status run_worker(const isw_sweep *sw, isw_task_fn fn, void *user,
     return mine;
 }
 
-isw_status isw_sched_run_mpi(const isw_sweep *sw, isw_task_fn fn, void *user,
-                             const isw_sink *sink, const isw_sched_opts *opts,
-                             isw_sched_stats *stats, isw_err *err)
+isw_status isw_sched_run_mpi(const isw_sweep *sw, isw_task_fn fn, void *user, const isw_sink *sink,
+                             const isw_sched_opts *opts, isw_sched_stats *stats, isw_err *err)
 {
     isw_err local;
-    if (!err)
-        err = &local;
+    if (!err) err = &local;
     isw_err_clear(err);
     isw_sched_opts o = opts ? *opts : isw_sched_opts_default();
     int n = isw_par_size();
-    if (n == 1)
-        return isw_sched_run_serial(sw, fn, user, sink, &o, stats, err);
-    if (stats)
-        memset(stats, 0, sizeof *stats);
-    if (isw_par_rank() == 0)
-        return run_master(sw, fn, user, sink, &o, n, stats, err);
+    if (n == 1) return isw_sched_run_serial(sw, fn, user, sink, &o, stats, err);
+    if (stats) memset(stats, 0, sizeof *stats);
+    if (isw_par_rank() == 0) return run_master(sw, fn, user, sink, &o, n, stats, err);
     return run_worker(sw, fn, user, &o, stats, err);
 }
 
@@ -549,8 +521,7 @@ isw_status isw_par_gather_text(const char *mine, char **all, isw_err *err)
 {
     size_t n = strlen(mine) + 16;
     *all = isw_alloc(n);
-    if (!*all)
-        return isw_err_set(err, ISW_ERR_NOMEM, "gather: out of memory");
+    if (!*all) return isw_err_set(err, ISW_ERR_NOMEM, "gather: out of memory");
     snprintf(*all, n, "rank 0: %s", mine);
     return ISW_OK;
 }
@@ -562,9 +533,8 @@ double isw_par_sum(double x)
 {
     return x;
 }
-isw_status isw_sched_run_mpi(const isw_sweep *sw, isw_task_fn fn, void *user,
-                             const isw_sink *sink, const isw_sched_opts *opts,
-                             isw_sched_stats *stats, isw_err *err)
+isw_status isw_sched_run_mpi(const isw_sweep *sw, isw_task_fn fn, void *user, const isw_sink *sink,
+                             const isw_sched_opts *opts, isw_sched_stats *stats, isw_err *err)
 {
     return isw_sched_run_serial(sw, fn, user, sink, opts, stats, err);
 }

@@ -18,10 +18,8 @@ size_t isw_sched_chunk(size_t remaining, int nranks, size_t max_chunk)
 {
     size_t den = 2 * (size_t)(nranks > 0 ? nranks : 1);
     size_t c = remaining / den;
-    if (c < 1)
-        c = 1;
-    if (max_chunk && c > max_chunk)
-        c = max_chunk;
+    if (c < 1) c = 1;
+    if (max_chunk && c > max_chunk) c = max_chunk;
     return c;
 }
 
@@ -30,8 +28,7 @@ isw_status isw_sched_run_serial(const isw_sweep *sw, isw_task_fn fn, void *user,
                                 isw_sched_stats *stats, isw_err *err)
 {
     isw_err local;
-    if (!err)
-        err = &local;
+    if (!err) err = &local;
     isw_err_clear(err);
     isw_sched_opts o = opts ? *opts : isw_sched_opts_default();
     isw_sched_stats s = {0, 0, 0, 0.0, 0.0};
@@ -42,15 +39,13 @@ isw_status isw_sched_run_serial(const isw_sweep *sw, isw_task_fn fn, void *user,
     double *vals = isw_alloc(cap * isw_sweep_max_item_nvals(sw) * sizeof *vals);
     double task_s = o.task_s > 0 ? o.task_s : 1.0, item_s = 0;
     size_t want = 1; /* the first task times one item */
-    if (!vals)
-        return isw_err_set(err, ISW_ERR_NOMEM, "scheduler: out of memory");
+    if (!vals) return isw_err_set(err, ISW_ERR_NOMEM, "scheduler: out of memory");
     isw_status st = ISW_OK;
     isw_task t;
     while (isw_cursor_take(&cur, want, &t)) {
         double ts = isw_now_s();
         st = fn(&t, vals, user, err);
-        if (st != ISW_OK)
-            break;
+        if (st != ISW_OK) break;
         double took = isw_now_s() - ts;
         s.busy_s += took;
         double per = took / (double)t.nitems;
@@ -79,7 +74,6 @@ isw_status isw_sched_run_serial(const isw_sweep *sw, isw_task_fn fn, void *user,
         }
     }
     s.wall_s = isw_now_s() - t0;
-    if (stats)
-        *stats = s;
+    if (stats) *stats = s;
     return st;
 }

@@ -29,8 +29,7 @@ isw_status isw_worker_task(const isw_task *t, double *vals, void *user, isw_err 
         for (size_t i = 0; i < t->nitems; i++) {
             size_t item = t->item0 + i;
             /* Items before the last block all have `full` values: offsets without a scan. */
-            size_t off = item <= last_block0 ? i * full
-                                             : isw_sweep_range_nvals(sw, t->item0, i);
+            size_t off = item <= last_block0 ? i * full : isw_sweep_range_nvals(sw, t->item0, i);
             size_t na = isw_sweep_item_analyses(sw, item);
             /* batches of equal size, not b, b, ..., remainder: a small last batch would be a
              * small kernel group, whose stick/slip events fill the SIMD batch poorly */
@@ -39,8 +38,7 @@ isw_status isw_worker_task(const isw_task *t, double *vals, void *user, isw_err 
 #pragma omp for schedule(dynamic) nowait
             for (long k = 0; k < nb; k++) {
                 size_t a0 = (size_t)k * per, a1 = a0 + per < na ? a0 + per : na;
-                if (a0 >= na)
-                    continue;
+                if (a0 >= na) continue;
                 isw_err e;
                 isw_status s = isw_sweep_run_analyses(sw, item, a0, a1, sets, scales, res,
                                                       vals + off + a0 * ISW_SWEEP_NVALS, &e);
@@ -54,11 +52,9 @@ isw_status isw_worker_task(const isw_task *t, double *vals, void *user, isw_err 
             }
         }
     }
-    if (st != ISW_OK)
-        return isw_err_set(err, st, "%s", first.msg);
+    if (st != ISW_OK) return isw_err_set(err, st, "%s", first.msg);
     return ISW_OK;
 }
-
 
 static int on_item(void *user, size_t item, const double *vals, int rank, isw_err *err)
 {
@@ -107,9 +103,8 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
                         size_t a1 = a0 + b < na ? a0 + b : na;
                         size_t r = item % sw->def.nrecords;
                         isw_kernel_run(&sw->def.kopts, all_sets + item * slot + a0,
-                                       all_scales + item * slot + a0, a1 - a0,
-                                       sw->def.acc_g[r], sw->def.npts[r], sw->def.dt_s[r], res,
-                                       NULL);
+                                       all_scales + item * slot + a0, a1 - a0, sw->def.acc_g[r],
+                                       sw->def.npts[r], sw->def.dt_s[r], res, NULL);
                     }
                 }
             }
@@ -124,19 +119,16 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
         do {
             isw_tally *tl = NULL;
             st = isw_tally_create(sw, &tl, err);
-            if (st != ISW_OK)
-                break;
+            if (st != ISW_OK) break;
             void *ctx[2] = {tl, (void *)sw};
             isw_sink sink = {on_item, NULL, ctx};
             st = isw_sched_run_serial(sw, isw_worker_task, (void *)sw, &sink, NULL, NULL, err);
             isw_tally_free(tl);
-            if (st != ISW_OK)
-                break;
+            if (st != ISW_OK) break;
             reps++;
             dt = isw_now_s() - t0;
         } while (dt < min_s);
-        if (st != ISW_OK)
-            break;
+        if (st != ISW_OK) break;
         double e_aps = (double)(reps * sw->nanalyses) / dt;
         best_e = e_aps > best_e ? e_aps : best_e;
     }
