@@ -673,7 +673,7 @@ static void test_shipped(void)
     }
     isw_job_free(j);
     j = load_shipped("demo.job");
-    if (j) CHECK(j->ncases == 288 && j->nlevels == 40 && j->records.count == 20 && j->keep_peaks);
+    if (j) CHECK(j->ncases == 292 && j->nlevels == 40 && j->records.count == 20 && j->keep_peaks);
     isw_job_free(j);
     j = load_shipped("fema-p695.job");
     if (j) {
