@@ -39,6 +39,10 @@ import json, sys
 d = [json.load(open(p)) for p in sys.argv[1:]]
 h = [[r["hash"] for r in x["records"]] for x in d]
 if len(h[0]) != 20 or h[0] != h[1] or h[0] != h[2]: sys.exit("FAIL: boore03 suites differ")
+# the default suite's samples, pinned: every default-suite number (the quick start, the paper
+# reproduction) depends on them, so a change to the generator must be deliberate (a new model name)
+if (h[0][0], h[0][19]) != ("16c46ae28cb6e2bb", "74f9872d80418cc8"):
+    sys.exit("FAIL: boore03 seed 1 changed: synth-01 %s, synth-20 %s" % (h[0][0], h[0][19]))
 s = d[0]["suite"]
 for k in ("pgv_pga_mps_per_g", "pgd_pga_m_per_g", "d5_95_s", "sd_15_s_over_sd_1_s", "sd_6_s_m"):
     v = s[k]
