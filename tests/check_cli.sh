@@ -17,7 +17,7 @@ field() { # field JSONFILE KEY -> the number after "KEY":
 }
 
 for j in paper-table3:7920:100:15840000 paper-figures:136:100:272000 \
-         paper-section7:6:100:12000 demo:288:40:230400; do
+         paper-section7:6:100:12000 demo:292:40:233600; do
   IFS=: read -r name cases levels analyses <<<"$j"
   opt=--no-estimate
   [ "$name" = demo ] && opt=  # one job with the calibration (it generates the records)
