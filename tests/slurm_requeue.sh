@@ -120,7 +120,9 @@ for levels, step in ((100, "0.01"), (200, "0.005"), (400, "0.0025"), (800, "0.00
     if j["cases"] * j["records"] * levels >= 60 * aps1:
         break
 print(step)') || fail "isosweep check --json demo.job"
-sed "s/^pga *=.*/pga = $step:1.00:$step/" "$tmp/demo.job" > "$tmp/long.job"
+# long.job keeps demo.job's constant-law grid only: the variable-law cases always run their full
+# tail, and with them case 3 did not requeue within its window on a loaded 2-core machine.
+sed -e "s/^pga *=.*/pga = $step:1.00:$step/" -e '/^\[grid section7\]/,/^$/d' "$tmp/demo.job" > "$tmp/long.job"
 grep -q "^pga = $step:1.00:$step\$" "$tmp/long.job" || fail "demo.job has no pga line"
 echo "slurm: long.job: $("$bin" check --no-estimate "$tmp/long.job" | grep -E '^(levels|analyses)' | tr -s ' \n' ' ')"
 
