@@ -21,9 +21,9 @@
 #include "isosweep/model.h"
 #include "isosweep/status.h"
 
-/* job.h defines the measure axis (ISW_MEASURE_ACC, _DISP, _RESID, ISW_NMEASURES) and the
- * ISW_NDS damage states, for the job's thresholds ds[measure][DS]. */
-#include "isosweep/job.h"
+/* schema.h defines the measure axis (ISW_MEASURE_LIST, ISW_NMEASURES) and the ISW_NDS damage
+ * states, for the thresholds ds[measure][DS]. */
+#include "isosweep/schema.h"
 
 /* Doubles per analysis in an item's result block: the measures in ISW_MEASURE_LIST's order
  * (value m is measure m, its isw_result field as the kernel gives it, e.g. the signed residual)

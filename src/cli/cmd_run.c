@@ -244,8 +244,8 @@ int isw_cmd_run(int argc, char **argv)
     else if (st == ISW_OK) {
         if (rank == 0 && !quiet)
             fprintf(stderr,
-                    "isosweep: run: %s: %zu cases x %zu records (%s, scaled to the target "
-                    "within %.1f %%) x %zu levels = %zu analyses, %zu work items, %d rank%s\n",
+                    "isosweep: run: %s: %zu cases x %zu records (%s, mean spectrum <= %.1f %% "
+                    "off target) x %zu levels = %zu analyses, %zu work items, %d rank%s\n",
                     job->path, job->ncases, nrec, recsrc((int)job->records.source), misfit,
                     job->nlevels, sw.nanalyses, sw.nitems, isw_par_size(),
                     isw_par_size() == 1 ? "" : "s");

@@ -5,8 +5,8 @@
  *     x'' = -a_g(t) - (F_sh(x) + C v + s F_f(x)) / m,   s = sign(v) fixed,
  * is smooth (a_g is linear inside a record interval), so a fourth-order step at the record
  * step is accurate to O(h^4) on it: the two-point Hermite scheme (herm_eval), which evaluates
- * the forces and their x-derivative once per step where classical RK4 (the method until
- * issue 8's fourth session) evaluated the forces four times and the jerk once. All the
+ * the forces and their x-derivative once per step where classical RK4 evaluates the forces
+ * four times and the jerk once. All the
  * difficulty is at the events, and there the method is exact or locally high order instead of
  * rounding to the next sample:
  *   - breakaway: while stuck x is fixed and m a_g(t) + F_sh(x) is linear in t, so the instant
@@ -1197,13 +1197,12 @@ static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int 
  * chains more chunks overlap: isw_bench_kstep (bench/kstep.c) measures the staged step
  * 1.03-1.13x faster than the same parts chunk by chunk, and one chunk whose every step waits
  * on the last 1.25-1.5x slower than the staged step (so the overlap is still partial); 32-lane
- * chunks were no faster. The real run was 2 % faster (issue 8's seventh session; README,
- * performance). Stored and loaded doubles are the same bits, so the stages change no result.
- * A lane without a jerk (jok 0) is computed on too, and falls back; its values are not used.
- * Inlined into each instruction set's step twice: with uconst 1 for groups of the constant
- * friction law only (all of Table 3), whose law is then a constant and its selects fold away
- * (5 % of the kernel's time), and with 0.
- * (static inline, always inlined: the caller's target attribute decides its code) */
+ * chunks were no faster (docs/performance-history.md). Stored and loaded doubles are the same bits,
+ * so the stages change no result. A lane without a jerk (jok 0) is computed on too, and falls back;
+ * its values are not used. Inlined into each instruction set's step twice: with uconst 1 for groups
+ * of the constant friction law only (all of Table 3), whose law is then a constant and its selects
+ * fold away (5 % of the kernel's time), and with 0. (static inline, always inlined: the caller's
+ * target attribute decides its code) */
 #define R double
 #define RN(name) name
 #define RA(field) field

@@ -432,7 +432,7 @@ static isw_status synth_parse(const char *spec, isw_recsrc_synth *sy, size_t *in
     char *s = *buf = isw_strdup(spec + 6);
     if (!s) return isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
     char *colon = strrchr(s, ':');
-    unsigned long long u;
+    unsigned long long u = 0;
     if (colon) {
         if (!whole(colon + 1, 0, 100000, &u))
             return isw_err_set(err, ISW_ERR_PARSE,
