@@ -260,7 +260,7 @@ int isw_cmd_run(int argc, char **argv)
         m.record_name = rname;
         m.record_source = rsrc;
         m.spectrum_peak = isw_peak_mode_name(job->scaling.peak);
-        if (isw_run_records_generator(job, &rgen, &err) == ISW_OK) m.records_generator = rgen;
+        m.records_generator = rgen = isw_run_records_describe(job, rank == 0);
         isw_engine_opts o = isw_engine_opts_default();
         o.out_path = out;
         o.force = force;

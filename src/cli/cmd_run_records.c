@@ -128,6 +128,16 @@ isw_status isw_run_records_generator(const isw_job *job, char **out, isw_err *er
     return st;
 }
 
+char *isw_run_records_describe(const isw_job *job, int warn)
+{
+    char *text = NULL;
+    isw_err err = {0};
+    if (isw_run_records_generator(job, &text, &err) != ISW_OK && warn)
+        fprintf(stderr, "isosweep: run: warning: the cube gets no /records generator: %s\n",
+                err.msg);
+    return text;
+}
+
 isw_status isw_run_make_sweep(const isw_job *job, isw_record *const *recs, size_t nrec,
                               const double *factor, isw_run_sweep *rs, isw_err *err)
 {

@@ -23,6 +23,10 @@ isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
  * record files and libraries. Errors: those of the generator, ISW_ERR_NOMEM. */
 isw_status isw_run_records_generator(const isw_job *job, char **out, isw_err *err);
 
+/* The same for the cube, or NULL: a generator that fails here leaves the cube right but without
+ * its description, which is said on stderr when warn (rank 0), never dropped silently. */
+char *isw_run_records_describe(const isw_job *job, int warn);
+
 /* The sweep over the job's cases and levels and the scaled records, as run executes it. The
  * sample-pointer arrays it borrows live in rs (isw_run_sweep_free); recs and factor are borrowed
  * and must outlive it. Errors: ISW_ERR_NOMEM, isw_sweep_init's. */
