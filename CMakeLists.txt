@@ -56,6 +56,7 @@ add_custom_target(isw_version
 file(GLOB ISW_CORE_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.c)
 file(GLOB ISW_IO_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/*.c)
 file(GLOB ISW_PAR_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/par/*.c)
+file(GLOB ISW_APP_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/app/*.c)
 file(GLOB ISW_CLI_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)
 
 add_library(isw_core STATIC ${ISW_CORE_SRC})
@@ -119,10 +120,17 @@ if(ISW_WITH_MPI)
   isw_link(isw_par MPI::MPI_C)
 endif()
 
+# The application layer: the pipelines the commands call (job -> suite -> sweep -> cube, and
+# the post-processing runs), so that a command only parses, calls and prints.
+isw_layer(isw_app ${ISW_APP_SRC})
+add_library(isw::app ALIAS isw_app)
+isw_link(isw_app isw_par)
+isw_private(isw_app app)
+
 add_executable(isosweep ${ISW_CLI_SRC})
 target_include_directories(isosweep PRIVATE ${PROJECT_BINARY_DIR}/generated
   ${PROJECT_SOURCE_DIR}/src/cli)
-target_link_libraries(isosweep PRIVATE isw_par isw_flags)
+target_link_libraries(isosweep PRIVATE isw_app isw_flags)
 target_compile_definitions(isosweep PRIVATE ISW_SHARED_DIR_DEFAULT="${ISW_SHARED_DIR}") # accuracy
 # where report looks for tools/isw_plot.py (cmd_report.c)
 target_compile_definitions(isosweep PRIVATE ISW_CONFIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
