@@ -1,7 +1,7 @@
 /* engine.h - one whole sweep run on every rank: placement (bind.h), the input check across
  * ranks, the schedule (sched.h) with the kernel worker (worker.h), the reduction into a tally
- * (sweep.h) with progress reports, and the cube file (cube.h) written by rank 0. The command
- * line (cmd_run.c) builds the sweep from a job and calls this; tests call it directly. */
+ * (sweep.h) with progress reports, and the cube file (cube.h) written by rank 0. The run
+ * pipeline (run.h) builds the sweep from a job and calls this; tests call it directly. */
 #ifndef ISOSWEEP_ENGINE_H
 #define ISOSWEEP_ENGINE_H
 

@@ -1,6 +1,6 @@
-/* cli_suite.h - the record set of the speed and accuracy commands (bench, accuracy): records
- * from a spec, or the built-in synthetic suite, each with its factor to the GB 50011 target
- * (site III, group 1) at PGA 1 g. */
+/* cli_suite.h - the record set of the speed and accuracy commands (bench, accuracy), as the
+ * arrays they take: isw_suite_standard (suite.h), records from a spec or the built-in synthetic
+ * suite, each with its factor to the GB 50011 target (site III, group 1) at PGA 1 g. */
 #ifndef ISOSWEEP_CLI_SUITE_H
 #define ISOSWEEP_CLI_SUITE_H
 

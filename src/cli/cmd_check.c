@@ -1,20 +1,14 @@
 /* cmd_check.c - `isosweep check JOB`: validate a job file completely and print its size: cases
  * (per grid, with merged duplicates), records, levels, analyses, the hash a resumed run must
- * match, and a run-time estimate from a short calibration. Nothing is written. */
+ * match, and a run-time estimate from a short calibration (run.h). Nothing is written. */
 #include <getopt.h>
 #include <inttypes.h>
 #include <stdint.h>
 #include <string.h>
 
-#include <time.h>
-#include <unistd.h>
-
 #include "cli.h"
 #include "isosweep/job.h"
-#include "isosweep/reclib.h"
-#include "isosweep/recsrc.h"
-#include "isosweep/sweep.h"
-#include "run_impl.h"
+#include "isosweep/run.h"
 
 static void help(FILE *fp)
 {
@@ -32,68 +26,78 @@ static void help(FILE *fp)
             "  --verbose      list the files of a records folder that are skipped, on stderr\n");
 }
 
-/* Estimated wall time of the whole job on this machine, from a short calibration: the job's
- * records are loaded (or generated) and scaled as `run` does, a few work items spread over the
- * job are run through the kernel on one thread, and the time per analysis is scaled by the
- * analyses and this machine's cores. *nrec receives the record count. */
-static isw_status estimate_seconds(const isw_job *job, char **paths, size_t npaths, size_t *nrec,
-                                   double *secs, double *prep_s, isw_err *err)
-{
-    isw_record **recs = NULL;
-    double *factor = NULL, misfit = 0;
-    size_t n = 0;
-    double t0 = isw_now_s();
-    isw_status st = isw_run_load_records(job, paths, npaths, &recs, &n, &factor, &misfit, err);
-    *prep_s = isw_now_s() - t0;
-    isw_run_sweep rsw;
-    memset(&rsw, 0, sizeof rsw);
-    if (st == ISW_OK) st = isw_run_make_sweep(job, recs, n, factor, &rsw, err);
-    const isw_sweep sw = rsw.sw;
-    /* Up to 8 items spread evenly over the item range (items vary by record and case). */
-    size_t nsample = 0, nan = 0;
-    double tsum = 0;
-    if (st == ISW_OK) {
-        size_t ns = sw.nitems < 8 ? sw.nitems : 8, maxa = 0;
-        for (size_t k = 0; k < ns; k++) {
-            size_t a = isw_sweep_item_analyses(&sw, (2 * k + 1) * sw.nitems / (2 * ns));
-            maxa = a > maxa ? a : maxa;
-        }
-        isw_iso *sets = isw_alloc(maxa * sizeof *sets);
-        double *scales = isw_alloc(maxa * sizeof *scales);
-        isw_result *res = isw_alloc(maxa * sizeof *res);
-        double *vals = isw_alloc(maxa * ISW_SWEEP_NVALS * sizeof *vals);
-        if (!sets || !scales || !res || !vals)
-            st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-        for (size_t k = 0; st == ISW_OK && k < ns; k++) {
-            size_t item = (2 * k + 1) * sw.nitems / (2 * ns);
-            size_t a = isw_sweep_item_analyses(&sw, item);
-            double t1 = isw_now_s();
-            st = isw_sweep_run_analyses(&sw, item, 0, a, sets, scales, res, vals, err);
-            tsum += isw_now_s() - t1;
-            nan += a;
-            nsample++;
-        }
-        isw_free(sets);
-        isw_free(scales);
-        isw_free(res);
-        isw_free(vals);
-    }
-    if (st == ISW_OK) {
-        long cores = sysconf(_SC_NPROCESSORS_ONLN);
-        cores = cores > 0 ? cores : 1;
-        *nrec = n;
-        *secs = *prep_s + tsum / (double)nan * (double)sw.nanalyses / (double)cores;
-    }
-    isw_run_sweep_free(&rsw);
-    isw_free(factor);
-    isw_records_free(recs, n);
-    return st;
-}
-
 static void skipped(void *user, const char *path, const char *why)
 {
     (void)user;
     fprintf(stderr, "isosweep: check: skipped %s: %s\n", path, why);
+}
+
+static size_t grid_cases(const isw_job *job, size_t g)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < job->ncases; i++)
+        n += job->case_grid[i] == g;
+    return n;
+}
+
+static void print_json(const isw_job *job, const isw_run_plan *p)
+{
+    printf("{\"job\": ");
+    isw_cli_json_string(stdout, job->path);
+    printf(", \"name\": ");
+    isw_cli_json_string(stdout, job->name);
+    printf(", \"hash\": \"%016" PRIx64 "\", \"grids\": [", isw_job_hash(job));
+    for (size_t g = 0; g < job->ngrids; g++) {
+        printf("%s{\"name\": ", g ? ", " : "");
+        isw_cli_json_string(stdout, job->grids[g]);
+        printf(", \"cases\": %zu}", grid_cases(job, g));
+    }
+    printf("], \"cases\": %zu, \"duplicates\": %zu, \"case_stride\": %zu, "
+           "\"case_offset\": %zu, \"cases_full\": %zu, \"records_source\": \"%s\", ",
+           job->ncases, job->nduplicates, job->case_stride, job->case_offset, job->ncases_full,
+           isw_job_recsrc_name(job->records.source));
+    if (p->rec_known)
+        printf("\"records\": %zu, \"levels\": %zu, \"analyses\": %zu, ", p->nrec, job->nlevels,
+               p->analyses);
+    else
+        printf("\"records\": null, \"levels\": %zu, \"analyses\": null, ", job->nlevels);
+    if (p->est_known)
+        printf("\"estimated_s\": %.3f}\n", p->est.total_s);
+    else
+        printf("\"estimated_s\": null}\n");
+}
+
+static void print_text(const isw_job *job, const isw_run_plan *p)
+{
+    printf("job       %s (%s)\n", job->name, job->path);
+    printf("hash      %016" PRIx64 "\n", isw_job_hash(job));
+    printf("cases     %zu", job->ncases);
+    if (job->nduplicates) printf(" (%zu repeated in later grids, run once)", job->nduplicates);
+    if (job->case_stride > 1)
+        printf(" (a sample: 1 case in %zu of the %zu, from position %zu)", job->case_stride,
+               job->ncases_full, job->case_offset);
+    printf("\n");
+    for (size_t g = 0; g < job->ngrids; g++)
+        printf("  grid %-20s %zu new cases\n", job->grids[g], grid_cases(job, g));
+    if (job->records.source == ISW_RECSRC_SYNTH)
+        printf("records   %zu (built-in synthetic suite, model %s, seed %" PRIu64 ")\n", p->nrec,
+               isw_job_synth_model_name(job->records.model), job->records.seed);
+    else if (p->rec_known)
+        printf("records   %zu (files from %s)\n", p->nrec, job->records.path_abs);
+    else
+        printf("records   counted when loaded (library %s)\n", job->records.path_abs);
+    printf("levels    %zu (%g to %g g)\n", job->nlevels, job->levels_g[0],
+           job->levels_g[job->nlevels - 1]);
+    if (p->rec_known)
+        printf("analyses  %zu\n", p->analyses);
+    else
+        printf("analyses  %zu per record\n", job->ncases * job->nlevels);
+    if (p->est_known)
+        printf("estimate  %.0f s on this machine's %ld cores (records prepared in %.1f s; "
+               "from a one-thread calibration on a sample of the work items)\n",
+               p->est.total_s, p->est.cores, p->est.prep_s);
+    else
+        printf("estimate  not computed (--no-estimate)\n");
 }
 
 int isw_cmd_check(int argc, char **argv)
@@ -131,113 +135,14 @@ int isw_cmd_check(int argc, char **argv)
         isw_cli_error("check", "%s", err.msg);
         return ISW_EXIT_FAIL;
     }
-
-    /* Records: the synth count is in the job; files are counted; a library's count is known
-     * once it is read (by the estimate). */
-    size_t nrec = 0;
-    int rec_known = 1;
-    char **paths = NULL;
-    size_t npaths = 0;
-    if (job->records.source == ISW_RECSRC_SYNTH) {
-        nrec = job->records.count;
-    } else if (job->records.source == ISW_RECSRC_FILES) {
-        st = isw_job_record_files(job, &paths, &npaths, &err);
-        if (st != ISW_OK) {
-            isw_cli_error("check", "%s: [records]: %s", job->path, err.msg);
-            isw_job_free(job);
-            return ISW_EXIT_FAIL;
-        }
-        nrec = npaths;
-        if (verbose) { /* the same scan again, telling what it skips */
-            char *spec = isw_recsrc_job_spec(job);
-            isw_recsrc_opts ro = isw_recsrc_job_opts(job);
-            ro.skipped = skipped;
-            char **again = NULL;
-            size_t nagain = 0;
-            if (spec) isw_recsrc_files(spec, &ro, &again, &nagain, &err);
-            isw_recsrc_paths_free(again, nagain);
-            isw_free(spec);
-        }
-    } else {
-        rec_known = 0;
-    }
-    double est = 0, prep = 0;
-    int est_known = 0;
-    if (estimate) {
-        st = estimate_seconds(job, paths, npaths, &nrec, &est, &prep, &err);
-        if (st != ISW_OK) {
-            isw_cli_error("check", "%s: [records]: %s", job->path, err.msg);
-            isw_job_paths_free(paths, npaths);
-            isw_job_free(job);
-            return ISW_EXIT_FAIL;
-        }
-        est_known = rec_known = 1;
-    }
-    isw_job_paths_free(paths, npaths);
-    size_t analyses = rec_known ? isw_job_analyses(job, nrec) : 0;
-
-    if (json) {
-        printf("{\"job\": ");
-        isw_cli_json_string(stdout, job->path);
-        printf(", \"name\": ");
-        isw_cli_json_string(stdout, job->name);
-        printf(", \"hash\": \"%016" PRIx64 "\", \"grids\": [", isw_job_hash(job));
-        for (size_t g = 0; g < job->ngrids; g++) {
-            size_t n = 0;
-            for (size_t i = 0; i < job->ncases; i++)
-                n += job->case_grid[i] == g;
-            printf("%s{\"name\": ", g ? ", " : "");
-            isw_cli_json_string(stdout, job->grids[g]);
-            printf(", \"cases\": %zu}", n);
-        }
-        printf("], \"cases\": %zu, \"duplicates\": %zu, \"case_stride\": %zu, "
-               "\"case_offset\": %zu, \"cases_full\": %zu, \"records_source\": \"%s\", ",
-               job->ncases, job->nduplicates, job->case_stride, job->case_offset, job->ncases_full,
-               isw_job_recsrc_name(job->records.source));
-        if (rec_known)
-            printf("\"records\": %zu, \"levels\": %zu, \"analyses\": %zu, ", nrec, job->nlevels,
-                   analyses);
-        else
-            printf("\"records\": null, \"levels\": %zu, \"analyses\": null, ", job->nlevels);
-        if (est_known)
-            printf("\"estimated_s\": %.3f}\n", est);
-        else
-            printf("\"estimated_s\": null}\n");
-    } else {
-        printf("job       %s (%s)\n", job->name, job->path);
-        printf("hash      %016" PRIx64 "\n", isw_job_hash(job));
-        printf("cases     %zu", job->ncases);
-        if (job->nduplicates) printf(" (%zu repeated in later grids, run once)", job->nduplicates);
-        if (job->case_stride > 1)
-            printf(" (a sample: 1 case in %zu of the %zu, from position %zu)", job->case_stride,
-                   job->ncases_full, job->case_offset);
-        printf("\n");
-        for (size_t g = 0; g < job->ngrids; g++) {
-            size_t n = 0;
-            for (size_t i = 0; i < job->ncases; i++)
-                n += job->case_grid[i] == g;
-            printf("  grid %-20s %zu new cases\n", job->grids[g], n);
-        }
-        if (job->records.source == ISW_RECSRC_SYNTH)
-            printf("records   %zu (built-in synthetic suite, model %s, seed %" PRIu64 ")\n", nrec,
-                   isw_job_synth_model_name(job->records.model), job->records.seed);
-        else if (rec_known)
-            printf("records   %zu (files from %s)\n", nrec, job->records.path_abs);
-        else
-            printf("records   counted when loaded (library %s)\n", job->records.path_abs);
-        printf("levels    %zu (%g to %g g)\n", job->nlevels, job->levels_g[0],
-               job->levels_g[job->nlevels - 1]);
-        if (rec_known)
-            printf("analyses  %zu\n", analyses);
-        else
-            printf("analyses  %zu per record\n", job->ncases * job->nlevels);
-        if (est_known)
-            printf("estimate  %.0f s on this machine's %ld cores (records prepared in %.1f s; "
-                   "from a one-thread calibration on a sample of the work items)\n",
-                   est, sysconf(_SC_NPROCESSORS_ONLN), prep);
-        else
-            printf("estimate  not computed (--no-estimate)\n");
-    }
+    isw_run_plan p;
+    st = isw_run_plan_job(job, estimate, verbose ? skipped : NULL, NULL, &p, &err);
+    if (st != ISW_OK)
+        isw_cli_error("check", "%s: [records]: %s", job->path, err.msg);
+    else if (json)
+        print_json(job, &p);
+    else
+        print_text(job, &p);
     isw_job_free(job);
-    return ISW_EXIT_OK;
+    return st == ISW_OK ? ISW_EXIT_OK : ISW_EXIT_FAIL;
 }

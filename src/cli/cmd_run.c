@@ -1,23 +1,16 @@
-/* cmd_run.c - `isosweep run JOB -o OUT.h5`: a whole sweep, alone or under mpiexec. Every rank
- * loads the job and the records (the same inputs give the same bits; the engine checks a hash
- * of them across ranks), rank 0 prints progress and the summary and writes the cube.
- * SIGTERM, SIGINT, SIGUSR1 and SIGXCPU stop the handing out of work; the run drains and exits
- * 75 (a second signal exits 75 at once). */
+/* cmd_run.c - `isosweep run JOB -o OUT.h5`: a whole sweep, alone or under mpiexec (the
+ * pipeline is run.h's). Every rank loads the job and the records (the same inputs give the same
+ * bits; the engine checks a hash of them across ranks), rank 0 prints progress and the summary
+ * and writes the cube. SIGTERM, SIGINT, SIGUSR1 and SIGXCPU stop the handing out of work; the
+ * run drains and exits 75 (a second signal exits 75 at once). */
 #include <getopt.h>
-#include <inttypes.h>
-#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "cli.h"
-#include "isosweep/engine.h"
-#include "isosweep/job.h"
-#include "isosweep/reclib.h"
-#include "isosweep/worker.h"
-#include "run_impl.h"
-#include "run_journal.h"
+#include "isosweep/run.h"
 
 #define CMD "run"
 
@@ -98,19 +91,82 @@ static void progress(void *user, const isw_progress *p)
     fflush(stderr);
 }
 
-/* --bench-engine: the job's own analyses, bare kernel vs engine (isw_bench_engine). */
-static isw_status bench_engine(const isw_sweep *sw, int threads, int pin, isw_err *err)
+/* A note of the pipeline (rank 0). */
+static void say(void *user, const char *line)
+{
+    (void)user;
+    fprintf(stderr, "isosweep: run: %s\n", line);
+}
+
+/* Options into *o and *job; returns -1 to go on, else the exit code. */
+static int parse_args(int argc, char **argv, isw_run_opts *o, const char **job)
+{
+    static const struct option opts[] = {
+        {"help", no_argument, NULL, 'h'},          {"out", required_argument, NULL, 'o'},
+        {"threads", required_argument, NULL, 't'}, {"force", no_argument, NULL, 'f'},
+        {"no-pin", no_argument, NULL, 'P'},        {"progress", required_argument, NULL, 'p'},
+        {"quiet", no_argument, NULL, 'q'},         {"bench-engine", no_argument, NULL, 'B'},
+        {"no-journal", no_argument, NULL, 'J'},    {NULL, 0, NULL, 0}};
+    long threads = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
+        if (c == 'h') {
+            help(stdout);
+            return ISW_EXIT_OK;
+        } else if (c == 'o') {
+            o->out = optarg;
+        } else if (c == 't') {
+            if (isw_cli_long(CMD, "threads", optarg, &threads) != 0) return ISW_EXIT_USAGE;
+            if (threads < 1 || threads > 4096) {
+                isw_cli_error(CMD, "--threads %ld: need 1..4096", threads);
+                return ISW_EXIT_USAGE;
+            }
+            o->threads = (int)threads;
+        } else if (c == 'p') {
+            if (isw_cli_double(CMD, "progress", optarg, &o->progress_interval_s) != 0)
+                return ISW_EXIT_USAGE;
+            if (!(o->progress_interval_s > 0)) {
+                isw_cli_error(CMD, "--progress must be > 0 seconds");
+                return ISW_EXIT_USAGE;
+            }
+        } else if (c == 'f') {
+            o->force = 1;
+        } else if (c == 'P') {
+            o->pin = 0;
+        } else if (c == 'q') {
+            o->quiet = 1;
+        } else if (c == 'B') {
+            o->bench = 1;
+        } else if (c == 'J') {
+            o->journal = 0;
+        } else {
+            help(stderr);
+            return ISW_EXIT_USAGE;
+        }
+    }
+    if (o->bench && !o->out) o->out = "/dev/null";
+    if (optind + 1 != argc || !o->out) {
+        isw_cli_error(CMD, optind >= argc      ? "missing JOB (see --help)"
+                           : optind + 1 < argc ? "one JOB at a time (see --help)"
+                                               : "missing -o OUT.h5 (see --help)");
+        return ISW_EXIT_USAGE;
+    }
+    *job = argv[optind];
+    return -1;
+}
+
+/* --bench-engine: the job's own analyses, bare kernel vs engine; JSON on stdout. */
+static isw_status bench_engine(const isw_run *r, const isw_run_opts *o, isw_err *err)
 {
     if (isw_par_size() > 1)
         return isw_err_set(err, ISW_ERR_USAGE, "--bench-engine runs on one rank");
     isw_binding b;
-    isw_bench_engine_result r;
-    isw_status st = isw_bind_setup(threads, 1, 0, pin, &b, err);
-    if (st == ISW_OK) st = isw_bench_engine(sw, 0.0, &r, err);
+    isw_bench_engine_result res;
+    isw_status st = isw_run_bench(r, o->threads, o->pin, &res, &b, err);
     if (st != ISW_OK) return st;
     printf("{\"analyses\": %zu, \"threads\": %d, \"kernel_aps\": %.1f, \"engine_aps\": %.1f, "
            "\"overhead\": %.4f, \"binding\": ",
-           r.analyses, r.threads, r.kernel_aps, r.engine_aps, r.overhead);
+           res.analyses, res.threads, res.kernel_aps, res.engine_aps, res.overhead);
     isw_cli_json_string(stdout, b.binding);
     printf("}\n");
     return ISW_OK;
@@ -121,69 +177,69 @@ static const char *recsrc(int s)
     return s == 0 ? "synthetic suite" : s == 1 ? "files" : "library";
 }
 
+/* Rank 0's lines after the run: its outcome and, unless quiet, the summary. */
+static void report(const isw_run *r, const isw_run_opts *o, const isw_run_result *rr, isw_status st)
+{
+    const isw_engine_result *res = &rr->engine;
+    int done = st == ISW_OK && !rr->complete;
+    if (st == ISW_OK && rr->complete)
+        fprintf(stderr,
+                "isosweep: run: %s is already the complete cube of this job; nothing to do\n",
+                o->out);
+    if (done && res->binding.threads > res->binding.cores)
+        fprintf(stderr, "isosweep: run: note: %d threads per rank on %d core%s (%s)\n",
+                res->binding.threads, res->binding.cores, res->binding.cores == 1 ? "" : "s",
+                res->binding.binding);
+    if (done && !o->quiet)
+        fprintf(stderr,
+                "isosweep: run: %zu analyses in %.1f s (%.0f/s) on %d rank%s x %d "
+                "thread%s, ranks busy %.1f %% of the time; failed %llu, unsettled %llu; "
+                "wrote %s\n",
+                res->analyses_done, res->wall_s,
+                res->wall_s > 0 ? (double)(res->analyses_done - rr->replayed) / res->wall_s
+                                : 0.0, /* replayed analyses took no time */
+                res->ranks, res->ranks == 1 ? "" : "s", res->binding.threads,
+                res->binding.threads == 1 ? "" : "s", 100.0 * res->busy,
+                (unsigned long long)res->failed, (unsigned long long)res->unsettled, o->out);
+    if (done && !o->quiet && o->journal)
+        fprintf(stderr,
+                "isosweep: run: journal: %.1f MiB in %zu fsync'd batches, %.3f s on rank 0 "
+                "(%.2f %% of the sweep's wall time)\n",
+                (double)rr->journal_bytes / 1048576.0, rr->journal_syncs, rr->journal_busy_s,
+                res->wall_s > 0 ? 100.0 * rr->journal_busy_s / res->wall_s : 0.0);
+    if (st == ISW_ERR_INTERRUPTED)
+        fprintf(stderr,
+                "isosweep: run: interrupted after %zu of %zu analyses; %s "
+                "(rerun the same command to continue)\n",
+                res->analyses_done, r->rs.sw.nanalyses,
+                o->journal ? "progress kept in the journal" : "nothing kept");
+}
+
+/* The sweep of a prepared run, with rank 0's lines before and after. */
+static isw_status run(isw_run *r, const isw_run_opts *o, isw_err *err)
+{
+    const isw_job *job = r->job;
+    const isw_sweep *sw = &r->rs.sw;
+    int rank = isw_par_rank();
+    if (rank == 0 && !o->quiet)
+        fprintf(stderr,
+                "isosweep: run: %s: %zu cases x %zu records (%s, mean spectrum <= %.1f %% "
+                "off target) x %zu levels = %zu analyses, %zu work items, %d rank%s\n",
+                job->path, job->ncases, r->suite.nrec, recsrc((int)job->records.source),
+                r->suite.misfit_max_pct, job->nlevels, sw->nanalyses, sw->nitems, isw_par_size(),
+                isw_par_size() == 1 ? "" : "s");
+    isw_run_result res;
+    isw_status st = isw_run_execute(r, o, &res, err);
+    if (rank == 0) report(r, o, &res, st);
+    return st;
+}
+
 int isw_cmd_run(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"help", no_argument, NULL, 'h'},          {"out", required_argument, NULL, 'o'},
-        {"threads", required_argument, NULL, 't'}, {"force", no_argument, NULL, 'f'},
-        {"no-pin", no_argument, NULL, 'P'},        {"progress", required_argument, NULL, 'p'},
-        {"quiet", no_argument, NULL, 'q'},         {"bench-engine", no_argument, NULL, 'B'},
-        {"no-journal", no_argument, NULL, 'J'},    {NULL, 0, NULL, 0}};
-    const char *out = NULL;
-    long threads = 0;
-    int force = 0, pin = 1, quiet = 0, bench = 0, nojournal = 0, c;
-    double interval = 5.0;
-    while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
-        switch (c) {
-        case 'h':
-            help(stdout);
-            return ISW_EXIT_OK;
-        case 'o':
-            out = optarg;
-            break;
-        case 't':
-            if (isw_cli_long(CMD, "threads", optarg, &threads) != 0) return ISW_EXIT_USAGE;
-            if (threads < 1 || threads > 4096) {
-                isw_cli_error(CMD, "--threads %ld: need 1..4096", threads);
-                return ISW_EXIT_USAGE;
-            }
-            break;
-        case 'f':
-            force = 1;
-            break;
-        case 'P':
-            pin = 0;
-            break;
-        case 'p':
-            if (isw_cli_double(CMD, "progress", optarg, &interval) != 0) return ISW_EXIT_USAGE;
-            if (!(interval > 0)) {
-                isw_cli_error(CMD, "--progress must be > 0 seconds");
-                return ISW_EXIT_USAGE;
-            }
-            break;
-        case 'q':
-            quiet = 1;
-            break;
-        case 'B':
-            bench = 1;
-            break;
-        case 'J':
-            nojournal = 1;
-            break;
-        default:
-            help(stderr);
-            return ISW_EXIT_USAGE;
-        }
-    }
-    if (bench && !out) out = "/dev/null";
-    if (optind + 1 != argc || !out) {
-        isw_cli_error(CMD, optind >= argc      ? "missing JOB (see --help)"
-                           : optind + 1 < argc ? "one JOB at a time (see --help)"
-                                               : "missing -o OUT.h5 (see --help)");
-        return ISW_EXIT_USAGE;
-    }
-    const char *jobpath = argv[optind];
-
+    isw_run_opts o = isw_run_opts_default();
+    const char *jobpath = NULL;
+    int rc = parse_args(argc, argv, &o, &jobpath);
+    if (rc >= 0) return rc;
     isw_err err = {ISW_OK, ""};
     isw_status st = isw_par_init(&argc, &argv, &err);
     if (st != ISW_OK) {
@@ -191,172 +247,17 @@ int isw_cmd_run(int argc, char **argv)
         return ISW_EXIT_FAIL;
     }
     install_signals();
-    int rank = isw_par_rank();
-    isw_job *job = NULL;
-    isw_record **recs = NULL;
-    size_t nrec = 0;
-    double *factor = NULL, misfit = 0;
-    char **paths = NULL;
-    size_t npaths = 0;
-    const char **grid = NULL, **rname = NULL, **rsrc = NULL;
-    char *rgen = NULL; /* the built-in suite's generator, for the cube */
-
-    st = isw_job_load(jobpath, &job, &err);
-    /* Refuse an existing output before the records are generated or read (the engine checks
-     * again, and the final link() refuses atomically). */
-    if (st == ISW_OK && rank == 0 && !bench)
-        st = isw_cube_check_output(out, force || !nojournal, &err); /* an existing OUT.h5 is
-                                      judged by isw_run_journal_check once records load */
-    if (st == ISW_OK && job->records.source == ISW_RECSRC_FILES) {
-        st = isw_job_record_files(job, &paths, &npaths, &err);
-        if (st != ISW_OK) {
-            char m[sizeof err.msg];
-            snprintf(m, sizeof m, "%s", err.msg);
-            isw_err_set(&err, st, "%s: [records]: %s", job->path, m);
-        }
-    }
-    if (st == ISW_OK)
-        st = isw_run_load_records(job, paths, npaths, &recs, &nrec, &factor, &misfit, &err);
-    /* Every rank stops here together if any could not load its inputs. */
-    st = isw_par_agree(st, &err);
-    if (st != ISW_OK) goto out;
-
-    /* The sweep over the job's cases, levels and the scaled records. */
-    isw_run_sweep rsw;
-    st = isw_run_make_sweep(job, recs, nrec, factor, &rsw, &err);
-    const isw_sweep sw = rsw.sw;
-    grid = isw_calloc(job->ncases, sizeof *grid);
-    rname = isw_calloc(nrec, sizeof *rname);
-    rsrc = isw_calloc(nrec, sizeof *rsrc);
-    if (st == ISW_OK && (!grid || !rname || !rsrc))
-        st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
-    if (st == ISW_OK) {
-        for (size_t r = 0; r < nrec; r++) {
-            rname[r] = recs[r]->name;
-            rsrc[r] = recs[r]->source;
-        }
-        for (size_t i = 0; i < job->ncases; i++)
-            grid[i] = job->grids[job->case_grid[i]];
-    }
-    st = isw_par_agree(st, &err);
-    if (st == ISW_OK && bench)
-        st = bench_engine(&sw, (int)threads, pin, &err);
-    else if (st == ISW_OK) {
-        if (rank == 0 && !quiet)
-            fprintf(stderr,
-                    "isosweep: run: %s: %zu cases x %zu records (%s, mean spectrum <= %.1f %% "
-                    "off target) x %zu levels = %zu analyses, %zu work items, %d rank%s\n",
-                    job->path, job->ncases, nrec, recsrc((int)job->records.source), misfit,
-                    job->nlevels, sw.nanalyses, sw.nitems, isw_par_size(),
-                    isw_par_size() == 1 ? "" : "s");
-        char hash[32];
-        snprintf(hash, sizeof hash, "%016" PRIx64, isw_job_hash(job));
-        isw_cube_meta m;
-        memset(&m, 0, sizeof m);
-        m.job_text = job->text;
-        m.job_path = job->path;
-        m.job_hash = hash;
-        m.case_grid = grid;
-        m.record_name = rname;
-        m.record_source = rsrc;
-        m.spectrum_peak = isw_peak_mode_name(job->scaling.peak);
-        m.records_generator = rgen = isw_run_records_describe(job, rank == 0);
-        isw_engine_opts o = isw_engine_opts_default();
-        o.out_path = out;
-        o.force = force;
-        o.threads = (int)threads;
-        o.pin = pin;
-        o.stop = &stop_flag;
-        o.progress_interval_s = interval;
-        prog pg = {isatty(2)};
-        o.progress = quiet ? NULL : progress;
-        o.progress_user = &pg;
-        isw_engine_result res;
-        memset(&res, 0, sizeof res);
-        /* The run, with the resume journal (run_journal.h) as a second sink unless --no-journal. */
-        isw_run_journal rj;
-        memset(&rj, 0, sizeof rj);
-        isw_sink jsink = {isw_run_journal_on_item, isw_run_journal_flush, &rj};
-        int complete = 0;
-        if (!nojournal) {
-            uint64_t *rh = isw_calloc(nrec ? nrec : 1, sizeof *rh);
-            if (!rh) {
-                st = isw_err_set(&err, ISW_ERR_NOMEM, "out of memory");
-            } else {
-                for (size_t r = 0; r < nrec; r++)
-                    rh[r] = isw_record_hash(recs[r]);
-                isw_journal_id jid = isw_journal_id_make(
-                    &sw, isw_job_hash(job), isw_journal_records_hash(rh, factor, nrec));
-                isw_free(rh);
-                st = isw_run_journal_init(&rj, CMD, out, force, quiet, job->checkpoint_interval_s,
-                                          &jid, &err);
-            }
-            if (rank == 0 && st == ISW_OK) st = isw_run_journal_check(&rj, &sw, &complete, &err);
-            st = isw_par_agree(st, &err);
-            complete = isw_par_max((double)complete) > 0; /* rank 0's verdict for all */
-            o.extra_sink = &jsink;
-            o.resume_prepare = isw_run_journal_prepare;
-            o.resume_done = isw_run_journal_done;
-            o.resume_user = &rj;
-        }
-        if (st == ISW_OK && complete) {
-            if (rank == 0)
-                fprintf(stderr,
-                        "isosweep: run: %s is already the complete cube of this job; "
-                        "nothing to do\n",
-                        out);
-        } else if (st == ISW_OK) {
-            st = isw_engine_run(&sw, &o, &m, &res, &err);
-            if (rank == 0 && !nojournal) {
-                isw_err cerr = {ISW_OK, ""};
-                isw_status cs = isw_run_journal_close(&rj, &cerr);
-                if (cs != ISW_OK && (st == ISW_OK || st == ISW_ERR_INTERRUPTED)) {
-                    st = cs;
-                    err = cerr;
-                }
-            }
-        }
-        if (rank == 0 && st == ISW_OK && !complete && res.binding.threads > res.binding.cores)
-            fprintf(stderr, "isosweep: run: note: %d threads per rank on %d core%s (%s)\n",
-                    res.binding.threads, res.binding.cores, res.binding.cores == 1 ? "" : "s",
-                    res.binding.binding);
-        if (rank == 0 && st == ISW_OK && !complete && !quiet)
-            fprintf(stderr,
-                    "isosweep: run: %zu analyses in %.1f s (%.0f/s) on %d rank%s x %d "
-                    "thread%s, ranks busy %.1f %% of the time; failed %llu, unsettled %llu; "
-                    "wrote %s\n",
-                    res.analyses_done, res.wall_s,
-                    res.wall_s > 0
-                        ? (double)(res.analyses_done - (nojournal ? 0 : rj.scan.analyses)) /
-                              res.wall_s
-                        : 0.0, /* replayed analyses took no time */
-                    res.ranks, res.ranks == 1 ? "" : "s", res.binding.threads,
-                    res.binding.threads == 1 ? "" : "s", 100.0 * res.busy,
-                    (unsigned long long)res.failed, (unsigned long long)res.unsettled, out);
-        if (rank == 0 && st == ISW_OK && !complete && !quiet && !nojournal)
-            fprintf(stderr,
-                    "isosweep: run: journal: %.1f MiB in %zu fsync'd batches, %.3f s on rank 0 "
-                    "(%.2f %% of the sweep's wall time)\n",
-                    (double)rj.bytes / 1048576.0, rj.syncs, rj.busy_s,
-                    res.wall_s > 0 ? 100.0 * rj.busy_s / res.wall_s : 0.0);
-        if (rank == 0 && st == ISW_ERR_INTERRUPTED)
-            fprintf(stderr,
-                    "isosweep: run: interrupted after %zu of %zu analyses; %s "
-                    "(rerun the same command to continue)\n",
-                    res.analyses_done, sw.nanalyses,
-                    nojournal ? "nothing kept" : "progress kept in the journal");
-    }
-    isw_run_sweep_free(&rsw);
-out:
-    if (rank == 0 && st != ISW_OK && st != ISW_ERR_INTERRUPTED) isw_cli_error(CMD, "%s", err.msg);
-    isw_free(grid);
-    isw_free(rname);
-    isw_free(rsrc);
-    isw_free(rgen);
-    isw_free(factor);
-    isw_records_free(recs, nrec);
-    isw_job_paths_free(paths, npaths);
-    isw_job_free(job);
+    prog pg = {isatty(2)};
+    o.stop = &stop_flag;
+    o.progress = o.quiet ? NULL : progress;
+    o.progress_user = &pg;
+    o.say = say;
+    isw_run r;
+    st = isw_run_prepare(jobpath, &o, &r, &err);
+    if (st == ISW_OK) st = o.bench ? bench_engine(&r, &o, &err) : run(&r, &o, &err);
+    if (isw_par_rank() == 0 && st != ISW_OK && st != ISW_ERR_INTERRUPTED)
+        isw_cli_error(CMD, "%s", err.msg);
+    isw_run_free(&r);
     isw_par_finalize();
     if (st == ISW_ERR_INTERRUPTED) return ISW_EXIT_RESUMABLE;
     if (st == ISW_ERR_EXISTS) return ISW_EXIT_FAIL;

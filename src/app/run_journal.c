@@ -1,4 +1,4 @@
-/* run_journal.c - the resume rules of `isosweep run` (run_journal.h). */
+/* run_journal.c - the resume rules of a run (run_journal.h). */
 #include "run_journal.h"
 
 #include <errno.h>
@@ -17,17 +17,17 @@ static int exists(const char *path)
     return lstat(path, &sb) == 0;
 }
 
-isw_status isw_run_journal_init(isw_run_journal *rj, const char *cmd, const char *out, int force,
-                                int quiet, double interval_s, const isw_journal_id *id,
-                                isw_err *err)
+isw_status isw_run_journal_init(isw_run_journal *rj, const isw_run_opts *o, double interval_s,
+                                const isw_journal_id *id, isw_err *err)
 {
     memset(rj, 0, sizeof *rj);
-    if ((size_t)snprintf(rj->path, sizeof rj->path, "%s.journal", out) >= sizeof rj->path - 8)
-        return isw_err_set(err, ISW_ERR_RANGE, "%s: path too long", out);
-    rj->out = out;
-    rj->cmd = cmd;
-    rj->force = force;
-    rj->quiet = quiet;
+    if ((size_t)snprintf(rj->path, sizeof rj->path, "%s.journal", o->out) >= sizeof rj->path - 8)
+        return isw_err_set(err, ISW_ERR_RANGE, "%s: path too long", o->out);
+    rj->out = o->out;
+    rj->say = o->say;
+    rj->say_user = o->say_user;
+    rj->force = o->force;
+    rj->quiet = o->quiet;
     rj->interval_s = interval_s;
     rj->id = *id;
     return ISW_OK;
@@ -112,13 +112,14 @@ isw_status isw_run_journal_prepare(void *user, const isw_sweep *sw, isw_tally *t
         isw_journal_resume(rj->path, &rj->id, sw, t, rj->interval_s, &rj->j, &rj->scan, err);
     if (st != ISW_OK) return st;
     rj->resumed = 1;
-    if (!rj->quiet) {
-        fprintf(stderr, "isosweep: %s: resuming from %s: %zu of %zu work items (%zu analyses) done",
-                rj->cmd, rj->path, rj->scan.records, sw->nitems, rj->scan.analyses);
+    if (!rj->quiet && rj->say) {
+        char line[sizeof rj->path + 256], torn[80] = "";
         if (rj->scan.torn_bytes)
-            fprintf(stderr, "; dropped a torn last record (%llu bytes)",
-                    (unsigned long long)rj->scan.torn_bytes);
-        fprintf(stderr, "\n");
+            snprintf(torn, sizeof torn, "; dropped a torn last record (%llu bytes)",
+                     (unsigned long long)rj->scan.torn_bytes);
+        snprintf(line, sizeof line, "resuming from %s: %zu of %zu work items (%zu analyses) done%s",
+                 rj->path, rj->scan.records, sw->nitems, rj->scan.analyses, torn);
+        rj->say(rj->say_user, line);
     }
     return ISW_OK;
 }

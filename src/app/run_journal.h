@@ -1,21 +1,22 @@
-/* run_journal.h - the resume side of `isosweep run`: what an existing OUT.h5 or
- * OUT.h5.journal means, the journal as the engine's extra sink, and the ordering of the end
- * of a run (journal fsync'd, cube renamed into place, then the journal removed), so a crash
- * between any two steps is recoverable by rerunning the same command. Rank 0 only.
- * Not installed. */
+/* run_journal.h - the resume side of a run (run.h): what an existing OUT.h5 or OUT.h5.journal
+ * means, the journal as the engine's extra sink, and the ordering of the end of a run (journal
+ * fsync'd, cube renamed into place, then the journal removed), so a crash between any two
+ * steps is recoverable by rerunning the same command. Rank 0 only. Private to src/app. */
 #ifndef ISOSWEEP_RUN_JOURNAL_H
 #define ISOSWEEP_RUN_JOURNAL_H
 
 #include <stddef.h>
 
 #include "isosweep/journal.h"
+#include "isosweep/run.h"
 #include "isosweep/status.h"
 #include "isosweep/sweep.h"
 
 typedef struct isw_run_journal {
-    char path[4096]; /* OUT.h5.journal */
-    const char *out; /* OUT.h5 */
-    const char *cmd; /* for messages */
+    char path[4096];    /* OUT.h5.journal */
+    const char *out;    /* OUT.h5 */
+    isw_run_say_fn say; /* the resume note (unless quiet); may be NULL */
+    void *say_user;
     int force, quiet;
     double interval_s; /* the job's checkpoint_interval_s */
     isw_journal_id id;
@@ -27,10 +28,10 @@ typedef struct isw_run_journal {
     double busy_s;
 } isw_run_journal;
 
-/* Set up rj for out (strings borrowed). ISW_ERR_RANGE when the path is too long. */
-isw_status isw_run_journal_init(isw_run_journal *rj, const char *cmd, const char *out, int force,
-                                int quiet, double interval_s, const isw_journal_id *id,
-                                isw_err *err);
+/* Set up rj for o->out with o's force, quiet and notes (borrowed). ISW_ERR_RANGE when the
+ * path is too long. */
+isw_status isw_run_journal_init(isw_run_journal *rj, const isw_run_opts *o, double interval_s,
+                                const isw_journal_id *id, isw_err *err);
 
 /* Before the engine: with force, remove OUT.h5 and its journal (the run starts over).
  * Otherwise an existing OUT.h5 must be a complete cube of this job and these records
