@@ -1,13 +1,11 @@
 /* cmd_fragility.c - `isosweep fragility CUBE.h5`: a lognormal fragility curve fitted by
  * binomial maximum likelihood (frag.h) to every case x measure x damage state of a complete
- * cube, written into the cube as /fragility (cube_frag.h) and printed for chosen cases.
- * The fits are independent: an OpenMP loop over cases. */
+ * cube (fragility.h), written into the cube as /fragility (cube_frag.h) and printed for
+ * chosen cases. */
 #include <getopt.h>
 #include <math.h>
-#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli.h"
 #include "cli_cube.h"
@@ -15,6 +13,7 @@
 #include "isosweep/cube.h"
 #include "isosweep/cube_frag.h"
 #include "isosweep/frag.h"
+#include "isosweep/fragility.h"
 
 #define CMD "fragility"
 
@@ -48,42 +47,6 @@ static void help(FILE *fp)
                 "how many fits carry each flag.\n");
 }
 
-/* Fit every (case, measure, DS) of the cube into fits[case * ISW_FRAG_PER_CASE + m * ISW_NDS + k],
- * and flag the medians out of DS order (isw_frag_flag_crossing). Levels <= 0 (a job may include PGA
- * 0) carry no information and are skipped. */
-static isw_status fit_all(const isw_cube *cu, isw_frag *fits, int threads, isw_err *err)
-{
-    size_t nl = cu->nlevels, l0 = 0;
-    while (l0 < nl && !(cu->levels_g[l0] > 0))
-        l0++;
-    const size_t stride = ISW_NMEASURES * ISW_NDS;
-    long nc = (long)cu->ncases, bad = -1;
-    isw_status st = ISW_OK;
-#pragma omp parallel for schedule(dynamic, 16) num_threads(threads) if (threads != 1)
-    for (long c = 0; c < nc; c++) {
-        for (int j = 0; j < (int)stride; j++) {
-            const uint32_t *k =
-                cu->counts + isw_counts_index(nl, (size_t)c, l0, j / ISW_NDS, j % ISW_NDS);
-            isw_err e = {0};
-            isw_status s =
-                isw_frag_fit(cu->levels_g + l0, k, stride, nl - l0, (uint32_t)cu->nrecords,
-                             &fits[(size_t)c * stride + (size_t)j], &e);
-            if (j % ISW_NDS == ISW_NDS - 1) /* a measure's four fits are done */
-                isw_frag_flag_crossing(&fits[(size_t)c * stride + (size_t)(j + 1 - ISW_NDS)],
-                                       ISW_NDS);
-            if (s != ISW_OK) {
-#pragma omp critical(isw_frag_err)
-                if (bad < 0 || c < bad) {
-                    bad = c;
-                    st = isw_err_set(err, s, "case %ld, %s DS%d: %s", c,
-                                     isw_measure_name(j / ISW_NDS), j % ISW_NDS + 1, e.msg);
-                }
-            }
-        }
-    }
-    return st;
-}
-
 static void print_num(double v)
 {
     if (isfinite(v))
@@ -95,10 +58,10 @@ static void print_num(double v)
 static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, int meas, int first)
 {
     const isw_iso *p = &cu->cases[c];
-    printf("%s\n  {\"case\": %zu, \"K\": %g, \"C\": %g, \"h1\": %g, \"h0\": %g, \"mu0\": %g, "
-           "\"r\": %g, \"vd\": %g, \"law\": \"%s\", \"mass\": %g",
-           first ? "" : ",", c, p->k_kn_m, p->c_kns_m, p->h1_m, p->h0_m, p->mu0, p->r_per_m,
-           p->vd_per_m, isw_law_key(p->law), p->mass_t);
+    printf("%s\n  {\"case\": %zu", first ? "" : ",", c);
+    for (int i = 0; i < ISW_NISO_PARAMS; i++)
+        printf(", \"%s\": %g", isw_iso_param_key(i), isw_iso_param_get(p, i));
+    printf(", \"law\": \"%s\"", isw_law_key(p->law));
     for (int m = 0; m < ISW_NMEASURES; m++) {
         if (meas >= 0 && m != meas) continue;
         printf(",\n   \"%s\": [", isw_measure_name(m));
@@ -121,13 +84,30 @@ static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, 
     printf("}");
 }
 
-static void print_table_header(void)
+static void print_table_rows(const isw_frag *fits, size_t c, int meas)
 {
-    printf("%6s %-13s %-3s %10s %8s %11s  %s\n", "case", "measure", "DS", "theta_g", "beta",
-           "loglik", "flags");
+    for (int m = 0; m < ISW_NMEASURES; m++) {
+        if (meas >= 0 && m != meas) continue;
+        for (int k = 0; k < ISW_NDS; k++) {
+            const isw_frag *f = &fits[c * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k];
+            char fl[128];
+            isw_frag_flags_str(f->flags, fl, sizeof fl);
+            printf("%6zu %-13s DS%d %10.5g %8.4g %11.5g  %s\n", c, isw_measure_name(m), k + 1,
+                   f->theta_g, f->beta, f->loglik, fl);
+        }
+    }
 }
 
-int isw_cmd_fragility(int argc, char **argv)
+typedef struct frag_args {
+    long case_i, threads;
+    const char *where;
+    isw_where wh[ISW_WHERE_MAX];
+    int nwh;
+    int meas, table, json, nowrite, write;
+} frag_args;
+
+/* The options into *a; -1 to go on, else the exit code. */
+static int parse_opts(int argc, char **argv, frag_args *a)
 {
     static const struct option opts[] = {
         {"help", no_argument, NULL, 'h'},          {"case", required_argument, NULL, 'c'},
@@ -135,27 +115,25 @@ int isw_cmd_fragility(int argc, char **argv)
         {"table", no_argument, NULL, 't'},         {"json", no_argument, NULL, 'j'},
         {"threads", required_argument, NULL, 'T'}, {"no-write", no_argument, NULL, 'n'},
         {"write", no_argument, NULL, 'W'},         {NULL, 0, NULL, 0}};
-    long case_i = -1, threads = 0;
-    const char *where = NULL;
-    int meas = -1, table = 0, json = 0, nowrite = 0, write = 0, c;
+    int c;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
         case 'h':
             help(stdout);
             return ISW_EXIT_OK;
         case 'c':
-            if (isw_cli_long(CMD, "case", optarg, &case_i) != 0) return ISW_EXIT_USAGE;
-            if (case_i < 0) {
-                isw_cli_error(CMD, "--case %ld: must be >= 0", case_i);
+            if (isw_cli_long(CMD, "case", optarg, &a->case_i) != 0) return ISW_EXIT_USAGE;
+            if (a->case_i < 0) {
+                isw_cli_error(CMD, "--case %ld: must be >= 0", a->case_i);
                 return ISW_EXIT_USAGE;
             }
             break;
         case 'w':
-            where = optarg;
+            a->where = optarg;
             break;
         case 'm':
-            meas = isw_measure_parse(optarg);
-            if (meas < 0) {
+            a->meas = isw_measure_parse(optarg);
+            if (a->meas < 0) {
                 char keys[128];
                 isw_cli_error(CMD, "--measure '%s': not one of %s", optarg,
                               isw_measure_keys(", ", keys, sizeof keys));
@@ -163,147 +141,148 @@ int isw_cmd_fragility(int argc, char **argv)
             }
             break;
         case 't':
-            table = 1;
+            a->table = 1;
             break;
         case 'j':
-            json = 1;
+            a->json = 1;
             break;
         case 'T':
-            if (isw_cli_long(CMD, "threads", optarg, &threads) != 0) return ISW_EXIT_USAGE;
-            if (threads < 1 || threads > 4096) {
-                isw_cli_error(CMD, "--threads %ld: must be 1..4096", threads);
+            if (isw_cli_long(CMD, "threads", optarg, &a->threads) != 0) return ISW_EXIT_USAGE;
+            if (a->threads < 1 || a->threads > 4096) {
+                isw_cli_error(CMD, "--threads %ld: must be 1..4096", a->threads);
                 return ISW_EXIT_USAGE;
             }
             break;
         case 'n':
-            nowrite = 1;
+            a->nowrite = 1;
             break;
         case 'W':
-            write = 1;
+            a->write = 1;
             break;
         default:
             help(stderr);
             return ISW_EXIT_USAGE;
         }
     }
+    return -1;
+}
+
+/* The options, checked together; -1 to go on, else the exit code. */
+static int parse_args(int argc, char **argv, frag_args *a)
+{
+    int rc = parse_opts(argc, argv, a);
+    if (rc >= 0) return rc;
     if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK) return ISW_EXIT_USAGE;
-    if (case_i >= 0 && where) {
+    if (a->case_i >= 0 && a->where) {
         isw_cli_error(CMD, "--case and --where exclude each other");
         return ISW_EXIT_USAGE;
     }
-    if (table && json) {
+    if (a->table && a->json) {
         isw_cli_error(CMD, "--table and --json exclude each other");
         return ISW_EXIT_USAGE;
     }
-    if (write && nowrite) {
+    if (a->write && a->nowrite) {
         isw_cli_error(CMD, "--write and --no-write exclude each other");
         return ISW_EXIT_USAGE;
     }
-    isw_where wh[ISW_WHERE_MAX];
-    int nwh = 0;
-    if (where && isw_where_parse(CMD, where, wh, &nwh) != 0) return ISW_EXIT_USAGE;
-    if ((case_i >= 0 || where) && !table && !json)
-        table = 1; /* a selection is a request to see those fits */
-    if ((table || json) && !write)
-        nowrite = 1; /* printing is reading: the cube is written only when asked */
-    const char *path = argv[optind];
+    if (a->where && isw_where_parse(CMD, a->where, a->wh, &a->nwh) != 0) return ISW_EXIT_USAGE;
+    if ((a->case_i >= 0 || a->where) && !a->table && !a->json)
+        a->table = 1; /* a selection is a request to see those fits */
+    if ((a->table || a->json) && !a->write)
+        a->nowrite = 1; /* printing is reading: the cube is written only when asked */
+    return -1;
+}
 
-    isw_cube *cu = NULL;
-    isw_frag *fits = NULL;
-    isw_err err = {0};
-    int rc = ISW_EXIT_OK;
-    isw_status st;
-    if ((rc = isw_cli_cube_open(CMD, path, 1, &cu)) != ISW_EXIT_OK) return rc;
-    if (case_i >= 0 && (size_t)case_i >= cu->ncases) {
-        isw_cli_error(CMD, "--case %ld: the cube has cases 0..%zu", case_i, cu->ncases - 1);
-        rc = ISW_EXIT_USAGE;
-        goto out;
-    }
-    fits = isw_calloc(cu->ncases * ISW_FRAG_PER_CASE, sizeof *fits);
-    if (!fits) {
-        isw_cli_error(CMD, "out of memory for %zu fits", cu->ncases * ISW_FRAG_PER_CASE);
-        rc = ISW_EXIT_FAIL;
-        goto out;
-    }
-    int nthreads = threads > 0 ? (int)threads : omp_get_max_threads();
-    double t0 = isw_now_s();
-    st = fit_all(cu, fits, nthreads, &err);
-    double secs = isw_now_s() - t0;
-    if (st != ISW_OK) {
-        isw_cli_error(CMD, "%s: %s", path, err.msg);
-        rc = isw_cli_exit_for(st);
-        goto out;
-    }
-    size_t nfits = cu->ncases * ISW_FRAG_PER_CASE;
-    if (!nowrite) {
-        st = isw_cube_write_fragility(path, cu->ncases, fits, cu->nrecords, cu->nlevels, &err);
-        if (st != ISW_OK) {
-            isw_cli_error(CMD, "%s", err.msg);
-            rc = isw_cli_exit_for(st);
-            goto out;
-        }
-    }
-
-    /* The summary: stdout when it is what was asked for, stderr beside a table or JSON. */
-    FILE *sfp = table || json ? stderr : stdout;
-    size_t tally[ISW_FRAG_NFLAGS] = {0}, regular = 0, iters = 0, optimised = 0;
-    for (size_t i = 0; i < nfits; i++) {
-        regular += fits[i].flags == 0;
-        iters += (size_t)fits[i].iterations;
-        optimised += fits[i].iterations > 0;
-        for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
-            tally[b] += (fits[i].flags >> b) & 1u;
-    }
+/* The summary: stdout when it is what was asked for, stderr beside a table or JSON. */
+static void print_summary(const frag_args *a, const char *path, const isw_cube *cu,
+                          const isw_frag *fits, double secs, int nthreads)
+{
+    FILE *sfp = a->table || a->json ? stderr : stdout;
+    isw_fragility_tally t;
+    isw_fragility_tally_of(fits, cu->ncases * ISW_FRAG_PER_CASE, &t);
     fprintf(sfp,
             "%s: %zu fits (%zu cases x %d measures x %d DS, %zu levels, %zu records) in "
             "%.3f s on %d threads: %.0f fits/s%s\n",
-            path, nfits, cu->ncases, ISW_NMEASURES, ISW_NDS, cu->nlevels, cu->nrecords, secs,
-            nthreads, secs > 0 ? (double)nfits / secs : 0.0,
-            !nowrite        ? "; wrote /fragility"
-            : table || json ? " (not written: printing only; --write stores them)"
-                            : " (not written: --no-write)");
-    fprintf(sfp, "  %zu optimised (mean %.1f iterations); regular %zu", optimised,
-            optimised ? (double)iters / (double)optimised : 0.0, regular);
+            path, t.nfits, cu->ncases, ISW_NMEASURES, ISW_NDS, cu->nlevels, cu->nrecords, secs,
+            nthreads, secs > 0 ? (double)t.nfits / secs : 0.0,
+            !a->nowrite           ? "; wrote /fragility"
+            : a->table || a->json ? " (not written: printing only; --write stores them)"
+                                  : " (not written: --no-write)");
+    fprintf(sfp, "  %zu optimised (mean %.1f iterations); regular %zu", t.optimised,
+            t.optimised ? (double)t.iterations / (double)t.optimised : 0.0, t.regular);
     for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
-        if (tally[b]) fprintf(sfp, ", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
+        if (t.flagged[b]) fprintf(sfp, ", %s %zu", isw_frag_flag_key(1u << b), t.flagged[b]);
     fprintf(sfp, "\n");
+}
 
-    if (table || json) {
-        size_t shown = 0;
-        if (table)
-            print_table_header();
+/* The selected cases' fits as a table or JSON; the exit code. */
+static int print_fits(const frag_args *a, const isw_cube *cu, const isw_frag *fits)
+{
+    size_t shown = 0;
+    if (a->table)
+        printf("%6s %-13s %-3s %10s %8s %11s  %s\n", "case", "measure", "DS", "theta_g", "beta",
+               "loglik", "flags");
+    else
+        printf("[");
+    for (size_t i = 0; i < cu->ncases; i++) {
+        if (a->case_i >= 0 && i != (size_t)a->case_i) continue;
+        if (a->where &&
+            !isw_where_match(&cu->cases[i], cu->case_grid ? cu->case_grid[i] : NULL, a->wh, a->nwh))
+            continue;
+        if (a->json)
+            print_json_case(cu, fits, i, a->meas, shown == 0);
         else
-            printf("[");
-        for (size_t i = 0; i < cu->ncases; i++) {
-            if (case_i >= 0 && i != (size_t)case_i) continue;
-            if (where &&
-                !isw_where_match(&cu->cases[i], cu->case_grid ? cu->case_grid[i] : NULL, wh, nwh))
-                continue;
-            if (json) {
-                print_json_case(cu, fits, i, meas, shown == 0);
-            } else {
-                for (int m = 0; m < ISW_NMEASURES; m++) {
-                    if (meas >= 0 && m != meas) continue;
-                    for (int k = 0; k < ISW_NDS; k++) {
-                        const isw_frag *f =
-                            &fits[i * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k];
-                        char fl[128];
-                        isw_frag_flags_str(f->flags, fl, sizeof fl);
-                        printf("%6zu %-13s DS%d %10.5g %8.4g %11.5g  %s\n", i, isw_measure_name(m),
-                               k + 1, f->theta_g, f->beta, f->loglik, fl);
-                    }
-                }
-            }
-            shown++;
-        }
-        if (json) printf("%s]\n", shown ? "\n" : "");
-        if (shown == 0 && where) {
-            isw_cli_error(CMD, "no case matches --where '%s'", where);
-            rc = ISW_EXIT_FAIL;
-        }
+            print_table_rows(fits, i, a->meas);
+        shown++;
     }
-out:
+    if (a->json) printf("%s]\n", shown ? "\n" : "");
+    if (shown == 0 && a->where) {
+        isw_cli_error(CMD, "no case matches --where '%s'", a->where);
+        return ISW_EXIT_FAIL;
+    }
+    return ISW_EXIT_OK;
+}
+
+/* Fit, write when asked, print; the exit code. */
+static int fit_and_print(const frag_args *a, const char *path, const isw_cube *cu)
+{
+    if (a->case_i >= 0 && (size_t)a->case_i >= cu->ncases) {
+        isw_cli_error(CMD, "--case %ld: the cube has cases 0..%zu", a->case_i, cu->ncases - 1);
+        return ISW_EXIT_USAGE;
+    }
+    isw_frag *fits = isw_calloc(cu->ncases * ISW_FRAG_PER_CASE, sizeof *fits);
+    if (!fits) {
+        isw_cli_error(CMD, "out of memory for %zu fits", cu->ncases * ISW_FRAG_PER_CASE);
+        return ISW_EXIT_FAIL;
+    }
+    isw_err err = {0};
+    int nthreads = 0, rc = ISW_EXIT_OK;
+    double secs = 0;
+    isw_status st = isw_fragility_fit_cube(cu, (int)a->threads, fits, &nthreads, &secs, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(CMD, "%s: %s", path, err.msg);
+        rc = isw_cli_exit_for(st);
+    } else if (!a->nowrite && (st = isw_cube_write_fragility(path, cu->ncases, fits, cu->nrecords,
+                                                             cu->nlevels, &err)) != ISW_OK) {
+        isw_cli_error(CMD, "%s", err.msg);
+        rc = isw_cli_exit_for(st);
+    } else {
+        print_summary(a, path, cu, fits, secs, nthreads);
+        if (a->table || a->json) rc = print_fits(a, cu, fits);
+    }
     isw_free(fits);
+    return rc;
+}
+
+int isw_cmd_fragility(int argc, char **argv)
+{
+    frag_args a = {.case_i = -1, .meas = -1};
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0) return rc;
+    const char *path = argv[optind];
+    isw_cube *cu = NULL;
+    if ((rc = isw_cli_cube_open(CMD, path, 1, &cu)) != ISW_EXIT_OK) return rc;
+    rc = fit_and_print(&a, path, cu);
     isw_cube_free(cu);
     return rc;
 }
