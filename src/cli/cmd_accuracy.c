@@ -14,8 +14,8 @@
 #include <time.h>
 
 #include "cli.h"
-#include "cli_suite.h"
 #include "isosweep/accuracy.h"
+#include "isosweep/bench.h"
 #include "isosweep/kernel.h"
 #include "isosweep/reclib.h"
 #include "isosweep/recstart.h"
@@ -225,7 +225,7 @@ static isw_status load_records(const char *spec, size_t count, size_t maxrec, sa
                                isw_err *err)
 {
     double *factor_all = NULL;
-    isw_status st = isw_cli_suite_load(spec, count, &s->recs, &s->nloaded, &factor_all, err);
+    isw_status st = isw_bench_suite_load(spec, count, &s->recs, &s->nloaded, &factor_all, err);
     s->synthetic = spec == NULL;
     if (st == ISW_OK) {
         s->nrec = maxrec > 0 && maxrec < s->nloaded ? maxrec : s->nloaded;
