@@ -2,28 +2,25 @@
  * external resources: viewable offline) that shows them with the key tables: what the cube
  * holds, the top cases of both optimisation presets and their Pareto sets. The tables come
  * from optimize's code in this process; the plots from tools/isw_plot.py, run once in batch
- * mode by /usr/bin/python3 (or $ISW_PYTHON); find_tool says where the tool is looked for. */
+ * mode by /usr/bin/python3 (or $ISW_PYTHON); isw_report_find_tool (report.h) says where the tool
+ * is looked for, isw_report_cases which cases are drawn. */
 #include <errno.h>
-#include <fcntl.h>
 #include <getopt.h>
 #include <math.h>
-#include <spawn.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/types.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "cli_cube.h"
 #include "cli_iso.h"
 #include "isosweep/cube_frag.h"
+#include "isosweep/fragility.h"
+#include "isosweep/report.h"
 #include "optimize_impl.h"
 
 #define CMD "report"
-
-extern char **environ;
 
 static void help(FILE *fp)
 {
@@ -52,112 +49,6 @@ static void help(FILE *fp)
             "that source tree's tools/ (the error lists where it looked).\n");
 }
 
-/* Run argv (argv[0] a path) with stdout into out_path (NULL: inherited) and stderr into
- * err_path (NULL: inherited); the exit status, or -1 when it could not start. */
-static int run(char *const argv[], const char *out_path, const char *err_path)
-{
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    if (out_path)
-        posix_spawn_file_actions_addopen(&fa, 1, out_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (err_path)
-        posix_spawn_file_actions_addopen(&fa, 2, err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid;
-    int rc = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) return -1;
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR) return -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-static int exe_dir(char *buf, size_t len)
-{
-    ssize_t n = readlink("/proc/self/exe", buf, len - 1);
-    if (n <= 0) return -1;
-    buf[n] = '\0';
-    char *slash = strrchr(buf, '/');
-    if (!slash) return -1;
-    *slash = '\0';
-    return 0;
-}
-
-/* The plotting tool, in this order: $ISW_PLOT_TOOL (only that, when set); the configured
- * source tree when this binary runs from its own build directory; an install next to the
- * binary (EXE_DIR/../share/isosweep, wherever the prefix was moved); the configured install
- * prefix; EXE_DIR/../tools; the configured source tree (a binary copied elsewhere, or a build
- * directory outside the source tree). On failure, tried holds the candidates, '; '-separated. */
-static int find_tool(char *out, size_t len, char *tried, size_t tlen)
-{
-    tried[0] = '\0';
-    size_t tn = 0;
-    const char *env = getenv("ISW_PLOT_TOOL");
-    if (env && *env) {
-        snprintf(out, len, "%s", env);
-        snprintf(tried, tlen, "%s (ISW_PLOT_TOOL)", env);
-        return access(out, R_OK) == 0 ? 0 : -1;
-    }
-    char dir[4096] = "";
-    int have_dir = exe_dir(dir, sizeof dir) == 0;
-    int in_build = have_dir && strcmp(dir, ISW_CONFIG_BINARY_DIR) == 0;
-    struct {
-        const char *base, *rel;
-    } cand[] = {{in_build ? ISW_CONFIG_SOURCE_DIR : NULL, "tools/isw_plot.py"},
-                {have_dir ? dir : NULL, "../share/isosweep/isw_plot.py"},
-                {ISW_CONFIG_INSTALL_PREFIX, "share/isosweep/isw_plot.py"},
-                {have_dir ? dir : NULL, "../tools/isw_plot.py"},
-                {ISW_CONFIG_SOURCE_DIR, "tools/isw_plot.py"}};
-    for (size_t i = 0; i < sizeof cand / sizeof cand[0]; i++) {
-        if (!cand[i].base) continue;
-        if ((size_t)snprintf(out, len, "%s/%s", cand[i].base, cand[i].rel) >= len) continue;
-        if (access(out, R_OK) == 0) return 0;
-        if (tn < tlen) tn += (size_t)snprintf(tried + tn, tlen - tn, "%s%s", tn ? "; " : "", out);
-    }
-    return -1;
-}
-
-static void html_text(FILE *fp, const char *s)
-{
-    for (; *s; s++) {
-        if (*s == '<')
-            fputs("&lt;", fp);
-        else if (*s == '>')
-            fputs("&gt;", fp);
-        else if (*s == '&')
-            fputs("&amp;", fp);
-        else if (*s == '"')
-            fputs("&quot;", fp);
-        else
-            fputc(*s, fp);
-    }
-}
-
-/* Quote a path for plots.txt (shlex): single quotes, ' as '"'"'. */
-static void shq(FILE *fp, const char *s)
-{
-    fputc('\'', fp);
-    for (; *s; s++) {
-        if (*s == '\'')
-            fputs("'\"'\"'", fp);
-        else
-            fputc(*s, fp);
-    }
-    fputc('\'', fp);
-}
-
-static long find_case(const isw_cube *cu, double K, double C, double h1, double h0, double mu0,
-                      double r)
-{
-    for (size_t c = 0; c < cu->ncases; c++) {
-        const isw_iso *p = &cu->cases[c];
-        if (p->law == ISW_LAW_CONST && p->k_kn_m == K && p->c_kns_m == C && p->h1_m == h1 &&
-            p->h0_m == h0 && p->mu0 == mu0 && p->r_per_m == r)
-            return (long)c;
-    }
-    return -1;
-}
-
 /* forces-NAME.csv: `isosweep forces` of case c, its isolator options from isw_cli_iso_argv
  * (the one translation of a case into options, shared with forces' own parser). */
 static int write_forces(const char *cmd, const char *dir, const char *name, const isw_cube *cu,
@@ -175,7 +66,8 @@ static int write_forces(const char *cmd, const char *dir, const char *name, cons
     argv[k++] = "--xmax";
     argv[k++] = "1.0";
     argv[k] = NULL;
-    int rc = run(argv, path, "/dev/null"); /* its stderr note is about the shape only */
+    int rc =
+        isw_report_spawn(argv, path, "/dev/null"); /* its stderr note is about the shape only */
     if (rc != 0) {
         isw_cli_error(cmd, "%s: 'isosweep forces' for case %ld failed (%d)", path, c, rc);
         return -1;
@@ -183,13 +75,13 @@ static int write_forces(const char *cmd, const char *dir, const char *name, cons
     return 0;
 }
 
-int isw_cmd_report(int argc, char **argv)
+/* The options into *r; -1 to go on, else the exit code. */
+static int parse_args(int argc, char **argv, isw_report *r)
 {
     static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
                                          {"pga", required_argument, NULL, 'p'},
                                          {"cases", required_argument, NULL, 'c'},
                                          {NULL, 0, NULL, 0}};
-    double pga = NAN;
     const char *cases_opt = NULL;
     int c;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
@@ -198,9 +90,9 @@ int isw_cmd_report(int argc, char **argv)
             help(stdout);
             return ISW_EXIT_OK;
         case 'p':
-            if (isw_cli_double(CMD, "pga", optarg, &pga) != 0) return ISW_EXIT_USAGE;
-            if (!(pga > 0)) {
-                isw_cli_error(CMD, "--pga %g: must be > 0", pga);
+            if (isw_cli_double(CMD, "pga", optarg, &r->pga) != 0) return ISW_EXIT_USAGE;
+            if (!(r->pga > 0)) {
+                isw_cli_error(CMD, "--pga %g: must be > 0", r->pga);
                 return ISW_EXIT_USAGE;
             }
             break;
@@ -216,315 +108,133 @@ int isw_cmd_report(int argc, char **argv)
         isw_cli_error(CMD, "need CUBE.h5 and DIR (see --help)");
         return ISW_EXIT_USAGE;
     }
-    const char *cube_path = argv[optind], *dir = argv[optind + 1];
-    long chosen[4];
-    int nchosen = 0;
-    if (cases_opt) {
-        char buf[256];
-        snprintf(buf, sizeof buf, "%s", cases_opt);
-        char *save = NULL;
-        for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-            long v;
-            if (isw_cli_long(CMD, "cases", t, &v) != 0) return ISW_EXIT_USAGE;
-            if (v < 0 || nchosen >= 4) {
-                isw_cli_error(CMD, "--cases: up to 4 case indices >= 0");
-                return ISW_EXIT_USAGE;
-            }
-            chosen[nchosen++] = v;
+    r->cube_path = argv[optind];
+    r->dir = argv[optind + 1];
+    if (!cases_opt) return -1;
+    char buf[256], *save = NULL;
+    snprintf(buf, sizeof buf, "%s", cases_opt);
+    for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        long v;
+        if (isw_cli_long(CMD, "cases", t, &v) != 0) return ISW_EXIT_USAGE;
+        if (v < 0 || r->nchosen >= ISW_REPORT_MAX_CASES) {
+            isw_cli_error(CMD, "--cases: up to 4 case indices >= 0");
+            return ISW_EXIT_USAGE;
         }
+        r->chosen[r->nchosen++] = v;
     }
+    return -1;
+}
 
-    /* The plotting tool and an interpreter that can run it, before any work. */
-    char tool[4096], tried[8192];
-    if (find_tool(tool, sizeof tool, tried, sizeof tried) != 0) {
+/* The plotting tool and an interpreter that can run it, before any work; the exit code. */
+static int find_tools(isw_report *r)
+{
+    char tried[8192];
+    if (isw_report_find_tool(ISW_CONFIG_SOURCE_DIR, ISW_CONFIG_BINARY_DIR,
+                             ISW_CONFIG_INSTALL_PREFIX, r->tool, sizeof r->tool, tried,
+                             sizeof tried) != 0) {
         isw_cli_error(CMD,
                       "cannot find the plotting tool isw_plot.py (looked for %s); set "
                       "ISW_PLOT_TOOL to its path",
                       tried);
         return ISW_EXIT_FAIL;
     }
-    const char *py = getenv("ISW_PYTHON");
-    if (!py || !*py) py = "/usr/bin/python3";
-    {
-        char *chk[] = {(char *)py, "-c", "import matplotlib, h5py, numpy", NULL};
-        if (access(py, X_OK) != 0 || run(chk, "/dev/null", "/dev/null") != 0) {
-            isw_cli_error(CMD,
-                          "%s cannot import matplotlib, h5py and numpy: install Debian's "
-                          "python3-matplotlib python3-h5py python3-numpy, or point "
-                          "ISW_PYTHON to a Python that has them",
-                          py);
-            return ISW_EXIT_FAIL;
-        }
+    r->py = getenv("ISW_PYTHON");
+    if (!r->py || !*r->py) r->py = "/usr/bin/python3";
+    if (!isw_report_python_ok(r->py)) {
+        isw_cli_error(CMD,
+                      "%s cannot import matplotlib, h5py and numpy: install Debian's "
+                      "python3-matplotlib python3-h5py python3-numpy, or point "
+                      "ISW_PYTHON to a Python that has them",
+                      r->py);
+        return ISW_EXIT_FAIL;
     }
+    return ISW_EXIT_OK;
+}
 
-    isw_cube *cu = NULL;
-    isw_err err = {0};
-    int rc = isw_cli_cube_open(CMD, cube_path, 1, &cu);
-    if (rc != ISW_EXIT_OK) return rc;
-    rc = ISW_EXIT_FAIL;
-    char *tables = NULL;
-    size_t tables_len = 0;
-    FILE *tf = NULL, *html = NULL;
-    isw_frag *fits = NULL;
-    for (int i = 0; i < nchosen; i++)
-        if ((size_t)chosen[i] >= cu->ncases) {
-            isw_cli_error(CMD, "--cases: case %ld out of range (0..%zu)", chosen[i],
-                          cu->ncases - 1);
-            rc = ISW_EXIT_USAGE;
-            goto out;
-        }
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        isw_cli_error(CMD, "%s: %s", dir, strerror(errno));
-        goto out;
-    }
-    size_t nl = cu->nlevels;
-    if (isnan(pga)) pga = 0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1];
-
-    /* The presets' tables (HTML) and CSV files. */
-    tf = open_memstream(&tables, &tables_len);
+/* The presets' tables (HTML, into r->tables) and CSV files; the exit code. */
+static int run_presets(const isw_cube *cu, isw_report *r)
+{
+    FILE *tf = open_memstream(&r->tables, &r->tables_len);
     if (!tf) {
         isw_cli_error(CMD, "out of memory");
-        goto out;
+        return ISW_EXIT_FAIL;
     }
-    static const char *const presets[2] = {"museum", "displacement"};
-    long best[2] = {-1, -1};
-    size_t nfeas[2] = {0, 0};
-    char csv[2][4096], pcsv[2][4096];
-    for (int k = 0; k < 2; k++) {
+    int rc = ISW_EXIT_OK;
+    for (int k = 0; k < ISW_REPORT_NPRESETS && rc == ISW_EXIT_OK; k++) {
         isw_optrun o;
         isw_optrun_init(&o);
-        o.cube_path = cube_path;
-        o.pga_g = pga;
+        o.cube_path = r->cube_path;
+        o.pga_g = r->pga;
         o.html = 1;
         o.top = 10;
-        snprintf(csv[k], sizeof csv[k], "%s/%s.csv", dir, presets[k]);
-        snprintf(pcsv[k], sizeof pcsv[k], "%s/%s-pareto.csv", dir, presets[k]);
-        o.csv_path = csv[k];
-        o.pareto_path = pcsv[k];
-        isw_opt_preset(presets[k], &o.spec, NULL);
-        fprintf(tf, "<h2>Preset: %s</h2>\n", presets[k]);
-        int r = isw_optrun_exec(CMD, &o, cu, tf);
-        if (r != ISW_EXIT_OK) {
-            rc = r;
-            goto out;
-        }
-        best[k] = o.closest_case; /* the best feasible, else the closest */
-        nfeas[k] = o.nfeasible;
+        snprintf(r->csv[k], sizeof r->csv[k], "%s/%s.csv", r->dir, isw_report_presets[k]);
+        snprintf(r->pcsv[k], sizeof r->pcsv[k], "%s/%s-pareto.csv", r->dir, isw_report_presets[k]);
+        o.csv_path = r->csv[k];
+        o.pareto_path = r->pcsv[k];
+        isw_opt_preset(isw_report_presets[k], &o.spec, NULL);
+        fprintf(tf, "<h2>Preset: %s</h2>\n", isw_report_presets[k]);
+        rc = isw_optrun_exec(CMD, &o, cu, tf);
+        r->best[k] = o.closest_case; /* the best feasible, else the closest */
+        r->nfeas[k] = o.nfeasible;
     }
     fclose(tf);
-    tf = NULL;
+    return rc;
+}
 
-    /* Fragility summary. */
-    int have_frag = 0;
-    size_t tally[ISW_FRAG_NFLAGS] = {0}, regular = 0;
-    fits = isw_alloc(cu->ncases * ISW_FRAG_PER_CASE * sizeof *fits);
-    if (fits && isw_cube_read_fragility(cube_path, cu->ncases, fits, &have_frag, &err) == ISW_OK &&
-        have_frag)
-        for (size_t i = 0; i < cu->ncases * ISW_FRAG_PER_CASE; i++) {
-            regular += fits[i].flags == 0;
-            for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
-                tally[b] += (fits[i].flags >> b) & 1u;
-        }
-
-    /* Which cases to draw. */
-    long ref = find_case(cu, 100, 0, 1.0, 0.8, 0.005, 0.01);
-    if (nchosen == 0) {
-        long cand[3] = {best[0], best[1], ref};
-        for (int i = 0; i < 3; i++) {
-            int dup = cand[i] < 0;
-            for (int j = 0; j < nchosen; j++)
-                dup |= chosen[j] == cand[i];
-            if (!dup) chosen[nchosen++] = cand[i];
-        }
-        if (nchosen == 0) chosen[nchosen++] = 0;
-    }
-    long barcase = ref >= 0 ? ref : best[0] >= 0 ? best[0] : chosen[0];
-    const isw_iso *bp = &cu->cases[barcase];
-    if (bp->law == ISW_LAW_VAR) { /* bars are for the constant law: first such case */
-        for (size_t i = 0; i < cu->ncases; i++)
-            if (cu->cases[i].law == ISW_LAW_CONST) {
-                barcase = (long)i;
-                break;
-            }
-        bp = &cu->cases[barcase];
-    }
-    int have_bars = bp->law == ISW_LAW_CONST;
-
-    /* forces-*.csv for the presets' best cases */
-    int nforces = 0;
-    for (int k = 0; k < 2; k++)
-        if (best[k] >= 0) {
-            if (write_forces(CMD, dir, presets[k], cu, best[k]) != 0) goto out;
-            nforces++;
-        }
-
-    /* plots.txt, run in one Python process */
-    char plots[4096];
-    snprintf(plots, sizeof plots, "%s/plots.txt", dir);
-    FILE *pf = fopen(plots, "w");
-    if (!pf) {
-        isw_cli_error(CMD, "%s: cannot write", plots);
-        goto out;
-    }
-    fprintf(pf,
-            "# written by isosweep report; paths are relative to where it ran; redo with:\n"
-            "# %s %s batch %s\n",
-            py, tool, plots);
-    fprintf(pf, "fragility ");
-    shq(pf, cube_path);
-    fprintf(pf, " --cases ");
-    for (int i = 0; i < nchosen; i++)
-        fprintf(pf, "%s%ld", i ? "," : "", chosen[i]);
-    fprintf(pf, " --out ");
-    char png[4096];
-    snprintf(png, sizeof png, "%s/fragility.png", dir);
-    shq(pf, png);
-    fprintf(pf, "\n");
-    if (have_bars) {
-        fprintf(pf, "bars ");
-        shq(pf, cube_path);
-        fprintf(pf, " --pga %.17g --K %.17g --C %.17g --mu0 %.17g --r %.17g --h1 %.17g --out ", pga,
-                bp->k_kn_m, bp->c_kns_m, bp->mu0, bp->r_per_m, bp->h1_m);
-        snprintf(png, sizeof png, "%s/bars.png", dir);
-        shq(pf, png);
-        fprintf(pf, "\n");
-    }
-    static const char *const pxyz[2][3] = {{"P_acc_DS1", "P_disp_DS4", "P_resid_DS2"},
-                                           {"P_acc_DS3", "mean_disp", "mean_resid"}};
-    for (int k = 0; k < 2; k++) {
-        fprintf(pf, "pareto ");
-        shq(pf, csv[k]);
-        fprintf(pf, " --x %s --y %s --c %s --title 'preset %s at PGA %g g' --out ", pxyz[k][0],
-                pxyz[k][1], pxyz[k][2], presets[k], pga);
-        snprintf(png, sizeof png, "%s/pareto-%s.png", dir, presets[k]);
-        shq(pf, png);
-        fprintf(pf, "\n");
-    }
-    if (nforces) {
-        fprintf(pf, "forces");
-        for (int k = 0; k < 2; k++)
-            if (best[k] >= 0) {
-                char spec[4200];
-                snprintf(spec, sizeof spec, "%s/forces-%s.csv:%s %s (case %ld)", dir, presets[k],
-                         presets[k], nfeas[k] ? "best" : "closest to feasible", best[k]);
-                fputc(' ', pf);
-                shq(pf, spec);
-            }
-        fprintf(pf, " --out ");
-        snprintf(png, sizeof png, "%s/forces.png", dir);
-        shq(pf, png);
-        fprintf(pf, "\n");
-    }
-    if (fclose(pf) != 0) {
-        isw_cli_error(CMD, "%s: write failed", plots);
-        goto out;
-    }
-    {
-        char *pargv[] = {(char *)py, tool, "batch", plots, NULL};
-        int r = run(pargv, NULL, NULL);
-        if (r != 0) {
-            isw_cli_error(CMD, "the plotting tool failed (exit %d): %s %s batch %s", r, py, tool,
-                          plots);
-            goto out;
-        }
-    }
-
-    /* index.html */
-    char index[4096];
-    snprintf(index, sizeof index, "%s/index.html", dir);
-    html = fopen(index, "w");
-    if (!html) {
-        isw_cli_error(CMD, "%s: cannot write", index);
-        goto out;
-    }
-    fprintf(html, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
-                  "<title>isosweep report: ");
-    html_text(html, cube_path);
-    fprintf(html, "</title>\n<style>body{font-family:sans-serif;max-width:1400px;margin:1em auto;"
-                  "padding:0 1em}table{border-collapse:collapse;margin:.5em 0;font-size:90%%}"
-                  "td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}"
-                  "th{background:#eee}img{max-width:100%%;border:1px solid #ddd}"
-                  "</style></head><body>\n<h1>isosweep report: ");
-    html_text(html, cube_path);
-    fprintf(html, "</h1>\n<h2>The cube</h2>\n<table>\n");
-    fprintf(html, "<tr><th>cases</th><td>%zu</td></tr>\n<tr><th>records</th><td>%zu</td></tr>\n",
-            cu->ncases, cu->nrecords);
-    fprintf(html, "<tr><th>levels</th><td>%zu (%g .. %g g)</td></tr>\n", nl, cu->levels_g[0],
-            cu->levels_g[nl - 1]);
-    fprintf(html, "<tr><th>analyses</th><td>%zu</td></tr>\n", cu->ncases * cu->nrecords * nl);
-    fprintf(html, "<tr><th>damage states</th><td>");
-    for (int m = 0; m < ISW_NMEASURES; m++) {
-        fprintf(html, "%s%s (", m ? "<br>" : "", isw_measure_name(m));
-        html_text(html, isw_measure_unit(m));
-        fprintf(html, "):");
-        for (int k = 0; k < ISW_NDS; k++)
-            fprintf(html, "%s %g", k ? " /" : "", cu->ds[m][k]);
-    }
-    fprintf(html, "</td></tr>\n<tr><th>isosweep</th><td>");
-    html_text(html, cu->version ? cu->version : "");
-    fprintf(html, " (");
-    html_text(html, cu->git_rev ? cu->git_rev : "");
-    fprintf(html, ")</td></tr>\n<tr><th>run</th><td>");
-    html_text(html, cu->start_time ? cu->start_time : "");
-    fprintf(html, " .. ");
-    html_text(html, cu->end_time ? cu->end_time : "");
-    fprintf(html, ", %ld ranks x %ld threads, %.1f s, method ", cu->ranks, cu->threads, cu->wall_s);
-    html_text(html, cu->method ? cu->method : "");
-    fprintf(html, "</td></tr>\n<tr><th>fragility fits</th><td>");
-    if (have_frag) {
-        fprintf(html, "%zu regular", regular);
-        for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
-            if (tally[b]) fprintf(html, ", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
-    } else {
-        fprintf(html, "none (run <code>isosweep fragility</code> for fitted curves)");
-    }
-    fprintf(html, "</td></tr>\n</table>\n");
-    fprintf(html,
-            "<p>Tables: empirical exceedance probabilities (records exceeding / records) at "
-            "PGA %g g. The presets are explained in docs/optimize.md. CSV files: "
-            "<a href=\"museum.csv\">museum.csv</a>, "
-            "<a href=\"museum-pareto.csv\">museum-pareto.csv</a>, "
-            "<a href=\"displacement.csv\">displacement.csv</a>, "
-            "<a href=\"displacement-pareto.csv\">displacement-pareto.csv</a>.</p>\n",
-            pga);
-    fwrite(tables, 1, tables_len, html);
-    fprintf(html, "<h2>Plots</h2>\n<h3>Fragility curves (cases");
-    for (int i = 0; i < nchosen; i++)
-        fprintf(html, " %ld", chosen[i]);
-    fprintf(html, ")</h3>\n<p><img src=\"fragility.png\" alt=\"fragility curves\"></p>\n");
-    if (have_bars)
-        fprintf(html,
-                "<h3>Exceedance versus h0/h1 at %g g (K %g, C %g, h1 %g, mu0 %g, r %g)"
-                "</h3>\n<p><img src=\"bars.png\" alt=\"bar chart\"></p>\n",
-                pga, bp->k_kn_m, bp->c_kns_m, bp->h1_m, bp->mu0, bp->r_per_m);
-    for (int k = 0; k < 2; k++)
-        fprintf(html,
-                "<h3>Pareto scatter, preset %s</h3>\n<p><img src=\"pareto-%s.png\" "
-                "alt=\"Pareto %s\"></p>\n",
-                presets[k], presets[k], presets[k]);
-    if (nforces) {
-        fprintf(html, "<h3>Forces of the presets' cases (Figure 13)</h3>\n<p>");
-        for (int k = 0; k < 2; k++)
-            if (best[k] >= 0)
-                fprintf(html, "%s: case %ld, %s. ", presets[k], best[k],
-                        nfeas[k] ? "the best feasible case"
-                                 : "no feasible case: the case closest to feasible");
-        fprintf(html, "</p>\n<p><img src=\"forces.png\" alt=\"forces\"></p>\n");
-    }
-    fprintf(html, "</body></html>\n");
-    if (fclose(html) != 0) {
-        html = NULL;
-        isw_cli_error(CMD, "%s: write failed", index);
-        goto out;
-    }
-    html = NULL;
-    printf("%s: report in %s/index.html\n", cube_path, dir);
-    rc = ISW_EXIT_OK;
-out:
-    if (tf) fclose(tf);
-    if (html) fclose(html);
-    free(tables);
+/* The fragility summary, the cases drawn, the forces CSVs, the plots and the page, after the
+ * presets' tables; the exit code. */
+static int build(const isw_cube *cu, isw_report *r)
+{
+    isw_err err = {0};
+    isw_frag *fits = isw_alloc(cu->ncases * ISW_FRAG_PER_CASE * sizeof *fits);
+    if (fits &&
+        isw_cube_read_fragility(r->cube_path, cu->ncases, fits, &r->have_frag, &err) == ISW_OK &&
+        r->have_frag)
+        isw_fragility_tally_of(fits, cu->ncases * ISW_FRAG_PER_CASE, &r->frag);
     isw_free(fits);
+    r->have_bars =
+        isw_report_cases(cu, r->best, ISW_REPORT_NPRESETS, r->chosen, &r->nchosen, &r->barcase);
+    for (int k = 0; k < ISW_REPORT_NPRESETS; k++) /* forces-*.csv for the presets' best cases */
+        if (r->best[k] >= 0) {
+            if (write_forces(CMD, r->dir, isw_report_presets[k], cu, r->best[k]) != 0)
+                return ISW_EXIT_FAIL;
+            r->nforces++;
+        }
+    isw_status st = isw_report_plots(cu, r, &err);
+    if (st == ISW_OK) st = isw_report_page(cu, r, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(CMD, "%s", err.msg);
+        return ISW_EXIT_FAIL;
+    }
+    printf("%s: report in %s/index.html\n", r->cube_path, r->dir);
+    return ISW_EXIT_OK;
+}
+
+int isw_cmd_report(int argc, char **argv)
+{
+    isw_report r = {.pga = NAN};
+    int rc = parse_args(argc, argv, &r);
+    if (rc >= 0) return rc;
+    if ((rc = find_tools(&r)) != ISW_EXIT_OK) return rc;
+    isw_cube *cu = NULL;
+    if ((rc = isw_cli_cube_open(CMD, r.cube_path, 1, &cu)) != ISW_EXIT_OK) return rc;
+    for (int i = 0; i < r.nchosen && rc == ISW_EXIT_OK; i++)
+        if ((size_t)r.chosen[i] >= cu->ncases) {
+            isw_cli_error(CMD, "--cases: case %ld out of range (0..%zu)", r.chosen[i],
+                          cu->ncases - 1);
+            rc = ISW_EXIT_USAGE;
+        }
+    if (rc == ISW_EXIT_OK && mkdir(r.dir, 0777) != 0 && errno != EEXIST) {
+        isw_cli_error(CMD, "%s: %s", r.dir, strerror(errno));
+        rc = ISW_EXIT_FAIL;
+    }
+    if (rc == ISW_EXIT_OK) {
+        size_t nl = cu->nlevels;
+        if (isnan(r.pga)) r.pga = 0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1];
+        rc = run_presets(cu, &r);
+    }
+    if (rc == ISW_EXIT_OK) rc = build(cu, &r);
+    free(r.tables);
     isw_cube_free(cu);
     return rc;
 }
