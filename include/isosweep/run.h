@@ -72,10 +72,11 @@ typedef struct isw_run {
     const char **grid, **rname, **rsrc; /* the cube's per-case grid and per-record names */
 } isw_run;
 
-/* Collective. Load the job at job_path, refuse an existing OUT.h5 early (rank 0, unless bench:
- * with the journal or force it is judged once the records are loaded), resolve and load the
- * records and scale them, and build the sweep. Every rank returns the same status; the message
- * is rank 0's (a records resolution error is prefixed with the job's path and "[records]").
+/* Collective. Load the job at job_path; on rank 0 refuse at once a missing or read-only folder
+ * of OUT.h5, and an existing OUT.h5 unless the journal or force leaves it to the resume rules
+ * (bench: OUT.h5 is not looked at); resolve, load and scale the records; build the sweep.
+ * Every rank returns the same status; the message is rank 0's (a records resolution error is
+ * prefixed with the job's path and "[records]").
  * isw_run_free(r) afterwards, whatever the outcome. */
 isw_status isw_run_prepare(const char *job_path, const isw_run_opts *o, isw_run *r, isw_err *err);
 void isw_run_free(isw_run *r); /* NULL-safe, and safe on a zeroed run */
