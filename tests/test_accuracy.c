@@ -82,6 +82,16 @@ static void test_compare(void)
     }
     CHECK(s.ds_diff_acc == da && s.ds_diff_disp == dd && s.ds_diff_resid == dr);
     CHECK(s.ds_diff_any == any);
+    /* the same by measure, as the commands loop over them */
+    CHECK(isw_acc_summary_stat(&s, ISW_MEASURE_ACC) == &s.acc_rel);
+    CHECK(isw_acc_summary_stat(&s, ISW_MEASURE_DISP) == &s.disp_rel);
+    CHECK(isw_acc_summary_stat(&s, ISW_MEASURE_RESID) == &s.resid_abs_m);
+    CHECK(isw_acc_summary_stat(&s, ISW_NMEASURES) == NULL);
+    CHECK(isw_acc_summary_ds_diff(&s, ISW_MEASURE_ACC) == da);
+    CHECK(isw_acc_summary_ds_diff(&s, ISW_MEASURE_DISP) == dd);
+    CHECK(isw_acc_summary_ds_diff(&s, ISW_MEASURE_RESID) == dr);
+    CHECK(isw_acc_relative(ISW_MEASURE_ACC) && isw_acc_relative(ISW_MEASURE_DISP));
+    CHECK(!isw_acc_relative(ISW_MEASURE_RESID));
     CHECK(dr > 0); /* the planted residual errors cross 0.02/0.04/0.08 somewhere */
 
     /* within tolerance everywhere: meets; no state changes away from thresholds */

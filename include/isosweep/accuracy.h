@@ -73,6 +73,14 @@ typedef struct isw_acc_summary {
     int meets;
 } isw_acc_summary;
 
+/* The summary by measure (ISW_MEASURE_LIST's axis): measure m's error statistic (acc_rel,
+ * disp_rel, resid_abs_m) and its damage-state differences; NULL / 0 outside the axis. */
+const isw_acc_stat *isw_acc_summary_stat(const isw_acc_summary *s, int m);
+size_t isw_acc_summary_ds_diff(const isw_acc_summary *s, int m);
+/* 1 when measure m's error is relative (to max(|reference|, the measure's floor)), 0 when it is
+ * absolute, in the measure's unit (the residual, which may be near 0). */
+int isw_acc_relative(int m);
+
 /* Compare n candidate results with n reference results of the same analyses (borrowed;
  * index i of both is one analysis). n may be 0 (an empty summary that meets). With no
  * compared analysis the statistics are 0 and worst is 0. Errors: ISW_ERR_RANGE (bad opts:

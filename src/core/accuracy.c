@@ -204,3 +204,36 @@ void isw_acc_t3_case(const size_t *x, isw_iso *p)
     p->mu0 = t3_mu[x[3]];
     p->r_per_m = t3_r[x[4]];
 }
+
+const isw_acc_stat *isw_acc_summary_stat(const isw_acc_summary *s, int m)
+{
+    switch (m) {
+    case ISW_MEASURE_ACC:
+        return &s->acc_rel;
+    case ISW_MEASURE_DISP:
+        return &s->disp_rel;
+    case ISW_MEASURE_RESID:
+        return &s->resid_abs_m;
+    default:
+        return NULL;
+    }
+}
+
+size_t isw_acc_summary_ds_diff(const isw_acc_summary *s, int m)
+{
+    switch (m) {
+    case ISW_MEASURE_ACC:
+        return s->ds_diff_acc;
+    case ISW_MEASURE_DISP:
+        return s->ds_diff_disp;
+    case ISW_MEASURE_RESID:
+        return s->ds_diff_resid;
+    default:
+        return 0;
+    }
+}
+
+int isw_acc_relative(int m)
+{
+    return m == ISW_MEASURE_ACC || m == ISW_MEASURE_DISP;
+}
