@@ -31,6 +31,13 @@ int isw_cli_iso_opt(const char *cmd, const char *name, const char *value, isw_is
     return 0;
 }
 
+void isw_cli_iso_finish(isw_iso *p, int law_seen)
+{
+    for (int l = 0; l < ISW_NLAWS; l++)
+        if (l != (int)p->law && !(law_seen & (1 << l)))
+            *isw_iso_param_ptr(p, isw_iso_param_find(isw_law_param(l))) = 0.0;
+}
+
 int isw_cli_iso_argv(const isw_iso *p, char vals[ISW_CLI_ISO_MAXARGV / 2][32], char **argv)
 {
     /* The law's option names, "--" + its parameter's key (static: argv keeps pointers). */

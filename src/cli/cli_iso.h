@@ -5,20 +5,23 @@
 #include "cli.h"
 #include "isosweep/model.h"
 
-/* Long options for the isolator; append to a command's option table (values are 1000+i). */
+/* Long options for the isolator, one per case parameter of ISW_ISO_PARAM_LIST and --g; append
+ * to a command's option table (values are 1000 and up, isw_cli_iso_opt goes by the name). */
+#define ISW_CLI_ISO_OPT_(key, field, ...) {key, required_argument, NULL, 1000 + ISW_ISO_##field},
 #define ISW_CLI_ISO_LONGOPTS                                                                       \
-    {"mass", required_argument, NULL, 1000}, {"K", required_argument, NULL, 1001},                 \
-        {"C", required_argument, NULL, 1002}, {"h1", required_argument, NULL, 1003},               \
-        {"h0", required_argument, NULL, 1004}, {"mu0", required_argument, NULL, 1005},             \
-        {"r", required_argument, NULL, 1006}, {"vd", required_argument, NULL, 1007},               \
+    ISW_ISO_PARAM_LIST(ISW_CLI_ISO_OPT_)                                                           \
     {                                                                                              \
-        "g", required_argument, NULL, 1008                                                         \
+        "g", required_argument, NULL, 1000 + ISW_NISO_PARAMS                                       \
     }
 
 /* If name is an isolator option, parse value into p and return 1; return 0 when it is not
  * one; -1 after printing an error. law_seen tracks --r/--vd exclusivity (start at 0). */
 int isw_cli_iso_opt(const char *cmd, const char *name, const char *value, isw_iso *p,
                     int *law_seen);
+
+/* After the options: the parameters of every law but p's that were not given are 0 (the
+ * defaults are the constant law's: --vd alone leaves no r behind). */
+void isw_cli_iso_finish(isw_iso *p, int law_seen);
 
 /* The options that describe case p to another isosweep command (forces, simulate), the
  * inverse of isw_cli_iso_opt: --mass --K --C --h1 --h0 --g, then the friction law's own

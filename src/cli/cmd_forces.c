@@ -53,7 +53,7 @@ int isw_cmd_forces(int argc, char **argv)
         isw_cli_error("forces", "need --n >= 2 and --xmax > 0");
         return ISW_EXIT_USAGE;
     }
-    if (p.law == ISW_LAW_VAR && !(law_seen & 1)) p.r_per_m = 0.0;
+    isw_cli_iso_finish(&p, law_seen);
     isw_err err = {0};
     if (isw_iso_check(&p, &err) != ISW_OK) {
         isw_cli_error("forces", "%s", err.msg);

@@ -184,7 +184,7 @@ int isw_cmd_simulate(int argc, char **argv)
         isw_cli_error(cmd, "--record FILE is required (see --help)");
         return ISW_EXIT_USAGE;
     }
-    if (p.law == ISW_LAW_VAR && !(law_seen & 1)) p.r_per_m = 0.0;
+    isw_cli_iso_finish(&p, law_seen);
     if (ko.tail_s < 0.0) {
         isw_cli_error(cmd, "--tail: %g must be >= 0", ko.tail_s);
         return ISW_EXIT_USAGE;
