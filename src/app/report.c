@@ -155,6 +155,17 @@ static void shq(FILE *fp, const char *s)
     fputc('\'', fp);
 }
 
+/* 1 when the bar chart holds parameter i of a case of law l fixed (and the plotting tool takes
+ * it as --KEY): those that enter the law, but h0 (the chart's axis, over h0/h1) and the mass. */
+static int bars_param(int i, int l)
+{
+    if (i == ISW_ISO_mass_t || i == ISW_ISO_h0_m) return 0;
+    if (i == ISW_ISO_mu0) return isw_law_uses_mu0(l);
+    for (int k = 0; k < ISW_NLAWS; k++)
+        if (i == isw_iso_param_find(isw_law_param(k))) return k == l;
+    return 1;
+}
+
 /* One plots.txt line's output file: " --out 'DIR/NAME'\n". */
 static void plot_out(FILE *pf, const isw_report *r, const char *name)
 {
@@ -182,8 +193,10 @@ static void plot_lines(FILE *pf, const isw_cube *cu, const isw_report *r, const 
         const isw_iso *bp = &cu->cases[r->barcase];
         fprintf(pf, "bars ");
         shq(pf, r->cube_path);
-        fprintf(pf, " --pga %.17g --K %.17g --C %.17g --mu0 %.17g --r %.17g --h1 %.17g", r->pga,
-                bp->k_kn_m, bp->c_kns_m, bp->mu0, bp->r_per_m, bp->h1_m);
+        fprintf(pf, " --pga %.17g", r->pga);
+        for (int i = 0; i < ISW_NISO_PARAMS; i++)
+            if (bars_param(i, bp->law))
+                fprintf(pf, " --%s %.17g", isw_iso_param_key(i), isw_iso_param_get(bp, i));
         plot_out(pf, r, "bars.png");
     }
     static const char *const pxyz[ISW_REPORT_NPRESETS][3] = {
@@ -280,11 +293,14 @@ static void html_plots(FILE *html, const isw_cube *cu, const isw_report *r)
         fprintf(html, " %ld", r->chosen[i]);
     fprintf(html, ")</h3>\n<p><img src=\"fragility.png\" alt=\"fragility curves\"></p>\n");
     const isw_iso *bp = &cu->cases[r->barcase];
-    if (r->have_bars)
-        fprintf(html,
-                "<h3>Exceedance versus h0/h1 at %g g (K %g, C %g, h1 %g, mu0 %g, r %g)"
-                "</h3>\n<p><img src=\"bars.png\" alt=\"bar chart\"></p>\n",
-                r->pga, bp->k_kn_m, bp->c_kns_m, bp->h1_m, bp->mu0, bp->r_per_m);
+    if (r->have_bars) {
+        fprintf(html, "<h3>Exceedance versus h0/h1 at %g g (", r->pga);
+        for (int i = 0, n = 0; i < ISW_NISO_PARAMS; i++)
+            if (bars_param(i, bp->law))
+                fprintf(html, "%s%s %g", n++ ? ", " : "", isw_iso_param_key(i),
+                        isw_iso_param_get(bp, i));
+        fprintf(html, ")</h3>\n<p><img src=\"bars.png\" alt=\"bar chart\"></p>\n");
+    }
     for (int k = 0; k < ISW_REPORT_NPRESETS; k++)
         fprintf(html,
                 "<h3>Pareto scatter, preset %s</h3>\n<p><img src=\"pareto-%s.png\" "
