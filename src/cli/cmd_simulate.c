@@ -11,6 +11,8 @@
 #include "isosweep/reclib.h"
 #include "isosweep/record.h"
 
+#define CMD "simulate"
+
 static void help(FILE *fp)
 {
     fprintf(
@@ -70,188 +72,216 @@ static void print_flags(FILE *fp, uint32_t f)
     fputc(']', fp);
 }
 
-int isw_cmd_simulate(int argc, char **argv)
+typedef struct sim_args {
+    const char *path, *hist_path;
+    isw_iso p;
+    isw_kopts ko;
+    isw_record_opts ro;
+    isw_cli_unit unit;
+    double scale;
+    long sub;
+    int law_seen, json;
+} sim_args;
+
+/* --method into a->ko; 0, or -1 after the message. */
+static int parse_method(const char *arg, sim_args *a)
 {
-    enum {
-        O_RECORD = 1,
-        O_FORMAT,
-        O_DT,
-        O_SCALE,
-        O_TAIL,
-        O_METHOD,
-        O_SUB,
-        O_HIST,
-        O_JSON,
-        O_UNIT,
-        O_MAXPGA
-    };
-    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
-                                         {"record", required_argument, NULL, O_RECORD},
-                                         {"format", required_argument, NULL, O_FORMAT},
-                                         {"dt", required_argument, NULL, O_DT},
-                                         {"scale", required_argument, NULL, O_SCALE},
-                                         {"tail", required_argument, NULL, O_TAIL},
-                                         {"method", required_argument, NULL, O_METHOD},
-                                         {"substeps", required_argument, NULL, O_SUB},
-                                         {"history", required_argument, NULL, O_HIST},
-                                         {"json", no_argument, NULL, O_JSON},
-                                         {"unit", required_argument, NULL, O_UNIT},
-                                         {"max-pga", required_argument, NULL, O_MAXPGA},
-                                         ISW_CLI_ISO_LONGOPTS,
-                                         {NULL, 0, NULL, 0}};
-    const char *cmd = "simulate", *path = NULL, *hist_path = NULL;
-    isw_iso p = isw_iso_default();
-    isw_kopts ko = isw_kopts_default();
-    isw_record_opts ro = isw_record_opts_default();
-    isw_cli_unit unit = {0};
-    double scale = 1.0;
-    long sub = 1;
-    int law_seen = 0, json = 0, c, idx = 0;
-    while ((c = getopt_long(argc, argv, "h", opts, &idx)) != -1) {
-        int bad = 0;
-        switch (c) {
-        case 'h':
-            help(stdout);
-            return ISW_EXIT_OK;
-        case O_RECORD:
-            path = optarg;
-            break;
-        case O_FORMAT: {
-            int f = isw_record_format_parse(optarg);
-            if (f < 0) {
-                isw_cli_error(cmd, "--format: unknown format '%s' (auto, at2, txt2, txt1)", optarg);
-                return ISW_EXIT_USAGE;
-            }
-            ro.format = (isw_record_format)f;
-            break;
-        }
-        case O_DT:
-            bad = isw_cli_double(cmd, "dt", optarg, &ro.dt_s);
-            break;
-        case O_UNIT:
-        case O_MAXPGA:
-            bad = isw_cli_unit_opt(cmd, c == O_UNIT ? "unit" : "max-pga", optarg, &unit, &ro) < 0;
-            break;
-        case O_SCALE:
-            bad = isw_cli_double(cmd, "scale", optarg, &scale);
-            break;
-        case O_TAIL:
-            bad = isw_cli_double(cmd, "tail", optarg, &ko.tail_s);
-            break;
-        case O_METHOD: {
-            int m = isw_method_parse(optarg);
-            if (m < 0) {
-                isw_cli_error(cmd, "--method: unknown method '%s' (event, paper)", optarg);
-                return ISW_EXIT_USAGE;
-            }
-            if (m == ISW_METHOD_EVENT32) { /* (one analysis runs on the scalar path) */
-                isw_cli_error(cmd, "--method event32: its single-precision step runs on SIMD "
-                                   "lanes of many analyses (run, bench, accuracy); one "
-                                   "analysis here is the event method's");
-                return ISW_EXIT_USAGE;
-            }
-            ko.method = (isw_method)m;
-            break;
-        }
-        case O_SUB:
-            bad = isw_cli_long(cmd, "substeps", optarg, &sub);
-            if (!bad && (sub < 1 || sub > 100000)) {
-                isw_cli_error(cmd, "--substeps: %ld is not in 1..100000", sub);
-                bad = 1;
-            }
-            break;
-        case O_HIST:
-            hist_path = optarg;
-            break;
-        case O_JSON:
-            json = 1;
-            break;
-        default:
-            if (c >= 1000) {
-                bad = isw_cli_iso_opt(cmd, opts[idx].name, optarg, &p, &law_seen) < 0;
-                break;
-            }
-            help(stderr);
+    int m = isw_method_parse(arg);
+    if (m < 0) {
+        isw_cli_error(CMD, "--method: unknown method '%s' (event, paper)", arg);
+        return -1;
+    }
+    if (m == ISW_METHOD_EVENT32) { /* (one analysis runs on the scalar path) */
+        isw_cli_error(CMD, "--method event32: its single-precision step runs on SIMD "
+                           "lanes of many analyses (run, bench, accuracy); one "
+                           "analysis here is the event method's");
+        return -1;
+    }
+    a->ko.method = (isw_method)m;
+    return 0;
+}
+
+/* One option into *a (name: the long option's); -1 to go on, else the exit code. */
+static int parse_opt(int c, const char *name, sim_args *a)
+{
+    int bad = 0;
+    switch (c) {
+    case 'h':
+        help(stdout);
+        return ISW_EXIT_OK;
+    case 'r':
+        a->path = optarg;
+        break;
+    case 'f': {
+        int f = isw_record_format_parse(optarg);
+        if (f < 0) {
+            isw_cli_error(CMD, "--format: unknown format '%s' (auto, at2, txt2, txt1)", optarg);
             return ISW_EXIT_USAGE;
         }
-        if (bad) return ISW_EXIT_USAGE;
+        a->ro.format = (isw_record_format)f;
+        break;
     }
+    case 'd':
+        bad = isw_cli_double(CMD, "dt", optarg, &a->ro.dt_s);
+        break;
+    case 'u':
+    case 'M':
+        bad = isw_cli_unit_opt(CMD, c == 'u' ? "unit" : "max-pga", optarg, &a->unit, &a->ro) < 0;
+        break;
+    case 's':
+        bad = isw_cli_double(CMD, "scale", optarg, &a->scale);
+        break;
+    case 't':
+        bad = isw_cli_double(CMD, "tail", optarg, &a->ko.tail_s);
+        break;
+    case 'm':
+        bad = parse_method(optarg, a);
+        break;
+    case 'n':
+        bad = isw_cli_long(CMD, "substeps", optarg, &a->sub);
+        if (!bad && (a->sub < 1 || a->sub > 100000)) {
+            isw_cli_error(CMD, "--substeps: %ld is not in 1..100000", a->sub);
+            bad = 1;
+        }
+        break;
+    case 'H':
+        a->hist_path = optarg;
+        break;
+    case 'j':
+        a->json = 1;
+        break;
+    default:
+        if (c >= 1000) {
+            bad = isw_cli_iso_opt(CMD, name, optarg, &a->p, &a->law_seen) < 0;
+            break;
+        }
+        help(stderr);
+        return ISW_EXIT_USAGE;
+    }
+    return bad ? ISW_EXIT_USAGE : -1;
+}
+
+/* The options into *a, checked; -1 to go on, else the exit code. */
+static int parse_args(int argc, char **argv, sim_args *a)
+{
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"record", required_argument, NULL, 'r'},
+                                         {"format", required_argument, NULL, 'f'},
+                                         {"dt", required_argument, NULL, 'd'},
+                                         {"scale", required_argument, NULL, 's'},
+                                         {"tail", required_argument, NULL, 't'},
+                                         {"method", required_argument, NULL, 'm'},
+                                         {"substeps", required_argument, NULL, 'n'},
+                                         {"history", required_argument, NULL, 'H'},
+                                         {"json", no_argument, NULL, 'j'},
+                                         {"unit", required_argument, NULL, 'u'},
+                                         {"max-pga", required_argument, NULL, 'M'},
+                                         ISW_CLI_ISO_LONGOPTS,
+                                         {NULL, 0, NULL, 0}};
+    int c, idx = 0, rc;
+    while ((c = getopt_long(argc, argv, "h", opts, &idx)) != -1)
+        if ((rc = parse_opt(c, opts[idx].name, a)) >= 0) return rc;
     if (optind < argc) {
-        isw_cli_error(cmd, "unexpected argument '%s'", argv[optind]);
+        isw_cli_error(CMD, "unexpected argument '%s'", argv[optind]);
         return ISW_EXIT_USAGE;
     }
-    if (!path) {
-        isw_cli_error(cmd, "--record FILE is required (see --help)");
+    if (!a->path) {
+        isw_cli_error(CMD, "--record FILE is required (see --help)");
         return ISW_EXIT_USAGE;
     }
-    isw_cli_iso_finish(&p, law_seen);
-    if (ko.tail_s < 0.0) {
-        isw_cli_error(cmd, "--tail: %g must be >= 0", ko.tail_s);
+    isw_cli_iso_finish(&a->p, a->law_seen);
+    if (a->ko.tail_s < 0.0) {
+        isw_cli_error(CMD, "--tail: %g must be >= 0", a->ko.tail_s);
         return ISW_EXIT_USAGE;
     }
-    ko.substeps = (int)sub;
+    a->ko.substeps = (int)a->sub;
     isw_err err = {0};
-    if (isw_iso_check(&p, &err) != ISW_OK) {
-        isw_cli_error(cmd, "%s", err.msg);
+    if (isw_iso_check(&a->p, &err) != ISW_OK) {
+        isw_cli_error(CMD, "%s", err.msg);
         return ISW_EXIT_USAGE;
     }
-    if (isw_cli_unit_apply(cmd, &unit, p.g_mps2, &ro)) return ISW_EXIT_USAGE;
-    isw_record *rec = NULL;
-    isw_status st = isw_record_open(path, &ro, &rec, &err);
-    if (st != ISW_OK) {
-        isw_cli_error(cmd, "%s", err.msg);
-        return isw_cli_exit_for(st);
+    if (isw_cli_unit_apply(CMD, &a->unit, a->p.g_mps2, &a->ro)) return ISW_EXIT_USAGE;
+    return -1;
+}
+
+static void print_result(const sim_args *a, const isw_record *rec, const isw_result *r)
+{
+    if (a->json) {
+        printf("{\"peak_acc\": %.17g, \"peak_disp\": %.17g, \"residual\": %.17g, ",
+               r->peak_acc_mps2, r->peak_disp_m, r->residual_m);
+        printf("\"at_rest\": %s, \"flags\": ", (r->flags & ISW_FLAG_UNSETTLED) ? "false" : "true");
+        print_flags(stdout, r->flags);
+        printf(", \"t_end\": %.9g, \"events\": %u, \"steps\": %u, \"clamped\": %u, ", r->t_end_s,
+               r->events, r->steps, r->clamped);
+        printf("\"method\": \"%s\", \"substeps\": %d, \"record\": ", isw_method_name(a->ko.method),
+               a->ko.substeps);
+        isw_cli_json_string(stdout, rec->source);
+        printf(", \"npts\": %zu, \"dt\": %.9g, \"scale\": %.17g}\n", rec->npts, rec->dt_s,
+               a->scale);
+        return;
     }
+    printf("record      %s (%zu samples, dt %g s) x %g\n", rec->source, rec->npts, rec->dt_s,
+           a->scale);
+    printf("peak_acc    %.6f m/s^2\npeak_disp   %.6f m\nresidual    %+.6f m\n", r->peak_acc_mps2,
+           r->peak_disp_m, r->residual_m);
+    printf("at rest     %s at t = %.3f s\nflags       ",
+           (r->flags & ISW_FLAG_UNSETTLED) ? "no (residual extrapolated)" : "yes", r->t_end_s);
+    print_flags(stdout, r->flags);
+    printf("\nevents      %u stick/slip transitions, %u steps\n", r->events, r->steps);
+}
+
+/* The analysis of record rec, with the history written when asked, printed; the exit code. */
+static int simulate(const sim_args *a, const isw_record *rec)
+{
     FILE *hf = NULL;
-    if (hist_path) {
-        hf = fopen(hist_path, "w");
+    if (a->hist_path) {
+        hf = fopen(a->hist_path, "w");
         if (!hf) {
-            isw_cli_error(cmd, "%s: %s", hist_path, strerror(errno));
-            isw_record_free(rec);
+            isw_cli_error(CMD, "%s: %s", a->hist_path, strerror(errno));
             return ISW_EXIT_FAIL;
         }
         fprintf(hf, "t_s,ag_mps2,x_m,v_mps,as_mps2,fsh_kn,ff_kn,stuck\n");
     }
     isw_result r;
-    st = isw_kernel_simulate(&ko, &p, scale * p.g_mps2, rec->acc_g, rec->npts, rec->dt_s,
-                             hf ? write_row : NULL, hf, &r, &err);
+    isw_err err = {0};
+    isw_status st = isw_kernel_simulate(&a->ko, &a->p, a->scale * a->p.g_mps2, rec->acc_g,
+                                        rec->npts, rec->dt_s, hf ? write_row : NULL, hf, &r, &err);
     int rc = ISW_EXIT_OK;
     if (hf && fclose(hf) != 0) {
-        isw_cli_error(cmd, "%s: write failed", hist_path);
+        isw_cli_error(CMD, "%s: write failed", a->hist_path);
         rc = ISW_EXIT_FAIL;
     }
     if (st != ISW_OK) {
-        isw_cli_error(cmd, "%s", err.msg);
-        isw_record_free(rec);
+        isw_cli_error(CMD, "%s", err.msg);
         return isw_cli_exit_for(st);
     }
-    if (json) {
-        printf("{\"peak_acc\": %.17g, \"peak_disp\": %.17g, \"residual\": %.17g, ", r.peak_acc_mps2,
-               r.peak_disp_m, r.residual_m);
-        printf("\"at_rest\": %s, \"flags\": ", (r.flags & ISW_FLAG_UNSETTLED) ? "false" : "true");
-        print_flags(stdout, r.flags);
-        printf(", \"t_end\": %.9g, \"events\": %u, \"steps\": %u, \"clamped\": %u, ", r.t_end_s,
-               r.events, r.steps, r.clamped);
-        printf("\"method\": \"%s\", \"substeps\": %d, \"record\": ", isw_method_name(ko.method),
-               ko.substeps);
-        isw_cli_json_string(stdout, rec->source);
-        printf(", \"npts\": %zu, \"dt\": %.9g, \"scale\": %.17g}\n", rec->npts, rec->dt_s, scale);
-    } else {
-        printf("record      %s (%zu samples, dt %g s) x %g\n", rec->source, rec->npts, rec->dt_s,
-               scale);
-        printf("peak_acc    %.6f m/s^2\npeak_disp   %.6f m\nresidual    %+.6f m\n", r.peak_acc_mps2,
-               r.peak_disp_m, r.residual_m);
-        printf("at rest     %s at t = %.3f s\nflags       ",
-               (r.flags & ISW_FLAG_UNSETTLED) ? "no (residual extrapolated)" : "yes", r.t_end_s);
-        print_flags(stdout, r.flags);
-        printf("\nevents      %u stick/slip transitions, %u steps\n", r.events, r.steps);
-    }
+    print_result(a, rec, &r);
     if (r.flags & ISW_FLAG_FAILED) {
-        isw_cli_error(cmd, "analysis failed: %s",
+        isw_cli_error(CMD, "analysis failed: %s",
                       (r.flags & ISW_FLAG_UPLIFT) ? "normal force reached zero (uplift)"
                                                   : "non-finite input or response");
         rc = ISW_EXIT_FAIL;
     }
+    return rc;
+}
+
+int isw_cmd_simulate(int argc, char **argv)
+{
+    sim_args a = {.p = isw_iso_default(),
+                  .ko = isw_kopts_default(),
+                  .ro = isw_record_opts_default(),
+                  .scale = 1.0,
+                  .sub = 1};
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0) return rc;
+    isw_record *rec = NULL;
+    isw_err err = {0};
+    isw_status st = isw_record_open(a.path, &a.ro, &rec, &err);
+    if (st != ISW_OK) {
+        isw_cli_error(CMD, "%s", err.msg);
+        return isw_cli_exit_for(st);
+    }
+    rc = simulate(&a, rec);
     isw_record_free(rec);
     return rc;
 }
