@@ -841,6 +841,8 @@ static void fmt_exact(char *buf, size_t len, double v, char conv)
     }
 }
 
+/* Written as PATH.tmp, fsync'd, then linked or renamed into place: the steps of the io layer's
+ * afile.h, repeated here because core sits below io and must not call it. */
 isw_status isw_record_save(const char *path, const isw_record *rec, isw_record_format fmt,
                            int overwrite, isw_err *err)
 {

@@ -14,6 +14,7 @@
 #include <unistd.h>
 #include <xxhash.h>
 
+#include "isosweep/afile.h"
 #include "isosweep/journal.h" /* isw_debug_point */
 
 #include "isosweep_version.h"
@@ -159,15 +160,6 @@ isw_status isw_cube_check_output(const char *path, int force, isw_err *err)
         return isw_err_set(err, ISW_ERR_IO, "%s: cannot write into %s: %s", path, d,
                            strerror(errno));
     return ISW_OK;
-}
-
-static int fsync_path(const char *path, int dir)
-{
-    int fd = open(path, dir ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-    if (fd < 0) return -1;
-    int rc = fsync(fd);
-    close(fd);
-    return rc;
 }
 
 static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const isw_cube_meta *m)
@@ -402,32 +394,7 @@ isw_status isw_cube_write(const char *path, const isw_sweep *sw, const isw_tally
         st = isw_err_set(err, ISW_ERR_IO, "%s: writing the cube failed (disk full?)", tmp);
         goto out;
     }
-    if (fsync_path(tmp, 0) != 0) {
-        st = isw_err_set(err, ISW_ERR_IO, "%s: fsync: %s", tmp, strerror(errno));
-        unlink(tmp);
-        goto out;
-    }
-    if (force) {
-        if (rename(tmp, path) != 0) {
-            st = isw_err_set(err, ISW_ERR_IO, "%s: rename: %s", path, strerror(errno));
-            unlink(tmp);
-            goto out;
-        }
-    } else {
-        /* link() refuses an existing name atomically: never clobber without --force. */
-        if (link(tmp, path) != 0) {
-            int e = errno;
-            unlink(tmp);
-            st = e == EEXIST ? isw_err_set(err, ISW_ERR_EXISTS,
-                                           "%s exists (use --force to overwrite it)", path)
-                             : isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(e));
-            goto out;
-        }
-        unlink(tmp);
-    }
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s", path);
-    fsync_path(dirname(dir), 1); /* best effort: some file systems refuse fsync on a dir */
+    st = isw_afile_commit(tmp, path, force ? ISW_AFILE_REPLACE : 0, err);
 out:
     H5Eset_auto2(H5E_DEFAULT, ofn, odata);
     return st;

@@ -17,6 +17,8 @@
 #include <unistd.h>
 #include <xxhash.h>
 
+#include "isosweep/afile.h"
+
 #define JMAGIC "ISWJRNL"
 #define RMAGIC 0x52575349u
 #define ENDIAN 0x01020304u
@@ -228,17 +230,6 @@ static int write_all(int fd, const unsigned char *p, size_t n)
     return 0;
 }
 
-static void fsync_dir_of(const char *path)
-{
-    char d[4096];
-    snprintf(d, sizeof d, "%s", path);
-    int fd = open(dirname(d), O_RDONLY | O_DIRECTORY);
-    if (fd >= 0) {
-        fsync(fd); /* best effort: some file systems refuse fsync on a directory */
-        close(fd);
-    }
-}
-
 static isw_journal *journal_new(const char *path, const isw_sweep *sw, double interval_s)
 {
     isw_journal *j = isw_calloc(1, sizeof *j);
@@ -289,18 +280,15 @@ isw_status isw_journal_create(const char *path, const isw_journal_id *id, const 
         return st;
     }
     isw_debug_point("journal-created");
-    if (rename(tmp, path) != 0) {
-        isw_status st = isw_err_set(err, ISW_ERR_IO, "%s: rename: %s", path, strerror(errno));
-        close(fd);
-        unlink(tmp);
+    isw_status st = isw_afile_commit(tmp, path, ISW_AFILE_REPLACE, err);
+    close(fd);
+    if (st != ISW_OK) {
         journal_free(j);
         return st;
     }
-    fsync_dir_of(path);
-    close(fd);
     j->fd = open(path, O_WRONLY | O_APPEND | O_CLOEXEC);
     if (j->fd < 0) {
-        isw_status st = isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
+        st = isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
         journal_free(j);
         return st;
     }
@@ -615,6 +603,6 @@ isw_status isw_journal_remove(const char *path, isw_err *err)
 {
     if (unlink(path) != 0 && errno != ENOENT)
         return isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
-    fsync_dir_of(path);
+    isw_afile_sync_dir(path);
     return ISW_OK;
 }

@@ -3,6 +3,7 @@
  * live in core/record.c. */
 #include "isosweep/reclib.h"
 
+#include "isosweep/afile.h"
 #include "isosweep/recsrc.h"
 
 #include <dirent.h>
@@ -139,27 +140,6 @@ static int write_record(hid_t grp, const isw_record *r)
     return rc;
 }
 
-static void fsync_path(const char *path, int dir)
-{
-    int fd = open(path, dir ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-    if (fd >= 0) {
-        (void)fsync(fd);
-        close(fd);
-    }
-}
-
-static char *dir_of(const char *path)
-{
-    const char *sl = strrchr(path, '/');
-    size_t n = sl ? (size_t)(sl - path) : 1;
-    if (sl == path) n = 1;
-    char *d = isw_alloc(n + 1);
-    if (!d) return NULL;
-    memcpy(d, sl ? path : ".", n);
-    d[n] = '\0';
-    return d;
-}
-
 isw_status isw_reclib_write(const char *path, const isw_record *const *recs, size_t n,
                             const isw_reclib_attr *attrs, size_t nattrs, unsigned flags,
                             isw_err *err)
@@ -235,23 +215,10 @@ isw_status isw_reclib_write(const char *path, const isw_record *const *recs, siz
 close:
     if (H5Fclose(f) < 0 && st == ISW_OK)
         st = isw_err_set(err, ISW_ERR_IO, "%s: cannot close HDF5 file", tmp);
-    if (st == ISW_OK) {
-        fsync_path(tmp, 0);
-        if (!overwrite && link(tmp, path) != 0) /* link() never replaces an existing file */
-            st = errno == EEXIST
-                     ? isw_err_set(err, ISW_ERR_EXISTS, "%s: exists (use --force to overwrite)",
-                                   path)
-                     : isw_err_set(err, ISW_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
-        else if (overwrite && rename(tmp, path) != 0)
-            st = isw_err_set(err, ISW_ERR_IO, "%s: cannot rename %s: %s", path, tmp,
-                             strerror(errno));
-        if (st == ISW_OK) {
-            char *d = dir_of(path);
-            if (d) fsync_path(d, 1);
-            isw_free(d);
-        }
-    }
-    unlink(tmp);
+    if (st == ISW_OK)
+        st = isw_afile_commit(tmp, path, overwrite ? ISW_AFILE_REPLACE : 0, err);
+    else
+        unlink(tmp);
 out:
     isw_free(tmp);
     return st;
