@@ -116,13 +116,4 @@ isw_status isw_journal_close(isw_journal *j, isw_err *err);
 /* Remove the journal at path and fsync its directory (ENOENT is fine). ISW_ERR_IO. */
 isw_status isw_journal_remove(const char *path, isw_err *err);
 
-/* Crash-test hook: when the environment has ISW_DEBUG_KILL_AT=NAME or NAME:N, the N-th (1st)
- * call with that name kills the process with SIGKILL. Points: journal-created (new header
- * fsync'd, before rename), batch-before-write, batch-mid-write (half a batch written),
- * batch-before-fsync, batch-after-fsync, journal-complete (every item fsync'd), cube-create,
- * cube-tmp (PATH.tmp written, not yet renamed), cube-renamed (before the journal's removal).
- * ISW_DEBUG_SLOW_JOURNAL=MS sleeps MS ms in the middle of each batch write and before its
- * fsync, so that random kills land inside journal writes. Costs one getenv per process. */
-void isw_debug_point(const char *name);
-
 #endif

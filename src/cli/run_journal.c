@@ -10,6 +10,7 @@
 #include <xxhash.h>
 
 #include "isosweep/cube.h"
+#include "isosweep/faults.h"
 
 static int exists(const char *path)
 {
@@ -133,7 +134,7 @@ static void keep_stats(isw_run_journal *rj)
 isw_status isw_run_journal_done(void *user, isw_err *err)
 {
     isw_run_journal *rj = user;
-    isw_debug_point("cube-renamed");
+    isw_faults_point("cube-renamed");
     keep_stats(rj);
     isw_status st = isw_journal_close(rj->j, err);
     rj->j = NULL;

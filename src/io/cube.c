@@ -15,7 +15,7 @@
 #include <xxhash.h>
 
 #include "isosweep/afile.h"
-#include "isosweep/journal.h" /* isw_debug_point */
+#include "isosweep/faults.h"
 
 #include "isosweep_version.h"
 
@@ -385,10 +385,10 @@ isw_status isw_cube_write(const char *path, const isw_sweep *sw, const isw_tally
         st = isw_err_set(err, ISW_ERR_IO, "%s: cannot create the HDF5 file", tmp);
         goto out;
     }
-    isw_debug_point("cube-create"); /* crash tests: journal.h */
+    isw_faults_point("cube-create"); /* crash tests: faults.h */
     int rc = write_file(f, sw, t, meta);
     if (H5Fclose(f) < 0) rc = -1;
-    isw_debug_point("cube-tmp"); /* crash tests: journal.h */
+    isw_faults_point("cube-tmp"); /* crash tests: faults.h */
     if (rc) {
         unlink(tmp);
         st = isw_err_set(err, ISW_ERR_IO, "%s: writing the cube failed (disk full?)", tmp);

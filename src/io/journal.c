@@ -8,7 +8,6 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <libgen.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,6 +17,7 @@
 #include <xxhash.h>
 
 #include "isosweep/afile.h"
+#include "isosweep/faults.h"
 
 #define JMAGIC "ISWJRNL"
 #define RMAGIC 0x52575349u
@@ -39,47 +39,6 @@ struct isw_journal {
     uint64_t bytes_written;
     double busy_s; /* wall time inside append and sync: the journal's cost */
 };
-
-/* ---- debug hooks ---- */
-
-void isw_debug_point(const char *name)
-{
-    static int init;
-    static char want[64];
-    static long nth = 1, hits;
-    if (!init) {
-        init = 1;
-        const char *e = getenv("ISW_DEBUG_KILL_AT");
-        if (e && *e) {
-            snprintf(want, sizeof want, "%s", e);
-            char *colon = strchr(want, ':');
-            if (colon) {
-                *colon = '\0';
-                nth = strtol(colon + 1, NULL, 10);
-                if (nth < 1) nth = 1;
-            }
-        }
-    }
-    if (want[0] && strcmp(want, name) == 0 && ++hits == nth) kill(getpid(), SIGKILL);
-}
-
-static long slow_ms(void)
-{
-    static long ms = -1;
-    if (ms < 0) {
-        const char *e = getenv("ISW_DEBUG_SLOW_JOURNAL");
-        ms = e ? strtol(e, NULL, 10) : 0;
-        if (ms < 0) ms = 0;
-    }
-    return ms;
-}
-
-static void sleep_ms(long ms)
-{
-    struct timespec ts = {ms / 1000, (ms % 1000) * 1000000L};
-    while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
-    }
-}
 
 /* ---- ids ---- */
 
@@ -279,7 +238,7 @@ isw_status isw_journal_create(const char *path, const isw_journal_id *id, const 
         journal_free(j);
         return st;
     }
-    isw_debug_point("journal-created");
+    isw_faults_point("journal-created");
     isw_status st = isw_afile_commit(tmp, path, ISW_AFILE_REPLACE, err);
     close(fd);
     if (st != ISW_OK) {
@@ -481,24 +440,23 @@ static isw_status flush_batch(isw_journal *j, isw_err *err)
 {
     if (j->broken) return isw_err_set(err, ISW_ERR_IO, "%s: the journal failed earlier", j->path);
     if (j->len == 0) return ISW_OK;
-    isw_debug_point("batch-before-write");
-    long ms = slow_ms();
+    isw_faults_point("batch-before-write");
     int rc;
-    if (ms > 0 || getenv("ISW_DEBUG_KILL_AT")) {
+    if (isw_faults_armed()) {
         /* Two halves, so a kill can land between them (a torn record). */
         size_t half = j->len / 2;
         rc = write_all(j->fd, j->buf, half);
         if (rc == 0) {
-            isw_debug_point("batch-mid-write");
-            if (ms > 0) sleep_ms(ms);
+            isw_faults_point("batch-mid-write");
+            isw_faults_pause();
             rc = write_all(j->fd, j->buf + half, j->len - half);
         }
     } else {
         rc = write_all(j->fd, j->buf, j->len);
     }
     if (rc == 0) {
-        isw_debug_point("batch-before-fsync");
-        if (ms > 0) sleep_ms(ms);
+        isw_faults_point("batch-before-fsync");
+        isw_faults_pause();
         rc = fdatasync(j->fd);
     }
     if (rc != 0) {
@@ -510,13 +468,13 @@ static isw_status flush_batch(isw_journal *j, isw_err *err)
                                  "same command to continue)"
                                : "");
     }
-    isw_debug_point("batch-after-fsync");
+    isw_faults_point("batch-after-fsync");
     j->bytes_written += j->len;
     j->items_synced += j->pending_items;
     j->syncs++;
     j->len = 0;
     j->pending_items = 0;
-    if (j->items_synced == j->sw->nitems) isw_debug_point("journal-complete");
+    if (j->items_synced == j->sw->nitems) isw_faults_point("journal-complete");
     return ISW_OK;
 }
 
