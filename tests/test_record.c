@@ -1,6 +1,7 @@
 /* test_record.c - the text record readers (AT2 both header styles, two-column with the uniform
  * step check, one-column), every malformed-input error with its file:line, the writers' round
- * trip, the record hash, and the record measures against closed forms. */
+ * trip, every row of the format table, the record hash, and the record measures against
+ * closed forms. */
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -470,6 +471,58 @@ static void test_plausible_pga(void)
     CHECK_STR_CONTAINS(err.msg, "no unit makes it plausible");
 }
 
+/* Every row of the format table: its name parses back to it and is in the names list, and a
+ * record in that format (written by the format's writer, or a hand sample for a format that is
+ * only read) is detected as it by auto and read back with the same samples. */
+static void test_format_table(void)
+{
+    static const char *const samples[ISW_NFMTS] = {[ISW_FMT_TXT1] = "0.5\n-0.25\n0.125\n"};
+    const double want[3] = {0.5, -0.25, 0.125};
+    char dir[] = "/tmp/isw_test_recfmt_XXXXXX", path[2048], names[128];
+    CHECK(mkdtemp(dir) != NULL);
+    isw_err err = {0};
+    isw_record *r = NULL, *back = NULL;
+    CHECK(isw_record_create("x", "test", 0.01, want, 3, &r, &err) == ISW_OK);
+    if (!r) return;
+    snprintf(names, sizeof names, "%s", isw_record_formats("|", 0).s);
+    CHECK(strcmp(names, "auto|at2|txt2|txt1") == 0);
+    CHECK(strcmp(isw_record_formats(" or ", 1).s, "at2 or txt2") == 0);
+    for (int f = 0; f < ISW_NFMTS; f++) {
+        const char *nm = isw_record_format_name((isw_record_format)f);
+        CHECK(isw_record_format_parse(nm) == f);
+        CHECK_STR_CONTAINS(names, nm);
+        if (f == ISW_FMT_AUTO) continue;
+        snprintf(path, sizeof path, "%s/r%d", dir, f);
+        if (isw_record_format_writable((isw_record_format)f)) {
+            CHECK(isw_record_save(path, r, (isw_record_format)f, 0, &err) == ISW_OK);
+        } else {
+            CHECK(samples[f] != NULL); /* a format only read needs a sample here */
+            FILE *fp = samples[f] ? fopen(path, "w") : NULL;
+            if (!fp) continue;
+            fputs(samples[f], fp);
+            fclose(fp);
+        }
+        isw_record_format got = ISW_FMT_AUTO;
+        CHECK(isw_record_detect(path, &got, &err) == ISW_OK && got == (isw_record_format)f);
+        isw_record_opts o = isw_record_opts_default();
+        o.dt_s = 0.01;
+        CHECK(isw_record_load(path, &o, &back, &err) == ISW_OK);
+        if (back) {
+            CHECK(back->npts == 3 && memcmp(back->acc_g, want, sizeof want) == 0);
+            isw_record_free(back);
+            back = NULL;
+        } else
+            fprintf(stderr, "  format %s: %s\n", nm, err.msg);
+        unlink(path);
+    }
+    CHECK(isw_record_format_parse("nope") < 0);
+    CHECK(strcmp(isw_record_format_name(ISW_NFMTS), "unknown") == 0);
+    CHECK(isw_record_save(path, r, ISW_FMT_AUTO, 0, &err) == ISW_ERR_USAGE);
+    CHECK_STR_CONTAINS(err.msg, "can write only at2 or txt2");
+    isw_record_free(r);
+    rmdir(dir);
+}
+
 int main(void)
 {
     test_at2_files();
@@ -482,5 +535,6 @@ int main(void)
     test_measures();
     test_save();
     test_mutations();
+    test_format_table();
     return check_report("record");
 }

@@ -53,7 +53,8 @@ typedef enum isw_record_format {
     ISW_FMT_AUTO = 0, /* by content: NGA header -> AT2; two numbers a line -> TXT2; one -> TXT1 */
     ISW_FMT_AT2,
     ISW_FMT_TXT2,
-    ISW_FMT_TXT1
+    ISW_FMT_TXT1,
+    ISW_NFMTS /* the count: record.c's format table has a row for each */
 } isw_record_format;
 
 /* The unit of a text record's samples. ISW_UNIT_FACTOR: a bare factor to g (no name). */
@@ -102,10 +103,18 @@ isw_status isw_record_opts_unit(isw_record_opts *o, const char *name, double g_m
 /* "g|m/s2|cm/s2|gal|mm/s2", for help texts and messages. */
 #define ISW_RECORD_UNITS "g|m/s2|cm/s2|gal|mm/s2"
 
-/* Parse "auto", "at2", "txt2", "txt1"; -1 when unknown. */
+/* A format by its name (record.c's format table: "auto", "at2", ...); -1 when unknown. */
 int isw_record_format_parse(const char *name);
-/* The name of a format ("auto", "at2", ...). */
+/* The name of a format ("unknown" out of range). */
 const char *isw_record_format_name(isw_record_format f);
+/* 1 when isw_record_save writes the format. */
+int isw_record_format_writable(isw_record_format f);
+/* Every format's name (writable: only those isw_record_save writes) joined by sep, for help
+ * texts and messages (cut to fit in s). */
+typedef struct isw_record_format_text {
+    char s[64];
+} isw_record_format_text;
+isw_record_format_text isw_record_formats(const char *sep, int writable);
 
 /* Load a record file; its name is the file stem (basename without its last extension).
  * o may be NULL (defaults). On success *out is a new record owned by the caller

@@ -40,11 +40,11 @@ static void info_help(FILE *fp)
             "synthetic\n"
             "record; docs/records.md). A record whose PGA as read is above 5 g is refused.\n\n"
             "  --json        one JSON object {\"records\": [...]} instead of the table\n"
-            "  --format F    auto|at2|txt2|txt1 for text files (auto)\n"
+            "  --format F    %s for text files (auto)\n"
             "  --dt S        time step of one-column (txt1) files, s\n" ISW_CLI_UNIT_HELP
             "  --verbose     list the files of a folder that are skipped, on stderr\n"
             "  --g G         standard gravity for PGV, PGD and Arias (and --unit), m/s^2 (%.2f)\n",
-            ISW_G_MPS2);
+            isw_record_formats("|", 0).s, ISW_G_MPS2);
 }
 
 /* The record options shared by info, export and pack. Returns 0, or -1 after a message. */
@@ -53,7 +53,7 @@ static int record_opt(const char *cmd, int c, const char *arg, isw_record_opts *
     if (c == 'f') {
         int f = isw_record_format_parse(arg);
         if (f < 0) {
-            isw_cli_error(cmd, "--format: '%s' is not auto, at2, txt2 or txt1", arg);
+            isw_cli_error(cmd, "--format: '%s' is not %s", arg, isw_record_formats("|", 0).s);
             return -1;
         }
         o->format = (isw_record_format)f;
@@ -253,16 +253,17 @@ int isw_cmd_records_info(int argc, char **argv)
 static void export_help(FILE *fp)
 {
     fprintf(fp,
-            "usage: isosweep records export SPEC --format txt2|at2 --out-dir DIR [--force]\n\n"
+            "usage: isosweep records export SPEC --format F --out-dir DIR [--force]\n\n"
             "Writes each record of SPEC (usually LIB.h5; any record spec works) as DIR/NAME.txt\n"
             "(two columns: time s, acc g) or DIR/NAME.AT2 (NGA-West2 header). Values are\n"
             "printed with enough digits to read back identically. DIR is created if missing.\n"
             "Existing files are an error (nothing is written) unless --force.\n\n"
-            "  --format F    txt2 or at2 (required)\n"
+            "  --format F    %s (required)\n"
             "  --out-dir D   output folder (required)\n"
             "  --force       overwrite existing files\n"
             "  --dt S, --unit U, --max-pga G, --in-format F   how to read text SPECs (see\n"
-            "                records info)\n");
+            "                records info)\n",
+            isw_record_formats(" or ", 1).s);
 }
 
 int isw_cmd_records_export(int argc, char **argv)
@@ -288,14 +289,13 @@ int isw_cmd_records_export(int argc, char **argv)
             export_help(stdout);
             return ISW_EXIT_OK;
         } else if (c == 'F') {
-            if (strcmp(optarg, "txt2") == 0)
-                fmt = ISW_FMT_TXT2;
-            else if (strcmp(optarg, "at2") == 0)
-                fmt = ISW_FMT_AT2;
-            else {
-                isw_cli_error(cmd, "--format: '%s' is not txt2 or at2", optarg);
+            int f = isw_record_format_parse(optarg);
+            if (f < 0 || !isw_record_format_writable((isw_record_format)f)) {
+                isw_cli_error(cmd, "--format: '%s' is not %s", optarg,
+                              isw_record_formats("|", 1).s);
                 return ISW_EXIT_USAGE;
             }
+            fmt = (isw_record_format)f;
         } else if (c == 'o') {
             outdir = optarg;
         } else if (c == 'x') {

@@ -15,7 +15,7 @@ static void help(FILE *fp)
 {
     fprintf(
         fp,
-        "usage: isosweep simulate --record SPEC [--format auto|at2|txt2|txt1] [--dt S]\n"
+        "usage: isosweep simulate --record SPEC [--format %s] [--dt S]\n"
         "         [--unit U] [--max-pga G] --scale S [ISOLATOR OPTIONS] [--tail S]\n"
         "         [--method event|paper] [--substeps N] [--history FILE.csv] [--json]\n\n"
         "One stick-slip time-history analysis. The record is read (in g unless --unit) and\n"
@@ -38,7 +38,7 @@ static void help(FILE *fp)
         "  --json            print the result as one JSON object (default: text)\n\n%s\n"
         "JSON keys: peak_acc (m/s^2), peak_disp (m), residual (m, signed), at_rest (bool),\n"
         "flags (list of names), t_end (s), events, steps, clamped, method, substeps, record.\n",
-        isw_cli_iso_help());
+        isw_record_formats("|", 0).s, isw_cli_iso_help());
 }
 
 static int write_row(const isw_hist_point *p, void *user)
@@ -119,7 +119,7 @@ int isw_cmd_simulate(int argc, char **argv)
         case O_FORMAT: {
             int f = isw_record_format_parse(optarg);
             if (f < 0) {
-                isw_cli_error(cmd, "--format: unknown format '%s' (auto, at2, txt2, txt1)", optarg);
+                isw_cli_error(cmd, "--format: '%s' not %s", optarg, isw_record_formats("|", 0).s);
                 return ISW_EXIT_USAGE;
             }
             ro.format = (isw_record_format)f;

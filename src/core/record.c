@@ -98,20 +98,6 @@ static isw_status check_pga(const char *name, const isw_record *rec, const isw_r
                        raw * unit_factor((isw_record_unit)hint, ISW_G_MPS2));
 }
 
-static const char *const format_names[] = {"auto", "at2", "txt2", "txt1"};
-
-int isw_record_format_parse(const char *name)
-{
-    for (int i = 0; i < 4; i++)
-        if (strcmp(name, format_names[i]) == 0) return i;
-    return -1;
-}
-
-const char *isw_record_format_name(isw_record_format f)
-{
-    return (unsigned)f < 4 ? format_names[f] : "unknown";
-}
-
 /* ---- line source: a FILE or a memory buffer, one line at a time ------------------------------ */
 
 typedef struct lsrc {
@@ -643,15 +629,135 @@ done:
     return st;
 }
 
-/* The format of the content by the AUTO rules; s is rewound by the caller. */
-static isw_status detect(lsrc *s, isw_record_format *fmt, isw_err *err)
+/* ---- the text formats: one row each ------------------------------------------------------- */
+
+/* What detection looks at: the first data line, and line 4 when that one is text. */
+typedef struct probe {
+    size_t nv;      /* numbers on the first data line when it holds only numbers, else 0 */
+    int at2_header; /* line 4 is an AT2 header (NPTS=..., DT=...) */
+} probe;
+
+static int detect_at2(const probe *p)
+{
+    return p->at2_header;
+}
+
+static int detect_txt2(const probe *p)
+{
+    return p->nv == 2;
+}
+
+static int detect_txt1(const probe *p)
+{
+    return p->nv == 1;
+}
+
+static isw_status read_txt2(rdctx *c, isw_err *err)
+{
+    return read_txt(c, 2, err);
+}
+
+static isw_status read_txt1(rdctx *c, isw_err *err)
+{
+    return read_txt(c, 1, err);
+}
+
+/* The shortest %.{15,16,17}g (or E) text that reads back as v. */
+static void fmt_exact(char *buf, size_t len, double v, char conv)
+{
+    for (int p = 15; p <= 17; p++) {
+        if (conv == 'E')
+            snprintf(buf, len, "%.*E", p - 1, v);
+        else
+            snprintf(buf, len, "%.*g", p, v);
+        if (strtod(buf, NULL) == v) return;
+    }
+}
+
+/* "time acc" lines, time = i * dt_s. */
+static void write_txt2(FILE *fp, const isw_record *rec)
+{
+    char a[40], b[40];
+    for (size_t i = 0; i < rec->npts; i++) {
+        fmt_exact(a, sizeof a, (double)i * rec->dt_s, 'g');
+        fmt_exact(b, sizeof b, rec->acc_g[i], 'g');
+        fprintf(fp, "%s %s\n", a, b);
+    }
+}
+
+/* An NGA-style file: four header lines, then five samples a line. */
+static void write_at2(FILE *fp, const isw_record *rec)
+{
+    char a[40], b[40];
+    fmt_exact(a, sizeof a, rec->dt_s, 'g');
+    fprintf(fp,
+            "isosweep record %s\nsource: %s\nACCELERATION TIME SERIES IN UNITS OF G\n"
+            "NPTS= %zu, DT= %s SEC\n",
+            rec->name, rec->source, rec->npts, a);
+    for (size_t i = 0; i < rec->npts; i++) {
+        fmt_exact(b, sizeof b, rec->acc_g[i], 'E');
+        fprintf(fp, "%s%24s", i % 5 ? "" : (i ? "\n" : ""), b);
+    }
+    fputc('\n', fp);
+}
+
+/* The record formats, by isw_record_format: the name (job files, options, messages), whether
+ * content is of this format (AUTO tries the rows in order), its reader and its writer (NULL:
+ * not written). Adding a format is one row here, its enum value and its functions. */
+typedef struct fmt_row {
+    const char *name;
+    int (*detect)(const probe *p);
+    isw_status (*read)(rdctx *c, isw_err *err);
+    void (*write)(FILE *fp, const isw_record *rec);
+} fmt_row;
+
+static const fmt_row formats[ISW_NFMTS] = {
+    [ISW_FMT_AUTO] = {"auto", NULL, NULL, NULL},
+    [ISW_FMT_AT2] = {"at2", detect_at2, read_at2, write_at2},
+    [ISW_FMT_TXT2] = {"txt2", detect_txt2, read_txt2, write_txt2},
+    [ISW_FMT_TXT1] = {"txt1", detect_txt1, read_txt1, NULL},
+};
+
+int isw_record_format_parse(const char *name)
+{
+    for (int i = 0; i < ISW_NFMTS; i++)
+        if (strcmp(name, formats[i].name) == 0) return i;
+    return -1;
+}
+
+const char *isw_record_format_name(isw_record_format f)
+{
+    return (unsigned)f < ISW_NFMTS ? formats[f].name : "unknown";
+}
+
+int isw_record_format_writable(isw_record_format f)
+{
+    return (unsigned)f < ISW_NFMTS && formats[f].write != NULL;
+}
+
+isw_record_format_text isw_record_formats(const char *sep, int writable)
+{
+    isw_record_format_text t = {""};
+    size_t n = 0, cap = sizeof t.s;
+    for (int i = 0; i < ISW_NFMTS; i++) {
+        if (writable && !formats[i].write) continue;
+        int w = snprintf(t.s + n, cap - n, "%s%s", n ? sep : "", formats[i].name);
+        if (w > 0) n += (size_t)w;
+        if (n >= cap) n = cap - 1;
+    }
+    return t;
+}
+
+/* What detection needs of s: the first data line's numbers, and line 4 when that line is text
+ * (first: the first data line's number; *firstline: its start, for messages). */
+static isw_status probe_of(lsrc *s, probe *pr, long *first, char *firstline, size_t cap,
+                           isw_err *err)
 {
     int r;
-    long first = 0;
-    char firstline[96];
+    memset(pr, 0, sizeof *pr);
     while ((r = lsrc_next(s, err)) == 1) {
         if (blank_or_comment(s->buf)) continue;
-        first = s->lineno;
+        *first = s->lineno;
         break;
     }
     if (r < 0) return err ? err->code : ISW_ERR_PARSE;
@@ -662,23 +768,37 @@ static isw_status detect(lsrc *s, isw_record_format *fmt, isw_err *err)
     size_t nv = 0;
     isw_err tmp = {0};
     if (parse_numbers(s->buf, s, 1, 0, v, 3, &nv, NULL, &tmp) == 0 && (nv == 1 || nv == 2)) {
-        *fmt = nv == 2 ? ISW_FMT_TXT2 : ISW_FMT_TXT1;
+        pr->nv = nv;
         return ISW_OK;
     }
     if (tmp.code == ISW_OK) /* all numbers, but 3 or more of them */
         return isw_err_set(err, ISW_ERR_PARSE,
                            "%s:%ld: not a ground-motion record: %zu numbers on the first data "
                            "line (1 or 2 expected; or give the format)",
-                           s->name, first, nv);
-    snprintf(firstline, sizeof firstline, "%.60s", s->buf);
+                           s->name, *first, nv);
+    snprintf(firstline, cap, "%.60s", s->buf);
     while (s->lineno < 4 && (r = lsrc_next(s, err)) == 1)
         ;
     if (r < 0) return err ? err->code : ISW_ERR_PARSE;
     double a, b;
-    if (s->lineno == 4 && at2_header(s->buf, &a, &b) != HDR_NONE) {
-        *fmt = ISW_FMT_AT2;
-        return ISW_OK;
-    }
+    pr->at2_header = s->lineno == 4 && at2_header(s->buf, &a, &b) != HDR_NONE;
+    return ISW_OK;
+}
+
+/* The format of the content by the AUTO rules: the first row that detects it; s is rewound by
+ * the caller. */
+static isw_status detect(lsrc *s, isw_record_format *fmt, isw_err *err)
+{
+    probe pr;
+    long first = 0;
+    char firstline[96] = "";
+    isw_status st = probe_of(s, &pr, &first, firstline, sizeof firstline, err);
+    if (st != ISW_OK) return st;
+    for (int i = 0; i < ISW_NFMTS; i++)
+        if (formats[i].detect && formats[i].detect(&pr)) {
+            *fmt = (isw_record_format)i;
+            return ISW_OK;
+        }
     return isw_err_set(err, ISW_ERR_PARSE,
                        "%s:%ld: not a ground-motion record: text line '%.40s' and no AT2 header "
                        "(NPTS=..., DT=...) on line 4 (a text header of a two-column file must "
@@ -715,7 +835,7 @@ static isw_status read_any(lsrc *s, const isw_record_opts *o, isw_record **out, 
     if ((unsigned)o->unit > ISW_UNIT_FACTOR)
         return isw_err_set(err, ISW_ERR_USAGE, "%s: unknown unit %d", s->name, (int)o->unit);
     isw_record_format fmt = o->format;
-    if ((unsigned)fmt > ISW_FMT_TXT1)
+    if ((unsigned)fmt >= ISW_NFMTS)
         return isw_err_set(err, ISW_ERR_USAGE, "%s: unknown record format %d", s->name, (int)fmt);
     if (fmt == ISW_FMT_AUTO) {
         isw_status st = detect(s, &fmt, err);
@@ -731,8 +851,7 @@ static isw_status read_any(lsrc *s, const isw_record_opts *o, isw_record **out, 
                                                                             : ISW_RECORD_MAX_NPTS,
                .unit_g = o->unit_g,
                .dt_opt = o->dt_s};
-    isw_status st =
-        fmt == ISW_FMT_AT2 ? read_at2(&c, err) : read_txt(&c, fmt == ISW_FMT_TXT2 ? 2 : 1, err);
+    isw_status st = formats[fmt].read(&c, err);
     if (st == ISW_OK && c.acc.n > c.max_npts) st = too_many(&c, err);
     if (st == ISW_OK) {
         isw_record *rec = isw_calloc(1, sizeof *rec);
@@ -829,25 +948,14 @@ isw_status isw_record_detect(const char *path, isw_record_format *fmt, isw_err *
 
 /* ---- writers --------------------------------------------------------------------------------- */
 
-/* The shortest %.{15,16,17}g (or E) text that reads back as v. */
-static void fmt_exact(char *buf, size_t len, double v, char conv)
-{
-    for (int p = 15; p <= 17; p++) {
-        if (conv == 'E')
-            snprintf(buf, len, "%.*E", p - 1, v);
-        else
-            snprintf(buf, len, "%.*g", p, v);
-        if (strtod(buf, NULL) == v) return;
-    }
-}
-
 /* Written as PATH.tmp, fsync'd, then linked or renamed into place: the steps of the io layer's
  * afile.h, repeated here because core sits below io and must not call it. */
 isw_status isw_record_save(const char *path, const isw_record *rec, isw_record_format fmt,
                            int overwrite, isw_err *err)
 {
-    if (fmt != ISW_FMT_TXT2 && fmt != ISW_FMT_AT2)
-        return isw_err_set(err, ISW_ERR_USAGE, "%s: can write only txt2 or at2 records", path);
+    if (!isw_record_format_writable(fmt))
+        return isw_err_set(err, ISW_ERR_USAGE, "%s: can write only %s records", path,
+                           isw_record_formats(" or ", 1).s);
     if (!overwrite && access(path, F_OK) == 0)
         return isw_err_set(err, ISW_ERR_EXISTS, "%s: exists (use --force to overwrite)", path);
     size_t plen = strlen(path);
@@ -862,25 +970,7 @@ isw_status isw_record_save(const char *path, const isw_record *rec, isw_record_f
         isw_free(tmp);
         return st;
     }
-    char a[40], b[40];
-    if (fmt == ISW_FMT_TXT2) {
-        for (size_t i = 0; i < rec->npts; i++) {
-            fmt_exact(a, sizeof a, (double)i * rec->dt_s, 'g');
-            fmt_exact(b, sizeof b, rec->acc_g[i], 'g');
-            fprintf(fp, "%s %s\n", a, b);
-        }
-    } else {
-        fmt_exact(a, sizeof a, rec->dt_s, 'g');
-        fprintf(fp,
-                "isosweep record %s\nsource: %s\nACCELERATION TIME SERIES IN UNITS OF G\n"
-                "NPTS= %zu, DT= %s SEC\n",
-                rec->name, rec->source, rec->npts, a);
-        for (size_t i = 0; i < rec->npts; i++) {
-            fmt_exact(b, sizeof b, rec->acc_g[i], 'E');
-            fprintf(fp, "%s%24s", i % 5 ? "" : (i ? "\n" : ""), b);
-        }
-        fputc('\n', fp);
-    }
+    formats[fmt].write(fp, rec);
     int bad = ferror(fp) != 0;
     bad |= fflush(fp) != 0;
     bad |= fsync(fileno(fp)) != 0;

@@ -171,10 +171,19 @@ static int records_synth(isw_ini *p, const isw_ini_sec *s, isw_job_records *r)
     return 1;
 }
 
+/* [records] format: one of the record formats' names (record.h), case-insensitive. */
+static int records_format(isw_ini *p, const isw_ini_sec *s, const isw_ini_kv *k)
+{
+    const char *names[ISW_NFMTS + 1];
+    for (int i = 0; i < ISW_NFMTS; i++)
+        names[i] = isw_record_format_name((isw_record_format)i);
+    names[ISW_NFMTS] = NULL;
+    return isw_ini_word(p, s, k, names);
+}
+
 static int do_records(isw_ini *p, isw_job *job)
 {
     static const char *const srcs[] = {"synth", "files", "library", NULL};
-    static const char *const fmts[] = {"auto", "at2", "txt2", "txt1", NULL};
     isw_ini_sec *s = isw_ini_find(p, ISW_JOB_SEC_RECORDS);
     isw_job_records *r = &job->records;
     const isw_ini_kv *k;
@@ -222,13 +231,14 @@ static int do_records(isw_ini *p, isw_job *job)
                isw_ini_forbid(p, s, "max_pga", "with source = files");
     }
     int f = ISW_FMT_AUTO;
-    if ((k = isw_ini_get(s, "format")) && (f = isw_ini_word(p, s, k, fmts)) < 0) return 0;
+    if ((k = isw_ini_get(s, "format")) && (f = records_format(p, s, k)) < 0) return 0;
     r->opts.format = (isw_record_format)f;
     if ((k = isw_ini_get(s, "dt"))) {
         if (f != ISW_FMT_TXT1 && f != ISW_FMT_AUTO)
-            return isw_ini_fail_kv(
-                p, ISW_ERR_PARSE, s, k,
-                "only valid with format = txt1 or auto (the file has its own step)");
+            return isw_ini_fail_kv(p, ISW_ERR_PARSE, s, k,
+                                   "only valid with format = %s or %s (the file has its own step)",
+                                   isw_record_format_name(ISW_FMT_TXT1),
+                                   isw_record_format_name(ISW_FMT_AUTO));
         if (!isw_ini_number_in(p, s, k, 0, 1, 10, &r->opts.dt_s)) return 0;
     } else if (f == ISW_FMT_TXT1) {
         return isw_ini_fail(p, ISW_ERR_PARSE, s->line,
