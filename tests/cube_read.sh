@@ -32,7 +32,10 @@ assert set(np.unique(f["cases/law"][:])) <= {0, 1}
 assert f["cases/grid"].shape == (nc,)
 for p in ["name", "scale", "dt", "npts", "source", "hash"]:
     assert f["records/" + p].shape == (nr,), p
-assert f["levels"].attrs["units"] == "g"
+# levels in the job's g, as UDUNITS reads it; one unit per measure on the mixed-unit arrays
+assert f["levels"].attrs["units"] == "%g m/s^2" % f["cases"].attrs["g_mps2"], f["levels"].attrs["units"]
+for n in ("damage_states", "peaks"):
+    assert "units" not in f[n].attrs and f[n].attrs["measure_units"] == "m/s^2, m, m", n
 c = f["counts"]
 assert c.shape == (nc, nl, 3, 4) and c.dtype == np.uint32
 assert [d.label for d in c.dims] == ["case", "level", "measure", "damage_state"]

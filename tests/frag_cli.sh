@@ -33,7 +33,7 @@ f = h5py.File(sys.argv[1], "r")
 g = f["fragility"]
 for n in ("theta", "beta", "loglik", "flag"):
     assert g[n].shape == (72, 3, 4), (n, g[n].shape)
-assert g["theta"].attrs["units"] == "g"
+assert g["theta"].attrs["units"] == f["levels"].attrs["units"]  # theta is a level
 assert list(g["flag"].attrs["flag_masks"]) == [1, 2, 4, 8, 16, 32, 64, 128, 256]
 assert g["flag"].attrs["flag_meanings"].split()[0] == "never"
 th, be, fl = g["theta"][...], g["beta"][...], g["flag"][...]

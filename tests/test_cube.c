@@ -152,6 +152,29 @@ int main(void)
     CHECK(wr_ok && access(p2, F_OK) == 0);
     unlink(p2);
 
+    /* A cube as written before the netCDF view (no /case, /record index scales, no root
+     * aliases of the coordinates) reads the same; one without a contract dataset is refused
+     * with the file and the dataset named. */
+    hid_t fo = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    static const char *const view[] = {"case", "record", "mass", "law", "grid", "record_name"};
+    for (size_t i = 0; i < sizeof view / sizeof view[0]; i++)
+        CHECK(H5Ldelete(fo, view[i], H5P_DEFAULT) >= 0);
+    H5Fclose(fo);
+    cu = NULL;
+    CHECK(isw_cube_open(path, &cu, &err) == ISW_OK);
+    if (cu) {
+        CHECK(cu->ncases == 3 && cu->cases[2].law == ISW_LAW_VAR && cu->cases[1].k_kn_m == 200.0);
+        CHECK(memcmp(cu->counts, t->counts, 3 * 2 * 12 * sizeof(uint32_t)) == 0);
+    }
+    isw_cube_free(cu);
+    fo = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    CHECK(H5Ldelete(fo, "records/hash", H5P_DEFAULT) >= 0);
+    H5Fclose(fo);
+    cu = NULL;
+    CHECK(isw_cube_open(path, &cu, &err) == ISW_ERR_PARSE && cu == NULL);
+    CHECK_STR_CONTAINS(err.msg, path);
+    CHECK_STR_CONTAINS(err.msg, "/records/hash is missing");
+
     /* Not a cube: an HDF5 file without the names; and not HDF5 at all. */
     hid_t f = H5Fcreate(other, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     H5Fclose(f);

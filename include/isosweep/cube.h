@@ -10,6 +10,9 @@
  *   /failed, /unsettled     [case][level] uint32
  *   /peaks                  [case][record][level][measure] float64, when kept (residual signed)
  *   /measure, /damage_state string labels (dimension scales)
+ *   /case, /record          [case], [record] int64 indices (dimension scales)
+ *   root soft links         mass..vd, law, grid -> /cases/..., record_name -> /records/name
+ *                           (the CF coordinates of the root datasets, for netCDF readers)
  *   /run                    job_text, binding; run metadata as attributes
  *   root attributes         complete (1 only for a finished run), isosweep_version, job_hash
  *
@@ -67,6 +70,8 @@ typedef struct isw_cube {
     double ds[ISW_NMEASURES][ISW_NDS];
     uint32_t *counts;             /* [case][level][measure][DS] */
     uint32_t *failed, *unsettled; /* [case][level] */
+    double *peaks; /* [case][record][level][measure]: NULL from isw_cube_open (read them per case
+                    * with isw_cube_read_peaks) */
     int has_peaks;
     int complete;
     double g_mps2, wall_s;

@@ -1,5 +1,6 @@
-/* cube.c - the fragility cube in HDF5 (layout in cube.h and the README): written to PATH.tmp,
- * fsync'd and linked into place, so PATH is never a torn file; read back for `show`. HDF5's
+/* cube.c - the fragility cube in HDF5 (layout in cube.h and docs/cube-format.md): written to
+ * PATH.tmp, fsync'd and linked into place, so PATH is never a torn file; read back for `show`.
+ * One table of datasets (rows[] below) drives the writer, the reader and isw_cube_free. HDF5's
  * own error printing is switched off here: failures come back as isw_status with the path. */
 #include "isosweep/cube.h"
 
@@ -8,7 +9,9 @@
 #include <hdf5.h>
 #include <hdf5_hl.h>
 #include <libgen.h>
+#include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -17,13 +20,6 @@
 #include "isosweep/journal.h" /* isw_debug_point */
 
 #include "isosweep_version.h"
-
-/* The label axes, from schema.h's lists. */
-static const char *const measure_names[ISW_NMEASURES] = {
-#define ISW_X_(id, key, name, ...) name,
-    ISW_MEASURE_LIST(ISW_X_)
-#undef ISW_X_
-};
 
 /* ---- small HDF5 helpers: each returns 0 or -1 ---- */
 
@@ -68,56 +64,6 @@ static int attr_double(hid_t obj, const char *name, double v)
     return attr_num(obj, name, H5T_NATIVE_DOUBLE, &v);
 }
 
-/* A dataset of rank n, chunked and compressed (shuffle + deflate) when big enough to pay. */
-static hid_t make_ds(hid_t loc, const char *name, hid_t ftype, int rank, const hsize_t *dims,
-                     const hsize_t *chunk, unsigned level)
-{
-    hid_t sp = H5Screate_simple(rank, dims, NULL);
-    hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
-    if (chunk) {
-        H5Pset_chunk(pl, rank, chunk);
-        H5Pset_shuffle(pl);
-        H5Pset_deflate(pl, level);
-    }
-    hid_t d = H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
-    H5Pclose(pl);
-    H5Sclose(sp);
-    return d;
-}
-
-static int write_ds(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
-                    const hsize_t *dims, const hsize_t *chunk, const void *data, const char *units,
-                    const char *desc, hid_t *keep)
-{
-    /* Counts are mostly runs of equal integers (deflate 4 shrinks them ~10x); float64 peaks
-     * shrink only ~13 %, so they get the cheapest level. */
-    hid_t d = make_ds(loc, name, ftype, rank, dims, chunk, ftype == H5T_IEEE_F64LE ? 1 : 4);
-    if (d < 0) return -1;
-    int rc = H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0 ? -1 : 0;
-    if (rc == 0 && units) rc = attr_str(d, "units", units);
-    if (rc == 0 && desc) rc = attr_str(d, "long_name", desc);
-    if (keep && rc == 0)
-        *keep = d;
-    else
-        H5Dclose(d);
-    return rc;
-}
-
-static int write_strings(hid_t loc, const char *name, size_t n, const char *const *s,
-                         const char *desc, hid_t *keep)
-{
-    const char **v = isw_calloc(n, sizeof *v);
-    if (!v) return -1;
-    for (size_t i = 0; i < n; i++)
-        v[i] = s && s[i] ? s[i] : "";
-    hid_t t = vlen_str();
-    hsize_t dim = n;
-    int rc = write_ds(loc, name, t, t, 1, &dim, NULL, v, NULL, desc, keep);
-    H5Tclose(t);
-    isw_free(v);
-    return rc;
-}
-
 static int write_scalar_text(hid_t loc, const char *name, const char *text)
 {
     hid_t t = vlen_str(), sp = H5Screate(H5S_SCALAR);
@@ -128,15 +74,6 @@ static int write_scalar_text(hid_t loc, const char *name, const char *text)
     H5Sclose(sp);
     H5Tclose(t);
     return rc;
-}
-
-static int label(hid_t d, const char *const *labels, int rank, const hid_t *scales)
-{
-    for (int i = 0; i < rank; i++) {
-        if (H5DSset_label(d, (unsigned)i, labels[i]) < 0) return -1;
-        if (scales && scales[i] >= 0 && H5DSattach_scale(d, scales[i], (unsigned)i) < 0) return -1;
-    }
-    return 0;
 }
 
 static hsize_t chunk_rows(size_t bytes_per_row, size_t rows)
@@ -170,171 +107,345 @@ static int fsync_path(const char *path, int dir)
     return rc;
 }
 
-static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const isw_cube_meta *m)
+/* ---- the dataset table: one row per dataset, driving the writer, the reader and free ---- */
+
+enum { AX_CASE, AX_RECORD, AX_LEVEL, AX_MEASURE, AX_DS, AX_N };
+/* Axis labels (h5py's dims[i].label) and the NAME of each axis' dimension scale. */
+static const char *const axis_name[AX_N] = {"case", "record", "level", "measure", "damage_state"};
+
+enum { T_F64, T_U32, T_U64, T_I8, T_I64, T_STR };
+
+#define R_SCALE 0x001u  /* the dimension scale of its one axis (a netCDF coordinate variable) */
+#define R_INDEX 0x002u  /* holds the axis index 0..n-1: written, never read */
+#define R_LABEL 0x004u  /* holds the axis' names from schema.h: written, never read */
+#define R_CHUNK 0x008u  /* chunked by whole cases, shuffle + deflate */
+#define R_OPT 0x010u    /* may be absent (reader: field stays NULL; writer: NULL data skips it) */
+#define R_LAZY 0x020u   /* not read by isw_cube_open (isw_cube_read_peaks reads it) */
+#define R_NREC 0x040u   /* carries the attribute nrecords (P(exceed) = counts / nrecords) */
+#define R_INLINE 0x080u /* the isw_cube field is the array itself, not a pointer to it */
+#define R_GUNIT 0x100u  /* units: the job's g as a UDUNITS string ("9.81 m/s^2") */
+#define R_MUNIT 0x200u  /* one unit per measure: attribute measure_units instead of units */
+
+#define NOFF ((size_t)-1)
+#define LAW_PARAM ISW_NISO_PARAMS /* row.param: the case's friction law (int8) */
+
+typedef struct cube_row {
+    const char *path;  /* HDF5 path: the contract name */
+    const char *coord; /* root-level alias (a soft link): a CF auxiliary coordinate of every root
+                        * dataset on its axis, so netCDF readers see it beside the data; NULL */
+    int rank;
+    unsigned char axes[4];
+    unsigned char type;
+    unsigned flags;
+    int param;         /* -1, or a case parameter (ISW_ISO_PARAM_LIST) or LAW_PARAM: gathered
+                        * from / scattered into isw_cube.cases */
+    size_t off;        /* offsetof(isw_cube, field), or NOFF */
+    const char *units; /* UDUNITS string, NULL: none */
+    const char *long_name;
+} cube_row;
+
+/* ROW(path, coord, type, flags, param, field offset, units, long_name, rank, axes...) */
+#define ROW(path, coord, type, flags, param, off, units, desc, rank, ...)                          \
+    {                                                                                              \
+        path, coord, rank, {__VA_ARGS__}, type, flags, param, off, units, desc                     \
+    }
+#define FLD(field) offsetof(isw_cube, field)
+static const cube_row rows[] = {
+    /* The axes' scales first: everything below attaches them. */
+    ROW("case", NULL, T_I64, R_SCALE | R_INDEX, -1, NOFF, "1",
+        "case index (0-based, the job's case order)", 1, AX_CASE),
+    ROW("record", NULL, T_I64, R_SCALE | R_INDEX, -1, NOFF, "1",
+        "record index (0-based, the suite's order)", 1, AX_RECORD),
+    ROW("levels", NULL, T_F64, R_SCALE | R_GUNIT, -1, FLD(levels_g), NULL,
+        "intensity level: target PGA in g", 1, AX_LEVEL),
+    ROW("measure", NULL, T_STR, R_SCALE | R_LABEL, -1, NOFF, NULL,
+        "response measure: peak |a_s|, peak |x|, residual x", 1, AX_MEASURE),
+    ROW("damage_state", NULL, T_STR, R_SCALE | R_LABEL, -1, NOFF, NULL, "damage state", 1, AX_DS),
+    ROW("cases/law", "law", T_I8, 0, LAW_PARAM, NOFF, "1",
+        "friction law: 0 constant increment (eq. 6), 1 variable (eqs. 8-9)", 1, AX_CASE),
+    ROW("cases/grid", "grid", T_STR, R_OPT, -1, FLD(case_grid), NULL,
+        "job grid the case comes from", 1, AX_CASE),
+    ROW("records/name", "record_name", T_STR, 0, -1, FLD(record_name), NULL, "record name", 1,
+        AX_RECORD),
+    ROW("records/source", NULL, T_STR, 0, -1, FLD(record_source), NULL,
+        "where the record came from: a path, LIB.h5:NAME, or synth:model=M,seed=S,count=N[,...]:I",
+        1, AX_RECORD),
+    ROW("records/scale", NULL, T_F64, 0, -1, FLD(record_scale), "1",
+        "factor at PGA 1 g: level p multiplies the record (in g) by scale * p", 1, AX_RECORD),
+    ROW("records/dt", NULL, T_F64, 0, -1, FLD(record_dt_s), "s", "sample step", 1, AX_RECORD),
+    ROW("records/npts", NULL, T_U64, 0, -1, FLD(record_npts), "1", "number of samples", 1,
+        AX_RECORD),
+    ROW("records/hash", NULL, T_U64, 0, -1, FLD(record_hash), NULL,
+        "XXH3-64 of the samples in g as float64 (little-endian)", 1, AX_RECORD),
+    ROW("damage_states", NULL, T_F64, R_INLINE | R_MUNIT, -1, FLD(ds), NULL,
+        "damage-state thresholds: exceeded when strictly greater (residual: |x|)", 2, AX_MEASURE,
+        AX_DS),
+    ROW("counts", NULL, T_U32, R_CHUNK | R_NREC, -1, FLD(counts), "1",
+        "records whose response exceeds the damage state (strictly greater; residual |x|); "
+        "failed analyses exceed nothing",
+        4, AX_CASE, AX_LEVEL, AX_MEASURE, AX_DS),
+    ROW("failed", NULL, T_U32, R_CHUNK, -1, FLD(failed), "1",
+        "analyses outside the model (uplift N <= 0, or non-finite): not counted", 2, AX_CASE,
+        AX_LEVEL),
+    ROW("unsettled", NULL, T_U32, R_CHUNK, -1, FLD(unsettled), "1",
+        "analyses still moving at the end of the tail (residual extrapolated)", 2, AX_CASE,
+        AX_LEVEL),
+    ROW("peaks", NULL, T_F64, R_CHUNK | R_OPT | R_LAZY | R_MUNIT, -1, FLD(peaks), NULL,
+        "per analysis: peak |a_s|, peak |x|, signed residual x (NaN: not run)", 4, AX_CASE,
+        AX_RECORD, AX_LEVEL, AX_MEASURE),
+/* The case parameters, one 1-D dataset each. */
+#define ISW_X_(key, field, unit, desc, pos)                                                        \
+    ROW("cases/" key, key, T_F64, 0, ISW_ISO_##field, NOFF, unit, desc, 1, AX_CASE),
+    ISW_ISO_PARAM_LIST(ISW_X_)
+#undef ISW_X_
+};
+#undef FLD
+#undef ROW
+#define NROWS (sizeof rows / sizeof rows[0])
+
+static hid_t ftype_of(int t)
+{
+    switch (t) {
+    case T_F64:
+        return H5T_IEEE_F64LE;
+    case T_U32:
+        return H5T_STD_U32LE;
+    case T_U64:
+        return H5T_STD_U64LE;
+    case T_I8:
+        return H5T_STD_I8LE;
+    default:
+        return H5T_STD_I64LE;
+    }
+}
+
+static hid_t mtype_of(int t)
+{
+    switch (t) {
+    case T_F64:
+        return H5T_NATIVE_DOUBLE;
+    case T_U32:
+        return H5T_NATIVE_UINT32;
+    case T_U64:
+        return H5T_NATIVE_UINT64;
+    case T_I8:
+        return H5T_NATIVE_INT8;
+    default:
+        return H5T_NATIVE_INT64;
+    }
+}
+
+static size_t tsize(int t)
+{
+    static const size_t sz[] = {8, 4, 8, 1, 8, sizeof(char *)};
+    return sz[t];
+}
+
+/* Elements of row w for the axis lengths n. */
+static size_t row_count(const cube_row *w, const size_t n[AX_N])
+{
+    size_t k = 1;
+    for (int i = 0; i < w->rank; i++)
+        k *= n[w->axes[i]];
+    return k;
+}
+
+static int row_readable(const cube_row *w)
+{
+    return !(w->flags & (R_INDEX | R_LABEL | R_LAZY));
+}
+
+/* The isw_cube field of row w: the array (R_INLINE) or the pointer to it. */
+static void *row_field(const cube_row *w, const isw_cube *c)
+{
+    return (char *)c + w->off;
+}
+
+static const char *axis_label_name(int axis, size_t i)
+{
+    return axis == AX_MEASURE ? isw_measure_name((int)i) : isw_ds_name((int)i);
+}
+
+/* "9.81 m/s^2": the job's g in a form UDUNITS parses (the shortest text that reads back). */
+static void g_units(double g, char *buf, size_t len)
+{
+    for (int prec = 6; prec <= 17; prec++) {
+        snprintf(buf, len, "%.*g", prec, g);
+        if (strtod(buf, NULL) == g) break;
+    }
+    size_t k = strlen(buf);
+    snprintf(buf + k, len - k, " m/s^2");
+}
+
+/* ---- writing ---- */
+
+typedef struct writer {
+    hid_t f;
+    const isw_cube *v; /* the cube to write, as the reader would return it (borrowed) */
+    size_t n[AX_N];
+    hid_t scale[AX_N];
+    void *scratch;        /* max axis length * 8 bytes */
+    const char **strings; /* max axis length */
+} writer;
+
+/* Row w's data in memory: the field, or the axis index / labels / gathered case parameter in
+ * scratch; NULL when the field is NULL (strings: written empty). */
+static const void *row_data(writer *wr, const cube_row *w)
+{
+    size_t n = wr->n[w->axes[0]];
+    if (w->flags & R_INDEX) {
+        int64_t *x = wr->scratch;
+        for (size_t i = 0; i < n; i++)
+            x[i] = (int64_t)i;
+        return x;
+    }
+    if (w->flags & R_LABEL) {
+        for (size_t i = 0; i < n; i++)
+            wr->strings[i] = axis_label_name(w->axes[0], i);
+        return wr->strings;
+    }
+    if (w->param == LAW_PARAM) {
+        int8_t *x = wr->scratch;
+        for (size_t i = 0; i < n; i++)
+            x[i] = (int8_t)wr->v->cases[i].law;
+        return x;
+    }
+    if (w->param >= 0) {
+        double *x = wr->scratch;
+        for (size_t i = 0; i < n; i++)
+            x[i] = isw_iso_param_get(&wr->v->cases[i], w->param);
+        return x;
+    }
+    if (w->flags & R_INLINE) return row_field(w, wr->v);
+    const void *p = *(void *const *)row_field(w, wr->v);
+    if (w->type == T_STR) {
+        const char *const *s = p;
+        for (size_t i = 0; i < n; i++)
+            wr->strings[i] = s && s[i] ? s[i] : "";
+        return wr->strings;
+    }
+    return p;
+}
+
+/* The CF coordinates attribute of a root dataset: the aliases on its axes. */
+static void coords_of(const cube_row *w, char *buf, size_t len)
+{
+    size_t k = 0;
+    buf[0] = 0;
+    for (size_t j = 0; j < NROWS; j++) {
+        if (!rows[j].coord) continue;
+        int on = 0;
+        for (int i = 0; i < w->rank; i++)
+            on |= w->axes[i] == rows[j].axes[0];
+        if (on)
+            k += (size_t)snprintf(buf + k, k < len ? len - k : 0, "%s%s", k ? " " : "",
+                                  rows[j].coord);
+    }
+}
+
+static int write_attrs(writer *wr, const cube_row *w, hid_t d)
+{
+    int rc = 0;
+    char buf[256];
+    if (w->flags & R_GUNIT) {
+        g_units(wr->v->g_mps2, buf, sizeof buf);
+        rc |= attr_str(d, "units", buf);
+    } else if (w->units) {
+        rc |= attr_str(d, "units", w->units);
+    }
+    if (w->flags & R_MUNIT) {
+        size_t k = 0;
+        for (int m = 0; m < ISW_NMEASURES; m++)
+            k += (size_t)snprintf(buf + k, sizeof buf - k, "%s%s", m ? ", " : "",
+                                  isw_measure_unit(m));
+        rc |= attr_str(d, "measure_units", buf);
+    }
+    rc |= attr_str(d, "long_name", w->long_name);
+    if (w->flags & R_NREC) rc |= attr_long(d, "nrecords", (long)wr->n[AX_RECORD]);
+    if (w->flags & R_SCALE) return rc | (H5DSset_scale(d, axis_name[w->axes[0]]) < 0);
+    for (int i = 0; i < w->rank && !rc; i++)
+        rc |= H5DSset_label(d, (unsigned)i, axis_name[w->axes[i]]) < 0 ||
+              H5DSattach_scale(d, wr->scale[w->axes[i]], (unsigned)i) < 0;
+    if (!strchr(w->path, '/') && !rc) {
+        coords_of(w, buf, sizeof buf);
+        if (buf[0]) rc |= attr_str(d, "coordinates", buf);
+    }
+    return rc;
+}
+
+static int write_row(writer *wr, const cube_row *w)
+{
+    const void *data = row_data(wr, w);
+    if (!data && (w->flags & R_OPT)) return 0;
+    if (!data) return -1;
+    hsize_t dims[4], chunk[4];
+    size_t bytes = tsize(w->type);
+    for (int i = 0; i < w->rank; i++) {
+        dims[i] = chunk[i] = wr->n[w->axes[i]];
+        if (i) bytes *= wr->n[w->axes[i]];
+    }
+    if (w->flags & R_CHUNK) chunk[0] = chunk_rows(bytes, wr->n[w->axes[0]]);
+    hid_t st = w->type == T_STR ? vlen_str() : -1;
+    hid_t ft = st >= 0 ? st : ftype_of(w->type), mt = st >= 0 ? st : mtype_of(w->type);
+    /* Counts are mostly runs of equal integers (deflate 4 shrinks them ~10x); float64 peaks
+     * shrink only ~13 %, so they get the cheapest level. */
+    hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+    H5Pset_create_intermediate_group(lcpl, 1);
+    hid_t sp = H5Screate_simple(w->rank, dims, NULL);
+    hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+    if (w->flags & R_CHUNK) {
+        H5Pset_chunk(pl, w->rank, chunk);
+        H5Pset_shuffle(pl);
+        H5Pset_deflate(pl, w->type == T_F64 ? 1 : 4);
+    }
+    hid_t d = H5Dcreate2(wr->f, w->path, ft, sp, lcpl, pl, H5P_DEFAULT);
+    H5Pclose(pl);
+    H5Sclose(sp);
+    H5Pclose(lcpl);
+    int rc = d < 0 || H5Dwrite(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0 ? -1 : 0;
+    if (!rc) rc = write_attrs(wr, w, d);
+    if (st >= 0) H5Tclose(st);
+    if (!rc && (w->flags & R_SCALE))
+        wr->scale[w->axes[0]] = d;
+    else if (d >= 0)
+        H5Dclose(d);
+    return rc;
+}
+
+/* Every row, then the root aliases of the coordinates. */
+static int write_rows(hid_t f, const isw_cube *v)
+{
+    writer wr = {f, v, {v->ncases, v->nrecords, v->nlevels, ISW_NMEASURES, ISW_NDS}, {0}, 0, 0};
+    size_t mx = 1;
+    for (int a = 0; a < AX_N; a++) {
+        wr.scale[a] = -1;
+        if (wr.n[a] > mx) mx = wr.n[a];
+    }
+    wr.scratch = isw_alloc(mx * 8);
+    wr.strings = isw_alloc(mx * sizeof *wr.strings);
+    int rc = wr.scratch && wr.strings ? 0 : -1;
+    for (size_t j = 0; j < NROWS && !rc; j++)
+        rc = write_row(&wr, &rows[j]);
+    for (size_t j = 0; j < NROWS && !rc; j++) {
+        char target[64];
+        snprintf(target, sizeof target, "/%s", rows[j].path);
+        if (rows[j].coord)
+            rc = H5Lcreate_soft(target, f, rows[j].coord, H5P_DEFAULT, H5P_DEFAULT) < 0 ? -1 : 0;
+    }
+    for (int a = 0; a < AX_N; a++)
+        if (wr.scale[a] >= 0) H5Dclose(wr.scale[a]);
+    isw_free(wr.scratch);
+    isw_free(wr.strings);
+    return rc;
+}
+
+/* /run (the job and the run's metadata) and the root attributes. */
+static int write_run(hid_t f, const isw_sweep *sw, const isw_tally *t, const isw_cube_meta *m)
 {
     const isw_sweep_def *d = &sw->def;
-    size_t nc = d->ncases, nr = d->nrecords, nl = d->nlevels;
+    hid_t grun = H5Gcreate2(f, "run", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (grun < 0) return -1;
     int rc = 0;
-    hid_t s_level = -1, s_meas = -1, s_ds = -1, s_rec = -1;
-    hid_t gc = -1, gr = -1, grun = -1;
-    double *buf = isw_alloc((nc > nr ? nc : nr) * sizeof *buf);
-    uint64_t *ubuf = isw_alloc(nr * sizeof *ubuf);
-    if (!buf || !ubuf) {
-        rc = -1;
-        goto out;
-    }
-
-    /* Labels first: they become the dimension scales of everything else. */
-    hsize_t dl = nl;
-    rc |= write_ds(f, "levels", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dl, NULL, d->levels_g, "g",
-                   "intensity level: target PGA", &s_level);
-    rc |= write_strings(f, "measure", ISW_NMEASURES, measure_names,
-                        "response measure: peak |a_s|, peak |x|, residual x", &s_meas);
-    const char *ds_names[ISW_NDS];
-    for (int k = 0; k < ISW_NDS; k++)
-        ds_names[k] = isw_ds_name(k);
-    rc |= write_strings(f, "damage_state", ISW_NDS, ds_names, "damage state", &s_ds);
-    if (rc) goto out;
-    rc |= H5DSset_scale(s_level, "level") < 0 || H5DSset_scale(s_meas, "measure") < 0 ||
-          H5DSset_scale(s_ds, "damage_state") < 0;
-
-    /* /cases: one 1-D dataset per parameter. */
-    gc = H5Gcreate2(f, "cases", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (gc < 0) {
-        rc = -1;
-        goto out;
-    }
-    hsize_t dc = nc;
-    for (int p = 0; p < ISW_NISO_PARAMS && !rc; p++) {
-        for (size_t c = 0; c < nc; c++)
-            buf[c] = isw_iso_param_get(&d->cases[c], p);
-        hid_t ds = -1;
-        rc |= write_ds(gc, isw_iso_param_key(p), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dc, NULL,
-                       buf, isw_iso_param_unit(p), isw_iso_param_desc(p), &ds);
-        if (!rc) rc |= H5DSset_label(ds, 0, "case") < 0;
-        if (ds >= 0) H5Dclose(ds);
-    }
-    if (rc) goto out;
-    {
-        int8_t *law = isw_alloc(nc);
-        if (!law) {
-            rc = -1;
-            goto out;
-        }
-        for (size_t c = 0; c < nc; c++)
-            law[c] = (int8_t)d->cases[c].law;
-        hid_t ds = -1;
-        rc |= write_ds(gc, "law", H5T_STD_I8LE, H5T_NATIVE_INT8, 1, &dc, NULL, law, "1",
-                       "friction law: 0 constant increment (eq. 6), 1 variable (eqs. 8-9)", &ds);
-        isw_free(law);
-        if (!rc) rc |= H5DSset_label(ds, 0, "case") < 0;
-        if (ds >= 0) H5Dclose(ds);
-        rc |= write_strings(gc, "grid", nc, m->case_grid, "job grid the case comes from", NULL);
-        rc |= attr_double(gc, "g_mps2", d->g_mps2);
-    }
-    if (rc) goto out;
-
-    /* /records */
-    gr = H5Gcreate2(f, "records", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (gr < 0) {
-        rc = -1;
-        goto out;
-    }
-    hsize_t dr = nr;
-    rc |= write_strings(gr, "name", nr, m->record_name, "record name", &s_rec);
-    rc |= write_strings(gr, "source", nr, m->record_source,
-                        "where the record came from: a path, LIB.h5:NAME, or "
-                        "synth:model=M,seed=S,count=N[,...]:I",
-                        NULL);
-    if (m->records_generator) rc |= attr_str(gr, "generator", m->records_generator);
-    if (rc) goto out;
-    rc |= H5DSset_scale(s_rec, "record") < 0;
-    for (size_t r = 0; r < nr; r++)
-        buf[r] = d->record_scale ? d->record_scale[r] : 1.0;
-    rc |= write_ds(gr, "scale", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dr, NULL, buf, "1",
-                   "factor at PGA 1 g: level p multiplies the record (in g) by scale * p", NULL);
-    for (size_t r = 0; r < nr; r++)
-        buf[r] = d->dt_s ? d->dt_s[r] : 0.0;
-    rc |= write_ds(gr, "dt", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dr, NULL, buf, "s",
-                   "sample step", NULL);
-    for (size_t r = 0; r < nr; r++)
-        ubuf[r] = d->npts ? d->npts[r] : 0;
-    rc |= write_ds(gr, "npts", H5T_STD_U64LE, H5T_NATIVE_UINT64, 1, &dr, NULL, ubuf, "1",
-                   "number of samples", NULL);
-    for (size_t r = 0; r < nr; r++)
-        ubuf[r] = d->acc_g ? XXH3_64bits(d->acc_g[r], d->npts[r] * sizeof(double)) : 0;
-    rc |= write_ds(gr, "hash", H5T_STD_U64LE, H5T_NATIVE_UINT64, 1, &dr, NULL, ubuf, NULL,
-                   "XXH3-64 of the samples in g as float64 (little-endian)", NULL);
-    if (m->spectrum_peak) /* how the records' spectra behind /records/scale took their peak */
-        rc |= attr_str(gr, "spectrum_peak", m->spectrum_peak);
-    if (rc) goto out;
-
-    /* /damage_states [measure][DS] */
-    {
-        hsize_t dd[2] = {ISW_NMEASURES, ISW_NDS};
-        hid_t ds = -1;
-        rc |= write_ds(f, "damage_states", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2, dd, NULL,
-                       &d->ds[0][0], "m/s^2, m, m",
-                       "damage-state thresholds: exceeded when strictly greater (residual: |x|)",
-                       &ds);
-        static const char *const lab[2] = {"measure", "damage_state"};
-        hid_t sc[2] = {s_meas, s_ds};
-        if (!rc) rc |= label(ds, lab, 2, sc);
-        if (ds >= 0) H5Dclose(ds);
-    }
-    /* /counts, /failed, /unsettled */
-    {
-        hsize_t dims[4] = {nc, nl, ISW_NMEASURES, ISW_NDS};
-        hsize_t ch[4] = {chunk_rows(nl * ISW_NMEASURES * ISW_NDS * 4, nc), nl, ISW_NMEASURES,
-                         ISW_NDS};
-        hid_t ds = -1;
-        rc |= write_ds(f, "counts", H5T_STD_U32LE, H5T_NATIVE_UINT32, 4, dims, ch, t->counts,
-                       "records",
-                       "records whose response exceeds the damage state (strictly greater; "
-                       "residual |x|); failed analyses exceed nothing",
-                       &ds);
-        static const char *const lab[4] = {"case", "level", "measure", "damage_state"};
-        hid_t sc[4] = {-1, s_level, s_meas, s_ds};
-        if (!rc) rc |= label(ds, lab, 4, sc) | attr_long(ds, "nrecords", (long)nr);
-        if (ds >= 0) H5Dclose(ds);
-        hsize_t ch2[2] = {chunk_rows(nl * 4, nc), nl};
-        static const char *const lab2[2] = {"case", "level"};
-        hid_t sc2[2] = {-1, s_level};
-        const uint32_t *arr[2] = {t->failed, t->unsettled};
-        static const char *const nm[2] = {"failed", "unsettled"};
-        static const char *const desc[2] = {
-            "analyses outside the model (uplift N <= 0, or non-finite): not counted",
-            "analyses still moving at the end of the tail (residual extrapolated)"};
-        for (int k = 0; k < 2 && !rc; k++) {
-            ds = -1;
-            rc |= write_ds(f, nm[k], H5T_STD_U32LE, H5T_NATIVE_UINT32, 2, dims, ch2, arr[k],
-                           "records", desc[k], &ds);
-            if (!rc) rc |= label(ds, lab2, 2, sc2);
-            if (ds >= 0) H5Dclose(ds);
-        }
-    }
-    if (rc) goto out;
-    /* /peaks [case][record][level][measure] */
-    if (t->peaks) {
-        hsize_t dims[4] = {nc, nr, nl, ISW_NMEASURES};
-        hsize_t ch[4] = {chunk_rows(nr * nl * ISW_NMEASURES * 8, nc), nr, nl, ISW_NMEASURES};
-        hid_t ds = -1;
-        rc |= write_ds(f, "peaks", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 4, dims, ch, t->peaks,
-                       "m/s^2, m, m",
-                       "per analysis: peak |a_s|, peak |x|, signed residual x (NaN: not run)", &ds);
-        static const char *const lab[4] = {"case", "record", "level", "measure"};
-        hid_t sc[4] = {-1, s_rec, s_level, s_meas};
-        if (!rc) rc |= label(ds, lab, 4, sc);
-        if (ds >= 0) H5Dclose(ds);
-    }
-    if (rc) goto out;
-
-    /* /run: metadata */
-    grun = H5Gcreate2(f, "run", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (grun < 0) {
-        rc = -1;
-        goto out;
-    }
     rc |= write_scalar_text(grun, "job_text", m->job_text);
     rc |= write_scalar_text(grun, "binding", m->binding);
     rc |= attr_str(grun, "job_path", m->job_path);
@@ -356,20 +467,63 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
     rc |= attr_long(grun, "cases_per_item", (long)d->cases_per_item);
     rc |= attr_long(grun, "analyses", (long)sw->nanalyses);
     rc |= attr_long(grun, "analyses_done", (long)t->analyses_done);
+    H5Gclose(grun);
     rc |= attr_long(f, "complete", m->complete ? 1 : 0);
     rc |= attr_str(f, "isosweep_version", ISW_VERSION);
     rc |= attr_str(f, "job_hash", m->job_hash);
-out:
-    if (s_level >= 0) H5Dclose(s_level);
-    if (s_meas >= 0) H5Dclose(s_meas);
-    if (s_ds >= 0) H5Dclose(s_ds);
-    if (s_rec >= 0) H5Dclose(s_rec);
+    rc |= attr_str(f, "Conventions", "CF-1.8");
+    rc |= attr_str(f, "title", "isosweep fragility cube");
+    return rc;
+}
+
+static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const isw_cube_meta *m)
+{
+    const isw_sweep_def *d = &sw->def;
+    size_t nr = d->nrecords;
+    /* The cube as isw_cube_open returns it, borrowing the sweep's arrays (never written
+     * through); the record arrays a sweep may leave NULL get their documented defaults. */
+    isw_cube v;
+    memset(&v, 0, sizeof v);
+    v.ncases = d->ncases;
+    v.nrecords = nr;
+    v.nlevels = d->nlevels;
+    v.levels_g = (double *)d->levels_g;
+    v.cases = (isw_iso *)d->cases;
+    v.case_grid = (char **)m->case_grid;
+    v.record_name = (char **)m->record_name;
+    v.record_source = (char **)m->record_source;
+    v.g_mps2 = d->g_mps2;
+    memcpy(v.ds, d->ds, sizeof v.ds);
+    v.counts = t->counts;
+    v.failed = t->failed;
+    v.unsettled = t->unsettled;
+    v.peaks = t->peaks;
+    v.record_scale = isw_alloc((nr ? nr : 1) * sizeof(double));
+    v.record_dt_s = isw_alloc((nr ? nr : 1) * sizeof(double));
+    v.record_npts = isw_alloc((nr ? nr : 1) * sizeof(uint64_t));
+    v.record_hash = isw_alloc((nr ? nr : 1) * sizeof(uint64_t));
+    int rc = v.record_scale && v.record_dt_s && v.record_npts && v.record_hash ? 0 : -1;
+    for (size_t r = 0; r < nr && !rc; r++) {
+        v.record_scale[r] = d->record_scale ? d->record_scale[r] : 1.0;
+        v.record_dt_s[r] = d->dt_s ? d->dt_s[r] : 0.0;
+        v.record_npts[r] = d->npts ? d->npts[r] : 0;
+        v.record_hash[r] = d->acc_g ? XXH3_64bits(d->acc_g[r], d->npts[r] * sizeof(double)) : 0;
+    }
+    if (!rc) rc = write_rows(f, &v);
+    isw_free(v.record_scale);
+    isw_free(v.record_dt_s);
+    isw_free(v.record_npts);
+    isw_free(v.record_hash);
+    if (rc) return -1;
+
+    hid_t gc = H5Gopen2(f, "cases", H5P_DEFAULT), gr = H5Gopen2(f, "records", H5P_DEFAULT);
+    rc |= gc < 0 || gr < 0 || attr_double(gc, "g_mps2", d->g_mps2);
+    if (gr >= 0 && m->records_generator) rc |= attr_str(gr, "generator", m->records_generator);
+    if (gr >= 0 && m->spectrum_peak) /* how the spectra behind /records/scale took their peak */
+        rc |= attr_str(gr, "spectrum_peak", m->spectrum_peak);
     if (gc >= 0) H5Gclose(gc);
     if (gr >= 0) H5Gclose(gr);
-    if (grun >= 0) H5Gclose(grun);
-    isw_free(buf);
-    isw_free(ubuf);
-    return rc ? -1 : 0;
+    return rc || write_run(f, sw, t, m) ? -1 : 0;
 }
 
 isw_status isw_cube_write(const char *path, const isw_sweep *sw, const isw_tally *t,
@@ -545,6 +699,101 @@ static double read_attr_num(hid_t loc, const char *name, double dflt)
     return v;
 }
 
+/* Row w into c: a pointer field gets a new array; parameters and the law go into c->cases. */
+static void read_row(reader *r, const cube_row *w, isw_cube *c, const size_t n[AX_N], void *buf)
+{
+    size_t k = row_count(w, n);
+    if ((w->flags & R_OPT) && H5Lexists(r->f, w->path, H5P_DEFAULT) <= 0) return;
+    if (w->type == T_STR) {
+        *(char ***)row_field(w, c) = read_strings(r, w->path, k);
+        return;
+    }
+    if (w->flags & R_INLINE) {
+        read_ds(r, w->path, mtype_of(w->type), k, row_field(w, c));
+        return;
+    }
+    void *dst = buf;
+    if (w->param < 0) {
+        dst = isw_alloc((k ? k : 1) * tsize(w->type));
+        *(void **)row_field(w, c) = dst;
+        if (!dst) {
+            rfail(r, ISW_ERR_NOMEM, "out of memory");
+            return;
+        }
+    }
+    if (read_ds(r, w->path, mtype_of(w->type), k, dst) != 0 || w->param < 0) return;
+    for (size_t i = 0; i < k && r->st == ISW_OK; i++) {
+        if (w->param != LAW_PARAM) {
+            *isw_iso_param_ptr(&c->cases[i], w->param) = ((const double *)buf)[i];
+        } else if (((const int8_t *)buf)[i] >= 0 && ((const int8_t *)buf)[i] < ISW_NLAWS) {
+            c->cases[i].law = (isw_law)((const int8_t *)buf)[i];
+        } else {
+            char m[160];
+            snprintf(m, sizeof m, "/%s: a value outside the known friction laws", w->path);
+            rfail(r, ISW_ERR_PARSE, m);
+        }
+    }
+}
+
+/* The table's datasets: each axis' length from the first 1-D dataset read on it. */
+static void read_rows(reader *r, isw_cube *c)
+{
+    size_t n[AX_N] = {0, 0, 0, ISW_NMEASURES, ISW_NDS};
+    int known[AX_N] = {0, 0, 0, 1, 1};
+    for (size_t j = 0; j < NROWS && r->st == ISW_OK; j++) {
+        const cube_row *w = &rows[j];
+        if (!row_readable(w) || (w->flags & R_OPT) || w->rank != 1 || known[w->axes[0]]) continue;
+        n[w->axes[0]] = ds_len(r, w->path);
+        known[w->axes[0]] = 1;
+    }
+    if (r->st != ISW_OK) return;
+    c->ncases = n[AX_CASE];
+    c->nrecords = n[AX_RECORD];
+    c->nlevels = n[AX_LEVEL];
+    c->cases = isw_calloc(c->ncases ? c->ncases : 1, sizeof *c->cases);
+    void *buf = isw_alloc((c->ncases ? c->ncases : 1) * sizeof(double));
+    if (!c->cases || !buf) rfail(r, ISW_ERR_NOMEM, "out of memory");
+    for (size_t j = 0; j < NROWS && r->st == ISW_OK; j++)
+        if (row_readable(&rows[j])) read_row(r, &rows[j], c, n, buf);
+    isw_free(buf);
+}
+
+/* The attributes: g, the records' spectral peak, completeness and the run's metadata. */
+static void read_meta(reader *r, isw_cube *c)
+{
+    hid_t gc = H5Gopen2(r->f, "cases", H5P_DEFAULT);
+    c->g_mps2 = gc >= 0 ? read_attr_num(gc, "g_mps2", 9.81) : 9.81;
+    if (gc >= 0) H5Gclose(gc);
+    for (size_t i = 0; i < c->ncases; i++)
+        c->cases[i].g_mps2 = c->g_mps2;
+    hid_t grec = H5Gopen2(r->f, "records", H5P_DEFAULT);
+    if (grec >= 0) {
+        if (H5Aexists(grec, "spectrum_peak") > 0)
+            c->spectrum_peak = read_text(r, grec, "spectrum_peak", 1);
+        H5Gclose(grec);
+    }
+    c->has_peaks = H5Lexists(r->f, "peaks", H5P_DEFAULT) > 0;
+    c->complete = read_attr_num(r->f, "complete", 0) == 1.0;
+    hid_t g = H5Gopen2(r->f, "run", H5P_DEFAULT);
+    if (g < 0) {
+        rfail(r, ISW_ERR_PARSE, "not an isosweep cube: /run is missing");
+        return;
+    }
+    c->version = read_text(r, g, "isosweep_version", 1);
+    c->git_rev = read_text(r, g, "git_revision", 1);
+    c->job_hash = read_text(r, g, "job_hash", 1);
+    c->start_time = read_text(r, g, "start_time", 1);
+    c->end_time = read_text(r, g, "end_time", 1);
+    c->topology = read_text(r, g, "topology", 1);
+    c->method = read_text(r, g, "method", 1);
+    c->job_text = read_text(r, g, "job_text", 0);
+    c->binding = read_text(r, g, "binding", 0);
+    c->ranks = (long)read_attr_num(g, "ranks", 0);
+    c->threads = (long)read_attr_num(g, "threads", 0);
+    c->wall_s = read_attr_num(g, "wall_s", 0);
+    H5Gclose(g);
+}
+
 isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
 {
     *out = NULL;
@@ -556,107 +805,16 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
     isw_cube *c = NULL;
     if (access(path, R_OK) != 0) {
         r.st = isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
-        goto out;
-    }
-    if (H5Fis_hdf5(path) <= 0) {
+    } else if (H5Fis_hdf5(path) <= 0) {
         r.st = isw_err_set(err, ISW_ERR_IO, "%s: not an HDF5 file", path);
-        goto out;
-    }
-    r.f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (r.f < 0) {
+    } else if ((r.f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) {
         r.st = isw_err_set(err, ISW_ERR_IO, "%s: cannot open", path);
-        goto out;
-    }
-    c = isw_calloc(1, sizeof *c);
-    if (!c) {
+    } else if (!(c = isw_calloc(1, sizeof *c))) {
         rfail(&r, ISW_ERR_NOMEM, "out of memory");
-        goto out;
-    }
-    size_t nl = ds_len(&r, "levels"), nc = ds_len(&r, "cases/K"), nr = ds_len(&r, "records/name");
-    if (r.st != ISW_OK) goto out;
-    c->nlevels = nl;
-    c->ncases = nc;
-    c->nrecords = nr;
-    c->levels_g = isw_alloc(nl * sizeof *c->levels_g);
-    c->cases = isw_calloc(nc, sizeof *c->cases);
-    c->record_scale = isw_alloc(nr * sizeof(double));
-    c->record_dt_s = isw_alloc(nr * sizeof(double));
-    c->record_npts = isw_alloc(nr * sizeof(uint64_t));
-    c->record_hash = isw_alloc(nr * sizeof(uint64_t));
-    c->counts = isw_alloc(nc * nl * ISW_NMEASURES * ISW_NDS * sizeof(uint32_t));
-    c->failed = isw_alloc(nc * nl * sizeof(uint32_t));
-    c->unsettled = isw_alloc(nc * nl * sizeof(uint32_t));
-    double *buf = isw_alloc(nc * sizeof *buf);
-    int8_t *law = isw_alloc(nc);
-    if (!c->levels_g || !c->cases || !c->record_scale || !c->record_dt_s || !c->record_npts ||
-        !c->record_hash || !c->counts || !c->failed || !c->unsettled || !buf || !law) {
-        isw_free(buf);
-        isw_free(law);
-        rfail(&r, ISW_ERR_NOMEM, "out of memory");
-        goto out;
-    }
-    read_ds(&r, "levels", H5T_NATIVE_DOUBLE, nl, c->levels_g);
-    for (int p = 0; p < ISW_NISO_PARAMS; p++) {
-        char name[64];
-        snprintf(name, sizeof name, "cases/%s", isw_iso_param_key(p));
-        if (read_ds(&r, name, H5T_NATIVE_DOUBLE, nc, buf) == 0)
-            for (size_t i = 0; i < nc; i++)
-                *isw_iso_param_ptr(&c->cases[i], p) = buf[i];
-    }
-    if (read_ds(&r, "cases/law", H5T_NATIVE_INT8, nc, law) == 0)
-        for (size_t i = 0; i < nc && r.st == ISW_OK; i++) {
-            if (law[i] >= 0 && law[i] < ISW_NLAWS)
-                c->cases[i].law = (isw_law)law[i];
-            else
-                rfail(&r, ISW_ERR_PARSE, "/cases/law: a value outside the known friction laws");
-        }
-    isw_free(buf);
-    isw_free(law);
-    hid_t gc = H5Gopen2(r.f, "cases", H5P_DEFAULT);
-    c->g_mps2 = gc >= 0 ? read_attr_num(gc, "g_mps2", 9.81) : 9.81;
-    if (gc >= 0) H5Gclose(gc);
-    for (size_t i = 0; i < nc; i++)
-        c->cases[i].g_mps2 = c->g_mps2;
-    c->case_grid =
-        H5Lexists(r.f, "cases/grid", H5P_DEFAULT) > 0 ? read_strings(&r, "cases/grid", nc) : NULL;
-    c->record_name = read_strings(&r, "records/name", nr);
-    c->record_source = read_strings(&r, "records/source", nr);
-    read_ds(&r, "records/scale", H5T_NATIVE_DOUBLE, nr, c->record_scale);
-    read_ds(&r, "records/dt", H5T_NATIVE_DOUBLE, nr, c->record_dt_s);
-    read_ds(&r, "records/npts", H5T_NATIVE_UINT64, nr, c->record_npts);
-    read_ds(&r, "records/hash", H5T_NATIVE_UINT64, nr, c->record_hash);
-    hid_t grec = H5Gopen2(r.f, "records", H5P_DEFAULT);
-    if (grec >= 0) {
-        if (H5Aexists(grec, "spectrum_peak") > 0)
-            c->spectrum_peak = read_text(&r, grec, "spectrum_peak", 1);
-        H5Gclose(grec);
-    }
-    read_ds(&r, "damage_states", H5T_NATIVE_DOUBLE, ISW_NMEASURES * ISW_NDS, &c->ds[0][0]);
-    read_ds(&r, "counts", H5T_NATIVE_UINT32, nc * nl * ISW_NMEASURES * ISW_NDS, c->counts);
-    read_ds(&r, "failed", H5T_NATIVE_UINT32, nc * nl, c->failed);
-    read_ds(&r, "unsettled", H5T_NATIVE_UINT32, nc * nl, c->unsettled);
-    if (r.st != ISW_OK) goto out;
-    c->has_peaks = H5Lexists(r.f, "peaks", H5P_DEFAULT) > 0;
-    c->complete = read_attr_num(r.f, "complete", 0) == 1.0;
-    hid_t g = H5Gopen2(r.f, "run", H5P_DEFAULT);
-    if (g >= 0) {
-        c->version = read_text(&r, g, "isosweep_version", 1);
-        c->git_rev = read_text(&r, g, "git_revision", 1);
-        c->job_hash = read_text(&r, g, "job_hash", 1);
-        c->start_time = read_text(&r, g, "start_time", 1);
-        c->end_time = read_text(&r, g, "end_time", 1);
-        c->topology = read_text(&r, g, "topology", 1);
-        c->method = read_text(&r, g, "method", 1);
-        c->job_text = read_text(&r, g, "job_text", 0);
-        c->binding = read_text(&r, g, "binding", 0);
-        c->ranks = (long)read_attr_num(g, "ranks", 0);
-        c->threads = (long)read_attr_num(g, "threads", 0);
-        c->wall_s = read_attr_num(g, "wall_s", 0);
-        H5Gclose(g);
     } else {
-        rfail(&r, ISW_ERR_PARSE, "not an isosweep cube: /run is missing");
+        read_rows(&r, c);
+        if (r.st == ISW_OK) read_meta(&r, c);
     }
-out:
     if (r.f >= 0) H5Fclose(r.f);
     H5Eset_auto2(H5E_DEFAULT, ofn, odata);
     if (r.st == ISW_OK) {
@@ -678,18 +836,16 @@ static void free_strings(char **s, size_t n)
 void isw_cube_free(isw_cube *c)
 {
     if (!c) return;
-    isw_free(c->levels_g);
+    size_t n[AX_N] = {c->ncases, c->nrecords, c->nlevels, ISW_NMEASURES, ISW_NDS};
+    for (size_t j = 0; j < NROWS; j++) {
+        const cube_row *w = &rows[j];
+        if (w->off == NOFF || (w->flags & R_INLINE)) continue;
+        if (w->type == T_STR)
+            free_strings(*(char ***)row_field(w, c), n[w->axes[0]]);
+        else
+            isw_free(*(void **)row_field(w, c));
+    }
     isw_free(c->cases);
-    free_strings(c->case_grid, c->ncases);
-    free_strings(c->record_name, c->nrecords);
-    free_strings(c->record_source, c->nrecords);
-    isw_free(c->record_scale);
-    isw_free(c->record_dt_s);
-    isw_free(c->record_npts);
-    isw_free(c->record_hash);
-    isw_free(c->counts);
-    isw_free(c->failed);
-    isw_free(c->unsettled);
     isw_free(c->version);
     isw_free(c->git_rev);
     isw_free(c->job_hash);

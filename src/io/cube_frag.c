@@ -55,22 +55,38 @@ static int attr_vec(hid_t obj, const char *name, hid_t ftype, hid_t mtype, size_
     return rc;
 }
 
-/* Attach the cube's /measure and /damage_state scales to axes 1 and 2 when it has them (a
- * cube written by a script may not); labels are set in any case. */
+/* Attach the cube's /case, /measure and /damage_state scales to the axes when it has them (a
+ * cube written by a script or an older isosweep may not); labels are set in any case. */
 static int label(hid_t f, hid_t d)
 {
     static const char *const lab[3] = {"case", "measure", "damage_state"};
-    for (unsigned i = 0; i < 3; i++)
+    for (unsigned i = 0; i < 3; i++) {
         if (H5DSset_label(d, i, lab[i]) < 0) return -1;
-    static const char *const sc[2] = {"measure", "damage_state"};
-    for (unsigned i = 0; i < 2; i++) {
-        if (H5Lexists(f, sc[i], H5P_DEFAULT) <= 0) continue;
-        hid_t s = H5Dopen2(f, sc[i], H5P_DEFAULT);
+        if (H5Lexists(f, lab[i], H5P_DEFAULT) <= 0) continue;
+        hid_t s = H5Dopen2(f, lab[i], H5P_DEFAULT);
         if (s < 0) continue;
-        if (H5DSis_scale(s) > 0) H5DSattach_scale(d, s, i + 1);
+        if (H5DSis_scale(s) > 0) H5DSattach_scale(d, s, i);
         H5Dclose(s);
     }
     return 0;
+}
+
+/* The units of the cube's levels (theta is a level), "g" when /levels has none. */
+static void level_units(hid_t f, char *buf, size_t len)
+{
+    snprintf(buf, len, "g");
+    hid_t d = H5Lexists(f, "levels", H5P_DEFAULT) > 0 ? H5Dopen2(f, "levels", H5P_DEFAULT) : -1;
+    hid_t a = d >= 0 && H5Aexists(d, "units") > 0 ? H5Aopen(d, "units", H5P_DEFAULT) : -1;
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    char *v = NULL;
+    if (a >= 0 && H5Aread(a, t, &v) >= 0 && v) {
+        snprintf(buf, len, "%s", v);
+        H5free_memory(v);
+    }
+    H5Tclose(t);
+    if (a >= 0) H5Aclose(a);
+    if (d >= 0) H5Dclose(d);
 }
 
 static int write_one(hid_t f, hid_t g, const char *name, hid_t ftype, hid_t mtype, size_t nc,
@@ -196,8 +212,10 @@ isw_status isw_cube_write_fragility(const char *path, size_t ncases, const isw_f
                        "[case][measure][DS]; measures acceleration, displacement, "
                        "residual; DS1..DS4 of /damage_states");
     }
+    char gunits[64];
+    level_units(f, gunits, sizeof gunits);
     if (!rc)
-        rc |= write_one(f, g, "theta", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, theta, "g",
+        rc |= write_one(f, g, "theta", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, theta, gunits,
                         "median PGA of the fragility (NaN: not identifiable, see flag)", NULL);
     if (!rc)
         rc |= write_one(f, g, "beta", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, beta, "1",
