@@ -33,6 +33,7 @@ int isw_cmd_fragility(int argc, char **argv); /* cmd_fragility.c */
 int isw_cmd_optimize(int argc, char **argv);  /* cmd_optimize.c */
 int isw_cmd_report(int argc, char **argv);    /* cmd_report.c */
 int isw_cmd_accuracy(int argc, char **argv);  /* cmd_accuracy.c */
+int isw_cmd_export(int argc, char **argv);    /* cmd_export.c */
 
 /* "isosweep: CMD: message" on stderr. */
 void isw_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

@@ -24,6 +24,7 @@ static const command commands[] = {
     {"optimize", isw_cmd_optimize, "rank a cube's cases by an objective; constraints; Pareto set"},
     {"accuracy", isw_cmd_accuracy, "error and cost of integration methods against a refined run"},
     {"report", isw_cmd_report, "a folder of plots and an HTML page summarising a cube"},
+    {"export", isw_cmd_export, "a cube's counts, peaks, fits, ranking as long CSV tables"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
