@@ -24,11 +24,13 @@ f = h5py.File(sys.argv[1], "r")
 assert f.attrs["complete"] == 1
 nl, nc, nr = f["levels"].shape[0], f["cases/K"].shape[0], f["records/name"].shape[0]
 for p, u in [("mass", "t"), ("C", "kN s/m"), ("K", "kN/m"), ("h1", "m"), ("h0", "m"),
-             ("mu0", "1"), ("r", "1/m"), ("vd", "1/m"), ("law", "1")]:
+             ("mu0", "1"), ("r", "1/m"), ("vd", "1/m")]:
     d = f["cases/" + p]
     assert d.shape == (nc,), p
     assert d.attrs["units"] == u, (p, d.attrs["units"])
 assert set(np.unique(f["cases/law"][:])) <= {0, 1}
+law = f["cases/law"]                                  # an enumeration, CF style
+assert list(law.attrs["flag_values"]) == [0, 1] and law.attrs["flag_meanings"] == "const variable"
 assert f["cases/grid"].shape == (nc,)
 for p in ["name", "scale", "dt", "npts", "source", "hash"]:
     assert f["records/" + p].shape == (nr,), p

@@ -125,6 +125,7 @@ enum { T_F64, T_U32, T_U64, T_I8, T_I64, T_STR };
 #define R_INLINE 0x080u /* the isw_cube field is the array itself, not a pointer to it */
 #define R_GUNIT 0x100u  /* units: the job's g as a UDUNITS string ("9.81 m/s^2") */
 #define R_MUNIT 0x200u  /* one unit per measure: attribute measure_units instead of units */
+#define R_LAWS 0x400u   /* the friction laws' values and keys as CF flag_values/flag_meanings */
 
 #define NOFF ((size_t)-1)
 #define LAW_PARAM ISW_NISO_PARAMS /* row.param: the case's friction law (int8) */
@@ -161,7 +162,7 @@ static const cube_row rows[] = {
     ROW("measure", NULL, T_STR, R_SCALE | R_LABEL, -1, NOFF, NULL,
         "response measure: peak |a_s|, peak |x|, residual x", 1, AX_MEASURE),
     ROW("damage_state", NULL, T_STR, R_SCALE | R_LABEL, -1, NOFF, NULL, "damage state", 1, AX_DS),
-    ROW("cases/law", "law", T_I8, 0, LAW_PARAM, NOFF, "1",
+    ROW("cases/law", "law", T_I8, R_LAWS, LAW_PARAM, NOFF, NULL,
         "friction law: 0 constant increment (eq. 6), 1 variable (eqs. 8-9)", 1, AX_CASE),
     ROW("cases/grid", "grid", T_STR, R_OPT, -1, FLD(case_grid), NULL,
         "job grid the case comes from", 1, AX_CASE),
@@ -343,6 +344,26 @@ static void coords_of(const cube_row *w, char *buf, size_t len)
     }
 }
 
+/* CF's form of an enumeration: flag_values 0..n-1 and their keys in flag_meanings. */
+static int law_flags(hid_t d)
+{
+    int8_t v[ISW_NLAWS];
+    char keys[256];
+    size_t k = 0;
+    for (int l = 0; l < ISW_NLAWS; l++) {
+        v[l] = (int8_t)l;
+        k += (size_t)snprintf(keys + k, k < sizeof keys ? sizeof keys - k : 0, "%s%s", l ? " " : "",
+                              isw_law_key(l));
+    }
+    hsize_t n = ISW_NLAWS;
+    hid_t sp = H5Screate_simple(1, &n, NULL);
+    hid_t a = H5Acreate2(d, "flag_values", H5T_STD_I8LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int rc = a < 0 || H5Awrite(a, H5T_NATIVE_INT8, v) < 0 || k >= sizeof keys ? -1 : 0;
+    if (a >= 0) H5Aclose(a);
+    H5Sclose(sp);
+    return rc | attr_str(d, "flag_meanings", keys);
+}
+
 static int write_attrs(writer *wr, const cube_row *w, hid_t d)
 {
     int rc = 0;
@@ -360,6 +381,7 @@ static int write_attrs(writer *wr, const cube_row *w, hid_t d)
                                   isw_measure_unit(m));
         rc |= attr_str(d, "measure_units", buf);
     }
+    if (w->flags & R_LAWS) rc |= law_flags(d);
     rc |= attr_str(d, "long_name", w->long_name);
     if (w->flags & R_NREC) rc |= attr_long(d, "nrecords", (long)wr->n[AX_RECORD]);
     if (w->flags & R_SCALE) return rc | (H5DSset_scale(d, axis_name[w->axes[0]]) < 0);
