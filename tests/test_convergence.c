@@ -31,6 +31,7 @@ static void note(worst *w, double err, const isw_record *rec, const isw_iso *p, 
  * the 16x refined run. */
 typedef struct acc_run {
     worst wa, wd, wr, pa, pd, pr;
+    worst xa[3], xd[3], xr[3]; /* abs2, abs3, abs4 */
     long n, mis;
 } acc_run;
 
@@ -51,6 +52,17 @@ static void one(acc_run *g, const isw_record *rec, int variant, const isw_iso *p
     o.method = ISW_METHOD_PAPER;
     CHECK(isw_kernel_run(&o, p, &sc, 1, rec->acc_g, rec->npts, rec->dt_s, &rp, NULL) == ISW_OK);
     CHECK(!(r1.flags & ISW_FLAG_FAILED) && !(rf.flags & ISW_FLAG_FAILED));
+    for (int m = 0; m < 3; m++) { /* the abs methods at one step per sample */
+        isw_result ra;
+        o.method = (isw_method)(ISW_METHOD_ABS2 + m);
+        CHECK(isw_kernel_run(&o, p, &sc, 1, rec->acc_g, rec->npts, rec->dt_s, &ra, NULL) == ISW_OK);
+        CHECK(!(ra.flags & ISW_FLAG_FAILED));
+        double fd0 = rf.peak_disp_m > 1e-6 ? rf.peak_disp_m : 1e-6;
+        note(&g->xa[m], fabs(ra.peak_acc_mps2 - rf.peak_acc_mps2) / rf.peak_acc_mps2, rec, p,
+             level_g);
+        note(&g->xd[m], fabs(ra.peak_disp_m - rf.peak_disp_m) / fd0, rec, p, level_g);
+        note(&g->xr[m], fabs(ra.residual_m - rf.residual_m), rec, p, level_g);
+    }
     double fa = rf.peak_acc_mps2, fd = rf.peak_disp_m > 1e-6 ? rf.peak_disp_m : 1e-6;
     note(&g->wa, fabs(r1.peak_acc_mps2 - fa) / fa, rec, p, level_g);
     note(&g->wd, fabs(r1.peak_disp_m - rf.peak_disp_m) / fd, rec, p, level_g);
@@ -85,6 +97,11 @@ static void report(const char *what, const acc_run *g)
     printf("  residual   worst %.3e m (%s)\n", g->pr.err, g->pr.where);
     printf("  residual damage state differs in %ld of %ld analyses (%.2f %%)\n", g->mis, g->n,
            100.0 * (double)g->mis / (double)(g->n ? g->n : 1));
+    for (int m = 0; m < 3; m++) {
+        printf("abs%d vs the same refined runs: peak acc %.3e, peak disp %.3e, residual %.3e m\n",
+               m + 2, g->xa[m].err, g->xd[m].err, g->xr[m].err);
+        CHECK(g->xa[m].err <= 1e-3 && g->xd[m].err <= 1e-3 && g->xr[m].err <= 1e-3);
+    }
     CHECK(g->n > 0);
     CHECK(g->wa.err <= 1e-3);
     CHECK(g->wd.err <= 1e-3);

@@ -115,12 +115,19 @@ int main(void)
                     isw_kpath_name((isw_kpath)path));
             continue;
         }
-        for (int method = 0; method < 2; method++) {
+        /* event, event32, abs2..abs4 (the abs methods run on the scalar path: once). The
+         * tolerance is 1e-5 for all but the event method: event32's float step, and the abs
+         * methods' longer steps (their error is the same method's at two to four times the
+         * step: about 4e-6 here at four). */
+        static const isw_method ms[] = {ISW_METHOD_EVENT, ISW_METHOD_EVENT32, ISW_METHOD_ABS2,
+                                        ISW_METHOD_ABS3, ISW_METHOD_ABS4};
+        for (int method = 0; method < 5; method++) {
             isw_kopts o = isw_kopts_default();
             o.path = (isw_kpath)path;
-            o.method = method ? ISW_METHOD_EVENT32 : ISW_METHOD_EVENT;
-            if (method && path == ISW_KPATH_SCALAR)
+            o.method = ms[method];
+            if (method == 1 && path == ISW_KPATH_SCALAR)
                 continue; /* event32 is the event method there */
+            if (method >= 2 && path != ISW_KPATH_SCALAR) continue;
             CHECK(isw_kernel_run(&o, sets, sc, NA, acc, NPTS, DT, res, NULL) == ISW_OK);
             for (int i = 0; i < NA; i++) {
                 snprintf(what, sizeof what, "%s %s", isw_method_name(o.method),

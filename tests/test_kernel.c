@@ -275,6 +275,50 @@ static void test_refinement(void)
     free(a);
 }
 
+/* The abs methods (slip steps over 1-4 intervals in absolute coordinates): over one interval
+ * the step is the event method's algebra (abs1 agrees with it to round-off); over 2-4 it stays
+ * within MODEL.md's 0.1 % / 1 mm of the event method at 16 sub-steps, also with the strongest
+ * damper of Table 3 (C = 250), and it takes fewer steps. */
+static void test_abs(void)
+{
+    size_t n = 3001;
+    double dt = 0.01;
+    double *a = quake(n, dt, 5, 5.0);
+    isw_iso ps[4] = {iso(100, 0, 1.0, 0.8, 0.005, 0.01), iso(300, 100, 0.5, 0.3, 0.01, 0.03),
+                     iso(600, 250, 1.0, 0.1, 0.1, 0.1), iso(200, 250, 0.5, 0.2, 0.02, 0.03)};
+    double worst[5] = {0};
+    for (int i = 0; i < 4; i++) {
+        isw_kopts o = isw_kopts_default();
+        isw_result r1, r16, ra;
+        CHECK(isw_kernel_run(&o, &ps[i], &(double){1.0}, 1, a, n, dt, &r1, NULL) == ISW_OK);
+        o.substeps = 16;
+        CHECK(isw_kernel_run(&o, &ps[i], &(double){1.0}, 1, a, n, dt, &r16, NULL) == ISW_OK);
+        for (int span = 1; span <= 4; span++) {
+            o = isw_kopts_default();
+            o.method = (isw_method)(ISW_METHOD_ABS1 + span - 1);
+            CHECK(isw_kernel_run(&o, &ps[i], &(double){1.0}, 1, a, n, dt, &ra, NULL) == ISW_OK);
+            CHECK(!(ra.flags & ISW_FLAG_FAILED));
+            const isw_result *ref = span == 1 ? &r1 : &r16;
+            double tol = span == 1 ? 1e-9 : 1e-3;
+            CHECK_REL(ra.peak_acc_mps2, ref->peak_acc_mps2, tol);
+            CHECK_REL(ra.peak_disp_m, ref->peak_disp_m, tol);
+            CHECK_NEAR(ra.residual_m, ref->residual_m, span == 1 ? 1e-9 : 1e-3);
+            double e = fabs(ra.peak_disp_m - ref->peak_disp_m) / ref->peak_disp_m;
+            worst[span] = e > worst[span] ? e : worst[span];
+            if (span == 1) CHECK(ra.steps == r1.steps);
+            if (span > 1) CHECK(ra.steps < r1.steps);
+        }
+    }
+    fprintf(stderr,
+            "abs: worst peak-disp error abs1 vs event %.2e, abs2-4 vs event:16 %.2e %.2e %.2e\n",
+            worst[1], worst[2], worst[3], worst[4]);
+    CHECK(isw_method_parse("abs3") == ISW_METHOD_ABS3);
+    CHECK(strcmp(isw_method_name(ISW_METHOD_ABS4), "abs4") == 0);
+    CHECK(isw_method_parse("abs5") == -1 && isw_method_parse("abs") == -1 &&
+          isw_method_parse("abs22") == -1);
+    free(a);
+}
+
 /* The variable law never sticks off-centre: its residual is the limit, essentially 0. */
 static void test_variable_law(void)
 {
@@ -429,6 +473,7 @@ int main(void)
     test_batch_equals_single();
     test_energy();
     test_refinement();
+    test_abs();
     test_variable_law();
     test_kink_peak();
     test_paths_identical();

@@ -27,16 +27,23 @@ static isw_result ref_run(const isw_iso *p, double scale, const double *a, size_
     return r;
 }
 
-static isw_result kernel_run(const isw_iso *p, double scale, const double *a, size_t n, double dt,
-                             int substeps)
+static isw_result kernel_run_m(isw_method m, const isw_iso *p, double scale, const double *a,
+                               size_t n, double dt, int substeps)
 {
     isw_kopts o = isw_kopts_default();
+    o.method = m;
     o.substeps = substeps;
     o.path = ISW_KPATH_SCALAR; /* one analysis: the SIMD paths would step 63 padding lanes */
     isw_result r;
     memset(&r, 0, sizeof r);
     CHECK(isw_kernel_run(&o, p, &scale, 1, a, n, dt, &r, NULL) == ISW_OK);
     return r;
+}
+
+static isw_result kernel_run(const isw_iso *p, double scale, const double *a, size_t n, double dt,
+                             int substeps)
+{
+    return kernel_run_m(ISW_METHOD_EVENT, p, scale, a, n, dt, substeps);
 }
 
 /* The reference's forces are its own: they must equal model.h's (eqs. 1-3, 6-9) to rounding,
@@ -259,6 +266,15 @@ static void test_kernel_agreement(void)
         if (ps[i].law == ISW_LAW_VAR) {
             CHECK(r.flags & ISW_FLAG_UNSETTLED); /* never sticks off-centre (MODEL.md) */
             CHECK(fabs(r.residual_m) < 1e-3);
+        }
+        /* the abs methods at one step per sample: within 0.1 % and 1 mm, inside MODEL.md's
+         * 0.5 % and 2 mm against this reference */
+        for (int m = ISW_METHOD_ABS2; m <= ISW_METHOD_ABS4; m++) {
+            isw_result ka = kernel_run_m((isw_method)m, &ps[i], 1.0, rec, n, d, 1);
+            CHECK_REL(ka.peak_acc_mps2, r.peak_acc_mps2, 1e-3);
+            CHECK_REL(ka.peak_disp_m, r.peak_disp_m, 1e-3);
+            CHECK_NEAR(ka.residual_m, r.residual_m, 1e-3);
+            CHECK((ka.flags & ISW_FLAG_UNSETTLED) == (r.flags & ISW_FLAG_UNSETTLED));
         }
         if (!(fabs(k.peak_disp_m - r.peak_disp_m) <= 1e-6 * r.peak_disp_m))
             fprintf(stderr, "  case %d: reference %.9f %.9f %.9f, kernel %.9f %.9f %.9f\n", i,

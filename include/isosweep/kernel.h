@@ -43,7 +43,16 @@ typedef enum isw_method {
      * for groups of the constant friction law; events, stuck lanes, the variable law and the
      * scalar path stay in double. Faster; within MODEL.md's accuracy, but not the event
      * method's bits (README, performance: how far from them). */
-    ISW_METHOD_EVENT32 = 2
+    ISW_METHOD_EVENT32 = 2,
+    /* The event method with its slip steps over up to 1, 2, 3 or 4 integration intervals
+     * (abs1..abs4), in absolute coordinates (y = x + d_e, w = v + v_e: the ground enters
+     * through its exact displacement and velocity, smooth across a sample): a step that
+     * holds a stick/slip event or passes x = 0 is taken interval by interval as in the event
+     * method; stuck phases stay per interval. Scalar path only (any path runs it there). */
+    ISW_METHOD_ABS1 = 3,
+    ISW_METHOD_ABS2 = 4,
+    ISW_METHOD_ABS3 = 5,
+    ISW_METHOD_ABS4 = 6
 } isw_method;
 
 /* Code paths of ISW_METHOD_EVENT. Every path computes the same IEEE operations in the same
@@ -78,7 +87,8 @@ typedef struct isw_kopts {
 /* Defaults: ISW_METHOD_EVENT, ISW_KPATH_AUTO, 1 substep, 60 s tail. */
 isw_kopts isw_kopts_default(void);
 
-/* Method names for the command line: "event", "paper" and "event32". Returns -1 when unknown. */
+/* Method names for the command line: "event", "paper", "event32" and "abs1".."abs4". Returns
+ * -1 when unknown. */
 int isw_method_parse(const char *name);
 const char *isw_method_name(isw_method m);
 

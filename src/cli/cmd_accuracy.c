@@ -182,12 +182,12 @@ static int parse_candidates(const char *cmd, const char *list, candidate *c, siz
     return 0;
 }
 
-/* The kernel runs the paper's scheme on its scalar path only (as `isosweep bench` says). */
+/* The kernel runs the paper's scheme and the abs methods on its scalar path only. */
 static const char *path_name(const candidate *c)
 {
     const isw_kopts *o = &c->o;
     if (c->independent) return "gsl-rk8pd";
-    if (o->method == ISW_METHOD_PAPER) return "scalar";
+    if (o->method == ISW_METHOD_PAPER || o->method >= ISW_METHOD_ABS1) return "scalar";
     return isw_kpath_name(isw_kpath_resolve(o->path));
 }
 

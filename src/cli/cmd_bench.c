@@ -62,8 +62,8 @@ static void help(FILE *fp)
             "  --threads N     most threads in the scaling runs (default: the cores online)\n"
             "  --path P        only kernel path P (auto, scalar, generic, avx2, avx512); also\n"
             "                  the scaling runs' path (default: auto, the fastest)\n"
-            "  --method M      only method M (event, paper, event32); also the scaling runs'\n"
-            "                  method\n"
+            "  --method M      only method M (event, paper, event32; abs1..abs4, scalar\n"
+            "                  path, only when asked for); also the scaling runs' method\n"
             "                  (default: event, the converged one)\n"
             "  --passes N      interleaved scaling passes, best of each (%d): more passes make\n"
             "                  the speedup steadier on a host whose speed drifts\n"
@@ -321,7 +321,7 @@ static int parse_args(int argc, char **argv, bench_args *a)
             break;
         case 'm':
             if ((a->method = isw_method_parse(optarg)) < 0) {
-                isw_cli_error(cmd, "--method '%s': need event, paper or event32", optarg);
+                isw_cli_error(cmd, "--method '%s': need event, paper, event32, absN", optarg);
                 return ISW_EXIT_USAGE;
             }
             break;
@@ -350,6 +350,8 @@ static int parse_args(int argc, char **argv, bench_args *a)
     return -1; /* go on */
 }
 
+#define scalar_only(m) ((m) == ISW_METHOD_PAPER || (m) >= ISW_METHOD_ABS1) /* (the kernel's) */
+
 int isw_cmd_bench(int argc, char **argv)
 {
     const char *cmd = "bench";
@@ -364,8 +366,8 @@ int isw_cmd_bench(int argc, char **argv)
                       isw_kpath_name((isw_kpath)a.path));
         return ISW_EXIT_USAGE;
     }
-    if (a.method == ISW_METHOD_PAPER && a.path > ISW_KPATH_SCALAR) {
-        isw_cli_error(cmd, "--method paper runs on the scalar path only");
+    if (scalar_only(a.method) && a.path > ISW_KPATH_SCALAR) {
+        isw_cli_error(cmd, "--method %s runs on the scalar path only", isw_method_name(a.method));
         return ISW_EXIT_USAGE;
     }
     if (a.method == ISW_METHOD_EVENT32 && a.path == ISW_KPATH_SCALAR) {
@@ -377,9 +379,9 @@ int isw_cmd_bench(int argc, char **argv)
      * fastest) path. */
     isw_kopts so = isw_kopts_default();
     so.method = a.method >= 0 ? (isw_method)a.method : ISW_METHOD_EVENT;
-    so.path = isw_kpath_resolve(
-        a.path > 0 ? (isw_kpath)a.path
-                   : (so.method == ISW_METHOD_PAPER ? ISW_KPATH_SCALAR : ISW_KPATH_AUTO));
+    so.path = isw_kpath_resolve(a.path > 0
+                                    ? (isw_kpath)a.path
+                                    : (scalar_only(so.method) ? ISW_KPATH_SCALAR : ISW_KPATH_AUTO));
     double la0[3], la1[3];
     loadavg(la0);
 
@@ -423,16 +425,16 @@ int isw_cmd_bench(int argc, char **argv)
     const char *best_path = "";
     int first = 1;
     double single_ns = 0;
-    for (int m = 0; m <= ISW_METHOD_EVENT32 && st == ISW_OK; m++) {
-        if (a.method >= 0 && m != a.method) continue;
+    for (int m = 0; m <= ISW_METHOD_ABS4 && st == ISW_OK; m++) {
+        if (a.method >= 0 ? m != a.method : m >= ISW_METHOD_ABS1) continue; /* absN if asked */
         for (int p = ISW_KPATH_SCALAR; p <= ISW_KPATH_AVX512 && st == ISW_OK; p++) {
-            if (!isw_kpath_available((isw_kpath)p) || (m == ISW_METHOD_PAPER && p != 1))
-                continue; /* the paper's scheme has only the scalar path */
+            if (!isw_kpath_available((isw_kpath)p) || (scalar_only(m) && p != 1))
+                continue; /* the paper's scheme and the abs methods have only the scalar path */
             if (m == ISW_METHOD_EVENT32 && p == ISW_KPATH_SCALAR)
                 continue; /* (event32 there is the event method) */
             if (a.path > 0 && p != a.path) continue;
             if (a.path == ISW_KPATH_AUTO && p != (int)isw_kpath_resolve(ISW_KPATH_AUTO) &&
-                m != ISW_METHOD_PAPER)
+                !scalar_only(m))
                 continue;
             isw_kopts o = isw_kopts_default();
             o.method = (isw_method)m;
@@ -492,7 +494,7 @@ int isw_cmd_bench(int argc, char **argv)
     loadavg(la1);
     double aps1 = sf[0].analyses / sf[0].seconds;
     double apsn = sf[ntc - 1].analyses / sf[ntc - 1].seconds;
-    if (best_ns == 0) { /* no event row (--method paper): the scaling runs' one-thread figures */
+    if (best_ns == 0) { /* no event row (paper, absN): the scaling runs' one-thread figures */
         best_ns = 1e9 * sf[0].seconds / sf[0].steps;
         best_cpu_ns = 1e9 * sf[0].cpu_s / sf[0].steps;
         best_aps = aps1;

@@ -190,12 +190,16 @@ int isw_method_parse(const char *name)
     if (strcmp(name, "event") == 0) return ISW_METHOD_EVENT;
     if (strcmp(name, "paper") == 0) return ISW_METHOD_PAPER;
     if (strcmp(name, "event32") == 0) return ISW_METHOD_EVENT32;
+    if (strncmp(name, "abs", 3) == 0 && name[3] >= '1' && name[3] <= '4' && name[4] == '\0')
+        return ISW_METHOD_ABS1 + (name[3] - '1');
     return -1;
 }
 
 const char *isw_method_name(isw_method m)
 {
-    return m == ISW_METHOD_PAPER ? "paper" : (m == ISW_METHOD_EVENT32 ? "event32" : "event");
+    static const char *const names[] = {"event", "paper", "event32", "abs1",
+                                        "abs2",  "abs3",  "abs4"};
+    return (unsigned)m <= ISW_METHOD_ABS4 ? names[m] : "event";
 }
 
 /* Per-analysis constants and state. */
@@ -928,6 +932,8 @@ static int settled(lane *L)
 
 static void finish(lane *L, isw_result *out);
 
+#include "kernel_span.inc"
+
 static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts, double dt_s,
                     isw_result *out)
 {
@@ -939,6 +945,21 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
     if (holds_first(L->m, L->fsh_st, L->ff_st, ag_first)) {
         peak_acc(L, ag_first);
         hist(L, 0.0, ag_first, ag_first);
+    }
+    int span = method_span(o->method);
+    if (span > 0) {
+        span_grid g = {acc, npts,     (npts - 1) * (size_t)sub, sub, dt_s,
+                       h,   L->scale, (double)(npts - 1) * dt_s};
+        span_run(L, &g, span, 0, g.nrec, 0);
+        L->in_tail = 1;
+        if (!L->stuck) L->acc = slip_acc(L, 0.0, L->x, L->v, L->s);
+        L->jerk_ok = 0;
+        hist(L, g.t_end, 0.0, L->stuck ? 0.0 : L->acc);
+        size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
+        span_run(L, &g, span, g.nrec, g.nrec + ntail, 1);
+        if (!settled(L)) L->flags |= ISW_FLAG_UNSETTLED;
+        finish(L, out);
+        return;
     }
     for (size_t k = 0; k + 1 < npts; k++) {
         double tk = (double)k * dt_s;
@@ -1585,8 +1606,7 @@ static isw_status check_args(const isw_kopts *o, size_t npts, double dt_s, isw_e
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: substeps %d must be >= 1", o->substeps);
     if (!(o->tail_s >= 0.0) || !isfinite(o->tail_s))
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: tail %g s must be >= 0", o->tail_s);
-    if (o->method != ISW_METHOD_EVENT && o->method != ISW_METHOD_PAPER &&
-        o->method != ISW_METHOD_EVENT32)
+    if ((unsigned)o->method > ISW_METHOD_ABS4)
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: unknown method %d", (int)o->method);
     if (!isw_kpath_available(o->path))
         return isw_err_set(err, ISW_ERR_RANGE, "kernel: code path '%s' is not available here",
@@ -1652,8 +1672,9 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     int finite;
     double amax = scan_record(acc, npts, &finite), t_end = (double)(npts - 1) * dt_s;
     isw_kpath path = isw_kpath_resolve(o->path);
-    int event = o->method == ISW_METHOD_EVENT || o->method == ISW_METHOD_EVENT32;
-    int lanes = event && path != ISW_KPATH_SCALAR;
+    int lanes = (o->method == ISW_METHOD_EVENT || o->method == ISW_METHOD_EVENT32) &&
+                path != ISW_KPATH_SCALAR;
+    int event = o->method != ISW_METHOD_PAPER; /* the converged methods */
     vpath P = vpath_for(path);
     /* The group is large (VW lanes of state and the batch's scratch): on the heap, once per
      * call, not on an OpenMP thread's stack. */

@@ -1410,7 +1410,8 @@ static int do_ds(parser *p, isw_job *job)
 static int do_integration(parser *p, isw_job *job)
 {
     /* (in isw_method's order: the word's index is the method) */
-    static const char *const methods[] = {"event", "paper", "event32", NULL};
+    static const char *const methods[] = {"event", "paper", "event32", "abs1",
+                                          "abs2",  "abs3",  "abs4",    NULL};
     section *s = find_sec(p, SEC_INTEGRATION);
     const kv *k;
     int v;
