@@ -17,7 +17,7 @@ static void help(FILE *fp)
         fp,
         "usage: isosweep simulate --record SPEC [--format auto|at2|txt2|txt1] [--dt S]\n"
         "         [--unit U] [--max-pga G] --scale S [ISOLATOR OPTIONS] [--tail S]\n"
-        "         [--method event|paper] [--substeps N] [--history FILE.csv] [--json]\n\n"
+        "         [--method M] [--substeps N] [--history FILE.csv] [--json]\n\n"
         "One stick-slip time-history analysis. The record is read (in g unless --unit) and\n"
         "multiplied by --scale (so --scale is the factor on the record in g).\n\n"
         "  --record SPEC     one record: .AT2, two-column 'time acc', one-column (with\n"
@@ -32,7 +32,8 @@ static void help(FILE *fp)
         "  --max-pga G       refuse a record whose PGA as read exceeds G g (5)\n"
         "  --scale S         factor on the record (1)\n"
         "  --tail S          longest free-vibration tail after the record, s (60)\n"
-        "  --method M        event (converged, default) or paper (the paper's explicit scheme)\n"
+        "  --method M        event (converged, default), paper (the paper's explicit scheme), or\n"
+        "                    abs1..abs4 (the event method with slip steps over 1-4 samples)\n"
         "  --substeps N      integration steps per record sample (1)\n"
         "  --history F       write t_s,ag_mps2,x_m,v_mps,as_mps2,fsh_kn,ff_kn,stuck as CSV\n"
         "  --json            print the result as one JSON object (default: text)\n\n%s\n"
@@ -141,7 +142,7 @@ int isw_cmd_simulate(int argc, char **argv)
         case O_METHOD: {
             int m = isw_method_parse(optarg);
             if (m < 0) {
-                isw_cli_error(cmd, "--method: unknown method '%s' (event, paper)", optarg);
+                isw_cli_error(cmd, "--method: unknown method '%s' (event, absN, paper)", optarg);
                 return ISW_EXIT_USAGE;
             }
             if (m == ISW_METHOD_EVENT32) { /* (one analysis runs on the scalar path) */
