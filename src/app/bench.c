@@ -166,13 +166,20 @@ static isw_status run_threads(const isw_bench_set *b, const isw_kopts *o, int th
     return ISW_OK;
 }
 
+/* The methods the kernel runs on its scalar path only: the paper's scheme and abs1..abs4. */
+static int scalar_only(int m)
+{
+    return m == ISW_METHOD_PAPER || m >= ISW_METHOD_ABS1;
+}
+
 isw_status isw_bench_check(int method, int path, isw_err *err)
 {
     if (path > 0 && !isw_kpath_available((isw_kpath)path))
         return isw_err_set(err, ISW_ERR_USAGE, "--path %s: not available on this CPU or build",
                            isw_kpath_name((isw_kpath)path));
-    if (method == ISW_METHOD_PAPER && path > ISW_KPATH_SCALAR)
-        return isw_err_set(err, ISW_ERR_USAGE, "--method paper runs on the scalar path only");
+    if (scalar_only(method) && path > ISW_KPATH_SCALAR)
+        return isw_err_set(err, ISW_ERR_USAGE, "--method %s runs on the scalar path only",
+                           isw_method_name((isw_method)method));
     if (method == ISW_METHOD_EVENT32 && path == ISW_KPATH_SCALAR)
         return isw_err_set(err, ISW_ERR_USAGE,
                            "--method event32 runs on the SIMD paths only (on the scalar path "
@@ -185,21 +192,19 @@ isw_kopts isw_bench_scaling_kopts(int method, int path)
     isw_kopts so = isw_kopts_default();
     so.method = method >= 0 ? (isw_method)method : ISW_METHOD_EVENT;
     so.path = isw_kpath_resolve(
-        path > 0 ? (isw_kpath)path
-                 : (so.method == ISW_METHOD_PAPER ? ISW_KPATH_SCALAR : ISW_KPATH_AUTO));
+        path > 0 ? (isw_kpath)path : (scalar_only(so.method) ? ISW_KPATH_SCALAR : ISW_KPATH_AUTO));
     return so;
 }
 
 /* 1 when the one-thread row (m, p) is measured under o. */
 static int selected(const isw_bench_opts *o, int m, int p)
 {
-    if (o->method >= 0 && m != o->method) return 0;
+    if (o->method >= 0 ? m != o->method : m >= ISW_METHOD_ABS1) return 0; /* absN if asked */
     if (!isw_kpath_available((isw_kpath)p)) return 0;
-    if (m == ISW_METHOD_PAPER && p != ISW_KPATH_SCALAR) return 0;   /* its only path */
+    if (scalar_only(m) && p != ISW_KPATH_SCALAR) return 0;          /* its only path */
     if (m == ISW_METHOD_EVENT32 && p == ISW_KPATH_SCALAR) return 0; /* there: the event method */
     if (o->path > 0 && p != o->path) return 0;
-    if (o->path == ISW_KPATH_AUTO && p != (int)isw_kpath_resolve(ISW_KPATH_AUTO) &&
-        m != ISW_METHOD_PAPER)
+    if (o->path == ISW_KPATH_AUTO && p != (int)isw_kpath_resolve(ISW_KPATH_AUTO) && !scalar_only(m))
         return 0;
     return 1;
 }
@@ -208,7 +213,7 @@ static int selected(const isw_bench_opts *o, int m, int p)
 static isw_status measure_runs(const isw_bench_set *b, const isw_bench_opts *o,
                                isw_bench_result *out, isw_err *err)
 {
-    for (int m = 0; m <= ISW_METHOD_EVENT32; m++)
+    for (int m = 0; m <= ISW_METHOD_ABS4; m++)
         for (int p = ISW_KPATH_SCALAR; p <= ISW_KPATH_AVX512; p++) {
             if (!selected(o, m, p) || out->nruns == ISW_BENCH_MAX_RUNS) continue;
             isw_bench_run *r = &out->runs[out->nruns];

@@ -102,12 +102,12 @@ void isw_study_reference(int independent, int substeps, isw_study_candidate *ref
         snprintf(ref->name, sizeof ref->name, "%s:%d", isw_method_name(ref->o.method), substeps);
 }
 
-/* The kernel runs the paper's scheme on its scalar path only (as `isosweep bench` says). */
+/* The kernel runs the paper's scheme and the abs methods on its scalar path only. */
 const char *isw_study_path_name(const isw_study_candidate *c)
 {
     const isw_kopts *o = &c->o;
     if (c->independent) return "gsl-rk8pd";
-    if (o->method == ISW_METHOD_PAPER) return "scalar";
+    if (o->method == ISW_METHOD_PAPER || o->method >= ISW_METHOD_ABS1) return "scalar";
     return isw_kpath_name(isw_kpath_resolve(o->path));
 }
 

@@ -36,8 +36,8 @@ static void help(FILE *fp)
             "  --threads N     most threads in the scaling runs (default: the cores online)\n"
             "  --path P        only kernel path P (auto, scalar, generic, avx2, avx512); also\n"
             "                  the scaling runs' path (default: auto, the fastest)\n"
-            "  --method M      only method M (event, paper, event32); also the scaling runs'\n"
-            "                  method\n"
+            "  --method M      only method M (event, paper, event32; abs1..abs4, scalar\n"
+            "                  path, only when asked for); also the scaling runs' method\n"
             "                  (default: event, the converged one)\n"
             "  --passes N      interleaved scaling passes, best of each (%d): more passes make\n"
             "                  the speedup steadier on a host whose speed drifts\n"
@@ -115,7 +115,7 @@ static int parse_args(int argc, char **argv, bench_args *a)
             break;
         case 'm':
             if ((bad = -((a->method = isw_method_parse(optarg)) < 0)))
-                isw_cli_error(cmd, "--method '%s': need event, paper or event32", optarg);
+                isw_cli_error(cmd, "--method '%s': need event, paper, event32, absN", optarg);
             break;
         case 'j':
             a->json = 1;

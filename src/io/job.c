@@ -439,7 +439,8 @@ static int do_ds(isw_ini *p, isw_job *job)
 static int do_integration(isw_ini *p, isw_job *job)
 {
     /* (in isw_method's order: the word's index is the method) */
-    static const char *const methods[] = {"event", "paper", "event32", NULL};
+    static const char *const methods[] = {"event", "paper", "event32", "abs1",
+                                          "abs2",  "abs3",  "abs4",    NULL};
     isw_ini_sec *s = isw_ini_find(p, ISW_JOB_SEC_INTEGRATION);
     const isw_ini_kv *k;
     int v;
