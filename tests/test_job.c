@@ -218,6 +218,27 @@ static const bad_job bad_jobs[] = {
     {M "[scaling]\nmethod = sat1\n", ISW_ERR_PARSE, "t.job:11:", "missing key 't1'"},
     {M "[scaling]\nmethod = sat1\nt1 = 0\n", ISW_ERR_RANGE, "t.job:13:", "key 't1'"},
     {M "[scaling]\nmethod = pga\nband = 0.1:6\n", ISW_ERR_PARSE, "t.job:13:", "key 'band'"},
+    /* Sa(T1) levels and factor limits */
+    {M8 "[scaling]\nmethod = sa\n[levels]\nsa = 0.1\n", ISW_ERR_PARSE,
+     "t.job:9:", "missing key 't1'"},
+    {M8 "[scaling]\nmethod = sa\nt1 = 2\n[levels]\npga = 0.1\n", ISW_ERR_PARSE,
+     "t.job:13:", "key 'pga': only valid without [scaling] method = sa"},
+    {M8 "[scaling]\nmethod = sa\nt1 = 2\n[levels]\n", ISW_ERR_PARSE,
+     "t.job:12:", "missing key 'sa'"},
+    {M8 "[levels]\nsa = 0.1\n", ISW_ERR_PARSE, "t.job:10:", "key 'sa': only valid with [scaling]"},
+    {M8 "[scaling]\nmethod = sa\nt1 = 0\n[levels]\nsa = 0.1\n", ISW_ERR_RANGE,
+     "t.job:11:", "key 't1'"},
+    {M "[scaling]\nmax_factor = 0\n", ISW_ERR_RANGE, "t.job:12:", "key 'max_factor'"},
+    {M "[scaling]\nmin_factor = -1\n", ISW_ERR_RANGE, "t.job:12:", "key 'min_factor'"},
+    {M "[scaling]\nmin_factor = 2\nmax_factor = 1\n", ISW_ERR_RANGE,
+     "t.job:13:", "key 'max_factor': 1 is below min_factor 2"},
+    {M "[scaling]\noutside = drop\n", ISW_ERR_PARSE,
+     "t.job:12:", "key 'outside': only valid with min_factor or max_factor"},
+    {M "[scaling]\nmax_factor = 4\noutside = skip\n", ISW_ERR_PARSE,
+     "t.job:13:", "'skip' is not one of refuse|drop"},
+    /* M's levels 0.1-0.2 g span a factor 2: limits 1-1.5 leave no record room */
+    {M "[scaling]\nmin_factor = 1\nmax_factor = 1.5\n", ISW_ERR_RANGE,
+     "t.job:13:", "no record can keep its factor within 1-1.5"},
     /* case sampling */
     {"[job]\ncase_stride = 0\n" M, ISW_ERR_RANGE, "t.job:2:", "key 'case_stride'"},
     {"[job]\ncase_stride = -2\n" M, ISW_ERR_PARSE, "t.job:2:", "key 'case_stride'"},
@@ -640,6 +661,12 @@ static void test_hash(void)
         M "[scaling]\nperiods = 200\n",
         M "[scaling]\ngrid = uniform\n",
         M "[scaling]\npeak = in-step\n",
+        M "[scaling]\nmethod = sat1\nt1 = 2\n",
+        M8 "[scaling]\nmethod = sa\nt1 = 2\n[levels]\nsa = 0.1, 0.2\n",
+        M8 "[scaling]\nmethod = sa\nt1 = 2.5\n[levels]\nsa = 0.1, 0.2\n",
+        M "[scaling]\nmax_factor = 10\n",
+        M "[scaling]\nmax_factor = 10\noutside = drop\n",
+        M "[scaling]\nmin_factor = 0.1\nmax_factor = 10\n",
         "[grid a]\nlaw = variable\nC = 0\nK = 100\nh1h0 = 1.0/0.8\nmu0 = 0.005\nvd = 0.01\n"
         "[records]\nsource = synth\n[levels]\npga = 0.1, 0.2\n",
         /* the same cases in another order: a different case axis */
@@ -659,6 +686,9 @@ static void test_hash(void)
         CHECK(fresh);
         seen[nseen++] = h;
     }
+    /* outside = refuse is the default */
+    CHECK(hash_of(M "[scaling]\nmax_factor = 10\n") ==
+          hash_of(M "[scaling]\nmax_factor = 10\noutside = refuse\n"));
     /* The canonical text is what is hashed, and it is exact. */
     isw_job *job = parse_ok(M, "t.job");
     char *c = NULL;
@@ -963,8 +993,29 @@ static void test_mutations(void)
     CHECK(ok > 0); /* some mutations are harmless (a digit in a comment, say) */
 }
 
+/* Sa(T1) levels with factor limits: what the job holds. */
+static void test_sa_levels(void)
+{
+    isw_job *job = parse_ok(M8 "[scaling]\nmethod = SA\nt1 = 2.5\nmin_factor = 0.2\n"
+                               "max_factor = 40\noutside = drop\n[levels]\nsa = 0.05:0.5:0.05\n",
+                            "t.job");
+    if (!job) return;
+    CHECK(job->scaling.method == ISW_SCALE_SA && job->scaling.t1_s == 2.5);
+    CHECK(job->scaling.min_factor == 0.2 && job->scaling.max_factor == 40 &&
+          job->scaling.drop_outside == 1);
+    CHECK(job->nlevels == 10 && job->levels_g[0] == 0.05 && job->levels_g[9] == 0.5);
+    isw_job_free(job);
+    /* without limits nothing is set, and refuse is the default */
+    job = parse_ok(M, "t.job");
+    if (job)
+        CHECK(job->scaling.min_factor == 0 && job->scaling.max_factor == 0 &&
+              job->scaling.drop_outside == 0);
+    isw_job_free(job);
+}
+
 int main(void)
 {
+    test_sa_levels();
     test_bad_table();
     test_syntax_odds();
     test_defaults_and_layout();

@@ -66,6 +66,16 @@ def phi(z):
     return np.array([0.5 * erfc(-v / sqrt(2.0)) for v in np.atleast_1d(z)])
 
 
+def level_label(f):
+    """The axis label of the cube's levels: what they measure (/levels intensity_measure)."""
+    a = f["levels"].attrs
+    im = a.get("intensity_measure", b"target_pga")
+    im = im.decode() if isinstance(im, bytes) else str(im)
+    if im == "sa":
+        return "Sa(T1 = %g s, %g %% damping) (g)" % (a["period_s"], 100 * a["damping"])
+    return "PGA of each record (g)" if im == "pga" else "PGA of the target spectrum (g)"
+
+
 def case_label(f, c):
     g = f["cases"]
     law = int(g["law"][c]) if "law" in g else 0
@@ -114,7 +124,7 @@ def cmd_fragility(a):
             ax.set_ylim(-0.03, 1.03)
             ax.set_xlim(0, x[-1] * 1.02)
             ax.grid(alpha=0.3)
-            ax.set_xlabel("PGA (g)")
+            ax.set_xlabel(level_label(f))
             ax.set_ylabel("P(exceed)")
             ax.set_title("%s\n%s" % (MEASURES[m], case_label(f, c)), fontsize=7)
             if i == 0 and j == 0:

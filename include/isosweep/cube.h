@@ -1,7 +1,9 @@
 /* cube.h - the fragility cube as an HDF5 file, written once at the end of a run and read back
  * by `isosweep show` and by scripts. The dataset names are a contract (docs/cube-format.md):
  *
- *   /levels                 [level] PGA, g (dimension scale)
+ *   /levels                 [level] the intensity levels, g (dimension scale); attributes
+ *                           intensity_measure ("target_pga", "pga", "sa"), for "sa" period_s
+ *                           and damping
  *   /cases/{mass,C,K,h1,h0,mu0,r,vd,law,grid}  [case] one 1-D dataset per parameter
  *   /records/{name,scale,dt,npts,source,hash}  [record] (scale: factor at PGA 1 g); attribute
  *                           spectrum_peak: the records' spectral peak the factors were fitted with
@@ -34,7 +36,11 @@ typedef struct isw_cube_meta {
     const char *const *record_source; /* [nrecords] a path, or LIB.h5:NAME, or synth:... */
     const char *spectrum_peak;        /* "sub-steps" or "in-step" (spectrum.h); NULL: omitted */
     const char *records_generator;    /* built-in suites: model, parameters, scenarios; NULL */
-    const char *start_time;           /* ISO 8601 UTC */
+    /* What the levels measure: "target_pga" (NULL: the same), "pga" (each record's own PGA) or
+     * "sa" (each record's Sa(level_period_s) at level_damping) */
+    const char *level_measure;
+    double level_period_s, level_damping;
+    const char *start_time; /* ISO 8601 UTC */
     const char *end_time;
     int ranks;
     int threads;          /* per rank (rank 0's) */

@@ -83,9 +83,12 @@ typedef struct isw_job_scaling {
     double band_lo_s, band_hi_s; /* logls: period band (default 0.1-6 s) */
     size_t periods;              /* logls: periods in the band (default 100) */
     isw_period_grid grid;        /* logls: spacing (default log) */
-    double t1_s;                 /* sat1: the matching period; 0 otherwise */
+    double t1_s;                 /* sat1, sa: the period T1; 0 otherwise */
     isw_peak_mode peak;          /* the records' spectral peak (default ISW_PEAK_SUBSTEPS); also
                                   * the built-in suite's matching */
+
+    double min_factor, max_factor; /* limits on factor x level (scale.h); 0: none */
+    int drop_outside;              /* 1: a record outside them is dropped, 0: refused */
 } isw_job_scaling;
 
 /* Damage-state measures (ISW_MEASURE_*, ISW_NMEASURES, ISW_NDS): schema.h's ISW_MEASURE_LIST,
@@ -117,7 +120,8 @@ typedef struct isw_job {
     isw_job_target target;
     isw_job_scaling scaling;
 
-    double *levels_g; /* target PGA levels (g), strictly increasing, > 0 */
+    double *levels_g; /* levels (g), strictly increasing, > 0: the target's PGA, or each
+                       * record's Sa(T1) with scaling method sa */
     size_t nlevels;
 
     double ds[ISW_NMEASURES][ISW_NDS]; /* thresholds: m/s^2, m, m; strictly increasing */

@@ -259,7 +259,7 @@ int isw_cmd_run(int argc, char **argv)
         m.case_grid = grid;
         m.record_name = rname;
         m.record_source = rsrc;
-        m.spectrum_peak = isw_peak_mode_name(job->scaling.peak);
+        isw_run_scaling_meta(job, &m);
         m.records_generator = rgen = isw_run_records_describe(job, rank == 0);
         isw_engine_opts o = isw_engine_opts_default();
         o.out_path = out;

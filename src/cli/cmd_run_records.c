@@ -6,6 +6,7 @@
 
 #include "isosweep/reclib.h"
 #include "isosweep/recsrc.h"
+#include "isosweep/sched.h"
 #include "isosweep/spectrum.h"
 #include "isosweep/stochastic.h"
 #include "isosweep/synth.h"
@@ -54,6 +55,25 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
     return ISW_OK;
 }
 
+/* The records the factor limits keep, in order, each dropped one said on stderr by rank 0;
+ * sr's factors follow them. */
+static void keep_within_limits(const isw_job *job, isw_scale_result *sr, isw_record **recs,
+                               size_t *n)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < *n; i++) {
+        if (!sr->keep[i]) {
+            if (isw_par_rank() == 0)
+                fprintf(stderr, "isosweep: %s: [scaling] %s\n", job->path, sr->why[i]);
+            isw_record_free(recs[i]);
+            continue;
+        }
+        sr->factor[k] = sr->factor[i];
+        recs[k++] = recs[i];
+    }
+    *n = k;
+}
+
 isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
                                 isw_record ***recs_out, size_t *n_out, double **factor_out,
                                 double *misfit_pct, isw_err *err)
@@ -81,7 +101,13 @@ isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
         if (job->scaling.t1_s > 0) o.t1_s = job->scaling.t1_s;
         o.psa.zeta = job->target.damping;
         o.psa.peak = job->scaling.peak;
+        o.min_factor = job->scaling.min_factor;
+        o.max_factor = job->scaling.max_factor;
+        o.drop_outside = job->scaling.drop_outside;
+        o.level_lo_g = job->levels_g[0];
+        o.level_hi_g = job->levels_g[job->nlevels - 1];
         st = isw_scale_suite((const isw_record *const *)recs, n, tgt, &o, &sr, err);
+        if (st == ISW_OK) keep_within_limits(job, sr, recs, &n);
     }
     if (st == ISW_OK) {
         double *f = isw_alloc(n * sizeof *f);
@@ -100,6 +126,16 @@ isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths,
     isw_records_free(recs, n);
     isw_target_free(tgt);
     return st;
+}
+
+void isw_run_scaling_meta(const isw_job *job, isw_cube_meta *m)
+{
+    isw_scale_method sm = job->scaling.method;
+    m->spectrum_peak = isw_peak_mode_name(job->scaling.peak);
+    /* pga makes each record's PGA the level; logls and sat1 scale to the target at its PGA */
+    m->level_measure = sm == ISW_SCALE_SA ? "sa" : sm == ISW_SCALE_PGA ? "pga" : "target_pga";
+    m->level_period_s = sm == ISW_SCALE_SA ? job->scaling.t1_s : 0.0;
+    m->level_damping = sm == ISW_SCALE_SA ? job->target.damping : 0.0;
 }
 
 isw_status isw_run_records_generator(const isw_job *job, char **out, isw_err *err)

@@ -5,6 +5,7 @@
 
 #include <stddef.h>
 
+#include "isosweep/cube.h"
 #include "isosweep/job.h"
 #include "isosweep/record.h"
 #include "isosweep/status.h"
@@ -17,6 +18,10 @@
  * the scaling, with the record named. */
 isw_status isw_run_load_records(const isw_job *job, char **paths, size_t npaths, isw_record ***recs,
                                 size_t *n, double **factor, double *misfit_pct, isw_err *err);
+
+/* Set what the cube says of the job's scaling: m's spectrum_peak (the records' spectral peak)
+ * and level_measure, level_period_s, level_damping (what the levels measure). */
+void isw_run_scaling_meta(const isw_job *job, isw_cube_meta *m);
 
 /* For a built-in suite (source = synth), a new text (isw_free) naming its generator with its
  * parameters (and, for boore03, each record's scenario), for the cube's /records; *out NULL for

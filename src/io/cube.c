@@ -170,6 +170,30 @@ static int fsync_path(const char *path, int dir)
     return rc;
 }
 
+/* /levels with the intensity measure it holds (cube.h's isw_cube_meta). */
+static int write_levels(hid_t f, size_t nl, const double *levels_g, const isw_cube_meta *m,
+                        hid_t *keep)
+{
+    const char *im = m->level_measure ? m->level_measure : "target_pga";
+    int sa = strcmp(im, "sa") == 0;
+    char name[128];
+    if (sa)
+        snprintf(name, sizeof name,
+                 "intensity level: each record's Sa(T1), T1 = %g s, %g %% damped",
+                 m->level_period_s, 100.0 * m->level_damping);
+    else
+        snprintf(name, sizeof name, "intensity level: %s",
+                 strcmp(im, "pga") == 0 ? "each record's PGA" : "target PGA");
+    hsize_t dl = nl;
+    int rc = write_ds(f, "levels", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dl, NULL, levels_g, "g",
+                      name, keep);
+    if (!rc) rc |= attr_str(*keep, "intensity_measure", im);
+    if (!rc && sa)
+        rc |= attr_double(*keep, "period_s", m->level_period_s) |
+              attr_double(*keep, "damping", m->level_damping);
+    return rc;
+}
+
 static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const isw_cube_meta *m)
 {
     const isw_sweep_def *d = &sw->def;
@@ -185,9 +209,7 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
     }
 
     /* Labels first: they become the dimension scales of everything else. */
-    hsize_t dl = nl;
-    rc |= write_ds(f, "levels", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dl, NULL, d->levels_g, "g",
-                   "intensity level: target PGA", &s_level);
+    rc |= write_levels(f, nl, d->levels_g, m, &s_level);
     rc |= write_strings(f, "measure", ISW_NMEASURES, measure_names,
                         "response measure: peak |a_s|, peak |x|, residual x", &s_meas);
     const char *ds_names[ISW_NDS];
@@ -252,7 +274,7 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
     for (size_t r = 0; r < nr; r++)
         buf[r] = d->record_scale ? d->record_scale[r] : 1.0;
     rc |= write_ds(gr, "scale", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dr, NULL, buf, "1",
-                   "factor at PGA 1 g: level p multiplies the record (in g) by scale * p", NULL);
+                   "factor at level 1 g: level p multiplies the record (in g) by scale * p", NULL);
     for (size_t r = 0; r < nr; r++)
         buf[r] = d->dt_s ? d->dt_s[r] : 0.0;
     rc |= write_ds(gr, "dt", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dr, NULL, buf, "s",

@@ -55,8 +55,9 @@ static const char *const sec_keys[SEC_NKINDS][14] = {
     [SEC_RECORDS] = {"source", "count", "seed", "path", "include", "exclude", "format", "dt",
                      "unit", "max_pga", "model", "lowcut", "check_periods", NULL},
     [SEC_TARGET] = {"spectrum", "site_class", "design_group", "damping", "beyond_6s", "file", NULL},
-    [SEC_SCALING] = {"method", "band", "periods", "grid", "t1", "peak", NULL},
-    [SEC_LEVELS] = {"pga", "max_level", NULL},
+    [SEC_SCALING] = {"method", "band", "periods", "grid", "t1", "peak", "min_factor", "max_factor",
+                     "outside", NULL},
+    [SEC_LEVELS] = {"pga", "max_level", "sa", NULL},
 #define ISW_X_(id, key, ...) key,
     [SEC_DS] = {ISW_MEASURE_LIST(ISW_X_) NULL},
 #undef ISW_X_
@@ -1286,9 +1287,27 @@ static int do_target(parser *p, isw_job *job)
     return 1;
 }
 
+/* [scaling] min_factor, max_factor, outside: limits on every analysis's factor (scale.h). */
+static int do_factor_limits(parser *p, const section *s, isw_job_scaling *c)
+{
+    static const char *const outside[] = {"refuse", "drop", NULL};
+    const kv *k;
+    int v;
+    if ((k = get(s, "min_factor")) && !get_number_in(p, s, k, 0, 1, 1e6, &c->min_factor)) return 0;
+    if ((k = get(s, "max_factor")) && !get_number_in(p, s, k, 0, 1, 1e6, &c->max_factor)) return 0;
+    if (k && c->min_factor > c->max_factor)
+        return fail_kv(p, ISW_ERR_RANGE, s, k, "%s is below min_factor %g", k->val, c->min_factor);
+    if (!(k = get(s, "outside"))) return 1;
+    if (!c->min_factor && !c->max_factor)
+        return fail_kv(p, ISW_ERR_PARSE, s, k, "only valid with min_factor or max_factor");
+    if ((v = get_word(p, s, k, outside)) < 0) return 0;
+    c->drop_outside = v;
+    return 1;
+}
+
 static int do_scaling(parser *p, isw_job *job)
 {
-    static const char *const methods[] = {"logls", "pga", "sat1", NULL};
+    static const char *const methods[] = {"logls", "pga", "sat1", "sa", NULL};
     static const char *const grids[] = {"log", "uniform", NULL};
     static const char *const peaks[] = {"sub-steps", "in-step", NULL}; /* isw_peak_mode order */
     section *s = find_sec(p, SEC_SCALING);
@@ -1311,14 +1330,16 @@ static int do_scaling(parser *p, isw_job *job)
         if ((v = get_word(p, s, k, methods)) < 0) return 0;
         c->method = (isw_scale_method)v;
     }
+    if (!do_factor_limits(p, s, c)) return 0;
     if (c->method != ISW_SCALE_LOGLS) {
         if (!forbid(p, s, "band", "with method = logls") ||
             !forbid(p, s, "periods", "with method = logls") ||
             !forbid(p, s, "grid", "with method = logls"))
             return 0;
     }
-    if (c->method != ISW_SCALE_SAT1 && !forbid(p, s, "t1", "with method = sat1")) return 0;
-    if (c->method == ISW_SCALE_SAT1) {
+    int by_t1 = c->method == ISW_SCALE_SAT1 || c->method == ISW_SCALE_SA;
+    if (!by_t1 && !forbid(p, s, "t1", "with method = sat1 or sa")) return 0;
+    if (by_t1) {
         if (!require(p, s, "t1", &k, "(the period of Sa(T1), s)") ||
             !get_number_in(p, s, k, 0, 1, 100, &c->t1_s))
             return 0;
@@ -1356,16 +1377,37 @@ static int do_scaling(parser *p, isw_job *job)
     return 1;
 }
 
+/* The factor limits must leave room for a record over the levels: max/min >= hi/lo. */
+static int check_factor_span(parser *p, const isw_job *job)
+{
+    const isw_job_scaling *c = &job->scaling;
+    double lo = job->levels_g[0], hi = job->levels_g[job->nlevels - 1];
+    if (!(c->min_factor > 0 && c->max_factor > 0) || c->max_factor * lo >= c->min_factor * hi)
+        return 1;
+    section *s = find_sec(p, SEC_SCALING);
+    return fail_kv(p, ISW_ERR_RANGE, s, get(s, "max_factor"),
+                   "no record can keep its factor within %g-%g at every level %g-%g g (a "
+                   "record's factor at the highest level is %g times that at the lowest)",
+                   c->min_factor, c->max_factor, lo, hi, hi / lo);
+}
+
 static int do_levels(parser *p, isw_job *job)
 {
     section *s = find_sec(p, SEC_LEVELS);
     const kv *k;
     dlist l;
+    int sa = job->scaling.method == ISW_SCALE_SA; /* the levels are each record's Sa(T1) */
+    const char *key = sa ? "sa" : "pga";
     if (!s) return fail_at(p, ISW_ERR_PARSE, 1, "missing section [levels] (pga = 0.01:1.00:0.01)");
     const kv *km = get(s, "max_level");
     double maxl = ISW_JOB_MAX_LEVEL_G;
     if (km && !get_number_in(p, s, km, 0, 1, 1000, &maxl)) return 0;
-    if (!require(p, s, "pga", &k, "(target PGA levels, g)") || !parse_list(p, s, k, &l)) return 0;
+    if (!forbid(p, s, sa ? "pga" : "sa",
+                sa ? "without [scaling] method = sa (with it the levels are Sa(T1): sa = ...)"
+                   : "with [scaling] method = sa (the levels are then each record's Sa(T1))") ||
+        !require(p, s, key, &k, sa ? "(Sa(T1) levels, g)" : "(target PGA levels, g)") ||
+        !parse_list(p, s, k, &l))
+        return 0;
     job->levels_g = l.v;
     job->nlevels = l.n;
     if (!list_min(p, s, k, &l, 1, "level")) return 0;
@@ -1379,7 +1421,7 @@ static int do_levels(parser *p, isw_job *job)
                        "levels up to %.15g g exceed %g g: levels are in g, not percent of g "
                        "(10 %% of g is 0.1); max_level = G allows more",
                        l.v[l.n - 1], maxl);
-    return 1;
+    return check_factor_span(p, job);
 }
 
 static int do_ds(parser *p, isw_job *job)
@@ -1573,6 +1615,12 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
     sb_printf(&b, "\noutput %d %zu\n", job->keep_peaks, job->cases_per_item);
     if (job->case_stride > 1) /* only then: the hashes of unsampled jobs stay what they were */
         sb_printf(&b, "sample %zu %zu %zu\n", job->case_stride, job->case_offset, job->ncases_full);
+    if (c->min_factor > 0 || c->max_factor > 0) { /* only then, as the sample */
+        sb_printf(&b, "factor_limits %d", c->drop_outside);
+        sb_num(&b, c->min_factor);
+        sb_num(&b, c->max_factor);
+        sb_printf(&b, "\n");
+    }
     if (b.nomem) {
         isw_free(b.s);
         return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", job->path);

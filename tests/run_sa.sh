@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# run_sa.sh - `isosweep run` with [scaling] method = sa: the levels are each record's Sa(T1).
+# The records, scaled as the sweep scales them (the cube's /records/scale x level), have
+# Sa(T1) equal to the level to 1e-6, computed afresh by `isosweep records spectrum` from the
+# scaled samples; the cube's /levels says which intensity measure it holds; factor limits
+# refuse (naming the record, the factor and the limit) or drop records; bad keys give
+# file:line messages.
+set -euo pipefail
+bin=${ISW_BIN:?}
+py=/usr/bin/python3
+$py -c 'import h5py, numpy' 2>/dev/null || { echo "skip: no h5py/numpy"; exit 77; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+die() { echo "FAIL: $*" >&2; exit 1; }
+
+# Three records of different shapes (two columns: t in s, acc in g).
+mkdir "$tmp/rec"
+$py - "$tmp/rec" <<'PY'
+import sys, numpy as np
+d = sys.argv[1]
+rng = np.random.default_rng(5)
+dt, n = 0.01, 2000
+t = np.arange(n) * dt
+env = (t / 3) ** 2 * np.exp(-t / 3 + 2) / 4
+for k in range(3):
+    a = np.zeros(n)
+    for f in rng.uniform(0.2, 8, 40):
+        a += np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)) / (1 + f) * (k + 1)
+    a *= env * 0.05 / max(1e-9, np.abs(a * env).max()) * (1 + k)
+    np.savetxt(f"{d}/r{k}.txt", np.c_[t, a], fmt="%.17g")
+PY
+
+job() { # NAME SCALING_LINES LEVELS_LINE
+  cat > "$tmp/$1.job" <<JOB
+[job]
+name = $1
+[grid g]
+C = 50
+K = 200
+h1h0 = 1.0/0.8
+mu0 = 0.05
+r = 0.01
+[records]
+source = files
+path = rec
+[scaling]
+$2
+[levels]
+$3
+JOB
+}
+
+# 1. Sa(T1) levels: each scaled record's Sa(T1) is the level.
+job sa $'method = sa\nt1 = 1.5' 'sa = 0.1, 0.35, 1.2'
+"$bin" run "$tmp/sa.job" -o "$tmp/sa.h5" --quiet --threads 1 || die "sa run failed"
+$py - "$tmp" "$bin" <<'PY'
+import sys, json, subprocess, h5py, numpy as np
+d, b = sys.argv[1:]
+f = h5py.File(f"{d}/sa.h5", "r")
+lv = f["levels"]
+assert lv.attrs["intensity_measure"] in ("sa", b"sa"), dict(lv.attrs)
+assert abs(lv.attrs["period_s"] - 1.5) < 1e-15 and abs(lv.attrs["damping"] - 0.05) < 1e-15
+assert lv.attrs["units"] in ("g", b"g")
+names = [x.decode() if isinstance(x, bytes) else x for x in f["records/name"][:]]
+scale = f["records/scale"][:]
+worst = 0.0
+for i, nm in enumerate(names):
+    rec = np.loadtxt(f"{d}/rec/{nm}.txt")
+    for p in lv[:]:
+        out = f"{d}/scaled.txt"
+        np.savetxt(out, np.c_[rec[:, 0], rec[:, 1] * (scale[i] * p)], fmt="%.17g")
+        js = json.loads(subprocess.run([b, "records", "spectrum", "--record", out, "--periods",
+                                        "1.5", "--json"], check=True, capture_output=True,
+                                       text=True).stdout)
+        sa = js["psa_g"][0]
+        worst = max(worst, abs(sa / p - 1))
+        assert abs(sa / p - 1) < 1e-6, (nm, p, sa)
+print(f"Sa(1.5 s) of {len(names)} scaled records x {len(lv)} levels: worst |Sa/level - 1| = {worst:.2e}")
+PY
+
+# The same records fitted to the spectrum keep the target PGA as their measure.
+job pg 'method = logls' 'pga = 0.1, 0.35'
+"$bin" run "$tmp/pg.job" -o "$tmp/pg.h5" --quiet --threads 1 || die "logls run failed"
+$py -c "
+import h5py, sys; a = h5py.File('$tmp/pg.h5')['levels'].attrs
+assert a['intensity_measure'] in ('target_pga', b'target_pga') and 'period_s' not in a, dict(a)"
+
+# 2. Factor limits. The factors at level 1 g from the first run.
+read -r fmin fmax <<<"$($py -c "
+import h5py; s = h5py.File('$tmp/sa.h5')['records/scale'][:]; print(s.min(), s.max())")"
+mid=$($py -c "print($fmin + $fmax)") # at level 2 g: between the smallest and largest factor
+job refuse "method = sa"$'\n'"t1 = 1.5"$'\n'"max_factor = $mid" 'sa = 1.5, 2'
+if "$bin" run "$tmp/refuse.job" -o "$tmp/refuse.h5" --quiet --threads 1 2> "$tmp/refuse.err"; then
+  die "a record above max_factor was not refused"
+fi
+grep -q "record r[0-9] is refused: factor [0-9.e+]* at level 2 g is above max_factor" \
+  "$tmp/refuse.err" || die "refusal message: $(cat "$tmp/refuse.err")"
+[ ! -e "$tmp/refuse.h5" ] || die "a refused run wrote a cube"
+job drop "method = sa"$'\n'"t1 = 1.5"$'\n'"max_factor = $mid"$'\n'"outside = drop" 'sa = 1.5, 2'
+"$bin" run "$tmp/drop.job" -o "$tmp/drop.h5" --quiet --threads 1 2> "$tmp/drop.err" ||
+  die "drop run failed: $(cat "$tmp/drop.err")"
+grep -q "drop.job: \[scaling\] record r[0-9] dropped: factor" "$tmp/drop.err" ||
+  die "drop message: $(cat "$tmp/drop.err")"
+$py - "$tmp" "$mid" <<'PY'
+import sys, h5py
+d, mid = sys.argv[1], float(sys.argv[2])
+a, b = h5py.File(f"{d}/sa.h5"), h5py.File(f"{d}/drop.h5")
+full = dict(zip(a["records/name"][:], a["records/scale"][:]))
+kept = dict(zip(b["records/name"][:], b["records/scale"][:]))
+assert 1 <= len(kept) < len(full), (kept, full)
+for n, s in full.items():
+    assert (n in kept) == (s * 2 <= mid), (n, s, mid)
+    if n in kept: assert kept[n] == s
+assert b["counts"].attrs["nrecords"] == len(kept)
+print(f"max_factor {mid:.4g} at level 2 g: kept {len(kept)} of {len(full)} records")
+PY
+
+# 3. Bad keys: file:line.
+job bad1 $'method = sa\nt1 = 1.5' 'pga = 0.1'
+"$bin" check --no-estimate "$tmp/bad1.job" 2> "$tmp/e1" && die "pga levels with method = sa"
+grep -q "bad1.job:16: \[levels\] key 'pga': only valid without \[scaling\] method = sa" "$tmp/e1" ||
+  die "bad1: $(cat "$tmp/e1")"
+job bad2 $'method = sa\nt1 = 1.5\noutside = drop' 'sa = 0.1'
+"$bin" check --no-estimate "$tmp/bad2.job" 2> "$tmp/e2" && die "outside without limits"
+grep -q "bad2.job:15: \[scaling\] key 'outside'" "$tmp/e2" || die "bad2: $(cat "$tmp/e2")"
+job bad3 $'method = sa\nt1 = 1.5\nmin_factor = 1\nmax_factor = 3' 'sa = 0.1, 0.5'
+"$bin" check --no-estimate "$tmp/bad3.job" 2> "$tmp/e3" && die "limits narrower than the levels"
+grep -q "bad3.job:16: \[scaling\] key 'max_factor': no record can keep" "$tmp/e3" ||
+  die "bad3: $(cat "$tmp/e3")"
+echo "ok"
