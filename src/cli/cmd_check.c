@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "isosweep/job.h"
+#include "isosweep/progress.h"
 #include "isosweep/reclib.h"
 #include "isosweep/recsrc.h"
 #include "isosweep/sweep.h"
@@ -70,6 +71,7 @@ static isw_status estimate_seconds(const isw_job *job, char **paths, size_t npat
             double t1 = isw_now_s();
             st = isw_sweep_run_analyses(&sw, item, 0, a, sets, scales, res, vals, err);
             tsum += isw_now_s() - t1;
+            isw_progress_report("timing a sample of the work items", (double)k + 1, (double)ns);
             nan += a;
             nsample++;
         }

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "isosweep/progress.h"
 #include "isosweep/reclib.h"
 #include "isosweep/recsrc.h"
 #include "isosweep/sched.h"
@@ -38,6 +39,7 @@ static isw_status load(const isw_job *job, char **paths, size_t npaths, isw_reco
         for (size_t i = 0; i < npaths && st == ISW_OK; i++) {
             st = isw_record_load(paths[i], &jr->opts, &recs[i], err);
             n += st == ISW_OK;
+            isw_progress_report("reading records", (double)i + 1, (double)npaths);
         }
     } else {
         char *spec = isw_recsrc_job_spec(job);

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_progress.h"
 #include "isosweep_version.h"
 
 typedef struct command {
@@ -29,14 +30,17 @@ static const command commands[] = {
 
 static void usage(FILE *fp)
 {
-    fprintf(fp, "usage: isosweep [--help] [--version] COMMAND [ARGS]\n\n"
+    fprintf(fp, "usage: isosweep [--help] [--version] [--progress|--no-progress] COMMAND [ARGS]\n\n"
                 "Parameter sweeps of a vertical spring - viscous damper - Coulomb friction\n"
                 "isolation system: stick-slip time histories, fragility cubes, optimisation.\n\n"
                 "commands:\n");
     for (size_t i = 0; i < NCOMMANDS; i++)
         fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].help);
     fprintf(fp, "  %-10s %s\n", "help", "this text, or 'help COMMAND' for a command's options");
-    fprintf(fp, "\n'isosweep COMMAND --help' describes each command.\n");
+    fprintf(fp, "\n'isosweep COMMAND --help' describes each command. Commands that can take\n"
+                "long (records synth, check, ...) show their progress on stderr when it is a\n"
+                "terminal; --progress shows it always (one line every 5 s when not a terminal),\n"
+                "--no-progress never. run has its own (--progress SECONDS, --quiet).\n");
 }
 
 static const command *find(const char *name)
@@ -48,9 +52,12 @@ static const command *find(const char *name)
 
 int main(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"help", no_argument, NULL, 'h'}, {"version", no_argument, NULL, 'V'}, {NULL, 0, NULL, 0}};
-    int c;
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"version", no_argument, NULL, 'V'},
+                                         {"progress", no_argument, NULL, 'p'},
+                                         {"no-progress", no_argument, NULL, 'q'},
+                                         {NULL, 0, NULL, 0}};
+    int c, progress = -1;
     while ((c = getopt_long(argc, argv, "+hV", opts, NULL)) != -1) {
         switch (c) {
         case 'h':
@@ -59,6 +66,10 @@ int main(int argc, char **argv)
         case 'V':
             printf("isosweep %s (%s)\n", ISW_VERSION, ISW_GIT_REV);
             return ISW_EXIT_OK;
+        case 'p':
+        case 'q':
+            progress = c == 'p';
+            break;
         default:
             usage(stderr);
             return ISW_EXIT_USAGE;
@@ -68,6 +79,7 @@ int main(int argc, char **argv)
         usage(stderr);
         return ISW_EXIT_USAGE;
     }
+    isw_cli_progress_init(progress);
     const char *name = argv[optind];
     if (strcmp(name, "help") == 0) {
         if (optind + 1 < argc) {

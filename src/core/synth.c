@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "isosweep/progress.h"
 #include "isosweep/units.h"
 
 /* ---- PRNG: splitmix64 seeds xoshiro256** (Blackman & Vigna), integer-only, portable ---- */
@@ -125,7 +126,8 @@ void isw_synth_free_suite(isw_record **recs, size_t n)
 
 typedef struct gen {
     const isw_synth_opts *o;
-    const isw_target *tgt;           /* borrowed */
+    size_t made;           /* records generated so far, regenerations included (for the progress) */
+    const isw_target *tgt; /* borrowed */
     size_t nfft, nbin, nctrl, kband; /* the band grid is ctrl_p[kband .. kband + nper - 1] */
     double *s;                       /* [nfft] work signal (fftw_malloc) */
     fftw_complex *spec;              /* [nbin] */
@@ -803,6 +805,8 @@ static isw_status make_one(gen *g, size_t i, unsigned att0, unsigned *att_used, 
     isw_status st =
         isw_record_create(name, "isosweep records synth", o->dt_s, g->x, o->npts, slot, err);
     if (st != ISW_OK) return st;
+    if (++g->made <= o->count) /* (regenerations for the suite mean come after the count) */
+        isw_progress_report("matching records to the target", (double)g->made, (double)o->count);
     double *bp = g->band_psa + i * g->nb;
     st = isw_psa_compute(g->x, o->npts, o->dt_s, g->band_p, g->nb, &g->psa, bp, err);
     if (st == ISW_OK && nlong)
