@@ -146,9 +146,27 @@ target_include_directories(isw_bench_kstep PRIVATE ${PROJECT_BINARY_DIR}/generat
 isw_kernel_inside(isw_bench_kstep)
 target_link_libraries(isw_bench_kstep PRIVATE isw_core isw_flags)
 
-install(TARGETS isosweep RUNTIME DESTINATION bin)
-install(DIRECTORY include/isosweep DESTINATION include)
-install(PROGRAMS tools/isw_plot.py DESTINATION share/isosweep) # found by isosweep report
+# The man page, from the commands' own help texts (tools/mkman runs the binary just built).
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/man/isosweep.1
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
+  COMMAND sh ${PROJECT_SOURCE_DIR}/tools/mkman $<TARGET_FILE:isosweep>
+    ${PROJECT_BINARY_DIR}/man/isosweep.1
+  DEPENDS isosweep ${PROJECT_SOURCE_DIR}/tools/mkman COMMENT "man page isosweep.1" VERBATIM)
+add_custom_target(isw_man ALL DEPENDS ${PROJECT_BINARY_DIR}/man/isosweep.1)
+
+# The install: the program, its man page, the user docs, the example jobs and the plotting
+# tools. No headers and no library: the layers' static libraries are the program's insides,
+# not an API anyone is promised (the program and the HDF5 cube are the interface).
+include(GNUInstallDirs)
+install(TARGETS isosweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_BINARY_DIR}/man/isosweep.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs FILES_MATCHING PATTERN "*.md")
+install(DIRECTORY jobs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/isosweep/jobs
+  FILES_MATCHING PATTERN "*.job")
+# report finds isw_plot.py at BINDIR/../share/isosweep (cmd_report.c)
+install(PROGRAMS tools/isw_plot.py tools/plot_spectra.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/isosweep)
 
 # Tests: every tests/test_<name>.c is a unit test executable (label unit); tests/*.cmake
 # register anything else (script tests, MPI tests, slow tests) with the helpers below.
