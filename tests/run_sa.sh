@@ -78,6 +78,20 @@ for i, nm in enumerate(names):
 print(f"Sa(1.5 s) of {len(names)} scaled records x {len(lv)} levels: worst |Sa/level - 1| = {worst:.2e}")
 PY
 
+# `records scale --method sa` gives the run's factors (9 digits).
+"$bin" records scale --records "$tmp/rec" --method sa --t1 1.5 --json > "$tmp/scale.json" ||
+  die "records scale --method sa"
+$py - "$tmp" <<'PY'
+import sys, json, h5py
+d = sys.argv[1]
+js = json.load(open(f"{d}/scale.json"))
+assert js["method"] == "sa", js["method"]
+f = h5py.File(f"{d}/sa.h5", "r")
+cube = dict(zip([n.decode() for n in f["records/name"][:]], f["records/scale"][:]))
+for r in js["records"]:
+    assert abs(r["factor"] / cube[r["name"]] - 1) < 1e-8, (r, cube)
+PY
+
 # The same records fitted to the spectrum keep the target PGA as their measure.
 job pg 'method = logls' 'pga = 0.1, 0.35'
 "$bin" run "$tmp/pg.job" -o "$tmp/pg.h5" --quiet --threads 1 || die "logls run failed"
@@ -127,4 +141,19 @@ job bad3 $'method = sa\nt1 = 1.5\nmin_factor = 1\nmax_factor = 3' 'sa = 0.1, 0.5
 "$bin" check --no-estimate "$tmp/bad3.job" 2> "$tmp/e3" && die "limits narrower than the levels"
 grep -q "bad3.job:16: \[scaling\] key 'max_factor': no record can keep" "$tmp/e3" ||
   die "bad3: $(cat "$tmp/e3")"
+# 4. The secant period that T1 is usually set to: `forces --secant D` against the force curve.
+"$bin" forces --K 200 --mu0 0.05 --C 50 --secant 0.25 > "$tmp/sec.csv" || die "forces --secant"
+"$bin" forces --K 200 --mu0 0.05 --C 50 --xmax 0.25 --n 3 > "$tmp/f.csv" 2> /dev/null
+$py - "$tmp" <<'PY'
+import sys, csv, math
+d = sys.argv[1]
+sec = next(csv.DictReader(open(f"{d}/sec.csv")))
+row = list(csv.DictReader(open(f"{d}/f.csv")))[-1]  # x = +0.25 m
+assert float(row["x_m"]) == 0.25
+f = abs(float(row["fsh_kn"])) + float(row["ff_kn"])
+t = 2 * math.pi * math.sqrt(300 / (f / 0.25))
+assert abs(float(sec["f_kn"]) / f - 1) < 1e-8 and abs(float(sec["tsec_s"]) / t - 1) < 1e-8, (sec, f, t)
+assert 1.0 < t < 6.0, t  # a friction isolator's period
+print(f"secant at 0.25 m: {f:.4g} kN, T = {t:.4g} s")
+PY
 echo "ok"

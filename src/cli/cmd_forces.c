@@ -9,13 +9,28 @@
 static void help(FILE *fp)
 {
     fprintf(fp,
-            "usage: isosweep forces [ISOLATOR OPTIONS] [--xmax M] [--n N]\n\n"
+            "usage: isosweep forces [ISOLATOR OPTIONS] [--xmax M] [--n N] [--secant D]\n\n"
             "Prints CSV columns x_m, fsh_kn, ff_kn, mu, n_kn for x in [-xmax, xmax]\n"
             "(Figure 13 of the paper). On stderr, the smallest F_sh - F_f off-centre:\n"
             "positive for the variable law means the spring always beats friction.\n\n"
             "  --xmax M      half range of x, m (1.0)\n"
-            "  --n N         number of points, >= 2 (201)\n\n%s",
+            "  --n N         number of points, >= 2 (201)\n"
+            "  --secant D    instead: CSV d_m, f_kn, ksec_kn_m, tsec_s: the force\n"
+            "                |F_sh(D)| + F_f(D) at displacement D > 0 (m), the secant stiffness\n"
+            "                F/D and the period 2 pi sqrt(mass/ksec), e.g. a job's T1\n\n%s",
             isw_cli_iso_help());
+}
+
+/* The isolator's secant at displacement d: at a peak the velocity is zero (no damper force)
+ * and friction acts with the spring, towards the centre. */
+static int secant(const isw_iso *p, double d)
+{
+    double f = fabs(isw_spring_fsh_kn(p->k_kn_m, p->h1_m, p->h0_m, d)) +
+               isw_friction_mu(p, d, NULL) * isw_normal_kn(p, d);
+    double k = f / d;
+    printf("d_m,f_kn,ksec_kn_m,tsec_s\n%.9g,%.9g,%.9g,%.9g\n", d, f, k,
+           2.0 * 3.14159265358979323846 * sqrt(p->mass_t / k));
+    return ISW_EXIT_OK;
 }
 
 int isw_cmd_forces(int argc, char **argv)
@@ -23,10 +38,11 @@ int isw_cmd_forces(int argc, char **argv)
     static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
                                          {"xmax", required_argument, NULL, 'x'},
                                          {"n", required_argument, NULL, 'n'},
+                                         {"secant", required_argument, NULL, 's'},
                                          ISW_CLI_ISO_LONGOPTS,
                                          {NULL, 0, NULL, 0}};
     isw_iso p = isw_iso_default();
-    double xmax = 1.0;
+    double xmax = 1.0, d = 0.0;
     long n = 201;
     int law_seen = 0, c, idx = 0;
     while ((c = getopt_long(argc, argv, "h", opts, &idx)) != -1) {
@@ -35,6 +51,12 @@ int isw_cmd_forces(int argc, char **argv)
             return ISW_EXIT_OK;
         } else if (c == 'x') {
             if (isw_cli_double("forces", "xmax", optarg, &xmax) != 0) return ISW_EXIT_USAGE;
+        } else if (c == 's') {
+            if (isw_cli_double("forces", "secant", optarg, &d) != 0) return ISW_EXIT_USAGE;
+            if (!(d > 0.0)) {
+                isw_cli_error("forces", "--secant %g: the displacement must be > 0 m", d);
+                return ISW_EXIT_USAGE;
+            }
         } else if (c == 'n') {
             if (isw_cli_long("forces", "n", optarg, &n) != 0) return ISW_EXIT_USAGE;
         } else if (c >= 1000) {
@@ -59,6 +81,7 @@ int isw_cmd_forces(int argc, char **argv)
         isw_cli_error("forces", "%s", err.msg);
         return ISW_EXIT_USAGE;
     }
+    if (d > 0.0) return secant(&p, d);
     double margin = INFINITY, at = 0.0;
     printf("x_m,fsh_kn,ff_kn,mu,n_kn\n");
     for (long i = 0; i < n; i++) {

@@ -369,11 +369,11 @@ static void scale_help(FILE *fp)
         "  --records SPEC  a folder of two-column files, LIB.h5, LIB.h5:NAME, a file, or a\n"
         "                  comma list of these (repeatable)\n"
         "  --method M      logls: least squares of ln(target/PSA) over the band (default);\n"
-        "                  pga: target PGA / record PGA; sat1: target Sa(T1) / PSA(T1)\n"
+        "                  pga: target PGA/PGA; sat1: target Sa(T1)/PSA(T1); sa: 1 g/PSA(T1)\n"
         "  --band A:B      period band of the fit and the misfit, s (0.1:6)\n"
         "  --nper N        periods in the band (100)\n"
         "  --grid G        log (default) or uniform spacing of those periods\n"
-        "  --t1 S          period for --method sat1 (1.0)\n"
+        "  --t1 S          period for --method sat1 and sa (1.0)\n"
         "  --json          everything as JSON (with the spectra, for tools/plot_spectra.py)\n"
         "  --plot-periods SPEC  with --json: also a \"plot\" object with the target and the\n"
         "                  scaled spectra (and their mean) on this grid, e.g. 0.05:10:150log\n\n"
@@ -447,7 +447,7 @@ static int cmd_scale(int argc, char **argv)
         } else if (c == 'm') {
             int m = isw_scale_method_parse(optarg);
             if (m < 0) {
-                isw_cli_error(cmd, "--method: '%s' is not logls, pga or sat1", optarg);
+                isw_cli_error(cmd, "--method: '%s' is not logls, pga, sat1 or sa", optarg);
                 rc = ISW_EXIT_USAGE;
                 goto out;
             }
@@ -517,7 +517,7 @@ static int cmd_scale(int argc, char **argv)
         rc = isw_cli_exit_for(st);
         goto out;
     }
-    static const char *methods[] = {"logls", "pga", "sat1"};
+    static const char *methods[] = {"logls", "pga", "sat1", "sa"}; /* isw_scale_method order */
     double fsum = 0, pmin = INFINITY, pmax = 0;
     for (size_t i = 0; i < res->nrec; i++) {
         fsum += res->factor[i];
