@@ -2,9 +2,10 @@
 # run_sa.sh - `isosweep run` with [scaling] method = sa: the levels are each record's Sa(T1).
 # The records, scaled as the sweep scales them (the cube's /records/scale x level), have
 # Sa(T1) equal to the level to 1e-6, computed afresh by `isosweep records spectrum` from the
-# scaled samples; the cube's /levels says which intensity measure it holds; factor limits
-# refuse (naming the record, the factor and the limit) or drop records; bad keys give
-# file:line messages.
+# scaled samples; `records scale --method sa` gives the same factors; the cube's /levels says
+# which intensity measure it holds, and show says it; factor limits refuse (naming the record,
+# the factor and the limit) or drop records; bad keys give file:line messages; `forces
+# --secant` (a design's T1) agrees with the force curve.
 set -euo pipefail
 bin=${ISW_BIN:?}
 py=/usr/bin/python3
@@ -98,6 +99,14 @@ job pg 'method = logls' 'pga = 0.1, 0.35'
 $py -c "
 import h5py, sys; a = h5py.File('$tmp/pg.h5')['levels'].attrs
 assert a['intensity_measure'] in ('target_pga', b'target_pga') and 'period_s' not in a, dict(a)"
+
+# show names the measure of the levels.
+"$bin" show "$tmp/sa.h5" --case 0 --curves --pga 1.2 > "$tmp/show.txt" || die "show"
+grep -q '^  Sa(T1) 1.2 g, 3 records' "$tmp/show.txt" && grep -q '^  Sa(T1) (g) ' "$tmp/show.txt" ||
+  die "show of an Sa(T1) cube: $(head -20 "$tmp/show.txt")"
+"$bin" show "$tmp/pg.h5" --case 0 --curves --pga 0.35 > "$tmp/show2.txt" || die "show pg"
+grep -q '^  PGA 0.35 g, 3 records' "$tmp/show2.txt" && grep -q '^  PGA (g) ' "$tmp/show2.txt" ||
+  die "show of a PGA cube: $(head -20 "$tmp/show2.txt")"
 
 # 2. Factor limits. The factors at level 1 g from the first run.
 read -r fmin fmax <<<"$($py -c "

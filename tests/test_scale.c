@@ -153,6 +153,10 @@ static void test_against_sat1(isw_record **recs, const isw_target *tgt)
         for (size_t i = 0; i < NREC; i++)
             CHECK_REL(b->factor[i], a->factor[i] * ratio, 1e-12);
         CHECK(a->nkept == NREC && b->nkept == NREC);
+        /* sa's misfit is against the target's shape at Sa(T1) = 1 g: sat1's misfit */
+        CHECK_REL(b->misfit_max_pct, a->misfit_max_pct, 1e-9);
+        CHECK_REL(b->misfit_mean_pct, a->misfit_mean_pct, 1e-9);
+        CHECK_REL(b->target_g[0] * isw_target_sa_g(tgt, 1.2), a->target_g[0], 1e-12);
     }
     isw_scale_result_free(a);
     isw_scale_result_free(b);

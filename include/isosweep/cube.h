@@ -80,6 +80,7 @@ typedef struct isw_cube {
     char *version, *git_rev, *job_hash, *start_time, *end_time, *topology, *method;
     char *job_text, *binding;
     char *spectrum_peak; /* /records attribute; NULL in cubes without it */
+    char *level_measure; /* /levels intensity_measure ("target_pga", "pga", "sa"); NULL: none */
 } isw_cube;
 
 /* Open and read a cube. ISW_ERR_IO (not HDF5, cannot open), ISW_ERR_PARSE (a contract name is

@@ -55,7 +55,8 @@ isw_scale_opts isw_scale_opts_default(void);
 typedef struct isw_scale_result {
     size_t nrec, nper;
     double *period_s;      /* [nper] band grid */
-    double *target_g;      /* [nper] target Sa */
+    double *target_g;      /* [nper] target Sa; ISW_SCALE_SA: scaled to Sa(T1) = 1 g (NaN
+                            * where the target has no Sa(T1)) */
     double *psa_g;         /* [nrec * nper] unscaled PSA, one row per record */
     double *factor;        /* [nrec] */
     double *pga_g;         /* [nrec] unscaled PGA */

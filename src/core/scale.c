@@ -170,6 +170,15 @@ static isw_status apply_limits(const isw_record *rec, size_t i, const isw_scale_
     return r->why[i] ? ISW_OK : isw_err_set(err, ISW_ERR_NOMEM, "scaling: out of memory");
 }
 
+/* ISW_SCALE_SA: the factors bring every record to Sa(T1) = 1 g, so the suite mean compares
+ * with the target scaled to Sa(T1) = 1 g (its shape); NaN where the target has no Sa(T1). */
+static void sa_shape_target(const isw_target *tgt, double t1_s, isw_scale_result *r)
+{
+    double at1 = isw_target_sa_g(tgt, t1_s);
+    for (size_t j = 0; j < r->nper; j++)
+        r->target_g[j] = at1 > 0.0 ? r->target_g[j] / at1 : NAN;
+}
+
 isw_status isw_scale_suite(const isw_record *const *recs, size_t nrec, const isw_target *tgt,
                            const isw_scale_opts *o, isw_scale_result **out, isw_err *err)
 {
@@ -217,6 +226,7 @@ isw_status isw_scale_suite(const isw_record *const *recs, size_t nrec, const isw
                          "scaling: every record is outside the factor limits (%s)", r->why[0]);
         goto done;
     }
+    if (o->method == ISW_SCALE_SA) sa_shape_target(tgt, o->t1_s, r);
     double sum = 0.0;
     r->misfit_max_pct = -1.0;
     for (size_t j = 0; j < np; j++) {
@@ -229,6 +239,7 @@ isw_status isw_scale_suite(const isw_record *const *recs, size_t nrec, const isw
         }
     }
     r->misfit_mean_pct = sum / (double)np;
+    if (isnan(sum)) r->misfit_max_pct = NAN; /* a target without Sa(T1) */
 done:
     if (st == ISW_OK) {
         *out = r;

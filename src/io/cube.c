@@ -567,6 +567,17 @@ static double read_attr_num(hid_t loc, const char *name, double dflt)
     return v;
 }
 
+/* /levels' intensity_measure attribute, or NULL (cubes written before it). */
+static char *read_level_measure(reader *r)
+{
+    hid_t d = H5Dopen2(r->f, "levels", H5P_DEFAULT);
+    char *im = d >= 0 && H5Aexists(d, "intensity_measure") > 0
+                   ? read_text(r, d, "intensity_measure", 1)
+                   : NULL;
+    if (d >= 0) H5Dclose(d);
+    return im;
+}
+
 isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
 {
     *out = NULL;
@@ -618,6 +629,7 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
         goto out;
     }
     read_ds(&r, "levels", H5T_NATIVE_DOUBLE, nl, c->levels_g);
+    c->level_measure = read_level_measure(&r);
     for (int p = 0; p < ISW_NISO_PARAMS; p++) {
         char name[64];
         snprintf(name, sizeof name, "cases/%s", isw_iso_param_key(p));
@@ -722,6 +734,7 @@ void isw_cube_free(isw_cube *c)
     isw_free(c->job_text);
     isw_free(c->binding);
     isw_free(c->spectrum_peak);
+    isw_free(c->level_measure);
     isw_free(c);
 }
 
