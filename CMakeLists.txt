@@ -149,7 +149,8 @@ target_link_libraries(isw_bench_kstep PRIVATE isw_core isw_flags)
 # The man page, from the commands' own help texts (tools/mkman runs the binary just built).
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/man/isosweep.1
   COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
-  COMMAND sh ${PROJECT_SOURCE_DIR}/tools/mkman $<TARGET_FILE:isosweep>
+  COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
+    sh ${PROJECT_SOURCE_DIR}/tools/mkman $<TARGET_FILE:isosweep>
     ${PROJECT_BINARY_DIR}/man/isosweep.1
   DEPENDS isosweep ${PROJECT_SOURCE_DIR}/tools/mkman COMMENT "man page isosweep.1" VERBATIM)
 add_custom_target(isw_man ALL DEPENDS ${PROJECT_BINARY_DIR}/man/isosweep.1)
