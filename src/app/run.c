@@ -8,6 +8,7 @@
 
 #include "isosweep/bind.h"
 #include "isosweep/cube.h"
+#include "isosweep/progress.h"
 #include "isosweep/reclib.h"
 #include "isosweep/sched.h"
 #include "run_journal.h"
@@ -208,7 +209,7 @@ isw_status isw_run_execute(isw_run *r, const isw_run_opts *o, isw_run_result *re
     m.case_grid = r->grid;
     m.record_name = r->rname;
     m.record_source = r->rsrc;
-    m.spectrum_peak = isw_peak_mode_name(job->scaling.peak);
+    isw_suite_job_meta(job, &m);
     char *gen = describe_records(job, o, isw_par_rank() == 0);
     m.records_generator = gen;
     isw_engine_opts eo = engine_opts(o);
@@ -264,6 +265,7 @@ static isw_status time_items(const isw_sweep *sw, double *t_s, size_t *nan, isw_
         st = isw_sweep_run_analyses(sw, item, 0, a, sets, scales, res, vals, err);
         *t_s += isw_now_s() - t1;
         *nan += a;
+        isw_progress_report("timing a sample of the work items", (double)k + 1, (double)ns);
     }
     isw_free(sets);
     isw_free(scales);

@@ -162,6 +162,30 @@ isw_status isw_cube_check_output(const char *path, int force, isw_err *err)
     return ISW_OK;
 }
 
+/* /levels with the intensity measure it holds (cube.h's isw_cube_meta). */
+static int write_levels(hid_t f, size_t nl, const double *levels_g, const isw_cube_meta *m,
+                        hid_t *keep)
+{
+    const char *im = m->level_measure ? m->level_measure : "target_pga";
+    int sa = strcmp(im, "sa") == 0;
+    char name[128];
+    if (sa)
+        snprintf(name, sizeof name,
+                 "intensity level: each record's Sa(T1), T1 = %g s, %g %% damped",
+                 m->level_period_s, 100.0 * m->level_damping);
+    else
+        snprintf(name, sizeof name, "intensity level: %s",
+                 strcmp(im, "pga") == 0 ? "each record's PGA" : "target PGA");
+    hsize_t dl = nl;
+    int rc = write_ds(f, "levels", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dl, NULL, levels_g, "g",
+                      name, keep);
+    if (!rc) rc |= attr_str(*keep, "intensity_measure", im);
+    if (!rc && sa)
+        rc |= attr_double(*keep, "period_s", m->level_period_s) |
+              attr_double(*keep, "damping", m->level_damping);
+    return rc;
+}
+
 static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const isw_cube_meta *m)
 {
     const isw_sweep_def *d = &sw->def;
@@ -177,9 +201,7 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
     }
 
     /* Labels first: they become the dimension scales of everything else. */
-    hsize_t dl = nl;
-    rc |= write_ds(f, "levels", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dl, NULL, d->levels_g, "g",
-                   "intensity level: target PGA", &s_level);
+    rc |= write_levels(f, nl, d->levels_g, m, &s_level);
     rc |= write_strings(f, "measure", ISW_NMEASURES, measure_names,
                         "response measure: peak |a_s|, peak |x|, residual x", &s_meas);
     const char *ds_names[ISW_NDS];
@@ -244,7 +266,7 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
     for (size_t r = 0; r < nr; r++)
         buf[r] = d->record_scale ? d->record_scale[r] : 1.0;
     rc |= write_ds(gr, "scale", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dr, NULL, buf, "1",
-                   "factor at PGA 1 g: level p multiplies the record (in g) by scale * p", NULL);
+                   "factor at level 1 g: level p multiplies the record (in g) by scale * p", NULL);
     for (size_t r = 0; r < nr; r++)
         buf[r] = d->dt_s ? d->dt_s[r] : 0.0;
     rc |= write_ds(gr, "dt", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dr, NULL, buf, "s",
@@ -512,6 +534,17 @@ static double read_attr_num(hid_t loc, const char *name, double dflt)
     return v;
 }
 
+/* /levels' intensity_measure attribute, or NULL (cubes written before it). */
+static char *read_level_measure(reader *r)
+{
+    hid_t d = H5Dopen2(r->f, "levels", H5P_DEFAULT);
+    char *im = d >= 0 && H5Aexists(d, "intensity_measure") > 0
+                   ? read_text(r, d, "intensity_measure", 1)
+                   : NULL;
+    if (d >= 0) H5Dclose(d);
+    return im;
+}
+
 isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
 {
     *out = NULL;
@@ -563,6 +596,7 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
         goto out;
     }
     read_ds(&r, "levels", H5T_NATIVE_DOUBLE, nl, c->levels_g);
+    c->level_measure = read_level_measure(&r);
     for (int p = 0; p < ISW_NISO_PARAMS; p++) {
         char name[64];
         snprintf(name, sizeof name, "cases/%s", isw_iso_param_key(p));
@@ -667,6 +701,7 @@ void isw_cube_free(isw_cube *c)
     isw_free(c->job_text);
     isw_free(c->binding);
     isw_free(c->spectrum_peak);
+    isw_free(c->level_measure);
     isw_free(c);
 }
 

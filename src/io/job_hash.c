@@ -124,6 +124,12 @@ isw_status isw_job_canonical(const isw_job *job, char **out, size_t *len, isw_er
     sb_printf(&b, "\noutput %d %zu\n", job->keep_peaks, job->cases_per_item);
     if (job->case_stride > 1) /* only then: the hashes of unsampled jobs stay what they were */
         sb_printf(&b, "sample %zu %zu %zu\n", job->case_stride, job->case_offset, job->ncases_full);
+    if (c->min_factor > 0 || c->max_factor > 0) { /* only then, as the sample */
+        sb_printf(&b, "factor_limits %d", c->drop_outside);
+        sb_num(&b, c->min_factor);
+        sb_num(&b, c->max_factor);
+        sb_printf(&b, "\n");
+    }
     if (b.nomem) {
         isw_free(b.s);
         return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", job->path);
