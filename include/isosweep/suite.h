@@ -4,19 +4,21 @@
  * accuracy and records scale take their records here.
  *
  * A record's factor is the one that brings it to the target at the target's PGA (1 g for a
- * job: the sweep's levels multiply it); how it is found is the job's or the caller's scaling
- * options (spectrum.h, isw_scale_opts). Each record keeps its name and its source string
- * (record.h), so a built-in synthetic record says the synth: string that regenerates it
- * (recsrc.h). Not thread-safe (HDF5, and the FFTW planner for the synthetic suite). */
+ * job: the sweep's levels multiply it; with method = sa, the one that brings the record's own
+ * Sa(T1) to 1 g); how it is found is the job's or the caller's scaling options (scale.h,
+ * isw_scale_opts). Each record keeps its name and its source string (record.h), so a built-in
+ * synthetic record says the synth: string that regenerates it (recsrc.h). Not thread-safe
+ * (HDF5, and the FFTW planner for the synthetic suite). */
 #ifndef ISOSWEEP_SUITE_H
 #define ISOSWEEP_SUITE_H
 
 #include <stddef.h>
 
+#include "isosweep/cube.h"
 #include "isosweep/job.h"
 #include "isosweep/record.h"
 #include "isosweep/recsrc.h"
-#include "isosweep/spectrum.h"
+#include "isosweep/scale.h"
 #include "isosweep/status.h"
 
 typedef struct isw_suite {
@@ -24,7 +26,7 @@ typedef struct isw_suite {
     size_t nrec;
     const double *factor;    /* [nrec] = scale->factor */
     double misfit_max_pct;   /* the scaled suite mean's worst misfit over the band */
-    isw_scale_result *scale; /* the factors, the spectra and the misfit (spectrum.h) */
+    isw_scale_result *scale; /* the factors, the spectra and the misfit (scale.h) */
     isw_target *target;      /* the target matched to */
 } isw_suite;
 
@@ -62,11 +64,16 @@ isw_status isw_suite_job_files(const isw_job *job, isw_recsrc_note_fn skipped, v
 
 /* The job's suite: its target ([target]), its records ([records]: the built-in synthetic
  * suite matched to that target, the files paths[0..npaths) from isw_suite_job_files, or a
- * library filtered by name) and the factors at PGA 1 g by its [scaling]. paths is NULL unless
- * the source is files. Errors: those of the target, the readers, the synthetic suite and the
- * scaling, with the record named. */
+ * library filtered by name) and the factors at level 1 g by its [scaling]; with factor limits
+ * and outside = drop, the records outside them are left out (each said on stderr by rank 0).
+ * paths is NULL unless the source is files. Errors: those of the target, the readers, the synthetic
+ * suite and the scaling, with the record named. */
 isw_status isw_suite_from_job(const isw_job *job, char *const *paths, size_t npaths, isw_suite *s,
                               isw_err *err);
+
+/* Set what the cube says of the job's scaling: m's spectrum_peak (the records' spectral peak)
+ * and level_measure, level_period_s, level_damping (what the levels measure). */
+void isw_suite_job_meta(const isw_job *job, isw_cube_meta *m);
 
 /* For a built-in suite (source = synth), a new text (isw_free) naming its generator with its
  * parameters (and, for boore03, each record's scenario), for the cube's /records; *out NULL for

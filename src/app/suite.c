@@ -6,7 +6,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "isosweep/progress.h"
 #include "isosweep/reclib.h"
+#include "isosweep/sched.h"
 #include "isosweep/stochastic.h"
 #include "isosweep/synth.h"
 
@@ -137,6 +139,7 @@ static isw_status job_records(const isw_job *job, char *const *paths, size_t npa
         for (size_t i = 0; i < npaths && st == ISW_OK; i++) {
             st = isw_record_load(paths[i], &jr->opts, &recs[i], err);
             n += st == ISW_OK;
+            isw_progress_report("reading records", (double)i + 1, (double)npaths);
         }
     } else {
         char *spec = isw_recsrc_job_spec(job);
@@ -170,7 +173,32 @@ static isw_scale_opts job_scale_opts(const isw_job *job)
     if (job->scaling.t1_s > 0) o.t1_s = job->scaling.t1_s;
     o.psa.zeta = job->target.damping;
     o.psa.peak = job->scaling.peak;
+    o.min_factor = job->scaling.min_factor;
+    o.max_factor = job->scaling.max_factor;
+    o.drop_outside = job->scaling.drop_outside;
+    o.level_lo_g = job->levels_g[0];
+    o.level_hi_g = job->levels_g[job->nlevels - 1];
     return o;
+}
+
+/* The suite's records the factor limits keep, in order, each dropped one said on stderr by
+ * rank 0 and freed; the suite's factors follow them (scale's per-record arrays keep the
+ * original order). */
+static void keep_within_limits(const isw_job *job, isw_suite *s)
+{
+    isw_scale_result *sr = s->scale;
+    size_t k = 0;
+    for (size_t i = 0; i < s->nrec; i++) {
+        if (!sr->keep[i]) {
+            if (isw_par_rank() == 0)
+                fprintf(stderr, "isosweep: %s: [scaling] %s\n", job->path, sr->why[i]);
+            isw_record_free(s->recs[i]);
+            continue;
+        }
+        sr->factor[k] = sr->factor[i];
+        s->recs[k++] = s->recs[i];
+    }
+    s->nrec = k;
 }
 
 isw_status isw_suite_from_job(const isw_job *job, char *const *paths, size_t npaths, isw_suite *s,
@@ -187,7 +215,19 @@ isw_status isw_suite_from_job(const isw_job *job, char *const *paths, size_t npa
         return st;
     }
     isw_scale_opts o = job_scale_opts(job);
-    return isw_suite_scale(recs, n, tgt, &o, s, err);
+    st = isw_suite_scale(recs, n, tgt, &o, s, err);
+    if (st == ISW_OK) keep_within_limits(job, s);
+    return st;
+}
+
+void isw_suite_job_meta(const isw_job *job, isw_cube_meta *m)
+{
+    isw_scale_method sm = job->scaling.method;
+    m->spectrum_peak = isw_peak_mode_name(job->scaling.peak);
+    /* pga makes each record's PGA the level; logls and sat1 scale to the target at its PGA */
+    m->level_measure = sm == ISW_SCALE_SA ? "sa" : sm == ISW_SCALE_PGA ? "pga" : "target_pga";
+    m->level_period_s = sm == ISW_SCALE_SA ? job->scaling.t1_s : 0.0;
+    m->level_damping = sm == ISW_SCALE_SA ? job->target.damping : 0.0;
 }
 
 isw_status isw_suite_job_generator(const isw_job *job, char **out, isw_err *err)

@@ -149,8 +149,8 @@ static const cube_row rows[] = {
         "case index (0-based, the job's case order)", 1, AX_CASE),
     ROW("record", NULL, T_I64, R_SCALE | R_INDEX, -1, NOFF, "1",
         "record index (0-based, the suite's order)", 1, AX_RECORD),
-    ROW("levels", NULL, T_F64, R_SCALE | R_GUNIT, -1, FLD(levels_g), NULL,
-        "intensity level: target PGA in g", 1, AX_LEVEL),
+    ROW("levels", NULL, T_F64, R_SCALE | R_GUNIT, -1, FLD(levels_g), NULL, "intensity level", 1,
+        AX_LEVEL),
     ROW("measure", NULL, T_STR, R_SCALE | R_LABEL, -1, NOFF, NULL,
         "response measure: peak |a_s|, peak |x|, residual x", 1, AX_MEASURE),
     ROW("damage_state", NULL, T_STR, R_SCALE | R_LABEL, -1, NOFF, NULL, "damage state", 1, AX_DS),
@@ -164,7 +164,7 @@ static const cube_row rows[] = {
         "where the record came from: a path, LIB.h5:NAME, or synth:model=M,seed=S,count=N[,...]:I",
         1, AX_RECORD),
     ROW("records/scale", NULL, T_F64, 0, -1, FLD(record_scale), "1",
-        "factor at PGA 1 g: level p multiplies the record (in g) by scale * p", 1, AX_RECORD),
+        "factor at level 1 g: level p multiplies the record (in g) by scale * p", 1, AX_RECORD),
     ROW("records/dt", NULL, T_F64, 0, -1, FLD(record_dt_s), "s", "sample step", 1, AX_RECORD),
     ROW("records/npts", NULL, T_U64, 0, -1, FLD(record_npts), "1", "number of samples", 1,
         AX_RECORD),
@@ -490,6 +490,30 @@ static int write_run(hid_t f, const isw_sweep *sw, const isw_tally *t, const isw
     return rc;
 }
 
+/* /levels' intensity measure (cube.h's isw_cube_meta), over the table row's long_name. */
+static int write_level_measure(hid_t f, const isw_cube_meta *m)
+{
+    const char *im = m->level_measure ? m->level_measure : "target_pga";
+    int sa = strcmp(im, "sa") == 0;
+    char name[128];
+    if (sa)
+        snprintf(name, sizeof name,
+                 "intensity level: each record's Sa(T1), T1 = %g s, %g %% damped",
+                 m->level_period_s, 100.0 * m->level_damping);
+    else
+        snprintf(name, sizeof name, "intensity level: %s",
+                 strcmp(im, "pga") == 0 ? "each record's PGA" : "target PGA");
+    hid_t d = H5Dopen2(f, "levels", H5P_DEFAULT);
+    if (d < 0) return -1;
+    int rc = H5Adelete(d, "long_name") < 0;
+    rc |= attr_str(d, "long_name", name) | attr_str(d, "intensity_measure", im);
+    if (sa)
+        rc |= attr_double(d, "period_s", m->level_period_s) |
+              attr_double(d, "damping", m->level_damping);
+    H5Dclose(d);
+    return rc;
+}
+
 static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const isw_cube_meta *m)
 {
     const isw_sweep_def *d = &sw->def;
@@ -524,6 +548,7 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
         v.record_hash[r] = d->acc_g ? XXH3_64bits(d->acc_g[r], d->npts[r] * sizeof(double)) : 0;
     }
     if (!rc) rc = write_rows(f, &v);
+    if (!rc) rc = write_level_measure(f, m);
     isw_free(v.record_scale);
     isw_free(v.record_dt_s);
     isw_free(v.record_npts);
@@ -761,6 +786,10 @@ static void read_meta(reader *r, isw_cube *c)
             c->spectrum_peak = read_text(r, grec, "spectrum_peak", 1);
         H5Gclose(grec);
     }
+    hid_t dl = H5Dopen2(r->f, "levels", H5P_DEFAULT); /* no intensity_measure: older cubes */
+    if (dl >= 0 && H5Aexists(dl, "intensity_measure") > 0)
+        c->level_measure = read_text(r, dl, "intensity_measure", 1);
+    if (dl >= 0) H5Dclose(dl);
     c->has_peaks = H5Lexists(r->f, "peaks", H5P_DEFAULT) > 0;
     c->complete = read_attr_num(r->f, "complete", 0) == 1.0;
     hid_t g = H5Gopen2(r->f, "run", H5P_DEFAULT);
@@ -845,6 +874,7 @@ void isw_cube_free(isw_cube *c)
     isw_free(c->job_text);
     isw_free(c->binding);
     isw_free(c->spectrum_peak);
+    isw_free(c->level_measure);
     isw_free(c);
 }
 

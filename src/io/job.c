@@ -28,8 +28,9 @@ static const char *const sec_keys[ISW_JOB_NSECS][ISW_INI_MAX_KEYS] = {
                              "dt", "unit", "max_pga", "model", "lowcut", "check_periods", NULL},
     [ISW_JOB_SEC_TARGET] = {"spectrum", "site_class", "design_group", "damping", "beyond_6s",
                             "file", NULL},
-    [ISW_JOB_SEC_SCALING] = {"method", "band", "periods", "grid", "t1", "peak", NULL},
-    [ISW_JOB_SEC_LEVELS] = {"pga", "max_level", NULL},
+    [ISW_JOB_SEC_SCALING] = {"method", "band", "periods", "grid", "t1", "peak", "min_factor",
+                             "max_factor", "outside", NULL},
+    [ISW_JOB_SEC_LEVELS] = {"pga", "max_level", "sa", NULL},
 #define ISW_X_(id, key, ...) key,
     [ISW_JOB_SEC_DS] = {ISW_MEASURE_LIST(ISW_X_) NULL},
 #undef ISW_X_
@@ -307,9 +308,32 @@ static int do_target(isw_ini *p, isw_job *job)
     return 1;
 }
 
+/* [scaling] min_factor, max_factor, outside: limits on every analysis's factor (scale.h). */
+static int do_factor_limits(isw_ini *p, const isw_ini_sec *s, isw_job_scaling *c)
+{
+    static const char *const outside[] = {"refuse", "drop", NULL};
+    const isw_ini_kv *k;
+    int v;
+    if ((k = isw_ini_get(s, "min_factor")) &&
+        !isw_ini_number_in(p, s, k, 0, 1, 1e6, &c->min_factor))
+        return 0;
+    if ((k = isw_ini_get(s, "max_factor")) &&
+        !isw_ini_number_in(p, s, k, 0, 1, 1e6, &c->max_factor))
+        return 0;
+    if (k && c->min_factor > c->max_factor)
+        return isw_ini_fail_kv(p, ISW_ERR_RANGE, s, k, "%s is below min_factor %g", k->val,
+                               c->min_factor);
+    if (!(k = isw_ini_get(s, "outside"))) return 1;
+    if (!c->min_factor && !c->max_factor)
+        return isw_ini_fail_kv(p, ISW_ERR_PARSE, s, k, "only valid with min_factor or max_factor");
+    if ((v = isw_ini_word(p, s, k, outside)) < 0) return 0;
+    c->drop_outside = v;
+    return 1;
+}
+
 static int do_scaling(isw_ini *p, isw_job *job)
 {
-    static const char *const methods[] = {"logls", "pga", "sat1", NULL};
+    static const char *const methods[] = {"logls", "pga", "sat1", "sa", NULL};
     static const char *const grids[] = {"log", "uniform", NULL};
     static const char *const peaks[] = {"sub-steps", "in-step", NULL}; /* isw_peak_mode order */
     isw_ini_sec *s = isw_ini_find(p, ISW_JOB_SEC_SCALING);
@@ -332,14 +356,16 @@ static int do_scaling(isw_ini *p, isw_job *job)
         if ((v = isw_ini_word(p, s, k, methods)) < 0) return 0;
         c->method = (isw_scale_method)v;
     }
+    if (!do_factor_limits(p, s, c)) return 0;
     if (c->method != ISW_SCALE_LOGLS) {
         if (!isw_ini_forbid(p, s, "band", "with method = logls") ||
             !isw_ini_forbid(p, s, "periods", "with method = logls") ||
             !isw_ini_forbid(p, s, "grid", "with method = logls"))
             return 0;
     }
-    if (c->method != ISW_SCALE_SAT1 && !isw_ini_forbid(p, s, "t1", "with method = sat1")) return 0;
-    if (c->method == ISW_SCALE_SAT1) {
+    int by_t1 = c->method == ISW_SCALE_SAT1 || c->method == ISW_SCALE_SA;
+    if (!by_t1 && !isw_ini_forbid(p, s, "t1", "with method = sat1 or sa")) return 0;
+    if (by_t1) {
         if (!isw_ini_require(p, s, "t1", &k, "(the period of Sa(T1), s)") ||
             !isw_ini_number_in(p, s, k, 0, 1, 100, &c->t1_s))
             return 0;
@@ -378,17 +404,37 @@ static int do_scaling(isw_ini *p, isw_job *job)
     return 1;
 }
 
+/* The factor limits must leave room for a record over the levels: max/min >= hi/lo. */
+static int check_factor_span(isw_ini *p, const isw_job *job)
+{
+    const isw_job_scaling *c = &job->scaling;
+    double lo = job->levels_g[0], hi = job->levels_g[job->nlevels - 1];
+    if (!(c->min_factor > 0 && c->max_factor > 0) || c->max_factor * lo >= c->min_factor * hi)
+        return 1;
+    isw_ini_sec *s = isw_ini_find(p, ISW_JOB_SEC_SCALING);
+    return isw_ini_fail_kv(p, ISW_ERR_RANGE, s, isw_ini_get(s, "max_factor"),
+                           "no record can keep its factor within %g-%g at every level %g-%g g (a "
+                           "record's factor at the highest level is %g times that at the lowest)",
+                           c->min_factor, c->max_factor, lo, hi, hi / lo);
+}
+
 static int do_levels(isw_ini *p, isw_job *job)
 {
     isw_ini_sec *s = isw_ini_find(p, ISW_JOB_SEC_LEVELS);
     const isw_ini_kv *k;
     isw_ini_list l;
+    int sa = job->scaling.method == ISW_SCALE_SA; /* the levels are each record's Sa(T1) */
+    const char *key = sa ? "sa" : "pga";
     if (!s)
         return isw_ini_fail(p, ISW_ERR_PARSE, 1, "missing section [levels] (pga = 0.01:1.00:0.01)");
     const isw_ini_kv *km = isw_ini_get(s, "max_level");
     double maxl = ISW_JOB_MAX_LEVEL_G;
     if (km && !isw_ini_number_in(p, s, km, 0, 1, 1000, &maxl)) return 0;
-    if (!isw_ini_require(p, s, "pga", &k, "(target PGA levels, g)") ||
+    if (!isw_ini_forbid(
+            p, s, sa ? "pga" : "sa",
+            sa ? "without [scaling] method = sa (with it the levels are Sa(T1): sa = ...)"
+               : "with [scaling] method = sa (the levels are then each record's Sa(T1))") ||
+        !isw_ini_require(p, s, key, &k, sa ? "(Sa(T1) levels, g)" : "(target PGA levels, g)") ||
         !isw_ini_list_parse(p, s, k, ISW_JOB_MAX_LIST, &l))
         return 0;
     job->levels_g = l.v;
@@ -406,7 +452,7 @@ static int do_levels(isw_ini *p, isw_job *job)
             "levels up to %.15g g exceed %g g: levels are in g, not percent of g "
             "(10 %% of g is 0.1); max_level = G allows more",
             l.v[l.n - 1], maxl);
-    return 1;
+    return check_factor_span(p, job);
 }
 
 static int do_ds(isw_ini *p, isw_job *job)
