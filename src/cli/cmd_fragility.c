@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "cli_cube.h"
+#include "cli_frag_ci.h"
 #include "cli_select.h"
 #include "isosweep/cube.h"
 #include "isosweep/cube_frag.h"
@@ -23,7 +24,8 @@ static void help(FILE *fp)
     fprintf(fp,
             "usage: isosweep fragility CUBE.h5 [--case I | --where 'K=100,C=0,...']\n"
             "                          [--measure acc|disp|resid] [--table] [--json]\n"
-            "                          [--threads N] [--no-write | --write]\n\n"
+            "                          [--threads N] [--no-write | --write]\n"
+            "                          [--ci-level P] [--replicates B] [--seed S] [--no-ci]\n\n"
             "Fits P(exceed DS | PGA) = Phi(ln(PGA/theta)/beta) to the exceedance counts of\n"
             "every case, measure and damage state of a complete cube (binomial maximum\n"
             "likelihood over all levels, Baker 2015). Without --case/--where/--table/--json\n"
@@ -39,7 +41,13 @@ static void help(FILE *fp)
             "  --json        print the fits as JSON (NaN as null) instead\n"
             "  --threads N   OpenMP threads for the fits (default: OMP_NUM_THREADS or all)\n"
             "  --no-write    fit and print the summary, but leave the cube unchanged\n"
-            "  --write       write /fragility also when printing fits\n\n"
+            "  --write       write /fragility also when printing fits\n"
+            "  --ci-level P  two-sided level of the confidence intervals of theta and beta\n"
+            "                (default 0.90): a bootstrap over records when the cube kept its\n"
+            "                peaks, else a parametric bootstrap of the IDA; stored as\n"
+            "                /fragility/theta_lo, theta_hi, beta_lo, beta_hi\n"
+            "  --replicates B  bootstrap replicates (default 200); --seed S (default 1)\n"
+            "  --no-ci       fit only, no intervals\n\n"
             "Flags (/fragility/flag bits; 0 = a regular fit):\n");
     for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
         fprintf(fp, "  %3u %-12s %s\n", 1u << b, isw_frag_flag_key(1u << b),
@@ -92,7 +100,8 @@ static void print_num(double v)
         printf("null");
 }
 
-static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, int meas, int first)
+static void print_json_case(const isw_cube *cu, const isw_frag *fits, const isw_frag_ci *ci,
+                            size_t c, int meas, int first)
 {
     const isw_iso *p = &cu->cases[c];
     printf("%s\n  {\"case\": %zu, \"K\": %g, \"C\": %g, \"h1\": %g, \"h0\": %g, \"mu0\": %g, "
@@ -112,6 +121,8 @@ static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, 
             print_num(f->beta);
             printf(", \"loglik\": ");
             print_num(f->loglik);
+            if (ci)
+                isw_cli_frag_json_ci(&ci[c * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k]);
             printf(", \"flag\": %u, \"flags\": ", f->flags);
             isw_cli_json_string(stdout, fl);
             printf("}");
@@ -123,18 +134,24 @@ static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, 
 
 static void print_table_header(void)
 {
-    printf("%6s %-13s %-3s %10s %8s %11s  %s\n", "case", "measure", "DS", "theta_g", "beta",
-           "loglik", "flags");
+    printf("%6s %-13s %-3s %10s %8s %11s %-21s %-17s %s\n", "case", "measure", "DS", "theta_g",
+           "beta", "loglik", " theta_lo..theta_hi", " beta_lo..beta_hi", "flags");
 }
 
 int isw_cmd_fragility(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"help", no_argument, NULL, 'h'},          {"case", required_argument, NULL, 'c'},
-        {"where", required_argument, NULL, 'w'},   {"measure", required_argument, NULL, 'm'},
-        {"table", no_argument, NULL, 't'},         {"json", no_argument, NULL, 'j'},
-        {"threads", required_argument, NULL, 'T'}, {"no-write", no_argument, NULL, 'n'},
-        {"write", no_argument, NULL, 'W'},         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"case", required_argument, NULL, 'c'},
+                                         {"where", required_argument, NULL, 'w'},
+                                         {"measure", required_argument, NULL, 'm'},
+                                         {"table", no_argument, NULL, 't'},
+                                         {"json", no_argument, NULL, 'j'},
+                                         {"threads", required_argument, NULL, 'T'},
+                                         {"no-write", no_argument, NULL, 'n'},
+                                         {"write", no_argument, NULL, 'W'},
+                                         ISW_CLI_FRAG_CI_OPTIONS,
+                                         {NULL, 0, NULL, 0}};
+    isw_cli_ci cis = ISW_CLI_CI_INIT;
     long case_i = -1, threads = 0;
     const char *where = NULL;
     int meas = -1, table = 0, json = 0, nowrite = 0, write = 0, c;
@@ -180,6 +197,12 @@ int isw_cmd_fragility(int argc, char **argv)
             break;
         case 'W':
             write = 1;
+            break;
+        case 'L': /* the ISW_CLI_FRAG_CI_OPTIONS */
+        case 'B':
+        case 'S':
+        case 'N':
+            if (isw_cli_frag_ci_option(c, optarg, &cis.o) != 0) return ISW_EXIT_USAGE;
             break;
         default:
             help(stderr);
@@ -235,8 +258,12 @@ int isw_cmd_fragility(int argc, char **argv)
         goto out;
     }
     size_t nfits = cu->ncases * ISW_FRAG_PER_CASE;
+    rc = isw_cli_frag_ci(path, cu, fits, nowrite, case_i, where ? wh : NULL, nwh, nthreads, &cis);
+    if (rc != ISW_EXIT_OK) goto out;
     if (!nowrite) {
         st = isw_cube_write_fragility(path, cu->ncases, fits, cu->nrecords, cu->nlevels, &err);
+        if (st == ISW_OK && cis.ci)
+            st = isw_cube_write_fragility_ci(path, cu->ncases, cis.ci, cis.method, &cis.o, &err);
         if (st != ISW_OK) {
             isw_cli_error(CMD, "%s", err.msg);
             rc = isw_cli_exit_for(st);
@@ -267,6 +294,7 @@ int isw_cmd_fragility(int argc, char **argv)
     for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
         if (tally[b]) fprintf(sfp, ", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
     fprintf(sfp, "\n");
+    isw_cli_frag_ci_summary(sfp, &cis);
 
     if (table || json) {
         size_t shown = 0;
@@ -280,17 +308,13 @@ int isw_cmd_fragility(int argc, char **argv)
                 !isw_where_match(&cu->cases[i], cu->case_grid ? cu->case_grid[i] : NULL, wh, nwh))
                 continue;
             if (json) {
-                print_json_case(cu, fits, i, meas, shown == 0);
+                print_json_case(cu, fits, cis.ci, i, meas, shown == 0);
             } else {
                 for (int m = 0; m < ISW_NMEASURES; m++) {
                     if (meas >= 0 && m != meas) continue;
                     for (int k = 0; k < ISW_NDS; k++) {
-                        const isw_frag *f =
-                            &fits[i * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k];
-                        char fl[128];
-                        isw_frag_flags_str(f->flags, fl, sizeof fl);
-                        printf("%6zu %-13s DS%d %10.5g %8.4g %11.5g  %s\n", i, isw_measure_name(m),
-                               k + 1, f->theta_g, f->beta, f->loglik, fl);
+                        size_t j = i * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k;
+                        isw_cli_frag_row(i, m, k, &fits[j], cis.ci ? &cis.ci[j] : NULL);
                     }
                 }
             }
@@ -304,6 +328,7 @@ int isw_cmd_fragility(int argc, char **argv)
     }
 out:
     isw_free(fits);
+    isw_free(cis.ci);
     isw_cube_free(cu);
     return rc;
 }

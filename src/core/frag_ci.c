@@ -23,16 +23,20 @@ const char *isw_frag_ci_method_key(isw_frag_ci_method m)
     }
 }
 
+#define BOUNDS_TEXT                                                                                \
+    "theta: percentile interval; beta: hull of the percentile and the basic interval of ln "       \
+    "beta; both at the level expanded for the number of records (Hesterberg)"
+
 const char *isw_frag_ci_method_text(isw_frag_ci_method m)
 {
     switch (m) {
     case ISW_FRAG_CI_RECORDS:
         return "nonparametric bootstrap over records: records drawn with replacement, every level "
-               "recounted from their kept peaks, refitted; percentile interval";
+               "recounted from their kept peaks, refitted; " BOUNDS_TEXT;
     case ISW_FRAG_CI_PARAMETRIC:
         return "parametric bootstrap of the incremental dynamic analysis: record capacities drawn "
                "from the fitted lognormal, each record exceeding at every level above its "
-               "capacity, refitted; percentile interval";
+               "capacity, refitted; " BOUNDS_TEXT;
     default:
         return "no interval computed";
     }
@@ -50,7 +54,8 @@ isw_status isw_frag_ci_check(const isw_frag_ci_opts *o, isw_err *err)
         return isw_err_set(err, ISW_ERR_RANGE,
                            "%u bootstrap replicates are too few for a %g%% interval (need at "
                            "least %.0f)",
-                           o->replicates, 100 * o->level, ceil(2.0 / (1.0 - o->level)) - 1.0);
+                           o->replicates, 100 * o->level,
+                           ceil(2.0 / (1.0 - o->level) - 1e-9) - 1.0);
     return ISW_OK;
 }
 

@@ -293,3 +293,151 @@ out:
     isw_free(flag);
     return st;
 }
+
+/* The interval attributes of one bounds dataset. */
+static int ci_attrs(hid_t d, isw_frag_ci_method method, const isw_frag_ci_opts *o)
+{
+    double level = o->level;
+    long reps = (long)o->replicates;
+    unsigned long long seed = (unsigned long long)o->seed;
+    return attr_vec(d, "level", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &level) |
+           attr_str(d, "method", isw_frag_ci_method_key(method)) |
+           attr_str(d, "method_description", isw_frag_ci_method_text(method)) |
+           attr_vec(d, "replicates", H5T_STD_I64LE, H5T_NATIVE_LONG, 1, &reps) |
+           attr_vec(d, "seed", H5T_STD_U64LE, H5T_NATIVE_ULLONG, 1, &seed);
+}
+
+static const char *const ci_names[4] = {"theta_lo", "theta_hi", "beta_lo", "beta_hi"};
+
+isw_status isw_cube_write_fragility_ci(const char *path, size_t ncases, const isw_frag_ci *ci,
+                                       isw_frag_ci_method method, const isw_frag_ci_opts *o,
+                                       isw_err *err)
+{
+    static const char *const desc[4] = {
+        "lower confidence bound of theta (g; NaN: no interval, see flag; 0: unbounded)",
+        "upper confidence bound of theta (g; NaN: no interval, see flag; inf: unbounded)",
+        "lower confidence bound of beta (NaN: no interval, see flag)",
+        "upper confidence bound of beta (NaN: no interval, see flag; inf: unbounded)"};
+    quiet q;
+    quiet_on(&q);
+    isw_status st = ISW_OK;
+    size_t n = ncases * ISW_FRAG_PER_CASE;
+    double *v = isw_alloc(n * sizeof *v);
+    hid_t f = -1, g = -1;
+    if (!v) {
+        st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
+        goto out;
+    }
+    f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    g = f >= 0 && H5Lexists(f, GROUP, H5P_DEFAULT) > 0 ? H5Gopen2(f, GROUP, H5P_DEFAULT) : -1;
+    if (g < 0) {
+        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot open /fragility read-write", path);
+        goto out;
+    }
+    for (int i = 0; i < 4 && st == ISW_OK; i++) {
+        for (size_t j = 0; j < n; j++)
+            v[j] = i == 0   ? ci[j].theta_lo_g
+                   : i == 1 ? ci[j].theta_hi_g
+                   : i == 2 ? ci[j].beta_lo
+                            : ci[j].beta_hi;
+        hid_t d = -1;
+        int rc = H5Lexists(g, ci_names[i], H5P_DEFAULT) > 0 &&
+                 H5Ldelete(g, ci_names[i], H5P_DEFAULT) < 0;
+        if (!rc)
+            rc = write_one(f, g, ci_names[i], H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, v,
+                           i < 2 ? "g" : "1", desc[i], &d);
+        if (!rc) rc = ci_attrs(d, method, o);
+        if (d >= 0) H5Dclose(d);
+        if (rc)
+            st =
+                isw_err_set(err, ISW_ERR_IO, "%s: writing /fragility/%s failed", path, ci_names[i]);
+    }
+out:
+    if (g >= 0) H5Gclose(g);
+    if (f >= 0 && H5Fclose(f) < 0 && st == ISW_OK)
+        st = isw_err_set(err, ISW_ERR_IO, "%s: closing failed (disk full?)", path);
+    quiet_off(&q);
+    isw_free(v);
+    return st;
+}
+
+isw_status isw_cube_read_fragility_ci(const char *path, size_t ncases, isw_frag_ci *ci,
+                                      int *present, double *level, isw_err *err)
+{
+    *present = 0;
+    quiet q;
+    quiet_on(&q);
+    isw_status st = ISW_OK;
+    size_t n = ncases * ISW_FRAG_PER_CASE;
+    double *v = isw_alloc(n * sizeof *v);
+    hid_t f = -1, g = -1;
+    if (!v) {
+        st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
+        goto out;
+    }
+    f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot open", path);
+        goto out;
+    }
+    if (H5Lexists(f, GROUP, H5P_DEFAULT) <= 0) goto out;
+    g = H5Gopen2(f, GROUP, H5P_DEFAULT);
+    if (g < 0 || H5Lexists(g, ci_names[0], H5P_DEFAULT) <= 0) goto out;
+    for (int i = 0; i < 4 && st == ISW_OK; i++) {
+        int rc = read_one(g, ci_names[i], H5T_NATIVE_DOUBLE, n, v);
+        if (rc) {
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is %s", path, ci_names[i],
+                             rc == -2 ? "not [case][measure][DS] of this cube"
+                                      : "missing or unreadable");
+            break;
+        }
+        for (size_t j = 0; j < n; j++)
+            *(i == 0   ? &ci[j].theta_lo_g
+              : i == 1 ? &ci[j].theta_hi_g
+              : i == 2 ? &ci[j].beta_lo
+                       : &ci[j].beta_hi) = v[j];
+    }
+    if (st == ISW_OK && level) {
+        hid_t d = H5Dopen2(g, ci_names[0], H5P_DEFAULT);
+        hid_t a = d >= 0 && H5Aexists(d, "level") > 0 ? H5Aopen(d, "level", H5P_DEFAULT) : -1;
+        if (a < 0 || H5Aread(a, H5T_NATIVE_DOUBLE, level) < 0)
+            st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/theta_lo has no level", path);
+        if (a >= 0) H5Aclose(a);
+        if (d >= 0) H5Dclose(d);
+    }
+    if (st == ISW_OK) *present = 1;
+out:
+    if (g >= 0) H5Gclose(g);
+    if (f >= 0) H5Fclose(f);
+    quiet_off(&q);
+    isw_free(v);
+    return st;
+}
+
+isw_status isw_cube_read_peaks_block(const char *path, const isw_cube *cube, size_t c0, size_t n,
+                                     double *out, isw_err *err)
+{
+    if (!cube->has_peaks)
+        return isw_err_set(err, ISW_ERR_RANGE, "%s keeps no per-analysis peaks", path);
+    if (c0 > cube->ncases || n > cube->ncases - c0)
+        return isw_err_set(err, ISW_ERR_RANGE, "%s: cases %zu..%zu out of range (%zu cases)", path,
+                           c0, c0 + n, cube->ncases);
+    quiet q;
+    quiet_on(&q);
+    isw_status st = ISW_OK;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t d = f >= 0 ? H5Dopen2(f, "peaks", H5P_DEFAULT) : -1;
+    hid_t fs = d >= 0 ? H5Dget_space(d) : -1;
+    hsize_t start[4] = {c0, 0, 0, 0}, cnt[4] = {n, cube->nrecords, cube->nlevels, ISW_NMEASURES};
+    hid_t ms = H5Screate_simple(4, cnt, NULL);
+    if (fs < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) < 0 ||
+        H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out) < 0)
+        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot read /peaks of cases %zu..%zu", path, c0,
+                         c0 + n - 1);
+    H5Sclose(ms);
+    if (fs >= 0) H5Sclose(fs);
+    if (d >= 0) H5Dclose(d);
+    if (f >= 0) H5Fclose(f);
+    quiet_off(&q);
+    return st;
+}
