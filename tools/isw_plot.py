@@ -3,7 +3,8 @@
 
   isw_plot.py fragility CUBE.h5 --cases 0,5 [--measure acc|disp|resid] --out F.png
       empirical exceedance fractions (points) of DS1..DS4 per measure for chosen cases, and the
-      fitted lognormal curves when the cube has /fragility (isosweep fragility)
+      fitted lognormal curves when the cube has /fragility (isosweep fragility), with the band
+      of their confidence bounds when it has /fragility/theta_lo etc.
   isw_plot.py bars CUBE.h5 [--pga 0.8] [--K 100] [--C 0] [--mu0 0.005] [--r 0.01] [--h1 1.0]
                  --out F.png
       the paper's Figures 4-12: P(exceed) at one PGA versus h0/h1 for the cases with the given
@@ -66,6 +67,23 @@ def phi(z):
     return np.array([0.5 * erfc(-v / sqrt(2.0)) for v in np.atleast_1d(z)])
 
 
+def box_band(xs, tlo, thi, blo, bhi):
+    """The lowest and highest Phi(ln(x/theta)/beta) over theta in [tlo, thi], beta in
+    [blo, bhi] at each x (bounds may be 0 or inf where the data do not bound them)."""
+    def extreme(t, b_pos, b_neg):
+        if not t > 0:
+            return np.ones_like(xs)
+        if np.isinf(t):
+            return np.zeros_like(xs)
+        z = np.log(xs / t)
+        b = np.where(z >= 0, b_pos, b_neg)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            q = np.where(np.isinf(b), 0.0, z / np.where(b > 0, b, 1.0))
+            q = np.where(b > 0, q, np.sign(z) * np.inf)
+        return phi(np.where(z == 0, 0.0, q))
+    return extreme(thi, bhi, blo), extreme(tlo, blo, bhi)
+
+
 def case_label(f, c):
     g = f["cases"]
     law = int(g["law"][c]) if "law" in g else 0
@@ -94,6 +112,10 @@ def cmd_fragility(a):
         theta = f["fragility/theta"][...]
         beta = f["fragility/beta"][...]
         flag = f["fragility/flag"][...]
+    band = fitted and "theta_lo" in f["fragility"]
+    if band:
+        bnd = [f["fragility/" + k][...] for k in ("theta_lo", "theta_hi", "beta_lo", "beta_hi")]
+        level = float(f["fragility/theta_lo"].attrs.get("level", float("nan")))
     xs = np.linspace(max(x[0], 1e-3), x[-1], 200)
     fig, axes = plt.subplots(len(cases), len(meas), figsize=(4.2 * len(meas), 3.3 * len(cases)),
                              squeeze=False)
@@ -109,6 +131,12 @@ def cmd_fragility(a):
                     t, b, fl = theta[c, m, k], beta[c, m, k], int(flag[c, m, k])
                     if np.isfinite(t) and np.isfinite(b) and b > 0:
                         ax.plot(xs, phi(np.log(xs / t) / b), "-", color=DS_COLORS[k], lw=1.2)
+                        b4 = [v[c, m, k] for v in bnd] if band else [np.nan]
+                        # a band only where all four bounds are finite and positive: with
+                        # beta unbounded the box reaches P = 0.5 everywhere below theta_lo
+                        if np.all(np.isfinite(b4)) and min(b4) > 0:
+                            lo, hi = box_band(xs, *b4)
+                            ax.fill_between(xs, lo, hi, color=DS_COLORS[k], alpha=0.15, lw=0)
                     elif fl & 4 and np.isfinite(t):  # step: the limit curve
                         ax.plot(xs, (xs > t).astype(float), "--", color=DS_COLORS[k], lw=1)
             ax.set_ylim(-0.03, 1.03)
@@ -119,8 +147,11 @@ def cmd_fragility(a):
             ax.set_title("%s\n%s" % (MEASURES[m], case_label(f, c)), fontsize=7)
             if i == 0 and j == 0:
                 ax.legend(fontsize=6, loc="lower right")
-    fig.suptitle("Fragility: points = records exceeding / %d records%s" %
-                 (nrec, "; lines = lognormal ML fits" if fitted else ""), fontsize=9)
+    fig.suptitle("Fragility: points = records exceeding / %d records%s%s" %
+                 (nrec, "; lines = lognormal ML fits" if fitted else "",
+                  "; bands = P over the %g%% bounds of theta and beta (none where a bound is "
+                  "not finite)" % (100 * level)
+                  if band else ""), fontsize=9)
     fig.tight_layout()
     fig.savefig(a.out, dpi=DPI)
     return 0

@@ -31,6 +31,7 @@
 #include <stdint.h>
 
 #include "isosweep/frag.h"
+#include "isosweep/frag_ci.h"
 #include "isosweep/schema.h"
 #include "isosweep/status.h"
 
@@ -128,5 +129,19 @@ size_t isw_opt_probs_counts(const uint32_t *counts, size_t ncases, const double 
  * into p[ncases][12] (NaN where a fit gives NaN). */
 void isw_opt_probs_fitted(const isw_frag *fits, size_t ncases, const double *x_g, size_t nx,
                           double *p);
+
+/* Upper confidence bounds of the fitted probabilities: for each fit with finite bounds in ci
+ * (frag_ci.h), the mean over x_g[0..nx-1] of the largest P(x) = Phi(ln(x / theta) / beta) over
+ * the box theta_lo..theta_hi x beta_lo..beta_hi (theta_lo with beta_lo above it, beta_hi below
+ * it: a bound at least as high as the level's joint region gives); NaN where a fit has no
+ * interval. Equal to isw_opt_probs_fitted where the box is a point. ci is [ncases][12], into
+ * p[ncases][12]. */
+void isw_opt_probs_fitted_upper(const isw_frag_ci *ci, size_t ncases, const double *x_g, size_t nx,
+                                double *p);
+
+/* The upper end of the two-sided Clopper-Pearson interval at level for a proportion p of n
+ * records (k = p n, not necessarily an integer for a mean over levels): the (1 + level) / 2
+ * quantile of Beta(k + 1, n - k), 1 when k = n. NaN for a NaN p or n = 0. */
+double isw_opt_binomial_upper(double p, size_t n, double level);
 
 #endif

@@ -38,6 +38,10 @@ static void help(FILE *fp)
             "  --pga G           probabilities at the cube level nearest G g (default 0.8, or\n"
             "                    the highest level when the cube stops below 0.8)\n"
             "  --hazard LO:HI    the mean probability over the cube's levels in [LO, HI] g\n"
+            "  --rank point|upper  rank (and constrain) the probabilities themselves (point,\n"
+            "                    the default) or upper confidence bounds of them (upper): with\n"
+            "                    --fitted from /fragility's theta and beta bounds (the largest\n"
+            "                    P over their box), elsewhere Clopper-Pearson on the counts\n"
             "  --fitted          probabilities from the fitted curves (/fragility, written by\n"
             "                    'isosweep fragility'): at exactly G, or at the same levels\n"
             "                    for --hazard; where a fit is not identifiable (NaN) the\n"
@@ -277,7 +281,7 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
     /* The levels the probabilities come from: empirical values at the nearest level (or the
      * levels of the hazard range); fitted ones at exactly the PGA (or those levels). */
     double lo, hi, elo, ehi;
-    char where_txt[160];
+    char where_txt[320];
     if (!isnan(o->hazard_lo_g)) {
         lo = elo = o->hazard_lo_g;
         hi = ehi = o->hazard_hi_g;
@@ -301,7 +305,7 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
         rc = ISW_EXIT_USAGE;
         goto out;
     }
-    size_t nfallback = 0;
+    size_t nfallback = 0, nx = 0;
     if (o->fitted) {
         fits = isw_alloc(nc * ISW_FRAG_PER_CASE * sizeof *fits);
         int present = 0;
@@ -321,7 +325,6 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
                           o->cube_path, o->cube_path);
             goto out;
         }
-        size_t nx = 0;
         if (lo == hi) {
             xs[nx++] = lo;
         } else {
@@ -339,12 +342,16 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
     } else {
         memcpy(p, pe, nc * ISW_OPT_NP * sizeof *p);
     }
+    if (o->rank_upper && (rc = isw_optrun_upper(cmd, o, cu, xs, nx, pe, p)) != ISW_EXIT_OK)
+        goto out;
+    rc = ISW_EXIT_FAIL;
     if (lo == hi)
         snprintf(where_txt, sizeof where_txt, "%s at PGA %g g", o->fitted ? "fitted" : "empirical",
                  lo);
     else
         snprintf(where_txt, sizeof where_txt, "%s, mean over the %zu levels in %g..%g g",
                  o->fitted ? "fitted" : "empirical", used, lo, hi);
+    isw_optrun_rank_text(o, where_txt + strlen(where_txt), sizeof where_txt - strlen(where_txt));
 
     size_t nsel = 0;
     for (size_t c = 0; c < nc; c++) {
@@ -426,7 +433,8 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
             fprintf(out, "%.10g, \"hazard_g\": null", lo);
         else
             fprintf(out, "null, \"hazard_g\": [%.10g, %.10g]", lo, hi);
-        fprintf(out, ", \"levels\": %zu, \"empirical_fallbacks\": %zu},\n", used, nfallback);
+        fprintf(out, ", \"levels\": %zu, \"empirical_fallbacks\": %zu", used, nfallback);
+        isw_optrun_json_rank(out, o);
         fputs(" \"objective\": {\"name\": ", out);
         isw_cli_json_string(out, o->spec.name);
         fputs(", \"preset\": ", out);
@@ -550,6 +558,7 @@ int isw_cmd_optimize(int argc, char **argv)
                                          {"pga", required_argument, NULL, 'p'},
                                          {"hazard", required_argument, NULL, 'H'},
                                          {"fitted", no_argument, NULL, 'f'},
+                                         {"rank", required_argument, NULL, 'k'},
                                          {"preset", required_argument, NULL, 'P'},
                                          {"weights", required_argument, NULL, 'w'},
                                          {"constraint", required_argument, NULL, 'c'},
@@ -594,6 +603,9 @@ int isw_cmd_optimize(int argc, char **argv)
         }
         case 'f':
             o.fitted = 1;
+            break;
+        case 'k':
+            if (isw_optrun_parse_rank(CMD, optarg, &o) != 0) return ISW_EXIT_USAGE;
             break;
         case 'P':
             preset = optarg;

@@ -43,7 +43,7 @@ static void help(FILE *fp)
             "  --cases LIST   cases of fragility.png (default: the presets' best cases and the\n"
             "                 paper's reference case when the cube has it; at most 4)\n\n"
             "Fitted probabilities are not used for the tables (empirical counts are); the\n"
-            "fitted curves are drawn when the cube has /fragility ('isosweep fragility').\n"
+            "fitted curves (bands: their bounds) are drawn when the cube has /fragility.\n"
             "Plots need /usr/bin/python3 with matplotlib, h5py and numpy (Debian packages\n"
             "python3-matplotlib python3-h5py python3-numpy), or ISW_PYTHON. The plotting tool\n"
             "isw_plot.py is $ISW_PLOT_TOOL when set, else found in the source tree this\n"

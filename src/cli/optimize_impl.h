@@ -15,9 +15,10 @@ typedef struct isw_optrun {
     double pga_g;                    /* NaN: default (0.8 g, or the highest level below it) */
     double hazard_lo_g, hazard_hi_g; /* both NaN: no hazard range */
     int fitted;                      /* use /fragility */
-    long top;                        /* rows of the ranked table */
-    const char *csv_path;            /* every selected case, ranked first (NULL: none) */
-    const char *pareto_path;         /* the Pareto set (NULL: none) */
+    int rank_upper;          /* rank and constrain upper confidence bounds of the probabilities */
+    long top;                /* rows of the ranked table */
+    const char *csv_path;    /* every selected case, ranked first (NULL: none) */
+    const char *pareto_path; /* the Pareto set (NULL: none) */
     isw_where where[ISW_WHERE_MAX];
     int nwhere;         /* 0: every case */
     int html;           /* text tables as HTML <table>s (report) */
@@ -28,6 +29,8 @@ typedef struct isw_optrun {
     long closest_case; /* best_case, or when none is feasible the one that misses the
                           constraints least (-1: none) */
     size_t nfeasible, nfront;
+    double upper_level; /* rank_upper: the bounds' two-sided level */
+    size_t upper_binom; /* rank_upper: probabilities bounded by Clopper-Pearson on the counts */
 } isw_optrun;
 
 void isw_optrun_init(isw_optrun *o);
@@ -35,5 +38,20 @@ void isw_optrun_init(isw_optrun *o);
 /* Rank, print the tables to out, write the CSV files. Prints its own diagnostics (prefix
  * "isosweep: CMD:") and returns an exit code. */
 int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *out);
+
+/* --rank upper: replace p[ncases][12] by upper confidence bounds: with o->fitted from
+ * /fragility's theta and beta bounds at the levels xs[0..nx-1] (isw_opt_probs_fitted_upper),
+ * elsewhere (and where a fit has no interval) Clopper-Pearson on the empirical pe. Sets
+ * o->upper_level and o->upper_binom. Returns an exit code after a message (no bounds stored). */
+int isw_optrun_upper(const char *cmd, isw_optrun *o, const isw_cube *cu, const double *xs,
+                     size_t nx, const double *pe, double *p);
+
+/* --rank point|upper into o->rank_upper; -1 after a message for anything else. */
+int isw_optrun_parse_rank(const char *cmd, const char *arg, isw_optrun *o);
+
+/* "; ranked on ..." for the header (appended into buf), and the JSON members "rank", ... that
+ * close the "probabilities" object. */
+void isw_optrun_rank_text(const isw_optrun *o, char *buf, size_t len);
+void isw_optrun_json_rank(FILE *out, const isw_optrun *o);
 
 #endif

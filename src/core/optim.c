@@ -4,6 +4,7 @@
 #include "isosweep/optim.h"
 
 #include <ctype.h>
+#include <gsl/gsl_cdf.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -470,4 +471,39 @@ void isw_opt_probs_fitted(const isw_frag *fits, size_t ncases, const double *x_g
             s += isw_frag_prob(&fits[i], x_g[l]);
         p[i] = nx ? s / (double)nx : NAN;
     }
+}
+
+/* The largest P(x) over the box of one fit's interval. */
+static double box_upper(const isw_frag_ci *ci, double x_g)
+{
+    if (ci->theta_lo_g <= 0) return 1.0; /* the median is not bounded below */
+    double z = log(x_g / ci->theta_lo_g);
+    double beta = z >= 0 ? ci->beta_lo : ci->beta_hi;
+    if (z == 0 || isinf(beta)) return 0.5;
+    if (beta <= 0) return z > 0 ? 1.0 : 0.0;
+    return 0.5 * erfc(-z / beta * 0.70710678118654752440); /* Phi(z / beta) */
+}
+
+void isw_opt_probs_fitted_upper(const isw_frag_ci *ci, size_t ncases, const double *x_g, size_t nx,
+                                double *p)
+{
+    for (size_t i = 0; i < ncases * ISW_OPT_NP; i++) {
+        const isw_frag_ci *b = &ci[i];
+        if (isnan(b->theta_lo_g) || isnan(b->beta_lo) || isnan(b->beta_hi) || nx == 0) {
+            p[i] = NAN;
+            continue;
+        }
+        double s = 0.0;
+        for (size_t l = 0; l < nx; l++)
+            s += box_upper(b, x_g[l]);
+        p[i] = s / (double)nx;
+    }
+}
+
+double isw_opt_binomial_upper(double p, size_t n, double level)
+{
+    if (isnan(p) || n == 0) return NAN;
+    double nn = (double)n, k = p * nn;
+    if (k >= nn) return 1.0;
+    return gsl_cdf_beta_Pinv(0.5 * (1.0 + level), k + 1.0, nn - k);
 }
