@@ -95,13 +95,33 @@ static void report(const char *what, const tally *t, double level)
     CHECK(hb < floor_);
 }
 
+/* The interval the brief warns against, as a negative control: a parametric bootstrap on the
+ * fit's own likelihood, each level's count drawn as an independent binomial from the fit
+ * (levels treated as independent trials), bounds by the same rule. */
+static void naive_ci(gsl_rng *rng, const isw_frag *f, unsigned B, isw_frag_ci *ci)
+{
+    double th[1024], be[1024];
+    uint32_t k[NLEV];
+    for (unsigned b = 0; b < B; b++) {
+        for (int l = 0; l < NLEV; l++)
+            k[l] = gsl_ran_binomial(
+                rng, 0.5 * erfc(-log(levels[l] / f->theta_g) / f->beta * 0.70710678118654752440),
+                NREC);
+        isw_frag r;
+        isw_err e = {0};
+        isw_frag_fit(levels, k, 1, NLEV, NREC, &r, &e);
+        isw_frag_ci_replicate_value(&r, &th[b], &be[b]);
+    }
+    isw_frag_ci_percentile(th, be, B, ISW_FRAG_CI_LEVEL_DEFAULT, NREC, f->beta, ci);
+}
+
 static void test_coverage(double theta, double beta, unsigned nrec, int nseeds, unsigned B)
 {
     THETA = theta;
     BETA = beta;
     NREC = nrec;
     isw_frag_ci_opts o = {ISW_FRAG_CI_LEVEL_DEFAULT, B, 12345};
-    tally rec = {0}, par = {0};
+    tally rec = {0}, par = {0}, nai = {0};
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     synth_case *sc = malloc(sizeof *sc);
     for (int s = 0; s < nseeds; s++) {
@@ -115,6 +135,11 @@ static void test_coverage(double theta, double beta, unsigned nrec, int nseeds, 
               ISW_OK);
         score(&rec, &sc->fits[0], &ci[0]);
         score(&par, &sc->fits[0], &cp);
+        if (nrec == 20) {
+            isw_frag_ci cn;
+            naive_ci(rng, &sc->fits[0], B, &cn);
+            score(&nai, &sc->fits[0], &cn);
+        }
         for (int j = 1; j < NS; j++) /* never exceeded: no interval */
             CHECK(isnan(ci[j].theta_lo_g) && isnan(ci[j].beta_hi));
     }
@@ -122,6 +147,14 @@ static void test_coverage(double theta, double beta, unsigned nrec, int nseeds, 
            BETA, NREC, NLEV, levels[0], levels[NLEV - 1], B);
     report("records bootstrap", &rec, o.level);
     report("parametric bootstrap", &par, o.level);
+    if (nai.n) { /* the independent-levels bootstrap must fail the coverage test */
+        double se = sqrt(o.level * (1 - o.level) / nai.n);
+        printf("independent-levels binomial bootstrap (not used): coverage theta %.1f%%, beta "
+               "%.1f%%; mean width ln theta %.3f, beta %.3f\n",
+               100.0 * nai.theta / nai.n, 100.0 * nai.beta / nai.n, nai.lw_theta / nai.n,
+               nai.lw_beta / nai.n);
+        CHECK((double)nai.theta / nai.n < o.level - 2 * se);
+    }
     free(sc);
     gsl_rng_free(rng);
 }
