@@ -60,9 +60,48 @@ static void choose_levels(const isw_cube *cu, const isw_optimize_opts *o, isw_op
     *elo = *ehi = cu->levels_g[l];
 }
 
-/* p from /fragility at the PGA or the range's levels, the empirical pe where a fit is NaN. */
-static isw_status fitted_probs(const isw_cube *cu, const char *cube_path, const double *pe,
-                               isw_optimize_result *r, isw_err *err)
+/* rank_upper: r->p replaced by upper confidence bounds: with fitted from /fragility's theta and
+ * beta bounds at the levels xs[0..nx-1], elsewhere (and where a fit has no interval)
+ * Clopper-Pearson on the empirical pe. */
+static isw_status upper_probs(const isw_cube *cu, const char *cube_path, int fitted,
+                              const double *xs, size_t nx, const double *pe, isw_optimize_result *r,
+                              isw_err *err)
+{
+    size_t n = cu->ncases * ISW_OPT_NP;
+    isw_frag_ci *ci = NULL;
+    r->upper_level = ISW_FRAG_CI_LEVEL_DEFAULT;
+    r->upper_binom = 0;
+    if (fitted) {
+        isw_err e = {0};
+        int present = 0;
+        ci = isw_alloc(n * sizeof *ci);
+        isw_status st = ci ? isw_cube_read_fragility_ci(cube_path, cu->ncases, ci, &present,
+                                                        &r->upper_level, &e)
+                           : isw_err_set(&e, ISW_ERR_NOMEM, "out of memory");
+        if (st == ISW_OK && !present)
+            st = isw_err_set(&e, ISW_ERR_RANGE,
+                             "%s has no confidence bounds in /fragility: run 'isosweep "
+                             "fragility %s' (without --no-ci) first, or --rank point",
+                             cube_path, cube_path);
+        if (st != ISW_OK) {
+            isw_free(ci);
+            return isw_err_set(err, st, "--rank upper: %s", e.msg);
+        }
+        isw_opt_probs_fitted_upper(ci, cu->ncases, xs, nx, r->p);
+    }
+    for (size_t i = 0; i < n; i++)
+        if (!ci || isnan(r->p[i])) {
+            r->p[i] = isw_opt_binomial_upper(pe[i], cu->nrecords, r->upper_level);
+            r->upper_binom++;
+        }
+    isw_free(ci);
+    return ISW_OK;
+}
+
+/* p from /fragility at the PGA or the range's levels, the empirical pe where a fit is NaN;
+ * upper bounds of them when rank_upper. */
+static isw_status fitted_probs(const isw_cube *cu, const char *cube_path, int rank_upper,
+                               const double *pe, isw_optimize_result *r, isw_err *err)
 {
     size_t nc = cu->ncases, nl = cu->nlevels, nx = 0;
     isw_frag *fits = isw_alloc(nc * ISW_FRAG_PER_CASE * sizeof *fits);
@@ -90,6 +129,7 @@ static isw_status fitted_probs(const isw_cube *cu, const char *cube_path, const 
                 r->p[i] = pe[i];
                 r->nfallback++;
             }
+        if (rank_upper) st = upper_probs(cu, cube_path, 1, xs, nx, pe, r, err);
     }
     isw_free(fits);
     isw_free(xs);
@@ -112,7 +152,9 @@ static isw_status probabilities(const isw_cube *cu, const char *cube_path,
         st = isw_err_set(err, ISW_ERR_USAGE, "no level of the cube in %g..%g g (levels %g..%g)",
                          r->lo_g, r->hi_g, cu->levels_g[0], cu->levels_g[nl - 1]);
     else if (o->fitted)
-        st = fitted_probs(cu, cube_path, pe, r, err);
+        st = fitted_probs(cu, cube_path, o->rank_upper, pe, r, err);
+    else if (o->rank_upper)
+        st = upper_probs(cu, cube_path, 0, NULL, 0, pe, r, err);
     else
         memcpy(r->p, pe, nc * ISW_OPT_NP * sizeof *pe);
     isw_free(pe);
