@@ -20,13 +20,15 @@ fail() { echo "FAIL: $*"; exit 1; }
 "$mk" "$tmp/c.h5" --records 40
 "$mk" "$tmp/part.h5" --incomplete
 
-# fragility: summary, then the group in the file
-"$bin" fragility "$tmp/c.h5" > "$tmp/sum.txt"
+# fragility: summary, then the group in the file. The intervals are frag_ci_cli's subject: here
+# the fewest replicates their default level allows, so that they are computed, stored and
+# replaced (and drawn by the report below) at a fraction of the default's cost.
+"$bin" fragility "$tmp/c.h5" --replicates 39 > "$tmp/sum.txt"
 grep -q "fits (72 cases x 3 measures x 4 DS, 20 levels, 40 records)" "$tmp/sum.txt" ||
   { cat "$tmp/sum.txt"; fail "summary"; }
 grep -q "wrote /fragility" "$tmp/sum.txt" || fail "not written"
 # a second run replaces the group (no 'exists' error)
-"$bin" fragility "$tmp/c.h5" > /dev/null
+"$bin" fragility "$tmp/c.h5" --replicates 39 > /dev/null
 $py - "$tmp/c.h5" <<'EOF'
 import sys, h5py, numpy as np
 f = h5py.File(sys.argv[1], "r")

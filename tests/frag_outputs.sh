@@ -121,21 +121,22 @@ print("report with an infeasible preset ok")
 EOF
 
 # --- fragility: printing never writes the cube ---------------------------------------------
-"$bin" fragility "$tmp/c.h5" > /dev/null # the documented write
+# With intervals (their values are frag_ci_cli's subject), at the fewest replicates allowed.
+"$bin" fragility "$tmp/c.h5" --replicates 39 > /dev/null # the documented write
 sum0=$(sha256sum < "$tmp/c.h5"); t0=$(stat -c %Y.%y "$tmp/c.h5")
 sleep 1.1
-"$bin" fragility "$tmp/c.h5" --case 0 --table > /dev/null 2>&1
-"$bin" fragility "$tmp/c.h5" --table > /dev/null 2>&1
-"$bin" fragility "$tmp/c.h5" --where K=100 --json > /dev/null 2>&1
+"$bin" fragility "$tmp/c.h5" --case 0 --table --replicates 39 > /dev/null 2>&1
+"$bin" fragility "$tmp/c.h5" --table --replicates 39 > /dev/null 2>&1
+"$bin" fragility "$tmp/c.h5" --where K=100 --json --replicates 39 > /dev/null 2>&1
 [ "$(sha256sum < "$tmp/c.h5")" = "$sum0" ] && [ "$(stat -c %Y.%y "$tmp/c.h5")" = "$t0" ] ||
   fail "fragility --table/--json/--where wrote the cube"
-"$bin" fragility "$tmp/c.h5" --case 0 --table --write > /dev/null 2> "$tmp/err"
+"$bin" fragility "$tmp/c.h5" --case 0 --table --write --replicates 39 > /dev/null 2> "$tmp/err"
 grep -q "wrote /fragility" "$tmp/err" && [ "$(stat -c %Y.%y "$tmp/c.h5")" != "$t0" ] ||
   { cat "$tmp/err"; fail "--table --write did not write"; }
 
 # --- crossing fitted medians are flagged ---------------------------------------------------
 "$mk" "$tmp/x.h5" --crossing --records 40
-"$bin" fragility "$tmp/x.h5" > "$tmp/sum.txt"
+"$bin" fragility "$tmp/x.h5" --no-ci > "$tmp/sum.txt" # the flags only
 grep -q "crossing [0-9]" "$tmp/sum.txt" || { cat "$tmp/sum.txt"; fail "no crossing in the summary"; }
 $py - "$tmp/x.h5" <<'EOF'
 import sys, h5py, numpy as np
