@@ -22,7 +22,7 @@ $py - "$tmp/c.h5" <<'PY'
 import sys, h5py
 f = h5py.File(sys.argv[1], "r+")
 t = f["fragility/theta"]
-d = f["fragility"].create_dataset("theta_hi", data=t[...] * 1.5)
+d = f["fragility"].create_dataset("theta_probe", data=t[...] * 1.5)
 d.attrs["units"] = t.attrs["units"]
 PY
 "$bin" export "$tmp/c.h5" -o "$tmp/out" 2>"$tmp/err" || { cat "$tmp/err"; fail "export -o DIR"; }
@@ -76,7 +76,7 @@ for r in rows:
 h, rows = table("fits")
 g = f["fragility"]
 names = sorted(g.keys())
-assert "theta_hi" in names
+assert "theta_probe" in names and "theta_hi" in names
 cols, col_of = [], {}
 for n in names:
     u = g[n].attrs.get("units")

@@ -1,8 +1,8 @@
 /* optimize.h - a cube's cases ranked by an objective over their exceedance probabilities
  * (optim.h), at one PGA or averaged over a hazard range, empirical (counts) or fitted
- * (/fragility), with constraints; the Pareto set of the measures; and, when no case is
- * feasible, the cases closest to feasible. Results in a struct: printing is the caller's
- * (`isosweep optimize`, `isosweep report`). */
+ * (/fragility), or over upper confidence bounds of them, with constraints; the Pareto set of
+ * the measures; and, when no case is feasible, the cases closest to feasible. Results in a
+ * struct: printing is the caller's (`isosweep optimize`, `isosweep report`). */
 #ifndef ISOSWEEP_OPTIMIZE_H
 #define ISOSWEEP_OPTIMIZE_H
 
@@ -17,6 +17,12 @@ typedef struct isw_optimize_opts {
     double hazard_lo_g, hazard_hi_g; /* both NaN: at one PGA */
     int fitted;                      /* probabilities from /fragility (read from cube_path) */
     const unsigned char *select;     /* [ncases]: 0 leaves a case out; NULL: every case */
+    /* Rank and constrain upper confidence bounds of the probabilities instead of the values:
+     * fitted, the largest P over each fit's theta x beta box from /fragility's bounds
+     * (isw_opt_probs_fitted_upper; /fragility must hold bounds); elsewhere, and where a fit has
+     * no interval, the Clopper-Pearson bound of the empirical value at the bounds' level
+     * (/fragility's, or ISW_FRAG_CI_LEVEL_DEFAULT for empirical probabilities). */
+    int rank_upper;
 } isw_optimize_opts;
 
 typedef struct isw_optimize_result {
@@ -28,6 +34,10 @@ typedef struct isw_optimize_result {
      * for is requested_g). */
     double lo_g, hi_g, requested_g, nearest_g;
     size_t nlevels, nfallback;
+    /* rank_upper: the two-sided level of the bounds, and how many of the p came from
+     * Clopper-Pearson on the counts (every one for empirical probabilities). */
+    double upper_level;
+    size_t upper_binom;
     double *p;     /* [ncases][ISW_OPT_NP]; NaN for the cases left out */
     double *obj;   /* [ncases] the objective J */
     size_t *order; /* the feasible cases, ranked by J (ties by index): [nfeasible] */
@@ -55,7 +65,8 @@ isw_status isw_optimize_problem(const char *preset, const char *weights, const c
 /* Rank the cases of cu (cube_path: the same cube, for /fragility when o->fitted). Errors
  * (out keeps what was computed, freed by isw_optimize_result_free): ISW_ERR_USAGE (no level of
  * the cube in the range asked for; no objective term), ISW_ERR_RANGE (no case selected),
- * ISW_ERR_PARSE (fitted without /fragility), the cube reader's, ISW_ERR_NOMEM. */
+ * ISW_ERR_PARSE (fitted without /fragility), ISW_ERR_RANGE (rank_upper fitted and /fragility
+ * without bounds), the cube reader's, ISW_ERR_NOMEM. */
 isw_status isw_optimize_run(const isw_cube *cu, const char *cube_path, const isw_optimize_opts *o,
                             isw_optimize_result *out, isw_err *err);
 void isw_optimize_result_free(isw_optimize_result *r);

@@ -199,6 +199,41 @@ static int write_csv(const char *cmd, const char *path, const isw_cube *cu,
     return 0;
 }
 
+int isw_optrun_parse_rank(const char *cmd, const char *arg, isw_optrun *o)
+{
+    if (strcmp(arg, "point") && strcmp(arg, "upper")) {
+        isw_cli_error(cmd, "--rank '%s': not point or upper", arg);
+        return -1;
+    }
+    o->rank_upper = arg[0] == 'u';
+    return 0;
+}
+
+/* What the ranking used, appended to the header's probability text. */
+static void rank_text(const isw_optrun *o, const isw_optimize_result *r, char *buf, size_t len)
+{
+    if (!o->rank_upper)
+        snprintf(buf, len, "; ranked on the point values");
+    else if (o->fitted)
+        snprintf(buf, len,
+                 "; ranked on upper %g%% confidence bounds (from the fits' theta and beta "
+                 "bounds; %zu from Clopper-Pearson on the counts)",
+                 100 * r->upper_level, r->upper_binom);
+    else
+        snprintf(buf, len, "; ranked on upper %g%% confidence bounds (Clopper-Pearson)",
+                 100 * r->upper_level);
+}
+
+/* The JSON members "rank", ... that close the "probabilities" object. */
+static void json_rank(FILE *out, const isw_optrun *o, const isw_optimize_result *r)
+{
+    fprintf(out, ", \"rank\": \"%s\"", o->rank_upper ? "upper" : "point");
+    if (o->rank_upper)
+        fprintf(out, ", \"upper_level\": %g, \"upper_binomial\": %zu", r->upper_level,
+                r->upper_binom);
+    fputs("},\n", out);
+}
+
 static void jnum(FILE *out, double v)
 {
     if (isfinite(v))
@@ -249,7 +284,8 @@ static void json_head(FILE *out, const isw_optrun *o, const isw_cube *cu,
         fprintf(out, "%.10g, \"hazard_g\": null", r->lo_g);
     else
         fprintf(out, "null, \"hazard_g\": [%.10g, %.10g]", r->lo_g, r->hi_g);
-    fprintf(out, ", \"levels\": %zu, \"empirical_fallbacks\": %zu},\n", r->nlevels, r->nfallback);
+    fprintf(out, ", \"levels\": %zu, \"empirical_fallbacks\": %zu", r->nlevels, r->nfallback);
+    json_rank(out, o, r);
     fputs(" \"objective\": {\"name\": ", out);
     isw_cli_json_string(out, o->spec.name);
     fputs(", \"preset\": ", out);
@@ -324,13 +360,15 @@ static void print_table(FILE *out, const isw_optrun *o, const isw_cube *cu,
 static void text_head(FILE *out, const isw_optrun *o, const isw_cube *cu,
                       const isw_optimize_result *r, const char *pre, const char *post)
 {
-    char where_txt[160];
+    char where_txt[320];
     const char *src = o->fitted ? "fitted" : "empirical";
     if (r->lo_g == r->hi_g)
         snprintf(where_txt, sizeof where_txt, "%s at PGA %g g", src, r->lo_g);
     else
         snprintf(where_txt, sizeof where_txt, "%s, mean over the %zu levels in %g..%g g", src,
                  r->nlevels, r->lo_g, r->hi_g);
+    size_t n = strlen(where_txt);
+    rank_text(o, r, where_txt + n, sizeof where_txt - n);
     fputs(pre, out);
     put(out, o->html, o->cube_path);
     fprintf(out, ": %zu cases (%zu selected), %zu records; probabilities %s%s", r->ncases,
@@ -390,7 +428,8 @@ int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *ou
 {
     o->best_case = o->closest_case = -1;
     o->nfeasible = o->nfront = 0;
-    isw_optimize_opts oo = {o->spec, o->pga_g, o->hazard_lo_g, o->hazard_hi_g, o->fitted, NULL};
+    isw_optimize_opts oo = {o->spec,   o->pga_g, o->hazard_lo_g, o->hazard_hi_g,
+                            o->fitted, NULL,     o->rank_upper};
     unsigned char *sel = NULL;
     if (o->nwhere && !(sel = isw_calloc(cu->ncases, 1))) {
         isw_cli_error(cmd, "out of memory for %zu cases", cu->ncases);

@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "cli_cube.h"
+#include "cli_frag_ci.h"
 #include "cli_select.h"
 #include "isosweep/cube.h"
 #include "isosweep/cube_frag.h"
@@ -22,7 +23,8 @@ static void help(FILE *fp)
     fprintf(fp,
             "usage: isosweep fragility CUBE.h5 [--case I | --where 'K=100,C=0,...']\n"
             "                          [--measure acc|disp|resid] [--table] [--json]\n"
-            "                          [--threads N] [--no-write | --write]\n\n"
+            "                          [--threads N] [--no-write | --write]\n"
+            "                          [--ci-level P] [--replicates B] [--seed S] [--no-ci]\n\n"
             "Fits P(exceed DS | PGA) = Phi(ln(PGA/theta)/beta) to the exceedance counts of\n"
             "every case, measure and damage state of a complete cube (binomial maximum\n"
             "likelihood over all levels, Baker 2015). Without --case/--where/--table/--json\n"
@@ -38,7 +40,13 @@ static void help(FILE *fp)
             "  --json        print the fits as JSON (NaN as null) instead\n"
             "  --threads N   OpenMP threads for the fits (default: OMP_NUM_THREADS or all)\n"
             "  --no-write    fit and print the summary, but leave the cube unchanged\n"
-            "  --write       write /fragility also when printing fits\n\n"
+            "  --write       write /fragility also when printing fits\n"
+            "  --ci-level P  two-sided level of the confidence intervals of theta and beta\n"
+            "                (default 0.90): a bootstrap over records when the cube kept its\n"
+            "                peaks, else a parametric bootstrap of the IDA; stored as\n"
+            "                /fragility/theta_lo, theta_hi, beta_lo, beta_hi\n"
+            "  --replicates B  bootstrap replicates (default 200); --seed S (default 1)\n"
+            "  --no-ci       fit only, no intervals\n\n"
             "Flags (/fragility/flag bits; 0 = a regular fit):\n");
     for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
         fprintf(fp, "  %3u %-12s %s\n", 1u << b, isw_frag_flag_key(1u << b),
@@ -47,74 +55,29 @@ static void help(FILE *fp)
                 "how many fits carry each flag.\n");
 }
 
-static void print_num(double v)
-{
-    if (isfinite(v))
-        printf("%.6g", v);
-    else
-        printf("null");
-}
-
-static void print_json_case(const isw_cube *cu, const isw_frag *fits, size_t c, int meas, int first)
-{
-    const isw_iso *p = &cu->cases[c];
-    printf("%s\n  {\"case\": %zu", first ? "" : ",", c);
-    for (int i = 0; i < ISW_NISO_PARAMS; i++)
-        printf(", \"%s\": %g", isw_iso_param_key(i), isw_iso_param_get(p, i));
-    printf(", \"law\": \"%s\"", isw_law_key(p->law));
-    for (int m = 0; m < ISW_NMEASURES; m++) {
-        if (meas >= 0 && m != meas) continue;
-        printf(",\n   \"%s\": [", isw_measure_name(m));
-        for (int k = 0; k < ISW_NDS; k++) {
-            const isw_frag *f = &fits[c * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k];
-            char fl[128];
-            isw_frag_flags_str(f->flags, fl, sizeof fl);
-            printf("%s{\"ds\": \"DS%d\", \"theta_g\": ", k ? ", " : "", k + 1);
-            print_num(f->theta_g);
-            printf(", \"beta\": ");
-            print_num(f->beta);
-            printf(", \"loglik\": ");
-            print_num(f->loglik);
-            printf(", \"flag\": %u, \"flags\": ", f->flags);
-            isw_cli_json_string(stdout, fl);
-            printf("}");
-        }
-        printf("]");
-    }
-    printf("}");
-}
-
-static void print_table_rows(const isw_frag *fits, size_t c, int meas)
-{
-    for (int m = 0; m < ISW_NMEASURES; m++) {
-        if (meas >= 0 && m != meas) continue;
-        for (int k = 0; k < ISW_NDS; k++) {
-            const isw_frag *f = &fits[c * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k];
-            char fl[128];
-            isw_frag_flags_str(f->flags, fl, sizeof fl);
-            printf("%6zu %-13s DS%d %10.5g %8.4g %11.5g  %s\n", c, isw_measure_name(m), k + 1,
-                   f->theta_g, f->beta, f->loglik, fl);
-        }
-    }
-}
-
 typedef struct frag_args {
     long case_i, threads;
     const char *where;
     isw_where wh[ISW_WHERE_MAX];
     int nwh;
     int meas, table, json, nowrite, write;
+    isw_cli_ci cis; /* the intervals' options and, once computed, the intervals */
 } frag_args;
 
 /* The options into *a; -1 to go on, else the exit code. */
 static int parse_opts(int argc, char **argv, frag_args *a)
 {
-    static const struct option opts[] = {
-        {"help", no_argument, NULL, 'h'},          {"case", required_argument, NULL, 'c'},
-        {"where", required_argument, NULL, 'w'},   {"measure", required_argument, NULL, 'm'},
-        {"table", no_argument, NULL, 't'},         {"json", no_argument, NULL, 'j'},
-        {"threads", required_argument, NULL, 'T'}, {"no-write", no_argument, NULL, 'n'},
-        {"write", no_argument, NULL, 'W'},         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"case", required_argument, NULL, 'c'},
+                                         {"where", required_argument, NULL, 'w'},
+                                         {"measure", required_argument, NULL, 'm'},
+                                         {"table", no_argument, NULL, 't'},
+                                         {"json", no_argument, NULL, 'j'},
+                                         {"threads", required_argument, NULL, 'T'},
+                                         {"no-write", no_argument, NULL, 'n'},
+                                         {"write", no_argument, NULL, 'W'},
+                                         ISW_CLI_FRAG_CI_OPTIONS,
+                                         {NULL, 0, NULL, 0}};
     int c;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
@@ -158,6 +121,12 @@ static int parse_opts(int argc, char **argv, frag_args *a)
             break;
         case 'W':
             a->write = 1;
+            break;
+        case 'L': /* the ISW_CLI_FRAG_CI_OPTIONS */
+        case 'B':
+        case 'S':
+        case 'N':
+            if (isw_cli_frag_ci_option(c, optarg, &a->cis.o) != 0) return ISW_EXIT_USAGE;
             break;
         default:
             help(stderr);
@@ -213,6 +182,7 @@ static void print_summary(const frag_args *a, const char *path, const isw_cube *
     for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
         if (t.flagged[b]) fprintf(sfp, ", %s %zu", isw_frag_flag_key(1u << b), t.flagged[b]);
     fprintf(sfp, "\n");
+    isw_cli_frag_ci_summary(sfp, &a->cis);
 }
 
 /* The selected cases' fits as a table or JSON; the exit code. */
@@ -220,8 +190,7 @@ static int print_fits(const frag_args *a, const isw_cube *cu, const isw_frag *fi
 {
     size_t shown = 0;
     if (a->table)
-        printf("%6s %-13s %-3s %10s %8s %11s  %s\n", "case", "measure", "DS", "theta_g", "beta",
-               "loglik", "flags");
+        isw_cli_frag_table_header();
     else
         printf("[");
     for (size_t i = 0; i < cu->ncases; i++) {
@@ -230,9 +199,9 @@ static int print_fits(const frag_args *a, const isw_cube *cu, const isw_frag *fi
             !isw_where_match(&cu->cases[i], cu->case_grid ? cu->case_grid[i] : NULL, a->wh, a->nwh))
             continue;
         if (a->json)
-            print_json_case(cu, fits, i, a->meas, shown == 0);
+            isw_cli_frag_json_case(cu, fits, a->cis.ci, i, a->meas, shown == 0);
         else
-            print_table_rows(fits, i, a->meas);
+            isw_cli_frag_rows(fits, a->cis.ci, i, a->meas);
         shown++;
     }
     if (a->json) printf("%s]\n", shown ? "\n" : "");
@@ -243,8 +212,19 @@ static int print_fits(const frag_args *a, const isw_cube *cu, const isw_frag *fi
     return ISW_EXIT_OK;
 }
 
-/* Fit, write when asked, print; the exit code. */
-static int fit_and_print(const frag_args *a, const char *path, const isw_cube *cu)
+/* /fragility: the fits, and their intervals when computed. */
+static isw_status write_fits(const char *path, const isw_cube *cu, const isw_frag *fits,
+                             const isw_cli_ci *cis, isw_err *err)
+{
+    isw_status st =
+        isw_cube_write_fragility(path, cu->ncases, fits, cu->nrecords, cu->nlevels, err);
+    if (st == ISW_OK && cis->ci)
+        st = isw_cube_write_fragility_ci(path, cu->ncases, cis->ci, cis->method, &cis->o, err);
+    return st;
+}
+
+/* Fit, compute the intervals, write when asked, print; the exit code. */
+static int fit_and_print(frag_args *a, const char *path, const isw_cube *cu)
 {
     if (a->case_i >= 0 && (size_t)a->case_i >= cu->ncases) {
         isw_cli_error(CMD, "--case %ld: the cube has cases 0..%zu", a->case_i, cu->ncases - 1);
@@ -262,8 +242,10 @@ static int fit_and_print(const frag_args *a, const char *path, const isw_cube *c
     if (st != ISW_OK) {
         isw_cli_error(CMD, "%s: %s", path, err.msg);
         rc = isw_cli_exit_for(st);
-    } else if (!a->nowrite && (st = isw_cube_write_fragility(path, cu->ncases, fits, cu->nrecords,
-                                                             cu->nlevels, &err)) != ISW_OK) {
+    } else if ((rc = isw_cli_frag_ci(path, cu, fits, a->nowrite, a->case_i, a->where ? a->wh : NULL,
+                                     a->nwh, nthreads, &a->cis)) != ISW_EXIT_OK) {
+        /* reported */
+    } else if (!a->nowrite && (st = write_fits(path, cu, fits, &a->cis, &err)) != ISW_OK) {
         isw_cli_error(CMD, "%s", err.msg);
         rc = isw_cli_exit_for(st);
     } else {
@@ -276,13 +258,14 @@ static int fit_and_print(const frag_args *a, const char *path, const isw_cube *c
 
 int isw_cmd_fragility(int argc, char **argv)
 {
-    frag_args a = {.case_i = -1, .meas = -1};
+    frag_args a = {.case_i = -1, .meas = -1, .cis = ISW_CLI_CI_INIT};
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0) return rc;
     const char *path = argv[optind];
     isw_cube *cu = NULL;
     if ((rc = isw_cli_cube_open(CMD, path, 1, &cu)) != ISW_EXIT_OK) return rc;
     rc = fit_and_print(&a, path, cu);
+    isw_free(a.cis.ci);
     isw_cube_free(cu);
     return rc;
 }

@@ -30,6 +30,10 @@ static void help(FILE *fp)
             "  --pga G           probabilities at the cube level nearest G g (default 0.8, or\n"
             "                    the highest level when the cube stops below 0.8)\n"
             "  --hazard LO:HI    the mean probability over the cube's levels in [LO, HI] g\n"
+            "  --rank point|upper  rank (and constrain) the probabilities themselves (point,\n"
+            "                    the default) or upper confidence bounds of them (upper): with\n"
+            "                    --fitted from /fragility's theta and beta bounds (the largest\n"
+            "                    P over their box), elsewhere Clopper-Pearson on the counts\n"
             "  --fitted          probabilities from the fitted curves (/fragility, written by\n"
             "                    'isosweep fragility'): at exactly G, or at the same levels\n"
             "                    for --hazard; where a fit is not identifiable (NaN) the\n"
@@ -102,6 +106,8 @@ static int parse_opt(int c, isw_optrun *o, opt_args *a)
     case 'f':
         o->fitted = 1;
         return -1;
+    case 'k':
+        return isw_optrun_parse_rank(CMD, optarg, o) != 0 ? ISW_EXIT_USAGE : -1;
     case 'P':
         a->preset = optarg;
         return -1;
@@ -150,6 +156,7 @@ static int parse_args(int argc, char **argv, isw_optrun *o)
                                          {"pga", required_argument, NULL, 'p'},
                                          {"hazard", required_argument, NULL, 'H'},
                                          {"fitted", no_argument, NULL, 'f'},
+                                         {"rank", required_argument, NULL, 'k'},
                                          {"preset", required_argument, NULL, 'P'},
                                          {"weights", required_argument, NULL, 'w'},
                                          {"constraint", required_argument, NULL, 'c'},

@@ -15,9 +15,10 @@ typedef struct isw_optrun {
     double pga_g;                    /* NaN: default (0.8 g, or the highest level below it) */
     double hazard_lo_g, hazard_hi_g; /* both NaN: no hazard range */
     int fitted;                      /* use /fragility */
-    long top;                        /* rows of the ranked table */
-    const char *csv_path;            /* every selected case, ranked first (NULL: none) */
-    const char *pareto_path;         /* the Pareto set (NULL: none) */
+    int rank_upper;          /* rank and constrain upper confidence bounds of the probabilities */
+    long top;                /* rows of the ranked table */
+    const char *csv_path;    /* every selected case, ranked first (NULL: none) */
+    const char *pareto_path; /* the Pareto set (NULL: none) */
     isw_where where[ISW_WHERE_MAX];
     int nwhere;         /* 0: every case */
     int html;           /* text tables as HTML <table>s (report) */
@@ -35,5 +36,8 @@ void isw_optrun_init(isw_optrun *o);
 /* Rank, print the tables to out, write the CSV files. Prints its own diagnostics (prefix
  * "isosweep: CMD:") and returns an exit code. */
 int isw_optrun_exec(const char *cmd, isw_optrun *o, const isw_cube *cu, FILE *out);
+
+/* --rank point|upper into o->rank_upper; -1 after a message for anything else. */
+int isw_optrun_parse_rank(const char *cmd, const char *arg, isw_optrun *o);
 
 #endif
