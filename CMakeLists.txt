@@ -32,6 +32,7 @@ endif()
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_package(HDF5 REQUIRED COMPONENTS C HL)  # HL: dimension scales (H5DS) for the cube
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED) # the output lock's heartbeat (src/io/lock.c)
 pkg_check_modules(HWLOC REQUIRED IMPORTED_TARGET hwloc)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
@@ -109,7 +110,7 @@ endmacro()
 
 isw_layer(isw_io ${ISW_IO_SRC})
 add_library(isw::io ALIAS isw_io)
-isw_link(isw_io isw_core HDF5::HDF5 hdf5::hdf5_hl PkgConfig::INIH)
+isw_link(isw_io isw_core HDF5::HDF5 hdf5::hdf5_hl PkgConfig::INIH Threads::Threads)
 isw_private(isw_io io)
 
 isw_layer(isw_par ${ISW_PAR_SRC})

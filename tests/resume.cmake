@@ -24,3 +24,7 @@ if(ISW_FUZZ)
 endif()
 
 isw_add_script_test(resume_badinput resume_badinput.sh LABELS script)
+
+# One writer per output: two runs at once, kill -9 and rerun, a node's lock (tests/run_lock.sh).
+isw_add_script_test(run_lock run_lock.sh LABELS script)
+set_tests_properties(run_lock PROPERTIES PROCESSORS 2 TIMEOUT 600)

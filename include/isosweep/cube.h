@@ -41,7 +41,8 @@ typedef struct isw_cube_meta {
     const char *topology; /* "1 package, 2 cores, 2 PUs" */
     const char *binding;  /* "rank 0: ...\nrank 1: ..." */
     double wall_s;
-    int complete; /* 1: every analysis is in the counts */
+    int complete;          /* 1: every analysis is in the counts */
+    struct isw_lock *lock; /* checked (lock.h) just before the final link/rename; NULL: none */
 } isw_cube_meta;
 
 /* Refuse early (before any work) when path exists and force is 0 (ISW_ERR_EXISTS), or when

@@ -100,6 +100,11 @@ isw_status isw_journal_verify(const char *path, const isw_journal_id *id, const 
  * ISW_ERR_RANGE (item out of range). */
 isw_status isw_journal_append(isw_journal *j, size_t item, const double *vals, isw_err *err);
 
+/* Check lk (lock.h) before every batch is written: a journal whose run lost its output writes
+ * nothing more (ISW_ERR_LOCKED). NULL: no check. */
+struct isw_lock;
+void isw_journal_set_lock(isw_journal *j, struct isw_lock *lk);
+
 /* Write and fsync everything pending. */
 isw_status isw_journal_sync(isw_journal *j, isw_err *err);
 

@@ -18,7 +18,8 @@
     X(ISW_ERR_STALE, "checkpoint does not match the job")                                          \
     X(ISW_ERR_USAGE, "invalid usage")                                                              \
     X(ISW_ERR_EXISTS, "output exists")                                                             \
-    X(ISW_ERR_INTERRUPTED, "interrupted")
+    X(ISW_ERR_INTERRUPTED, "interrupted")                                                          \
+    X(ISW_ERR_LOCKED, "output held by another run")
 
 typedef enum isw_status {
 #define ISW_X_(name, text) name,

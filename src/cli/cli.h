@@ -34,6 +34,12 @@ int isw_cmd_optimize(int argc, char **argv);  /* cmd_optimize.c */
 int isw_cmd_report(int argc, char **argv);    /* cmd_report.c */
 int isw_cmd_accuracy(int argc, char **argv);  /* cmd_accuracy.c */
 
+/* --status-file: rank 0's exit status as three digits in PATH, for launchers that report
+ * another (mpirun exits 1 after SIGTERM). open writes 001 until put says otherwise; a path that
+ * cannot be written is said and ignored. put is async-signal-safe, a no-op without open. */
+void isw_cli_status_open(const char *cmd, const char *path);
+void isw_cli_status_put(int rc);
+
 /* "isosweep: CMD: message" on stderr. */
 void isw_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 

@@ -1,9 +1,11 @@
 /* cli_util.c - helpers shared by the subcommands: diagnostics, strict number parsing, JSON. */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -17,6 +19,24 @@ void isw_cli_error(const char *cmd, const char *fmt, ...)
     vfprintf(stderr, fmt, ap);
     va_end(ap);
     fputc('\n', stderr);
+}
+
+static int status_fd = -1;
+
+void isw_cli_status_put(int rc)
+{
+    if (status_fd < 0) return;
+    char b[4] = {(char)('0' + rc / 100 % 10), (char)('0' + rc / 10 % 10), (char)('0' + rc % 10),
+                 '\n'};
+    if (pwrite(status_fd, b, sizeof b, 0) != (ssize_t)sizeof b) status_fd = -1;
+}
+
+void isw_cli_status_open(const char *cmd, const char *path)
+{
+    status_fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (status_fd < 0)
+        isw_cli_error(cmd, "--status-file %s: %s; going on without it", path, strerror(errno));
+    isw_cli_status_put(ISW_EXIT_FAIL); /* until the run says otherwise */
 }
 
 int isw_cli_double(const char *cmd, const char *opt, const char *text, double *out)

@@ -22,11 +22,13 @@
 #define CMD "run"
 
 static volatile sig_atomic_t stop_flag;
-
 static void on_signal(int sig)
 {
     (void)sig;
-    if (stop_flag) _exit(ISW_EXIT_RESUMABLE); /* a second signal: at once */
+    if (stop_flag) { /* a second signal: at once */
+        isw_cli_status_put(ISW_EXIT_RESUMABLE);
+        _exit(ISW_EXIT_RESUMABLE);
+    }
     stop_flag = 1;
 }
 
@@ -58,6 +60,8 @@ static void help(FILE *fp)
             "  --progress SECONDS  interval of the progress lines on stderr (5)\n"
             "  --quiet             no progress lines\n"
             "  --no-journal        no resume journal (benchmarks only: not resumable)\n"
+            "  --status-file FILE  rank 0 writes its exit status there (three digits), for\n"
+            "                      launchers that report another one\n"
             "  --bench-engine      benchmark instead of a run (one rank): the job's analyses\n"
             "                      through the bare kernel and through the engine on the\n"
             "                      same threads, 5 interleaved passes; JSON on stdout\n\n"
@@ -123,12 +127,18 @@ static const char *recsrc(int s)
 
 int isw_cmd_run(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"help", no_argument, NULL, 'h'},          {"out", required_argument, NULL, 'o'},
-        {"threads", required_argument, NULL, 't'}, {"force", no_argument, NULL, 'f'},
-        {"no-pin", no_argument, NULL, 'P'},        {"progress", required_argument, NULL, 'p'},
-        {"quiet", no_argument, NULL, 'q'},         {"bench-engine", no_argument, NULL, 'B'},
-        {"no-journal", no_argument, NULL, 'J'},    {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"out", required_argument, NULL, 'o'},
+                                         {"threads", required_argument, NULL, 't'},
+                                         {"force", no_argument, NULL, 'f'},
+                                         {"no-pin", no_argument, NULL, 'P'},
+                                         {"progress", required_argument, NULL, 'p'},
+                                         {"quiet", no_argument, NULL, 'q'},
+                                         {"bench-engine", no_argument, NULL, 'B'},
+                                         {"no-journal", no_argument, NULL, 'J'},
+                                         {"status-file", required_argument, NULL, 'S'},
+                                         {NULL, 0, NULL, 0}};
+    const char *status_file = NULL;
     const char *out = NULL;
     long threads = 0;
     int force = 0, pin = 1, quiet = 0, bench = 0, nojournal = 0, c;
@@ -170,6 +180,9 @@ int isw_cmd_run(int argc, char **argv)
         case 'J':
             nojournal = 1;
             break;
+        case 'S':
+            status_file = optarg;
+            break;
         default:
             help(stderr);
             return ISW_EXIT_USAGE;
@@ -192,6 +205,7 @@ int isw_cmd_run(int argc, char **argv)
     }
     install_signals();
     int rank = isw_par_rank();
+    if (rank == 0 && status_file) isw_cli_status_open(CMD, status_file);
     isw_job *job = NULL;
     isw_record **recs = NULL;
     size_t nrec = 0;
@@ -200,6 +214,7 @@ int isw_cmd_run(int argc, char **argv)
     size_t npaths = 0;
     const char **grid = NULL, **rname = NULL, **rsrc = NULL;
     char *rgen = NULL; /* the built-in suite's generator, for the cube */
+    isw_lock *lock = NULL;
 
     st = isw_job_load(jobpath, &job, &err);
     /* Refuse an existing output before the records are generated or read (the engine checks
@@ -207,6 +222,9 @@ int isw_cmd_run(int argc, char **argv)
     if (st == ISW_OK && rank == 0 && !bench)
         st = isw_cube_check_output(out, force || !nojournal, &err); /* an existing OUT.h5 is
                                       judged by isw_run_journal_check once records load */
+    if (st == ISW_OK && rank == 0 && !bench) /* one writer per output, refused at once */
+        st = isw_run_lock(CMD, out, quiet, &stop_flag, &lock, &err);
+    st = isw_par_agree(st, &err);
     if (st == ISW_OK && job->records.source == ISW_RECSRC_FILES) {
         st = isw_job_record_files(job, &paths, &npaths, &err);
         if (st != ISW_OK) {
@@ -261,6 +279,7 @@ int isw_cmd_run(int argc, char **argv)
         m.record_source = rsrc;
         m.spectrum_peak = isw_peak_mode_name(job->scaling.peak);
         m.records_generator = rgen = isw_run_records_describe(job, rank == 0);
+        m.lock = lock;
         isw_engine_opts o = isw_engine_opts_default();
         o.out_path = out;
         o.force = force;
@@ -290,6 +309,7 @@ int isw_cmd_run(int argc, char **argv)
                 isw_free(rh);
                 st = isw_run_journal_init(&rj, CMD, out, force, quiet, job->checkpoint_interval_s,
                                           &jid, &err);
+                rj.lock = lock;
             }
             if (rank == 0 && st == ISW_OK) st = isw_run_journal_check(&rj, &sw, &complete, &err);
             st = isw_par_agree(st, &err);
@@ -357,8 +377,11 @@ out:
     isw_records_free(recs, nrec);
     isw_job_paths_free(paths, npaths);
     isw_job_free(job);
+    isw_lock_release(lock); /* after the cube and the journal's removal */
     isw_par_finalize();
-    if (st == ISW_ERR_INTERRUPTED) return ISW_EXIT_RESUMABLE;
-    if (st == ISW_ERR_EXISTS) return ISW_EXIT_FAIL;
-    return isw_cli_exit_for(st);
+    int rc = st == ISW_ERR_INTERRUPTED ? ISW_EXIT_RESUMABLE
+             : st == ISW_ERR_EXISTS    ? ISW_EXIT_FAIL
+                                       : isw_cli_exit_for(st);
+    isw_cli_status_put(rc);
+    return rc;
 }

@@ -17,6 +17,20 @@ static int exists(const char *path)
     return lstat(path, &sb) == 0;
 }
 
+isw_status isw_run_lock(const char *cmd, const char *out, int quiet, volatile sig_atomic_t *stop,
+                        isw_lock **lk, isw_err *err)
+{
+    char jpath[4200], note[1024];
+    snprintf(jpath, sizeof jpath, "%s.journal", out);
+    const char *fence[] = {jpath, NULL};
+    /* A drain takes about one task (a second); a stale run still alive 10 s after losing the
+     * output is stuck (an unreachable rank) and ends itself. */
+    isw_lock_opts o = {0, fence, stop, 10.0};
+    isw_status st = isw_lock_acquire(out, &o, lk, note, sizeof note, err);
+    if (st == ISW_OK && note[0] && !quiet) fprintf(stderr, "isosweep: %s: %s\n", cmd, note);
+    return st;
+}
+
 isw_status isw_run_journal_init(isw_run_journal *rj, const char *cmd, const char *out, int force,
                                 int quiet, double interval_s, const isw_journal_id *id,
                                 isw_err *err)
@@ -106,12 +120,16 @@ isw_status isw_run_journal_check(isw_run_journal *rj, const isw_sweep *sw, int *
 isw_status isw_run_journal_prepare(void *user, const isw_sweep *sw, isw_tally *t, isw_err *err)
 {
     isw_run_journal *rj = user;
-    if (!exists(rj->path))
-        return isw_journal_create(rj->path, &rj->id, sw, rj->interval_s, &rj->j, err);
-    isw_status st =
-        isw_journal_resume(rj->path, &rj->id, sw, t, rj->interval_s, &rj->j, &rj->scan, err);
+    isw_status st = isw_lock_check(rj->lock, err); /* the output is still ours */
     if (st != ISW_OK) return st;
-    rj->resumed = 1;
+    rj->resumed = exists(rj->path);
+    if (rj->resumed)
+        st = isw_journal_resume(rj->path, &rj->id, sw, t, rj->interval_s, &rj->j, &rj->scan, err);
+    else
+        st = isw_journal_create(rj->path, &rj->id, sw, rj->interval_s, &rj->j, err);
+    if (st != ISW_OK) return st;
+    isw_journal_set_lock(rj->j, rj->lock);
+    if (!rj->resumed) return ISW_OK;
     if (!rj->quiet) {
         fprintf(stderr, "isosweep: %s: resuming from %s: %zu of %zu work items (%zu analyses) done",
                 rj->cmd, rj->path, rj->scan.records, sw->nitems, rj->scan.analyses);

@@ -6,9 +6,11 @@
 #ifndef ISOSWEEP_RUN_JOURNAL_H
 #define ISOSWEEP_RUN_JOURNAL_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "isosweep/journal.h"
+#include "isosweep/lock.h"
 #include "isosweep/status.h"
 #include "isosweep/sweep.h"
 
@@ -20,12 +22,19 @@ typedef struct isw_run_journal {
     double interval_s; /* the job's checkpoint_interval_s */
     isw_journal_id id;
     isw_journal *j; /* open while the run goes */
+    isw_lock *lock; /* the output's lock (borrowed), checked before every batch */
     isw_journal_scan scan;
     int resumed;  /* the journal was continued (scan is valid) */
     size_t syncs; /* this process's: batches fsync'd, bytes, time in the journal */
     uint64_t bytes;
     double busy_s;
 } isw_run_journal;
+
+/* Rank 0, before anything is read or written: take OUT.h5.lock (lock.h), with the journal
+ * fenced on a takeover from a run that may still be alive; a takeover is said on stderr unless
+ * quiet. *stop is set if the lock is lost later. Errors: isw_lock_acquire's. */
+isw_status isw_run_lock(const char *cmd, const char *out, int quiet, volatile sig_atomic_t *stop,
+                        isw_lock **lk, isw_err *err);
 
 /* Set up rj for out (strings borrowed). ISW_ERR_RANGE when the path is too long. */
 isw_status isw_run_journal_init(isw_run_journal *rj, const char *cmd, const char *out, int force,

@@ -2,6 +2,7 @@
  * fsync'd and linked into place, so PATH is never a torn file; read back for `show`. HDF5's
  * own error printing is switched off here: failures come back as isw_status with the path. */
 #include "isosweep/cube.h"
+#include "isosweep/lock.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -407,6 +408,8 @@ isw_status isw_cube_write(const char *path, const isw_sweep *sw, const isw_tally
         unlink(tmp);
         goto out;
     }
+    st = isw_lock_check(meta->lock, err); /* a run that lost the output links nothing */
+    if (st != ISW_OK) goto out;           /* PATH.tmp may be the new owner's now: left alone */
     if (force) {
         if (rename(tmp, path) != 0) {
             st = isw_err_set(err, ISW_ERR_IO, "%s: rename: %s", path, strerror(errno));

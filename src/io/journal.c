@@ -4,6 +4,7 @@
  * when it is the file's torn tail. */
 #define _GNU_SOURCE /* usleep, fdatasync prototypes with -std=c11 */
 #include "isosweep/journal.h"
+#include "isosweep/lock.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -35,7 +36,8 @@ struct isw_journal {
     double oldest_s; /* monotonic time of the oldest pending record */
     size_t items_synced, syncs;
     uint64_t bytes_written;
-    double busy_s; /* wall time inside append and sync: the journal's cost */
+    double busy_s;  /* wall time inside append and sync: the journal's cost */
+    isw_lock *lock; /* checked before every batch (NULL: none) */
 };
 
 /* ---- debug hooks ---- */
@@ -493,6 +495,11 @@ static isw_status flush_batch(isw_journal *j, isw_err *err)
 {
     if (j->broken) return isw_err_set(err, ISW_ERR_IO, "%s: the journal failed earlier", j->path);
     if (j->len == 0) return ISW_OK;
+    isw_status lst = isw_lock_check(j->lock, err);
+    if (lst != ISW_OK) {
+        j->broken = 1; /* the output is another run's now */
+        return lst;
+    }
     isw_debug_point("batch-before-write");
     long ms = slow_ms();
     int rc;
@@ -577,6 +584,11 @@ static isw_status append(isw_journal *j, size_t item, const double *vals, isw_er
     if (now - j->oldest_s >= 0.5 * j->interval_s || j->len >= MAX_PENDING)
         return flush_batch(j, err);
     return ISW_OK;
+}
+
+void isw_journal_set_lock(isw_journal *j, isw_lock *lk)
+{
+    j->lock = lk;
 }
 
 isw_status isw_journal_sync(isw_journal *j, isw_err *err)
