@@ -12,7 +12,11 @@
 #   - --signal=B:USR1@GRACE: Slurm sends SIGUSR1 to this shell GRACE s (or up to a minute more)
 #     before the time limit; the trap forwards it to the job step, whose ranks finish the work
 #     in flight, fsync the journal and exit 75 (interrupted, resumable). SIGUSR1 rather than
-#     SIGTERM because mpirun passes SIGUSR1 on and exits 75, but exits 1 after SIGTERM;
+#     SIGTERM because mpirun passes SIGUSR1 on and exits 75, but ends the job itself after
+#     SIGTERM and exits 1;
+#   - rank 0 writes its own exit status to OUT.status (--status-file): when the launcher reports
+#     something else (mpirun's 1 after SIGTERM, srun's 0 for a step that never ran), that
+#     file decides;
 #   - --requeue: a preempted job, or one requeued by `scontrol requeue` or a node failure,
 #     starts again with the same job ID and resumes (Slurm signals the step with SIGTERM
 #     itself; KillWait must leave the ranks a few seconds to drain);
@@ -68,7 +72,10 @@ fi
 case $launcher in
   # Slurm 22.05's srun does not inherit --cpus-per-task from the allocation: pass it.
   srun) launch=(srun --mpi=pmix --cpus-per-task="$OMP_NUM_THREADS" --cpu-bind=cores) ;;
+  # mpirun signals the ranks itself only odls_base_sigkill_timeout after a SIGTERM (then
+  # SIGKILL as long again later); the ranks have Slurm's SIGTERM already: leave them the drain.
   mpirun) launch=(mpirun --map-by "slot:PE=$OMP_NUM_THREADS" --bind-to core
+                  --mca odls_base_sigkill_timeout 20
                   -x OMP_NUM_THREADS -x OMP_PLACES -x OMP_PROC_BIND)
           [ "$(id -u)" = 0 ] && launch+=(--allow-run-as-root) ;;
   *) say "unknown launcher '$launcher' (srun, mpirun or auto)"; exit 2 ;;
@@ -78,9 +85,11 @@ restarts=${SLURM_RESTART_COUNT:-0}
 before=$(journal_bytes)
 say "start: restart count $restarts, ${SLURM_NTASKS:-?} tasks x $OMP_NUM_THREADS threads on" \
     "${SLURM_JOB_NODELIST:-?}, launcher $launcher, journal $before bytes"
-say "${launch[*]} $isosweep run $job -o $out --progress $progress"
+status=$out.status
+rm -f "$status"
+say "${launch[*]} $isosweep run $job -o $out --progress $progress --status-file $status"
 
-"${launch[@]}" "$isosweep" run "$job" -o "$out" --progress "$progress" &
+"${launch[@]}" "$isosweep" run "$job" -o "$out" --progress "$progress" --status-file "$status" &
 step=$!
 # wait returns early (> 128) when a trapped signal arrives; the step is then still draining:
 # wait again (bash keeps the step's status if it ended in between).
@@ -92,6 +101,16 @@ while :; do
   break
 done
 after=$(journal_bytes)
+# Rank 0's own status (three digits), when the launcher's differs from it.
+own=$(cat "$status" 2>/dev/null || true)
+rm -f "$status"
+if [[ $own =~ ^[0-9]{3}$ ]] && [ "$((10#$own))" != "$rc" ]; then
+  say "the launcher reported exit status $rc, rank 0 exited $((10#$own)): taking rank 0's"
+  rc=$((10#$own))
+elif [ "$rc" = 0 ] && [ -z "$own" ]; then
+  say "the launcher reported 0 but isosweep did not run (no $status)"
+  rc=1
+fi
 
 case $rc in
   0)
@@ -111,10 +130,6 @@ case $rc in
     [ "$why" = TERM ] || say "submit the same command again to continue from $out.journal"
     exit 75 ;;
   *)
-    if [ "$why" = TERM ]; then # mpirun exits 1 after SIGTERM; the journal is what counts
-      say "stopped by SIGTERM (exit status $rc): the journal grew from $before to $after bytes"
-      exit 75
-    fi
     say "isosweep failed with exit status $rc (signal ${why:-none})"
     exit "$rc" ;;
 esac
