@@ -6,3 +6,8 @@ set_tests_properties(slurm_requeue PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE PROCE
 
 # slurm/submit's script and its input checks, without a Slurm (a second or so).
 isw_add_script_test(slurm_submit slurm_submit.sh LABELS script)
+
+# Two nodes on this machine (network namespaces): one rank per node with srun and mpirun, a node
+# failure with --requeue, a partition of rank 0's node (the lock's takeover), srun's signals.
+isw_add_script_test(slurm_2node slurm_2node.sh LABELS slurm)
+set_tests_properties(slurm_2node PROPERTIES TIMEOUT 1000 RUN_SERIAL TRUE PROCESSORS 2)

@@ -101,7 +101,7 @@ two_cores() { # CUBE WHO: one rank whose two threads ran on two different cores 
   $py - "$b" <<'PY' || fail "$2: the rank's two threads are not on two cores"
 import re, sys
 m = re.fullmatch(r"rank 0: cpuset (\S+), 2 threads \(OMP_NUM_THREADS\): t0 core \d+ \(PU (\d+)\), "
-                 r"t1 core \d+ \(PU (\d+)\) \[OMP_PROC_BIND\]", sys.argv[1].strip())
+                 r"t1 core \d+ \(PU (\d+)\) \[OMP_PROC_BIND\]; host \S+", sys.argv[1].strip())
 assert m and m.group(2) != m.group(3), m
 PY
 }
@@ -163,7 +163,7 @@ echo "$b"
 # One rank per core: srun's --cpu-bind=cores and OMP_PLACES agree with isosweep's placement.
 $py - "$b" <<'PY' || fail "the ranks are not on one core each"
 import re, sys
-one = r"rank (\d): cpuset (\d+), 1 thread \(OMP_NUM_THREADS\): t0 core \d+ \(PU \2\) \[OMP_PROC_BIND\]"
+one = r"rank (\d): cpuset (\d+), 1 thread \(OMP_NUM_THREADS\): t0 core \d+ \(PU \2\) \[OMP_PROC_BIND\]; host \S+"
 m = [re.fullmatch(one, l.strip()) for l in sys.argv[1].splitlines()]
 assert len(m) == 2 and all(m), m
 assert m[0].group(2) != m[1].group(2)

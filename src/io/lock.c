@@ -253,8 +253,9 @@ static int judge(const isw_lock *lk, const holder *h, double age_s, int *may_run
     if (me->slurm_restart >= 0 && strcmp(h->slurm_job, me->slurm_job) == 0 &&
         h->slurm_restart >= 0 && h->slurm_restart < me->slurm_restart) {
         *may_run = 1;
-        snprintf(why, n, "an earlier run (restart %ld) of this Slurm job %s, which Slurm has "
-                         "restarted",
+        snprintf(why, n,
+                 "an earlier run (restart %ld) of this Slurm job %s, which Slurm has "
+                 "restarted",
                  h->slurm_restart, h->slurm_job);
         return 0;
     }
@@ -297,8 +298,9 @@ static isw_status fence_file(const char *path, isw_err *err)
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.fence.tmp", path);
     int in = open(path, O_RDONLY | O_CLOEXEC);
-    if (in < 0) return errno == ENOENT ? ISW_OK : isw_err_set(err, ISW_ERR_IO, "%s: %s", path,
-                                                             strerror(errno));
+    if (in < 0)
+        return errno == ENOENT ? ISW_OK
+                               : isw_err_set(err, ISW_ERR_IO, "%s: %s", path, strerror(errno));
     int out = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (out < 0) {
         isw_status st = isw_err_set(err, ISW_ERR_IO, "%s: %s", tmp, strerror(errno));
@@ -317,8 +319,10 @@ static isw_status fence_file(const char *path, isw_err *err)
         for (ssize_t off = 0; off < r && !bad;) {
             ssize_t w = write(out, buf + off, (size_t)(r - off));
             if (w < 0 && errno == EINTR) continue;
-            if (w <= 0) bad = 1;
-            else off += w;
+            if (w <= 0)
+                bad = 1;
+            else
+                off += w;
         }
         if (bad) break;
     }
@@ -405,7 +409,8 @@ static void *beat_main(void *arg)
         if (!lk->lost) heartbeat(lk);
         if (lk->lost && lk->fail_stop_s > 0 && isw_now_s() - lk->lost_at > lk->fail_stop_s) {
             fprintf(stderr,
-                    "isosweep: %s; this run stopped writing %.0f s ago and ends now (exit 1)\n",
+                    "isosweep: lost the output: %s; this run writes nothing more (it stopped "
+                    "%.0f s ago) and ends now, exit 1\n",
                     lk->why, lk->fail_stop_s);
             fflush(stderr);
             _exit(1);
@@ -433,13 +438,69 @@ static double env_lease(void)
     return v > 0 ? v : ISW_LOCK_LEASE_DEFAULT_S;
 }
 
-isw_status isw_lock_acquire(const char *out, const isw_lock_opts *o, isw_lock **lkp, char *note,
-                            size_t n, isw_err *err)
+/* Our lock, complete, under a private name (and flock'd) before anyone can see it. */
+static isw_status write_own(isw_lock *lk, const char *tmp, isw_err *err)
 {
-    *lkp = NULL;
-    if (note && n) note[0] = '\0';
+    char text[LOCK_BYTES];
+    encode(&lk->me, text);
+    lk->fd = open(tmp, O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (lk->fd < 0 || pwrite(lk->fd, text, LOCK_BYTES, 0) != LOCK_BYTES || fdatasync(lk->fd) != 0) {
+        isw_status st = isw_err_set(err, ISW_ERR_IO, "%s: %s", tmp, strerror(errno));
+        unlink(tmp);
+        return st;
+    }
+    (void)flock(lk->fd, LOCK_EX | LOCK_NB); /* the same-host liveness sign; optional */
+    struct stat sb;
+    fstat(lk->fd, &sb);
+    lk->ino = sb.st_ino;
+    return ISW_OK;
+}
+
+/* Replace the dead holder h (file inode ino) by our lock tmp, under the takeover mutex.
+ * 1: done; 0: try again (another taker, or the lock changed); -1: *st says why. */
+static int take_over(isw_lock *lk, const char *tmp, const char *mutex, const holder *h, ino_t ino,
+                     double now, double t_end, isw_status *st, isw_err *err)
+{
+    if (link(tmp, mutex) != 0) {
+        struct stat ms;
+        if (errno == EEXIST && stat(mutex, &ms) == 0 && now - ts_s(ms.st_mtim) > 10.0) {
+            unlink(mutex); /* a taker that died in the middle */
+        } else if (isw_now_s() > t_end) {
+            *st = isw_err_set(err, ISW_ERR_LOCKED, "another run is taking over the lock %s",
+                              lk->path);
+            return -1;
+        } else {
+            struct timespec ts = {0, 100000000L};
+            nanosleep(&ts, NULL);
+        }
+        return 0;
+    }
+    holder again;
+    ino_t ino2;
+    if (read_lock(lk->path, &again, &ino2, NULL) != 0 || ino2 != ino || again.token != h->token ||
+        again.beat != h->beat) {
+        unlink(mutex); /* it changed under us: judge again */
+        return 0;
+    }
+    if (rename(tmp, lk->path) != 0) {
+        *st = isw_err_set(err, ISW_ERR_IO, "%s: %s", lk->path, strerror(errno));
+        unlink(mutex);
+        return -1;
+    }
+    unlink(mutex);
+    return 1;
+}
+
+/* A new lock for out with its paths: tmp (our lock before it is in place) and mutex (the
+ * takeover's), each 4200 bytes. NULL with err set on failure. */
+static isw_lock *lock_new(const char *out, const isw_lock_opts *o, char *tmp, char *mutex,
+                          isw_err *err)
+{
     isw_lock *lk = isw_calloc(1, sizeof *lk);
-    if (!lk) return isw_err_set(err, ISW_ERR_NOMEM, "lock: out of memory");
+    if (!lk) {
+        isw_err_set(err, ISW_ERR_NOMEM, "lock: out of memory");
+        return NULL;
+    }
     lk->fd = -1;
     pthread_mutex_init(&lk->mu, NULL);
     pthread_cond_init(&lk->cv, NULL);
@@ -447,40 +508,34 @@ isw_status isw_lock_acquire(const char *out, const isw_lock_opts *o, isw_lock **
     lk->stop = o ? o->stop : NULL;
     lk->fail_stop_s = o ? o->fail_stop_s : 0;
     self_holder(&lk->me, lk->lease_s);
-    char tmp[4200], mutex[4200];
-    if ((size_t)snprintf(lk->path, sizeof lk->path, "%s.lock", out) >= sizeof lk->path - 300) {
-        lock_free(lk);
-        return isw_err_set(err, ISW_ERR_RANGE, "%s: path too long", out);
-    }
-    if ((size_t)snprintf(lk->probe, sizeof lk->probe, "%s.probe.%s.%ld", lk->path, lk->me.host,
+    if ((size_t)snprintf(lk->path, sizeof lk->path, "%s.lock", out) >= sizeof lk->path - 300 ||
+        (size_t)snprintf(lk->probe, sizeof lk->probe, "%s.probe.%s.%ld", lk->path, lk->me.host,
                          lk->me.pid) >= sizeof lk->probe ||
-        (size_t)snprintf(tmp, sizeof tmp, "%s.%s.%ld.tmp", lk->path, lk->me.host, lk->me.pid) >=
-            sizeof tmp ||
-        (size_t)snprintf(mutex, sizeof mutex, "%s.takeover", lk->path) >= sizeof mutex) {
+        (size_t)snprintf(tmp, 4200, "%s.%s.%ld.tmp", lk->path, lk->me.host, lk->me.pid) >= 4200 ||
+        (size_t)snprintf(mutex, 4200, "%s.takeover", lk->path) >= 4200) {
         lock_free(lk);
-        return isw_err_set(err, ISW_ERR_RANGE, "%s: path too long", out);
+        isw_err_set(err, ISW_ERR_RANGE, "%s: path too long", out);
+        return NULL;
     }
+    return lk;
+}
 
-    /* Our lock, complete, under a private name (and flock'd) before anyone can see it. */
-    char text[LOCK_BYTES];
-    encode(&lk->me, text);
-    lk->fd = open(tmp, O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (lk->fd < 0 || pwrite(lk->fd, text, LOCK_BYTES, 0) != LOCK_BYTES || fdatasync(lk->fd) != 0) {
-        isw_status st = isw_err_set(err, ISW_ERR_IO, "%s: %s", tmp, strerror(errno));
-        unlink(tmp);
+isw_status isw_lock_acquire(const char *out, const isw_lock_opts *o, isw_lock **lkp, char *note,
+                            size_t n, isw_err *err)
+{
+    *lkp = NULL;
+    if (note && n) note[0] = '\0';
+    char tmp[4200], mutex[4200];
+    isw_lock *lk = lock_new(out, o, tmp, mutex, err);
+    if (!lk) return err ? err->code : ISW_ERR_NOMEM;
+    if (write_own(lk, tmp, err) != ISW_OK) {
         lock_free(lk);
-        return st;
+        return err ? err->code : ISW_ERR_IO;
     }
-    (void)flock(lk->fd, LOCK_EX | LOCK_NB); /* the same-host liveness sign; optional */
-    struct stat sb;
-    fstat(lk->fd, &sb);
-    lk->ino = sb.st_ino;
-
     isw_status st = ISW_OK;
     int owned = 0, fence = 0;
     double t_end = isw_now_s() + 15.0; /* bound on waiting out another taker */
     while (!owned && st == ISW_OK) {
-        double t0 = isw_now_s();
         if (link(tmp, lk->path) == 0) {
             unlink(tmp);
             owned = 1;
@@ -513,36 +568,11 @@ isw_status isw_lock_acquire(const char *out, const isw_lock_opts *o, isw_lock **
             break;
         }
         /* Dead: take it over, one taker at a time. */
-        if (link(tmp, mutex) != 0) {
-            struct stat ms;
-            if (errno == EEXIST && stat(mutex, &ms) == 0 && now - ts_s(ms.st_mtim) > 10.0) {
-                unlink(mutex); /* a taker that died in the middle */
-            } else if (isw_now_s() > t_end) {
-                st = isw_err_set(err, ISW_ERR_LOCKED, "%s: another run is taking over the lock %s",
-                                 out, lk->path);
-            } else {
-                struct timespec ts = {0, 100000000L};
-                nanosleep(&ts, NULL);
-            }
-            continue;
-        }
-        holder again;
-        ino_t ino2;
-        if (read_lock(lk->path, &again, &ino2, NULL) != 0 || ino2 != ino ||
-            again.token != h.token || again.beat != h.beat) {
-            unlink(mutex); /* it changed under us: judge again */
-            continue;
-        }
-        if (rename(tmp, lk->path) != 0) {
-            st = isw_err_set(err, ISW_ERR_IO, "%s: %s", lk->path, strerror(errno));
-            unlink(mutex);
-            break;
-        }
-        unlink(mutex);
+        int r = take_over(lk, tmp, mutex, &h, ino, now, t_end, &st, err);
+        if (r <= 0) continue;
         owned = 1;
         fence = may_run;
         if (note && n) snprintf(note, n, "took over the lock %s from %s (%s)", lk->path, why, who);
-        (void)t0;
     }
     if (!owned) {
         unlink(tmp);

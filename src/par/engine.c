@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "isosweep/worker.h"
 #include "sched_impl.h"
@@ -70,6 +71,15 @@ static void utc_now(char *buf, size_t n)
     strftime(buf, n, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }
 
+/* Every rank's binding with its host (the cube's /run/binding), gathered on rank 0. */
+static isw_status gather_bindings(const isw_binding *b, char **all, isw_err *err)
+{
+    char mine[sizeof b->binding + 300], host[256] = "?";
+    gethostname(host, sizeof host - 1);
+    snprintf(mine, sizeof mine, "%s; host %s", b->binding, host);
+    return isw_par_gather_text(mine, all, err);
+}
+
 isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o, const isw_cube_meta *meta,
                           isw_engine_result *res, isw_err *err)
 {
@@ -91,7 +101,7 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o, const i
     isw_status st = isw_bind_setup(o->threads, nlocal, lrank, o->pin, &r.binding, err);
     st = isw_par_agree(st, err);
     if (st != ISW_OK) goto out;
-    st = isw_par_gather_text(r.binding.binding, &bindings, err);
+    st = gather_bindings(&r.binding, &bindings, err);
     st = isw_par_agree(st, err);
     if (st != ISW_OK) goto out;
     st = isw_par_check_hash(isw_sweep_hash(sw), err);
