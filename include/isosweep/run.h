@@ -20,6 +20,7 @@
 
 #include "isosweep/engine.h"
 #include "isosweep/job.h"
+#include "isosweep/lock.h"
 #include "isosweep/recsrc.h"
 #include "isosweep/status.h"
 #include "isosweep/suite.h"
@@ -70,6 +71,7 @@ typedef struct isw_run {
     isw_suite suite;
     isw_run_sweep rs;                   /* rs.sw is the sweep */
     const char **grid, **rname, **rsrc; /* the cube's per-case grid and per-record names */
+    isw_lock *lock; /* rank 0: OUT.h5's lock (lock.h), held until isw_run_free; else NULL */
 } isw_run;
 
 /* Collective. Load the job at job_path; on rank 0 refuse at once a missing or read-only folder

@@ -73,6 +73,9 @@ static isw_status load_inputs(const char *job_path, const isw_run_opts *o, isw_r
      * OUT.h5 is judged by the resume rules once the records are loaded. */
     if (st == ISW_OK && isw_par_rank() == 0 && !o->bench)
         st = isw_cube_check_output(o->out, o->force || o->journal, err);
+    if (st == ISW_OK && isw_par_rank() == 0 && !o->bench) /* one writer per output */
+        st = isw_run_lock(o, &r->lock, err);
+    st = isw_par_agree(st, err); /* a second run on the output is refused at once */
     if (st == ISW_OK && r->job->records.source == ISW_RECSRC_FILES) {
         st = isw_suite_job_files(r->job, NULL, NULL, &r->paths, &r->npaths, err);
         if (st != ISW_OK) {
@@ -121,6 +124,7 @@ void isw_run_free(isw_run *r)
     isw_suite_free(&r->suite);
     isw_job_paths_free(r->paths, r->npaths);
     isw_job_free(r->job);
+    isw_lock_release(r->lock);
     memset(r, 0, sizeof *r);
 }
 
@@ -156,6 +160,7 @@ static isw_status journal_start(const isw_run *r, const isw_run_opts *o, isw_run
             sw, isw_job_hash(r->job), isw_journal_records_hash(rh, r->suite.factor, nrec));
         isw_free(rh);
         st = isw_run_journal_init(rj, o, r->job->checkpoint_interval_s, &jid, err);
+        rj->lock = r->lock;
     }
     if (isw_par_rank() == 0 && st == ISW_OK) st = isw_run_journal_check(rj, sw, complete, err);
     st = isw_par_agree(st, err);
@@ -212,6 +217,7 @@ isw_status isw_run_execute(isw_run *r, const isw_run_opts *o, isw_run_result *re
     isw_suite_job_meta(job, &m);
     char *gen = describe_records(job, o, isw_par_rank() == 0);
     m.records_generator = gen;
+    m.lock = r->lock;
     isw_engine_opts eo = engine_opts(o);
     /* The resume journal is the engine's second sink (run_journal.h). */
     isw_run_journal rj;

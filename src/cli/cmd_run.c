@@ -15,11 +15,15 @@
 #define CMD "run"
 
 static volatile sig_atomic_t stop_flag;
+static const char *status_file; /* --status-file: rank 0's exit status for the batch script */
 
 static void on_signal(int sig)
 {
     (void)sig;
-    if (stop_flag) _exit(ISW_EXIT_RESUMABLE); /* a second signal: at once */
+    if (stop_flag) { /* a second signal: at once */
+        isw_cli_status_put(ISW_EXIT_RESUMABLE);
+        _exit(ISW_EXIT_RESUMABLE);
+    }
     stop_flag = 1;
 }
 
@@ -51,6 +55,8 @@ static void help(FILE *fp)
             "  --progress SECONDS  interval of the progress lines on stderr (5)\n"
             "  --quiet             no progress lines\n"
             "  --no-journal        no resume journal (benchmarks only: not resumable)\n"
+            "  --status-file FILE  rank 0 writes its exit status there (three digits), for\n"
+            "                      launchers that report another one\n"
             "  --bench-engine      benchmark instead of a run (one rank): the job's analyses\n"
             "                      through the bare kernel and through the engine on the\n"
             "                      same threads, 5 interleaved passes; JSON on stdout\n\n"
@@ -101,12 +107,17 @@ static void say(void *user, const char *line)
 /* Options into *o and *job; returns -1 to go on, else the exit code. */
 static int parse_args(int argc, char **argv, isw_run_opts *o, const char **job)
 {
-    static const struct option opts[] = {
-        {"help", no_argument, NULL, 'h'},          {"out", required_argument, NULL, 'o'},
-        {"threads", required_argument, NULL, 't'}, {"force", no_argument, NULL, 'f'},
-        {"no-pin", no_argument, NULL, 'P'},        {"progress", required_argument, NULL, 'p'},
-        {"quiet", no_argument, NULL, 'q'},         {"bench-engine", no_argument, NULL, 'B'},
-        {"no-journal", no_argument, NULL, 'J'},    {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
+                                         {"out", required_argument, NULL, 'o'},
+                                         {"threads", required_argument, NULL, 't'},
+                                         {"force", no_argument, NULL, 'f'},
+                                         {"no-pin", no_argument, NULL, 'P'},
+                                         {"progress", required_argument, NULL, 'p'},
+                                         {"quiet", no_argument, NULL, 'q'},
+                                         {"bench-engine", no_argument, NULL, 'B'},
+                                         {"no-journal", no_argument, NULL, 'J'},
+                                         {"status-file", required_argument, NULL, 'S'},
+                                         {NULL, 0, NULL, 0}};
     long threads = 0;
     int c;
     while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
@@ -139,6 +150,8 @@ static int parse_args(int argc, char **argv, isw_run_opts *o, const char **job)
             o->bench = 1;
         } else if (c == 'J') {
             o->journal = 0;
+        } else if (c == 'S') {
+            status_file = optarg;
         } else {
             help(stderr);
             return ISW_EXIT_USAGE;
@@ -247,6 +260,7 @@ int isw_cmd_run(int argc, char **argv)
         return ISW_EXIT_FAIL;
     }
     install_signals();
+    if (isw_par_rank() == 0 && status_file) isw_cli_status_open(CMD, status_file);
     prog pg = {isatty(2)};
     o.stop = &stop_flag;
     o.progress = o.quiet ? NULL : progress;
@@ -257,9 +271,11 @@ int isw_cmd_run(int argc, char **argv)
     if (st == ISW_OK) st = o.bench ? bench_engine(&r, &o, &err) : run(&r, &o, &err);
     if (isw_par_rank() == 0 && st != ISW_OK && st != ISW_ERR_INTERRUPTED)
         isw_cli_error(CMD, "%s", err.msg);
-    isw_run_free(&r);
+    isw_run_free(&r); /* releases the output's lock, after the cube and the journal */
     isw_par_finalize();
-    if (st == ISW_ERR_INTERRUPTED) return ISW_EXIT_RESUMABLE;
-    if (st == ISW_ERR_EXISTS) return ISW_EXIT_FAIL;
-    return isw_cli_exit_for(st);
+    rc = st == ISW_ERR_INTERRUPTED ? ISW_EXIT_RESUMABLE
+         : st == ISW_ERR_EXISTS    ? ISW_EXIT_FAIL
+                                   : isw_cli_exit_for(st);
+    isw_cli_status_put(rc);
+    return rc;
 }

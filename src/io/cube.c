@@ -19,6 +19,7 @@
 
 #include "isosweep/afile.h"
 #include "isosweep/faults.h"
+#include "isosweep/lock.h"
 
 #include "isosweep_version.h"
 
@@ -595,6 +596,8 @@ isw_status isw_cube_write(const char *path, const isw_sweep *sw, const isw_tally
         st = isw_err_set(err, ISW_ERR_IO, "%s: writing the cube failed (disk full?)", tmp);
         goto out;
     }
+    st = isw_lock_check(meta->lock, err); /* a run that lost the output links nothing */
+    if (st != ISW_OK) goto out;           /* PATH.tmp may be the new owner's now: left alone */
     st = isw_afile_commit(tmp, path, force ? ISW_AFILE_REPLACE : 0, err);
 out:
     H5Eset_auto2(H5E_DEFAULT, ofn, odata);
