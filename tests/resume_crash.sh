@@ -71,10 +71,18 @@ start() {
   pid=$!
   pids+=("$pid")
 }
-killall_run() { # the whole process group, then make sure nothing is left of it
+# The whole run: its process group, and the MPI ranks, which Open MPI starts in process groups
+# of their own (a rank left alive still holds OUT.h5.lock, and the next run is rightly refused);
+# every process of this test's runs has $tmp in its command line.
+killall_run() {
   kill -9 -- -"$pid" 2>/dev/null || kill -9 "$pid" 2>/dev/null
+  pkill -9 -f -- "$tmp/" 2>/dev/null || true
   wait "$pid" 2>/dev/null
-  for _ in $(seq 50); do pgrep -g "$pid" >/dev/null || return 0; sleep 0.1; done
+  for _ in $(seq 50); do
+    if ! pgrep -g "$pid" >/dev/null && ! pgrep -f -- "$tmp/" >/dev/null; then return 0; fi
+    pkill -9 -f -- "$tmp/" 2>/dev/null || true
+    sleep 0.1
+  done
   fail "processes of run $pid survived kill -9"
 }
 # The analyses the last progress line reported done, and its rate (0 0 if none).

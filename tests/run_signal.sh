@@ -8,11 +8,13 @@ bin=${ISW_BIN:?}
 mpiexec=${ISW_MPIEXEC:-mpiexec}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-# The demo job with the paper's 100 levels: long enough that the signal lands mid-sweep
-# whatever the machine (a stop drains at most about a second of work per rank).
+# The demo job with 400 levels (about 25 s on two idle cores): long enough that the signal
+# lands mid-sweep whatever the machine, also under mpiexec, which passes SIGTERM and SIGINT on
+# only after odls_base_sigkill_timeout (5 s below). A stop drains at most about a second of
+# work per rank, so the length costs nothing.
 job=$tmp/long.job
-sed 's/^pga *=.*/pga = 0.01:1.00:0.01/' "$ISW_SOURCE_DIR/jobs/demo.job" > "$job"
-grep -q '^pga = 0.01:1.00:0.01' "$job" || { echo "demo.job has no pga line to widen"; exit 1; }
+sed 's/^pga *=.*/pga = 0.0025:1.00:0.0025/' "$ISW_SOURCE_DIR/jobs/demo.job" > "$job"
+grep -q '^pga = 0.0025:1.00:0.0025' "$job" || { echo "demo.job has no pga line to widen"; exit 1; }
 wait_for_progress() { # FILE PID: the run is past its set-up once it reports progress
   for _ in $(seq 6000); do   # up to 10 min: sanitizer builds on a busy machine are slow
     grep -q "analyses (" "$1" 2>/dev/null && return 0

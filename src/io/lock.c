@@ -57,6 +57,20 @@ static void read_small(const char *path, char *buf, size_t n)
 }
 
 /* Field 22 of /proc/PID/stat: the process's start in clock ticks after boot (0: unknown). */
+/* The state letter of pid in /proc/PID/stat (R, S, D, Z, ...), or 0 when unknown. */
+static char proc_state(long pid)
+{
+    char p[64], buf[1024];
+    snprintf(p, sizeof p, "/proc/%ld/stat", pid);
+    FILE *fp = fopen(p, "r");
+    if (!fp) return 0;
+    size_t got = fread(buf, 1, sizeof buf - 1, fp);
+    fclose(fp);
+    buf[got] = '\0';
+    const char *s = strrchr(buf, ')'); /* the command name may hold spaces */
+    return s && s[1] == ' ' ? s[2] : 0;
+}
+
 static unsigned long long proc_start(long pid)
 {
     char p[64], buf[1024];
@@ -234,6 +248,10 @@ static int pid_alive(long pid, unsigned long long start)
 {
     if (pid <= 0) return 0;
     if (kill((pid_t)pid, 0) != 0 && errno == ESRCH) return 0;
+    /* A killed process not yet reaped (its parent, mpiexec say, died too) still answers
+     * kill(pid, 0), but it has ended and dropped its files: it holds nothing. */
+    char state = proc_state(pid);
+    if (state == 'Z' || state == 'X') return 0;
     unsigned long long now = proc_start(pid);
     return !(start && now && now != start); /* a reused pid is not the holder */
 }
