@@ -326,6 +326,11 @@ static int ci_attrs(hid_t d, isw_frag_ci_method method, const isw_frag_ci_opts *
 }
 
 static const char *const ci_names[4] = {"theta_lo", "theta_hi", "beta_lo", "beta_hi"};
+/* The isw_frag_ci field stored as ci_names[i]. */
+static const size_t ci_offs[4] = {offsetof(isw_frag_ci, theta_lo_g),
+                                  offsetof(isw_frag_ci, theta_hi_g), offsetof(isw_frag_ci, beta_lo),
+                                  offsetof(isw_frag_ci, beta_hi)};
+#define CI_FIELD(c, i) (*(double *)((char *)(c) + ci_offs[i]))
 
 isw_status isw_cube_write_fragility_ci(const char *path, size_t ncases, const isw_frag_ci *ci,
                                        isw_frag_ci_method method, const isw_frag_ci_opts *o,
@@ -356,10 +361,7 @@ isw_status isw_cube_write_fragility_ci(const char *path, size_t ncases, const is
     level_units(f, gunits, sizeof gunits);
     for (int i = 0; i < 4 && st == ISW_OK; i++) {
         for (size_t j = 0; j < n; j++)
-            v[j] = i == 0   ? ci[j].theta_lo_g
-                   : i == 1 ? ci[j].theta_hi_g
-                   : i == 2 ? ci[j].beta_lo
-                            : ci[j].beta_hi;
+            v[j] = CI_FIELD(&ci[j], i);
         hid_t d = -1;
         int rc = H5Lexists(g, ci_names[i], H5P_DEFAULT) > 0 &&
                  H5Ldelete(g, ci_names[i], H5P_DEFAULT) < 0;
@@ -412,10 +414,7 @@ isw_status isw_cube_read_fragility_ci(const char *path, size_t ncases, isw_frag_
             break;
         }
         for (size_t j = 0; j < n; j++)
-            *(i == 0   ? &ci[j].theta_lo_g
-              : i == 1 ? &ci[j].theta_hi_g
-              : i == 2 ? &ci[j].beta_lo
-                       : &ci[j].beta_hi) = v[j];
+            CI_FIELD(&ci[j], i) = v[j];
     }
     if (st == ISW_OK && level) {
         hid_t d = H5Dopen2(g, ci_names[0], H5P_DEFAULT);

@@ -56,38 +56,39 @@ static void read_small(const char *path, char *buf, size_t n)
     buf[strcspn(buf, "\n")] = '\0';
 }
 
-/* Field 22 of /proc/PID/stat: the process's start in clock ticks after boot (0: unknown). */
-/* The state letter of pid in /proc/PID/stat (R, S, D, Z, ...), or 0 when unknown. */
-static char proc_state(long pid)
+/* /proc/PID/stat of pid from field 3 on (the state letter first; the command name before it
+ * may hold spaces), into buf; NULL when pid has no such file. */
+static const char *proc_stat_fields(long pid, char *buf, size_t n)
 {
-    char p[64], buf[1024];
+    char p[64];
     snprintf(p, sizeof p, "/proc/%ld/stat", pid);
     FILE *fp = fopen(p, "r");
-    if (!fp) return 0;
-    size_t got = fread(buf, 1, sizeof buf - 1, fp);
+    if (!fp) return NULL;
+    size_t got = fread(buf, 1, n - 1, fp);
     fclose(fp);
     buf[got] = '\0';
-    const char *s = strrchr(buf, ')'); /* the command name may hold spaces */
-    return s && s[1] == ' ' ? s[2] : 0;
+    const char *s = strrchr(buf, ')');
+    return s && s[1] == ' ' ? s + 2 : NULL;
 }
 
+/* The state letter of pid (R, S, D, Z, ...), or 0 when unknown. */
+static char proc_state(long pid)
+{
+    char buf[1024];
+    const char *s = proc_stat_fields(pid, buf, sizeof buf);
+    return s ? s[0] : 0;
+}
+
+/* Field 22 of /proc/PID/stat: the process's start in clock ticks after boot (0: unknown). */
 static unsigned long long proc_start(long pid)
 {
-    char p[64], buf[1024];
-    snprintf(p, sizeof p, "/proc/%ld/stat", pid);
-    FILE *fp = fopen(p, "r");
-    if (!fp) return 0;
-    size_t got = fread(buf, 1, sizeof buf - 1, fp);
-    fclose(fp);
-    buf[got] = '\0';
-    const char *s = strrchr(buf, ')'); /* the command name may hold spaces */
+    char buf[1024];
+    const char *s = proc_stat_fields(pid, buf, sizeof buf);
     if (!s) return 0;
-    unsigned long long v = 0;
-    int field = 2;
-    for (s++; *s && field < 22; s++)
+    int field = 3;
+    for (; *s && field < 22; s++)
         if (*s == ' ') field++;
-    if (field == 22) v = strtoull(s, NULL, 10);
-    return v;
+    return field == 22 ? strtoull(s, NULL, 10) : 0;
 }
 
 static void utc_text(time_t t, char *buf, size_t n)
