@@ -163,8 +163,20 @@ static void test_against_sat1(isw_record **recs, const isw_target *tgt)
     CHECK(isw_scale_method_parse("sa") == ISW_SCALE_SA);
 }
 
+/* Each method's name parses back to the method; unknown names and methods are refused. */
+static void test_method_names(void)
+{
+    const isw_scale_method all[] = {ISW_SCALE_LOGLS, ISW_SCALE_PGA, ISW_SCALE_SAT1, ISW_SCALE_SA};
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
+        CHECK(isw_scale_method_parse(isw_scale_method_name(all[i])) == (int)all[i]);
+    CHECK(strcmp(isw_scale_method_name(ISW_SCALE_SAT1), "sat1") == 0);
+    CHECK(strcmp(isw_scale_method_name((isw_scale_method)(ISW_SCALE_SA + 1)), "?") == 0);
+    CHECK(isw_scale_method_parse("?") == -1);
+}
+
 int main(void)
 {
+    test_method_names();
     isw_record **recs = suite();
     isw_target *tgt = NULL;
     CHECK(isw_target_gb50011("III", 1, 0.05, 1.0, ISW_GB_TAIL_DEFAULT, &tgt, NULL) == ISW_OK);

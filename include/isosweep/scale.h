@@ -26,6 +26,8 @@ typedef enum isw_scale_method {
 
 /* Parse "logls", "pga", "sat1", "sa"; -1 when unknown. */
 int isw_scale_method_parse(const char *name);
+/* The name of a method, as isw_scale_method_parse reads it; "?" outside the enum. */
+const char *isw_scale_method_name(isw_scale_method m);
 
 typedef struct isw_scale_opts {
     isw_scale_method method;

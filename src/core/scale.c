@@ -7,13 +7,20 @@
 
 #define ISW_MAX_PERIODS 100000 /* as isw_periods_parse */
 
+/* In isw_scale_method order. */
+static const char *const method_names[] = {"logls", "pga", "sat1", "sa"};
+#define NMETHODS (sizeof method_names / sizeof method_names[0])
+
 int isw_scale_method_parse(const char *name)
 {
-    if (strcmp(name, "logls") == 0) return ISW_SCALE_LOGLS;
-    if (strcmp(name, "pga") == 0) return ISW_SCALE_PGA;
-    if (strcmp(name, "sat1") == 0) return ISW_SCALE_SAT1;
-    if (strcmp(name, "sa") == 0) return ISW_SCALE_SA;
+    for (size_t m = 0; m < NMETHODS; m++)
+        if (strcmp(name, method_names[m]) == 0) return (int)m;
     return -1;
+}
+
+const char *isw_scale_method_name(isw_scale_method m)
+{
+    return (size_t)m < NMETHODS ? method_names[m] : "?";
 }
 
 isw_scale_opts isw_scale_opts_default(void)
