@@ -8,6 +8,7 @@
 
 #include "isosweep/progress.h"
 #include "isosweep/reclib.h"
+#include "isosweep/records.h"
 #include "isosweep/sched.h"
 #include "isosweep/stochastic.h"
 #include "isosweep/synth.h"
@@ -38,37 +39,14 @@ isw_status isw_suite_scale(isw_record **recs, size_t n, isw_target *tgt, const i
     return ISW_OK;
 }
 
-/* Append the records of spec to *recs (*n of them so far). */
-static isw_status append_spec(const char *spec, isw_record ***recs, size_t *n, isw_err *err)
-{
-    isw_record **r = NULL, **all = NULL;
-    size_t m = 0;
-    isw_record_opts ro = isw_record_opts_default();
-    isw_status st = isw_records_load(spec, &ro, &r, &m, err);
-    if (st == ISW_OK && !(all = isw_realloc(*recs, (*n + m) * sizeof *all)))
-        st = isw_err_set(err, ISW_ERR_NOMEM, "out of memory");
-    if (st != ISW_OK) {
-        isw_records_free(r, m);
-        return st;
-    }
-    memcpy(all + *n, r, m * sizeof *r);
-    isw_free(r); /* the array only: its records moved */
-    *recs = all;
-    *n += m;
-    return ISW_OK;
-}
-
 isw_status isw_suite_from_specs(const char *const *specs, size_t nspecs, isw_target *tgt,
                                 const isw_scale_opts *o, isw_suite *s, isw_err *err)
 {
     isw_record **recs = NULL;
     size_t n = 0;
-    isw_status st = ISW_OK;
     memset(s, 0, sizeof *s);
-    for (size_t i = 0; i < nspecs && st == ISW_OK; i++)
-        st = append_spec(specs[i], &recs, &n, err);
+    isw_status st = isw_records_load_all(specs, nspecs, NULL, &recs, &n, err);
     if (st != ISW_OK) {
-        isw_records_free(recs, n);
         isw_target_free(tgt);
         return st;
     }
