@@ -4,6 +4,7 @@
 #ifndef ISOSWEEP_CLI_H
 #define ISOSWEEP_CLI_H
 
+#include <stddef.h>
 #include <stdio.h>
 
 #include "isosweep/status.h"
@@ -22,11 +23,11 @@ int isw_cmd_bench(int argc, char **argv);
 int isw_cmd_records(int argc, char **argv);
 int isw_cmd_run(int argc, char **argv);
 int isw_cmd_show(int argc, char **argv);
-int isw_cmd_records_info(int argc, char **argv);   /* cmd_records_io.c */
+int isw_cmd_records_info(int argc, char **argv);   /* cmd_records_info.c */
 int isw_cmd_records_export(int argc, char **argv); /* cmd_records_io.c */
 int isw_cmd_records_pack(int argc, char **argv);   /* cmd_records_io.c */
 int isw_cmd_check(int argc, char **argv);
-int isw_cmd_records_spectrum(int argc, char **argv); /* cmd_records_gm.c */
+int isw_cmd_records_spectrum(int argc, char **argv); /* these three: cmd_records_NAME.c */
 int isw_cmd_records_scale(int argc, char **argv);
 int isw_cmd_records_synth(int argc, char **argv);
 int isw_cmd_fragility(int argc, char **argv); /* cmd_fragility.c */
@@ -73,5 +74,14 @@ int isw_cli_exit_for(isw_status st);
 
 /* Print a JSON string literal (quoted, escaped) to fp. */
 void isw_cli_json_string(FILE *fp, const char *s);
+
+/* Print v[0..n) to fp as a JSON array of %.9g numbers. */
+void isw_cli_json_array(FILE *fp, const double *v, size_t n);
+
+/* The record-reading options of records info, export and pack: c is 'f' (--format or
+ * --in-format), 'd' (--dt), 'U' (--unit), 'P' (--max-pga) or another (--unit-g). Returns 0, or
+ * -1 after a message. */
+int isw_cli_record_opt(const char *cmd, int c, const char *arg, isw_record_opts *o,
+                       isw_cli_unit *u);
 
 #endif

@@ -132,3 +132,26 @@ int isw_cli_unit_apply(const char *cmd, const isw_cli_unit *u, double g_mps2, is
     }
     return 0;
 }
+
+void isw_cli_json_array(FILE *fp, const double *v, size_t n)
+{
+    fputc('[', fp);
+    for (size_t i = 0; i < n; i++)
+        fprintf(fp, "%s%.9g", i ? ", " : "", v[i]);
+    fputc(']', fp);
+}
+
+int isw_cli_record_opt(const char *cmd, int c, const char *arg, isw_record_opts *o, isw_cli_unit *u)
+{
+    if (c == 'f') {
+        int f = isw_record_format_parse(arg);
+        if (f < 0) {
+            isw_cli_error(cmd, "--format: '%s' is not %s", arg, isw_record_formats("|", 0).s);
+            return -1;
+        }
+        o->format = (isw_record_format)f;
+        return 0;
+    }
+    if (c == 'd') return isw_cli_double(cmd, "dt", arg, &o->dt_s);
+    return isw_cli_unit_opt(cmd, c == 'U' ? "unit" : c == 'P' ? "max-pga" : "unit-g", arg, u, o);
+}
