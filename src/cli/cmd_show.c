@@ -113,7 +113,17 @@ static void print_curves(const isw_cube *cu, size_t c)
     printf("  (percent of %zu records)\n", cu->nrecords);
 }
 
-int isw_cmd_show(int argc, char **argv)
+/* The command line of `show`: the selection (--case or --where), the level and the limits. */
+typedef struct show_opts {
+    long case_i, maxn;
+    const char *where;
+    double pga;
+    int curves;
+} show_opts;
+
+/* Parse the options into s (argv[optind] is then the cube). Returns -1 to go on, or the exit
+ * status to return at once (after --help, or on a usage error, with the message printed). */
+static int parse_opts(int argc, char **argv, show_opts *s)
 {
     static const struct option opts[] = {{"help", no_argument, NULL, 'h'},
                                          {"case", required_argument, NULL, 'c'},
@@ -122,29 +132,27 @@ int isw_cmd_show(int argc, char **argv)
                                          {"max", required_argument, NULL, 'm'},
                                          {"curves", no_argument, NULL, 'C'},
                                          {NULL, 0, NULL, 0}};
-    long case_i = -1, maxn = 20;
-    const char *where = NULL;
-    double pga = NAN;
-    int c, curves = 0;
+    *s = (show_opts){-1, 20, NULL, NAN, 0};
+    int c;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
         case 'h':
             help(stdout);
             return ISW_EXIT_OK;
         case 'c':
-            if (isw_cli_long(CMD, "case", optarg, &case_i) != 0) return ISW_EXIT_USAGE;
+            if (isw_cli_long(CMD, "case", optarg, &s->case_i) != 0) return ISW_EXIT_USAGE;
             break;
         case 'w':
-            where = optarg;
+            s->where = optarg;
             break;
         case 'p':
-            if (isw_cli_double(CMD, "pga", optarg, &pga) != 0) return ISW_EXIT_USAGE;
+            if (isw_cli_double(CMD, "pga", optarg, &s->pga) != 0) return ISW_EXIT_USAGE;
             break;
         case 'm':
-            if (isw_cli_long(CMD, "max", optarg, &maxn) != 0) return ISW_EXIT_USAGE;
+            if (isw_cli_long(CMD, "max", optarg, &s->maxn) != 0) return ISW_EXIT_USAGE;
             break;
         case 'C':
-            curves = 1;
+            s->curves = 1;
             break;
         default:
             help(stderr);
@@ -152,17 +160,16 @@ int isw_cmd_show(int argc, char **argv)
         }
     }
     if (isw_cli_one_cube(CMD, optind, argc) != ISW_EXIT_OK) return ISW_EXIT_USAGE;
-    if (case_i >= 0 && where) {
+    if (s->case_i >= 0 && s->where) {
         isw_cli_error(CMD, "--case and --where exclude each other");
         return ISW_EXIT_USAGE;
     }
-    isw_where cs[ISW_WHERE_MAX];
-    int ncond = 0;
-    if (where && isw_where_parse(CMD, where, cs, &ncond) != 0) return ISW_EXIT_USAGE;
-    const char *path = argv[optind];
-    isw_cube *cu = NULL;
-    int orc = isw_cli_cube_open(CMD, path, 0, &cu);
-    if (orc != ISW_EXIT_OK) return orc;
+    return -1;
+}
+
+/* What the cube at path holds: provenance, the axes, the records, the run, the failures. */
+static void print_summary(const char *path, const isw_cube *cu)
+{
     size_t nl = cu->nlevels, nc = cu->ncases;
     uint64_t failed = 0, unsettled = 0;
     for (size_t i = 0; i < nc * nl; i++) {
@@ -182,62 +189,101 @@ int isw_cmd_show(int argc, char **argv)
            cu->end_time, cu->ranks, cu->threads, cu->wall_s, cu->topology, cu->method);
     printf("  failed analyses %llu, unsettled %llu\n", (unsigned long long)failed,
            (unsigned long long)unsettled);
+}
+
+/* How many of the nc cases' stored fits are regular, and how many carry each flag. */
+static void print_fit_flags(const isw_frag *fits, size_t nc)
+{
+    size_t tally[ISW_FRAG_NFLAGS] = {0}, regular = 0;
+    for (size_t i = 0; i < nc * ISW_FRAG_PER_CASE; i++) {
+        regular += fits[i].flags == 0;
+        for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
+            tally[b] += (fits[i].flags >> b) & 1u;
+    }
+    printf("  fragility fits: regular %zu", regular);
+    for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
+        if (tally[b]) printf(", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
+    printf("\n");
+}
+
+/* The level nearest to pga (NaN: 0.8 g, or the highest level below it), with a note on stderr
+ * when the cube has no level at pga itself. */
+static size_t pick_level(const isw_cube *cu, double pga)
+{
+    size_t nl = cu->nlevels;
+    if (isnan(pga)) pga = 0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1];
+    size_t l = 0;
+    for (size_t i = 1; i < nl; i++)
+        if (fabs(cu->levels_g[i] - pga) < fabs(cu->levels_g[l] - pga)) l = i;
+    if (fabs(cu->levels_g[l] - pga) > 1e-9 * fmax(1.0, pga))
+        fprintf(stderr, "isosweep: %s: no level at %g g: showing the nearest, %g g\n", CMD, pga,
+                cu->levels_g[l]);
+    return l;
+}
+
+/* Everything shown for one chosen case c at level l; fits is NULL when the cube has none. */
+static void show_case(const isw_cube *cu, const isw_frag *fits, size_t c, size_t l, int curves)
+{
+    print_case(cu, c, l);
+    if (fits) print_crossing(fits, c);
+    if (curves) print_curves(cu, c);
+}
+
+/* The cases matching the --where conditions, at most s->maxn of them; the exit status. */
+static int show_matching(const isw_cube *cu, const isw_frag *fits, const show_opts *s,
+                         const isw_where *cs, int ncond, size_t l)
+{
+    long shown = 0, found = 0;
+    for (size_t i = 0; i < cu->ncases; i++)
+        if (isw_where_match(&cu->cases[i], cu->case_grid ? cu->case_grid[i] : NULL, cs, ncond)) {
+            found++;
+            if (shown < s->maxn) {
+                show_case(cu, fits, i, l, s->curves);
+                shown++;
+            }
+        }
+    if (found == 0) {
+        isw_cli_error(CMD, "no case matches --where '%s'", s->where);
+        return ISW_EXIT_FAIL;
+    }
+    if (found > shown) printf("\n(%ld more matching cases not shown; --max N)\n", found - shown);
+    return ISW_EXIT_OK;
+}
+
+int isw_cmd_show(int argc, char **argv)
+{
+    show_opts s;
+    int prc = parse_opts(argc, argv, &s);
+    if (prc >= 0) return prc;
+    isw_where cs[ISW_WHERE_MAX];
+    int ncond = 0;
+    if (s.where && isw_where_parse(CMD, s.where, cs, &ncond) != 0) return ISW_EXIT_USAGE;
+    const char *path = argv[optind];
+    isw_cube *cu = NULL;
+    int orc = isw_cli_cube_open(CMD, path, 0, &cu);
+    if (orc != ISW_EXIT_OK) return orc;
+    size_t nc = cu->ncases;
+    print_summary(path, cu);
     /* The stored fits (isosweep fragility), when there are any: their flags. */
     isw_frag *fits = isw_alloc(nc * ISW_FRAG_PER_CASE * sizeof *fits);
     int have_frag = 0;
     isw_err ferr = {0};
-    if (fits && isw_cube_read_fragility(path, nc, fits, &have_frag, &ferr) == ISW_OK && have_frag) {
-        size_t tally[ISW_FRAG_NFLAGS] = {0}, regular = 0;
-        for (size_t i = 0; i < nc * ISW_FRAG_PER_CASE; i++) {
-            regular += fits[i].flags == 0;
-            for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
-                tally[b] += (fits[i].flags >> b) & 1u;
-        }
-        printf("  fragility fits: regular %zu", regular);
-        for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
-            if (tally[b]) printf(", %s %zu", isw_frag_flag_key(1u << b), tally[b]);
-        printf("\n");
-    } else {
+    if (fits && isw_cube_read_fragility(path, nc, fits, &have_frag, &ferr) == ISW_OK && have_frag)
+        print_fit_flags(fits, nc);
+    else
         have_frag = 0;
-    }
+    const isw_frag *shown_fits = have_frag ? fits : NULL;
 
     int rc = ISW_EXIT_OK;
-    if (case_i >= 0 || where) {
-        if (isnan(pga)) pga = 0.8 <= cu->levels_g[nl - 1] ? 0.8 : cu->levels_g[nl - 1];
-        size_t l = 0;
-        for (size_t i = 1; i < nl; i++)
-            if (fabs(cu->levels_g[i] - pga) < fabs(cu->levels_g[l] - pga)) l = i;
-        if (fabs(cu->levels_g[l] - pga) > 1e-9 * fmax(1.0, pga))
-            fprintf(stderr, "isosweep: %s: no level at %g g: showing the nearest, %g g\n", CMD, pga,
-                    cu->levels_g[l]);
-        if (case_i >= 0) {
-            if ((size_t)case_i >= nc) {
-                isw_cli_error(CMD, "--case %ld: the cube has cases 0..%zu", case_i, nc - 1);
-                rc = ISW_EXIT_USAGE;
-            } else {
-                print_case(cu, (size_t)case_i, l);
-                if (have_frag) print_crossing(fits, (size_t)case_i);
-                if (curves) print_curves(cu, (size_t)case_i);
-            }
+    if (s.case_i >= 0 || s.where) {
+        size_t l = pick_level(cu, s.pga);
+        if (s.where) {
+            rc = show_matching(cu, shown_fits, &s, cs, ncond, l);
+        } else if ((size_t)s.case_i >= nc) {
+            isw_cli_error(CMD, "--case %ld: the cube has cases 0..%zu", s.case_i, nc - 1);
+            rc = ISW_EXIT_USAGE;
         } else {
-            long shown = 0, found = 0;
-            for (size_t i = 0; i < nc; i++)
-                if (isw_where_match(&cu->cases[i], cu->case_grid ? cu->case_grid[i] : NULL, cs,
-                                    ncond)) {
-                    found++;
-                    if (shown < maxn) {
-                        print_case(cu, i, l);
-                        if (have_frag) print_crossing(fits, i);
-                        if (curves) print_curves(cu, i);
-                        shown++;
-                    }
-                }
-            if (found == 0) {
-                isw_cli_error(CMD, "no case matches --where '%s'", where);
-                rc = ISW_EXIT_FAIL;
-            } else if (found > shown) {
-                printf("\n(%ld more matching cases not shown; --max N)\n", found - shown);
-            }
+            show_case(cu, shown_fits, (size_t)s.case_i, l, s.curves);
         }
     }
     isw_free(fits);
