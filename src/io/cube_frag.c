@@ -133,113 +133,165 @@ static int flag_attrs(hid_t d)
            attr_str(d, "flag_meanings", meanings) | attr_str(d, "flag_descriptions", desc);
 }
 
+/* The datasets of the fits, one row per stored isw_frag field, in the group's order: name,
+ * the field's offset, 1 for the uint32 flag field (the others are double), 1 when its units
+ * are those of /levels (theta is a level) else units (NULL: none), long_name. The writer and
+ * the reader iterate over it. */
+typedef struct fit_field {
+    const char *name;
+    size_t off;
+    int is_flag, level_units;
+    const char *units;
+    const char *desc;
+} fit_field;
+
+#define NFIT_FIELDS 4
+
+static const fit_field fit_fields[NFIT_FIELDS] = {
+    {"theta", offsetof(isw_frag, theta_g), 0, 1, NULL,
+     "median PGA of the fragility (NaN: not identifiable, see flag)"},
+    {"beta", offsetof(isw_frag, beta), 0, 0, "1",
+     "lognormal dispersion (NaN: not identifiable, see flag)"},
+    {"loglik", offsetof(isw_frag, loglik), 0, 0, "1",
+     "binomial log-likelihood at the optimum, with ln C(n, k) (supremum for separable data; 0 "
+     "for never/always exceeded)"},
+    {"flag", offsetof(isw_frag, flags), 1, 0, NULL,
+     "fit flags (0: regular fit); bits in flag_masks/flag_meanings"},
+};
+
+/* Field ff of the n fits into buf (n doubles, or n uint32 for the flag field). */
+static void fit_gather(const isw_frag *fits, size_t n, const fit_field *ff, void *buf)
+{
+    for (size_t i = 0; i < n; i++) {
+        const char *fi = (const char *)&fits[i] + ff->off;
+        if (ff->is_flag)
+            ((uint32_t *)buf)[i] = *(const unsigned *)(const void *)fi;
+        else
+            ((double *)buf)[i] = *(const double *)(const void *)fi;
+    }
+}
+
+/* buf (as fit_gather fills it) back into field ff of the n fits. */
+static void fit_scatter(isw_frag *fits, size_t n, const fit_field *ff, const void *buf)
+{
+    for (size_t i = 0; i < n; i++) {
+        char *fi = (char *)&fits[i] + ff->off;
+        if (ff->is_flag)
+            *(unsigned *)(void *)fi = ((const uint32_t *)buf)[i];
+        else
+            *(double *)(void *)fi = ((const double *)buf)[i];
+    }
+}
+
+/* Open the cube at path read-write into *f, when it is a complete cube (root attribute
+ * complete = 1) whose /counts has ncases cases: fits of a partial run or of another sweep
+ * are refused. On failure *f is left open (or -1) for the caller to close. */
+static isw_status open_complete(const char *path, size_t ncases, hid_t *f, isw_err *err)
+{
+    if (access(path, R_OK | W_OK) != 0 || H5Fis_hdf5(path) <= 0)
+        return isw_err_set(err, ISW_ERR_IO, "%s: not a writable HDF5 file", path);
+    *f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    if (*f < 0) return isw_err_set(err, ISW_ERR_IO, "%s: cannot open read-write", path);
+    long complete = 0;
+    if (H5Aexists(*f, "complete") > 0) {
+        hid_t a = H5Aopen(*f, "complete", H5P_DEFAULT);
+        if (a < 0 || H5Aread(a, H5T_NATIVE_LONG, &complete) < 0) complete = 0;
+        if (a >= 0) H5Aclose(a);
+    }
+    if (complete != 1)
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "%s: the cube is not complete (root attribute complete != 1): "
+                           "refusing to fit a partial run",
+                           path);
+    hid_t d = H5Lexists(*f, "counts", H5P_DEFAULT) > 0 ? H5Dopen2(*f, "counts", H5P_DEFAULT) : -1;
+    hsize_t dims[4] = {0, 0, 0, 0};
+    int ok = d >= 0;
+    if (ok) {
+        hid_t sp = H5Dget_space(d);
+        ok = H5Sget_simple_extent_ndims(sp) == 4 &&
+             H5Sget_simple_extent_dims(sp, dims, NULL) == 4 && dims[0] == ncases;
+        H5Sclose(sp);
+        H5Dclose(d);
+    }
+    if (!ok)
+        return isw_err_set(err, ISW_ERR_PARSE, "%s: /counts missing or not [%zu][...]", path,
+                           ncases);
+    return ISW_OK;
+}
+
+/* The group's attributes: the model, the method, the data it was fitted to, the axes (their
+ * measure and damage-state names from schema.h). 0 or -1. */
+static int group_attrs(hid_t g, size_t nrecords, size_t nlevels)
+{
+    long nr = (long)nrecords, nl = (long)nlevels;
+    char axes[256];
+    size_t len = (size_t)snprintf(axes, sizeof axes, "[case][measure][DS]; measures");
+    for (int m = 0; m < ISW_NMEASURES && len < sizeof axes; m++)
+        len += (size_t)snprintf(axes + len, sizeof axes - len, "%s %s", m ? "," : "",
+                                isw_measure_name(m));
+    if (len < sizeof axes)
+        len += (size_t)snprintf(axes + len, sizeof axes - len, "; %s..%s of /damage_states",
+                                isw_ds_name(0), isw_ds_name(ISW_NDS - 1));
+    if (len >= sizeof axes) return -1;
+    int rc = attr_str(g, "model", "P(exceed DS | PGA) = Phi(ln(PGA / theta) / beta)");
+    rc |= attr_str(g, "method",
+                   "binomial maximum likelihood over all levels (Baker 2015, Earthquake "
+                   "Spectra 31(1)); GSL BFGS on the probit coefficients");
+    rc |= attr_vec(g, "nrecords", H5T_STD_I64LE, H5T_NATIVE_LONG, 1, &nr);
+    rc |= attr_vec(g, "nlevels", H5T_STD_I64LE, H5T_NATIVE_LONG, 1, &nl);
+    rc |= attr_str(g, "isosweep_version", ISW_VERSION " (" ISW_GIT_REV ")");
+    rc |= attr_str(g, "axes", axes);
+    return rc;
+}
+
+/* Every row of fit_fields as a dataset of g (the flag's with its CF flag attributes), through
+ * the scratch buf of n doubles. 0 or -1. */
+static int write_fields(hid_t f, hid_t g, size_t ncases, const isw_frag *fits, void *buf)
+{
+    size_t n = ncases * ISW_FRAG_PER_CASE;
+    char gunits[64];
+    level_units(f, gunits, sizeof gunits);
+    int rc = 0;
+    for (int i = 0; i < NFIT_FIELDS && !rc; i++) {
+        const fit_field *ff = &fit_fields[i];
+        fit_gather(fits, n, ff, buf);
+        hid_t d = -1;
+        rc = write_one(f, g, ff->name, ff->is_flag ? H5T_STD_U32LE : H5T_IEEE_F64LE,
+                       ff->is_flag ? H5T_NATIVE_UINT32 : H5T_NATIVE_DOUBLE, ncases, buf,
+                       ff->level_units ? gunits : ff->units, ff->desc, &d);
+        if (!rc && ff->is_flag) rc = flag_attrs(d);
+        if (d >= 0) H5Dclose(d);
+    }
+    return rc;
+}
+
 isw_status isw_cube_write_fragility(const char *path, size_t ncases, const isw_frag *fits,
                                     size_t nrecords, size_t nlevels, isw_err *err)
 {
     quiet q;
     quiet_on(&q);
     isw_status st = ISW_OK;
-    size_t n = ncases * ISW_FRAG_PER_CASE;
-    double *theta = isw_alloc(n * sizeof *theta), *beta = isw_alloc(n * sizeof *beta);
-    double *ll = isw_alloc(n * sizeof *ll);
-    uint32_t *flag = isw_alloc(n * sizeof *flag);
-    hid_t f = -1, g = -1, dflag = -1;
-    if (!theta || !beta || !ll || !flag) {
+    double *buf = isw_alloc(ncases * ISW_FRAG_PER_CASE * sizeof *buf);
+    hid_t f = -1, g = -1;
+    if (!buf) {
         st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
         goto out;
     }
-    for (size_t i = 0; i < n; i++) {
-        theta[i] = fits[i].theta_g;
-        beta[i] = fits[i].beta;
-        ll[i] = fits[i].loglik;
-        flag[i] = fits[i].flags;
-    }
-    if (access(path, R_OK | W_OK) != 0 || H5Fis_hdf5(path) <= 0) {
-        st = isw_err_set(err, ISW_ERR_IO, "%s: not a writable HDF5 file", path);
-        goto out;
-    }
-    f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
-    if (f < 0) {
-        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot open read-write", path);
-        goto out;
-    }
-    long complete = 0;
-    if (H5Aexists(f, "complete") > 0) {
-        hid_t a = H5Aopen(f, "complete", H5P_DEFAULT);
-        if (a < 0 || H5Aread(a, H5T_NATIVE_LONG, &complete) < 0) complete = 0;
-        if (a >= 0) H5Aclose(a);
-    }
-    if (complete != 1) {
-        st = isw_err_set(err, ISW_ERR_RANGE,
-                         "%s: the cube is not complete (root attribute complete != 1): "
-                         "refusing to fit a partial run",
-                         path);
-        goto out;
-    }
-    {
-        hid_t d = H5Lexists(f, "counts", H5P_DEFAULT) > 0 ? H5Dopen2(f, "counts", H5P_DEFAULT) : -1;
-        hsize_t dims[4] = {0, 0, 0, 0};
-        int ok = d >= 0;
-        if (ok) {
-            hid_t sp = H5Dget_space(d);
-            ok = H5Sget_simple_extent_ndims(sp) == 4 &&
-                 H5Sget_simple_extent_dims(sp, dims, NULL) == 4 && dims[0] == ncases;
-            H5Sclose(sp);
-            H5Dclose(d);
-        }
-        if (!ok) {
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s: /counts missing or not [%zu][...]", path,
-                             ncases);
-            goto out;
-        }
-    }
+    st = open_complete(path, ncases, &f, err);
+    if (st != ISW_OK) goto out;
     if (H5Lexists(f, GROUP, H5P_DEFAULT) > 0 && H5Ldelete(f, GROUP, H5P_DEFAULT) < 0) {
         st = isw_err_set(err, ISW_ERR_IO, "%s: cannot remove the old /fragility", path);
         goto out;
     }
     g = H5Gcreate2(f, GROUP, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    int rc = g < 0 ? -1 : 0;
-    if (!rc) {
-        long nr = (long)nrecords, nl = (long)nlevels;
-        rc |= attr_str(g, "model", "P(exceed DS | PGA) = Phi(ln(PGA / theta) / beta)");
-        rc |= attr_str(g, "method",
-                       "binomial maximum likelihood over all levels (Baker 2015, Earthquake "
-                       "Spectra 31(1)); GSL BFGS on the probit coefficients");
-        rc |= attr_vec(g, "nrecords", H5T_STD_I64LE, H5T_NATIVE_LONG, 1, &nr);
-        rc |= attr_vec(g, "nlevels", H5T_STD_I64LE, H5T_NATIVE_LONG, 1, &nl);
-        rc |= attr_str(g, "isosweep_version", ISW_VERSION " (" ISW_GIT_REV ")");
-        rc |= attr_str(g, "axes",
-                       "[case][measure][DS]; measures acceleration, displacement, "
-                       "residual; DS1..DS4 of /damage_states");
-    }
-    char gunits[64];
-    level_units(f, gunits, sizeof gunits);
-    if (!rc)
-        rc |= write_one(f, g, "theta", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, theta, gunits,
-                        "median PGA of the fragility (NaN: not identifiable, see flag)", NULL);
-    if (!rc)
-        rc |= write_one(f, g, "beta", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, beta, "1",
-                        "lognormal dispersion (NaN: not identifiable, see flag)", NULL);
-    if (!rc)
-        rc |= write_one(f, g, "loglik", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, ll, "1",
-                        "binomial log-likelihood at the optimum, with ln C(n, k) (supremum "
-                        "for separable data; 0 for never/always exceeded)",
-                        NULL);
-    if (!rc)
-        rc |= write_one(f, g, "flag", H5T_STD_U32LE, H5T_NATIVE_UINT32, ncases, flag, NULL,
-                        "fit flags (0: regular fit); bits in flag_masks/flag_meanings", &dflag);
-    if (!rc) rc |= flag_attrs(dflag);
-    if (rc) st = isw_err_set(err, ISW_ERR_IO, "%s: writing /fragility failed", path);
+    if (g < 0 || group_attrs(g, nrecords, nlevels) || write_fields(f, g, ncases, fits, buf))
+        st = isw_err_set(err, ISW_ERR_IO, "%s: writing /fragility failed", path);
 out:
-    if (dflag >= 0) H5Dclose(dflag);
     if (g >= 0) H5Gclose(g);
     if (f >= 0 && H5Fclose(f) < 0 && st == ISW_OK)
         st = isw_err_set(err, ISW_ERR_IO, "%s: closing failed (disk full?)", path);
     quiet_off(&q);
-    isw_free(theta);
-    isw_free(beta);
-    isw_free(ll);
-    isw_free(flag);
+    isw_free(buf);
     return st;
 }
 
@@ -265,11 +317,10 @@ isw_status isw_cube_read_fragility(const char *path, size_t ncases, isw_frag *fi
     quiet_on(&q);
     isw_status st = ISW_OK;
     size_t n = ncases * ISW_FRAG_PER_CASE;
-    double *theta = isw_alloc(n * sizeof *theta), *beta = isw_alloc(n * sizeof *beta);
-    double *ll = isw_alloc(n * sizeof *ll);
-    uint32_t *flag = isw_alloc(n * sizeof *flag);
+    double *buf = isw_alloc(n * sizeof *buf);
+    isw_frag *got = isw_calloc(n ? n : 1, sizeof *got); /* fits stay untouched on failure */
     hid_t f = -1, g = -1;
-    if (!theta || !beta || !ll || !flag) {
+    if (!buf || !got) {
         st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", path);
         goto out;
     }
@@ -280,35 +331,28 @@ isw_status isw_cube_read_fragility(const char *path, size_t ncases, isw_frag *fi
     }
     if (H5Lexists(f, GROUP, H5P_DEFAULT) <= 0) goto out;
     g = H5Gopen2(f, GROUP, H5P_DEFAULT);
-    static const char *const names[4] = {"theta", "beta", "loglik", "flag"};
-    void *bufs[4] = {theta, beta, ll, flag};
-    for (int i = 0; i < 4 && st == ISW_OK; i++) {
-        int rc = read_one(g, names[i], i == 3 ? H5T_NATIVE_UINT32 : H5T_NATIVE_DOUBLE, n, bufs[i]);
+    for (int i = 0; i < NFIT_FIELDS && st == ISW_OK; i++) {
+        const fit_field *ff = &fit_fields[i];
+        int rc = read_one(g, ff->name, ff->is_flag ? H5T_NATIVE_UINT32 : H5T_NATIVE_DOUBLE, n, buf);
         if (rc == -2)
             st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is not [%zu][%d][%d]", path,
-                             names[i], ncases, ISW_NMEASURES, ISW_NDS);
+                             ff->name, ncases, ISW_NMEASURES, ISW_NDS);
         else if (rc)
             st = isw_err_set(err, ISW_ERR_PARSE, "%s: /fragility/%s is missing or unreadable", path,
-                             names[i]);
+                             ff->name);
+        else
+            fit_scatter(got, n, ff, buf);
     }
     if (st == ISW_OK) {
-        for (size_t i = 0; i < n; i++) {
-            fits[i].theta_g = theta[i];
-            fits[i].beta = beta[i];
-            fits[i].loglik = ll[i];
-            fits[i].flags = flag[i];
-            fits[i].iterations = 0;
-        }
+        if (n) memcpy(fits, got, n * sizeof *fits); /* iterations 0, from the calloc */
         *present = 1;
     }
 out:
     if (g >= 0) H5Gclose(g);
     if (f >= 0) H5Fclose(f);
     quiet_off(&q);
-    isw_free(theta);
-    isw_free(beta);
-    isw_free(ll);
-    isw_free(flag);
+    isw_free(buf);
+    isw_free(got);
     return st;
 }
 
