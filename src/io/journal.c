@@ -273,6 +273,84 @@ isw_status isw_journal_read_id(const char *path, isw_journal_id *id, isw_err *er
     return header_decode(h, got, path, id, err);
 }
 
+/* Where a record starts and how many came before it, for the messages. */
+typedef struct rec_pos {
+    const char *path;
+    uint64_t off;
+    size_t n;
+} rec_pos;
+
+/* Check the fixed header of the record at pos (its first 24 bytes, in rec) against the sweep:
+ * magic, item in range, the item's value count. *item and *nvals from the header. */
+static isw_status check_header(const unsigned char *rec, const rec_pos *pos, const isw_sweep *sw,
+                               uint64_t *item, uint64_t *nvals, isw_err *err)
+{
+    uint32_t magic;
+    memcpy(&magic, rec, 4);
+    memcpy(item, rec + 8, 8);
+    memcpy(nvals, rec + 16, 8);
+    unsigned long long off = (unsigned long long)pos->off;
+    if (magic != RMAGIC)
+        return isw_err_set(err, ISW_ERR_PARSE, "%s: byte %llu (record %zu): bad record magic",
+                           pos->path, off, pos->n + 1);
+    if (*item >= sw->nitems)
+        return isw_err_set(err, ISW_ERR_PARSE,
+                           "%s: byte %llu (record %zu): item %llu out of range (%zu items)",
+                           pos->path, off, pos->n + 1, (unsigned long long)*item, sw->nitems);
+    size_t want = isw_sweep_item_nvals(sw, (size_t)*item);
+    if (*nvals != want)
+        return isw_err_set(err, ISW_ERR_PARSE,
+                           "%s: byte %llu (record %zu): item %llu has %llu values, expected %zu",
+                           pos->path, off, pos->n + 1, (unsigned long long)*item,
+                           (unsigned long long)*nvals, want);
+    return ISW_OK;
+}
+
+/* Read the record at pos (left bytes remain in the file) into rec and check it. Sets *rlen to
+ * its length, or to 0 when it is a torn tail (cut short, or the very last record with a bad
+ * checksum: a write the crash interrupted), which is not an error. */
+static isw_status read_record(FILE *fp, const rec_pos *pos, uint64_t left, const isw_sweep *sw,
+                              unsigned char *rec, uint64_t *item, size_t *rlen, isw_err *err)
+{
+    *rlen = 0;
+    if (left < 24) return ISW_OK; /* the fixed record header is cut: a torn tail */
+    if (fread(rec, 1, 24, fp) != 24)
+        return isw_err_set(err, ISW_ERR_IO, "%s: byte %llu: read failed", pos->path,
+                           (unsigned long long)pos->off);
+    uint64_t nvals;
+    isw_status st = check_header(rec, pos, sw, item, &nvals, err);
+    if (st != ISW_OK) return st;
+    size_t len = REC_FIXED + 8 * (size_t)nvals;
+    if (left < len) return ISW_OK; /* cut inside the values: a torn tail */
+    if (fread(rec + 24, 1, len - 24, fp) != len - 24)
+        return isw_err_set(err, ISW_ERR_IO, "%s: byte %llu: read failed", pos->path,
+                           (unsigned long long)pos->off);
+    uint64_t h, want = XXH3_64bits(rec, len - 8);
+    memcpy(&h, rec + len - 8, 8);
+    if (h != want) {
+        if (left == len) return ISW_OK; /* the very last record: torn */
+        return isw_err_set(err, ISW_ERR_PARSE,
+                           "%s: byte %llu (record %zu, item %llu): checksum mismatch "
+                           "(corrupt journal; --force starts over)",
+                           pos->path, (unsigned long long)pos->off, pos->n + 1,
+                           (unsigned long long)*item);
+    }
+    *rlen = len;
+    return ISW_OK;
+}
+
+/* Apply the values of a checked record (rec, nvals of item) to the tally t. */
+static isw_status apply_record(isw_tally *t, const isw_sweep *sw, uint64_t item,
+                               const unsigned char *rec, size_t nvals, isw_err *err)
+{
+    double *vals = isw_alloc(8 * nvals + 8);
+    if (!vals) return isw_err_set(err, ISW_ERR_NOMEM, "journal: out of memory");
+    memcpy(vals, rec + 24, 8 * nvals); /* alignment: copy out */
+    isw_status st = isw_tally_apply(t, sw, (size_t)item, vals, NULL, err);
+    isw_free(vals);
+    return st;
+}
+
 /* Read the records of an open journal (positioned after the header), applying each to t when
  * t is not NULL. Fills scan; a torn tail is reported in scan->torn_bytes, not as an error. */
 static isw_status scan_records(FILE *fp, const char *path, uint64_t size, const isw_sweep *sw,
@@ -286,90 +364,34 @@ static isw_status scan_records(FILE *fp, const char *path, uint64_t size, const 
         st = isw_err_set(err, ISW_ERR_NOMEM, "journal: out of memory");
         goto out;
     }
-    uint64_t off = ISW_JOURNAL_HEADER_BYTES;
-    size_t n = 0;
+    rec_pos pos = {path, ISW_JOURNAL_HEADER_BYTES, 0};
     for (;;) {
-        uint64_t left = size - off;
+        uint64_t left = size - pos.off, item;
         if (left == 0) break;
-        if (left < 24) { /* the fixed record header is cut: a torn tail */
+        size_t rlen;
+        st = read_record(fp, &pos, left, sw, rec, &item, &rlen, err);
+        if (st != ISW_OK) goto out;
+        if (rlen == 0) {
             scan->torn_bytes = left;
             break;
-        }
-        if (fread(rec, 1, 24, fp) != 24) {
-            st = isw_err_set(err, ISW_ERR_IO, "%s: byte %llu: read failed", path,
-                             (unsigned long long)off);
-            goto out;
-        }
-        uint32_t magic;
-        uint64_t item, nvals;
-        memcpy(&magic, rec, 4);
-        memcpy(&item, rec + 8, 8);
-        memcpy(&nvals, rec + 16, 8);
-        if (magic != RMAGIC) {
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s: byte %llu (record %zu): bad record magic",
-                             path, (unsigned long long)off, n + 1);
-            goto out;
-        }
-        if (item >= sw->nitems) {
-            st = isw_err_set(err, ISW_ERR_PARSE,
-                             "%s: byte %llu (record %zu): item %llu out of range (%zu items)", path,
-                             (unsigned long long)off, n + 1, (unsigned long long)item, sw->nitems);
-            goto out;
-        }
-        if (nvals != isw_sweep_item_nvals(sw, (size_t)item)) {
-            st = isw_err_set(err, ISW_ERR_PARSE,
-                             "%s: byte %llu (record %zu): item %llu has %llu values, expected %zu",
-                             path, (unsigned long long)off, n + 1, (unsigned long long)item,
-                             (unsigned long long)nvals, isw_sweep_item_nvals(sw, (size_t)item));
-            goto out;
-        }
-        size_t rlen = REC_FIXED + 8 * (size_t)nvals;
-        if (left < rlen) { /* cut inside the values: a torn tail */
-            scan->torn_bytes = left;
-            break;
-        }
-        if (fread(rec + 24, 1, rlen - 24, fp) != rlen - 24) {
-            st = isw_err_set(err, ISW_ERR_IO, "%s: byte %llu: read failed", path,
-                             (unsigned long long)off);
-            goto out;
-        }
-        uint64_t h, want = XXH3_64bits(rec, rlen - 8);
-        memcpy(&h, rec + rlen - 8, 8);
-        if (h != want) {
-            if (left == rlen) { /* the very last record: torn */
-                scan->torn_bytes = left;
-                break;
-            }
-            st = isw_err_set(err, ISW_ERR_PARSE,
-                             "%s: byte %llu (record %zu, item %llu): checksum mismatch "
-                             "(corrupt journal; --force starts over)",
-                             path, (unsigned long long)off, n + 1, (unsigned long long)item);
-            goto out;
         }
         if (seen[item]) {
             st = isw_err_set(err, ISW_ERR_PARSE,
                              "%s: byte %llu (record %zu): item %llu appears twice", path,
-                             (unsigned long long)off, n + 1, (unsigned long long)item);
+                             (unsigned long long)pos.off, pos.n + 1, (unsigned long long)item);
             goto out;
         }
         seen[item] = 1;
         if (t) {
-            double *vals = isw_alloc(8 * (size_t)nvals + 8);
-            if (!vals) {
-                st = isw_err_set(err, ISW_ERR_NOMEM, "journal: out of memory");
-                goto out;
-            }
-            memcpy(vals, rec + 24, 8 * (size_t)nvals); /* alignment: copy out */
-            st = isw_tally_apply(t, sw, (size_t)item, vals, NULL, err);
-            isw_free(vals);
+            st = apply_record(t, sw, item, rec, (rlen - REC_FIXED) / 8, err);
             if (st != ISW_OK) goto out;
         }
         scan->records++;
         scan->analyses += isw_sweep_item_analyses(sw, (size_t)item);
-        off += rlen;
-        n++;
+        pos.off += rlen;
+        pos.n++;
     }
-    scan->bytes = off;
+    scan->bytes = pos.off;
 out:
     isw_free(rec);
     isw_free(seen);
