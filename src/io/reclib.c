@@ -140,12 +140,10 @@ static int write_record(hid_t grp, const isw_record *r)
     return rc;
 }
 
-isw_status isw_reclib_write(const char *path, const isw_record *const *recs, size_t n,
-                            const isw_reclib_attr *attrs, size_t nattrs, unsigned flags,
-                            isw_err *err)
+/* The records' names must be usable as dataset names and unique. */
+static isw_status check_names(const char *path, const isw_record *const *recs, size_t n,
+                              isw_err *err)
 {
-    quiet_hdf5();
-    int overwrite = (flags & ISW_RECLIB_OVERWRITE) != 0;
     for (size_t i = 0; i < n; i++) {
         if (!name_ok(recs[i]->name))
             return isw_err_set(err, ISW_ERR_USAGE,
@@ -157,6 +155,13 @@ isw_status isw_reclib_write(const char *path, const isw_record *const *recs, siz
                 return isw_err_set(err, ISW_ERR_USAGE, "%s: record name '%s' appears twice", path,
                                    recs[i]->name);
     }
+    return ISW_OK;
+}
+
+/* The caller's root attributes must be named, unique and not the library's own. */
+static isw_status check_attrs(const char *path, const isw_reclib_attr *attrs, size_t nattrs,
+                              isw_err *err)
+{
     for (size_t i = 0; i < nattrs; i++) {
         const char *an = attrs[i].name;
         if (!an || !*an || strchr(an, '/') || strcmp(an, "format") == 0 ||
@@ -168,6 +173,48 @@ isw_status isw_reclib_write(const char *path, const isw_record *const *recs, siz
                 return isw_err_set(err, ISW_ERR_USAGE, "%s: attribute '%s' appears twice", path,
                                    an);
     }
+    return ISW_OK;
+}
+
+/* Everything of the library into the open file f (named tmp in messages): the root
+ * attributes, /names and one dataset per record under /records. */
+static isw_status write_contents(hid_t f, const char *tmp, const isw_record *const *recs, size_t n,
+                                 const isw_reclib_attr *attrs, size_t nattrs, isw_err *err)
+{
+    if (attr_str(f, "format", RECLIB_FORMAT) || attr_i64(f, "format_version", RECLIB_VERSION) ||
+        attr_i64(f, "count", (long long)n))
+        return isw_err_set(err, ISW_ERR_IO, "%s: cannot write the root attributes", tmp);
+    for (size_t i = 0; i < nattrs; i++) {
+        const isw_reclib_attr *a = &attrs[i];
+        int rc = a->kind == ISW_RECLIB_ATTR_STRING   ? attr_str(f, a->name, a->s ? a->s : "")
+                 : a->kind == ISW_RECLIB_ATTR_DOUBLE ? attr_dbl(f, a->name, a->d)
+                                                     : attr_i64(f, a->name, a->i);
+        if (rc)
+            return isw_err_set(err, ISW_ERR_IO, "%s: cannot write attribute '%s'", tmp, a->name);
+    }
+    int rc = write_names(f, recs, n);
+    if (rc)
+        return rc == -2 ? isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", tmp)
+                        : isw_err_set(err, ISW_ERR_IO, "%s: cannot write /names", tmp);
+    hid_t g = H5Gcreate2(f, "records", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (g < 0) return isw_err_set(err, ISW_ERR_IO, "%s: cannot create /records", tmp);
+    isw_status st = ISW_OK;
+    for (size_t i = 0; i < n && st == ISW_OK; i++)
+        if (write_record(g, recs[i]))
+            st = isw_err_set(err, ISW_ERR_IO, "%s: cannot write record '%s'", tmp, recs[i]->name);
+    H5Gclose(g);
+    return st;
+}
+
+isw_status isw_reclib_write(const char *path, const isw_record *const *recs, size_t n,
+                            const isw_reclib_attr *attrs, size_t nattrs, unsigned flags,
+                            isw_err *err)
+{
+    quiet_hdf5();
+    int overwrite = (flags & ISW_RECLIB_OVERWRITE) != 0;
+    isw_status st = check_names(path, recs, n, err);
+    if (st == ISW_OK) st = check_attrs(path, attrs, nattrs, err);
+    if (st != ISW_OK) return st;
     if (!overwrite && access(path, F_OK) == 0)
         return isw_err_set(err, ISW_ERR_EXISTS, "%s: exists (use --force to overwrite)", path);
     size_t plen = strlen(path);
@@ -176,43 +223,12 @@ isw_status isw_reclib_write(const char *path, const isw_record *const *recs, siz
     memcpy(tmp, path, plen);
     memcpy(tmp + plen, ".tmp", 5);
 
-    isw_status st = ISW_OK;
     hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (f < 0) {
         st = isw_err_set(err, ISW_ERR_IO, "%s: cannot create HDF5 file", tmp);
         goto out;
     }
-    if (attr_str(f, "format", RECLIB_FORMAT) || attr_i64(f, "format_version", RECLIB_VERSION) ||
-        attr_i64(f, "count", (long long)n)) {
-        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot write the root attributes", tmp);
-        goto close;
-    }
-    for (size_t i = 0; i < nattrs; i++) {
-        const isw_reclib_attr *a = &attrs[i];
-        int rc = a->kind == ISW_RECLIB_ATTR_STRING   ? attr_str(f, a->name, a->s ? a->s : "")
-                 : a->kind == ISW_RECLIB_ATTR_DOUBLE ? attr_dbl(f, a->name, a->d)
-                                                     : attr_i64(f, a->name, a->i);
-        if (rc) {
-            st = isw_err_set(err, ISW_ERR_IO, "%s: cannot write attribute '%s'", tmp, a->name);
-            goto close;
-        }
-    }
-    int rc = write_names(f, recs, n);
-    if (rc) {
-        st = rc == -2 ? isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", tmp)
-                      : isw_err_set(err, ISW_ERR_IO, "%s: cannot write /names", tmp);
-        goto close;
-    }
-    hid_t g = H5Gcreate2(f, "records", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g < 0) {
-        st = isw_err_set(err, ISW_ERR_IO, "%s: cannot create /records", tmp);
-        goto close;
-    }
-    for (size_t i = 0; i < n && st == ISW_OK; i++)
-        if (write_record(g, recs[i]))
-            st = isw_err_set(err, ISW_ERR_IO, "%s: cannot write record '%s'", tmp, recs[i]->name);
-    H5Gclose(g);
-close:
+    st = write_contents(f, tmp, recs, n, attrs, nattrs, err);
     if (H5Fclose(f) < 0 && st == ISW_OK)
         st = isw_err_set(err, ISW_ERR_IO, "%s: cannot close HDF5 file", tmp);
     if (st == ISW_OK)
