@@ -161,87 +161,104 @@ static void note(const isw_recsrc_opts *o, const char *path, const char *why)
     if (o->skipped) o->skipped(o->user, path, why);
 }
 
-/* The folder rule (recsrc.h). */
-static isw_status add_dir(items *it, const char *dir, const isw_recsrc_opts *o, isw_err *err)
+/* The entries of folder dir not starting with '.', sorted by name, into *names[*n] (the
+ * caller frees each and the array, also on failure). */
+static isw_status list_dir(const char *dir, char ***names, size_t *n, isw_err *err)
 {
+    *names = NULL;
+    *n = 0;
     DIR *d = opendir(dir);
     if (!d) return isw_err_set(err, ISW_ERR_IO, "%s: cannot open folder: %s", dir, strerror(errno));
-    char **names = NULL;
-    size_t n = 0, cap = 0, before = it->n;
+    size_t cap = 0;
     isw_status st = ISW_OK;
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
         if (e->d_name[0] == '.') continue;
-        if (n == cap) {
+        if (*n == cap) {
             cap = cap ? cap * 2 : 64;
-            char **nn = isw_realloc(names, cap * sizeof *nn);
+            char **nn = isw_realloc(*names, cap * sizeof *nn);
             if (!nn) {
                 st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", dir);
                 break;
             }
-            names = nn;
+            *names = nn;
         }
-        if (!(names[n] = isw_strdup(e->d_name))) {
+        if (!((*names)[*n] = isw_strdup(e->d_name))) {
             st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", dir);
             break;
         }
-        n++;
+        (*n)++;
     }
     closedir(d);
-    if (st == ISW_OK && n) qsort(names, n, sizeof *names, cmp_str);
-    int filtered = 0;
-    char first_skip[sizeof((isw_err *)0)->msg] =
-        ""; /* why the first .txt/.dat was skipped, for an empty folder */
-    for (size_t i = 0; st == ISW_OK && i < n; i++) {
-        char *p = join_path(dir, names[i]);
-        struct stat sb;
-        if (!p) {
-            st = isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", dir);
-            break;
-        }
-        if (stat(p, &sb) != 0 || !S_ISREG(sb.st_mode)) {
-            isw_free(p);
-            continue;
-        }
-        if (!selected(o, names[i])) {
-            filtered = 1;
-            isw_free(p);
-            continue;
-        }
-        int at2 = ends_with_ci(names[i], ".at2");
-        if (!at2 && !ends_with_ci(names[i], ".txt") && !ends_with_ci(names[i], ".dat")) {
-            note(o, p, "not a record file name (*.AT2, *.txt, *.dat)");
-            isw_free(p);
-            continue;
-        }
-        /* With format = at2 every .txt/.dat must be an AT2 record: its text lines are expected. */
-        if (!at2 && o->rec.format != ISW_FMT_AT2) {
-            isw_record_format fmt;
-            isw_err tmp = {0};
-            isw_status ds = isw_record_detect(p, &fmt, &tmp);
-            if (ds == ISW_ERR_PARSE) { /* clearly not a record, e.g. MetaData.txt */
-                const char *why = strstr(tmp.msg, "not a ground-motion record");
-                note(o, p, why ? why : tmp.msg);
-                if (!first_skip[0]) snprintf(first_skip, sizeof first_skip, "%s", tmp.msg);
-                isw_free(p);
-                continue;
-            }
-            if (ds != ISW_OK) {
-                st = isw_err_set(err, ds, "%s", tmp.msg);
-                isw_free(p);
-                break;
-            }
-        }
-        st = items_push(it, IT_TEXT, p, NULL, err);
+    if (st == ISW_OK && *n) qsort(*names, *n, sizeof **names, cmp_str);
+    return st;
+}
+
+/* Why files of a folder were left out, for the message when none is left. */
+typedef struct dir_skips {
+    int filtered;                          /* include/exclude left one out */
+    char first[sizeof((isw_err *)0)->msg]; /* why the first .txt/.dat was not a record */
+} dir_skips;
+
+/* Folder entry name of dir: pushed onto it when it is a regular, selected record file; else
+ * noted (o->skipped) and recorded in sk. Errors only for memory and unreadable files. */
+static isw_status add_entry(items *it, const char *dir, const char *name, const isw_recsrc_opts *o,
+                            dir_skips *sk, isw_err *err)
+{
+    char *p = join_path(dir, name);
+    struct stat sb;
+    if (!p) return isw_err_set(err, ISW_ERR_NOMEM, "%s: out of memory", dir);
+    if (stat(p, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        isw_free(p);
+        return ISW_OK;
     }
+    if (!selected(o, name)) {
+        sk->filtered = 1;
+        isw_free(p);
+        return ISW_OK;
+    }
+    int at2 = ends_with_ci(name, ".at2");
+    if (!at2 && !ends_with_ci(name, ".txt") && !ends_with_ci(name, ".dat")) {
+        note(o, p, "not a record file name (*.AT2, *.txt, *.dat)");
+        isw_free(p);
+        return ISW_OK;
+    }
+    /* With format = at2 every .txt/.dat must be an AT2 record: its text lines are expected. */
+    if (!at2 && o->rec.format != ISW_FMT_AT2) {
+        isw_record_format fmt;
+        isw_err tmp = {0};
+        isw_status ds = isw_record_detect(p, &fmt, &tmp);
+        if (ds == ISW_ERR_PARSE) { /* clearly not a record, e.g. MetaData.txt */
+            const char *why = strstr(tmp.msg, "not a ground-motion record");
+            note(o, p, why ? why : tmp.msg);
+            if (!sk->first[0]) snprintf(sk->first, sizeof sk->first, "%s", tmp.msg);
+            isw_free(p);
+            return ISW_OK;
+        }
+        if (ds != ISW_OK) {
+            isw_free(p);
+            return isw_err_set(err, ds, "%s", tmp.msg);
+        }
+    }
+    return items_push(it, IT_TEXT, p, NULL, err);
+}
+
+/* The folder rule (recsrc.h). */
+static isw_status add_dir(items *it, const char *dir, const isw_recsrc_opts *o, isw_err *err)
+{
+    char **names;
+    size_t n, before = it->n;
+    isw_status st = list_dir(dir, &names, &n, err);
+    dir_skips sk = {0, ""};
+    for (size_t i = 0; st == ISW_OK && i < n; i++)
+        st = add_entry(it, dir, names[i], o, &sk, err);
     for (size_t i = 0; i < n; i++)
         isw_free(names[i]);
     isw_free(names);
     if (st == ISW_OK && it->n == before)
-        st = isw_err_set(err, ISW_ERR_PARSE,
-                         "%s: no record files in folder (*.AT2, *.txt, *.dat)%s%s%s", dir,
-                         filtered ? " match include/exclude" : "",
-                         first_skip[0] ? "; skipped " : "", first_skip);
+        st = isw_err_set(
+            err, ISW_ERR_PARSE, "%s: no record files in folder (*.AT2, *.txt, *.dat)%s%s%s", dir,
+            sk.filtered ? " match include/exclude" : "", sk.first[0] ? "; skipped " : "", sk.first);
     return st;
 }
 
