@@ -80,42 +80,36 @@ static isw_status gather_bindings(const isw_binding *b, char **all, isw_err *err
     return isw_par_gather_text(mine, all, err);
 }
 
-isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o, const isw_cube_meta *meta,
-                          isw_engine_result *res, isw_err *err)
+/* Placement, then the checks every rank must pass together: the same inputs everywhere, an
+ * output that may be written, the tally (rank 0: *tally, with the journal replayed). The
+ * bindings of all ranks into *bindings (rank 0). Collective; every rank returns the same. */
+static isw_status prepare(const isw_sweep *sw, const isw_engine_opts *o, isw_engine_result *r,
+                          char **bindings, isw_tally **tally, isw_err *err)
 {
-    isw_err local;
-    if (!err) err = &local;
-    isw_err_clear(err);
-    isw_engine_result r;
-    memset(&r, 0, sizeof r);
-    int rank = isw_par_rank();
-    r.ranks = isw_par_size();
-    char start[32], end[32];
-    utc_now(start, sizeof start);
-    char *bindings = NULL;
-    isw_tally *tally = NULL;
-
-    /* 1. Placement, then the checks every rank must pass together. */
     int nlocal, lrank;
     isw_par_local(&nlocal, &lrank);
-    isw_status st = isw_bind_setup(o->threads, nlocal, lrank, o->pin, &r.binding, err);
+    isw_status st = isw_bind_setup(o->threads, nlocal, lrank, o->pin, &r->binding, err);
     st = isw_par_agree(st, err);
-    if (st != ISW_OK) goto out;
-    st = gather_bindings(&r.binding, &bindings, err);
+    if (st != ISW_OK) return st;
+    st = gather_bindings(&r->binding, bindings, err);
     st = isw_par_agree(st, err);
-    if (st != ISW_OK) goto out;
+    if (st != ISW_OK) return st;
     st = isw_par_check_hash(isw_sweep_hash(sw), err);
-    if (st != ISW_OK) goto out;
-    if (rank == 0) {
+    if (st != ISW_OK) return st;
+    if (isw_par_rank() == 0) {
         st = isw_cube_check_output(o->out_path, o->force, err);
-        if (st == ISW_OK) st = isw_tally_create(sw, &tally, err);
+        if (st == ISW_OK) st = isw_tally_create(sw, tally, err);
         if (st == ISW_OK && o->resume_prepare) /* replay the journal */
-            st = o->resume_prepare(o->resume_user, sw, tally, err);
+            st = o->resume_prepare(o->resume_user, sw, *tally, err);
     }
-    st = isw_par_agree(st, err);
-    if (st != ISW_OK) goto out;
+    return isw_par_agree(st, err);
+}
 
-    /* 2. The sweep. */
+/* The sweep: schedule the task over every item not done yet, tally on rank 0 (tally is NULL
+ * on the other ranks) with progress reports; the times and counts into r. Collective. */
+static isw_status sweep(const isw_sweep *sw, const isw_engine_opts *o, isw_tally *tally,
+                        isw_engine_result *r, isw_err *err)
+{
     run_sink rs = {tally, sw, o, isw_now_s(), 0, 0};
     rs.last = rs.t0;
     isw_sink sink = {on_item, on_flush, &rs};
@@ -128,40 +122,64 @@ isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o, const i
     double t0 = isw_now_s();
     isw_task_fn fn = o->task ? o->task : isw_worker_task;
     void *fu = o->task ? o->task_user : (void *)sw;
-    st = isw_sched_run(sw, fn, fu, &sink, &so, &r.sched, err);
-    r.wall_s = isw_par_max(isw_now_s() - t0);
-    double busy = isw_par_sum(r.sched.busy_s);
-    r.busy = r.wall_s > 0 ? busy / ((double)r.ranks * r.wall_s) : 0.0;
-    if (rank == 0) {
-        r.analyses_done = tally->analyses_done;
+    isw_status st = isw_sched_run(sw, fn, fu, &sink, &so, &r->sched, err);
+    r->wall_s = isw_par_max(isw_now_s() - t0);
+    double busy = isw_par_sum(r->sched.busy_s);
+    r->busy = r->wall_s > 0 ? busy / ((double)r->ranks * r->wall_s) : 0.0;
+    if (isw_par_rank() == 0) {
+        r->analyses_done = tally->analyses_done;
         for (size_t i = 0; i < sw->def.ncases * sw->def.nlevels; i++) {
-            r.failed += tally->failed[i];
-            r.unsettled += tally->unsettled[i];
+            r->failed += tally->failed[i];
+            r->unsettled += tally->unsettled[i];
         }
         report(&rs, 1);
     }
-    st = isw_par_agree(st, err);
-    if (st != ISW_OK) goto out;
+    return isw_par_agree(st, err);
+}
 
-    /* 3. The cube, on rank 0. */
-    if (rank == 0) {
+/* The cube, on rank 0, with the run's provenance (start time, bindings, r), then the resume
+ * hook's cleanup. Collective. */
+static isw_status write_output(const isw_sweep *sw, const isw_engine_opts *o,
+                               const isw_cube_meta *meta, const isw_tally *tally, const char *start,
+                               const char *bindings, isw_engine_result *r, isw_err *err)
+{
+    isw_status st = ISW_OK;
+    if (isw_par_rank() == 0) {
+        char end[32];
         utc_now(end, sizeof end);
         isw_cube_meta m = *meta;
         m.start_time = start;
         m.end_time = end;
-        m.ranks = r.ranks;
-        m.threads = r.binding.threads;
-        m.topology = r.binding.topology;
+        m.ranks = r->ranks;
+        m.threads = r->binding.threads;
+        m.topology = r->binding.topology;
         m.binding = bindings;
-        m.wall_s = r.wall_s;
+        m.wall_s = r->wall_s;
         m.complete = tally->items_done == sw->nitems;
         st = isw_cube_write(o->out_path, sw, tally, &m, o->force, err);
-        r.written = st == ISW_OK;
+        r->written = st == ISW_OK;
         if (st == ISW_OK && o->resume_done) /* the journal is no longer needed */
             st = o->resume_done(o->resume_user, err);
     }
-    st = isw_par_agree(st, err);
-out:
+    return isw_par_agree(st, err);
+}
+
+isw_status isw_engine_run(const isw_sweep *sw, const isw_engine_opts *o, const isw_cube_meta *meta,
+                          isw_engine_result *res, isw_err *err)
+{
+    isw_err local;
+    if (!err) err = &local;
+    isw_err_clear(err);
+    isw_engine_result r;
+    memset(&r, 0, sizeof r);
+    r.ranks = isw_par_size();
+    char start[32];
+    utc_now(start, sizeof start);
+    char *bindings = NULL;
+    isw_tally *tally = NULL;
+    isw_status st = prepare(sw, o, &r, &bindings, &tally, err);
+    if (st == ISW_OK) st = sweep(sw, o, tally, &r, err);
+    if (st == ISW_OK) st = write_output(sw, o, meta, tally, start, bindings, &r, err);
     isw_tally_free(tally);
     isw_free(bindings);
     if (res) *res = r;
