@@ -319,6 +319,72 @@ static void handle(master *m, MPI_Status *ps)
                         src));
 }
 
+/* Serve every waiting message: a worker's next task matters more than ours. Blocks for one
+ * while rank 0 has nothing to compute itself (computes = 0, or no work left to take). */
+static void serve_workers(master *m, int computes)
+{
+    while (m->total_out > 0) {
+        int can_compute = computes && !m->stopping && m->cur.remaining > 0;
+        MPI_Status ps;
+        int flag = 1;
+        int rc = can_compute ? MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &ps)
+                             : MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &ps);
+        if (!MPI_OK(rc)) {
+            fail(m, isw_err_set(m->err, ISW_ERR_MPI, "MPI_Probe failed"));
+            m->total_out = 0; /* cannot talk to the workers any more */
+            return;
+        }
+        if (!flag) return;
+        handle(m, &ps);
+    }
+}
+
+/* Rank 0 takes one item itself and computes it into own (timed, for the chunk cap of
+ * send_next), passing the result to the sink. */
+static void compute_one(master *m, isw_task_fn fn, void *user, double *own)
+{
+    isw_task t;
+    if (!isw_cursor_take(&m->cur, 1, &t)) return;
+    isw_err e = {ISW_OK, ""};
+    m->s.tasks++;
+    double ts = isw_now_s();
+    isw_status fs = fn(&t, own, user, &e);
+    double took = isw_now_s() - ts;
+    m->s.busy_s += took;
+    m->timed++;
+    m->item_s += (took - m->item_s) / (double)(m->timed < 16 ? m->timed : 16);
+    if (fs != ISW_OK) {
+        fail(m, isw_err_set(m->err, e.code, "rank 0: %s", e.msg));
+        return;
+    }
+    m->s.items_master += t.nitems;
+    if (!m->sink_dead && isw_sink_task(m->sink, m->sw, &t, own, 0, m->err) < 0) {
+        m->sink_dead = 1;
+        fail(m, m->err->code != ISW_OK ? m->err->code
+                                       : isw_err_set(m->err, ISW_ERR_IO, "sink failed"));
+    }
+}
+
+/* The end of a run: the stop message to every worker, the sink's flush, and the status of a
+ * run a signal cut short. */
+static void finish(master *m)
+{
+    uint64_t stopmsg[2] = {0, 0};
+    for (int w = 1; w < m->nranks; w++)
+        if (!MPI_OK(MPI_Send(stopmsg, 2, MPI_UINT64_T, w, ISW_TAG_TASK, MPI_COMM_WORLD)))
+            fail(m, isw_err_set(m->err, ISW_ERR_MPI, "stopping rank %d failed", w));
+    const isw_sink *sink = m->sink;
+    if (sink && sink->flush) {
+        isw_err ferr = {ISW_OK, ""};
+        if (sink->flush(sink->user, &ferr) < 0 && m->st == ISW_OK)
+            fail(m,
+                 isw_err_set(m->err, ferr.code != ISW_OK ? ferr.code : ISW_ERR_IO, "%s", ferr.msg));
+    }
+    if (m->st == ISW_OK && m->interrupted && m->cur.remaining > 0)
+        m->st = isw_err_set(m->err, ISW_ERR_INTERRUPTED, "stopped by a signal with %zu items left",
+                            m->cur.remaining);
+}
+
 static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user, const isw_sink *sink,
                              const isw_sched_opts *o, int nranks, isw_sched_stats *stats,
                              isw_err *err)
@@ -346,62 +412,13 @@ static isw_status run_master(const isw_sweep *sw, isw_task_fn fn, void *user, co
             send_next(&m, w);
     for (;;) {
         check_stop(&m);
-        /* Serve every waiting message first: a worker's next task matters more than ours. */
-        while (m.total_out > 0) {
-            int can_compute = computes && !m.stopping && m.cur.remaining > 0;
-            MPI_Status ps;
-            int flag = 1;
-            int rc = can_compute
-                         ? MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &ps)
-                         : MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &ps);
-            if (!MPI_OK(rc)) {
-                fail(&m, isw_err_set(err, ISW_ERR_MPI, "MPI_Probe failed"));
-                m.total_out = 0; /* cannot talk to the workers any more */
-                break;
-            }
-            if (!flag) break;
-            handle(&m, &ps);
-        }
+        serve_workers(&m, computes);
         check_stop(&m);
         int can_compute = computes && !m.stopping && m.cur.remaining > 0;
         if (!can_compute && m.total_out == 0) break;
-        if (can_compute) {
-            isw_task t;
-            if (isw_cursor_take(&m.cur, 1, &t)) {
-                isw_err e = {ISW_OK, ""};
-                m.s.tasks++;
-                double ts = isw_now_s();
-                isw_status fs = fn(&t, own, user, &e);
-                double took = isw_now_s() - ts;
-                m.s.busy_s += took;
-                m.timed++;
-                m.item_s += (took - m.item_s) / (double)(m.timed < 16 ? m.timed : 16);
-                if (fs != ISW_OK) {
-                    fail(&m, isw_err_set(err, e.code, "rank 0: %s", e.msg));
-                } else {
-                    m.s.items_master += t.nitems;
-                    if (!m.sink_dead && isw_sink_task(sink, sw, &t, own, 0, err) < 0) {
-                        m.sink_dead = 1;
-                        fail(&m, err->code != ISW_OK ? err->code
-                                                     : isw_err_set(err, ISW_ERR_IO, "sink failed"));
-                    }
-                }
-            }
-        }
+        if (can_compute) compute_one(&m, fn, user, own);
     }
-    uint64_t stopmsg[2] = {0, 0};
-    for (int w = 1; w < nranks; w++)
-        if (!MPI_OK(MPI_Send(stopmsg, 2, MPI_UINT64_T, w, ISW_TAG_TASK, MPI_COMM_WORLD)))
-            fail(&m, isw_err_set(err, ISW_ERR_MPI, "stopping rank %d failed", w));
-    if (sink && sink->flush) {
-        isw_err ferr = {ISW_OK, ""};
-        if (sink->flush(sink->user, &ferr) < 0 && m.st == ISW_OK)
-            fail(&m,
-                 isw_err_set(err, ferr.code != ISW_OK ? ferr.code : ISW_ERR_IO, "%s", ferr.msg));
-    }
-    if (m.st == ISW_OK && m.interrupted && m.cur.remaining > 0)
-        m.st = isw_err_set(err, ISW_ERR_INTERRUPTED, "stopped by a signal with %zu items left",
-                           m.cur.remaining);
+    finish(&m);
     isw_free(m.rbuf);
     isw_free(own);
     isw_free(m.outstanding);
