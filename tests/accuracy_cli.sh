@@ -41,7 +41,7 @@ for c in d["candidates"]:
     need(c.get("ns_per_step", 0) > 0, c["name"] + ": ns_per_step > 0")
     need(c["acc_rel_p99"] <= c["acc_rel_max"] and c["resid_abs_p99_m"] <= c["resid_abs_max_m"],
          c["name"] + ": p99 <= max")
-    need(sorted(c["ds_diff_frac"]) == ["acc", "any", "disp", "resid"], c["name"] + ": ds keys")
+    need({"acc", "disp", "resid", "any"} <= set(c["ds_diff_frac"]), c["name"] + ": ds keys")
     need(isinstance(c["meets_model"], bool), c["name"] + ": meets_model is a boolean")
     for w in ["acc", "disp", "resid"]:
         ww = c["worst"].get(w, {})

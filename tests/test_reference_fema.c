@@ -26,21 +26,19 @@ static void print_sum(const char *what, const isw_acc_summary *s, const an *a, i
     printf("%s: %zu compared (%zu failed in the reference, %zu only in the candidate, %zu "
            "unsettled)\n",
            what, s->compared, s->failed_ref, s->failed_new, s->unsettled);
-    printf("  peak acc  max %.3e p99 %.3e | peak disp max %.3e p99 %.3e | residual max %.3e m "
-           "p99 %.3e m\n",
-           s->acc_rel.max, s->acc_rel.q, s->disp_rel.max, s->disp_rel.q, s->resid_abs_m.max,
-           s->resid_abs_m.q);
-    printf("  damage state differs: acc %zu, disp %zu, resid %zu, any %zu; within 0.5 %% / 2 mm: "
-           "%s\n",
-           s->ds_diff_acc, s->ds_diff_disp, s->ds_diff_resid, s->ds_diff_any,
-           s->meets ? "yes" : "no");
-    const isw_acc_stat *st[3] = {&s->acc_rel, &s->disp_rel, &s->resid_abs_m};
-    static const char *const nm[3] = {"acc", "disp", "resid"};
-    for (int i = 0; i < 3 && s->compared; i++) {
-        const an *w = &a[st[i]->worst];
-        printf("  worst %-5s %s K=%g C=%g h1=%g h0=%g mu0=%g r=%g vd=%g law=%d at %.2f g\n", nm[i],
-               recs[w->rec]->name, w->p.k_kn_m, w->p.c_kns_m, w->p.h1_m, w->p.h0_m, w->p.mu0,
-               w->p.r_per_m, w->p.vd_per_m, (int)w->p.law, w->level_g);
+    for (int m = 0; m < ISW_NMEASURES; m++)
+        printf("%s %s %s max %.3e p99 %.3e%s", m ? " |" : " ", isw_measure_key(m),
+               isw_acc_relative(m) ? "rel" : "abs", s->err[m].max, s->err[m].q,
+               m == ISW_NMEASURES - 1 ? "\n" : "");
+    printf("  damage state differs:");
+    for (int m = 0; m < ISW_NMEASURES; m++)
+        printf(" %s %zu,", isw_measure_key(m), s->ds_diff[m]);
+    printf(" any %zu; within 0.5 %% / 2 mm: %s\n", s->ds_diff_any, s->meets ? "yes" : "no");
+    for (int m = 0; m < ISW_NMEASURES && s->compared; m++) {
+        const an *w = &a[s->err[m].worst];
+        printf("  worst %-5s %s K=%g C=%g h1=%g h0=%g mu0=%g r=%g vd=%g law=%d at %.2f g\n",
+               isw_measure_key(m), recs[w->rec]->name, w->p.k_kn_m, w->p.c_kns_m, w->p.h1_m,
+               w->p.h0_m, w->p.mu0, w->p.r_per_m, w->p.vd_per_m, (int)w->p.law, w->level_g);
     }
 }
 
@@ -114,9 +112,7 @@ int main(int argc, char **argv)
             nself++;
         }
     }
-    isw_acc_opts ao = isw_acc_opts_default();
-    ao.tol_peak_rel = 5e-3; /* MODEL.md: an independent reference, 0.5 % and 2 mm */
-    ao.tol_resid_m = 2e-3;
+    isw_acc_opts ao = isw_acc_opts_independent(); /* MODEL.md: 0.5 % and 2 mm */
     isw_acc_summary s3, sv, p3;
     CHECK(isw_acc_compare(&ao, ref, ev, n3, &s3, &err) == ISW_OK);
     CHECK(isw_acc_compare(&ao, ref + n3, ev + n3, nall - n3, &sv, &err) == ISW_OK);

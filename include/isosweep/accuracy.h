@@ -3,7 +3,8 @@
  * errors, their maximum and a high quantile, damage-state disagreements under the paper's
  * Table 2 thresholds, and whether MODEL.md's accuracy ("Numerical integration": peaks within
  * 0.1 %, residual within 1 mm of a run at a 16x finer step) is met. Also the stratified sample
- * design that picks which analyses to compare.
+ * design that picks which analyses to compare. Every measure of schema.h's ISW_MEASURE_LIST is
+ * compared, with its row's floor or tolerances.
  *
  * Pure numerics (core layer): no I/O, no printing. Functions are thread-safe unless noted. */
 #ifndef ISOSWEEP_ACCURACY_H
@@ -20,22 +21,23 @@
 #define ISW_ACC_NDS ISW_NDS
 
 typedef struct isw_acc_opts {
-    /* Relative errors are |cand - ref| / max(|ref|, floor): without a floor an analysis that
-     * barely moves (peak |x| of a few micrometres) would dominate the statistics with
-     * differences no damage state can see. */
-    double acc_floor_mps2; /* 0.01 m/s^2 */
-    double disp_floor_m;   /* 0.001 m */
-    double tol_peak_rel;   /* MODEL.md: 0.001 (0.1 %) for both peaks */
-    double tol_resid_m;    /* MODEL.md: 0.001 m */
-    double quantile;       /* the reported high quantile, 0.99 */
-    /* Table 2 thresholds; a response is in state k when it is strictly above k of them. */
-    double ds_acc_mps2[ISW_ACC_NDS]; /* 0.25 0.50 0.75 1.00 */
-    double ds_disp_m[ISW_ACC_NDS];   /* 0.20 0.40 0.80 1.60 */
-    double ds_resid_m[ISW_ACC_NDS];  /* 0.02 0.04 0.08 0.16 (on |residual|) */
+    /* A measure with a floor in schema.h is compared relatively, |cand - ref| / max(|ref|,
+     * floor[m]): without a floor an analysis that barely moves (peak |x| of a few micrometres)
+     * would dominate the statistics with differences no damage state can see. The others are
+     * compared absolutely, in the measure's unit (the residual, which may be near 0). */
+    double floor[ISW_NMEASURES];   /* relative measures, the unit's; 0 for the others */
+    double tol_rel;                /* every relative error: MODEL.md's 0.001 (0.1 %) */
+    double tol_abs[ISW_NMEASURES]; /* absolute measures, the unit's (residual 0.001 m) */
+    double quantile;               /* the reported high quantile, 0.99 */
+    /* Table 2 thresholds; a response is in state k when it (or its |x|, schema.h) is strictly
+     * above k of them. */
+    double ds[ISW_NMEASURES][ISW_ACC_NDS];
 } isw_acc_opts;
 
-/* The defaults above (MODEL.md's tolerances and Table 2). */
+/* The defaults (schema.h's floors, thresholds and tolerances against a finer-step run). */
 isw_acc_opts isw_acc_opts_default(void);
+/* The same with the tolerances against an independent reference (0.5 %, schema.h's). */
+isw_acc_opts isw_acc_opts_independent(void);
 
 /* The damage state of a value: how many of the n ascending thresholds it strictly exceeds
  * (0..n). NaN exceeds none. */
@@ -57,29 +59,25 @@ typedef struct isw_acc_stat {
 } isw_acc_stat;
 
 typedef struct isw_acc_summary {
-    size_t n;             /* analyses given */
-    size_t compared;      /* analyses where neither run failed (ISW_FLAG_FAILED) */
-    size_t failed_ref;    /* the reference failed (excluded) */
-    size_t failed_new;    /* the candidate failed where the reference did not (counts against it) */
-    size_t unsettled;     /* compared analyses the candidate flagged ISW_FLAG_UNSETTLED */
-    isw_acc_stat acc_rel; /* relative error of peak |a_s| */
-    isw_acc_stat disp_rel;    /* relative error of peak |x| */
-    isw_acc_stat resid_abs_m; /* absolute error of the residual, m */
+    size_t n;          /* analyses given */
+    size_t compared;   /* analyses where neither run failed (ISW_FLAG_FAILED) */
+    size_t failed_ref; /* the reference failed (excluded) */
+    size_t failed_new; /* the candidate failed where the reference did not (counts against it) */
+    size_t unsettled;  /* compared analyses the candidate flagged ISW_FLAG_UNSETTLED */
+    /* Per measure (schema.h's axis) its error: relative or absolute (isw_acc_relative). */
+    isw_acc_stat err[ISW_NMEASURES];
     /* Compared analyses whose damage state differs from the reference's, per measure and in
-     * any of the three ("overall"). */
-    size_t ds_diff_acc, ds_diff_disp, ds_diff_resid, ds_diff_any;
-    /* 1 when every compared analysis is within tol_peak_rel (both peaks) and tol_resid_m and
-     * the candidate failed nowhere the reference did not. */
+     * any measure ("overall"). */
+    size_t ds_diff[ISW_NMEASURES], ds_diff_any;
+    /* 1 when every compared analysis is within tolerance on every measure (tol_rel or
+     * tol_abs[m]) and the candidate failed nowhere the reference did not. */
     int meets;
 } isw_acc_summary;
 
-/* The summary by measure (ISW_MEASURE_LIST's axis): measure m's error statistic (acc_rel,
- * disp_rel, resid_abs_m) and its damage-state differences; NULL / 0 outside the axis. */
-const isw_acc_stat *isw_acc_summary_stat(const isw_acc_summary *s, int m);
-size_t isw_acc_summary_ds_diff(const isw_acc_summary *s, int m);
-/* 1 when measure m's error is relative (to max(|reference|, the measure's floor)), 0 when it is
- * absolute, in the measure's unit (the residual, which may be near 0). */
+/* 1 when measure m's error is relative (schema.h gives it a floor), 0 when it is absolute. */
 int isw_acc_relative(int m);
+/* Measure m's tolerance in o: tol_rel for a relative error, tol_abs[m] for an absolute one. */
+double isw_acc_tol(const isw_acc_opts *o, int m);
 
 /* Compare n candidate results with n reference results of the same analyses (borrowed;
  * index i of both is one analysis). n may be 0 (an empty summary that meets). With no

@@ -11,13 +11,18 @@
 #include <stddef.h>
 
 /* Response measures, in the order of the cube's measure axis and of ds[measure][DS]:
- * X(ID, key, name, unit, isw_result field, compared as |x|, Table 2 thresholds DS1..DS4).
+ * X(ID, key, name, unit, isw_result field, compared as |x|, accuracy floor, accuracy
+ * tolerances (finer run, independent reference), Table 2 thresholds DS1..DS4).
  * key is the word of the job's [damage_states] and of the CLI; name the cube's label; a
- * response exceeds a damage state when it (or its |x|) is strictly greater. */
+ * response exceeds a damage state when it (or its |x|) is strictly greater. A measure compared
+ * as |x| is signed (reported by its name); the others are peaks (reported as "peak_KEY").
+ * `isosweep accuracy` (accuracy.h) compares a measure with floor > 0 relatively, as
+ * |new - ref| / max(|ref|, floor), against accuracy.h's tolerance for peaks (the tolerance
+ * columns are 0); with floor 0 absolutely, in the unit, against the row's tolerances. */
 #define ISW_MEASURE_LIST(X)                                                                        \
-    X(ACC, "acc", "acceleration", "m/s^2", peak_acc_mps2, 0, 0.25, 0.50, 0.75, 1.00)               \
-    X(DISP, "disp", "displacement", "m", peak_disp_m, 0, 0.20, 0.40, 0.80, 1.60)                   \
-    X(RESID, "resid", "residual", "m", residual_m, 1, 0.02, 0.04, 0.08, 0.16)
+    X(ACC, "acc", "acceleration", "m/s^2", peak_acc_mps2, 0, 0.01, 0, 0, 0.25, 0.50, 0.75, 1.00)   \
+    X(DISP, "disp", "displacement", "m", peak_disp_m, 0, 0.001, 0, 0, 0.20, 0.40, 0.80, 1.60)      \
+    X(RESID, "resid", "residual", "m", residual_m, 1, 0, 0.001, 0.002, 0.02, 0.04, 0.08, 0.16)
 
 enum {
 #define ISW_X_(id, ...) ISW_MEASURE_##id,
@@ -81,6 +86,15 @@ const char *isw_measure_name(int m);
 const char *isw_measure_unit(int m);
 /* 1 when measure m is compared as |x| (the residual is signed). */
 int isw_measure_abs(int m);
+/* Measure m of result r (its isw_result field); a pointer into r for writing. m in the axis. */
+struct isw_result;
+double isw_measure_value(const struct isw_result *r, int m);
+double *isw_measure_ptr(struct isw_result *r, int m);
+/* Measure m's accuracy floor (> 0: compared relatively, as a peak; 0: absolutely) and, for an
+ * absolute comparison, its tolerance in the unit against a finer-step run (independent 0) or
+ * an independent reference (1); 0 for a relative one and outside the axis. */
+double isw_measure_acc_floor(int m);
+double isw_measure_acc_tol(int m, int independent);
 /* Key or name, case-insensitive, of the first n characters of s (n = 0: all of s) -> the
  * measure; -1 when s names none. */
 int isw_measure_parse_n(const char *s, size_t n);
@@ -102,5 +116,7 @@ int isw_law_uses_mu0(int l);
 double isw_law_param_value(const struct isw_iso *p);
 /* Key or alias, case-insensitive -> the law; -1 when s names none. */
 int isw_law_parse(const char *s);
+/* The laws' keys joined by sep ("const|variable") into buf[len], for messages; buf. */
+char *isw_law_keys(const char *sep, char *buf, size_t len);
 
 #endif

@@ -295,18 +295,6 @@ void isw_study_free(isw_study *s, isw_study_candidate *ref, isw_study_candidate 
     memset(s, 0, sizeof *s);
 }
 
-/* The comparison's floors and tolerances: MODEL.md's against the 16x finer run, and "with an
- * independent high-accuracy reference to within 0.5 % and 2 mm". */
-static isw_acc_opts acc_opts(int independent)
-{
-    isw_acc_opts ao = isw_acc_opts_default();
-    if (independent) {
-        ao.tol_peak_rel = 5e-3;
-        ao.tol_resid_m = 2e-3;
-    }
-    return ao;
-}
-
 static isw_status alloc_results(isw_study_candidate *ref, isw_study_candidate *c, size_t nc,
                                 size_t nan, isw_err *err)
 {
@@ -338,9 +326,11 @@ isw_status isw_study_run(const isw_study_opts *o, isw_study_candidate *ref, isw_
     if (st == ISW_OK) st = run_all(s, ref, c, nc, sets, sc, err);
     isw_free(sets);
     isw_free(sc);
-    s->ao = acc_opts(ref->independent);
+    /* MODEL.md's tolerances against the 16x finer run, and "with an independent high-accuracy
+     * reference to within 0.5 % and 2 mm" */
+    s->ao = ref->independent ? isw_acc_opts_independent() : isw_acc_opts_default();
     size_t nv = sizeof vd_values / sizeof vd_values[0];
-    if (o->law != ISW_LAW_CONST)
+    if (o->law != (int)isw_iso_default().law)
         snprintf(s->law_text, sizeof s->law_text, " (%s law, %s %g-%g)", isw_law_key(o->law),
                  isw_law_param(o->law), vd_values[0], vd_values[nv - 1]);
     for (size_t k = 0; st == ISW_OK && k < nc; k++)

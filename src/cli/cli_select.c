@@ -51,7 +51,9 @@ int isw_where_parse(const char *cmd, const char *spec, isw_where *w, int *n)
             if (law >= 0)
                 c->value = law;
             else {
-                isw_cli_error(cmd, "--where: law '%s' is not const or variable", v);
+                char laws[128];
+                isw_cli_error(cmd, "--where: law '%s' is not one of %s (or 0-%d)", v,
+                              isw_law_keys("|", laws, sizeof laws), ISW_NLAWS - 1);
                 return -1;
             }
             continue;

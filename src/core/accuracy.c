@@ -1,5 +1,5 @@
-/* accuracy.c - error statistics of an integrator against a reference run:
- * floored relative peak errors, absolute residual errors, nearest-rank quantiles, Table 2
+/* accuracy.c - error statistics of an integrator against a reference run, per measure of
+ * schema.h: floored relative peak errors, absolute residual errors, nearest-rank quantiles, Table 2
  * damage-state disagreements and MODEL.md's pass/fail; and the stratified sample design. */
 #include "isosweep/accuracy.h"
 
@@ -9,19 +9,40 @@
 
 #include "isosweep/synth.h"
 
+/* MODEL.md's tolerance for the peaks' relative errors against a 16x finer run and against an
+ * independent high-accuracy reference; the absolute ones are schema.h's. */
+#define TOL_REL 1e-3
+#define TOL_REL_INDEPENDENT 5e-3
+
+static isw_acc_opts opts_for(int independent)
+{
+    isw_acc_opts o = {.tol_rel = independent ? TOL_REL_INDEPENDENT : TOL_REL, .quantile = 0.99};
+    isw_measure_default_ds(o.ds); /* Table 2 */
+    for (int m = 0; m < ISW_NMEASURES; m++) {
+        o.floor[m] = isw_measure_acc_floor(m);
+        o.tol_abs[m] = isw_measure_acc_tol(m, independent);
+    }
+    return o;
+}
+
 isw_acc_opts isw_acc_opts_default(void)
 {
-    isw_acc_opts o = {.acc_floor_mps2 = 0.01,
-                      .disp_floor_m = 0.001,
-                      .tol_peak_rel = 1e-3,
-                      .tol_resid_m = 1e-3,
-                      .quantile = 0.99};
-    double ds[ISW_NMEASURES][ISW_NDS]; /* Table 2, from schema.h */
-    isw_measure_default_ds(ds);
-    memcpy(o.ds_acc_mps2, ds[ISW_MEASURE_ACC], sizeof o.ds_acc_mps2);
-    memcpy(o.ds_disp_m, ds[ISW_MEASURE_DISP], sizeof o.ds_disp_m);
-    memcpy(o.ds_resid_m, ds[ISW_MEASURE_RESID], sizeof o.ds_resid_m);
-    return o;
+    return opts_for(0);
+}
+
+isw_acc_opts isw_acc_opts_independent(void)
+{
+    return opts_for(1);
+}
+
+int isw_acc_relative(int m)
+{
+    return isw_measure_acc_floor(m) > 0;
+}
+
+double isw_acc_tol(const isw_acc_opts *o, int m)
+{
+    return isw_acc_relative(m) ? o->tol_rel : o->tol_abs[m];
 }
 
 int isw_acc_damage_state(double value, const double *thresholds, size_t n)
@@ -73,33 +94,58 @@ static void stat_note(isw_acc_stat *s, double e, size_t i, size_t compared)
     }
 }
 
+static isw_status check_opts(const isw_acc_opts *o, isw_err *err)
+{
+    for (int m = 0; m < ISW_NMEASURES; m++) {
+        if (isw_acc_relative(m) && !(o->floor[m] > 0))
+            return isw_err_set(err, ISW_ERR_RANGE, "accuracy: error floors must be > 0 (%s)",
+                               isw_measure_key(m));
+        if (!(isw_acc_tol(o, m) >= 0))
+            return isw_err_set(err, ISW_ERR_RANGE, "accuracy: tolerances must be >= 0 (%s)",
+                               isw_measure_key(m));
+        if (!ascending(o->ds[m], ISW_ACC_NDS))
+            return isw_err_set(err, ISW_ERR_RANGE,
+                               "accuracy: damage-state thresholds must be finite and ascending "
+                               "(%s)",
+                               isw_measure_key(m));
+    }
+    if (!(o->quantile > 0 && o->quantile <= 1))
+        return isw_err_set(err, ISW_ERR_RANGE, "accuracy: quantile %g is not in (0, 1]",
+                           o->quantile);
+    return ISW_OK;
+}
+
+/* Measure m's error of candidate c against reference r, and whether its damage state differs
+ * (*ds_diff). */
+static double measure_err(const isw_acc_opts *o, int m, const isw_result *r, const isw_result *c,
+                          int *ds_diff)
+{
+    double vr = isw_measure_value(r, m), vc = isw_measure_value(c, m);
+    double e = isw_acc_relative(m) ? isw_acc_rel_err(vc, vr, o->floor[m]) : fabs(vc - vr);
+    if (isw_measure_abs(m)) {
+        vr = fabs(vr);
+        vc = fabs(vc);
+    }
+    *ds_diff = isw_acc_damage_state(vc, o->ds[m], ISW_ACC_NDS) !=
+               isw_acc_damage_state(vr, o->ds[m], ISW_ACC_NDS);
+    return e;
+}
+
 isw_status isw_acc_compare(const isw_acc_opts *o, const isw_result *ref, const isw_result *cand,
                            size_t n, isw_acc_summary *out, isw_err *err)
 {
     ISW_ASSERT(o && out && (n == 0 || (ref && cand)));
     isw_acc_summary s = {.n = n};
     *out = s;
-    if (!(o->acc_floor_mps2 > 0) || !(o->disp_floor_m > 0))
-        return isw_err_set(err, ISW_ERR_RANGE, "accuracy: error floors must be > 0");
-    if (!(o->quantile > 0 && o->quantile <= 1))
-        return isw_err_set(err, ISW_ERR_RANGE, "accuracy: quantile %g is not in (0, 1]",
-                           o->quantile);
-    if (!(o->tol_peak_rel >= 0) || !(o->tol_resid_m >= 0))
-        return isw_err_set(err, ISW_ERR_RANGE, "accuracy: tolerances must be >= 0");
-    if (!ascending(o->ds_acc_mps2, ISW_ACC_NDS) || !ascending(o->ds_disp_m, ISW_ACC_NDS) ||
-        !ascending(o->ds_resid_m, ISW_ACC_NDS))
-        return isw_err_set(err, ISW_ERR_RANGE,
-                           "accuracy: damage-state thresholds must be finite and ascending");
-    double *ea = NULL, *ed = NULL, *er = NULL;
+    isw_status st = check_opts(o, err);
+    if (st != ISW_OK) return st;
+    double *e = NULL; /* e[m * n + k]: measure m's error of the k-th compared analysis */
     if (n > 0) {
-        ea = isw_alloc(3 * n * sizeof *ea);
-        if (!ea)
-            return isw_err_set(err, ISW_ERR_NOMEM, "accuracy: out of memory (%zu analyses)", n);
-        ed = ea + n;
-        er = ed + n;
+        e = isw_alloc(ISW_NMEASURES * n * sizeof *e);
+        if (!e) return isw_err_set(err, ISW_ERR_NOMEM, "accuracy: out of memory (%zu analyses)", n);
     }
     int within = 1;
-    size_t m = 0;
+    size_t k = 0;
     for (size_t i = 0; i < n; i++) {
         const isw_result *r = &ref[i], *c = &cand[i];
         if (r->flags & ISW_FLAG_FAILED) {
@@ -111,38 +157,24 @@ isw_status isw_acc_compare(const isw_acc_opts *o, const isw_result *ref, const i
             continue;
         }
         s.unsettled += (c->flags & ISW_FLAG_UNSETTLED) != 0;
-        double a = isw_acc_rel_err(c->peak_acc_mps2, r->peak_acc_mps2, o->acc_floor_mps2);
-        double d = isw_acc_rel_err(c->peak_disp_m, r->peak_disp_m, o->disp_floor_m);
-        double e = fabs(c->residual_m - r->residual_m);
-        stat_note(&s.acc_rel, a, i, m);
-        stat_note(&s.disp_rel, d, i, m);
-        stat_note(&s.resid_abs_m, e, i, m);
-        ea[m] = a;
-        ed[m] = d;
-        er[m] = e;
-        /* written as !(<=) so that a NaN error fails */
-        if (!(a <= o->tol_peak_rel) || !(d <= o->tol_peak_rel) || !(e <= o->tol_resid_m))
-            within = 0;
-        int da = isw_acc_damage_state(c->peak_acc_mps2, o->ds_acc_mps2, ISW_ACC_NDS) !=
-                 isw_acc_damage_state(r->peak_acc_mps2, o->ds_acc_mps2, ISW_ACC_NDS);
-        int dd = isw_acc_damage_state(c->peak_disp_m, o->ds_disp_m, ISW_ACC_NDS) !=
-                 isw_acc_damage_state(r->peak_disp_m, o->ds_disp_m, ISW_ACC_NDS);
-        int dr = isw_acc_damage_state(fabs(c->residual_m), o->ds_resid_m, ISW_ACC_NDS) !=
-                 isw_acc_damage_state(fabs(r->residual_m), o->ds_resid_m, ISW_ACC_NDS);
-        s.ds_diff_acc += (size_t)da;
-        s.ds_diff_disp += (size_t)dd;
-        s.ds_diff_resid += (size_t)dr;
-        s.ds_diff_any += (size_t)(da | dd | dr);
-        m++;
+        int any = 0;
+        for (int m = 0; m < ISW_NMEASURES; m++) {
+            int dd;
+            double em = measure_err(o, m, r, c, &dd);
+            stat_note(&s.err[m], em, i, k);
+            e[(size_t)m * n + k] = em;
+            if (!(em <= isw_acc_tol(o, m))) within = 0; /* written as !(<=): a NaN fails */
+            s.ds_diff[m] += (size_t)dd;
+            any |= dd;
+        }
+        s.ds_diff_any += (size_t)any;
+        k++;
     }
-    s.compared = m;
-    if (m > 0) {
-        s.acc_rel.q = isw_acc_quantile(ea, m, o->quantile);
-        s.disp_rel.q = isw_acc_quantile(ed, m, o->quantile);
-        s.resid_abs_m.q = isw_acc_quantile(er, m, o->quantile);
-    }
+    s.compared = k;
+    for (int m = 0; k > 0 && m < ISW_NMEASURES; m++)
+        s.err[m].q = isw_acc_quantile(e + (size_t)m * n, k, o->quantile);
     s.meets = within && s.failed_new == 0;
-    isw_free(ea);
+    isw_free(e);
     *out = s;
     return ISW_OK;
 }
@@ -203,37 +235,4 @@ void isw_acc_t3_case(const size_t *x, isw_iso *p)
     p->h0_m = t3_h[x[2]][1];
     p->mu0 = t3_mu[x[3]];
     p->r_per_m = t3_r[x[4]];
-}
-
-const isw_acc_stat *isw_acc_summary_stat(const isw_acc_summary *s, int m)
-{
-    switch (m) {
-    case ISW_MEASURE_ACC:
-        return &s->acc_rel;
-    case ISW_MEASURE_DISP:
-        return &s->disp_rel;
-    case ISW_MEASURE_RESID:
-        return &s->resid_abs_m;
-    default:
-        return NULL;
-    }
-}
-
-size_t isw_acc_summary_ds_diff(const isw_acc_summary *s, int m)
-{
-    switch (m) {
-    case ISW_MEASURE_ACC:
-        return s->ds_diff_acc;
-    case ISW_MEASURE_DISP:
-        return s->ds_diff_disp;
-    case ISW_MEASURE_RESID:
-        return s->ds_diff_resid;
-    default:
-        return 0;
-    }
-}
-
-int isw_acc_relative(int m)
-{
-    return m == ISW_MEASURE_ACC || m == ISW_MEASURE_DISP;
 }

@@ -13,18 +13,21 @@
 
 typedef struct measure_row {
     const char *key, *name, *unit;
+    size_t off; /* of its isw_result field */
     int abs;
+    double floor, tol[2];
     double ds[ISW_NDS];
 } measure_row;
 
 static const measure_row measures[ISW_NMEASURES] = {
-#define ISW_X_(id, key, name, unit, field, abs, ...) {key, name, unit, abs, {__VA_ARGS__}},
+#define ISW_X_(id, key, name, unit, field, abs, floor, tol, tol_ind, ...)                          \
+    {key, name, unit, offsetof(isw_result, field), abs, floor, {tol, tol_ind}, {__VA_ARGS__}},
     ISW_MEASURE_LIST(ISW_X_)
 #undef ISW_X_
 };
 
 /* Every row names an existing isw_result field and gives exactly ISW_NDS thresholds. */
-#define ISW_X_(id, key, name, unit, field, abs, ...)                                               \
+#define ISW_X_(id, key, name, unit, field, abs, floor, tol, tol_ind, ...)                          \
     _Static_assert(sizeof(((isw_result *)0)->field) == sizeof(double), key " field");              \
     _Static_assert(sizeof((double[]){__VA_ARGS__}) == ISW_NDS * sizeof(double),                    \
                    key " needs ISW_NDS thresholds");
@@ -88,6 +91,26 @@ int isw_measure_abs(int m)
     return m >= 0 && m < ISW_NMEASURES && measures[m].abs;
 }
 
+double isw_measure_value(const isw_result *r, int m)
+{
+    return *(const double *)((const char *)r + measures[m].off);
+}
+
+double *isw_measure_ptr(isw_result *r, int m)
+{
+    return (double *)((char *)r + measures[m].off);
+}
+
+double isw_measure_acc_floor(int m)
+{
+    return m >= 0 && m < ISW_NMEASURES ? measures[m].floor : 0.0;
+}
+
+double isw_measure_acc_tol(int m, int independent)
+{
+    return m >= 0 && m < ISW_NMEASURES ? measures[m].tol[independent != 0] : 0.0;
+}
+
 static int word_is(const char *s, size_t n, const char *w)
 {
     return w && strlen(w) == n && strncasecmp(s, w, n) == 0;
@@ -106,16 +129,22 @@ int isw_measure_parse(const char *s)
     return isw_measure_parse_n(s, 0);
 }
 
-char *isw_measure_keys(const char *sep, char *buf, size_t len)
+/* The keys key(0..count) joined by sep into buf[len]. */
+static char *join_keys(const char *(*key)(int), int count, const char *sep, char *buf, size_t len)
 {
     size_t n = 0;
     if (len) buf[0] = '\0';
-    for (int m = 0; m < ISW_NMEASURES && n < len; m++) {
-        int w = snprintf(buf + n, len - n, "%s%s", m ? sep : "", measures[m].key);
+    for (int i = 0; i < count && n < len; i++) {
+        int w = snprintf(buf + n, len - n, "%s%s", i ? sep : "", key(i));
         if (w < 0) break;
         n += (size_t)w;
     }
     return buf;
+}
+
+char *isw_measure_keys(const char *sep, char *buf, size_t len)
+{
+    return join_keys(isw_measure_key, ISW_NMEASURES, sep, buf, len);
 }
 
 void isw_measure_default_ds(double ds[ISW_NMEASURES][ISW_NDS])
@@ -150,6 +179,11 @@ int isw_law_parse(const char *s)
     for (int l = 0; l < ISW_NLAWS; l++)
         if (word_is(s, len, laws[l].key) || word_is(s, len, laws[l].alias)) return l;
     return -1;
+}
+
+char *isw_law_keys(const char *sep, char *buf, size_t len)
+{
+    return join_keys(isw_law_key, ISW_NLAWS, sep, buf, len);
 }
 
 int isw_law_uses_mu0(int l)
