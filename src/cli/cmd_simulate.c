@@ -10,6 +10,7 @@
 #include "isosweep/kernel.h"
 #include "isosweep/reclib.h"
 #include "isosweep/record.h"
+#include "isosweep/schema.h"
 
 #define CMD "simulate"
 
@@ -205,11 +206,21 @@ static int parse_args(int argc, char **argv, sim_args *a)
     return -1;
 }
 
+/* Measure m's word in the output: a signed measure's name, else "peak_KEY" (schema.h). */
+static const char *measure_label(int m, char *buf, size_t len)
+{
+    if (isw_measure_abs(m)) return isw_measure_name(m);
+    snprintf(buf, len, "peak_%s", isw_measure_key(m));
+    return buf;
+}
+
 static void print_result(const sim_args *a, const isw_record *rec, const isw_result *r)
 {
+    char lab[48];
     if (a->json) {
-        printf("{\"peak_acc\": %.17g, \"peak_disp\": %.17g, \"residual\": %.17g, ",
-               r->peak_acc_mps2, r->peak_disp_m, r->residual_m);
+        for (int m = 0; m < ISW_NMEASURES; m++)
+            printf("%s\"%s\": %.17g, ", m ? "" : "{", measure_label(m, lab, sizeof lab),
+                   isw_measure_value(r, m));
         printf("\"at_rest\": %s, \"flags\": ", (r->flags & ISW_FLAG_UNSETTLED) ? "false" : "true");
         print_flags(stdout, r->flags);
         printf(", \"t_end\": %.9g, \"events\": %u, \"steps\": %u, \"clamped\": %u, ", r->t_end_s,
@@ -223,8 +234,9 @@ static void print_result(const sim_args *a, const isw_record *rec, const isw_res
     }
     printf("record      %s (%zu samples, dt %g s) x %g\n", rec->source, rec->npts, rec->dt_s,
            a->scale);
-    printf("peak_acc    %.6f m/s^2\npeak_disp   %.6f m\nresidual    %+.6f m\n", r->peak_acc_mps2,
-           r->peak_disp_m, r->residual_m);
+    for (int m = 0; m < ISW_NMEASURES; m++)
+        printf(isw_measure_abs(m) ? "%-11s %+.6f %s\n" : "%-11s %.6f %s\n",
+               measure_label(m, lab, sizeof lab), isw_measure_value(r, m), isw_measure_unit(m));
     printf("at rest     %s at t = %.3f s\nflags       ",
            (r->flags & ISW_FLAG_UNSETTLED) ? "no (residual extrapolated)" : "yes", r->t_end_s);
     print_flags(stdout, r->flags);
