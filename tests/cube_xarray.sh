@@ -22,6 +22,12 @@ f = h5py.File(path, "r")
 params = [k for k in f["cases"].keys()]                # every parameter, law and grid
 assert {"mass", "K", "C", "law", "grid"} <= set(params), params
 nc, nl, nr = f["counts"].shape[0], f["levels"].shape[0], f["records/name"].shape[0]
+# the measures: the rows of schema.h's ISW_MEASURE_LIST (their names, in order)
+import os, re
+src = open(os.path.join(os.environ["ISW_SOURCE_DIR"], "include/isosweep/schema.h")).read()
+rows = re.search(r"#define ISW_MEASURE_LIST\(X\)((?:.*\\\n)*.*\n)", src).group(1)
+mnames = re.findall(r'X\(\w+, "[^"]*", "([^"]*)"', rows)
+assert len(mnames) >= 1, rows
 dims = {"counts": ("case", "levels", "measure", "damage_state"),
         "failed": ("case", "levels"), "unsettled": ("case", "levels"),
         "peaks": ("case", "record", "levels", "measure"),
@@ -30,7 +36,7 @@ for eng in ("h5netcdf", "netcdf4"):
     ds = xr.open_dataset(path, engine=eng)
     for v, d in dims.items():
         assert ds[v].dims == d, (eng, v, ds[v].dims)
-    assert dict(ds.sizes) == {"case": nc, "levels": nl, "measure": 3, "damage_state": 4,
+    assert dict(ds.sizes) == {"case": nc, "levels": nl, "measure": len(mnames), "damage_state": 4,
                               "record": nr}, (eng, dict(ds.sizes))
     for p in params + ["record_name"]:
         assert p in ds.coords, (eng, p, list(ds.coords))
@@ -43,10 +49,11 @@ for eng in ("h5netcdf", "netcdf4"):
     assert list(ds["record_name"].values) == [s.decode() for s in f["records/name"][...]]
     assert np.array_equal(ds["levels"].values, f["levels"][...])
     assert ds["levels"].attrs["units"].endswith(" m/s^2")
-    assert list(ds["measure"].values) == ["acceleration", "displacement", "residual"]
+    assert list(ds["measure"].values) == mnames, (eng, list(ds["measure"].values), mnames)
     c, l = nc - 1, nl // 2
-    x = int(ds["counts"].isel(case=c, levels=l).sel(measure="displacement", damage_state="DS1"))
-    assert x == int(f["counts"][c, l, 1, 0]), (eng, x)
+    m = len(mnames) - 1
+    x = int(ds["counts"].isel(case=c, levels=l).sel(measure=mnames[m], damage_state="DS1"))
+    assert x == int(f["counts"][c, l, m, 0]), (eng, x)
     assert np.array_equal(ds["peaks"].values, f["peaks"][...], equal_nan=True), eng
     for g in ("cases", "records", "fragility", "run"):
         gd = xr.open_dataset(path, engine=eng, group=g)
@@ -56,7 +63,7 @@ for eng in ("h5netcdf", "netcdf4"):
     assert fr["theta"].dims == ("case", "measure", "damage_state"), (eng, fr["theta"].dims)
     assert np.array_equal(fr["theta"].values, f["fragility/theta"][...], equal_nan=True)
     df = ds["counts"].to_dataframe()
-    assert {"K", "C", "law"} <= set(df.columns) and len(df) == nc * nl * 12, df.columns
+    assert {"K", "C", "law"} <= set(df.columns) and len(df) == nc * nl * len(mnames) * 4, df.columns
     print(f"{eng}: dims {dict(ds.sizes)}, {len(params)} case coordinates, counts match h5py")
 PY
 echo "cube_xarray: ok"

@@ -55,10 +55,12 @@ int main(void)
     for (size_t it = 0; it < sw.nitems; it++) {
         size_t na = isw_sweep_item_analyses(&sw, it);
         for (size_t a = 0; a < na; a++) {
-            v[a * 4 + 0] = 0.3 * (double)(it + a);
-            v[a * 4 + 1] = 0.5 * (double)a;
-            v[a * 4 + 2] = -0.03 * (double)(it + 1);
-            v[a * 4 + 3] = a == 1 ? (double)ISW_FLAG_UNSETTLED : 0.0;
+            double *x = v + a * ISW_SWEEP_NVALS;
+            for (int q = 0; q < ISW_NMEASURES; q++)
+                x[q] = 0.3 * (double)(it + a);
+            x[ISW_MEASURE_DISP] = 0.5 * (double)a;
+            x[ISW_MEASURE_RESID] = -0.03 * (double)(it + 1);
+            x[ISW_V_FLAGS] = a == 1 ? (double)ISW_FLAG_UNSETTLED : 0.0;
         }
         CHECK(isw_tally_apply(t, &sw, it, v, NULL, &err) == ISW_OK);
     }
@@ -111,14 +113,15 @@ int main(void)
         CHECK(!strcmp(cu->record_source[1], "lib.h5:b"));
         CHECK(cu->record_scale[0] == 1.5 && cu->record_dt_s[1] == 0.02);
         CHECK(cu->record_npts[0] == 4 && cu->record_hash[0] != cu->record_hash[1]);
-        CHECK(cu->ds[2][3] == 0.16);
-        CHECK(memcmp(cu->counts, t->counts, 3 * 2 * 12 * sizeof(uint32_t)) == 0);
+        CHECK(cu->ds[ISW_MEASURE_RESID][ISW_NDS - 1] == 0.16);
+        CHECK(memcmp(cu->counts, t->counts, 3 * 2 * ISW_NMEASURES * ISW_NDS * sizeof(uint32_t)) ==
+              0);
         CHECK(memcmp(cu->unsettled, t->unsettled, 6 * sizeof(uint32_t)) == 0);
         CHECK(!strcmp(cu->job_text, m.job_text) && !strcmp(cu->job_hash, m.job_hash));
         CHECK(!strcmp(cu->topology, m.topology) && !strcmp(cu->binding, m.binding));
         CHECK(cu->wall_s == 1.5 && !strcmp(cu->method, "event"));
         CHECK(cu->spectrum_peak && !strcmp(cu->spectrum_peak, "sub-steps"));
-        double pk[2 * 2 * 3];
+        double pk[2 * 2 * ISW_NMEASURES];
         CHECK(isw_cube_read_peaks(path, cu, 1, pk, &err) == ISW_OK);
         CHECK(memcmp(pk, t->peaks + isw_peaks_index(2, 2, 1, 0, 0, 0), sizeof pk) == 0);
         CHECK(isw_cube_read_peaks(path, cu, 3, pk, &err) == ISW_ERR_RANGE);
@@ -164,7 +167,8 @@ int main(void)
     CHECK(isw_cube_open(path, &cu, &err) == ISW_OK);
     if (cu) {
         CHECK(cu->ncases == 3 && cu->cases[2].law == ISW_LAW_VAR && cu->cases[1].k_kn_m == 200.0);
-        CHECK(memcmp(cu->counts, t->counts, 3 * 2 * 12 * sizeof(uint32_t)) == 0);
+        CHECK(memcmp(cu->counts, t->counts, 3 * 2 * ISW_NMEASURES * ISW_NDS * sizeof(uint32_t)) ==
+              0);
     }
     isw_cube_free(cu);
     fo = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);

@@ -139,7 +139,8 @@ static const bad_job bad_jobs[] = {
     {M "[damage_states]\nresid = 0.04, 0.02, 0.08, 0.16\n", ISW_ERR_RANGE,
      "t.job:12:", "key 'resid'"},
     {M "[damage_states]\nacc = 0, 0.5, 0.75, 1\n", ISW_ERR_RANGE, "t.job:12:", "key 'acc'"},
-    {M "[damage_states]\nvel = 1, 2, 3, 4\n", ISW_ERR_PARSE, "t.job:12:", "key 'vel'"},
+    /* a measure word the table does not have (test_bad_table checks that premise) */
+    {M "[damage_states]\njerk = 1, 2, 3, 4\n", ISW_ERR_PARSE, "t.job:12:", "key 'jerk'"},
     /* integration */
     {M "[integration]\nmethod = rk4\n", ISW_ERR_PARSE, "t.job:12:", "key 'method'"},
     {M "[integration]\nsubsteps = 0\n", ISW_ERR_RANGE, "t.job:12:", "key 'substeps'"},
@@ -249,6 +250,7 @@ static const bad_job bad_jobs[] = {
 
 static void test_bad_table(void)
 {
+    CHECK(isw_measure_parse("jerk") < 0);
     for (size_t i = 0; i < sizeof bad_jobs / sizeof bad_jobs[0]; i++) {
         isw_job *job = (isw_job *)1;
         isw_err err;

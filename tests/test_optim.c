@@ -4,14 +4,18 @@
 #include "check.h"
 #include "isosweep/optim.h"
 
+/* Probabilities per case: P[measure][DS]. */
+enum { PC = ISW_NMEASURES * ISW_NDS };
+#define PI(m, k) (ISW_MEASURE_##m * ISW_NDS + (k))
+
 /* The museum preset's three numbers: P(acc>DS1), P(disp>DS4), P(resid>DS2). */
 static void set12(double *p, double a1, double d4, double r2)
 {
-    for (int j = 0; j < 12; j++)
+    for (int j = 0; j < PC; j++)
         p[j] = 0.0;
-    p[0] = a1;
-    p[4 + 3] = d4;
-    p[8 + 1] = r2;
+    p[PI(ACC, 0)] = a1;
+    p[PI(DISP, 3)] = d4;
+    p[PI(RESID, 1)] = r2;
 }
 
 static void test_terms(void)
@@ -27,8 +31,9 @@ static void test_terms(void)
     CHECK(isw_opt_parse_term("mean(Residual)", &t, &err) == ISW_OK && t.ds == ISW_OPT_MEAN);
     isw_opt_term_str(&t, buf, sizeof buf);
     CHECK(strcmp(buf, "mean(resid)") == 0);
-    CHECK(isw_opt_parse_term("velocity>DS1", &t, &err) == ISW_ERR_PARSE);
-    CHECK_STR_CONTAINS(err.msg, "unknown measure 'velocity'");
+    CHECK(isw_measure_parse("jerk") < 0); /* a measure word the table does not have */
+    CHECK(isw_opt_parse_term("jerk>DS1", &t, &err) == ISW_ERR_PARSE);
+    CHECK_STR_CONTAINS(err.msg, "unknown measure 'jerk'");
     CHECK(isw_opt_parse_term("P(acc>DS5)", &t, &err) == ISW_ERR_PARSE);
     CHECK_STR_CONTAINS(err.msg, "no damage state 'DS5' (DS1..DS4)");
     CHECK(isw_opt_parse_term("P(acc>DS1", &t, &err) == ISW_ERR_PARSE);
@@ -46,13 +51,14 @@ static void test_weights(void)
     isw_opt_spec_init(&s);
     CHECK(isw_opt_parse_weights("acc=1, disp=0.5, resid>DS2=2", &s, &err) == ISW_OK);
     CHECK(s.nterms == 3 && s.term[1].weight == 0.5 && s.term[2].ds == 1 && s.term[2].measure == 2);
-    double p[12];
-    for (int j = 0; j < 12; j++)
+    double p[PC];
+    for (int j = 0; j < PC; j++)
         p[j] = 0.1 * (j + 1) / 1.3;
-    double want = 1.0 * 0.25 * (p[0] + p[1] + p[2] + p[3]) +
-                  0.5 * 0.25 * (p[4] + p[5] + p[6] + p[7]) + 2.0 * p[9];
+    double want = 1.0 * 0.25 * (p[PI(ACC, 0)] + p[PI(ACC, 1)] + p[PI(ACC, 2)] + p[PI(ACC, 3)]) +
+                  0.5 * 0.25 * (p[PI(DISP, 0)] + p[PI(DISP, 1)] + p[PI(DISP, 2)] + p[PI(DISP, 3)]) +
+                  2.0 * p[PI(RESID, 1)];
     CHECK_NEAR(isw_opt_objective(&s, p), want, 1e-15);
-    p[9] = NAN;
+    p[PI(RESID, 1)] = NAN;
     CHECK(isnan(isw_opt_objective(&s, p)));
 
     CHECK(isw_opt_parse_weights("acc=x", &s, &err) == ISW_ERR_PARSE);
@@ -101,7 +107,7 @@ static void test_constraints(void)
     CHECK_STR_CONTAINS(err.msg, "no damage state 'DS0'");
     CHECK(s.ncons == 4);
 
-    double p[12];
+    double p[PC];
     set12(p, 0.3, 0.2, 0.01);
     isw_opt_spec f;
     isw_opt_spec_init(&f);
@@ -109,7 +115,7 @@ static void test_constraints(void)
     CHECK(isw_opt_add_constraint("P(disp>DS4)<0.2", &f, &err) == ISW_OK);
     size_t v = 99;
     CHECK(isw_opt_feasible(&f, p, &v) == 0 && v == 1); /* 0.2 < 0.2 fails: strict */
-    p[7] = 0.19;
+    p[PI(DISP, 3)] = 0.19;
     CHECK(isw_opt_feasible(&f, p, &v) == 1);
     p[9] = NAN;
     CHECK(isw_opt_feasible(&f, p, &v) == 0 && v == 0);
@@ -132,12 +138,12 @@ static void test_presets_rank(void)
     CHECK(isw_opt_preset("museum", &s, &err) == ISW_OK);
 
     /* Five cases: (acc DS1, disp DS4, resid DS2); bounds disp <= 0.10, resid <= 0.20. */
-    double p[5 * 12];
+    double p[5 * PC];
     set12(p + 0, 0.30, 0.05, 0.00);
-    set12(p + 12, 0.10, 0.50, 0.00); /* best acceleration, fails the displacement bound */
-    set12(p + 24, 0.20, 0.10, 0.20); /* on both bounds (<=): feasible */
-    set12(p + 36, 0.20, 0.02, 0.05); /* ties case 2: index decides */
-    set12(p + 48, 0.25, 0.05, 0.21); /* fails the residual bound */
+    set12(p + PC, 0.10, 0.50, 0.00);     /* best acceleration, fails the displacement bound */
+    set12(p + 2 * PC, 0.20, 0.10, 0.20); /* on both bounds (<=): feasible */
+    set12(p + 3 * PC, 0.20, 0.02, 0.05); /* ties case 2: index decides */
+    set12(p + 4 * PC, 0.25, 0.05, 0.21); /* fails the residual bound */
     double obj[5];
     size_t order[5], nf = 0;
     CHECK(isw_opt_rank(&s, p, 5, obj, order, &nf, &err) == ISW_OK);
@@ -146,7 +152,7 @@ static void test_presets_rank(void)
     CHECK_NEAR(obj[1], 0.10 + 0.1 * 0.10 / 4, 1e-15);
     CHECK_NEAR(obj[4], 0.25 + 0.1 * 0.25 / 4, 1e-15);
 
-    isw_opt_term crit[3];
+    isw_opt_term crit[ISW_NMEASURES];
     isw_opt_pareto_criteria(&s, crit);
     CHECK(crit[0].ds == 0 && crit[1].ds == 3 && crit[2].ds == 1);
     CHECK(isw_opt_preset("displacement", &s, &err) == ISW_OK);
@@ -155,16 +161,16 @@ static void test_presets_rank(void)
 
     /* Nobody feasible: ordered by how far they miss, then J. */
     CHECK(isw_opt_preset("museum", &s, &err) == ISW_OK);
-    set12(p + 24, 0.20, 0.15, 0.10); /* misses by 0.05 */
-    set12(p + 36, 0.20, 0.12, 0.22); /* misses by 0.02 + 0.02 */
-    set12(p + 0, 0.10, 0.20, 0.00);  /* misses by 0.10 */
-    CHECK_NEAR(isw_opt_violation(&s, p + 36), 0.04, 1e-12);
-    CHECK(isw_opt_violation(&s, p + 48) > 0);
+    set12(p + 2 * PC, 0.20, 0.15, 0.10); /* misses by 0.05 */
+    set12(p + 3 * PC, 0.20, 0.12, 0.22); /* misses by 0.02 + 0.02 */
+    set12(p + 0, 0.10, 0.20, 0.00);      /* misses by 0.10 */
+    CHECK_NEAR(isw_opt_violation(&s, p + 3 * PC), 0.04, 1e-12);
+    CHECK(isw_opt_violation(&s, p + 4 * PC) > 0);
     CHECK(isw_opt_rank(&s, p, 5, obj, order, &nf, &err) == ISW_OK && nf == 0);
     CHECK(isw_opt_rank_violation(&s, p, 5, order, &nf, &err) == ISW_OK && nf == 5);
-    CHECK(order[0] == 48 / 12 && order[1] == 3 && order[2] == 2 && order[3] == 0 && order[4] == 1);
-    p[48 + 9] = NAN;
-    CHECK(isinf(isw_opt_violation(&s, p + 48)));
+    CHECK(order[0] == 4 && order[1] == 3 && order[2] == 2 && order[3] == 0 && order[4] == 1);
+    p[4 * PC + PI(RESID, 1)] = NAN;
+    CHECK(isinf(isw_opt_violation(&s, p + 4 * PC)));
 
     isw_opt_spec e;
     isw_opt_spec_init(&e);
@@ -223,29 +229,29 @@ static void test_pareto(void)
 static void test_probs(void)
 {
     /* 2 cases x 3 levels, 10 records. */
-    uint32_t counts[2 * 3 * 12];
+    uint32_t counts[2 * 3 * PC];
     for (int c = 0; c < 2; c++)
         for (int l = 0; l < 3; l++)
-            for (int j = 0; j < 12; j++)
-                counts[(c * 3 + l) * 12 + j] = (uint32_t)((c + 1) * l + (j % 4 == 0));
+            for (int j = 0; j < PC; j++)
+                counts[(c * 3 + l) * PC + j] = (uint32_t)((c + 1) * l + (j % ISW_NDS == 0));
     const double lev[3] = {0.2, 0.4, 0.6};
-    double p[24];
+    double p[2 * PC];
     CHECK(isw_opt_probs_counts(counts, 2, lev, 3, 10, 0.4, 0.4, p) == 1);
     CHECK_NEAR(p[0], 0.2, 1e-15);
-    CHECK_NEAR(p[12 + 1], 0.2, 1e-15);
+    CHECK_NEAR(p[PC + 1], 0.2, 1e-15);
     CHECK(isw_opt_probs_counts(counts, 2, lev, 3, 10, 0.3, 1.0, p) == 2);
-    CHECK_NEAR(p[12 + 0], (2 + 1 + 4 + 1) / 20.0, 1e-15);
+    CHECK_NEAR(p[PC + 0], (2 + 1 + 4 + 1) / 20.0, 1e-15);
     CHECK(isw_opt_probs_counts(counts, 2, lev, 3, 10, 0.7, 1.0, p) == 0);
 
-    isw_frag fits[12];
-    for (int j = 0; j < 12; j++)
+    isw_frag fits[PC];
+    for (int j = 0; j < PC; j++)
         fits[j] = (isw_frag){0.5, 0.4, -1, 0, 1};
     fits[3].flags = ISW_FRAG_NEVER;
     fits[3].theta_g = fits[3].beta = NAN;
     fits[4].flags = ISW_FRAG_DECREASING;
     fits[4].theta_g = fits[4].beta = NAN;
     double x[2] = {0.5, 0.5};
-    double q[12];
+    double q[PC];
     isw_opt_probs_fitted(fits, 1, x, 2, q);
     CHECK_NEAR(q[0], 0.5, 1e-15);
     CHECK(q[3] == 0.0 && isnan(q[4]));

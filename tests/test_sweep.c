@@ -39,6 +39,8 @@ static void fake_vals(const isw_sweep *sw, size_t item, double *v)
     for (size_t a = 0; a < na; a++) {
         size_t c = c0 + a / sw->def.nlevels, l = a % sw->def.nlevels;
         double *x = v + a * ISW_SWEEP_NVALS;
+        for (int q = 0; q < ISW_NMEASURES; q++) /* every measure, then three by hand */
+            x[q] = 0.1 * (double)(c + r + l);
         x[ISW_MEASURE_ACC] = 0.1 * (double)(c + r + l); /* crosses 0.25..1.00 */
         x[ISW_MEASURE_DISP] = 0.2 * (double)l + 0.05 * (double)r;
         x[ISW_MEASURE_RESID] =
@@ -113,7 +115,7 @@ int main(void)
     CHECK(a->items_done == 15 && b->items_done == 15 && a->analyses_done == 165);
     size_t ncnt = 11 * 3 * ISW_NMEASURES * ISW_NDS;
     CHECK(memcmp(a->counts, b->counts, ncnt * sizeof *a->counts) == 0);
-    CHECK(memcmp(a->peaks, b->peaks, 165 * 3 * sizeof *a->peaks) == 0);
+    CHECK(memcmp(a->peaks, b->peaks, sw.nanalyses * ISW_NMEASURES * sizeof *a->peaks) == 0);
 
     /* Hand-computed cells. Case 0, level 2: acc = 0.1 (0 + r + 2), r = 0..4 -> 0.2..0.6:
      * > 0.25: r >= 1 (0.3, 0.4, 0.5, 0.6) = 4; > 0.5: 0.6 only (0.5 is not > 0.5) = 1. */
@@ -148,7 +150,7 @@ int main(void)
     }
     CHECK(memcmp(a->counts, c->counts, ncnt * sizeof *a->counts) == 0);
     CHECK(memcmp(a->failed, c->failed, 33 * sizeof *a->failed) == 0);
-    CHECK(memcmp(a->peaks, c->peaks, 165 * 3 * sizeof *a->peaks) == 0);
+    CHECK(memcmp(a->peaks, c->peaks, sw.nanalyses * ISW_NMEASURES * sizeof *a->peaks) == 0);
     CHECK(isw_sweep_hash(&sw) != isw_sweep_hash(&sw3)); /* chunking is part of the hash */
 
     /* Bad flags are refused and change nothing. */
