@@ -149,7 +149,7 @@ X = masks[keys.index("crossing")]
 # smaller finite median of the same case and measure
 want = np.zeros(fl.shape, bool)
 for c in range(fl.shape[0]):
-    for m in range(3):
+    for m in range(fl.shape[1]):
         t = th[c, m]
         for j in range(4):
             if not np.isfinite(t[j]):

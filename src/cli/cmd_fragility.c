@@ -20,9 +20,12 @@
 
 static void help(FILE *fp)
 {
+    char bar[128], comma[128];
+    isw_measure_keys("|", bar, sizeof bar);
+    isw_measure_keys(", ", comma, sizeof comma);
     fprintf(fp,
             "usage: isosweep fragility CUBE.h5 [--case I | --where 'K=100,C=0,...']\n"
-            "                          [--measure acc|disp|resid] [--table] [--json]\n"
+            "                          [--measure %s] [--table] [--json]\n"
             "                          [--threads N] [--no-write | --write]\n"
             "                          [--ci-level P] [--replicates B] [--seed S] [--no-ci]\n\n"
             "Fits P(exceed DS | PGA) = Phi(ln(PGA/theta)/beta) to the exceedance counts of\n"
@@ -35,7 +38,7 @@ static void help(FILE *fp)
             "  --case I      print the fits of case I (0-based)\n"
             "  --where LIST  print the cases matching every KEY=VALUE (keys: mass C K h1 h0\n"
             "                mu0 r vd law grid; as in 'isosweep show')\n"
-            "  --measure M   print only measure M (acc, disp, resid); all are fitted\n"
+            "  --measure M   print only measure M (%s); all are fitted\n"
             "  --table       print the fits as a table (all cases without --case/--where)\n"
             "  --json        print the fits as JSON (NaN as null) instead\n"
             "  --threads N   OpenMP threads for the fits (default: OMP_NUM_THREADS or all)\n"
@@ -47,7 +50,8 @@ static void help(FILE *fp)
             "                /fragility/theta_lo, theta_hi, beta_lo, beta_hi\n"
             "  --replicates B  bootstrap replicates (default 200); --seed S (default 1)\n"
             "  --no-ci       fit only, no intervals\n\n"
-            "Flags (/fragility/flag bits; 0 = a regular fit):\n");
+            "Flags (/fragility/flag bits; 0 = a regular fit):\n",
+            bar, comma);
     for (int b = 0; b < ISW_FRAG_NFLAGS; b++)
         fprintf(fp, "  %3u %-12s %s\n", 1u << b, isw_frag_flag_key(1u << b),
                 isw_frag_flag_text(1u << b));

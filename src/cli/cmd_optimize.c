@@ -16,17 +16,19 @@
 
 static void help(FILE *fp)
 {
+    char keys[128];
+    isw_measure_keys(", ", keys, sizeof keys);
     fprintf(fp,
             "usage: isosweep optimize CUBE.h5 [--pga G | --hazard LO:HI] [--fitted] [--json]\n"
             "         [--preset museum|displacement] [--weights LIST] [--constraint C ...]\n"
             "         [--where 'K=100,...'] [--top N] [--csv FILE] [--pareto FILE.csv]\n\n"
             "Ranks the cases by J = sum of w * term over the exceedance probabilities of the\n"
-            "three measures (minimised), keeping the cases that satisfy every constraint, and\n"
+            "measures (minimised), keeping the cases that satisfy every constraint, and\n"
             "prints the top cases with every parameter and the Pareto set (non-dominated cases\n"
-            "in acceleration, displacement, residual) of the feasible cases.\n\n"
+            "in every measure) of the feasible cases.\n\n"
             "A term is P(M>DSk) (one damage state) or M alone / mean(M) (the mean over\n"
-            "DS1..DS4 = expected number of exceeded damage states / 4); M is acc, disp or\n"
-            "resid.\n\n"
+            "DS1..DS4 = expected number of exceeded damage states / 4); M is one of\n"
+            "%s.\n\n"
             "  --pga G           probabilities at the cube level nearest G g (default 0.8, or\n"
             "                    the highest level when the cube stops below 0.8)\n"
             "  --hazard LO:HI    the mean probability over the cube's levels in [LO, HI] g\n"
@@ -62,7 +64,8 @@ static void help(FILE *fp)
             "objective and every constraint applied.\n\n"
             "Exit status: 0 with at least one feasible case; 3 when no case satisfies the\n"
             "constraints (the output then lists the closest to feasible, which are not\n"
-            "solutions); 1 bad data or I/O; 2 usage.\n");
+            "solutions); 1 bad data or I/O; 2 usage.\n",
+            keys);
 }
 
 typedef struct opt_args {
