@@ -120,6 +120,11 @@ static const bad_job bad_jobs[] = {
      "t.job:7:", "key 'vd'"},
     {GB("law = variable\nC = 0\nK = 1\nh1h0 = 1/1\nr = 0\nvd = 0.1\n") M, ISW_ERR_PARSE,
      "t.job:6:", "key 'r'"},
+    /* the whole reason, from the law table: the owner of the key, the grid's law and its key */
+    {GB("C = 0\nK = 1\nh1h0 = 1/1\nmu0 = 0\nr = 0\nvd = 0.1\n") M, ISW_ERR_PARSE,
+     "t.job:7:", "only valid with law = variable (law const takes r)"},
+    {GB("law = variable\nC = 0\nK = 1\nh1h0 = 1/1\nr = 0\nvd = 0.1\n") M, ISW_ERR_PARSE,
+     "t.job:6:", "only valid with law = const (law variable takes vd)"},
     /* levels */
     {M8 "[levels]\npga = 0, 0.1\n", ISW_ERR_RANGE, "t.job:10:", "key 'pga'"},
     {M8 "[levels]\npga = -0.1\n", ISW_ERR_RANGE, "t.job:10:", "key 'pga'"},

@@ -98,6 +98,16 @@ const char *isw_law_name(int l);
 const char *isw_law_param(int l);
 /* 1 when mu0 enters law l (it cancels out of the variable law). */
 int isw_law_uses_mu0(int l);
+/* Law l's own parameter as an index of ISW_ISO_PARAM_LIST; -1 outside. */
+int isw_law_param_index(int l);
+/* Law l's parameter list as a predicate: 1 when case parameter i enters law l (mu0 when
+ * isw_law_uses_mu0(l), and the law's own parameter). */
+int isw_law_uses(int l, int i);
+/* 1 when case parameter i is the own parameter of some law (r, vd): a case of a law that does
+ * not use it must not be given it. mu0 is not one (a law may ignore it, see job-format). */
+int isw_law_owns(int i);
+/* The laws' keys joined by sep ("const|variable") into buf[len], for messages; buf. */
+char *isw_law_keys(const char *sep, char *buf, size_t len);
 /* The value of case p's law parameter (r or Vd, 1/m); NaN for an unknown law. */
 double isw_law_param_value(const struct isw_iso *p);
 /* Key or alias, case-insensitive -> the law; -1 when s names none. */

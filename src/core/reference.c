@@ -496,19 +496,20 @@ static void failed_result(isw_result *out, uint32_t flags)
     out->flags = flags;
 }
 
-/* isw_iso_check's checks but the uplift one: uplift is a per-analysis failure (a flag, as in
- * the kernel), found here by the integration itself (N <= 0 at any evaluated state). */
+/* isw_iso_check's checks but the uplift one: the case parameters of schema.h's list (> 0 where
+ * the list says so, else >= 0), g > 0 and a law of the law table. Uplift is a per-analysis
+ * failure (a flag, as in the kernel), found here by the integration itself (N <= 0 at any
+ * evaluated state). */
 static isw_status check_iso(const isw_iso *p, isw_err *err)
 {
-    const double v[] = {p->mass_t, p->k_kn_m,  p->c_kns_m,  p->h1_m,  p->h0_m,
-                        p->mu0,    p->r_per_m, p->vd_per_m, p->g_mps2};
-    static const char *const name[] = {"mass", "K", "C", "h1", "h0", "mu0", "r", "vd", "g"};
-    static const int strict[] = {1, 0, 0, 1, 0, 0, 0, 0, 1};
-    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-        if (!isfinite(v[i]) || (strict[i] ? !(v[i] > 0.0) : !(v[i] >= 0.0)))
-            return isw_err_set(err, ISW_ERR_RANGE, "reference: %s = %g must be %s 0", name[i], v[i],
-                               strict[i] ? ">" : ">=");
-    if (p->law != ISW_LAW_CONST && p->law != ISW_LAW_VAR)
+    for (int i = 0; i <= ISW_NISO_PARAMS; i++) {
+        int last = i == ISW_NISO_PARAMS, strict = last || isw_iso_param_positive(i);
+        double v = last ? p->g_mps2 : isw_iso_param_get(p, i);
+        if (!isfinite(v) || (strict ? !(v > 0.0) : !(v >= 0.0)))
+            return isw_err_set(err, ISW_ERR_RANGE, "reference: %s = %g must be %s 0",
+                               last ? "g" : isw_iso_param_key(i), v, strict ? ">" : ">=");
+    }
+    if ((int)p->law < 0 || (int)p->law >= ISW_NLAWS)
         return isw_err_set(err, ISW_ERR_RANGE, "reference: unknown friction law %d", (int)p->law);
     return ISW_OK;
 }

@@ -157,6 +157,36 @@ int isw_law_uses_mu0(int l)
     return l >= 0 && l < ISW_NLAWS && laws[l].mu0;
 }
 
+int isw_law_param_index(int l)
+{
+    return l >= 0 && l < ISW_NLAWS ? laws[l].param : -1;
+}
+
+int isw_law_uses(int l, int i)
+{
+    if (l < 0 || l >= ISW_NLAWS || i < 0) return 0;
+    return i == laws[l].param || (i == ISW_ISO_mu0 && laws[l].mu0);
+}
+
+int isw_law_owns(int i)
+{
+    for (int l = 0; l < ISW_NLAWS; l++)
+        if (i >= 0 && i == laws[l].param) return 1;
+    return 0;
+}
+
+char *isw_law_keys(const char *sep, char *buf, size_t len)
+{
+    size_t n = 0;
+    if (len) buf[0] = '\0';
+    for (int l = 0; l < ISW_NLAWS && n < len; l++) {
+        int w = snprintf(buf + n, len - n, "%s%s", l ? sep : "", laws[l].key);
+        if (w < 0) break;
+        n += (size_t)w;
+    }
+    return buf;
+}
+
 double isw_law_param_value(const isw_iso *p)
 {
 #define ISW_X_(id, key, alias, name, field, ...)                                                   \

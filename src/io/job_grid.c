@@ -142,15 +142,21 @@ static int nonneg_list(isw_ini *p, const isw_ini_sec *s, const char *key, isw_in
            isw_ini_list_parse(p, s, k, ISW_JOB_MAX_LIST, l) && isw_ini_list_min(p, s, k, l, 0, key);
 }
 
-/* The friction law's lists: mu0 and the law's own parameter, and no other law's. */
+/* The friction law's lists, from its row of schema.h: mu0 when the law uses it and the law's
+ * own parameter are required; another law's own parameter is refused (a parameter two laws
+ * share is the chosen law's). */
 static int grid_friction(isw_ini *p, const isw_ini_sec *s, grid_lists *g)
 {
     int law = g->law;
-    for (int o = 0; o < ISW_NLAWS; o++) {
+    for (int i = 0; i < ISW_NISO_PARAMS; i++) {
+        if (!isw_law_owns(i) || isw_law_uses(law, i)) continue;
+        int owner = 0; /* the first law whose own parameter i is */
+        while (isw_law_param_index(owner) != i)
+            owner++;
         char why[96];
-        snprintf(why, sizeof why, "with law = %s (law %s takes %s)", isw_law_key(o),
+        snprintf(why, sizeof why, "with law = %s (law %s takes %s)", isw_law_key(owner),
                  isw_law_key(law), isw_law_param(law));
-        if (o != law && !isw_ini_forbid(p, s, isw_law_param(o), why)) return 0;
+        if (!isw_ini_forbid(p, s, isw_iso_param_key(i), why)) return 0;
     }
     if (isw_law_uses_mu0(law)) {
         if (!nonneg_list(p, s, "mu0", &g->mu)) return 0;
@@ -241,7 +247,7 @@ static int do_grid(isw_ini *p, const isw_ini_sec *s, size_t gi, isw_job *job, ca
     const isw_ini_kv *k;
     grid_lists g;
     memset(&g, 0, sizeof g);
-    g.law = ISW_LAW_CONST;
+    g.law = isw_iso_default().law; /* a grid without 'law' is of the default case's */
     int ok = 0;
     if ((k = isw_ini_get(s, "law")) && (g.law = isw_ini_word(p, s, k, laws)) < 0) goto out;
     if (!nonneg_list(p, s, "C", &g.c) || !nonneg_list(p, s, "K", &g.k)) goto out;
