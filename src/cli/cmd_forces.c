@@ -44,7 +44,8 @@ int isw_cmd_forces(int argc, char **argv)
     isw_iso p = isw_iso_default();
     double xmax = 1.0, d = 0.0;
     long n = 201;
-    int law_seen = 0, c, idx = 0;
+    isw_cli_iso_seen seen = {0};
+    int c, idx = 0;
     while ((c = getopt_long(argc, argv, "h", opts, &idx)) != -1) {
         if (c == 'h') {
             help(stdout);
@@ -60,7 +61,7 @@ int isw_cmd_forces(int argc, char **argv)
         } else if (c == 'n') {
             if (isw_cli_long("forces", "n", optarg, &n) != 0) return ISW_EXIT_USAGE;
         } else if (c >= 1000) {
-            if (isw_cli_iso_opt("forces", opts[idx].name, optarg, &p, &law_seen) < 0)
+            if (isw_cli_iso_opt("forces", opts[idx].name, optarg, &p, &seen) < 0)
                 return ISW_EXIT_USAGE;
         } else {
             help(stderr);
@@ -75,7 +76,7 @@ int isw_cmd_forces(int argc, char **argv)
         isw_cli_error("forces", "need --n >= 2 and --xmax > 0");
         return ISW_EXIT_USAGE;
     }
-    isw_cli_iso_finish(&p, law_seen);
+    if (isw_cli_iso_finish("forces", &p, &seen) != 0) return ISW_EXIT_USAGE;
     isw_err err = {0};
     if (isw_iso_check(&p, &err) != ISW_OK) {
         isw_cli_error("forces", "%s", err.msg);

@@ -81,7 +81,8 @@ typedef struct sim_args {
     isw_cli_unit unit;
     double scale;
     long sub;
-    int law_seen, json;
+    isw_cli_iso_seen seen;
+    int json;
 } sim_args;
 
 /* --method into a->ko; 0, or -1 after the message. */
@@ -153,7 +154,7 @@ static int parse_opt(int c, const char *name, sim_args *a)
         break;
     default:
         if (c >= 1000) {
-            bad = isw_cli_iso_opt(CMD, name, optarg, &a->p, &a->law_seen) < 0;
+            bad = isw_cli_iso_opt(CMD, name, optarg, &a->p, &a->seen) < 0;
             break;
         }
         help(stderr);
@@ -190,7 +191,7 @@ static int parse_args(int argc, char **argv, sim_args *a)
         isw_cli_error(CMD, "--record FILE is required (see --help)");
         return ISW_EXIT_USAGE;
     }
-    isw_cli_iso_finish(&a->p, a->law_seen);
+    if (isw_cli_iso_finish(CMD, &a->p, &a->seen) != 0) return ISW_EXIT_USAGE;
     if (a->ko.tail_s < 0.0) {
         isw_cli_error(CMD, "--tail: %g must be >= 0", a->ko.tail_s);
         return ISW_EXIT_USAGE;
