@@ -357,6 +357,21 @@ static int law_flags(hid_t d)
     return rc | attr_str(d, "flag_meanings", keys);
 }
 
+/* A friction parameter (mu0, a law's own parameter): attribute friction_laws, the keys of the
+ * laws it enters, so that a reader knows which parameters describe a case of each law. None
+ * on the parameters of every case. */
+static int param_laws(hid_t d, int i)
+{
+    char keys[256];
+    size_t k = 0;
+    for (int l = 0; l < ISW_NLAWS; l++)
+        if (isw_law_uses(l, i))
+            k += (size_t)snprintf(keys + k, k < sizeof keys ? sizeof keys - k : 0, "%s%s",
+                                  k ? " " : "", isw_law_key(l));
+    if (!k) return 0;
+    return k >= sizeof keys ? -1 : attr_str(d, "friction_laws", keys);
+}
+
 static int write_attrs(writer *wr, const cube_row *w, hid_t d)
 {
     int rc = 0;
@@ -375,6 +390,7 @@ static int write_attrs(writer *wr, const cube_row *w, hid_t d)
         rc |= attr_str(d, "measure_units", buf);
     }
     if (w->flags & R_LAWS) rc |= law_flags(d);
+    if (w->param >= 0 && w->param < ISW_NISO_PARAMS) rc |= param_laws(d, w->param);
     rc |= attr_str(d, "long_name", w->long_name);
     if (w->flags & R_NREC) rc |= attr_long(d, "nrecords", (long)wr->n[AX_RECORD]);
     if (w->flags & R_SCALE) return rc | (H5DSset_scale(d, axis_name[w->axes[0]]) < 0);
