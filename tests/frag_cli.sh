@@ -138,7 +138,7 @@ awk 'BEGIN{for(i=0;i<1500;i++){t=i*0.01; printf "%.2f %.6f\n", t, 0.3*sin(3.1415
 $py "$src/tools/isw_plot.py" hysteresis "$tmp/h.csv" --out "$tmp/h.png"
 $py -c "b=open('$tmp/h.png','rb').read(); assert b[:4]==b'\x89PNG' and len(b)>8000" || fail "hysteresis png"
 rc=0; $py "$src/tools/isw_plot.py" bars "$tmp/c.h5" --K 999 --out "$tmp/x.png" 2> "$tmp/err" || rc=$?
-[ "$rc" = 1 ] && grep -q "no constant-law case with K 999" "$tmp/err" || fail "plot tool error"
+[ "$rc" = 1 ] && grep -q "no case of law const with K 999" "$tmp/err" || fail "plot tool error"
 
 # report without a usable Python: a clear message, exit 1
 rc=0; ISW_PYTHON=/nonexistent/python3 "$bin" report "$tmp/c.h5" "$tmp/rep2" 2> "$tmp/err" || rc=$?

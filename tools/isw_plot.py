@@ -1,14 +1,17 @@
 #!/usr/bin/python3
 """isw_plot.py - offline plots of isosweep results, headless (matplotlib Agg).
 
-  isw_plot.py fragility CUBE.h5 --cases 0,5 [--measure acc|disp|resid] --out F.png
-      empirical exceedance fractions (points) of DS1..DS4 per measure for chosen cases, and the
-      fitted lognormal curves when the cube has /fragility (isosweep fragility), with the band
-      of their confidence bounds when it has /fragility/theta_lo etc.
-  isw_plot.py bars CUBE.h5 [--pga 0.8] [--K 100] [--C 0] [--mu0 0.005] [--r 0.01] [--h1 1.0]
-                 --out F.png
-      the paper's Figures 4-12: P(exceed) at one PGA versus h0/h1 for the cases with the given
-      K, C, mu0, r, h1 (constant law): one panel per measure, one bar per damage state
+  isw_plot.py fragility CUBE.h5 --cases 0,5 [--measure NAME] --out F.png
+      empirical exceedance fractions (points) of the damage states per measure for chosen
+      cases, and the fitted lognormal curves when the cube has /fragility (isosweep fragility),
+      with the band of their confidence bounds when it has /fragility/theta_lo etc.; NAME: one
+      of the cube's /measure names or the start of one (acc, disp, resid)
+  isw_plot.py bars CUBE.h5 [--pga 0.8] [--law NAME] [--PARAM VALUE ...] --out F.png
+      the paper's Figures 4-12: P(exceed) at one PGA versus h0/h1 for the cases of friction law
+      NAME (a key of /cases/law's flag_meanings; default: the first) whose case parameters
+      PARAM (K, C, h1, mu0, r, vd: the /cases datasets) have the given values: one panel per
+      measure, one bar per damage state. A parameter of the law not given must have one value
+      among those cases.
   isw_plot.py pareto OPT.csv [--x P_acc_DS1] [--y P_disp_DS3] [--c P_resid_DS2] --out F.png
       scatter of the cases of an `isosweep optimize --csv` file, Pareto set highlighted
   isw_plot.py forces A.csv[:LABEL] [B.csv[:LABEL] ...] --out F.png
@@ -32,9 +35,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-MEASURES = ["acceleration", "displacement", "residual"]
-MSHORT = {"acc": 0, "acceleration": 0, "disp": 1, "displacement": 1, "resid": 2, "residual": 2}
-UNITS = ["m/s$^2$", "m", "m"]
 DS_COLORS = ["#4daf4a", "#377eb8", "#ff7f00", "#e41a1c"]
 DPI = 110
 
@@ -59,6 +59,67 @@ def open_cube(path):
         if name not in f:
             raise DataError("%s: not an isosweep cube: /%s is missing" % (path, name))
     return f
+
+
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def ds_color(k):
+    return DS_COLORS[k] if k < len(DS_COLORS) else "C%d" % k
+
+
+def cube_measures(f):
+    """The measure axis: names (/measure) and units (/damage_states measure_units), the unit
+    in matplotlib's mathtext where it has a power."""
+    import re
+
+    names = [text(v) for v in f["measure"][...]]
+    units = [u.strip() for u in text(f["damage_states"].attrs.get("measure_units", "")).split(",")]
+    if len(units) != len(names):
+        units = [""] * len(names)
+    return names, [re.sub(r"\^(\w+)", r"$^{\1}$", u) for u in units]
+
+
+def measure_index(f, word):
+    """A measure by its name or the start of it (case-insensitive), from the cube."""
+    names = cube_measures(f)[0]
+    hits = [m for m, n in enumerate(names) if n.lower().startswith(word.lower())]
+    if len(hits) != 1:
+        raise DataError("--measure %s: not one of %s (or the start of one)" %
+                        (word, ", ".join(names)))
+    return hits[0]
+
+
+def ds_names(f):
+    return [text(v) for v in f["damage_state"][...]]
+
+
+def cube_laws(f):
+    """The friction laws' keys by /cases/law value (CF flag_values, flag_meanings)."""
+    d = f["cases/law"]
+    keys = text(d.attrs.get("flag_meanings", b"")).split()
+    vals = [int(v) for v in d.attrs.get("flag_values", range(len(keys)))]
+    if not keys or len(vals) != len(keys):
+        raise DataError("/cases/law has no flag_values/flag_meanings naming the laws")
+    return dict(zip(vals, keys))
+
+
+def case_params(f):
+    """The case parameters in the cube's order (/counts' coordinates), each with the keys of
+    the laws it enters (its friction_laws attribute; None: it enters every case)."""
+    g = f["cases"]
+    order = text(f["counts"].attrs.get("coordinates", b"")).split() or sorted(g)
+    out = []
+    for n in order:
+        if n in g and n != "law" and g[n].dtype.kind == "f":
+            fl = g[n].attrs.get("friction_laws")
+            out.append((n, None if fl is None else text(fl).split()))
+    return out
+
+
+def enters(laws_of, key):
+    return laws_of is None or key in laws_of
 
 
 def phi(z):
@@ -95,14 +156,12 @@ def box_band(xs, tlo, thi, blo, bhi):
 
 
 def case_label(f, c):
+    """case C (LAW): the parameters that describe a case of its law, but the mass."""
     g = f["cases"]
-    law = int(g["law"][c]) if "law" in g else 0
-    s = "case %d: K %g, C %g, h1 %g, h0 %g" % (c, g["K"][c], g["C"][c], g["h1"][c], g["h0"][c])
-    if law:
-        s += ", Vd %g (variable)" % g["vd"][c]
-    else:
-        s += ", mu0 %g, r %g" % (g["mu0"][c], g["r"][c])
-    return s
+    key = cube_laws(f).get(int(g["law"][c]), "law %d" % int(g["law"][c]))
+    ps = ["%s %g" % (n, g[n][c]) for n, laws_of in case_params(f)
+          if n != "mass" and enters(laws_of, key)]
+    return "case %d (%s): %s" % (c, key, ", ".join(ps))
 
 
 def cmd_fragility(a):
@@ -116,7 +175,9 @@ def cmd_fragility(a):
     for c in cases:
         if c < 0 or c >= nc:
             raise DataError("case %d out of range (0..%d)" % (c, nc - 1))
-    meas = [MSHORT[a.measure]] if a.measure else [0, 1, 2]
+    names, units = cube_measures(f)
+    dsn = ds_names(f)
+    meas = [measure_index(f, a.measure)] if a.measure else list(range(len(names)))
     fitted = "fragility" in f
     if fitted:
         theta = f["fragility/theta"][...]
@@ -133,28 +194,28 @@ def cmd_fragility(a):
         block = counts[c, :, :, :]  # [level][measure][DS]
         for j, m in enumerate(meas):
             ax = axes[i][j]
-            for k in range(4):
+            for k in range(len(dsn)):
                 p = block[:, m, k] / float(nrec)
-                lab = "DS%d (> %g %s)" % (k + 1, ds[m, k], UNITS[m])
-                ax.plot(x, p, "o", ms=3, color=DS_COLORS[k], label=lab)
+                lab = "%s (> %g %s)" % (dsn[k], ds[m, k], units[m])
+                ax.plot(x, p, "o", ms=3, color=ds_color(k), label=lab)
                 if fitted:
                     t, b, fl = theta[c, m, k], beta[c, m, k], int(flag[c, m, k])
                     if np.isfinite(t) and np.isfinite(b) and b > 0:
-                        ax.plot(xs, phi(np.log(xs / t) / b), "-", color=DS_COLORS[k], lw=1.2)
+                        ax.plot(xs, phi(np.log(xs / t) / b), "-", color=ds_color(k), lw=1.2)
                         b4 = [v[c, m, k] for v in bnd] if band else [np.nan]
                         # a band only where all four bounds are finite and positive: with
                         # beta unbounded the box reaches P = 0.5 everywhere below theta_lo
                         if np.all(np.isfinite(b4)) and min(b4) > 0:
                             lo, hi = box_band(xs, *b4)
-                            ax.fill_between(xs, lo, hi, color=DS_COLORS[k], alpha=0.15, lw=0)
+                            ax.fill_between(xs, lo, hi, color=ds_color(k), alpha=0.15, lw=0)
                     elif fl & 4 and np.isfinite(t):  # step: the limit curve
-                        ax.plot(xs, (xs > t).astype(float), "--", color=DS_COLORS[k], lw=1)
+                        ax.plot(xs, (xs > t).astype(float), "--", color=ds_color(k), lw=1)
             ax.set_ylim(-0.03, 1.03)
             ax.set_xlim(0, x[-1] * 1.02)
             ax.grid(alpha=0.3)
             ax.set_xlabel(level_label(f))
             ax.set_ylabel("P(exceed)")
-            ax.set_title("%s\n%s" % (MEASURES[m], case_label(f, c)), fontsize=7)
+            ax.set_title("%s\n%s" % (names[m], case_label(f, c)), fontsize=7)
             if i == 0 and j == 0:
                 ax.legend(fontsize=6, loc="lower right")
     fig.suptitle("Fragility: points = records exceeding / %d records%s%s" %
@@ -167,6 +228,39 @@ def cmd_fragility(a):
     return 0
 
 
+def bars_cases(f, a):
+    """The bar chart's cases: law a.law (default: the cube's first), the given parameters
+    (a.params: name -> value) and h0 ascending; the law key and the fixed parameters."""
+    g = f["cases"]
+    laws = cube_laws(f)
+    key = a.law or laws[min(laws)]
+    if key not in laws.values():
+        raise DataError("--law %s: the cube's laws are %s" % (key, ", ".join(laws.values())))
+    params = dict(case_params(f))
+    sel = g["law"][...] == [v for v, k in laws.items() if k == key][0]
+    for n, v in a.params.items():
+        if n not in params:
+            raise DataError("--%s: not a case parameter (%s)" % (n, ", ".join(params)))
+        if not enters(params[n], key):
+            raise DataError("--%s: law %s does not use it" % (n, key))
+        sel &= np.abs(g[n][...] - v) <= 1e-9 * max(1.0, abs(v))
+    idx = np.nonzero(sel)[0]
+    if len(idx) == 0:
+        raise DataError("no case of law %s with %s" %
+                        (key, ", ".join("%s %g" % nv for nv in a.params.items()) or "any values"))
+    fixed, vary = [], []
+    for n, laws_of in params.items():
+        if n in ("h0", "mass") or not enters(laws_of, key):
+            continue
+        v = np.unique(g[n][idx])
+        (fixed if len(v) == 1 else vary).append((n, v[0]))
+    if vary:
+        raise DataError("the cases of law %s differ in %s: give %s" %
+                        (key, ", ".join(n for n, _ in vary),
+                         " ".join("--%s VALUE" % n for n, _ in vary)))
+    return key, idx[np.argsort(g["h0"][idx])], fixed
+
+
 def cmd_bars(a):
     f = open_cube(a.cube)
     g = f["cases"]
@@ -175,38 +269,32 @@ def cmd_bars(a):
     lv = int(np.argmin(np.abs(x - a.pga)))
     if abs(x[lv] - a.pga) > 1e-9 * max(1.0, a.pga):
         print("isw_plot: bars: no level at %g g: using %g g" % (a.pga, x[lv]), file=sys.stderr)
-    K, C, h1, h0, mu0, r = (g[n][...] for n in ("K", "C", "h1", "h0", "mu0", "r"))
-    law = g["law"][...] if "law" in g else np.zeros_like(K)
-
-    def near(v, w):
-        return np.abs(v - w) <= 1e-9 * max(1.0, abs(w))
-
-    sel = near(K, a.K) & near(C, a.C) & near(h1, a.h1) & near(mu0, a.mu0) & near(r, a.r) & (law == 0)
-    idx = np.nonzero(sel)[0]
-    if len(idx) == 0:
-        raise DataError("bars: no constant-law case with K %g, C %g, h1 %g, mu0 %g, r %g" %
-                        (a.K, a.C, a.h1, a.mu0, a.r))
-    idx = idx[np.argsort(h0[idx])]
-    ratios = h0[idx] / h1[idx]
+    key, idx, fixed = bars_cases(f, a)
+    names = cube_measures(f)[0]
+    dsn = ds_names(f)
+    ratios = g["h0"][idx] / g["h1"][idx]
     counts = f["counts"]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
-    w = 0.8 / 4
+    fig, axes = plt.subplots(1, len(names), figsize=(4.33 * len(names), 3.8), squeeze=False)
+    w = 0.8 / len(dsn)
     pos = np.arange(len(idx))
-    for m in range(3):
-        ax = axes[m]
-        for k in range(4):
+    for m in range(len(names)):
+        ax = axes[0][m]
+        for k in range(len(dsn)):
             p = np.array([counts[c, lv, m, k] for c in idx]) / float(nrec)
-            ax.bar(pos + (k - 1.5) * w, 100 * p, w, color=DS_COLORS[k], label="DS%d" % (k + 1))
+            ax.bar(pos + (k - (len(dsn) - 1) / 2.0) * w, 100 * p, w, color=ds_color(k),
+                   label=dsn[k])
         ax.set_xticks(pos)
         ax.set_xticklabels(["%.2f" % v for v in ratios])
         ax.set_xlabel("h0 / h1")
         ax.set_ylabel("P(exceed) (%)")
         ax.set_ylim(0, 100)
-        ax.set_title(MEASURES[m], fontsize=9)
+        ax.set_title(names[m], fontsize=9)
         ax.grid(axis="y", alpha=0.3)
-    axes[0].legend(fontsize=7)
-    fig.suptitle("PGA %g g: K %g kN/m, C %g kN s/m, h1 %g m, mu0 %g, r %g 1/m (%d records)" %
-                 (x[lv], a.K, a.C, a.h1, a.mu0, a.r, nrec), fontsize=9)
+    axes[0][0].legend(fontsize=7)
+    unit = {n: text(g[n].attrs.get("units", b"")) for n, _ in fixed}
+    fig.suptitle("PGA %g g, law %s: %s (%d records)" %
+                 (x[lv], key, ", ".join(("%s %g %s" % (n, v, unit[n]) if unit[n] != "1" else
+                                         "%s %g" % (n, v)) for n, v in fixed), nrec), fontsize=9)
     fig.tight_layout()
     fig.savefig(a.out, dpi=DPI)
     return 0
@@ -298,6 +386,20 @@ def cmd_hysteresis(a):
     return 0
 
 
+def bars_params(extra, ap):
+    """bars' --PARAM VALUE pairs (the case parameters are the cube's, checked against it)."""
+    out = {}
+    for i in range(0, len(extra), 2):
+        n = extra[i]
+        if not n.startswith("--") or i + 1 >= len(extra):
+            ap.error("bars: '%s': expected --PARAM VALUE" % n)
+        try:
+            out[n[2:]] = float(extra[i + 1])
+        except ValueError:
+            ap.error("bars: %s %s: not a number" % (n, extra[i + 1]))
+    return out
+
+
 def main(argv):
     ap = argparse.ArgumentParser(prog="isw_plot.py", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -305,16 +407,12 @@ def main(argv):
     p = sub.add_parser("fragility")
     p.add_argument("cube")
     p.add_argument("--cases", default="0")
-    p.add_argument("--measure", choices=sorted(MSHORT))
+    p.add_argument("--measure")
     p.add_argument("--out", required=True)
-    p = sub.add_parser("bars")
+    p = sub.add_parser("bars", allow_abbrev=False)
     p.add_argument("cube")
     p.add_argument("--pga", type=float, default=0.8)
-    p.add_argument("--K", type=float, default=100)
-    p.add_argument("--C", type=float, default=0)
-    p.add_argument("--mu0", type=float, default=0.005)
-    p.add_argument("--r", type=float, default=0.01)
-    p.add_argument("--h1", type=float, default=1.0)
+    p.add_argument("--law")
     p.add_argument("--out", required=True)
     p = sub.add_parser("pareto")
     p.add_argument("csv")
@@ -332,7 +430,11 @@ def main(argv):
     p.add_argument("--out", required=True)
     p = sub.add_parser("batch")
     p.add_argument("file")
-    a = ap.parse_args(argv)
+    a, extra = ap.parse_known_args(argv)
+    if a.cmd == "bars":
+        a.params = bars_params(extra, ap)
+    elif extra:
+        ap.error("unrecognized arguments: %s" % " ".join(extra))
     if not a.cmd:
         ap.print_usage(sys.stderr)
         return 2

@@ -59,12 +59,12 @@ int isw_report_find_tool(const char *source_dir, const char *binary_dir, const c
 int isw_report_python_ok(const char *py);
 
 /* The cases to draw. chosen[0..*nchosen): as given, or when *nchosen is 0 the presets' cases
- * best[0..nbest) (-1: none) and the paper's reference case (constant law, K 100, C 0, h1 1.0,
- * h0 0.8, mu0 0.005, r 0.01) when the cube has it, without repeats, else case 0; at most
- * ISW_REPORT_MAX_CASES. *bars: the case whose other parameters the bar chart (exceedance versus
- * h0/h1, drawn for the constant law) holds fixed: the reference case, else best[0], else
- * chosen[0], else the first constant-law case; returns 1 when it has the constant law (the
- * chart is drawn), 0 when the cube has none. */
+ * best[0..nbest) (-1: none) and the paper's reference case (the default case, isw_iso_default,
+ * of any mass) when the cube has it, without repeats, else case 0; at most
+ * ISW_REPORT_MAX_CASES. *bars: the case whose law and other parameters the bar chart
+ * (exceedance versus h0/h1) holds fixed: the reference case, else best[0], else chosen[0];
+ * when that case's law is not the default case's, the first case of the default case's law if
+ * the cube has one. Returns 1: the chart is drawn for a case of any law. */
 int isw_report_cases(const isw_cube *cu, const long *best, int nbest, long *chosen, int *nchosen,
                      long *bars);
 

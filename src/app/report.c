@@ -83,21 +83,32 @@ int isw_report_python_ok(const char *py)
     return access(py, X_OK) == 0 && isw_report_spawn(chk, "/dev/null", "/dev/null") == 0;
 }
 
-/* The paper's reference case, by parameter (the others may be anything). */
-static const struct {
-    int param;
-    double value;
-} reference[] = {{ISW_ISO_k_kn_m, 100}, {ISW_ISO_c_kns_m, 0}, {ISW_ISO_h1_m, 1.0},
-                 {ISW_ISO_h0_m, 0.8},   {ISW_ISO_mu0, 0.005}, {ISW_ISO_r_per_m, 0.01}};
+/* 1 when case parameter i enters friction law l or none (mu0 and the laws' own parameters enter
+ * the laws that use them only). */
+static int law_param(int i, int l)
+{
+    return (i != ISW_ISO_mu0 && !isw_law_owns(i)) || isw_law_uses(l, i);
+}
+
+/* The paper's reference case is the default case (isw_iso_default: Figures 4(d)-6(d)) but its
+ * mass: its law, and the same value of every parameter but the mass and those its law does not
+ * use (a law's own parameter that enters another law may be anything). */
+static int is_reference(const isw_iso *c, const isw_iso *d)
+{
+    if (c->law != d->law) return 0;
+    for (int i = 0; i < ISW_NISO_PARAMS; i++) {
+        if (i != ISW_ISO_mass_t && law_param(i, d->law) &&
+            isw_iso_param_get(c, i) != isw_iso_param_get(d, i))
+            return 0;
+    }
+    return 1;
+}
 
 static long find_reference(const isw_cube *cu)
 {
-    for (size_t c = 0; c < cu->ncases; c++) {
-        int same = cu->cases[c].law == ISW_LAW_CONST;
-        for (size_t i = 0; same && i < sizeof reference / sizeof reference[0]; i++)
-            same = isw_iso_param_get(&cu->cases[c], reference[i].param) == reference[i].value;
-        if (same) return (long)c;
-    }
+    isw_iso d = isw_iso_default();
+    for (size_t c = 0; c < cu->ncases; c++)
+        if (is_reference(&cu->cases[c], &d)) return (long)c;
     return -1;
 }
 
@@ -115,15 +126,15 @@ int isw_report_cases(const isw_cube *cu, const long *best, int nbest, long *chos
         }
         if (*nchosen == 0) chosen[(*nchosen)++] = 0;
     }
+    /* The bar chart: the reference case, else the best, else the first chosen; of another law
+     * than the default case's, the first case of that law instead when the cube has one (the
+     * paper's bar charts, Figures 4-12, are of it). The plotting tool draws any law's. */
     long b = ref >= 0 ? ref : nbest > 0 && best[0] >= 0 ? best[0] : chosen[0];
-    if (cu->cases[b].law != ISW_LAW_CONST) /* bars are for the constant law: the first such */
-        for (size_t i = 0; i < cu->ncases; i++)
-            if (cu->cases[i].law == ISW_LAW_CONST) {
-                b = (long)i;
-                break;
-            }
+    isw_law dlaw = isw_iso_default().law;
+    for (size_t i = 0; i < cu->ncases && cu->cases[b].law != dlaw; i++)
+        if (cu->cases[i].law == dlaw) b = (long)i;
     *bars = b;
-    return cu->cases[b].law == ISW_LAW_CONST;
+    return 1;
 }
 
 static void html_text(FILE *fp, const char *s)
@@ -159,11 +170,7 @@ static void shq(FILE *fp, const char *s)
  * it as --KEY): those that enter the law, but h0 (the chart's axis, over h0/h1) and the mass. */
 static int bars_param(int i, int l)
 {
-    if (i == ISW_ISO_mass_t || i == ISW_ISO_h0_m) return 0;
-    if (i == ISW_ISO_mu0) return isw_law_uses_mu0(l);
-    for (int k = 0; k < ISW_NLAWS; k++)
-        if (i == isw_iso_param_find(isw_law_param(k))) return k == l;
-    return 1;
+    return i != ISW_ISO_mass_t && i != ISW_ISO_h0_m && law_param(i, l);
 }
 
 /* One plots.txt line's output file: " --out 'DIR/NAME'\n". */
@@ -189,11 +196,11 @@ static void plot_lines(FILE *pf, const isw_cube *cu, const isw_report *r, const 
     for (int i = 0; i < r->nchosen; i++)
         fprintf(pf, "%s%ld", i ? "," : "", r->chosen[i]);
     plot_out(pf, r, "fragility.png");
-    if (r->have_bars) { /* the tool's options: the constant law's parameters but h0 */
+    if (r->have_bars) { /* the tool's options: the case's law and its parameters but h0 */
         const isw_iso *bp = &cu->cases[r->barcase];
         fprintf(pf, "bars ");
         shq(pf, r->cube_path);
-        fprintf(pf, " --pga %.17g", r->pga);
+        fprintf(pf, " --pga %.17g --law %s", r->pga, isw_law_key(bp->law));
         for (int i = 0; i < ISW_NISO_PARAMS; i++)
             if (bars_param(i, bp->law))
                 fprintf(pf, " --%s %.17g", isw_iso_param_key(i), isw_iso_param_get(bp, i));
