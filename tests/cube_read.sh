@@ -28,9 +28,13 @@ for p, u in [("mass", "t"), ("C", "kN s/m"), ("K", "kN/m"), ("h1", "m"), ("h0", 
     d = f["cases/" + p]
     assert d.shape == (nc,), p
     assert d.attrs["units"] == u, (p, d.attrs["units"])
-assert set(np.unique(f["cases/law"][:])) <= {0, 1}
 law = f["cases/law"]                                  # an enumeration, CF style
-assert list(law.attrs["flag_values"]) == [0, 1] and law.attrs["flag_meanings"] == "const variable"
+keys = law.attrs["flag_meanings"].split()             # laws are appended, never reordered
+assert keys[:2] == ["const", "variable"] and list(law.attrs["flag_values"]) == list(range(len(keys)))
+assert set(np.unique(law[:])) <= set(range(len(keys)))
+for p in ("mu0", "r", "vd"):                          # the laws each friction parameter enters
+    assert set(f["cases/" + p].attrs["friction_laws"].split()) <= set(keys), p
+assert "friction_laws" not in f["cases/K"].attrs
 assert f["cases/grid"].shape == (nc,)
 for p in ["name", "scale", "dt", "npts", "source", "hash"]:
     assert f["records/" + p].shape == (nr,), p

@@ -50,12 +50,24 @@ static void test_names(void)
     for (int l = 0; l < ISW_NLAWS; l++) {
         CHECK(isw_law_parse(isw_law_key(l)) == l);
         CHECK(isw_law_name(l) && isw_law_param(l));
-        for (int o = 0; o < l; o++) {
+        /* Keys differ; parameters may be shared (the CLI and the grids take the first law of a
+         * shared parameter, or the named one). */
+        for (int o = 0; o < l; o++)
             CHECK(strcmp(isw_law_key(l), isw_law_key(o)) != 0);
-            CHECK(strcmp(isw_law_param(l), isw_law_param(o)) != 0);
-        }
+        /* The parameter list: the law's own parameter, mu0 as the row says, nothing else. */
+        int own = isw_law_param_index(l);
+        CHECK(own >= 0 && strcmp(isw_iso_param_key(own), isw_law_param(l)) == 0);
+        CHECK(isw_law_owns(own) && !isw_law_owns(ISW_ISO_mu0));
+        for (int i = 0; i < ISW_NISO_PARAMS; i++)
+            CHECK(isw_law_uses(l, i) == (i == own || (i == ISW_ISO_mu0 && isw_law_uses_mu0(l))));
     }
     CHECK(isw_law_parse("nonsense") == -1 && isw_law_key(ISW_NLAWS) == NULL);
+    CHECK(isw_law_param_index(ISW_NLAWS) == -1 && !isw_law_uses(ISW_NLAWS, 0) && !isw_law_owns(-1));
+    char keys[128], want[128] = "";
+    for (int l = 0; l < ISW_NLAWS; l++)
+        snprintf(want + strlen(want), sizeof want - strlen(want), "%s%s", l ? "|" : "",
+                 isw_law_key(l));
+    CHECK(strcmp(isw_law_keys("|", keys, sizeof keys), want) == 0);
 }
 
 static char *slurp_cmd(const char *cmd)

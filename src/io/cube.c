@@ -155,8 +155,8 @@ static const cube_row rows[] = {
     ROW("measure", NULL, T_STR, R_SCALE | R_LABEL, -1, NOFF, NULL,
         "response measure: peak |a_s|, peak |x|, residual x", 1, AX_MEASURE),
     ROW("damage_state", NULL, T_STR, R_SCALE | R_LABEL, -1, NOFF, NULL, "damage state", 1, AX_DS),
-    ROW("cases/law", "law", T_I8, R_LAWS, LAW_PARAM, NOFF, NULL,
-        "friction law: 0 constant increment (eq. 6), 1 variable (eqs. 8-9)", 1, AX_CASE),
+    ROW("cases/law", "law", T_I8, R_LAWS, LAW_PARAM, NOFF, NULL, "friction law", 1,
+        AX_CASE), /* long_name: + each law's value and name (law_flags) */
     ROW("cases/grid", "grid", T_STR, R_OPT, -1, FLD(case_grid), NULL,
         "job grid the case comes from", 1, AX_CASE),
     ROW("records/name", "record_name", T_STR, 0, -1, FLD(record_name), NULL, "record name", 1,
@@ -337,24 +337,29 @@ static void coords_of(const cube_row *w, char *buf, size_t len)
     }
 }
 
-/* CF's form of an enumeration: flag_values 0..n-1 and their keys in flag_meanings. */
-static int law_flags(hid_t d)
+/* CF's form of an enumeration: flag_values 0..n-1 and their keys in flag_meanings; long_name
+ * the row's followed by each value and law name ("friction law: 0 constant increment, eq. 6;
+ * 1 ..."). */
+static int law_flags(hid_t d, const char *long_name)
 {
     int8_t v[ISW_NLAWS];
-    char keys[256];
-    size_t k = 0;
+    char keys[256], name[512];
+    size_t k = 0, m = (size_t)snprintf(name, sizeof name, "%s:", long_name);
     for (int l = 0; l < ISW_NLAWS; l++) {
         v[l] = (int8_t)l;
         k += (size_t)snprintf(keys + k, k < sizeof keys ? sizeof keys - k : 0, "%s%s", l ? " " : "",
                               isw_law_key(l));
+        m += (size_t)snprintf(name + m, m < sizeof name ? sizeof name - m : 0, "%s %d %s",
+                              l ? ";" : "", l, isw_law_name(l));
     }
+    if (m >= sizeof name) return -1;
     hsize_t n = ISW_NLAWS;
     hid_t sp = H5Screate_simple(1, &n, NULL);
     hid_t a = H5Acreate2(d, "flag_values", H5T_STD_I8LE, sp, H5P_DEFAULT, H5P_DEFAULT);
     int rc = a < 0 || H5Awrite(a, H5T_NATIVE_INT8, v) < 0 || k >= sizeof keys ? -1 : 0;
     if (a >= 0) H5Aclose(a);
     H5Sclose(sp);
-    return rc | attr_str(d, "flag_meanings", keys);
+    return rc | attr_str(d, "flag_meanings", keys) | attr_str(d, "long_name", name);
 }
 
 /* A friction parameter (mu0, a law's own parameter): attribute friction_laws, the keys of the
@@ -389,9 +394,11 @@ static int write_attrs(writer *wr, const cube_row *w, hid_t d)
                                   isw_measure_unit(m));
         rc |= attr_str(d, "measure_units", buf);
     }
-    if (w->flags & R_LAWS) rc |= law_flags(d);
+    if (w->flags & R_LAWS)
+        rc |= law_flags(d, w->long_name);
+    else
+        rc |= attr_str(d, "long_name", w->long_name);
     if (w->param >= 0 && w->param < ISW_NISO_PARAMS) rc |= param_laws(d, w->param);
-    rc |= attr_str(d, "long_name", w->long_name);
     if (w->flags & R_NREC) rc |= attr_long(d, "nrecords", (long)wr->n[AX_RECORD]);
     if (w->flags & R_SCALE) return rc | (H5DSset_scale(d, axis_name[w->axes[0]]) < 0);
     for (int i = 0; i < w->rank && !rc; i++)
