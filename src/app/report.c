@@ -90,9 +90,9 @@ static int law_param(int i, int l)
     return (i != ISW_ISO_mu0 && !isw_law_owns(i)) || isw_law_uses(l, i);
 }
 
-/* The paper's reference case is the default case (isw_iso_default: Figures 4(d)-6(d)) but its
- * mass: its law, and the same value of every parameter but the mass and those its law does not
- * use (a law's own parameter that enters another law may be anything). */
+/* The paper's reference case is the default case (isw_iso_default: Figures 4(d)-6(d)) of any
+ * mass: its law, and its value of every other parameter that enters that law or every law (the
+ * parameters of the other laws only may be anything). */
 static int is_reference(const isw_iso *c, const isw_iso *d)
 {
     if (c->law != d->law) return 0;
