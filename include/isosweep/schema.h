@@ -126,7 +126,5 @@ char *isw_law_keys(const char *sep, char *buf, size_t len);
 double isw_law_param_value(const struct isw_iso *p);
 /* Key or alias, case-insensitive -> the law; -1 when s names none. */
 int isw_law_parse(const char *s);
-/* The laws' keys joined by sep ("const|variable") into buf[len], for messages; buf. */
-char *isw_law_keys(const char *sep, char *buf, size_t len);
 
 #endif

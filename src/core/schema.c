@@ -209,18 +209,6 @@ int isw_law_owns(int i)
     return 0;
 }
 
-char *isw_law_keys(const char *sep, char *buf, size_t len)
-{
-    size_t n = 0;
-    if (len) buf[0] = '\0';
-    for (int l = 0; l < ISW_NLAWS && n < len; l++) {
-        int w = snprintf(buf + n, len - n, "%s%s", l ? sep : "", laws[l].key);
-        if (w < 0) break;
-        n += (size_t)w;
-    }
-    return buf;
-}
-
 double isw_law_param_value(const isw_iso *p)
 {
 #define ISW_X_(id, key, alias, name, field, ...)                                                   \
