@@ -111,24 +111,23 @@ void isw_synth_free_suite(isw_record **recs, size_t n)
 
 /* ---- the generator -------------------------------------------------------------------- */
 
-#define CTRL_LO_S 0.05 /* control periods reach down to here (high frequencies follow) */
-#define CTRL_HI_S 15.0 /* and up to here; longer periods are tapered out to 0 at 2 x 15 s */
-#define LONG_N 30      /* periods of the long band check */
-#define MAX_ATTEMPTS 12
+#define CTRL_LO_S 0.05  /* control periods reach down to here (high frequencies follow) */
+#define CTRL_HI_S 15.0  /* and up to here; longer periods are tapered out to 0 at 2 x 15 s */
+#define LONG_N 30       /* periods of the long band check */
+#define MAX_ATTEMPTS 12 /* noise streams tried per record before giving up */
 /* Wavelet refinement covers 4 s to the long band's end (10 s): there the frequency-domain
  * correction leaves a +-20 % period-to-period scatter (few cycles of response in a 40 s
  * record), which the wavelets bring to a few %. Below 4 s they would fight the
  * frequency-domain match (neighbouring wavelets nearly collinear), so they stay out. */
 #define WAVELET_MIN_S 4.0
-#define WAVELET_LAMBDA                                                                             \
-    0.1 /* Tikhonov weight, relative to the mean |C_ii| */ /* noise streams tried per record       \
-                                                              before giving up */
+#define WAVELET_LAMBDA 0.1 /* Tikhonov weight, relative to the mean |C_ii| */
 
 typedef struct gen {
     const isw_synth_opts *o;
     size_t made;           /* records generated so far, regenerations included (for the progress) */
     const isw_target *tgt; /* borrowed */
     size_t nfft, nbin, nctrl, kband; /* the band grid is ctrl_p[kband .. kband + nper - 1] */
+    size_t nlong;                    /* periods of the long band check (0: none) */
     double *s;                       /* [nfft] work signal (fftw_malloc) */
     fftw_complex *spec;              /* [nbin] */
     fftw_plan fwd, inv;
@@ -330,34 +329,38 @@ static isw_status target_on(const isw_target *tgt, const double *p, size_t n, in
     return ISW_OK;
 }
 
-static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts *o, isw_err *err)
+/* The FFT and control-grid sizes from the options. Zero padding to 4x the record (a power of
+ * two): the correction's spread does not wrap, and the frequency resolution 1/(4 duration)
+ * gives 6-10 s periods ~10 bins. The control grid is the band's log grid (step *lq in log
+ * period) extended at the same spacing to 0.05-15 s, so every check period is also a control
+ * period. */
+static isw_status gen_sizes(gen *g, double *lq, isw_err *err)
 {
-    memset(g, 0, sizeof *g);
-    g->o = o;
-    g->tgt = tgt;
-    g->psa = isw_psa_opts_default();
-    g->psa.zeta = o->zeta;
-    g->psa.peak = o->peak;
-    /* Zero padding to 4x the record (a power of two): the correction's spread does not wrap,
-     * and the frequency resolution 1/(4 duration) gives 6-10 s periods ~10 bins. */
+    const isw_synth_opts *o = g->o;
     size_t nfft = 1;
     while (nfft < 4 * o->npts)
         nfft <<= 1;
     g->nfft = nfft;
     g->nbin = nfft / 2 + 1;
-    /* The control grid is the band's log grid extended at the same spacing to 0.05-15 s, so
-     * every check period is also a control period. */
-    double lq = log(o->band_hi_s / o->band_lo_s) / (double)(o->nper - 1);
-    size_t klo = o->band_lo_s > CTRL_LO_S ? (size_t)ceil(log(o->band_lo_s / CTRL_LO_S) / lq) : 0;
-    size_t khi = o->band_hi_s < CTRL_HI_S ? (size_t)ceil(log(CTRL_HI_S / o->band_hi_s) / lq) : 0;
+    double q = log(o->band_hi_s / o->band_lo_s) / (double)(o->nper - 1);
+    size_t klo = o->band_lo_s > CTRL_LO_S ? (size_t)ceil(log(o->band_lo_s / CTRL_LO_S) / q) : 0;
+    size_t khi = o->band_hi_s < CTRL_HI_S ? (size_t)ceil(log(CTRL_HI_S / o->band_hi_s) / q) : 0;
     if (klo + khi > 5000)
         return isw_err_set(err, ISW_ERR_RANGE, "synth: band grid too coarse or too fine");
+    *lq = q;
     g->kband = klo;
     g->nctrl = klo + o->nper + khi;
-    size_t n = o->npts, count = o->count, nc = g->nctrl;
-    size_t nlong = o->long_hi_s > 0.0 ? LONG_N : 0;
+    g->nlong = o->long_hi_s > 0.0 ? LONG_N : 0;
     g->nchk = o->check_n;
     g->nb = o->nper + g->nchk;
+    return ISW_OK;
+}
+
+/* The record-sized and grid-sized buffers (sizes from gen_sizes) and the two FFTW plans. */
+static isw_status gen_alloc(gen *g, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
+    size_t n = o->npts, count = o->count, nc = g->nctrl, nlong = g->nlong, nfft = g->nfft;
     g->s = fftw_malloc(nfft * sizeof(double));
     g->spec = fftw_malloc(g->nbin * sizeof(fftw_complex));
     g->x = isw_alloc(n * sizeof(double));
@@ -393,7 +396,16 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
     g->inv = fftw_plan_dft_c2r_1d((int)nfft, g->spec, g->s, flags | FFTW_DESTROY_INPUT);
     if (!g->fwd || !g->inv)
         return isw_err_set(err, ISW_ERR_NOMEM, "synth: FFTW could not plan size %zu", nfft);
+    return ISW_OK;
+}
 
+/* The control, band and long-band periods (lq: the control grid's log step) and the target on
+ * each; fails when the target is undefined where it must be matched or checked. */
+static isw_status gen_targets(gen *g, double lq, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
+    const isw_target *tgt = g->tgt;
+    size_t nc = g->nctrl, klo = g->kband, nlong = g->nlong;
     for (size_t j = 0; j < nc; j++)
         g->ctrl_p[j] = o->band_lo_s * exp(((double)j - (double)klo) * lq);
     isw_periods_fill(o->band_lo_s, o->band_hi_s, o->nper, 1, g->ctrl_p + klo); /* exact ends */
@@ -408,9 +420,17 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
         isw_periods_fill(o->long_lo_s, o->long_hi_s, nlong, 1, g->long_p);
         st = target_on(tgt, g->long_p, nlong, 0, g->long_t, err);
     }
-    if (st != ISW_OK) return st;
+    return st;
+}
 
-    double duration = (double)nfft * o->dt_s;
+/* Per FFT bin: the control period below the bin's period and the log-period interpolation
+ * weight to the next, the cosine taper beyond the last control period (0 from twice it) and
+ * the low-cut's gain, so a correction is one pass over the bins. */
+static void gen_bins(gen *g)
+{
+    const isw_synth_opts *o = g->o;
+    size_t nc = g->nctrl;
+    double duration = (double)g->nfft * o->dt_s;
     double p0 = g->ctrl_p[0], plast = g->ctrl_p[nc - 1];
     g->bin_lo[0] = 0;
     g->bin_w[0] = 0.0;
@@ -440,9 +460,17 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
             g->bin_lc[k] = 1.0 / (1.0 + pow(o->lowcut_hz * duration / (double)k, 8.0));
     }
     if (g->bin_lc) g->bin_lc[0] = 0.0;
-    /* wavelet periods: the band and the long band (to 10 s) */
+}
+
+/* The wavelet periods (control periods from WAVELET_MIN_S to the end of the band or the long
+ * band, whichever is longer), the refinement's buffers, and each wavelet oscillator's response
+ * to a unit hat at node 1, from which refine builds its matrix. */
+static isw_status gen_wavelets(gen *g, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
+    size_t n = o->npts, nc = g->nctrl;
     double whi_s = o->long_hi_s > o->band_hi_s ? o->long_hi_s : o->band_hi_s;
-    size_t ws = klo;
+    size_t ws = g->kband;
     while (ws < nc && g->ctrl_p[ws] < WAVELET_MIN_S)
         ws++;
     size_t wm = 0;
@@ -468,11 +496,31 @@ static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts 
     hat[1] = 1.0;
     double *vtmp = g->wav; /* scratch for velocities */
     for (size_t i = 0; i < wm; i++) {
-        st = isw_sdof_response(hat, n, o->dt_s, g->ctrl_p[ws + i], o->zeta, g->imp + i * n, vtmp,
-                               err);
+        isw_status st = isw_sdof_response(hat, n, o->dt_s, g->ctrl_p[ws + i], o->zeta,
+                                          g->imp + i * n, vtmp, err);
         if (st != ISW_OK) return st;
     }
     return ISW_OK;
+}
+
+/* The generator for target tgt and options o (both borrowed, they must outlive g): grids,
+ * targets, FFT plans and wavelet responses. On failure g holds what was allocated so far,
+ * which gen_free releases. */
+static isw_status gen_setup(gen *g, const isw_target *tgt, const isw_synth_opts *o, isw_err *err)
+{
+    memset(g, 0, sizeof *g);
+    g->o = o;
+    g->tgt = tgt;
+    g->psa = isw_psa_opts_default();
+    g->psa.zeta = o->zeta;
+    g->psa.peak = o->peak;
+    double lq = 0.0;
+    isw_status st = gen_sizes(g, &lq, err);
+    if (st == ISW_OK) st = gen_alloc(g, err);
+    if (st == ISW_OK) st = gen_targets(g, lq, err);
+    if (st != ISW_OK) return st;
+    gen_bins(g);
+    return gen_wavelets(g, err);
 }
 
 /* Envelope of the initial noise: quadratic rise to t1, plateau to t2, exp(-c (t - t2))
@@ -542,12 +590,11 @@ static int solve(double *a, double *b, size_t n)
     return 0;
 }
 
-/* Time-domain refinement (Al Atik & Abrahamson 2010, improved tapered cosine wavelets): for
- * each wavelet period, the oscillator's peak time t_i; a wavelet per period placed so that
- * its own oscillator peaks at t_i; the amplitudes solve C b = target - peak at those times
- * (C_ij: response of oscillator i at t_i to wavelet j, from its impulse response). Fixes
- * the period-to-period scatter that a frequency-domain correction cannot reach. */
-static isw_status refine(gen *g, isw_err *err)
+/* For each wavelet i: the peak node of its oscillator's response to g->x (g->kpk), the misfit
+ * there against the target (g->dlt, displacement units) and the wavelet's shape and support
+ * (g->wav, g->wlo, g->whi), centred dtj before the peak so that oscillator i itself peaks at
+ * that node. */
+static isw_status place_wavelets(gen *g, isw_err *err)
 {
     const isw_synth_opts *o = g->o;
     size_t n = o->npts, wm = g->wm, kb = g->ws;
@@ -588,6 +635,14 @@ static isw_status refine(gen *g, isw_err *err)
             wv[q] = cos(wp * tt) * exp(-(tt / gam) * (tt / gam)) * g->win[q];
         }
     }
+    return ISW_OK;
+}
+
+/* The wavelet amplitudes' system from the placed wavelets: C (g->cm), then the regularised
+ * normal equations, matrix into g->nrm and right-hand side C' d into g->amp, for solve. */
+static void wavelet_system(gen *g)
+{
+    size_t n = g->o->npts, wm = g->wm;
     /* C_ij = sum_q imp_i(k_i - q) wav_j(q), q <= k_i (the response is causal) */
     for (size_t i = 0; i < wm; i++) {
         const double *h = g->imp + i * n;
@@ -623,7 +678,20 @@ static isw_status refine(gen *g, isw_err *err)
             A[i * wm + j] = sum + (i == j ? lam2 : 0.0);
         }
     }
-    if (solve(A, g->amp, wm) != 0) return ISW_OK; /* degenerate: leave the record as it is */
+}
+
+/* Time-domain refinement (Al Atik & Abrahamson 2010, improved tapered cosine wavelets): for
+ * each wavelet period, the oscillator's peak time t_i; a wavelet per period placed so that
+ * its own oscillator peaks at t_i; the amplitudes solve C b = target - peak at those times
+ * (C_ij: response of oscillator i at t_i to wavelet j, from its impulse response). Fixes
+ * the period-to-period scatter that a frequency-domain correction cannot reach. */
+static isw_status refine(gen *g, isw_err *err)
+{
+    size_t n = g->o->npts, wm = g->wm;
+    isw_status st = place_wavelets(g, err);
+    if (st != ISW_OK) return st;
+    wavelet_system(g);
+    if (solve(g->nrm, g->amp, wm) != 0) return ISW_OK; /* degenerate: leave the record as it is */
     for (size_t j = 0; j < wm; j++) {
         const double *wv = g->wav + j * n;
         double a = g->amp[j];
@@ -782,7 +850,7 @@ static isw_status make_one(gen *g, size_t i, unsigned att0, unsigned *att_used, 
                            isw_record **slot, isw_synth_report *rep, isw_err *err)
 {
     const isw_synth_opts *o = g->o;
-    size_t nlong = o->long_hi_s > 0.0 ? LONG_N : 0;
+    size_t nlong = g->nlong;
     double t1 = 0, strong = 0, c = 0, dev = INFINITY;
     unsigned att = att0;
     for (; att < att0 + MAX_ATTEMPTS; att++) {
@@ -831,12 +899,9 @@ static isw_status make_one(gen *g, size_t i, unsigned att0, unsigned *att_used, 
     return ISW_OK;
 }
 
-isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
-                           isw_record ***recs_out, isw_synth_report **rep_out, isw_err *err)
+/* The options' ranges, checked before anything is allocated. */
+static isw_status check_opts(const isw_synth_opts *o, isw_err *err)
 {
-    *recs_out = NULL;
-    if (rep_out) *rep_out = NULL;
-    const isw_synth_opts *o = opts;
     if (o->count < 1 || o->count > 9999)
         return isw_err_set(err, ISW_ERR_RANGE, "synth: count %zu must be in [1, 9999]", o->count);
     if (!(o->dt_s > 0.0 && o->dt_s <= 0.05) || o->npts < 256 || o->npts > ((size_t)1 << 22))
@@ -861,53 +926,48 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
     if (duration < 20.0)
         return isw_err_set(err, ISW_ERR_RANGE, "synth: records of %g s are too short (>= 20 s)",
                            duration);
+    return ISW_OK;
+}
 
-    gen g;
-    isw_record **recs = NULL;
-    isw_synth_report *rep = NULL;
-    isw_status st = gen_setup(&g, tgt, o, err);
-    size_t nlong = o->long_hi_s > 0.0 ? LONG_N : 0;
-    if (st != ISW_OK) goto done;
-    recs = isw_calloc(o->count, sizeof *recs);
-    rep = isw_calloc(1, sizeof *rep);
-    if (rep) {
-        rep->count = o->count;
-        rep->worst_pct = isw_alloc(o->count * sizeof(double));
-        rep->long_worst_pct = isw_alloc(o->count * sizeof(double));
-        rep->dip_pct = isw_alloc(o->count * sizeof(double));
-        rep->pga_g = isw_alloc(o->count * sizeof(double));
-        rep->end_vel_mps = isw_alloc(o->count * sizeof(double));
-        rep->end_disp_m = isw_alloc(o->count * sizeof(double));
-        rep->t_rise_s = isw_alloc(o->count * sizeof(double));
-        rep->t_strong_s = isw_alloc(o->count * sizeof(double));
-        rep->decay_per_s = isw_alloc(o->count * sizeof(double));
-    }
-    if (!recs || !rep || !rep->worst_pct || !rep->long_worst_pct || !rep->dip_pct || !rep->pga_g ||
+/* A report for count records with every per-record array allocated; NULL when out of memory. */
+static isw_synth_report *report_new(size_t count)
+{
+    isw_synth_report *rep = isw_calloc(1, sizeof *rep);
+    if (!rep) return NULL;
+    rep->count = count;
+    rep->worst_pct = isw_alloc(count * sizeof(double));
+    rep->long_worst_pct = isw_alloc(count * sizeof(double));
+    rep->dip_pct = isw_alloc(count * sizeof(double));
+    rep->pga_g = isw_alloc(count * sizeof(double));
+    rep->end_vel_mps = isw_alloc(count * sizeof(double));
+    rep->end_disp_m = isw_alloc(count * sizeof(double));
+    rep->t_rise_s = isw_alloc(count * sizeof(double));
+    rep->t_strong_s = isw_alloc(count * sizeof(double));
+    rep->decay_per_s = isw_alloc(count * sizeof(double));
+    if (!rep->worst_pct || !rep->long_worst_pct || !rep->dip_pct || !rep->pga_g ||
         !rep->end_vel_mps || !rep->end_disp_m || !rep->t_rise_s || !rep->t_strong_s ||
         !rep->decay_per_s) {
-        st = isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
-        goto done;
+        isw_synth_report_free(rep);
+        return NULL;
     }
-    int width = o->count >= 1000 ? 4 : o->count >= 100 ? 3 : 2;
-    unsigned *att = isw_calloc(o->count, sizeof *att);
-    if (!att) {
-        st = isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
-        goto done;
-    }
-    for (size_t i = 0; i < o->count; i++) {
-        st = make_one(&g, i, 0, &att[i], width, &recs[i], rep, err);
-        if (st != ISW_OK) goto done_att;
-    }
-    /* The suite mean: while it is outside its tolerance, the record that pushes hardest in
-     * the direction of the mean's worst deviation is regenerated from its next stream. */
+    return rep;
+}
+
+/* The suite mean: while it is outside its tolerance (at most 2 x count times), the record that
+ * pushes hardest in the direction of the mean's worst deviation is regenerated from its next
+ * stream (att[i]: the stream record i was made from). */
+static isw_status fit_mean(gen *g, unsigned *att, int width, isw_record **recs,
+                           isw_synth_report *rep, isw_err *err)
+{
+    const isw_synth_opts *o = g->o;
     for (size_t k = 0; k < 2 * o->count; k++) {
         size_t jw = 0;
         double worst = 0.0, sgn = 1.0;
-        for (size_t j = 0; j < g.nb; j++) {
+        for (size_t j = 0; j < g->nb; j++) {
             double m = 0.0;
             for (size_t i = 0; i < o->count; i++)
-                m += g.band_psa[i * g.nb + j];
-            double d = m / (double)o->count / g.band_t[j] - 1.0;
+                m += g->band_psa[i * g->nb + j];
+            double d = m / (double)o->count / g->band_t[j] - 1.0;
             if (fabs(d) > worst) {
                 worst = fabs(d);
                 jw = j;
@@ -918,15 +978,23 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
         size_t iw = 0;
         double push = -INFINITY;
         for (size_t i = 0; i < o->count; i++) {
-            double q = sgn * (g.band_psa[i * g.nb + jw] / g.band_t[jw] - 1.0);
+            double q = sgn * (g->band_psa[i * g->nb + jw] / g->band_t[jw] - 1.0);
             if (q > push) {
                 push = q;
                 iw = i;
             }
         }
-        st = make_one(&g, iw, att[iw] + 1, &att[iw], width, &recs[iw], rep, err);
-        if (st != ISW_OK) goto done_att;
+        isw_status st = make_one(g, iw, att[iw] + 1, &att[iw], width, &recs[iw], rep, err);
+        if (st != ISW_OK) return st;
     }
+    return ISW_OK;
+}
+
+/* The suite's summary entries of rep, from its per-record entries and the final spectra. */
+static void summarize(const gen *g, isw_synth_report *rep)
+{
+    const isw_synth_opts *o = g->o;
+    size_t nlong = g->nlong;
     rep->record_worst_pct = 0.0;
     rep->record_dip_pct = 0.0;
     rep->long_record_worst_pct = nlong ? 0.0 : NAN;
@@ -940,30 +1008,66 @@ isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
                 l > rep->long_record_worst_pct ? l : rep->long_record_worst_pct;
         }
     }
-    mean_dev(g.band_psa, o->count, g.nb, g.band_t, &rep->mean_worst_pct, &rep->mean_avg_pct);
+    mean_dev(g->band_psa, o->count, g->nb, g->band_t, &rep->mean_worst_pct, &rep->mean_avg_pct);
     if (nlong)
-        mean_dev(g.long_psa, o->count, nlong, g.long_t, &rep->long_mean_worst_pct,
+        mean_dev(g->long_psa, o->count, nlong, g->long_t, &rep->long_mean_worst_pct,
                  &rep->long_mean_avg_pct);
     else
         rep->long_mean_worst_pct = rep->long_mean_avg_pct = NAN;
+}
+
+/* The suite fails when a record is outside the band tolerance (the first one is named) or,
+ * failing that, when the suite mean is outside its own. */
+static isw_status check_tol(const isw_synth_opts *o, isw_record *const *recs,
+                            const isw_synth_report *rep, isw_err *err)
+{
     for (size_t i = 0; i < o->count; i++)
-        if (rep->worst_pct[i] > 100.0 * o->tol_record) {
-            st = isw_err_set(err, ISW_ERR_RANGE,
-                             "synth: %s deviates %.1f %% from the target over %g-%g s (tolerance "
-                             "%g %%) after %u passes",
-                             recs[i]->name, rep->worst_pct[i], o->band_lo_s, o->band_hi_s,
-                             100.0 * o->tol_record, o->passes);
-            goto done_att;
-        }
-    if (rep->mean_worst_pct > 100.0 * o->tol_mean) {
-        st = isw_err_set(err, ISW_ERR_RANGE,
-                         "synth: the suite mean deviates %.1f %% from the target (tolerance %g %%)",
-                         rep->mean_worst_pct, 100.0 * o->tol_mean);
-        goto done_att;
+        if (rep->worst_pct[i] > 100.0 * o->tol_record)
+            return isw_err_set(err, ISW_ERR_RANGE,
+                               "synth: %s deviates %.1f %% from the target over %g-%g s "
+                               "(tolerance %g %%) after %u passes",
+                               recs[i]->name, rep->worst_pct[i], o->band_lo_s, o->band_hi_s,
+                               100.0 * o->tol_record, o->passes);
+    if (rep->mean_worst_pct > 100.0 * o->tol_mean)
+        return isw_err_set(
+            err, ISW_ERR_RANGE,
+            "synth: the suite mean deviates %.1f %% from the target (tolerance %g %%)",
+            rep->mean_worst_pct, 100.0 * o->tol_mean);
+    return ISW_OK;
+}
+
+isw_status isw_synth_suite(const isw_target *tgt, const isw_synth_opts *opts,
+                           isw_record ***recs_out, isw_synth_report **rep_out, isw_err *err)
+{
+    *recs_out = NULL;
+    if (rep_out) *rep_out = NULL;
+    const isw_synth_opts *o = opts;
+    isw_status st = check_opts(o, err);
+    if (st != ISW_OK) return st;
+
+    gen g;
+    isw_record **recs = NULL;
+    isw_synth_report *rep = NULL;
+    unsigned *att = NULL;
+    st = gen_setup(&g, tgt, o, err);
+    if (st != ISW_OK) goto done;
+    recs = isw_calloc(o->count, sizeof *recs);
+    rep = report_new(o->count);
+    att = isw_calloc(o->count, sizeof *att);
+    if (!recs || !rep || !att) {
+        st = isw_err_set(err, ISW_ERR_NOMEM, "synth: out of memory");
+        goto done;
     }
-done_att:
-    isw_free(att);
+    int width = o->count >= 1000 ? 4 : o->count >= 100 ? 3 : 2;
+    for (size_t i = 0; i < o->count && st == ISW_OK; i++)
+        st = make_one(&g, i, 0, &att[i], width, &recs[i], rep, err);
+    if (st == ISW_OK) st = fit_mean(&g, att, width, recs, rep, err);
+    if (st == ISW_OK) {
+        summarize(&g, rep);
+        st = check_tol(o, recs, rep, err);
+    }
 done:
+    isw_free(att);
     gen_free(&g);
     if (st == ISW_OK) {
         *recs_out = recs;
