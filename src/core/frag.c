@@ -261,16 +261,11 @@ static void set_nan(isw_frag *out)
     out->iterations = 0;
 }
 
-isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stride, size_t nlevels,
-                        uint32_t n_records, isw_frag *out, isw_err *err)
+/* The levels must be positive, finite and increasing, and no level may count more exceedances
+ * than records: the first violation is the error. */
+static isw_status check_levels(const double *x_g, const uint32_t *n_exceed, size_t stride,
+                               size_t nlevels, uint32_t n_records, isw_err *err)
 {
-    ISW_ASSERT(out && stride >= 1);
-    set_nan(out);
-    pthread_once(&gsl_once, gsl_quiet);
-    if (nlevels == 0 || n_records == 0) {
-        out->flags = ISW_FRAG_NODATA;
-        return ISW_OK;
-    }
     for (size_t l = 0; l < nlevels; l++) {
         if (!(x_g[l] > 0) || !isfinite(x_g[l]))
             return isw_err_set(err, ISW_ERR_RANGE, "fragility: level %zu is %g g (must be > 0)", l,
@@ -284,100 +279,132 @@ isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stri
                                "fragility: level %zu: %u exceedances of %u records", l,
                                n_exceed[l * stride], n_records);
     }
-    double lx_buf[256];
-    if (nlevels <= 256)
-        for (size_t l = 0; l < nlevels; l++)
-            lx_buf[l] = log(x_g[l]);
-    series s = {x_g,
-                nlevels <= 256 ? lx_buf : NULL,
-                n_exceed,
-                stride,
-                nlevels,
-                (double)n_records,
-                1.0 / ((double)n_records * (double)nlevels),
-                0,
-                0,
-                0,
-                0,
-                0,
-                0};
+    return ISW_OK;
+}
 
-    /* Separation: xa the highest level with a non-exceedance, xb the lowest with an
-     * exceedance (and the mirror pair for a falling curve). */
+/* Data without a likelihood optimum, found before any fit: no exceedance anywhere, every
+ * record at every level, a step (xa, the highest level with a non-exceedance, at or below xb,
+ * the lowest with an exceedance) or its mirror, a falling curve. Those get their flags and
+ * values in *out and return 1. Otherwise returns 0; *flags then holds ISW_FRAG_NONMONO when
+ * the counts fall somewhere. */
+static int separated(const series *s, uint32_t n_records, isw_frag *out, unsigned *flags)
+{
     double xa = -INFINITY, xb = INFINITY, xlo_non = INFINITY, xhi_exc = -INFINITY;
-    unsigned flags = 0;
-    for (size_t l = 0; l < nlevels; l++) {
-        uint32_t k = n_exceed[l * stride];
+    *flags = 0;
+    for (size_t l = 0; l < s->n_lev; l++) {
+        uint32_t k = s->k[l * s->stride];
         if (k < n_records) {
-            xa = x_g[l] > xa ? x_g[l] : xa;
-            xlo_non = x_g[l] < xlo_non ? x_g[l] : xlo_non;
+            xa = s->x_g[l] > xa ? s->x_g[l] : xa;
+            xlo_non = s->x_g[l] < xlo_non ? s->x_g[l] : xlo_non;
         }
         if (k > 0) {
-            xb = x_g[l] < xb ? x_g[l] : xb;
-            xhi_exc = x_g[l] > xhi_exc ? x_g[l] : xhi_exc;
+            xb = s->x_g[l] < xb ? s->x_g[l] : xb;
+            xhi_exc = s->x_g[l] > xhi_exc ? s->x_g[l] : xhi_exc;
         }
-        if (l > 0 && k < n_exceed[(l - 1) * stride]) flags |= ISW_FRAG_NONMONO;
+        if (l > 0 && k < s->k[(l - 1) * s->stride]) *flags |= ISW_FRAG_NONMONO;
     }
     if (isinf(xb)) { /* no exceedance anywhere */
         out->flags = ISW_FRAG_NEVER;
         out->loglik = 0;
-        return ISW_OK;
+        return 1;
     }
     if (isinf(xa)) { /* every record at every level */
         out->flags = ISW_FRAG_ALWAYS;
         out->loglik = 0;
-        return ISW_OK;
+        return 1;
     }
     if (xa <= xb) {
-        out->flags = flags | ISW_FRAG_STEP;
+        out->flags = *flags | ISW_FRAG_STEP;
         out->theta_g = xa < xb ? sqrt(xa * xb) : xa;
-        out->loglik = saturated(&s);
-        return ISW_OK;
+        out->loglik = saturated(s);
+        return 1;
     }
     if (xhi_exc <= xlo_non) {
-        out->flags = flags | ISW_FRAG_DECREASING;
-        out->loglik = saturated(&s);
-        return ISW_OK;
+        out->flags = *flags | ISW_FRAG_DECREASING;
+        out->loglik = saturated(s);
+        return 1;
     }
+    return 0;
+}
 
-    double a0, b0;
-    start(&s, &a0, &b0);
-    int scoring = refine(&s, &a0, &b0);
+/* GSL's BFGS from (*a, *b) to the optimum of -LL, which replaces (*a, *b); *it gets the
+ * iterations and *conv whether the gradient test passed (or, when no progress is possible,
+ * the gradient is tiny). Fails only when GSL cannot allocate the minimiser. */
+static isw_status minimise(series *s, double *a, double *b, int *it, int *conv, isw_err *err)
+{
     gsl_multimin_fdfminimizer *mz =
         gsl_multimin_fdfminimizer_alloc(gsl_multimin_fdfminimizer_vector_bfgs2, 2);
     gsl_vector *v = gsl_vector_alloc(2);
+    *it = 0;
+    *conv = 0;
     if (!mz || !v) {
         if (mz) gsl_multimin_fdfminimizer_free(mz);
         if (v) gsl_vector_free(v);
-        out->flags = flags | ISW_FRAG_NOCONV;
         return isw_err_set(err, ISW_ERR_NOMEM, "fragility: out of memory (GSL minimiser)");
     }
-    gsl_vector_set(v, 0, a0);
-    gsl_vector_set(v, 1, b0);
-    gsl_multimin_function_fdf fn = {mm_f, mm_df, mm_fdf, 2, &s};
+    gsl_vector_set(v, 0, *a);
+    gsl_vector_set(v, 1, *b);
+    gsl_multimin_function_fdf fn = {mm_f, mm_df, mm_fdf, 2, s};
     /* Step 0.1 and line tolerance 0.1 are GSL's recommendation for bfgs2. */
     gsl_multimin_fdfminimizer_set(mz, &fn, v, 0.1, 0.1);
-    int it = 0, conv = 0;
     const double gtol = 1e-9;
     if (gsl_multimin_test_gradient(gsl_multimin_fdfminimizer_gradient(mz), gtol) == GSL_SUCCESS)
-        conv = 1;
-    while (!conv && it < 200) {
-        it++;
+        *conv = 1;
+    while (!*conv && *it < 200) {
+        (*it)++;
         int rc = gsl_multimin_fdfminimizer_iterate(mz);
         int g = gsl_multimin_test_gradient(mz->gradient, gtol);
         if (g == GSL_SUCCESS) {
-            conv = 1;
+            *conv = 1;
             break;
         }
         if (rc != GSL_SUCCESS) {
             /* No progress possible: at the optimum to rounding when the gradient is tiny. */
-            conv = gsl_multimin_test_gradient(mz->gradient, 1e-6) == GSL_SUCCESS;
+            *conv = gsl_multimin_test_gradient(mz->gradient, 1e-6) == GSL_SUCCESS;
             break;
         }
     }
-    double a = gsl_vector_get(mz->x, 0), b = gsl_vector_get(mz->x, 1);
+    *a = gsl_vector_get(mz->x, 0);
+    *b = gsl_vector_get(mz->x, 1);
     gsl_multimin_fdfminimizer_free(mz);
     gsl_vector_free(v);
+    return ISW_OK;
+}
+
+isw_status isw_frag_fit(const double *x_g, const uint32_t *n_exceed, size_t stride, size_t nlevels,
+                        uint32_t n_records, isw_frag *out, isw_err *err)
+{
+    ISW_ASSERT(out && stride >= 1);
+    set_nan(out);
+    pthread_once(&gsl_once, gsl_quiet);
+    if (nlevels == 0 || n_records == 0) {
+        out->flags = ISW_FRAG_NODATA;
+        return ISW_OK;
+    }
+    isw_status st = check_levels(x_g, n_exceed, stride, nlevels, n_records, err);
+    if (st != ISW_OK) return st;
+    double lx_buf[256];
+    if (nlevels <= 256)
+        for (size_t l = 0; l < nlevels; l++)
+            lx_buf[l] = log(x_g[l]);
+    series s = {.x_g = x_g,
+                .lx = nlevels <= 256 ? lx_buf : NULL,
+                .k = n_exceed,
+                .stride = stride,
+                .n_lev = nlevels,
+                .n = (double)n_records,
+                .scale = 1.0 / ((double)n_records * (double)nlevels)};
+    unsigned flags;
+    if (separated(&s, n_records, out, &flags)) return ISW_OK;
+
+    double a, b;
+    start(&s, &a, &b);
+    int scoring = refine(&s, &a, &b), it, conv;
+    st = minimise(&s, &a, &b, &it, &conv, err);
+    if (st != ISW_OK) {
+        out->flags = flags | ISW_FRAG_NOCONV;
+        return st;
+    }
     if (!conv) flags |= ISW_FRAG_NOCONV;
     out->iterations = scoring + it;
     if (!(b > 0) || !isfinite(a) || !isfinite(b)) {
