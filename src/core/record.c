@@ -511,97 +511,82 @@ static long ipow10_floor(double x)
     return (long)floor(log10(x));
 }
 
-static isw_status read_txt(rdctx *c, int ncol, isw_err *err)
+/* The time column of a two-column record as read: each time's line (for the messages) and the
+ * most decimals and significant digits printed, which set the tolerance of a uniform step. */
+typedef struct tcol {
+    dvec t;
+    lvec lines;
+    int maxdec, maxsig;
+} tcol;
+
+/* The data lines of a one- or two-column record (ncol numbers each): accelerations into c->acc,
+ * times into tc, which must increase. Stops at the first bad line with its message. */
+static isw_status read_rows(rdctx *c, int ncol, tcol *tc, isw_err *err)
 {
     lsrc *s = c->s;
-    dvec t = {0};
-    lvec lines = {0};
-    isw_status st = ISW_OK;
-    int maxdec = -400, maxsig = 1, r;
+    int r;
     while ((r = lsrc_next(s, err)) == 1) {
         if (blank_or_comment(s->buf)) continue;
         double v[3];
         numinfo ni[3];
         size_t nv = 0;
-        if (parse_numbers(s->buf, s, 1, 0, v, 3, &nv, ni, err)) {
-            st = err ? err->code : ISW_ERR_PARSE;
-            goto done;
-        }
-        if ((int)nv != ncol) {
-            st = isw_err_set(err, ISW_ERR_PARSE,
-                             ncol == 2 ? "%s:%ld: expected 2 numbers (time acc), found %zu"
-                                       : "%s:%ld: expected 1 number (one-column record), "
-                                         "found %zu",
-                             s->name, s->lineno, nv);
-            goto done;
-        }
-        if (c->acc.n == c->max_npts) {
-            st = too_many(c, err);
-            goto done;
-        }
+        if (parse_numbers(s->buf, s, 1, 0, v, 3, &nv, ni, err))
+            return err ? err->code : ISW_ERR_PARSE;
+        if ((int)nv != ncol)
+            return isw_err_set(err, ISW_ERR_PARSE,
+                               ncol == 2 ? "%s:%ld: expected 2 numbers (time acc), found %zu"
+                                         : "%s:%ld: expected 1 number (one-column record), "
+                                           "found %zu",
+                               s->name, s->lineno, nv);
+        if (c->acc.n == c->max_npts) return too_many(c, err);
         if (ncol == 2) {
-            if (t.n > 0 && !(v[0] > t.v[t.n - 1])) {
-                st = isw_err_set(err, ISW_ERR_PARSE,
-                                 "%s:%ld: time %.17g is not after the previous %.17g: time must "
-                                 "increase",
-                                 s->name, s->lineno, v[0], t.v[t.n - 1]);
-                goto done;
-            }
-            maxdec = ni[0].decimals > maxdec ? ni[0].decimals : maxdec;
-            maxsig = ni[0].sig > maxsig ? ni[0].sig : maxsig;
-            if (dvec_push(&t, v[0]) || lvec_push(&lines, s->lineno)) {
-                st = nomem(c, err);
-                goto done;
-            }
+            if (tc->t.n > 0 && !(v[0] > tc->t.v[tc->t.n - 1]))
+                return isw_err_set(err, ISW_ERR_PARSE,
+                                   "%s:%ld: time %.17g is not after the previous %.17g: time "
+                                   "must increase",
+                                   s->name, s->lineno, v[0], tc->t.v[tc->t.n - 1]);
+            tc->maxdec = ni[0].decimals > tc->maxdec ? ni[0].decimals : tc->maxdec;
+            tc->maxsig = ni[0].sig > tc->maxsig ? ni[0].sig : tc->maxsig;
+            if (dvec_push(&tc->t, v[0]) || lvec_push(&tc->lines, s->lineno)) return nomem(c, err);
         }
-        if (dvec_push(&c->acc, v[ncol - 1] * c->unit_g)) {
-            st = nomem(c, err);
-            goto done;
-        }
+        if (dvec_push(&c->acc, v[ncol - 1] * c->unit_g)) return nomem(c, err);
     }
-    if (r < 0) {
-        st = err ? err->code : ISW_ERR_PARSE;
-        goto done;
-    }
-    if (c->acc.n == 0) {
-        st = isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: empty file: no samples", s->name,
-                         s->lineno > 0 ? s->lineno : 1);
-        goto done;
-    }
-    if (ncol == 1) {
-        c->dt_s = c->dt_opt;
-        goto done;
-    }
-    size_t n = t.n;
-    if (n < 2) {
-        st = isw_err_set(err, ISW_ERR_PARSE,
-                         "%s:%ld: a two-column record needs at least 2 samples to give dt", s->name,
-                         lines.v[0]);
-        goto done;
-    }
-    double dt = (t.v[n - 1] - t.v[0]) / (double)(n - 1);
-    if (!(dt > 0) || !isfinite(dt)) {
-        st = isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: time step %g must be > 0", s->name,
-                         lines.v[n - 1], dt);
-        goto done;
-    }
-    /* Uniform step: residuals from the least-squares line t = tm + b (i - im); record.h gives
-     * the tolerance. The LS line, not the end points, so that rounding of the first and last
-     * times does not tilt the reference. */
+    if (r < 0) return err ? err->code : ISW_ERR_PARSE;
+    return ISW_OK;
+}
+
+/* c->dt_s of a two-column record from its times (at least one): the step must be uniform
+ * within record.h's tolerance, measured from the least-squares line t = tm + b (i - im), not
+ * the end points, so that rounding of the first and last times does not tilt the reference;
+ * the worst line is reported, since that is where the step is wrong. */
+static isw_status txt_step(rdctx *c, const tcol *tc, isw_err *err)
+{
+    lsrc *s = c->s;
+    const double *t = tc->t.v;
+    size_t n = tc->t.n;
+    if (n < 2)
+        return isw_err_set(err, ISW_ERR_PARSE,
+                           "%s:%ld: a two-column record needs at least 2 samples to give dt",
+                           s->name, tc->lines.v[0]);
+    double dt = (t[n - 1] - t[0]) / (double)(n - 1);
+    if (!(dt > 0) || !isfinite(dt))
+        return isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: time step %g must be > 0", s->name,
+                           tc->lines.v[n - 1], dt);
     double im = 0.5 * (double)(n - 1), tm = 0.0, sit = 0.0;
     for (size_t i = 0; i < n; i++)
-        tm += t.v[i];
+        tm += t[i];
     tm /= (double)n;
     for (size_t i = 0; i < n; i++)
-        sit += ((double)i - im) * (t.v[i] - tm);
+        sit += ((double)i - im) * (t[i] - tm);
     double nn = (double)n;
     double b = sit / (nn * (nn * nn - 1.0) / 12.0);
-    double qdec = pow(10.0, -(double)maxdec);
+    double qdec = pow(10.0, -(double)tc->maxdec);
     size_t worst = 0;
     double worst_ratio = -1.0, worst_dev = 0.0, worst_tol = 0.0;
     for (size_t i = 0; i < n; i++) {
-        double ti = t.v[i];
-        double qsig = ti != 0.0 ? pow(10.0, (double)(ipow10_floor(fabs(ti)) - maxsig + 1)) : 0.0;
+        double ti = t[i];
+        double qsig =
+            ti != 0.0 ? pow(10.0, (double)(ipow10_floor(fabs(ti)) - tc->maxsig + 1)) : 0.0;
         double q = qdec > qsig ? qdec : qsig;
         double tol = 1e-6 * dt + q + 8.0 * DBL_EPSILON * fabs(ti);
         tol = tol < 0.25 * dt ? tol : 0.25 * dt;
@@ -613,19 +598,35 @@ static isw_status read_txt(rdctx *c, int ncol, isw_err *err)
             worst_tol = tol;
         }
     }
-    if (worst_ratio > 1.0) { /* report the worst line: that is where the step is wrong */
-        st = isw_err_set(err, ISW_ERR_PARSE,
-                         "%s:%ld: non-uniform time step: time %.10g is %.3g s off the uniform "
-                         "grid of step %.10g s (tolerance %.3g s)",
-                         s->name, lines.v[worst], t.v[worst], worst_dev, dt, worst_tol);
-        goto done;
-    }
+    if (worst_ratio > 1.0)
+        return isw_err_set(err, ISW_ERR_PARSE,
+                           "%s:%ld: non-uniform time step: time %.10g is %.3g s off the uniform "
+                           "grid of step %.10g s (tolerance %.3g s)",
+                           s->name, tc->lines.v[worst], t[worst], worst_dev, dt, worst_tol);
     /* Exactly printed times give dt from the end points (0.005, not 0.005000000000000001);
      * coarsely rounded ones (%.3f of a 0.0025 s grid) the far better least-squares slope. */
     c->dt_s = fabs(b - dt) <= 1e-9 * dt ? dt : b;
-done:
-    isw_free(t.v);
-    isw_free(lines.v);
+    return ISW_OK;
+}
+
+/* A one-column (ncol 1: dt from the caller's option) or two-column (time, acceleration) text
+ * record into c. */
+static isw_status read_txt(rdctx *c, int ncol, isw_err *err)
+{
+    lsrc *s = c->s;
+    tcol tc = {.maxdec = -400, .maxsig = 1};
+    isw_status st = read_rows(c, ncol, &tc, err);
+    if (st == ISW_OK && c->acc.n == 0)
+        st = isw_err_set(err, ISW_ERR_PARSE, "%s:%ld: empty file: no samples", s->name,
+                         s->lineno > 0 ? s->lineno : 1);
+    if (st == ISW_OK) {
+        if (ncol == 1)
+            c->dt_s = c->dt_opt;
+        else
+            st = txt_step(c, &tc, err);
+    }
+    isw_free(tc.t.v);
+    isw_free(tc.lines.v);
     return st;
 }
 
