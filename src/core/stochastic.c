@@ -389,11 +389,9 @@ static void make_record(const isw_stoch_opts *o, work *w, size_t i, unsigned att
         x[j] = quantize(x[j]);
 }
 
-isw_status isw_stoch_suite(const isw_stoch_opts *o, isw_record ***recs_out,
-                           isw_stoch_event **ev_out, isw_err *err)
+/* The options' ranges, checked before anything is allocated. */
+static isw_status check_opts(const isw_stoch_opts *o, isw_err *err)
 {
-    *recs_out = NULL;
-    if (ev_out) *ev_out = NULL;
     if (o->count < 1 || o->count > 9999)
         return isw_err_set(err, ISW_ERR_RANGE, "stochastic: count %zu must be in [1, 9999]",
                            o->count);
@@ -406,6 +404,51 @@ isw_status isw_stoch_suite(const isw_stoch_opts *o, isw_record ***recs_out,
         return isw_err_set(err, ISW_ERR_RANGE,
                            "stochastic: bad options (dt 0.001-0.02 s, M 4-8.5, R 0-300 km, "
                            "Vs30 150-600 m/s, positive stress, Q, beta, rho and low-cut)");
+    return ISW_OK;
+}
+
+/* Record i (name synth-NN, NN width digits) into *rec with its scenario in *ev: from streams
+ * 0, 1, ... until one passes check_record (at most MAX_ATTEMPTS). x is scratch of w->nfft. */
+static isw_status make_one(const isw_stoch_opts *o, work *w, size_t i, int width, double *x,
+                           isw_record **rec, isw_stoch_event *ev, isw_err *err)
+{
+    scen sc;
+    size_t n = 0;
+    const char *why = NULL;
+    unsigned att = 0;
+    for (; att < MAX_ATTEMPTS; att++) {
+        make_record(o, w, i, att, &sc, &n, x);
+        if (!(why = check_record(x, n, o->dt_s))) break;
+    }
+    char name[32];
+    snprintf(name, sizeof name, "synth-%0*zu", width, i + 1);
+    if (why)
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "stochastic: %s fails its checks on %d streams "
+                           "(last: %s)",
+                           name, MAX_ATTEMPTS, why);
+    char src[128];
+    isw_stoch_source(o, i, src, sizeof src);
+    isw_status st = isw_record_create(name, src, o->dt_s, x, n, rec, err);
+    if (st != ISW_OK) return st;
+    ev->m = sc.m;
+    ev->rjb_km = sc.rjb;
+    ev->r_km = sc.r;
+    ev->m0_dyncm = sc.m0;
+    ev->fc_hz = sc.fc;
+    ev->dur_s = sc.dur;
+    ev->pga_g = isw_record_pga_g(*rec);
+    ev->attempt = att;
+    return ISW_OK;
+}
+
+isw_status isw_stoch_suite(const isw_stoch_opts *o, isw_record ***recs_out,
+                           isw_stoch_event **ev_out, isw_err *err)
+{
+    *recs_out = NULL;
+    if (ev_out) *ev_out = NULL;
+    isw_status st = check_opts(o, err);
+    if (st != ISW_OK) return st;
     /* one FFT size for every record: twice the longest record the ranges allow */
     scen longest = scenario(o, o->m_hi, o->r_hi_km);
     size_t nmax = record_npts(o, &longest);
@@ -413,7 +456,7 @@ isw_status isw_stoch_suite(const isw_stoch_opts *o, isw_record ***recs_out,
     isw_record **recs = NULL;
     isw_stoch_event *ev = NULL;
     double *x = NULL;
-    isw_status st = work_init(&w, pow2_at_least(2 * nmax), err);
+    st = work_init(&w, pow2_at_least(2 * nmax), err);
     if (st == ISW_OK) {
         recs = isw_calloc(o->count, sizeof *recs);
         ev = isw_calloc(o->count, sizeof *ev);
@@ -426,37 +469,8 @@ isw_status isw_stoch_suite(const isw_stoch_opts *o, isw_record ***recs_out,
         qwl_amp(o, w.amp_f, NAMP, w.amp_g);
     }
     int width = o->count >= 1000 ? 4 : o->count >= 100 ? 3 : 2;
-    for (size_t i = 0; i < o->count && st == ISW_OK; i++) {
-        scen sc;
-        size_t n = 0;
-        const char *why = NULL;
-        unsigned att = 0;
-        for (; att < MAX_ATTEMPTS; att++) {
-            make_record(o, &w, i, att, &sc, &n, x);
-            if (!(why = check_record(x, n, o->dt_s))) break;
-        }
-        char name[32];
-        snprintf(name, sizeof name, "synth-%0*zu", width, i + 1);
-        if (why) {
-            st = isw_err_set(err, ISW_ERR_RANGE,
-                             "stochastic: %s fails its checks on %d streams "
-                             "(last: %s)",
-                             name, MAX_ATTEMPTS, why);
-            break;
-        }
-        char src[128];
-        isw_stoch_source(o, i, src, sizeof src);
-        st = isw_record_create(name, src, o->dt_s, x, n, &recs[i], err);
-        if (st != ISW_OK) break;
-        ev[i].m = sc.m;
-        ev[i].rjb_km = sc.rjb;
-        ev[i].r_km = sc.r;
-        ev[i].m0_dyncm = sc.m0;
-        ev[i].fc_hz = sc.fc;
-        ev[i].dur_s = sc.dur;
-        ev[i].pga_g = isw_record_pga_g(recs[i]);
-        ev[i].attempt = att;
-    }
+    for (size_t i = 0; i < o->count && st == ISW_OK; i++)
+        st = make_one(o, &w, i, width, x, &recs[i], &ev[i], err);
     work_free(&w);
     isw_free(x);
     if (st != ISW_OK) {
