@@ -136,6 +136,66 @@ static int next_line(const char *text, size_t len, size_t *pos, const char **lin
     return 1;
 }
 
+/* One line of a target table, in buf (modified): '#' starts a comment, commas and tabs
+ * separate. A blank line sets *blank; otherwise *tp and *sa are its period and Sa, both
+ * finite and > 0 (the interpolation is log-log). */
+static isw_status parse_row(char *buf, const char *name, size_t lineno, int *blank, double *tp,
+                            double *sa, isw_err *err)
+{
+    char *hash = strchr(buf, '#');
+    if (hash) *hash = '\0';
+    for (char *c = buf; *c; c++)
+        if (*c == ',' || *c == '\t' || *c == '\r') *c = ' ';
+    char *p = buf;
+    while (*p == ' ')
+        p++;
+    *blank = *p == '\0';
+    if (*blank) return ISW_OK;
+    char *e1 = NULL, *e2 = NULL;
+    errno = 0;
+    *tp = strtod(p, &e1);
+    *sa = e1 != p ? strtod(e1, &e2) : 0.0;
+    if (e1 == p || e2 == e1 || errno == ERANGE)
+        return isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: expected two numbers 'T_s Sa_g'", name,
+                           lineno);
+    while (*e2 == ' ')
+        e2++;
+    if (*e2 != '\0')
+        return isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: unexpected text '%s' after two numbers",
+                           name, lineno, e2);
+    if (!(*tp > 0.0) || !isfinite(*tp) || !(*sa > 0.0) || !isfinite(*sa))
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "%s:%zu: period %g s and Sa %g g must be > 0 (log-log "
+                           "interpolation)",
+                           name, lineno, *tp, *sa);
+    return ISW_OK;
+}
+
+/* Appends the point (tp, sa) to table t (capacity *cap, grown as needed); the periods must
+ * increase. */
+static isw_status push_row(isw_target *t, size_t *cap, double tp, double sa, const char *name,
+                           size_t lineno, isw_err *err)
+{
+    if (t->n > 0 && !(tp > t->period_s[t->n - 1]))
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "%s:%zu: period %g s is not greater than the previous %g s", name,
+                           lineno, tp, t->period_s[t->n - 1]);
+    if (t->n == *cap) {
+        size_t nc = *cap ? 2 * *cap : 64;
+        double *np = isw_realloc(t->period_s, nc * sizeof *np);
+        if (np) t->period_s = np;
+        double *ns = np ? isw_realloc(t->sa_g, nc * sizeof *ns) : NULL;
+        if (ns) t->sa_g = ns;
+        if (!np || !ns)
+            return isw_err_set(err, ISW_ERR_NOMEM, "%s:%zu: out of memory", name, lineno);
+        *cap = nc;
+    }
+    t->period_s[t->n] = tp;
+    t->sa_g[t->n] = sa;
+    t->n++;
+    return ISW_OK;
+}
+
 isw_status isw_target_parse(const char *text, size_t len, const char *name, isw_target **out,
                             isw_err *err)
 {
@@ -150,73 +210,23 @@ isw_status isw_target_parse(const char *text, size_t len, const char *name, isw_
     t->kind = ISW_TARGET_TABLE;
     size_t pos = 0, lineno = 0, llen;
     const char *line;
-    while (next_line(text, len, &pos, &line, &llen)) {
+    while (st == ISW_OK && next_line(text, len, &pos, &line, &llen)) {
         char buf[256];
         lineno++;
         if (llen >= sizeof buf) {
             st = isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: line too long", name, lineno);
-            goto done;
+            break;
         }
         memcpy(buf, line, llen);
         buf[llen] = '\0';
-        char *hash = strchr(buf, '#');
-        if (hash) *hash = '\0';
-        for (char *c = buf; *c; c++)
-            if (*c == ',' || *c == '\t' || *c == '\r') *c = ' ';
-        char *p = buf;
-        while (*p == ' ')
-            p++;
-        if (*p == '\0') continue;
-        char *e1 = NULL, *e2 = NULL;
-        errno = 0;
-        double tp = strtod(p, &e1);
-        double sa = e1 != p ? strtod(e1, &e2) : 0.0;
-        if (e1 == p || e2 == e1 || errno == ERANGE) {
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: expected two numbers 'T_s Sa_g'", name,
-                             lineno);
-            goto done;
-        }
-        while (*e2 == ' ')
-            e2++;
-        if (*e2 != '\0') {
-            st = isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: unexpected text '%s' after two numbers",
-                             name, lineno, e2);
-            goto done;
-        }
-        if (!(tp > 0.0) || !isfinite(tp) || !(sa > 0.0) || !isfinite(sa)) {
-            st = isw_err_set(err, ISW_ERR_RANGE,
-                             "%s:%zu: period %g s and Sa %g g must be > 0 (log-log "
-                             "interpolation)",
-                             name, lineno, tp, sa);
-            goto done;
-        }
-        if (t->n > 0 && !(tp > t->period_s[t->n - 1])) {
-            st = isw_err_set(err, ISW_ERR_RANGE,
-                             "%s:%zu: period %g s is not greater than the previous %g s", name,
-                             lineno, tp, t->period_s[t->n - 1]);
-            goto done;
-        }
-        if (t->n == cap) {
-            size_t nc = cap ? 2 * cap : 64;
-            double *np = isw_realloc(t->period_s, nc * sizeof *np);
-            if (np) t->period_s = np;
-            double *ns = np ? isw_realloc(t->sa_g, nc * sizeof *ns) : NULL;
-            if (ns) t->sa_g = ns;
-            if (!np || !ns) {
-                st = isw_err_set(err, ISW_ERR_NOMEM, "%s:%zu: out of memory", name, lineno);
-                goto done;
-            }
-            cap = nc;
-        }
-        t->period_s[t->n] = tp;
-        t->sa_g[t->n] = sa;
-        t->n++;
+        int blank = 0;
+        double tp = 0.0, sa = 0.0;
+        st = parse_row(buf, name, lineno, &blank, &tp, &sa, err);
+        if (st == ISW_OK && !blank) st = push_row(t, &cap, tp, sa, name, lineno, err);
     }
-    if (t->n < 2) {
+    if (st == ISW_OK && t->n < 2)
         st = isw_err_set(err, ISW_ERR_PARSE, "%s:%zu: need at least two 'T_s Sa_g' lines, got %zu",
                          name, lineno, t->n);
-        goto done;
-    }
 done:
     if (st == ISW_OK) {
         *out = t;
