@@ -1,6 +1,5 @@
-/* cmd_simulate.c - `isosweep simulate`: one time-history analysis from the command line; the
- * three measures and flags as JSON, and on request the time history as CSV (for the hysteresis
- * of the paper's Figure 13). Scripts rely on these option spellings and JSON keys. */
+/* cmd_simulate.c - `isosweep simulate`: one time-history analysis; its measures and flags as
+ * JSON, the time history as CSV on request (Figure 13). Scripts rely on these spellings. */
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
