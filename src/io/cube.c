@@ -119,6 +119,7 @@ enum { T_F64, T_U32, T_U64, T_I8, T_I64, T_STR };
 #define R_GUNIT 0x100u  /* units: the job's g as a UDUNITS string ("9.81 m/s^2") */
 #define R_MUNIT 0x200u  /* one unit per measure: attribute measure_units instead of units */
 #define R_LAWS 0x400u   /* the friction laws' values and keys as CF flag_values/flag_meanings */
+#define R_MLIST 0x800u  /* long_name: + each measure's name and unit, from schema.h */
 
 #define NOFF ((size_t)-1)
 #define LAW_PARAM ISW_NISO_PARAMS /* row.param: the case's friction law (int8) */
@@ -152,8 +153,8 @@ static const cube_row rows[] = {
         "record index (0-based, the suite's order)", 1, AX_RECORD),
     ROW("levels", NULL, T_F64, R_SCALE | R_GUNIT, -1, FLD(levels_g), NULL, "intensity level", 1,
         AX_LEVEL),
-    ROW("measure", NULL, T_STR, R_SCALE | R_LABEL, -1, NOFF, NULL,
-        "response measure: peak |a_s|, peak |x|, residual x", 1, AX_MEASURE),
+    ROW("measure", NULL, T_STR, R_SCALE | R_LABEL | R_MLIST, -1, NOFF, NULL, "response measure", 1,
+        AX_MEASURE),
     ROW("damage_state", NULL, T_STR, R_SCALE | R_LABEL, -1, NOFF, NULL, "damage state", 1, AX_DS),
     ROW("cases/law", "law", T_I8, R_LAWS, LAW_PARAM, NOFF, NULL, "friction law", 1,
         AX_CASE), /* long_name: + each law's value and name (law_flags) */
@@ -185,8 +186,9 @@ static const cube_row rows[] = {
         "analyses still moving at the end of the tail (residual extrapolated)", 2, AX_CASE,
         AX_LEVEL),
     ROW("peaks", NULL, T_F64, R_CHUNK | R_OPT | R_LAZY | R_MUNIT, -1, FLD(peaks), NULL,
-        "per analysis: peak |a_s|, peak |x|, signed residual x (NaN: not run)", 4, AX_CASE,
-        AX_RECORD, AX_LEVEL, AX_MEASURE),
+        "per analysis: each measure's value (peaks as magnitudes, signed measures with their sign; "
+        "NaN: not run)",
+        4, AX_CASE, AX_RECORD, AX_LEVEL, AX_MEASURE),
 /* The case parameters, one 1-D dataset each. */
 #define ISW_X_(key, field, unit, desc, pos)                                                        \
     ROW("cases/" key, key, T_F64, 0, ISW_ISO_##field, NOFF, unit, desc, 1, AX_CASE),
@@ -362,6 +364,18 @@ static int law_flags(hid_t d, const char *long_name)
     return rc | attr_str(d, "flag_meanings", keys) | attr_str(d, "long_name", name);
 }
 
+/* long_name followed by each measure's name and unit ("response measure: acceleration (m/s^2),
+ * ..."), so the attribute follows the measure table. */
+static int measure_names(hid_t d, const char *long_name)
+{
+    char name[512];
+    size_t m = (size_t)snprintf(name, sizeof name, "%s:", long_name);
+    for (int i = 0; i < ISW_NMEASURES; i++)
+        m += (size_t)snprintf(name + m, m < sizeof name ? sizeof name - m : 0, "%s %s (%s)",
+                              i ? "," : "", isw_measure_name(i), isw_measure_unit(i));
+    return m >= sizeof name ? -1 : attr_str(d, "long_name", name);
+}
+
 /* A friction parameter (mu0, a law's own parameter): attribute friction_laws, the keys of the
  * laws it enters, so that a reader knows which parameters describe a case of each law. None
  * on the parameters of every case. */
@@ -396,6 +410,8 @@ static int write_attrs(writer *wr, const cube_row *w, hid_t d)
     }
     if (w->flags & R_LAWS)
         rc |= law_flags(d, w->long_name);
+    else if (w->flags & R_MLIST)
+        rc |= measure_names(d, w->long_name);
     else
         rc |= attr_str(d, "long_name", w->long_name);
     if (w->param >= 0 && w->param < ISW_NISO_PARAMS) rc |= param_laws(d, w->param);
