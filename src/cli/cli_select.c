@@ -17,6 +17,21 @@ double isw_case_param(const isw_iso *p, const char *key)
     return NAN;
 }
 
+char *isw_where_keys(int laws, char *buf, size_t len)
+{
+    size_t k = 0;
+    char names[128] = "";
+    if (laws) isw_law_keys("|", names, sizeof names);
+    for (int i = 0; i < ISW_NISO_PARAMS; i++)
+        k += (size_t)snprintf(buf + k, k < len ? len - k : 0, "%s ", isw_iso_param_key(i));
+    if (laws)
+        snprintf(buf + (k < len ? k : len), k < len ? len - k : 0, "law (%s|0-%d) grid", names,
+                 ISW_NLAWS - 1);
+    else
+        snprintf(buf + (k < len ? k : len), k < len ? len - k : 0, "law grid");
+    return buf;
+}
+
 int isw_where_parse(const char *cmd, const char *spec, isw_where *w, int *n)
 {
     *n = 0;
@@ -60,7 +75,9 @@ int isw_where_parse(const char *cmd, const char *spec, isw_where *w, int *n)
         }
         isw_iso probe = {0};
         if (isnan(isw_case_param(&probe, tok))) {
-            isw_cli_error(cmd, "--where: unknown key '%s' (mass C K h1 h0 mu0 r vd law grid)", tok);
+            char keys[256];
+            isw_cli_error(cmd, "--where: unknown key '%s' (%s)", tok,
+                          isw_where_keys(0, keys, sizeof keys));
             return -1;
         }
         char *end = NULL;

@@ -16,9 +16,13 @@ typedef struct isw_where {
 
 #define ISW_WHERE_MAX 16
 
-/* Parse "K=100,C=0,law=const" (keys mass C K h1 h0 mu0 r vd law grid). On error prints
+/* Parse "K=100,C=0,law=const" (keys: isw_where_keys). On error prints
  * "isosweep: CMD: --where: ..." and returns -1. */
 int isw_where_parse(const char *cmd, const char *spec, isw_where *w, int *n);
+
+/* The --where keys into buf[len] ("mass C K ... law grid": the case parameters of schema.h,
+ * then law and grid); with laws, law's values follow it ("law (const|variable|0|1)"); buf. */
+char *isw_where_keys(int laws, char *buf, size_t len);
 
 /* 1 when case parameters p (grid name, may be NULL) satisfy every condition. */
 int isw_where_match(const isw_iso *p, const char *grid, const isw_where *w, int n);

@@ -16,21 +16,24 @@
 
 static void help(FILE *fp)
 {
-    fprintf(fp, "usage: isosweep show CUBE.h5 [--case I | --where 'K=100,C=0,...'] [--pga G]\n"
-                "                     [--max N]\n\n"
-                "Prints what the cube holds (cases, records, levels, run) and, for the chosen\n"
-                "cases, the probability that each response exceeds DS1..DS4 at one level:\n"
-                "records exceeding / records (failed analyses exceed nothing). When the cube has\n"
-                "fitted curves (/fragility, from 'isosweep fragility'), their flags are counted\n"
-                "and a chosen case's fitted medians out of DS order (flag crossing) are named.\n\n"
-                "  --case I      case index (0-based, the cube's case axis)\n"
-                "  --where LIST  cases whose parameters match every KEY=VALUE of the list; keys:\n"
-                "                mass C K h1 h0 mu0 r vd law (const|variable|0|1) grid\n"
-                "  --pga G       level (target PGA, g): the nearest level of the cube (default\n"
-                "                0.8, or the highest level when 0.8 is beyond it)\n"
-                "  --max N       print at most N matching cases (20)\n"
-                "  --curves      for each chosen case, P(DS1..DS4) at every level instead (the\n"
-                "                fragility points of the paper's Figures 4-12)\n");
+    char keys[256];
+    fprintf(fp,
+            "usage: isosweep show CUBE.h5 [--case I | --where 'K=100,C=0,...'] [--pga G]\n"
+            "                     [--max N]\n\n"
+            "Prints what the cube holds (cases, records, levels, run) and, for the chosen\n"
+            "cases, the probability that each response exceeds DS1..DS4 at one level:\n"
+            "records exceeding / records (failed analyses exceed nothing). When the cube has\n"
+            "fitted curves (/fragility, from 'isosweep fragility'), their flags are counted\n"
+            "and a chosen case's fitted medians out of DS order (flag crossing) are named.\n\n"
+            "  --case I      case index (0-based, the cube's case axis)\n"
+            "  --where LIST  cases whose parameters match every KEY=VALUE of the list; keys:\n"
+            "                %s\n"
+            "  --pga G       level (target PGA, g): the nearest level of the cube (default\n"
+            "                0.8, or the highest level when 0.8 is beyond it)\n"
+            "  --max N       print at most N matching cases (20)\n"
+            "  --curves      for each chosen case, P(DS1..DS4) at every level instead (the\n"
+            "                fragility points of the paper's Figures 4-12)\n",
+            isw_where_keys(1, keys, sizeof keys));
 }
 
 /* What the levels are: "Sa(T1)" when the cube says so, else "PGA". */
