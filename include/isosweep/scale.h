@@ -23,6 +23,7 @@ typedef enum isw_scale_method {
      * record PSA(T1) = p (the spectrum is linear in the record); the target plays no part */
     ISW_SCALE_SA
 } isw_scale_method;
+#define ISW_NSCALE_METHODS (ISW_SCALE_SA + 1)
 
 /* Parse "logls", "pga", "sat1", "sa"; -1 when unknown. */
 int isw_scale_method_parse(const char *name);

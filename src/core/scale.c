@@ -10,6 +10,7 @@
 /* In isw_scale_method order. */
 static const char *const method_names[] = {"logls", "pga", "sat1", "sa"};
 #define NMETHODS (sizeof method_names / sizeof method_names[0])
+_Static_assert(NMETHODS == ISW_NSCALE_METHODS, "a scaling method without a name");
 
 int isw_scale_method_parse(const char *name)
 {

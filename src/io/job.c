@@ -333,7 +333,9 @@ static int do_factor_limits(isw_ini *p, const isw_ini_sec *s, isw_job_scaling *c
 
 static int do_scaling(isw_ini *p, isw_job *job)
 {
-    static const char *const methods[] = {"logls", "pga", "sat1", "sa", NULL};
+    const char *methods[ISW_NSCALE_METHODS + 1] = {NULL}; /* scale.h's names, in its order */
+    for (int m = 0; m < ISW_NSCALE_METHODS; m++)
+        methods[m] = isw_scale_method_name((isw_scale_method)m);
     static const char *const grids[] = {"log", "uniform", NULL};
     static const char *const peaks[] = {"sub-steps", "in-step", NULL}; /* isw_peak_mode order */
     isw_ini_sec *s = isw_ini_find(p, ISW_JOB_SEC_SCALING);
