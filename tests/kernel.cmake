@@ -15,3 +15,6 @@ isw_kernel_inside(test_herm)
 # Lanes at rest for good leave the SIMD group early (retire_at_rest): exact, and taken.
 isw_add_test(kernel_rest)
 isw_kernel_inside(test_kernel_rest)
+# A measure added to schema.h does not compile in the kernel or the reference until they
+# compute it (their KERNEL_MEASURES / _Static_assert checks).
+isw_add_script_test(kernel_new_measure kernel_new_measure.sh LABELS unit ARGS ${CMAKE_C_COMPILER})

@@ -228,6 +228,24 @@ typedef struct lane {
     void *user;
 } lane;
 
+/* The response measures (schema.h's ISW_MEASURE_LIST) are computed by hand: each has its own
+ * mathematics, so no loop over the list can track a new one. The peak of |a_s| is searched
+ * inside every slip step (the interior extrema of its cubic Hermite, kink_peak at x = 0) and
+ * at every stick/slip jump; |x| peaks only where v = 0, so it is taken at step ends and events;
+ * the residual is the final state or the turning points' Aitken limit. A row added to the list
+ * fails to compile (KERNEL_MEASURES) at each place that must then compute it: the running
+ * peaks of the lane, the group and the batch (kernel.c: lane, vbatch, vgroup) and their copies
+ * (vgroup_to_lane, vgroup_from_lane, vgroup_set, lanes_to_double, lanes_to_float), the scalar
+ * commits (step_event_from, at_rest_event, step_paper), the SIMD commits (slip_chunk in
+ * kernel_stages.inc, for both precisions; kink_commit, break_chunk, retire_at_rest in
+ * kernel.c; the batch's gather, commit and scatter in kernel_vec.inc), the abs methods'
+ * span_step (kernel_span.inc), rigid_result and the result itself (lane_measure_*, which
+ * finish calls per row; failed_result iterates the list). reference.c has its own check. */
+#define KERNEL_MEASURES(place)                                                                     \
+    _Static_assert(ISW_NMEASURES == 3,                                                             \
+                   "a response measure the kernel does not compute: extend " place)
+KERNEL_MEASURES("lane's measures");
+
 /* Constant factors as products: a division costs several multiplications' time, and
  * x * (1.0 / 3.0) is one multiply. */
 #define ONE_THIRD (1.0 / 3.0)
@@ -672,6 +690,7 @@ static void turning_point(lane *L)
  * forces at L->x. */
 static void at_rest_event(lane *L, double ag, double fsh, double ff)
 {
+    KERNEL_MEASURES("at_rest_event");
     double as_before = -(fsh + L->s * ff) * L->inv_m;
     peak_acc(L, as_before);
     peak_disp(L, L->x);
@@ -720,6 +739,7 @@ static void step_event(lane *L, double t1, double ag0, double ag1, const slip_pr
 static void step_event_from(lane *L, double t0, double t1, double ag0, double ag1,
                             const slip_pre *pre, int nev)
 {
+    KERNEL_MEASURES("step_event_from");
     double span = t1 - t0;
     while (L->t < t1) {
         double ta = L->t;
@@ -843,6 +863,7 @@ static void step_event_from(lane *L, double t0, double t1, double ag0, double ag
  * stick tests, a_s), then v and x are advanced explicitly (v first). */
 static void step_paper(lane *L, double t1, double ag0)
 {
+    KERNEL_MEASURES("step_paper");
     double h = t1 - L->t, fsh, ff;
     L->steps++;
     forces(L, L->x, &fsh, &ff);
@@ -1000,15 +1021,35 @@ static void run_one(const isw_kopts *o, lane *L, const double *acc, size_t npts,
     finish(L, out);
 }
 
+/* Measure ISW_MEASURE_<id> of a lane whose run is over (UNSETTLED already decided): one
+ * function per row of ISW_MEASURE_LIST, which finish calls by the row's id (a row without one
+ * does not compile). */
+static double lane_measure_ACC(const lane *L)
+{
+    return L->pa;
+}
+
+static double lane_measure_DISP(const lane *L)
+{
+    return L->pd;
+}
+
+static double lane_measure_RESID(const lane *L)
+{
+    return (L->flags & ISW_FLAG_UNSETTLED) ? aitken_limit(L) : L->x;
+}
+
 /* The measures of a lane whose run is over (UNSETTLED already decided). */
 static void finish(lane *L, isw_result *out)
 {
-    out->peak_acc_mps2 = L->pa;
-    out->peak_disp_m = L->pd;
-    out->residual_m = (L->flags & ISW_FLAG_UNSETTLED) ? aitken_limit(L) : L->x;
+    int finite = 1;
+#define ISW_X_(id, key, name, unit, field, ...)                                                    \
+    out->field = lane_measure_##id(L);                                                             \
+    finite &= isfinite(out->field) != 0;
+    ISW_MEASURE_LIST(ISW_X_)
+#undef ISW_X_
     out->t_end_s = L->t;
-    if (!isfinite(out->peak_acc_mps2) || !isfinite(out->peak_disp_m) || !isfinite(out->residual_m))
-        L->flags |= ISW_FLAG_NONFINITE;
+    if (!finite) L->flags |= ISW_FLAG_NONFINITE;
     out->flags = L->flags;
     out->events = L->events;
     out->clamped = L->clamped;
@@ -1047,6 +1088,7 @@ typedef struct vbatch {
     double sx1[VW], sv1[VW], sa1[VW], sg1[VW], sh[VW], as0[VW], as1[VW], jr0[VW], jr1[VW];
     int seg[VW], rk[VW], mode[VW], nr[VW], ev[VW], pk[VW], kk[VW];
 } vbatch;
+KERNEL_MEASURES("vbatch's running peaks");
 
 /* A group of VW analyses on one record: parameters and hot state as arrays (lanes), plus the
  * scalar lane structs used by the per-lane fallback and for the cold state (turning points,
@@ -1084,9 +1126,11 @@ typedef struct vgroup {
     int uconst;  /* every live lane has the constant friction law */
     vbatch B;
 } vgroup;
+KERNEL_MEASURES("vgroup's running peaks (double and float)");
 
 static void vgroup_to_lane(vgroup *G, int i)
 {
+    KERNEL_MEASURES("vgroup_to_lane");
     lane *L = &G->L[i];
     L->t = G->t[i];
     L->x = G->x[i];
@@ -1104,6 +1148,7 @@ static void vgroup_to_lane(vgroup *G, int i)
 
 static void vgroup_from_lane(vgroup *G, int i)
 {
+    KERNEL_MEASURES("vgroup_from_lane");
     const lane *L = &G->L[i];
     G->t[i] = L->t;
     G->x[i] = L->x;
@@ -1122,6 +1167,7 @@ static void vgroup_from_lane(vgroup *G, int i)
 /* Put analysis (p, scale) into lane i; live 0 makes a padding lane that is never stepped. */
 static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int live)
 {
+    KERNEL_MEASURES("vgroup_set");
     lane *L = &G->L[i];
     lane_init(L, p, scale);
     G->k[i] = L->k;
@@ -1168,6 +1214,7 @@ static void vgroup_set(vgroup *G, int i, const isw_iso *p, double scale, int liv
  * double state is its own, and is left alone. */
 static inline __attribute__((always_inline)) void lanes_to_double(vgroup *G, int i0, int n)
 {
+    KERNEL_MEASURES("lanes_to_double");
 #pragma omp simd
     for (int i = i0; i < i0 + n; i++) {
         int sl = G->live[i] & !G->stuck[i];
@@ -1192,6 +1239,7 @@ static inline __attribute__((always_inline)) void lanes_to_double(vgroup *G, int
  * float step compares against may sit up to half a float's step above the true one. */
 static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int i0, int n)
 {
+    KERNEL_MEASURES("lanes_to_float");
 #pragma omp simd
     for (int i = i0; i < i0 + n; i++) {
         int sl = G->live[i] & !G->stuck[i];
@@ -1249,6 +1297,7 @@ static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int 
  * passes x = 0 once per half cycle). The same bits as the fallback's slip_step_peak. */
 static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, int f32)
 {
+    KERNEL_MEASURES("kink_commit");
     for (int i = i0; i < i0 + VCH; i++) {
         /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
          * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
@@ -1282,6 +1331,7 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
 static inline __attribute__((always_inline)) int
 break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, const int f32)
 {
+    KERNEL_MEASURES("break_chunk");
     const double t0 = G->tnow, span = t1 - t0;
     int fbc = 0;
 #pragma omp simd reduction(| : fbc)
@@ -1453,6 +1503,7 @@ static int rest_tab_init(rest_tab *T, const double *acc, size_t npts)
  * kernel and kernel_batch compare these paths with the scalar one, which steps every sample. */
 static int retire_at_rest(vgroup *G, const rest_tab *T, size_t k, size_t npts, double t_end)
 {
+    KERNEL_MEASURES("retire_at_rest");
     int any = 0, nrest = 0;
     const double lo = T->lo[k], hi = T->hi[k], am = T->amax[k + 1];
     const int left = (int)(npts - 1 - k);
@@ -1631,9 +1682,9 @@ static double scan_record(const double *acc, size_t npts, int *finite)
 static void failed_result(isw_result *out, uint32_t flag)
 {
     memset(out, 0, sizeof *out);
-    out->peak_acc_mps2 = NAN;
-    out->peak_disp_m = NAN;
-    out->residual_m = NAN;
+#define ISW_X_(id, key, name, unit, field, ...) out->field = NAN;
+    ISW_MEASURE_LIST(ISW_X_)
+#undef ISW_X_
     out->flags = flag;
 }
 
@@ -1657,6 +1708,7 @@ static int rigid_result(const isw_iso *p, double scale, double amax, double t_en
     double ff0 = isw_friction_ffh_kn(p, 0.0);
     double pa = fabs(scale * amax);
     if (!(p->mass_t * pa <= ff0 * (1.0 - 1e-12))) return 0;
+    KERNEL_MEASURES("rigid_result (a structure that moves with the ground)");
     memset(out, 0, sizeof *out);
     out->peak_acc_mps2 = pa;
     out->t_end_s = t_end;

@@ -123,6 +123,7 @@ static void span_peaks(lane *L, const double *t, const double *ag, int n, double
  * solved for z' exactly (z'' is linear in z' through the damper), as herm_solve does for x. */
 static int span_step(lane *L, const span_phi *f, const double *t, const double *ag, int n)
 {
+    KERNEL_MEASURES("span_step (kernel_span.inc)");
     double q[SPAN_MAX + 1], P[SPAN_MAX + 1];
     double H = t[n] - t[0];
     span_ground(f, H / n, ag, n, q, P);

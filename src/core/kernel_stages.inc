@@ -57,6 +57,7 @@ static inline __attribute__((always_inline)) void RN(solve_chunk)(vgroup *G, int
 static inline __attribute__((always_inline)) int RN(slip_chunk)(vgroup *G, int i0, int uconst, R h3,
                                                                 const R *ag0, const R *ag1)
 {
+    KERNEL_MEASURES("slip_chunk (kernel_stages.inc)");
     int fbc = 0;
 #pragma omp simd reduction(| : fbc)
     for (int j = 0; j < VCH; j++) {

@@ -61,6 +61,7 @@
 __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const double *ag0,
                                            const double *ag1, int f32)
 {
+    KERNEL_MEASURES("the batch's gather, commit and scatter (kernel_vec.inc)");
     vbatch *B = &G->B;
     const int nb = (nf + VCH - 1) / VCH * VCH;
     /* Padding lanes up to whole chunks are inactive: every state change below is masked by

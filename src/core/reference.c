@@ -170,6 +170,12 @@ typedef struct run {
     uint32_t flags, events, steps, clamped;
 } run;
 
+/* The response measures (schema.h's ISW_MEASURE_LIST) are tracked by hand, each by its own
+ * rule (note_acc, note_disp, the final state): a row added to the list fails to compile here
+ * and at run_measure_*, which isw_reference_run's result calls per row. */
+_Static_assert(ISW_NMEASURES == 3, "a response measure the reference does not compute: extend "
+                                   "run's measures, note_acc/note_disp and run_measure_*");
+
 static void note_acc(run *R, double as)
 {
     double a = fabs(as);
@@ -490,10 +496,53 @@ static double aitken(const run *R)
 static void failed_result(isw_result *out, uint32_t flags)
 {
     memset(out, 0, sizeof *out);
-    out->peak_acc_mps2 = NAN;
-    out->peak_disp_m = NAN;
-    out->residual_m = NAN;
+#define ISW_X_(id, key, name, unit, field, ...) out->field = NAN;
+    ISW_MEASURE_LIST(ISW_X_)
+#undef ISW_X_
     out->flags = flags;
+}
+
+/* Measure ISW_MEASURE_<id> of a run that is over: one function per row of ISW_MEASURE_LIST. */
+static double run_measure_ACC(const run *R)
+{
+    return R->pa;
+}
+
+static double run_measure_DISP(const run *R)
+{
+    return R->pd;
+}
+
+static double run_measure_RESID(const run *R)
+{
+    return R->settled ? R->x : aitken(R);
+}
+
+/* The result of a run that is over, at t_end: its measures, or a failed result. */
+static void run_result(run *R, double t_end, isw_result *out)
+{
+    R->flags |= R->P.uplift ? ISW_FLAG_UPLIFT : 0;
+    if (R->clamped || R->P.clamped) R->flags |= ISW_FLAG_CLAMPED;
+    if (R->failed || (R->flags & ISW_FLAG_FAILED)) {
+        failed_result(out, R->flags & ISW_FLAG_FAILED ? R->flags : R->flags | ISW_FLAG_NONFINITE);
+        return;
+    }
+    if (!R->settled) R->flags |= ISW_FLAG_UNSETTLED;
+    int all_finite = 1;
+#define ISW_X_(id, key, name, unit, field, ...)                                                    \
+    out->field = run_measure_##id(R);                                                              \
+    all_finite &= isfinite(out->field) != 0;
+    ISW_MEASURE_LIST(ISW_X_)
+#undef ISW_X_
+    out->t_end_s = t_end;
+    if (!all_finite) {
+        failed_result(out, R->flags | ISW_FLAG_NONFINITE);
+        return;
+    }
+    out->flags = R->flags;
+    out->events = R->events;
+    out->clamped = R->clamped + R->P.clamped;
+    out->steps = R->steps;
 }
 
 /* isw_iso_check's checks but the uplift one: uplift is a per-analysis failure (a flag, as in
@@ -591,27 +640,7 @@ isw_status isw_reference_run(const isw_ref_opts *o, const isw_iso *p, double sca
         interval(&R, dt_s, 0.0, 0.0, 1, &t_rest);
         t_end = t_rec + (double)j * dt_s + (R.settled ? t_rest : dt_s);
     }
-    R.flags |= R.P.uplift ? ISW_FLAG_UPLIFT : 0;
-    if (R.clamped || R.P.clamped) R.flags |= ISW_FLAG_CLAMPED;
-    if (R.failed || (R.flags & ISW_FLAG_FAILED)) {
-        uint32_t fl = R.flags & ISW_FLAG_FAILED ? R.flags : R.flags | ISW_FLAG_NONFINITE;
-        failed_result(out, fl);
-    } else {
-        if (!R.settled) R.flags |= ISW_FLAG_UNSETTLED;
-        out->peak_acc_mps2 = R.pa;
-        out->peak_disp_m = R.pd;
-        out->residual_m = R.settled ? R.x : aitken(&R);
-        out->t_end_s = t_end;
-        if (!isfinite(out->peak_acc_mps2) || !isfinite(out->peak_disp_m) ||
-            !isfinite(out->residual_m)) {
-            failed_result(out, R.flags | ISW_FLAG_NONFINITE);
-        } else {
-            out->flags = R.flags;
-            out->events = R.events;
-            out->clamped = R.clamped + R.P.clamped;
-            out->steps = R.steps;
-        }
-    }
+    run_result(&R, t_end, out);
     integ_free(&R.main);
     integ_free(&R.probe);
     return ISW_OK;
