@@ -80,6 +80,7 @@ static inline unsigned long long kprof_ns(void)
     X(BREAK, "break_chunk", "breakaway chunks")                                                    \
     X(FBLIST, "fallback list", "fallback lanes")                                                   \
     X(BATCH, "batch", "lanes in batches")                                                          \
+    X(NEWTON, "batch's Newton", "iterations")                                                      \
     X(SCALAR, "scalar fallback", "lanes")
 enum {
 #define X_(id, name, unit) KP_##id,
@@ -131,7 +132,7 @@ __attribute__((destructor)) static void kprof_report(void)
 }
 #else
 #define KPROF_START() ((void)0)
-#define KPROF_MARK(id, n) ((void)0)
+#define KPROF_MARK(id, n) ((void)(n))
 #define kprof_flush() ((void)0)
 #endif
 
@@ -571,6 +572,15 @@ static inline double dcubic(const double c[4], double u)
     return c[1] + u * (2.0 * c[2] + u * (3.0 * c[3]));
 }
 
+/* The root search's constants (first_root, and the batch's Newton in kernel_vec.inc): the
+ * bracket's width at which it stops, and the Newton step below which the next iterate probes
+ * across the root by ROOT_PROBE so that the bracket closes (Newton converges from one side). */
+#ifndef ROOT_TOL
+#define ROOT_TOL 1e-10
+#define ROOT_NEAR 3e-11
+#define ROOT_PROBE 4e-11
+#endif
+
 /* First u in (0, 1] where s * q(u) <= 0, for a cubic q with s*q > 0 just after 0; returns -1
  * when there is none. q's monotone pieces are bracketed; on the first piece with a sign change
  * safeguarded Newton (quadratic, a few iterations) closes the bracket to 1e-10 of a step, and
@@ -597,7 +607,7 @@ static double first_root(const double c[4], double s)
         if (fhi == 0.0 || !(flo > 0.0)) return hi;
         /* start from the secant's root: Newton needs few steps from there on a monotone piece */
         double u = (lo * fhi - hi * flo) / (fhi - flo);
-        for (int it = 0; it < 60 && hi - lo > 1e-10; it++) {
+        for (int it = 0; it < 60 && hi - lo > ROOT_TOL; it++) {
             if (!(u > lo && u < hi)) u = 0.5 * (lo + hi);
             double f = s * cubic(c, u);
             if (f <= 0.0)
@@ -607,7 +617,7 @@ static double first_root(const double c[4], double s)
             double d = s * dcubic(c, u), un = d != 0.0 ? u - f / d : 0.5 * (lo + hi);
             /* Newton converges from one side: once its step is tiny, probe just across the
              * root so the bracket closes. */
-            if (fabs(un - u) < 3e-11) un = f <= 0.0 ? un - 4e-11 : un + 4e-11;
+            if (fabs(un - u) < ROOT_NEAR) un = f <= 0.0 ? un - ROOT_PROBE : un + ROOT_PROBE;
             u = un;
         }
         return hi;

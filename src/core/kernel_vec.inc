@@ -259,20 +259,23 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             B->uc[j] = mode == 1 ? (found ? hi : -1.0) : (mode == 2 ? 1e-9 : -1.0);
         }
         /* ...closed by safeguarded Newton, one masked iteration per pass. */
-        for (int it = 0; anyroot && it < 60; it++) {
+        KPROF_MARK(BATCH, 0);
+        int nit = 0;
+        for (int it = 0; anyroot && it < 60; it++, nit++) {
             int more = 0;
 #pragma omp simd reduction(| : more)
             for (int j = 0; j < nb; j++) {
                 double lo = B->lo[j], hi = B->hi[j], u = B->u[j], s = B->s[j];
                 double P0 = B->P0[j], P1 = B->P1[j], P2 = B->P2[j], P3 = B->P3[j];
-                int on = B->nr[j] & (hi - lo > 1e-10);
+                int on = B->nr[j] & (hi - lo > ROOT_TOL);
                 double uu = (u > lo) & (u < hi) ? u : 0.5 * (lo + hi);
                 double f = s * cubic4(P0, P1, P2, P3, uu);
                 int neg = f <= 0.0;
                 double nhi = neg ? uu : hi, nlo = neg ? lo : uu;
                 double d = s * dcubic4(P1, P2, P3, uu);
                 double un = d != 0.0 ? uu - f / d : 0.5 * (nlo + nhi);
-                double up = fabs(un - uu) < 3e-11 ? (neg ? un - 4e-11 : un + 4e-11) : un;
+                double probe = neg ? un - ROOT_PROBE : un + ROOT_PROBE;
+                double up = fabs(un - uu) < ROOT_NEAR ? probe : un;
                 B->lo[j] = on ? nlo : lo;
                 B->hi[j] = on ? nhi : hi;
                 B->u[j] = on ? up : u;
@@ -280,6 +283,7 @@ __attribute__((noinline)) VEC_FN VEC_BATCH(vgroup *G, int nf, double t1, const d
             }
             if (!more) break;
         }
+        KPROF_MARK(NEWTON, nit);
         /* The state at the zero (cubic Hermite of x) and the forces there, and the arguments
          * of slip_step_peak: to the zero, or over the whole step. */
 #pragma omp simd
