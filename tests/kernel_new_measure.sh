@@ -17,7 +17,8 @@ for f in kernel reference; do
     { echo "FAIL: $f.c does not compile as it is:"; cat "$tmp/$f.ctl"; fail=1; }
 done
 cp "$src/include/isosweep/schema.h" "$src/include/isosweep/kernel.h" "$tmp/inc/isosweep/"
-sed -i 's|^\(    X(RESID, .*)\)$|\1 \\\n    X(VEL, "vel", "velocity", "m/s", peak_vel_mps, 0, 0.25, 0.50, 1.00, 2.00)|' \
+# (a copy of the RESID row under another id, key and field: right for any number of columns)
+sed -i 's|^\(    \)X(RESID, "resid", "residual", "m", residual_m\(.*\))$|&                    \\\n\1X(VEL, "vel", "velocity", "m/s", peak_vel_mps\2)|' \
   "$tmp/inc/isosweep/schema.h"
 sed -i 's|^\(    double residual_m;.*\)$|\1\n    double peak_vel_mps;|' "$tmp/inc/isosweep/kernel.h"
 grep -q 'X(VEL' "$tmp/inc/isosweep/schema.h" && grep -q peak_vel_mps "$tmp/inc/isosweep/kernel.h" ||

@@ -502,6 +502,34 @@ static void failed_result(isw_result *out, uint32_t flags)
     out->flags = flags;
 }
 
+/* isw_iso_check's checks but the uplift one: uplift is a per-analysis failure (a flag, as in
+ * the kernel), found here by the integration itself (N <= 0 at any evaluated state). */
+static isw_status check_iso(const isw_iso *p, isw_err *err)
+{
+    const double v[] = {p->mass_t, p->k_kn_m,  p->c_kns_m,  p->h1_m,  p->h0_m,
+                        p->mu0,    p->r_per_m, p->vd_per_m, p->g_mps2};
+    static const char *const name[] = {"mass", "K", "C", "h1", "h0", "mu0", "r", "vd", "g"};
+    static const int strict[] = {1, 0, 0, 1, 0, 0, 0, 0, 1};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+        if (!isfinite(v[i]) || (strict[i] ? !(v[i] > 0.0) : !(v[i] >= 0.0)))
+            return isw_err_set(err, ISW_ERR_RANGE, "reference: %s = %g must be %s 0", name[i], v[i],
+                               strict[i] ? ">" : ">=");
+    if (p->law != ISW_LAW_CONST && p->law != ISW_LAW_VAR)
+        return isw_err_set(err, ISW_ERR_RANGE, "reference: unknown friction law %d", (int)p->law);
+    return ISW_OK;
+}
+
+static isw_status check_opts(const isw_ref_opts *o, isw_err *err)
+{
+    if (!(o->tail_s >= 0.0) || !isfinite(o->tail_s))
+        return isw_err_set(err, ISW_ERR_RANGE, "reference: tail %g s must be >= 0", o->tail_s);
+    if (!(o->abs_tol > 0.0) || !(o->rel_tol >= 0.0) || !(o->hmax_s > 0.0) ||
+        !(o->event_tol_s > 0.0) || !(o->peak_tol_s > 0.0) || o->max_events < 1)
+        return isw_err_set(err, ISW_ERR_RANGE,
+                           "reference: tolerances, step limit and event cap must be > 0");
+    return ISW_OK;
+}
+
 /* Measure ISW_MEASURE_<id> of a run that is over: one function per row of ISW_MEASURE_LIST. */
 static double run_measure_ACC(const run *R)
 {
@@ -543,34 +571,6 @@ static void run_result(run *R, double t_end, isw_result *out)
     out->events = R->events;
     out->clamped = R->clamped + R->P.clamped;
     out->steps = R->steps;
-}
-
-/* isw_iso_check's checks but the uplift one: uplift is a per-analysis failure (a flag, as in
- * the kernel), found here by the integration itself (N <= 0 at any evaluated state). */
-static isw_status check_iso(const isw_iso *p, isw_err *err)
-{
-    const double v[] = {p->mass_t, p->k_kn_m,  p->c_kns_m,  p->h1_m,  p->h0_m,
-                        p->mu0,    p->r_per_m, p->vd_per_m, p->g_mps2};
-    static const char *const name[] = {"mass", "K", "C", "h1", "h0", "mu0", "r", "vd", "g"};
-    static const int strict[] = {1, 0, 0, 1, 0, 0, 0, 0, 1};
-    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-        if (!isfinite(v[i]) || (strict[i] ? !(v[i] > 0.0) : !(v[i] >= 0.0)))
-            return isw_err_set(err, ISW_ERR_RANGE, "reference: %s = %g must be %s 0", name[i], v[i],
-                               strict[i] ? ">" : ">=");
-    if (p->law != ISW_LAW_CONST && p->law != ISW_LAW_VAR)
-        return isw_err_set(err, ISW_ERR_RANGE, "reference: unknown friction law %d", (int)p->law);
-    return ISW_OK;
-}
-
-static isw_status check_opts(const isw_ref_opts *o, isw_err *err)
-{
-    if (!(o->tail_s >= 0.0) || !isfinite(o->tail_s))
-        return isw_err_set(err, ISW_ERR_RANGE, "reference: tail %g s must be >= 0", o->tail_s);
-    if (!(o->abs_tol > 0.0) || !(o->rel_tol >= 0.0) || !(o->hmax_s > 0.0) ||
-        !(o->event_tol_s > 0.0) || !(o->peak_tol_s > 0.0) || o->max_events < 1)
-        return isw_err_set(err, ISW_ERR_RANGE,
-                           "reference: tolerances, step limit and event cap must be > 0");
-    return ISW_OK;
 }
 
 isw_status isw_reference_run(const isw_ref_opts *o, const isw_iso *p, double scale_mps2,
