@@ -54,6 +54,7 @@ typedef enum isw_method {
     ISW_METHOD_ABS3 = 5,
     ISW_METHOD_ABS4 = 6
 } isw_method;
+#define ISW_NMETHODS (ISW_METHOD_ABS4 + 1)
 
 /* Code paths of ISW_METHOD_EVENT. Every path computes the same IEEE operations in the same
  * order (no FMA contraction, no reassociation), so all give bit-identical results (tested);
@@ -87,8 +88,9 @@ typedef struct isw_kopts {
 /* Defaults: ISW_METHOD_EVENT, ISW_KPATH_AUTO, 1 substep, 60 s tail. */
 isw_kopts isw_kopts_default(void);
 
-/* Method names for the command line: "event", "paper", "event32" and "abs1".."abs4". Returns
- * -1 when unknown. */
+/* Method names for the command line and the job: "event", "paper", "event32" and
+ * "abs1".."abs4", one table in kernel.c. parse returns -1 when unknown; name gives "event"
+ * outside the enum. */
 int isw_method_parse(const char *name);
 const char *isw_method_name(isw_method m);
 

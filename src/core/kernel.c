@@ -186,21 +186,22 @@ isw_kpath isw_kpath_resolve(isw_kpath p)
     return ISW_KPATH_GENERIC;
 }
 
+/* In isw_method order. */
+static const char *const method_names[] = {"event", "paper", "event32", "abs1",
+                                           "abs2",  "abs3",  "abs4"};
+_Static_assert(sizeof method_names / sizeof method_names[0] == ISW_NMETHODS,
+               "a method without a name");
+
 int isw_method_parse(const char *name)
 {
-    if (strcmp(name, "event") == 0) return ISW_METHOD_EVENT;
-    if (strcmp(name, "paper") == 0) return ISW_METHOD_PAPER;
-    if (strcmp(name, "event32") == 0) return ISW_METHOD_EVENT32;
-    if (strncmp(name, "abs", 3) == 0 && name[3] >= '1' && name[3] <= '4' && name[4] == '\0')
-        return ISW_METHOD_ABS1 + (name[3] - '1');
+    for (int m = 0; m < ISW_NMETHODS; m++)
+        if (strcmp(name, method_names[m]) == 0) return m;
     return -1;
 }
 
 const char *isw_method_name(isw_method m)
 {
-    static const char *const names[] = {"event", "paper", "event32", "abs1",
-                                        "abs2",  "abs3",  "abs4"};
-    return (unsigned)m <= ISW_METHOD_ABS4 ? names[m] : "event";
+    return (unsigned)m < ISW_NMETHODS ? method_names[m] : "event";
 }
 
 /* Per-analysis constants and state. */

@@ -486,9 +486,9 @@ static int do_ds(isw_ini *p, isw_job *job)
 
 static int do_integration(isw_ini *p, isw_job *job)
 {
-    /* (in isw_method's order: the word's index is the method) */
-    static const char *const methods[] = {"event", "paper", "event32", "abs1",
-                                          "abs2",  "abs3",  "abs4",    NULL};
+    const char *methods[ISW_NMETHODS + 1] = {NULL}; /* kernel.h's names: the index is the method */
+    for (int m = 0; m < ISW_NMETHODS; m++)
+        methods[m] = isw_method_name((isw_method)m);
     isw_ini_sec *s = isw_ini_find(p, ISW_JOB_SEC_INTEGRATION);
     const isw_ini_kv *k;
     int v;
