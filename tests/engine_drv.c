@@ -23,6 +23,17 @@
 #define PI 3.14159265358979323846
 
 /* A task without the kernel: values depend only on the analysis, as the kernel's would. */
+/* A deterministic stand-in for measure m of analysis (case c, record r, level l): the
+ * acceleration and displacement patterns are peaks (>= 0), the residual's is signed, and any
+ * further measure gets a pattern of its own. */
+static double fake_value(int m, size_t c, size_t r, size_t l)
+{
+    if (m == ISW_MEASURE_ACC) return 0.01 * (double)((c * 7 + r * 3 + l) % 150);
+    if (m == ISW_MEASURE_DISP) return 0.02 * (double)((c + r * l) % 100);
+    if (m == ISW_MEASURE_RESID) return 0.001 * ((double)((c * r + l) % 200) - 100.0);
+    return 0.01 * (double)((c + r + l * (size_t)m) % 100);
+}
+
 static isw_status fake_task(const isw_task *t, double *vals, void *user, isw_err *err)
 {
     (void)err;
@@ -33,10 +44,9 @@ static isw_status fake_task(const isw_task *t, double *vals, void *user, isw_err
         size_t na = isw_sweep_item_analyses(sw, item);
         for (size_t a = 0; a < na; a++, vals += ISW_SWEEP_NVALS) {
             size_t c = c0 + a / sw->def.nlevels, l = a % sw->def.nlevels;
-            vals[0] = 0.01 * (double)((c * 7 + r * 3 + l) % 150);
-            vals[1] = 0.02 * (double)((c + r * l) % 100);
-            vals[2] = 0.001 * ((double)((c * r + l) % 200) - 100.0);
-            vals[3] = 0;
+            for (int m = 0; m < ISW_NMEASURES; m++)
+                vals[m] = fake_value(m, c, r, l);
+            vals[ISW_V_FLAGS] = 0;
         }
     }
     return ISW_OK;

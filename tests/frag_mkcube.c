@@ -34,19 +34,19 @@ static void model(const isw_iso *p, int m, double *a, double *b, double *s)
     double kr = p->k_kn_m / 100.0, rel = p->h0_m / p->h1_m;
     double mu = p->law == ISW_LAW_VAR ? 0.002 : p->mu0 + 0.5 * p->r_per_m;
     switch (m) {
-    case 0: /* acceleration, m/s^2 */
+    case ISW_MEASURE_ACC: /* m/s^2 */
         *a = 0.22 * pow(kr, 0.35) * (1.0 + p->c_kns_m / 120.0) * (1.6 - 0.6 * rel) *
              (1.0 + 8.0 * mu);
         *b = 0.8;
         *s = 0.4;
         break;
-    case 1: /* displacement, m */
+    case ISW_MEASURE_DISP: /* m */
         *a =
             1.1 / (pow(kr, 0.3) * (1.0 + p->c_kns_m / 90.0) * (1.0 + 6.0 * mu)) * (0.7 + 0.5 * rel);
         *b = 1.25;
         *s = 0.5;
         break;
-    default: /* residual, m */
+    default: /* the residual (m), and any further measure */
         *a = p->law == ISW_LAW_VAR ? 1e-6
                                    : 0.09 * pow(rel, 1.5) / pow(kr, 0.5) * (1.0 + 20 * mu) /
                                          (1.0 + p->c_kns_m / 300.0);
@@ -181,18 +181,18 @@ int main(int argc, char **argv)
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(rng, seed);
     for (size_t c = 0; c < nc; c++)
-        for (int m = 0; m < 3; m++) {
+        for (int m = 0; m < ISW_NMEASURES; m++) {
             double a, b, s;
             model(&cases[c], m, &a, &b, &s);
             for (size_t r = 0; r < nrec; r++) {
                 double eps = gsl_ran_gaussian(rng, 1.0);
                 for (size_t l = 0; l < nl; l++) {
-                    double noise = m == 2 ? 0.3 * gsl_ran_gaussian(rng, 1.0) : 0.0;
+                    double noise = m == ISW_MEASURE_RESID ? 0.3 * gsl_ran_gaussian(rng, 1.0) : 0.0;
                     double resp = a * pow(levels[l], b) * exp(s * eps + noise);
                     if (peaks)
                         t->peaks[isw_peaks_index(nrec, nl, c, r, l, m)] =
-                            m == 2 && (r % 2) ? -resp : resp;
-                    for (int k = 0; k < 4; k++)
+                            m == ISW_MEASURE_RESID && (r % 2) ? -resp : resp;
+                    for (int k = 0; k < ISW_NDS; k++)
                         t->counts[isw_counts_index(nl, c, l, m, k)] += resp > d.ds[m][k];
                 }
             }
@@ -200,8 +200,8 @@ int main(int argc, char **argv)
     gsl_rng_free(rng);
     if (crossing)
         for (size_t l = 0; l < nl; l++)
-            t->counts[isw_counts_index(nl, 0, l, 1, 3)] =
-                t->counts[isw_counts_index(nl, 0, l, 1, 0)];
+            t->counts[isw_counts_index(nl, 0, l, ISW_MEASURE_DISP, ISW_NDS - 1)] =
+                t->counts[isw_counts_index(nl, 0, l, ISW_MEASURE_DISP, 0)];
     char **names = calloc(nrec, sizeof *names), **src = calloc(nrec, sizeof *src);
     for (size_t r = 0; r < nrec; r++) {
         names[r] = malloc(32);

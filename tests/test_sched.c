@@ -27,6 +27,17 @@ static void spin(double s)
     while ((double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec) < s);
 }
 
+/* A deterministic stand-in for measure m of analysis (case c, record r, level l): the
+ * acceleration and displacement patterns are peaks (>= 0), the residual's is signed, and any
+ * further measure gets a pattern of its own. */
+static double fake_value(int m, size_t c, size_t r, size_t l)
+{
+    if (m == ISW_MEASURE_ACC) return 0.01 * (double)((c * 7 + r * 3 + l) % 150);
+    if (m == ISW_MEASURE_DISP) return 0.02 * (double)((c + r * l) % 100);
+    if (m == ISW_MEASURE_RESID) return 0.001 * ((double)((c * r + l) % 200) - 100.0);
+    return 0.01 * (double)((c + r + l * (size_t)m) % 100);
+}
+
 static isw_status fake_task(const isw_task *t, double *vals, void *user, isw_err *err)
 {
     fake *f = user;
@@ -37,10 +48,9 @@ static isw_status fake_task(const isw_task *t, double *vals, void *user, isw_err
         isw_sweep_item_span(f->sw, item, &r, &c0, &c1);
         for (size_t a = 0; a < isw_sweep_item_analyses(f->sw, item); a++) {
             size_t c = c0 + a / f->sw->def.nlevels, l = a % f->sw->def.nlevels;
-            vals[0] = 0.01 * (double)((c * 7 + r * 3 + l) % 150);
-            vals[1] = 0.02 * (double)((c + r * l) % 100);
-            vals[2] = 0.001 * ((double)((c * r + l) % 200) - 100.0);
-            vals[3] = 0;
+            for (int m = 0; m < ISW_NMEASURES; m++)
+                vals[m] = fake_value(m, c, r, l);
+            vals[ISW_V_FLAGS] = 0;
             vals += ISW_SWEEP_NVALS;
         }
         spin(f->spin_s);
