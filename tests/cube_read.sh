@@ -86,6 +86,18 @@ rc=0; "$ISW_BIN" show "$tmp/cube.h5" --where 'Q=1' 2>/dev/null || rc=$?
 [ "$rc" = 2 ] || { echo "show --where with an unknown key: exit $rc, expected 2"; exit 1; }
 rc=0; "$ISW_BIN" show "$tmp/header" 2>"$tmp/err" || rc=$?
 [ "$rc" = 1 ] && grep -q "not an HDF5 file" "$tmp/err" || { echo "show on a text file"; exit 1; }
+# a cube of another measure list (one measure more on its /measure axis) is refused by name
+cp "$tmp/cube.h5" "$tmp/other.h5"
+$py - "$tmp/other.h5" <<'PY'
+import sys, h5py, numpy
+with h5py.File(sys.argv[1], "r+") as f:
+    names = list(f["measure"].asstr()[...]) + ["extra"]
+    del f["measure"]
+    f["measure"] = numpy.array(names, dtype=h5py.string_dtype())
+PY
+rc=0; "$ISW_BIN" show "$tmp/other.h5" 2>"$tmp/err" || rc=$?
+[ "$rc" = 1 ] && grep -q "response measures, this isosweep" "$tmp/err" ||
+    { echo "show on a cube of another measure list: exit $rc"; cat "$tmp/err"; exit 1; }
 
 (cd "$tmp" && $py "$ISW_SOURCE_DIR/tests/fragility_snippet.py")
 $py - "$tmp/fragility.png" <<'PY'

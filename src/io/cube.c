@@ -854,6 +854,22 @@ static void read_meta(reader *r, isw_cube *c)
     H5Gclose(g);
 }
 
+/* A cube of another measure list (a build with a measure more or less) is refused by name
+ * before any dataset's size is: "/damage_states has 12 elements" alone would not say why. Cubes
+ * older than the measure axis have no /measure and are left to the size checks. */
+static int check_measures(reader *r)
+{
+    if (H5Lexists(r->f, "measure", H5P_DEFAULT) <= 0) return 0;
+    size_t n = ds_len(r, "measure");
+    if (n == ISW_NMEASURES) return 0;
+    char m[320], keys[128];
+    snprintf(m, sizeof m,
+             "the cube has %zu response measures, this isosweep %d (%s): it was written by a "
+             "version with another measure list",
+             n, ISW_NMEASURES, isw_measure_keys(", ", keys, sizeof keys));
+    return rfail(r, ISW_ERR_PARSE, m);
+}
+
 isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
 {
     *out = NULL;
@@ -871,7 +887,7 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
         r.st = isw_err_set(err, ISW_ERR_IO, "%s: cannot open", path);
     } else if (!(c = isw_calloc(1, sizeof *c))) {
         rfail(&r, ISW_ERR_NOMEM, "out of memory");
-    } else {
+    } else if (check_measures(&r) == 0) {
         read_rows(&r, c);
         if (r.st == ISW_OK) read_meta(&r, c);
     }
