@@ -13,6 +13,8 @@ set_tests_properties(determinism PROPERTIES ENVIRONMENT "${ISW_TEST_ENV};${ISW_E
 
 isw_add_script_test(cube_read cube_read.sh LABELS script)
 set_tests_properties(cube_read PROPERTIES ENVIRONMENT "${ISW_TEST_ENV};${ISW_ENGINE_ENV}")
+isw_add_script_test(cube_full cube_full.sh LABELS script)
+set_tests_properties(cube_full PROPERTIES ENVIRONMENT "${ISW_TEST_ENV};${ISW_ENGINE_ENV}")
 
 # The README's main command, and signals (need jobs/demo.job and the synthetic suite).
 isw_add_script_test(demo_run demo_run.sh LABELS mpi)

@@ -605,6 +605,15 @@ static int write_file(hid_t f, const isw_sweep *sw, const isw_tally *t, const is
     return rc || write_run(f, sw, t, m) ? -1 : 0;
 }
 
+/* HDF5 1.10 leaves a file whose H5Fclose failed (the final flush on a full disk) half released,
+ * and its atexit clean-up then crashes on it after the error was reported. Every file here is
+ * closed explicitly, so that clean-up has nothing to do: it is turned off before the library
+ * starts (H5dont_atexit must precede any other HDF5 call). */
+__attribute__((constructor)) static void no_hdf5_atexit(void)
+{
+    H5dont_atexit();
+}
+
 isw_status isw_cube_write(const char *path, const isw_sweep *sw, const isw_tally *t,
                           const isw_cube_meta *meta, int force, isw_err *err)
 {
