@@ -110,6 +110,12 @@ grep -q '^  Sa(T1) 1.2 g, 3 records' "$tmp/show.txt" && grep -q '^  Sa(T1) (g) '
 "$bin" show "$tmp/pg.h5" --case 0 --curves --pga 0.35 > "$tmp/show2.txt" || die "show pg"
 grep -q '^  PGA 0.35 g, 3 records' "$tmp/show2.txt" && grep -q '^  PGA (g) ' "$tmp/show2.txt" ||
   die "show of a PGA cube: $(head -20 "$tmp/show2.txt")"
+# optimize says where its probabilities are in the cube's own measure (its exit status says
+# whether a case is feasible, which these one-case cubes need not be)
+"$bin" optimize "$tmp/sa.h5" --pga 1.2 > "$tmp/opt.txt" 2>&1 || true
+grep -q 'empirical at Sa(T1) 1.2 g' "$tmp/opt.txt" || die "optimize of an Sa(T1) cube: $(head -5 "$tmp/opt.txt")"
+"$bin" optimize "$tmp/pg.h5" --pga 0.35 > "$tmp/opt2.txt" 2>&1 || true
+grep -q 'empirical at PGA 0.35 g' "$tmp/opt2.txt" || die "optimize of a PGA cube: $(head -5 "$tmp/opt2.txt")"
 
 # 2. Factor limits. The factors at level 1 g from the first run.
 read -r fmin fmax <<<"$($py -c "

@@ -94,6 +94,10 @@ typedef struct isw_cube {
 isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err);
 void isw_cube_free(isw_cube *c); /* NULL-safe */
 
+/* What the cube's levels are, for labels: "Sa(T1)" when its /levels intensity_measure is "sa",
+ * else "PGA" (a record's own PGA, or the target spectrum's). */
+const char *isw_cube_level_name(const isw_cube *cu);
+
 /* The peaks of case c, [record][level][measure] (nrecords * nlevels * 3 doubles into out).
  * ISW_ERR_RANGE when the cube keeps no peaks or c is out of range. */
 isw_status isw_cube_read_peaks(const char *path, const isw_cube *cube, size_t c, double *out,

@@ -212,8 +212,8 @@ static void plot_lines(FILE *pf, const isw_cube *cu, const isw_report *r, const 
         char png[64];
         fprintf(pf, "pareto ");
         shq(pf, r->csv[k]);
-        fprintf(pf, " --x %s --y %s --c %s --title 'preset %s at PGA %g g'", pxyz[k][0], pxyz[k][1],
-                pxyz[k][2], isw_report_presets[k], r->pga);
+        fprintf(pf, " --x %s --y %s --c %s --title 'preset %s at %s %g g'", pxyz[k][0], pxyz[k][1],
+                pxyz[k][2], isw_report_presets[k], isw_cube_level_name(cu), r->pga);
         snprintf(png, sizeof png, "pareto-%s.png", isw_report_presets[k]);
         plot_out(pf, r, png);
     }
@@ -344,12 +344,12 @@ isw_status isw_report_page(const isw_cube *cu, const isw_report *r, isw_err *err
     html_cube(html, cu, r);
     fprintf(html,
             "<p>Tables: empirical exceedance probabilities (records exceeding / records) at "
-            "PGA %g g. The presets are explained in docs/optimize.md. CSV files: "
+            "%s %g g. The presets are explained in docs/optimize.md. CSV files: "
             "<a href=\"museum.csv\">museum.csv</a>, "
             "<a href=\"museum-pareto.csv\">museum-pareto.csv</a>, "
             "<a href=\"displacement.csv\">displacement.csv</a>, "
             "<a href=\"displacement-pareto.csv\">displacement-pareto.csv</a>.</p>\n",
-            r->pga);
+            isw_cube_level_name(cu), r->pga);
     fwrite(r->tables, 1, r->tables_len, html);
     html_plots(html, cu, r);
     fprintf(html, "</body></html>\n");

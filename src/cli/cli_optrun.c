@@ -363,7 +363,8 @@ static void text_head(FILE *out, const isw_optrun *o, const isw_cube *cu,
     char where_txt[320];
     const char *src = o->fitted ? "fitted" : "empirical";
     if (r->lo_g == r->hi_g)
-        snprintf(where_txt, sizeof where_txt, "%s at PGA %g g", src, r->lo_g);
+        snprintf(where_txt, sizeof where_txt, "%s at %s %g g", src, isw_cube_level_name(cu),
+                 r->lo_g);
     else
         snprintf(where_txt, sizeof where_txt, "%s, mean over the %zu levels in %g..%g g", src,
                  r->nlevels, r->lo_g, r->hi_g);

@@ -36,12 +36,6 @@ static void help(FILE *fp)
             isw_where_keys(1, keys, sizeof keys));
 }
 
-/* What the levels are: "Sa(T1)" when the cube says so, else "PGA". */
-static const char *level_name(const isw_cube *cu)
-{
-    return cu->level_measure && strcmp(cu->level_measure, "sa") == 0 ? "Sa(T1)" : "PGA";
-}
-
 static void print_case(const isw_cube *cu, size_t c, size_t l)
 {
     const isw_iso *p = &cu->cases[c];
@@ -53,8 +47,8 @@ static void print_case(const isw_cube *cu, size_t c, size_t l)
            isw_law_key(p->law), isw_law_name(p->law));
     size_t nl = cu->nlevels;
     uint32_t failed = cu->failed[c * nl + l], unsettled = cu->unsettled[c * nl + l];
-    printf("  %s %.4g g, %zu records (failed %u, unsettled %u)\n", level_name(cu), cu->levels_g[l],
-           cu->nrecords, failed, unsettled);
+    printf("  %s %.4g g, %zu records (failed %u, unsettled %u)\n", isw_cube_level_name(cu),
+           cu->levels_g[l], cu->nrecords, failed, unsettled);
     printf("  %-22s", "P(exceed)");
     for (int k = 0; k < ISW_NDS; k++)
         printf(" %8s", isw_ds_name(k));
@@ -96,7 +90,7 @@ static void print_crossing(const isw_frag *fits, size_t c)
 static void print_curves(const isw_cube *cu, size_t c)
 {
     size_t nl = cu->nlevels;
-    printf("  %-10s", strcmp(level_name(cu), "PGA") ? "Sa(T1) (g)" : "PGA (g)");
+    printf("  %-10s", strcmp(isw_cube_level_name(cu), "PGA") ? "Sa(T1) (g)" : "PGA (g)");
     for (int m = 0; m < ISW_NMEASURES; m++) {
         printf(" | %-12s", isw_measure_name(m));
         for (int k = 0; k < ISW_NDS; k++)

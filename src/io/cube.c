@@ -910,6 +910,11 @@ isw_status isw_cube_open(const char *path, isw_cube **out, isw_err *err)
     return r.st;
 }
 
+const char *isw_cube_level_name(const isw_cube *cu)
+{
+    return cu->level_measure && strcmp(cu->level_measure, "sa") == 0 ? "Sa(T1)" : "PGA";
+}
+
 static void free_strings(char **s, size_t n)
 {
     if (!s) return;
