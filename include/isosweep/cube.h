@@ -7,7 +7,7 @@
  *   /cases/{mass,C,K,h1,h0,mu0,r,vd,law,grid}  [case] one 1-D dataset per parameter
  *   /records/{name,scale,dt,npts,source,hash}  [record] (scale: factor at PGA 1 g); attribute
  *                           spectrum_peak: the records' spectral peak the factors were fitted with
- *   /damage_states          [measure][DS] thresholds (m/s^2, m, m)
+ *   /damage_states          [measure][DS] thresholds (each in its measure's unit)
  *   /counts                 [case][level][measure][DS] uint32 records exceeding
  *   /failed, /unsettled     [case][level] uint32
  *   /peaks                  [case][record][level][measure] float64, when kept (residual signed)

@@ -3,7 +3,7 @@
  *
  *   counts   one row per case x level x measure x DS: the case's parameters, the level, the
  *            threshold, count, nrecords, p_exceed, failed, unsettled
- *   peaks    one row per case x record x level (the cube must keep peaks): acc, disp, resid
+ *   peaks    one row per case x record x level (the cube must keep peaks): one column per measure
  *   fits     one row per case x measure x DS: every per-fit dataset of /fragility (written by
  *            `isosweep fragility`), whatever the group holds, and the flag's meanings
  *   ranking  one row per case: the optimiser's objective, feasibility and rank (museum

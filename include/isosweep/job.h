@@ -124,7 +124,7 @@ typedef struct isw_job {
                        * record's Sa(T1) with scaling method sa */
     size_t nlevels;
 
-    double ds[ISW_NMEASURES][ISW_NDS]; /* thresholds: m/s^2, m, m; strictly increasing */
+    double ds[ISW_NMEASURES][ISW_NDS]; /* thresholds in each measure's unit; strictly increasing */
 
     isw_kopts kopts;              /* integration: method, substeps, tail_s */
     int keep_peaks;               /* 1: per-analysis peaks are written */

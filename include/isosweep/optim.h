@@ -1,5 +1,5 @@
 /* optim.h - choosing an isolator from a fragility cube: an objective over the
- * exceedance probabilities of the three measures, constraints, ranking, the Pareto set.
+ * exceedance probabilities of the measures, constraints, ranking, the Pareto set.
  *
  * Probabilities of one case are 12 numbers p[m * 4 + k] = P(measure m > DS(k+1)) with m in the
  * cube's order (0 acceleration, 1 displacement, 2 residual), at one PGA or averaged over a

@@ -45,7 +45,7 @@ typedef struct isw_sweep_def {
     const double *record_scale; /* [nrecords] factor at PGA 1 g (NULL: all 1) */
     size_t nrecords;
     double g_mps2;                     /* gravity: turns g into m/s^2 and goes into every case */
-    double ds[ISW_NMEASURES][ISW_NDS]; /* damage-state thresholds (m/s^2, m, m) */
+    double ds[ISW_NMEASURES][ISW_NDS]; /* damage-state thresholds, each in its measure's unit */
     isw_kopts kopts;
     size_t cases_per_item; /* 0: ISW_CASES_PER_ITEM_DEFAULT */
     size_t batch;          /* analyses per kernel call; 0: ISW_LANES */

@@ -1,6 +1,6 @@
 /* cmd_optimize.c - `isosweep optimize CUBE.h5`: rank a cube's cases by an objective over the
  * exceedance probabilities (optim.h) at one PGA or over a hazard range, empirical (counts) or
- * fitted (/fragility), with constraints, and the Pareto set of the three measures. The ranking
+ * fitted (/fragility), with constraints, and the Pareto set over the measures. The ranking
  * and the problem are optimize.h's, the printing cli_optrun.c's; this file parses the options. */
 #include <getopt.h>
 #include <math.h>
