@@ -105,6 +105,11 @@ enum {
                                      resolves (chattering); the step was finished in slip */
 };
 #define ISW_FLAG_FAILED (ISW_FLAG_UPLIFT | ISW_FLAG_NONFINITE)
+#define ISW_NFLAGS 5 /* bits 0 .. ISW_NFLAGS - 1 */
+
+/* The name of flag bit i (the flag 1u << i: "unsettled", "uplift", "clamped", "nonfinite",
+ * "eventcap"), for output; NULL outside 0 .. ISW_NFLAGS - 1. */
+const char *isw_kernel_flag_name(int i);
 
 typedef struct isw_result {
     double peak_acc_mps2; /* max |a_s| over time, sticking phases and tail included */

@@ -13,8 +13,22 @@
 
 #define CMD "simulate"
 
+/* Measure m's word in the output: a signed measure's name, else "peak_KEY" (schema.h). */
+static const char *measure_label(int m, char *buf, size_t len)
+{
+    if (isw_measure_abs(m)) return isw_measure_name(m);
+    snprintf(buf, len, "peak_%s", isw_measure_key(m));
+    return buf;
+}
+
 static void help(FILE *fp)
 {
+    char keys[256], lab[48];
+    size_t n = 0;
+    for (int m = 0; m < ISW_NMEASURES; m++)
+        n += (size_t)snprintf(keys + n, n < sizeof keys ? sizeof keys - n : 0, "%s (%s%s), ",
+                              measure_label(m, lab, sizeof lab), isw_measure_unit(m),
+                              isw_measure_abs(m) ? ", signed" : "");
     fprintf(
         fp,
         "usage: isosweep simulate --record SPEC [--format %s] [--dt S]\n"
@@ -39,9 +53,9 @@ static void help(FILE *fp)
         "  --substeps N      integration steps per record sample (1)\n"
         "  --history F       write t_s,ag_mps2,x_m,v_mps,as_mps2,fsh_kn,ff_kn,stuck as CSV\n"
         "  --json            print the result as one JSON object (default: text)\n\n%s\n"
-        "JSON keys: peak_acc (m/s^2), peak_disp (m), residual (m, signed), at_rest (bool),\n"
+        "JSON keys: %sat_rest (bool),\n"
         "flags (list of names), t_end (s), events, steps, clamped, method, substeps, record.\n",
-        isw_record_formats("|", 0).s, isw_cli_iso_help());
+        isw_record_formats("|", 0).s, isw_cli_iso_help(), keys);
 }
 
 static int write_row(const isw_hist_point *p, void *user)
@@ -54,22 +68,13 @@ static int write_row(const isw_hist_point *p, void *user)
 
 static void print_flags(FILE *fp, uint32_t f)
 {
-    static const struct {
-        uint32_t bit;
-        const char *name;
-    } names[] = {{ISW_FLAG_UNSETTLED, "unsettled"},
-                 {ISW_FLAG_UPLIFT, "uplift"},
-                 {ISW_FLAG_CLAMPED, "clamped"},
-                 {ISW_FLAG_NONFINITE, "nonfinite"},
-                 {ISW_FLAG_EVENTCAP, "eventcap"}};
-    int first = 1;
+    const char *sep = "";
     fputc('[', fp);
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (f & names[i].bit) {
-            fprintf(fp, "%s\"%s\"", first ? "" : ", ", names[i].name);
-            first = 0;
+    for (int i = 0; i < ISW_NFLAGS; i++)
+        if (f & (1u << i)) {
+            fprintf(fp, "%s\"%s\"", sep, isw_kernel_flag_name(i));
+            sep = ", ";
         }
-    }
     fputc(']', fp);
 }
 
@@ -204,14 +209,6 @@ static int parse_args(int argc, char **argv, sim_args *a)
     }
     if (isw_cli_unit_apply(CMD, &a->unit, a->p.g_mps2, &a->ro)) return ISW_EXIT_USAGE;
     return -1;
-}
-
-/* Measure m's word in the output: a signed measure's name, else "peak_KEY" (schema.h). */
-static const char *measure_label(int m, char *buf, size_t len)
-{
-    if (isw_measure_abs(m)) return isw_measure_name(m);
-    snprintf(buf, len, "peak_%s", isw_measure_key(m));
-    return buf;
 }
 
 static void print_result(const sim_args *a, const isw_record *rec, const isw_result *r)

@@ -186,6 +186,14 @@ isw_kpath isw_kpath_resolve(isw_kpath p)
     return ISW_KPATH_GENERIC;
 }
 
+const char *isw_kernel_flag_name(int i)
+{
+    static const char *const names[] = {"unsettled", "uplift", "clamped", "nonfinite", "eventcap"};
+    _Static_assert(sizeof names / sizeof names[0] == ISW_NFLAGS, "a flag without a name");
+    _Static_assert(ISW_FLAG_EVENTCAP == 1u << (ISW_NFLAGS - 1), "flags and ISW_NFLAGS differ");
+    return i >= 0 && i < ISW_NFLAGS ? names[i] : NULL;
+}
+
 /* In isw_method order. */
 static const char *const method_names[] = {"event", "paper", "event32", "abs1",
                                            "abs2",  "abs3",  "abs4"};
