@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "isosweep/json.h"
 #include "isosweep/reclib.h"
 #include "isosweep/spectrum.h"
 #include "isosweep/synth.h"
@@ -301,21 +302,6 @@ long isw_bench_cores(void)
 }
 
 /* A JSON string literal (quoted, escaped). */
-static void json_string(FILE *fp, const char *s)
-{
-    fputc('"', fp);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
-            fprintf(fp, "\\%c", c);
-        else if (c < 0x20)
-            fprintf(fp, "\\u%04x", c);
-        else
-            fputc(c, fp);
-    }
-    fputc('"', fp);
-}
-
 isw_status isw_bench_append_history(const char *path, const char *json, const double la[3],
                                     isw_err *err)
 {
@@ -331,9 +317,9 @@ isw_status isw_bench_append_history(const char *path, const char *json, const do
     size_t n = strlen(json);
     fwrite(json, 1, n - 1, fp); /* without the closing brace */
     fprintf(fp, ", \"utc\": \"%s\", \"git\": ", utc);
-    json_string(fp, git);
+    isw_json_string(fp, git);
     fprintf(fp, ", \"version\": \"%s\", \"host\": ", ISW_VERSION);
-    json_string(fp, host);
+    isw_json_string(fp, host);
     fprintf(fp, ", \"loadavg\": [%.2f, %.2f, %.2f]}\n", la[0], la[1], la[2]);
     if (ferror(fp) | (fclose(fp) != 0))
         return isw_err_set(err, ISW_ERR_IO, "%s: write failed", path);

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "isosweep/json.h"
 #include "isosweep/status.h"
 
 enum {
@@ -72,8 +73,7 @@ int isw_cli_unit_apply(const char *cmd, const isw_cli_unit *u, double g_mps2, is
 /* Map a library status to an exit code (usage errors -> 2, others -> 1). */
 int isw_cli_exit_for(isw_status st);
 
-/* Print a JSON string literal (quoted, escaped) to fp. */
-void isw_cli_json_string(FILE *fp, const char *s);
+/* JSON string literals: isw_json_string (json.h). */
 
 /* Print v[0..n) to fp as a JSON array of %.9g numbers. */
 void isw_cli_json_array(FILE *fp, const double *v, size_t n);

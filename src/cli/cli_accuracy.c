@@ -74,7 +74,7 @@ static void json_where(const isw_study *s, const char *key, const isw_acc_stat *
     printf("\"%s\": {\"err\": ", key);
     json_num(st->max);
     printf(", \"record\": ");
-    isw_cli_json_string(stdout, isw_study_record(s, st->worst)->name);
+    isw_json_string(stdout, isw_study_record(s, st->worst)->name);
     for (int i = 0; i < ISW_NISO_PARAMS; i++) /* a parameter its law ignores is 0 */
         if (i != ISW_ISO_mass_t)
             printf(", \"%s\": %g", isw_iso_param_key(i), isw_iso_param_get(&a->iso, i));
@@ -101,7 +101,7 @@ void isw_cli_acc_json(const isw_study *s, const isw_study_candidate *ref,
     const isw_acc_opts *ao = &s->ao;
     printf("{\"records_spec\": ");
     if (s->spec)
-        isw_cli_json_string(stdout, s->spec);
+        isw_json_string(stdout, s->spec);
     else
         printf("null");
     printf(", \"start_large\": %s", s->start_large ? "true" : "false");
@@ -114,7 +114,7 @@ void isw_cli_acc_json(const isw_study *s, const isw_study_candidate *ref,
     json_limits(ao);
     printf(", \"quantile\": %g, ", ao->quantile);
     printf("\"reference\": {\"name\": ");
-    isw_cli_json_string(stdout, ref->name);
+    isw_json_string(stdout, ref->name);
     printf(", \"independent\": %s", ref->independent ? "true" : "false");
     printf(", \"method\": \"%s\", \"substeps\": %d, \"path\": \"%s\", \"ns_per_step\": %.4g, "
            "\"s_per_analysis\": %.4g, \"steps_per_analysis\": %.1f}, \"candidates\": [",
@@ -127,7 +127,7 @@ void isw_cli_acc_json(const isw_study *s, const isw_study_candidate *ref,
         const isw_acc_summary *u = &x->sum;
         double cmp = u->compared > 0 ? (double)u->compared : 1.0;
         printf("%s{\"name\": ", k ? ", " : "");
-        isw_cli_json_string(stdout, x->name);
+        isw_json_string(stdout, x->name);
         printf(", \"method\": \"%s\", \"substeps\": %d, \"path\": \"%s\", \"ns_per_step\": "
                "%.4g, \"s_per_analysis\": %.4g, \"steps_per_analysis\": %.1f, "
                "\"compared\": %zu, \"failed_ref\": %zu, \"failed_new\": %zu, "

@@ -54,7 +54,7 @@ void isw_cli_frag_json_case(const isw_cube *cu, const isw_frag *fits, const isw_
             print_num(f->loglik);
             if (ci) json_ci(&ci[c * ISW_FRAG_PER_CASE + (size_t)m * ISW_NDS + (size_t)k]);
             printf(", \"flag\": %u, \"flags\": ", f->flags);
-            isw_cli_json_string(stdout, fl);
+            isw_json_string(stdout, fl);
             printf("}");
         }
         printf("]");

@@ -250,7 +250,7 @@ static void json_case(FILE *out, const cols *cl, long rank, const isw_cube *cu, 
     const double *p12 = r->p + c * ISW_OPT_NP;
     char t[32];
     fprintf(out, "{\"rank\": %ld, \"case\": %zu, \"grid\": ", rank, c);
-    isw_cli_json_string(out, cu->case_grid ? cu->case_grid[c] : "");
+    isw_json_string(out, cu->case_grid ? cu->case_grid[c] : "");
     fprintf(out, ", \"law\": \"%s\"", isw_law_key(q->law));
     for (int i = 0; i < ISW_NISO_PARAMS; i++)
         fprintf(out, ", \"%s\": %.10g", isw_iso_param_key(i), isw_iso_param_get(q, i));
@@ -275,7 +275,7 @@ static void json_head(FILE *out, const isw_optrun *o, const isw_cube *cu,
 {
     char t[32];
     fputs("{\"cube\": ", out);
-    isw_cli_json_string(out, o->cube_path);
+    isw_json_string(out, o->cube_path);
     fprintf(out, ", \"cases\": %zu, \"selected\": %zu, \"records\": %zu,\n", r->ncases,
             r->nselected, cu->nrecords);
     fprintf(out, " \"probabilities\": {\"source\": \"%s\", \"pga_g\": ",
@@ -287,10 +287,10 @@ static void json_head(FILE *out, const isw_optrun *o, const isw_cube *cu,
     fprintf(out, ", \"levels\": %zu, \"empirical_fallbacks\": %zu", r->nlevels, r->nfallback);
     json_rank(out, o, r);
     fputs(" \"objective\": {\"name\": ", out);
-    isw_cli_json_string(out, o->spec.name);
+    isw_json_string(out, o->spec.name);
     fputs(", \"preset\": ", out);
     if (o->preset)
-        isw_cli_json_string(out, o->preset);
+        isw_json_string(out, o->preset);
     else
         fputs("null", out);
     fputs(", \"terms\": [", out);
@@ -305,7 +305,7 @@ static void json_head(FILE *out, const isw_optrun *o, const isw_cube *cu,
         const isw_opt_constraint *k = &o->spec.con[i];
         isw_opt_term_str(&k->term, t, sizeof t);
         fprintf(out, "%s{\"text\": ", i ? ", " : "");
-        isw_cli_json_string(out, k->text);
+        isw_json_string(out, k->text);
         fprintf(out, ", \"term\": \"%s\", \"op\": \"%s\", \"bound\": %.10g}", t, opname[k->cmp],
                 k->bound);
     }

@@ -73,21 +73,6 @@ int isw_cli_exit_for(isw_status st)
     return ISW_EXIT_FAIL;
 }
 
-void isw_cli_json_string(FILE *fp, const char *s)
-{
-    fputc('"', fp);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
-            fprintf(fp, "\\%c", c);
-        else if (c < 0x20)
-            fprintf(fp, "\\u%04x", c);
-        else
-            fputc(c, fp);
-    }
-    fputc('"', fp);
-}
-
 int isw_cli_unit_opt(const char *cmd, const char *opt, const char *arg, isw_cli_unit *u,
                      isw_record_opts *o)
 {

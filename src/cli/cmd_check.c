@@ -43,13 +43,13 @@ static size_t grid_cases(const isw_job *job, size_t g)
 static void print_json(const isw_job *job, const isw_run_plan *p)
 {
     printf("{\"job\": ");
-    isw_cli_json_string(stdout, job->path);
+    isw_json_string(stdout, job->path);
     printf(", \"name\": ");
-    isw_cli_json_string(stdout, job->name);
+    isw_json_string(stdout, job->name);
     printf(", \"hash\": \"%016" PRIx64 "\", \"grids\": [", isw_job_hash(job));
     for (size_t g = 0; g < job->ngrids; g++) {
         printf("%s{\"name\": ", g ? ", " : "");
-        isw_cli_json_string(stdout, job->grids[g]);
+        isw_json_string(stdout, job->grids[g]);
         printf(", \"cases\": %zu}", grid_cases(job, g));
     }
     printf("], \"cases\": %zu, \"duplicates\": %zu, \"case_stride\": %zu, "

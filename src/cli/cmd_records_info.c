@@ -64,7 +64,7 @@ static int print_summary(const char *cmd, isw_records_info *in, double g, int js
     char label[64], key[64];
     if (json) {
         printf(", \"suite\": {\"records\": %zu, \"target\": ", in->nrec);
-        isw_cli_json_string(stdout, in->target->name);
+        isw_json_string(stdout, in->target->name);
         printf(", \"scaling\": \"logls\", \"band_lo_s\": %.17g, \"band_hi_s\": %.17g, "
                "\"misfit_log\": %.17g",
                sm->band_lo_s, sm->band_hi_s, sm->misfit_log);
@@ -110,9 +110,9 @@ static void print_records(const isw_records_info *in, double g, int json)
         const isw_record_stats *s = &in->stats[i];
         if (json) {
             printf("%s\n  {\"name\": ", i ? "," : "");
-            isw_cli_json_string(stdout, r->name);
+            isw_json_string(stdout, r->name);
             printf(", \"source\": ");
-            isw_cli_json_string(stdout, r->source);
+            isw_json_string(stdout, r->source);
             printf(", \"npts\": %zu, \"dt_s\": %.17g, \"duration_s\": %.17g, "
                    "\"pga_g\": %.17g, \"pgv_mps\": %.17g, \"pgd_m\": %.17g, "
                    "\"arias_mps\": %.17g, \"t5_s\": %.17g, \"t95_s\": %.17g, "

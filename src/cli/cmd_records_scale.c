@@ -176,7 +176,7 @@ static void print_json(const scale_args *a, const isw_records_scaled *s)
     const isw_scale_result *res = s->suite.scale;
     const isw_scale_opts *so = &a->so;
     printf("{\"target\": ");
-    isw_cli_json_string(stdout, s->suite.target->name);
+    isw_json_string(stdout, s->suite.target->name);
     printf(", \"method\": \"%s\", \"damping\": %g, \"peak\": \"%s\", \"band_s\": [%g, %g], "
            "\"grid\": \"%s\"",
            isw_scale_method_name(so->method), so->psa.zeta, isw_peak_mode_name(so->psa.peak),
@@ -194,7 +194,7 @@ static void print_json(const scale_args *a, const isw_records_scaled *s)
     printf(",\n \"records\": [");
     for (size_t i = 0; i < res->nrec; i++) {
         printf("%s\n  {\"name\": ", i ? "," : "");
-        isw_cli_json_string(stdout, s->suite.recs[i]->name);
+        isw_json_string(stdout, s->suite.recs[i]->name);
         printf(", \"factor\": %.9g, \"pga_g\": %.9g, \"scaled_pga_g\": %.9g, \"psa_g\": ",
                res->factor[i], res->pga_g[i], res->scaled_pga_g[i]);
         isw_cli_json_array(stdout, res->psa_g + i * res->nper, res->nper);

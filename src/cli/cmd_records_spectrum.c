@@ -90,14 +90,14 @@ static void print_json(const spectrum_args *a, const double *periods, size_t np,
     printf(", \"damping\": %g, \"peak\": \"%s\"", a->po.zeta, isw_peak_mode_name(a->po.peak));
     if (s->nrec == 1) {
         printf(", \"name\": ");
-        isw_cli_json_string(stdout, s->recs[0]->name);
+        isw_json_string(stdout, s->recs[0]->name);
         printf(", \"psa_g\": ");
         isw_cli_json_array(stdout, s->psa_g, np);
     } else {
         printf(", \"names\": [");
         for (size_t i = 0; i < s->nrec; i++) {
             printf("%s", i ? ", " : "");
-            isw_cli_json_string(stdout, s->recs[i]->name);
+            isw_json_string(stdout, s->recs[i]->name);
         }
         printf("], \"psa_g\": [");
         for (size_t i = 0; i < s->nrec; i++) {

@@ -180,7 +180,7 @@ static isw_status bench_engine(const isw_run *r, const isw_run_opts *o, isw_err 
     printf("{\"analyses\": %zu, \"threads\": %d, \"kernel_aps\": %.1f, \"engine_aps\": %.1f, "
            "\"overhead\": %.4f, \"binding\": ",
            res.analyses, res.threads, res.kernel_aps, res.engine_aps, res.overhead);
-    isw_cli_json_string(stdout, b.binding);
+    isw_json_string(stdout, b.binding);
     printf("}\n");
     return ISW_OK;
 }

@@ -224,7 +224,7 @@ static void print_result(const sim_args *a, const isw_record *rec, const isw_res
                r->events, r->steps, r->clamped);
         printf("\"method\": \"%s\", \"substeps\": %d, \"record\": ", isw_method_name(a->ko.method),
                a->ko.substeps);
-        isw_cli_json_string(stdout, rec->source);
+        isw_json_string(stdout, rec->source);
         printf(", \"npts\": %zu, \"dt\": %.9g, \"scale\": %.17g}\n", rec->npts, rec->dt_s,
                a->scale);
         return;
