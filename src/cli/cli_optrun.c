@@ -149,28 +149,26 @@ static void table_head(FILE *out, const cols *cl, int html, const char *first)
     fputs(html ? "</tr>\n" : "\n", out);
 }
 
+/* One ranking row's cells, as text columns or as an HTML table row: one format per cell kind. */
+typedef struct row_format {
+    const char *head, *param, *obj, *term, *end;
+} row_format;
+static const row_format row_fmt[2] = {{"%5ld %6zu %-8s", " %6g", " %8.4f", " %12.1f%%", "\n"},
+                                      {"<tr><td>%ld</td><td>%zu</td><td>%s</td>", "<td>%g</td>",
+                                       "<td>%.4f</td>", "<td>%.1f%%</td>", "</tr>\n"}};
+
 static void table_row(FILE *out, const cols *cl, int html, long rank, const isw_cube *cu, size_t c,
                       double obj, const double *p12)
 {
     const isw_iso *q = &cu->cases[c];
-    const char *law = isw_law_key(q->law);
-    if (html) {
-        fprintf(out, "<tr><td>%ld</td><td>%zu</td><td>%s</td>", rank, c, law);
-        for (int i = 0; i < ISW_NISO_PARAMS; i++)
-            fprintf(out, "<td>%g</td>", isw_iso_param_get(q, i));
-        fprintf(out, "<td>%.4f</td>", obj);
-        for (size_t i = 0; i < cl->n; i++)
-            fprintf(out, "<td>%.1f%%</td>", 100.0 * isw_opt_term_value(&cl->t[i], p12));
-        fprintf(out, "</tr>\n");
-        return;
-    }
-    fprintf(out, "%5ld %6zu %-8s", rank, c, law);
+    const row_format *f = &row_fmt[html != 0];
+    fprintf(out, f->head, rank, c, isw_law_key(q->law));
     for (int i = 0; i < ISW_NISO_PARAMS; i++)
-        fprintf(out, " %6g", isw_iso_param_get(q, i));
-    fprintf(out, " %8.4f", obj);
+        fprintf(out, f->param, isw_iso_param_get(q, i));
+    fprintf(out, f->obj, obj);
     for (size_t i = 0; i < cl->n; i++)
-        fprintf(out, " %12.1f%%", 100.0 * isw_opt_term_value(&cl->t[i], p12));
-    fprintf(out, "\n");
+        fprintf(out, f->term, 100.0 * isw_opt_term_value(&cl->t[i], p12));
+    fputs(f->end, out);
 }
 
 /* Every selected case (ranked first, then the infeasible) or only the Pareto set, as CSV. */
