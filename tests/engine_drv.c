@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fake_item.h"
 #include "isosweep/engine.h"
 #include "isosweep/units.h"
 #include "isosweep/worker.h"
@@ -23,32 +24,12 @@
 #define PI 3.14159265358979323846
 
 /* A task without the kernel: values depend only on the analysis, as the kernel's would. */
-/* A deterministic stand-in for measure m of analysis (case c, record r, level l): the
- * acceleration and displacement patterns are peaks (>= 0), the residual's is signed, and any
- * further measure gets a pattern of its own. */
-static double fake_value(int m, size_t c, size_t r, size_t l)
-{
-    if (m == ISW_MEASURE_ACC) return 0.01 * (double)((c * 7 + r * 3 + l) % 150);
-    if (m == ISW_MEASURE_DISP) return 0.02 * (double)((c + r * l) % 100);
-    if (m == ISW_MEASURE_RESID) return 0.001 * ((double)((c * r + l) % 200) - 100.0);
-    return 0.01 * (double)((c + r + l * (size_t)m) % 100);
-}
-
 static isw_status fake_task(const isw_task *t, double *vals, void *user, isw_err *err)
 {
     (void)err;
     const isw_sweep *sw = user;
-    for (size_t i = 0; i < t->nitems; i++) {
-        size_t item = t->item0 + i, r, c0, c1;
-        isw_sweep_item_span(sw, item, &r, &c0, &c1);
-        size_t na = isw_sweep_item_analyses(sw, item);
-        for (size_t a = 0; a < na; a++, vals += ISW_SWEEP_NVALS) {
-            size_t c = c0 + a / sw->def.nlevels, l = a % sw->def.nlevels;
-            for (int m = 0; m < ISW_NMEASURES; m++)
-                vals[m] = fake_value(m, c, r, l);
-            vals[ISW_V_FLAGS] = 0;
-        }
-    }
+    for (size_t i = 0; i < t->nitems; i++)
+        vals = fake_item(sw, t->item0 + i, vals);
     return ISW_OK;
 }
 

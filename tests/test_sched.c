@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "check.h"
+#include "fake_item.h"
 #include "isosweep/sched.h"
 #include "isosweep/sweep.h"
 
@@ -27,32 +28,14 @@ static void spin(double s)
     while ((double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec) < s);
 }
 
-/* A deterministic stand-in for measure m of analysis (case c, record r, level l): the
- * acceleration and displacement patterns are peaks (>= 0), the residual's is signed, and any
- * further measure gets a pattern of its own. */
-static double fake_value(int m, size_t c, size_t r, size_t l)
-{
-    if (m == ISW_MEASURE_ACC) return 0.01 * (double)((c * 7 + r * 3 + l) % 150);
-    if (m == ISW_MEASURE_DISP) return 0.02 * (double)((c + r * l) % 100);
-    if (m == ISW_MEASURE_RESID) return 0.001 * ((double)((c * r + l) % 200) - 100.0);
-    return 0.01 * (double)((c + r + l * (size_t)m) % 100);
-}
-
 static isw_status fake_task(const isw_task *t, double *vals, void *user, isw_err *err)
 {
     fake *f = user;
     for (size_t i = 0; i < t->nitems; i++) {
-        size_t item = t->item0 + i, r, c0, c1;
+        size_t item = t->item0 + i;
         if ((long)item == f->fail_item && isw_par_rank() == 1)
             return isw_err_set(err, ISW_ERR_NUMERIC, "item %zu went non-finite", item);
-        isw_sweep_item_span(f->sw, item, &r, &c0, &c1);
-        for (size_t a = 0; a < isw_sweep_item_analyses(f->sw, item); a++) {
-            size_t c = c0 + a / f->sw->def.nlevels, l = a % f->sw->def.nlevels;
-            for (int m = 0; m < ISW_NMEASURES; m++)
-                vals[m] = fake_value(m, c, r, l);
-            vals[ISW_V_FLAGS] = 0;
-            vals += ISW_SWEEP_NVALS;
-        }
+        vals = fake_item(f->sw, item, vals);
         spin(f->spin_s);
     }
     return ISW_OK;
