@@ -32,7 +32,7 @@ done
 # each place the kernel's comment names, and the reference's check
 for place in lane vbatch vgroup vgroup_to_lane vgroup_from_lane vgroup_set \
   lanes_to_double lanes_to_float step_event_from at_rest_event step_paper slip_chunk kink_commit \
-  break_chunk retire_at_rest "the batch" span_step rigid_result; do
+  break_lanes retire_at_rest "the batch" span_step rigid_result; do
   grep -q "kernel does not compute: extend ${place}" "$tmp/kernel.err" ||
     { echo "FAIL: kernel.c: no failure at ${place}"; fail=1; }
 done

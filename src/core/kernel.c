@@ -77,7 +77,7 @@ static inline unsigned long long kprof_ns(void)
     X(SLIP, "tests, commit", "slipping chunks")                                                    \
     X(KINK, "kink_commit", "calls")                                                                \
     X(HELD, "stuck lanes", "stuck chunks")                                                         \
-    X(BREAK, "break_chunk", "breakaway chunks")                                                    \
+    X(BREAK, "break_lanes", "breakaway chunks")                                                    \
     X(FBLIST, "fallback list", "fallback lanes")                                                   \
     X(BATCH, "batch", "lanes in batches")                                                          \
     X(NEWTON, "batch's Newton", "iterations")                                                      \
@@ -247,7 +247,7 @@ typedef struct lane {
  * peaks of the lane, the group and the batch (kernel.c: lane, vbatch, vgroup) and their copies
  * (vgroup_to_lane, vgroup_from_lane, vgroup_set, lanes_to_double, lanes_to_float), the scalar
  * commits (step_event_from, at_rest_event, step_paper), the SIMD commits (slip_chunk in
- * kernel_stages.inc, for both precisions; kink_commit, break_chunk, retire_at_rest in
+ * kernel_stages.inc, for both precisions; kink_commit, break_lanes, retire_at_rest in
  * kernel.c; the batch's gather, commit and scatter in kernel_vec.inc), the abs methods'
  * span_step (kernel_span.inc), rigid_result and the result itself (lane_measure_*, which
  * finish calls per row; failed_result iterates the list). reference.c has its own check. */
@@ -314,7 +314,7 @@ ISW_PURE_INLINE int holds_first(double m, double fsh, double ff, double ag)
  * t0 + span (g1), for a lane that does not stay stuck: m a_g + F_sh is linear in t, so it
  * leaves +-F_f at tb, where a_g is agb; the slip direction sn opposes it, and x'' is accb
  * there (0 inside the interval, where the forces balance; nonzero at ta when it is already
- * out of +-F_f). Pure, by value: the batch's stuck loop and break_chunk (the same bits). */
+ * out of +-F_f). Pure, by value: the batch's stuck loop and break_block (the same bits). */
 typedef struct brk4 {
     double tb, agb, sn, accb;
 } brk4;
@@ -1109,6 +1109,22 @@ typedef struct vbatch {
 } vbatch;
 KERNEL_MEASURES("vbatch's running peaks");
 
+/* The held lanes that break away inside the step (fb set by the held loop), gathered from their
+ * chunks (about 1.8 a chunk: a loop over whole chunks computed mostly idle lanes) into blocks of
+ * VCH lanes: the batch's breakaway and its slip segment to t1, per lane as selects, committed
+ * where that segment is a common one (no zero of v by the Bernstein test, no possible interior
+ * peak of |a_s|, not across x = 0 on a law that bends a_s there) - 99.9 % of breakaways, which
+ * were 28 % of the batch's lanes. The batch's expressions in its order, so its bits (and
+ * step_event's). The other lanes keep fb for the fallback, which starts them again from the
+ * stuck state. A block: the lanes' parameters and state in (cand: a real lane, not padding),
+ * the segment's end and whether it is committed (ok) out. */
+typedef struct brkblk {
+    double k[VCH], c[VCH], h1[VCH], h1sq[VCH], kh0[VCH], kh0h1[VCH], kh0h1sq[VCH], mg[VCH], f0[VCH],
+        f1[VCH], inv_m[VCH], m[VCH], fsh_st[VCH], ff_st[VCH], x[VCH], ag0[VCH], ag1[VCH];
+    double pa[VCH], pd[VCH], x1[VCH], v1[VCH], a1[VCH], jr1[VCH], s[VCH];
+    int law[VCH], cand[VCH], ok[VCH], ncl[VCH];
+} brkblk;
+
 /* A group of VW analyses on one record: parameters and hot state as arrays (lanes), plus the
  * scalar lane structs used by the per-lane fallback and for the cold state (turning points,
  * counters, flags). */
@@ -1120,7 +1136,7 @@ typedef struct vgroup {
     int law[VW];
     double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
     int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
-    int nev[VW]; /* events counted outside the lane structs (break_chunk's breakaways) */
+    int nev[VW]; /* events counted outside the lane structs (break_lanes' breakaways) */
     /* a slipping lane's Hermite step over the interval (x, v, x'' and the jerk at its end,
      * clamps), for its fallback; fallbacks per chunk */
     double px1[VW], pv1[VW], pa1[VW], pjr1[VW];
@@ -1144,6 +1160,7 @@ typedef struct vgroup {
     int nw;      /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
     int uconst;  /* every live lane has the constant friction law */
     vbatch B;
+    brkblk K; /* (kept from step to step: padding lanes compute on what it holds, zeros at first) */
 } vgroup;
 KERNEL_MEASURES("vgroup's running peaks (double and float)");
 
@@ -1340,33 +1357,60 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
     }
 }
 
-/* The held lanes of the chunk at i0 that break away inside the step (fb set by the held loop):
- * the batch's breakaway and its slip segment to t1, per lane as selects, committed where that
- * segment is a common one (no zero of v by the Bernstein test, no possible interior peak of
- * |a_s|, not across x = 0 on a law that bends a_s there) - 99.9 % of breakaways, which were
- * 28 % of the batch's lanes. The batch's expressions in its order, so its bits (and
- * step_event's). The other lanes keep fb for the fallback, which starts them again from the
- * stuck state. Returns whether a lane of the chunk still falls back. */
-static inline __attribute__((always_inline)) int
-break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, const int f32)
+/* Lanes bl[0..n) of the group into the block (n <= VCH; the padding lanes keep what they held,
+ * and only cand changes there). */
+static inline __attribute__((always_inline)) void
+break_gather(const vgroup *G, brkblk *K, const int *bl, int n, const double *ag0, const double *ag1)
 {
-    KERNEL_MEASURES("break_chunk");
-    const double t0 = G->tnow, span = t1 - t0;
-    int fbc = 0;
-#pragma omp simd reduction(| : fbc)
-    for (int j = 0; j < VCH; j++) {
-        int i = i0 + j, ncl = 0, var = G->law[i];
-        double g0 = ag0[i], g1 = ag1[i], fsh = G->fsh_st[i], ff = G->ff_st[i], im = G->inv_m[i];
-        /* (fb: the held loop found that the lane does not stay stuck; the batch's own test,
+    for (int q = n; q < VCH; q++)
+        K->cand[q] = 0;
+    for (int q = 0; q < n; q++) {
+        int i = bl[q];
+        K->k[q] = G->k[i];
+        K->c[q] = G->c[i];
+        K->h1[q] = G->h1[i];
+        K->h1sq[q] = G->h1sq[i];
+        K->kh0[q] = G->kh0[i];
+        K->kh0h1[q] = G->kh0h1[i];
+        K->kh0h1sq[q] = G->kh0h1sq[i];
+        K->mg[q] = G->mg[i];
+        K->f0[q] = G->f0[i];
+        K->f1[q] = G->f1[i];
+        K->inv_m[q] = G->inv_m[i];
+        K->m[q] = G->m[i];
+        K->fsh_st[q] = G->fsh_st[i];
+        K->ff_st[q] = G->ff_st[i];
+        K->x[q] = G->x[i];
+        K->ag0[q] = ag0[i];
+        K->ag1[q] = ag1[i];
+        K->pa[q] = G->pa[i];
+        K->pd[q] = G->pd[i];
+        K->law[q] = G->law[i];
+        K->cand[q] = 1;
+    }
+}
+
+/* The breakaways and slip segments of the block's first w lanes (the batch's expressions, as
+ * selects). */
+static inline __attribute__((always_inline)) void break_block(brkblk *K, double t0, double t1,
+                                                              const int w)
+{
+    KERNEL_MEASURES("break_lanes");
+    const double span = t1 - t0;
+#pragma omp simd
+    for (int j = 0; j < w; j++) {
+        int ncl = 0, var = K->law[j];
+        double g0 = K->ag0[j], g1 = K->ag1[j], fsh = K->fsh_st[j], ff = K->ff_st[j];
+        double im = K->inv_m[j];
+        /* (the held loop found that the lane does not stay stuck; the batch's own test,
          * at ag_at(.., t0) = g0 up to the sign of a zero, which |.| ignores, agrees) */
-        int cand = G->fb[i] & G->live[i] & G->stuck[i];
-        brk4 b = break_away(G->m[i], fsh, ff, im, t0, span, g0, g1, t0, t1);
-        double pa = G->pa[i], agba = fabs(b.agb + b.accb), pbr = agba > pa ? agba : pa;
-        double x0 = G->x[i], v0 = 0.0, a0 = b.accb, s = b.sn, h = t1 - b.tb;
-        double jr0 = -(G->c[i] * a0) * im; /* jerk_at's v = 0 form */
+        brk4 b = break_away(K->m[j], fsh, ff, im, t0, span, g0, g1, t0, t1);
+        double pa = K->pa[j], agba = fabs(b.agb + b.accb), pbr = agba > pa ? agba : pa;
+        double x0 = K->x[j], v0 = 0.0, a0 = b.accb, s = b.sn, h = t1 - b.tb;
+        double jr0 = -(K->c[j] * a0) * im; /* jerk_at's v = 0 form */
         double x1, v1, a1, jr1;
-        herm_eval(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
-                  G->f0[i], G->f1[i], var, G->c[i], im, x0, v0, a0, jr0, b.agb, g1, h, s, &x1, &v1,
+        herm_eval(K->k[j], K->h1[j], K->h1sq[j], K->kh0[j], K->kh0h1[j], K->kh0h1sq[j], K->mg[j],
+                  K->f0[j], K->f1[j], var, K->c[j], im, x0, v0, a0, jr0, b.agb, g1, h, s, &x1, &v1,
                   &a1, &jr1, &ncl);
         double h3 = h * ONE_THIRD;
         int maybe = against(s, v1) | against(s, v0 + a0 * h3) | against(s, v1 - a1 * h3);
@@ -1382,35 +1426,70 @@ break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, 
         double as0 = a0 + b.agb, as1 = a1 + g1, aas1 = fabs(as1);
         double pa1 = aas1 > pbr ? aas1 : pbr;
         double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
-        int kk = kinked_law(G->f1[i], var) & crosses_zero(x0, x1);
-        int ok = cand & (b.tb < t1) & noroot & !kk & (b1 <= pa1) & (b2 <= pa1);
+        int kk = kinked_law(K->f1[j], var) & crosses_zero(x0, x1);
+        int ok = K->cand[j] & (b.tb < t1) & noroot & !kk & (b1 <= pa1) & (b2 <= pa1);
         double ax1 = fabs(x1);
-        G->x[i] = ok ? x1 : x0;
-        G->v[i] = ok ? v1 : G->v[i];
-        G->acc[i] = ok ? a1 : G->acc[i];
-        G->s[i] = ok ? s : G->s[i];
-        G->t[i] = ok ? t1 : G->t[i];
-        G->pa[i] = ok ? pa1 : pa;
-        G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
-        G->jerk[i] = ok ? jr1 : G->jerk[i];
-        G->jok[i] |= ok;
-        G->stuck[i] &= !ok;
-        G->ncl[i] += ok ? ncl : 0;
-        G->nsteps[i] += ok;
-        G->nev[i] += ok;
-        G->fb[i] = G->fb[i] & !ok;
-        fbc |= G->fb[i];
+        K->x1[j] = x1;
+        K->v1[j] = v1;
+        K->a1[j] = a1;
+        K->jr1[j] = jr1;
+        K->s[j] = s;
+        K->pa[j] = ok ? pa1 : pa;
+        K->pd[j] = ok & (ax1 > K->pd[j]) ? ax1 : K->pd[j];
+        K->ok[j] = ok;
+        K->ncl[j] = ncl;
+    }
+}
+
+/* The block's committed lanes back into the group (bl as break_gather's). */
+static inline __attribute__((always_inline)) void
+break_scatter(vgroup *G, const brkblk *K, const int *bl, int n, double t1, const int f32)
+{
+    KERNEL_MEASURES("break_lanes");
+    for (int q = 0; q < n; q++) {
+        int i = bl[q];
+        if (!K->ok[q]) continue;
+        G->x[i] = K->x1[q];
+        G->v[i] = K->v1[q];
+        G->acc[i] = K->a1[q];
+        G->s[i] = K->s[q];
+        G->t[i] = t1;
+        G->pa[i] = K->pa[q];
+        G->pd[i] = K->pd[q];
+        G->jerk[i] = K->jr1[q];
+        G->jok[i] = 1;
+        G->stuck[i] = 0;
+        G->ncl[i] += K->ncl[q];
+        G->nsteps[i]++;
+        G->nev[i]++;
+        G->fb[i] = 0;
         if (f32) { /* (a lane that slips now has its state in float: lanes_to_float's) */
-            G->x_f[i] = ok ? (float)x1 : G->x_f[i];
-            G->v_f[i] = ok ? (float)v1 : G->v_f[i];
-            G->acc_f[i] = ok ? (float)a1 : G->acc_f[i];
-            G->jerk_f[i] = ok ? (float)jr1 : G->jerk_f[i];
-            G->s_f[i] = ok ? (float)s : G->s_f[i];
-            G->pa_f[i] = ok ? (float)pa1 : G->pa_f[i];
-            G->pd_f[i] = ok ? (float)G->pd[i] : G->pd_f[i];
+            G->x_f[i] = (float)K->x1[q];
+            G->v_f[i] = (float)K->v1[q];
+            G->acc_f[i] = (float)K->a1[q];
+            G->jerk_f[i] = (float)K->jr1[q];
+            G->s_f[i] = (float)K->s[q];
+            G->pa_f[i] = (float)K->pa[q];
+            G->pd_f[i] = (float)K->pd[q];
         }
     }
-    return fbc;
+}
+
+/* The breakaway lanes bl[0..n) of the group, a block at a time. */
+static inline __attribute__((always_inline)) void break_lanes(vgroup *G, const int *bl, int n,
+                                                              double t1, const double *ag0,
+                                                              const double *ag1, const int f32)
+{
+    brkblk *K = &G->K;
+    for (int q0 = 0; q0 < n; q0 += VCH) {
+        int nq = n - q0 < VCH ? n - q0 : VCH;
+        break_gather(G, K, bl + q0, nq, ag0, ag1);
+        if (nq <= VCH / 2) /* (one AVX-512 vector of doubles when it suffices) */
+            break_block(K, G->tnow, t1, VCH / 2);
+        else
+            break_block(K, G->tnow, t1, VCH);
+        break_scatter(G, K, bl + q0, nq, t1, f32);
+    }
 }
 
 /* (no batched fallback on the baseline ISA: GCC 12 fails on it there, an internal compiler error
@@ -1756,6 +1835,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         if (!G)
             return isw_err_set(err, ISW_ERR_NOMEM, "kernel: out of memory (%zu bytes)", sizeof *G);
         memset(&G->B, 0, sizeof G->B); /* the batch's padding lanes compute on these */
+        memset(&G->K, 0, sizeof G->K); /* and break_lanes' */
         /* (only the one-step-per-sample loop retires lanes: see retire_at_rest) */
         if (o->substeps == 1 && rest_tab_init(&T, acc, npts)) {
             free(G);

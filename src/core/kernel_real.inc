@@ -18,7 +18,7 @@ ISW_PURE_INLINE R RN(sflip)(R s, R y)
  * product, not as bit operations on the signs ((s > 0 & y <= 0) | (s < 0 & y >= 0), the same
  * decision): in the SIMD loops that form costs four comparisons and three mask operations
  * where this costs a multiplication and a comparison (slip_chunk's loop was measurably
- * faster), and where GCC knows that s is +-1 (break_chunk) it turned the bit form into
+ * faster), and where GCC knows that s is +-1 (break_block) it turned the bit form into
  * selects of comparisons it could not vectorize. */
 ISW_PURE_INLINE int RN(against)(R s, R y)
 {

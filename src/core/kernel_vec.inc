@@ -6,7 +6,7 @@
  * Every lane takes the common path in lock step: a stuck lane that stays stuck, or a slipping
  * lane whose Hermite step has no zero of v (Bernstein test), no possible interior peak of
  * |a_s| above its running peak, and a valid jerk from the previous step; and a stuck lane that
- * breaks away inside the step and then slips to its end without another event (break_chunk,
+ * breaks away inside the step and then slips to its end without another event (break_lanes,
  * kernel.c: the batch's breakaway and slip segment for a chunk of lanes). Those steps are
  * computed here with the same pure functions (herm_eval, force_eval, acc_eval, jerk_eval,
  * break_away) and the same expressions as the scalar step_event, written as selects, so the
@@ -474,7 +474,7 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
                                                            const float *agf0, const float *agf1,
                                                            const int f32)
 {
-    int act[VNCH], hld[VNCH], brk[VNCH], nact = 0, nhld = 0, nbrk = 0;
+    int act[VNCH], hld[VNCH], brk[VNCH], bl[VW], nact = 0, nhld = 0, nbrk = 0;
     const int nch = G->nw / VCH;
     KPROF_START();
     for (int c = 0; c < nch; c++) {
@@ -559,11 +559,22 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
         nbrk += fbc;
     }
     KPROF_MARK(HELD, nhld);
-    /* Breakaways: most finish in break_chunk (kernel.c); the chunks' flags change. */
+    /* Breakaways: most finish in break_lanes (kernel.c), on the lanes gathered from their
+     * chunks; the chunks' flags change (cfb: whether a lane of the chunk still falls back). */
+    int nbl = 0;
     for (int q = 0; q < nbrk; q++) {
-        const int c = brk[q], i0 = c * VCH;
-        int r = break_chunk(G, i0, t1, ag0, ag1, f32);
-        G->cfb[c] = r; /* (the chunk's other fallbacks included: r is its lanes' fb) */
+        for (int i = brk[q] * VCH; i < (brk[q] + 1) * VCH; i++) {
+            bl[nbl] = i; /* (branch-free: kept when the lane breaks away) */
+            nbl += G->fb[i] & G->stuck[i];
+        }
+    }
+    break_lanes(G, bl, nbl, t1, ag0, ag1, f32);
+    for (int q = 0; q < nbrk; q++) {
+        const int c = brk[q];
+        int fbc = 0;
+        for (int i = c * VCH; i < (c + 1) * VCH; i++)
+            fbc |= G->fb[i];
+        G->cfb[c] = fbc;
         G->cdirty[c] = 1;
     }
     KPROF_MARK(BREAK, nbrk);
