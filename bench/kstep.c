@@ -57,7 +57,7 @@ static stamp now(void)
         for (int c = c0; c < c1; c++)                                                              \
             solve_chunk(G, c *VCH, KS_H);                                                          \
         for (int c = c0; c < c1; c++)                                                              \
-            r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1);                            \
+            r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1, 0);                         \
         return r;                                                                                  \
     }                                                                                              \
     ATTR __attribute__((noinline)) static int perchunk_##SUFFIX(                                   \
@@ -68,7 +68,7 @@ static stamp now(void)
             predict_chunk(G, c *VCH, KS_H, ag0, ag1);                                              \
             force_chunk(G, c *VCH, 1, ag1);                                                        \
             solve_chunk(G, c *VCH, KS_H);                                                          \
-            r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1);                            \
+            r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1, 0);                         \
         }                                                                                          \
         return r;                                                                                  \
     }

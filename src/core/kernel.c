@@ -76,6 +76,7 @@ static inline unsigned long long kprof_ns(void)
     X(STEP, "forces, corrector", "slipping chunks")                                                \
     X(SLIP, "tests, commit", "slipping chunks")                                                    \
     X(KINK, "kink_commit", "calls")                                                                \
+    X(PEAK, "peak_lanes", "lanes")                                                                 \
     X(HELD, "stuck lanes", "stuck chunks")                                                         \
     X(BREAK, "break_lanes", "breakaway chunks")                                                    \
     X(FBLIST, "fallback list", "fallback lanes")                                                   \
@@ -1354,6 +1355,32 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
         G->ncl[i] += G->pncl[i];
         G->nsteps[i]++;
         if (f32) lanes_to_float(G, i, 1);
+    }
+}
+
+/* The fallback lanes pl[0..n) whose step slip_chunk found common but for the bound of |a_s|
+ * (fb 2), which cannot rule out an interior peak above the running one (about 9 % of the
+ * fallback lanes): the interior extrema of a_s's cubic Hermite (h the step) and the commit, as
+ * the batch makes them for such a lane (no zero of v, the interval's Hermite step): its bits. */
+static void peak_lanes(vgroup *G, const int *pl, int n, double h, const double *ag0,
+                       const double *ag1)
+{
+    KERNEL_MEASURES("peak_lanes");
+    for (int q = 0; q < n; q++) {
+        int i = pl[q];
+        double a1 = G->pa1[i], x1 = G->px1[i], ax1 = fabs(x1);
+        double as0 = G->acc[i] + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
+        double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
+        cub4 ca = hermite4(as0, G->jerk[i] * h, as1, G->pjr1[i] * h);
+        double am = fabs(cubic_interior_absmax(ca.c0, ca.c1, ca.c2, ca.c3));
+        G->pa[i] = am > pa1 ? am : pa1;
+        G->x[i] = x1;
+        G->v[i] = G->pv1[i];
+        G->acc[i] = a1;
+        G->jerk[i] = G->pjr1[i];
+        G->pd[i] = ax1 > G->pd[i] ? ax1 : G->pd[i];
+        G->ncl[i] += G->pncl[i];
+        G->nsteps[i]++;
     }
 }
 

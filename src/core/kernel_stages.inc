@@ -52,10 +52,12 @@ static inline __attribute__((always_inline)) void RN(solve_chunk)(vgroup *G, int
     }
 }
 
-/* The event tests and the commit of the chunk at i0, from solve_chunk's step; returns 1 when
- * a lane falls back, 2 when one passes x = 0 on a kinked law (kink_commit). */
-static inline __attribute__((always_inline)) int RN(slip_chunk)(vgroup *G, int i0, int uconst, R h3,
-                                                                const R *ag0, const R *ag1)
+/* The event tests and the commit of the chunk at i0, from solve_chunk's step. A lane that
+ * falls back gets fb 1, or with pkc 1, when its step is common but for the bound of the
+ * interior peak of |a_s|, fb 2 (peak_lanes); returns the OR of the lanes' fb, plus 4 when one
+ * passes x = 0 on a kinked law (kink_commit). */
+static inline __attribute__((always_inline)) int
+RN(slip_chunk)(vgroup *G, int i0, int uconst, R h3, const R *ag0, const R *ag1, const int pkc)
 {
     KERNEL_MEASURES("slip_chunk (kernel_stages.inc)");
     int fbc = 0;
@@ -77,7 +79,8 @@ static inline __attribute__((always_inline)) int RN(slip_chunk)(vgroup *G, int i
          * (kink_commit, after this loop), not the one cubic's bound */
         int base = slipping & !maybe & G->jok[i];
         int kink = base & RN(kinked_law)(G->RA(f1)[i], var) & RN(crosses_zero)(x0, x1);
-        int ok = base & !kink & (b1 <= pa1) & (b2 <= pa1);
+        int bound = (b1 <= pa1) & (b2 <= pa1);
+        int ok = base & !kink & bound, pk = pkc & base & !kink & !bound;
         R ax1 = RFABS(x1);
         G->RA(x)[i] = ok ? x1 : x0;
         G->RA(v)[i] = ok ? v1 : v0;
@@ -87,8 +90,9 @@ static inline __attribute__((always_inline)) int RN(slip_chunk)(vgroup *G, int i
         G->RA(pd)[i] = ok & (ax1 > G->RA(pd)[i]) ? ax1 : G->RA(pd)[i];
         G->ncl[i] += ok ? ncl : 0;
         G->nsteps[i] += ok;
-        G->fb[i] = slipping & !ok & !kink;
-        fbc |= (slipping & !ok & !kink) | (kink << 1);
+        int fb = (slipping & !ok & !kink) + pk;
+        G->fb[i] = fb;
+        fbc |= fb | (kink << 2);
     }
     return fbc;
 }

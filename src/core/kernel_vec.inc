@@ -474,7 +474,7 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
                                                            const float *agf0, const float *agf1,
                                                            const int f32)
 {
-    int act[VNCH], hld[VNCH], brk[VNCH], bl[VW], nact = 0, nhld = 0, nbrk = 0;
+    int act[VNCH], hld[VNCH], brk[VNCH], bl[VW], nact = 0, nhld = 0, nbrk = 0, anypk = 0;
     const int nch = G->nw / VCH;
     KPROF_START();
     for (int c = 0; c < nch; c++) {
@@ -528,11 +528,12 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
     /* the event tests and the commit */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
-        int r = f32 ? slip_chunk_f(G, i0, 1, h3f, agf0, agf1)
-                    : (G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1)
-                                 : slip_chunk(G, i0, 0, h3, ag0, ag1));
-        G->cfb[c] = r & 1;
-        if (r & 2) {
+        int r = f32 ? slip_chunk_f(G, i0, 1, h3f, agf0, agf1, 0)
+                    : (G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1, 1)
+                                 : slip_chunk(G, i0, 0, h3, ag0, ag1, 1));
+        G->cfb[c] = r & 3;
+        anypk |= r & 2;
+        if (r & 4) {
             KPROF_MARK(SLIP, 0);
             kink_commit(G, i0, h, ag0, ag1, f32);
             KPROF_MARK(KINK, 1);
@@ -580,18 +581,27 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
     KPROF_MARK(BREAK, nbrk);
     /* The fallback lanes; their flags are cleared (fb and cfb are 0 at a step's start) and
      * their chunks marked for a scan. */
-    int nf = 0;
+    int nf = 0, npk = 0;
     for (int c = 0; c < nch; c++) {
         if (!G->cfb[c]) continue;
         for (int i = c * VCH; i < (c + 1) * VCH; i++) {
+            int f = G->fb[i];
             G->B.gi[nf] = i; /* (branch-free: kept when the lane falls back) */
-            nf += G->fb[i];
+            nf += f & 1;
+            if (anypk) {
+                bl[npk] = i; /* (and when it only needs its interior peak, fb 2: peak_lanes) */
+                npk += f >> 1;
+            }
             G->fb[i] = 0;
         }
         G->cfb[c] = 0;
         G->cdirty[c] = 1;
     }
-    KPROF_MARK(FBLIST, nf);
+    KPROF_MARK(FBLIST, nf + npk);
+    if (npk) {
+        peak_lanes(G, bl, npk, h, ag0, ag1);
+        KPROF_MARK(PEAK, npk);
+    }
 #ifdef VEC_BATCH
     if (nf >= BATCH_MIN) {
         VEC_BATCH(G, nf, t1, ag0, ag1, f32);
