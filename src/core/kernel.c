@@ -1502,6 +1502,79 @@ break_scatter(vgroup *G, const brkblk *K, const int *bl, int n, double t1, const
     }
 }
 
+/* A chunk with many breakaways (at least BREAK_DENSE of its lanes: 1.8 a chunk on the bench's
+ * case mix, more on the paper sweep's, whose neighbouring lanes are closer levels) is cheaper
+ * computed whole, in place, than gathered: break_block's expressions on the chunk's lanes where
+ * the held loop set fb, committed as break_scatter commits. Returns whether a lane of the chunk
+ * still falls back. */
+#define BREAK_DENSE 4
+
+static inline __attribute__((always_inline)) int
+break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, const int f32)
+{
+    KERNEL_MEASURES("break_lanes");
+    const double t0 = G->tnow, span = t1 - t0;
+    int fbc = 0;
+#pragma omp simd reduction(| : fbc)
+    for (int j = 0; j < VCH; j++) {
+        int i = i0 + j, ncl = 0, var = G->law[i];
+        double g0 = ag0[i], g1 = ag1[i], fsh = G->fsh_st[i], ff = G->ff_st[i], im = G->inv_m[i];
+        /* (fb: the held loop found that the lane does not stay stuck; the batch's own test,
+         * at ag_at(.., t0) = g0 up to the sign of a zero, which |.| ignores, agrees) */
+        int cand = G->fb[i] & G->live[i] & G->stuck[i];
+        brk4 b = break_away(G->m[i], fsh, ff, im, t0, span, g0, g1, t0, t1);
+        double pa = G->pa[i], agba = fabs(b.agb + b.accb), pbr = agba > pa ? agba : pa;
+        double x0 = G->x[i], v0 = 0.0, a0 = b.accb, s = b.sn, h = t1 - b.tb;
+        double jr0 = -(G->c[i] * a0) * im; /* jerk_at's v = 0 form */
+        double x1, v1, a1, jr1;
+        herm_eval(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
+                  G->f0[i], G->f1[i], var, G->c[i], im, x0, v0, a0, jr0, b.agb, g1, h, s, &x1, &v1,
+                  &a1, &jr1, &ncl);
+        double h3 = h * ONE_THIRD;
+        int maybe = against(s, v1) | against(s, v0 + a0 * h3) | against(s, v1 - a1 * h3);
+        /* v starts at 0: the batch's test of s v / u near 0 (q, its cubic over u), whether the
+         * Bernstein test's possible zero is one */
+        cub4 hv = hermite4(v0, h * a0, v1, h * a1);
+        /* (the batch's q0 == 0 is s c1 <= 0; its selects of tests as selects of doubles, which
+         * GCC vectorizes here) */
+        int qz = s * hv.c1 <= 0.0;
+        double q0 = qz ? 0.0 : hv.c1, q1 = hv.c2, q2 = hv.c3;
+        double e1 = qz ? s * q1 : s * (q0 + 0.5 * q1), e2 = qz ? s * (q1 + q2) : s * (q0 + q1 + q2);
+        int noroot = (!maybe) | ((e1 > 0.0) & (e2 > 0.0));
+        double as0 = a0 + b.agb, as1 = a1 + g1, aas1 = fabs(as1);
+        double pa1 = aas1 > pbr ? aas1 : pbr;
+        double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
+        int kk = kinked_law(G->f1[i], var) & crosses_zero(x0, x1);
+        int ok = cand & (b.tb < t1) & noroot & !kk & (b1 <= pa1) & (b2 <= pa1);
+        double ax1 = fabs(x1);
+        G->x[i] = ok ? x1 : x0;
+        G->v[i] = ok ? v1 : G->v[i];
+        G->acc[i] = ok ? a1 : G->acc[i];
+        G->s[i] = ok ? s : G->s[i];
+        G->t[i] = ok ? t1 : G->t[i];
+        G->pa[i] = ok ? pa1 : pa;
+        G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
+        G->jerk[i] = ok ? jr1 : G->jerk[i];
+        G->jok[i] |= ok;
+        G->stuck[i] &= !ok;
+        G->ncl[i] += ok ? ncl : 0;
+        G->nsteps[i] += ok;
+        G->nev[i] += ok;
+        G->fb[i] = ok ? 0 : G->fb[i]; /* (a slipping lane keeps its fb, 1 or 2) */
+        fbc |= G->fb[i];
+        if (f32) { /* (a lane that slips now has its state in float: lanes_to_float's) */
+            G->x_f[i] = ok ? (float)x1 : G->x_f[i];
+            G->v_f[i] = ok ? (float)v1 : G->v_f[i];
+            G->acc_f[i] = ok ? (float)a1 : G->acc_f[i];
+            G->jerk_f[i] = ok ? (float)jr1 : G->jerk_f[i];
+            G->s_f[i] = ok ? (float)s : G->s_f[i];
+            G->pa_f[i] = ok ? (float)pa1 : G->pa_f[i];
+            G->pd_f[i] = ok ? (float)G->pd[i] : G->pd_f[i];
+        }
+    }
+    return fbc;
+}
+
 /* The breakaway lanes bl[0..n) of the group, a block at a time. */
 static inline __attribute__((always_inline)) void break_lanes(vgroup *G, const int *bl, int n,
                                                               double t1, const double *ag0,

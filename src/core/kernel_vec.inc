@@ -564,9 +564,14 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
      * chunks; the chunks' flags change (cfb: whether a lane of the chunk still falls back). */
     int nbl = 0;
     for (int q = 0; q < nbrk; q++) {
+        const int n0 = nbl;
         for (int i = brk[q] * VCH; i < (brk[q] + 1) * VCH; i++) {
             bl[nbl] = i; /* (branch-free: kept when the lane breaks away) */
             nbl += G->fb[i] & G->stuck[i];
+        }
+        if (nbl - n0 >= BREAK_DENSE) { /* (many in the chunk: the chunk in place) */
+            nbl = n0;
+            break_chunk(G, brk[q] * VCH, t1, ag0, ag1, f32);
         }
     }
     break_lanes(G, bl, nbl, t1, ag0, ag1, f32);
