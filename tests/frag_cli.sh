@@ -53,6 +53,13 @@ for m, want in ((0, 0.5), (1, 0.4)):
     sel = (fl[:, m, :] == 0)
     med = np.median(be[:, m, :][sel])
     assert abs(med / want - 1) < 0.15, (m, med, want)
+# the replaced group's datasets were detached from the cube's scales: every reference a scale
+# keeps names a live dataset, once, and /fragility's datasets are each listed once
+for sc in ("case", "measure", "damage_state"):
+    names = [f[r].name for r, _ in f[sc].attrs["REFERENCE_LIST"]]
+    assert all(names) and len(names) == len(set(names)), (sc, names)
+    frag = sorted(n for n in names if n.startswith("/fragility/"))
+    assert frag == sorted("/fragility/" + k for k in g), (sc, frag)
 print("fragility group ok")
 EOF
 "$bin" fragility "$tmp/c.h5" --case 5 --measure disp --no-write > "$tmp/t.txt" 2>/dev/null

@@ -55,11 +55,13 @@ static int attr_vec(hid_t obj, const char *name, hid_t ftype, hid_t mtype, size_
     return rc;
 }
 
+/* The cube's scales of a /fragility dataset's three axes. */
+static const char *const lab[3] = {"case", "measure", "damage_state"};
+
 /* Attach the cube's /case, /measure and /damage_state scales to the axes when it has them (a
  * cube written by a script or an older isosweep may not); labels are set in any case. */
 static int label(hid_t f, hid_t d)
 {
-    static const char *const lab[3] = {"case", "measure", "damage_state"};
     for (unsigned i = 0; i < 3; i++) {
         if (H5DSset_label(d, i, lab[i]) < 0) return -1;
         if (H5Lexists(f, lab[i], H5P_DEFAULT) <= 0) continue;
@@ -69,6 +71,39 @@ static int label(hid_t f, hid_t d)
         H5Dclose(s);
     }
     return 0;
+}
+
+/* Unlink the dataset name of g, detached first from the scales label attached: a scale lists its
+ * datasets in its REFERENCE_LIST attribute, and a dataset deleted while attached would stay
+ * there as a reference to freed space (h5py and h5dump then fail to dereference it). */
+static int drop(hid_t f, hid_t g, const char *name)
+{
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    for (unsigned i = 0; d >= 0 && i < 3; i++) {
+        hid_t s = H5Lexists(f, lab[i], H5P_DEFAULT) > 0 ? H5Dopen2(f, lab[i], H5P_DEFAULT) : -1;
+        if (s >= 0 && H5DSis_attached(d, s, i) > 0) H5DSdetach_scale(d, s, i);
+        if (s >= 0) H5Dclose(s);
+    }
+    if (d >= 0) H5Dclose(d);
+    return H5Ldelete(g, name, H5P_DEFAULT) < 0 ? -1 : 0;
+}
+
+/* Unlink the group /fragility of f, each of its datasets dropped first; 0 when it is gone. */
+static int drop_group(hid_t f)
+{
+    if (H5Lexists(f, GROUP, H5P_DEFAULT) <= 0) return 0;
+    hid_t g = H5Gopen2(f, GROUP, H5P_DEFAULT);
+    H5G_info_t info;
+    int rc = g < 0 || H5Gget_info(g, &info) < 0 ? -1 : 0;
+    /* (by index from the end: dropping a link renumbers only those after it) */
+    for (hsize_t k = rc ? 0 : info.nlinks; k-- > 0 && !rc;) {
+        char name[64];
+        ssize_t n = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name,
+                                       H5P_DEFAULT);
+        rc = n < 0 || (size_t)n >= sizeof name ? -1 : drop(f, g, name);
+    }
+    if (g >= 0) H5Gclose(g);
+    return rc || H5Ldelete(f, GROUP, H5P_DEFAULT) < 0 ? -1 : 0;
 }
 
 /* The units of the cube's levels (theta is a level), "g" when /levels has none. */
@@ -279,7 +314,7 @@ isw_status isw_cube_write_fragility(const char *path, size_t ncases, const isw_f
     }
     st = open_complete(path, ncases, &f, err);
     if (st != ISW_OK) goto out;
-    if (H5Lexists(f, GROUP, H5P_DEFAULT) > 0 && H5Ldelete(f, GROUP, H5P_DEFAULT) < 0) {
+    if (drop_group(f) < 0) {
         st = isw_err_set(err, ISW_ERR_IO, "%s: cannot remove the old /fragility", path);
         goto out;
     }
@@ -407,8 +442,7 @@ isw_status isw_cube_write_fragility_ci(const char *path, size_t ncases, const is
         for (size_t j = 0; j < n; j++)
             v[j] = CI_FIELD(&ci[j], i);
         hid_t d = -1;
-        int rc = H5Lexists(g, ci_names[i], H5P_DEFAULT) > 0 &&
-                 H5Ldelete(g, ci_names[i], H5P_DEFAULT) < 0;
+        int rc = H5Lexists(g, ci_names[i], H5P_DEFAULT) > 0 && drop(f, g, ci_names[i]) < 0;
         if (!rc)
             rc = write_one(f, g, ci_names[i], H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ncases, v,
                            i < 2 ? gunits : "1", desc[i], &d);
