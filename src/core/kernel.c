@@ -262,44 +262,39 @@ KERNEL_MEASURES("lane's measures");
 #define ONE_SIXTH (1.0 / 6.0)
 #define ONE_TWELFTH (1.0 / 12.0)
 
-/* The slip step's pure functions (kernel_real.inc): in double for the event method, and in
- * float, named *_f, for ISW_METHOD_EVENT32's common step. */
+/* The slip step's pure functions (kernel_real.inc) and the events' (kernel_events.inc): in
+ * double for the event method, and in float, named *_f, for ISW_METHOD_EVENT32's common step
+ * and its batched fallback. */
 #define R double
 #define RN(name) name
 #define K(c) (c)
 #define RFABS fabs
 #define RSQRT sqrt
+#define RTINY 1e-300
 #include "kernel_real.inc"
+/* (after kernel_real.inc, whose functions it calls) */
+#include "kernel_events.inc"
 #undef R
 #undef RN
 #undef K
 #undef RFABS
 #undef RSQRT
+#undef RTINY
 #define R float
 #define RN(name) name##_f
 #define K(c) ((float)(c))
 #define RFABS fabsf
 #define RSQRT sqrtf
+#define RTINY 1e-30f
 #include "kernel_real.inc"
+/* (the same) */
+#include "kernel_events.inc"
 #undef R
 #undef RN
 #undef K
 #undef RFABS
 #undef RSQRT
-
-/* a_g at t inside the interval from t0 (a_g = g0) to t0 + span (g1): linear, pure. */
-ISW_PURE_INLINE double ag_at(double g0, double g1, double t0, double span, double t)
-{
-    return g0 + (g1 - g0) * ((t - t0) / span);
-}
-
-/* Does a lane stuck with forces fsh and ff stay stuck from a_g = ag to ag1 (the end of the
- * interval)? |m a_g + F_sh| <= F_f at both ends (it is linear in between); pure. */
-ISW_PURE_INLINE int stays_stuck(double m, double fsh, double ff, double ag, double ag1)
-{
-    double u0 = m * ag + fsh, u1 = m * ag1 + fsh;
-    return (fabs(u1) <= ff) & (fabs(u0) <= ff);
-}
+#undef RTINY
 
 /* Does friction hold the record's first sample ag (the jump of a_g from rest at t = 0) with
  * the structure at rest at x = 0 (fsh, ff its forces there)? Only then does it move with the
@@ -310,32 +305,6 @@ ISW_PURE_INLINE int holds_first(double m, double fsh, double ff, double ag)
     return fabs(m * ag + fsh) <= ff;
 }
 
-/* A stuck lane's breakaway over [ta, t1], the end of the interval from t0 (a_g = g0) to
- * t0 + span (g1), for a lane that does not stay stuck: m a_g + F_sh is linear in t, so it
- * leaves +-F_f at tb, where a_g is agb; the slip direction sn opposes it, and x'' is accb
- * there (0 inside the interval, where the forces balance; nonzero at ta when it is already
- * out of +-F_f). Pure, by value: the batch's stuck loop and break_chunk (the same bits). */
-typedef struct brk4 {
-    double tb, agb, sn, accb;
-} brk4;
-
-ISW_PURE_INLINE brk4 break_away(double m, double fsh, double ff, double inv_m, double t0,
-                                double span, double g0, double g1, double ta, double t1)
-{
-    double aga = ag_at(g0, g1, t0, span, ta);
-    double u0 = m * aga + fsh, u1 = m * g1 + fsh;
-    double lim = u1 > ff ? ff : -ff;
-    double th = (lim - u0) / (u1 - u0);
-    double thl = th > 1.0 ? 1.0 : th;
-    double thc = th < 0.0 ? 0.0 : thl;
-    double th1 = fabs(u0) <= ff ? thc : 0.0;
-    double u = fabs(u0) > ff ? u0 : u1;
-    double tb = ta + th1 * (t1 - ta);
-    double sn = u > 0.0 ? -1.0 : 1.0;
-    brk4 r = {tb, ag_at(g0, g1, t0, span, tb), sn, fabs(u0) > ff ? (-u0 - sn * ff) * inv_m : 0.0};
-    return r;
-}
-
 /* The force laws' per-analysis constants, folded so that a force evaluation costs few
  * multiplications: K h0, K h0 h1 and K h0 h1^2, and the friction law as one expression
  * (f0 + f1 |x|) N + [var] |x| F_sh / x, which is eq. 6, (mu0 + r |x|) N, with f0 = mu0,
@@ -343,15 +312,6 @@ ISW_PURE_INLINE brk4 break_away(double m, double fsh, double ff, double inv_m, d
 #define FORCE_P(L)                                                                                 \
     (L)->k, (L)->h1, (L)->h1sq, (L)->kh0, (L)->kh0h1, (L)->kh0h1sq, (L)->mg, (L)->f0, (L)->f1,     \
         (L)->law
-#define FORCE_ARGS                                                                                 \
-    double k, double h1, double h1sq, double kh0, double kh0h1, double kh0h1sq, double mg,         \
-        double f0, double f1, int var
-
-ISW_PURE_INLINE double force_eval(FORCE_ARGS, double x, double *ff, int *cl)
-{
-    return force_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, inv_length(h1sq, x), ff,
-                    cl);
-}
 
 static inline void forces(lane *L, double x, double *fsh, double *ff)
 {
@@ -361,27 +321,6 @@ static inline void forces(lane *L, double x, double *fsh, double *ff)
         L->clamped++;
         L->flags |= ISW_FLAG_CLAMPED;
     }
-}
-
-ISW_PURE_INLINE double stiff_eval(FORCE_ARGS, double x, double s)
-{
-    return stiff_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, inv_length(h1sq, x), s);
-}
-
-/* Jerk of the absolute acceleration a_s while slipping, pure: d a_s/dt (a_g' cancels out),
- * from d F_sh/dx and d F_f/dx at x. */
-ISW_PURE_INLINE double jerk_eval(FORCE_ARGS, double c, double inv_m, double x, double v, double acc,
-                                 double s)
-{
-    double d = stiff_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, x, s);
-    return -(d * v + c * acc) * inv_m;
-}
-
-ISW_PURE_INLINE double acc_eval(FORCE_ARGS, double c, double inv_m, double ag, double x, double v,
-                                double s, int *ncl)
-{
-    return acc_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag, x,
-                  inv_length(h1sq, x), v, s, ncl);
 }
 
 static inline void count_clamps(lane *L, int n)
@@ -400,42 +339,11 @@ static inline double slip_acc(lane *L, double ag, double x, double v, double s)
     return a;
 }
 
-/* The jerk of a slipping state, pure and as a select (the batch's SIMD loops use it): at
- * v = 0 (a stick/slip event) the x-derivatives drop out, the same value as jerk_eval's for
- * finite forces, without its square root and divisions. */
-ISW_PURE_INLINE double jerk_at(FORCE_ARGS, double c, double inv_m, double x, double v, double acc,
-                               double s)
-{
-    double j = jerk_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, x, v, acc, s);
-    return v == 0.0 ? -(c * acc) * inv_m : j;
-}
-
 static inline double slip_jerk(const lane *L, double x, double v, double acc, double s)
 {
     if (v == 0.0) /* (jerk_at's value, without evaluating the forces) */
         return -(L->c * acc) * L->inv_m;
     return jerk_at(FORCE_P(L), L->c, L->inv_m, x, v, acc, s);
-}
-
-ISW_PURE_INLINE void herm_correct(FORCE_ARGS, double c, double inv_m, double x0, double v0,
-                                  double a0, double j0, double ag1, double h, double s, double xp,
-                                  double vp, double il, double *x1, double *v1, double *a1,
-                                  double *j1, int *ncl)
-{
-    double ap, dm;
-    herm_forces(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, ag1, s, xp, vp, il,
-                &ap, &dm, ncl);
-    herm_solve(c, inv_m, x0, v0, a0, j0, h, vp, ap, dm, x1, v1, a1, j1);
-}
-
-ISW_PURE_INLINE void herm_eval(FORCE_ARGS, double c, double inv_m, double x0, double v0, double a0,
-                               double j0, double ag0, double ag1, double h, double s, double *x1,
-                               double *v1, double *a1, double *j1, int *ncl)
-{
-    double xp, vp;
-    herm_predict(x0, v0, a0, j0, ag0, ag1, h, &xp, &vp);
-    herm_correct(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, inv_m, x0, v0, a0, j0, ag1,
-                 h, s, xp, vp, inv_length(h1sq, xp), x1, v1, a1, j1, ncl);
 }
 
 static inline void herm(lane *L, double x0, double v0, double a0, double j0, double ag0, double ag1,
@@ -452,30 +360,6 @@ static inline double cubic(const double c[4], double u)
     return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
 }
 
-/* cubic's expression on four scalars (for the SIMD loops). */
-ISW_PURE_INLINE double cubic4(double c0, double c1, double c2, double c3, double u)
-{
-    return c0 + u * (c1 + u * (c2 + u * c3));
-}
-
-/* q'(u) of the cubic on four scalars: dcubic's expression. */
-ISW_PURE_INLINE double dcubic4(double c1, double c2, double c3, double u)
-{
-    return c1 + u * (2.0 * c2 + u * (3.0 * c3));
-}
-
-/* Hermite cubic coefficients from values and derivatives (per unit u: h * d/dt), by value so
- * that the batched fallback's SIMD loops can use it (a local array would stop them). */
-typedef struct cub4 {
-    double c0, c1, c2, c3;
-} cub4;
-
-ISW_PURE_INLINE cub4 hermite4(double p0, double d0, double p1, double d1)
-{
-    cub4 r = {p0, d0, 3.0 * (p1 - p0) - 2.0 * d0 - d1, 2.0 * (p0 - p1) + d0 + d1};
-    return r;
-}
-
 static inline void hermite(double p0, double d0, double p1, double d1, double c[4])
 {
     cub4 h = hermite4(p0, d0, p1, d1);
@@ -483,96 +367,6 @@ static inline void hermite(double p0, double d0, double p1, double d1, double c[
     c[1] = h.c1;
     c[2] = h.c2;
     c[3] = h.c3;
-}
-
-/* Sorted roots of c1 + 2 c2 u + 3 c3 u^2 inside (0, 1): u0 and u1, valid below the count n.
- * Written as selects (no early return), so that the batched fallback's SIMD loops
- * (kernel_vec.inc) and the scalar code use this one function. */
-typedef struct crit2 {
-    double u0, u1;
-    double n; /* 0, 1 or 2, as a double: GCC does not vectorize the int count's selects */
-} crit2;
-
-ISW_PURE_INLINE crit2 crit_points(double c1, double c2, double c3)
-{
-    double a = 3.0 * c3, b = 2.0 * c2, cc = c1;
-    int lin = fabs(a) < 1e-300;
-    double rl = -cc / b;
-    double nl = (fabs(b) > 1e-300) & (rl > 0.0) & (rl < 1.0) ? 1.0 : 0.0;
-    double disc = b * b - 4.0 * a * cc;
-    double sq = sqrt(disc);
-    double q = -0.5 * (b + (b >= 0.0 ? sq : -sq));
-    double r1 = q / a, r2 = fabs(q) > 1e-300 ? cc / q : r1;
-    int sw = r1 > r2;
-    double lo = sw ? r2 : r1, hi = sw ? r1 : r2;
-    double in1 = (lo > 0.0) & (lo < 1.0) ? 1.0 : 0.0, in2 = (hi > 0.0) & (hi < 1.0) ? 1.0 : 0.0;
-    /* the second root counts when inside and (no first root, or above it) */
-    double gt = hi > lo ? 1.0 : 0.0, ni1 = 1.0 - in1;
-    double t2 = gt > ni1 ? gt : ni1;
-    double nq = disc < 0.0 ? 0.0 : in1 + in2 * t2;
-    double uq = in1 > 0.0 ? lo : hi;
-    crit2 r = {lin ? rl : uq, hi, lin ? nl : nq};
-    return r;
-}
-
-/* Largest |p(u)| over the interior extrema of a cubic on (0, 1) (0 when it has none). */
-ISW_PURE_INLINE double cubic_interior_absmax(double c0, double c1, double c2, double c3)
-{
-    crit2 cp = crit_points(c1, c2, c3);
-    double v0 = fabs(cubic4(c0, c1, c2, c3, cp.u0)), v1 = fabs(cubic4(c0, c1, c2, c3, cp.u1));
-    double m = (cp.n >= 1.0) & (v0 > 0.0) ? v0 : 0.0;
-    return (cp.n >= 2.0) & (v1 > m) ? v1 : m;
-}
-
-/* The largest |a_s| over a slip segment that passes x = 0, from pa (the peak so far, the
- * segment's end included): a_s is smooth on each side of the crossing but its jerk jumps there,
- * so one cubic Hermite over the segment misses the peak next to it (by up to 0.1 % of the peak
- * on the variable law at one step per sample, measured). The crossing u* is located on the
- * step's cubic Hermite of x (values x0, x1 and velocities v0, v1 over h) inside (0, ue), from
- * the chord's zero by four Newton steps (x is monotone there: quadratic convergence from a
- * close start); there x = 0, v from the cubic Hermite of v, and the one-sided jerks come from the
- * one-sided stiffnesses. Each side is then a cubic Hermite of its own, bounded and searched as
- * slip_step_peak searches one. as0, jr0 and ase, jre are a_s and its jerk at the segment's
- * ends. Pure: the scalar and the batched fallback call it alike. */
-ISW_PURE_INLINE double kink_peak(FORCE_ARGS, double c, double inv_m, double s, double x0, double v0,
-                                 double x1, double v1, double a0, double a1, double h, double ue,
-                                 double aga, double ag1, double as0, double jr0, double ase,
-                                 double jre, double pa)
-{
-    cub4 cx = hermite4(x0, h * v0, x1, h * v1);
-    double fe = cubic4(cx.c0, cx.c1, cx.c2, cx.c3, ue);
-    double us = ue * (x0 / (x0 - fe)); /* the chord's zero, then Newton kept inside (0, ue) */
-    for (int it = 0; it < 4; it++) {
-        double f = cubic4(cx.c0, cx.c1, cx.c2, cx.c3, us);
-        double d = dcubic4(cx.c1, cx.c2, cx.c3, us);
-        double un = d != 0.0 ? us - f / d : us;
-        double ul = un < 0.0 ? 0.0 : un;
-        us = ul > ue ? ue : ul;
-    }
-    cub4 cv = hermite4(v0, h * a0, v1, h * a1);
-    double vs = cubic4(cv.c0, cv.c1, cv.c2, cv.c3, us), ags = aga + (ag1 - aga) * us;
-    /* forces at x = 0, and the one-sided stiffnesses (stiff_at's expressions, sgn(x) = -1, +1) */
-    double il = inv_length(h1sq, 0.0), ff0, fsl, n, dfsh;
-    int cl;
-    double fsh0 = force_at(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, 0.0, il, &ff0, &cl);
-    double ass = -(fsh0 + c * vs + sflip(s, ff0)) * inv_m;
-    double g = stiff_g(k, h1, kh0, kh0h1sq, mg, f1, var, il, &fsl, &n, &dfsh);
-    double gc = var & (g <= 0.0) ? 0.0 : g; /* the variable law clamped at mu = 0 next to 0 */
-    double dpos = dfsh + sflip(s, gc), dneg = dfsh + sflip(s, -gc);
-    double xdd = ass - ags;
-    double jpos = -(dpos * vs + c * xdd) * inv_m, jneg = -(dneg * vs + c * xdd) * inv_m;
-    double ja = x0 > 0.0 ? jpos : jneg, jb = x0 > 0.0 ? jneg : jpos; /* before, after u* */
-    double aas = fabs(ass);
-    double p2 = aas > pa ? aas : pa;
-    double H1 = us * h, H2 = (ue - us) * h;
-    double b1 = fabs(as0 + jr0 * (H1 * ONE_THIRD)), b2 = fabs(ass - ja * (H1 * ONE_THIRD));
-    cub4 c1 = hermite4(as0, jr0 * H1, ass, ja * H1);
-    double m1 = (b1 <= p2) & (b2 <= p2) ? 0.0 : cubic_interior_absmax(c1.c0, c1.c1, c1.c2, c1.c3);
-    double p3 = m1 > p2 ? m1 : p2;
-    double b3 = fabs(ass + jb * (H2 * ONE_THIRD)), b4 = fabs(ase - jre * (H2 * ONE_THIRD));
-    cub4 c2 = hermite4(ass, jb * H2, ase, jre * H2);
-    double m2 = (b3 <= p3) & (b4 <= p3) ? 0.0 : cubic_interior_absmax(c2.c0, c2.c1, c2.c2, c2.c3);
-    return m2 > p3 ? m2 : p3;
 }
 
 /* q'(u) of the cubic. */
