@@ -3,7 +3,10 @@
  * allowed (BATCH_MIN 1) and one pass of step_event's loop per batch (BATCH_SEGMENTS 1), so that
  * every lane with a second event in a step is handed over to the scalar step_event_from. Every
  * SIMD path must still give the scalar reference's bits, and the hand-over must have happened
- * (a hook counts it). A full group and a partial one, both friction laws. */
+ * (a hook counts it). A full group and a partial one, both friction laws. And ISW_METHOD_EVENT32
+ * on constant-law cases, whose batch is the float one on every SIMD path, the baseline one
+ * included: every path gives the baseline path's bits, and the float batch's hand-over to the
+ * scalar step_event_from happened on each. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -79,6 +82,32 @@ int main(void)
                 isw_kpath_name((isw_kpath)path), same ? "bit-identical to scalar" : "DIFFERS",
                 handovers);
         compared++;
+    }
+    /* event32: the float batch, on every SIMD path */
+    for (int i = 0; i < NA; i++) {
+        ps[i].law = ISW_LAW_CONST;
+        ps[i].vd_per_m = 0.0;
+    }
+    static isw_result f32[NA];
+    o.method = ISW_METHOD_EVENT32;
+    o.path = ISW_KPATH_GENERIC;
+    handovers = 0;
+    CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, f32, NULL) == ISW_OK);
+    CHECK(handovers > 0);
+    fprintf(stderr, "event32 on generic: %ld hand-overs from the float batch\n", handovers);
+    for (int path = ISW_KPATH_AVX2; path <= ISW_KPATH_AVX512; path++) {
+        if (!isw_kpath_available((isw_kpath)path)) continue; /* (said above) */
+        o.path = (isw_kpath)path;
+        handovers = 0;
+        CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
+        int same = 1;
+        for (int i = 0; i < NA; i++)
+            same &= memcmp(&f32[i], &got[i], sizeof f32[i]) == 0;
+        CHECK(same);
+        CHECK(handovers > 0);
+        fprintf(stderr, "event32 on %s: %s, %ld hand-overs from the float batch\n",
+                isw_kpath_name((isw_kpath)path), same ? "bit-identical to generic" : "DIFFERS",
+                handovers);
     }
     free(acc);
     int rc = check_report("kernel_batch");

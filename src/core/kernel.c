@@ -79,8 +79,10 @@ static inline unsigned long long kprof_ns(void)
     X(HELD, "stuck lanes", "stuck chunks")                                                         \
     X(BREAK, "break_chunk", "breakaway chunks")                                                    \
     X(FBLIST, "fallback list", "fallback lanes")                                                   \
-    X(BATCH, "batch", "lanes in batches")                                                          \
+    X(BGATHER, "batch's gather", "lanes in batches")                                               \
+    X(BATCH, "batch's passes", "lanes in batches")                                                 \
     X(NEWTON, "batch's Newton", "iterations")                                                      \
+    X(BSCATTER, "batch's scatter", "lanes in batches")                                             \
     X(SCALAR, "scalar fallback", "lanes")
 enum {
 #define X_(id, name, unit) KP_##id,
@@ -383,6 +385,11 @@ static inline double dcubic(const double c[4], double u)
 #define ROOT_NEAR 3e-11
 #define ROOT_PROBE 4e-11
 #endif
+/* ...and the float batch's (kernel_batch.inc): the same ratios, at 1e-6 of a step, about 17
+ * float steps of u near 1, so that the probe still crosses the root after rounding */
+#define ROOT_TOL_f 1e-6f
+#define ROOT_NEAR_f 3e-7f
+#define ROOT_PROBE_f 4e-7f
 
 /* First u in (0, 1] where s * q(u) <= 0, for a cubic q with s*q > 0 just after 0; returns -1
  * when there is none. q's monotone pieces are bracketed; on the first piece with a sign change
@@ -883,24 +890,31 @@ static void finish(lane *L, isw_result *out)
  * SIMD loops run step_event's logic for all of them at once, with the same expressions in the
  * same order per lane (so the same bits as the scalar step_event). Scratch of one segment
  * (one pass of step_event's loop) follows the lane state. */
+/* (its fields in precision R, for vbatch and vbatch_f; the turning points stay double) */
+#define VBATCH_FIELDS(R)                                                                           \
+    R k[VW], c[VW], h1[VW], h1sq[VW], kh0[VW], kh0h1[VW], kh0h1sq[VW], mg[VW], f0[VW], f1[VW],     \
+        inv_m[VW], m[VW];                                                                          \
+    int law[VW];                                                                                   \
+    R t0[VW], ag0[VW], ag1[VW];                                                                    \
+    R t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];        \
+    double tp0[VW], tp1[VW], tp2[VW];                                                              \
+    int stuck[VW], jok[VW], intail[VW], act[VW], haspre[VW], pncl[VW];                             \
+    int nev[VW], cap[VW], dev[VW], dntp[VW], ncl[VW];                                              \
+    R px1[VW], pv1[VW], pa1[VW], pj1[VW];                                                          \
+    /* a slip segment's scratch */                                                                 \
+    R ta[VW], aga[VW], h[VW], x1[VW], v1[VW], a1[VW], j1[VW], uc[VW];                              \
+    R P0[VW], P1[VW], P2[VW], P3[VW], lo[VW], hi[VW], u[VW];                                       \
+    R xc[VW], fshc[VW], ffc[VW], agc[VW], hc[VW], ncp[VW];                                         \
+    R sx1[VW], sv1[VW], sa1[VW], sg1[VW], sh[VW], as0[VW], as1[VW], jr0[VW], jr1[VW];              \
+    int seg[VW], rk[VW], mode[VW], nr[VW], ev[VW], pk[VW], kk[VW];
 typedef struct vbatch {
     int gi[VW]; /* the group lane of batch lane j (padding lanes copy gi[0]) */
-    double k[VW], c[VW], h1[VW], h1sq[VW], kh0[VW], kh0h1[VW], kh0h1sq[VW], mg[VW], f0[VW], f1[VW],
-        inv_m[VW], m[VW];
-    int law[VW];
-    double t0[VW], ag0[VW], ag1[VW];
-    double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
-    double tp0[VW], tp1[VW], tp2[VW];
-    int stuck[VW], jok[VW], intail[VW], act[VW], haspre[VW], pncl[VW];
-    int nev[VW], cap[VW], dev[VW], dntp[VW], ncl[VW];
-    double px1[VW], pv1[VW], pa1[VW], pj1[VW];
-    /* a slip segment's scratch */
-    double ta[VW], aga[VW], h[VW], x1[VW], v1[VW], a1[VW], j1[VW], uc[VW];
-    double P0[VW], P1[VW], P2[VW], P3[VW], lo[VW], hi[VW], u[VW];
-    double xc[VW], fshc[VW], ffc[VW], agc[VW], hc[VW], ncp[VW];
-    double sx1[VW], sv1[VW], sa1[VW], sg1[VW], sh[VW], as0[VW], as1[VW], jr0[VW], jr1[VW];
-    int seg[VW], rk[VW], mode[VW], nr[VW], ev[VW], pk[VW], kk[VW];
+    VBATCH_FIELDS(double)
 } vbatch;
+/* ISW_METHOD_EVENT32's float batch (its lanes are B.gi's) */
+typedef struct vbatch_f {
+    VBATCH_FIELDS(float)
+} vbatch_f;
 KERNEL_MEASURES("vbatch's running peaks");
 
 /* A group of VW analyses on one record: parameters and hot state as arrays (lanes), plus the
@@ -938,6 +952,7 @@ typedef struct vgroup {
     int nw;      /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
     int uconst;  /* every live lane has the constant friction law */
     vbatch B;
+    vbatch_f Bf;
 } vgroup;
 KERNEL_MEASURES("vgroup's running peaks (double and float)");
 
@@ -1207,17 +1222,20 @@ break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, 
     return fbc;
 }
 
-/* (no batched fallback on the baseline ISA: GCC 12 fails on it there, an internal compiler error
- * in gimple_expand_vec_cond_expr; the per-lane fallback gives the same bits) */
+/* (no double batched fallback on the baseline ISA: GCC 12 fails on it there, an internal
+ * compiler error in gimple_expand_vec_cond_expr; the per-lane fallback gives the same bits. The
+ * float one is there: ISW_METHOD_EVENT32's bits are the float batch's on every path) */
 #define VEC_NAME vstep_generic
 #define VEC_NAME32 vstep32_generic
 #define VEC_BODY vstep_body_generic
+#define VEC_BATCH32 vbatch32_generic
 #define VEC_SCALE32 vscale32_generic
 #define VEC_SCALE vscale_generic
 #include "kernel_vec.inc"
 #undef VEC_NAME
 #undef VEC_NAME32
 #undef VEC_BODY
+#undef VEC_BATCH32
 #undef VEC_SCALE
 #undef VEC_SCALE32
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -1227,6 +1245,7 @@ break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, 
 #define VEC_BODY vstep_body_avx2
 #define VEC_SCALE32 vscale32_avx2
 #define VEC_BATCH vbatch_avx2
+#define VEC_BATCH32 vbatch32_avx2
 #define VEC_SCALE vscale_avx2
 #include "kernel_vec.inc"
 #undef VEC_NAME
@@ -1235,6 +1254,7 @@ break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, 
 #undef VEC_SCALE
 #undef VEC_SCALE32
 #undef VEC_BATCH
+#undef VEC_BATCH32
 #undef VEC_TARGET_ATTR
 #define VEC_TARGET_ATTR __attribute__((target("avx512f,avx512dq,prefer-vector-width=512")))
 #define VEC_NAME vstep_avx512
@@ -1242,6 +1262,7 @@ break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, 
 #define VEC_BODY vstep_body_avx512
 #define VEC_SCALE32 vscale32_avx512
 #define VEC_BATCH vbatch_avx512
+#define VEC_BATCH32 vbatch32_avx512
 #define VEC_SCALE vscale_avx512
 #include "kernel_vec.inc"
 #undef VEC_NAME
@@ -1250,6 +1271,7 @@ break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, 
 #undef VEC_SCALE
 #undef VEC_SCALE32
 #undef VEC_BATCH
+#undef VEC_BATCH32
 #undef VEC_TARGET_ATTR
 #endif
 
