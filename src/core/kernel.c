@@ -250,9 +250,9 @@ typedef struct lane {
  * (vgroup_to_lane, vgroup_from_lane, vgroup_set, lanes_to_double, lanes_to_float), the scalar
  * commits (step_event_from, at_rest_event, step_paper), the SIMD commits (slip_chunk in
  * kernel_stages.inc, for both precisions; kink_commit, break_chunk, retire_at_rest in
- * kernel.c; the batch's gather, commit and scatter in kernel_vec.inc), the abs methods'
- * span_step (kernel_span.inc), rigid_result and the result itself (lane_measure_*, which
- * finish calls per row; failed_result iterates the list). reference.c has its own check. */
+ * kernel.c; the batch's gather, commit and scatter in kernel_batch.inc, for both precisions), the
+ * abs methods' span_step (kernel_span.inc), rigid_result and the result itself (lane_measure_*,
+ * which finish calls per row; failed_result iterates the list). reference.c has its own check. */
 #define KERNEL_MEASURES(place)                                                                     \
     _Static_assert(ISW_NMEASURES == 3,                                                             \
                    "a response measure the kernel does not compute: extend " place)
@@ -387,9 +387,11 @@ static inline double dcubic(const double c[4], double u)
 #endif
 /* ...and the float batch's (kernel_batch.inc): the same ratios, at 1e-6 of a step, about 17
  * float steps of u near 1, so that the probe still crosses the root after rounding */
+#ifndef ROOT_TOL_f
 #define ROOT_TOL_f 1e-6f
 #define ROOT_NEAR_f 3e-7f
 #define ROOT_PROBE_f 4e-7f
+#endif
 
 /* First u in (0, 1] where s * q(u) <= 0, for a cubic q with s*q > 0 just after 0; returns -1
  * when there is none. q's monotone pieces are bracketed; on the first piece with a sign change

@@ -1,7 +1,8 @@
 /* kernel_vec.inc - the event method with ISW_LANES analyses in SIMD lanes, included by kernel.c
  * once per instruction set with VEC_NAME (the step's name), VEC_SCALE (a_g's scaling),
- * VEC_BATCH (the batched fallback's, undefined for none) and VEC_TARGET_ATTR (a GCC target
- * attribute, or undefined for the baseline ISA).
+ * VEC_BATCH (the batched fallback's, undefined for none), VEC_BATCH32 (ISW_METHOD_EVENT32's
+ * float one, undefined for none) and VEC_TARGET_ATTR (a GCC target attribute, or undefined for
+ * the baseline ISA).
  *
  * Every lane takes the common path in lock step: a stuck lane that stays stuck, or a slipping
  * lane whose Hermite step has no zero of v (Bernstein test), no possible interior peak of
@@ -12,10 +13,11 @@
  * break_away) and the same expressions as the scalar step_event, written as selects, so the
  * bits agree. Any other lane (slip-to-stick, reversal, a possible new interior peak, a
  * breakaway followed by another event) falls back to
- * step_event's logic for that step: in VEC_BATCH, which gathers the step's fallback lanes of
- * the group and runs step_event's loop body as SIMD loops over them (again the same
- * expressions, as selects; a lane needing more passes than the batch makes goes on in the
- * scalar step_event_from), or, for a single lane, in step_event itself. A lane whose otherwise
+ * step_event's logic for that step: in VEC_BATCH (kernel_batch.inc), which gathers the step's
+ * fallback lanes of the group and runs step_event's loop body as SIMD loops over them (again
+ * the same expressions, as selects; a lane needing more passes than the batch makes goes on in
+ * the scalar step_event_from), or, for a single lane, in step_event itself; for event32's
+ * float groups in VEC_BATCH32, the same loops in float. A lane whose otherwise
  * common step passes x = 0 on a law that bends a_s there is finished per lane by kink_commit
  * (kernel.c), which searches its peak with kink_peak as step_event does.
  *
