@@ -34,9 +34,9 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
         B->act[j] = 0;
         B->stuck[j] = 0;
     }
-    /* The gather: the group's arrays as SIMD loops (indexed loads: GCC vectorizes them from
-     * a pointer to the array's start, not from G->field[i]), the lane structs' fields per
-     * lane. */
+    /* The gather. The float one reads the group's arrays in a SIMD loop (indexed loads: GCC
+     * vectorizes them from a pointer to the array's start, GG, not from G->field[i]) and the
+     * lane structs' fields per lane; the double one reads all per lane. */
 #define GG(field) (&G->field[0])
 #if BATCH_F32
     const double tnow = G->tnow;
@@ -318,10 +318,12 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
                 R un = d != K(0.0) ? uu - f / d : K(0.5) * (nlo + nhi);
                 R probe = neg ? un - RN(ROOT_PROBE) : un + RN(ROOT_PROBE);
                 R up = RFABS(un - uu) < RN(ROOT_NEAR) ? probe : un;
-                B->lo[j] = on ? nlo : lo;
-                B->hi[j] = on ? nhi : hi;
+                R lo2 = on ? nlo : lo, hi2 = on ? nhi : hi;
+                B->lo[j] = lo2;
+                B->hi[j] = hi2;
                 B->u[j] = on ? up : u;
-                more |= on;
+                /* (the next iteration's on, so that the loop ends without an idle iteration) */
+                more |= B->nr[j] & (hi2 - lo2 > RN(ROOT_TOL));
             }
             if (!more) break;
         }
