@@ -1195,6 +1195,51 @@ static void peak_lanes(vgroup *G, const int *pl, int n, double h, const double *
     }
 }
 
+/* A stuck lane's breakaway over [t0, t1] and its slip segment to t1, pure, by value: the per-lane
+ * body of break_block and break_chunk (the batch's expressions in its order). ok: the segment
+ * is a common one (brkblk) and cand (a real breaking lane); pa1: the running peak pa0 with the
+ * breakaway's jump and the segment's end. */
+typedef struct brkseg {
+    double x1, v1, a1, jr1, s, pa1;
+    int ok, ncl;
+} brkseg;
+
+ISW_PURE_INLINE brkseg break_segment(double k, double h1, double h1sq, double kh0, double kh0h1,
+                                     double kh0h1sq, double mg, double f0, double f1, int var,
+                                     double c, double im, double m, double fsh, double ff,
+                                     double x0, double pa0, double g0, double g1, double t0,
+                                     double t1, int cand)
+{
+    int ncl = 0;
+    /* (the held loop found that the lane does not stay stuck; the batch's own test,
+     * at ag_at(.., t0) = g0 up to the sign of a zero, which |.| ignores, agrees) */
+    brk4 b = break_away(m, fsh, ff, im, t0, t1 - t0, g0, g1, t0, t1);
+    double agba = fabs(b.agb + b.accb), pbr = agba > pa0 ? agba : pa0;
+    double v0 = 0.0, a0 = b.accb, s = b.sn, h = t1 - b.tb;
+    double jr0 = -(c * a0) * im; /* jerk_at's v = 0 form */
+    double x1, v1, a1, jr1;
+    herm_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, im, x0, v0, a0, jr0, b.agb, g1,
+              h, s, &x1, &v1, &a1, &jr1, &ncl);
+    double h3 = h * ONE_THIRD;
+    int maybe = against(s, v1) | against(s, v0 + a0 * h3) | against(s, v1 - a1 * h3);
+    /* v starts at 0: the batch's test of s v / u near 0 (q, its cubic over u), whether the
+     * Bernstein test's possible zero is one */
+    cub4 hv = hermite4(v0, h * a0, v1, h * a1);
+    /* (the batch's q0 == 0 is s c1 <= 0; its selects of tests as selects of doubles, which
+     * GCC vectorizes here) */
+    int qz = s * hv.c1 <= 0.0;
+    double q0 = qz ? 0.0 : hv.c1, q1 = hv.c2, q2 = hv.c3;
+    double e1 = qz ? s * q1 : s * (q0 + 0.5 * q1), e2 = qz ? s * (q1 + q2) : s * (q0 + q1 + q2);
+    int noroot = (!maybe) | ((e1 > 0.0) & (e2 > 0.0));
+    double as0 = a0 + b.agb, as1 = a1 + g1, aas1 = fabs(as1);
+    double pa1 = aas1 > pbr ? aas1 : pbr;
+    double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
+    int kk = kinked_law(f1, var) & crosses_zero(x0, x1);
+    int ok = cand & (b.tb < t1) & noroot & !kk & (b1 <= pa1) & (b2 <= pa1);
+    brkseg r = {x1, v1, a1, jr1, s, pa1, ok, ncl};
+    return r;
+}
+
 /* Lanes bl[0..n) of the group into the block (n <= VCH; the padding lanes keep what they held,
  * and only cand changes there). */
 static inline __attribute__((always_inline)) void
@@ -1234,48 +1279,20 @@ static inline __attribute__((always_inline)) void break_block(brkblk *K, double 
                                                               const int w)
 {
     KERNEL_MEASURES("break_lanes");
-    const double span = t1 - t0;
 #pragma omp simd
     for (int j = 0; j < w; j++) {
-        int ncl = 0, var = K->law[j];
-        double g0 = K->ag0[j], g1 = K->ag1[j], fsh = K->fsh_st[j], ff = K->ff_st[j];
-        double im = K->inv_m[j];
-        /* (the held loop found that the lane does not stay stuck; the batch's own test,
-         * at ag_at(.., t0) = g0 up to the sign of a zero, which |.| ignores, agrees) */
-        brk4 b = break_away(K->m[j], fsh, ff, im, t0, span, g0, g1, t0, t1);
-        double pa = K->pa[j], agba = fabs(b.agb + b.accb), pbr = agba > pa ? agba : pa;
-        double x0 = K->x[j], v0 = 0.0, a0 = b.accb, s = b.sn, h = t1 - b.tb;
-        double jr0 = -(K->c[j] * a0) * im; /* jerk_at's v = 0 form */
-        double x1, v1, a1, jr1;
-        herm_eval(K->k[j], K->h1[j], K->h1sq[j], K->kh0[j], K->kh0h1[j], K->kh0h1sq[j], K->mg[j],
-                  K->f0[j], K->f1[j], var, K->c[j], im, x0, v0, a0, jr0, b.agb, g1, h, s, &x1, &v1,
-                  &a1, &jr1, &ncl);
-        double h3 = h * ONE_THIRD;
-        int maybe = against(s, v1) | against(s, v0 + a0 * h3) | against(s, v1 - a1 * h3);
-        /* v starts at 0: the batch's test of s v / u near 0 (q, its cubic over u), whether the
-         * Bernstein test's possible zero is one */
-        cub4 hv = hermite4(v0, h * a0, v1, h * a1);
-        /* (the batch's q0 == 0 is s c1 <= 0; its selects of tests as selects of doubles, which
-         * GCC vectorizes here) */
-        int qz = s * hv.c1 <= 0.0;
-        double q0 = qz ? 0.0 : hv.c1, q1 = hv.c2, q2 = hv.c3;
-        double e1 = qz ? s * q1 : s * (q0 + 0.5 * q1), e2 = qz ? s * (q1 + q2) : s * (q0 + q1 + q2);
-        int noroot = (!maybe) | ((e1 > 0.0) & (e2 > 0.0));
-        double as0 = a0 + b.agb, as1 = a1 + g1, aas1 = fabs(as1);
-        double pa1 = aas1 > pbr ? aas1 : pbr;
-        double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
-        int kk = kinked_law(K->f1[j], var) & crosses_zero(x0, x1);
-        int ok = K->cand[j] & (b.tb < t1) & noroot & !kk & (b1 <= pa1) & (b2 <= pa1);
-        double ax1 = fabs(x1);
-        K->x1[j] = x1;
-        K->v1[j] = v1;
-        K->a1[j] = a1;
-        K->jr1[j] = jr1;
-        K->s[j] = s;
-        K->pa[j] = ok ? pa1 : pa;
-        K->pd[j] = ok & (ax1 > K->pd[j]) ? ax1 : K->pd[j];
-        K->ok[j] = ok;
-        K->ncl[j] = ncl;
+        brkseg r = break_segment(GROUP_P(K, j), K->m[j], K->fsh_st[j], K->ff_st[j], K->x[j],
+                                 K->pa[j], K->ag0[j], K->ag1[j], t0, t1, K->cand[j]);
+        double ax1 = fabs(r.x1);
+        K->x1[j] = r.x1;
+        K->v1[j] = r.v1;
+        K->a1[j] = r.a1;
+        K->jr1[j] = r.jr1;
+        K->s[j] = r.s;
+        K->pa[j] = r.ok ? r.pa1 : K->pa[j];
+        K->pd[j] = r.ok & (ax1 > K->pd[j]) ? ax1 : K->pd[j];
+        K->ok[j] = r.ok;
+        K->ncl[j] = r.ncl;
     }
 }
 
@@ -1324,46 +1341,25 @@ static inline __attribute__((always_inline)) int
 break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, const int f32)
 {
     KERNEL_MEASURES("break_lanes");
-    const double t0 = G->tnow, span = t1 - t0;
+    const double t0 = G->tnow;
     int fbc = 0;
 #pragma omp simd reduction(| : fbc)
     for (int j = 0; j < VCH; j++) {
-        int i = i0 + j, ncl = 0, var = G->law[i];
-        double g0 = ag0[i], g1 = ag1[i], fsh = G->fsh_st[i], ff = G->ff_st[i], im = G->inv_m[i];
-        /* (fb: the held loop found that the lane does not stay stuck; the batch's own test,
-         * at ag_at(.., t0) = g0 up to the sign of a zero, which |.| ignores, agrees) */
+        int i = i0 + j;
+        /* (fb: the held loop found that the lane does not stay stuck) */
         int cand = G->fb[i] & G->live[i] & G->stuck[i];
-        brk4 b = break_away(G->m[i], fsh, ff, im, t0, span, g0, g1, t0, t1);
-        double pa = G->pa[i], agba = fabs(b.agb + b.accb), pbr = agba > pa ? agba : pa;
-        double x0 = G->x[i], v0 = 0.0, a0 = b.accb, s = b.sn, h = t1 - b.tb;
-        double jr0 = -(G->c[i] * a0) * im; /* jerk_at's v = 0 form */
-        double x1, v1, a1, jr1;
-        herm_eval(G->k[i], G->h1[i], G->h1sq[i], G->kh0[i], G->kh0h1[i], G->kh0h1sq[i], G->mg[i],
-                  G->f0[i], G->f1[i], var, G->c[i], im, x0, v0, a0, jr0, b.agb, g1, h, s, &x1, &v1,
-                  &a1, &jr1, &ncl);
-        double h3 = h * ONE_THIRD;
-        int maybe = against(s, v1) | against(s, v0 + a0 * h3) | against(s, v1 - a1 * h3);
-        /* v starts at 0: the batch's test of s v / u near 0 (q, its cubic over u), whether the
-         * Bernstein test's possible zero is one */
-        cub4 hv = hermite4(v0, h * a0, v1, h * a1);
-        /* (the batch's q0 == 0 is s c1 <= 0; its selects of tests as selects of doubles, which
-         * GCC vectorizes here) */
-        int qz = s * hv.c1 <= 0.0;
-        double q0 = qz ? 0.0 : hv.c1, q1 = hv.c2, q2 = hv.c3;
-        double e1 = qz ? s * q1 : s * (q0 + 0.5 * q1), e2 = qz ? s * (q1 + q2) : s * (q0 + q1 + q2);
-        int noroot = (!maybe) | ((e1 > 0.0) & (e2 > 0.0));
-        double as0 = a0 + b.agb, as1 = a1 + g1, aas1 = fabs(as1);
-        double pa1 = aas1 > pbr ? aas1 : pbr;
-        double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
-        int kk = kinked_law(G->f1[i], var) & crosses_zero(x0, x1);
-        int ok = cand & (b.tb < t1) & noroot & !kk & (b1 <= pa1) & (b2 <= pa1);
+        double x0 = G->x[i];
+        brkseg r = break_segment(GROUP_P(G, i), G->m[i], G->fsh_st[i], G->ff_st[i], x0, G->pa[i],
+                                 ag0[i], ag1[i], t0, t1, cand);
+        int ok = r.ok, ncl = r.ncl;
+        double x1 = r.x1, v1 = r.v1, a1 = r.a1, jr1 = r.jr1, s = r.s, pa1 = r.pa1;
         double ax1 = fabs(x1);
         G->x[i] = ok ? x1 : x0;
         G->v[i] = ok ? v1 : G->v[i];
         G->acc[i] = ok ? a1 : G->acc[i];
         G->s[i] = ok ? s : G->s[i];
         G->t[i] = ok ? t1 : G->t[i];
-        G->pa[i] = ok ? pa1 : pa;
+        G->pa[i] = ok ? pa1 : G->pa[i];
         G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
         G->jerk[i] = ok ? jr1 : G->jerk[i];
         G->jok[i] |= ok;
