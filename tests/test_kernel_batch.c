@@ -1,6 +1,7 @@
 /* test_kernel_batch.c - the batched fallback (kernel_vec.inc) in the corners the library's
  * settings hardly reach: kernel.c is compiled into this test with batches of a single lane
- * allowed (BATCH_MIN 1) and one pass of step_event's loop per batch (BATCH_SEGMENTS 1), so that
+ * allowed (BATCH_MIN 1), of at most one chunk (BATCH_W 16: a step with more fallback lanes
+ * runs several) and one pass of step_event's loop per batch (BATCH_SEGMENTS 1), so that
  * every lane with a second event in a step is handed over to the scalar step_event_from. Every
  * SIMD path must still give the scalar reference's bits, and the hand-over must have happened
  * (a hook counts it). A full group and a partial one, both friction laws. And ISW_METHOD_EVENT32
@@ -15,6 +16,7 @@
 static long handovers;
 #define BATCH_SEGMENTS 1
 #define BATCH_MIN 1
+#define BATCH_W 16 /* (one chunk: a step's fallback lanes in several batches) */
 #define BATCH_HANDOVER_HOOK() (handovers++)
 #include "kernel.c"
 

@@ -892,29 +892,42 @@ static void finish(lane *L, isw_result *out)
 /* The batched fallback (kernel_vec.inc): one step's fallback lanes of a group, gathered so that
  * SIMD loops run step_event's logic for all of them at once, with the same expressions in the
  * same order per lane (so the same bits as the scalar step_event). Scratch of one segment
- * (one pass of step_event's loop) follows the lane state. */
+ * (one pass of step_event's loop) follows the lane state. The batch takes the fallback lanes
+ * BATCH_W at a time, so that the part of its arrays in use is compact: with arrays of a
+ * group's VW lanes, the few lanes of a typical batch (about ten) touch one cache line of
+ * each of the ~100 arrays, lines 1 or 2 KiB apart that the step's other loops have evicted
+ * from L1; at BATCH_W they are one block. */
+#ifndef BATCH_W
+#define BATCH_W 32 /* lanes of a batch: whole chunks (VCH) */
+#endif
+_Static_assert(BATCH_W % VCH == 0, "a batch's padding lanes are those of its last chunk");
 /* (its fields in precision R, for vbatch and vbatch_f; the turning points stay double) */
 #define VBATCH_FIELDS(R)                                                                           \
-    R k[VW], c[VW], h1[VW], h1sq[VW], kh0[VW], kh0h1[VW], kh0h1sq[VW], mg[VW], f0[VW], f1[VW],     \
-        inv_m[VW], m[VW];                                                                          \
-    int law[VW];                                                                                   \
-    R t0[VW], ag0[VW], ag1[VW];                                                                    \
-    R t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];        \
-    double tp0[VW], tp1[VW], tp2[VW];                                                              \
-    int stuck[VW], jok[VW], intail[VW], act[VW], haspre[VW], pncl[VW];                             \
-    int nev[VW], cap[VW], dev[VW], dntp[VW], ncl[VW];                                              \
-    R px1[VW], pv1[VW], pa1[VW], pj1[VW];                                                          \
+    R k[BATCH_W], c[BATCH_W], h1[BATCH_W], h1sq[BATCH_W], kh0[BATCH_W], kh0h1[BATCH_W],            \
+        kh0h1sq[BATCH_W], mg[BATCH_W], f0[BATCH_W], f1[BATCH_W], inv_m[BATCH_W], m[BATCH_W];       \
+    int law[BATCH_W];                                                                              \
+    R t0[BATCH_W], ag0[BATCH_W], ag1[BATCH_W];                                                     \
+    R t[BATCH_W], x[BATCH_W], v[BATCH_W], acc[BATCH_W], s[BATCH_W], fsh_st[BATCH_W],               \
+        ff_st[BATCH_W], pa[BATCH_W], pd[BATCH_W], jerk[BATCH_W];                                   \
+    double tp0[BATCH_W], tp1[BATCH_W], tp2[BATCH_W];                                               \
+    int stuck[BATCH_W], jok[BATCH_W], intail[BATCH_W], act[BATCH_W], haspre[BATCH_W],              \
+        pncl[BATCH_W];                                                                             \
+    int nev[BATCH_W], cap[BATCH_W], dev[BATCH_W], dntp[BATCH_W], ncl[BATCH_W];                     \
+    R px1[BATCH_W], pv1[BATCH_W], pa1[BATCH_W], pj1[BATCH_W];                                      \
     /* a slip segment's scratch */                                                                 \
-    R ta[VW], aga[VW], h[VW], x1[VW], v1[VW], a1[VW], j1[VW], uc[VW];                              \
-    R P0[VW], P1[VW], P2[VW], P3[VW], lo[VW], hi[VW], u[VW];                                       \
-    R xc[VW], fshc[VW], ffc[VW], agc[VW], hc[VW], ncp[VW];                                         \
-    R sx1[VW], sv1[VW], sa1[VW], sg1[VW], sh[VW], as0[VW], as1[VW], jr0[VW], jr1[VW];              \
-    int seg[VW], rk[VW], mode[VW], nr[VW], ev[VW], pk[VW], kk[VW];
+    R ta[BATCH_W], aga[BATCH_W], h[BATCH_W], x1[BATCH_W], v1[BATCH_W], a1[BATCH_W], j1[BATCH_W],   \
+        uc[BATCH_W];                                                                               \
+    R P0[BATCH_W], P1[BATCH_W], P2[BATCH_W], P3[BATCH_W], lo[BATCH_W], hi[BATCH_W], u[BATCH_W];    \
+    R xc[BATCH_W], fshc[BATCH_W], ffc[BATCH_W], agc[BATCH_W], hc[BATCH_W], ncp[BATCH_W];           \
+    R sx1[BATCH_W], sv1[BATCH_W], sa1[BATCH_W], sg1[BATCH_W], sh[BATCH_W], as0[BATCH_W],           \
+        as1[BATCH_W], jr0[BATCH_W], jr1[BATCH_W];                                                  \
+    int seg[BATCH_W], rk[BATCH_W], mode[BATCH_W], nr[BATCH_W], ev[BATCH_W], pk[BATCH_W],           \
+        kk[BATCH_W];
 typedef struct vbatch {
-    int gi[VW]; /* the group lane of batch lane j (padding lanes copy gi[0]) */
+    int gi[VW]; /* the step's fallback lanes (kernel_vec.inc), taken BATCH_W at a time */
     VBATCH_FIELDS(double)
 } vbatch;
-/* ISW_METHOD_EVENT32's float batch (its lanes are B.gi's) */
+/* ISW_METHOD_EVENT32's float batch (its lanes are B.gi's too) */
 typedef struct vbatch_f {
     VBATCH_FIELDS(float)
 } vbatch_f;

@@ -257,15 +257,22 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
     }
 #ifdef VEC_BATCH32
     if (f32 && nf >= BATCH_MIN) {
-        VEC_BATCH32(G, nf, t1, ag0, ag1, agf0, agf1);
-        KPROF_MARK(BSCATTER, nf);
+        /* (BATCH_W lanes at a time: kernel.c, vbatch) */
+        for (int q = 0; q < nf; q += BATCH_W) {
+            int n = nf - q < BATCH_W ? nf - q : BATCH_W;
+            VEC_BATCH32(G, G->B.gi + q, n, t1, ag0, ag1, agf0, agf1);
+            KPROF_MARK(BSCATTER, n);
+        }
         nf = 0; /* (done: no lane left for the scalar fallback) */
     }
 #endif
 #ifdef VEC_BATCH
     if (!f32 && nf >= BATCH_MIN) {
-        VEC_BATCH(G, nf, t1, ag0, ag1, NULL, NULL);
-        KPROF_MARK(BSCATTER, nf);
+        for (int q = 0; q < nf; q += BATCH_W) {
+            int n = nf - q < BATCH_W ? nf - q : BATCH_W;
+            VEC_BATCH(G, G->B.gi + q, n, t1, ag0, ag1, NULL, NULL);
+            KPROF_MARK(BSCATTER, n);
+        }
         nf = 0; /* (done: no lane left for the scalar fallback) */
     }
 #endif
