@@ -5,7 +5,7 @@
  * and BATCH_NAME VEC_BATCH32, ISW_METHOD_EVENT32's on constant-law groups, the same loops in
  * float. RBATCH is the batch's struct (vbatch, vbatch_f), RBF its member of vgroup (B, Bf).
  *
- * step_event for the nf lanes G->B.gi[0..nf) of the group, as SIMD loops over the batch. Each
+ * step_event for the nf <= BATCH_W lanes gi[0..nf) of the group, as SIMD loops over the batch. Each
  * loop computes one piece of step_event's loop body for every lane with the same expressions
  * as the scalar code, written as selects, and a lane's state changes only where the scalar
  * code would change it; so in double each lane gets step_event's bits. A lane that still has
@@ -21,8 +21,9 @@
  * float step, the double one (exact conversions) for the stuck lanes, the double code and the
  * results; running peaks are kept the larger of the double one and the batch's. */
 /* (noinline: a separate function keeps the step's register allocation apart) */
-__attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const double *ag0,
-                                            const double *ag1, const float *agf0, const float *agf1)
+__attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, double t1,
+                                            const double *ag0, const double *ag1, const float *agf0,
+                                            const float *agf1)
 {
     KERNEL_MEASURES("the batch's gather, commit and scatter (kernel_batch.inc)");
     RBATCH *B = &G->RBF;
@@ -41,7 +42,6 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
 #if BATCH_F32
     const double tnow = G->tnow;
     const R T1 = (float)(t1 - tnow); /* (the common float step's h) */
-    const int *gi = G->B.gi;
 #pragma omp simd
     for (int j = 0; j < nf; j++) {
         int i = gi[j], sl = !GG(stuck)[i];
@@ -101,7 +101,7 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
     (void)agf1;
     const R T1 = t1;
     for (int j = 0; j < nf; j++) {
-        int i = B->gi[j];
+        int i = gi[j];
         const lane *L = &G->L[i];
         B->k[j] = G->k[i];
         B->c[j] = G->c[i];
@@ -504,7 +504,7 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
     }
 #else
     for (int j = 0; j < nf; j++) {
-        int i = B->gi[j];
+        int i = gi[j];
         lane *L = &G->L[i];
         G->t[i] = B->t[j];
         G->x[i] = B->x[j];
