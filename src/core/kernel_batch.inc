@@ -236,8 +236,8 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
         }
         /* Does s*v reach 0 inside the step? step_event's tests, and the cubic whose first
          * zero is searched (mode 1), or none (0), or the tiny root at a threshold start (2). */
-        int anyroot = 0;
-#pragma omp simd reduction(| : anyroot)
+        int anyroot = 0, anyzero = 0;
+#pragma omp simd reduction(| : anyroot, anyzero)
         for (int j = 0; j < nb; j++) {
             R s = B->s[j], h = B->h[j], v0 = B->v[j], a0 = B->acc[j];
             R v1 = B->v1[j], a1 = B->a1[j];
@@ -263,6 +263,7 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
             B->P2[j] = z ? (qz ? K(0.0) : q2) : c2;
             B->P3[j] = z ? K(0.0) : c3;
             anyroot |= mode == 1;
+            anyzero |= mode != 0;
         }
         /* first_root for mode 1: the ends of its monotone pieces and s*q there... */
 #pragma omp simd
@@ -329,9 +330,21 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
         }
         KPROF_MARK(NEWTON, nit);
         /* The state at the zero (cubic Hermite of x) and the forces there, and the arguments
-         * of slip_step_peak: to the zero, or over the whole step. */
+         * of slip_step_peak: to the zero, or over the whole step. Without a zero to search in
+         * any lane (mode 0: uc stays -1, so no lane has an event; most second passes, after a
+         * reversal, are such) only the whole step's arguments, and the commit below has only
+         * the step's end to commit (the same selects with ev 0). */
 #pragma omp simd
-        for (int j = 0; j < nb; j++) {
+        for (int j = 0; j < (anyzero ? 0 : nb); j++) {
+            B->ev[j] = 0;
+            B->sx1[j] = B->x1[j];
+            B->sv1[j] = B->v1[j];
+            B->sa1[j] = B->a1[j];
+            B->sg1[j] = B->ag1[j];
+            B->sh[j] = B->h[j];
+        }
+#pragma omp simd
+        for (int j = 0; j < (anyzero ? nb : 0); j++) {
             int ncl = 0, a = B->seg[j];
             R uc = B->nr[j] ? B->hi[j] : B->uc[j];
             R h = B->h[j], x0 = B->x[j], v0 = B->v[j], x1 = B->x1[j], v1 = B->v1[j];
@@ -405,7 +418,18 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
         }
         /* The commit: the step's end, or the zero and at_rest_event (stick or reverse). */
 #pragma omp simd
-        for (int j = 0; j < nb; j++) {
+        for (int j = 0; j < (anyzero ? 0 : nb); j++) {
+            int a = B->seg[j];
+            R x1 = B->x1[j], ax1 = RFABS(x1), pd = B->pd[j];
+            B->x[j] = a ? x1 : B->x[j];
+            B->v[j] = a ? B->v1[j] : B->v[j];
+            B->acc[j] = a ? B->a1[j] : B->acc[j];
+            B->t[j] = a ? T1 : B->t[j];
+            B->pd[j] = a ? (ax1 > pd ? ax1 : pd) : pd;
+            B->act[j] = B->act[j] & !a & (B->t[j] < T1);
+        }
+#pragma omp simd
+        for (int j = 0; j < (anyzero ? nb : 0); j++) {
             int a = B->seg[j], ev = B->ev[j], ne = a & !ev;
             R x1 = B->x1[j], ax1 = RFABS(x1), pd = B->pd[j], pa = B->pa[j];
             R xc = B->xc[j], fsh = B->fshc[j], ff = B->ffc[j], ag = B->agc[j];
