@@ -5,7 +5,7 @@
  * and BATCH_NAME VEC_BATCH32, ISW_METHOD_EVENT32's on constant-law groups, the same loops in
  * float. RBATCH is the batch's struct (vbatch, vbatch_f), RBF its member of vgroup (B, Bf).
  *
- * step_event for the nf lanes G->B.gi[0..nf) of the group, as SIMD loops over the batch. Each
+ * step_event for the nf <= BATCH_W lanes gi[0..nf) of the group, as SIMD loops over the batch. Each
  * loop computes one piece of step_event's loop body for every lane with the same expressions
  * as the scalar code, written as selects, and a lane's state changes only where the scalar
  * code would change it; so in double each lane gets step_event's bits. A lane that still has
@@ -21,8 +21,9 @@
  * float step, the double one (exact conversions) for the stuck lanes, the double code and the
  * results; running peaks are kept the larger of the double one and the batch's. */
 /* (noinline: a separate function keeps the step's register allocation apart) */
-__attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const double *ag0,
-                                            const double *ag1, const float *agf0, const float *agf1)
+__attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, double t1,
+                                            const double *ag0, const double *ag1, const float *agf0,
+                                            const float *agf1)
 {
     KERNEL_MEASURES("the batch's gather, commit and scatter (kernel_batch.inc)");
     RBATCH *B = &G->RBF;
@@ -41,7 +42,6 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
 #if BATCH_F32
     const double tnow = G->tnow;
     const R T1 = (float)(t1 - tnow); /* (the common float step's h) */
-    const int *gi = G->B.gi;
 #pragma omp simd
     for (int j = 0; j < nf; j++) {
         int i = gi[j], sl = !GG(stuck)[i];
@@ -101,7 +101,7 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
     (void)agf1;
     const R T1 = t1;
     for (int j = 0; j < nf; j++) {
-        int i = B->gi[j];
+        int i = gi[j];
         const lane *L = &G->L[i];
         B->k[j] = G->k[i];
         B->c[j] = G->c[i];
@@ -236,8 +236,8 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
         }
         /* Does s*v reach 0 inside the step? step_event's tests, and the cubic whose first
          * zero is searched (mode 1), or none (0), or the tiny root at a threshold start (2). */
-        int anyroot = 0;
-#pragma omp simd reduction(| : anyroot)
+        int anyroot = 0, anyzero = 0;
+#pragma omp simd reduction(| : anyroot, anyzero)
         for (int j = 0; j < nb; j++) {
             R s = B->s[j], h = B->h[j], v0 = B->v[j], a0 = B->acc[j];
             R v1 = B->v1[j], a1 = B->a1[j];
@@ -263,6 +263,7 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
             B->P2[j] = z ? (qz ? K(0.0) : q2) : c2;
             B->P3[j] = z ? K(0.0) : c3;
             anyroot |= mode == 1;
+            anyzero |= mode != 0;
         }
         /* first_root for mode 1: the ends of its monotone pieces and s*q there... */
 #pragma omp simd
@@ -329,9 +330,21 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
         }
         KPROF_MARK(NEWTON, nit);
         /* The state at the zero (cubic Hermite of x) and the forces there, and the arguments
-         * of slip_step_peak: to the zero, or over the whole step. */
+         * of slip_step_peak: to the zero, or over the whole step. Without a zero to search in
+         * any lane (mode 0: uc stays -1, so no lane has an event; most second passes, after a
+         * reversal, are such) only the whole step's arguments, and the commit below has only
+         * the step's end to commit (the same selects with ev 0). */
 #pragma omp simd
-        for (int j = 0; j < nb; j++) {
+        for (int j = 0; j < (anyzero ? 0 : nb); j++) {
+            B->ev[j] = 0;
+            B->sx1[j] = B->x1[j];
+            B->sv1[j] = B->v1[j];
+            B->sa1[j] = B->a1[j];
+            B->sg1[j] = B->ag1[j];
+            B->sh[j] = B->h[j];
+        }
+#pragma omp simd
+        for (int j = 0; j < (anyzero ? nb : 0); j++) {
             int ncl = 0, a = B->seg[j];
             R uc = B->nr[j] ? B->hi[j] : B->uc[j];
             R h = B->h[j], x0 = B->x[j], v0 = B->v[j], x1 = B->x1[j], v1 = B->v1[j];
@@ -405,7 +418,18 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
         }
         /* The commit: the step's end, or the zero and at_rest_event (stick or reverse). */
 #pragma omp simd
-        for (int j = 0; j < nb; j++) {
+        for (int j = 0; j < (anyzero ? 0 : nb); j++) {
+            int a = B->seg[j];
+            R x1 = B->x1[j], ax1 = RFABS(x1), pd = B->pd[j];
+            B->x[j] = a ? x1 : B->x[j];
+            B->v[j] = a ? B->v1[j] : B->v[j];
+            B->acc[j] = a ? B->a1[j] : B->acc[j];
+            B->t[j] = a ? T1 : B->t[j];
+            B->pd[j] = a ? (ax1 > pd ? ax1 : pd) : pd;
+            B->act[j] = B->act[j] & !a & (B->t[j] < T1);
+        }
+#pragma omp simd
+        for (int j = 0; j < (anyzero ? nb : 0); j++) {
             int a = B->seg[j], ev = B->ev[j], ne = a & !ev;
             R x1 = B->x1[j], ax1 = RFABS(x1), pd = B->pd[j], pa = B->pa[j];
             R xc = B->xc[j], fsh = B->fshc[j], ff = B->ffc[j], ag = B->agc[j];
@@ -504,7 +528,7 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, int nf, double t1, const 
     }
 #else
     for (int j = 0; j < nf; j++) {
-        int i = B->gi[j];
+        int i = gi[j];
         lane *L = &G->L[i];
         G->t[i] = B->t[j];
         G->x[i] = B->x[j];
