@@ -250,10 +250,11 @@ typedef struct lane {
  * peaks of the lane, the group and the batch (kernel.c: lane, vbatch, vgroup) and their copies
  * (vgroup_to_lane, vgroup_from_lane, vgroup_set, lanes_to_double, lanes_to_float), the scalar
  * commits (step_event_from, at_rest_event, step_paper), the SIMD commits (slip_chunk in
- * kernel_stages.inc, for both precisions; kink_commit, break_lanes, retire_at_rest in
- * kernel.c; the batch's gather, commit and scatter in kernel_batch.inc, for both precisions), the
- * abs methods' span_step (kernel_span.inc), rigid_result and the result itself (lane_measure_*,
- * which finish calls per row; failed_result iterates the list). reference.c has its own check. */
+ * kernel_stages.inc, for both precisions; kink_commit, kink_commit_f, retire_at_rest in
+ * kernel.c; break_lanes in kernel_break.inc and the batch's gather, commit and scatter in
+ * kernel_batch.inc, for both precisions), the abs methods' span_step (kernel_span.inc),
+ * rigid_result and the result itself (lane_measure_*, which finish calls per row;
+ * failed_result iterates the list). reference.c has its own check. */
 #define KERNEL_MEASURES(place)                                                                     \
     _Static_assert(ISW_NMEASURES == 3,                                                             \
                    "a response measure the kernel does not compute: extend " place)
@@ -929,12 +930,18 @@ KERNEL_MEASURES("vbatch's running peaks");
  * step_event's). The other lanes keep fb for the fallback, which starts them again from the
  * stuck state. A block: the lanes' parameters and state in (cand: a real lane, not padding),
  * the segment's end and whether it is committed (ok) out. */
-typedef struct brkblk {
-    double k[VCH], c[VCH], h1[VCH], h1sq[VCH], kh0[VCH], kh0h1[VCH], kh0h1sq[VCH], mg[VCH], f0[VCH],
-        f1[VCH], inv_m[VCH], m[VCH], fsh_st[VCH], ff_st[VCH], x[VCH], ag0[VCH], ag1[VCH];
-    double pa[VCH], pd[VCH], x1[VCH], v1[VCH], a1[VCH], jr1[VCH], s[VCH];
+/* (its fields in precision R, for brkblk and ISW_METHOD_EVENT32's brkblk_f) */
+#define BRKBLK_FIELDS(R)                                                                           \
+    R k[VCH], c[VCH], h1[VCH], h1sq[VCH], kh0[VCH], kh0h1[VCH], kh0h1sq[VCH], mg[VCH], f0[VCH],    \
+        f1[VCH], inv_m[VCH], m[VCH], fsh_st[VCH], ff_st[VCH], x[VCH], ag0[VCH], ag1[VCH];          \
+    R pa[VCH], pd[VCH], x1[VCH], v1[VCH], a1[VCH], jr1[VCH], s[VCH];                               \
     int law[VCH], cand[VCH], ok[VCH], ncl[VCH];
+typedef struct brkblk {
+    BRKBLK_FIELDS(double)
 } brkblk;
+typedef struct brkblk_f {
+    BRKBLK_FIELDS(float)
+} brkblk_f;
 
 /* A group of VW analyses on one record: parameters and hot state as arrays (lanes), plus the
  * scalar lane structs used by the per-lane fallback and for the cold state (turning points,
@@ -973,6 +980,7 @@ typedef struct vgroup {
     vbatch B;
     brkblk K; /* (kept from step to step: padding lanes compute on what it holds, zeros at first) */
     vbatch_f Bf;
+    brkblk_f K_f; /* (K's, for ISW_METHOD_EVENT32's breakaways in float) */
 } vgroup;
 KERNEL_MEASURES("vgroup's running peaks (double and float)");
 
@@ -1143,16 +1151,15 @@ static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int 
 /* The lanes of the chunk at i0 that slip_chunk left to kink_peak: their peak, and the
  * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
  * passes x = 0 once per half cycle). The same bits as the fallback's slip_step_peak. */
-static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, int f32)
+static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1)
 {
     KERNEL_MEASURES("kink_commit");
     for (int i = i0; i < i0 + VCH; i++) {
         /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
-         * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
-        int kz = f32 ? crosses_zero_f(G->x_f[i], G->px1_f[i]) : crosses_zero(G->x[i], G->px1[i]);
+         * ok lane's x1 replaced) nor fallen back, across 0 */
+        int kz = crosses_zero(G->x[i], G->px1[i]);
         int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
         if (!kq) continue;
-        if (f32) lanes_to_double(G, i, 1);
         double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], x1 = G->px1[i], a1 = G->pa1[i];
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
         double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
@@ -1165,7 +1172,48 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
         G->pd[i] = fabs(x1) > G->pd[i] ? fabs(x1) : G->pd[i];
         G->ncl[i] += G->pncl[i];
         G->nsteps[i]++;
-        if (f32) lanes_to_float(G, i, 1);
+    }
+}
+
+/* Is lane i one of kink_commit_f's? kink_commit's test on slip_chunk_f's state. */
+ISW_PURE_INLINE int kink_lane_f(const vgroup *G, int i)
+{
+    return G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law_f(G->f1_f[i], ISW_LAW_CONST) &
+           crosses_zero_f(G->x_f[i], G->px1_f[i]);
+}
+
+/* ISW_METHOD_EVENT32's kink_commit: the same search and commit in float on the float state,
+ * over [0, h] (the float step's time, relative to its start), as one SIMD loop over the chunk
+ * with the kink lanes' results kept by selects (kink_peak is pure and branch-free; a chunk has
+ * about one kink lane, and in float the chunk is one AVX-512 vector). The constant law: no
+ * clamps, and its selects fold away. (Always inlined: the caller's target attribute decides its
+ * code.) */
+static inline __attribute__((always_inline)) void kink_commit_f(vgroup *G, int i0, float h,
+                                                                const float *ag0, const float *ag1)
+{
+    KERNEL_MEASURES("kink_commit");
+#ifdef KINK_HOOK
+    for (int i = i0; i < i0 + VCH; i++)
+        KINK_HOOK(kink_lane_f(G, i)); /* tests only: a float kink step */
+#endif
+#pragma omp simd
+    for (int i = i0; i < i0 + VCH; i++) {
+        float x0 = G->x_f[i], v0 = G->v_f[i], a0 = G->acc_f[i], x1 = G->px1_f[i], v1 = G->pv1_f[i],
+              a1 = G->pa1_f[i], jr1 = G->pjr1_f[i], pa = G->pa_f[i];
+        int kq = kink_lane_f(G, i);
+        float as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabsf(as1);
+        float pa1 = aas1 > pa ? aas1 : pa, ax1 = fabsf(x1);
+        float pk = kink_peak_f(G->k_f[i], G->h1_f[i], G->h1sq_f[i], G->kh0_f[i], G->kh0h1_f[i],
+                               G->kh0h1sq_f[i], G->mg_f[i], G->f0_f[i], G->f1_f[i], ISW_LAW_CONST,
+                               G->c_f[i], G->inv_m_f[i], G->s_f[i], x0, v0, x1, v1, a0, a1, h, 1.0f,
+                               ag0[i], ag1[i], as0, G->jerk_f[i], as1, jr1, pa1);
+        G->pa_f[i] = kq ? pk : pa;
+        G->x_f[i] = kq ? x1 : x0;
+        G->v_f[i] = kq ? v1 : v0;
+        G->acc_f[i] = kq ? a1 : a0;
+        G->jerk_f[i] = kq ? jr1 : G->jerk_f[i];
+        G->pd_f[i] = kq & (ax1 > G->pd_f[i]) ? ax1 : G->pd_f[i];
+        G->nsteps[i] += kq;
     }
 }
 
@@ -1195,209 +1243,35 @@ static void peak_lanes(vgroup *G, const int *pl, int n, double h, const double *
     }
 }
 
-/* A stuck lane's breakaway over [t0, t1] and its slip segment to t1, pure, by value: the per-lane
- * body of break_block and break_chunk (the batch's expressions in its order). ok: the segment
- * is a common one (brkblk) and cand (a real breaking lane); pa1: the running peak pa0 with the
- * breakaway's jump and the segment's end. */
-typedef struct brkseg {
-    double x1, v1, a1, jr1, s, pa1;
-    int ok, ncl;
-} brkseg;
-
-ISW_PURE_INLINE brkseg break_segment(double k, double h1, double h1sq, double kh0, double kh0h1,
-                                     double kh0h1sq, double mg, double f0, double f1, int var,
-                                     double c, double im, double m, double fsh, double ff,
-                                     double x0, double pa0, double g0, double g1, double t0,
-                                     double t1, int cand)
-{
-    int ncl = 0;
-    /* (the held loop found that the lane does not stay stuck; the batch's own test,
-     * at ag_at(.., t0) = g0 up to the sign of a zero, which |.| ignores, agrees) */
-    brk4 b = break_away(m, fsh, ff, im, t0, t1 - t0, g0, g1, t0, t1);
-    double agba = fabs(b.agb + b.accb), pbr = agba > pa0 ? agba : pa0;
-    double v0 = 0.0, a0 = b.accb, s = b.sn, h = t1 - b.tb;
-    double jr0 = -(c * a0) * im; /* jerk_at's v = 0 form */
-    double x1, v1, a1, jr1;
-    herm_eval(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, c, im, x0, v0, a0, jr0, b.agb, g1,
-              h, s, &x1, &v1, &a1, &jr1, &ncl);
-    double h3 = h * ONE_THIRD;
-    int maybe = against(s, v1) | against(s, v0 + a0 * h3) | against(s, v1 - a1 * h3);
-    /* v starts at 0: the batch's test of s v / u near 0 (q, its cubic over u), whether the
-     * Bernstein test's possible zero is one */
-    cub4 hv = hermite4(v0, h * a0, v1, h * a1);
-    /* (the batch's q0 == 0 is s c1 <= 0; its selects of tests as selects of doubles, which
-     * GCC vectorizes here) */
-    int qz = s * hv.c1 <= 0.0;
-    double q0 = qz ? 0.0 : hv.c1, q1 = hv.c2, q2 = hv.c3;
-    double e1 = qz ? s * q1 : s * (q0 + 0.5 * q1), e2 = qz ? s * (q1 + q2) : s * (q0 + q1 + q2);
-    int noroot = (!maybe) | ((e1 > 0.0) & (e2 > 0.0));
-    double as0 = a0 + b.agb, as1 = a1 + g1, aas1 = fabs(as1);
-    double pa1 = aas1 > pbr ? aas1 : pbr;
-    double b1 = fabs(as0 + jr0 * h3), b2 = fabs(as1 - jr1 * h3);
-    int kk = kinked_law(f1, var) & crosses_zero(x0, x1);
-    int ok = cand & (b.tb < t1) & noroot & !kk & (b1 <= pa1) & (b2 <= pa1);
-    brkseg r = {x1, v1, a1, jr1, s, pa1, ok, ncl};
-    return r;
-}
-
-/* Lanes bl[0..n) of the group into the block (n <= VCH; the padding lanes keep what they held,
- * and only cand changes there). */
-static inline __attribute__((always_inline)) void
-break_gather(const vgroup *G, brkblk *K, const int *bl, int n, const double *ag0, const double *ag1)
-{
-    for (int q = n; q < VCH; q++)
-        K->cand[q] = 0;
-    for (int q = 0; q < n; q++) {
-        int i = bl[q];
-        K->k[q] = G->k[i];
-        K->c[q] = G->c[i];
-        K->h1[q] = G->h1[i];
-        K->h1sq[q] = G->h1sq[i];
-        K->kh0[q] = G->kh0[i];
-        K->kh0h1[q] = G->kh0h1[i];
-        K->kh0h1sq[q] = G->kh0h1sq[i];
-        K->mg[q] = G->mg[i];
-        K->f0[q] = G->f0[i];
-        K->f1[q] = G->f1[i];
-        K->inv_m[q] = G->inv_m[i];
-        K->m[q] = G->m[i];
-        K->fsh_st[q] = G->fsh_st[i];
-        K->ff_st[q] = G->ff_st[i];
-        K->x[q] = G->x[i];
-        K->ag0[q] = ag0[i];
-        K->ag1[q] = ag1[i];
-        K->pa[q] = G->pa[i];
-        K->pd[q] = G->pd[i];
-        K->law[q] = G->law[i];
-        K->cand[q] = 1;
-    }
-}
-
-/* The breakaways and slip segments of the block's first w lanes (the batch's expressions, as
- * selects). */
-static inline __attribute__((always_inline)) void break_block(brkblk *K, double t0, double t1,
-                                                              const int w)
-{
-    KERNEL_MEASURES("break_lanes");
-#pragma omp simd
-    for (int j = 0; j < w; j++) {
-        brkseg r = break_segment(GROUP_P(K, j), K->m[j], K->fsh_st[j], K->ff_st[j], K->x[j],
-                                 K->pa[j], K->ag0[j], K->ag1[j], t0, t1, K->cand[j]);
-        double ax1 = fabs(r.x1);
-        K->x1[j] = r.x1;
-        K->v1[j] = r.v1;
-        K->a1[j] = r.a1;
-        K->jr1[j] = r.jr1;
-        K->s[j] = r.s;
-        K->pa[j] = r.ok ? r.pa1 : K->pa[j];
-        K->pd[j] = r.ok & (ax1 > K->pd[j]) ? ax1 : K->pd[j];
-        K->ok[j] = r.ok;
-        K->ncl[j] = r.ncl;
-    }
-}
-
-/* The block's committed lanes back into the group (bl as break_gather's). */
-static inline __attribute__((always_inline)) void
-break_scatter(vgroup *G, const brkblk *K, const int *bl, int n, double t1, const int f32)
-{
-    KERNEL_MEASURES("break_lanes");
-    for (int q = 0; q < n; q++) {
-        int i = bl[q];
-        if (!K->ok[q]) continue;
-        G->x[i] = K->x1[q];
-        G->v[i] = K->v1[q];
-        G->acc[i] = K->a1[q];
-        G->s[i] = K->s[q];
-        G->t[i] = t1;
-        G->pa[i] = K->pa[q];
-        G->pd[i] = K->pd[q];
-        G->jerk[i] = K->jr1[q];
-        G->jok[i] = 1;
-        G->stuck[i] = 0;
-        G->ncl[i] += K->ncl[q];
-        G->nsteps[i]++;
-        G->nev[i]++;
-        G->fb[i] = 0;
-        if (f32) { /* (a lane that slips now has its state in float: lanes_to_float's) */
-            G->x_f[i] = (float)K->x1[q];
-            G->v_f[i] = (float)K->v1[q];
-            G->acc_f[i] = (float)K->a1[q];
-            G->jerk_f[i] = (float)K->jr1[q];
-            G->s_f[i] = (float)K->s[q];
-            G->pa_f[i] = (float)K->pa[q];
-            G->pd_f[i] = (float)K->pd[q];
-        }
-    }
-}
-
-/* A chunk with many breakaways (at least BREAK_DENSE of its lanes: 1.8 a chunk on the bench's
- * case mix, more on the paper sweep's, whose neighbouring lanes are closer levels) is cheaper
- * computed whole, in place, than gathered: break_block's expressions on the chunk's lanes where
- * the held loop set fb, committed as break_scatter commits. Returns whether a lane of the chunk
- * still falls back. */
+/* The breakaways (kernel_break.inc), in double (the event method's) and in float
+ * (ISW_METHOD_EVENT32's constant-law groups). BREAK_DENSE: kernel_break.inc's break_chunk. */
 #define BREAK_DENSE 4
-
-static inline __attribute__((always_inline)) int
-break_chunk(vgroup *G, int i0, double t1, const double *ag0, const double *ag1, const int f32)
-{
-    KERNEL_MEASURES("break_lanes");
-    const double t0 = G->tnow;
-    int fbc = 0;
-#pragma omp simd reduction(| : fbc)
-    for (int j = 0; j < VCH; j++) {
-        int i = i0 + j;
-        /* (fb: the held loop found that the lane does not stay stuck) */
-        int cand = G->fb[i] & G->live[i] & G->stuck[i];
-        double x0 = G->x[i];
-        brkseg r = break_segment(GROUP_P(G, i), G->m[i], G->fsh_st[i], G->ff_st[i], x0, G->pa[i],
-                                 ag0[i], ag1[i], t0, t1, cand);
-        int ok = r.ok, ncl = r.ncl;
-        double x1 = r.x1, v1 = r.v1, a1 = r.a1, jr1 = r.jr1, s = r.s, pa1 = r.pa1;
-        double ax1 = fabs(x1);
-        G->x[i] = ok ? x1 : x0;
-        G->v[i] = ok ? v1 : G->v[i];
-        G->acc[i] = ok ? a1 : G->acc[i];
-        G->s[i] = ok ? s : G->s[i];
-        G->t[i] = ok ? t1 : G->t[i];
-        G->pa[i] = ok ? pa1 : G->pa[i];
-        G->pd[i] = ok & (ax1 > G->pd[i]) ? ax1 : G->pd[i];
-        G->jerk[i] = ok ? jr1 : G->jerk[i];
-        G->jok[i] |= ok;
-        G->stuck[i] &= !ok;
-        G->ncl[i] += ok ? ncl : 0;
-        G->nsteps[i] += ok;
-        G->nev[i] += ok;
-        G->fb[i] = ok ? 0 : G->fb[i]; /* (a slipping lane keeps its fb, 1 or 2) */
-        fbc |= G->fb[i];
-        if (f32) { /* (a lane that slips now has its state in float: lanes_to_float's) */
-            G->x_f[i] = ok ? (float)x1 : G->x_f[i];
-            G->v_f[i] = ok ? (float)v1 : G->v_f[i];
-            G->acc_f[i] = ok ? (float)a1 : G->acc_f[i];
-            G->jerk_f[i] = ok ? (float)jr1 : G->jerk_f[i];
-            G->s_f[i] = ok ? (float)s : G->s_f[i];
-            G->pa_f[i] = ok ? (float)pa1 : G->pa_f[i];
-            G->pd_f[i] = ok ? (float)G->pd[i] : G->pd_f[i];
-        }
-    }
-    return fbc;
-}
-
-/* The breakaway lanes bl[0..n) of the group, a block at a time. */
-static inline __attribute__((always_inline)) void break_lanes(vgroup *G, const int *bl, int n,
-                                                              double t1, const double *ag0,
-                                                              const double *ag1, const int f32)
-{
-    brkblk *K = &G->K;
-    for (int q0 = 0; q0 < n; q0 += VCH) {
-        int nq = n - q0 < VCH ? n - q0 : VCH;
-        break_gather(G, K, bl + q0, nq, ag0, ag1);
-        if (nq <= VCH / 2) /* (one AVX-512 vector of doubles when it suffices) */
-            break_block(K, G->tnow, t1, VCH / 2);
-        else
-            break_block(K, G->tnow, t1, VCH);
-        break_scatter(G, K, bl + q0, nq, t1, f32);
-    }
-}
+#define R double
+#define RN(name) name
+#define RA(field) field
+#define K(c) (c)
+#define RFABS fabs
+#define BREAK_F32 0
+#include "kernel_break.inc"
+#undef R
+#undef RN
+#undef RA
+#undef K
+#undef RFABS
+#undef BREAK_F32
+#define R float
+#define RN(name) name##_f
+#define RA(field) field##_f
+#define K(c) ((float)(c))
+#define RFABS fabsf
+#define BREAK_F32 1
+#include "kernel_break.inc"
+#undef R
+#undef RN
+#undef RA
+#undef K
+#undef RFABS
+#undef BREAK_F32
 
 /* (no double batched fallback on the baseline ISA: GCC 12 fails on it there, an internal
  * compiler error in gimple_expand_vec_cond_expr; the per-lane fallback gives the same bits. The

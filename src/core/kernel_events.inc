@@ -164,13 +164,17 @@ ISW_PURE_INLINE RN(crit2) RN(crit_points)(R c1, R c2, R c3)
     return r;
 }
 
-/* Largest |p(u)| over the interior extrema of a cubic on (0, 1) (0 when it has none). */
+/* Largest |p(u)| over the interior extrema of a cubic on (0, 1) (0 when it has none). As
+ * selects of selects, not of ANDed comparisons: in that form (the same values) GCC 12
+ * vectorizes no loop that calls this (kink_commit_f's, the batch's kink and peak loops). */
 ISW_PURE_INLINE R RN(cubic_interior_absmax)(R c0, R c1, R c2, R c3)
 {
     RN(crit2) cp = RN(crit_points)(c1, c2, c3);
     R v0 = RFABS(RN(cubic4)(c0, c1, c2, c3, cp.u0)), v1 = RFABS(RN(cubic4)(c0, c1, c2, c3, cp.u1));
-    R m = (cp.n >= K(1.0)) & (v0 > K(0.0)) ? v0 : K(0.0);
-    return (cp.n >= K(2.0)) & (v1 > m) ? v1 : m;
+    R m0 = v0 > K(0.0) ? v0 : K(0.0);
+    R m = cp.n >= K(1.0) ? m0 : K(0.0);
+    R m1 = v1 > m ? v1 : m;
+    return cp.n >= K(2.0) ? m1 : m;
 }
 
 /* The largest |a_s| over a slip segment that passes x = 0, from pa (the peak so far, the

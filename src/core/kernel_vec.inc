@@ -8,7 +8,8 @@
  * lane whose Hermite step has no zero of v (Bernstein test), no possible interior peak of
  * |a_s| above its running peak, and a valid jerk from the previous step; and a stuck lane that
  * breaks away inside the step and then slips to its end without another event (break_lanes,
- * kernel.c: the batch's breakaway and slip segment for a chunk of lanes). Those steps are
+ * kernel_break.inc: the batch's breakaway and slip segment for a chunk of lanes; for event32's
+ * float groups in float, break_lanes_f). Those steps are
  * computed here with the same pure functions (herm_eval, force_eval, acc_eval, jerk_eval,
  * break_away) and the same expressions as the scalar step_event, written as selects, so the
  * bits agree. Any other lane (slip-to-stick, reversal, a possible new interior peak, a
@@ -19,7 +20,8 @@
  * the scalar step_event_from), or, for a single lane, in step_event itself; for event32's
  * float groups in VEC_BATCH32, the same loops in float. A lane whose otherwise
  * common step passes x = 0 on a law that bends a_s there is finished per lane by kink_commit
- * (kernel.c), which searches its peak with kink_peak as step_event does.
+ * (kernel.c), which searches its peak with kink_peak as step_event does (for event32's float
+ * groups kink_commit_f, in float, the chunk's lanes as one SIMD loop).
  *
  * Why loops over chunks. One step is a chain of a force evaluation, a square root and a
  * division deep, and a lane's next step needs this one's end: done lane-vector by lane-vector
@@ -183,7 +185,10 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
         anypk |= r & 2;
         if (r & 4) {
             KPROF_MARK(SLIP, 0);
-            kink_commit(G, i0, h, ag0, ag1, f32);
+            if (f32)
+                kink_commit_f(G, i0, hf, agf0, agf1);
+            else
+                kink_commit(G, i0, h, ag0, ag1);
             KPROF_MARK(KINK, 1);
         }
     }
@@ -208,8 +213,9 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
         nbrk += fbc;
     }
     KPROF_MARK(HELD, nhld);
-    /* Breakaways: most finish in break_lanes (kernel.c), on the lanes gathered from their
-     * chunks; the chunks' flags change (cfb: whether a lane of the chunk still falls back). */
+    /* Breakaways: most finish in break_lanes (kernel_break.inc), on the lanes gathered from
+     * their chunks; the chunks' flags change (cfb: whether a lane of the chunk still falls
+     * back). With f32 in float, over [0, hf] (the float step's time, relative to its start). */
     int nbl = 0;
     for (int q = 0; q < nbrk; q++) {
         const int n0 = nbl;
@@ -219,10 +225,16 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
         }
         if (nbl - n0 >= BREAK_DENSE) { /* (many in the chunk: the chunk in place) */
             nbl = n0;
-            break_chunk(G, brk[q] * VCH, t1, ag0, ag1, f32);
+            if (f32)
+                break_chunk_f(G, brk[q] * VCH, 0.0f, hf, t1, agf0, agf1);
+            else
+                break_chunk(G, brk[q] * VCH, G->tnow, t1, t1, ag0, ag1);
         }
     }
-    break_lanes(G, bl, nbl, t1, ag0, ag1, f32);
+    if (f32)
+        break_lanes_f(G, bl, nbl, 0.0f, hf, t1, agf0, agf1);
+    else
+        break_lanes(G, bl, nbl, G->tnow, t1, t1, ag0, ag1);
     for (int q = 0; q < nbrk; q++) {
         const int c = brk[q];
         int fbc = 0;
