@@ -7,8 +7,8 @@
  * on constant-law cases, whose batch is the float one on every SIMD path, the baseline one
  * included: every path gives the baseline path's bits, and the float batch's hand-over to the
  * scalar step_event_from happened on each, as did the float breakaways (break_lanes_f,
- * break_chunk_f) and the float kink steps (kink_commit_f), the same number of times on each
- * path (hooks count them; the event method makes its breakaways in double). */
+ * break_chunk_f), the same number of times on each path (a hook counts them; the event
+ * method makes its breakaways in double). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,9 +18,8 @@ static long handovers;
 #define BATCH_SEGMENTS 1
 #define BATCH_MIN 1
 #define BATCH_HANDOVER_HOOK() (handovers++)
-static long breaks[2], kinks; /* breakaways committed in double [0] and float [1]; float kinks */
+static long breaks[2]; /* breakaways committed in double [0] and in float [1] */
 #define BREAK_HOOK(f32, n) (breaks[f32] += (n))
-#define KINK_HOOK(k) (kinks += (k))
 #include "kernel.c"
 
 #include "check.h"
@@ -49,57 +48,63 @@ static double *noise_record(size_t n, double dt, uint64_t seed)
     return a;
 }
 
-/* kink_commit_f on one chunk against kink_commit: a lane whose step passes x = 0 (the constant
- * law with r = 0.1 1/m, heavily damped: |a_s| peaks at the crossing, well above its ends) gets
- * kink_commit's peak to float precision and its commit; the other lanes are left alone. */
-static void kink_float_vs_double(void)
+/* break_lanes_f on a chunk against break_lanes: two held lanes (of the sixteen) that break away
+ * inside the step get break_lanes' segment to float precision, the float state committed and
+ * the running peaks from the double ones (the stuck lane's); the other lanes are left alone. */
+static void break_float_vs_double(void)
 {
     static vgroup G;
-    isw_iso p = iso(300, 250, 1.0, 0.4, 0.02, 0.1);
-    double h = 0.04, ag0[VW] = {0}, ag1[VW] = {0};
+    isw_iso p = iso(300, 50, 1.0, 0.4, 0.02, 0.03);
+    double ag0[VW] = {0}, ag1[VW] = {0}, t1 = 100.01;
     float agf0[VW] = {0}, agf1[VW] = {0};
-    const int kl = 5; /* the kink lane */
+    int bl[2] = {3, 9};
     G.nw = VCH;
+    G.tnow = 100.0; /* (late in a record: float absolute times would lose the instant) */
     for (int i = 0; i < VCH; i++) {
         vgroup_set(&G, i, &p, 1.0, 1);
-        double x0 = i == kl ? -0.01 : 0.02, x1 = i == kl ? 0.01 : 0.03;
-        G.stuck[i] = 0;
-        G.jok[i] = 1;
-        G.x[i] = x0;
-        G.px1[i] = x1;
-        G.v[i] = G.pv1[i] = 0.5;
-        G.acc[i] = G.pa1[i] = -0.1;
-        G.jerk[i] = G.pjr1[i] = 0.0;
-        G.s[i] = 1.0;
-        G.pa[i] = G.pd[i] = 0.0;
-        G.pncl[i] = 0;
-        G.x_f[i] = (float)x0;
-        G.px1_f[i] = (float)x1;
-        G.v_f[i] = G.pv1_f[i] = 0.5f;
-        G.acc_f[i] = G.pa1_f[i] = -0.1f;
-        G.jerk_f[i] = G.pjr1_f[i] = 0.0f;
-        G.s_f[i] = 1.0f;
-        G.pa_f[i] = G.pd_f[i] = 0.0f;
+        G.stuck[i] = 1;
+        G.x[i] = 0.002;
+        G.fsh_st[i] = G.k[i] * 0.002 * (1.0 - G.kh0[i] / G.k[i] / sqrt(G.h1sq[i] + 4e-6));
+        G.ff_st[i] = G.f0[i] * G.mg[i];
+        G.pa[i] = 0.1;
+        G.pd[i] = 0.003;
+        G.pa_f[i] = G.pd_f[i] = 0.0f; /* (older float peaks: the double ones hold) */
+        G.fb[i] = i == 3 || i == 9;
+        ag0[i] = i == 9 ? -1.0 : 0.1;
+        ag1[i] = G.fb[i] ? (i == 9 ? -3.0 : 3.0) : 0.1;
+        agf0[i] = (float)ag0[i];
+        agf1[i] = (float)ag1[i];
     }
-    kink_commit(&G, 0, h, ag0, ag1);
-    kinks = 0;
-    kink_commit_f(&G, 0, (float)h, agf0, agf1);
-    double pd = G.pa[kl], pf = G.pa_f[kl];
-    CHECK(kinks == 1);
-    CHECK(pd > 2.0 * 0.1); /* (the crossing's peak, not the ends' |a_s| = 0.1) */
-    CHECK(fabs(pf - pd) <= 1e-5 * pd);
-    CHECK(G.x_f[kl] == 0.01f && G.v_f[kl] == 0.5f && G.pd_f[kl] == 0.01f);
-    CHECK(G.nsteps[kl] == 2); /* (one from each commit) */
+    static vgroup D;
+    D = G;
+    break_lanes(&D, bl, 2, G.tnow, t1, t1, ag0, ag1);
+    breaks[1] = 0;
+    break_lanes_f(&G, bl, 2, 0.0f, (float)(t1 - G.tnow), t1, agf0, agf1);
+    CHECK(breaks[1] == 2);
+    double worst = 0;
+    for (int q = 0; q < 2; q++) {
+        int i = bl[q];
+        CHECK(D.stuck[i] == 0 && G.stuck[i] == 0 && G.t[i] == t1 && G.nev[i] == 1);
+        CHECK(G.s_f[i] == D.s[i] && G.s[i] == D.s[i]);
+        double e[] = {(G.x_f[i] - D.x[i]) / fabs(D.x[i] - 0.002),
+                      (G.v_f[i] - D.v[i]) / fabs(D.v[i]), (G.acc_f[i] - D.acc[i]) / fabs(D.acc[i]),
+                      (G.pa_f[i] - D.pa[i]) / D.pa[i], (G.pd_f[i] - D.pd[i]) / D.pd[i]};
+        for (int k = 0; k < 5; k++)
+            worst = fabs(e[k]) > worst ? fabs(e[k]) : worst;
+        CHECK(D.pa[i] > 0.15); /* (|a_s| at the breakaway, about F_f / m, above pa) */
+    }
+    CHECK(worst <= 1e-4);
     int others = 1;
     for (int i = 0; i < VCH; i++)
-        others &= i == kl || (G.x_f[i] == 0.02f && G.pa_f[i] == 0.0f && G.nsteps[i] == 0);
+        others &= i == 3 || i == 9 || (G.stuck[i] == 1 && G.x[i] == 0.002 && G.nev[i] == 0);
     CHECK(others);
-    fprintf(stderr, "kink_commit_f: peak %.9g against kink_commit's %.9g\n", pf, pd);
+    fprintf(stderr, "break_lanes_f against break_lanes: worst relative difference %.2g (pa %.6g)\n",
+            worst, D.pa[3]);
 }
 
 int main(void)
 {
-    kink_float_vs_double();
+    break_float_vs_double();
     enum { NA = 300 };
     size_t n = 2500;
     double *acc = noise_record(n, 0.01, 7);
@@ -146,31 +151,29 @@ int main(void)
     static isw_result f32[NA];
     o.method = ISW_METHOD_EVENT32;
     o.path = ISW_KPATH_GENERIC;
-    handovers = breaks[0] = breaks[1] = kinks = 0;
+    handovers = breaks[0] = breaks[1] = 0;
     CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, f32, NULL) == ISW_OK);
     CHECK(handovers > 0);
-    CHECK(breaks[0] == 0 && breaks[1] > 0 && kinks > 0);
-    const long fbreaks = breaks[1], fkinks = kinks;
+    CHECK(breaks[0] == 0 && breaks[1] > 0);
+    const long fbreaks = breaks[1];
     fprintf(stderr,
-            "event32 on generic: %ld hand-overs from the float batch, %ld float breakaways, "
-            "%ld float kink steps\n",
-            handovers, fbreaks, fkinks);
+            "event32 on generic: %ld hand-overs from the float batch, %ld float breakaways\n",
+            handovers, fbreaks);
     for (int path = ISW_KPATH_AVX2; path <= ISW_KPATH_AVX512; path++) {
         if (!isw_kpath_available((isw_kpath)path)) continue; /* (said above) */
         o.path = (isw_kpath)path;
-        handovers = breaks[0] = breaks[1] = kinks = 0;
+        handovers = breaks[0] = breaks[1] = 0;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
         int same = 1;
         for (int i = 0; i < NA; i++)
             same &= memcmp(&f32[i], &got[i], sizeof f32[i]) == 0;
         CHECK(same);
         CHECK(handovers > 0);
-        CHECK(breaks[0] == 0 && breaks[1] == fbreaks && kinks == fkinks);
+        CHECK(breaks[0] == 0 && breaks[1] == fbreaks);
         fprintf(stderr,
-                "event32 on %s: %s, %ld hand-overs from the float batch, %ld float breakaways, "
-                "%ld float kink steps\n",
+                "event32 on %s: %s, %ld hand-overs from the float batch, %ld float breakaways\n",
                 isw_kpath_name((isw_kpath)path), same ? "bit-identical to generic" : "DIFFERS",
-                handovers, breaks[1], kinks);
+                handovers, breaks[1]);
     }
     free(acc);
     int rc = check_report("kernel_batch");

@@ -250,7 +250,7 @@ typedef struct lane {
  * peaks of the lane, the group and the batch (kernel.c: lane, vbatch, vgroup) and their copies
  * (vgroup_to_lane, vgroup_from_lane, vgroup_set, lanes_to_double, lanes_to_float), the scalar
  * commits (step_event_from, at_rest_event, step_paper), the SIMD commits (slip_chunk in
- * kernel_stages.inc, for both precisions; kink_commit, kink_commit_f, retire_at_rest in
+ * kernel_stages.inc, for both precisions; kink_commit, retire_at_rest in
  * kernel.c; break_lanes in kernel_break.inc and the batch's gather, commit and scatter in
  * kernel_batch.inc, for both precisions), the abs methods' span_step (kernel_span.inc),
  * rigid_result and the result itself (lane_measure_*, which finish calls per row;
@@ -1151,15 +1151,16 @@ static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int 
 /* The lanes of the chunk at i0 that slip_chunk left to kink_peak: their peak, and the
  * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
  * passes x = 0 once per half cycle). The same bits as the fallback's slip_step_peak. */
-static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1)
+static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, int f32)
 {
     KERNEL_MEASURES("kink_commit");
     for (int i = i0; i < i0 + VCH; i++) {
         /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
-         * ok lane's x1 replaced) nor fallen back, across 0 */
-        int kz = crosses_zero(G->x[i], G->px1[i]);
+         * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
+        int kz = f32 ? crosses_zero_f(G->x_f[i], G->px1_f[i]) : crosses_zero(G->x[i], G->px1[i]);
         int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
         if (!kq) continue;
+        if (f32) lanes_to_double(G, i, 1);
         double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], x1 = G->px1[i], a1 = G->pa1[i];
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
         double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
@@ -1172,48 +1173,7 @@ static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const do
         G->pd[i] = fabs(x1) > G->pd[i] ? fabs(x1) : G->pd[i];
         G->ncl[i] += G->pncl[i];
         G->nsteps[i]++;
-    }
-}
-
-/* Is lane i one of kink_commit_f's? kink_commit's test on slip_chunk_f's state. */
-ISW_PURE_INLINE int kink_lane_f(const vgroup *G, int i)
-{
-    return G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law_f(G->f1_f[i], ISW_LAW_CONST) &
-           crosses_zero_f(G->x_f[i], G->px1_f[i]);
-}
-
-/* ISW_METHOD_EVENT32's kink_commit: the same search and commit in float on the float state,
- * over [0, h] (the float step's time, relative to its start), as one SIMD loop over the chunk
- * with the kink lanes' results kept by selects (kink_peak is pure and branch-free; a chunk has
- * about one kink lane, and in float the chunk is one AVX-512 vector). The constant law: no
- * clamps, and its selects fold away. (Always inlined: the caller's target attribute decides its
- * code.) */
-static inline __attribute__((always_inline)) void kink_commit_f(vgroup *G, int i0, float h,
-                                                                const float *ag0, const float *ag1)
-{
-    KERNEL_MEASURES("kink_commit");
-#ifdef KINK_HOOK
-    for (int i = i0; i < i0 + VCH; i++)
-        KINK_HOOK(kink_lane_f(G, i)); /* tests only: a float kink step */
-#endif
-#pragma omp simd
-    for (int i = i0; i < i0 + VCH; i++) {
-        float x0 = G->x_f[i], v0 = G->v_f[i], a0 = G->acc_f[i], x1 = G->px1_f[i], v1 = G->pv1_f[i],
-              a1 = G->pa1_f[i], jr1 = G->pjr1_f[i], pa = G->pa_f[i];
-        int kq = kink_lane_f(G, i);
-        float as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabsf(as1);
-        float pa1 = aas1 > pa ? aas1 : pa, ax1 = fabsf(x1);
-        float pk = kink_peak_f(G->k_f[i], G->h1_f[i], G->h1sq_f[i], G->kh0_f[i], G->kh0h1_f[i],
-                               G->kh0h1sq_f[i], G->mg_f[i], G->f0_f[i], G->f1_f[i], ISW_LAW_CONST,
-                               G->c_f[i], G->inv_m_f[i], G->s_f[i], x0, v0, x1, v1, a0, a1, h, 1.0f,
-                               ag0[i], ag1[i], as0, G->jerk_f[i], as1, jr1, pa1);
-        G->pa_f[i] = kq ? pk : pa;
-        G->x_f[i] = kq ? x1 : x0;
-        G->v_f[i] = kq ? v1 : v0;
-        G->acc_f[i] = kq ? a1 : a0;
-        G->jerk_f[i] = kq ? jr1 : G->jerk_f[i];
-        G->pd_f[i] = kq & (ax1 > G->pd_f[i]) ? ax1 : G->pd_f[i];
-        G->nsteps[i] += kq;
+        if (f32) lanes_to_float(G, i, 1);
     }
 }
 

@@ -166,7 +166,7 @@ ISW_PURE_INLINE RN(crit2) RN(crit_points)(R c1, R c2, R c3)
 
 /* Largest |p(u)| over the interior extrema of a cubic on (0, 1) (0 when it has none). As
  * selects of selects, not of ANDed comparisons: in that form (the same values) GCC 12
- * vectorizes no loop that calls this (kink_commit_f's, the batch's kink and peak loops). */
+ * vectorizes no loop that calls this (the batch's kink and peak loops, kernel_batch.inc). */
 ISW_PURE_INLINE R RN(cubic_interior_absmax)(R c0, R c1, R c2, R c3)
 {
     RN(crit2) cp = RN(crit_points)(c1, c2, c3);

@@ -20,8 +20,7 @@
  * the scalar step_event_from), or, for a single lane, in step_event itself; for event32's
  * float groups in VEC_BATCH32, the same loops in float. A lane whose otherwise
  * common step passes x = 0 on a law that bends a_s there is finished per lane by kink_commit
- * (kernel.c), which searches its peak with kink_peak as step_event does (for event32's float
- * groups kink_commit_f, in float, the chunk's lanes as one SIMD loop).
+ * (kernel.c), which searches its peak with kink_peak as step_event does.
  *
  * Why loops over chunks. One step is a chain of a force evaluation, a square root and a
  * division deep, and a lane's next step needs this one's end: done lane-vector by lane-vector
@@ -185,10 +184,7 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
         anypk |= r & 2;
         if (r & 4) {
             KPROF_MARK(SLIP, 0);
-            if (f32)
-                kink_commit_f(G, i0, hf, agf0, agf1);
-            else
-                kink_commit(G, i0, h, ag0, ag1);
+            kink_commit(G, i0, h, ag0, ag1, f32);
             KPROF_MARK(KINK, 1);
         }
     }
