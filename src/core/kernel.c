@@ -78,6 +78,7 @@ static inline unsigned long long kprof_ns(void)
     X(KINK, "kink_commit", "calls")                                                                \
     X(PEAK, "peak_lanes", "lanes")                                                                 \
     X(HELD, "stuck lanes", "stuck chunks")                                                         \
+    X(REST, "retire_at_rest", "passes")                                                            \
     X(BREAK, "break_lanes", "breakaway chunks")                                                    \
     X(FBLIST, "fallback list", "fallback lanes")                                                   \
     X(BGATHER, "batch's gather", "lanes in batches")                                               \
@@ -970,6 +971,9 @@ typedef struct vgroup {
     double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */
     int nw;      /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
     int uconst;  /* every live lane has the constant friction law */
+    /* a parked lane's (retire_at_rest): the record step at whose start it comes back, PARK_NONE
+     * for any other lane */
+    int wake[VW], cpark[VNCH]; /* (and a chunk's parked lanes) */
     vbatch B;
     brkblk K; /* (kept from step to step: padding lanes compute on what it holds, zeros at first) */
     vbatch_f Bf;
@@ -1399,6 +1403,169 @@ static inline __attribute__((always_inline)) void break_lanes(vgroup *G, const i
     }
 }
 
+/* The record's extremes, what decides for a stuck lane how long it stays stuck. From each
+ * sample on: lo[k] and hi[k] are the least and greatest acc[j], j >= k, and 0 (the tail's a_g);
+ * amax[k] the greatest |acc[j]|, j >= k. In the PARK_SHORT samples from each sample k, j in [k,
+ * k + PARK_SHORT) (fewer at the record's end): ls[k], hs[k], as[k], the least, greatest and
+ * greatest absolute acc[j]; ll, hl, al likewise in the PARK_LONG samples from k. */
+typedef struct rest_tab {
+    double *lo, *hi, *amax, *ls, *hs, *as, *ll, *hl, *al;
+} rest_tab;
+
+/* Steps between two passes of retire_at_rest (a lane found late only takes a few more of the
+ * held loop's cheap steps), and the stays it parks lanes for: multiples of it, so that a parked
+ * lane comes back at a pass. */
+#define RETIRE_EVERY 32
+#define PARK_SHORT 32
+#define PARK_LONG 256
+#define PARK_NONE 0x7fffffff /* (wake of a lane that is not parked) */
+/* Whether lanes are parked (a test compares the group with and without) */
+#ifndef PARK_ON
+#define PARK_ON 1
+#endif
+
+/* The windows of w samples of acc into lw, hw, aw (rest_tab's), in O(npts) (van Herk's): the
+ * window from k is the rest of k's block of w from k (suffix extremes, a backward pass) and the
+ * start of the next block up to k + w - 1 (prefix extremes, carried forward). */
+static void window_tab(const double *acc, size_t npts, size_t w, double *lw, double *hw, double *aw)
+{
+    double l = 0.0, h = 0.0, m = 0.0;
+    for (size_t k = npts; k-- > 0;) {
+        double a = acc[k], aa = fabs(a);
+        int last = k + 1 == npts || (k + 1) % w == 0; /* (the last of its block) */
+        l = last || a < l ? a : l;
+        h = last || a > h ? a : h;
+        m = last || aa > m ? aa : m;
+        lw[k] = l;
+        hw[k] = h;
+        aw[k] = m;
+    }
+    for (size_t k = 0; k < npts; k++) {
+        size_t e = k + w - 1; /* (the window's last sample, if it is one) */
+        if (e < npts) {
+            double a = acc[e], aa = fabs(a);
+            int first = e % w == 0;
+            l = first || a < l ? a : l;
+            h = first || a > h ? a : h;
+            m = first || aa > m ? aa : m;
+        } else if (k / w == (npts - 1) / w) {
+            continue; /* (the window is the rest of the record's last block: its suffix) */
+        }
+        if (k % w == 0) continue; /* (the window is k's block) */
+        lw[k] = l < lw[k] ? l : lw[k];
+        hw[k] = h > hw[k] ? h : hw[k];
+        aw[k] = m > aw[k] ? m : aw[k];
+    }
+}
+
+static int rest_tab_init(rest_tab *T, const double *acc, size_t npts)
+{
+    T->lo = malloc(9 * npts * sizeof *T->lo);
+    if (!T->lo) return -1;
+    T->hi = T->lo + npts;
+    T->amax = T->hi + npts;
+    T->ls = T->amax + npts;
+    T->hs = T->ls + npts;
+    T->as = T->hs + npts;
+    T->ll = T->as + npts;
+    T->hl = T->ll + npts;
+    T->al = T->hl + npts;
+    double lo = 0.0, hi = 0.0, am = 0.0;
+    for (size_t k = npts; k-- > 0;) {
+        double a = acc[k], aa = fabs(a);
+        lo = a < lo ? a : lo;
+        hi = a > hi ? a : hi;
+        am = aa > am ? aa : am;
+        T->lo[k] = lo;
+        T->hi[k] = hi;
+        T->amax[k] = am;
+    }
+    window_tab(acc, npts, PARK_SHORT, T->ls, T->hs, T->as);
+    window_tab(acc, npts, PARK_LONG, T->ll, T->hl, T->al);
+    return 0;
+}
+
+/* Before the step from sample k to k + 1 (at t, with t_end the record's end): bring back the
+ * parked lanes due now, retire the group's stuck lanes that stay stuck to the end, and park
+ * those that stay stuck through the next PARK_LONG or PARK_SHORT steps; returns whether a lane
+ * is still live or parked. The held loop keeps a lane stuck while u = m (scale a_g) + F_sh
+ * stays within +-F_f at each sample, and in the tail while |F_sh| <= F_f (a_g = 0). u, rounded
+ * as the held loop rounds it, is monotone in the sample (every rounding is), so its values at
+ * the least and greatest sample of a stretch decide it for every sample there, with the same
+ * bits: lo[k] and hi[k] (and a_g = 0) for the rest of the analysis, the window from k + 1 with
+ * sample k for the next steps. Such a lane is given what the held loop would have given it:
+ * the steps, and the peak |a_g| (the largest |scale a| is |scale| times the largest |a|,
+ * rounded: rounding is monotone) of the samples k + 1 on that the held loop takes as its a_g
+ * at a step's end. A retired lane's result is then final, with t the record's end (it leaves
+ * at the tail's first test, without a step); a parked lane leaves the group (live 0) until its
+ * wake, the pass at the start of step k + PARK_LONG or PARK_SHORT (or the tail, when that is
+ * the record's last sample), and comes back with t that step's start, so that the held loop
+ * goes on where it would have been. The shortcut is exact: tests kernel, kernel_batch and
+ * kernel_rest compare these paths with the scalar one, which steps every sample, and the last
+ * also the group with and without parking. */
+static inline __attribute__((always_inline)) int retire_at_rest(vgroup *G, const rest_tab *T,
+                                                                const double *acc, size_t k,
+                                                                size_t npts, double t, double t_end)
+{
+    KERNEL_MEASURES("retire_at_rest");
+    int any = 0, nrest = 0, npark = 0, nwake = 0;
+    const double lo = T->lo[k], hi = T->hi[k], am = T->amax[k + 1], a0 = acc[k];
+    const int left = (int)(npts - 1 - k), wk = (int)k;
+    /* (a window of the record's samples only, one that ends at its last sample at most; and
+     * wakes within int) */
+    const int pk = PARK_ON && npts < PARK_NONE / 2;
+    const int ws = pk && k + PARK_SHORT < npts, wl = pk && k + PARK_LONG < npts;
+    const double ls = ws ? T->ls[k + 1] : 0.0, hs = ws ? T->hs[k + 1] : 0.0;
+    const double as = ws ? T->as[k + 1] : 0.0;
+    const double ll = wl ? T->ll[k + 1] : 0.0, hl = wl ? T->hl[k + 1] : 0.0;
+    const double al = wl ? T->al[k + 1] : 0.0;
+    for (int c = 0; c < G->nw / VCH; c++) {
+        /* (a chunk without stuck or parked lanes, whose flags are current, has nothing to do) */
+        if (!(G->cheld[c] | G->cdirty[c] | G->cpark[c])) {
+            any |= G->cslip[c];
+            continue;
+        }
+        int nr = 0, np = 0, nw = 0, nleft = 0, an = 0;
+#pragma omp simd reduction(| : an) reduction(+ : nr, np, nw, nleft)
+        for (int i = c * VCH; i < (c + 1) * VCH; i++) {
+            int w = G->wake[i] <= wk;
+            G->live[i] |= w;
+            G->t[i] = w ? t : G->t[i];
+            double sc = G->scale[i], m = G->m[i], fsh = G->fsh_st[i], ff = G->ff_st[i];
+            int held = G->live[i] & G->stuck[i];
+            int rest = held & stays_stuck(m, fsh, ff, sc * lo, sc * hi);
+            int s0 = held & !rest & stays_stuck(m, fsh, ff, sc * a0, sc * a0);
+            int pl = wl & s0 & stays_stuck(m, fsh, ff, sc * ll, sc * hl);
+            int ps = ws & s0 & !pl & stays_stuck(m, fsh, ff, sc * ls, sc * hs);
+            double pa = fabs(sc * (rest ? am : pl ? al : as));
+            int gone = rest | pl | ps;
+            G->pa[i] = gone & (pa > G->pa[i]) ? pa : G->pa[i];
+            G->t[i] = rest ? t_end : G->t[i];
+            G->nsteps[i] += rest ? left : pl ? PARK_LONG : ps ? PARK_SHORT : 0;
+            G->wake[i] = pl ? wk + PARK_LONG : ps ? wk + PARK_SHORT : w ? PARK_NONE : G->wake[i];
+            G->live[i] &= !gone;
+            an |= G->live[i];
+            nr += rest;
+            np += pl | ps;
+            nw += w;
+            nleft += G->wake[i] != PARK_NONE;
+        }
+        G->cpark[c] = nleft;
+        G->cdirty[c] |= nr + np + nw > 0; /* (lanes left or came back: scanned again) */
+        any |= an | (nleft > 0);
+        nrest += nr;
+        npark += np;
+        nwake += nw;
+    }
+#ifdef RETIRE_HOOK
+    RETIRE_HOOK(nrest, any); /* tests only */
+#endif
+#ifdef PARK_HOOK
+    PARK_HOOK(npark, nwake); /* tests only */
+#endif
+    return any;
+}
+
 /* (no double batched fallback on the baseline ISA: GCC 12 fails on it there, an internal
  * compiler error in gimple_expand_vec_cond_expr; the per-lane fallback gives the same bits. The
  * float one is there: ISW_METHOD_EVENT32's bits are the float batch's on every path) */
@@ -1460,84 +1627,23 @@ typedef struct vpath {
     void (*step32)(vgroup *G, double t1, double h, const double *ag0, const double *ag1,
                    const float *agf0, const float *agf1);
     void (*scale32)(const vgroup *G, double a, double *ag, float *agf);
+    /* retire_at_rest's pass */
+    int (*rest)(vgroup *G, const rest_tab *T, const double *acc, size_t k, size_t npts, double t,
+                double t_end);
 } vpath;
 
 static vpath vpath_for(isw_kpath p)
 {
 #if defined(__x86_64__) && defined(__GNUC__)
     if (p == ISW_KPATH_AVX512)
-        return (vpath){vstep_avx512, vscale_avx512, vstep32_avx512, vscale32_avx512};
-    if (p == ISW_KPATH_AVX2) return (vpath){vstep_avx2, vscale_avx2, vstep32_avx2, vscale32_avx2};
+        return (vpath){vstep_avx512, vscale_avx512, vstep32_avx512, vscale32_avx512,
+                       vstep_avx512_rest};
+    if (p == ISW_KPATH_AVX2)
+        return (vpath){vstep_avx2, vscale_avx2, vstep32_avx2, vscale32_avx2, vstep_avx2_rest};
 #endif
     (void)p;
-    return (vpath){vstep_generic, vscale_generic, vstep32_generic, vscale32_generic};
-}
-
-/* The record's extremes from each sample on: what decides, for a stuck lane, the rest of the
- * analysis. lo[k] and hi[k] are the least and greatest acc[j], j >= k, and 0 (the tail's a_g);
- * amax[k] the greatest |acc[j]|, j >= k. */
-typedef struct rest_tab {
-    double *lo, *hi, *amax;
-} rest_tab;
-
-static int rest_tab_init(rest_tab *T, const double *acc, size_t npts)
-{
-    T->lo = malloc(3 * npts * sizeof *T->lo);
-    if (!T->lo) return -1;
-    T->hi = T->lo + npts;
-    T->amax = T->hi + npts;
-    double lo = 0.0, hi = 0.0, am = 0.0;
-    for (size_t k = npts; k-- > 0;) {
-        double a = acc[k], aa = fabs(a);
-        lo = a < lo ? a : lo;
-        hi = a > hi ? a : hi;
-        am = aa > am ? aa : am;
-        T->lo[k] = lo;
-        T->hi[k] = hi;
-        T->amax[k] = am;
-    }
-    return 0;
-}
-
-/* Steps between two searches for lanes at rest for good (a lane found late only takes a few
- * more of the held loop's cheap steps). */
-#define RETIRE_EVERY 64
-
-/* Retire the group's stuck lanes that stay stuck to the end, before the step from sample k to
- * k + 1; returns whether a lane is still live. The held loop keeps a lane stuck while
- * u = m (scale a_g) + F_sh stays within +-F_f at each sample, and in the tail while |F_sh| <=
- * F_f (a_g = 0). u, rounded as the held loop rounds it, is monotone in the sample (every
- * rounding is), so its values at lo[k] and hi[k] decide it for every sample to come and for
- * a_g = 0, with the same bits. Such a lane's result is then final: it is given what the held
- * loop and the tail would have given it, the steps to the record's end (it leaves at the
- * tail's first test, without a step), t there, and the peak |a_g| still to come (the largest
- * |scale a| is |scale| amax, rounded: rounding is monotone). The shortcut is exact: tests
- * kernel and kernel_batch compare these paths with the scalar one, which steps every sample. */
-static int retire_at_rest(vgroup *G, const rest_tab *T, size_t k, size_t npts, double t_end)
-{
-    KERNEL_MEASURES("retire_at_rest");
-    int any = 0, nrest = 0;
-    const double lo = T->lo[k], hi = T->hi[k], am = T->amax[k + 1];
-    const int left = (int)(npts - 1 - k);
-#pragma omp simd reduction(| : any) reduction(+ : nrest)
-    for (int i = 0; i < G->nw; i++) {
-        double sc = G->scale[i];
-        int held = G->live[i] & G->stuck[i];
-        int rest = held & stays_stuck(G->m[i], G->fsh_st[i], G->ff_st[i], sc * lo, sc * hi);
-        double pa = fabs(sc * am);
-        G->pa[i] = rest & (pa > G->pa[i]) ? pa : G->pa[i];
-        G->t[i] = rest ? t_end : G->t[i];
-        G->nsteps[i] += rest ? left : 0;
-        G->live[i] = G->live[i] & !rest;
-        any |= G->live[i];
-        nrest += rest;
-    }
-#ifdef RETIRE_HOOK
-    RETIRE_HOOK(nrest, any); /* tests only */
-#endif
-    for (int c = 0; nrest > 0 && c < G->nw / VCH; c++)
-        G->cdirty[c] = 1; /* (lanes left: the chunks' slip and held flags are scanned again) */
-    return any;
+    return (vpath){vstep_generic, vscale_generic, vstep32_generic, vscale32_generic,
+                   vstep_generic_rest};
 }
 
 /* Run the group's record and tail in lock step (the scalar run_one, lane-wise), then write
@@ -1565,10 +1671,19 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
     double *e0 = ag0, *e1 = ag1;
     float *ef0 = agf0, *ef1 = agf1;
     double t_end = (double)(npts - 1) * dt_s;
+    for (int i = 0; i < G->nw; i++)
+        G->wake[i] = PARK_NONE;
+    for (int c = 0; c < VNCH; c++)
+        G->cpark[c] = 0;
     if (sub == 1) P->scale32(G, acc[0], e0, ef0);
     for (size_t k = 0; sub == 1 && k + 1 < npts; k++) {
         /* (the group is done once every lane is at rest for good) */
-        if (k % RETIRE_EVERY == RETIRE_EVERY - 1 && !retire_at_rest(G, T, k, npts, t_end)) break;
+        if (k % RETIRE_EVERY == RETIRE_EVERY - 1) {
+            KPROF_START();
+            int any = P->rest(G, T, acc, k, npts, tprev, t_end);
+            KPROF_MARK(REST, 1);
+            if (!any) break;
+        }
         double t1 = (double)(k + 1) * dt_s;
         G->tnow = tprev;
         if (f32) {
@@ -1610,7 +1725,13 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
         }
     }
     /* The tail (run_one's): a_g = 0; a lane leaves the group once at rest for good, and the
-     * group stops when every lane has. */
+     * group stops when every lane has. The lanes parked to the record's end come back first. */
+    for (int i = 0; i < G->nw; i++) {
+        int w = G->wake[i] != PARK_NONE;
+        G->live[i] |= w;
+        G->t[i] = w ? tprev : G->t[i];
+        G->cdirty[i / VCH] |= w;
+    }
     size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
     for (int c = 0; f32 && c < G->nw / VCH; c++)
         lanes_to_double(G, c * VCH, VCH);
@@ -1743,7 +1864,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     /* The group is large (VW lanes of state and the batch's scratch): on the heap, once per
      * call, not on an OpenMP thread's stack. */
     vgroup *G = NULL;
-    rest_tab T = {NULL, NULL, NULL};
+    rest_tab T = {.lo = NULL};
     if (lanes) {
         G = aligned_alloc(64, (sizeof *G + 63) / 64 * 64);
         if (!G)
@@ -1754,7 +1875,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
         if (o->substeps == 1 && rest_tab_init(&T, acc, npts)) {
             free(G);
             return isw_err_set(err, ISW_ERR_NOMEM, "kernel: out of memory (%zu bytes)",
-                               3 * npts * sizeof(double));
+                               9 * npts * sizeof(double));
         }
     }
     size_t idx[VW];

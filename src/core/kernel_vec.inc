@@ -283,6 +283,20 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
     KPROF_MARK(SCALAR, nf);
 }
 
+/* retire_at_rest (kernel.c) with this instruction set, as VEC_NAME_rest */
+#define VEC_PASTE_(a, b) a##b
+#define VEC_PASTE(a, b) VEC_PASTE_(a, b)
+#ifdef VEC_TARGET_ATTR
+VEC_TARGET_ATTR
+#endif
+static int VEC_PASTE(VEC_NAME, _rest)(vgroup *G, const rest_tab *T, const double *acc, size_t k,
+                                      size_t npts, double t, double t_end)
+{
+    return retire_at_rest(G, T, acc, k, npts, t, t_end);
+}
+#undef VEC_PASTE
+#undef VEC_PASTE_
+
 VEC_FN VEC_NAME(vgroup *G, double t1, double h, const double *ag0, const double *ag1)
 {
     VEC_BODY(G, t1, h, ag0, ag1, NULL, NULL, 0);
