@@ -5,15 +5,24 @@
  * SIMD path gives the scalar reference's bits (which steps every sample), for records where
  * lanes come to rest for good early, where they stick and break away again after a long
  * quiet stretch, and with sub-steps (where the shortcut is off); and it must have been taken
- * (a hook counts retired lanes and groups that stopped early). kernel.c is compiled into
- * the test, as in test_kernel_batch. */
+ * (a hook counts retired lanes and groups that stopped early). The same pass parks lanes
+ * that stay stuck through the next steps and brings them back when their stay ends: again
+ * every SIMD path must give the scalar bits, for the event method, and the group's bits
+ * without parking, for event32 (whose float groups have no scalar reference), on a record
+ * where parked lanes come back and break away again; and lanes must have been parked and
+ * brought back (a second hook counts them). kernel.c is compiled into the test, as in
+ * test_kernel_batch, with parking switched by a variable. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static long retired, stopped;
+static long retired, stopped, parked, woken, tailwoken;
+static int park_on = 1;
 #define RETIRE_HOOK(nrest, any) (retired += (nrest), stopped += !(any))
+#define PARK_HOOK(npark, nwake) (parked += (npark), woken += (nwake))
+#define PARK_TAIL_HOOK(n) (tailwoken += (n))
+#define PARK_ON park_on
 #include "kernel.c"
 
 #include "check.h"
@@ -35,6 +44,19 @@ static double *pulse_record(size_t n, double dt, double t0, double t1)
         if (t >= t0 && t < t0 + 1.8) a[i] += sin(2 * 3.14159265358979 * (t - t0) / 0.6);
         if (t1 > 0 && t >= t1 && t < t1 + 1.8) a[i] += sin(2 * 3.14159265358979 * (t - t1) / 0.6);
     }
+    return a;
+}
+
+/* The pulse at 1 s, then in the quiet stretch single-sample spikes of both signs and uneven
+ * sizes at every tenth multiple of 32 samples from 8 s on, and a second pulse at 22 s: stuck
+ * lanes are parked in the quiet, and a spike (just after a pass, no other in the 256 samples
+ * after it) must bring them back to break away at its sample. */
+static double *spike_record(size_t n, double dt)
+{
+    static const double size[] = {0.4, -0.1, 0.25, -0.05, 0.15, -0.3};
+    double *a = pulse_record(n, dt, 1.0, 22.0);
+    for (size_t q = 0; q < 6; q++)
+        a[32 * (25 + 10 * q)] += size[q];
     return a;
 }
 
@@ -84,6 +106,39 @@ static int compare(const isw_kopts *base, const isw_iso *ps, const double *sc, c
     return compared;
 }
 
+/* event32 on every SIMD path with parking against the same path without, bit for bit (the
+ * cases with the constant law: event32's float groups). */
+static void compare32(const isw_iso *ps0, const double *sc, const double *acc, size_t n,
+                      const char *what)
+{
+    static isw_iso ps[NA];
+    static isw_result ref[NA], got[NA];
+    for (int i = 0; i < NA; i++) {
+        ps[i] = ps0[i];
+        ps[i].law = ISW_LAW_CONST;
+        ps[i].vd_per_m = 0.0;
+    }
+    isw_kopts o = isw_kopts_default();
+    o.method = ISW_METHOD_EVENT32;
+    for (int path = ISW_KPATH_GENERIC; path <= ISW_KPATH_AVX512; path++) {
+        if (!isw_kpath_available((isw_kpath)path)) continue; /* (said by compare) */
+        o.path = (isw_kpath)path;
+        park_on = 0;
+        CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, ref, NULL) == ISW_OK);
+        park_on = 1;
+        parked = woken = 0;
+        CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
+        int same = 1;
+        for (int i = 0; i < NA; i++)
+            same &= memcmp(&ref[i], &got[i], sizeof ref[i]) == 0;
+        CHECK(same);
+        CHECK(parked > NA / 4 && woken > 0);
+        fprintf(stderr, "%s, event32 on %s: %s, %ld lanes parked, %ld brought back\n", what,
+                isw_kpath_name((isw_kpath)path),
+                same ? "parking bit-identical to none" : "parking DIFFERS", parked, woken);
+    }
+}
+
 int main(void)
 {
     static isw_iso ps[NA];
@@ -113,34 +168,61 @@ int main(void)
         late += ref[i].events > one[i].events;
     CHECK(late > NA / 4); /* the second pulse moves lanes that the first left at rest */
     o = isw_kopts_default();
-    retired = 0;
-    compare(&o, ps, sc, twice, n, "two pulses");
-    fprintf(stderr, "two pulses: %ld lanes retired (after the second), %ld lanes moved again\n",
-            retired, late);
+    retired = parked = woken = 0;
+    k = compare(&o, ps, sc, twice, n, "two pulses");
+    /* lanes stuck in the quiet stretch were parked, and came back before the second pulse */
+    CHECK(parked > (long)k * NA / 4);
+    CHECK(woken > (long)k * NA / 4);
+    fprintf(stderr,
+            "two pulses: %ld lanes retired (after the second), %ld lanes moved again, %ld lanes "
+            "parked, %ld brought back\n",
+            retired, late, parked, woken);
+    /* ...and without parking, the same bits (the scalar path's) */
+    park_on = 0;
+    parked = 0;
+    compare(&o, ps, sc, twice, n, "two pulses, not parked");
+    CHECK(parked == 0);
+    park_on = 1;
+    compare32(ps, sc, twice, n, "two pulses");
+
+    /* Spikes in the quiet stretch: lanes parked there come back for them. */
+    double *spikes = spike_record(n, 0.01);
+    parked = woken = 0;
+    k = compare(&o, ps, sc, spikes, n, "spikes");
+    CHECK(parked > (long)k * NA / 4 && woken > (long)k * NA / 4);
+    compare32(ps, sc, spikes, n, "spikes");
 
     /* The record ends on a plateau (a baseline offset): lanes pushed aside by it stick there,
-     * held against the plateau, and slip back in the tail (a_g = 0); they must not leave. */
-    double *plateau = pulse_record(n, 0.01, 1.0, 0.0);
-    for (size_t i = 1500; i < n; i++)
+     * held against the plateau, and slip back in the tail (a_g = 0); they must not leave. Its
+     * length a multiple of 32 samples, so that lanes parked by the pass before sample np - 33
+     * stay parked to the record's last sample and come back for the tail. */
+    size_t np = 3008;
+    double *plateau = pulse_record(np, 0.01, 1.0, 0.0);
+    for (size_t i = 1500; i < np; i++)
         plateau[i] += 0.05;
     o = isw_kopts_default();
     o.path = ISW_KPATH_SCALAR;
-    CHECK(isw_kernel_run(&o, ps, sc, NA, plateau, n, 0.01, ref, NULL) == ISW_OK);
+    CHECK(isw_kernel_run(&o, ps, sc, NA, plateau, np, 0.01, ref, NULL) == ISW_OK);
     long back = 0;
     for (int i = 0; i < NA; i++)
-        back += ref[i].t_end_s > 0.01 * (double)(n - 1);
+        back += ref[i].t_end_s > 0.01 * (double)(np - 1);
     CHECK(back > NA / 10); /* lanes that moved in the tail */
-    compare(&o, ps, sc, plateau, n, "plateau");
-    fprintf(stderr, "plateau: %ld lanes moved again in the tail\n", back);
+    tailwoken = 0;
+    k = compare(&o, ps, sc, plateau, np, "plateau");
+    CHECK(tailwoken > (long)k * NA / 10);
+    fprintf(stderr, "plateau: %ld lanes moved again in the tail, %ld came back for it\n", back,
+            tailwoken);
+    compare32(ps, sc, plateau, np, "plateau");
 
     /* Sub-steps: no shortcut, the same bits. */
     o.substeps = 2;
-    retired = 0;
+    retired = parked = 0;
     compare(&o, ps, sc, early, n, "early pulse, 2 sub-steps");
-    CHECK(retired == 0);
+    CHECK(retired == 0 && parked == 0);
 
     free(early);
     free(twice);
+    free(spikes);
     free(plateau);
     return check_report("kernel_rest");
 }

@@ -1726,12 +1726,19 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
     }
     /* The tail (run_one's): a_g = 0; a lane leaves the group once at rest for good, and the
      * group stops when every lane has. The lanes parked to the record's end come back first. */
+    int ntw = 0;
     for (int i = 0; i < G->nw; i++) {
         int w = G->wake[i] != PARK_NONE;
         G->live[i] |= w;
         G->t[i] = w ? tprev : G->t[i];
         G->cdirty[i / VCH] |= w;
+        ntw += w;
     }
+#ifdef PARK_TAIL_HOOK
+    PARK_TAIL_HOOK(ntw); /* tests only */
+#else
+    (void)ntw;
+#endif
     size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
     for (int c = 0; f32 && c < G->nw / VCH; c++)
         lanes_to_double(G, c * VCH, VCH);
