@@ -1405,72 +1405,39 @@ static inline __attribute__((always_inline)) void break_lanes(vgroup *G, const i
 
 /* The record's extremes, what decides for a stuck lane how long it stays stuck. From each
  * sample on: lo[k] and hi[k] are the least and greatest acc[j], j >= k, and 0 (the tail's a_g);
- * amax[k] the greatest |acc[j]|, j >= k. In the PARK_SHORT samples from each sample k, j in [k,
- * k + PARK_SHORT) (fewer at the record's end): ls[k], hs[k], as[k], the least, greatest and
- * greatest absolute acc[j]; ll, hl, al likewise in the PARK_LONG samples from k. */
+ * amax[k] the greatest |acc[j]|, j >= k. In block q of PARK_SHORT samples, j in [q PARK_SHORT,
+ * (q + 1) PARK_SHORT) (fewer in the last): bl[q], bh[q], ba[q], the least, greatest and
+ * greatest absolute acc[j]. */
 typedef struct rest_tab {
-    double *lo, *hi, *amax, *ls, *hs, *as, *ll, *hl, *al;
+    double *lo, *hi, *amax, *bl, *bh, *ba;
 } rest_tab;
 
 /* Steps between two passes of retire_at_rest (a lane found late only takes a few more of the
- * held loop's cheap steps), and the stays it parks lanes for: multiples of it, so that a parked
- * lane comes back at a pass. */
+ * held loop's cheap steps), and the stays it parks lanes for: the pass before step k, k + 1 a
+ * multiple of PARK_SHORT, parks for the PARK_SHORT samples of block (k + 1) / PARK_SHORT or the
+ * PARK_LONG of it and the blocks after, and a parked lane comes back at a later pass. */
 #define RETIRE_EVERY 32
 #define PARK_SHORT 32
 #define PARK_LONG 256
+_Static_assert(RETIRE_EVERY == PARK_SHORT && PARK_LONG % PARK_SHORT == 0,
+               "a stay that does not start at a block or end at a pass");
 #define PARK_NONE 0x7fffffff /* (wake of a lane that is not parked) */
 /* Whether lanes are parked (a test compares the group with and without) */
 #ifndef PARK_ON
 #define PARK_ON 1
 #endif
 
-/* The windows of w samples of acc into lw, hw, aw (rest_tab's), in O(npts) (van Herk's): the
- * window from k is the rest of k's block of w from k (suffix extremes, a backward pass) and the
- * start of the next block up to k + w - 1 (prefix extremes, carried forward). */
-static void window_tab(const double *acc, size_t npts, size_t w, double *lw, double *hw, double *aw)
-{
-    double l = 0.0, h = 0.0, m = 0.0;
-    for (size_t k = npts; k-- > 0;) {
-        double a = acc[k], aa = fabs(a);
-        int last = k + 1 == npts || (k + 1) % w == 0; /* (the last of its block) */
-        l = last || a < l ? a : l;
-        h = last || a > h ? a : h;
-        m = last || aa > m ? aa : m;
-        lw[k] = l;
-        hw[k] = h;
-        aw[k] = m;
-    }
-    for (size_t k = 0; k < npts; k++) {
-        size_t e = k + w - 1; /* (the window's last sample, if it is one) */
-        if (e < npts) {
-            double a = acc[e], aa = fabs(a);
-            int first = e % w == 0;
-            l = first || a < l ? a : l;
-            h = first || a > h ? a : h;
-            m = first || aa > m ? aa : m;
-        } else if (k / w == (npts - 1) / w) {
-            continue; /* (the window is the rest of the record's last block: its suffix) */
-        }
-        if (k % w == 0) continue; /* (the window is k's block) */
-        lw[k] = l < lw[k] ? l : lw[k];
-        hw[k] = h > hw[k] ? h : hw[k];
-        aw[k] = m > aw[k] ? m : aw[k];
-    }
-}
-
 static int rest_tab_init(rest_tab *T, const double *acc, size_t npts)
 {
-    T->lo = malloc(9 * npts * sizeof *T->lo);
+    size_t nb = (npts + PARK_SHORT - 1) / PARK_SHORT;
+    T->lo = malloc((3 * npts + 3 * nb) * sizeof *T->lo);
     if (!T->lo) return -1;
     T->hi = T->lo + npts;
     T->amax = T->hi + npts;
-    T->ls = T->amax + npts;
-    T->hs = T->ls + npts;
-    T->as = T->hs + npts;
-    T->ll = T->as + npts;
-    T->hl = T->ll + npts;
-    T->al = T->hl + npts;
-    double lo = 0.0, hi = 0.0, am = 0.0;
+    T->bl = T->amax + npts;
+    T->bh = T->bl + nb;
+    T->ba = T->bh + nb;
+    double lo = 0.0, hi = 0.0, am = 0.0, l = 0.0, h = 0.0, m = 0.0;
     for (size_t k = npts; k-- > 0;) {
         double a = acc[k], aa = fabs(a);
         lo = a < lo ? a : lo;
@@ -1479,9 +1446,14 @@ static int rest_tab_init(rest_tab *T, const double *acc, size_t npts)
         T->lo[k] = lo;
         T->hi[k] = hi;
         T->amax[k] = am;
+        int last = k + 1 == npts || (k + 1) % PARK_SHORT == 0; /* (the last of its block) */
+        l = last || a < l ? a : l;
+        h = last || a > h ? a : h;
+        m = last || aa > m ? aa : m;
+        T->bl[k / PARK_SHORT] = l;
+        T->bh[k / PARK_SHORT] = h;
+        T->ba[k / PARK_SHORT] = m;
     }
-    window_tab(acc, npts, PARK_SHORT, T->ls, T->hs, T->as);
-    window_tab(acc, npts, PARK_LONG, T->ll, T->hl, T->al);
     return 0;
 }
 
@@ -1492,8 +1464,8 @@ static int rest_tab_init(rest_tab *T, const double *acc, size_t npts)
  * stays within +-F_f at each sample, and in the tail while |F_sh| <= F_f (a_g = 0). u, rounded
  * as the held loop rounds it, is monotone in the sample (every rounding is), so its values at
  * the least and greatest sample of a stretch decide it for every sample there, with the same
- * bits: lo[k] and hi[k] (and a_g = 0) for the rest of the analysis, the window from k + 1 with
- * sample k for the next steps. Such a lane is given what the held loop would have given it:
+ * bits: lo[k] and hi[k] (and a_g = 0) for the rest of the analysis, sample k and the blocks from
+ * k + 1 for the next steps. Such a lane is given what the held loop would have given it:
  * the steps, and the peak |a_g| (the largest |scale a| is |scale| times the largest |a|,
  * rounded: rounding is monotone) of the samples k + 1 on that the held loop takes as its a_g
  * at a step's end. A retired lane's result is then final, with t the record's end (it leaves
@@ -1511,14 +1483,18 @@ static inline __attribute__((always_inline)) int retire_at_rest(vgroup *G, const
     int any = 0, nrest = 0, npark = 0, nwake = 0;
     const double lo = T->lo[k], hi = T->hi[k], am = T->amax[k + 1], a0 = acc[k];
     const int left = (int)(npts - 1 - k), wk = (int)k;
-    /* (a window of the record's samples only, one that ends at its last sample at most; and
-     * wakes within int) */
+    /* (stays within the record's samples only, ending at its last sample at most; and wakes
+     * within int) */
     const int pk = PARK_ON && npts < PARK_NONE / 2;
     const int ws = pk && k + PARK_SHORT < npts, wl = pk && k + PARK_LONG < npts;
-    const double ls = ws ? T->ls[k + 1] : 0.0, hs = ws ? T->hs[k + 1] : 0.0;
-    const double as = ws ? T->as[k + 1] : 0.0;
-    const double ll = wl ? T->ll[k + 1] : 0.0, hl = wl ? T->hl[k + 1] : 0.0;
-    const double al = wl ? T->al[k + 1] : 0.0;
+    const size_t q0 = (k + 1) / PARK_SHORT; /* (k + 1 is its first sample: RETIRE_EVERY's) */
+    const double ls = ws ? T->bl[q0] : 0.0, hs = ws ? T->bh[q0] : 0.0, as = ws ? T->ba[q0] : 0.0;
+    double ll = ls, hl = hs, al = as;
+    for (size_t q = q0 + 1; wl && q < q0 + PARK_LONG / PARK_SHORT; q++) {
+        ll = T->bl[q] < ll ? T->bl[q] : ll;
+        hl = T->bh[q] > hl ? T->bh[q] : hl;
+        al = T->ba[q] > al ? T->ba[q] : al;
+    }
     for (int c = 0; c < G->nw / VCH; c++) {
         /* (a chunk without stuck or parked lanes, whose flags are current, has nothing to do) */
         if (!(G->cheld[c] | G->cdirty[c] | G->cpark[c])) {
