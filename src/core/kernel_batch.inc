@@ -35,9 +35,11 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
         B->act[j] = 0;
         B->stuck[j] = 0;
     }
-    /* The gather. The float one reads the group's arrays in a SIMD loop (indexed loads: GCC
-     * vectorizes them from a pointer to the array's start, GG, not from G->field[i]) and the
-     * lane structs' fields per lane; the double one reads all per lane. */
+    /* The gather, lane by lane: the float one from the group's arrays (GG) and the lane
+     * structs, the double one likewise. GCC does not vectorize the float loop (its float and
+     * double indexed loads in one loop; the conditional loads of the state), and a form split
+     * so that it does was no faster: the gather waits on the cache lines a lane's fields sit on,
+     * one per array, not on its instructions. */
 #define GG(field) (&G->field[0])
 #if BATCH_F32
     const double tnow = G->tnow;
