@@ -53,6 +53,15 @@ static double *noise_record(size_t n, double dt, uint64_t seed)
 /* break_lanes_f on a chunk against break_lanes: two held lanes (of the sixteen) that break away
  * inside the step get break_lanes' segment to float precision, the float state committed and
  * the running peaks from the double ones (the stuck lane's); the other lanes are left alone. */
+/* Whether two runs' results are the same, bit for bit. */
+static int same_results(const isw_result *a, const isw_result *b, int n)
+{
+    int same = 1;
+    for (int i = 0; i < n; i++)
+        same &= memcmp(&a[i], &b[i], sizeof a[i]) == 0;
+    return same;
+}
+
 static void break_float_vs_double(void)
 {
     static vgroup G;
@@ -134,9 +143,7 @@ int main(void)
         o.path = (isw_kpath)path;
         handovers = breaks[0] = breaks[1] = 0;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
-        int same = 1;
-        for (int i = 0; i < NA; i++)
-            same &= memcmp(&ref[i], &got[i], sizeof ref[i]) == 0;
+        int same = same_results(ref, got, NA);
         CHECK(same);
         CHECK(handovers > 0);
         CHECK(breaks[0] > 0 && breaks[1] == 0);
@@ -166,9 +173,7 @@ int main(void)
         o.path = (isw_kpath)path;
         handovers = breaks[0] = breaks[1] = 0;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
-        int same = 1;
-        for (int i = 0; i < NA; i++)
-            same &= memcmp(&f32[i], &got[i], sizeof f32[i]) == 0;
+        int same = same_results(f32, got, NA);
         CHECK(same);
         CHECK(handovers > 0);
         CHECK(breaks[0] == 0 && breaks[1] == fbreaks);

@@ -340,7 +340,6 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
         for (int j = 0; j < (anyzero ? 0 : nb); j++) {
             B->ev[j] = 0;
             B->sx1[j] = B->x1[j];
-            B->sv1[j] = B->v1[j];
             B->sa1[j] = B->a1[j];
             B->sg1[j] = B->ag1[j];
             B->sh[j] = B->h[j];
@@ -368,7 +367,6 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
             B->agc[j] = agc;
             B->hc[j] = hc;
             B->sx1[j] = ev ? xc : x1;
-            B->sv1[j] = ev ? K(0.0) : v1;
             B->sa1[j] = ev ? ac : B->a1[j];
             B->sg1[j] = ev ? agc : g1;
             B->sh[j] = ev ? hc : h;
