@@ -921,8 +921,8 @@ _Static_assert(BATCH_W % VCH == 0, "a batch's padding lanes are those of its las
         uc[BATCH_W];                                                                               \
     R P0[BATCH_W], P1[BATCH_W], P2[BATCH_W], P3[BATCH_W], lo[BATCH_W], hi[BATCH_W], u[BATCH_W];    \
     R xc[BATCH_W], fshc[BATCH_W], ffc[BATCH_W], agc[BATCH_W], hc[BATCH_W], ncp[BATCH_W];           \
-    R sx1[BATCH_W], sa1[BATCH_W], sg1[BATCH_W], sh[BATCH_W], as0[BATCH_W],           \
-        as1[BATCH_W], jr0[BATCH_W], jr1[BATCH_W];                                                  \
+    R sx1[BATCH_W], sa1[BATCH_W], sg1[BATCH_W], sh[BATCH_W], as0[BATCH_W], as1[BATCH_W],           \
+        jr0[BATCH_W], jr1[BATCH_W];                                                                \
     int seg[BATCH_W], rk[BATCH_W], mode[BATCH_W], nr[BATCH_W], ev[BATCH_W], pk[BATCH_W],           \
         kk[BATCH_W];
 typedef struct vbatch {
