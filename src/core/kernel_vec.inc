@@ -130,14 +130,16 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
         /* A lane changes between stuck and slipping only in a fallback, and leaves only in
          * run_group's tail: only chunks marked there are scanned again. */
         if (G->cdirty[c]) {
-            int slip = 0, held = 0;
+            /* (one reduction, slipping in bit 0 and stuck in bit 1: as a SIMD loop; GCC left
+             * two reductions scalar) */
+            int sh = 0;
+#pragma omp simd reduction(| : sh)
             for (int j = 0; j < VCH; j++) {
                 int i = c * VCH + j;
-                slip |= G->live[i] & !G->stuck[i];
-                held |= G->live[i] & G->stuck[i];
+                sh |= (G->live[i] & !G->stuck[i]) | (G->live[i] & G->stuck[i]) << 1;
             }
-            G->cslip[c] = slip;
-            G->cheld[c] = held;
+            G->cslip[c] = sh & 1;
+            G->cheld[c] = sh >> 1;
             G->cdirty[c] = 0;
         }
         /* (branch-free: which chunks slip changes from step to step) */
