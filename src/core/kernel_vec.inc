@@ -176,7 +176,10 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
             solve_chunk(G, act[q] * VCH, h);
     }
     KPROF_MARK(STEP, nact);
-    /* the event tests and the commit */
+    /* the event tests and the commit; then the chunks with a lane across x = 0 on a kinked law
+     * (kink_commit: only that chunk's lanes, which the other chunks' tests do not touch; a call
+     * outside the loop, whose values then stay in registers) */
+    int kk[VNCH], nkk = 0;
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
         int r = f32 ? slip_chunk_f(G, i0, 1, h3f, agf0, agf1, 0)
@@ -184,13 +187,13 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
                                  : slip_chunk(G, i0, 0, h3, ag0, ag1, 1));
         G->cfb[c] = r & 3;
         anypk |= r & 2;
-        if (r & 4) {
-            KPROF_MARK(SLIP, 0);
-            kink_commit(G, i0, h, ag0, ag1, f32);
-            KPROF_MARK(KINK, 1);
-        }
+        kk[nkk] = c; /* (branch-free: kept when a lane crosses, r & 4) */
+        nkk += r >> 2;
     }
     KPROF_MARK(SLIP, nact);
+    for (int q = 0; q < nkk; q++)
+        kink_commit(G, kk[q] * VCH, h, ag0, ag1, f32);
+    KPROF_MARK(KINK, nkk);
     for (int q = 0; q < nhld; q++) {
         const int c = hld[q], i0 = c * VCH;
         int fbc = 0;
