@@ -68,8 +68,10 @@ RN(slip_chunk)(vgroup *G, int i0, int uconst, R h3, const R *ag0, const R *ag1, 
         R x0 = G->RA(x)[i], v0 = G->RA(v)[i], a0 = G->RA(acc)[i], si = G->RA(s)[i];
         R x1 = G->RA(px1)[i], v1 = G->RA(pv1)[i], a1 = G->RA(pa1)[i], jr1 = G->RA(pjr1)[i];
         int var = uconst ? ISW_LAW_CONST : G->law[i];
-        int maybe =
-            RN(against)(si, v1) | RN(against)(si, v0 + a0 * h3) | RN(against)(si, v1 - a1 * h3);
+        /* (the three tests' OR as the negation of their negations' AND, the same value: so GCC 12
+         * keeps it in mask registers, where the OR went through general ones) */
+        int maybe = !(!RN(against)(si, v1) & !RN(against)(si, v0 + a0 * h3) &
+                      !RN(against)(si, v1 - a1 * h3));
         R as0 = a0 + ag0[i], as1 = a1 + ag1[i];
         R aas1 = RFABS(as1);
         R pa1 = aas1 > G->RA(pa)[i] ? aas1 : G->RA(pa)[i];
