@@ -123,7 +123,7 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
                                                            const float *agf0, const float *agf1,
                                                            const int f32)
 {
-    int act[VNCH], hld[VNCH], brk[VNCH], bl[VW], nact = 0, nhld = 0, nbrk = 0, anypk = 0;
+    int act[VNCH], hld[VNCH], brk[VNCH], bl[VW], nact = 0, nhld = 0, nbrk = 0;
     const int nch = G->nw / VCH;
     KPROF_START();
     for (int c = 0; c < nch; c++) {
@@ -186,7 +186,6 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
                     : (G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1, 1)
                                  : slip_chunk(G, i0, 0, h3, ag0, ag1, 1));
         G->cfb[c] = r & 3;
-        anypk |= r & 2;
         kk[nkk] = c; /* (branch-free: kept when a lane crosses, r & 4) */
         nkk += r >> 2;
     }
@@ -250,16 +249,19 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
     int nf = 0, npk = 0;
     for (int c = 0; c < nch; c++) {
         if (!G->cfb[c]) continue;
-        for (int i = c * VCH; i < (c + 1) * VCH; i++) {
-            int f = G->fb[i];
-            G->B.gi[nf] = i; /* (branch-free: kept when the lane falls back) */
-            nf += f & 1;
-            if (anypk) {
-                bl[npk] = i; /* (and when it only needs its interior peak, fb 2: peak_lanes) */
-                npk += f >> 1;
-            }
-            G->fb[i] = 0;
+        /* the chunk's fb (0, 1 or 2) as two bits a lane, lane j's at 2 j (a SIMD loop), then
+         * its lanes in order: fb 1 into the batch's list, fb 2 into peak_lanes' */
+        const int i0 = c * VCH;
+        unsigned m = 0;
+#pragma omp simd reduction(| : m)
+        for (int j = 0; j < VCH; j++) {
+            m |= (unsigned)G->fb[i0 + j] << 2 * j;
+            G->fb[i0 + j] = 0;
         }
+        for (unsigned b = m & 0x55555555u; b; b &= b - 1)
+            G->B.gi[nf++] = i0 + __builtin_ctz(b) / 2;
+        for (unsigned b = m & 0xaaaaaaaau; b; b &= b - 1)
+            bl[npk++] = i0 + __builtin_ctz(b) / 2;
         G->cfb[c] = 0;
         G->cdirty[c] = 1;
     }
