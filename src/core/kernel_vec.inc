@@ -126,22 +126,28 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
     int act[VNCH], hld[VNCH], brk[VNCH], bl[VW], nact = 0, nhld = 0, nbrk = 0;
     const int nch = G->nw / VCH;
     KPROF_START();
-    for (int c = 0; c < nch; c++) {
-        /* A lane changes between stuck and slipping only in a fallback, and leaves only in
-         * run_group's tail: only chunks marked there are scanned again. */
-        if (G->cdirty[c]) {
-            /* (one reduction, slipping in bit 0 and stuck in bit 1: as a SIMD loop; GCC left
-             * two reductions scalar) */
-            int sh = 0;
+    /* A lane changes between stuck and slipping only in a fallback, and leaves only in
+     * run_group's tail: only chunks marked there are scanned again. Which ones changes from
+     * step to step: they are taken from a bit mask, so that only the loop's end is a branch
+     * that can be mispredicted, not each chunk's test. */
+    unsigned dirty = 0;
+    for (int c = 0; c < nch; c++)
+        dirty |= (unsigned)(G->cdirty[c] != 0) << c;
+    for (; dirty; dirty &= dirty - 1) {
+        const int c = __builtin_ctz(dirty);
+        /* (one reduction, slipping in bit 0 and stuck in bit 1: as a SIMD loop; GCC left two
+         * reductions scalar) */
+        int sh = 0;
 #pragma omp simd reduction(| : sh)
-            for (int j = 0; j < VCH; j++) {
-                int i = c * VCH + j;
-                sh |= (G->live[i] & !G->stuck[i]) | (G->live[i] & G->stuck[i]) << 1;
-            }
-            G->cslip[c] = sh & 1;
-            G->cheld[c] = sh >> 1;
-            G->cdirty[c] = 0;
+        for (int j = 0; j < VCH; j++) {
+            int i = c * VCH + j;
+            sh |= (G->live[i] & !G->stuck[i]) | (G->live[i] & G->stuck[i]) << 1;
         }
+        G->cslip[c] = sh & 1;
+        G->cheld[c] = sh >> 1;
+        G->cdirty[c] = 0;
+    }
+    for (int c = 0; c < nch; c++) {
         /* (branch-free: which chunks slip changes from step to step) */
         act[nact] = c;
         nact += G->cslip[c];
