@@ -192,12 +192,16 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
                     : (G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1, 1)
                                  : slip_chunk(G, i0, 0, h3, ag0, ag1, 1));
         G->cfb[c] = r & 3;
-        kk[nkk] = c; /* (branch-free: kept when a lane crosses, r & 4) */
-        nkk += r >> 2;
+        /* (a flag per chunk: a list's end, nkk += r >> 2, made each chunk's store wait on the
+         * last chunk's tests, a chain through the loop) */
+        kk[q] = r >> 2;
     }
     KPROF_MARK(SLIP, nact);
-    for (int q = 0; q < nkk; q++)
-        kink_commit(G, kk[q] * VCH, h, ag0, ag1, f32);
+    for (int q = 0; q < nact; q++)
+        if (kk[q]) {
+            kink_commit(G, act[q] * VCH, h, ag0, ag1, f32);
+            nkk++;
+        }
     KPROF_MARK(KINK, nkk);
     for (int q = 0; q < nhld; q++) {
         const int c = hld[q], i0 = c * VCH;
