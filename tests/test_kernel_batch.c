@@ -9,7 +9,8 @@
  * included: every path gives the baseline path's bits, and the float batch's hand-over to the
  * scalar step_event_from happened on each, as did the float breakaways (break_lanes_f,
  * break_chunk_f), the same number of times on each path (a hook counts them; the event
- * method makes its breakaways in double). */
+ * method makes its breakaways in double). And kink_commit on event32's float state against the
+ * hand-over it replaces (lanes_to_double, the double commit, lanes_to_float). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,6 +23,8 @@ static long handovers;
 #define BATCH_HANDOVER_HOOK() (handovers++)
 static long breaks[2]; /* breakaways committed in double [0] and in float [1] */
 #define BREAK_HOOK(f32, n) (breaks[f32] += (n))
+static long kinks[2]; /* kink lanes committed by kink_commit in double [0] and from float [1] */
+#define KINK_HOOK(f32) (kinks[f32]++)
 #include "kernel.c"
 
 #include "check.h"
@@ -113,9 +116,72 @@ static void break_float_vs_double(void)
             worst, D.pa[3]);
 }
 
+/* kink_commit with f32 on a chunk of slipping lanes, two of which (3 and 9) pass x = 0 in
+ * their float step, against the double kink_commit between lanes_to_double and lanes_to_float
+ * on the same chunk: the same float state, the same double state, peaks and counts of the kink
+ * lanes, the same float state of the others, bit for bit. Lane 9's double running peak is above
+ * its float one and above its step's |a_s| (it is the larger of both peaks that kink_peak
+ * starts from), lane 3's below. */
+static void kink_float_vs_handover(void)
+{
+    static vgroup G, D;
+    isw_iso p = iso(300, 50, 1.0, 0.4, 0.02, 0.03);
+    double ag0[VW] = {0}, ag1[VW] = {0}, h = 0.01;
+    memset(&G, 0, sizeof G);
+    G.nw = VCH;
+    for (int i = 0; i < VCH; i++) {
+        vgroup_set(&G, i, &p, 1.0, 1);
+        int k = i == 3 || i == 9;
+        float x0 = k ? (i == 3 ? -0.0011f : 0.0013f) : 0.002f + 0.001f * (float)i;
+        float dx = i == 9 ? -0.0031f : 0.0027f;
+        G.stuck[i] = 0;
+        G.jok[i] = 1;
+        G.s[i] = G.s_f[i] = dx > 0 ? 1.0 : -1.0;
+        G.x_f[i] = x0;
+        G.v_f[i] = dx / (float)h;
+        G.acc_f[i] = 0.3f - 0.01f * (float)i;
+        G.jerk_f[i] = 2.0f + 0.1f * (float)i;
+        G.px1_f[i] = x0 + dx;
+        G.pv1_f[i] = G.v_f[i] * 0.97f;
+        G.pa1_f[i] = G.acc_f[i] - 0.05f;
+        G.pjr1_f[i] = G.jerk_f[i] * 1.1f;
+        G.pa_f[i] = i == 9 ? 0.2f : 0.4f;
+        G.pd_f[i] = 0.001f;
+        G.pa[i] = i == 9 ? 0.9 : 0.1;
+        G.pd[i] = i == 9 ? 0.004 : 0.0;
+        G.pncl[i] = 0;
+        ag0[i] = 0.2 + 0.01 * i;
+        ag1[i] = -0.25;
+    }
+    D = G;
+    kinks[0] = kinks[1] = 0;
+    kink_commit(&G, 0, h, ag0, ag1, 1);
+    CHECK(kinks[1] == 2 && kinks[0] == 0);
+    lanes_to_double(&D, 0, VCH);
+    kink_commit(&D, 0, h, ag0, ag1, 0);
+    lanes_to_float(&D, 0, VCH);
+    CHECK(kinks[0] == 2);
+    int same = 1;
+    for (int i = 0; i < VCH; i++) {
+        same &= G.x_f[i] == D.x_f[i] && G.v_f[i] == D.v_f[i] && G.acc_f[i] == D.acc_f[i] &&
+                G.jerk_f[i] == D.jerk_f[i] && G.s_f[i] == D.s_f[i] && G.pa_f[i] == D.pa_f[i] &&
+                G.pd_f[i] == D.pd_f[i] && G.nsteps[i] == D.nsteps[i] && G.ncl[i] == D.ncl[i];
+        if (i != 3 && i != 9) continue;
+        same &= G.x[i] == D.x[i] && G.v[i] == D.v[i] && G.acc[i] == D.acc[i] &&
+                G.jerk[i] == D.jerk[i] && G.pa[i] == D.pa[i] && G.pd[i] == D.pd[i] &&
+                G.px1[i] == D.px1[i] && G.pv1[i] == D.pv1[i] && G.pa1[i] == D.pa1[i] &&
+                G.pjr1[i] == D.pjr1[i] && G.pncl[i] == D.pncl[i] && G.nsteps[i] == 1;
+    }
+    CHECK(same);
+    CHECK(G.pa[9] == 0.9 && G.pa[3] < 0.9 && G.x_f[3] == G.px1_f[3] && G.nsteps[0] == 0);
+    fprintf(stderr, "kink_commit from float: %s the hand-over's (pa %.9g, %.9g)\n",
+            same ? "the same bits as" : "DIFFERS from", G.pa[3], G.pa[9]);
+}
+
 int main(void)
 {
     break_float_vs_double();
+    kink_float_vs_handover();
     enum { NA = 300 };
     size_t n = 2500;
     double *acc = noise_record(n, 0.01, 7);
@@ -141,12 +207,13 @@ int main(void)
             continue;
         }
         o.path = (isw_kpath)path;
-        handovers = breaks[0] = breaks[1] = 0;
+        handovers = breaks[0] = breaks[1] = kinks[0] = kinks[1] = 0;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
         int same = same_results(ref, got, NA);
         CHECK(same);
         CHECK(handovers > 0);
         CHECK(breaks[0] > 0 && breaks[1] == 0);
+        CHECK(kinks[0] > 0 && kinks[1] == 0); /* (kink_commit's lanes, given the scalar bits) */
         fprintf(stderr, "path %s: %s, %ld hand-overs to step_event_from\n",
                 isw_kpath_name((isw_kpath)path), same ? "bit-identical to scalar" : "DIFFERS",
                 handovers);
@@ -160,23 +227,25 @@ int main(void)
     static isw_result f32[NA];
     o.method = ISW_METHOD_EVENT32;
     o.path = ISW_KPATH_GENERIC;
-    handovers = breaks[0] = breaks[1] = 0;
+    handovers = breaks[0] = breaks[1] = kinks[0] = kinks[1] = 0;
     CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, f32, NULL) == ISW_OK);
     CHECK(handovers > 0);
     CHECK(breaks[0] == 0 && breaks[1] > 0);
-    const long fbreaks = breaks[1];
+    CHECK(kinks[0] == 0 && kinks[1] > 0);
+    const long fbreaks = breaks[1], fkinks = kinks[1];
     fprintf(stderr,
             "event32 on generic: %ld hand-overs from the float batch, %ld float breakaways\n",
             handovers, fbreaks);
     for (int path = ISW_KPATH_AVX2; path <= ISW_KPATH_AVX512; path++) {
         if (!isw_kpath_available((isw_kpath)path)) continue; /* (said above) */
         o.path = (isw_kpath)path;
-        handovers = breaks[0] = breaks[1] = 0;
+        handovers = breaks[0] = breaks[1] = kinks[0] = kinks[1] = 0;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
         int same = same_results(f32, got, NA);
         CHECK(same);
         CHECK(handovers > 0);
         CHECK(breaks[0] == 0 && breaks[1] == fbreaks);
+        CHECK(kinks[0] == 0 && kinks[1] == fkinks);
         fprintf(stderr,
                 "event32 on %s: %s, %ld hand-overs from the float batch, %ld float breakaways\n",
                 isw_kpath_name((isw_kpath)path), same ? "bit-identical to generic" : "DIFFERS",

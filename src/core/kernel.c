@@ -1167,30 +1167,83 @@ static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int 
 
 /* The lanes of the chunk at i0 that slip_chunk left to kink_peak: their peak, and the
  * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
- * passes x = 0 once per half cycle). The same bits as the fallback's slip_step_peak. */
-static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, int f32)
+ * passes x = 0 once per half cycle; a chunk that has one has about two). The same bits as the
+ * fallback's slip_step_peak. The chunk's kink lanes are found as a bit mask by one loop over the
+ * chunk, and only they are visited. With f32 the lane's float state is read and written here
+ * directly: the double state, the running peaks and the float state it leaves are exactly what
+ * lanes_to_double, the double commit and lanes_to_float in turn would leave, without their
+ * loops. (always inlined: the caller's target attribute decides its code) */
+static inline __attribute__((always_inline)) void
+kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, int f32)
 {
     KERNEL_MEASURES("kink_commit");
-    for (int i = i0; i < i0 + VCH; i++) {
+    unsigned km = 0;
+#pragma omp simd reduction(| : km)
+    for (int j = 0; j < VCH; j++) {
         /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
          * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
+        int i = i0 + j;
         int kz = f32 ? crosses_zero_f(G->x_f[i], G->px1_f[i]) : crosses_zero(G->x[i], G->px1[i]);
         int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
-        if (!kq) continue;
-        if (f32) lanes_to_double(G, i, 1);
-        double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], x1 = G->px1[i], a1 = G->pa1[i];
+        km |= (unsigned)kq << j;
+    }
+    for (; km; km &= km - 1) {
+        int i = i0 + __builtin_ctz(km);
+#ifdef KINK_HOOK
+        KINK_HOOK(f32); /* tests only: a kink lane committed */
+#endif
+        double x0, v0, a0, j0, x1, v1, a1, j1, pa, pd;
+        if (f32) { /* (lanes_to_double's values for a slipping lane) */
+            double paf = G->pa_f[i], pdf = G->pd_f[i];
+            x0 = G->x_f[i];
+            v0 = G->v_f[i];
+            a0 = G->acc_f[i];
+            j0 = G->jerk_f[i];
+            x1 = G->px1_f[i];
+            v1 = G->pv1_f[i];
+            a1 = G->pa1_f[i];
+            j1 = G->pjr1_f[i];
+            pa = paf > G->pa[i] ? paf : G->pa[i];
+            pd = pdf > G->pd[i] ? pdf : G->pd[i];
+            G->px1[i] = x1;
+            G->pv1[i] = v1;
+            G->pa1[i] = a1;
+            G->pjr1[i] = j1;
+            G->pncl[i] = 0;
+        } else {
+            x0 = G->x[i];
+            v0 = G->v[i];
+            a0 = G->acc[i];
+            j0 = G->jerk[i];
+            x1 = G->px1[i];
+            v1 = G->pv1[i];
+            a1 = G->pa1[i];
+            j1 = G->pjr1[i];
+            pa = G->pa[i];
+            pd = G->pd[i];
+        }
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
-        double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
-        G->pa[i] = kink_peak(GROUP_P(G, i), G->s[i], x0, v0, x1, G->pv1[i], a0, a1, h, 1.0, ag0[i],
-                             ag1[i], as0, G->jerk[i], as1, G->pjr1[i], pa1);
+        double pa1 = aas1 > pa ? aas1 : pa;
+        pa = kink_peak(GROUP_P(G, i), G->s[i], x0, v0, x1, v1, a0, a1, h, 1.0, ag0[i], ag1[i], as0,
+                       j0, as1, j1, pa1);
+        pd = fabs(x1) > pd ? fabs(x1) : pd;
         G->x[i] = x1;
-        G->v[i] = G->pv1[i];
+        G->v[i] = v1;
         G->acc[i] = a1;
-        G->jerk[i] = G->pjr1[i];
-        G->pd[i] = fabs(x1) > G->pd[i] ? fabs(x1) : G->pd[i];
+        G->jerk[i] = j1;
+        G->pa[i] = pa;
+        G->pd[i] = pd;
         G->ncl[i] += G->pncl[i];
         G->nsteps[i]++;
-        if (f32) lanes_to_float(G, i, 1);
+        if (f32) { /* (lanes_to_float's: x1, v1, a1 and j1 are floats, exactly) */
+            G->x_f[i] = (float)x1;
+            G->v_f[i] = (float)v1;
+            G->acc_f[i] = (float)a1;
+            G->jerk_f[i] = (float)j1;
+            G->s_f[i] = (float)G->s[i];
+            G->pa_f[i] = (float)pa;
+            G->pd_f[i] = (float)pd;
+        }
     }
 }
 
