@@ -8,6 +8,9 @@ set_tests_properties(convergence_fema PROPERTIES LABELS slow ENVIRONMENT "${ISW_
 # kernel's own flags (tests/test_kernel_batch.c says why).
 isw_add_test(kernel_batch)
 isw_kernel_inside(test_kernel_batch)
+# event32's peak-only lanes (peak_lanes_f): the float batch's bits, compiled in like kernel_batch.
+isw_add_test(kernel_peak32)
+isw_kernel_inside(test_kernel_peak32)
 # The Hermite step between events (herm_eval), compiled into the test like kernel_batch: its
 # order under step refinement against closed forms and by Richardson's ratio.
 isw_add_test(herm)

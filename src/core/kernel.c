@@ -41,6 +41,11 @@
 #ifndef BATCH_MIN
 #define BATCH_MIN 2
 #endif
+/* Whether ISW_METHOD_EVENT32's peak-only lanes take peak_lanes_f (1) or the float batch (0, as
+ * tests compare; the same bits). */
+#ifndef PEAK32_ON
+#define PEAK32_ON 1
+#endif
 
 /* A developer's profile of the SIMD step (cmake -DISW_KPROF=ON; never in a release build):
  * time-stamp counts between marks in vstep, summed per part of the step, with counts of the
@@ -1269,6 +1274,53 @@ static void peak_lanes(vgroup *G, const int *pl, int n, double h, const double *
         G->jerk[i] = G->pjr1[i];
         G->pd[i] = ax1 > G->pd[i] ? ax1 : G->pd[i];
         G->ncl[i] += G->pncl[i];
+        G->nsteps[i]++;
+    }
+}
+
+/* ISW_METHOD_EVENT32's peak-only lanes pl[0..n) (fb 2 from slip_chunk_f): the float batch's
+ * passes for such a lane, which are its gather, one segment over the whole step from the common
+ * float step's end (no zero of v: mode 0; not across x = 0), the bound and the interior peak of
+ * |a_s|, the commit and the scatter, with the batch's expressions in its order: its bits. The
+ * lane slips on with its jerk, so only its float state, its running peaks (in both precisions,
+ * the larger of the double and the float one, as the batch keeps them) and its step count
+ * change: its double x, v, x'' and jerk stay lanes_to_double's to make (kernel.c, vgroup). The
+ * caller sends these lanes here only where the float batch would have taken them
+ * (kernel_vec.inc). t1 the step's end, agf0 and agf1 a_g in float. */
+static inline __attribute__((always_inline)) void
+peak_lanes_f(vgroup *G, const int *pl, int n, double t1, const float *agf0, const float *agf1)
+{
+    KERNEL_MEASURES("peak_lanes_f");
+    const float T1 = (float)(t1 - G->tnow);
+    for (int q = 0; q < n; q++) {
+        int i = pl[q];
+        /* the gather's */
+        float paf = G->pa_f[i], pad = (float)G->pa[i], pdf = G->pd_f[i], pdd = (float)G->pd[i];
+        float pa = paf > pad ? paf : pad, pd = pdf > pdd ? pdf : pdd;
+        float g0 = agf0[i], g1 = agf1[i], a0 = G->acc_f[i], jr0 = G->jerk_f[i];
+        float x1 = G->px1_f[i], a1 = G->pa1_f[i], jr1 = G->pjr1_f[i];
+        /* the segment from t = 0 (relative to the step's start) and slip_step_peak's loops */
+        float aga = ag_at_f(g0, g1, 0.0f, T1 - 0.0f, 0.0f), H = T1 - 0.0f;
+        float as0 = a0 + aga, as1 = a1 + g1, aas1 = fabsf(as1);
+        float pa1 = aas1 > pa ? aas1 : pa;
+        float h3 = H * (float)ONE_THIRD;
+        float b1 = fabsf(as0 + jr0 * h3), b2 = fabsf(as1 - jr1 * h3);
+        int pk = !((b1 <= pa1) & (b2 <= pa1));
+        cub4_f ca = hermite4_f(as0, jr0 * H, as1, jr1 * H);
+        float am = fabsf(cubic_interior_absmax_f(ca.c0, ca.c1, ca.c2, ca.c3));
+        float pab = pk & (am > pa1) ? am : pa1;
+        float ax1 = fabsf(x1), pdb = ax1 > pd ? ax1 : pd;
+        /* the scatter's */
+        double pan = pab > G->pa[i] ? (double)pab : G->pa[i];
+        double pdn = pdb > G->pd[i] ? (double)pdb : G->pd[i];
+        G->pa[i] = pan;
+        G->pd[i] = pdn;
+        G->x_f[i] = x1;
+        G->v_f[i] = G->pv1_f[i];
+        G->acc_f[i] = a1;
+        G->jerk_f[i] = jr1;
+        G->pa_f[i] = (float)pan;
+        G->pd_f[i] = (float)pdn;
         G->nsteps[i]++;
     }
 }

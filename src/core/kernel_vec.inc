@@ -112,6 +112,14 @@ VEC_FN VEC_SCALE32(const vgroup *G, double a, double *ag, float *agf)
     }
 }
 
+/* Whether event32's common step leaves its peak-only lanes to peak_lanes_f (fb 2): with the
+ * float batch, whose bits it gives them. */
+#ifdef VEC_BATCH32
+#define VEC_PK32 PEAK32_ON
+#else
+#define VEC_PK32 0
+#endif
+
 /* The step of the group's lanes from G->tnow to t1 (h), a_g from ag0 to ag1 (agf0, agf1 in
  * float): VEC_NAME's, and with f32 1 VEC_NAME32's, whose slipping lanes take the common step
  * in float (ISW_METHOD_EVENT32, constant-law groups: kernel.c, before lanes_to_double). */
@@ -177,7 +185,7 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
     /* the event tests and the commit */
     for (int q = 0; q < nact; q++) {
         const int c = act[q], i0 = c * VCH;
-        int r = f32 ? slip_chunk_f(G, i0, 1, h3f, agf0, agf1, 0)
+        int r = f32 ? slip_chunk_f(G, i0, 1, h3f, agf0, agf1, VEC_PK32)
                     : (G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1, 1)
                                  : slip_chunk(G, i0, 0, h3, ag0, ag1, 1));
         G->cfb[c] = r & 3;
@@ -259,12 +267,30 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
         G->cdirty[c] = 1;
     }
     KPROF_MARK(FBLIST, nf + npk);
+    /* With f32 the peak-only lanes are the float batch's (peak_lanes_f: its bits) only where
+     * the batch would have taken them, with the step's other fallback lanes; with fewer they go
+     * to the scalar fallback, as every fallback lane of such a step does. */
+    const int nfb = nf + npk; /* (the step's lanes for the float batch) */
+    if (f32 && npk && nfb < BATCH_MIN) {
+#ifdef PEAK32_HOOK
+        PEAK32_HOOK(1, npk); /* tests only: (to the scalar fallback, lanes) */
+#endif
+        for (int q = 0; q < npk; q++)
+            G->B.gi[nf++] = bl[q];
+        npk = 0;
+    }
+#ifdef PEAK32_HOOK
+    if (f32) PEAK32_HOOK(0, npk); /* tests only: (to peak_lanes_f, lanes) */
+#endif
     if (npk) {
-        peak_lanes(G, bl, npk, h, ag0, ag1);
+        if (f32)
+            peak_lanes_f(G, bl, npk, t1, agf0, agf1);
+        else
+            peak_lanes(G, bl, npk, h, ag0, ag1);
         KPROF_MARK(PEAK, npk);
     }
 #ifdef VEC_BATCH32
-    if (f32 && nf >= BATCH_MIN) {
+    if (f32 && nf && nfb >= BATCH_MIN) {
         /* (BATCH_W lanes at a time: kernel.c, vbatch) */
         for (int q = 0; q < nf; q += BATCH_W) {
             int n = nf - q < BATCH_W ? nf - q : BATCH_W;
@@ -324,3 +350,4 @@ VEC_FN VEC_NAME32(vgroup *G, double t1, double h, const double *ag0, const doubl
 }
 
 #undef VEC_FN
+#undef VEC_PK32
