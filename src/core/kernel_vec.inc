@@ -20,7 +20,9 @@
  * the scalar step_event_from), or, for a single lane, in step_event itself; for event32's
  * float groups in VEC_BATCH32, the same loops in float. A lane whose otherwise
  * common step passes x = 0 on a law that bends a_s there is finished per lane by kink_commit
- * (kernel.c), which searches its peak with kink_peak as step_event does.
+ * (kernel.c), which searches its peak with kink_peak as step_event does; one that only needs
+ * the interior peak of |a_s| by peak_lanes (kernel.c), with the batch's bits (for event32's
+ * float groups peak_lanes_f, the float batch's).
  *
  * Why loops over chunks. One step is a chain of a force evaluation, a square root and a
  * division deep, and a lane's next step needs this one's end: done lane-vector by lane-vector
