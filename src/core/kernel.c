@@ -41,6 +41,11 @@
 #ifndef BATCH_MIN
 #define BATCH_MIN 2
 #endif
+/* Whether ISW_METHOD_EVENT32's peak-only lanes take peak_lanes_f (1) or the float batch (0, as
+ * tests compare; the same bits). */
+#ifndef PEAK32_ON
+#define PEAK32_ON 1
+#endif
 
 /* A developer's profile of the SIMD step (cmake -DISW_KPROF=ON; never in a release build):
  * time-stamp counts between marks in vstep, summed per part of the step, with counts of the
@@ -1167,30 +1172,83 @@ static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int 
 
 /* The lanes of the chunk at i0 that slip_chunk left to kink_peak: their peak, and the
  * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
- * passes x = 0 once per half cycle). The same bits as the fallback's slip_step_peak. */
-static void kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, int f32)
+ * passes x = 0 once per half cycle; a chunk that has one has about two). The same bits as the
+ * fallback's slip_step_peak. The chunk's kink lanes are found as a bit mask by one loop over the
+ * chunk, and only they are visited. With f32 the lane's float state is read and written here
+ * directly: the double state, the running peaks and the float state it leaves are exactly what
+ * lanes_to_double, the double commit and lanes_to_float in turn would leave, without their
+ * loops. (always inlined: the caller's target attribute decides its code) */
+static inline __attribute__((always_inline)) void
+kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, int f32)
 {
     KERNEL_MEASURES("kink_commit");
-    for (int i = i0; i < i0 + VCH; i++) {
+    unsigned km = 0;
+#pragma omp simd reduction(| : km)
+    for (int j = 0; j < VCH; j++) {
         /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
          * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
+        int i = i0 + j;
         int kz = f32 ? crosses_zero_f(G->x_f[i], G->px1_f[i]) : crosses_zero(G->x[i], G->px1[i]);
         int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
-        if (!kq) continue;
-        if (f32) lanes_to_double(G, i, 1);
-        double x0 = G->x[i], v0 = G->v[i], a0 = G->acc[i], x1 = G->px1[i], a1 = G->pa1[i];
+        km |= (unsigned)kq << j;
+    }
+    for (; km; km &= km - 1) {
+        int i = i0 + __builtin_ctz(km);
+#ifdef KINK_HOOK
+        KINK_HOOK(f32); /* tests only: a kink lane committed */
+#endif
+        double x0, v0, a0, j0, x1, v1, a1, j1, pa, pd;
+        if (f32) { /* (lanes_to_double's values for a slipping lane) */
+            double paf = G->pa_f[i], pdf = G->pd_f[i];
+            x0 = G->x_f[i];
+            v0 = G->v_f[i];
+            a0 = G->acc_f[i];
+            j0 = G->jerk_f[i];
+            x1 = G->px1_f[i];
+            v1 = G->pv1_f[i];
+            a1 = G->pa1_f[i];
+            j1 = G->pjr1_f[i];
+            pa = paf > G->pa[i] ? paf : G->pa[i];
+            pd = pdf > G->pd[i] ? pdf : G->pd[i];
+            G->px1[i] = x1;
+            G->pv1[i] = v1;
+            G->pa1[i] = a1;
+            G->pjr1[i] = j1;
+            G->pncl[i] = 0;
+        } else {
+            x0 = G->x[i];
+            v0 = G->v[i];
+            a0 = G->acc[i];
+            j0 = G->jerk[i];
+            x1 = G->px1[i];
+            v1 = G->pv1[i];
+            a1 = G->pa1[i];
+            j1 = G->pjr1[i];
+            pa = G->pa[i];
+            pd = G->pd[i];
+        }
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
-        double pa1 = aas1 > G->pa[i] ? aas1 : G->pa[i];
-        G->pa[i] = kink_peak(GROUP_P(G, i), G->s[i], x0, v0, x1, G->pv1[i], a0, a1, h, 1.0, ag0[i],
-                             ag1[i], as0, G->jerk[i], as1, G->pjr1[i], pa1);
+        double pa1 = aas1 > pa ? aas1 : pa;
+        pa = kink_peak(GROUP_P(G, i), G->s[i], x0, v0, x1, v1, a0, a1, h, 1.0, ag0[i], ag1[i], as0,
+                       j0, as1, j1, pa1);
+        pd = fabs(x1) > pd ? fabs(x1) : pd;
         G->x[i] = x1;
-        G->v[i] = G->pv1[i];
+        G->v[i] = v1;
         G->acc[i] = a1;
-        G->jerk[i] = G->pjr1[i];
-        G->pd[i] = fabs(x1) > G->pd[i] ? fabs(x1) : G->pd[i];
+        G->jerk[i] = j1;
+        G->pa[i] = pa;
+        G->pd[i] = pd;
         G->ncl[i] += G->pncl[i];
         G->nsteps[i]++;
-        if (f32) lanes_to_float(G, i, 1);
+        if (f32) { /* (lanes_to_float's: x1, v1, a1 and j1 are floats, exactly) */
+            G->x_f[i] = (float)x1;
+            G->v_f[i] = (float)v1;
+            G->acc_f[i] = (float)a1;
+            G->jerk_f[i] = (float)j1;
+            G->s_f[i] = (float)G->s[i];
+            G->pa_f[i] = (float)pa;
+            G->pd_f[i] = (float)pd;
+        }
     }
 }
 
@@ -1216,6 +1274,53 @@ static void peak_lanes(vgroup *G, const int *pl, int n, double h, const double *
         G->jerk[i] = G->pjr1[i];
         G->pd[i] = ax1 > G->pd[i] ? ax1 : G->pd[i];
         G->ncl[i] += G->pncl[i];
+        G->nsteps[i]++;
+    }
+}
+
+/* ISW_METHOD_EVENT32's peak-only lanes pl[0..n) (fb 2 from slip_chunk_f): the float batch's
+ * passes for such a lane, which are its gather, one segment over the whole step from the common
+ * float step's end (no zero of v: mode 0; not across x = 0), the bound and the interior peak of
+ * |a_s|, the commit and the scatter, with the batch's expressions in its order: its bits. The
+ * lane slips on with its jerk, so only its float state, its running peaks (in both precisions,
+ * the larger of the double and the float one, as the batch keeps them) and its step count
+ * change: its double x, v, x'' and jerk stay lanes_to_double's to make (kernel.c, vgroup). The
+ * caller sends these lanes here only where the float batch would have taken them
+ * (kernel_vec.inc). t1 the step's end, agf0 and agf1 a_g in float. */
+static inline __attribute__((always_inline)) void
+peak_lanes_f(vgroup *G, const int *pl, int n, double t1, const float *agf0, const float *agf1)
+{
+    KERNEL_MEASURES("peak_lanes_f");
+    const float T1 = (float)(t1 - G->tnow);
+    for (int q = 0; q < n; q++) {
+        int i = pl[q];
+        /* the gather's */
+        float paf = G->pa_f[i], pad = (float)G->pa[i], pdf = G->pd_f[i], pdd = (float)G->pd[i];
+        float pa = paf > pad ? paf : pad, pd = pdf > pdd ? pdf : pdd;
+        float g0 = agf0[i], g1 = agf1[i], a0 = G->acc_f[i], jr0 = G->jerk_f[i];
+        float x1 = G->px1_f[i], a1 = G->pa1_f[i], jr1 = G->pjr1_f[i];
+        /* the segment from t = 0 (relative to the step's start) and slip_step_peak's loops */
+        float aga = ag_at_f(g0, g1, 0.0f, T1 - 0.0f, 0.0f), H = T1 - 0.0f;
+        float as0 = a0 + aga, as1 = a1 + g1, aas1 = fabsf(as1);
+        float pa1 = aas1 > pa ? aas1 : pa;
+        float h3 = H * (float)ONE_THIRD;
+        float b1 = fabsf(as0 + jr0 * h3), b2 = fabsf(as1 - jr1 * h3);
+        int pk = !((b1 <= pa1) & (b2 <= pa1));
+        cub4_f ca = hermite4_f(as0, jr0 * H, as1, jr1 * H);
+        float am = fabsf(cubic_interior_absmax_f(ca.c0, ca.c1, ca.c2, ca.c3));
+        float pab = pk & (am > pa1) ? am : pa1;
+        float ax1 = fabsf(x1), pdb = ax1 > pd ? ax1 : pd;
+        /* the scatter's */
+        double pan = pab > G->pa[i] ? (double)pab : G->pa[i];
+        double pdn = pdb > G->pd[i] ? (double)pdb : G->pd[i];
+        G->pa[i] = pan;
+        G->pd[i] = pdn;
+        G->x_f[i] = x1;
+        G->v_f[i] = G->pv1_f[i];
+        G->acc_f[i] = a1;
+        G->jerk_f[i] = jr1;
+        G->pa_f[i] = (float)pan;
+        G->pd_f[i] = (float)pdn;
         G->nsteps[i]++;
     }
 }
