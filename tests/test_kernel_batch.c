@@ -9,7 +9,9 @@
  * included: every path gives the baseline path's bits, and the float batch's hand-over to the
  * scalar step_event_from happened on each, as did the float breakaways (break_lanes_f,
  * break_chunk_f), the same number of times on each path (a hook counts them; the event
- * method makes its breakaways in double). */
+ * method makes its breakaways in double). Both batches also had passes with a lane that has no
+ * jerk from its last step and v != 0, whose jerk the batch evaluates in full (a hook counts
+ * them; every other lane's is the last step's or jerk_at's v = 0 form). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,6 +24,8 @@ static long handovers;
 #define BATCH_HANDOVER_HOOK() (handovers++)
 static long breaks[2]; /* breakaways committed in double [0] and in float [1] */
 #define BREAK_HOOK(f32, n) (breaks[f32] += (n))
+static long jerks[2]; /* batch passes with a lane whose jerk is jerk_at's at v != 0 */
+#define BATCH_JERK_HOOK(f32) (jerks[f32]++)
 #include "kernel.c"
 
 #include "check.h"
@@ -141,15 +145,16 @@ int main(void)
             continue;
         }
         o.path = (isw_kpath)path;
-        handovers = breaks[0] = breaks[1] = 0;
+        handovers = breaks[0] = breaks[1] = jerks[0] = jerks[1] = 0;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
         int same = same_results(ref, got, NA);
         CHECK(same);
         CHECK(handovers > 0);
         CHECK(breaks[0] > 0 && breaks[1] == 0);
-        fprintf(stderr, "path %s: %s, %ld hand-overs to step_event_from\n",
+        CHECK(jerks[0] > 0 && jerks[1] == 0);
+        fprintf(stderr, "path %s: %s, %ld hand-overs to step_event_from, %ld full jerks\n",
                 isw_kpath_name((isw_kpath)path), same ? "bit-identical to scalar" : "DIFFERS",
-                handovers);
+                handovers, jerks[0]);
         compared++;
     }
     /* event32: the float batch, on every SIMD path */
@@ -160,23 +165,26 @@ int main(void)
     static isw_result f32[NA];
     o.method = ISW_METHOD_EVENT32;
     o.path = ISW_KPATH_GENERIC;
-    handovers = breaks[0] = breaks[1] = 0;
+    handovers = breaks[0] = breaks[1] = jerks[0] = jerks[1] = 0;
     CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, f32, NULL) == ISW_OK);
     CHECK(handovers > 0);
     CHECK(breaks[0] == 0 && breaks[1] > 0);
-    const long fbreaks = breaks[1];
+    CHECK(jerks[0] == 0 && jerks[1] > 0);
+    const long fbreaks = breaks[1], fjerks = jerks[1];
     fprintf(stderr,
-            "event32 on generic: %ld hand-overs from the float batch, %ld float breakaways\n",
-            handovers, fbreaks);
+            "event32 on generic: %ld hand-overs from the float batch, %ld float breakaways, "
+            "%ld full jerks\n",
+            handovers, fbreaks, fjerks);
     for (int path = ISW_KPATH_AVX2; path <= ISW_KPATH_AVX512; path++) {
         if (!isw_kpath_available((isw_kpath)path)) continue; /* (said above) */
         o.path = (isw_kpath)path;
-        handovers = breaks[0] = breaks[1] = 0;
+        handovers = breaks[0] = breaks[1] = jerks[0] = jerks[1] = 0;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
         int same = same_results(f32, got, NA);
         CHECK(same);
         CHECK(handovers > 0);
         CHECK(breaks[0] == 0 && breaks[1] == fbreaks);
+        CHECK(jerks[0] == 0 && jerks[1] == fjerks);
         fprintf(stderr,
                 "event32 on %s: %s, %ld hand-overs from the float batch, %ld float breakaways\n",
                 isw_kpath_name((isw_kpath)path), same ? "bit-identical to generic" : "DIFFERS",

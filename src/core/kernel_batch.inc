@@ -196,9 +196,12 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
             B->cap[j] |= br & capd;
         }
         /* A slipping lane: the jerk at its start (step_event's j0), and the Hermite step to t1
-         * (the SIMD path's when it is the interval's). */
-        int anyslip = 0, anyrk = 0;
-#pragma omp simd reduction(| : anyslip, anyrk)
+         * (the SIMD path's when it is the interval's). The jerk is the last step's (jok) or
+         * jerk_at's; at v = 0 (after every event) jerk_at's value is its v = 0 form, and its
+         * square root and divisions, which would lengthen the next Hermite step's chain, are
+         * computed only when a lane without a jerk has v != 0 (anyjv, the loop after). */
+        int anyslip = 0, anyrk = 0, anyjv = 0;
+#pragma omp simd reduction(| : anyslip, anyrk, anyjv)
         for (int j = 0; j < nb; j++) {
             int a = B->act[j] & !B->stuck[j];
             R ta = B->t[j], t0 = B->t0[j], g0 = B->ag0[j], g1 = B->ag1[j], span = T1 - t0;
@@ -207,9 +210,8 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
             B->ta[j] = ta;
             B->aga[j] = RN(ag_at)(g0, g1, t0, span, ta);
             B->h[j] = T1 - ta;
-            R x0 = B->x[j], v0 = B->v[j], a0 = B->acc[j], s = B->s[j];
-            R jr0s = RN(jerk_at)(BATCH_P(j), x0, v0, a0, s);
-            B->jr0[j] = B->jok[j] ? B->jerk[j] : jr0s;
+            R v0 = B->v[j], a0 = B->acc[j], jr0z = -(B->c[j] * a0) * B->inv_m[j];
+            B->jr0[j] = B->jok[j] ? B->jerk[j] : jr0z;
             B->x1[j] = B->px1[j];
             B->v1[j] = B->pv1[j];
             B->a1[j] = B->pa1[j];
@@ -218,6 +220,17 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
             B->rk[j] = a & !usepre; /* needs its own Hermite step */
             anyslip |= a;
             anyrk |= a & !usepre;
+            anyjv |= a & !B->jok[j] & (v0 != K(0.0));
+        }
+        if (anyjv) {
+#ifdef BATCH_JERK_HOOK
+            BATCH_JERK_HOOK(BATCH_F32); /* tests only */
+#endif
+#pragma omp simd
+            for (int j = 0; j < nb; j++) {
+                R jr0s = RN(jerk_at)(BATCH_P(j), B->x[j], B->v[j], B->acc[j], B->s[j]);
+                B->jr0[j] = B->jok[j] ? B->jerk[j] : jr0s;
+            }
         }
         if (!anyslip) continue;
         if (anyrk) {
