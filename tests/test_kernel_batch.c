@@ -11,7 +11,9 @@
  * break_chunk_f), the same number of times on each path (a hook counts them; the event
  * method makes its breakaways in double). Both batches also had passes with a lane that has no
  * jerk from its last step and v != 0, whose jerk the batch evaluates in full (a hook counts
- * them; every other lane's is the last step's or jerk_at's v = 0 form). */
+ * them; every other lane's is the last step's or jerk_at's v = 0 form), and the double batch
+ * had root searches both with a cubic that is not monotone (crit_points evaluated: a hook counts
+ * them) and without (fewer such passes than batch calls). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,6 +28,8 @@ static long breaks[2]; /* breakaways committed in double [0] and in float [1] */
 #define BREAK_HOOK(f32, n) (breaks[f32] += (n))
 static long jerks[2]; /* batch passes with a lane whose jerk is jerk_at's at v != 0 */
 #define BATCH_JERK_HOOK(f32) (jerks[f32]++)
+static long crits[2]; /* double batch root searches without [0] and with crit_points [1] */
+#define BATCH_CRIT_HOOK(need) (crits[(need) != 0]++)
 #include "kernel.c"
 
 #include "check.h"
@@ -145,16 +149,19 @@ int main(void)
             continue;
         }
         o.path = (isw_kpath)path;
-        handovers = breaks[0] = breaks[1] = jerks[0] = jerks[1] = 0;
+        handovers = breaks[0] = breaks[1] = jerks[0] = jerks[1] = crits[0] = crits[1] = 0;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
         int same = same_results(ref, got, NA);
         CHECK(same);
         CHECK(handovers > 0);
         CHECK(breaks[0] > 0 && breaks[1] == 0);
         CHECK(jerks[0] > 0 && jerks[1] == 0);
-        fprintf(stderr, "path %s: %s, %ld hand-overs to step_event_from, %ld full jerks\n",
+        CHECK(crits[0] > 0 && crits[1] > 0);
+        fprintf(stderr,
+                "path %s: %s, %ld hand-overs to step_event_from, %ld full jerks, root searches "
+                "%ld with crit_points, %ld without\n",
                 isw_kpath_name((isw_kpath)path), same ? "bit-identical to scalar" : "DIFFERS",
-                handovers, jerks[0]);
+                handovers, jerks[0], crits[1], crits[0]);
         compared++;
     }
     /* event32: the float batch, on every SIMD path */

@@ -280,13 +280,46 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
             anyroot |= mode == 1;
             anyzero |= mode != 0;
         }
-        /* first_root for mode 1: the ends of its monotone pieces and s*q there... */
+        /* first_root for mode 1: the ends of its monotone pieces and s*q there. A monotone
+         * cubic has none (mono), and its b2 is not used below (either sel1, or no root): so in
+         * double crit_points, a square root and divisions on the search's chain, runs only when
+         * a lane's cubic is not monotone (anycrit; its ends in lo, hi, ncp for the loop after;
+         * the test in a loop of its own, since in the loop above GCC 12 vectorizes it not),
+         * else the ends are taken as {1, 1, 0}. In float the test and its loop cost as much as
+         * the skip saves: crit_points in the loop after, as it was... */
+#if !BATCH_F32
+        int anycrit = 0;
+#pragma omp simd reduction(| : anycrit)
+        for (int j = 0; j < (anyroot ? nb : 0); j++) {
+            R s = B->s[j], P1 = B->P1[j], P2 = B->P2[j], P3 = B->P3[j];
+            int mono = (s * P1 < K(0.0)) & (s * (P1 + P2) < K(0.0)) &
+                       (s * (P1 + K(2.0) * P2 + K(3.0) * P3) < K(0.0));
+            anycrit |= (B->mode[j] == 1) & !mono;
+        }
+#ifdef BATCH_CRIT_HOOK
+        if (anyroot) BATCH_CRIT_HOOK(anycrit); /* tests only */
+#endif
+        if (anyroot & anycrit) {
+#pragma omp simd
+            for (int j = 0; j < nb; j++) {
+                RN(crit2) cp = RN(crit_points)(B->P1[j], B->P2[j], B->P3[j]);
+                B->lo[j] = cp.u0;
+                B->hi[j] = cp.u1;
+                B->ncp[j] = cp.n;
+            }
+        }
+#endif
 #pragma omp simd
         for (int j = 0; j < (anyroot ? nb : 0); j++) {
             R s = B->s[j], P0 = B->P0[j], P1 = B->P1[j], P2 = B->P2[j], P3 = B->P3[j];
             int mono = (s * P1 < K(0.0)) & (s * (P1 + P2) < K(0.0)) &
                        (s * (P1 + K(2.0) * P2 + K(3.0) * P3) < K(0.0));
+#if BATCH_F32
             RN(crit2) cp = RN(crit_points)(P1, P2, P3);
+#else
+            R cu0 = anycrit ? B->lo[j] : K(1.0), cu1 = anycrit ? B->hi[j] : K(1.0);
+            RN(crit2) cp = {cu0, cu1, anycrit ? B->ncp[j] : K(0.0)};
+#endif
             R ncp = mono ? K(0.0) : cp.n;
             R b1 = ncp == K(0.0) ? K(1.0) : cp.u0, b2 = ncp == K(1.0) ? K(1.0) : cp.u1;
             B->lo[j] = b1;
