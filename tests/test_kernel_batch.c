@@ -9,8 +9,12 @@
  * included: every path gives the baseline path's bits, and the float batch's hand-over to the
  * scalar step_event_from happened on each, as did the float breakaways (break_lanes_f,
  * break_chunk_f), the same number of times on each path (a hook counts them; the event
- * method makes its breakaways in double). And kink_commit on event32's float state against the
- * hand-over it replaces (lanes_to_double, the double commit, lanes_to_float). */
+ * method makes its breakaways in double). Both batches also had passes with a lane that has no
+ * jerk from its last step and v != 0, whose jerk the batch evaluates in full (a hook counts
+ * them; every other lane's is the last step's or jerk_at's v = 0 form), and the double batch
+ * had root searches both with a cubic that is not monotone (crit_points evaluated: a hook counts
+ * them) and without (fewer such passes than batch calls). And kink_commit on event32's float
+ * state against the hand-over it replaces (lanes_to_double, the double commit, lanes_to_float). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,6 +29,10 @@ static long breaks[2]; /* breakaways committed in double [0] and in float [1] */
 #define BREAK_HOOK(f32, n) (breaks[f32] += (n))
 static long kinks[2]; /* kink lanes committed by kink_commit in double [0] and from float [1] */
 #define KINK_HOOK(f32) (kinks[f32]++)
+static long jerks[2]; /* batch passes with a lane whose jerk is jerk_at's at v != 0 */
+#define BATCH_JERK_HOOK(f32) (jerks[f32]++)
+static long crits[2]; /* double batch root searches without [0] and with crit_points [1] */
+#define BATCH_CRIT_HOOK(need) (crits[(need) != 0]++)
 #include "kernel.c"
 
 #include "check.h"
@@ -208,15 +216,20 @@ int main(void)
         }
         o.path = (isw_kpath)path;
         handovers = breaks[0] = breaks[1] = kinks[0] = kinks[1] = 0;
+        jerks[0] = jerks[1] = crits[0] = crits[1] = 0;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
         int same = same_results(ref, got, NA);
         CHECK(same);
         CHECK(handovers > 0);
         CHECK(breaks[0] > 0 && breaks[1] == 0);
         CHECK(kinks[0] > 0 && kinks[1] == 0); /* (kink_commit's lanes, given the scalar bits) */
-        fprintf(stderr, "path %s: %s, %ld hand-overs to step_event_from\n",
+        CHECK(jerks[0] > 0 && jerks[1] == 0);
+        CHECK(crits[0] > 0 && crits[1] > 0);
+        fprintf(stderr,
+                "path %s: %s, %ld hand-overs to step_event_from, %ld full jerks, root searches "
+                "%ld with crit_points, %ld without\n",
                 isw_kpath_name((isw_kpath)path), same ? "bit-identical to scalar" : "DIFFERS",
-                handovers);
+                handovers, jerks[0], crits[1], crits[0]);
         compared++;
     }
     /* event32: the float batch, on every SIMD path */
@@ -227,25 +240,28 @@ int main(void)
     static isw_result f32[NA];
     o.method = ISW_METHOD_EVENT32;
     o.path = ISW_KPATH_GENERIC;
-    handovers = breaks[0] = breaks[1] = kinks[0] = kinks[1] = 0;
+    handovers = breaks[0] = breaks[1] = kinks[0] = kinks[1] = jerks[0] = jerks[1] = 0;
     CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, f32, NULL) == ISW_OK);
     CHECK(handovers > 0);
     CHECK(breaks[0] == 0 && breaks[1] > 0);
     CHECK(kinks[0] == 0 && kinks[1] > 0);
-    const long fbreaks = breaks[1], fkinks = kinks[1];
+    CHECK(jerks[0] == 0 && jerks[1] > 0);
+    const long fbreaks = breaks[1], fkinks = kinks[1], fjerks = jerks[1];
     fprintf(stderr,
-            "event32 on generic: %ld hand-overs from the float batch, %ld float breakaways\n",
-            handovers, fbreaks);
+            "event32 on generic: %ld hand-overs from the float batch, %ld float breakaways, "
+            "%ld full jerks\n",
+            handovers, fbreaks, fjerks);
     for (int path = ISW_KPATH_AVX2; path <= ISW_KPATH_AVX512; path++) {
         if (!isw_kpath_available((isw_kpath)path)) continue; /* (said above) */
         o.path = (isw_kpath)path;
-        handovers = breaks[0] = breaks[1] = kinks[0] = kinks[1] = 0;
+        handovers = breaks[0] = breaks[1] = kinks[0] = kinks[1] = jerks[0] = jerks[1] = 0;
         CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
         int same = same_results(f32, got, NA);
         CHECK(same);
         CHECK(handovers > 0);
         CHECK(breaks[0] == 0 && breaks[1] == fbreaks);
         CHECK(kinks[0] == 0 && kinks[1] == fkinks);
+        CHECK(jerks[0] == 0 && jerks[1] == fjerks);
         fprintf(stderr,
                 "event32 on %s: %s, %ld hand-overs from the float batch, %ld float breakaways\n",
                 isw_kpath_name((isw_kpath)path), same ? "bit-identical to generic" : "DIFFERS",

@@ -196,9 +196,12 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
             B->cap[j] |= br & capd;
         }
         /* A slipping lane: the jerk at its start (step_event's j0), and the Hermite step to t1
-         * (the SIMD path's when it is the interval's). */
-        int anyslip = 0, anyrk = 0;
-#pragma omp simd reduction(| : anyslip, anyrk)
+         * (the SIMD path's when it is the interval's). The jerk is the last step's (jok) or
+         * jerk_at's; at v = 0 (after every event) jerk_at's value is its v = 0 form, and its
+         * square root and divisions, which would lengthen the next Hermite step's chain, are
+         * computed only when a lane without a jerk has v != 0 (anyjv, the loop after). */
+        int anyslip = 0, anyrk = 0, anyjv = 0;
+#pragma omp simd reduction(| : anyslip, anyrk, anyjv)
         for (int j = 0; j < nb; j++) {
             int a = B->act[j] & !B->stuck[j];
             R ta = B->t[j], t0 = B->t0[j], g0 = B->ag0[j], g1 = B->ag1[j], span = T1 - t0;
@@ -207,9 +210,8 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
             B->ta[j] = ta;
             B->aga[j] = RN(ag_at)(g0, g1, t0, span, ta);
             B->h[j] = T1 - ta;
-            R x0 = B->x[j], v0 = B->v[j], a0 = B->acc[j], s = B->s[j];
-            R jr0s = RN(jerk_at)(BATCH_P(j), x0, v0, a0, s);
-            B->jr0[j] = B->jok[j] ? B->jerk[j] : jr0s;
+            R v0 = B->v[j], a0 = B->acc[j], jr0z = -(B->c[j] * a0) * B->inv_m[j];
+            B->jr0[j] = B->jok[j] ? B->jerk[j] : jr0z;
             B->x1[j] = B->px1[j];
             B->v1[j] = B->pv1[j];
             B->a1[j] = B->pa1[j];
@@ -218,6 +220,17 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
             B->rk[j] = a & !usepre; /* needs its own Hermite step */
             anyslip |= a;
             anyrk |= a & !usepre;
+            anyjv |= a & !B->jok[j] & (v0 != K(0.0));
+        }
+        if (anyjv) {
+#ifdef BATCH_JERK_HOOK
+            BATCH_JERK_HOOK(BATCH_F32); /* tests only */
+#endif
+#pragma omp simd
+            for (int j = 0; j < nb; j++) {
+                R jr0s = RN(jerk_at)(BATCH_P(j), B->x[j], B->v[j], B->acc[j], B->s[j]);
+                B->jr0[j] = B->jok[j] ? B->jerk[j] : jr0s;
+            }
         }
         if (!anyslip) continue;
         if (anyrk) {
@@ -267,13 +280,46 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
             anyroot |= mode == 1;
             anyzero |= mode != 0;
         }
-        /* first_root for mode 1: the ends of its monotone pieces and s*q there... */
+        /* first_root for mode 1: the ends of its monotone pieces and s*q there. A monotone
+         * cubic has none (mono), and its b2 is not used below (either sel1, or no root): so in
+         * double crit_points, a square root and divisions on the search's chain, runs only when
+         * a lane's cubic is not monotone (anycrit; its ends in lo, hi, ncp for the loop after;
+         * the test in a loop of its own, since in the loop above GCC 12 vectorizes it not),
+         * else the ends are taken as {1, 1, 0}. In float the test and its loop cost as much as
+         * the skip saves: crit_points in the loop after, as it was... */
+#if !BATCH_F32
+        int anycrit = 0;
+#pragma omp simd reduction(| : anycrit)
+        for (int j = 0; j < (anyroot ? nb : 0); j++) {
+            R s = B->s[j], P1 = B->P1[j], P2 = B->P2[j], P3 = B->P3[j];
+            int mono = (s * P1 < K(0.0)) & (s * (P1 + P2) < K(0.0)) &
+                       (s * (P1 + K(2.0) * P2 + K(3.0) * P3) < K(0.0));
+            anycrit |= (B->mode[j] == 1) & !mono;
+        }
+#ifdef BATCH_CRIT_HOOK
+        if (anyroot) BATCH_CRIT_HOOK(anycrit); /* tests only */
+#endif
+        if (anyroot & anycrit) {
+#pragma omp simd
+            for (int j = 0; j < nb; j++) {
+                RN(crit2) cp = RN(crit_points)(B->P1[j], B->P2[j], B->P3[j]);
+                B->lo[j] = cp.u0;
+                B->hi[j] = cp.u1;
+                B->ncp[j] = cp.n;
+            }
+        }
+#endif
 #pragma omp simd
         for (int j = 0; j < (anyroot ? nb : 0); j++) {
             R s = B->s[j], P0 = B->P0[j], P1 = B->P1[j], P2 = B->P2[j], P3 = B->P3[j];
             int mono = (s * P1 < K(0.0)) & (s * (P1 + P2) < K(0.0)) &
                        (s * (P1 + K(2.0) * P2 + K(3.0) * P3) < K(0.0));
+#if BATCH_F32
             RN(crit2) cp = RN(crit_points)(P1, P2, P3);
+#else
+            R cu0 = anycrit ? B->lo[j] : K(1.0), cu1 = anycrit ? B->hi[j] : K(1.0);
+            RN(crit2) cp = {cu0, cu1, anycrit ? B->ncp[j] : K(0.0)};
+#endif
             R ncp = mono ? K(0.0) : cp.n;
             R b1 = ncp == K(0.0) ? K(1.0) : cp.u0, b2 = ncp == K(1.0) ? K(1.0) : cp.u1;
             B->lo[j] = b1;
