@@ -895,6 +895,9 @@ static void finish(lane *L, isw_result *out)
         (G)->f0[i], (G)->f1[i], (G)->law[i], (G)->c[i], (G)->inv_m[i]
 #define VCH 16          /* lanes per chunk: two AVX-512 vectors, four AVX2 ones */
 #define VNCH (VW / VCH) /* chunks per group */
+/* VEC_BODY and kink_commit keep a group's chunks and a chunk's lanes in unsigned bit masks, two
+ * bits a lane for the fallback list's fb */
+_Static_assert(VNCH <= 32 && 2 * VCH <= 32, "a chunk mask or a chunk's fb mask exceeds 32 bits");
 
 /* The batched fallback (kernel_vec.inc): one step's fallback lanes of a group, gathered so that
  * SIMD loops run step_event's logic for all of them at once, with the same expressions in the
