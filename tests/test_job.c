@@ -359,7 +359,7 @@ static void test_defaults_and_layout(void)
     CHECK(job->ds[0][0] == 0.25 && job->ds[1][3] == 1.6 && job->ds[2][1] == 0.04);
     CHECK(job->kopts.method == ISW_METHOD_EVENT && job->kopts.substeps == 1 &&
           job->kopts.tail_s == 60.0);
-    CHECK(job->keep_peaks == 0 && job->checkpoint_interval_s == 30.0 && job->cases_per_item == 8);
+    CHECK(job->keep_peaks == 0 && job->checkpoint_interval_s == 30.0 && job->cases_per_item == 16);
     CHECK(job->text_len == strlen(t) && memcmp(job->text, t, job->text_len) == 0);
     /* Order: mu0, C, K, (h1, h0), r; pairs in the order written. */
     CHECK(job->cases[0].c_kns_m == 0 && job->cases[0].h1_m == 1.0 && job->cases[0].h0_m == 0.8);
@@ -612,7 +612,7 @@ static void test_hash(void)
         "[job]\nname = other\nmass = 300\ng = 9.81\n" M,
         M "[damage_states]\nacc = 0.25:1:0.25\ndisp = 0.2, 0.4, 0.8, 1.6\n",
         M "[integration]\nmethod = event\nsubsteps = 1\ntail = 60\n",
-        M "[output]\npeaks = no\ncheckpoint_interval = 999\ncases_per_item = 8\n",
+        M "[output]\npeaks = no\ncheckpoint_interval = 999\ncases_per_item = 16\n",
         M "[target]\nspectrum = gb50011\nsite_class = III\ndesign_group = 1\n",
         M "[scaling]\nmethod = logls\nband = 0.1:6\nperiods = 100\ngrid = log\n",
         M "[scaling]\npeak = sub-steps\n",

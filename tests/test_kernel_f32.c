@@ -18,7 +18,7 @@
 #include "isosweep/kernel.h"
 #include "kernel_fixtures.h"
 
-enum { NA = 300 }; /* a full group of ISW_LANES and a partial one */
+enum { NA = ISW_LANES + 44 }; /* a full group of ISW_LANES and a partial one */
 
 /* mixed_cases on the constant law: every fifth case the loose spring, h0 = h1 */
 static void const_cases(isw_iso *ps, double *sc, int n, double lvl)

@@ -23,7 +23,7 @@ static long peak32[2]; /* peak-only lanes to peak_lanes_f [0] and to the scalar 
 #include "check.h"
 #include "kernel_fixtures.h"
 
-enum { NA = 300 }; /* a full group of ISW_LANES and a partial one */
+enum { NA = ISW_LANES + 44 }; /* a full group of ISW_LANES and a partial one */
 
 /* A chunk of slipping lanes with float state whose step's a_s has a hump (both ends' jerks
  * point into the step), a running peak below it in lanes 0-7, above it in 8-11 (in the double

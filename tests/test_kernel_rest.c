@@ -60,14 +60,14 @@ static double *spike_record(size_t n, double dt)
     return a;
 }
 
-enum { NA = 290 }; /* a full group and a partial one (ISW_LANES 256) */
+enum { NA = ISW_LANES + 34 }; /* a full group of ISW_LANES and a partial one */
 
-/* The fixture's mixed cases; the partial group (ISW_LANES 256 lanes in the first) damped, of
+/* The fixture's mixed cases; the partial group (ISW_LANES lanes in the first) damped, of
  * high friction and the constant law: all of its lanes come to rest early. */
 static void cases(isw_iso *ps, double *sc)
 {
     mixed_cases(ps, sc, NA, 9.81 * 0.15);
-    for (int i = 256; i < NA; i++) {
+    for (int i = ISW_LANES; i < NA; i++) {
         ps[i].law = ISW_LAW_CONST;
         ps[i].c_kns_m = 250;
         ps[i].mu0 = 0.1;

@@ -30,7 +30,9 @@
  * and the kernel's flags (an exact integer in a double). */
 enum { ISW_V_FLAGS = ISW_NMEASURES, ISW_SWEEP_NVALS = ISW_NMEASURES + 1 };
 
-#define ISW_CASES_PER_ITEM_DEFAULT 8
+/* Cases per work item when a job does not say: with a job of 100 levels an item is 1600
+ * analyses, one kernel group (ISW_LANES) */
+#define ISW_CASES_PER_ITEM_DEFAULT 16
 
 /* What a sweep runs. Every pointer is borrowed and must outlive the isw_sweep made from it. */
 typedef struct isw_sweep_def {

@@ -6,8 +6,9 @@
 #include "isosweep/sched.h"
 #include "isosweep/sweep.h"
 
-/* Largest batch of analyses per kernel call (scratch arrays live on each thread's stack). */
-#define ISW_WORKER_MAX_BATCH 256
+/* Largest batch of analyses per kernel call: one kernel group (its scratch arrays are on the
+ * heap, one set per thread). */
+#define ISW_WORKER_MAX_BATCH ISW_LANES
 
 /* An isw_task_fn: user is the const isw_sweep * (whose records must be loaded). Runs items
  * [t->item0, +t->nitems) with omp_get_max_threads() threads into vals. Errors: the kernel's

@@ -895,9 +895,14 @@ static void finish(lane *L, isw_result *out)
         (G)->f0[i], (G)->f1[i], (G)->law[i], (G)->c[i], (G)->inv_m[i]
 #define VCH 16          /* lanes per chunk: two AVX-512 vectors, four AVX2 ones */
 #define VNCH (VW / VCH) /* chunks per group */
-/* VEC_BODY and kink_commit keep a group's chunks and a chunk's lanes in unsigned bit masks, two
- * bits a lane for the fallback list's fb */
-_Static_assert(VNCH <= 32 && 2 * VCH <= 32, "a chunk mask or a chunk's fb mask exceeds 32 bits");
+/* kink_commit and the fallback list keep a chunk's lanes in an unsigned bit mask, two bits a
+ * lane for fb; VEC_BODY walks a group's dirty chunks 64 at a time */
+_Static_assert(2 * VCH <= 32, "a chunk's fb mask exceeds 32 bits");
+/* The length of a group's arrays: VW lanes and one cache line more, so that the arrays do not
+ * start at multiples of 4 KiB from each other. A chunk's step reads the same lanes of some 40
+ * arrays; at such multiples (VW 1024 floats, or 512 doubles) all of them fall in one L1 set,
+ * at 2 KiB in two, more lines than the set holds. */
+#define VWP (VW + 16)
 
 /* The batched fallback (kernel_vec.inc): one step's fallback lanes of a group, gathered so that
  * SIMD loops run step_event's logic for all of them at once, with the same expressions in the
@@ -908,7 +913,7 @@ _Static_assert(VNCH <= 32 && 2 * VCH <= 32, "a chunk mask or a chunk's fb mask e
  * each of the ~100 arrays, lines 1 or 2 KiB apart that the step's other loops have evicted
  * from L1; at BATCH_W they are one block. */
 #ifndef BATCH_W
-#define BATCH_W 32 /* lanes of a batch: whole chunks (VCH) */
+#define BATCH_W 64 /* lanes of a batch: whole chunks (VCH) */
 #endif
 _Static_assert(BATCH_W % VCH == 0, "a batch's padding lanes are those of its last chunk");
 /* (its fields in precision R, for vbatch and vbatch_f; the turning points stay double) */
@@ -969,31 +974,32 @@ typedef struct brkblk_f {
  * scalar lane structs used by the per-lane fallback and for the cold state (turning points,
  * counters, flags). */
 typedef struct vgroup {
-    lane L[VW];
-    double k[VW], c[VW], h1[VW], h1sq[VW], kh0[VW], kh0h1[VW], kh0h1sq[VW], mg[VW], f0[VW], f1[VW],
-        inv_m[VW], m[VW];
-    double scale[VW];
-    int law[VW];
-    double t[VW], x[VW], v[VW], acc[VW], s[VW], fsh_st[VW], ff_st[VW], pa[VW], pd[VW], jerk[VW];
-    int stuck[VW], jok[VW], live[VW], ncl[VW], nsteps[VW], fb[VW];
-    int nev[VW]; /* events counted outside the lane structs (break_lanes' breakaways) */
+    lane L[VWP];
+    double k[VWP], c[VWP], h1[VWP], h1sq[VWP], kh0[VWP], kh0h1[VWP], kh0h1sq[VWP], mg[VWP], f0[VWP],
+        f1[VWP], inv_m[VWP], m[VWP];
+    double scale[VWP];
+    int law[VWP];
+    double t[VWP], x[VWP], v[VWP], acc[VWP], s[VWP], fsh_st[VWP], ff_st[VWP], pa[VWP], pd[VWP],
+        jerk[VWP];
+    int stuck[VWP], jok[VWP], live[VWP], ncl[VWP], nsteps[VWP], fb[VWP];
+    int nev[VWP]; /* events counted outside the lane structs (break_lanes' breakaways) */
     /* a slipping lane's Hermite step over the interval (x, v, x'' and the jerk at its end,
      * clamps), for its fallback; fallbacks per chunk */
-    double px1[VW], pv1[VW], pa1[VW], pjr1[VW];
-    int pncl[VW];
+    double px1[VWP], pv1[VWP], pa1[VWP], pjr1[VWP];
+    int pncl[VWP];
     /* the SIMD step's stages (slip_chunk): the predicted x and v, 1/L at that x, x'' and the
      * stiffness over m there */
-    double xp[VW], vp[VW], il[VW], ap[VW], dm[VW];
+    double xp[VWP], vp[VWP], il[VWP], ap[VWP], dm[VWP];
     /* ISW_METHOD_EVENT32 (kernel_vec.inc's VEC_NAME32): the constant law's common step in
      * float, on float copies of the parameters and of the state. A slipping lane's x, v, x'',
      * jerk and running peaks are the float ones (the *_f arrays): its double ones
      * are a copy made where double code takes the lane over (lanes_to_double) and handed back
      * after it (lanes_to_float). A stuck lane's state is the double one. */
-    float x_f[VW], v_f[VW], acc_f[VW], jerk_f[VW], s_f[VW], pa_f[VW], pd_f[VW];
-    float k_f[VW], c_f[VW], h1_f[VW], h1sq_f[VW], kh0_f[VW], kh0h1_f[VW], kh0h1sq_f[VW], mg_f[VW],
-        f0_f[VW], f1_f[VW], inv_m_f[VW];
-    float xp_f[VW], vp_f[VW], il_f[VW], ap_f[VW], dm_f[VW], px1_f[VW], pv1_f[VW], pa1_f[VW],
-        pjr1_f[VW];
+    float x_f[VWP], v_f[VWP], acc_f[VWP], jerk_f[VWP], s_f[VWP], pa_f[VWP], pd_f[VWP];
+    float k_f[VWP], c_f[VWP], h1_f[VWP], h1sq_f[VWP], kh0_f[VWP], kh0h1_f[VWP], kh0h1sq_f[VWP],
+        mg_f[VWP], f0_f[VWP], f1_f[VWP], inv_m_f[VWP];
+    float xp_f[VWP], vp_f[VWP], il_f[VWP], ap_f[VWP], dm_f[VWP], px1_f[VWP], pv1_f[VWP], pa1_f[VWP],
+        pjr1_f[VWP];
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
     double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */
@@ -1001,7 +1007,11 @@ typedef struct vgroup {
     int uconst;  /* every live lane has the constant friction law */
     /* a parked lane's (retire_at_rest): the record step at whose start it comes back, PARK_NONE
      * for any other lane */
-    int wake[VW], cpark[VNCH]; /* (and a chunk's parked lanes) */
+    int wake[VWP], cpark[VNCH]; /* (and a chunk's parked lanes) */
+    /* run_group's: a_g at a step's ends (record samples, then the step's), in float too */
+    double a0[VWP], a1[VWP], ag0[VWP], ag1[VWP];
+    float agf0[VWP], agf1[VWP];
+    size_t idx[VWP]; /* isw_kernel_run's: the group's lanes' analyses */
     vbatch B;
     brkblk K; /* (kept from step to step: padding lanes compute on what it holds, zeros at first) */
     vbatch_f Bf;
@@ -1585,8 +1595,8 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
 {
     int sub = o->substeps;
     double h = dt_s / sub, tprev = 0.0;
-    double a0[VW], a1[VW], ag0[VW], ag1[VW];
-    float agf0[VW], agf1[VW];
+    double *a0 = G->a0, *a1 = G->a1, *ag0 = G->ag0, *ag1 = G->ag1;
+    float *agf0 = G->agf0, *agf1 = G->agf1;
     G->uconst = 1;
     for (int i = 0; i < G->nw; i++)
         G->uconst &= !G->live[i] | (G->law[i] == ISW_LAW_CONST);
@@ -1816,7 +1826,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
                                9 * npts * sizeof(double));
         }
     }
-    size_t idx[VW];
+    size_t *idx = G ? G->idx : NULL;
     int ng = 0;
     for (size_t i = 0; i < n; i++) {
         if (!finite || !isfinite(scale_mps2[i])) {

@@ -49,6 +49,11 @@
  * same work is shared by a vector of lanes. With 256-lane groups a step has about six fallback
  * lanes, enough to fill the batch's vectors. */
 
+/* Chunks per block of the common step (VEC_BODY) */
+#ifndef VEC_QB
+#define VEC_QB 8
+#endif
+
 #ifdef VEC_TARGET_ATTR
 #define VEC_FN VEC_TARGET_ATTR static void
 #else
@@ -140,22 +145,25 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
      * run_group's tail: only chunks marked there are scanned again. Which ones changes from
      * step to step: they are taken from a bit mask, so that only the loop's end is a branch
      * that can be mispredicted, not each chunk's test. */
-    unsigned dirty = 0;
-    for (int c = 0; c < nch; c++)
-        dirty |= (unsigned)(G->cdirty[c] != 0) << c;
-    for (; dirty; dirty &= dirty - 1) {
-        const int c = __builtin_ctz(dirty);
-        /* (one reduction, slipping in bit 0 and stuck in bit 1: as a SIMD loop; GCC left two
-         * reductions scalar) */
-        int sh = 0;
+    for (int w = 0; w < nch; w += 64) {
+        const int nwc = nch - w < 64 ? nch - w : 64;
+        uint64_t dirty = 0;
+        for (int c = 0; c < nwc; c++)
+            dirty |= (uint64_t)(G->cdirty[w + c] != 0) << c;
+        for (; dirty; dirty &= dirty - 1) {
+            const int c = w + __builtin_ctzll(dirty);
+            /* (one reduction, slipping in bit 0 and stuck in bit 1: as a SIMD loop; GCC left two
+             * reductions scalar) */
+            int sh = 0;
 #pragma omp simd reduction(| : sh)
-        for (int j = 0; j < VCH; j++) {
-            int i = c * VCH + j;
-            sh |= (G->live[i] & !G->stuck[i]) | (G->live[i] & G->stuck[i]) << 1;
+            for (int j = 0; j < VCH; j++) {
+                int i = c * VCH + j;
+                sh |= (G->live[i] & !G->stuck[i]) | (G->live[i] & G->stuck[i]) << 1;
+            }
+            G->cslip[c] = sh & 1;
+            G->cheld[c] = sh >> 1;
+            G->cdirty[c] = 0;
         }
-        G->cslip[c] = sh & 1;
-        G->cheld[c] = sh >> 1;
-        G->cdirty[c] = 0;
     }
     for (int c = 0; c < nch; c++) {
         /* (branch-free: which chunks slip changes from step to step) */
@@ -168,45 +176,50 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
     const double h3 = h * ONE_THIRD;
     const float hf = (float)h, h3f = hf * (float)ONE_THIRD;
     /* The Hermite step in stages, each a loop over the slipping chunks (kernel.c, before
-     * slip_chunk: why). The predictor and 1/L at its x: */
-    for (int q = 0; q < nact; q++) {
-        if (f32)
-            predict_chunk_f(G, act[q] * VCH, hf, agf0, agf1);
-        else
-            predict_chunk(G, act[q] * VCH, h, ag0, ag1);
-    }
-    KPROF_MARK(PREDICT, nact);
-    /* the forces there, and the corrector */
-    for (int q = 0; q < nact; q++) {
-        if (f32)
-            force_chunk_f(G, act[q] * VCH, 1, agf1);
-        else if (G->uconst)
-            force_chunk(G, act[q] * VCH, 1, ag1);
-        else
-            force_chunk(G, act[q] * VCH, 0, ag1);
-    }
-    for (int q = 0; q < nact; q++) {
-        if (f32)
-            solve_chunk_f(G, act[q] * VCH, hf);
-        else
-            solve_chunk(G, act[q] * VCH, h);
-    }
-    KPROF_MARK(STEP, nact);
-    /* the event tests and the commit; then the chunks with a lane across x = 0 on a kinked law
-     * (kink_commit: only that chunk's lanes, which the other chunks' tests do not touch; a call
-     * outside the loop, whose values then stay in registers) */
+     * slip_chunk: why), VEC_QB chunks at a time: the stages of a block pass their values
+     * through arrays, which stay in L1 for the block (a whole group's do not: it is larger
+     * than L1, so that the batch below gets many lanes a call). The predictor and 1/L at x: */
     int kk[VNCH], nkk = 0;
-    for (int q = 0; q < nact; q++) {
-        const int c = act[q], i0 = c * VCH;
-        int r = f32 ? slip_chunk_f(G, i0, 1, h3f, agf0, agf1, VEC_PK32)
-                    : (G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1, 1)
-                                 : slip_chunk(G, i0, 0, h3, ag0, ag1, 1));
-        G->cfb[c] = r & 3;
-        /* (a flag per chunk: a list's end, nkk += r >> 2, made each chunk's store wait on the
-         * last chunk's tests, a chain through the loop) */
-        kk[q] = r >> 2;
+    for (int qb = 0; qb < nact; qb += VEC_QB) {
+        const int qe = qb + VEC_QB < nact ? qb + VEC_QB : nact;
+        for (int q = qb; q < qe; q++) {
+            if (f32)
+                predict_chunk_f(G, act[q] * VCH, hf, agf0, agf1);
+            else
+                predict_chunk(G, act[q] * VCH, h, ag0, ag1);
+        }
+        KPROF_MARK(PREDICT, qe - qb);
+        /* the forces there, and the corrector */
+        for (int q = qb; q < qe; q++) {
+            if (f32)
+                force_chunk_f(G, act[q] * VCH, 1, agf1);
+            else if (G->uconst)
+                force_chunk(G, act[q] * VCH, 1, ag1);
+            else
+                force_chunk(G, act[q] * VCH, 0, ag1);
+        }
+        for (int q = qb; q < qe; q++) {
+            if (f32)
+                solve_chunk_f(G, act[q] * VCH, hf);
+            else
+                solve_chunk(G, act[q] * VCH, h);
+        }
+        KPROF_MARK(STEP, qe - qb);
+        /* the event tests and the commit; then the chunks with a lane across x = 0 on a kinked law
+         * (kink_commit: only that chunk's lanes, which the other chunks' tests do not touch; a call
+         * outside the loop, whose values then stay in registers) */
+        for (int q = qb; q < qe; q++) {
+            const int c = act[q], i0 = c * VCH;
+            int r = f32 ? slip_chunk_f(G, i0, 1, h3f, agf0, agf1, VEC_PK32)
+                        : (G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1, 1)
+                                     : slip_chunk(G, i0, 0, h3, ag0, ag1, 1));
+            G->cfb[c] = r & 3;
+            /* (a flag per chunk: a list's end, nkk += r >> 2, made each chunk's store wait on the
+             * last chunk's tests, a chain through the loop) */
+            kk[q] = r >> 2;
+        }
+        KPROF_MARK(SLIP, qe - qb);
     }
-    KPROF_MARK(SLIP, nact);
     for (int q = 0; q < nact; q++)
         if (kk[q]) {
             kink_commit(G, act[q] * VCH, h, ag0, ag1, f32);

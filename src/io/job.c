@@ -10,6 +10,7 @@
 
 #include "ini_impl.h"
 #include "isosweep/recsrc.h"
+#include "isosweep/sweep.h"
 #include "isosweep/units.h"
 #include "job_impl.h"
 
@@ -520,7 +521,7 @@ static int do_output(isw_ini *p, isw_job *job)
     uint64_t u;
     job->keep_peaks = 0;
     job->checkpoint_interval_s = 30.0;
-    job->cases_per_item = 8;
+    job->cases_per_item = ISW_CASES_PER_ITEM_DEFAULT;
     if ((k = isw_ini_get(s, "peaks"))) {
         if ((v = isw_ini_word(p, s, k, bools)) < 0) return 0;
         job->keep_peaks = v & 1;

@@ -21,11 +21,24 @@ isw_status isw_worker_task(const isw_task *t, double *vals, void *user, isw_err 
     const size_t last_block0 = (sw->nblocks - 1) * sw->def.nrecords;
     isw_status st = ISW_OK;
     isw_err first = {ISW_OK, ""};
+    /* A kernel group's inputs and results per thread: on the heap (too large for an OpenMP
+     * thread's stack). */
+    const size_t nth = (size_t)omp_get_max_threads();
+    isw_iso *all_sets = isw_alloc(nth * b * sizeof *all_sets);
+    double *all_scales = isw_alloc(nth * b * sizeof *all_scales);
+    isw_result *all_res = isw_alloc(nth * b * sizeof *all_res);
+    if (!all_sets || !all_scales || !all_res) {
+        isw_free(all_sets);
+        isw_free(all_scales);
+        isw_free(all_res);
+        return isw_err_set(err, ISW_ERR_NOMEM, "worker: out of memory");
+    }
 #pragma omp parallel
     {
-        isw_iso sets[ISW_WORKER_MAX_BATCH];
-        double scales[ISW_WORKER_MAX_BATCH];
-        isw_result res[ISW_WORKER_MAX_BATCH];
+        const size_t me = (size_t)omp_get_thread_num() * b;
+        isw_iso *sets = all_sets + me;
+        double *scales = all_scales + me;
+        isw_result *res = all_res + me;
         for (size_t i = 0; i < t->nitems; i++) {
             size_t item = t->item0 + i;
             /* Items before the last block all have `full` values: offsets without a scan. */
@@ -52,6 +65,9 @@ isw_status isw_worker_task(const isw_task *t, double *vals, void *user, isw_err 
             }
         }
     }
+    isw_free(all_sets);
+    isw_free(all_scales);
+    isw_free(all_res);
     if (st != ISW_OK) return isw_err_set(err, st, "%s", first.msg);
     return ISW_OK;
 }
@@ -85,6 +101,12 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
     for (size_t it = 0; it < sw->nitems; it++)
         for (size_t a = 0; a < isw_sweep_item_analyses(sw, it); a++)
             isw_sweep_analysis(sw, it, a, &all_sets[it * slot + a], &all_scales[it * slot + a]);
+    isw_result *all_res = isw_alloc((size_t)out->threads * b * sizeof *all_res);
+    if (!all_res) {
+        isw_free(all_sets);
+        isw_free(all_scales);
+        return isw_err_set(err, ISW_ERR_NOMEM, "bench: out of memory");
+    }
     isw_status st = ISW_OK;
     double best_k = 0, best_e = 0;
     for (int pass = 0; pass < 5; pass++) { /* interleaved, best of each: the machine is shared */
@@ -93,7 +115,7 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
         do {
 #pragma omp parallel
             {
-                isw_result res[ISW_WORKER_MAX_BATCH];
+                isw_result *res = all_res + (size_t)omp_get_thread_num() * b;
 #pragma omp for schedule(dynamic)
                 for (long k = 0; k < nbt; k++) {
                     size_t item = (size_t)k / per_item;
@@ -134,6 +156,7 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
     }
     isw_free(all_sets);
     isw_free(all_scales);
+    isw_free(all_res);
     out->kernel_aps = best_k;
     out->engine_aps = best_e;
     out->overhead = best_k > 0 ? 1.0 - best_e / best_k : 0.0;
