@@ -6,7 +6,7 @@
  * that every lane keeps slipping and every step commits).
  *
  * It prints the time per chunk of 16 lanes for three arrangements of the same work:
- *   staged    each part a loop over all chunks, as vstep runs it;
+ *   staged    each part a loop over VEC_QB chunks at a time, as VEC_BODY runs it;
  *   per-chunk the parts one after the other for each chunk, in one loop over the chunks (the
  *             predictor done twice);
  *   chained   one chunk, staged, so that every step waits on the last one's commit.
@@ -50,14 +50,17 @@ static stamp now(void)
         vgroup *G, int c0, int c1, const double *ag0, const double *ag1)                           \
     {                                                                                              \
         int r = 0;                                                                                 \
-        for (int c = c0; c < c1; c++)                                                              \
-            predict_chunk(G, c *VCH, KS_H, ag0, ag1);                                              \
-        for (int c = c0; c < c1; c++)                                                              \
-            force_chunk(G, c *VCH, 1, ag1);                                                        \
-        for (int c = c0; c < c1; c++)                                                              \
-            solve_chunk(G, c *VCH, KS_H);                                                          \
-        for (int c = c0; c < c1; c++)                                                              \
-            r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1, 0);                         \
+        for (int cb = c0; cb < c1; cb += VEC_QB) {                                                 \
+            const int ce = cb + VEC_QB < c1 ? cb + VEC_QB : c1;                                    \
+            for (int c = cb; c < ce; c++)                                                          \
+                predict_chunk(G, c *VCH, (c - cb) * VCH, KS_H, ag0, ag1);                          \
+            for (int c = cb; c < ce; c++)                                                          \
+                force_chunk(G, c *VCH, (c - cb) * VCH, 1, ag1);                                    \
+            for (int c = cb; c < ce; c++)                                                          \
+                solve_chunk(G, c *VCH, (c - cb) * VCH, KS_H);                                      \
+            for (int c = cb; c < ce; c++)                                                          \
+                r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1, 0);                     \
+        }                                                                                          \
         return r;                                                                                  \
     }                                                                                              \
     ATTR __attribute__((noinline)) static int perchunk_##SUFFIX(                                   \
@@ -65,9 +68,9 @@ static stamp now(void)
     {                                                                                              \
         int r = 0;                                                                                 \
         for (int c = c0; c < c1; c++) {                                                            \
-            predict_chunk(G, c *VCH, KS_H, ag0, ag1);                                              \
-            force_chunk(G, c *VCH, 1, ag1);                                                        \
-            solve_chunk(G, c *VCH, KS_H);                                                          \
+            predict_chunk(G, c *VCH, 0, KS_H, ag0, ag1);                                           \
+            force_chunk(G, c *VCH, 0, 1, ag1);                                                     \
+            solve_chunk(G, c *VCH, 0, KS_H);                                                       \
             r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1, 0);                         \
         }                                                                                          \
         return r;                                                                                  \

@@ -903,6 +903,11 @@ _Static_assert(2 * VCH <= 32, "a chunk's fb mask exceeds 32 bits");
  * arrays; at such multiples (VW 1024 floats, or 512 doubles) all of them fall in one L1 set,
  * at 2 KiB in two, more lines than the set holds. */
 #define VWP (VW + 16)
+/* Chunks per block of the SIMD step's stages (kernel_vec.inc), and the block's lanes */
+#ifndef VEC_QB
+#define VEC_QB 8
+#endif
+#define VQB (VEC_QB * VCH)
 
 /* The batched fallback (kernel_vec.inc): one step's fallback lanes of a group, gathered so that
  * SIMD loops run step_event's logic for all of them at once, with the same expressions in the
@@ -987,9 +992,9 @@ typedef struct vgroup {
      * clamps), for its fallback; fallbacks per chunk */
     double px1[VWP], pv1[VWP], pa1[VWP], pjr1[VWP];
     int pncl[VWP];
-    /* the SIMD step's stages (slip_chunk): the predicted x and v, 1/L at that x, x'' and the
-     * stiffness over m there */
-    double xp[VWP], vp[VWP], il[VWP], ap[VWP], dm[VWP];
+    /* the SIMD step's stages (kernel_stages.inc) for a block of VEC_QB chunks: the predicted x
+     * and v, 1/L at that x, x'' and the stiffness over m there */
+    double xp[VQB], vp[VQB], il[VQB], ap[VQB], dm[VQB];
     /* ISW_METHOD_EVENT32 (kernel_vec.inc's VEC_NAME32): the constant law's common step in
      * float, on float copies of the parameters and of the state. A slipping lane's x, v, x'',
      * jerk and running peaks are the float ones (the *_f arrays): its double ones
@@ -998,8 +1003,8 @@ typedef struct vgroup {
     float x_f[VWP], v_f[VWP], acc_f[VWP], jerk_f[VWP], s_f[VWP], pa_f[VWP], pd_f[VWP];
     float k_f[VWP], c_f[VWP], h1_f[VWP], h1sq_f[VWP], kh0_f[VWP], kh0h1_f[VWP], kh0h1sq_f[VWP],
         mg_f[VWP], f0_f[VWP], f1_f[VWP], inv_m_f[VWP];
-    float xp_f[VWP], vp_f[VWP], il_f[VWP], ap_f[VWP], dm_f[VWP], px1_f[VWP], pv1_f[VWP], pa1_f[VWP],
-        pjr1_f[VWP];
+    float xp_f[VQB], vp_f[VQB], il_f[VQB], ap_f[VQB], dm_f[VQB];
+    float px1_f[VWP], pv1_f[VWP], pa1_f[VWP], pjr1_f[VWP];
     /* per chunk: fallback lanes this step; lanes slipping, stuck; to be scanned again */
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
     double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */

@@ -47,19 +47,22 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
 #pragma omp simd
     for (int j = 0; j < nf; j++) {
         int i = gi[j], sl = !GG(stuck)[i];
+        const lane *L = &G->L[i];
         float pa = GG(pa_f)[i], pad = (float)GG(pa)[i], pd = GG(pd_f)[i], pdd = (float)GG(pd)[i];
-        B->k[j] = GG(k_f)[i];
-        B->c[j] = GG(c_f)[i];
-        B->h1[j] = GG(h1_f)[i];
-        B->h1sq[j] = GG(h1sq_f)[i];
-        B->kh0[j] = GG(kh0_f)[i];
-        B->kh0h1[j] = GG(kh0h1_f)[i];
-        B->kh0h1sq[j] = GG(kh0h1sq_f)[i];
-        B->mg[j] = GG(mg_f)[i];
-        B->f0[j] = GG(f0_f)[i];
-        B->f1[j] = GG(f1_f)[i];
-        B->inv_m[j] = GG(inv_m_f)[i];
-        B->m[j] = (float)GG(m)[i];
+        /* (the parameters' float copies, k_f... as vgroup_set made them, from the lane
+         * struct, where they share three cache lines, not from twelve arrays) */
+        B->k[j] = (float)L->k;
+        B->c[j] = (float)L->c;
+        B->h1[j] = (float)L->h1;
+        B->h1sq[j] = (float)L->h1sq;
+        B->kh0[j] = (float)L->kh0;
+        B->kh0h1[j] = (float)L->kh0h1;
+        B->kh0h1sq[j] = (float)L->kh0h1sq;
+        B->mg[j] = (float)L->mg;
+        B->f0[j] = (float)L->f0;
+        B->f1[j] = (float)L->f1;
+        B->inv_m[j] = (float)L->inv_m;
+        B->m[j] = (float)L->m;
         B->t0[j] = 0.0f;
         B->ag0[j] = agf0[i];
         B->ag1[j] = agf1[i];
@@ -105,19 +108,20 @@ __attribute__((noinline)) VEC_FN BATCH_NAME(vgroup *G, const int *gi, int nf, do
     for (int j = 0; j < nf; j++) {
         int i = gi[j];
         const lane *L = &G->L[i];
-        B->k[j] = G->k[i];
-        B->c[j] = G->c[i];
-        B->h1[j] = G->h1[i];
-        B->h1sq[j] = G->h1sq[i];
-        B->kh0[j] = G->kh0[i];
-        B->kh0h1[j] = G->kh0h1[i];
-        B->kh0h1sq[j] = G->kh0h1sq[i];
-        B->mg[j] = G->mg[i];
-        B->f0[j] = G->f0[i];
-        B->f1[j] = G->f1[i];
-        B->inv_m[j] = G->inv_m[i];
-        B->m[j] = G->m[i];
-        B->law[j] = G->law[i];
+        /* (the parameters from the lane struct, as in the float gather) */
+        B->k[j] = L->k;
+        B->c[j] = L->c;
+        B->h1[j] = L->h1;
+        B->h1sq[j] = L->h1sq;
+        B->kh0[j] = L->kh0;
+        B->kh0h1[j] = L->kh0h1;
+        B->kh0h1sq[j] = L->kh0h1sq;
+        B->mg[j] = L->mg;
+        B->f0[j] = L->f0;
+        B->f1[j] = L->f1;
+        B->inv_m[j] = L->inv_m;
+        B->m[j] = L->m;
+        B->law[j] = L->law;
         B->t0[j] = G->tnow;
         B->ag0[j] = ag0[i];
         B->ag1[j] = ag1[i];

@@ -5,46 +5,49 @@
  * RA(field) field_f, ISW_METHOD_EVENT32's on its float arrays (called with uconst 1: its float
  * step runs on constant-law groups only). RFABS is fabs of R. */
 
-static inline __attribute__((always_inline)) void RN(predict_chunk)(vgroup *G, int i0, R h,
+static inline __attribute__((always_inline)) void RN(predict_chunk)(vgroup *G, int i0, int b0, R h,
                                                                     const R *ag0, const R *ag1)
 {
 #pragma omp simd
-    for (int i = i0; i < i0 + VCH; i++) {
+    for (int j = 0; j < VCH; j++) {
+        int i = i0 + j, b = b0 + j;
         R xp, vp;
         RN(herm_predict)
         (G->RA(x)[i], G->RA(v)[i], G->RA(acc)[i], G->RA(jerk)[i], ag0[i], ag1[i], h, &xp, &vp);
-        G->RA(xp)[i] = xp;
-        G->RA(vp)[i] = vp;
-        G->RA(il)[i] = RN(inv_length)(G->RA(h1sq)[i], xp);
+        G->RA(xp)[b] = xp;
+        G->RA(vp)[b] = vp;
+        G->RA(il)[b] = RN(inv_length)(G->RA(h1sq)[i], xp);
     }
 }
 
-static inline __attribute__((always_inline)) void RN(force_chunk)(vgroup *G, int i0, int uconst,
-                                                                  const R *ag1)
+static inline __attribute__((always_inline)) void RN(force_chunk)(vgroup *G, int i0, int b0,
+                                                                  int uconst, const R *ag1)
 {
 #pragma omp simd
-    for (int i = i0; i < i0 + VCH; i++) {
+    for (int j = 0; j < VCH; j++) {
+        int i = i0 + j, b = b0 + j;
         int ncl = 0, var = uconst ? ISW_LAW_CONST : G->law[i];
         R ap, dm;
         RN(herm_forces)
         (G->RA(k)[i], G->RA(h1)[i], G->RA(h1sq)[i], G->RA(kh0)[i], G->RA(kh0h1)[i],
          G->RA(kh0h1sq)[i], G->RA(mg)[i], G->RA(f0)[i], G->RA(f1)[i], var, G->RA(c)[i],
-         G->RA(inv_m)[i], ag1[i], G->RA(s)[i], G->RA(xp)[i], G->RA(vp)[i], G->RA(il)[i], &ap, &dm,
+         G->RA(inv_m)[i], ag1[i], G->RA(s)[i], G->RA(xp)[b], G->RA(vp)[b], G->RA(il)[b], &ap, &dm,
          &ncl);
-        G->RA(ap)[i] = ap;
-        G->RA(dm)[i] = dm;
+        G->RA(ap)[b] = ap;
+        G->RA(dm)[b] = dm;
         G->pncl[i] = ncl;
     }
 }
 
-static inline __attribute__((always_inline)) void RN(solve_chunk)(vgroup *G, int i0, R h)
+static inline __attribute__((always_inline)) void RN(solve_chunk)(vgroup *G, int i0, int b0, R h)
 {
 #pragma omp simd
-    for (int i = i0; i < i0 + VCH; i++) {
+    for (int j = 0; j < VCH; j++) {
+        int i = i0 + j, b = b0 + j;
         R x1, v1, a1, jr1;
         RN(herm_solve)
         (G->RA(c)[i], G->RA(inv_m)[i], G->RA(x)[i], G->RA(v)[i], G->RA(acc)[i], G->RA(jerk)[i], h,
-         G->RA(vp)[i], G->RA(ap)[i], G->RA(dm)[i], &x1, &v1, &a1, &jr1);
+         G->RA(vp)[b], G->RA(ap)[b], G->RA(dm)[b], &x1, &v1, &a1, &jr1);
         G->RA(px1)[i] = x1;
         G->RA(pv1)[i] = v1;
         G->RA(pa1)[i] = a1;

@@ -49,11 +49,6 @@
  * same work is shared by a vector of lanes. With 256-lane groups a step has about six fallback
  * lanes, enough to fill the batch's vectors. */
 
-/* Chunks per block of the common step (VEC_BODY) */
-#ifndef VEC_QB
-#define VEC_QB 8
-#endif
-
 #ifdef VEC_TARGET_ATTR
 #define VEC_FN VEC_TARGET_ATTR static void
 #else
@@ -176,33 +171,34 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
     const double h3 = h * ONE_THIRD;
     const float hf = (float)h, h3f = hf * (float)ONE_THIRD;
     /* The Hermite step in stages, each a loop over the slipping chunks (kernel.c, before
-     * slip_chunk: why), VEC_QB chunks at a time: the stages of a block pass their values
-     * through arrays, which stay in L1 for the block (a whole group's do not: it is larger
-     * than L1, so that the batch below gets many lanes a call). The predictor and 1/L at x: */
+     * slip_chunk: why), VEC_QB chunks at a time: the block's lanes stay in L1 from stage to
+     * stage (a whole group's do not: it is larger than L1, so that the batch below gets many
+     * lanes a call), and the stages pass their values through the block's scratch (xp...dm,
+     * lane b0 + j of the block's chunk at b0). The predictor and 1/L at x: */
     int kk[VNCH], nkk = 0;
     for (int qb = 0; qb < nact; qb += VEC_QB) {
         const int qe = qb + VEC_QB < nact ? qb + VEC_QB : nact;
         for (int q = qb; q < qe; q++) {
             if (f32)
-                predict_chunk_f(G, act[q] * VCH, hf, agf0, agf1);
+                predict_chunk_f(G, act[q] * VCH, (q - qb) * VCH, hf, agf0, agf1);
             else
-                predict_chunk(G, act[q] * VCH, h, ag0, ag1);
+                predict_chunk(G, act[q] * VCH, (q - qb) * VCH, h, ag0, ag1);
         }
         KPROF_MARK(PREDICT, qe - qb);
         /* the forces there, and the corrector */
         for (int q = qb; q < qe; q++) {
             if (f32)
-                force_chunk_f(G, act[q] * VCH, 1, agf1);
+                force_chunk_f(G, act[q] * VCH, (q - qb) * VCH, 1, agf1);
             else if (G->uconst)
-                force_chunk(G, act[q] * VCH, 1, ag1);
+                force_chunk(G, act[q] * VCH, (q - qb) * VCH, 1, ag1);
             else
-                force_chunk(G, act[q] * VCH, 0, ag1);
+                force_chunk(G, act[q] * VCH, (q - qb) * VCH, 0, ag1);
         }
         for (int q = qb; q < qe; q++) {
             if (f32)
-                solve_chunk_f(G, act[q] * VCH, hf);
+                solve_chunk_f(G, act[q] * VCH, (q - qb) * VCH, hf);
             else
-                solve_chunk(G, act[q] * VCH, h);
+                solve_chunk(G, act[q] * VCH, (q - qb) * VCH, h);
         }
         KPROF_MARK(STEP, qe - qb);
         /* the event tests and the commit; then the chunks with a lane across x = 0 on a kinked law
