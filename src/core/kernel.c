@@ -90,7 +90,8 @@ static inline unsigned long long kprof_ns(void)
     X(BATCH, "batch's passes", "lanes in batches")                                                 \
     X(NEWTON, "batch's Newton", "iterations")                                                      \
     X(BSCATTER, "batch's scatter", "lanes in batches")                                             \
-    X(SCALAR, "scalar fallback", "lanes")
+    X(SCALAR, "scalar fallback", "lanes")                                                          \
+    X(SCALE, "a_g of the lanes", "group-steps")
 enum {
 #define X_(id, name, unit) KP_##id,
     KPROF_PARTS(X_)
@@ -909,6 +910,17 @@ _Static_assert(2 * VCH <= 32, "a chunk's fb mask exceeds 32 bits");
 #endif
 #define VQB (VEC_QB * VCH)
 
+/* Bit c of the result is whether f[c] != 0, for the first min(n, 64) chunks' flags f: VEC_BODY
+ * walks chunks 64 at a time from such masks, so that only a walk's end is a branch that can be
+ * mispredicted, not each chunk's test. */
+static inline uint64_t chunk_bits(const int *f, int n)
+{
+    uint64_t m = 0;
+    for (int c = 0; c < (n < 64 ? n : 64); c++)
+        m |= (uint64_t)(f[c] != 0) << c;
+    return m;
+}
+
 /* The batched fallback (kernel_vec.inc): one step's fallback lanes of a group, gathered so that
  * SIMD loops run step_event's logic for all of them at once, with the same expressions in the
  * same order per lane (so the same bits as the scalar step_event). Scratch of one segment
@@ -1632,13 +1644,16 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
         }
         double t1 = (double)(k + 1) * dt_s;
         G->tnow = tprev;
-        if (f32) {
+        KPROF_START();
+        if (f32)
             P->scale32(G, acc[k + 1], e1, ef1);
-            P->step32(G, t1, t1 - tprev, e0, e1, ef0, ef1);
-        } else {
+        else
             P->scale(G, acc[k + 1], e1);
+        KPROF_MARK(SCALE, 1);
+        if (f32)
+            P->step32(G, t1, t1 - tprev, e0, e1, ef0, ef1);
+        else
             P->step(G, t1, t1 - tprev, e0, e1);
-        }
         tprev = t1;
         double *e = e0;
         e0 = e1;

@@ -141,11 +141,7 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
      * step to step: they are taken from a bit mask, so that only the loop's end is a branch
      * that can be mispredicted, not each chunk's test. */
     for (int w = 0; w < nch; w += 64) {
-        const int nwc = nch - w < 64 ? nch - w : 64;
-        uint64_t dirty = 0;
-        for (int c = 0; c < nwc; c++)
-            dirty |= (uint64_t)(G->cdirty[w + c] != 0) << c;
-        for (; dirty; dirty &= dirty - 1) {
+        for (uint64_t dirty = chunk_bits(G->cdirty + w, nch - w); dirty; dirty &= dirty - 1) {
             const int c = w + __builtin_ctzll(dirty);
             /* (one reduction, slipping in bit 0 and stuck in bit 1: as a SIMD loop; GCC left two
              * reductions scalar) */
@@ -276,23 +272,27 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
     /* The fallback lanes; their flags are cleared (fb and cfb are 0 at a step's start) and
      * their chunks marked for a scan. */
     int nf = 0, npk = 0;
-    for (int c = 0; c < nch; c++) {
-        if (!G->cfb[c]) continue;
-        /* the chunk's fb (0, 1 or 2) as two bits a lane, lane j's at 2 j (a SIMD loop), then
-         * its lanes in order: fb 1 into the batch's list, fb 2 into peak_lanes' */
-        const int i0 = c * VCH;
-        unsigned m = 0;
+    /* (the chunks with a fallback lane from a bit mask, 64 chunks a word: a test per chunk was
+     * a branch mispredicted at about every fallback chunk) */
+    for (int w = 0; w < nch; w += 64) {
+        for (uint64_t fbm = chunk_bits(G->cfb + w, nch - w); fbm; fbm &= fbm - 1) {
+            const int c = w + __builtin_ctzll(fbm);
+            /* the chunk's fb (0, 1 or 2) as two bits a lane, lane j's at 2 j (a SIMD loop), then
+             * its lanes in order: fb 1 into the batch's list, fb 2 into peak_lanes' */
+            const int i0 = c * VCH;
+            unsigned m = 0;
 #pragma omp simd reduction(| : m)
-        for (int j = 0; j < VCH; j++) {
-            m |= (unsigned)G->fb[i0 + j] << 2 * j;
-            G->fb[i0 + j] = 0;
+            for (int j = 0; j < VCH; j++) {
+                m |= (unsigned)G->fb[i0 + j] << 2 * j;
+                G->fb[i0 + j] = 0;
+            }
+            for (unsigned b = m & 0x55555555u; b; b &= b - 1)
+                G->B.gi[nf++] = i0 + __builtin_ctz(b) / 2;
+            for (unsigned b = m & 0xaaaaaaaau; b; b &= b - 1)
+                bl[npk++] = i0 + __builtin_ctz(b) / 2;
+            G->cfb[c] = 0;
+            G->cdirty[c] = 1;
         }
-        for (unsigned b = m & 0x55555555u; b; b &= b - 1)
-            G->B.gi[nf++] = i0 + __builtin_ctz(b) / 2;
-        for (unsigned b = m & 0xaaaaaaaau; b; b &= b - 1)
-            bl[npk++] = i0 + __builtin_ctz(b) / 2;
-        G->cfb[c] = 0;
-        G->cdirty[c] = 1;
     }
     KPROF_MARK(FBLIST, nf + npk);
     /* With f32 the peak-only lanes are the float batch's (peak_lanes_f: its bits) only where
