@@ -93,20 +93,16 @@ isw_status isw_bench_engine(const isw_sweep *sw, double min_s, isw_bench_engine_
     size_t slot = per_item * b; /* analyses per item, padded */
     isw_iso *all_sets = isw_alloc(sw->nitems * slot * sizeof *all_sets);
     double *all_scales = isw_alloc(sw->nitems * slot * sizeof *all_scales);
-    if (!all_sets || !all_scales) {
+    isw_result *all_res = isw_alloc((size_t)out->threads * b * sizeof *all_res); /* a thread's */
+    if (!all_sets || !all_scales || !all_res) {
         isw_free(all_sets);
         isw_free(all_scales);
+        isw_free(all_res);
         return isw_err_set(err, ISW_ERR_NOMEM, "bench: out of memory");
     }
     for (size_t it = 0; it < sw->nitems; it++)
         for (size_t a = 0; a < isw_sweep_item_analyses(sw, it); a++)
             isw_sweep_analysis(sw, it, a, &all_sets[it * slot + a], &all_scales[it * slot + a]);
-    isw_result *all_res = isw_alloc((size_t)out->threads * b * sizeof *all_res);
-    if (!all_res) {
-        isw_free(all_sets);
-        isw_free(all_scales);
-        return isw_err_set(err, ISW_ERR_NOMEM, "bench: out of memory");
-    }
     isw_status st = ISW_OK;
     double best_k = 0, best_e = 0;
     for (int pass = 0; pass < 5; pass++) { /* interleaved, best of each: the machine is shared */
