@@ -88,7 +88,7 @@ typedef int (*step_fn)(vgroup *, int, int, const double *, const double *);
 static void reset_state(vgroup *G)
 {
     for (int i = 0; i < G->nw; i++) {
-        G->x[i] = 0.01 + 0.001 * i;
+        G->x[i] = 0.01 + 0.001 * (i % 256); /* (0.01-0.27 m: on the common path) */
         G->v[i] = 0.3;
         G->acc[i] = -0.1;
         G->jerk[i] = 0.01;

@@ -926,9 +926,9 @@ static inline uint64_t chunk_bits(const int *f, int n)
  * same order per lane (so the same bits as the scalar step_event). Scratch of one segment
  * (one pass of step_event's loop) follows the lane state. The batch takes the fallback lanes
  * BATCH_W at a time, so that the part of its arrays in use is compact: with arrays of a
- * group's VW lanes, the few lanes of a typical batch (about ten) touch one cache line of
- * each of the ~100 arrays, lines 1 or 2 KiB apart that the step's other loops have evicted
- * from L1; at BATCH_W they are one block. */
+ * group's VW lanes, the lanes of a typical batch (about thirty in groups of 1600) would touch
+ * one cache line of each of the ~100 arrays, lines KiBs apart that the step's other loops
+ * have evicted from L1; at BATCH_W they are one block. */
 #ifndef BATCH_W
 #define BATCH_W 64 /* lanes of a batch: whole chunks (VCH) */
 #endif

@@ -46,8 +46,10 @@
  *
  * Why a batch. A fallback lane in scalar code costs 300-1000 cycles of latency-bound,
  * branchy work (root search, a step after a reversal or a breakaway); in VEC_BATCH the
- * same work is shared by a vector of lanes. With 256-lane groups a step has about six fallback
- * lanes, enough to fill the batch's vectors. */
+ * same work is shared by a vector of lanes. Its cost is mostly per vector and pass, not per
+ * lane: a call with one lane costs about as much as one with ten. So groups are large (a work
+ * item, 1600 lanes in the paper's jobs): a step then has about thirty fallback lanes, two full
+ * float vectors. */
 
 #ifdef VEC_TARGET_ATTR
 #define VEC_FN VEC_TARGET_ATTR static void
