@@ -30,7 +30,7 @@
  * any method. It is part of a sweep's hash (isw_sweep_hash), so a resume never mixes the
  * journal of one revision with results of another, and the ranks of one run must agree on it.
  * What each revision changed is in docs/performance-history.md. */
-#define ISW_KERNEL_REVISION 4
+#define ISW_KERNEL_REVISION 5
 
 typedef enum isw_method {
     /* Converged (default): a fourth-order two-point Hermite step (predictor-corrector from
