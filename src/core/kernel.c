@@ -1816,6 +1816,19 @@ static int rigid_result(const isw_iso *p, double scale, double amax, double t_en
     return 1;
 }
 
+/* Clear the upper halves of the vector registers after a SIMD path, before the caller's
+ * baseline-ISA code runs again: left in use, they made the SSE code after them in the same
+ * thread (the scalar path, the generic SSE2 path, the caller's own) about 1.7x slower on the
+ * development machine (AMD Zen 5; docs/performance-history.md). */
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx"))) static void clear_upper_state(void)
+{
+    __builtin_ia32_vzeroupper();
+}
+#else
+static void clear_upper_state(void) {}
+#endif
+
 isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double *scale_mps2,
                           size_t n, const double *acc, size_t npts, double dt_s, isw_result *out,
                           isw_err *err)
@@ -1879,6 +1892,7 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     free(T.lo);
     free(G);
     kprof_flush();
+    if (lanes) clear_upper_state();
     return ISW_OK;
 }
 
