@@ -21,9 +21,9 @@
  * is mostly per call, so the more lanes a group has, the cheaper each event. The group's
  * common step runs in blocks of chunks that stay in L1 (kernel_vec.inc), so a group may be
  * far larger than L1. A sweep's group is its work item (cases_per_item x levels analyses, up
- * to this many; docs/performance.md has the measurements behind the size). Callers may pass
- * any batch size; this only says how the kernel groups them, and a batch of ISW_LANES is one
- * group. */
+ * to this many; docs/performance-history.md has the measurements behind the size). Callers
+ * may pass any batch size; this only says how the kernel groups them, and a batch of ISW_LANES
+ * is one group. */
 #define ISW_LANES 2048
 
 /* The revision of the kernel's results: raised by every change that alters a result bit of

@@ -199,9 +199,9 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
                 solve_chunk(G, act[q] * VCH, (q - qb) * VCH, h);
         }
         KPROF_MARK(STEP, qe - qb);
-        /* the event tests and the commit; then the chunks with a lane across x = 0 on a kinked law
-         * (kink_commit: only that chunk's lanes, which the other chunks' tests do not touch; a call
-         * outside the loop, whose values then stay in registers) */
+        /* the event tests and the commit; after all blocks, the chunks with a lane across x = 0
+         * on a kinked law (kink_commit: only that chunk's lanes, which the other chunks' tests do
+         * not touch; a call outside the loop, whose values then stay in registers) */
         for (int q = qb; q < qe; q++) {
             const int c = act[q], i0 = c * VCH;
             int r = f32 ? slip_chunk_f(G, i0, 1, h3f, agf0, agf1, VEC_PK32)
