@@ -45,7 +45,7 @@ static stamp now(void)
 
 /* The step's parts on chunks c0..c1 of the group, each part a loop over all of them (staged),
  * or all parts for one chunk before the next (per-chunk). Compiled once per instruction set. */
-#define KS_STEP_FNS(SUFFIX, ATTR)                                                                  \
+#define KS_STEP_FNS(SUFFIX, ATTR, FLAGS)                                                           \
     ATTR __attribute__((noinline)) static int staged_##SUFFIX(                                     \
         vgroup *G, int c0, int c1, const double *ag0, const double *ag1)                           \
     {                                                                                              \
@@ -58,8 +58,10 @@ static stamp now(void)
                 force_chunk(G, c *VCH, (c - cb) * VCH, 1, ag1);                                    \
             for (int c = cb; c < ce; c++)                                                          \
                 solve_chunk(G, c *VCH, (c - cb) * VCH, KS_H);                                      \
-            for (int c = cb; c < ce; c++)                                                          \
-                r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1, 0);                     \
+            for (int c = cb; c < ce; c++) {                                                        \
+                slip_chunk(G, c *VCH, 1, KS_H *ONE_THIRD, ag0, ag1, 0);                            \
+                r |= FLAGS(G->fb + c * VCH);                                                       \
+            }                                                                                      \
         }                                                                                          \
         return r;                                                                                  \
     }                                                                                              \
@@ -71,15 +73,17 @@ static stamp now(void)
             predict_chunk(G, c *VCH, 0, KS_H, ag0, ag1);                                           \
             force_chunk(G, c *VCH, 0, 1, ag1);                                                     \
             solve_chunk(G, c *VCH, 0, KS_H);                                                       \
-            r |= slip_chunk(G, c * VCH, 1, KS_H * ONE_THIRD, ag0, ag1, 0);                         \
+            slip_chunk(G, c *VCH, 1, KS_H *ONE_THIRD, ag0, ag1, 0);                                \
+            r |= FLAGS(G->fb + c * VCH);                                                           \
         }                                                                                          \
         return r;                                                                                  \
     }
 
-KS_STEP_FNS(generic, )
+KS_STEP_FNS(generic, , chunk_flags)
 #if defined(__x86_64__) && defined(__GNUC__)
-KS_STEP_FNS(avx2, __attribute__((target("avx2"))))
-KS_STEP_FNS(avx512, __attribute__((target("avx512f,avx512dq,prefer-vector-width=512"))))
+KS_STEP_FNS(avx2, __attribute__((target("avx2"))), chunk_flags)
+KS_STEP_FNS(avx512, __attribute__((target("avx512f,avx512dq,prefer-vector-width=512"))),
+            chunk_flags_avx512)
 #endif
 
 typedef int (*step_fn)(vgroup *, int, int, const double *, const double *);

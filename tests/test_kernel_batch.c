@@ -125,11 +125,11 @@ static void break_float_vs_double(void)
 }
 
 /* kink_commit with f32 on a chunk of slipping lanes, two of which (3 and 9) pass x = 0 in
- * their float step, against the double kink_commit between lanes_to_double and lanes_to_float
- * on the same chunk: the same float state, the same double state, peaks and counts of the kink
- * lanes, the same float state of the others, bit for bit. Lane 9's double running peak is above
- * its float one and above its step's |a_s| (it is the larger of both peaks that kink_peak
- * starts from), lane 3's below. */
+ * their float step (fb 4, as slip_chunk marks them), against the double kink_commit between
+ * lanes_to_double and lanes_to_float on the same chunk: the same float state, the same double
+ * state, peaks and counts of the kink lanes, the same float state of the others, bit for bit. Lane
+ * 9's double running peak is above its float one and above its step's |a_s| (it is the larger of
+ * both peaks that kink_peak starts from), lane 3's below. */
 static void kink_float_vs_handover(void)
 {
     static vgroup G, D;
@@ -158,6 +158,7 @@ static void kink_float_vs_handover(void)
         G.pa[i] = i == 9 ? 0.9 : 0.1;
         G.pd[i] = i == 9 ? 0.004 : 0.0;
         G.pncl[i] = 0;
+        G.fb[i] = k ? 4 : 0; /* (slip_chunk's mark of a kink lane) */
         ag0[i] = 0.2 + 0.01 * i;
         ag1[i] = -0.25;
     }
@@ -182,6 +183,7 @@ static void kink_float_vs_handover(void)
     }
     CHECK(same);
     CHECK(G.pa[9] == 0.9 && G.pa[3] < 0.9 && G.x_f[3] == G.px1_f[3] && G.nsteps[0] == 0);
+    CHECK(G.fb[3] == 0 && G.fb[9] == 0); /* (cleared for the fallback list) */
     fprintf(stderr, "kink_commit from float: %s the hand-over's (pa %.9g, %.9g)\n",
             same ? "the same bits as" : "DIFFERS from", G.pa[3], G.pa[9]);
 }

@@ -910,6 +910,29 @@ _Static_assert(2 * VCH <= 32, "a chunk's fb mask exceeds 32 bits");
 #endif
 #define VQB (VEC_QB * VCH)
 
+/* A chunk's flags from its lanes' fb (slip_chunk's: 0, 1 or 2, 4 for a kink lane): bit 0 or 1
+ * when a lane falls back, bit 2 when one is a kink lane. VEC_BODY takes them with the
+ * instruction set's VEC_FLAGS: this OR of the lanes, or with AVX-512 two mask tests, where the
+ * OR's reduction across the vector was a chain of shuffles in every slipping chunk's commit. */
+static inline int chunk_flags(const int *fb)
+{
+    int r = 0;
+#pragma omp simd reduction(| : r)
+    for (int j = 0; j < VCH; j++)
+        r |= fb[j];
+    return r;
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+__attribute__((target("avx512f"))) static inline int chunk_flags_avx512(const int *fb)
+{
+    __m512i v = _mm512_loadu_si512((const void *)fb);
+    unsigned a = _mm512_test_epi32_mask(v, _mm512_set1_epi32(3));
+    unsigned k = _mm512_test_epi32_mask(v, _mm512_set1_epi32(4));
+    return (a != 0) | (k != 0) << 2;
+}
+#endif
+
 /* Bit c of the result is whether f[c] != 0, for the first min(n, 64) chunks' flags f: VEC_BODY
  * walks chunks 64 at a time from such masks, so that only a walk's end is a branch that can be
  * mispredicted, not each chunk's test. */
@@ -1213,17 +1236,13 @@ kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, i
 {
     KERNEL_MEASURES("kink_commit");
     unsigned km = 0;
-#pragma omp simd reduction(| : km)
-    for (int j = 0; j < VCH; j++) {
-        /* slip_chunk's kink lanes: slipping, neither committed (x is still x0, which an
-         * ok lane's x1 replaced) nor fallen back, across 0 (slip_chunk_f's: in float) */
-        int i = i0 + j;
-        int kz = f32 ? crosses_zero_f(G->x_f[i], G->px1_f[i]) : crosses_zero(G->x[i], G->px1[i]);
-        int kq = G->live[i] & !G->stuck[i] & !G->fb[i] & kinked_law(G->f1[i], G->law[i]) & kz;
-        km |= (unsigned)kq << j;
-    }
+    /* slip_chunk's kink lanes: fb 4 (slipping, neither committed nor fallen back, across 0),
+     * cleared here, before the fallback list reads fb */
+    for (int j = 0; j < VCH; j++)
+        km |= (unsigned)(G->fb[i0 + j] >> 2) << j;
     for (; km; km &= km - 1) {
         int i = i0 + __builtin_ctz(km);
+        G->fb[i] = 0;
 #ifdef KINK_HOOK
         KINK_HOOK(f32); /* tests only: a kink lane committed */
 #endif
@@ -1528,6 +1547,7 @@ static inline __attribute__((always_inline)) int retire_at_rest(vgroup *G, const
  * compiler error in gimple_expand_vec_cond_expr; the per-lane fallback gives the same bits. The
  * float one is there: ISW_METHOD_EVENT32's bits are the float batch's on every path) */
 #define VEC_NAME vstep_generic
+#define VEC_FLAGS chunk_flags
 #define VEC_NAME32 vstep32_generic
 #define VEC_BODY vstep_body_generic
 #define VEC_BATCH32 vbatch32_generic
@@ -1535,6 +1555,7 @@ static inline __attribute__((always_inline)) int retire_at_rest(vgroup *G, const
 #define VEC_SCALE vscale_generic
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_FLAGS
 #undef VEC_NAME32
 #undef VEC_BODY
 #undef VEC_BATCH32
@@ -1543,6 +1564,7 @@ static inline __attribute__((always_inline)) int retire_at_rest(vgroup *G, const
 #if defined(__x86_64__) && defined(__GNUC__)
 #define VEC_TARGET_ATTR __attribute__((target("avx2")))
 #define VEC_NAME vstep_avx2
+#define VEC_FLAGS chunk_flags
 #define VEC_NAME32 vstep32_avx2
 #define VEC_BODY vstep_body_avx2
 #define VEC_SCALE32 vscale32_avx2
@@ -1551,6 +1573,7 @@ static inline __attribute__((always_inline)) int retire_at_rest(vgroup *G, const
 #define VEC_SCALE vscale_avx2
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_FLAGS
 #undef VEC_NAME32
 #undef VEC_BODY
 #undef VEC_SCALE
@@ -1560,6 +1583,7 @@ static inline __attribute__((always_inline)) int retire_at_rest(vgroup *G, const
 #undef VEC_TARGET_ATTR
 #define VEC_TARGET_ATTR __attribute__((target("avx512f,avx512dq,prefer-vector-width=512")))
 #define VEC_NAME vstep_avx512
+#define VEC_FLAGS chunk_flags_avx512
 #define VEC_NAME32 vstep32_avx512
 #define VEC_BODY vstep_body_avx512
 #define VEC_SCALE32 vscale32_avx512
@@ -1568,6 +1592,7 @@ static inline __attribute__((always_inline)) int retire_at_rest(vgroup *G, const
 #define VEC_SCALE vscale_avx512
 #include "kernel_vec.inc"
 #undef VEC_NAME
+#undef VEC_FLAGS
 #undef VEC_NAME32
 #undef VEC_BODY
 #undef VEC_SCALE

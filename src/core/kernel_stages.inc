@@ -57,14 +57,13 @@ static inline __attribute__((always_inline)) void RN(solve_chunk)(vgroup *G, int
 
 /* The event tests and the commit of the chunk at i0, from solve_chunk's step. A lane that
  * falls back gets fb 1, or with pkc 1, when its step is common but for the bound of the
- * interior peak of |a_s|, fb 2 (peak_lanes); returns the OR of the lanes' fb, plus 4 when one
- * passes x = 0 on a kinked law (kink_commit). */
-static inline __attribute__((always_inline)) int
+ * interior peak of |a_s|, fb 2 (peak_lanes); one that passes x = 0 on a kinked law fb 4
+ * (kink_commit). The chunk's flags are taken from fb afterwards (chunk_flags, kernel.c). */
+static inline __attribute__((always_inline)) void
 RN(slip_chunk)(vgroup *G, int i0, int uconst, R h3, const R *ag0, const R *ag1, const int pkc)
 {
     KERNEL_MEASURES("slip_chunk (kernel_stages.inc)");
-    int fbc = 0;
-#pragma omp simd reduction(| : fbc)
+#pragma omp simd
     for (int j = 0; j < VCH; j++) {
         /* (the constant law is never clamped: its clamp count is 0) */
         int i = i0 + j, ncl = uconst ? 0 : G->pncl[i];
@@ -95,9 +94,6 @@ RN(slip_chunk)(vgroup *G, int i0, int uconst, R h3, const R *ag0, const R *ag1, 
         G->RA(pd)[i] = ok & (ax1 > G->RA(pd)[i]) ? ax1 : G->RA(pd)[i];
         G->ncl[i] += ok ? ncl : 0;
         G->nsteps[i] += ok;
-        int fb = (slipping & !ok & !kink) + pk;
-        G->fb[i] = fb;
-        fbc |= fb | (kink << 2);
+        G->fb[i] = (slipping & !ok & !kink) + pk + (kink << 2);
     }
-    return fbc;
 }

@@ -1,5 +1,6 @@
 /* kernel_vec.inc - the event method with ISW_LANES analyses in SIMD lanes, included by kernel.c
  * once per instruction set with VEC_NAME (the step's name), VEC_SCALE (a_g's scaling),
+ * VEC_FLAGS (a chunk's flags from its lanes' fb: chunk_flags, kernel.c),
  * VEC_BATCH (the batched fallback's, undefined for none), VEC_BATCH32 (ISW_METHOD_EVENT32's
  * float one, undefined for none) and VEC_TARGET_ATTR (a GCC target attribute, or undefined for
  * the baseline ISA).
@@ -204,9 +205,13 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
          * not touch; a call outside the loop, whose values then stay in registers) */
         for (int q = qb; q < qe; q++) {
             const int c = act[q], i0 = c * VCH;
-            int r = f32 ? slip_chunk_f(G, i0, 1, h3f, agf0, agf1, VEC_PK32)
-                        : (G->uconst ? slip_chunk(G, i0, 1, h3, ag0, ag1, 1)
-                                     : slip_chunk(G, i0, 0, h3, ag0, ag1, 1));
+            if (f32)
+                slip_chunk_f(G, i0, 1, h3f, agf0, agf1, VEC_PK32);
+            else if (G->uconst)
+                slip_chunk(G, i0, 1, h3, ag0, ag1, 1);
+            else
+                slip_chunk(G, i0, 0, h3, ag0, ag1, 1);
+            int r = VEC_FLAGS(G->fb + i0);
             G->cfb[c] = r & 3;
             /* (a flag per chunk: a list's end, nkk += r >> 2, made each chunk's store wait on the
              * last chunk's tests, a chain through the loop) */
