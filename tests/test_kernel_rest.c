@@ -10,19 +10,32 @@
  * every SIMD path must give the scalar bits, for the event method, and the group's bits
  * without parking, for event32 (whose float groups have no scalar reference), on a record
  * where parked lanes come back and break away again; and lanes must have been parked and
- * brought back (a second hook counts them). kernel.c is compiled into the test, as in
- * test_kernel_batch, with parking switched by a variable. */
+ * brought back (a second hook counts them). The lanes' order in a group (group_order, which
+ * gathers the retired ones at the group's end, past which no a_g is computed) must not change
+ * a bit either: both methods against the reverse order. kernel.c is compiled into the test, as
+ * in test_kernel_batch, with parking and the reverse order switched by variables. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static long retired, stopped, parked, woken, tailwoken;
-static int park_on = 1;
+static long retired, stopped, parked, woken, tailwoken, shortened;
+static int park_on = 1, order_rev;
 #define RETIRE_HOOK(nrest, any) (retired += (nrest), stopped += !(any))
 #define PARK_HOOK(npark, nwake) (parked += (npark), woken += (nwake))
 #define PARK_TAIL_HOOK(n) (tailwoken += (n))
 #define PARK_ON park_on
+#define NCHL_HOOK(nchl, nch) (shortened += (nchl) < (nch))
+#include <stddef.h>
+static void reverse(size_t *idx, int n)
+{
+    for (int i = 0, j = n - 1; order_rev && i < j; i++, j--) {
+        size_t t = idx[i];
+        idx[i] = idx[j];
+        idx[j] = t;
+    }
+}
+#define GROUP_ORDER_HOOK(idx, n) reverse(idx, n)
 #include "kernel.c"
 
 #include "check.h"
@@ -139,6 +152,44 @@ static void compare32(const isw_iso *ps0, const double *sc, const double *acc, s
     }
 }
 
+/* Both methods on every SIMD path with the group's lanes in group_order's order against the
+ * reverse order, bit for bit: a lane's bits do not depend on its place in the group, and the
+ * chunks past the last live one (retire_at_rest's nchl; in the reverse order the retired lanes
+ * gather at the group's start instead) need no a_g. */
+static void compare_order(const isw_iso *ps0, const double *sc, const double *acc, size_t n,
+                          const char *what)
+{
+    static isw_iso ps[NA];
+    static isw_result ref[NA], got[NA];
+    for (int m = 0; m < 2; m++) {
+        for (int i = 0; i < NA; i++) { /* (event32's float groups: the constant law) */
+            ps[i] = ps0[i];
+            ps[i].law = m ? ISW_LAW_CONST : ps[i].law;
+            ps[i].vd_per_m = m ? 0.0 : ps[i].vd_per_m;
+        }
+        isw_kopts o = isw_kopts_default();
+        o.method = m ? ISW_METHOD_EVENT32 : ISW_METHOD_EVENT;
+        for (int path = ISW_KPATH_GENERIC; path <= ISW_KPATH_AVX512; path++) {
+            if (!isw_kpath_available((isw_kpath)path)) continue; /* (said by compare) */
+            o.path = (isw_kpath)path;
+            shortened = 0;
+            CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, ref, NULL) == ISW_OK);
+            long sh = shortened;
+            order_rev = 1;
+            CHECK(isw_kernel_run(&o, ps, sc, NA, acc, n, 0.01, got, NULL) == ISW_OK);
+            order_rev = 0;
+            int same = 1;
+            for (int i = 0; i < NA; i++)
+                same &= memcmp(&ref[i], &got[i], sizeof ref[i]) == 0;
+            CHECK(same);
+            CHECK(sh > 0); /* (the shortcut was taken in group_order's order) */
+            fprintf(stderr, "%s, %s on %s: %s; %ld passes with chunks past the last live one\n",
+                    what, m ? "event32" : "event", isw_kpath_name((isw_kpath)path),
+                    same ? "reverse order bit-identical" : "reverse order DIFFERS", sh);
+        }
+    }
+}
+
 int main(void)
 {
     static isw_iso ps[NA];
@@ -155,6 +206,7 @@ int main(void)
     CHECK(retired > (long)k * NA / 2);
     CHECK(stopped >= k);
     fprintf(stderr, "early pulse: %ld lanes retired, %ld groups stopped early\n", retired, stopped);
+    compare_order(ps, sc, early, n, "early pulse");
 
     /* A second pulse after 20 s of quiet: stuck lanes must wait for it, not leave. */
     double *twice = pulse_record(n, 0.01, 1.0, 22.0);
@@ -191,6 +243,7 @@ int main(void)
     k = compare(&o, ps, sc, spikes, n, "spikes");
     CHECK(parked > (long)k * NA / 4 && woken > (long)k * NA / 4);
     compare32(ps, sc, spikes, n, "spikes");
+    compare_order(ps, sc, spikes, n, "spikes");
 
     /* The record ends on a plateau (a baseline offset): lanes pushed aside by it stick there,
      * held against the plateau, and slip back in the tail (a_g = 0); they must not leave. Its

@@ -1013,6 +1013,12 @@ typedef struct brkblk_f {
 /* A group of VW analyses on one record: parameters and hot state as arrays (lanes), plus the
  * scalar lane structs used by the per-lane fallback and for the cold state (turning points,
  * counters, flags). */
+/* a lane's place in the group (group_order): its key, and its analysis */
+typedef struct lane_key {
+    double key;
+    size_t i;
+} lane_key;
+
 typedef struct vgroup {
     lane L[VWP];
     double k[VWP], c[VWP], h1[VWP], h1sq[VWP], kh0[VWP], kh0h1[VWP], kh0h1sq[VWP], mg[VWP], f0[VWP],
@@ -1044,14 +1050,19 @@ typedef struct vgroup {
     int cfb[VNCH], cslip[VNCH], cheld[VNCH], cdirty[VNCH];
     double tnow; /* the step's start: every live lane's t (G->t holds a lane's t once it left) */
     int nw;      /* lanes in use: the live ones rounded up to whole chunks (a partial last group) */
-    int uconst;  /* every live lane has the constant friction law */
+    /* chunks up to the last with a live or parked lane (retire_at_rest's): the record's a_g and
+     * the chunk lists need no more (the lanes are in group_order's order, so the retired ones
+     * gather at the end) */
+    int nchl;
+    int uconst; /* every live lane has the constant friction law */
     /* a parked lane's (retire_at_rest): the record step at whose start it comes back, PARK_NONE
      * for any other lane */
     int wake[VWP], cpark[VNCH]; /* (and a chunk's parked lanes) */
     /* run_group's: a_g at a step's ends (record samples, then the step's), in float too */
     double a0[VWP], a1[VWP], ag0[VWP], ag1[VWP];
     float agf0[VWP], agf1[VWP];
-    size_t idx[VWP]; /* isw_kernel_run's: the group's lanes' analyses */
+    size_t idx[VWP];  /* isw_kernel_run's: the group's lanes' analyses */
+    lane_key ord[VW]; /* (group_order's) */
     vbatch B;
     brkblk K; /* (kept from step to step: padding lanes compute on what it holds, zeros at first) */
     vbatch_f Bf;
@@ -1496,13 +1507,15 @@ static inline __attribute__((always_inline)) int retire_at_rest(vgroup *G, const
         hl = T->bh[q] > hl ? T->bh[q] : hl;
         al = T->ba[q] > al ? T->ba[q] : al;
     }
+    int last = -1;
     for (int c = 0; c < G->nw / VCH; c++) {
         /* (a chunk without stuck or parked lanes, whose flags are current, has nothing to do) */
         if (!(G->cheld[c] | G->cdirty[c] | G->cpark[c])) {
             any |= G->cslip[c];
+            last = G->cslip[c] ? c : last;
             continue;
         }
-        int nr = 0, np = 0, nw = 0, nleft = 0, an = 0;
+        int nr = 0, np = 0, nw = 0, nleft = 0, an = 0, prev = last;
 #pragma omp simd reduction(| : an) reduction(+ : nr, np, nw, nleft)
         for (int i = c * VCH; i < (c + 1) * VCH; i++) {
             int w = G->wake[i] <= wk;
@@ -1528,12 +1541,17 @@ static inline __attribute__((always_inline)) int retire_at_rest(vgroup *G, const
             nleft += G->wake[i] != PARK_NONE;
         }
         G->cpark[c] = nleft;
+        last = an | (nleft > 0) ? c : prev;
         G->cdirty[c] |= nr + np + nw > 0; /* (lanes left or came back: scanned again) */
         any |= an | (nleft > 0);
         nrest += nr;
         npark += np;
         nwake += nw;
     }
+    G->nchl = last + 1;
+#ifdef NCHL_HOOK
+    NCHL_HOOK(G->nchl, G->nw / VCH); /* tests only */
+#endif
 #ifdef RETIRE_HOOK
     RETIRE_HOOK(nrest, any); /* tests only */
 #endif
@@ -1658,6 +1676,7 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
         G->wake[i] = PARK_NONE;
     for (int c = 0; c < VNCH; c++)
         G->cpark[c] = 0;
+    G->nchl = G->nw / VCH;
     if (sub == 1) P->scale32(G, acc[0], e0, ef0);
     for (size_t k = 0; sub == 1 && k + 1 < npts; k++) {
         /* (the group is done once every lane is at rest for good) */
@@ -1725,6 +1744,7 @@ static void run_group(const isw_kopts *o, const vpath *P, vgroup *G, int nlive, 
 #else
     (void)ntw;
 #endif
+    G->nchl = G->nw / VCH;
     size_t ntail = (size_t)ceil(o->tail_s / h - 1e-9);
     for (int c = 0; f32 && c < G->nw / VCH; c++)
         lanes_to_double(G, c * VCH, VCH);
@@ -1854,6 +1874,36 @@ __attribute__((target("avx"))) static void clear_upper_state(void)
 static void clear_upper_state(void) {}
 #endif
 
+static int lane_key_cmp(const void *a, const void *b)
+{
+    const lane_key *p = a, *q = b;
+    if (p->key != q->key) return p->key < q->key ? -1 : 1;
+    return p->i < q->i ? -1 : p->i > q->i;
+}
+
+/* The order of a group's n lanes idx[0..n) (their analyses): by the ground acceleration at
+ * which each breaks away from rest, F_f(0) / (m scale) in the record's units, then as given.
+ * Lanes with equal ratios stick and slip at the same instants (without spring and damper
+ * their motion over scale would be the same), so that in this order they share chunks: fewer
+ * chunks slip, or hold stuck lanes, at a step, and retired lanes gather at the group's end
+ * (retire_at_rest's nchl). A lane's bits do not depend on its place in the group. */
+static void group_order(vgroup *G, size_t *idx, int n, const isw_iso *sets, const double *scale)
+{
+    lane_key *k = G->ord;
+    for (int j = 0; j < n; j++) {
+        lane L;
+        lane_init(&L, &sets[idx[j]], scale[idx[j]]);
+        k[j].key = L.ff_st / (L.m * scale[idx[j]]);
+        k[j].i = idx[j];
+    }
+    qsort(k, (size_t)n, sizeof *k, lane_key_cmp);
+    for (int j = 0; j < n; j++)
+        idx[j] = k[j].i;
+#ifdef GROUP_ORDER_HOOK
+    GROUP_ORDER_HOOK(idx, n); /* tests only: another order */
+#endif
+}
+
 isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double *scale_mps2,
                           size_t n, const double *acc, size_t npts, double dt_s, isw_result *out,
                           isw_err *err)
@@ -1899,9 +1949,11 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
             run_one(o, &L, acc, npts, dt_s, &out[i]);
             continue;
         }
-        idx[ng] = i;
-        vgroup_set(G, ng++, &sets[i], scale_mps2[i], 1);
+        idx[ng++] = i;
         if (ng == VW) {
+            group_order(G, idx, ng, sets, scale_mps2);
+            for (int j = 0; j < ng; j++)
+                vgroup_set(G, j, &sets[idx[j]], scale_mps2[idx[j]], 1);
             G->nw = VW;
             run_group(o, &P, G, ng, idx, acc, &T, npts, dt_s, out);
             ng = 0;
@@ -1909,6 +1961,9 @@ isw_status isw_kernel_run(const isw_kopts *o, const isw_iso *sets, const double 
     }
     if (ng > 0) {
         int nlive = ng;
+        group_order(G, idx, ng, sets, scale_mps2);
+        for (int j = 0; j < ng; j++)
+            vgroup_set(G, j, &sets[idx[j]], scale_mps2[idx[j]], 1);
         G->nw = (ng + VCH - 1) / VCH * VCH;
         for (; ng < G->nw; ng++)
             vgroup_set(G, ng, &sets[idx[0]], scale_mps2[idx[0]], 0);

@@ -170,7 +170,8 @@ static inline __attribute__((always_inline)) void RN(break_scatter)(vgroup *G, c
 }
 
 /* A chunk with many breakaways (at least BREAK_DENSE of its lanes: 1.8 a chunk on the bench's
- * case mix, more on the paper sweep's, whose neighbouring lanes are closer levels) is cheaper
+ * case mix, more on the paper sweep's, whose neighbouring lanes break away at closer ground
+ * accelerations: group_order, kernel.c) is cheaper
  * computed whole, in place, than gathered: break_block's expressions on the chunk's lanes where
  * the held loop set fb, over [t0, t1] (t1d: t1 in double), committed as break_scatter commits.
  * Returns whether a lane of the chunk still falls back. */

@@ -30,8 +30,9 @@
  * the processor would mostly wait on that chain. So each piece of the step is one loop over
  * all the group's active chunks of VCH lanes (16, so that GCC uses full AVX-512 vectors for the
  * int and double arrays alike): the chunks are independent, and the processor overlaps their
- * chains. Chunks where no lane slips are skipped; lanes hold neighbouring intensity levels, so
- * stuck and slipping lanes mostly fall in different chunks.
+ * chains. Chunks where no lane slips are skipped; the lanes are in group_order's order (kernel.c:
+ * lanes that break away at the same ground acceleration side by side), so stuck and slipping
+ * lanes mostly fall in different chunks.
  *
  * What bounds the step. With RK4 (four evaluations of x'' and one of the jerk per step) it was
  * the total floating-point work (a microbenchmark of all-slipping groups: 7.1 ns per
@@ -103,7 +104,7 @@
 VEC_FN VEC_SCALE(const vgroup *G, double a, double *ag)
 {
 #pragma omp simd
-    for (int i = 0; i < G->nw; i++)
+    for (int i = 0; i < G->nchl * VCH; i++)
         ag[i] = G->scale[i] * a;
 }
 
@@ -111,7 +112,7 @@ VEC_FN VEC_SCALE(const vgroup *G, double a, double *ag)
 VEC_FN VEC_SCALE32(const vgroup *G, double a, double *ag, float *agf)
 {
 #pragma omp simd
-    for (int i = 0; i < G->nw; i++) {
+    for (int i = 0; i < G->nchl * VCH; i++) {
         ag[i] = G->scale[i] * a;
         agf[i] = (float)ag[i];
     }
@@ -159,7 +160,7 @@ static inline __attribute__((always_inline)) void VEC_BODY(vgroup *G, double t1,
             G->cdirty[c] = 0;
         }
     }
-    for (int c = 0; c < nch; c++) {
+    for (int c = 0; c < G->nchl; c++) {
         /* (branch-free: which chunks slip changes from step to step) */
         act[nact] = c;
         nact += G->cslip[c];
