@@ -14,7 +14,8 @@
  * them; every other lane's is the last step's or jerk_at's v = 0 form), and the double batch
  * had root searches both with a cubic that is not monotone (crit_points evaluated: a hook counts
  * them) and without (fewer such passes than batch calls). And kink_commit on event32's float
- * state against the hand-over it replaces (lanes_to_double, the double commit, lanes_to_float). */
+ * state against the hand-over it replaces (lanes_to_double, the double commit, lanes_to_float),
+ * and the bound by which kink_commit skips kink_peak against kink_peak itself. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -188,10 +189,55 @@ static void kink_float_vs_handover(void)
             same ? "the same bits as" : "DIFFERS from", G.pa[3], G.pa[9]);
 }
 
+/* kink_bound against kink_peak on random segments across x = 0 (both laws, both directions,
+ * with and without damping, jerks of a few m/s^3): the largest |a_s| kink_peak finds from a
+ * running peak of 0 is within the bound, and from a running peak at the bound times KINK_MARGIN
+ * (the least kink_commit skips kink_peak for) it returns that peak itself, bit for bit. */
+static void kink_bound_vs_peak(void)
+{
+    isw_rng r;
+    isw_rng_seed(&r, 11);
+    int within = 1, same = 1, n = 20000;
+    double worst = 0;
+    for (int q = 0; q < n; q++) {
+#define U(lo, hi) ((lo) + ((hi) - (lo)) * isw_rng_uniform(&r))
+        isw_iso p = iso(U(100, 600), q % 3 ? U(0, 250) : 0.0, q % 2 ? 1.0 : 0.5, U(0, 0.4),
+                        U(0.005, 0.1), U(0, 0.1));
+        if (q % 7 == 0) {
+            p.law = ISW_LAW_VAR;
+            p.vd_per_m = 0.003;
+            p.h0_m = 0.8 * p.h1_m;
+        }
+        lane L;
+        lane_init(&L, &p, 1.0);
+        double h = U(0.002, 0.02), sg = q % 4 < 2 ? 1.0 : -1.0;
+        double x0 = -sg * U(1e-5, 0.01), v0 = sg * U(0.01, 1.0), v1 = v0 * U(0.8, 1.2);
+        double x1 = x0 + 0.5 * h * (v0 + v1);
+        double a0 = U(-3, 3), a1 = U(-3, 3), ag0 = U(-5, 5), ag1 = ag0 + U(-0.5, 0.5);
+        double as0 = a0 + ag0, as1 = a1 + ag1, j0 = U(-5, 5), j1 = U(-5, 5);
+        double s = sg;
+        if (!(x0 * x1 < 0)) continue;
+        double kb = kink_bound(FORCE_P(&L), L.c, L.inv_m, v0, v1, a0, a1, h, 1.0, ag0, ag1, as0, j0,
+                               as1, j1);
+        double pk = kink_peak(FORCE_P(&L), L.c, L.inv_m, s, x0, v0, x1, v1, a0, a1, h, 1.0, ag0,
+                              ag1, as0, j0, as1, j1, 0.0);
+        double pa = kb * KINK_MARGIN;
+        within &= pk <= kb;
+        same &= kink_peak(FORCE_P(&L), L.c, L.inv_m, s, x0, v0, x1, v1, a0, a1, h, 1.0, ag0, ag1,
+                          as0, j0, as1, j1, pa) == pa;
+        worst = pk / kb > worst ? pk / kb : worst;
+#undef U
+    }
+    CHECK(within && same);
+    fprintf(stderr, "kink_bound on %d segments: kink_peak %s, at most %.6f of the bound\n", n,
+            within && same ? "within it" : "ABOVE IT", worst);
+}
+
 int main(void)
 {
     break_float_vs_double();
     kink_float_vs_handover();
+    kink_bound_vs_peak();
     enum { NA = 300 };
     size_t n = 2500;
     double *acc = noise_record(n, 0.01, 7);

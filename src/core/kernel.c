@@ -1234,6 +1234,10 @@ static inline __attribute__((always_inline)) void lanes_to_float(vgroup *G, int 
 #undef RA
 #undef RFABS
 
+/* kink_bound's margin over the roundings of kink_peak's search: they are of the order of
+ * 1e-15 of the values, far below it. */
+#define KINK_MARGIN 1.001
+
 /* The lanes of the chunk at i0 that slip_chunk left to kink_peak: their peak, and the
  * commit slip_chunk's loop makes, per lane (about 0.4 % of the slipping lane-steps: a lane
  * passes x = 0 once per half cycle; a chunk that has one has about two). The same bits as the
@@ -1289,8 +1293,13 @@ kink_commit(vgroup *G, int i0, double h, const double *ag0, const double *ag1, i
         }
         double as0 = a0 + ag0[i], as1 = a1 + ag1[i], aas1 = fabs(as1);
         double pa1 = aas1 > pa ? aas1 : pa;
-        pa = kink_peak(GROUP_P(G, i), G->s[i], x0, v0, x1, v1, a0, a1, h, 1.0, ag0[i], ag1[i], as0,
-                       j0, as1, j1, pa1);
+        /* (kink_peak only where its search can find a peak above pa1: most crossings of
+         * x = 0, where the spring's force is 0, are far below the peak) */
+        double kb =
+            kink_bound(GROUP_P(G, i), v0, v1, a0, a1, h, 1.0, ag0[i], ag1[i], as0, j0, as1, j1);
+        pa = kb * KINK_MARGIN <= pa1 ? pa1
+                                     : kink_peak(GROUP_P(G, i), G->s[i], x0, v0, x1, v1, a0, a1, h,
+                                                 1.0, ag0[i], ag1[i], as0, j0, as1, j1, pa1);
         pd = fabs(x1) > pd ? fabs(x1) : pd;
         G->x[i] = x1;
         G->v[i] = v1;

@@ -226,4 +226,29 @@ ISW_PURE_INLINE R RN(kink_peak)(RFORCE_ARGS, R c, R inv_m, R s, R x0, R v0, R x1
     return m2 > p3 ? m2 : p3;
 }
 
+/* A bound of every |a_s| that kink_peak compares with its pa on the same segment, without its
+ * search for the crossing: the crossing's a_s and the Bernstein coefficients of the two sides'
+ * cubics (their interior extrema lie within those), from |v| on the segment within the v
+ * cubic's Bernstein coefficients, the two sides' lengths within ue h and a_g within its ends.
+ * Where the bound is below pa by more than any rounding, kink_peak returns pa itself
+ * (KINK_MARGIN, kink_commit). Pure. */
+ISW_PURE_INLINE R RN(kink_bound)(RFORCE_ARGS, R c, R inv_m, R v0, R v1, R a0, R a1, R h, R ue,
+                                 R aga, R ag1, R as0, R jr0, R ase, R jre)
+{
+    R vb0 = RFABS(v0), vb1 = RFABS(v0 + h * a0 * K(ONE_THIRD)),
+      vb2 = RFABS(v1 - h * a1 * K(ONE_THIRD)), vb3 = RFABS(v1);
+    R va = vb0 > vb1 ? vb0 : vb1, vc = vb2 > vb3 ? vb2 : vb3, vb = va > vc ? va : vc;
+    R gb = RFABS(aga) > RFABS(ag1) ? RFABS(aga) : RFABS(ag1);
+    R il = RN(inv_length)(h1sq, K(0.0)), ff0, fsl, n, dfsh;
+    int cl;
+    R fsh0 = RN(force_at)(k, h1, h1sq, kh0, kh0h1, kh0h1sq, mg, f0, f1, var, K(0.0), il, &ff0, &cl);
+    R g = RN(stiff_g)(k, h1, kh0, kh0h1sq, mg, f1, var, il, &fsl, &n, &dfsh);
+    R ab = (RFABS(fsh0) + c * vb + RFABS(ff0)) * inv_m;             /* |a_s| at the crossing */
+    R jb = ((RFABS(dfsh) + RFABS(g)) * vb + c * (ab + gb)) * inv_m; /* its one-sided jerks */
+    R H3 = ue * h * K(ONE_THIRD);
+    R b1 = RFABS(as0) + RFABS(jr0) * H3, b2 = ab + jb * H3, b3 = RFABS(ase) + RFABS(jre) * H3;
+    R bm = b1 > b2 ? b1 : b2;
+    return bm > b3 ? bm : b3;
+}
+
 #undef RFORCE_ARGS
