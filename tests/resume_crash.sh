@@ -23,8 +23,8 @@ fail() { echo "FAIL: $*"; exit 1; }
 RANDOM=20261214 # seeded: the same moments every run (on a machine of the same speed)
 interval=1      # checkpoint_interval of the test job, s
 
-# A small job of its own (demo-like; independent of jobs/demo.job's size): 48 cases x 12
-# records x 120 levels, 288 items, about 3 s. Its records are the synthetic suite made once
+# A small job of its own (demo-like; independent of jobs/demo.job's size): 192 cases x 12
+# records x 120 levels, 1152 items, about 2.5 s on 2 cores. Its records are the synthetic suite made once
 # into a library (generating it takes longer than the sweep). The run must last several
 # journal batches (one every half checkpoint interval) for the named batch points below, and
 # about as long as the random kill moments (0.3-3 s): when the kernel gets faster, this job
@@ -36,8 +36,8 @@ cat >"$job" <<EOF
 name = crash
 
 [grid demo]
-C = 0, 50, 100
-K = 100, 200
+C = 0:250:50
+K = 100, 200, 300, 400
 h1h0 = 0.5/0.4, 1.0/0.8
 mu0 = 0.005, 0.02
 r = 0, 0.01
@@ -334,7 +334,7 @@ if mount -t tmpfs -o size=200k tmpfs "$mnt" 2>/dev/null; then
   mount -o remount,ro "$mnt"
   rc=0; "$bin" run "$job" -o "$mnt/full.h5" --quiet 2>"$tmp/ro.err" || rc=$?
   [ "$rc" = 1 ] && grep -qi "read-only\|not writable" "$tmp/ro.err" || { cat "$tmp/ro.err"; fail "read-only: exit $rc"; }
-  mount -o remount,rw,size=4m "$mnt"
+  mount -o remount,rw,size=24m "$mnt"
   "$bin" run "$job" -o "$mnt/full.h5" 2>"$tmp/full.err" || { cat "$tmp/full.err"; fail "resume after disk full"; }
   grep -q "resuming from" "$tmp/full.err" || fail "after disk full the run did not resume"
   compare "$mnt/full.h5" "resume after disk full"
